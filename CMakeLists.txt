@@ -1,0 +1,120 @@
+cmake_minimum_required(VERSION 3.25)
+project(crowdsynth VERSION 0.1.0 LANGUAGES CXX C)
+
+# Layers (see README "Architecture"): core (no Vulkan) <- gpu (Vulkan) <- app; learn is offline
+# and only the app links it. Each directory's sources are listed by a glob so that adding a
+# .cpp file needs no CMake edit; CONFIGURE_DEPENDS re-globs on every build.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CROWDSYNTH_WERROR "Treat warnings as errors" ON)
+option(CROWDSYNTH_BUILD_TESTS "Build the test suite" ON)
+option(CROWDSYNTH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+add_library(crowdsynth_warnings INTERFACE)
+# -Wno-missing-field-initializers: the Vulkan idiom `VkFooCreateInfo ci{VK_STRUCTURE_TYPE_...}`
+# value-initializes every other member on purpose.
+# -Wno-restrict: GCC 12 reports false -Wrestrict errors inside std::string concatenation at -O3
+# (GCC bug 105651).
+target_compile_options(crowdsynth_warnings INTERFACE -Wall -Wextra -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(crowdsynth_warnings INTERFACE -Wno-restrict)
+endif()
+if(CROWDSYNTH_WERROR)
+  target_compile_options(crowdsynth_warnings INTERFACE -Werror)
+endif()
+if(CROWDSYNTH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR NAMES svm.h PATH_SUFFIXES libsvm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)
+find_library(STB_LIBRARY NAMES stb REQUIRED)
+find_path(STB_INCLUDE_DIR NAMES stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_program(GLSLANG_VALIDATOR NAMES glslangValidator REQUIRED)
+
+# --- shaders: GLSL -> SPIR-V at build time, depending on the shared layout headers -------------
+file(GLOB CROWDSYNTH_SHADER_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag
+  ${PROJECT_SOURCE_DIR}/shaders/*.comp)
+file(GLOB CROWDSYNTH_SHADER_HEADERS CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/shaders/shared/*.h ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
+set(CROWDSYNTH_SPIRV_DIR ${PROJECT_BINARY_DIR}/shaders)
+set(CROWDSYNTH_SPIRV_FILES)
+foreach(src ${CROWDSYNTH_SHADER_SOURCES})
+  get_filename_component(name ${src} NAME)
+  set(spv ${CROWDSYNTH_SPIRV_DIR}/${name}.spv)
+  add_custom_command(
+    OUTPUT ${spv}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CROWDSYNTH_SPIRV_DIR}
+    COMMAND ${GLSLANG_VALIDATOR} --quiet -V --target-env vulkan1.2 -I${PROJECT_SOURCE_DIR}/shaders
+            -o ${spv} ${src}
+    DEPENDS ${src} ${CROWDSYNTH_SHADER_HEADERS}
+    COMMENT "glslangValidator ${name}"
+    VERBATIM)
+  list(APPEND CROWDSYNTH_SPIRV_FILES ${spv})
+endforeach()
+add_custom_target(crowdsynth_shaders DEPENDS ${CROWDSYNTH_SPIRV_FILES})
+
+# SPIR-V is embedded into the binary (so the installed program needs no shader folder):
+# cmake/embed_spirv.cmake writes one C++ source with every module as a uint32_t array.
+set(CROWDSYNTH_SPIRV_CPP ${PROJECT_BINARY_DIR}/generated/spirv_modules.cpp)
+add_custom_command(
+  OUTPUT ${CROWDSYNTH_SPIRV_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CROWDSYNTH_SPIRV_CPP} -DSPIRV_DIR=${CROWDSYNTH_SPIRV_DIR}
+          "-DFILES=${CROWDSYNTH_SPIRV_FILES}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_spirv.cmake
+  DEPENDS ${CROWDSYNTH_SPIRV_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_spirv.cmake
+  COMMENT "embedding SPIR-V modules"
+  VERBATIM)
+
+# --- core: io, anim, crowd (no Vulkan, no learner) -------------------------------------------
+file(GLOB CROWDSYNTH_CORE_SOURCES CONFIGURE_DEPENDS
+  src/io/*.cpp src/anim/*.cpp src/crowd/*.cpp)
+add_library(crowdsynth_core STATIC ${CROWDSYNTH_CORE_SOURCES})
+target_include_directories(crowdsynth_core PUBLIC src shaders ${STB_INCLUDE_DIR})
+target_link_libraries(crowdsynth_core PUBLIC glm::glm Threads::Threads nlohmann_json::nlohmann_json
+  TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer ${STB_LIBRARY} PRIVATE crowdsynth_warnings)
+target_compile_definitions(crowdsynth_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
+  GLM_ENABLE_EXPERIMENTAL)
+
+# --- gpu: Vulkan core, GPU passes, renderer ---------------------------------------------------
+file(GLOB CROWDSYNTH_GPU_SOURCES CONFIGURE_DEPENDS src/vk/*.cpp src/gpu/*.cpp src/render/*.cpp)
+add_library(crowdsynth_gpu STATIC ${CROWDSYNTH_GPU_SOURCES} ${CROWDSYNTH_SPIRV_CPP})
+add_dependencies(crowdsynth_gpu crowdsynth_shaders)
+target_link_libraries(crowdsynth_gpu PUBLIC crowdsynth_core Vulkan::Vulkan PRIVATE crowdsynth_warnings)
+
+# --- learn: offline learner (Eigen, FFTW, libsvm) ---------------------------------------------
+file(GLOB CROWDSYNTH_LEARN_SOURCES CONFIGURE_DEPENDS learning/*.cpp)
+add_library(crowdsynth_learn STATIC ${CROWDSYNTH_LEARN_SOURCES})
+target_include_directories(crowdsynth_learn PUBLIC learning ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(crowdsynth_learn PUBLIC crowdsynth_core Eigen3::Eigen PkgConfig::FFTW3
+  ${LIBSVM_LIBRARY} PRIVATE crowdsynth_warnings)
+
+# --- app: the crowdsynth command line ----------------------------------------------------------
+file(GLOB CROWDSYNTH_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(crowdsynth ${CROWDSYNTH_APP_SOURCES})
+target_link_libraries(crowdsynth PRIVATE crowdsynth_gpu crowdsynth_learn CLI11::CLI11
+  PkgConfig::GLFW3 crowdsynth_warnings)
+target_compile_definitions(crowdsynth PRIVATE CROWDSYNTH_VERSION="${PROJECT_VERSION}")
+
+if(CROWDSYNTH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,152 @@
+// `crowdsynth bench`: frame-time breakdown of the offscreen pipeline for several crowd sizes:
+// CPU FK, upload of skin matrices, GPU draw and readback (timestamps), CPU unpadding, PNG
+// encoding (worker time), and wall time per frame with and without PNG export.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/command.h"
+#include "app/playback_scene.h"
+#include "io/input_error.h"
+#include "io/png_writer.h"
+#include "render/offscreen_renderer.h"
+#include "vk/context.h"
+
+namespace crowdsynth {
+namespace {
+
+struct BenchOptions {
+  std::string bvh;
+  std::vector<int> counts{100, 1000, 5000};
+  int frames = 20;
+  int warmup = 3;
+  int width = 1280;
+  int height = 720;
+  int samples = 1;
+  int png_level = 3;
+  int png_threads = 2;
+  std::string device;
+  std::string out = "out/bench";
+};
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct Row {
+  int count = 0;
+  double fk = 0, upload = 0, draw = 0, readback_gpu = 0, readback_cpu = 0, encode = 0;
+  double wall_render = 0, wall_export = 0;
+  size_t triangles = 0;
+};
+
+Row bench_count(const vk::Context& ctx, const BenchOptions& o, int count) {
+  PlaybackScene scene = make_playback_scene(o.bvh, count, 7);
+  const int joints = scene.clip.skeleton.joint_count();
+  OffscreenRenderer r(ctx, scene.mesh, joints,
+                      {uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), uint32_t(count)});
+  for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.crowd->write_instances(r.crowd().instances(s));
+  std::vector<gpu::SkinMatrix> staging(size_t(count) * joints);
+  SceneLook look;
+  Row row;
+  row.count = count;
+  row.triangles = scene.mesh.triangle_count() * count;
+
+  // Runs `frames` frames; `writer` may be null (render only). Returns wall ms per frame.
+  auto run = [&](int frames, int64_t first, PngSequenceWriter* writer, bool record) {
+    int measured = 0;
+    auto consume = [&](FinishedFrame&& f) {
+      if (record && f.index >= first + o.warmup) {
+        row.draw += f.gpu.draw_ms;
+        row.readback_gpu += f.gpu.readback_ms;
+        row.readback_cpu += f.cpu_readback_ms;
+        ++measured;
+      }
+      if (writer) writer->submit(std::filesystem::path(o.out) / ("bench_" + std::to_string(f.index % 4) + ".png"),
+                                 std::move(f.rgba));
+    };
+    Clock::time_point t_start{};
+    for (int64_t f = first; f < first + frames; ++f) {
+      if (f == first + o.warmup) t_start = Clock::now();
+      if (auto done = r.begin_frame(f)) consume(std::move(*done));
+      auto t0 = Clock::now();
+      glm::vec3 c = scene.crowd->evaluate(f / 30.0, staging);
+      double fk = ms_since(t0);
+      t0 = Clock::now();
+      std::memcpy(r.crowd().skin_matrices(r.slot()).data(), staging.data(), staging.size() * sizeof(gpu::SkinMatrix));
+      double up = ms_since(t0);
+      if (record && f >= first + o.warmup) {
+        row.fk += fk;
+        row.upload += up;
+      }
+      r.submit_frame(scene.camera(c), look, uint32_t(count));
+    }
+    for (FinishedFrame& f : r.finish()) consume(std::move(f));
+    if (writer) writer->finish();
+    if (record && measured > 0) {
+      row.draw /= measured;
+      row.readback_gpu /= measured;
+      row.readback_cpu /= measured;
+    }
+    return ms_since(t_start) / (frames - o.warmup);
+  };
+
+  const int n = o.frames - o.warmup;
+  row.wall_render = run(o.frames, 0, nullptr, true);
+  row.fk /= n;
+  row.upload /= n;
+  PngSequenceWriter writer(o.width, o.height, o.png_level, o.png_threads);
+  row.wall_export = run(o.frames, o.frames, &writer, false);
+  row.encode = writer.busy_seconds() * 1000.0 / writer.frames_written();
+  return row;
+}
+
+int run_bench(const BenchOptions& o) {
+  if (o.bvh.empty()) throw InputError("bench: --bvh FILE is required");
+  if (o.frames <= o.warmup) throw InputError("bench: --frames must exceed --warmup");
+  std::filesystem::create_directories(o.out);
+  vk::ContextOptions copts;
+  copts.device_name = o.device;
+  vk::Context ctx(vk::options_from_environment(copts));
+  std::printf("crowdsynth bench: %s, %dx%d, %dx MSAA, %d measured frames (+%d warm-up), PNG level %d on %d threads\n\n",
+              ctx.info().name.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
+              o.png_level, o.png_threads);
+  std::printf("| characters | triangles | CPU FK ms | upload ms | GPU draw ms | readback ms (GPU+CPU) | PNG encode ms (worker) | frame ms (render) | frame ms (render + PNG) |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int count : o.counts) {
+    Row r = bench_count(ctx, o, count);
+    std::printf("| %d | %.2fM | %.2f | %.2f | %.1f | %.1f + %.1f | %.1f | %.1f | %.1f |\n", r.count,
+                r.triangles / 1e6, r.fk, r.upload, r.draw, r.readback_gpu, r.readback_cpu, r.encode,
+                r.wall_render, r.wall_export);
+    std::fflush(stdout);
+  }
+  std::printf("\nframe ms (render) is wall time per frame with two frames in flight; (render + PNG) adds\n"
+              "encoding on the worker threads, overlapped with rendering.\n");
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_bench_command(CLI::App& parent) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* sub = parent.add_subcommand("bench", "Frame-time breakdown of the offscreen renderer");
+  sub->add_option("--bvh", o->bvh, "BVH clip the characters play back")->check(CLI::ExistingFile);
+  sub->add_option("--counts", o->counts, "Crowd sizes to measure")->check(CLI::Range(1, 1000000))->capture_default_str();
+  sub->add_option("--frames", o->frames, "Frames per size, including warm-up")->check(CLI::Range(2, 100000))->capture_default_str();
+  sub->add_option("--warmup", o->warmup, "Warm-up frames not measured")->check(CLI::Range(0, 1000))->capture_default_str();
+  sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--height", o->height, "Image height")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--samples", o->samples, "MSAA samples")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
+  sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(CLI::Range(0, 9))->capture_default_str();
+  sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(CLI::Range(1, 64))->capture_default_str();
+  sub->add_option("--device", o->device, "Vulkan device name (substring)");
+  sub->add_option("--out", o->out, "Scratch folder for the PNG export pass")->capture_default_str();
+  return {sub, [o] { return run_bench(*o); }};
+}
+
+}  // namespace crowdsynth

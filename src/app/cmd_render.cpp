@@ -1,0 +1,123 @@
+// `crowdsynth render`: renders a crowd offscreen to a PNG sequence.
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "app/command.h"
+#include "app/playback_scene.h"
+#include "app/progress.h"
+#include "io/input_error.h"
+#include "io/png_writer.h"
+#include "render/offscreen_renderer.h"
+#include "vk/context.h"
+
+namespace crowdsynth {
+namespace {
+
+struct RenderOptions {
+  std::string bvh;
+  int count = 100;
+  int frames = 90;
+  std::string out = "out/render";
+  int width = 1280;
+  int height = 720;
+  double fps = 30.0;
+  int samples = 4;
+  std::string device;
+  uint64_t seed = 1;
+  int png_level = 3;
+  int png_threads = 2;
+  bool validation = false;
+};
+
+// Removes frame_NNNNN.png files (and stale .tmp) a previous run left, so the folder holds
+// exactly this run's sequence. Other files are left alone.
+int remove_old_frames(const std::filesystem::path& dir) {
+  static const std::regex pattern(R"(frame_\d{5,}\.png(\.tmp)?)");
+  int removed = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern)) {
+      std::filesystem::remove(e.path());
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+std::filesystem::path frame_path(const std::filesystem::path& dir, int64_t index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%05lld.png", static_cast<long long>(index));
+  return dir / name;
+}
+
+int run_render(const RenderOptions& o) {
+  if (o.bvh.empty()) throw InputError("render: --bvh FILE is required (a walking clip to play back)");
+  const std::filesystem::path out(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out))
+    throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
+
+  PlaybackScene scene = make_playback_scene(o.bvh, o.count, o.seed);
+  vk::ContextOptions copts;
+  copts.device_name = o.device;
+  copts.validation = o.validation;
+  vk::Context ctx(vk::options_from_environment(copts));
+  std::fprintf(stderr, "device: %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",
+               ctx.info().name.c_str(), o.count, scene.mesh.triangle_count(), scene.clip.skeleton.joint_count(),
+               o.width, o.height, o.samples);
+
+  OffscreenRendererDesc rdesc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), uint32_t(o.count)};
+  OffscreenRenderer renderer(ctx, scene.mesh, scene.clip.skeleton.joint_count(), rdesc);
+  for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s)
+    scene.crowd->write_instances(renderer.crowd().instances(s));
+
+  if (int n = remove_old_frames(out)) std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
+  PngSequenceWriter writer(o.width, o.height, o.png_level, o.png_threads);
+  Progress progress("render", o.frames);
+  SceneLook look;
+  int64_t done = 0;
+  auto hand_over = [&](FinishedFrame&& f) {
+    writer.submit(frame_path(out, f.index), std::move(f.rgba));
+    progress.update(++done);
+  };
+  for (int64_t f = 0; f < o.frames; ++f) {
+    if (auto finished = renderer.begin_frame(f)) hand_over(std::move(*finished));
+    glm::vec3 centroid = scene.crowd->evaluate(f / o.fps, renderer.crowd().skin_matrices(renderer.slot()));
+    renderer.submit_frame(scene.camera(centroid), look, uint32_t(o.count));
+  }
+  for (FinishedFrame& f : renderer.finish()) hand_over(std::move(f));
+  writer.finish();
+  progress.finish();
+  if (ctx.validation_message_count() > 0) {
+    std::fprintf(stderr, "crowdsynth: error: %llu Vulkan validation messages\n",
+                 static_cast<unsigned long long>(ctx.validation_message_count()));
+    return kExitFailure;
+  }
+  std::printf("wrote %d frames to %s\n", o.frames, std::filesystem::absolute(out).c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& parent) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* sub = parent.add_subcommand("render", "Render a crowd offscreen to a PNG sequence");
+  sub->add_option("--bvh", o->bvh, "BVH clip the characters play back (looping)")->check(CLI::ExistingFile);
+  sub->add_option("--count", o->count, "Number of characters")->check(CLI::Range(1, 1000000))->capture_default_str();
+  sub->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 10000000))->capture_default_str();
+  sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png")->capture_default_str();
+  sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--height", o->height, "Image height")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--fps", o->fps, "Frames per second of animation time")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  sub->add_option("--samples", o->samples, "MSAA samples (1, 2, 4, 8)")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
+  sub->add_option("--device", o->device, "Vulkan device name (substring), e.g. llvmpipe");
+  sub->add_option("--seed", o->seed, "Seed for placement, time offsets and tints")->capture_default_str();
+  sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(CLI::Range(0, 9))->capture_default_str();
+  sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(CLI::Range(1, 64))->capture_default_str();
+  sub->add_flag("--validation", o->validation, "Enable Vulkan validation layers (fail on any message)");
+  return {sub, [o] { return run_render(*o); }};
+}
+
+}  // namespace crowdsynth

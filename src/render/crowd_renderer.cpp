@@ -1,0 +1,129 @@
+#include "render/crowd_renderer.h"
+
+#include <cstddef>
+#include <stdexcept>
+
+#include "vk/check.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+namespace crowdsynth {
+
+static_assert(sizeof(gpu::FrameUniforms) == 64 + 8 * 16);
+static_assert(sizeof(gpu::SkinVertex) == 80);
+static_assert(offsetof(gpu::SkinVertex, joints) == 48);
+static_assert(sizeof(gpu::SkinMatrix) == 48);
+static_assert(sizeof(gpu::InstanceData) == 32);
+static_assert(sizeof(gpu::CharacterPush) == 16);
+
+glm::vec3 tonemap(glm::vec3 c) {
+  c *= 0.8f;
+  return glm::clamp((c * (2.51f * c + 0.03f)) / (c * (2.43f * c + 0.59f) + 0.14f), 0.0f, 1.0f);
+}
+
+CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, int joint_count,
+                             const CrowdRendererDesc& desc)
+    : desc_(desc), joint_count_(joint_count) {
+  if (mesh.positions.empty() || mesh.indices.empty())
+    throw std::invalid_argument("character mesh is empty");
+  if (desc.max_instances == 0) throw std::invalid_argument("max_instances must be > 0");
+  if (joint_count <= 0) throw std::invalid_argument("joint_count must be > 0");
+
+  std::vector<gpu::SkinVertex> verts(mesh.vertex_count());
+  for (size_t i = 0; i < verts.size(); ++i) {
+    verts[i].position = glm::vec4(mesh.positions[i], 1.0f);
+    verts[i].normal = glm::vec4(mesh.normals[i], 0.0f);
+    verts[i].color = mesh.colors.empty() ? glm::vec4(0.7f) : mesh.colors[i];
+    verts[i].joints = glm::uvec4(mesh.joints[i]);
+    verts[i].weights = mesh.weights[i];
+  }
+  vertices_ = vk::Buffer(ctx, verts.size() * sizeof(gpu::SkinVertex),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "character vertices");
+  vertices_.upload(ctx, verts.data(), verts.size() * sizeof(gpu::SkinVertex));
+  index_count_ = static_cast<uint32_t>(mesh.indices.size());
+  indices_ = vk::Buffer(ctx, mesh.indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                        vk::MemoryUse::DeviceLocal, "character indices");
+  indices_.upload(ctx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+
+  const VkDeviceSize skin_bytes =
+      VkDeviceSize(desc.max_instances) * VkDeviceSize(joint_count) * sizeof(gpu::SkinMatrix);
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
+    skins_.emplace_back(ctx, skin_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload, "skin matrices");
+    instance_data_.emplace_back(ctx, desc.max_instances * sizeof(gpu::InstanceData),
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload, "instances");
+    uniforms_.emplace_back(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                           vk::MemoryUse::Upload, "frame uniforms");
+  }
+
+  const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  std::vector<vk::DescriptorBinding> bindings = {
+      {gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf},
+      {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+      {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+      {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+  };
+  set_layout_ = vk::create_descriptor_set_layout(ctx, bindings);
+  pool_ = vk::create_descriptor_pool(ctx, bindings, desc.frames_in_flight);
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
+    VkDescriptorSet set = vk::allocate_descriptor_set(ctx, pool_, set_layout_);
+    vk::write_descriptors(ctx, set,
+                          {{gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms_[s].get()},
+                           {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vertices_.get()},
+                           {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, skins_[s].get()},
+                           {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instance_data_[s].get()}});
+    sets_.push_back(set);
+  }
+  layout_ = vk::create_pipeline_layout(ctx, {set_layout_.get()}, sizeof(gpu::CharacterPush),
+                                       VK_SHADER_STAGE_VERTEX_BIT);
+
+  vk::GraphicsPipelineDesc pd;
+  pd.layout = layout_;
+  pd.color_format = desc.color_format;
+  pd.depth_format = desc.depth_format;
+  pd.samples = desc.samples;
+  pd.vertex_shader = "character.vert";
+  pd.fragment_shader = "character.frag";
+  character_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+  pd.vertex_shader = "ground.vert";
+  pd.fragment_shader = "ground.frag";
+  pd.cull_mode = VK_CULL_MODE_NONE;
+  ground_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+}
+
+std::span<gpu::SkinMatrix> CrowdRenderer::skin_matrices(uint32_t slot) {
+  return {skins_.at(slot).mapped_as<gpu::SkinMatrix>(), size_t(desc_.max_instances) * joint_count_};
+}
+
+std::span<gpu::InstanceData> CrowdRenderer::instances(uint32_t slot) {
+  return {instance_data_.at(slot).mapped_as<gpu::InstanceData>(), desc_.max_instances};
+}
+
+void CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look) {
+  gpu::FrameUniforms u{};
+  u.view_proj = camera.view_projection(aspect);
+  u.camera_position = glm::vec4(camera.position, 1.0f);
+  u.sun_direction = glm::vec4(glm::normalize(look.sun_direction), 0.0f);
+  u.sun_color = glm::vec4(look.sun_color, 0.0f);
+  u.sky_color = glm::vec4(look.sky_color, 0.0f);
+  u.ground_bounce = glm::vec4(look.ground_bounce, 0.0f);
+  u.fog_color = glm::vec4(look.fog_color, look.fog_density);
+  u.ground_params = glm::vec4(look.grid_spacing, look.grid_line_width, look.ground_half_extent, 0.0f);
+  u.ground_color = glm::vec4(look.ground_color, 1.0f);
+  *uniforms_.at(slot).mapped_as<gpu::FrameUniforms>() = u;
+}
+
+void CrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const {
+  if (instance_count > desc_.max_instances) throw std::out_of_range("instance_count > max_instances");
+  VkDescriptorSet set = sets_.at(slot);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ground_pipeline_);
+  vkCmdDraw(cmd, 6, 1, 0, 0);
+  if (instance_count == 0) return;
+  gpu::CharacterPush push{static_cast<uint32_t>(joint_count_), 0, 0, 0};
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, character_pipeline_);
+  vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+  vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd, index_count_, instance_count, 0, 0, 0);
+}
+
+}  // namespace crowdsynth

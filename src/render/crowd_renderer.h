@@ -1,0 +1,87 @@
+#pragma once
+// Draws the ground and N instanced, skinned characters into the current dynamic-rendering pass.
+// Per frame the caller fills a slot's skin matrices and instance data (persistently mapped
+// upload buffers, one set per frame in flight) and its FrameUniforms, then records draw().
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "anim/skinned_mesh.h"
+#include "render/camera.h"
+#include "shared/render_layout.h"
+#include "vk/buffer.h"
+#include "vk/handle.h"
+
+namespace crowdsynth::vk {
+class Context;
+}
+
+namespace crowdsynth {
+
+// Scene-wide look: light, sky, fog and ground. Colours are linear RGB.
+struct SceneLook {
+  glm::vec3 sun_direction = glm::normalize(glm::vec3(-0.45f, 0.8f, -0.35f));  // towards the sun
+  glm::vec3 sun_color{2.0f, 1.9f, 1.7f};
+  glm::vec3 sky_color{0.42f, 0.50f, 0.62f};
+  glm::vec3 ground_bounce{0.20f, 0.18f, 0.16f};
+  glm::vec3 fog_color{0.70f, 0.76f, 0.84f};   // also the clear colour (horizon)
+  float fog_density = 0.012f;                 // per metre, exponential-squared
+  glm::vec3 ground_color{0.34f, 0.33f, 0.30f};
+  float grid_spacing = 1.0f;                  // metres
+  float grid_line_width = 0.03f;              // metres
+  float ground_half_extent = 400.0f;          // metres
+};
+
+// C++ twin of tonemap() in shaders/lighting.glsl: the clear colour goes through the same curve
+// as fogged geometry, so the horizon has no seam.
+glm::vec3 tonemap(glm::vec3 c);
+
+struct CrowdRendererDesc {
+  uint32_t max_instances = 1;
+  uint32_t frames_in_flight = 2;
+  VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;
+  VkFormat depth_format = VK_FORMAT_D32_SFLOAT;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+};
+
+class CrowdRenderer {
+ public:
+  // Uploads the mesh; allocates max_instances x joint_count skin matrices per frame slot.
+  // Throws std::invalid_argument for an empty mesh or zero instances; VulkanError on allocation
+  // failure.
+  CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, int joint_count,
+                const CrowdRendererDesc& desc);
+
+  int joint_count() const { return joint_count_; }
+  uint32_t max_instances() const { return desc_.max_instances; }
+  size_t triangle_count() const { return index_count_ / 3; }
+
+  // Host-mapped per-slot arrays to fill before draw(): [instance * joint_count + joint].
+  std::span<gpu::SkinMatrix> skin_matrices(uint32_t slot);
+  std::span<gpu::InstanceData> instances(uint32_t slot);
+  // Writes camera and lighting for `slot`.
+  void set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look);
+
+  // Records the ground and `instance_count` characters (<= max_instances).
+  void draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const;
+
+ private:
+  CrowdRendererDesc desc_;
+  int joint_count_ = 0;
+  uint32_t index_count_ = 0;
+  vk::Buffer vertices_;
+  vk::Buffer indices_;
+  std::vector<vk::Buffer> skins_;
+  std::vector<vk::Buffer> instance_data_;
+  std::vector<vk::Buffer> uniforms_;
+  vk::Handle<VkDescriptorSetLayout> set_layout_;
+  vk::Handle<VkDescriptorPool> pool_;
+  std::vector<VkDescriptorSet> sets_;
+  vk::Handle<VkPipelineLayout> layout_;
+  vk::Handle<VkPipeline> character_pipeline_;
+  vk::Handle<VkPipeline> ground_pipeline_;
+};
+
+}  // namespace crowdsynth

@@ -1,0 +1,91 @@
+#include "render/offscreen_renderer.h"
+
+#include <chrono>
+
+#include "vk/context.h"
+
+namespace crowdsynth {
+namespace {
+VkSampleCountFlagBits sample_bits(uint32_t samples) {
+  switch (samples) {
+    case 1: return VK_SAMPLE_COUNT_1_BIT;
+    case 2: return VK_SAMPLE_COUNT_2_BIT;
+    case 4: return VK_SAMPLE_COUNT_4_BIT;
+    case 8: return VK_SAMPLE_COUNT_8_BIT;
+    default: throw std::invalid_argument("MSAA samples must be 1, 2, 4 or 8, not " + std::to_string(samples));
+  }
+}
+// Timestamp indices within a frame.
+enum : uint32_t { kStampStart, kStampDrawn, kStampCopied, kStampCount };
+}  // namespace
+
+OffscreenRenderer::OffscreenRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, int joint_count,
+                                     const OffscreenRendererDesc& desc)
+    : ctx_(ctx),
+      desc_(desc),
+      target_(ctx, vk::OffscreenTargetDesc{desc.width, desc.height, sample_bits(desc.samples),
+                                           VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_D32_SFLOAT, kFramesInFlight}),
+      crowd_(ctx, mesh, joint_count,
+             CrowdRendererDesc{desc.max_instances, kFramesInFlight, VK_FORMAT_R8G8B8A8_SRGB,
+                               VK_FORMAT_D32_SFLOAT, sample_bits(desc.samples)}) {
+  for (uint32_t i = 0; i < kFramesInFlight; ++i) {
+    slots_.emplace_back(ctx);
+    timestamps_.emplace_back(ctx, kStampCount);
+  }
+  in_flight_.assign(kFramesInFlight, -1);
+}
+
+FinishedFrame OffscreenRenderer::collect(uint32_t slot) {
+  FinishedFrame f;
+  f.index = in_flight_[slot];
+  slots_[slot].wait(ctx_);
+  std::vector<double> ns = timestamps_[slot].read_ns(ctx_, kStampCount);
+  f.gpu.draw_ms = (ns[kStampDrawn] - ns[kStampStart]) * 1e-6;
+  f.gpu.readback_ms = (ns[kStampCopied] - ns[kStampDrawn]) * 1e-6;
+  auto t0 = std::chrono::steady_clock::now();
+  f.rgba.resize(size_t(desc_.width) * desc_.height * 4);
+  target_.read_pixels(ctx_, slot, f.rgba);
+  f.cpu_readback_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  in_flight_[slot] = -1;
+  return f;
+}
+
+std::optional<FinishedFrame> OffscreenRenderer::begin_frame(int64_t index) {
+  current_slot_ = static_cast<uint32_t>(index % kFramesInFlight);
+  std::optional<FinishedFrame> done;
+  if (in_flight_[current_slot_] >= 0) done = collect(current_slot_);
+  in_flight_[current_slot_] = index;
+  return done;
+}
+
+void OffscreenRenderer::submit_frame(const Camera& camera, const SceneLook& look, uint32_t instance_count) {
+  const uint32_t s = current_slot_;
+  crowd_.set_frame(s, camera, float(desc_.width) / float(desc_.height), look);
+  VkCommandBuffer cmd = slots_[s].begin(ctx_);
+  timestamps_[s].reset(cmd);
+  timestamps_[s].write(cmd, kStampStart, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+  const glm::vec3 sky = tonemap(look.fog_color);
+  const float clear[4] = {sky.r, sky.g, sky.b, 1.0f};
+  target_.begin_rendering(cmd, clear);
+  crowd_.draw(cmd, s, instance_count);
+  target_.end_rendering(cmd);
+  timestamps_[s].write(cmd, kStampDrawn, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT);
+  target_.record_readback(cmd, s);
+  timestamps_[s].write(cmd, kStampCopied, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT);
+  slots_[s].submit(ctx_);
+}
+
+std::vector<FinishedFrame> OffscreenRenderer::finish() {
+  std::vector<FinishedFrame> out;
+  // Slots in submission order: the oldest frame index first.
+  for (uint32_t k = 0; k < kFramesInFlight; ++k) {
+    uint32_t oldest = kFramesInFlight;
+    for (uint32_t s = 0; s < kFramesInFlight; ++s)
+      if (in_flight_[s] >= 0 && (oldest == kFramesInFlight || in_flight_[s] < in_flight_[oldest])) oldest = s;
+    if (oldest == kFramesInFlight) break;
+    out.push_back(collect(oldest));
+  }
+  return out;
+}
+
+}  // namespace crowdsynth

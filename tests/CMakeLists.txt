@@ -1,0 +1,56 @@
+# One GoogleTest executable and one CTest entry per tests/<module>/<unit>_test.cpp.
+# The module decides the library it links: io/anim/crowd -> core, vk/gpu/render -> gpu,
+# learning -> learn. GPU tests run on lavapipe (pinned with VK_DRIVER_FILES) with validation on.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB LVP_ICD /usr/share/vulkan/icd.d/lvp_icd.*.json)
+list(GET LVP_ICD 0 CROWDSYNTH_LAVAPIPE_ICD)
+set(CROWDSYNTH_LAVAPIPE_ICD ${CROWDSYNTH_LAVAPIPE_ICD} PARENT_SCOPE)
+
+file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS support/*.cpp)
+add_library(crowdsynth_test_support STATIC ${SUPPORT_SOURCES})
+target_include_directories(crowdsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(crowdsynth_test_support PUBLIC crowdsynth_core GTest::gtest PRIVATE crowdsynth_warnings)
+target_compile_definitions(crowdsynth_test_support PUBLIC
+  CROWDSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CROWDSYNTH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+file(GLOB GPU_SUPPORT_SOURCES CONFIGURE_DEPENDS support/gpu/*.cpp)
+add_library(crowdsynth_gpu_test_support INTERFACE)
+if(GPU_SUPPORT_SOURCES)
+  add_library(crowdsynth_gpu_test_support_impl STATIC ${GPU_SUPPORT_SOURCES})
+  target_link_libraries(crowdsynth_gpu_test_support_impl PUBLIC crowdsynth_test_support
+    crowdsynth_gpu PRIVATE crowdsynth_warnings)
+  target_link_libraries(crowdsynth_gpu_test_support INTERFACE crowdsynth_gpu_test_support_impl)
+else()
+  target_link_libraries(crowdsynth_gpu_test_support INTERFACE crowdsynth_test_support crowdsynth_gpu)
+endif()
+
+set(GPU_TEST_ENV "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=1"
+  "VK_LOADER_LAYERS_DISABLE=" "LP_NUM_THREADS=2")
+
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)
+foreach(src ${TEST_SOURCES})
+  get_filename_component(unit ${src} NAME_WE)
+  get_filename_component(dir ${src} DIRECTORY)
+  get_filename_component(module ${dir} NAME)
+  set(target ${module}_${unit})
+  add_executable(${target} ${src})
+  target_link_libraries(${target} PRIVATE GTest::gtest_main crowdsynth_warnings)
+  if(module STREQUAL "vk" OR module STREQUAL "gpu" OR module STREQUAL "render")
+    target_link_libraries(${target} PRIVATE crowdsynth_gpu_test_support)
+    add_test(NAME ${module}/${unit} COMMAND ${target})
+    set_tests_properties(${module}/${unit} PROPERTIES ENVIRONMENT "${GPU_TEST_ENV}" LABELS gpu)
+  elseif(module STREQUAL "learning")
+    target_link_libraries(${target} PRIVATE crowdsynth_test_support crowdsynth_learn)
+    add_test(NAME ${module}/${unit} COMMAND ${target})
+  else()
+    target_link_libraries(${target} PRIVATE crowdsynth_test_support)
+    add_test(NAME ${module}/${unit} COMMAND ${target})
+  endif()
+  set_tests_properties(${module}/${unit} PROPERTIES WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+    SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()
+
+add_subdirectory(app)

@@ -1,0 +1,385 @@
+// glTF characters: save/load round trips of the procedural humanoid, files with rest rotations,
+// several roots, unordered joints and quantized attributes, the KayKit Knight from the shared
+// folder, and malformed files (tests/bad_inputs/gltf/EXPECTED.txt) that must fail cleanly.
+#include "io/gltf_character.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "anim/humanoid_mesh.h"
+#include "io/input_error.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+// CMU subject 16 retargeted skeleton (as in tests/anim/humanoid_mesh_test.cpp), metres.
+Skeleton cmu16_skeleton() {
+  Skeleton s;
+  auto add = [&](const std::string& name, const std::string& parent, glm::vec3 offset,
+                 bool end = false) {
+    s.names.push_back(name);
+    s.parents.push_back(parent.empty() ? -1 : s.find(parent));
+    s.offsets.push_back(offset * 0.01f);
+    s.is_end_site.push_back(end ? 1 : 0);
+  };
+  add("pelvis", "", {0, 87, 0});
+  for (const std::string p : {"l", "r"}) {
+    const float x = p == "l" ? 1.0f : -1.0f;
+    add(p + "femur", "pelvis", {11.45f * x, 0, 0});
+    add(p + "tibia", p + "femur", {0, -42.03f, 0});
+    add(p + "foot", p + "tibia", {0, -39.93f, 0});
+    add(p + "toes", p + "foot", {0, 0, 11.78f});
+    add(p + "toes_end", p + "toes", {0, 0, 5}, true);
+  }
+  add("thorax", "pelvis", {0, 11.26f, -5});
+  add("head", "thorax", {0, 43.8f, 0});
+  add("head_end", "head", {0, 5, 0}, true);
+  for (const std::string p : {"l", "r"}) {
+    const float x = p == "l" ? 1.0f : -1.0f;
+    add(p + "clavicle", "thorax", {0, 39.86f, 0});
+    add(p + "humerus", p + "clavicle", {17.38f * x, 4.96f, 0});
+    add(p + "radius", p + "humerus", {0, -27.56f, 0});
+    add(p + "hand", p + "radius", {0, -26.93f, 0});
+    add(p + "hand_end", p + "hand", {0, -5, 0}, true);
+  }
+  s.validate();
+  return s;
+}
+
+std::string load_error(const std::filesystem::path& path) {
+  try {
+    load_gltf_character(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+void expect_same(const Skeleton& a, const SkinnedMesh& am, const GltfCharacter& b) {
+  EXPECT_EQ(a.names, b.skeleton.names);
+  EXPECT_EQ(a.parents, b.skeleton.parents);
+  EXPECT_EQ(a.is_end_site, b.skeleton.is_end_site);
+  ASSERT_EQ(a.offsets.size(), b.skeleton.offsets.size());
+  for (size_t j = 0; j < a.offsets.size(); ++j)
+    EXPECT_LE(glm::length(a.offsets[j] - b.skeleton.offsets[j]), 1e-6f) << a.names[j];
+  const SkinnedMesh& bm = b.mesh;
+  ASSERT_EQ(am.vertex_count(), bm.vertex_count());
+  EXPECT_EQ(am.indices, bm.indices);
+  EXPECT_EQ(am.joints, bm.joints);
+  for (size_t v = 0; v < am.vertex_count(); ++v) {
+    ASSERT_LE(glm::length(am.positions[v] - bm.positions[v]), 1e-6f) << v;
+    ASSERT_LE(glm::length(am.normals[v] - bm.normals[v]), 1e-6f) << v;
+    ASSERT_LE(glm::length(am.weights[v] - bm.weights[v]), 1e-6f) << v;
+    ASSERT_LE(glm::length(am.colors[v] - bm.colors[v]), 1e-6f) << v;
+  }
+  ASSERT_EQ(am.inverse_bind.size(), bm.inverse_bind.size());
+  for (size_t j = 0; j < am.inverse_bind.size(); ++j)
+    for (int c = 0; c < 4; ++c)
+      EXPECT_LE(glm::length(am.inverse_bind[j][c] - bm.inverse_bind[j][c]), 1e-6f);
+}
+
+TEST(GltfCharacter, RoundTripGlbAndGltf) {
+  const std::filesystem::path dir = test::scratch_dir("gltf_round_trip");
+  const Skeleton s = cmu16_skeleton();
+  const SkinnedMesh m = make_humanoid_mesh(s);
+  for (const char* name : {"humanoid.glb", "humanoid.gltf"}) {
+    SCOPED_TRACE(name);
+    const std::filesystem::path path = dir / name;
+    save_gltf_character(path, s, m);
+    save_gltf_character(path, s, m);  // overwriting an existing file works too
+    EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+    const std::string bytes = read_text(path);
+    if (path.extension() == ".glb") {
+      EXPECT_EQ(bytes.substr(0, 4), "glTF");
+    } else {
+      EXPECT_EQ(bytes.substr(0, 1), "{");
+      EXPECT_NE(bytes.find("data:application/octet-stream;base64,"), std::string::npos);
+    }
+    expect_same(s, m, load_gltf_character(path));
+  }
+}
+
+TEST(GltfCharacter, SaveReportsUnwritablePaths) {
+  const Skeleton s = cmu16_skeleton();
+  const SkinnedMesh m = make_humanoid_mesh(s);
+  const std::filesystem::path dir = test::scratch_dir("gltf_unwritable");
+  EXPECT_THROW(save_gltf_character(dir / "no_such_dir" / "x.glb", s, m), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "no_such_dir"));
+}
+
+// A small skinned model written with tinygltf: joints with the given local transforms in a
+// chain (or as given by `parents`), one vertex per joint skinned fully to it, and a triangle fan.
+struct TestModel {
+  std::vector<int> parents;  // node parent of each joint node, -1 for scene roots
+  std::vector<glm::vec3> translation;
+  std::vector<glm::quat> rotation;
+  std::vector<glm::vec3> scale;
+  std::vector<int> skin_order;  // skin.joints (node indices)
+  bool with_normals = true;
+  bool quantized = false;  // u8 joints, normalized u8 weights and colours
+};
+
+std::vector<glm::mat4> globals(const TestModel& t) {
+  std::vector<glm::mat4> g(t.parents.size());
+  for (size_t i = 0; i < g.size(); ++i) {
+    glm::mat4 local = glm::translate(glm::mat4(1.0f), t.translation[i]) *
+                      glm::mat4_cast(t.rotation[i]) * glm::scale(glm::mat4(1.0f), t.scale[i]);
+    g[i] = t.parents[i] >= 0 ? g[t.parents[i]] * local : local;
+  }
+  return g;
+}
+
+// Vertex k sits 0.1 m along x from joint skin_order[k] (in the rest pose) and is bound to it.
+void write_test_model(const std::filesystem::path& path, const TestModel& t) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.buffers.resize(1);
+  auto& data = model.buffers[0].data;
+  auto add = [&](const void* p, size_t size, int component, int type, size_t count,
+                 bool normalized) {
+    data.resize((data.size() + 3) / 4 * 4);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = data.size();
+    v.byteLength = size;
+    data.insert(data.end(), static_cast<const unsigned char*>(p),
+                static_cast<const unsigned char*>(p) + size);
+    model.bufferViews.push_back(v);
+    tinygltf::Accessor a;
+    a.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+    a.componentType = component;
+    a.type = type;
+    a.count = count;
+    a.normalized = normalized;
+    model.accessors.push_back(a);
+    return static_cast<int>(model.accessors.size() - 1);
+  };
+  const size_t n = t.parents.size();
+  for (size_t i = 0; i < n; ++i) {
+    tinygltf::Node node;
+    node.name = "j" + std::to_string(i);
+    node.translation = {t.translation[i].x, t.translation[i].y, t.translation[i].z};
+    if (t.rotation[i] != glm::quat(1, 0, 0, 0))
+      node.rotation = {t.rotation[i].x, t.rotation[i].y, t.rotation[i].z, t.rotation[i].w};
+    if (t.scale[i] != glm::vec3(1.0f)) node.scale = {t.scale[i].x, t.scale[i].y, t.scale[i].z};
+    model.nodes.push_back(node);
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (t.parents[i] >= 0) model.nodes[t.parents[i]].children.push_back(static_cast<int>(i));
+  const std::vector<glm::mat4> g = globals(t);
+  std::vector<glm::vec3> pos, nrm;
+  std::vector<glm::mat4> ibm;
+  std::vector<uint16_t> joints16;
+  std::vector<uint8_t> joints8, weights8, colors8;
+  std::vector<glm::vec4> weights;
+  for (size_t k = 0; k < t.skin_order.size(); ++k) {
+    const glm::mat4& gj = g[t.skin_order[k]];
+    ibm.push_back(glm::inverse(gj));
+    pos.push_back(glm::vec3(gj[3]) + glm::vec3(0.1f, 0, 0));  // bind pose = rest pose here
+    nrm.push_back(glm::vec3(0, 0, 1));
+    joints16.insert(joints16.end(), {static_cast<uint16_t>(k), 0, 0, 0});
+    joints8.insert(joints8.end(), {static_cast<uint8_t>(k), 0, 0, 0});
+    weights.push_back(glm::vec4(1, 0, 0, 0));
+    weights8.insert(weights8.end(), {255, 0, 0, 0});
+    colors8.insert(colors8.end(), {255, 128, 0, 255});
+  }
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLE_FAN;
+  prim.attributes["POSITION"] = add(pos.data(), pos.size() * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                    TINYGLTF_TYPE_VEC3, pos.size(), false);
+  if (t.with_normals)
+    prim.attributes["NORMAL"] = add(nrm.data(), nrm.size() * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                    TINYGLTF_TYPE_VEC3, nrm.size(), false);
+  if (t.quantized) {
+    prim.attributes["JOINTS_0"] =
+        add(joints8.data(), joints8.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+            TINYGLTF_TYPE_VEC4, pos.size(), false);
+    prim.attributes["WEIGHTS_0"] =
+        add(weights8.data(), weights8.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+            TINYGLTF_TYPE_VEC4, pos.size(), true);
+    prim.attributes["COLOR_0"] =
+        add(colors8.data(), colors8.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+            TINYGLTF_TYPE_VEC4, pos.size(), true);
+  } else {
+    prim.attributes["JOINTS_0"] =
+        add(joints16.data(), joints16.size() * 2, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+            TINYGLTF_TYPE_VEC4, pos.size(), false);
+    prim.attributes["WEIGHTS_0"] =
+        add(weights.data(), weights.size() * 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4,
+            pos.size(), false);
+  }
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(prim);
+  model.meshes.push_back(mesh);
+  tinygltf::Skin skin;
+  skin.joints = t.skin_order;
+  skin.inverseBindMatrices = add(ibm.data(), ibm.size() * 64, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                 TINYGLTF_TYPE_MAT4, ibm.size(), false);
+  model.skins.push_back(skin);
+  tinygltf::Node mesh_node;
+  mesh_node.mesh = 0;
+  mesh_node.skin = 0;
+  model.nodes.push_back(mesh_node);
+  tinygltf::Scene scene;
+  for (size_t i = 0; i <= n; ++i)
+    if (i == n || t.parents[i] < 0) scene.nodes.push_back(static_cast<int>(i));
+  model.scenes.push_back(scene);
+  tinygltf::TinyGLTF writer;
+  std::ofstream out(path, std::ios::binary);
+  ASSERT_TRUE(writer.WriteGltfSceneToStream(&model, out, false, true));
+}
+
+TestModel chain3() {
+  TestModel t;
+  t.parents = {-1, 0, 1};
+  t.translation = {{0, 1, 0}, {0, 0.5f, 0}, {0, 0.5f, 0}};
+  t.rotation = {glm::quat(1, 0, 0, 0), glm::angleAxis(1.5707963f, glm::vec3(0, 0, 1)),
+                glm::quat(1, 0, 0, 0)};
+  t.scale = {glm::vec3(1.0f), glm::vec3(2.0f), glm::vec3(1.0f)};
+  t.skin_order = {0, 1, 2};
+  return t;
+}
+
+// Rest rotations and scales are baked: offsets are world-space displacements, the mesh is in the
+// rest pose, and skinning with identity rotations reproduces it.
+TEST(GltfCharacter, BakesRestRotationsAndScale) {
+  const std::filesystem::path path = test::scratch_dir("gltf_rest_rotation") / "chain.glb";
+  const TestModel t = chain3();
+  write_test_model(path, t);
+  const GltfCharacter c = load_gltf_character(path);
+  ASSERT_EQ(c.skeleton.joint_count(), 3);
+  EXPECT_EQ(c.skeleton.parents, (std::vector<int32_t>{-1, 0, 1}));
+  const std::vector<glm::mat4> g = globals(t);
+  // Node 1 is rotated 90 degrees about z and scaled 2: its child's +0.5 y lands at -1 x.
+  EXPECT_LE(glm::length(c.skeleton.offsets[0] - glm::vec3(0, 1, 0)), 1e-6f);
+  EXPECT_LE(glm::length(c.skeleton.offsets[1] - glm::vec3(0, 0.5f, 0)), 1e-6f);
+  EXPECT_LE(glm::length(c.skeleton.offsets[2] - glm::vec3(-1.0f, 0, 0)), 1e-5f);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(glm::length(c.mesh.positions[k] - (glm::vec3(g[k][3]) + glm::vec3(0.1f, 0, 0))),
+              1e-5f);
+    EXPECT_EQ(c.mesh.joints[k][0], k);
+    // inverse_bind is the inverse of the baked (translation-only) rest pose.
+    EXPECT_LE(glm::length(glm::vec3(c.mesh.inverse_bind[k][3]) + glm::vec3(g[k][3])), 1e-5f);
+  }
+  EXPECT_EQ(c.mesh.triangle_count(), 1u);  // a three-vertex fan
+}
+
+TEST(GltfCharacter, ReordersJointsAndAddsARootForSeveralRoots) {
+  const std::filesystem::path dir = test::scratch_dir("gltf_reorder");
+  TestModel t = chain3();
+  t.skin_order = {2, 0, 1};  // child listed first
+  write_test_model(dir / "unordered.glb", t);
+  GltfCharacter c = load_gltf_character(dir / "unordered.glb");
+  EXPECT_EQ(c.skeleton.names, (std::vector<std::string>{"j0", "j1", "j2"}));
+  // Vertex 0 was bound to skin joint 0 = node 2, which is skeleton joint 2 now.
+  EXPECT_EQ(c.mesh.joints[0][0], 2);
+  EXPECT_EQ(c.mesh.joints[1][0], 0);
+
+  TestModel two;
+  two.parents = {-1, -1, 1};
+  two.translation = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}};
+  two.rotation = {glm::quat(1, 0, 0, 0), glm::quat(1, 0, 0, 0), glm::quat(1, 0, 0, 0)};
+  two.scale = {glm::vec3(1.0f), glm::vec3(1.0f), glm::vec3(1.0f)};
+  two.skin_order = {0, 1, 2};
+  two.with_normals = false;
+  two.quantized = true;
+  write_test_model(dir / "two_roots.glb", two);
+  c = load_gltf_character(dir / "two_roots.glb");
+  EXPECT_EQ(c.skeleton.names, (std::vector<std::string>{"gltf_root", "j0", "j1", "j2"}));
+  EXPECT_EQ(c.skeleton.parents, (std::vector<int32_t>{-1, 0, 0, 2}));
+  EXPECT_LE(glm::length(c.skeleton.offsets[1] - glm::vec3(1, 0, 0)), 0.0f);
+  EXPECT_LE(glm::length(c.skeleton.offsets[3] - glm::vec3(0, 1, 0)), 0.0f);
+  EXPECT_EQ(c.mesh.joints[1][0], 2);
+  EXPECT_FLOAT_EQ(c.mesh.weights[1][0], 1.0f);
+  EXPECT_NEAR(c.mesh.colors[0].g, 128.0f / 255.0f, 1e-6f);
+  // No NORMAL: computed, unit length.
+  EXPECT_NEAR(glm::length(c.mesh.normals[0]), 1.0f, 1e-5f);
+}
+
+TEST(GltfCharacter, LoadsTheKnight) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  const GltfCharacter c = load_gltf_character(mocap / "kaykit-adventurers" / "Knight.glb");
+  // One skin of 41 joints; six skinned meshes (arms, body, head, legs) merged: 486 + 486 + 1141 +
+  // 727 + 438 + 438 vertices and (1782 + 1782 + 3156 + 2868 + 1428 + 1428) / 3 triangles.
+  EXPECT_EQ(c.skeleton.joint_count(), 41);
+  EXPECT_EQ(c.mesh.vertex_count(), 3716u);
+  EXPECT_EQ(c.mesh.triangle_count(), 4148u);
+  EXPECT_EQ(c.skeleton.names[0], "root");
+  for (const char* name : {"hips", "spine", "chest", "head", "upperarm.l", "lowerleg.r", "toes.l"})
+    EXPECT_GE(c.skeleton.find(name), 0) << name;
+  EXPECT_NO_THROW(c.mesh.validate(c.skeleton.joint_count()));
+  float lo = 1e9f, hi = -1e9f;
+  for (const glm::vec3& p : c.mesh.positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  EXPECT_NEAR(lo, 0.0f, 0.01f);    // feet on the ground
+  EXPECT_NEAR(hi, 2.315f, 0.01f);  // top of the helmeted head (a big-headed toy figure)
+}
+
+// Each bad file fails with an InputError naming the file and containing the expected text.
+TEST(GltfCharacter, MalformedFilesFailCleanly) {
+  const std::filesystem::path dir = test::source_dir() / "tests" / "bad_inputs" / "gltf";
+  std::ifstream manifest(dir / "EXPECTED.txt");
+  ASSERT_TRUE(manifest) << dir / "EXPECTED.txt";
+  std::string line;
+  int count = 0;
+  while (std::getline(manifest, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    const std::string name = line.substr(0, tab), expected = line.substr(tab + 1);
+    const std::string message = load_error(dir / name);
+    EXPECT_NE(message.find(name), std::string::npos) << name << ": " << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << name << ": got \"" << message << "\"";
+    ++count;
+  }
+  EXPECT_GE(count, 30);
+  // The file the bad ones were derived from loads.
+  EXPECT_EQ(load_error(dir / "valid_minimal.gltf"), "");
+}
+
+TEST(GltfCharacter, BadFilesMadeHere) {
+  const std::filesystem::path dir = test::scratch_dir("gltf_bad");
+  write_bytes(dir / "garbage.glb", std::string("\x01\x02garbage\xff\xfe", 12));
+  EXPECT_NE(load_error(dir / "garbage.glb").find("not a valid glTF"), std::string::npos);
+  const Skeleton s = cmu16_skeleton();
+  save_gltf_character(dir / "good.glb", s, make_humanoid_mesh(s));
+  const std::string good = read_text(dir / "good.glb");
+  write_bytes(dir / "truncated.glb", good.substr(0, good.size() / 3));
+  EXPECT_NE(load_error(dir / "truncated.glb").find("truncated GLB"), std::string::npos);
+  write_bytes(dir / "no_skin.gltf",
+              R"({"asset":{"version":"2.0"},"nodes":[{"name":"a"}],"scenes":[{"nodes":[0]}]})");
+  EXPECT_NE(load_error(dir / "no_skin.gltf").find("no skin"), std::string::npos);
+  save_gltf_character(dir / "good.gltf", s, make_humanoid_mesh(s));
+  std::string text = read_text(dir / "good.gltf");
+  const size_t at = text.find("\"POSITION\":");
+  ASSERT_NE(at, std::string::npos);
+  const size_t value = text.find_first_of("0123456789", at);
+  text.replace(value, text.find_first_not_of("0123456789", value) - value, "1234");
+  write_bytes(dir / "bad_accessor.gltf", text);
+  EXPECT_NE(load_error(dir / "bad_accessor.gltf").find("accessor 1234 is out of range"),
+            std::string::npos)
+      << load_error(dir / "bad_accessor.gltf");
+  EXPECT_NE(load_error(dir / "missing.glb").find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace crowdsynth

@@ -1,0 +1,113 @@
+// Golden images of the foundation's renderer: grid crowds of procedural humanoids playing back
+// real mocap (skipped without ../shared/mocap), and a synthetic clip that needs no data.
+// Look at tests/golden/*.png when they change: figures must be recognisably human, lit, standing
+// on the gridded ground, mid-stride.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "anim/clip_playback.h"
+#include "anim/humanoid_mesh.h"
+#include "anim/playback_crowd.h"
+#include "io/bvh.h"
+#include "render/offscreen_renderer.h"
+#include "support/gpu/golden.h"
+#include "support/gpu/vk_test_context.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+using test::VkTest;
+
+struct Shot {
+  int count = 9;
+  double time = 1.0;
+  uint32_t width = 640, height = 360, samples = 4;
+  float distance = 0.0f;   // 0: scaled to the crowd
+  float azimuth = 145.0f, elevation = 20.0f;
+};
+
+std::vector<uint8_t> render_shot(vk::Context& ctx, const ClipPoses& clip, const Shot& shot) {
+  SkinnedMesh mesh = make_humanoid_mesh(clip.skeleton);
+  PlaybackCrowdDesc desc;
+  desc.count = shot.count;
+  desc.seed = 3;
+  PlaybackCrowd crowd(clip, mesh, desc);
+  OffscreenRenderer r(ctx, mesh, clip.skeleton.joint_count(),
+                      {shot.width, shot.height, shot.samples, uint32_t(shot.count)});
+  crowd.write_instances(r.crowd().instances(0));
+  EXPECT_FALSE(r.begin_frame(0).has_value());
+  glm::vec3 c = crowd.evaluate(shot.time, r.crowd().skin_matrices(0));
+  float extent = std::sqrt(float(shot.count)) * 1.85f;
+  float distance = shot.distance > 0 ? shot.distance : std::max(6.0f, 1.6f * extent + 4.0f);
+  r.submit_frame(orbit_camera({c.x, 0.9f, c.z}, distance, shot.azimuth, shot.elevation), SceneLook{},
+                 uint32_t(shot.count));
+  std::vector<FinishedFrame> frames = r.finish();
+  EXPECT_EQ(frames.size(), 1u);
+  return std::move(frames.at(0).rgba);
+}
+
+// tests/data/synthetic_walk.bvh: a two-frame clip written for the tests (a CMU-16 style
+// 19-joint skeleton in cm, left leg forward, arms swinging opposite), so one golden and the CLI
+// smoke tests need no external data.
+ClipPoses synthetic_clip() {
+  return clip_poses_from_bvh(load_bvh(test::source_dir() / "tests" / "data" / "synthetic_walk.bvh"));
+}
+
+TEST_F(VkTest, SyntheticClipGolden) {
+  ClipPoses clip = synthetic_clip();
+  Shot shot;
+  shot.count = 1;
+  shot.time = 0.25;
+  shot.width = 480;
+  shot.height = 480;
+  shot.distance = 4.0f;
+  shot.azimuth = 120.0f;
+  shot.elevation = 10.0f;
+  std::vector<uint8_t> px = render_shot(ctx(), clip, shot);
+  EXPECT_TRUE(test::matches_golden("synthetic_pose", px, shot.width, shot.height));
+}
+
+TEST_F(VkTest, RenderingIsDeterministic) {
+  ClipPoses clip = synthetic_clip();
+  Shot shot;
+  shot.count = 4;
+  shot.width = 256;
+  shot.height = 144;
+  EXPECT_EQ(render_shot(ctx(), clip, shot), render_shot(ctx(), clip, shot));
+}
+
+TEST_F(VkTest, Cmu16WalkCrowdGolden) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  ClipPoses clip = clip_poses_from_bvh(
+      load_bvh(mocap / "lasagnaphil-gengine_cmu16-retargeted-30fps" / "16_15_walk.bvh"));
+  Shot shot;
+  shot.count = 25;
+  std::vector<uint8_t> px = render_shot(ctx(), clip, shot);
+  EXPECT_TRUE(test::matches_golden("crowd_cmu16_walk", px, shot.width, shot.height));
+}
+
+TEST_F(VkTest, StyleWalkCrowdGolden) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  ClipPoses clip = clip_poses_from_bvh(load_bvh(mocap / "buttercutter-RSMT_100STYLE" / "elated_reference.bvh"));
+  Shot shot;
+  shot.count = 9;
+  shot.time = 2.0;
+  std::vector<uint8_t> px = render_shot(ctx(), clip, shot);
+  EXPECT_TRUE(test::matches_golden("crowd_100style_elated", px, shot.width, shot.height));
+}
+
+TEST_F(VkTest, CgspeedSkeletonGolden) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  ClipPoses clip = clip_poses_from_bvh(load_bvh(mocap / "amireskandariii-motionedit" / "16_11.bvh"));
+  Shot shot;
+  shot.count = 4;
+  shot.time = 1.5;
+  std::vector<uint8_t> px = render_shot(ctx(), clip, shot);
+  EXPECT_TRUE(test::matches_golden("crowd_cgspeed_16_11", px, shot.width, shot.height));
+}
+
+}  // namespace
+}  // namespace crowdsynth

@@ -1,0 +1,38 @@
+#include "support/test_data.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace crowdsynth::test {
+
+std::filesystem::path source_dir() { return CROWDSYNTH_SOURCE_DIR; }
+
+std::filesystem::path scratch_dir(const std::string& name) {
+  std::filesystem::path dir = std::filesystem::path(CROWDSYNTH_BINARY_DIR) / "test_scratch" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::optional<std::filesystem::path> mocap_dir() {
+  if (const char* env = std::getenv("CROWDSYNTH_MOCAP_DIR"); env && *env) {
+    if (std::filesystem::is_directory(env)) return std::filesystem::path(env);
+    return std::nullopt;
+  }
+  std::filesystem::path dir = source_dir().parent_path() / "shared" / "mocap";
+  if (std::filesystem::is_directory(dir)) return dir;
+  return std::nullopt;
+}
+
+std::vector<std::filesystem::path> mocap_bvh_files() {
+  std::vector<std::filesystem::path> files;
+  auto dir = mocap_dir();
+  if (!dir) return files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(*dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace crowdsynth::test

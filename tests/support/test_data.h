@@ -1,0 +1,27 @@
+#pragma once
+// Where tests find their data: the project's own files (tests/, assets/) and the shared motion
+// capture folder, which may be absent (tests that need it GTEST_SKIP with a clear message).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace crowdsynth::test {
+
+// The source tree (CROWDSYNTH_SOURCE_DIR).
+std::filesystem::path source_dir();
+// A scratch folder under the build tree for this test (created, emptied first).
+std::filesystem::path scratch_dir(const std::string& name);
+// $CROWDSYNTH_MOCAP_DIR if set, else <source>/../shared/mocap, if it exists.
+std::optional<std::filesystem::path> mocap_dir();
+// Every *.bvh under the mocap folder, sorted; empty when the folder is absent.
+std::vector<std::filesystem::path> mocap_bvh_files();
+
+}  // namespace crowdsynth::test
+
+// Skips the current test when the shared mocap folder is absent.
+#define CROWDSYNTH_REQUIRE_MOCAP(var)                                                          \
+  auto var##_opt = ::crowdsynth::test::mocap_dir();                                            \
+  if (!var##_opt) GTEST_SKIP() << "../shared/mocap not found (set CROWDSYNTH_MOCAP_DIR): "      \
+                                  "skipping a test that needs the real motion capture";        \
+  const std::filesystem::path var = *var##_opt
