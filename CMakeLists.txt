@@ -114,6 +114,15 @@ target_link_libraries(crowdsynth PRIVATE crowdsynth_gpu crowdsynth_learn CLI11::
   PkgConfig::GLFW3 crowdsynth_warnings)
 target_compile_definitions(crowdsynth PRIVATE CROWDSYNTH_VERSION="${PROJECT_VERSION}")
 
+# --- tools: measurement and maintenance programs, one per tools/*.cpp ---------------------------
+file(GLOB CROWDSYNTH_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
+foreach(src ${CROWDSYNTH_TOOL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE crowdsynth_gpu crowdsynth_learn crowdsynth_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+endforeach()
+
 if(CROWDSYNTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
