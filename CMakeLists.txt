@@ -109,7 +109,18 @@ target_link_libraries(crowdsynth_learn PUBLIC crowdsynth_core Eigen3::Eigen PkgC
 
 # --- app: the crowdsynth command line ----------------------------------------------------------
 file(GLOB CROWDSYNTH_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-add_executable(crowdsynth ${CROWDSYNTH_APP_SOURCES})
+# The default model (assets/default_model.csm, written by `crowdsynth learn`) is embedded, so the
+# main job needs neither ../shared nor the assets folder at run time.
+set(CROWDSYNTH_DEFAULT_MODEL ${PROJECT_SOURCE_DIR}/assets/default_model.csm)
+set(CROWDSYNTH_DEFAULT_MODEL_CPP ${PROJECT_BINARY_DIR}/generated/default_model.cpp)
+add_custom_command(
+  OUTPUT ${CROWDSYNTH_DEFAULT_MODEL_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CROWDSYNTH_DEFAULT_MODEL} -DOUT=${CROWDSYNTH_DEFAULT_MODEL_CPP}
+          -DSYMBOL=default_model_bytes -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${CROWDSYNTH_DEFAULT_MODEL} ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "embedding the default model"
+  VERBATIM)
+add_executable(crowdsynth ${CROWDSYNTH_APP_SOURCES} ${CROWDSYNTH_DEFAULT_MODEL_CPP})
 target_link_libraries(crowdsynth PRIVATE crowdsynth_gpu crowdsynth_learn CLI11::CLI11
   PkgConfig::GLFW3 crowdsynth_warnings)
 target_compile_definitions(crowdsynth PRIVATE CROWDSYNTH_VERSION="${PROJECT_VERSION}")

@@ -8,6 +8,7 @@
 
 #include "anechoic_als.h"
 #include "anechoic_marginals.h"
+#include "anechoic_starts.h"
 #include "pca.h"
 #include "spectral_problem.h"
 
@@ -76,7 +77,17 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   fit.harmonics = k;
   fit.marginal_harmonics = k0;
 
+  AlsSettings screen;
+  screen.max_iterations = std::min(o.screen_iterations, o.max_iterations);
+  screen.tolerance = o.tolerance;
+  screen.reseat_every = o.reseat_every;
+
   std::vector<SpectralState> starts;
+  if (o.stagewise_start) {
+    AlsSettings joint = screen;
+    joint.max_iterations = o.stagewise_iterations;
+    starts.push_back(start_stagewise(p, o.sources, joint));
+  }
   for (int r = 0; r < o.restarts; ++r) {
     MarginalSettings ms;
     ms.sources = o.sources;
@@ -90,19 +101,8 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
     starts.push_back(std::move(m.state));
   }
   if (o.pca_start && o.sources <= std::min(rows, data.samples - 1)) {
-    const MixtureModel pca = pca_model(stacked_svd(trials), o.sources);
-    SpectralState x = spectral_sources(p, pca);
-    x.w.resize(rows, o.sources);
-    for (int g = 0; g < p.groups; ++g) {
-      x.w.middleRows(g * p.dofs, p.dofs) = pca.weights[static_cast<std::size_t>(g)];
-    }
-    starts.push_back(std::move(x));
+    starts.push_back(start_from_model(p, pca_model(stacked_svd(trials), o.sources)));
   }
-
-  AlsSettings screen;
-  screen.max_iterations = std::min(o.screen_iterations, o.max_iterations);
-  screen.tolerance = o.tolerance;
-  screen.reseat_every = o.reseat_every;
   std::vector<AlsReport> reports(starts.size());
   int best = 0;
   for (std::size_t c = 0; c < starts.size(); ++c) {

@@ -27,6 +27,10 @@ struct AnechoicOptions {
   int restarts = 4;
   // One more start from PCA with all delays zero.
   bool pca_start = true;
+  // One more start adding sources one at a time (anechoic_starts.h), with this many joint ALS
+  // iterations after each addition.
+  bool stagewise_start = true;
+  int stagewise_iterations = 20;
   std::uint64_t seed = 1;
   // Harmonics for eq. (1)-(2): those holding this fraction of the energy (ALGORITHMS.md 2a).
   double energy_fraction = 0.995;
@@ -49,8 +53,8 @@ struct AnechoicOptions {
 struct AnechoicFit {
   MixtureModel model;
   double training_vaf = 0.0;  // pooled VAF on the training trials (vaf.h)
-  // VAF of each start before ALS and after screening; starts 0..restarts-1 are the marginal
-  // ones, the last is the PCA start (if enabled).
+  // VAF of each start before and after screening, in the order: stagewise (if enabled), the
+  // marginal starts 0..restarts-1, PCA (if enabled).
   std::vector<double> start_vaf;
   std::vector<double> screened_vaf;
   std::vector<std::vector<double>> marginal_round_vaf;  // per marginal start, per round

@@ -1,5 +1,6 @@
 #include "anechoic_als.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -12,10 +13,20 @@ namespace {
 
 using cd = std::complex<double>;
 
-// reseat_delays: starts per source (its best single-source grid peaks). 3 re-placed every DOF
-// of a 60-DOF, 6-group, 5-source synthetic mixture with the true sources from random delays;
-// 1 left 40% of the DOFs in local minima (tests/learning, measured while writing this).
-constexpr int kReseatBranches = 3;
+// reseat_delays: starts in total per DOF (spread over the sources' best single-source grid
+// peaks). 9 (3 per source at n = 3) re-placed every DOF of a 60-DOF, 6-group, 5-source synthetic
+// mixture with the true sources from random delays, while a single greedy start left 35% of the
+// DOFs in local minima (measured while writing this, see the report of the learning tests).
+constexpr int kReseatStarts = 9;
+// reseat_delays thresholds (relative residual / the median DOF's): periodic reseats try only
+// clear outliers (a DOF in a local minimum of its delays typically fits 10-100x worse than the
+// rest), a stalled ALS tries the worse half.
+constexpr double kPeriodicReseatFactor = 2.0;
+constexpr double kStalledReseatFactor = 1.0;
+// If that does not help: an exhaustive reseat (every whole-sample delay of the first source)
+// of the worst outliers (3 x the median), at most 8 DOFs (~15 ms each at n = 3, 6 groups).
+constexpr double kDeepReseatFactor = 3.0;
+constexpr int kDeepReseatDofs = 8;
 // Coordinate passes of solve_delays' per-DOF search: one pass per ALS iteration (the ALS loop
 // repeats it).
 constexpr int kDelayPasses = 1;
@@ -69,13 +80,40 @@ void solve_delays(const SpectralProblem& p, SpectralState& x) {
   }
 }
 
-void reseat_delays(const SpectralProblem& p, SpectralState& x) {
+void reseat_delays(const SpectralProblem& p, SpectralState& x, double factor, bool exhaustive,
+                   int max_dofs) {
+  // Only DOFs whose relative residual is at least factor x the median DOF's are re-placed: a DOF
+  // caught in a local minimum of its delays stands out against the rest.
+  std::vector<double> rel(static_cast<std::size_t>(p.dofs));
+  std::vector<DofSpectra> dofs;
+  std::vector<double> now(static_cast<std::size_t>(p.dofs));
   for (int i = 0; i < p.dofs; ++i) {
-    const DofSpectra d = dof_spectra(p, x, i);
-    const double now = dof_residual(d, x.tau.row(i).transpose());
+    dofs.push_back(dof_spectra(p, x, i));
+    const DofSpectra& d = dofs.back();
+    now[static_cast<std::size_t>(i)] = dof_residual(d, x.tau.row(i).transpose());
+    const double total = (d.y.rowwise().squaredNorm().array() * d.rho.array()).sum();
+    rel[static_cast<std::size_t>(i)] = total > 0.0 ? now[static_cast<std::size_t>(i)] / total : 0.0;
+  }
+  std::vector<double> sorted = rel;
+  std::nth_element(sorted.begin(), sorted.begin() + p.dofs / 2, sorted.end());
+  const double median = sorted[static_cast<std::size_t>(p.dofs / 2)];
+  const int branches = exhaustive ? 0 : std::max(1, kReseatStarts / x.sources());
+  // Candidates, worst first (ties by DOF index), at most max_dofs of them.
+  std::vector<int> order;
+  for (int i = 0; i < p.dofs; ++i) {
+    if (rel[static_cast<std::size_t>(i)] >= factor * median && rel[static_cast<std::size_t>(i)] > 0.0) {
+      order.push_back(i);
+    }
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return rel[static_cast<std::size_t>(a)] > rel[static_cast<std::size_t>(b)];
+  });
+  if (max_dofs > 0 && static_cast<int>(order.size()) > max_dofs) order.resize(static_cast<std::size_t>(max_dofs));
+  for (int i : order) {
+    const DofSpectra& d = dofs[static_cast<std::size_t>(i)];
     double e = 0.0;
-    const Eigen::VectorXd tau = reseat_dof(d, kReseatBranches, &e);
-    if (e < now) store_dof(p, d, tau, i, x);
+    const Eigen::VectorXd tau = reseat_dof(d, branches, &e);
+    if (e < now[static_cast<std::size_t>(i)]) store_dof(p, d, tau, i, x);
   }
 }
 
@@ -85,7 +123,7 @@ void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& setti
   report.converged = false;
   if (report.sse_history.empty()) report.sse_history.push_back(sse);
   const double stop = settings.tolerance * p.sst;
-  const auto step = [&](void (*solve)(const SpectralProblem&, SpectralState&)) {
+  const auto step = [&](const auto& solve) {
     SpectralState candidate = x;
     solve(p, candidate);
     const double s = spectral_sse(p, candidate);
@@ -99,12 +137,14 @@ void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& setti
   };
   for (int it = 0; it < settings.max_iterations; ++it) {
     const double before = sse;
-    if (settings.update_weights) step(&solve_weights);
-    if (settings.update_delays) step(&solve_delays);
-    if (settings.update_sources) step(&solve_sources);
+    if (settings.update_weights) step(solve_weights);
+    if (settings.update_delays) step(solve_delays);
+    if (settings.update_sources) step(solve_sources);
     if (settings.update_delays && settings.reseat_every > 0 &&
         (report.iterations + 1) % settings.reseat_every == 0) {
-      step(&reseat_delays);
+      step([](const SpectralProblem& q, SpectralState& y) {
+        reseat_delays(q, y, kPeriodicReseatFactor, false, 0);
+      });
       ++report.reseats;
     }
     ++report.iterations;
@@ -112,7 +152,14 @@ void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& setti
       // Stalled: try to move DOFs out of local minima of their own delays; go on if it helped.
       if (settings.update_delays && settings.reseat_when_stalled) {
         const double stalled = sse;
-        step(&reseat_delays);
+        step([](const SpectralProblem& q, SpectralState& y) {
+          reseat_delays(q, y, kStalledReseatFactor, false, 0);
+        });
+        ++report.reseats;
+        if (stalled - sse > stop) continue;
+        step([](const SpectralProblem& q, SpectralState& y) {
+          reseat_delays(q, y, kDeepReseatFactor, true, kDeepReseatDofs);
+        });
         ++report.reseats;
         if (stalled - sse > stop) continue;
       }

@@ -26,10 +26,12 @@ void solve_weights(const SpectralProblem& p, SpectralState& x);
 void solve_delays(const SpectralProblem& p, SpectralState& x);
 
 // Escape from local minima of single DOFs (sources right, a DOF's delays jointly wrong, so no
-// single delay can improve): for every DOF the delays are re-placed from scratch by greedy
-// pursuit (the source and delay adding most variance first, then the next given it, ...),
-// polished by coordinate passes, and kept only if the DOF's error drops. Unchecked.
-void reseat_delays(const SpectralProblem& p, SpectralState& x);
+// single delay can improve): for every DOF whose relative residual is at least factor x the
+// median DOF's (the worst max_dofs of them; 0: all), the delays are re-placed from scratch
+// (delay_search.h: reseat_dof, exhaustive or from the best peaks) and kept only if the DOF's
+// error drops. Unchecked.
+void reseat_delays(const SpectralProblem& p, SpectralState& x, double factor, bool exhaustive,
+                   int max_dofs);
 
 // Source spectra given weights and delays: an n x n complex least-squares problem per harmonic
 // (X_r(k) = sum_j w_rj exp(-i 2 pi k tau_ij / T) S_j(k) is linear in S_j(k)). Unchecked.
@@ -42,7 +44,8 @@ struct AlsSettings {
   bool update_weights = true;
   bool update_delays = true;
   bool update_sources = true;
-  // When an iteration stalls, run reseat_delays once and continue if it helped.
+  // When an iteration stalls, run reseat_delays (the worse half of the DOFs, then an exhaustive
+  // one for the worst outliers) and continue if it helped.
   bool reseat_when_stalled = true;
   // Also run reseat_delays after every reseat_every-th iteration (0: never).
   int reseat_every = 0;

@@ -50,18 +50,24 @@ GainDerivatives gain_at(const Eigen::MatrixXcd& v, const Eigen::VectorXd& rho, d
   const int groups = static_cast<int>(rho.size());
   const int kk = static_cast<int>(v.cols());
   const double w1 = 2.0 * std::numbers::pi / samples;
+  // e^{-i w_k tau} for k = 1..K by recurrence, shared by all rows.
+  thread_local Eigen::VectorXcd e;
+  e.resize(kk);
   const cd step = std::polar(1.0, -w1 * tau);
+  cd f = step;
+  for (int k = 0; k < kk; ++k) {
+    e[k] = f;
+    f *= step;
+  }
   double n0 = 0.0, n1 = 0.0, n2 = 0.0, d0 = sigma2, d1 = 0.0, d2 = 0.0;
   for (Eigen::Index r = 0; r < v.rows(); ++r) {
-    cd e = step;
     double c = 0.0, c1 = 0.0, c2 = 0.0;
     for (int k = 0; k < kk; ++k) {
       const double w = w1 * (k + 1);
-      const cd a = v(r, k) * e;
+      const cd a = v(r, k) * e[k];
       c += a.real();
       c1 += w * a.imag();
       c2 -= w * w * a.real();
-      e *= step;
     }
     if (r < groups) {
       n0 += rho[r] * c * c;
@@ -127,7 +133,8 @@ DelayChoice best_delay(const DofSpectra& d, const Eigen::VectorXd& tau, int j,
   for (std::size_t m = 0; m < basis.size(); ++m) {
     v.row(groups + static_cast<Eigen::Index>(m)) = basis[m].conjugate().cwiseProduct(d.s.row(j));
   }
-  if (current) *current = gain_at(v, d.rho, sigma2, tau[j], d.samples).g;
+  const GainDerivatives at_current = gain_at(v, d.rho, sigma2, tau[j], d.samples);
+  if (current) *current = at_current.g;
   // Re sum_k V(k) e^{-i 2 pi k m / (2T)} for all m: rows_from_spectra gives
   // (1/L)(H0 + 2 Re sum H(k) e^{+i...}), hence H = conj(V) L / 2.
   Eigen::MatrixXcd half = Eigen::MatrixXcd::Zero(rows, grid / 2 + 1);
@@ -152,17 +159,26 @@ DelayChoice best_delay(const DofSpectra& d, const Eigen::VectorXd& tau, int j,
                      [](const DelayChoice& a, const DelayChoice& b) { return a.gain > b.gain; });
     if (static_cast<int>(peaks->size()) > max_peaks) peaks->resize(static_cast<std::size_t>(max_peaks));
   }
-  const double centre = static_cast<double>(best_m) / kOversampling;
-  out.tau = centre;
-  out.gain = gain_at(v, d.rho, sigma2, centre, d.samples).g;
-  if (!refine) return out;
-  // Safeguarded Newton: steps confined to +-1 grid step of the grid maximum, accepted only if
-  // the gain rises (else halved).
   const double h = 1.0 / kOversampling;
-  GainDerivatives cur = gain_at(v, d.rho, sigma2, centre, d.samples);
+  double centre = static_cast<double>(best_m) / kOversampling;
+  GainDerivatives cur;
+  // When the current delay is within a grid step of the grid maximum and at least as good, it
+  // is the better start (it is usually already converged from the previous iteration).
+  const double offset = wrap_delay(tau[j] - centre, d.samples);
+  if (std::abs(offset) <= h && at_current.g >= gains[best_m]) {
+    centre += offset;
+    cur = at_current;
+  } else {
+    cur = gain_at(v, d.rho, sigma2, centre, d.samples);
+  }
+  out.tau = centre;
+  out.gain = cur.g;
+  if (!refine) return out;
+  // Safeguarded Newton: steps confined to +-1 grid step of the start, accepted only if the gain
+  // rises (else halved); stops below 1e-10 samples.
   for (int it = 0; it < kNewtonSteps; ++it) {
     double step = cur.d2g < 0.0 ? -cur.dg / cur.d2g : (cur.dg > 0.0 ? 0.25 * h : -0.25 * h);
-    if (!std::isfinite(step) || std::abs(step) < 1e-13) break;
+    if (!std::isfinite(step) || std::abs(step) < 1e-10) break;
     bool moved = false;
     for (int halving = 0; halving < 4; ++halving, step *= 0.5) {
       const double next = std::clamp(out.tau + step, centre - h, centre + h);
@@ -231,7 +247,12 @@ Eigen::VectorXd reseat_dof(const DofSpectra& d, int branches, double* residual) 
   double best = -1.0;
   for (int first = 0; first < n; ++first) {
     std::vector<DelayChoice> starts;
-    best_delay(d, Eigen::VectorXd::Zero(n), first, {}, false, nullptr, &starts, branches);
+    if (branches > 0) {
+      best_delay(d, Eigen::VectorXd::Zero(n), first, {}, false, nullptr, &starts, branches);
+    } else {
+      // Exhaustive: every grid point (whole samples) for the first source.
+      for (int m = 0; m < d.samples; ++m) starts.push_back({static_cast<double>(m), 0.0});
+    }
     for (const DelayChoice& start : starts) {
       Eigen::VectorXd tau = Eigen::VectorXd::Zero(n);
       tau[first] = start.tau;

@@ -45,9 +45,10 @@ double dof_residual(const DofSpectra& d, const Eigen::VectorXd& tau);
 // fit (at most max_passes passes). Returns true if any delay moved.
 bool polish_delays(const DofSpectra& d, Eigen::VectorXd& tau, bool refine, int max_passes);
 
-// Re-placement from scratch: from each source alone at each of its `branches` best grid peaks,
-// the remaining sources added greedily (largest gain first), then coordinate passes; the best
-// result (refined) is returned with its residual. Cost ~ n^2 x branches placements.
+// Re-placement from scratch: from each source alone at each of its `branches` best grid peaks
+// (branches <= 0: at every whole-sample delay, exhaustive in the first source), the remaining
+// sources added greedily (largest gain first), then coordinate passes; the best result (refined)
+// is returned with its residual. Cost ~ n^2 x starts placements.
 Eigen::VectorXd reseat_dof(const DofSpectra& d, int branches, double* residual);
 
 }  // namespace crowdsynth::learn

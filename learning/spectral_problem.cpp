@@ -90,20 +90,29 @@ std::vector<Eigen::MatrixXcd> delayed_spectra(const SpectralProblem& p, const Sp
 }
 
 Eigen::MatrixXcd model_spectra(const SpectralProblem& p, const SpectralState& x) {
-  const std::vector<Eigen::MatrixXcd> q = delayed_spectra(p, x);
   Eigen::MatrixXcd m = Eigen::MatrixXcd::Zero(p.rows(), p.harmonics);
-  for (int g = 0; g < p.groups; ++g) {
-    for (int j = 0; j < x.sources(); ++j) {
-      m.middleRows(g * p.dofs, p.dofs) +=
-          x.w.col(j).segment(g * p.dofs, p.dofs).asDiagonal() * q[static_cast<std::size_t>(j)];
+  const int n = x.sources();
+  for (int i = 0; i < p.dofs; ++i) {
+    for (int j = 0; j < n; ++j) {
+      // exp(-i w_1 tau)^k by recurrence (relative error ~k * 1e-16).
+      const std::complex<double> step =
+          std::polar(1.0, -2.0 * std::numbers::pi * x.tau(i, j) / p.samples);
+      std::complex<double> f = step;
+      for (int k = 0; k < p.harmonics; ++k) {
+        const std::complex<double> a = f * x.s(j, k);
+        for (int g = 0; g < p.groups; ++g) m(g * p.dofs + i, k) += x.w(g * p.dofs + i, j) * a;
+        f *= step;
+      }
     }
   }
   return m;
 }
 
 double spectral_sse(const SpectralProblem& p, const SpectralState& x) {
-  const Eigen::MatrixXcd e = p.y - model_spectra(p, x);
-  const double weighted = (e.rowwise().squaredNorm().array() * p.row_weight.array()).sum();
+  const Eigen::MatrixXcd m = model_spectra(p, x);
+  double weighted = 0.0;
+  for (int k = 0; k < p.harmonics; ++k)
+    for (int r = 0; r < p.rows(); ++r) weighted += p.row_weight[r] * std::norm(p.y(r, k) - m(r, k));
   return p.constant_sse + 2.0 / p.samples * weighted;
 }
 

@@ -6,30 +6,11 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "anim/clothing_palette.h"
 #include "anim/forward_kinematics.h"
 #include "anim/skinning.h"
 
 namespace crowdsynth {
-namespace {
-
-// Everyday clothing colours (linear RGB multipliers of the mesh's light base colours): shirts,
-// jackets and dresses; trousers and skirts. Chosen by eye on rendered crowds.
-constexpr glm::vec3 kUpperPalette[] = {
-    {0.80f, 0.80f, 0.78f}, {0.12f, 0.16f, 0.30f}, {0.45f, 0.08f, 0.10f}, {0.20f, 0.32f, 0.18f},
-    {0.65f, 0.52f, 0.32f}, {0.15f, 0.15f, 0.16f}, {0.28f, 0.42f, 0.62f}, {0.70f, 0.35f, 0.12f},
-    {0.50f, 0.50f, 0.52f}, {0.55f, 0.20f, 0.40f}};
-constexpr glm::vec3 kLowerPalette[] = {
-    {0.10f, 0.13f, 0.25f}, {0.14f, 0.14f, 0.15f}, {0.35f, 0.30f, 0.22f}, {0.22f, 0.30f, 0.45f},
-    {0.45f, 0.42f, 0.36f}, {0.25f, 0.22f, 0.18f}};
-
-template <size_t N>
-glm::vec3 clothing_color(std::mt19937_64& rng, const glm::vec3 (&palette)[N]) {
-  std::uniform_int_distribution<size_t> pick(0, N - 1);
-  std::uniform_real_distribution<float> shade(0.85f, 1.15f);
-  return palette[pick(rng)] * shade(rng);
-}
-
-}  // namespace
 
 PlaybackCrowd::PlaybackCrowd(const ClipPoses& clip, const SkinnedMesh& mesh,
                              const PlaybackCrowdDesc& desc)
@@ -57,8 +38,8 @@ PlaybackCrowd::PlaybackCrowd(const ClipPoses& clip, const SkinnedMesh& mesh,
     sample_clip(clip, p.time_offset, scratch, root, loop);
     glm::vec3 start = glm::vec3(loop * glm::vec4(root, 1.0f));
     p.transform = glm::translate(glm::mat4(1.0f), glm::vec3(x - start.x, 0.0f, z - start.z));
-    p.tint_upper = glm::vec4(clothing_color(rng, kUpperPalette), 1.0f);
-    p.tint_lower = glm::vec4(clothing_color(rng, kLowerPalette), 1.0f);
+    p.tint_upper = glm::vec4(clothing_color(rng, kUpperClothing), 1.0f);
+    p.tint_lower = glm::vec4(clothing_color(rng, kLowerClothing), 1.0f);
     placements_.push_back(p);
   }
   rotations_.resize(joints);

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "app/command.h"
-#include "app/playback_scene.h"
+#include "app/render_scene.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
 #include "render/offscreen_renderer.h"
@@ -46,11 +46,11 @@ struct Row {
 };
 
 Row bench_count(const vk::Context& ctx, const BenchOptions& o, int count) {
-  PlaybackScene scene = make_playback_scene(o.bvh, count, 7);
-  const int joints = scene.clip.skeleton.joint_count();
+  RenderScene scene = o.bvh.empty() ? make_model_scene("", count, 7, "") : make_bvh_scene(o.bvh, count, 7);
+  const int joints = scene.joint_count;
   OffscreenRenderer r(ctx, scene.mesh, joints,
                       {uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), uint32_t(count)});
-  for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.crowd->write_instances(r.crowd().instances(s));
+  for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.write_instances(r.crowd().instances(s));
   std::vector<gpu::SkinMatrix> staging(size_t(count) * joints);
   SceneLook look;
   Row row;
@@ -75,7 +75,7 @@ Row bench_count(const vk::Context& ctx, const BenchOptions& o, int count) {
       if (f == first + o.warmup) t_start = Clock::now();
       if (auto done = r.begin_frame(f)) consume(std::move(*done));
       auto t0 = Clock::now();
-      glm::vec3 c = scene.crowd->evaluate(f / 30.0, staging);
+      glm::vec3 c = scene.evaluate(f / 30.0, staging);
       double fk = ms_since(t0);
       t0 = Clock::now();
       std::memcpy(r.crowd().skin_matrices(r.slot()).data(), staging.data(), staging.size() * sizeof(gpu::SkinMatrix));
@@ -107,14 +107,13 @@ Row bench_count(const vk::Context& ctx, const BenchOptions& o, int count) {
 }
 
 int run_bench(const BenchOptions& o) {
-  if (o.bvh.empty()) throw InputError("bench: --bvh FILE is required");
   if (o.frames <= o.warmup) throw InputError("bench: --frames must exceed --warmup");
   std::filesystem::create_directories(o.out);
   vk::ContextOptions copts;
   copts.device_name = o.device;
   vk::Context ctx(vk::options_from_environment(copts));
-  std::printf("crowdsynth bench: %s, %dx%d, %dx MSAA, %d measured frames (+%d warm-up), PNG level %d on %d threads\n\n",
-              ctx.info().name.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
+  std::printf("crowdsynth bench: %s, %s, %dx%d, %dx MSAA, %d measured frames (+%d warm-up), PNG level %d on %d threads\n\n",
+              ctx.info().name.c_str(), o.bvh.empty() ? "default synergy model" : o.bvh.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
               o.png_level, o.png_threads);
   std::printf("| characters | triangles | CPU FK ms | upload ms | GPU draw ms | readback ms (GPU+CPU) | PNG encode ms (worker) | frame ms (render) | frame ms (render + PNG) |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -135,7 +134,7 @@ int run_bench(const BenchOptions& o) {
 Command add_bench_command(CLI::App& parent) {
   auto o = std::make_shared<BenchOptions>();
   CLI::App* sub = parent.add_subcommand("bench", "Frame-time breakdown of the offscreen renderer");
-  sub->add_option("--bvh", o->bvh, "BVH clip the characters play back")->check(CLI::ExistingFile);
+  sub->add_option("--bvh", o->bvh, "Play back a BVH clip instead of the default model")->check(CLI::ExistingFile);
   sub->add_option("--counts", o->counts, "Crowd sizes to measure")->check(CLI::Range(1, 1000000))->capture_default_str();
   sub->add_option("--frames", o->frames, "Frames per size, including warm-up")->check(CLI::Range(2, 100000))->capture_default_str();
   sub->add_option("--warmup", o->warmup, "Warm-up frames not measured")->check(CLI::Range(0, 1000))->capture_default_str();

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "app/command.h"
-#include "app/playback_scene.h"
+#include "app/render_scene.h"
 #include "app/progress.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
@@ -17,6 +17,8 @@ namespace {
 
 struct RenderOptions {
   std::string bvh;
+  std::string model;
+  std::string styles;
   int count = 100;
   int frames = 90;
   std::string out = "out/render";
@@ -52,26 +54,25 @@ std::filesystem::path frame_path(const std::filesystem::path& dir, int64_t index
 }
 
 int run_render(const RenderOptions& o) {
-  if (o.bvh.empty()) throw InputError("render: --bvh FILE is required (a walking clip to play back)");
   const std::filesystem::path out(o.out);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec || !std::filesystem::is_directory(out))
     throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
 
-  PlaybackScene scene = make_playback_scene(o.bvh, o.count, o.seed);
+  RenderScene scene = o.bvh.empty() ? make_model_scene(o.model, o.count, o.seed, o.styles)
+                                    : make_bvh_scene(o.bvh, o.count, o.seed);
   vk::ContextOptions copts;
   copts.device_name = o.device;
   copts.validation = o.validation;
   vk::Context ctx(vk::options_from_environment(copts));
-  std::fprintf(stderr, "device: %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",
-               ctx.info().name.c_str(), o.count, scene.mesh.triangle_count(), scene.clip.skeleton.joint_count(),
-               o.width, o.height, o.samples);
+  std::fprintf(stderr, "device: %s; %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",
+               ctx.info().name.c_str(), scene.description.c_str(), o.count, scene.mesh.triangle_count(),
+               scene.joint_count, o.width, o.height, o.samples);
 
   OffscreenRendererDesc rdesc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), uint32_t(o.count)};
-  OffscreenRenderer renderer(ctx, scene.mesh, scene.clip.skeleton.joint_count(), rdesc);
-  for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s)
-    scene.crowd->write_instances(renderer.crowd().instances(s));
+  OffscreenRenderer renderer(ctx, scene.mesh, scene.joint_count, rdesc);
+  for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.write_instances(renderer.crowd().instances(s));
 
   if (int n = remove_old_frames(out)) std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
   PngSequenceWriter writer(o.width, o.height, o.png_level, o.png_threads);
@@ -84,7 +85,7 @@ int run_render(const RenderOptions& o) {
   };
   for (int64_t f = 0; f < o.frames; ++f) {
     if (auto finished = renderer.begin_frame(f)) hand_over(std::move(*finished));
-    glm::vec3 centroid = scene.crowd->evaluate(f / o.fps, renderer.crowd().skin_matrices(renderer.slot()));
+    glm::vec3 centroid = scene.evaluate(f / o.fps, renderer.crowd().skin_matrices(renderer.slot()));
     renderer.submit_frame(scene.camera(centroid), look, uint32_t(o.count));
   }
   for (FinishedFrame& f : renderer.finish()) hand_over(std::move(f));
@@ -104,7 +105,9 @@ int run_render(const RenderOptions& o) {
 Command add_render_command(CLI::App& parent) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* sub = parent.add_subcommand("render", "Render a crowd offscreen to a PNG sequence");
-  sub->add_option("--bvh", o->bvh, "BVH clip the characters play back (looping)")->check(CLI::ExistingFile);
+  sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
+  sub->add_option("--styles", o->styles, "Comma-separated model styles, assigned in turn (default: all)");
+  sub->add_option("--bvh", o->bvh, "Play back a BVH clip (looping) instead of the model")->check(CLI::ExistingFile);
   sub->add_option("--count", o->count, "Number of characters")->check(CLI::Range(1, 1000000))->capture_default_str();
   sub->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 10000000))->capture_default_str();
   sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png")->capture_default_str();

@@ -19,5 +19,6 @@ inline constexpr int kExitBadInput = 2;
 Command add_render_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);
 Command add_bench_command(CLI::App& parent);
+Command add_learn_command(CLI::App& parent);
 
 }  // namespace crowdsynth

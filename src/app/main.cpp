@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   CLI::App app{"crowdsynth: learned movement primitives for large animated crowds"};
   app.set_version_flag("--version", std::string("crowdsynth ") + CROWDSYNTH_VERSION);
   app.require_subcommand(1, 1);
-  std::vector<Command> commands = {add_render_command(app), add_info_command(app), add_bench_command(app)};
+  std::vector<Command> commands = {add_render_command(app), add_info_command(app), add_bench_command(app),
+                                   add_learn_command(app)};
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     std::string names;

@@ -13,15 +13,14 @@
 #include <thread>
 #include <vector>
 
+#include "io/atomic_file.h"
+
 namespace crowdsynth {
 
 // Encodes tightly packed RGBA8 rows as PNG at zlib level `level` (0..9; stb's default is 8,
 // level 1-6 trades size for speed) and returns the bytes. Throws std::runtime_error on failure.
 std::vector<uint8_t> encode_png(std::span<const uint8_t> rgba, int width, int height, int level);
 
-// Writes `bytes` to `path` via "<path>.tmp" + rename, so readers never see half a file.
-// Throws std::runtime_error naming the path when the folder is missing, unwritable or full.
-void write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes);
 
 // encode_png + write_file_atomic.
 void write_png(const std::filesystem::path& path, std::span<const uint8_t> rgba, int width,

@@ -1,0 +1,21 @@
+#pragma once
+// Learned results -> the runtime's SynergyModel (src/anim/synergy_model.h), ready for
+// save_model(): canonical skeleton, the full DOF layout (learned and dropped DOFs), the anechoic
+// sources and delays, per-style weights, means, cadence, speed, curvature and foot-contact
+// windows, default oscillator parameters and provenance.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "anechoic.h"
+#include "anim/synergy_model.h"
+#include "mocap_dataset.h"
+
+namespace crowdsynth::learn {
+
+// `provenance` is stored as the model's provenance JSON (with the learner version added).
+// Throws std::invalid_argument when the fit does not match the data set (DOF or group counts).
+SynergyModel build_synergy_model(const MocapDataset& data, const AnechoicFit& fit,
+                                 nlohmann::json provenance);
+
+}  // namespace crowdsynth::learn

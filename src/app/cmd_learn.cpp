@@ -1,0 +1,95 @@
+// `crowdsynth learn`: mocap -> gait cycles -> anechoic synergies -> model file.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "anechoic.h"
+#include "app/command.h"
+#include "io/input_error.h"
+#include "io/model_file.h"
+#include "learn_config.h"
+#include "model_builder.h"
+
+namespace crowdsynth {
+namespace {
+
+struct LearnOptions {
+  std::string config = "learning/configs/default.json";
+  std::string out = "assets/default_model.csm";
+  std::string mocap;
+  int sources = 0;  // 0: the config's
+  uint64_t seed = 1;
+};
+
+std::filesystem::path default_mocap_dir() {
+  if (const char* env = std::getenv("CROWDSYNTH_MOCAP_DIR"); env && *env) return env;
+  return "../shared/mocap";
+}
+
+int run_learn(const LearnOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const std::filesystem::path mocap = o.mocap.empty() ? default_mocap_dir() : std::filesystem::path(o.mocap);
+  if (!std::filesystem::is_directory(mocap))
+    throw InputError("learn: mocap folder " + mocap.string() + " does not exist (use --mocap or CROWDSYNTH_MOCAP_DIR)");
+  learn::LearnConfig config = learn::load_learn_config(o.config, mocap);
+  if (o.sources > 0) config.sources = o.sources;
+
+  std::fprintf(stderr, "learn: %zu styles from %s\n", config.styles.size(), o.config.c_str());
+  learn::MocapDatasetOptions dopt;
+  dopt.cycles.samples = config.samples_per_cycle;
+  learn::MocapDataset data = learn::build_mocap_dataset(config.entries(false), dopt);
+  for (const learn::StyleReport& s : data.report.styles)
+    std::fprintf(stderr, "  %-12s %3d cycles from %zu clips, %.2f s/cycle, %.2f m/s, %+.1f deg/cycle\n",
+                 s.name.c_str(), s.cycles, s.clips.size(), s.mean_duration_s, s.mean_speed_mps, s.mean_curvature_deg);
+  std::fprintf(stderr, "learn: %zu trials, %zu DOFs kept, %zu dropped, %zu cycles rejected (%.1f s)\n",
+               data.trials.size(), data.report.kept_dofs.size(), data.report.dropped.size(),
+               data.report.rejected.size(), elapsed());
+
+  learn::AnechoicOptions aopt;
+  aopt.sources = config.sources;
+  aopt.seed = o.seed;
+  learn::AnechoicFit fit = learn::fit_anechoic(data.trials, aopt);
+  std::fprintf(stderr, "learn: anechoic n=%d: training VAF %.4f after %d iterations (%.1f s)\n", config.sources,
+               fit.training_vaf, fit.iterations, elapsed());
+
+  nlohmann::json prov;
+  prov["config"] = o.config;
+  prov["sources"] = config.sources;
+  prov["samples_per_cycle"] = config.samples_per_cycle;
+  prov["training_vaf"] = fit.training_vaf;
+  for (const learn::StyleReport& s : data.report.styles) {
+    nlohmann::json js;
+    js["name"] = s.name;
+    js["cycles"] = s.cycles;
+    js["clips"] = s.clips;
+    prov["styles"].push_back(js);
+  }
+  for (const learn::DroppedDof& d : data.report.dropped) prov["dropped_dofs"].push_back(d.name);
+  SynergyModel model = learn::build_synergy_model(data, fit, prov);
+  std::filesystem::path out(o.out);
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  save_model(out, model);
+  std::printf("wrote %s (%ju bytes, %zu styles, %u sources, %zu learned DOFs) in %.1f s\n", out.c_str(),
+              static_cast<uintmax_t>(std::filesystem::file_size(out)), model.styles.size(), model.sources,
+              model.learned_count(), elapsed());
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_learn_command(CLI::App& parent) {
+  auto o = std::make_shared<LearnOptions>();
+  CLI::App* sub = parent.add_subcommand("learn", "Learn the synergy model from motion capture");
+  sub->add_option("--config", o->config, "Learner configuration (JSON)")->check(CLI::ExistingFile)->capture_default_str();
+  sub->add_option("--out", o->out, "Model file to write")->capture_default_str();
+  sub->add_option("--mocap", o->mocap, "Motion-capture folder (default $CROWDSYNTH_MOCAP_DIR or ../shared/mocap)");
+  sub->add_option("--sources", o->sources, "Number of sources (overrides the config)")->check(CLI::Range(1, 16));
+  sub->add_option("--seed", o->seed, "Seed of the demixing restarts")->capture_default_str();
+  return {sub, [o] { return run_learn(*o); }};
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,44 @@
+#pragma once
+// What `render` and `bench` draw: a mesh, the animation that fills every character's skin
+// matrices for a time t, and a camera that follows the crowd. Built either from the learned
+// synergy model (the default; embedded in the binary) or from a BVH clip played back in a loop.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "anim/skinned_mesh.h"
+#include "render/camera.h"
+#include "shared/render_layout.h"
+
+namespace crowdsynth {
+
+struct RenderScene {
+  SkinnedMesh mesh;
+  int joint_count = 0;
+  int count = 0;
+  float crowd_extent = 1.0f;  // metres across the starting formation
+  std::string description;
+  // Fills count x joint_count skin matrices for time t (s); returns the crowd's centroid.
+  std::function<glm::vec3(double, std::span<gpu::SkinMatrix>)> evaluate;
+  std::function<void(std::span<gpu::InstanceData>)> write_instances;
+  std::shared_ptr<void> owner;  // keeps the animation's data alive
+
+  // Front-left, slightly above the centroid, distance scaled to the crowd.
+  Camera camera(const glm::vec3& centroid) const;
+};
+
+// A looping BVH clip on a grid of `count` procedural humanoids (InputError for bad files).
+RenderScene make_bvh_scene(const std::filesystem::path& bvh, int count, uint64_t seed);
+
+// The learned model (a file, or the embedded default when `model` is empty): a grid of walkers
+// in the styles named in `styles` (comma-separated; empty = every style in turn).
+RenderScene make_model_scene(const std::filesystem::path& model, int count, uint64_t seed,
+                             const std::string& styles);
+
+// The embedded default model's bytes (generated from assets/default_model.csm at build time).
+std::span<const uint8_t> default_model_bytes();
+
+}  // namespace crowdsynth

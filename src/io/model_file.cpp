@@ -1,0 +1,302 @@
+#include "io/model_file.h"
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <optional>
+
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+
+namespace crowdsynth {
+namespace {
+
+constexpr char kMagic[8] = {'C', 'S', 'Y', 'N', 'M', 'O', 'D', 'L'};
+// Sanity limits: far above any model the learner makes (24 joints, 58 DOFs, 8 sources, 128
+// samples, 8 styles, 64^2 LUT), far below sizes that could exhaust memory.
+constexpr uint32_t kMaxJoints = 1024, kMaxDofs = 4096, kMaxStyles = 256, kMaxName = 256;
+constexpr uint64_t kMaxFileBytes = 1ull << 30;
+
+constexpr uint32_t tag(const char (&s)[5]) {
+  return uint32_t(uint8_t(s[0])) | uint32_t(uint8_t(s[1])) << 8 | uint32_t(uint8_t(s[2])) << 16 |
+         uint32_t(uint8_t(s[3])) << 24;
+}
+
+class Writer {
+ public:
+  template <typename T>
+  void put(T v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    uint8_t b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));  // the project targets little-endian hosts (x86-64, ARM64)
+    bytes.insert(bytes.end(), b, b + sizeof(T));
+  }
+  void floats(const std::vector<float>& v) {
+    for (float f : v) put(f);
+  }
+  void name(const std::string& s) {
+    put<uint16_t>(static_cast<uint16_t>(s.size()));
+    bytes.insert(bytes.end(), s.begin(), s.end());
+  }
+  std::vector<uint8_t> bytes;
+};
+
+class Reader {
+ public:
+  Reader(std::span<const uint8_t> data, std::string where) : data_(data), where_(std::move(where)) {}
+  template <typename T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, data_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  std::vector<float> floats(uint64_t count, const char* what) {
+    if (count > (data_.size() - pos_) / 4) fail(std::string(what) + ": truncated (needs " + std::to_string(count) + " values)");
+    std::vector<float> v(count);
+    std::memcpy(v.data(), data_.data() + pos_, count * 4);
+    pos_ += count * 4;
+    return v;
+  }
+  std::string name(const char* what) {
+    uint16_t n = get<uint16_t>();
+    if (n > kMaxName) fail(std::string(what) + ": name longer than " + std::to_string(kMaxName));
+    need(n);
+    std::string s(reinterpret_cast<const char*>(data_.data() + pos_), n);
+    pos_ += n;
+    return s;
+  }
+  void done() {
+    if (pos_ != data_.size()) fail(std::to_string(data_.size() - pos_) + " unexpected bytes at the end");
+  }
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(where_ + ": " + what); }
+
+ private:
+  void need(size_t n) {
+    if (data_.size() - pos_ < n) fail("truncated");
+  }
+  std::span<const uint8_t> data_;
+  size_t pos_ = 0;
+  std::string where_;
+};
+
+uint32_t checked_count(Reader& r, uint32_t max, const char* what) {
+  uint32_t n = r.get<uint32_t>();
+  if (n > max) r.fail(std::string(what) + " " + std::to_string(n) + " exceeds the limit " + std::to_string(max));
+  return n;
+}
+
+}  // namespace
+
+std::vector<uint8_t> encode_model(const SynergyModel& m) {
+  m.validate("model");
+  const size_t learned = m.learned_count();
+  std::vector<std::pair<uint32_t, std::vector<uint8_t>>> sections;
+  {
+    Writer w;
+    w.put<uint32_t>(m.skeleton.joint_count());
+    for (int j = 0; j < m.skeleton.joint_count(); ++j) {
+      w.put<int32_t>(m.skeleton.parents[j]);
+      for (int c = 0; c < 3; ++c) w.put<float>(m.skeleton.offsets[j][c]);
+      w.put<uint8_t>(m.skeleton.is_end_site[j]);
+      w.name(m.skeleton.names[j]);
+    }
+    sections.push_back({tag("SKEL"), std::move(w.bytes)});
+  }
+  {
+    Writer w;
+    w.put<uint32_t>(static_cast<uint32_t>(m.dofs.size()));
+    for (const DofChannel& d : m.dofs) {
+      w.put<uint8_t>(static_cast<uint8_t>(d.kind));
+      w.put<int32_t>(d.joint);
+      w.put<uint8_t>(d.axis);
+      w.put<uint8_t>(d.learned ? 1 : 0);
+      w.put<float>(d.fill);
+    }
+    sections.push_back({tag("DOFS"), std::move(w.bytes)});
+  }
+  {
+    Writer w;
+    w.put<uint32_t>(m.sources);
+    w.put<uint32_t>(m.samples);
+    w.floats(m.source_samples);
+    w.floats(m.delays);
+    sections.push_back({tag("SRCS"), std::move(w.bytes)});
+  }
+  {
+    Writer w;
+    w.put<uint32_t>(static_cast<uint32_t>(m.styles.size()));
+    for (const SynergyStyle& s : m.styles) {
+      w.name(s.name);
+      for (float v : {s.cycle_duration, s.speed, s.curvature, s.left_contact_begin, s.left_contact_end,
+                      s.right_contact_begin, s.right_contact_end})
+        w.put<float>(v);
+      w.floats(s.means);
+      w.floats(s.weights);
+    }
+    sections.push_back({tag("STYL"), std::move(w.bytes)});
+  }
+  {
+    Writer w;
+    const OscillatorParams& o = m.oscillator;
+    for (float v : {o.lambda, o.k, o.alpha, o.beta, o.dt}) w.put<float>(v);
+    sections.push_back({tag("OSCI"), std::move(w.bytes)});
+  }
+  if (m.lut.resolution > 0) {
+    Writer w;
+    w.put<uint32_t>(m.lut.resolution);
+    w.put<float>(m.lut.extent);
+    w.floats(m.lut.data);
+    sections.push_back({tag("LUTS"), std::move(w.bytes)});
+  }
+  {
+    Writer w;
+    w.put<uint32_t>(static_cast<uint32_t>(m.provenance_json.size()));
+    w.bytes.insert(w.bytes.end(), m.provenance_json.begin(), m.provenance_json.end());
+    sections.push_back({tag("PROV"), std::move(w.bytes)});
+  }
+  (void)learned;
+  Writer out;
+  out.bytes.insert(out.bytes.end(), kMagic, kMagic + 8);
+  out.put<uint32_t>(kModelFileVersion);
+  out.put<uint32_t>(static_cast<uint32_t>(sections.size()));
+  for (auto& [t, payload] : sections) {
+    out.put<uint32_t>(t);
+    out.put<uint32_t>(0);
+    out.put<uint64_t>(payload.size());
+    out.bytes.insert(out.bytes.end(), payload.begin(), payload.end());
+    while (out.bytes.size() % 4) out.bytes.push_back(0);
+  }
+  return out.bytes;
+}
+
+SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& source) {
+  Reader header(bytes, source);
+  char magic[8];
+  for (char& c : magic) c = static_cast<char>(header.get<uint8_t>());
+  if (std::memcmp(magic, kMagic, 8) != 0) header.fail("not a crowdsynth model file (bad magic)");
+  const uint32_t version = header.get<uint32_t>();
+  if (version != kModelFileVersion)
+    header.fail("model file version " + std::to_string(version) + " is not supported (this build reads version " +
+                std::to_string(kModelFileVersion) + ")");
+  const uint32_t count = checked_count(header, 64, "section count");
+  std::map<uint32_t, std::span<const uint8_t>> sections;
+  size_t pos = 16;
+  for (uint32_t s = 0; s < count; ++s) {
+    Reader h(bytes.subspan(std::min(pos, bytes.size())), source + ": section " + std::to_string(s));
+    const uint32_t t = h.get<uint32_t>();
+    const uint32_t flags = h.get<uint32_t>();
+    const uint64_t size = h.get<uint64_t>();
+    if (flags != 0) h.fail("unsupported flags");
+    if (size > bytes.size() - pos - 16) h.fail("payload of " + std::to_string(size) + " bytes runs past the end of the file");
+    if (sections.count(t)) h.fail("duplicate section");
+    sections[t] = bytes.subspan(pos + 16, size);
+    pos += 16 + size;
+    pos = (pos + 3) / 4 * 4;
+  }
+  if (pos < bytes.size()) header.fail(std::to_string(bytes.size() - pos) + " bytes after the last section");
+
+  auto section = [&](const char (&name)[5], bool required) -> std::optional<Reader> {
+    auto it = sections.find(tag(name));
+    if (it == sections.end()) {
+      if (required) throw InputError(source + ": missing section " + name);
+      return std::nullopt;
+    }
+    return Reader(it->second, source + ": section " + name);
+  };
+
+  SynergyModel m;
+  {
+    Reader r = *section("SKEL", true);
+    const uint32_t joints = checked_count(r, kMaxJoints, "joint count");
+    for (uint32_t j = 0; j < joints; ++j) {
+      m.skeleton.parents.push_back(r.get<int32_t>());
+      glm::vec3 o;
+      for (int c = 0; c < 3; ++c) o[c] = r.get<float>();
+      m.skeleton.offsets.push_back(o);
+      m.skeleton.is_end_site.push_back(r.get<uint8_t>());
+      m.skeleton.names.push_back(r.name("joint"));
+    }
+    r.done();
+  }
+  {
+    Reader r = *section("DOFS", true);
+    const uint32_t n = checked_count(r, kMaxDofs, "DOF count");
+    for (uint32_t i = 0; i < n; ++i) {
+      DofChannel d;
+      uint8_t kind = r.get<uint8_t>();
+      if (kind > 2) r.fail("DOF " + std::to_string(i) + ": unknown kind " + std::to_string(kind));
+      d.kind = static_cast<DofKind>(kind);
+      d.joint = r.get<int32_t>();
+      d.axis = r.get<uint8_t>();
+      d.learned = r.get<uint8_t>() != 0;
+      d.fill = r.get<float>();
+      m.dofs.push_back(d);
+    }
+    r.done();
+  }
+  const size_t learned = m.learned_count();
+  {
+    Reader r = *section("SRCS", true);
+    m.sources = checked_count(r, 64, "source count");
+    m.samples = checked_count(r, 4096, "samples per cycle");
+    m.source_samples = r.floats(uint64_t(m.sources) * m.samples, "source samples");
+    m.delays = r.floats(uint64_t(learned) * m.sources, "delays");
+    r.done();
+  }
+  {
+    Reader r = *section("STYL", true);
+    const uint32_t n = checked_count(r, kMaxStyles, "style count");
+    for (uint32_t s = 0; s < n; ++s) {
+      SynergyStyle st;
+      st.name = r.name("style");
+      for (float* v : {&st.cycle_duration, &st.speed, &st.curvature, &st.left_contact_begin,
+                       &st.left_contact_end, &st.right_contact_begin, &st.right_contact_end})
+        *v = r.get<float>();
+      st.means = r.floats(learned, "style means");
+      st.weights = r.floats(uint64_t(learned) * m.sources, "style weights");
+      m.styles.push_back(std::move(st));
+    }
+    r.done();
+  }
+  {
+    Reader r = *section("OSCI", true);
+    OscillatorParams& o = m.oscillator;
+    for (float* v : {&o.lambda, &o.k, &o.alpha, &o.beta, &o.dt}) *v = r.get<float>();
+    r.done();
+  }
+  if (auto r = section("LUTS", false)) {
+    m.lut.resolution = checked_count(*r, 1024, "LUT resolution");
+    m.lut.extent = r->get<float>();
+    m.lut.data = r->floats(uint64_t(learned) * m.sources * m.lut.resolution * m.lut.resolution, "LUT data");
+    r->done();
+  }
+  {
+    Reader r = *section("PROV", true);
+    const uint32_t n = checked_count(r, 16u << 20, "provenance length");
+    m.provenance_json.resize(n);
+    for (uint32_t i = 0; i < n; ++i) m.provenance_json[i] = static_cast<char>(r.get<uint8_t>());
+    r.done();
+  }
+  m.validate(source);
+  return m;
+}
+
+void save_model(const std::filesystem::path& path, const SynergyModel& model) {
+  write_file_atomic(path, encode_model(model));
+}
+
+SynergyModel load_model(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(path.string() + ": cannot read model file: " + ec.message());
+  if (size > kMaxFileBytes) throw InputError(path.string() + ": model file larger than 1 GiB");
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint8_t> bytes(size);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+    throw InputError(path.string() + ": cannot read model file");
+  return decode_model(bytes, path.string());
+}
+
+}  // namespace crowdsynth
