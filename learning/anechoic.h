@@ -42,8 +42,9 @@ struct AnechoicOptions {
   // ALS iterations of every start before the best is chosen, and in total for the best.
   int screen_iterations = 30;
   int max_iterations = 400;
-  // ALS stops when an iteration raises the VAF by less than this.
-  double tolerance = 1e-9;
+  // ALS stops when an iteration raises the VAF by less than this (1e-6: further iterations
+  // change sources by < 1e-3 correlation on our synthetic mixtures, and real data are noisier).
+  double tolerance = 1e-6;
   // Re-place every DOF's delays from scratch (anechoic_als.h: reseat_delays) after every
   // reseat_every-th ALS iteration, and whenever the ALS stalls.
   int reseat_every = 5;

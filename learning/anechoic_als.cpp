@@ -21,12 +21,18 @@ constexpr int kReseatStarts = 9;
 // reseat_delays thresholds (relative residual / the median DOF's): periodic reseats try only
 // clear outliers (a DOF in a local minimum of its delays typically fits 10-100x worse than the
 // rest), a stalled ALS tries the worse half.
-constexpr double kPeriodicReseatFactor = 2.0;
+constexpr double kPeriodicReseatFactor = 1.0;
 constexpr double kStalledReseatFactor = 1.0;
 // If that does not help: an exhaustive reseat (every whole-sample delay of the first source)
 // of the worst outliers (3 x the median), at most 8 DOFs (~15 ms each at n = 3, 6 groups).
 constexpr double kDeepReseatFactor = 3.0;
 constexpr int kDeepReseatDofs = 8;
+// Extrapolation factors: start 1 (one more step of the same size), x1.5 per success, at most 8
+// (Bro's PARAFAC line search uses iteration^(1/3); growing on success is as effective here and
+// needs no schedule; measured on the realistic synthetic problem of tests/learning).
+constexpr double kExtrapolationStart = 1.0;
+constexpr double kExtrapolationGrowth = 1.5;
+constexpr double kExtrapolationMax = 8.0;
 // Coordinate passes of solve_delays' per-DOF search: one pass per ALS iteration (the ALS loop
 // repeats it).
 constexpr int kDelayPasses = 1;
@@ -135,8 +141,35 @@ void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& setti
     }
     report.sse_history.push_back(sse);
   };
+  SpectralState previous = x;  // state after the previous iteration (for extrapolation)
+  double alpha = kExtrapolationStart;
   for (int it = 0; it < settings.max_iterations; ++it) {
     const double before = sse;
+    // Extrapolation along the last iteration's change (Bro 1998's line search for PARAFAC ALS):
+    // x + alpha (x - x_previous), delays moved along their wrapped change; kept only if the SSE
+    // drops, alpha grows while it works and resets when it fails.
+    if (settings.extrapolate && it > 0) {
+      SpectralState jump = x;
+      jump.s += alpha * (x.s - previous.s);
+      jump.w += alpha * (x.w - previous.w);
+      for (Eigen::Index i = 0; i < x.tau.rows(); ++i) {
+        for (Eigen::Index j = 0; j < x.tau.cols(); ++j) {
+          jump.tau(i, j) = wrap_delay(
+              x.tau(i, j) + alpha * wrap_delay(x.tau(i, j) - previous.tau(i, j), p.samples),
+              p.samples);
+        }
+      }
+      const double s = spectral_sse(p, jump);
+      if (s < sse && std::isfinite(s)) {
+        x = std::move(jump);
+        sse = s;
+        alpha = std::min(alpha * kExtrapolationGrowth, kExtrapolationMax);
+      } else {
+        alpha = kExtrapolationStart;
+      }
+      report.sse_history.push_back(sse);
+    }
+    previous = x;
     if (settings.update_weights) step(solve_weights);
     if (settings.update_delays) step(solve_delays);
     if (settings.update_sources) step(solve_sources);

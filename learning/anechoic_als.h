@@ -5,7 +5,9 @@
 // harmonic. All in the Fourier domain (spectral_problem.h), where fractional delays are exact
 // for band-limited sources and the residual equals the time-domain SSE of all trials.
 // Every step is checked: if it would increase the SSE it is rejected and the old values kept,
-// so the recorded SSE history never increases.
+// so the recorded SSE history never increases. An extrapolation step along the last
+// iteration's change speeds up the slow "swamps" of ALS; delay re-placement steps escape
+// local minima of single DOFs.
 #include <vector>
 
 #include "spectral_problem.h"
@@ -47,6 +49,9 @@ struct AlsSettings {
   // When an iteration stalls, run reseat_delays (the worse half of the DOFs, then an exhaustive
   // one for the worst outliers) and continue if it helped.
   bool reseat_when_stalled = true;
+  // Before each iteration, try extrapolating along the previous iteration's change (kept only
+  // if it lowers the SSE; appends to the history).
+  bool extrapolate = true;
   // Also run reseat_delays after every reseat_every-th iteration (0: never).
   int reseat_every = 0;
 };

@@ -28,20 +28,11 @@ double mean_phase(const MocapDataset& data, int group, double GaitCycle::*field,
 
 }  // namespace
 
-SynergyModel build_synergy_model(const MocapDataset& data, const AnechoicFit& fit, nlohmann::json provenance) {
-  const MixtureModel& mm = fit.model;
-  const auto& kept = data.report.kept_dofs;
-  if (mm.dof_count() != static_cast<int>(kept.size()))
-    throw std::invalid_argument("fit has " + std::to_string(mm.dof_count()) + " DOFs, data set keeps " +
-                                std::to_string(kept.size()));
-  if (mm.group_count() != static_cast<int>(data.report.styles.size()))
-    throw std::invalid_argument("fit has a different number of styles than the data set");
-
-  SynergyModel m;
-  m.skeleton = canonical_skeleton();
+std::vector<DofChannel> canonical_dof_channels(const MocapDatasetReport& report) {
   const int pelvis = canonical_skeleton_index(kPelvis);
   std::vector<int> kept_row(kJointAngleDofCount, -1);
-  for (size_t r = 0; r < kept.size(); ++r) kept_row[kept[r]] = static_cast<int>(r);
+  for (size_t r = 0; r < report.kept_dofs.size(); ++r) kept_row[report.kept_dofs[r]] = static_cast<int>(r);
+  std::vector<DofChannel> out;
   for (int d = 0; d < kJointAngleDofCount; ++d) {
     DofChannel c;
     if (d == kRootHeightDof) {
@@ -55,10 +46,25 @@ SynergyModel build_synergy_model(const MocapDataset& data, const AnechoicFit& fi
     }
     c.learned = kept_row[d] >= 0;
     if (!c.learned)
-      for (const DroppedDof& dd : data.report.dropped)
+      for (const DroppedDof& dd : report.dropped)
         if (dd.dof == d) c.fill = static_cast<float>(dd.value);
-    m.dofs.push_back(c);
+    out.push_back(c);
   }
+  return out;
+}
+
+SynergyModel build_synergy_model(const MocapDataset& data, const AnechoicFit& fit, nlohmann::json provenance) {
+  const MixtureModel& mm = fit.model;
+  const auto& kept = data.report.kept_dofs;
+  if (mm.dof_count() != static_cast<int>(kept.size()))
+    throw std::invalid_argument("fit has " + std::to_string(mm.dof_count()) + " DOFs, data set keeps " +
+                                std::to_string(kept.size()));
+  if (mm.group_count() != static_cast<int>(data.report.styles.size()))
+    throw std::invalid_argument("fit has a different number of styles than the data set");
+
+  SynergyModel m;
+  m.skeleton = canonical_skeleton();
+  m.dofs = canonical_dof_channels(data.report);
   m.sources = static_cast<uint32_t>(mm.source_count());
   m.samples = static_cast<uint32_t>(mm.samples);
   for (int j = 0; j < mm.source_count(); ++j)
@@ -84,6 +90,10 @@ SynergyModel build_synergy_model(const MocapDataset& data, const AnechoicFit& fi
     }
     m.styles.push_back(std::move(s));
   }
+  // Oscillator defaults (oscillator_network.h), with the eigenfrequency of the first style's
+  // measured cadence.
+  m.oscillator = OscillatorParams{};
+  m.oscillator.w0 = 2.0 * 3.14159265358979323846 / m.styles.front().cycle_duration;
   provenance["learner_version"] = learner_version();
   m.provenance_json = provenance.dump(1);
   m.validate("learned model");

@@ -1,9 +1,9 @@
 // Measurements of the Van der Pol oscillator network (src/anim/oscillator_network.h); prints
 // markdown tables to stdout. Not a test: the numbers feed the defaults' comments and the GPU pass.
-//   (a) time to converge to the limit cycle from 1,000 random initial states (1 character, 3 sources)
-//   (b) crowd synchronization below and above the contraction bound (ring and random geometric graph)
-//   (c) the period and amplitude when w0 changes by +-30 % (also as a jump while running)
-//   (d) CPU cost per character-step (one RK4 substep), single thread
+//   (a) time to converge to the limit cycle from 1,000 random initial states (1 character, 3
+//   sources) (b) crowd synchronization below and above the contraction bound (ring and random
+//   geometric graph) (c) the period and amplitude when w0 changes by +-30 % (also as a jump while
+//   running) (d) CPU cost per character-step (one RK4 substep), single thread
 // Usage: oscillator_study [--quick]   (--quick: fewer trials and shorter runs, for a smoke test)
 #include <algorithm>
 #include <chrono>
@@ -23,7 +23,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+double wrap(double a) {
+  return std::remainder(a, 2.0 * kPi);
+}
 
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
@@ -106,13 +108,13 @@ void study_convergence(const OscillatorParams& p, int trials) {
     t_all.push_back(std::max(last_amp_bad, last_lock_bad) + p.dt);
   }
   std::printf("## (a) Convergence to the limit cycle from random initial states\n\n");
-  std::printf("1 character, S = %d, lambda = %g, k = %g, w0 = %.4f rad/s (T = %.3f s), alpha = %g, "
-              "dt = 1/%g s, double. %d initial states uniform in |y| <= 4 sqrt(k), |y'/w0| <= 4 "
-              "sqrt(k) (independent per source). Converged = every source's amplitude estimate "
-              "within 1 %% of the limit cycle's at the same phase and every pair of sources within "
-              "1 degree, from that time on (runs of %g s; %d did not converge).\n\n",
-              S, p.lambda, p.k, p.w0, 2 * kPi / p.w0, p.alpha, 1.0 / p.dt, trials, t_max,
-              not_converged);
+  std::printf(
+      "1 character, S = %d, lambda = %g, k = %g, w0 = %.4f rad/s (T = %.3f s), alpha = %g, "
+      "dt = 1/%g s, double. %d initial states uniform in |y| <= 4 sqrt(k), |y'/w0| <= 4 "
+      "sqrt(k) (independent per source). Converged = every source's amplitude estimate "
+      "within 1 %% of the limit cycle's at the same phase and every pair of sources within "
+      "1 degree, from that time on (runs of %g s; %d did not converge).\n\n",
+      S, p.lambda, p.k, p.w0, 2 * kPi / p.w0, p.alpha, 1.0 / p.dt, trials, t_max, not_converged);
   std::printf("| criterion | min (s) | median (s) | 95th (s) | max (s) | median (cycles) |\n");
   std::printf("|---|---|---|---|---|---|\n");
   const double T = 2 * kPi / p.w0;
@@ -200,24 +202,26 @@ double mode_rate(double d, double w0) {
 
 void study_crowds(const OscillatorParams& base, double t_end) {
   std::printf("## (b) Crowd synchronization below and above the contraction bound\n\n");
-  std::printf("100 characters, S = 3, lambda = %g, k = %g, alpha = %g, w0 = %.4f rad/s, random "
-              "initial states as in (a), %g s simulated, double. beta* = lambda k / lambda_2 is "
-              "the bound; dt = min(1/120 s, stable_substep_bound / 2). r = Kuramoto order over "
-              "characters (min over the 3 sources); t(r>0.99) = time from which r stays above "
-              "0.99 ('never' = not within the run); spread = max phase difference to character 0 "
-              "at the end. Detuned: w0_c = w0 (1 + u), u uniform in [-0.05, 0.05]. tau_slow = 1 / the "
-              "slowest decay rate of the linear transverse modes e'' + beta mu e' + w0^2 e = 0 over "
-              "mu in [lambda_2, lambda_max] (Van der Pol term left out): strong coupling "
-              "overdamps the high modes, whose rate falls as w0^2 / (beta mu).\n\n",
-              base.lambda, base.k, base.alpha, base.w0, t_end);
+  std::printf(
+      "100 characters, S = 3, lambda = %g, k = %g, alpha = %g, w0 = %.4f rad/s, random "
+      "initial states as in (a), %g s simulated, double. beta* = lambda k / lambda_2 is "
+      "the bound; dt = min(1/120 s, stable_substep_bound / 2). r = Kuramoto order over "
+      "characters (min over the 3 sources); t(r>0.99) = time from which r stays above "
+      "0.99 ('never' = not within the run); spread = max phase difference to character 0 "
+      "at the end. Detuned: w0_c = w0 (1 + u), u uniform in [-0.05, 0.05]. tau_slow = 1 / the "
+      "slowest decay rate of the linear transverse modes e'' + beta mu e' + w0^2 e = 0 over "
+      "mu in [lambda_2, lambda_max] (Van der Pol term left out): strong coupling "
+      "overdamps the high modes, whose rate falls as w0^2 / (beta mu).\n\n",
+      base.lambda, base.k, base.alpha, base.w0, t_end);
   struct Graph {
     const char* name;
     CouplingGraph g;
   };
   const Graph graphs[] = {{"ring", ring_graph(100)},
                           {"geometric r=0.2", geometric_graph(100, 0.2, 7)}};
-  std::printf("| graph | lambda_2 | lambda_max | beta / beta* | beta | margin | dt (ms) | "
-              "tau_slow (s) | w0 | final r | mean r last 10 s | t(r>0.99) (s) | spread (deg) |\n");
+  std::printf(
+      "| graph | lambda_2 | lambda_max | beta / beta* | beta | margin | dt (ms) | "
+      "tau_slow (s) | w0 | final r | mean r last 10 s | t(r>0.99) (s) | spread (deg) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Graph& gr : graphs) {
     const AlgebraicConnectivity ac = algebraic_connectivity(gr.g);
@@ -230,15 +234,17 @@ void study_crowds(const OscillatorParams& base, double t_end) {
       for (double detune : {0.0, 0.05}) {
         const CrowdRun r = run_crowd(p, gr.g, detune, t_end, 99);
         char t99[32];
-        if (r.time_r99 < 0) std::snprintf(t99, sizeof t99, "never");
-        else std::snprintf(t99, sizeof t99, "%.1f", r.time_r99);
-        const double tau = 1.0 / std::min(mode_rate(p.beta * l2, p.w0),
-                                          mode_rate(p.beta * ac.lambda_max, p.w0));
-        std::printf("| %s | %.5f | %.3f | %g | %.3g | %+.3g | %.3f | %.3g | %s | %.4f | %.3f | %s | "
-                    "%.2g |\n",
-                    gr.name, l2, ac.lambda_max, f, p.beta, between_character_margin(p, l2),
-                    p.dt * 1e3, tau, detune > 0 ? "+-5 %" : "equal", r.final_r, r.mean_r_last, t99,
-                    r.final_spread);
+        if (r.time_r99 < 0)
+          std::snprintf(t99, sizeof t99, "never");
+        else
+          std::snprintf(t99, sizeof t99, "%.1f", r.time_r99);
+        const double tau =
+            1.0 / std::min(mode_rate(p.beta * l2, p.w0), mode_rate(p.beta * ac.lambda_max, p.w0));
+        std::printf(
+            "| %s | %.5f | %.3f | %g | %.3g | %+.3g | %.3f | %.3g | %s | %.4f | %.3f | %s | "
+            "%.2g |\n",
+            gr.name, l2, ac.lambda_max, f, p.beta, between_character_margin(p, l2), p.dt * 1e3, tau,
+            detune > 0 ? "+-5 %" : "equal", r.final_r, r.mean_r_last, t99, r.final_spread);
       }
     }
   }
@@ -266,13 +272,15 @@ void study_twisted_states(const OscillatorParams& base, double t_end, int seeds)
   const CouplingGraph g = ring_graph(N);
   const double l2 = algebraic_connectivity(g).lambda2;
   std::printf("### (b2) A second attractor below the bound: twisted states on the ring\n\n");
-  std::printf("Ring of 100 identical characters (w0 equal), %g s. 'twisted start': every source on "
-              "the cycle with phase 2 pi c / 100 (winding number 1) plus 1e-3 on y of character 0; "
-              "'random starts': %d seeds as in (a), counted by the state at the end (synchronous: "
-              "r > 0.99 and winding 0; twisted: |winding| >= 1).\n\n",
-              t_end, seeds);
-  std::printf("| beta / beta* | twisted start: r at end | twisted start: first t(r>0.99) (s) | random "
-              "starts: synchronous | random starts: twisted | other |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "Ring of 100 identical characters (w0 equal), %g s. 'twisted start': every source on "
+      "the cycle with phase 2 pi c / 100 (winding number 1) plus 1e-3 on y of character 0; "
+      "'random starts': %d seeds as in (a), counted by the state at the end (synchronous: "
+      "r > 0.99 and winding 0; twisted: |winding| >= 1).\n\n",
+      t_end, seeds);
+  std::printf(
+      "| beta / beta* | twisted start: r at end | twisted start: first t(r>0.99) (s) | random "
+      "starts: synchronous | random starts: twisted | other |\n|---|---|---|---|---|---|\n");
   for (double f : {0.01, 0.1, 0.5, 1.0, 2.0}) {
     OscillatorParams p = base;
     p.beta = f * p.lambda * p.k / l2;
@@ -302,13 +310,18 @@ void study_twisted_states(const OscillatorParams& base, double t_end, int seeds)
       randomize(q, p, rng);
       for (int64_t i = 0; i < steps; ++i) oscillator_step(q, p, &g, qws);
       const double w = ring_winding(q);
-      if (order_parameter(q, 0) > 0.99 && std::abs(w) < 0.5) ++sync;
-      else if (std::abs(w) >= 0.5) ++twisted;
-      else ++other;
+      if (order_parameter(q, 0) > 0.99 && std::abs(w) < 0.5)
+        ++sync;
+      else if (std::abs(w) >= 0.5)
+        ++twisted;
+      else
+        ++other;
     }
     char t99[32];
-    if (first_sync < 0) std::snprintf(t99, sizeof t99, "never");
-    else std::snprintf(t99, sizeof t99, "%.1f", first_sync);
+    if (first_sync < 0)
+      std::snprintf(t99, sizeof t99, "never");
+    else
+      std::snprintf(t99, sizeof t99, "%.1f", first_sync);
     std::printf("| %g | %.4f | %s | %d | %d | %d |\n", f, r_end, t99, sync, twisted, other);
   }
   std::printf("\n");
@@ -345,33 +358,39 @@ CycleMeasure measure_cycles(OscillatorState<double>& s, const OscillatorParams& 
 
 void study_frequency(const OscillatorParams& base) {
   std::printf("## (c) Changing w0 by +-30 %%\n\n");
-  std::printf("1 character, S = 3, defaults, dt = 1/%g s, double. Steady state: started on the "
-              "cycle, 20 s settling, then 20 cycles measured (period from upward zero crossings "
-              "of y). Lindstedt: T = (2 pi / w0)(1 + eps^2/16), eps = lambda k / w0.\n\n",
-              1.0 / base.dt);
-  std::printf("| w0 / w0_default | w0 (rad/s) | 2 pi / w0 (s) | measured T (s) | T / (2 pi / w0) | "
-              "Lindstedt T / (2 pi / w0) | peak abs(y) | max amplitude estimate |\n");
+  std::printf(
+      "1 character, S = 3, defaults, dt = 1/%g s, double. Steady state: started on the "
+      "cycle, 20 s settling, then 20 cycles measured (period from upward zero crossings "
+      "of y). Lindstedt: T = (2 pi / w0)(1 + eps^2/16), eps = lambda k / w0.\n\n",
+      1.0 / base.dt);
+  std::printf(
+      "| w0 / w0_default | w0 (rad/s) | 2 pi / w0 (s) | measured T (s) | T / (2 pi / w0) | "
+      "Lindstedt T / (2 pi / w0) | peak abs(y) | max amplitude estimate |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (double f : {0.7, 0.85, 1.0, 1.15, 1.3}) {
     OscillatorState<double> s(1, 3, base.w0 * f);
     OscillatorWorkspace<double> ws(1, 3);
     for (int j = 0; j < 3; ++j) s.y[j] = 2 * std::sqrt(base.k);
-    for (int i = 0; i < static_cast<int>(20.0 / base.dt); ++i) oscillator_step(s, base, nullptr, ws);
+    for (int i = 0; i < static_cast<int>(20.0 / base.dt); ++i)
+      oscillator_step(s, base, nullptr, ws);
     const CycleMeasure m = measure_cycles(s, base, ws, 20);
     const double T0 = 2 * kPi / s.w0[0], eps = base.lambda * base.k / s.w0[0];
     std::printf("| %.2f | %.4f | %.4f | %.4f | %.5f | %.5f | %.4f | %.4f |\n", f, s.w0[0], T0,
                 m.period, m.period / T0, 1 + eps * eps / 16, m.peak, m.amp_max);
   }
-  std::printf("\nJumps while running (following): locked on the cycle at w0_default, w0 set to "
-              "f w0_default at once; over the next 10 s: the largest |y| and amplitude estimate, "
-              "and the period of the last 5 cycles.\n\n");
-  std::printf("| jump to f | peak abs(y) after | max amplitude estimate after | period after / (2 pi / "
-              "w0_new) |\n|---|---|---|---|\n");
+  std::printf(
+      "\nJumps while running (following): locked on the cycle at w0_default, w0 set to "
+      "f w0_default at once; over the next 10 s: the largest |y| and amplitude estimate, "
+      "and the period of the last 5 cycles.\n\n");
+  std::printf(
+      "| jump to f | peak abs(y) after | max amplitude estimate after | period after / (2 pi / "
+      "w0_new) |\n|---|---|---|---|\n");
   for (double f : {0.7, 1.3}) {
     OscillatorState<double> s(1, 3, base.w0);
     OscillatorWorkspace<double> ws(1, 3);
     for (int j = 0; j < 3; ++j) s.y[j] = 2 * std::sqrt(base.k);
-    for (int i = 0; i < static_cast<int>(20.0 / base.dt); ++i) oscillator_step(s, base, nullptr, ws);
+    for (int i = 0; i < static_cast<int>(20.0 / base.dt); ++i)
+      oscillator_step(s, base, nullptr, ws);
     s.w0[0] = base.w0 * f;
     double peak = 0, amp = 0;
     for (int i = 0; i < static_cast<int>(10.0 / base.dt); ++i) {
@@ -393,7 +412,8 @@ double ns_per_character_step(int N, const CouplingGraph* g, const OscillatorPara
   OscillatorWorkspace<T> ws(N, 3);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-2, 2);
-  for (int i = 0; i < s.size(); ++i) s.y[i] = static_cast<T>(u(rng)), s.ydot[i] = static_cast<T>(u(rng) * p.w0);
+  for (int i = 0; i < s.size(); ++i)
+    s.y[i] = static_cast<T>(u(rng)), s.ydot[i] = static_cast<T>(u(rng) * p.w0);
   validate_oscillator_network(s, p, g, ws);
   double best = 1e300;
   for (int rep = 0; rep < 5; ++rep) {
@@ -421,10 +441,11 @@ CouplingGraph ring_lattice(int n, int half) {
 
 void study_cost(const OscillatorParams& p, bool quick) {
   std::printf("## (d) CPU cost per character-step\n\n");
-  std::printf("One RK4 substep (4 slope evaluations) for S = 3 sources, single thread, best of 5 "
-              "runs of >= 0.1 s each; ns per character per substep. 'none' = no between-character "
-              "graph (beta term off), '6 neighbours' = ring lattice with 3 neighbours each side. "
-              "The machine is shared (2 cores), so the numbers are noisy upper bounds.\n\n");
+  std::printf(
+      "One RK4 substep (4 slope evaluations) for S = 3 sources, single thread, best of 5 "
+      "runs of >= 0.1 s each; ns per character per substep. 'none' = no between-character "
+      "graph (beta term off), '6 neighbours' = ring lattice with 3 neighbours each side. "
+      "The machine is shared (2 cores), so the numbers are noisy upper bounds.\n\n");
   std::printf("| characters | graph | float (ns) | double (ns) |\n|---|---|---|---|\n");
   for (int N : {1000, 10000, 100000}) {
     if (quick && N > 10000) break;
@@ -443,9 +464,10 @@ int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const OscillatorParams p;
   std::printf("# Van der Pol oscillator network study\n\n");
-  std::printf("Defaults: lambda = %g, k = %g, w0 = %.4f rad/s, alpha = %g, dt = 1/%g s. "
-              "Within-character margin alpha S - lambda k = %g (S = 3).\n\n",
-              p.lambda, p.k, p.w0, p.alpha, 1.0 / p.dt, within_character_margin(p, 3));
+  std::printf(
+      "Defaults: lambda = %g, k = %g, w0 = %.4f rad/s, alpha = %g, dt = 1/%g s. "
+      "Within-character margin alpha S - lambda k = %g (S = 3).\n\n",
+      p.lambda, p.k, p.w0, p.alpha, 1.0 / p.dt, within_character_margin(p, 3));
   study_convergence(p, quick ? 100 : 1000);
   study_crowds(p, quick ? 20.0 : 300.0);
   study_twisted_states(p, quick ? 60.0 : 300.0, quick ? 2 : 6);

@@ -192,9 +192,12 @@ void validate_oscillator_network(const OscillatorState<T>& state, const Oscillat
   require(std::isfinite(p.beta) && p.beta >= 0.0, "params.beta must be >= 0");
   require(std::isfinite(p.dt) && p.dt > 0.0, "params.dt must be > 0");
   const size_t n = static_cast<size_t>(state.size());
-  require(state.y.size() == n && state.ydot.size() == n, "state.y/ydot must be characters x sources");
-  require(state.w0.size() == static_cast<size_t>(state.characters), "state.w0 must be per character");
-  for (T w : state.w0) require(std::isfinite(static_cast<double>(w)) && w > T(0), "state.w0 must be > 0");
+  require(state.y.size() == n && state.ydot.size() == n,
+          "state.y/ydot must be characters x sources");
+  require(state.w0.size() == static_cast<size_t>(state.characters),
+          "state.w0 must be per character");
+  for (T w : state.w0)
+    require(std::isfinite(static_cast<double>(w)) && w > T(0), "state.w0 must be > 0");
   require(workspace.characters == state.characters && workspace.sources == state.sources,
           "workspace sizes differ from the state's");
   if (graph != nullptr) {
@@ -207,7 +210,8 @@ template <typename T>
 void oscillator_step(OscillatorState<T>& s, const OscillatorParams& p, const CouplingGraph* graph,
                      OscillatorWorkspace<T>& ws) {
   assert(ws.characters == s.characters && ws.sources == s.sources);
-  assert(s.y.size() == static_cast<size_t>(s.size()) && s.w0.size() == static_cast<size_t>(s.characters));
+  assert(s.y.size() == static_cast<size_t>(s.size()) &&
+         s.w0.size() == static_cast<size_t>(s.characters));
   assert(graph == nullptr || graph->nodes() == s.characters);
   const size_t n = static_cast<size_t>(s.size());
   const T h = static_cast<T>(p.dt);
@@ -263,7 +267,9 @@ int oscillator_advance(OscillatorState<T>& s, const OscillatorParams& p, const C
   return count;
 }
 
-double oscillator_phase(double y, double ydot, double w0) { return std::atan2(-ydot / w0, y); }
+double oscillator_phase(double y, double ydot, double w0) {
+  return std::atan2(-ydot / w0, y);
+}
 
 double oscillator_amplitude(double y, double ydot, double w0) {
   return std::hypot(y, ydot / w0);
@@ -401,15 +407,15 @@ double stable_substep_bound(const OscillatorParams& p, int sources, const Coupli
   return rate > 0.0 ? kRk4RealStability / rate : std::numeric_limits<double>::infinity();
 }
 
-#define CROWDSYNTH_OSCILLATOR_INSTANTIATE(T)                                                    \
-  template struct OscillatorState<T>;                                                         \
-  template struct OscillatorWorkspace<T>;                                                     \
-  template void validate_oscillator_network(const OscillatorState<T>&, const OscillatorParams&, \
+#define CROWDSYNTH_OSCILLATOR_INSTANTIATE(T)                                                      \
+  template struct OscillatorState<T>;                                                             \
+  template struct OscillatorWorkspace<T>;                                                         \
+  template void validate_oscillator_network(const OscillatorState<T>&, const OscillatorParams&,   \
                                             const CouplingGraph*, const OscillatorWorkspace<T>&); \
-  template void oscillator_step(OscillatorState<T>&, const OscillatorParams&,                 \
-                                const CouplingGraph*, OscillatorWorkspace<T>&);               \
-  template int oscillator_advance(OscillatorState<T>&, const OscillatorParams&,               \
-                                  const CouplingGraph*, OscillatorWorkspace<T>&, double);     \
+  template void oscillator_step(OscillatorState<T>&, const OscillatorParams&,                     \
+                                const CouplingGraph*, OscillatorWorkspace<T>&);                   \
+  template int oscillator_advance(OscillatorState<T>&, const OscillatorParams&,                   \
+                                  const CouplingGraph*, OscillatorWorkspace<T>&, double);         \
   template double order_parameter(const OscillatorState<T>&, int);
 CROWDSYNTH_OSCILLATOR_INSTANTIATE(float)
 CROWDSYNTH_OSCILLATOR_INSTANTIATE(double)

@@ -16,8 +16,13 @@
 // S); the two couplings act on different directions (the combined Laplacian is the Kronecker sum
 // alpha L_{K_S} (+) beta L_G, lambda_2 = min(alpha S, beta lambda_2(G))), so sources lock when
 // alpha S > lambda k and each source locks across the crowd when beta lambda_2(G) > lambda k.
-// The bound is sufficient, not necessary: identical oscillators also lock below it (slower);
-// oscillators with different w0_c lock only when the coupling beats the detuning.
+// Measured (tools/oscillator_study, 100 characters): the bound is sufficient, not necessary, and
+// says nothing about speed. Below it identical characters often lock too, but a ring also keeps
+// "twisted" states (phases winding around the ring, r ~ 0) as a second attractor (stable at 0.1 x
+// the bound); above it they decay. Strong coupling overdamps the high Laplacian modes, which then
+// decay at only ~w0^2 / (beta lambda_max): a 100-ring at 2 x the bound needs ~185 s to reach
+// r > 0.99, at 0.1 x 11 s. Characters with different w0_c lock only when the coupling beats the
+// detuning (and keep small phase offsets).
 #include <cstdint>
 #include <numbers>
 #include <span>
@@ -45,8 +50,10 @@ struct OscillatorParams {
   double alpha = 1.5;
   // Between-character velocity coupling (1/s). The bound depends on the graph: beta > lambda k /
   // lambda_2(G) (e.g. a 100-character ring needs beta > 507, which also needs dt < 1.4 ms, see
-  // stable_substep_bound). 1.0 is a placeholder for dense neighbour graphs; check
-  // between_character_margin for the graph in use.
+  // stable_substep_bound). 1.0 is a placeholder until the crowd's neighbour graph is fixed: on a
+  // random geometric graph of 100 (mean degree ~11, lambda_2 = 0.23) it is 0.11 x the bound and
+  // locks identical characters in ~13 s; 4.4 (0.5 x) locks them in 4 s, +-5 % detuned ones too.
+  // Check between_character_margin for the graph in use.
   double beta = 1.0;
   // Fixed substep (s). RK4 at w0 dt = 0.05 has a phase error of ~1e-7 rad per cycle; 1/120 s is
   // two substeps per 60 Hz frame and ~30x inside the RK4 stability limit of the defaults.
@@ -76,9 +83,9 @@ template <typename T>
 struct OscillatorState {
   int characters = 0;
   int sources = 0;
-  std::vector<T> y;     // characters * sources
-  std::vector<T> ydot;  // characters * sources
-  std::vector<T> w0;    // characters, rad/s
+  std::vector<T> y;        // characters * sources
+  std::vector<T> ydot;     // characters * sources
+  std::vector<T> w0;       // characters, rad/s
   int64_t substeps = 0;    // substeps taken since construction
   double pending_s = 0.0;  // frame time not yet covered by a whole substep (oscillator_advance)
 
@@ -150,15 +157,14 @@ struct AlgebraicConnectivity {
   double residual = 0.0;  // ||L x - lambda2 x|| of its Ritz vector (an eigenvalue lies this close)
   double lambda_max = 0.0;  // largest Ritz value: a lower bound on the largest eigenvalue, exact
                             // with `exact` (the large end converges much faster than lambda_2)
-  int iterations = 0;     // Lanczos steps taken
-  bool exact = false;     // the Krylov space became invariant (always when nodes <= iterations+1)
+  int iterations = 0;       // Lanczos steps taken
+  bool exact = false;       // the Krylov space became invariant (always when nodes <= iterations+1)
 };
 // Memory 8 nodes max_iterations bytes and time O(nodes max_iterations^2): exact (to rounding) for
 // graphs up to max_iterations + 1 nodes; beyond that the value converges fast for well-connected
 // graphs and slowly for long rings or paths (check residual). 0 for a disconnected graph.
 // Throws std::invalid_argument for a malformed graph or max_iterations < 1; 0 for nodes < 2.
-AlgebraicConnectivity algebraic_connectivity(const CouplingGraph& graph,
-                                             int max_iterations = 500);
+AlgebraicConnectivity algebraic_connectivity(const CouplingGraph& graph, int max_iterations = 500);
 
 // Upper bound on the largest Laplacian eigenvalue (Gershgorin: 2 x the largest weighted degree of
 // the symmetric part).

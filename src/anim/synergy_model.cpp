@@ -38,6 +38,11 @@ void SynergyModel::validate(const std::string& source) const {
     throw InputError(source + ": skeleton: " + e.what());
   }
   const int joints = skeleton.joint_count();
+  for (int j = 0; j < joints; ++j) {
+    const glm::vec3& o = skeleton.offsets[j];
+    require(std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.z) && glm::length(o) < 10.0f, source,
+            "skeleton: joint '" + skeleton.names[j] + "' offset is not finite or longer than 10 m");
+  }
   require(!dofs.empty(), source, "no DOFs");
   for (size_t i = 0; i < dofs.size(); ++i) {
     const DofChannel& d = dofs[i];
@@ -72,9 +77,9 @@ void SynergyModel::validate(const std::string& source) const {
       require(p >= 0.0f && p <= 1.0f, source, at + "contact phase outside 0..1");
   }
   const OscillatorParams& o = oscillator;
-  for (float v : {o.lambda, o.k, o.alpha, o.beta, o.dt})
+  for (double v : {o.lambda, o.k, o.w0, o.alpha, o.beta, o.dt})
     require(std::isfinite(v), source, "oscillator parameters are not finite");
-  require(o.lambda > 0 && o.k > 0 && o.dt > 0 && o.dt < 0.1f && o.alpha >= 0 && o.beta >= 0, source,
+  require(o.lambda > 0 && o.k > 0 && o.w0 > 0 && o.dt > 0 && o.dt < 0.1 && o.alpha >= 0 && o.beta >= 0, source,
           "oscillator parameters out of range");
   if (lut.resolution > 0) {
     require(lut.resolution >= 2 && lut.resolution <= 1024, source, "LUT resolution outside 2..1024");

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "anim/oscillator_network.h"
 #include "anim/skeleton.h"
 
 namespace crowdsynth {
@@ -39,15 +40,6 @@ struct SynergyStyle {
   std::vector<float> weights;    // learned DOFs x sources, row-major
 };
 
-// Van der Pol parameters of the oscillators that drive the sources (ALGORITHMS.md 3).
-struct OscillatorParams {
-  float lambda = 1.0f;
-  float k = 1.0f;
-  float alpha = 0.5f;   // within-character velocity coupling
-  float beta = 0.0f;    // between-character velocity coupling (scenes override)
-  float dt = 1.0f / 240.0f;  // integration substep, seconds
-};
-
 // Baked maps f_ij(y / A, y' / (A w0)) -> s_j(t - tau_ij): one resolution x resolution layer per
 // (learned DOF i, source j), layer index i * sources + j, row-major, over [-extent, extent]^2.
 struct SynergyLut {
@@ -64,7 +56,7 @@ struct SynergyModel {
   std::vector<float> source_samples; // n x T, row-major
   std::vector<float> delays;         // learned DOFs x n, in samples (tau > 0 delays the source)
   std::vector<SynergyStyle> styles;
-  OscillatorParams oscillator;
+  OscillatorParams oscillator;       // Van der Pol parameters (w0 = the default eigenfrequency)
   SynergyLut lut;
   std::string provenance_json;       // clips, learner version, VAF, ...
 

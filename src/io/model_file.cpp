@@ -140,7 +140,7 @@ std::vector<uint8_t> encode_model(const SynergyModel& m) {
   {
     Writer w;
     const OscillatorParams& o = m.oscillator;
-    for (float v : {o.lambda, o.k, o.alpha, o.beta, o.dt}) w.put<float>(v);
+    for (double v : {o.lambda, o.k, o.w0, o.alpha, o.beta, o.dt}) w.put<double>(v);
     sections.push_back({tag("OSCI"), std::move(w.bytes)});
   }
   if (m.lut.resolution > 0) {
@@ -194,6 +194,7 @@ SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& sou
     sections[t] = bytes.subspan(pos + 16, size);
     pos += 16 + size;
     pos = (pos + 3) / 4 * 4;
+    if (pos > bytes.size()) h.fail("padding after the payload is missing (truncated file)");
   }
   if (pos < bytes.size()) header.fail(std::to_string(bytes.size() - pos) + " bytes after the last section");
 
@@ -263,7 +264,7 @@ SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& sou
   {
     Reader r = *section("OSCI", true);
     OscillatorParams& o = m.oscillator;
-    for (float* v : {&o.lambda, &o.k, &o.alpha, &o.beta, &o.dt}) *v = r.get<float>();
+    for (double* v : {&o.lambda, &o.k, &o.w0, &o.alpha, &o.beta, &o.dt}) *v = r.get<double>();
     r.done();
   }
   if (auto r = section("LUTS", false)) {

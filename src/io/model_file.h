@@ -12,7 +12,7 @@
 //   SRCS  u32 sources n, u32 samples T, f32 samples[n*T], f32 delays[learned*n] (samples)
 //   STYL  u32 styles; per style: u16 name length, name, f32 cycle duration, speed, curvature,
 //         left contact begin/end, right contact begin/end, f32 means[learned], weights[learned*n]
-//   OSCI  f32 lambda, k, alpha, beta, dt
+//   OSCI  f64 lambda, k, w0 (rad/s), alpha, beta, dt (s)
 //   LUTS  u32 resolution (0 = none), f32 extent, f32 data[learned*n*resolution^2]   (optional)
 //   PROV  u32 length, UTF-8 JSON                                                    (provenance)
 // The loader checks magic, version, section bounds, sizes, counts (limits in model_file.cpp)

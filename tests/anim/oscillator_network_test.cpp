@@ -20,7 +20,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+double wrap(double a) {
+  return std::remainder(a, 2.0 * kPi);
+}
 
 CouplingGraph ring(int n) {
   std::vector<std::pair<int, int>> e;
@@ -227,7 +229,8 @@ TEST(OscillatorNetwork, ResultDoesNotDependOnCharacterOrder) {
   std::uniform_real_distribution<double> u(0, 1);
   for (int i = 0; i < N; ++i)
     for (int j = i + 1; j < N; ++j)
-      if (u(rng) < 0.35) edges.emplace_back(i, j), weights.push_back(static_cast<float>(0.5 + u(rng)));
+      if (u(rng) < 0.35)
+        edges.emplace_back(i, j), weights.push_back(static_cast<float>(0.5 + u(rng)));
   const CouplingGraph g = coupling_graph_from_edges(N, edges, weights);
   OscillatorState<float> s(N, S, p.w0);
   for (int c = 0; c < N; ++c) s.w0[c] = static_cast<float>(p.w0 * (0.9 + 0.2 * u(rng)));
@@ -393,7 +396,8 @@ TEST(OscillatorNetwork, AlgebraicConnectivityMatchesClosedForms) {
   std::vector<std::pair<int, int>> two = {{0, 1}, {1, 2}, {3, 4}};
   EXPECT_NEAR(algebraic_connectivity(coupling_graph_from_edges(5, two)).lambda2, 0.0, 1e-12);
   CouplingGraph directed;
-  for (int i = 0; i < 8; ++i) directed.neighbours.push_back((i + 1) % 8), directed.offsets.push_back(i + 1);
+  for (int i = 0; i < 8; ++i)
+    directed.neighbours.push_back((i + 1) % 8), directed.offsets.push_back(i + 1);
   EXPECT_NEAR(algebraic_connectivity(directed).lambda2, 1 - std::cos(2 * kPi / 8), 1e-12);
   // A large ring with few iterations is not exact: an upper bound with a residual to say so.
   const AlgebraicConnectivity coarse = algebraic_connectivity(ring(2000), 50);

@@ -10,6 +10,8 @@
 #include "anim/clip_playback.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/playback_crowd.h"
+#include "anim/synergy_crowd.h"
+#include "io/model_file.h"
 #include "io/bvh.h"
 #include "render/offscreen_renderer.h"
 #include "support/gpu/golden.h"
@@ -107,6 +109,25 @@ TEST_F(VkTest, CgspeedSkeletonGolden) {
   shot.time = 1.5;
   std::vector<uint8_t> px = render_shot(ctx(), clip, shot);
   EXPECT_TRUE(test::matches_golden("crowd_cgspeed_16_11", px, shot.width, shot.height));
+}
+
+// The default crowd of the main job: walkers of every style of the committed default model
+// (assets/default_model.csm), so this golden needs no external data.
+TEST_F(VkTest, ModelCrowdGolden) {
+  const SynergyModel model = load_model(test::source_dir() / "assets" / "default_model.csm");
+  SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
+  std::vector<int> styles;
+  for (size_t s = 0; s < model.styles.size(); ++s) styles.push_back(int(s));
+  const int count = 30;
+  SynergyCrowd crowd(model, mesh, synergy_grid(model, count, styles, 11));
+  OffscreenRenderer r(ctx(), mesh, model.skeleton.joint_count(), {640, 360, 4, uint32_t(count)});
+  crowd.write_instances(r.crowd().instances(0));
+  r.begin_frame(0);
+  glm::vec3 c = crowd.evaluate(1.3, r.crowd().skin_matrices(0));
+  r.submit_frame(orbit_camera({c.x, 0.9f, c.z}, 16.0f, 145.0f, 20.0f), SceneLook{}, uint32_t(count));
+  std::vector<FinishedFrame> frames = r.finish();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_TRUE(test::matches_golden("crowd_default_model", frames[0].rgba, 640, 360));
 }
 
 }  // namespace

@@ -1,0 +1,223 @@
+// The model file: exact round trip, a committed version-1 fixture that must keep loading, and
+// every kind of damage (truncation, bad magic/version/sizes, non-finite values) answered by a
+// clear InputError.
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "io/input_error.h"
+#include "io/model_file.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+// A small model with every section populated (values chosen to be exact in float).
+SynergyModel small_model() {
+  SynergyModel m;
+  m.skeleton.names = {"pelvis", "femur", "femur_end"};
+  m.skeleton.parents = {-1, 0, 1};
+  m.skeleton.offsets = {{0, 0.9f, 0}, {0.1f, -0.05f, 0}, {0, -0.45f, 0}};
+  m.skeleton.is_end_site = {0, 0, 1};
+  m.dofs = {{DofKind::RootHeight, 0, 0, true, 0.0f},
+            {DofKind::RootRotation, 0, 0, true, 0.0f},
+            {DofKind::RootRotation, 0, 1, false, 0.25f},
+            {DofKind::RootRotation, 0, 2, true, 0.0f},
+            {DofKind::JointRotation, 1, 0, true, 0.0f}};
+  m.sources = 2;
+  m.samples = 8;
+  for (int j = 0; j < 2; ++j)
+    for (int t = 0; t < 8; ++t) m.source_samples.push_back(std::sin(6.2831853f * (j + 1) * t / 8.0f));
+  m.delays = {0.0f, 1.5f, -0.5f, 2.0f, 0.25f, 0.0f, 3.0f, -1.0f};
+  for (int s = 0; s < 2; ++s) {
+    SynergyStyle st;
+    st.name = s == 0 ? "straight" : "angry";
+    st.cycle_duration = 1.0f + 0.125f * s;
+    st.speed = 1.25f;
+    st.curvature = -2.5f * s;
+    st.means = {0.9f, 0.0f, 0.125f, -0.5f};
+    for (int i = 0; i < 8; ++i) st.weights.push_back(0.125f * (i + 1) * (s + 1));
+    m.styles.push_back(st);
+  }
+  m.oscillator.lambda = 1.5;
+  m.oscillator.k = 1.0;
+  m.oscillator.w0 = 6.0;
+  m.oscillator.alpha = 0.5;
+  m.oscillator.beta = 0.25;
+  m.oscillator.dt = 1.0 / 256.0;
+  m.lut.resolution = 4;
+  m.lut.extent = 1.5f;
+  for (int i = 0; i < 4 * 2 * 16; ++i) m.lut.data.push_back(0.0625f * float(i % 17) - 0.5f);
+  m.provenance_json = R"({"learner_version":"test"})";
+  return m;
+}
+
+void expect_equal(const SynergyModel& a, const SynergyModel& b) {
+  EXPECT_EQ(a.skeleton.names, b.skeleton.names);
+  EXPECT_EQ(a.skeleton.parents, b.skeleton.parents);
+  EXPECT_EQ(a.skeleton.offsets, b.skeleton.offsets);
+  EXPECT_EQ(a.skeleton.is_end_site, b.skeleton.is_end_site);
+  ASSERT_EQ(a.dofs.size(), b.dofs.size());
+  for (size_t i = 0; i < a.dofs.size(); ++i) {
+    EXPECT_EQ(a.dofs[i].kind, b.dofs[i].kind);
+    EXPECT_EQ(a.dofs[i].joint, b.dofs[i].joint);
+    EXPECT_EQ(a.dofs[i].axis, b.dofs[i].axis);
+    EXPECT_EQ(a.dofs[i].learned, b.dofs[i].learned);
+    EXPECT_EQ(a.dofs[i].fill, b.dofs[i].fill);
+  }
+  EXPECT_EQ(a.sources, b.sources);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.source_samples, b.source_samples);
+  EXPECT_EQ(a.delays, b.delays);
+  ASSERT_EQ(a.styles.size(), b.styles.size());
+  for (size_t s = 0; s < a.styles.size(); ++s) {
+    EXPECT_EQ(a.styles[s].name, b.styles[s].name);
+    EXPECT_EQ(a.styles[s].cycle_duration, b.styles[s].cycle_duration);
+    EXPECT_EQ(a.styles[s].speed, b.styles[s].speed);
+    EXPECT_EQ(a.styles[s].curvature, b.styles[s].curvature);
+    EXPECT_EQ(a.styles[s].right_contact_begin, b.styles[s].right_contact_begin);
+    EXPECT_EQ(a.styles[s].means, b.styles[s].means);
+    EXPECT_EQ(a.styles[s].weights, b.styles[s].weights);
+  }
+  EXPECT_EQ(a.oscillator.lambda, b.oscillator.lambda);
+  EXPECT_EQ(a.oscillator.w0, b.oscillator.w0);
+  EXPECT_EQ(a.oscillator.beta, b.oscillator.beta);
+  EXPECT_EQ(a.oscillator.dt, b.oscillator.dt);
+  EXPECT_EQ(a.lut.resolution, b.lut.resolution);
+  EXPECT_EQ(a.lut.extent, b.lut.extent);
+  EXPECT_EQ(a.lut.data, b.lut.data);
+  EXPECT_EQ(a.provenance_json, b.provenance_json);
+}
+
+std::string error_of(std::span<const uint8_t> bytes) {
+  try {
+    decode_model(bytes, "damaged.csm");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ModelFile, RoundTripIsExact) {
+  const SynergyModel m = small_model();
+  std::vector<uint8_t> bytes = encode_model(m);
+  EXPECT_EQ(bytes.size() % 4, 0u);
+  expect_equal(m, decode_model(bytes, "memory"));
+  auto dir = test::scratch_dir("model_file");
+  save_model(dir / "m.csm", m);
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.csm.tmp"));
+  expect_equal(m, load_model(dir / "m.csm"));
+}
+
+// tests/data/model_v1.csm was written by this build's encoder from small_model() when version 1
+// was defined. A reader of version 1 must keep reading it; if the format changes, bump
+// kModelFileVersion and add a new fixture instead of replacing this one.
+TEST(ModelFile, ReadsTheCommittedVersion1Fixture) {
+  const auto fixture = test::source_dir() / "tests" / "data" / "model_v1.csm";
+  if (std::getenv("CROWDSYNTH_WRITE_FIXTURES")) save_model(fixture, small_model());
+  ASSERT_TRUE(std::filesystem::exists(fixture)) << fixture;
+  EXPECT_EQ(kModelFileVersion, 1u);
+  expect_equal(small_model(), load_model(fixture));
+}
+
+TEST(ModelFile, EveryTruncationIsRejected) {
+  const std::vector<uint8_t> bytes = encode_model(small_model());
+  for (size_t n = 0; n < bytes.size(); ++n) {
+    std::string e = error_of(std::span(bytes.data(), n));
+    ASSERT_FALSE(e.empty()) << "prefix of " << n << " bytes was accepted";
+    ASSERT_EQ(e.rfind("damaged.csm: ", 0), 0u) << e;
+  }
+}
+
+TEST(ModelFile, DamageGivesClearErrors) {
+  const std::vector<uint8_t> good = encode_model(small_model());
+  auto mutate = [&](size_t offset, std::vector<uint8_t> patch) {
+    std::vector<uint8_t> b = good;
+    std::copy(patch.begin(), patch.end(), b.begin() + offset);
+    return b;
+  };
+  auto u32 = [](uint32_t v) {
+    std::vector<uint8_t> b(4);
+    std::memcpy(b.data(), &v, 4);
+    return b;
+  };
+  EXPECT_NE(error_of(mutate(0, {'X'})).find("bad magic"), std::string::npos);
+  EXPECT_NE(error_of(mutate(8, u32(2))).find("version 2 is not supported"), std::string::npos);
+  EXPECT_NE(error_of(mutate(12, u32(1000))).find("section count"), std::string::npos);
+  // First section (SKEL) header at byte 16: payload size beyond the file.
+  std::vector<uint8_t> huge = good;
+  const uint64_t big = 1ull << 40;
+  std::memcpy(huge.data() + 24, &big, 8);
+  EXPECT_NE(error_of(huge).find("runs past the end"), std::string::npos);
+  // SKEL payload starts at 32 with the joint count.
+  EXPECT_NE(error_of(mutate(32, u32(100000))).find("joint count"), std::string::npos);
+  // Unsupported flags.
+  EXPECT_NE(error_of(mutate(20, u32(1))).find("flags"), std::string::npos);
+  // Trailing garbage.
+  std::vector<uint8_t> longer = good;
+  longer.insert(longer.end(), {1, 2, 3, 4});
+  EXPECT_NE(error_of(longer).find("after the last section"), std::string::npos);
+}
+
+TEST(ModelFile, NonFiniteAndInconsistentValuesAreRejected) {
+  {
+    SynergyModel m = small_model();
+    m.styles[1].weights[3] = std::nanf("");
+    EXPECT_THROW(encode_model(m), InputError);
+  }
+  {
+    SynergyModel m = small_model();
+    m.delays.pop_back();
+    try {
+      encode_model(m);
+      FAIL();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("delays"), std::string::npos) << e.what();
+    }
+  }
+  {
+    SynergyModel m = small_model();
+    m.styles[1].name = "straight";
+    try {
+      encode_model(m);
+      FAIL();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("duplicate"), std::string::npos) << e.what();
+    }
+  }
+  {
+    SynergyModel m = small_model();
+    m.dofs[4].joint = 7;
+    EXPECT_THROW(encode_model(m), InputError);
+  }
+  // A NaN smuggled into the bytes is caught by the loader, naming the file: find style 1's
+  // weights (0.25, 0.5, 0.75, ...: consecutive floats, at any byte offset) and poison one.
+  std::vector<uint8_t> b = encode_model(small_model());
+  const float pattern[3] = {0.25f, 0.5f, 0.75f};
+  size_t at = b.size();
+  for (size_t i = 0; i + sizeof(pattern) <= b.size(); ++i)
+    if (std::memcmp(b.data() + i, pattern, sizeof(pattern)) == 0) at = i;
+  ASSERT_LT(at, b.size());
+  const float nan = std::nanf("");
+  std::memcpy(b.data() + at + 4, &nan, 4);
+  EXPECT_NE(error_of(b).find("not finite"), std::string::npos) << "error: '" << error_of(b) << "'";
+}
+
+TEST(ModelFile, MissingFileIsAnInputError) {
+  EXPECT_THROW(load_model(test::source_dir() / "no_such_model.csm"), InputError);
+}
+
+// The committed default model loads and is what the runtime expects of a learned model.
+TEST(ModelFile, DefaultAssetLoads) {
+  const SynergyModel m = load_model(test::source_dir() / "assets" / "default_model.csm");
+  EXPECT_GE(m.styles.size(), 3u);
+  EXPECT_GE(m.find_style("straight"), 0);
+  EXPECT_EQ(m.skeleton.find("pelvis"), 0);
+  EXPECT_GT(m.learned_count(), 30u);
+}
+
+}  // namespace
+}  // namespace crowdsynth
