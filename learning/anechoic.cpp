@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 
 #include "anechoic_als.h"
@@ -15,6 +16,10 @@
 namespace crowdsynth::learn {
 
 namespace {
+
+// Smallest coarse band for the starts: below 4 harmonics the delays of smooth sources are poorly
+// determined (a single harmonic fixes a delay only modulo T/k and in sign with the weight).
+constexpr int kMinCoarseHarmonics = 4;
 
 double to_vaf(const SpectralProblem& p, double sse) {
   return p.sst > 0.0 ? 1.0 - sse / p.sst : (sse == 0.0 ? 1.0 : 0.0);
@@ -61,74 +66,118 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   if (o.sources < 1 || o.sources > rows) {
     throw std::invalid_argument("anechoic: sources must be in 1..DOF x groups");
   }
-  if (o.restarts < 0 || (o.restarts == 0 && !o.pca_start)) {
-    throw std::invalid_argument("anechoic: need at least one start");
-  }
+  if (o.restarts < 0) throw std::invalid_argument("anechoic: restarts < 0");
   if (o.max_harmonic < 0) throw std::invalid_argument("anechoic: max_harmonic < 0");
-  if (o.screen_iterations < 0 || o.max_iterations < 0) {
-    throw std::invalid_argument("anechoic: negative iteration count");
-  }
+  if (o.max_iterations < 0) throw std::invalid_argument("anechoic: negative iteration count");
   const int k_all = max_harmonic(data.samples);
   const int k = o.max_harmonic == 0 ? k_all : std::min(o.max_harmonic, k_all);
-  const SpectralProblem p = spectral_problem(data, k);
   const int k0 = std::min(energy_band(data, o.energy_fraction), k);
+  // The starts run on the coarse band 1..kc (the energy band, at least kMinCoarseHarmonics),
+  // where an ALS iteration is several times cheaper; the winner is then refined on 1..k.
+  const int kc = std::min(k, std::max(k0, kMinCoarseHarmonics));
+  const SpectralProblem p = spectral_problem(data, kc);
+  const SpectralProblem full = spectral_problem(data, k);
 
   AnechoicFit fit;
   fit.harmonics = k;
   fit.marginal_harmonics = k0;
 
-  AlsSettings screen;
-  screen.max_iterations = std::min(o.screen_iterations, o.max_iterations);
-  screen.tolerance = o.tolerance;
-  screen.reseat_every = o.reseat_every;
+  AlsSettings als;
+  als.max_iterations = o.max_iterations;
+  als.tolerance = o.tolerance;
+  als.reseat_every = o.reseat_every;
+  als.threads = o.threads;
 
-  std::vector<SpectralState> starts;
-  if (o.stagewise_start) {
-    AlsSettings joint = screen;
-    joint.max_iterations = o.stagewise_iterations;
-    starts.push_back(start_stagewise(p, o.sources, joint));
-  }
-  for (int r = 0; r < o.restarts; ++r) {
+  // Starts in order, each made when needed: PCA, stagewise, marginal 0..restarts-1.
+  const bool use_pca = o.pca_start && o.sources <= std::min(rows, data.samples - 1);
+  std::vector<int> kinds;  // 0 PCA, 1 stagewise, 2 + r marginal r
+  if (use_pca) kinds.push_back(0);
+  if (o.stagewise_start) kinds.push_back(1);
+  for (int r = 0; r < o.restarts; ++r) kinds.push_back(2 + r);
+  if (kinds.empty()) throw std::invalid_argument("anechoic: need at least one start");
+  const auto make_start = [&](int kind) {
+    if (kind == 0) return start_from_model(p, pca_model(stacked_svd(trials), o.sources));
+    if (kind == 1) {
+      AlsSettings joint = als;
+      joint.max_iterations = o.stagewise_iterations;
+      return start_stagewise(p, o.sources, joint);
+    }
     MarginalSettings ms;
     ms.sources = o.sources;
     ms.harmonics = k0;
     ms.rounds = o.marginal_rounds;
     ms.nmf = o.nmf;
-    MarginalStart m = start_from_marginals(p, ms, o.seed, static_cast<std::uint64_t>(r));
+    MarginalStart m = start_from_marginals(p, ms, o.seed, static_cast<std::uint64_t>(kind - 2));
     std::vector<double> round_vaf;
-    for (double s : m.sse_per_round) round_vaf.push_back(to_vaf(p, s));
+    for (double e : m.sse_per_round) round_vaf.push_back(to_vaf(p, e));
     fit.marginal_round_vaf.push_back(round_vaf);
-    starts.push_back(std::move(m.state));
+    return m.state;
+  };
+  // Each start is refined to convergence; the runs stop early once two of them agree on the
+  // best VAF (within `agreement`): with local minima scattered far below the global one (as on
+  // every synthetic problem we measured), two runs landing on the same lowest value have almost
+  // surely found it.
+  SpectralState x;
+  AlsReport report;
+  std::vector<double> finals;
+  const double agree = o.agreement * p.sst;
+  for (std::size_t c = 0; c < kinds.size(); ++c) {
+    SpectralState start = make_start(kinds[c]);
+    fit.start_kind.push_back(kinds[c] == 0 ? "pca" : kinds[c] == 1 ? "stagewise" : "marginal");
+    fit.start_vaf.push_back(to_vaf(p, spectral_sse(p, start)));
+    AlsReport r;
+    refine(p, start, als, r);
+    finals.push_back(r.sse());
+    fit.final_vaf.push_back(to_vaf(p, r.sse()));
+    if (c == 0 || r.sse() < report.sse()) {
+      x = std::move(start);
+      report = std::move(r);
+      fit.best_start = static_cast<int>(c);
+    }
+    const double best = report.sse();
+    const auto agreeing =
+        std::count_if(finals.begin(), finals.end(), [&](double e) { return e <= best + agree; });
+    if (agreeing >= 2 || static_cast<int>(finals.size()) >= o.max_runs) break;
   }
-  if (o.pca_start && o.sources <= std::min(rows, data.samples - 1)) {
-    starts.push_back(start_from_model(p, pca_model(stacked_svd(trials), o.sources)));
+  fit.coarse_vaf = to_vaf(p, report.sse());
+  // Full band: the sources' higher harmonics from least squares given the weights and delays,
+  // then ALS on all harmonics (history restarts: a different SSE, the full band's).
+  const auto lift = [&](const SpectralState& coarse) {
+    SpectralState y = coarse;
+    y.s = Eigen::MatrixXcd::Zero(o.sources, k);
+    y.s.leftCols(kc) = coarse.s;
+    if (k > kc) solve_sources(full, y);
+    return y;
+  };
+  AlsSettings fine = als;
+  fine.max_iterations = o.fine_iterations;
+  if (k > kc) {
+    x = lift(x);
+    report = AlsReport{};
+    refine(full, x, fine, report);
   }
-  std::vector<AlsReport> reports(starts.size());
-  int best = 0;
-  for (std::size_t c = 0; c < starts.size(); ++c) {
-    fit.start_vaf.push_back(to_vaf(p, spectral_sse(p, starts[c])));
-    refine(p, starts[c], screen, reports[c]);
-    fit.screened_vaf.push_back(to_vaf(p, reports[c].sse()));
-    if (reports[c].sse() < reports[static_cast<std::size_t>(best)].sse()) best = static_cast<int>(c);
+  // Never worse than PCA on the full band: if the PCA start refined on the full band fits
+  // better (rare: PCA's components use harmonics above the coarse band), take it.
+  if (use_pca && k > kc) {
+    const double pca_vaf = pca_training_vaf(trials, o.sources).back();
+    if (to_vaf(full, report.sse()) < pca_vaf) {
+      SpectralState y = start_from_model(full, pca_model(stacked_svd(trials), o.sources));
+      AlsReport r;
+      refine(full, y, fine, r);
+      if (r.sse() < report.sse()) {
+        x = std::move(y);
+        report = std::move(r);
+      }
+    }
   }
-  SpectralState x = std::move(starts[static_cast<std::size_t>(best)]);
-  AlsReport report = std::move(reports[static_cast<std::size_t>(best)]);
-  if (!report.converged) {
-    AlsSettings rest;
-    rest.max_iterations = o.max_iterations - report.iterations;
-    rest.tolerance = o.tolerance;
-    rest.reseat_every = o.reseat_every;
-    refine(p, x, rest, report);
-  }
-  normalise(p, x);
-  fit.model = to_mixture_model(p, x);
+  normalise(full, x);
+  fit.model = to_mixture_model(full, x);
   canonicalize_sources(fit.model, data.trial_count);
-  fit.best_start = best;
   fit.sse_history = std::move(report.sse_history);
   fit.iterations = report.iterations;
   fit.rejected_steps = report.rejected_steps;
   fit.converged = report.converged;
-  fit.training_vaf = to_vaf(p, fit.sse_history.back());
+  fit.training_vaf = to_vaf(full, fit.sse_history.back());
   return fit;
 }
 

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "delay_search.h"
+#include "parallel_for.h"
 
 namespace crowdsynth::learn {
 
@@ -21,8 +22,16 @@ constexpr int kReseatStarts = 9;
 // reseat_delays thresholds (relative residual / the median DOF's): periodic reseats try only
 // clear outliers (a DOF in a local minimum of its delays typically fits 10-100x worse than the
 // rest), a stalled ALS tries the worse half.
-constexpr double kPeriodicReseatFactor = 1.0;
+constexpr double kPeriodicReseatFactor = 2.0;
 constexpr double kStalledReseatFactor = 1.0;
+// ... and at most this share of the DOFs (the worst; at least 4): bounds the cost of a reseat
+// when the model cannot fit many DOFs (too few sources), where it rarely helps.
+constexpr double kPeriodicReseatShare = 0.125;
+constexpr double kStalledReseatShare = 0.25;
+
+int reseat_cap(double share, int dofs) {
+  return std::max(4, static_cast<int>(std::ceil(share * dofs)));
+}
 // If that does not help: an exhaustive reseat (every whole-sample delay of the first source)
 // of the worst outliers (3 x the median), at most 8 DOFs (~15 ms each at n = 3, 6 groups).
 constexpr double kDeepReseatFactor = 3.0;
@@ -78,16 +87,17 @@ void solve_sources(const SpectralProblem& p, SpectralState& x) {
   }
 }
 
-void solve_delays(const SpectralProblem& p, SpectralState& x) {
-  for (int i = 0; i < p.dofs; ++i) {
+void solve_delays(const SpectralProblem& p, SpectralState& x, int threads) {
+  // Each DOF reads the shared sources and writes only its own delays and weights.
+  parallel_for(p.dofs, threads, [&](int i) {
     const DofSpectra d = dof_spectra(p, x, i);
     Eigen::VectorXd tau = x.tau.row(i).transpose();
     if (polish_delays(d, tau, true, kDelayPasses)) store_dof(p, d, tau, i, x);
-  }
+  });
 }
 
 void reseat_delays(const SpectralProblem& p, SpectralState& x, double factor, bool exhaustive,
-                   int max_dofs) {
+                   int max_dofs, int threads) {
   // Only DOFs whose relative residual is at least factor x the median DOF's are re-placed: a DOF
   // caught in a local minimum of its delays stands out against the rest.
   std::vector<double> rel(static_cast<std::size_t>(p.dofs));
@@ -107,20 +117,23 @@ void reseat_delays(const SpectralProblem& p, SpectralState& x, double factor, bo
   // Candidates, worst first (ties by DOF index), at most max_dofs of them.
   std::vector<int> order;
   for (int i = 0; i < p.dofs; ++i) {
-    if (rel[static_cast<std::size_t>(i)] >= factor * median && rel[static_cast<std::size_t>(i)] > 0.0) {
+    if (rel[static_cast<std::size_t>(i)] >= factor * median &&
+        rel[static_cast<std::size_t>(i)] > 0.0) {
       order.push_back(i);
     }
   }
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return rel[static_cast<std::size_t>(a)] > rel[static_cast<std::size_t>(b)];
   });
-  if (max_dofs > 0 && static_cast<int>(order.size()) > max_dofs) order.resize(static_cast<std::size_t>(max_dofs));
-  for (int i : order) {
+  if (max_dofs > 0 && static_cast<int>(order.size()) > max_dofs)
+    order.resize(static_cast<std::size_t>(max_dofs));
+  parallel_for(static_cast<int>(order.size()), threads, [&](int c) {
+    const int i = order[static_cast<std::size_t>(c)];
     const DofSpectra& d = dofs[static_cast<std::size_t>(i)];
     double e = 0.0;
     const Eigen::VectorXd tau = reseat_dof(d, branches, &e);
     if (e < now[static_cast<std::size_t>(i)]) store_dof(p, d, tau, i, x);
-  }
+  });
 }
 
 void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& settings,
@@ -129,6 +142,7 @@ void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& setti
   report.converged = false;
   if (report.sse_history.empty()) report.sse_history.push_back(sse);
   const double stop = settings.tolerance * p.sst;
+  const int threads = resolve_threads(settings.threads);
   const auto step = [&](const auto& solve) {
     SpectralState candidate = x;
     solve(p, candidate);
@@ -171,12 +185,15 @@ void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& setti
     }
     previous = x;
     if (settings.update_weights) step(solve_weights);
-    if (settings.update_delays) step(solve_delays);
+    if (settings.update_delays) {
+      step([&](const SpectralProblem& q, SpectralState& y) { solve_delays(q, y, threads); });
+    }
     if (settings.update_sources) step(solve_sources);
     if (settings.update_delays && settings.reseat_every > 0 &&
         (report.iterations + 1) % settings.reseat_every == 0) {
-      step([](const SpectralProblem& q, SpectralState& y) {
-        reseat_delays(q, y, kPeriodicReseatFactor, false, 0);
+      step([&](const SpectralProblem& q, SpectralState& y) {
+        reseat_delays(q, y, kPeriodicReseatFactor, false, reseat_cap(kPeriodicReseatShare, q.dofs),
+                      threads);
       });
       ++report.reseats;
     }
@@ -185,13 +202,14 @@ void refine(const SpectralProblem& p, SpectralState& x, const AlsSettings& setti
       // Stalled: try to move DOFs out of local minima of their own delays; go on if it helped.
       if (settings.update_delays && settings.reseat_when_stalled) {
         const double stalled = sse;
-        step([](const SpectralProblem& q, SpectralState& y) {
-          reseat_delays(q, y, kStalledReseatFactor, false, 0);
+        step([&](const SpectralProblem& q, SpectralState& y) {
+          reseat_delays(q, y, kStalledReseatFactor, false, reseat_cap(kStalledReseatShare, q.dofs),
+                        threads);
         });
         ++report.reseats;
         if (stalled - sse > stop) continue;
-        step([](const SpectralProblem& q, SpectralState& y) {
-          reseat_delays(q, y, kDeepReseatFactor, true, kDeepReseatDofs);
+        step([&](const SpectralProblem& q, SpectralState& y) {
+          reseat_delays(q, y, kDeepReseatFactor, true, kDeepReseatDofs, threads);
         });
         ++report.reseats;
         if (stalled - sse > stop) continue;

@@ -22,10 +22,10 @@ void solve_weights(const SpectralProblem& p, SpectralState& x);
 // Delays given sources, one (source, DOF) at a time, with all weights of the DOF re-fitted: the
 // delay of source j in DOF i maximises the variance it adds to the other sources' fit, a ratio
 // of circular cross-correlations (of the data projected off the other sources, and of the other
-// sources, with source j), evaluated on a grid of half samples by one FFT of twice the cycle
-// length and refined by golden-section search; the old delay is kept unless strictly worse.
+// sources, with source j), evaluated on a grid by one FFT per correlation row and refined by
+// Newton steps (delay_search.h: best_delay); the old delay is kept unless strictly worse.
 // Unchecked here (no update can increase the SSE in exact arithmetic; refine() checks).
-void solve_delays(const SpectralProblem& p, SpectralState& x);
+void solve_delays(const SpectralProblem& p, SpectralState& x, int threads = 1);
 
 // Escape from local minima of single DOFs (sources right, a DOF's delays jointly wrong, so no
 // single delay can improve): for every DOF whose relative residual is at least factor x the
@@ -33,7 +33,7 @@ void solve_delays(const SpectralProblem& p, SpectralState& x);
 // (delay_search.h: reseat_dof, exhaustive or from the best peaks) and kept only if the DOF's
 // error drops. Unchecked.
 void reseat_delays(const SpectralProblem& p, SpectralState& x, double factor, bool exhaustive,
-                   int max_dofs);
+                   int max_dofs, int threads = 1);
 
 // Source spectra given weights and delays: an n x n complex least-squares problem per harmonic
 // (X_r(k) = sum_j w_rj exp(-i 2 pi k tau_ij / T) S_j(k) is linear in S_j(k)). Unchecked.
@@ -54,6 +54,9 @@ struct AlsSettings {
   bool extrapolate = true;
   // Also run reseat_delays after every reseat_every-th iteration (0: never).
   int reseat_every = 0;
+  // Threads for the per-DOF delay searches (parallel_for.h; 0: all cores). The result does not
+  // depend on it.
+  int threads = 1;
 };
 
 struct AlsReport {

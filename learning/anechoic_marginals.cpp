@@ -15,6 +15,10 @@ namespace {
 
 using cd = std::complex<double>;
 
+// Rounds of the circular regression in solve_phase_derivatives: 4 made the single-source start
+// exact on the synthetic tests (a wrapped phase derivative needs 1-2 rounds to be unwrapped).
+constexpr int kUnwrapRounds = 4;
+
 // Per-source constant phase: fit complex weights u_rj, whose phase should be 0 or pi for real
 // weights; theta_j = arg(sum_r rho_r u_rj^2) / 2 is the least-squares axis of the u_rj.
 void fix_constant_phases(const SpectralProblem& p, SpectralState& x) {
@@ -66,70 +70,129 @@ Eigen::MatrixXd solve_phase_derivatives(const SpectralProblem& p, const Eigen::M
   if (mids < 1) return Eigen::MatrixXd(n, 0);
   const int dim = n * mids;
   const double to_samples = p.samples / (2.0 * std::numbers::pi);
-  // c_rj(k) = A_rj sqrt(H_j(k) H_j(k+1)); lhs a_r(k) = |Q_r(k)| arg Q_r(k) T / (2 pi).
+  // c_rj(k) = A_rj sqrt(H_j(k) H_j(k+1)); measured group delay d_r(k) = arg Q_r(k) T / (2 pi),
+  // known only modulo T; the equation's left side is |Q_r(k)| d_r(k).
   Eigen::MatrixXd hmid(n, mids);
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < mids; ++k) hmid(j, k) = std::sqrt(h(j, k) * h(j, k + 1));
-  Eigen::MatrixXd lhs(p.rows(), mids);
-  for (int r = 0; r < p.rows(); ++r)
-    for (int k = 0; k < mids; ++k) lhs(r, k) = std::abs(cross(r, k)) * std::arg(cross(r, k)) * to_samples;
+  Eigen::MatrixXd mag(p.rows(), mids), measured(p.rows(), mids);
+  for (int r = 0; r < p.rows(); ++r) {
+    for (int k = 0; k < mids; ++k) {
+      mag(r, k) = std::abs(cross(r, k));
+      measured(r, k) = std::arg(cross(r, k)) * to_samples;
+    }
+  }
+  const auto coefficients = [&](int r, int k) {
+    return Eigen::VectorXd(a.row(r).transpose().cwiseProduct(hmid.col(k)));
+  };
 
-  // Per DOF: G(k) = sum_g rho c c^T, v(k) = sum_g rho c a (the blocks of the normal equations).
-  const auto dof_blocks = [&](int i, Eigen::MatrixXd& gs, Eigen::VectorXd& hv) {
-    gs.setZero(dim, n);
-    hv.setZero(dim);
-    for (int g = 0; g < p.groups; ++g) {
-      const int r = g * p.dofs + i;
-      const double rho = p.row_weight[r];
+  // Least squares for one choice of unwrapped group delays d (rows x mids).
+  const auto solve = [&](const Eigen::MatrixXd& d, Eigen::MatrixXd& tau_out) {
+    // Per DOF: G(k) = sum_g rho c c^T, v(k) = sum_g rho c |Q| d (blocks of the normal equations).
+    const auto dof_blocks = [&](int i, Eigen::MatrixXd& gs, Eigen::VectorXd& hv) {
+      gs.setZero(dim, n);
+      hv.setZero(dim);
+      for (int g = 0; g < p.groups; ++g) {
+        const int r = g * p.dofs + i;
+        const double rho = p.row_weight[r];
+        for (int k = 0; k < mids; ++k) {
+          const Eigen::VectorXd c = coefficients(r, k);
+          gs.middleRows(k * n, n) += rho * c * c.transpose();
+          hv.segment(k * n, n) += rho * mag(r, k) * d(r, k) * c;
+        }
+      }
+    };
+    const auto block_sum = [&](const Eigen::MatrixXd& gs, const Eigen::VectorXd& hv,
+                               Eigen::MatrixXd& btb, Eigen::VectorXd& bta) {
+      btb.setZero(n, n);
+      bta.setZero(n);
       for (int k = 0; k < mids; ++k) {
-        const Eigen::VectorXd c = a.row(r).transpose().cwiseProduct(hmid.col(k));
-        gs.middleRows(k * n, n) += rho * c * c.transpose();
-        hv.segment(k * n, n) += rho * lhs(r, k) * c;
+        btb += gs.middleRows(k * n, n);
+        bta += hv.segment(k * n, n);
+      }
+    };
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(dim, dim);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(dim);
+    Eigen::MatrixXd gs, btb;
+    Eigen::VectorXd hv, bta;
+    // Eliminate the delays of each DOF (a Schur complement): tau_i = (B^T B)^+ B^T (C phi - a).
+    for (int i = 0; i < p.dofs; ++i) {
+      dof_blocks(i, gs, hv);
+      block_sum(gs, hv, btb, bta);
+      const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> inv(btb);
+      for (int k = 0; k < mids; ++k) m.block(k * n, k * n, n, n) += gs.middleRows(k * n, n);
+      m -= gs * inv.solve(gs.transpose());
+      rhs += hv - gs * inv.solve(bta);
+    }
+    // Gauge: phi'_j + c, tau_ij + c leave (2) unchanged, so M is singular along the all-ones
+    // vector of each source; adding mu 1_j 1_j^T selects the solution with sum_k phi'_j(k) = 0
+    // without biasing the others (rhs is orthogonal to 1_j). A 1e-12 relative ridge guards
+    // other degeneracies (a source with no power at some harmonic).
+    const double mu = m.trace() > 0.0 ? m.trace() / dim : 1.0;
+    for (int j = 0; j < n; ++j)
+      for (int k1 = 0; k1 < mids; ++k1)
+        for (int k2 = 0; k2 < mids; ++k2) m(k1 * n + j, k2 * n + j) += mu;
+    m.diagonal().array() += 1e-12 * mu;
+    const Eigen::VectorXd phi = m.ldlt().solve(rhs);
+    tau_out.resize(p.dofs, n);
+    for (int i = 0; i < p.dofs; ++i) {
+      dof_blocks(i, gs, hv);
+      block_sum(gs, hv, btb, bta);
+      tau_out.row(i) =
+          btb.completeOrthogonalDecomposition().solve(gs.transpose() * phi - bta).transpose();
+    }
+    Eigen::MatrixXd dphi(n, mids);
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < mids; ++k) dphi(j, k) = phi[k * n + j];
+    return dphi;
+  };
+  // The model's group delay of row r at k + 1/2: the c-weighted mean of phi'_j - tau_ij.
+  const auto predicted = [&](const Eigen::MatrixXd& dphi, const Eigen::MatrixXd& t, int r, int k) {
+    const Eigen::VectorXd c = coefficients(r, k);
+    const double total = c.sum();
+    if (!(total > 0.0)) return 0.0;
+    double acc = 0.0;
+    for (int j = 0; j < n; ++j) acc += c[j] * (dphi(j, k) - t(r % p.dofs, j));
+    return acc / total;
+  };
+  // Residual of (2) with every measured delay wrapped to the nearest copy of the prediction:
+  // invariant to the unknown multiples of T, so rounds can be compared.
+  const auto circular_residual = [&](const Eigen::MatrixXd& dphi, const Eigen::MatrixXd& t) {
+    double e = 0.0;
+    for (int r = 0; r < p.rows(); ++r) {
+      for (int k = 0; k < mids; ++k) {
+        const double pred = predicted(dphi, t, r, k);
+        const double c = coefficients(r, k).sum();
+        const double diff =
+            mag(r, k) * wrap_delay(measured(r, k) - pred, p.samples) + (mag(r, k) - c) * pred;
+        e += p.row_weight[r] * diff * diff;
       }
     }
+    return e;
   };
-  const auto block_sum = [&](const Eigen::MatrixXd& gs, const Eigen::VectorXd& hv,
-                             Eigen::MatrixXd& btb, Eigen::VectorXd& bta) {
-    btb.setZero(n, n);
-    bta.setZero(n);
-    for (int k = 0; k < mids; ++k) {
-      btb += gs.middleRows(k * n, n);
-      bta += hv.segment(k * n, n);
+  // Round 1 takes the measured delays as they are (in (-T/2, T/2]); later rounds unwrap each
+  // one to the copy nearest the current prediction and solve again (circular regression).
+  Eigen::MatrixXd d = measured;
+  Eigen::MatrixXd best_dphi = solve(d, tau), t;
+  double best = circular_residual(best_dphi, tau);
+  Eigen::MatrixXd dphi = best_dphi;
+  t = tau;
+  for (int round = 1; round < kUnwrapRounds; ++round) {
+    for (int r = 0; r < p.rows(); ++r) {
+      for (int k = 0; k < mids; ++k) {
+        const double pred = predicted(dphi, t, r, k);
+        d(r, k) = pred + wrap_delay(measured(r, k) - pred, p.samples);
+      }
     }
-  };
-
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(dim, dim);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(dim);
-  Eigen::MatrixXd gs, btb;
-  Eigen::VectorXd hv, bta;
-  for (int i = 0; i < p.dofs; ++i) {
-    dof_blocks(i, gs, hv);
-    block_sum(gs, hv, btb, bta);
-    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> inv(btb);
-    for (int k = 0; k < mids; ++k) m.block(k * n, k * n, n, n) += gs.middleRows(k * n, n);
-    m -= gs * inv.solve(gs.transpose());
-    rhs += hv - gs * inv.solve(bta);
+    dphi = solve(d, t);
+    const double e = circular_residual(dphi, t);
+    if (e < best) {
+      best = e;
+      best_dphi = dphi;
+      tau = t;
+    }
   }
-  // Gauge: phi'_j + c, tau_ij + c leave (2) unchanged, so M is singular along the all-ones
-  // vector of each source; adding mu 1_j 1_j^T selects the solution with sum_k phi'_j(k) = 0
-  // without biasing the others (rhs is orthogonal to 1_j). A 1e-12 relative ridge guards
-  // other degeneracies (a source with no power at some harmonic).
-  const double mu = m.trace() > 0.0 ? m.trace() / dim : 1.0;
-  for (int j = 0; j < n; ++j)
-    for (int k1 = 0; k1 < mids; ++k1)
-      for (int k2 = 0; k2 < mids; ++k2) m(k1 * n + j, k2 * n + j) += mu;
-  m.diagonal().array() += 1e-12 * mu;
-  const Eigen::VectorXd phi = m.ldlt().solve(rhs);
-
-  for (int i = 0; i < p.dofs; ++i) {
-    dof_blocks(i, gs, hv);
-    block_sum(gs, hv, btb, bta);
-    tau.row(i) = btb.completeOrthogonalDecomposition().solve(gs.transpose() * phi - bta).transpose();
-  }
-  Eigen::MatrixXd dphi(n, mids);
-  for (int j = 0; j < n; ++j)
-    for (int k = 0; k < mids; ++k) dphi(j, k) = phi[k * n + j];
-  return dphi;
+  return best_dphi;
 }
 
 MarginalStart start_from_marginals(const SpectralProblem& p, const MarginalSettings& settings,
@@ -150,8 +213,8 @@ MarginalStart start_from_marginals(const SpectralProblem& p, const MarginalSetti
   Eigen::MatrixXd h_start(n, k0);
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < k0; ++k) h_start(j, k) = 0.05 + rng.uniform();
-  NmfResult nmf = nonnegative_factorization(power, p.row_weight, h_start, Eigen::MatrixXd(),
-                                            settings.nmf);
+  NmfResult nmf =
+      nonnegative_factorization(power, p.row_weight, h_start, Eigen::MatrixXd(), settings.nmf);
 
   MarginalStart out;
   SpectralState x;
@@ -175,9 +238,8 @@ MarginalStart start_from_marginals(const SpectralProblem& p, const MarginalSetti
     Eigen::MatrixXcd self_cross = Eigen::MatrixXcd::Zero(p.rows(), std::max(k0 - 1, 0));
     for (int g = 0; g < p.groups; ++g) {
       for (int j = 0; j < n; ++j) {
-        const Eigen::MatrixXcd z =
-            x.w.col(j).segment(g * p.dofs, p.dofs).asDiagonal() *
-            q[static_cast<std::size_t>(j)].leftCols(k0);
+        const Eigen::MatrixXcd z = x.w.col(j).segment(g * p.dofs, p.dofs).asDiagonal() *
+                                   q[static_cast<std::size_t>(j)].leftCols(k0);
         total.middleRows(g * p.dofs, p.dofs) += z;
         self_power.middleRows(g * p.dofs, p.dofs) += z.cwiseAbs2();
         for (int k = 0; k + 1 < k0; ++k) {

@@ -26,7 +26,7 @@ namespace crowdsynth::learn {
 
 struct MarginalSettings {
   int sources = 1;
-  int harmonics = 1;       // K0 <= problem harmonics: harmonics used by (1) and (2)
+  int harmonics = 1;  // K0 <= problem harmonics: harmonics used by (1) and (2)
   // Rounds of (1)-(2): round 1 uses the data's spectra; each further round subtracts the
   // cross terms between sources predicted by the current estimate from both identities and
   // solves again (warm start). The round with the lowest SSE is returned.
@@ -35,7 +35,7 @@ struct MarginalSettings {
 };
 
 struct MarginalStart {
-  SpectralState state;               // n x K sources (zero above K0), signed weights, delays
+  SpectralState state;                // n x K sources (zero above K0), signed weights, delays
   std::vector<double> sse_per_round;  // SSE (spectral_sse) after each round
   double sse = 0.0;                   // the best round's
 };

@@ -32,7 +32,8 @@ SpectralState rank_one_start(const SpectralProblem& q) {
   for (int k = 0; k < kk; ++k) {
     x.s(0, k) = std::complex<double>(svd.matrixV()(k, 0), svd.matrixV()(kk + k, 0));
   }
-  for (int r = 0; r < rows; ++r) x.w(r, 0) = svd.matrixU()(r, 0) * sigma / std::sqrt(q.row_weight[r]);
+  for (int r = 0; r < rows; ++r)
+    x.w(r, 0) = svd.matrixU()(r, 0) * sigma / std::sqrt(q.row_weight[r]);
   return x;
 }
 
@@ -79,8 +80,9 @@ SpectralState start_stagewise(const SpectralProblem& p, int sources, const AlsSe
   AlsSettings one;
   one.max_iterations = kOneSourceIterations;
   one.tolerance = joint.tolerance;
-  one.reseat_every = 0;             // one source: every delay search is already global
+  one.reseat_every = 0;  // one source: every delay search is already global
   one.reseat_when_stalled = false;
+  one.threads = joint.threads;
   for (int m = 0; m < sources; ++m) {
     if (m > 0) residual.y = p.y - model_spectra(p, x);
     SpectralState s = rank_one_start(residual);

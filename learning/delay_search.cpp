@@ -13,10 +13,18 @@ namespace {
 
 using cd = std::complex<double>;
 
-// Delay grid: half samples (an FFT of 2T). The gain is a ratio of trigonometric polynomials with
-// harmonics below T/2, whose maxima are at least ~1 sample apart, so the grid maximum lies in
+// Delay grid: L points per cycle, L = the smallest power of two >= 8 K (K = highest harmonic),
+// at most 2T (half samples). The gain is a ratio of trigonometric polynomials of degree <= 2K,
+// whose maxima lie at least T / (4K) apart, i.e. >= 2 grid steps, so the grid maximum lies in
 // the basin of the best one and Newton steps confined to +-1 grid step reach it.
-constexpr int kOversampling = 2;
+constexpr int kGridPerHarmonic = 8;
+constexpr int kMaxOversampling = 2;
+
+int grid_length(int harmonics, int samples) {
+  int l = 16;
+  while (l < kGridPerHarmonic * harmonics) l *= 2;
+  return std::max(std::min(l, kMaxOversampling * samples), 2 * harmonics + 2);
+}
 // Newton steps: quadratic convergence from within a grid step; 8 reach ~1e-12 samples.
 constexpr int kNewtonSteps = 8;
 // A delayed source whose part outside the span of the others is below 1e-12 of its energy adds
@@ -107,7 +115,8 @@ DelayChoice best_delay(const DofSpectra& d, const Eigen::VectorXd& tau, int j,
                        std::vector<DelayChoice>* peaks, int max_peaks) {
   const int kk = static_cast<int>(d.s.cols());
   const int groups = static_cast<int>(d.y.rows());
-  const int grid = kOversampling * d.samples;
+  const int grid = grid_length(kk, d.samples);
+  const double step_samples = static_cast<double>(d.samples) / grid;
   const double sigma2 = d.s.row(j).squaredNorm();
   DelayChoice out;
   if (current) *current = 0.0;
@@ -135,7 +144,7 @@ DelayChoice best_delay(const DofSpectra& d, const Eigen::VectorXd& tau, int j,
   }
   const GainDerivatives at_current = gain_at(v, d.rho, sigma2, tau[j], d.samples);
   if (current) *current = at_current.g;
-  // Re sum_k V(k) e^{-i 2 pi k m / (2T)} for all m: rows_from_spectra gives
+  // Re sum_k V(k) e^{-i 2 pi k m / L} (tau = m T / L) for all m: rows_from_spectra gives
   // (1/L)(H0 + 2 Re sum H(k) e^{+i...}), hence H = conj(V) L / 2.
   Eigen::MatrixXcd half = Eigen::MatrixXcd::Zero(rows, grid / 2 + 1);
   half.middleCols(1, kk) = v.conjugate() * (0.5 * grid);
@@ -152,15 +161,16 @@ DelayChoice best_delay(const DofSpectra& d, const Eigen::VectorXd& tau, int j,
   if (peaks) {
     for (int m = 0; m < grid; ++m) {
       if (gains[m] > gains[(m + grid - 1) % grid] && gains[m] >= gains[(m + 1) % grid]) {
-        peaks->push_back({static_cast<double>(m) / kOversampling, gains[m]});
+        peaks->push_back({m * step_samples, gains[m]});
       }
     }
     std::stable_sort(peaks->begin(), peaks->end(),
                      [](const DelayChoice& a, const DelayChoice& b) { return a.gain > b.gain; });
-    if (static_cast<int>(peaks->size()) > max_peaks) peaks->resize(static_cast<std::size_t>(max_peaks));
+    if (static_cast<int>(peaks->size()) > max_peaks)
+      peaks->resize(static_cast<std::size_t>(max_peaks));
   }
-  const double h = 1.0 / kOversampling;
-  double centre = static_cast<double>(best_m) / kOversampling;
+  const double h = step_samples;
+  double centre = best_m * step_samples;
   GainDerivatives cur;
   // When the current delay is within a grid step of the grid maximum and at least as good, it
   // is the better start (it is usually already converged from the previous iteration).

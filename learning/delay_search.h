@@ -13,10 +13,10 @@ namespace crowdsynth::learn {
 
 // One DOF's data and the sources.
 struct DofSpectra {
-  Eigen::MatrixXcd y;    // groups x K: the DOF's row in every group
-  Eigen::VectorXd rho;   // groups: least-squares weight (trials in the group)
-  Eigen::MatrixXcd s;    // n x K source spectra
-  int samples = 0;       // T
+  Eigen::MatrixXcd y;   // groups x K: the DOF's row in every group
+  Eigen::VectorXd rho;  // groups: least-squares weight (trials in the group)
+  Eigen::MatrixXcd s;   // n x K source spectra
+  int samples = 0;      // T
 };
 
 // DOF i of a problem with the sources of x.
@@ -28,8 +28,9 @@ struct DelayChoice {
 };
 
 // Best delay of source j with the sources `others` at delays tau (other entries of tau unused):
-// the gain (weighted variance the source adds, all weights re-fitted) on a grid of half samples
-// by one inverse FFT of length 2T per correlation row, refined by safeguarded Newton steps when
+// the gain (weighted variance the source adds, all weights re-fitted) on a grid of L points per
+// cycle (L >= 8K, at most half samples) by one inverse FFT of length L per correlation row,
+// refined by safeguarded Newton steps when
 // `refine`. If `current` is given it receives the gain at tau[j]; if `peaks` is given it
 // receives up to max_peaks grid local maxima, best first.
 DelayChoice best_delay(const DofSpectra& d, const Eigen::VectorXd& tau, int j,

@@ -124,22 +124,15 @@ void canonicalize_sources(MixtureModel& m, const Eigen::VectorXd& group_weight) 
     throw std::invalid_argument("canonicalize_sources: one weight per group");
   }
   const int n = m.source_count();
-  const int d = m.dof_count();
   std::vector<double> energy(static_cast<std::size_t>(n), 0.0);
   for (int j = 0; j < n; ++j) {
-    double best = -1.0;
-    double sign = 1.0;
+    double cubes = 0.0;
     for (int g = 0; g < m.group_count(); ++g) {
       const Eigen::MatrixXd& w = m.weights[static_cast<std::size_t>(g)];
       energy[static_cast<std::size_t>(j)] += group_weight[g] * w.col(j).squaredNorm();
-      for (int i = 0; i < d; ++i) {
-        if (std::abs(w(i, j)) > best) {
-          best = std::abs(w(i, j));
-          sign = w(i, j) < 0.0 ? -1.0 : 1.0;
-        }
-      }
+      cubes += group_weight[g] * w.col(j).array().cube().sum();
     }
-    if (sign < 0.0) {
+    if (cubes < 0.0) {
       m.sources.row(j) *= -1.0;
       for (Eigen::MatrixXd& w : m.weights) w.col(j) *= -1.0;
     }

@@ -49,9 +49,11 @@ namespace crowdsynth::learn {
 // Fixes the order and sign ambiguities of a fitted model so results are reproducible: sources
 // are sorted by weighted weight energy sum_g group_weight[g] sum_i (w^g_ij)^2 (descending; with
 // unit-RMS sources this is the variance each source carries, ignoring overlaps), and each source's
-// sign is chosen so that its largest |w^g_ij| (first in group-major, DOF order on ties) is
-// positive. group_weight: one non-negative number per group (the trial counts). Delays move with
-// their source. Throws std::invalid_argument on an invalid model or a wrong group_weight size.
+// sign is chosen so that the weighted sum of its cubed weights, sum_g group_weight[g] sum_i
+// (w^g_ij)^3, is non-negative: the large weights decide, like "the largest weight positive", but
+// two nearly equal largest weights of opposite sign cannot flip the result on a rounding
+// difference. group_weight: one non-negative number per group (the trial counts). Delays move
+// with their source. Throws std::invalid_argument on an invalid model or a wrong group_weight size.
 void canonicalize_sources(MixtureModel& model, const Eigen::VectorXd& group_weight);
 
 }  // namespace crowdsynth::learn

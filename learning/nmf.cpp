@@ -30,9 +30,9 @@ void update_a(const Eigen::MatrixXd& p, const Eigen::MatrixXd& h, Eigen::MatrixX
 
 void update_h(const Eigen::MatrixXd& p, const Eigen::VectorXd& rho, const Eigen::MatrixXd& a,
               Eigen::MatrixXd& h, double floor) {
-  const Eigen::MatrixXd ra = rho.asDiagonal() * a;    // rows x n
-  const Eigen::MatrixXd ap = ra.transpose() * p;      // n x K
-  const Eigen::MatrixXd aa = ra.transpose() * a;      // n x n
+  const Eigen::MatrixXd ra = rho.asDiagonal() * a;  // rows x n
+  const Eigen::MatrixXd ap = ra.transpose() * p;    // n x K
+  const Eigen::MatrixXd aa = ra.transpose() * a;    // n x n
   for (Eigen::Index j = 0; j < h.rows(); ++j) {
     if (aa(j, j) <= 0.0) continue;
     h.row(j) = (h.row(j) + (ap.row(j) - aa.row(j) * h) / aa(j, j)).cwiseMax(floor);
@@ -42,8 +42,8 @@ void update_h(const Eigen::MatrixXd& p, const Eigen::VectorXd& rho, const Eigen:
 }  // namespace
 
 NmfResult nonnegative_factorization(const Eigen::MatrixXd& p, const Eigen::VectorXd& row_weight,
-                                    const Eigen::MatrixXd& h_start,
-                                    const Eigen::MatrixXd& a_start, const NmfOptions& options) {
+                                    const Eigen::MatrixXd& h_start, const Eigen::MatrixXd& a_start,
+                                    const NmfOptions& options) {
   const Eigen::Index n = h_start.rows();
   if (n < 1) throw std::invalid_argument("nmf: no components");
   if (h_start.cols() != p.cols()) throw std::invalid_argument("nmf: H must be n x K");
@@ -69,8 +69,8 @@ NmfResult nonnegative_factorization(const Eigen::MatrixXd& p, const Eigen::Vecto
     for (int s = 0; s < 3; ++s) update_a(p, r.h, r.a, floor);
   }
   double previous = weighted_error(p, row_weight, r.a, r.h);
-  const double total = std::max((p.rowwise().squaredNorm().array() * row_weight.array()).sum(),
-                                1e-300);
+  const double total =
+      std::max((p.rowwise().squaredNorm().array() * row_weight.array()).sum(), 1e-300);
   for (int it = 0; it < options.iterations; ++it) {
     update_h(p, row_weight, r.a, r.h, floor);
     update_a(p, r.h, r.a, floor);

@@ -18,9 +18,9 @@ struct NmfOptions {
 };
 
 struct NmfResult {
-  Eigen::MatrixXd a;      // rows x n, >= 0
-  Eigen::MatrixXd h;      // n x K, >= 0
-  double error = 0.0;     // weighted squared error at the end
+  Eigen::MatrixXd a;   // rows x n, >= 0
+  Eigen::MatrixXd h;   // n x K, >= 0
+  double error = 0.0;  // weighted squared error at the end
   int iterations = 0;
 };
 
@@ -29,7 +29,7 @@ struct NmfResult {
 // a_start: optional rows x n start for A (empty: computed from h_start).
 // Throws std::invalid_argument on mismatched sizes, negative entries or n < 1.
 NmfResult nonnegative_factorization(const Eigen::MatrixXd& p, const Eigen::VectorXd& row_weight,
-                                    const Eigen::MatrixXd& h_start,
-                                    const Eigen::MatrixXd& a_start, const NmfOptions& options);
+                                    const Eigen::MatrixXd& h_start, const Eigen::MatrixXd& a_start,
+                                    const NmfOptions& options);
 
 }  // namespace crowdsynth::learn

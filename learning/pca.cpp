@@ -49,13 +49,16 @@ MixtureModel pca_model(const StackedSvd& svd, int n) {
     const double scale = 1.0 / (sqrt_t * std::sqrt(gm.trial_count[g]));
     m.weights[static_cast<std::size_t>(g)] =
         (svd.u.block(static_cast<Eigen::Index>(g) * gm.dofs, 0, gm.dofs, n) *
-         svd.sigma.head(n).asDiagonal()) * scale;
+         svd.sigma.head(n).asDiagonal()) *
+        scale;
   }
   canonicalize_sources(m, gm.trial_count);
   return m;
 }
 
-MixtureModel fit_pca(const TrialSet& trials, int n) { return pca_model(stacked_svd(trials), n); }
+MixtureModel fit_pca(const TrialSet& trials, int n) {
+  return pca_model(stacked_svd(trials), n);
+}
 
 std::vector<double> pca_training_vaf(const TrialSet& trials, int n_max) {
   const StackedSvd svd = stacked_svd(trials);

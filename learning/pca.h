@@ -17,10 +17,10 @@ namespace crowdsynth::learn {
 // columns the T samples; trial_set.h) about each row's mean m. Thin: min(rows, T) columns.
 struct StackedSvd {
   GroupMeans data;
-  Eigen::MatrixXd means;   // DOF x groups
-  Eigen::MatrixXd u;       // rows x r
-  Eigen::VectorXd sigma;   // r, descending
-  Eigen::MatrixXd v;       // T x r
+  Eigen::MatrixXd means;  // DOF x groups
+  Eigen::MatrixXd u;      // rows x r
+  Eigen::VectorXd sigma;  // r, descending
+  Eigen::MatrixXd v;      // T x r
 };
 
 // Throws as group_means (trial_set.h).

@@ -9,7 +9,9 @@
 
 namespace crowdsynth::learn {
 
-int max_harmonic(int samples) { return (samples - 1) / 2; }
+int max_harmonic(int samples) {
+  return (samples - 1) / 2;
+}
 
 namespace {
 // Time-domain energy of each harmonic of a half spectrum: 2|X|^2/T, Nyquist |X|^2/T.

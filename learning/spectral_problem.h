@@ -20,8 +20,8 @@ namespace crowdsynth::learn {
 struct SpectralProblem {
   int dofs = 0;
   int groups = 0;
-  int samples = 0;    // T
-  int harmonics = 0;  // K
+  int samples = 0;             // T
+  int harmonics = 0;           // K
   Eigen::MatrixXcd y;          // rows x K; column k-1 is harmonic k
   Eigen::VectorXd row_weight;  // rows
   Eigen::MatrixXd means;       // DOF x groups (row means of the group means)

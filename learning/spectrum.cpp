@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -19,14 +20,20 @@ std::mutex& planner_mutex() {
   return m;
 }
 
-// fftw_malloc'd buffer (SIMD-aligned), freed on scope exit.
+// 64-byte aligned buffer (at least FFTW's SIMD alignment, so every buffer has the alignment the
+// cached plans were made for), freed on scope exit. Not fftw_malloc: FFTW documents only its
+// execute functions as thread-safe.
+constexpr std::size_t kAlignment = 64;
+
 template <typename T>
 class FftwBuffer {
  public:
-  explicit FftwBuffer(std::size_t n) : data_(static_cast<T*>(fftw_malloc(sizeof(T) * (n ? n : 1)))) {
+  explicit FftwBuffer(std::size_t n)
+      : data_(static_cast<T*>(std::aligned_alloc(
+            kAlignment, (sizeof(T) * (n ? n : 1) + kAlignment - 1) / kAlignment * kAlignment))) {
     if (!data_) throw std::bad_alloc();
   }
-  ~FftwBuffer() { fftw_free(data_); }
+  ~FftwBuffer() { std::free(data_); }
   FftwBuffer(const FftwBuffer&) = delete;
   FftwBuffer& operator=(const FftwBuffer&) = delete;
   T* get() const { return data_; }
@@ -37,9 +44,9 @@ class FftwBuffer {
 
 enum class PlanKind { kForward, kInverse };
 
-// Plans by (kind, length, rows), made once with FFTW_ESTIMATE on fftw_malloc'd buffers and
-// executed with the new-array interface on other fftw_malloc'd (equally aligned) buffers, which
-// FFTW documents as thread-safe. At most a few dozen distinct sizes occur in a learning run.
+// Plans by (kind, length, rows), made once with FFTW_ESTIMATE on aligned buffers and executed
+// with the new-array interface on other, equally aligned buffers, which FFTW documents as
+// thread-safe. At most a few dozen distinct sizes occur in a learning run.
 fftw_plan cached_plan(PlanKind kind, int n, int rows) {
   static std::map<std::tuple<int, int, int>, fftw_plan> cache;
   std::lock_guard<std::mutex> lock(planner_mutex());
@@ -50,12 +57,11 @@ fftw_plan cached_plan(PlanKind kind, int n, int rows) {
   FftwBuffer<double> time(static_cast<std::size_t>(rows) * n);
   FftwBuffer<fftw_complex> spec(static_cast<std::size_t>(rows) * half);
   int len = n;
-  fftw_plan plan =
-      kind == PlanKind::kForward
-          ? fftw_plan_many_dft_r2c(1, &len, rows, time.get(), nullptr, 1, n, spec.get(), nullptr,
-                                   1, half, FFTW_ESTIMATE)
-          : fftw_plan_many_dft_c2r(1, &len, rows, spec.get(), nullptr, 1, half, time.get(),
-                                   nullptr, 1, n, FFTW_ESTIMATE);
+  fftw_plan plan = kind == PlanKind::kForward
+                       ? fftw_plan_many_dft_r2c(1, &len, rows, time.get(), nullptr, 1, n,
+                                                spec.get(), nullptr, 1, half, FFTW_ESTIMATE)
+                       : fftw_plan_many_dft_c2r(1, &len, rows, spec.get(), nullptr, 1, half,
+                                                time.get(), nullptr, 1, n, FFTW_ESTIMATE);
   if (!plan) throw std::runtime_error("FFTW: plan creation failed");
   cache.emplace(key, plan);
   return plan;

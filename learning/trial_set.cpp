@@ -33,8 +33,8 @@ void validate_trials(const TrialSet& trials) {
   for (std::size_t g = 0; g < count.size(); ++g) {
     if (count[g] == 0) {
       throw std::invalid_argument("trial set: group " + std::to_string(g) +
-                                  " has no trials (groups must be 0.." +
-                                  std::to_string(max_group) + ")");
+                                  " has no trials (groups must be 0.." + std::to_string(max_group) +
+                                  ")");
     }
   }
 }
@@ -69,6 +69,8 @@ GroupMeans group_means(const TrialSet& trials) {
   return out;
 }
 
-TrialSet single_trial(const Eigen::MatrixXd& x) { return TrialSet{Trial{x, 0}}; }
+TrialSet single_trial(const Eigen::MatrixXd& x) {
+  return TrialSet{Trial{x, 0}};
+}
 
 }  // namespace crowdsynth::learn

@@ -13,7 +13,8 @@
 
 namespace crowdsynth {
 
-SynergyCrowd::SynergyCrowd(const SynergyModel& model, const SkinnedMesh& mesh, std::vector<SynergyWalker> walkers)
+SynergyCrowd::SynergyCrowd(const SynergyModel& model, const SkinnedMesh& mesh, std::vector<SynergyWalker> walkers,
+                           Drive drive)
     : model_(model), inverse_bind_(mesh.inverse_bind), walkers_(std::move(walkers)) {
   if (walkers_.empty()) throw std::invalid_argument("synergy crowd needs at least one walker");
   const int joints = model.skeleton.joint_count();
@@ -40,6 +41,14 @@ SynergyCrowd::SynergyCrowd(const SynergyModel& model, const SkinnedMesh& mesh, s
     d.yaw_rate = w.follow_curvature ? glm::radians(curvature) / duration : 0.0f;
     derived_.push_back(std::move(d));
   }
+  if (drive == Drive::Oscillators) {
+    std::vector<float> cadence, phase;
+    for (size_t i = 0; i < walkers_.size(); ++i) {
+      cadence.push_back(1.0f / derived_[i].cycle_duration);
+      phase.push_back(walkers_[i].phase);
+    }
+    drive_ = std::make_unique<OscillatorDrive>(model, cadence, phase);
+  }
   dofs_.resize(model.dofs.size());
   source_time_.resize(model.sources);
   rotations_.resize(joints);
@@ -51,10 +60,14 @@ void SynergyCrowd::pose(int i, double t, std::span<glm::quat> rotations, glm::ma
                         glm::vec3& root_translation) {
   const SynergyWalker& w = walkers_[i];
   const Derived& d = derived_[i];
-  const double phase = w.phase + t / d.cycle_duration;
-  const double cycle_pos = (phase - std::floor(phase)) * model_.samples;
-  for (double& st : source_time_) st = cycle_pos;
-  mix_sources(model_, d.weights, d.means, source_time_, dofs_);
+  if (drive_) {
+    drive_->mix(i, d.weights, d.means, dofs_);
+  } else {
+    const double phase = w.phase + t / d.cycle_duration;
+    const double cycle_pos = (phase - std::floor(phase)) * model_.samples;
+    for (double& st : source_time_) st = cycle_pos;
+    mix_sources(model_, d.weights, d.means, source_time_, dofs_);
+  }
   // Heading and position along a straight line or a circular arc (constant yaw rate).
   const double heading = w.heading + d.yaw_rate * t;
   glm::vec2 p = w.start;
@@ -69,7 +82,14 @@ void SynergyCrowd::pose(int i, double t, std::span<glm::quat> rotations, glm::ma
   root_transform = glm::translate(glm::mat4(1.0f), glm::vec3(p.x, 0.0f, p.y));
 }
 
+void SynergyCrowd::advance_to(double t) {
+  if (!drive_) return;
+  if (t > drive_time_) drive_->advance(t - drive_time_);
+  drive_time_ = std::max(drive_time_, t);
+}
+
 glm::vec3 SynergyCrowd::evaluate(double t, std::span<gpu::SkinMatrix> out) {
+  advance_to(t);
   const int joints = joint_count();
   glm::vec3 centroid(0.0f);
   for (int i = 0; i < count(); ++i) {

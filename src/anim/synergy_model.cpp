@@ -84,6 +84,9 @@ void SynergyModel::validate(const std::string& source) const {
   if (lut.resolution > 0) {
     require(lut.resolution >= 2 && lut.resolution <= 1024, source, "LUT resolution outside 2..1024");
     require(std::isfinite(lut.extent) && lut.extent > 0, source, "LUT extent must be > 0");
+    require(std::isfinite(lut.amplitude) && lut.amplitude > 0, source, "LUT amplitude must be > 0");
+    require(std::isfinite(lut.period_factor) && lut.period_factor > 0.5f && lut.period_factor < 2.0f, source,
+            "LUT period factor outside 0.5..2");
     require(lut.data.size() == learned * sources * lut.resolution * lut.resolution, source, "LUT: wrong size");
     require(all_finite(lut.data), source, "LUT values are not finite");
   } else {

@@ -45,6 +45,8 @@ struct SynergyStyle {
 struct SynergyLut {
   uint32_t resolution = 0;   // 0: no LUT in the file
   float extent = 1.5f;
+  float amplitude = 2.0f;    // A: max |y| on the oscillator's limit cycle (normalizes u = y / A)
+  float period_factor = 1.0f;  // limit-cycle period x w0 / (2 pi): the cadence is w0 / (2 pi factor)
   std::vector<float> data;
 };
 

@@ -10,6 +10,10 @@
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "learn_config.h"
+#include "learning_report.h"
+#include "lut_bake.h"
+#include "svr_maps.h"
+#include "learning_report_write.h"
 #include "model_builder.h"
 
 namespace crowdsynth {
@@ -21,11 +25,52 @@ struct LearnOptions {
   std::string mocap;
   int sources = 0;  // 0: the config's
   uint64_t seed = 1;
+  std::string report;  // empty: no learning report
 };
+
+// The style whose cycles form the report's "straight walking alone" cases (learning_report.h).
+constexpr const char* kStraightStyle = "straight";
 
 std::filesystem::path default_mocap_dir() {
   if (const char* env = std::getenv("CROWDSYNTH_MOCAP_DIR"); env && *env) return env;
   return "../shared/mocap";
+}
+
+// The learning report (learning_report.h): sweep of anechoic / PCA / FastICA, markdown, JSON, plots.
+template <typename Elapsed>
+void write_report(const LearnOptions& o, const learn::LearnConfig& config, const learn::MocapDataset& data,
+                  const learn::HeldOutDataset& held, const learn::AnechoicFit& fit, double data_seconds,
+                  double fit_seconds, Elapsed elapsed) {
+  learn::LearningReport report;
+  report.run.config = o.config;
+  report.run.samples_per_cycle = config.samples_per_cycle;
+  report.run.sources = config.sources;
+  report.run.seed = o.seed;
+  report.run.fit = fit;
+  report.run.data_seconds = data_seconds;
+  report.run.fit_seconds = fit_seconds;
+  report.training = data.report;
+  report.held_out = held.data.report;
+  report.held_out_skipped = held.skipped;
+  report.straight_style = kStraightStyle;
+  report.options = learn::default_sweep_options();
+  report.options.anechoic.seed = o.seed;
+  report.options.fastica.seed = o.seed;
+  const double t0 = elapsed();
+  std::fprintf(stderr, "learn: report sweep (n = 1..%d, 3 methods, raw and unit variance, %s and all styles)\n",
+               report.options.max_sources, kStraightStyle);
+  report.cases = learn::sweep_cases(data, held.data, kStraightStyle, report.options);
+  report.sweep_seconds = elapsed() - t0;
+  for (const learn::SweepCase& c : report.cases)
+    for (const learn::ClaimCheck& k : c.claims)
+      if (k.measure == "training, pooled cycles" || k.measure == "held-out, pooled, weights + delays refit")
+        std::fprintf(stderr, "  %-10s %-13s %-40s anechoic n=3 %.4f vs PCA n=6 %.4f: %s\n", c.data.c_str(),
+                     c.unit_variance ? "unit variance" : "raw", k.measure.c_str(), k.anechoic_3, k.pca_6,
+                     k.reached ? "reached" : "not reached");
+  const learn::WrittenReport written = learn::write_learning_report(report, o.report);
+  for (const std::string& w : written.warnings) std::fprintf(stderr, "learn: warning: %s\n", w.c_str());
+  std::printf("wrote the learning report to %s (%zu files; sweep %.1f s, total %.1f s)\n", o.report.c_str(),
+              written.files.size(), report.sweep_seconds, elapsed());
 }
 
 int run_learn(const LearnOptions& o) {
@@ -48,6 +93,14 @@ int run_learn(const LearnOptions& o) {
   std::fprintf(stderr, "learn: %zu trials, %zu DOFs kept, %zu dropped, %zu cycles rejected (%.1f s)\n",
                data.trials.size(), data.report.kept_dofs.size(), data.report.dropped.size(),
                data.report.rejected.size(), elapsed());
+  learn::HeldOutDataset held;
+  if (!o.report.empty()) {
+    held = learn::build_held_out_dataset(config.entries(true), dopt, data.report);
+    std::fprintf(stderr, "learn: %zu held-out cycles from %zu clips (%.1f s)\n", held.data.trials.size(),
+                 held.data.report.clips.size(), elapsed());
+    for (const std::string& s : held.skipped) std::fprintf(stderr, "learn: warning: held-out %s\n", s.c_str());
+  }
+  const double data_seconds = elapsed();
 
   learn::AnechoicOptions aopt;
   aopt.sources = config.sources;
@@ -55,6 +108,7 @@ int run_learn(const LearnOptions& o) {
   learn::AnechoicFit fit = learn::fit_anechoic(data.trials, aopt);
   std::fprintf(stderr, "learn: anechoic n=%d: training VAF %.4f after %d iterations (%.1f s)\n", config.sources,
                fit.training_vaf, fit.iterations, elapsed());
+  const double fit_seconds = elapsed() - data_seconds;
 
   nlohmann::json prov;
   prov["config"] = o.config;
@@ -70,12 +124,19 @@ int run_learn(const LearnOptions& o) {
   }
   for (const learn::DroppedDof& d : data.report.dropped) prov["dropped_dofs"].push_back(d.name);
   SynergyModel model = learn::build_synergy_model(data, fit, prov);
+  // Dynamic primitives: one epsilon-SVR per (DOF, source) from the oscillator state to the
+  // delayed source, baked into the lookup table the runtime samples.
+  learn::SvrMapSet maps = learn::train_svr_maps(model);
+  model.lut = learn::bake_synergy_lut(maps, learn::kDefaultLutResolution);
+  std::fprintf(stderr, "learn: %zu SVR maps trained (%.1f s) and baked at %ux%u (%.1f s)\n", maps.maps.size(),
+               maps.train_seconds, model.lut.resolution, model.lut.resolution, elapsed());
   std::filesystem::path out(o.out);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   save_model(out, model);
   std::printf("wrote %s (%ju bytes, %zu styles, %u sources, %zu learned DOFs) in %.1f s\n", out.c_str(),
               static_cast<uintmax_t>(std::filesystem::file_size(out)), model.styles.size(), model.sources,
               model.learned_count(), elapsed());
+  if (!o.report.empty()) write_report(o, config, data, held, fit, data_seconds, fit_seconds, elapsed);
   return kExitOk;
 }
 
@@ -89,6 +150,8 @@ Command add_learn_command(CLI::App& parent) {
   sub->add_option("--mocap", o->mocap, "Motion-capture folder (default $CROWDSYNTH_MOCAP_DIR or ../shared/mocap)");
   sub->add_option("--sources", o->sources, "Number of sources (overrides the config)")->check(CLI::Range(1, 16));
   sub->add_option("--seed", o->seed, "Seed of the demixing restarts")->capture_default_str();
+  sub->add_option("--report", o->report,
+                  "Also write a learning report (anechoic vs PCA vs FastICA VAF tables, JSON, plots) to this folder");
   return {sub, [o] { return run_learn(*o); }};
 }
 

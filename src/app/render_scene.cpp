@@ -68,12 +68,13 @@ RenderScene make_model_scene(const std::filesystem::path& model_path, int count,
     for (size_t s = 0; s < m.styles.size(); ++s) styles.push_back(static_cast<int>(s));
   RenderScene s;
   s.mesh = make_humanoid_mesh(m.skeleton);
-  data->crowd = std::make_unique<SynergyCrowd>(m, s.mesh, synergy_grid(m, count, styles, seed));
+  const auto drive = m.lut.resolution > 0 ? SynergyCrowd::Drive::Oscillators : SynergyCrowd::Drive::Phase;
+  data->crowd = std::make_unique<SynergyCrowd>(m, s.mesh, synergy_grid(m, count, styles, seed), drive);
   s.joint_count = m.skeleton.joint_count();
   s.count = count;
   s.crowd_extent = std::sqrt(float(count)) * 1.8f;
   s.description = "synergy model (" + std::to_string(m.styles.size()) + " styles, " + std::to_string(m.sources) +
-                  " sources)";
+                  " sources, " + (drive == SynergyCrowd::Drive::Oscillators ? "oscillator drive" : "phase drive") + ")";
   SynergyCrowd* crowd = data->crowd.get();
   s.evaluate = [crowd](double t, std::span<gpu::SkinMatrix> out) { return crowd->evaluate(t, out); };
   s.write_instances = [crowd](std::span<gpu::InstanceData> out) { crowd->write_instances(out); };

@@ -147,6 +147,8 @@ std::vector<uint8_t> encode_model(const SynergyModel& m) {
     Writer w;
     w.put<uint32_t>(m.lut.resolution);
     w.put<float>(m.lut.extent);
+    w.put<float>(m.lut.amplitude);
+    w.put<float>(m.lut.period_factor);
     w.floats(m.lut.data);
     sections.push_back({tag("LUTS"), std::move(w.bytes)});
   }
@@ -270,6 +272,8 @@ SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& sou
   if (auto r = section("LUTS", false)) {
     m.lut.resolution = checked_count(*r, 1024, "LUT resolution");
     m.lut.extent = r->get<float>();
+    m.lut.amplitude = r->get<float>();
+    m.lut.period_factor = r->get<float>();
     m.lut.data = r->floats(uint64_t(learned) * m.sources * m.lut.resolution * m.lut.resolution, "LUT data");
     r->done();
   }

@@ -13,7 +13,8 @@
 //   STYL  u32 styles; per style: u16 name length, name, f32 cycle duration, speed, curvature,
 //         left contact begin/end, right contact begin/end, f32 means[learned], weights[learned*n]
 //   OSCI  f64 lambda, k, w0 (rad/s), alpha, beta, dt (s)
-//   LUTS  u32 resolution (0 = none), f32 extent, f32 data[learned*n*resolution^2]   (optional)
+//   LUTS  u32 resolution, f32 extent, amplitude, period factor, f32 data[learned*n*res^2]
+//         (optional: a model without it has no baked maps)
 //   PROV  u32 length, UTF-8 JSON                                                    (provenance)
 // The loader checks magic, version, section bounds, sizes, counts (limits in model_file.cpp)
 // and every value (SynergyModel::validate), and names the file and the section in its errors.

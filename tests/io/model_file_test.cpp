@@ -50,6 +50,8 @@ SynergyModel small_model() {
   m.oscillator.dt = 1.0 / 256.0;
   m.lut.resolution = 4;
   m.lut.extent = 1.5f;
+  m.lut.amplitude = 2.0f;
+  m.lut.period_factor = 1.0078125f;
   for (int i = 0; i < 4 * 2 * 16; ++i) m.lut.data.push_back(0.0625f * float(i % 17) - 0.5f);
   m.provenance_json = R"({"learner_version":"test"})";
   return m;
@@ -88,6 +90,8 @@ void expect_equal(const SynergyModel& a, const SynergyModel& b) {
   EXPECT_EQ(a.oscillator.dt, b.oscillator.dt);
   EXPECT_EQ(a.lut.resolution, b.lut.resolution);
   EXPECT_EQ(a.lut.extent, b.lut.extent);
+  EXPECT_EQ(a.lut.amplitude, b.lut.amplitude);
+  EXPECT_EQ(a.lut.period_factor, b.lut.period_factor);
   EXPECT_EQ(a.lut.data, b.lut.data);
   EXPECT_EQ(a.provenance_json, b.provenance_json);
 }

@@ -25,11 +25,11 @@ struct SyntheticSpec {
   int trials_per_group = 1;
   int samples = 64;
   int sources = 3;
-  int harmonics = 4;         // each source: harmonics 1..harmonics, amplitudes ~ 1/k
-  double noise = 0.0;        // std of white noise added to every sample of every trial
+  int harmonics = 4;   // each source: harmonics 1..harmonics, amplitudes ~ 1/k
+  double noise = 0.0;  // std of white noise added to every sample of every trial
   bool integer_delays = false;
   bool zero_delays = false;
-  double decay = 1.0;         // amplitude of harmonic k ~ U(0.3, 1.3) / k^decay
+  double decay = 1.0;  // amplitude of harmonic k ~ U(0.3, 1.3) / k^decay
   std::uint64_t seed = 1;
 };
 
@@ -56,7 +56,8 @@ inline Synthetic make_synthetic(const SyntheticSpec& spec) {
       double v = 0.0;
       for (int k = 0; k < spec.harmonics; ++k) {
         v += amp[static_cast<std::size_t>(k)] *
-             std::cos(2.0 * std::numbers::pi * (k + 1) * t / t_len + ph[static_cast<std::size_t>(k)]);
+             std::cos(2.0 * std::numbers::pi * (k + 1) * t / t_len +
+                      ph[static_cast<std::size_t>(k)]);
       }
       m.sources(j, t) = v;
     }
@@ -101,7 +102,7 @@ inline Synthetic make_synthetic(const SyntheticSpec& spec) {
 struct RowMatch {
   double correlation = 0.0;  // |corr| at the best shift
   double sign = 1.0;
-  double shift = 0.0;        // samples
+  double shift = 0.0;  // samples
 };
 
 inline RowMatch match_rows(const Eigen::RowVectorXd& est, const Eigen::RowVectorXd& truth) {
@@ -145,14 +146,18 @@ inline SourceMatch match_sources(const Eigen::MatrixXd& est, const Eigen::Matrix
   const int n = static_cast<int>(est.rows());
   std::vector<std::vector<RowMatch>> table(static_cast<std::size_t>(n));
   for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) table[static_cast<std::size_t>(a)].push_back(match_rows(est.row(a), truth.row(b)));
+    for (int b = 0; b < n; ++b)
+      table[static_cast<std::size_t>(a)].push_back(match_rows(est.row(a), truth.row(b)));
   std::vector<int> perm(static_cast<std::size_t>(n));
   std::iota(perm.begin(), perm.end(), 0);
   SourceMatch best;
   double best_sum = -1.0;
   do {
     double s = 0.0;
-    for (int a = 0; a < n; ++a) s += table[static_cast<std::size_t>(a)][static_cast<std::size_t>(perm[static_cast<std::size_t>(a)])].correlation;
+    for (int a = 0; a < n; ++a)
+      s += table[static_cast<std::size_t>(a)]
+                [static_cast<std::size_t>(perm[static_cast<std::size_t>(a)])]
+                    .correlation;
     if (s > best_sum) {
       best_sum = s;
       best.truth_of = perm;
@@ -161,7 +166,8 @@ inline SourceMatch match_sources(const Eigen::MatrixXd& est, const Eigen::Matrix
   best.rows.clear();
   best.min_correlation = 1.0;
   for (int a = 0; a < n; ++a) {
-    const RowMatch& r = table[static_cast<std::size_t>(a)][static_cast<std::size_t>(best.truth_of[static_cast<std::size_t>(a)])];
+    const RowMatch& r = table[static_cast<std::size_t>(a)]
+                             [static_cast<std::size_t>(best.truth_of[static_cast<std::size_t>(a)])];
     best.rows.push_back(r);
     best.min_correlation = std::min(best.min_correlation, r.correlation);
   }
@@ -189,8 +195,9 @@ inline double max_delay_error(const MixtureModel& est, const MixtureModel& truth
     std::complex<double> z(0.0, 0.0);
     for (int i = 0; i < est.dof_count(); ++i) {
       if (std::abs(truth.weights[0](i, l)) < min_weight) continue;
-      const double e = wrap(est.delays(i, j) + match.rows[static_cast<std::size_t>(j)].shift -
-                                truth.delays(i, l), t_len);
+      const double e = wrap(
+          est.delays(i, j) + match.rows[static_cast<std::size_t>(j)].shift - truth.delays(i, l),
+          t_len);
       err.push_back(e);
       z += std::polar(1.0, 2.0 * std::numbers::pi * e / t_len);
     }
