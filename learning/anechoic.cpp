@@ -149,8 +149,12 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
     if (k > kc) solve_sources(full, y);
     return y;
   };
+  // The delays were placed on the coarse band: the full band only polishes (no reseats, whose
+  // exhaustive form is costly with many harmonics and gained < 1e-4 VAF on the real data).
   AlsSettings fine = als;
   fine.max_iterations = o.fine_iterations;
+  fine.reseat_every = 0;
+  fine.reseat_when_stalled = false;
   if (k > kc) {
     x = lift(x);
     report = AlsReport{};

@@ -36,9 +36,10 @@ struct AnechoicOptions {
   bool stagewise_start = true;
   int restarts = 4;
   std::uint64_t seed = 1;
-  // Stop starting new runs when two runs' VAFs are within this of the best: converged runs in
-  // the same minimum agreed to ~1e-6 on the synthetic tests, distinct minima differed by > 1e-3.
-  double agreement = 1e-5;
+  // Stop starting new runs when two runs' VAFs are within this of the best: distinct local
+  // minima of the synthetic tests differed by > 1e-3; on the real data (default config) all runs
+  // ended within ~1e-4 of each other, where more runs are wasted time.
+  double agreement = 1e-4;
   // Joint ALS iterations after each source the stagewise start adds.
   int stagewise_iterations = 20;
   // Harmonics for eq. (1)-(2): those holding this fraction of the energy (ALGORITHMS.md 2a).
@@ -54,7 +55,7 @@ struct AnechoicOptions {
   int max_runs = 4;
   // The starts are refined on the coarse band (harmonics 1..max(energy band, 4)), which is
   // several times cheaper per iteration; the best is then refined for at most this many ALS
-  // iterations on the full band (1..max_harmonic).
+  // iterations on the full band (1..max_harmonic), without delay reseats.
   int fine_iterations = 100;
   // ALS stops when an iteration raises the VAF by less than this (1e-6: further iterations
   // change sources by < 1e-3 correlation on our synthetic mixtures, and real data are noisier).

@@ -143,6 +143,9 @@ SweepOptions default_sweep_options() {
   o.anechoic.stagewise_start = false;
   o.anechoic.reseat_every = 0;
   o.anechoic.max_iterations = 100;
+  o.anechoic.max_runs = 2;
+  o.anechoic.fine_iterations = 50;
+  o.anechoic.threads = 1;  // the cases run in parallel instead (SweepOptions::threads)
   o.refit.max_iterations = 30;
   return o;
 }

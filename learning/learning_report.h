@@ -110,8 +110,9 @@ struct SweepOptions {
 
 // The sweep's anechoic options, lighter than the model fit's (AnechoicOptions defaults): 1
 // marginal start instead of 4, plus the PCA start, no stagewise start, no periodic delay reseating
-// (reseat_every 0; the ALS still reseats when it stalls), at most 100 ALS iterations instead of
-// 400; held-out delay refits at most 30 alternations. Measured on the default config (2 loaded
+// (reseat_every 0; the ALS still reseats when it stalls), at most 100 coarse-band ALS iterations
+// per start, 2 runs, 50 full-band iterations, one thread per fit (the cases run in parallel);
+// held-out delay refits at most 30 alternations. Measured on the default config (2 loaded
 // cores): the n = 8 fits took 20-35 s with the defaults, 3 s (straight) and 14 s (all styles) so;
 // n = 3 training VAF 0.8424 vs 0.8425 (straight) and 0.2877 vs 0.2919 (all styles) with the full
 // options; 30 vs 200 refit alternations change the held-out VAF by < 0.0003.

@@ -1,44 +1,64 @@
 #include "io/png_writer.h"
 
 #include <cerrno>
+#include <csetjmp>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
+#include <string>
 #include <stdexcept>
 
+#include <png.h>
 #include <stb_image.h>
-#include <stb_image_write.h>
 
 namespace crowdsynth {
 namespace {
 
-void append_bytes(void* context, void* data, int size) {
-  auto* out = static_cast<std::vector<uint8_t>*>(context);
-  const auto* bytes = static_cast<const uint8_t*>(data);
-  out->insert(out->end(), bytes, bytes + size);
+void append_bytes(png_structp png, png_bytep data, png_size_t size) {
+  auto* out = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + size);
 }
 
-std::mutex& stb_level_mutex() {
-  static std::mutex m;
-  return m;
-}
+void flush_nothing(png_structp) {}
+
+void png_warn(png_structp, png_const_charp) {}
 
 }  // namespace
 
+// libpng with the SUB filter and zlib's default strategy: at level 1-3 this is ~5x faster than
+// stb_image_write's encoder on 1280x720 frames (measured with crowdsynth bench) for files ~10 %
+// larger; PNG decoding (tests) still uses stb_image.
 std::vector<uint8_t> encode_png(std::span<const uint8_t> rgba, int width, int height, int level) {
   if (width <= 0 || height <= 0 || rgba.size() < size_t(width) * size_t(height) * 4)
     throw std::runtime_error("encode_png: image size does not match the pixel data");
   std::vector<uint8_t> out;
   out.reserve(size_t(width) * height);
-  int ok;
-  {
-    // stb keeps the zlib level in a global; it is read at the start of each encode. Encodes at
-    // the same level (the only use here) can share it, so the lock only guards the write.
-    std::lock_guard<std::mutex> lock(stb_level_mutex());
-    stbi_write_png_compression_level = level;
+  // libpng reports errors by longjmp to the setjmp below (no C++ exception crosses its C code;
+  // only trivially destructible locals are created after the setjmp).
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, &png_warn);
+  if (!png) throw std::runtime_error("PNG encoding failed: out of memory");
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw std::runtime_error("PNG encoding failed: out of memory");
   }
-  ok = stbi_write_png_to_func(&append_bytes, &out, width, height, 4, rgba.data(), width * 4);
-  if (!ok) throw std::runtime_error("PNG encoding failed");
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error("PNG encoding failed");
+  }
+  {
+    png_set_write_fn(png, &out, &append_bytes, &flush_nothing);
+    png_set_compression_level(png, std::clamp(level, 0, 9));
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, level <= 3 ? PNG_FILTER_SUB : PNG_ALL_FILTERS);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+                 PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+    png_write_info(png, info);
+    for (int y = 0; y < height; ++y)
+      png_write_row(png, const_cast<png_bytep>(rgba.data() + size_t(y) * width * 4));
+    png_write_end(png, nullptr);
+  }
+  png_destroy_write_struct(&png, &info);
   return out;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// PNG output through stb_image_write: single images written atomically (temporary name, then
+// PNG output through libpng: single images written atomically (temporary name, then
 // rename), and a frame-sequence writer that encodes on worker threads so encoding overlaps
 // rendering.
 #include <condition_variable>
@@ -17,8 +17,8 @@
 
 namespace crowdsynth {
 
-// Encodes tightly packed RGBA8 rows as PNG at zlib level `level` (0..9; stb's default is 8,
-// level 1-6 trades size for speed) and returns the bytes. Throws std::runtime_error on failure.
+// Encodes tightly packed RGBA8 rows as PNG at zlib level `level` (0..9; 1-3 are fast, 6-9
+// smaller) and returns the bytes. Throws std::runtime_error on failure.
 std::vector<uint8_t> encode_png(std::span<const uint8_t> rgba, int width, int height, int level);
 
 
