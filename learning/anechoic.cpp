@@ -88,12 +88,17 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   als.reseat_every = o.reseat_every;
   als.threads = o.threads;
 
-  // Starts in order, each made when needed: PCA, stagewise, marginal 0..restarts-1.
+  // Starts in order, each made when needed: stagewise, marginal 0 and 1, PCA, marginal 2...
+  // (measured on the synthetic problems: stagewise found the planted solution most often with
+  // 3 groups, the marginal starts with 6 groups; PCA less often in both).
   const bool use_pca = o.pca_start && o.sources <= std::min(rows, data.samples - 1);
   std::vector<int> kinds;  // 0 PCA, 1 stagewise, 2 + r marginal r
-  if (use_pca) kinds.push_back(0);
   if (o.stagewise_start) kinds.push_back(1);
-  for (int r = 0; r < o.restarts; ++r) kinds.push_back(2 + r);
+  for (int r = 0; r < o.restarts; ++r) {
+    if (r == 2 && use_pca) kinds.push_back(0);
+    kinds.push_back(2 + r);
+  }
+  if (use_pca && o.restarts < 3) kinds.push_back(0);
   if (kinds.empty()) throw std::invalid_argument("anechoic: need at least one start");
   const auto make_start = [&](int kind) {
     if (kind == 0) return start_from_model(p, pca_model(stacked_svd(trials), o.sources));
@@ -160,9 +165,10 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
     report = AlsReport{};
     refine(full, x, fine, report);
   }
-  // Never worse than PCA on the full band: if the PCA start refined on the full band fits
-  // better (rare: PCA's components use harmonics above the coarse band), take it.
-  if (use_pca && k > kc) {
+  // Never worse than PCA: if the result fits worse than PCA with as many components (the PCA
+  // start was not run, or PCA's components use harmonics above the coarse band), the PCA start
+  // refined on the full band is tried and taken if better.
+  if (use_pca) {
     const double pca_vaf = pca_training_vaf(trials, o.sources).back();
     if (to_vaf(full, report.sse()) < pca_vaf) {
       SpectralState y = start_from_model(full, pca_model(stacked_svd(trials), o.sources));

@@ -26,12 +26,13 @@ namespace crowdsynth::learn {
 
 struct AnechoicOptions {
   int sources = 3;
-  // Starts, in the order they are run: one from PCA with all delays zero (so the result is never
-  // worse than the instantaneous model), one stagewise (anechoic_starts.h), then `restarts` from
-  // the Wigner-Ville marginals with NMF seeded by (seed, 0), (seed, 1), ... Each is refined to
-  // convergence; the runs stop once two agree on the best VAF (see agreement) or after
-  // max_runs runs. About half the runs found the planted solution of our harder synthetic
-  // problems (30 DOFs x 3 groups), so 4 runs miss it in ~6% of them (measured: 1 in 10).
+  // Starts: one stagewise (anechoic_starts.h), `restarts` from the Wigner-Ville marginals with
+  // NMF seeded by (seed, 0), (seed, 1), ..., one from PCA with all delays zero, run in the order
+  // stagewise, marginal 0, marginal 1, PCA, marginal 2, ... Each is refined to convergence; the
+  // runs stop once two agree on the best VAF (see agreement) or after max_runs runs. If the
+  // result fits worse than PCA, the PCA start is refined too (so it never is, up to PCA's Nyquist
+  // bin). Single runs found the planted solution of our harder synthetic problems (30 DOFs x 3
+  // groups) in 37-70% of the cases, depending on the start; 4 runs missed it in 1 of 10.
   bool pca_start = true;
   bool stagewise_start = true;
   int restarts = 4;

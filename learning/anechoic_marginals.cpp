@@ -15,8 +15,9 @@ namespace {
 
 using cd = std::complex<double>;
 
-// Rounds of the circular regression in solve_phase_derivatives: 4 made the single-source start
-// exact on the synthetic tests (a wrapped phase derivative needs 1-2 rounds to be unwrapped).
+// Rounds of the circular regression in solve_phase_derivatives. Single-source starts (no cross
+// terms) on 10 synthetic problems: mean VAF 0.62 with 1 round, 0.85 with 4, no change with 12
+// (some DOFs then stay in a wrong unwrapping).
 constexpr int kUnwrapRounds = 4;
 
 // Per-source constant phase: fit complex weights u_rj, whose phase should be 0 or pi for real

@@ -10,8 +10,9 @@
 namespace crowdsynth::learn {
 
 struct NmfOptions {
-  // HALS sweeps; 300 brings the relative error change below 1e-9 on our power matrices
-  // (measured on the synthetic mixtures of tests/learning), each sweep costs O(rows K n).
+  // HALS sweeps, each O(rows K n). Measured on 5 synthetic power matrices (90 rows x 5
+  // harmonics, 3 components): 300 sweeps came within 0.1% of the error after 5000 in 4, within
+  // 1.7x in the fifth; enough for a start that the ALS refines.
   int iterations = 300;
   // Stop when the relative decrease of the weighted error over a sweep falls below this.
   double tolerance = 1e-10;
