@@ -91,7 +91,6 @@ uint32_t checked_count(Reader& r, uint32_t max, const char* what) {
 
 std::vector<uint8_t> encode_model(const SynergyModel& m) {
   m.validate("model");
-  const size_t learned = m.learned_count();
   std::vector<std::pair<uint32_t, std::vector<uint8_t>>> sections;
   {
     Writer w;
@@ -158,7 +157,6 @@ std::vector<uint8_t> encode_model(const SynergyModel& m) {
     w.bytes.insert(w.bytes.end(), m.provenance_json.begin(), m.provenance_json.end());
     sections.push_back({tag("PROV"), std::move(w.bytes)});
   }
-  (void)learned;
   Writer out;
   out.bytes.insert(out.bytes.end(), kMagic, kMagic + 8);
   out.put<uint32_t>(kModelFileVersion);
