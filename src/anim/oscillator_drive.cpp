@@ -33,6 +33,11 @@ OscillatorDrive::OscillatorDrive(const SynergyModel& model, std::span<const floa
   validate_oscillator_network(state_, params_, graph_, workspace_);
 }
 
+void OscillatorDrive::set_coupling(const CouplingGraph* graph) {
+  validate_oscillator_network(state_, params_, graph, workspace_);
+  graph_ = graph;
+}
+
 void OscillatorDrive::advance(double frame_s) { oscillator_advance(state_, params_, graph_, workspace_, frame_s); }
 
 void OscillatorDrive::mix(int c, std::span<const float> weights, std::span<const float> means,

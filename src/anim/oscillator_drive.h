@@ -21,6 +21,10 @@ class OscillatorDrive {
   OscillatorDrive(const SynergyModel& model, std::span<const float> cadence_hz, std::span<const float> phase,
                   const CouplingGraph* graph = nullptr);
 
+  // Replaces the between-character coupling (null = none); validates the graph
+  // (validate_oscillator_network) and keeps the state.
+  void set_coupling(const CouplingGraph* graph);
+  const CouplingGraph* coupling() const { return graph_; }
   // Advances every oscillator by frame_s seconds in whole substeps of the model's dt.
   void advance(double frame_s);
   // Full DOF vector of character c from blended weights/means (blend_styles). Allocates nothing.

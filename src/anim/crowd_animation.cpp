@@ -1,0 +1,147 @@
+#include "anim/crowd_animation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "anim/forward_kinematics.h"
+#include "anim/skinning.h"
+#include "anim/synergy_mixing.h"
+
+namespace crowdsynth {
+namespace {
+
+int require_joint(const Skeleton& skeleton, const char* name) {
+  for (int j = 0; j < skeleton.joint_count(); ++j)
+    if (skeleton.names[j] == name) return j;
+  throw std::invalid_argument(std::string("the model's skeleton has no joint \"") + name + "\"");
+}
+
+// Share of the cycle in a contact window [begin, end) of phases (wrapping when begin > end).
+float window_share(float begin, float end) {
+  const float share = end - begin;
+  return share >= 0.0f ? share : share + 1.0f;
+}
+
+}  // namespace
+
+ContactRule contact_rule(const SynergyModel& model) {
+  ContactRule rule;
+  if (model.styles.empty() || model.samples == 0) return rule;
+  const Skeleton& skeleton = model.skeleton;
+  const int joints = skeleton.joint_count();
+  const int feet[2] = {require_joint(skeleton, "lfoot"), require_joint(skeleton, "rfoot")};
+  const size_t learned = model.learned_count();
+  std::vector<float> weights(learned * model.sources), means(learned), dofs(model.dofs.size());
+  std::vector<float> blend(model.styles.size(), 0.0f);
+  blend[0] = 1.0f;
+  blend_styles(model, blend, weights, means);
+  std::vector<double> source_time(model.sources);
+  std::vector<glm::quat> rotations(joints);
+  std::vector<glm::vec3> translations = skeleton.offsets;
+  std::vector<glm::mat4> world(joints);
+  std::vector<float> heights;
+  for (uint32_t t = 0; t < model.samples; ++t) {
+    std::fill(source_time.begin(), source_time.end(), double(t));
+    mix_sources(model, weights, means, source_time, dofs);
+    translations[0] = glm::vec3(0.0f, pose_from_dofs(model, dofs, 0.0f, rotations), 0.0f);
+    forward_kinematics(skeleton, rotations, translations, glm::mat4(1.0f), world);
+    for (int f : feet) heights.push_back(world[f][3][1]);
+  }
+  const SynergyStyle& s = model.styles[0];
+  const float share = 0.5f * (window_share(s.left_contact_begin, s.left_contact_end) +
+                              window_share(s.right_contact_begin, s.right_contact_end));
+  std::sort(heights.begin(), heights.end());
+  const size_t k = std::min(heights.size() - 1, static_cast<size_t>(share * float(heights.size())));
+  rule.stance_height = heights[k];
+  return rule;
+}
+
+CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
+                                     std::span<const CharacterControl> controls, std::span<const float> blends,
+                                     std::span<const float> phase)
+    : model_(model),
+      inverse_bind_(inverse_bind.begin(), inverse_bind.end()),
+      controls_(controls.begin(), controls.end()),
+      blends_(blends.begin(), blends.end()),
+      drive_(model,
+             [&] {
+               std::vector<float> cadence;
+               for (const CharacterControl& c : controls) cadence.push_back(c.cadence_hz);
+               return cadence;
+             }(),
+             phase),
+      rule_(contact_rule(model)) {
+  const int joints = model.skeleton.joint_count();
+  if (static_cast<int>(inverse_bind_.size()) != joints)
+    throw std::invalid_argument("mesh is bound to " + std::to_string(inverse_bind_.size()) +
+                                " joints, the model's skeleton has " + std::to_string(joints));
+  if (blends_.size() != controls_.size() * model.styles.size())
+    throw std::invalid_argument("blends must hold one weight per character and style");
+  left_foot_ = require_joint(model.skeleton, "lfoot");
+  right_foot_ = require_joint(model.skeleton, "rfoot");
+  const size_t n = controls_.size();
+  feedback_.resize(n);
+  skins_.resize(n * joints);
+  dofs_.resize(n * model.dofs.size());
+  world_.resize(n * joints);
+  weights_.resize(model.learned_count() * model.sources);
+  means_.resize(model.learned_count());
+  rotations_.resize(joints);
+  translations_ = model.skeleton.offsets;
+  for (int c = 0; c < count(); ++c) pose_character(c);
+}
+
+void CpuCrowdAnimation::set_coupling(const CouplingGraph* graph) {
+  if (graph && graph->nodes() != count())
+    throw std::invalid_argument("coupling graph has " + std::to_string(graph->nodes()) + " nodes for " +
+                                std::to_string(count()) + " characters");
+  drive_.set_coupling(graph);
+}
+
+void CpuCrowdAnimation::step(double dt) {
+  OscillatorState<float>& state = drive_.state();
+  const double factor = 2.0 * std::numbers::pi * model_.lut.period_factor;
+  for (int c = 0; c < count(); ++c) {
+    if (!(controls_[c].cadence_hz > 0.0f))
+      throw std::invalid_argument("character " + std::to_string(c) + ": cadence must be > 0");
+    state.w0[c] = static_cast<float>(factor * controls_[c].cadence_hz);
+  }
+  drive_.advance(dt);
+  for (int c = 0; c < count(); ++c) pose_character(c);
+}
+
+void CpuCrowdAnimation::pose_character(int c) {
+  const int joints = model_.skeleton.joint_count();
+  const size_t styles = model_.styles.size();
+  const CharacterControl& control = controls_[c];
+  std::span<float> dofs(dofs_.data() + size_t(c) * model_.dofs.size(), model_.dofs.size());
+  blend_styles(model_, std::span<const float>(blends_.data() + size_t(c) * styles, styles), weights_, means_);
+  drive_.mix(c, weights_, means_, dofs);
+  const float height = pose_from_dofs(model_, dofs, control.heading, rotations_);
+  translations_[0] = glm::vec3(control.position.x, height, control.position.y);
+  std::span<glm::mat4> world(world_.data() + size_t(c) * joints, joints);
+  forward_kinematics(model_.skeleton, rotations_, translations_, glm::mat4(1.0f), world);
+  gpu::SkinMatrix* skin = skins_.data() + size_t(c) * joints;
+  for (int j = 0; j < joints; ++j) skin[j] = to_skin_matrix(world[j] * inverse_bind_[j]);
+
+  // Feet in the heading frame: undo the root's ground position and heading.
+  const float cs = std::cos(control.heading), sn = std::sin(control.heading);
+  auto to_heading_frame = [&](const glm::mat4& m) {
+    const glm::vec3 p = glm::vec3(m[3]) - glm::vec3(control.position.x, 0.0f, control.position.y);
+    // Inverse of rotateY(heading): x' = cos x - sin z, z' = sin x + cos z.
+    return glm::vec3(cs * p.x - sn * p.z, p.y, sn * p.x + cs * p.z);
+  };
+  CharacterFeedback& fb = feedback_[c];
+  fb.left_foot = to_heading_frame(world[left_foot_]);
+  fb.right_foot = to_heading_frame(world[right_foot_]);
+  fb.phase = static_cast<float>(drive_.phase(c));
+  fb.contacts = (fb.left_foot.y < rule_.stance_height ? kLeftStance : 0u) |
+                (fb.right_foot.y < rule_.stance_height ? kRightStance : 0u);
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,124 @@
+#pragma once
+// The contract between the crowd simulation (src/crowd, which steers) and the animation of the
+// characters (which walks), and the CPU reference implementation of the animation.
+//
+// Per step the simulation writes, for every character, a CharacterControl (where the root is,
+// where it faces, at what cadence it walks) and a row of style blend weights; the animation
+// advances the character's oscillators by the step, mixes the learned sources into joint angles,
+// runs forward kinematics in the character's heading frame, places the result at the control's
+// root transform and skins it. It reports back, per character, the feet in the heading frame and
+// which of them are in stance (CharacterFeedback): the simulation moves the root so that a stance
+// foot stays put (foot-contact locomotion). The GPU implementation (src/gpu) reports the feedback
+// of a step one step late; the CPU one right away.
+//
+// Heading frame: origin on the ground under the root (the control's position), +Z = the
+// heading, +Y up, metres. A character's world transform is translate(position.x, 0, position.y)
+// * rotateY(heading) applied to the heading frame.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "anim/oscillator_drive.h"
+#include "anim/synergy_model.h"
+#include "shared/render_layout.h"
+
+namespace crowdsynth {
+
+struct CharacterControl {
+  glm::vec2 position{0.0f};  // ground point (x, z) under the root, metres
+  float heading = 0.0f;      // radians, 0 = +Z, counter-clockwise seen from above
+  float cadence_hz = 1.0f;   // gait cycles per second (> 0): sets the oscillators' w0
+};
+
+enum : uint32_t {
+  kLeftStance = 1u,   // CharacterFeedback::contacts: the left foot is planted
+  kRightStance = 2u,  // the right foot is planted
+};
+
+struct CharacterFeedback {
+  glm::vec3 left_foot{0.0f};   // left ankle (canonical joint "lfoot") in the heading frame
+  glm::vec3 right_foot{0.0f};  // right ankle ("rfoot")
+  float phase = 0.0f;          // gait phase, cycles in [0, 1) (0 = left heel strike)
+  uint32_t contacts = 0;       // kLeftStance | kRightStance
+};
+
+// Foot contact rule shared by the CPU and GPU animations: a foot is in stance while its ankle is
+// lower than `stance_height` above the ground. contact_rule() measures the ankle heights of the
+// model's first style over one phase-driven cycle and sets stance_height so that each foot is in
+// stance for about the share of the cycle the style's contact windows give.
+struct ContactRule {
+  float stance_height = 0.12f;  // metres
+};
+ContactRule contact_rule(const SynergyModel& model);
+
+class CrowdAnimation {
+ public:
+  virtual ~CrowdAnimation() = default;
+  virtual int count() const = 0;
+  virtual int style_count() const = 0;
+  // Inputs of the next step, written by the simulation before step().
+  virtual std::span<CharacterControl> controls() = 0;
+  // count() x style_count() blend weights, row per character (>= 0; normalized by the animation,
+  // all zero = style 0).
+  virtual std::span<float> blends() = 0;
+  // Between-character coupling of the oscillators (null = none). The graph must outlive its use
+  // and have count() nodes; call again after changing it.
+  virtual void set_coupling(const CouplingGraph* graph) = 0;
+  // Advances the oscillators by dt seconds (whole substeps of the model's dt, see
+  // oscillator_advance) and poses every character at its control.
+  virtual void step(double dt) = 0;
+  virtual std::span<const CharacterFeedback> feedback() const = 0;
+};
+
+// CPU reference: OscillatorDrive + blend_styles + pose_from_dofs + forward_kinematics + skinning.
+class CpuCrowdAnimation final : public CrowdAnimation {
+ public:
+  // `phase[c]`: starting gait phase of character c (cycles); its cadence starts at the cadence of
+  // its control. Throws std::invalid_argument when the model has no LUT, the mesh is not bound to
+  // the model's skeleton (inverse_bind size) or the sizes differ.
+  CpuCrowdAnimation(const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
+                    std::span<const CharacterControl> controls, std::span<const float> blends,
+                    std::span<const float> phase);
+
+  int count() const override { return static_cast<int>(controls_.size()); }
+  int style_count() const override { return static_cast<int>(model_.styles.size()); }
+  std::span<CharacterControl> controls() override { return controls_; }
+  std::span<float> blends() override { return blends_; }
+  void set_coupling(const CouplingGraph* graph) override;
+  void step(double dt) override;
+  std::span<const CharacterFeedback> feedback() const override { return feedback_; }
+
+  const SynergyModel& model() const { return model_; }
+  const OscillatorDrive& drive() const { return drive_; }
+  OscillatorDrive& drive() { return drive_; }
+  // Results of the last step: count() x joints skin matrices (world * inverse bind), the full
+  // DOF vectors (count() x model.dofs.size()) and world joint matrices (count() x joints).
+  std::span<const gpu::SkinMatrix> skin_matrices() const { return skins_; }
+  std::span<const float> dofs() const { return dofs_; }
+  std::span<const glm::mat4> world_joints() const { return world_; }
+  const ContactRule& rule() const { return rule_; }
+
+ private:
+  void pose_character(int c);
+
+  const SynergyModel& model_;
+  std::vector<glm::mat4> inverse_bind_;
+  std::vector<CharacterControl> controls_;
+  std::vector<float> blends_;
+  OscillatorDrive drive_;
+  ContactRule rule_;
+  int left_foot_ = -1, right_foot_ = -1;
+  std::vector<CharacterFeedback> feedback_;
+  std::vector<gpu::SkinMatrix> skins_;
+  std::vector<float> dofs_;
+  std::vector<glm::mat4> world_;
+  // Scratch (sized once).
+  std::vector<float> weights_, means_;
+  std::vector<glm::quat> rotations_;
+  std::vector<glm::vec3> translations_;
+};
+
+}  // namespace crowdsynth
