@@ -1,0 +1,90 @@
+// Buffers, bindings and push constants of the GPU crowd animation passes (shaders/anim_*.comp),
+// shared with src/gpu/gpu_crowd_animation.cpp. Per-character state is structure-of-arrays, index
+// c * sources + j for oscillators, c * dof_count + d for DOFs, c * joint_count + k for joints.
+#ifndef CROWDSYNTH_ANIM_LAYOUT_H
+#define CROWDSYNTH_ANIM_LAYOUT_H
+#include "shared/glsl_cpp.h"
+
+GPU_NAMESPACE_BEGIN
+
+GPU_CONST(uint, kAnimWorkgroup, 64);     // local_size_x of every animation pass
+GPU_CONST(uint, kAnimMaxSources, 8);     // oscillators per character
+GPU_CONST(uint, kAnimMaxStyles, 8);      // style blend weights per character
+GPU_CONST(uint, kAnimMaxJoints, 32);     // skeleton joints (FK keeps them in registers)
+
+// Set 0 bindings (one set for all passes).
+GPU_CONST(uint, kAnimBindingParams, 0);     // AnimParams (UBO)
+GPU_CONST(uint, kAnimBindingControls, 1);   // vec4 controls[c] = (x, z, heading, cadence Hz)
+GPU_CONST(uint, kAnimBindingBlends, 2);     // float blends[c * styles + s]
+GPU_CONST(uint, kAnimBindingState, 3);      // float y[c*S+j], then v[...] (2 * characters * S)
+GPU_CONST(uint, kAnimBindingStageA, 4);     // RK4 stage state ping (y then v), coupled path
+GPU_CONST(uint, kAnimBindingStageB, 5);     // RK4 stage state pong
+GPU_CONST(uint, kAnimBindingSums, 6);       // RK4 accumulators (y then v), coupled path
+GPU_CONST(uint, kAnimBindingGraph, 7);      // int offsets[characters + 1], then neighbours[]
+GPU_CONST(uint, kAnimBindingEdgeWeights, 8);  // float weights[] (one per neighbour entry)
+GPU_CONST(uint, kAnimBindingStyleData, 9);  // float weights[s][learned][S], then means[s][learned]
+GPU_CONST(uint, kAnimBindingLut, 10);       // float lut[j][row][col][learned]
+GPU_CONST(uint, kAnimBindingDofMap, 11);    // DofSlot dof_map[dof_count]
+GPU_CONST(uint, kAnimBindingDofs, 12);      // float dofs[c * dof_count + d]
+GPU_CONST(uint, kAnimBindingJoints, 13);    // JointInfo joints[joint_count]
+GPU_CONST(uint, kAnimBindingSkins, 14);     // SkinMatrix skins[c * joint_count + k]
+GPU_CONST(uint, kAnimBindingFeedback, 15);  // FeedbackGpu feedback[c]
+GPU_CONST(uint, kAnimBindingBounds, 16);    // vec4 bounds[c] = (pelvis world xyz, 1)
+
+struct AnimParams {
+  uint characters;
+  uint sources;
+  uint styles;
+  uint learned;       // learned DOFs
+  uint dof_count;     // all DOFs (learned and fixed)
+  uint joint_count;
+  uint lut_resolution;
+  uint coupled;       // 1: between-character coupling over the graph (staged RK4 path)
+  float lut_extent;
+  float lut_amplitude;   // A
+  float w0_per_hz;       // 2 pi period_factor: w0 = w0_per_hz * cadence
+  float lambda;
+  float k;
+  float alpha;
+  float beta;
+  float dt;
+  float stance_height;
+  uint left_foot;        // joint index of the left ankle
+  uint right_foot;
+  uint weighted;         // 1: per-edge weights present
+  uint root_height_dof;  // DOF index + 1 of the root height, 0 = none
+  uint root_joint;       // joint whose rotation is yaw(heading) * exp(root rotation vector)
+  uint pad0;
+  uint pad1;
+};
+
+// Where DOF d comes from: learned index (or fill value when not learned).
+struct DofSlot {
+  uint learned;   // 1 = learned, 0 = constant fill
+  uint index;     // learned index
+  float fill;
+  uint pad;
+};
+
+// Per joint: parent, local offset, and the DOFs of its rotation vector (dof index + 1, 0 = none).
+struct JointInfo {
+  vec4 offset;        // xyz metres (rest translation relative to the parent), w unused
+  ivec4 rotation;     // x, y, z: DOF index + 1 of each rotation-vector component, 0 = none; w = parent (-1 root)
+  vec4 inverse_bind[3];  // affine rows of the joint's inverse bind matrix
+};
+
+struct FeedbackGpu {
+  vec4 left_foot;     // xyz heading frame, w = phase (cycles)
+  vec4 right_foot;    // xyz heading frame, w = contacts bits (as float)
+};
+
+struct OscillatorPush {
+  uint substeps;   // fused path: substeps to run
+  uint stage;      // staged path: RK4 stage 0..3
+  uint pad0;
+  uint pad1;
+};
+
+GPU_NAMESPACE_END
+
+#endif

@@ -1,0 +1,477 @@
+#include "gpu/gpu_crowd_animation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "io/input_error.h"
+#include "vk/check.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+#include "vk/timestamps.h"
+
+namespace crowdsynth {
+
+static_assert(sizeof(gpu::AnimParams) == 24 * 4);
+static_assert(sizeof(gpu::DofSlot) == 16);
+static_assert(sizeof(gpu::JointInfo) == 80);
+static_assert(sizeof(gpu::FeedbackGpu) == 32);
+
+namespace {
+
+constexpr double kSubstepSlack = 1e-6;  // as oscillator_advance
+
+constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+constexpr VkBufferUsageFlags kStorageCopy =
+    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+
+int find_joint(const Skeleton& s, const char* name) {
+  for (int j = 0; j < s.joint_count(); ++j)
+    if (s.names[j] == name) return j;
+  throw std::invalid_argument(std::string("the model's skeleton has no joint \"") + name + "\"");
+}
+
+struct Sizes {
+  VkDeviceSize controls, blends, state, dofs, skins, feedback, bounds;
+};
+
+Sizes per_character_sizes(const SynergyModel& m) {
+  const VkDeviceSize S = m.sources, J = static_cast<VkDeviceSize>(m.skeleton.joint_count());
+  return {sizeof(glm::vec4),
+          m.styles.size() * sizeof(float),
+          2 * S * sizeof(float),
+          m.dofs.size() * sizeof(float),
+          J * sizeof(gpu::SkinMatrix),
+          sizeof(gpu::FeedbackGpu),
+          sizeof(glm::vec4)};
+}
+
+}  // namespace
+
+size_t GpuCrowdAnimation::gpu_state_bytes_per_character(const SynergyModel& m, uint32_t frames_in_flight) {
+  const Sizes s = per_character_sizes(m);
+  // state + stage A + stage B + sums (same size each), per-slot controls/blends/readback.
+  return size_t(4 * s.state + s.dofs + s.skins + s.feedback + s.bounds +
+                frames_in_flight * (s.controls + s.blends + s.feedback));
+}
+
+GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model,
+                                     std::span<const glm::mat4> inverse_bind,
+                                     std::span<const CharacterControl> controls, std::span<const float> blends,
+                                     std::span<const float> phase, const GpuCrowdAnimationDesc& desc)
+    : ctx_(ctx),
+      model_(model),
+      desc_(desc),
+      characters_(static_cast<int>(controls.size())),
+      sources_(model.sources),
+      learned_(static_cast<uint32_t>(model.learned_count())),
+      dof_count_(static_cast<uint32_t>(model.dofs.size())),
+      joints_(static_cast<uint32_t>(model.skeleton.joint_count())),
+      controls_(controls.begin(), controls.end()),
+      blends_(blends.begin(), blends.end()) {
+  if (model.lut.resolution == 0) throw std::invalid_argument("the model has no baked lookup table (LUTS section)");
+  if (characters_ == 0) throw std::invalid_argument("the crowd needs at least one character");
+  if (phase.size() != controls.size()) throw std::invalid_argument("one phase per character is needed");
+  if (blends_.size() != controls_.size() * model.styles.size())
+    throw std::invalid_argument("blends must hold one weight per character and style");
+  if (inverse_bind.size() != joints_)
+    throw std::invalid_argument("mesh is bound to " + std::to_string(inverse_bind.size()) +
+                                " joints, the model's skeleton has " + std::to_string(joints_));
+  if (sources_ == 0 || sources_ > gpu::kAnimMaxSources || model.styles.empty() ||
+      model.styles.size() > gpu::kAnimMaxStyles || joints_ > gpu::kAnimMaxJoints)
+    throw std::invalid_argument("the model exceeds the GPU animation limits (" + std::to_string(gpu::kAnimMaxSources) +
+                                " sources, " + std::to_string(gpu::kAnimMaxStyles) + " styles, " +
+                                std::to_string(gpu::kAnimMaxJoints) + " joints)");
+  if (desc.frames_in_flight == 0) throw std::invalid_argument("frames_in_flight must be > 0");
+  for (int j = 0; j < static_cast<int>(joints_); ++j)
+    if (model.skeleton.parents[j] >= j) throw std::invalid_argument("skeleton joints must be stored parents first");
+  for (const CharacterControl& c : controls_)
+    if (!(c.cadence_hz > 0.0f)) throw std::invalid_argument("cadence must be > 0");
+  rule_ = contact_rule(model);
+
+  // Capacity check before any allocation: the largest buffer against the storage-buffer range,
+  // the total against the device-local heap.
+  const Sizes sz = per_character_sizes(model);
+  const VkDeviceSize n = static_cast<VkDeviceSize>(characters_);
+  const VkDeviceSize largest = n * std::max({sz.skins, sz.dofs, sz.state});
+  const VkDeviceSize total = n * gpu_state_bytes_per_character(model, desc.frames_in_flight);
+  const auto& info = ctx.info();
+  if (largest > info.max_storage_buffer_range)
+    throw InputError(std::to_string(characters_) + " characters need a " + std::to_string(largest >> 20) +
+                     " MiB buffer; the device allows " + std::to_string(info.max_storage_buffer_range >> 20) +
+                     " MiB per storage buffer (at most " +
+                     std::to_string(info.max_storage_buffer_range / std::max({sz.skins, sz.dofs, sz.state})) +
+                     " characters)");
+  if (info.device_local_bytes > 0 && total > info.device_local_bytes * 3 / 4)
+    throw InputError(std::to_string(characters_) + " characters need " + std::to_string(total >> 20) +
+                     " MiB of GPU memory; the device has " + std::to_string(info.device_local_bytes >> 20) +
+                     " MiB (at most 3/4 of it is used)");
+
+  // --- shared model data -------------------------------------------------------------------
+  const uint32_t S = sources_, L = learned_, res = model.lut.resolution;
+  std::vector<float> style_data(model.styles.size() * L * (S + 1));
+  for (size_t s = 0; s < model.styles.size(); ++s) {
+    std::copy(model.styles[s].weights.begin(), model.styles[s].weights.end(), style_data.begin() + s * L * S);
+    std::copy(model.styles[s].means.begin(), model.styles[s].means.end(),
+              style_data.begin() + model.styles.size() * L * S + s * L);
+  }
+  // LUT: file layout [i * S + j][row][col] -> GPU layout [j][row][col][i].
+  std::vector<float> lut(size_t(S) * res * res * L);
+  for (uint32_t i = 0; i < L; ++i)
+    for (uint32_t j = 0; j < S; ++j)
+      for (uint32_t t = 0; t < res * res; ++t)
+        lut[(size_t(j) * res * res + t) * L + i] = model.lut.data[(size_t(i) * S + j) * res * res + t];
+  std::vector<gpu::DofSlot> dof_map(dof_count_);
+  uint32_t root_height_dof = 0, root_joint = 0;
+  std::vector<gpu::JointInfo> joint_info(joints_);
+  for (uint32_t k = 0; k < joints_; ++k) {
+    joint_info[k].offset = glm::vec4(model.skeleton.offsets[k], 0.0f);
+    joint_info[k].rotation = glm::ivec4(0, 0, 0, model.skeleton.parents[k]);
+    for (int r = 0; r < 3; ++r)
+      joint_info[k].inverse_bind[r] = glm::vec4(inverse_bind[k][0][r], inverse_bind[k][1][r], inverse_bind[k][2][r],
+                                                inverse_bind[k][3][r]);
+  }
+  {
+    uint32_t learned = 0;
+    for (uint32_t d = 0; d < dof_count_; ++d) {
+      const DofChannel& ch = model.dofs[d];
+      dof_map[d] = {ch.learned ? 1u : 0u, ch.learned ? learned : 0u, ch.fill, 0u};
+      if (ch.learned) ++learned;
+      if (ch.kind == DofKind::RootHeight) {
+        root_height_dof = d + 1;
+      } else {
+        if (ch.joint < 0 || ch.joint >= static_cast<int>(joints_) || ch.axis > 2)
+          throw std::invalid_argument("DOF " + std::to_string(d) + " names a joint or axis out of range");
+        joint_info[ch.joint].rotation[ch.axis] = static_cast<int>(d) + 1;
+        if (ch.kind == DofKind::RootRotation) root_joint = static_cast<uint32_t>(ch.joint);
+      }
+    }
+  }
+  if (model.skeleton.parents[root_joint] >= 0) throw std::invalid_argument("the root rotation DOFs must be on the root");
+
+  auto device_buffer = [&](const void* data, VkDeviceSize bytes, const char* name) {
+    vk::Buffer b(ctx, std::max<VkDeviceSize>(bytes, 16), kStorageCopy, vk::MemoryUse::DeviceLocal, name);
+    if (data) b.upload(ctx, data, bytes);
+    shared_bytes_ += bytes;
+    return b;
+  };
+  style_data_ = device_buffer(style_data.data(), style_data.size() * sizeof(float), "style weights and means");
+  lut_ = device_buffer(lut.data(), lut.size() * sizeof(float), "source lookup table");
+  dof_map_ = device_buffer(dof_map.data(), dof_map.size() * sizeof(gpu::DofSlot), "dof map");
+  joint_info_ = device_buffer(joint_info.data(), joint_info.size() * sizeof(gpu::JointInfo), "joint info");
+  const int32_t empty_graph[2] = {0, 0};
+  graph_ = device_buffer(empty_graph, sizeof(empty_graph), "coupling graph");
+  edge_weights_ = device_buffer(nullptr, 16, "coupling edge weights");
+
+  // --- per-character buffers ---------------------------------------------------------------
+  state_ = vk::Buffer(ctx, n * sz.state, kStorageCopy, vk::MemoryUse::DeviceLocal, "oscillator state");
+  stage_a_ = vk::Buffer(ctx, n * sz.state, kStorage, vk::MemoryUse::DeviceLocal, "oscillator stage A");
+  stage_b_ = vk::Buffer(ctx, n * sz.state, kStorage, vk::MemoryUse::DeviceLocal, "oscillator stage B");
+  sums_ = vk::Buffer(ctx, n * sz.state, kStorage, vk::MemoryUse::DeviceLocal, "oscillator RK4 sums");
+  dofs_ = vk::Buffer(ctx, n * sz.dofs, kStorageCopy, vk::MemoryUse::DeviceLocal, "dofs");
+  skins_ = vk::Buffer(ctx, n * sz.skins, kStorageCopy, vk::MemoryUse::DeviceLocal, "animated skin matrices");
+  feedback_gpu_ = vk::Buffer(ctx, n * sz.feedback, kStorageCopy, vk::MemoryUse::DeviceLocal, "foot feedback");
+  bounds_ = vk::Buffer(ctx, n * sz.bounds, kStorageCopy, vk::MemoryUse::DeviceLocal, "character bounds");
+  params_ = vk::Buffer(ctx, sizeof(gpu::AnimParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload,
+                       "animation parameters");
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
+    control_slots_.emplace_back(ctx, n * sz.controls, kStorage, vk::MemoryUse::Upload, "controls");
+    blend_slots_.emplace_back(ctx, n * sz.blends, kStorage, vk::MemoryUse::Upload, "blends");
+    feedback_readback_.emplace_back(ctx, n * sz.feedback, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback,
+                                    "feedback readback");
+  }
+  slot_has_feedback_.assign(desc.frames_in_flight, false);
+
+  // Root parameters: the model's, with w0 from the cadence.
+  {
+    gpu::AnimParams p{};
+    p.characters = static_cast<uint32_t>(characters_);
+    p.sources = S;
+    p.styles = static_cast<uint32_t>(model.styles.size());
+    p.learned = L;
+    p.dof_count = dof_count_;
+    p.joint_count = joints_;
+    p.lut_resolution = res;
+    p.lut_extent = model.lut.extent;
+    p.lut_amplitude = model.lut.amplitude;
+    p.w0_per_hz = static_cast<float>(2.0 * std::numbers::pi * model.lut.period_factor);
+    p.lambda = static_cast<float>(model.oscillator.lambda);
+    p.k = static_cast<float>(model.oscillator.k);
+    p.alpha = static_cast<float>(model.oscillator.alpha);
+    p.beta = static_cast<float>(model.oscillator.beta);
+    p.dt = static_cast<float>(model.oscillator.dt);
+    p.stance_height = rule_.stance_height;
+    p.left_foot = static_cast<uint32_t>(find_joint(model.skeleton, "lfoot"));
+    p.right_foot = static_cast<uint32_t>(find_joint(model.skeleton, "rfoot"));
+    p.root_height_dof = root_height_dof;
+    p.root_joint = root_joint;
+    *params_.mapped_as<gpu::AnimParams>() = p;
+  }
+
+  // Initial oscillator state: on the limit cycle at the character's phase (as OscillatorDrive).
+  {
+    std::vector<float> init(size_t(2) * n * S);
+    const double A = model.lut.amplitude;
+    for (int c = 0; c < characters_; ++c) {
+      const double w0 = 2.0 * std::numbers::pi * controls_[c].cadence_hz * model.lut.period_factor;
+      const double theta = 2.0 * std::numbers::pi * phase[c];
+      for (uint32_t j = 0; j < S; ++j) {
+        init[size_t(c) * S + j] = static_cast<float>(A * std::cos(theta));
+        init[size_t(n) * S + size_t(c) * S + j] = static_cast<float>(-A * w0 * std::sin(theta));
+      }
+    }
+    state_.upload(ctx, init.data(), init.size() * sizeof(float));
+  }
+
+  // --- pipelines ---------------------------------------------------------------------------
+  const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+  std::vector<vk::DescriptorBinding> bindings = {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs}};
+  for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingBounds; ++b)
+    bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs});
+  set_layout_ = vk::create_descriptor_set_layout(ctx, bindings);
+  pool_ = vk::create_descriptor_pool(ctx, bindings, desc.frames_in_flight);
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s)
+    sets_.push_back(vk::allocate_descriptor_set(ctx, pool_, set_layout_));
+  write_params(false, false);
+  layout_ = vk::create_pipeline_layout(ctx, {set_layout_.get()}, sizeof(gpu::OscillatorPush), cs);
+  oscillators_ = vk::create_compute_pipeline(ctx, "anim_oscillators.comp", layout_);
+  mix_ = vk::create_compute_pipeline(ctx, "anim_mix.comp", layout_);
+  fk_ = vk::create_compute_pipeline(ctx, "anim_fk.comp", layout_);
+
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) own_slots_.emplace_back(ctx);
+  own_in_flight_.assign(desc.frames_in_flight, false);
+
+  // Pose at t = 0 so that feedback and skins are valid before the first step.
+  feedback_.resize(controls_.size());
+  vk::submit_one_shot(ctx, [&](VkCommandBuffer cmd) { record_step(cmd, 0, 0.0); });
+  read_feedback(0);
+  slot_has_feedback_[0] = false;
+}
+
+GpuCrowdAnimation::~GpuCrowdAnimation() {
+  if (ctx_.device() != VK_NULL_HANDLE) vkDeviceWaitIdle(ctx_.device());
+}
+
+void GpuCrowdAnimation::write_params(bool coupled, bool weighted) {
+  gpu::AnimParams* p = params_.mapped_as<gpu::AnimParams>();
+  p->coupled = coupled ? 1u : 0u;
+  p->weighted = weighted ? 1u : 0u;
+  coupled_ = coupled;
+  for (uint32_t s = 0; s < sets_.size(); ++s) {
+    const VkDescriptorType sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    vk::write_descriptors(ctx_, sets_[s],
+                          {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, params_.get()},
+                           {gpu::kAnimBindingControls, sb, control_slots_[s].get()},
+                           {gpu::kAnimBindingBlends, sb, blend_slots_[s].get()},
+                           {gpu::kAnimBindingState, sb, state_.get()},
+                           {gpu::kAnimBindingStageA, sb, stage_a_.get()},
+                           {gpu::kAnimBindingStageB, sb, stage_b_.get()},
+                           {gpu::kAnimBindingSums, sb, sums_.get()},
+                           {gpu::kAnimBindingGraph, sb, graph_.get()},
+                           {gpu::kAnimBindingEdgeWeights, sb, edge_weights_.get()},
+                           {gpu::kAnimBindingStyleData, sb, style_data_.get()},
+                           {gpu::kAnimBindingLut, sb, lut_.get()},
+                           {gpu::kAnimBindingDofMap, sb, dof_map_.get()},
+                           {gpu::kAnimBindingDofs, sb, dofs_.get()},
+                           {gpu::kAnimBindingJoints, sb, joint_info_.get()},
+                           {gpu::kAnimBindingSkins, sb, skins_.get()},
+                           {gpu::kAnimBindingFeedback, sb, feedback_gpu_.get()},
+                           {gpu::kAnimBindingBounds, sb, bounds_.get()}});
+  }
+}
+
+void GpuCrowdAnimation::set_coupling(const CouplingGraph* graph) {
+  if (graph && graph->nodes() != characters_)
+    throw std::invalid_argument("coupling graph has " + std::to_string(graph->nodes()) + " nodes for " +
+                                std::to_string(characters_) + " characters");
+  if (graph) {
+    // The CPU network's checks (offsets, neighbour range, weights size) on a throwaway state.
+    OscillatorState<float> probe(characters_, static_cast<int>(sources_), model_.oscillator.w0);
+    OscillatorWorkspace<float> ws(characters_, static_cast<int>(sources_));
+    validate_oscillator_network(probe, model_.oscillator, graph, ws);
+  }
+  drain();
+  VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+  const bool coupled = graph != nullptr && model_.oscillator.beta != 0.0 && !graph->neighbours.empty();
+  if (coupled) {
+    std::vector<int32_t> packed(graph->offsets.begin(), graph->offsets.end());
+    packed.insert(packed.end(), graph->neighbours.begin(), graph->neighbours.end());
+    const VkDeviceSize bytes = packed.size() * sizeof(int32_t);
+    if (bytes > graph_.size())
+      graph_ = vk::Buffer(ctx_, bytes, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling graph");
+    graph_.upload(ctx_, packed.data(), bytes);
+    if (!graph->weights.empty()) {
+      const VkDeviceSize wbytes = graph->weights.size() * sizeof(float);
+      if (wbytes > edge_weights_.size())
+        edge_weights_ = vk::Buffer(ctx_, wbytes, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling edge weights");
+      edge_weights_.upload(ctx_, graph->weights.data(), wbytes);
+    }
+  }
+  write_params(coupled, coupled && !graph->weights.empty());
+}
+
+void GpuCrowdAnimation::barrier(VkCommandBuffer cmd) const {
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT | VK_ACCESS_2_SHADER_READ_BIT,
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
+}
+
+void GpuCrowdAnimation::read_feedback(uint32_t slot) {
+  const vk::Buffer& rb = feedback_readback_.at(slot);
+  rb.invalidate(ctx_);
+  const gpu::FeedbackGpu* src = rb.mapped_as<const gpu::FeedbackGpu>();
+  for (int c = 0; c < characters_; ++c) {
+    CharacterFeedback& f = feedback_[c];
+    f.left_foot = glm::vec3(src[c].left_foot);
+    f.right_foot = glm::vec3(src[c].right_foot);
+    f.phase = src[c].left_foot.w;
+    f.contacts = static_cast<uint32_t>(src[c].right_foot.w);
+  }
+}
+
+int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt, vk::TimestampPool* timestamps,
+                                   uint32_t first_stamp) {
+  if (slot >= desc_.frames_in_flight) throw std::out_of_range("animation slot out of range");
+  if (slot_has_feedback_[slot]) read_feedback(slot);
+  // Controls and blends of this step.
+  glm::vec4* controls = control_slots_[slot].mapped_as<glm::vec4>();
+  for (int c = 0; c < characters_; ++c) {
+    const CharacterControl& k = controls_[c];
+    if (!(k.cadence_hz > 0.0f))
+      throw std::invalid_argument("character " + std::to_string(c) + ": cadence must be > 0");
+    controls[c] = glm::vec4(k.position, k.heading, k.cadence_hz);
+  }
+  std::memcpy(blend_slots_[slot].mapped(), blends_.data(), blends_.size() * sizeof(float));
+
+  // Substeps: as oscillator_advance (the state depends on the number of substeps only).
+  const double h = model_.oscillator.dt;
+  if (dt > 0.0) pending_s_ += dt;
+  const double whole = std::floor(pending_s_ / h + kSubstepSlack);
+  const int substeps = whole > 0.0 ? static_cast<int>(whole) : 0;
+  pending_s_ = std::max(0.0, pending_s_ - substeps * h);
+  substeps_ += substeps;
+
+  // Earlier work of the queue (the previous step's passes, the draws reading the skin matrices,
+  // the feedback copy) before this step writes.
+  vk::memory_barrier(cmd,
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                         VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                     VK_ACCESS_2_SHADER_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                     VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
+  if (timestamps) timestamps->write(cmd, first_stamp, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+  VkDescriptorSet set = sets_[slot];
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
+  const uint32_t groups = (static_cast<uint32_t>(characters_) + gpu::kAnimWorkgroup - 1) / gpu::kAnimWorkgroup;
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, oscillators_);
+  if (!coupled_) {
+    if (substeps > 0) {
+      gpu::OscillatorPush push{static_cast<uint32_t>(substeps), 0, 0, 0};
+      vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+      vkCmdDispatch(cmd, groups, 1, 1);
+      barrier(cmd);
+    }
+  } else {
+    for (int s = 0; s < substeps; ++s) {
+      for (uint32_t stage = 0; stage < 4; ++stage) {
+        gpu::OscillatorPush push{1, stage, 0, 0};
+        vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
+        vkCmdDispatch(cmd, groups, 1, 1);
+        barrier(cmd);
+      }
+    }
+  }
+  if (timestamps) timestamps->write(cmd, first_stamp + 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mix_);
+  vkCmdDispatch(cmd, groups, 1, 1);
+  barrier(cmd);
+  if (timestamps) timestamps->write(cmd, first_stamp + 2, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fk_);
+  vkCmdDispatch(cmd, groups, 1, 1);
+  if (timestamps) timestamps->write(cmd, first_stamp + 3, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  // Results to the feedback copy, the renderer (skins: vertex shaders; bounds: culling compute)
+  // and the next step.
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                     VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_SHADER_READ_BIT);
+  const VkBufferCopy copy{0, 0, static_cast<VkDeviceSize>(characters_) * sizeof(gpu::FeedbackGpu)};
+  vkCmdCopyBuffer(cmd, feedback_gpu_.get(), feedback_readback_[slot].get(), 1, &copy);
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                     VK_ACCESS_2_HOST_READ_BIT);
+  slot_has_feedback_[slot] = true;
+  return substeps;
+}
+
+void GpuCrowdAnimation::step(double dt) {
+  const uint32_t slot = next_own_slot_;
+  next_own_slot_ = (next_own_slot_ + 1) % desc_.frames_in_flight;
+  VkCommandBuffer cmd = own_slots_[slot].begin(ctx_);  // waits for this slot's previous step
+  record_step(cmd, slot, dt);
+  own_slots_[slot].submit(ctx_);
+  own_in_flight_[slot] = true;
+  // Feedback of the previous step: wait for it (it was submitted before this one).
+  const uint32_t previous = (slot + desc_.frames_in_flight - 1) % desc_.frames_in_flight;
+  if (previous != slot && own_in_flight_[previous]) {
+    own_slots_[previous].wait(ctx_);
+    read_feedback(previous);
+    slot_has_feedback_[previous] = false;
+  } else if (previous == slot) {
+    own_slots_[slot].wait(ctx_);
+    read_feedback(slot);
+    slot_has_feedback_[slot] = false;
+  }
+}
+
+void GpuCrowdAnimation::drain() {
+  // Read the slots in submission order so that feedback() ends with the latest step.
+  for (uint32_t k = 0; k < desc_.frames_in_flight; ++k) {
+    const uint32_t slot = (next_own_slot_ + k) % desc_.frames_in_flight;
+    if (!own_in_flight_[slot]) continue;
+    own_slots_[slot].wait(ctx_);
+    if (slot_has_feedback_[slot]) read_feedback(slot);
+    slot_has_feedback_[slot] = false;
+    own_in_flight_[slot] = false;
+  }
+}
+
+GpuCrowdAnimation::Snapshot GpuCrowdAnimation::snapshot() const {
+  VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+  const size_t n = static_cast<size_t>(characters_);
+  const VkDeviceSize state_bytes = state_.size(), dof_bytes = dofs_.size(), skin_bytes = skins_.size();
+  vk::Buffer rb(ctx_, state_bytes + dof_bytes + skin_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback,
+                "animation snapshot");
+  vk::submit_one_shot(ctx_, [&](VkCommandBuffer cmd) {
+    const VkBufferCopy a{0, 0, state_bytes}, b{0, state_bytes, dof_bytes}, c{0, state_bytes + dof_bytes, skin_bytes};
+    vkCmdCopyBuffer(cmd, state_.get(), rb.get(), 1, &a);
+    vkCmdCopyBuffer(cmd, dofs_.get(), rb.get(), 1, &b);
+    vkCmdCopyBuffer(cmd, skins_.get(), rb.get(), 1, &c);
+    vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+  });
+  rb.invalidate(ctx_);
+  const auto* bytes = rb.mapped_as<const uint8_t>();
+  Snapshot s;
+  const float* st = reinterpret_cast<const float*>(bytes);
+  s.y.assign(st, st + n * sources_);
+  s.ydot.assign(st + n * sources_, st + 2 * n * sources_);
+  const float* d = reinterpret_cast<const float*>(bytes + state_bytes);
+  s.dofs.assign(d, d + n * dof_count_);
+  const auto* k = reinterpret_cast<const gpu::SkinMatrix*>(bytes + state_bytes + dof_bytes);
+  s.skins.assign(k, k + n * joints_);
+  return s;
+}
+
+void GpuCrowdAnimation::set_oscillator_state(std::span<const float> y, std::span<const float> ydot) {
+  const size_t n = size_t(characters_) * sources_;
+  if (y.size() != n || ydot.size() != n) throw std::invalid_argument("oscillator state size mismatch");
+  drain();
+  VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+  std::vector<float> packed(y.begin(), y.end());
+  packed.insert(packed.end(), ydot.begin(), ydot.end());
+  state_.upload(ctx_, packed.data(), packed.size() * sizeof(float));
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,129 @@
+#pragma once
+// The crowd animation in Vulkan compute (the GPU implementation of CrowdAnimation,
+// src/anim/crowd_animation.h; the CPU reference is CpuCrowdAnimation). Per step, three passes:
+//   a. shaders/anim_oscillators.comp: RK4 substeps of every character's Van der Pol oscillators
+//      (fused in registers without between-character coupling; one dispatch per RK4 stage over
+//      the CSR neighbour graph with it);
+//   b. shaders/anim_mix.comp: style blend + LUT lookup -> DOFs;
+//   c. shaders/anim_fk.comp: DOFs -> FK -> skin matrices, foot feedback, bounding centres.
+// The skin matrices stay on the GPU for the renderer (skin_buffer()); the feedback is copied to
+// a per-slot readback buffer and read when the slot comes round again.
+//
+// State per character (measured by gpu_state_bytes_per_character): oscillators and RK4 stages,
+// DOFs, skin matrices, feedback, bounds, and one control + blend row per frame slot. Nothing is
+// allocated per step; set_coupling reallocates the graph buffers when they grow (after waiting
+// for the device).
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
+
+#include "anim/crowd_animation.h"
+#include "shared/anim_layout.h"
+#include "vk/buffer.h"
+#include "vk/commands.h"
+#include "vk/handle.h"
+
+namespace crowdsynth {
+
+namespace vk {
+class Context;
+class TimestampPool;
+}  // namespace vk
+
+struct GpuCrowdAnimationDesc {
+  uint32_t frames_in_flight = 2;
+};
+
+class GpuCrowdAnimation final : public CrowdAnimation {
+ public:
+  // Throws std::invalid_argument as CpuCrowdAnimation does, and when the model exceeds the
+  // shader limits (kAnimMax* in shaders/shared/anim_layout.h) or joints are not stored parents
+  // first; InputError (before allocating anything) when the crowd's buffers exceed the device's
+  // storage-buffer range or memory; VulkanError when an allocation fails.
+  GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
+                    std::span<const CharacterControl> controls, std::span<const float> blends,
+                    std::span<const float> phase, const GpuCrowdAnimationDesc& desc = {});
+  ~GpuCrowdAnimation() override;
+
+  int count() const override { return characters_; }
+  int style_count() const override { return static_cast<int>(model_.styles.size()); }
+  std::span<CharacterControl> controls() override { return controls_; }
+  std::span<float> blends() override { return blends_; }
+  void set_coupling(const CouplingGraph* graph) override;
+  // Standalone step: records and submits the passes on the animation's own frame slots; the
+  // feedback is that of the previous step (the CPU waits for it, never for the current step).
+  void step(double dt) override;
+  std::span<const CharacterFeedback> feedback() const override { return feedback_; }
+
+  // Frame-loop integration: the caller owns the command buffer of frame slot `slot` (<
+  // frames_in_flight) and has waited for that slot's previous submission. Reads the feedback the
+  // slot's previous step left, uploads the controls and blends, and records the three passes and
+  // the feedback copy. With `timestamps`, writes stamps first_stamp .. first_stamp + 3 (start,
+  // after oscillators, after mix, after FK). Returns the number of oscillator substeps recorded.
+  int record_step(VkCommandBuffer cmd, uint32_t slot, double dt, vk::TimestampPool* timestamps = nullptr,
+                  uint32_t first_stamp = 0);
+  // Waits for every standalone step in flight and reads its feedback (then feedback() is current).
+  void drain();
+
+  // Results on the GPU (valid after the recorded step has executed).
+  VkBuffer skin_buffer() const { return skins_.get(); }
+  VkBuffer bounds_buffer() const { return bounds_.get(); }
+  // Copies the current device state to the host (waits for the device): oscillator y and y'
+  // (characters x sources each), DOFs (characters x dof count), skin matrices.
+  struct Snapshot {
+    std::vector<float> y, ydot, dofs;
+    std::vector<gpu::SkinMatrix> skins;
+  };
+  Snapshot snapshot() const;
+  // Overwrites the oscillator state (characters x sources each), e.g. to start a twin test from
+  // a CPU state. Waits for the device.
+  void set_oscillator_state(std::span<const float> y, std::span<const float> ydot);
+
+  const ContactRule& rule() const { return rule_; }
+  int64_t substeps() const { return substeps_; }
+  // Device bytes per character of the per-character buffers (excludes the shared model data).
+  static size_t gpu_state_bytes_per_character(const SynergyModel& model, uint32_t frames_in_flight);
+  size_t shared_bytes() const { return shared_bytes_; }
+
+ private:
+  void write_params(bool coupled, bool weighted);
+  void read_feedback(uint32_t slot);
+  void barrier(VkCommandBuffer cmd) const;
+
+  const vk::Context& ctx_;
+  const SynergyModel& model_;
+  GpuCrowdAnimationDesc desc_;
+  int characters_ = 0;
+  uint32_t sources_ = 0, learned_ = 0, dof_count_ = 0, joints_ = 0;
+  ContactRule rule_;
+  std::vector<CharacterControl> controls_;
+  std::vector<float> blends_;
+  std::vector<CharacterFeedback> feedback_;
+  double pending_s_ = 0.0;
+  int64_t substeps_ = 0;
+  size_t shared_bytes_ = 0;
+  bool coupled_ = false;
+
+  vk::Buffer params_;
+  std::vector<vk::Buffer> control_slots_, blend_slots_, feedback_readback_;
+  std::vector<bool> slot_has_feedback_;
+  vk::Buffer state_, stage_a_, stage_b_, sums_, graph_, edge_weights_;
+  vk::Buffer style_data_, lut_, dof_map_, dofs_, joint_info_, skins_, feedback_gpu_, bounds_;
+
+  vk::Handle<VkDescriptorSetLayout> set_layout_;
+  vk::Handle<VkDescriptorPool> pool_;
+  std::vector<VkDescriptorSet> sets_;
+  vk::Handle<VkPipelineLayout> layout_;
+  vk::Handle<VkPipeline> oscillators_, mix_, fk_;
+
+  // Standalone stepping.
+  std::vector<vk::FrameSlot> own_slots_;
+  std::vector<bool> own_in_flight_;
+  uint32_t next_own_slot_ = 0;
+};
+
+}  // namespace crowdsynth

@@ -1,0 +1,242 @@
+// The GPU crowd animation against its CPU twin (CpuCrowdAnimation) on the same input: 1,000
+// characters with random phases, cadences, positions, headings and blends of several styles.
+// Every pass is compared (oscillator state, DOFs, skin matrices, feedback), uncoupled and over a
+// neighbour graph, and the whole pipeline over 300 steps with changing controls (no drift).
+//
+// Tolerances (float32 on both sides; the GPU sums the style blend in another order, uses
+// quaternion FK instead of 4x4 matrices, and its sin/cos/atan differ from libm by a few ulp).
+// Measured on lavapipe: at most 6e-6 for y and y'/w0, 4e-6 rad for DOFs, 5e-6 for skin matrix
+// entries, 8e-6 m for translations, 3e-6 m for feet, 1e-6 cycles for the phase. The bounds are
+// about 10x that: 5e-5 (state, DOFs in rad, matrix entries, metres), 1e-5 cycles. The 300-step
+// test allows 3x: the oscillators are contracting, so rounding differences do not grow.
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "anim/crowd_animation.h"
+#include "anim/humanoid_mesh.h"
+#include "gpu/gpu_crowd_animation.h"
+#include "io/input_error.h"
+#include "io/model_file.h"
+#include "support/gpu/vk_test_context.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+struct Crowd {
+  std::vector<CharacterControl> controls;
+  std::vector<float> blends, phase;
+};
+
+Crowd random_crowd(const SynergyModel& m, int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  Crowd c;
+  const size_t styles = m.styles.size();
+  for (int i = 0; i < n; ++i) {
+    const float x = (unit(rng) - 0.5f) * 40.0f;
+    const float z = (unit(rng) - 0.5f) * 40.0f;
+    const float heading = (unit(rng) - 0.5f) * 6.28f;
+    const int style = static_cast<int>(unit(rng) * styles) % styles;
+    const float cadence = (0.8f + 0.4f * unit(rng)) / m.styles[style].cycle_duration;
+    c.controls.push_back({{x, z}, heading, cadence});
+    c.phase.push_back(unit(rng));
+    // One, two or three styles with random weights.
+    const int k = 1 + static_cast<int>(unit(rng) * 3.0f) % 3;
+    std::vector<float> row(styles, 0.0f);
+    for (int j = 0; j < k; ++j) row[(style + j * 2) % styles] += 0.2f + unit(rng);
+    c.blends.insert(c.blends.end(), row.begin(), row.end());
+  }
+  return c;
+}
+
+class GpuCrowdAnimationTest : public test::VkTest {
+ protected:
+  void SetUp() override {
+    VkTest::SetUp();
+    model_ = load_model(test::source_dir() / "assets" / "default_model.csm");
+    inverse_bind_ = make_humanoid_mesh(model_.skeleton).inverse_bind;
+  }
+  SynergyModel model_;
+  std::vector<glm::mat4> inverse_bind_;
+};
+
+struct Errors {
+  double y = 0, ydot = 0, dofs = 0, skin_rot = 0, skin_pos = 0, feet = 0, phase = 0;
+  int contacts_differ = 0;
+};
+
+Errors compare(const CpuCrowdAnimation& cpu, const GpuCrowdAnimation::Snapshot& gpu,
+               std::span<const CharacterFeedback> gpu_feedback, std::span<const CharacterFeedback> cpu_feedback) {
+  Errors e;
+  const auto& st = cpu.drive().state();
+  for (size_t i = 0; i < st.y.size(); ++i) {
+    e.y = std::max(e.y, double(std::abs(st.y[i] - gpu.y[i])));
+    e.ydot = std::max(e.ydot, double(std::abs(st.ydot[i] - gpu.ydot[i])) / st.w0[i / st.sources]);
+  }
+  for (size_t i = 0; i < cpu.dofs().size(); ++i)
+    e.dofs = std::max(e.dofs, double(std::abs(cpu.dofs()[i] - gpu.dofs[i])));
+  for (size_t i = 0; i < cpu.skin_matrices().size(); ++i)
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 4; ++k) {
+        const double d = std::abs(cpu.skin_matrices()[i].rows[r][k] - gpu.skins[i].rows[r][k]);
+        (k == 3 ? e.skin_pos : e.skin_rot) = std::max(k == 3 ? e.skin_pos : e.skin_rot, d);
+      }
+  for (size_t c = 0; c < cpu_feedback.size(); ++c) {
+    e.feet = std::max({e.feet, double(glm::distance(cpu_feedback[c].left_foot, gpu_feedback[c].left_foot)),
+                       double(glm::distance(cpu_feedback[c].right_foot, gpu_feedback[c].right_foot))});
+    double dp = std::abs(cpu_feedback[c].phase - gpu_feedback[c].phase);
+    e.phase = std::max(e.phase, std::min(dp, 1.0 - dp));
+    // A foot exactly at the stance height may round either way; count, do not fail on, those.
+    e.contacts_differ += cpu_feedback[c].contacts != gpu_feedback[c].contacts;
+  }
+  return e;
+}
+
+void expect_within(const Errors& e, double scale, int characters) {
+  std::printf("max |GPU - CPU|: y %.2e  y'/w0 %.2e  dofs %.2e rad  skin rot %.2e  skin pos %.2e m  feet %.2e m  "
+              "phase %.2e  contact bits differ %d/%d\n",
+              e.y, e.ydot, e.dofs, e.skin_rot, e.skin_pos, e.feet, e.phase, e.contacts_differ, characters);
+  EXPECT_LT(e.y, 5e-5 * scale);
+  EXPECT_LT(e.ydot, 5e-5 * scale);
+  EXPECT_LT(e.dofs, 5e-5 * scale);
+  EXPECT_LT(e.skin_rot, 5e-5 * scale);
+  EXPECT_LT(e.skin_pos, 5e-5 * scale);
+  EXPECT_LT(e.feet, 5e-5 * scale);
+  EXPECT_LT(e.phase, 1e-5 * scale);
+  EXPECT_LE(e.contacts_differ, characters / 100) << "stance bits may differ only at the threshold";
+}
+
+TEST_F(GpuCrowdAnimationTest, EveryPassMatchesTheCpuTwinUncoupled) {
+  const Crowd crowd = random_crowd(model_, 1000, 11);
+  CpuCrowdAnimation cpu(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  // Pose at t = 0 (no substep), then steps of a 60 Hz frame and an odd length.
+  {
+    const Errors e = compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback());
+    expect_within(e, 1.0, 1000);
+  }
+  for (double dt : {1.0 / 60.0, 1.0 / 60.0, 0.037, 1.0 / 30.0}) {
+    cpu.step(dt);
+    gpu.step(dt);
+  }
+  gpu.drain();
+  EXPECT_EQ(gpu.substeps(), cpu.drive().state().substeps);
+  const Errors e = compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback());
+  expect_within(e, 1.0, 1000);
+  RecordProperty("max_dof_error_rad", std::to_string(e.dofs));
+}
+
+TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
+  const int n = 1000;
+  const Crowd crowd = random_crowd(model_, n, 12);
+  // Neighbours within 3 m, weighted by closeness.
+  std::vector<std::pair<int, int>> edges;
+  std::vector<float> weights;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const float d = glm::distance(crowd.controls[a].position, crowd.controls[b].position);
+      if (d < 3.0f) {
+        edges.emplace_back(a, b);
+        weights.push_back(1.5f - d / 3.0f);
+      }
+    }
+  ASSERT_GT(edges.size(), size_t(n));
+  const CouplingGraph graph = coupling_graph_from_edges(n, edges, weights);
+  CpuCrowdAnimation cpu(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  cpu.set_coupling(&graph);
+  gpu.set_coupling(&graph);
+  for (int i = 0; i < 30; ++i) {
+    cpu.step(1.0 / 60.0);
+    gpu.step(1.0 / 60.0);
+  }
+  gpu.drain();
+  const Errors e = compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback());
+  expect_within(e, 1.0, n);
+  // The coupling must have acted: the same crowd uncoupled ends elsewhere.
+  CpuCrowdAnimation free_cpu(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  for (int i = 0; i < 30; ++i) free_cpu.step(1.0 / 60.0);
+  double moved = 0.0;
+  for (size_t i = 0; i < free_cpu.drive().state().y.size(); ++i)
+    moved = std::max(moved, double(std::abs(free_cpu.drive().state().y[i] - cpu.drive().state().y[i])));
+  EXPECT_GT(moved, 100.0 * e.y) << "coupling made no measurable difference";
+}
+
+TEST_F(GpuCrowdAnimationTest, WholePipelineDoesNotDriftOver300Steps) {
+  const int n = 1000;
+  Crowd crowd = random_crowd(model_, n, 13);
+  CpuCrowdAnimation cpu(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  double worst_dofs = 0.0;
+  for (int step = 0; step < 300; ++step) {
+    // Steering changes the controls and blends every 50 steps, identically on both.
+    if (step % 50 == 25) {
+      for (int c = 0; c < n; ++c) {
+        CharacterControl k = cpu.controls()[c];
+        k.position += glm::vec2(unit(rng) - 0.5f, unit(rng) - 0.5f);
+        k.heading += unit(rng) - 0.5f;
+        k.cadence_hz *= 0.9f + 0.2f * unit(rng);
+        cpu.controls()[c] = k;
+        gpu.controls()[c] = k;
+      }
+      for (size_t i = 0; i < cpu.blends().size(); ++i) {
+        const float b = cpu.blends()[i] > 0.0f ? cpu.blends()[i] * (0.5f + unit(rng)) : 0.0f;
+        cpu.blends()[i] = b;
+        gpu.blends()[i] = b;
+      }
+    }
+    cpu.step(1.0 / 60.0);
+    gpu.step(1.0 / 60.0);
+    if (step % 100 == 99) {
+      gpu.drain();
+      const Errors e = compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback());
+      expect_within(e, 3.0, n);
+      worst_dofs = std::max(worst_dofs, e.dofs);
+    }
+  }
+  RecordProperty("max_dof_error_rad_300_steps", std::to_string(worst_dofs));
+}
+
+// The standalone step reports the previous step's feedback (the GPU is one step behind).
+TEST_F(GpuCrowdAnimationTest, FeedbackIsOneStepLate) {
+  const Crowd crowd = random_crowd(model_, 64, 14);
+  CpuCrowdAnimation cpu(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  std::vector<CharacterFeedback> previous(cpu.feedback().begin(), cpu.feedback().end());
+  for (int i = 0; i < 5; ++i) {
+    cpu.step(1.0 / 60.0);
+    gpu.step(1.0 / 60.0);
+    for (size_t c = 0; c < previous.size(); ++c)
+      ASSERT_LT(glm::distance(previous[c].left_foot, gpu.feedback()[c].left_foot), 5e-5f) << "step " << i;
+    previous.assign(cpu.feedback().begin(), cpu.feedback().end());
+  }
+  gpu.drain();
+  for (size_t c = 0; c < previous.size(); ++c)
+    EXPECT_LT(glm::distance(previous[c].left_foot, gpu.feedback()[c].left_foot), 5e-5f);
+}
+
+TEST_F(GpuCrowdAnimationTest, StateIsSmallAndOversizedCrowdsAreRefusedBeforeAllocating) {
+  EXPECT_LE(GpuCrowdAnimation::gpu_state_bytes_per_character(model_, 2), 2048u);
+  // More characters than one storage buffer can hold: refused with a clear error, not a
+  // failed allocation. Only the sizes matter, so the controls are left default.
+  const size_t limit = ctx().info().max_storage_buffer_range / (model_.skeleton.joint_count() * sizeof(gpu::SkinMatrix));
+  const size_t n = limit + 1;
+  std::vector<CharacterControl> controls(n);
+  std::vector<float> blends(n * model_.styles.size(), 0.0f), phase(n, 0.0f);
+  try {
+    GpuCrowdAnimation gpu(ctx(), model_, inverse_bind_, controls, blends, phase);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("characters"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace crowdsynth
