@@ -64,6 +64,10 @@ class CrowdRenderer {
   // Writes camera and lighting for `slot`.
   void set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look);
 
+  // The slot's frame uniforms (for other passes drawing into the same frame).
+  VkBuffer uniform_buffer(uint32_t slot) const { return uniforms_.at(slot).get(); }
+  const CrowdRendererDesc& desc() const { return desc_; }
+
   // Records the ground and `instance_count` characters (<= max_instances).
   void draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const;
 

@@ -15,8 +15,6 @@ VkSampleCountFlagBits sample_bits(uint32_t samples) {
     default: throw std::invalid_argument("MSAA samples must be 1, 2, 4 or 8, not " + std::to_string(samples));
   }
 }
-// Timestamp indices within a frame.
-enum : uint32_t { kStampStart, kStampDrawn, kStampCopied, kStampCount };
 }  // namespace
 
 OffscreenRenderer::OffscreenRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, int joint_count,
@@ -40,7 +38,11 @@ FinishedFrame OffscreenRenderer::collect(uint32_t slot) {
   f.index = in_flight_[slot];
   slots_[slot].wait(ctx_);
   std::vector<double> ns = timestamps_[slot].read_ns(ctx_, kStampCount);
-  f.gpu.draw_ms = (ns[kStampDrawn] - ns[kStampStart]) * 1e-6;
+  f.gpu.oscillators_ms = (ns[kStampOscillators] - ns[kStampStart]) * 1e-6;
+  f.gpu.mix_ms = (ns[kStampMixed] - ns[kStampOscillators]) * 1e-6;
+  f.gpu.fk_ms = (ns[kStampPosed] - ns[kStampMixed]) * 1e-6;
+  f.gpu.cull_ms = (ns[kStampCulled] - ns[kStampPosed]) * 1e-6;
+  f.gpu.draw_ms = (ns[kStampDrawn] - ns[kStampCulled]) * 1e-6;
   f.gpu.readback_ms = (ns[kStampCopied] - ns[kStampDrawn]) * 1e-6;
   auto t0 = std::chrono::steady_clock::now();
   f.rgba.resize(size_t(desc_.width) * desc_.height * 4);
@@ -59,21 +61,35 @@ std::optional<FinishedFrame> OffscreenRenderer::begin_frame(int64_t index) {
 }
 
 void OffscreenRenderer::submit_frame(const Camera& camera, const SceneLook& look, uint32_t instance_count) {
+  crowd_.set_frame(current_slot_, camera, float(desc_.width) / float(desc_.height), look);
+  FramePasses passes;
+  passes.draw = [&](VkCommandBuffer cmd, uint32_t slot) { crowd_.draw(cmd, slot, instance_count); };
+  submit_frame(look, passes);
+}
+
+void OffscreenRenderer::submit_frame(const SceneLook& look, const FramePasses& passes) {
   const uint32_t s = current_slot_;
-  crowd_.set_frame(s, camera, float(desc_.width) / float(desc_.height), look);
   VkCommandBuffer cmd = slots_[s].begin(ctx_);
   timestamps_[s].reset(cmd);
   timestamps_[s].write(cmd, kStampStart, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+  if (passes.compute) {
+    passes.compute(cmd, s, timestamps_[s]);
+  } else {
+    for (uint32_t k = kStampOscillators; k <= kStampCulled; ++k)
+      timestamps_[s].write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+  }
   const glm::vec3 sky = tonemap(look.fog_color);
   const float clear[4] = {sky.r, sky.g, sky.b, 1.0f};
   target_.begin_rendering(cmd, clear);
-  crowd_.draw(cmd, s, instance_count);
+  if (passes.draw) passes.draw(cmd, s);
   target_.end_rendering(cmd);
   timestamps_[s].write(cmd, kStampDrawn, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT);
   target_.record_readback(cmd, s);
   timestamps_[s].write(cmd, kStampCopied, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT);
   slots_[s].submit(ctx_);
 }
+
+CrowdRendererDesc OffscreenRenderer::crowd_desc() const { return crowd_.desc(); }
 
 std::vector<FinishedFrame> OffscreenRenderer::finish() {
   std::vector<FinishedFrame> out;

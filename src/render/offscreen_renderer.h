@@ -4,6 +4,7 @@
 // pixels; the caller fills the slot's skin matrices / instances; submit_frame() records the
 // ground, characters and readback with GPU timestamps and submits. finish() drains.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct OffscreenRendererDesc {
 
 // GPU time of one frame's passes, from timestamps (milliseconds).
 struct GpuFrameTimes {
+  // Passes recorded by FramePasses::compute (0 when there are none): GPU animation and culling.
+  double oscillators_ms = 0.0, mix_ms = 0.0, fk_ms = 0.0, cull_ms = 0.0;
   double draw_ms = 0.0;      // ground + characters, including the MSAA resolve
   double readback_ms = 0.0;  // image -> buffer copy
 };
@@ -33,6 +36,26 @@ struct FinishedFrame {
   std::vector<uint8_t> rgba;
   GpuFrameTimes gpu;
   double cpu_readback_ms = 0.0;  // unpadding the mapped buffer
+};
+
+// Timestamp indices within a frame. FramePasses::compute writes kStampOscillators ..
+// kStampCulled (in that order) after kStampStart.
+enum : uint32_t {
+  kStampStart,
+  kStampOscillators,
+  kStampMixed,
+  kStampPosed,
+  kStampCulled,
+  kStampDrawn,
+  kStampCopied,
+  kStampCount
+};
+
+// What a frame records besides the readback: compute work before rendering (it writes the
+// stamps kStampOscillators .. kStampCulled of `timestamps`), and the draws inside it.
+struct FramePasses {
+  std::function<void(VkCommandBuffer, uint32_t slot, vk::TimestampPool& timestamps)> compute;
+  std::function<void(VkCommandBuffer, uint32_t slot)> draw;
 };
 
 class OffscreenRenderer {
@@ -49,6 +72,10 @@ class OffscreenRenderer {
   CrowdRenderer& crowd() { return crowd_; }
   // Records and submits the current frame.
   void submit_frame(const Camera& camera, const SceneLook& look, uint32_t instance_count);
+  // Records and submits the current frame with the caller's passes (frame uniforms are the
+  // caller's to set, e.g. through AnimatedCrowdRenderer::set_frame).
+  void submit_frame(const SceneLook& look, const FramePasses& passes);
+  CrowdRendererDesc crowd_desc() const;
   // Waits for all frames in flight and returns them in submission order.
   std::vector<FinishedFrame> finish();
 

@@ -1,0 +1,30 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// A character animated on the GPU: instance k of a level-of-detail draw is character
+// visible[visible_base + k] (shaders/anim_cull.comp); its skin matrices come from the FK pass.
+#include "shared/render_layout.h"
+#include "shared/cull_layout.h"
+
+layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUniforms frame; };
+layout(std430, set = 0, binding = kBindingVertices) readonly buffer Vertices { SkinVertex vertices[]; };
+layout(std430, set = 0, binding = kBindingSkinMatrices) readonly buffer Skins { SkinMatrix skins[]; };
+layout(std430, set = 0, binding = kBindingInstances) readonly buffer Instances { InstanceData instances[]; };
+layout(std430, set = 0, binding = kDrawBindingVisible) readonly buffer Visible { uint visible[]; };
+layout(push_constant) uniform Push { AnimatedDrawPush push; };
+
+layout(location = 0) out vec3 out_world_pos;
+layout(location = 1) out vec3 out_normal;
+layout(location = 2) out vec3 out_albedo;
+
+#include "skinning.glsl"
+
+void main() {
+  const uint character = visible[push.visible_base + uint(gl_InstanceIndex)];
+  SkinVertex v = vertices[gl_VertexIndex];
+  vec3 world, n;
+  skin_vertex(v, character * push.joint_count, world, n);
+  out_world_pos = world;
+  out_normal = n;
+  out_albedo = tinted_albedo(v, instances[character]);
+  gl_Position = frame.view_proj * vec4(world, 1.0);
+}

@@ -1,0 +1,28 @@
+#pragma once
+// Levels of detail of a skinned character: reduced meshes made by meshoptimizer's
+// edge-collapse simplifier (meshopt_simplify, borders locked, then meshopt_simplifySloppy where
+// the first stalls), each compacted to the vertices it uses. All levels keep the source
+// vertices' skin weights and bind pose, so they follow the same joint matrices: switching level
+// changes the silhouette detail, never the pose.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "anim/skinned_mesh.h"
+
+namespace crowdsynth {
+
+struct MeshLod {
+  SkinnedMesh mesh;          // compacted: only the vertices the level's triangles use
+  float target_ratio = 1.0f; // requested triangle share of level 0
+  float error = 0.0f;        // meshoptimizer's relative error of the level (0 for level 0)
+};
+
+// Level 0 is `mesh` itself (vertex-cache optimized); level k > 0 targets ratios[k - 1] of its
+// triangles. Throws std::invalid_argument for an empty mesh or ratios outside (0, 1].
+std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh, std::span<const float> ratios);
+
+// The default chain: level 1 at 30 %, level 2 at 8 % of the triangles.
+std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh);
+
+}  // namespace crowdsynth

@@ -1,0 +1,207 @@
+#include "render/animated_crowd_renderer.h"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "gpu/gpu_crowd_animation.h"
+#include "vk/check.h"
+#include "vk/commands.h"
+#include "vk/context.h"
+#include "vk/pipeline.h"
+
+namespace crowdsynth {
+
+static_assert(sizeof(gpu::CullParams) == 6 * 16 + 2 * 16 + 16);
+static_assert(sizeof(gpu::DrawIndexedCommand) == sizeof(VkDrawIndexedIndirectCommand));
+static_assert(sizeof(gpu::AnimatedDrawPush) == 16);
+
+AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base,
+                                             const std::vector<MeshLod>& lods, const GpuCrowdAnimation& animation,
+                                             std::span<const gpu::InstanceData> tints, const CrowdRendererDesc& desc)
+    : ctx_(ctx), base_(base), characters_(static_cast<uint32_t>(animation.count())), joint_count_(base.joint_count()) {
+  if (lods.size() != gpu::kLodLevels)
+    throw std::invalid_argument("the animated crowd needs " + std::to_string(gpu::kLodLevels) + " levels of detail");
+  if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
+
+  // All levels in one vertex and one index buffer; level k's draw starts at its offsets.
+  std::vector<gpu::SkinVertex> verts;
+  std::vector<uint32_t> indices;
+  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
+    const SkinnedMesh& m = lods[k].mesh;
+    draw_template_.push_back({static_cast<uint32_t>(m.indices.size()), 0, static_cast<uint32_t>(indices.size()),
+                              static_cast<int32_t>(verts.size()), 0});
+    lod_triangles_[k] = static_cast<uint32_t>(m.triangle_count());
+    for (size_t i = 0; i < m.vertex_count(); ++i) {
+      gpu::SkinVertex v;
+      v.position = glm::vec4(m.positions[i], 1.0f);
+      v.normal = glm::vec4(m.normals[i], 0.0f);
+      v.color = m.colors.empty() ? glm::vec4(0.7f) : m.colors[i];
+      v.joints = glm::uvec4(m.joints[i]);
+      v.weights = m.weights[i];
+      verts.push_back(v);
+    }
+    indices.insert(indices.end(), m.indices.begin(), m.indices.end());
+  }
+  vertices_ = vk::Buffer(ctx, verts.size() * sizeof(gpu::SkinVertex), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                         vk::MemoryUse::DeviceLocal, "LOD vertices");
+  vertices_.upload(ctx, verts.data(), verts.size() * sizeof(gpu::SkinVertex));
+  indices_ = vk::Buffer(ctx, indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                        vk::MemoryUse::DeviceLocal, "LOD indices");
+  indices_.upload(ctx, indices.data(), indices.size() * sizeof(uint32_t));
+  tints_ = vk::Buffer(ctx, tints.size() * sizeof(gpu::InstanceData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                      vk::MemoryUse::DeviceLocal, "character tints");
+  tints_.upload(ctx, tints.data(), tints.size() * sizeof(gpu::InstanceData));
+  draws_ = vk::Buffer(ctx, gpu::kLodLevels * sizeof(gpu::DrawIndexedCommand),
+                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                          VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                      vk::MemoryUse::DeviceLocal, "indirect draws");
+  visible_ = vk::Buffer(ctx, VkDeviceSize(gpu::kLodLevels) * characters_ * sizeof(uint32_t),
+                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                        vk::MemoryUse::DeviceLocal, "visible lists");
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
+    cull_params_.emplace_back(ctx, sizeof(gpu::CullParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload,
+                              "cull parameters");
+    stats_.emplace_back(ctx, gpu::kLodLevels * sizeof(gpu::DrawIndexedCommand), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                        vk::MemoryUse::Readback, "LOD counts");
+    std::memset(stats_.back().mapped(), 0, stats_.back().size());
+  }
+
+  // Culling pass.
+  const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+  const std::vector<vk::DescriptorBinding> cull_bindings = {
+      {gpu::kCullBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs},
+      {gpu::kCullBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
+      {gpu::kCullBindingDraws, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
+      {gpu::kCullBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
+  cull_layout_ = vk::create_descriptor_set_layout(ctx, cull_bindings);
+  cull_pool_ = vk::create_descriptor_pool(ctx, cull_bindings, desc.frames_in_flight);
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
+    VkDescriptorSet set = vk::allocate_descriptor_set(ctx, cull_pool_, cull_layout_);
+    vk::write_descriptors(ctx, set,
+                          {{gpu::kCullBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cull_params_[s].get()},
+                           {gpu::kCullBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.bounds_buffer()},
+                           {gpu::kCullBindingDraws, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, draws_.get()},
+                           {gpu::kCullBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, visible_.get()}});
+    cull_sets_.push_back(set);
+  }
+  cull_pipeline_layout_ = vk::create_pipeline_layout(ctx, {cull_layout_.get()}, 0, 0);
+  cull_pipeline_ = vk::create_compute_pipeline(ctx, "anim_cull.comp", cull_pipeline_layout_);
+
+  // Draw pass.
+  const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  const VkShaderStageFlags vs = VK_SHADER_STAGE_VERTEX_BIT;
+  const std::vector<vk::DescriptorBinding> draw_bindings = {
+      {gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf},
+      {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
+      {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
+      {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
+      {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs}};
+  draw_layout_ = vk::create_descriptor_set_layout(ctx, draw_bindings);
+  draw_pool_ = vk::create_descriptor_pool(ctx, draw_bindings, desc.frames_in_flight);
+  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
+    VkDescriptorSet set = vk::allocate_descriptor_set(ctx, draw_pool_, draw_layout_);
+    vk::write_descriptors(ctx, set,
+                          {{gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, base.uniform_buffer(s)},
+                           {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vertices_.get()},
+                           {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.skin_buffer()},
+                           {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, tints_.get()},
+                           {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, visible_.get()}});
+    draw_sets_.push_back(set);
+  }
+  draw_pipeline_layout_ = vk::create_pipeline_layout(ctx, {draw_layout_.get()}, sizeof(gpu::AnimatedDrawPush), vs);
+  vk::GraphicsPipelineDesc pd;
+  pd.layout = draw_pipeline_layout_;
+  pd.color_format = desc.color_format;
+  pd.depth_format = desc.depth_format;
+  pd.samples = desc.samples;
+  pd.vertex_shader = "character_gpu.vert";
+  pd.fragment_shader = "character.frag";
+  draw_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+}
+
+void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
+                                      const SceneLook& look) {
+  const float aspect = float(width) / float(height);
+  base_.set_frame(slot, camera, aspect, look);
+  const glm::mat4 proj = camera.projection(aspect);
+  const VisibilityRule fresh = visibility_rule(proj * camera.view(), camera.position, proj, float(height));
+  rule_.planes = fresh.planes;
+  rule_.camera = fresh.camera;
+  rule_.pixels_per_metre = fresh.pixels_per_metre;
+  gpu::CullParams p{};
+  for (int i = 0; i < 6; ++i) p.planes[i] = rule_.planes[i];
+  p.camera = glm::vec4(rule_.camera, rule_.pixels_per_metre);
+  p.lod = glm::vec4(rule_.lod0_px, rule_.lod1_px, rule_.character_height, rule_.radius);
+  p.characters = characters_;
+  *cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
+}
+
+void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot) {
+  // The previous frame's indirect reads and visible-list reads before this frame rewrites them.
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                              VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                     0, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0);
+  vkCmdUpdateBuffer(cmd, draws_.get(), 0, draw_template_.size() * sizeof(gpu::DrawIndexedCommand),
+                    draw_template_.data());
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
+  VkDescriptorSet set = cull_sets_.at(slot);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_layout_, 0, 1, &set, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_);
+  vkCmdDispatch(cmd, (characters_ + gpu::kCullWorkgroup - 1) / gpu::kCullWorkgroup, 1, 1);
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                         VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                     VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
+}
+
+void AnimatedCrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot) const {
+  base_.draw(cmd, slot, 0);  // ground
+  VkDescriptorSet set = draw_sets_.at(slot);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 0, 1, &set, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_);
+  vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
+    const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), k * characters_, 0, 0};
+    vkCmdPushConstants(cmd, draw_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+    vkCmdDrawIndexedIndirect(cmd, draws_.get(), k * sizeof(gpu::DrawIndexedCommand), 1,
+                             sizeof(gpu::DrawIndexedCommand));
+  }
+}
+
+void AnimatedCrowdRenderer::record_stats(VkCommandBuffer cmd, uint32_t slot) {
+  const VkBufferCopy copy{0, 0, draws_.size()};
+  vkCmdCopyBuffer(cmd, draws_.get(), stats_.at(slot).get(), 1, &copy);
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                     VK_ACCESS_2_HOST_READ_BIT);
+}
+
+std::array<uint32_t, gpu::kLodLevels> AnimatedCrowdRenderer::lod_counts(uint32_t slot) const {
+  const vk::Buffer& b = stats_.at(slot);
+  b.invalidate(ctx_);
+  const auto* d = b.mapped_as<const gpu::DrawIndexedCommand>();
+  std::array<uint32_t, gpu::kLodLevels> out{};
+  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) out[k] = d[k].instance_count;
+  return out;
+}
+
+std::vector<uint32_t> AnimatedCrowdRenderer::visible(int lod) const {
+  VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+  vk::Buffer rb(ctx_, visible_.size() + draws_.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback,
+                "visible readback");
+  vk::submit_one_shot(ctx_, [&](VkCommandBuffer cmd) {
+    const VkBufferCopy a{0, 0, visible_.size()}, b{0, visible_.size(), draws_.size()};
+    vkCmdCopyBuffer(cmd, visible_.get(), rb.get(), 1, &a);
+    vkCmdCopyBuffer(cmd, draws_.get(), rb.get(), 1, &b);
+    vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+  });
+  rb.invalidate(ctx_);
+  const auto* bytes = rb.mapped_as<const uint8_t>();
+  const auto* draws = reinterpret_cast<const gpu::DrawIndexedCommand*>(bytes + visible_.size());
+  const auto* list = reinterpret_cast<const uint32_t*>(bytes) + size_t(lod) * characters_;
+  return std::vector<uint32_t>(list, list + draws[lod].instance_count);
+}
+
+}  // namespace crowdsynth

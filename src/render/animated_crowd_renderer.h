@@ -1,0 +1,71 @@
+#pragma once
+// Draws a crowd animated on the GPU (GpuCrowdAnimation): per frame a culling pass sorts the
+// characters into per-LOD visible lists and writes the instance counts of three indirect draws
+// (shaders/anim_cull.comp, CPU twin classify_character); the draws skin the characters in the
+// vertex shader from the animation's skin matrices (shaders/character_gpu.vert). The ground,
+// frame uniforms and light come from the CrowdRenderer it is given.
+//
+// Per frame: set_frame(), then record_cull() (and optionally record_stats()) before rendering
+// starts, and draw() inside it; lod_counts(slot) reads the counts of the slot's last
+// frame once its fence has been waited for.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "anim/crowd_visibility.h"
+#include "anim/mesh_lod.h"
+#include "render/camera.h"
+#include "render/crowd_renderer.h"
+#include "shared/cull_layout.h"
+#include "vk/buffer.h"
+#include "vk/handle.h"
+
+namespace crowdsynth {
+
+class GpuCrowdAnimation;
+
+class AnimatedCrowdRenderer {
+ public:
+  // `lods`: kLodLevels meshes bound to the animation's skeleton (build_mesh_lods); `tints`: one
+  // per character. Throws std::invalid_argument for a wrong number of levels or tints.
+  AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base, const std::vector<MeshLod>& lods,
+                        const GpuCrowdAnimation& animation, std::span<const gpu::InstanceData> tints,
+                        const CrowdRendererDesc& desc);
+
+  // Camera and light of `slot` (the base renderer's uniforms) and the culling rule; `rule`
+  // overrides the LOD thresholds, radius and character height (its planes/camera are replaced).
+  void set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height, const SceneLook& look);
+  VisibilityRule& rule() { return rule_; }
+  const VisibilityRule& rule() const { return rule_; }
+
+  void record_cull(VkCommandBuffer cmd, uint32_t slot);
+  void draw(VkCommandBuffer cmd, uint32_t slot) const;
+  // Copies the instance counts to the slot's readback buffer (record after record_cull).
+  void record_stats(VkCommandBuffer cmd, uint32_t slot);
+  std::array<uint32_t, gpu::kLodLevels> lod_counts(uint32_t slot) const;
+  // The visible list of level `lod` in the slot's last frame (waits for the device; tests).
+  std::vector<uint32_t> visible(int lod) const;
+
+  std::array<uint32_t, gpu::kLodLevels> lod_triangles() const { return lod_triangles_; }
+
+ private:
+  const vk::Context& ctx_;
+  CrowdRenderer& base_;
+  uint32_t characters_ = 0;
+  int joint_count_ = 0;
+  VisibilityRule rule_;
+  std::array<uint32_t, gpu::kLodLevels> lod_triangles_{};
+  std::vector<gpu::DrawIndexedCommand> draw_template_;
+  vk::Buffer vertices_, indices_, tints_, draws_, visible_;
+  std::vector<vk::Buffer> cull_params_, stats_;
+  vk::Handle<VkDescriptorSetLayout> cull_layout_, draw_layout_;
+  vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;
+  std::vector<VkDescriptorSet> cull_sets_, draw_sets_;
+  vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
+  vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_;
+};
+
+}  // namespace crowdsynth

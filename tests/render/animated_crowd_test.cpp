@@ -1,0 +1,204 @@
+// The GPU-animated crowd on screen: culling and LOD selection against the CPU rule, nothing drawn
+// outside the frustum, the same pose at every level of detail, and a golden image of 1,000
+// characters walking on the model's oscillators (look at tests/golden/animated_crowd_1000.png
+// when it changes: a dense crowd on the gridded ground, every figure mid-stride, facing +Z, no
+// figure missing at the frame edges, distant figures coarser but in the same pose).
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "anim/clothing_palette.h"
+#include "anim/crowd_animation.h"
+#include "anim/humanoid_mesh.h"
+#include "io/model_file.h"
+#include "render/gpu_crowd_pipeline.h"
+#include "support/gpu/golden.h"
+#include "support/gpu/vk_test_context.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+struct CrowdInput {
+  std::vector<CharacterControl> controls;
+  std::vector<float> blends, phase;
+  std::vector<gpu::InstanceData> tints;
+};
+
+CrowdInput grid_crowd(const SynergyModel& m, int n, float spacing, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  CrowdInput c;
+  const int columns = static_cast<int>(std::ceil(std::sqrt(double(n))));
+  for (int i = 0; i < n; ++i) {
+    const int style = i % static_cast<int>(m.styles.size());
+    const float jx = unit(rng) - 0.5f, jz = unit(rng) - 0.5f;
+    c.controls.push_back({{(i % columns - 0.5f * (columns - 1)) * spacing + 0.2f * jx,
+                           (i / columns - 0.5f * (columns - 1)) * spacing * 1.3f + 0.2f * jz},
+                          0.0f, 1.0f / m.styles[style].cycle_duration});
+    c.phase.push_back(unit(rng));
+    std::vector<float> row(m.styles.size(), 0.0f);
+    row[style] = 1.0f;
+    c.blends.insert(c.blends.end(), row.begin(), row.end());
+    c.tints.push_back({glm::vec4(clothing_color(rng, kUpperClothing), 1.0f),
+                       glm::vec4(clothing_color(rng, kLowerClothing), 1.0f)});
+  }
+  return c;
+}
+
+class AnimatedCrowdTest : public test::VkTest {
+ protected:
+  void SetUp() override {
+    VkTest::SetUp();
+    model_ = load_model(test::source_dir() / "assets" / "default_model.csm");
+    mesh_ = make_humanoid_mesh(model_.skeleton);
+  }
+  std::unique_ptr<GpuCrowdPipeline> pipeline(const CrowdInput& c, uint32_t w, uint32_t h, uint32_t samples = 1) {
+    return std::make_unique<GpuCrowdPipeline>(ctx(), model_, mesh_, c.controls, c.blends, c.phase, c.tints,
+                                              GpuCrowdPipelineDesc{w, h, samples});
+  }
+  static std::vector<uint8_t> one_frame(GpuCrowdPipeline& p, const Camera& cam, double dt = 0.0) {
+    EXPECT_FALSE(p.frame(0, dt, cam, SceneLook{}).has_value());
+    std::vector<FinishedFrame> f = p.finish();
+    EXPECT_EQ(f.size(), 1u);
+    return std::move(f.at(0).rgba);
+  }
+  SynergyModel model_;
+  SkinnedMesh mesh_;
+};
+
+TEST_F(AnimatedCrowdTest, CullingAndLodMatchTheCpuRule) {
+  // 1,000 characters scattered over 240 x 240 m around a camera in the middle: some behind it,
+  // some beside the frustum, near ones at level 0, far ones at 2.
+  CrowdInput c = grid_crowd(model_, 1000, 1.0f, 21);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  const Camera cam = orbit_camera({0.0f, 1.0f, 10.0f}, 12.0f, 20.0f, 10.0f);
+  const glm::vec3 ahead = glm::normalize(cam.target - cam.position);
+  const glm::vec2 forward = glm::normalize(glm::vec2(ahead.x, ahead.z)), side(-forward.y, forward.x);
+  for (size_t i = 0; i < c.controls.size(); ++i) {
+    if (i < 100) {  // a cluster 2-9 m in front of the camera, for the near levels
+      c.controls[i].position = glm::vec2(cam.position.x, cam.position.z) + (2.0f + 7.0f * unit(rng)) * forward +
+                               (unit(rng) - 0.5f) * 4.0f * side;
+    } else {
+      c.controls[i].position = {(unit(rng) - 0.5f) * 240.0f, (unit(rng) - 0.5f) * 240.0f};
+    }
+  }
+  auto p = pipeline(c, 640, 360);
+  one_frame(*p, cam);
+  // The CPU rule on the CPU twin's pelvis positions.
+  CpuCrowdAnimation cpu(model_, mesh_.inverse_bind, c.controls, c.blends, c.phase);
+  const VisibilityRule& rule = p->renderer().rule();
+  const int joints = model_.skeleton.joint_count();
+  std::vector<int> expect(c.controls.size());
+  std::vector<bool> clear(c.controls.size());
+  int counted[4] = {0, 0, 0, 0};
+  for (size_t i = 0; i < c.controls.size(); ++i) {
+    const Visibility v = classify_character(rule, glm::vec3(cpu.world_joints()[i * joints][3]));
+    expect[i] = v.lod;
+    clear[i] = v.margin > 0.01f;
+    ++counted[v.lod + 1];
+  }
+  EXPECT_GT(counted[0], 300) << "culled";
+  for (int lod = 0; lod < 3; ++lod) EXPECT_GT(counted[lod + 1], 5) << "level " << lod;
+  std::vector<int> got(c.controls.size(), -1);
+  const auto counts = p->last_lod_counts();
+  for (int lod = 0; lod < 3; ++lod) {
+    const std::vector<uint32_t> list = p->renderer().visible(lod);
+    EXPECT_EQ(list.size(), counts[lod]);
+    for (uint32_t ch : list) {
+      ASSERT_LT(ch, got.size());
+      EXPECT_EQ(got[ch], -1) << "character " << ch << " listed twice";
+      got[ch] = lod;
+    }
+  }
+  int mismatches = 0;
+  for (size_t i = 0; i < got.size(); ++i)
+    if (clear[i] && got[i] != expect[i]) ++mismatches;
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST_F(AnimatedCrowdTest, CharactersOutsideTheFrustumAreNotDrawn) {
+  CrowdInput behind = grid_crowd(model_, 200, 1.6f, 22);
+  const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 15.0f, 0.0f, 15.0f);  // at z = -15, looking +Z
+  for (CharacterControl& k : behind.controls) k.position.y -= 40.0f;      // all behind the camera
+  auto p = pipeline(behind, 320, 180);
+  const std::vector<uint8_t> a = one_frame(*p, cam);
+  const auto counts = p->last_lod_counts();
+  EXPECT_EQ(counts[0] + counts[1] + counts[2], 0u);
+  // Moved further away (still behind): the same picture, pixel for pixel (only the ground).
+  for (CharacterControl& k : behind.controls) k.position.y -= 25.0f;
+  auto q = pipeline(behind, 320, 180);
+  EXPECT_EQ(a, one_frame(*q, cam));
+  // In front of the camera they are drawn.
+  for (CharacterControl& k : behind.controls) k.position.y += 65.0f;
+  auto r = pipeline(behind, 320, 180);
+  EXPECT_NE(a, one_frame(*r, cam));
+  const auto front = r->last_lod_counts();
+  EXPECT_GT(front[0] + front[1] + front[2], 100u);
+}
+
+// Every level of detail follows the same joint matrices: one character drawn at levels 0, 1 and
+// 2 (forced by the thresholds) covers nearly the same pixels.
+TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
+  CrowdInput one = grid_crowd(model_, 1, 1.0f, 23);
+  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 3.2f, 150.0f, 5.0f);
+  auto render_at = [&](float lod0_px, float lod1_px) {
+    auto p = pipeline(one, 320, 320);
+    p->renderer().rule().lod0_px = lod0_px;
+    p->renderer().rule().lod1_px = lod1_px;
+    std::vector<uint8_t> img = one_frame(*p, cam, 0.3);
+    return std::make_pair(img, p->last_lod_counts());
+  };
+  CrowdInput none = one;
+  none.controls[0].position = {0.0f, -100.0f};
+  auto empty = pipeline(none, 320, 320);
+  const std::vector<uint8_t> background = one_frame(*empty, cam, 0.3);
+  auto mask = [&](const std::vector<uint8_t>& img) {
+    std::vector<bool> m(img.size() / 4);
+    for (size_t i = 0; i < m.size(); ++i)
+      for (int ch = 0; ch < 3; ++ch) m[i] = m[i] || img[4 * i + ch] != background[4 * i + ch];
+    return m;
+  };
+  const auto [lod0, c0] = render_at(0.0f, 0.0f);
+  const auto [lod1, c1] = render_at(1e9f, 0.0f);
+  const auto [lod2, c2] = render_at(1e9f, 1e9f);
+  EXPECT_EQ(c0[0], 1u);
+  EXPECT_EQ(c1[1], 1u);
+  EXPECT_EQ(c2[2], 1u);
+  const std::vector<bool> m0 = mask(lod0), m1 = mask(lod1), m2 = mask(lod2);
+  auto iou = [](const std::vector<bool>& a, const std::vector<bool>& b) {
+    size_t i = 0, u = 0;
+    for (size_t k = 0; k < a.size(); ++k) {
+      i += a[k] && b[k];
+      u += a[k] || b[k];
+    }
+    return u ? double(i) / double(u) : 0.0;
+  };
+  size_t area = std::count(m0.begin(), m0.end(), true);
+  EXPECT_GT(area, 3000u) << "the character fills a good part of the frame";
+  const double iou1 = iou(m0, m1), iou2 = iou(m0, m2);
+  std::printf("silhouette IoU vs level 0: level 1 %.3f, level 2 %.3f (%zu px)\n", iou1, iou2, area);
+  EXPECT_GT(iou1, 0.93);
+  EXPECT_GT(iou2, 0.80);
+}
+
+TEST_F(AnimatedCrowdTest, ThousandCharactersGolden) {
+  CrowdInput c = grid_crowd(model_, 1000, 1.6f, 24);
+  auto p = pipeline(c, 640, 360, 4);
+  // One second of walking at 60 Hz, then the frame.
+  for (int i = 0; i < 59; ++i) p->animation().step(1.0 / 60.0);
+  p->animation().drain();
+  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 48.0f, 150.0f, 24.0f);
+  const std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
+  const auto counts = p->last_lod_counts();
+  std::printf("LOD counts %u %u %u\n", counts[0], counts[1], counts[2]);
+  EXPECT_GT(counts[1] + counts[2], 500u);
+  EXPECT_TRUE(test::matches_golden("animated_crowd_1000", img, 640, 360));
+}
+
+}  // namespace
+}  // namespace crowdsynth
