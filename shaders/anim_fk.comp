@@ -1,10 +1,11 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Pass c: DOFs -> local rotations (exp map of the rotation vectors; the root gets yaw(heading) *
-// exp(root rotation vector) and the root height) -> forward kinematics at the control's ground
-// position -> skin matrices (world * inverse bind), foot feedback in the heading frame and the
-// character's bounding centre. CPU twin: CpuCrowdAnimation::pose_character (pose_from_dofs,
-// forward_kinematics, to_skin_matrix). Joints are stored parents first.
+// Pass c: joint rotation vectors (one vec4 group per joint from the mix pass; the root's w is
+// the root height) -> local rotations (exp map; the root gets yaw(heading) * exp(root rotation
+// vector)) -> forward kinematics at the control's ground position -> skin matrices (world *
+// inverse bind), foot feedback in the heading frame and the character's bounding centre. CPU
+// twin: CpuCrowdAnimation::pose_character (pose_from_dofs, forward_kinematics, to_skin_matrix).
+// Joints are stored parents first.
 #include "shared/render_layout.h"
 #include "shared/anim_layout.h"
 #include "anim_common.glsl"
@@ -26,50 +27,69 @@ vec4 exp_map(vec3 r) {  // rotation_vector_to_quat
   return vec4(sin(0.5 * angle) * (r / angle), cos(0.5 * angle));
 }
 
-float dof_value(uint base, int slot) { return slot > 0 ? dofs[base + uint(slot - 1)] : 0.0; }
+// Skin matrix rows of joint world transform (q, p) times the joint's inverse bind matrix.
+void write_skin(uint index, vec4 q, vec3 p, JointInfo info) {
+  const vec3 row0 = vec3(1.0 - 2.0 * (q.y * q.y + q.z * q.z), 2.0 * (q.x * q.y - q.w * q.z), 2.0 * (q.x * q.z + q.w * q.y));
+  const vec3 row1 = vec3(2.0 * (q.x * q.y + q.w * q.z), 1.0 - 2.0 * (q.x * q.x + q.z * q.z), 2.0 * (q.y * q.z - q.w * q.x));
+  const vec3 row2 = vec3(2.0 * (q.x * q.z - q.w * q.y), 2.0 * (q.y * q.z + q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y));
+  SkinMatrix m;
+  m.rows[0] = row0.x * info.inverse_bind[0] + row0.y * info.inverse_bind[1] + row0.z * info.inverse_bind[2] + vec4(0, 0, 0, p.x);
+  m.rows[1] = row1.x * info.inverse_bind[0] + row1.y * info.inverse_bind[1] + row1.z * info.inverse_bind[2] + vec4(0, 0, 0, p.y);
+  m.rows[2] = row2.x * info.inverse_bind[0] + row2.y * info.inverse_bind[1] + row2.z * info.inverse_bind[2] + vec4(0, 0, 0, p.z);
+  skins[index] = m;
+}
+
+// The skeleton is fixed per pipeline: joint count and parents are specialization constants, and
+// the joint loop is unrolled by the FK_JOINT macro below, so every rot[] / pos[] index is a
+// constant and the arrays live in registers (lavapipe keeps dynamically indexed arrays in
+// per-lane scratch memory, which made this pass 4x slower).
+layout(constant_id = 1) const int kJoints = 1;
+#define PARENT(i) layout(constant_id = 2 + i) const int kParent##i = -1;
+PARENT(0) PARENT(1) PARENT(2) PARENT(3) PARENT(4) PARENT(5) PARENT(6) PARENT(7)
+PARENT(8) PARENT(9) PARENT(10) PARENT(11) PARENT(12) PARENT(13) PARENT(14) PARENT(15)
+PARENT(16) PARENT(17) PARENT(18) PARENT(19) PARENT(20) PARENT(21) PARENT(22) PARENT(23)
+PARENT(24) PARENT(25) PARENT(26) PARENT(27) PARENT(28) PARENT(29) PARENT(30) PARENT(31)
 
 void main() {
   const uint c = gl_GlobalInvocationID.x;
   if (c >= P.characters) return;
-  const uint J = P.joint_count;
-  const uint base = c * P.dof_count;
+  const uint J = uint(kJoints);
+  const uint base = c * P.groups;
   const vec4 control = controls[c];
   const float heading = control.z;
-  const float height = P.root_height_dof > 0 ? dofs[base + P.root_height_dof - 1] : 0.0;
+  const vec4 root_yaw = vec4(0.0, sin(0.5 * heading), 0.0, cos(0.5 * heading));
+  const float height = P.root_height_dof > 0 ? dofs[base + P.root_height_dof - 1].w : P.root_height_fill;
 
   vec4 rot[kAnimMaxJoints];
   vec3 pos[kAnimMaxJoints];
-  for (uint k = 0; k < J; ++k) {
-    const JointInfo info = joints[k];
-    const vec3 rv = vec3(dof_value(base, info.rotation.x), dof_value(base, info.rotation.y),
-                         dof_value(base, info.rotation.z));
-    vec4 local = exp_map(rv);
-    const int parent = info.rotation.w;
-    if (parent < 0) {
-      if (k == P.root_joint) local = quat_mul(vec4(0.0, sin(0.5 * heading), 0.0, cos(0.5 * heading)), local);
-      rot[k] = local;
-      pos[k] = vec3(control.x, height, control.y);
-    } else {
-      const uint p = uint(parent);
-      rot[k] = quat_mul(rot[p], local);
-      pos[k] = pos[p] + quat_rotate(rot[p], info.offset.xyz);
-    }
-    // Rotation matrix rows of rot[k].
-    const vec4 q = rot[k];
-    const vec3 row0 = vec3(1.0 - 2.0 * (q.y * q.y + q.z * q.z), 2.0 * (q.x * q.y - q.w * q.z), 2.0 * (q.x * q.z + q.w * q.y));
-    const vec3 row1 = vec3(2.0 * (q.x * q.y + q.w * q.z), 1.0 - 2.0 * (q.x * q.x + q.z * q.z), 2.0 * (q.y * q.z - q.w * q.x));
-    const vec3 row2 = vec3(2.0 * (q.x * q.z - q.w * q.y), 2.0 * (q.y * q.z + q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y));
-    SkinMatrix m;
-    m.rows[0] = row0.x * info.inverse_bind[0] + row0.y * info.inverse_bind[1] + row0.z * info.inverse_bind[2] + vec4(0, 0, 0, pos[k].x);
-    m.rows[1] = row1.x * info.inverse_bind[0] + row1.y * info.inverse_bind[1] + row1.z * info.inverse_bind[2] + vec4(0, 0, 0, pos[k].y);
-    m.rows[2] = row2.x * info.inverse_bind[0] + row2.y * info.inverse_bind[1] + row2.z * info.inverse_bind[2] + vec4(0, 0, 0, pos[k].z);
-    skins[c * J + k] = m;
+  vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
+#define FK_JOINT(k)                                                                              \
+  if (k < kJoints) {                                                                             \
+    const JointInfo info = joints[k];                                                            \
+    const int group = info.rotation.x;                                                           \
+    vec4 local = group > 0 ? exp_map(dofs[base + uint(group - 1)].xyz) : vec4(0.0, 0.0, 0.0, 1.0); \
+    if (kParent##k < 0) {                                                                        \
+      if (k == int(P.root_joint)) local = quat_mul(root_yaw, local);                             \
+      rot[k] = local;                                                                            \
+      pos[k] = vec3(control.x, height, control.y);                                               \
+    } else {                                                                                     \
+      rot[k] = quat_mul(rot[max(kParent##k, 0)], local);                                         \
+      pos[k] = pos[max(kParent##k, 0)] + quat_rotate(rot[max(kParent##k, 0)], info.offset.xyz);  \
+    }                                                                                            \
+    write_skin(c * J + uint(k), rot[k], pos[k], info);                                           \
+    if (uint(k) == P.left_foot) lfoot = pos[k];                                                  \
+    if (uint(k) == P.right_foot) rfoot = pos[k];                                                 \
+    if (uint(k) == P.root_joint) centre = pos[k];                                                \
   }
+  FK_JOINT(0) FK_JOINT(1) FK_JOINT(2) FK_JOINT(3) FK_JOINT(4) FK_JOINT(5) FK_JOINT(6) FK_JOINT(7)
+  FK_JOINT(8) FK_JOINT(9) FK_JOINT(10) FK_JOINT(11) FK_JOINT(12) FK_JOINT(13) FK_JOINT(14) FK_JOINT(15)
+  FK_JOINT(16) FK_JOINT(17) FK_JOINT(18) FK_JOINT(19) FK_JOINT(20) FK_JOINT(21) FK_JOINT(22) FK_JOINT(23)
+  FK_JOINT(24) FK_JOINT(25) FK_JOINT(26) FK_JOINT(27) FK_JOINT(28) FK_JOINT(29) FK_JOINT(30) FK_JOINT(31)
 
   // Feedback in the heading frame (inverse of rotateY(heading) about the ground point).
   const float cs = cos(heading), sn = sin(heading);
-  const vec3 lp = pos[P.left_foot] - vec3(control.x, 0.0, control.y);
-  const vec3 rp = pos[P.right_foot] - vec3(control.x, 0.0, control.y);
+  const vec3 lp = lfoot - vec3(control.x, 0.0, control.y);
+  const vec3 rp = rfoot - vec3(control.x, 0.0, control.y);
   const vec3 lf = vec3(cs * lp.x - sn * lp.z, lp.y, sn * lp.x + cs * lp.z);
   const vec3 rf = vec3(cs * rp.x - sn * rp.z, rp.y, sn * rp.x + cs * rp.z);
   const uint S = P.sources;
@@ -79,5 +99,5 @@ void main() {
   const uint contacts = (lf.y < P.stance_height ? 1u : 0u) | (rf.y < P.stance_height ? 2u : 0u);
   feedback[c].left_foot = vec4(lf, phase);
   feedback[c].right_foot = vec4(rf, float(contacts));
-  bounds[c] = vec4(pos[P.root_joint], 1.0);
+  bounds[c] = vec4(centre, 1.0);
 }

@@ -18,49 +18,56 @@ float slope(float y, float v, float sum_v, float w2, float S) {
   return -P.lambda * (y * y - P.k) * v - w2 * y + P.alpha * (sum_v - S * v);
 }
 
+// Sources per character, fixed at pipeline creation so the loops unroll and the per-source
+// arrays stay in registers.
+layout(constant_id = 0) const uint kSources = 3;
+
 void fused(uint c) {
-  const uint S = P.sources;
-  const uint n = P.characters * S;
-  float y[kAnimMaxSources], v[kAnimMaxSources], sy[kAnimMaxSources], sv[kAnimMaxSources];
-  float dv[kAnimMaxSources], ay[kAnimMaxSources], av[kAnimMaxSources];
-  for (uint j = 0; j < S; ++j) {
-    y[j] = state[c * S + j];
-    v[j] = state[n + c * S + j];
+  const uint n = P.characters * kSources;
+  float y[kSources], v[kSources], sy[kSources], sv[kSources], dv[kSources], ay[kSources], av[kSources];
+  for (uint j = 0; j < kSources; ++j) {
+    y[j] = state[c * kSources + j];
+    v[j] = state[n + c * kSources + j];
   }
   const float w0 = character_w0(c);
   const float w2 = w0 * w0;
-  const float h = P.dt, half_h = h / 2.0, sixth = h / 6.0, fs = float(S);
+  const float h = P.dt, half_h = h / 2.0, sixth = h / 6.0, fs = float(kSources);
   for (uint step = 0; step < push.substeps; ++step) {
-    for (uint stage = 0; stage < 4; ++stage) {
-      float sum_v = 0.0;
-      for (uint j = 0; j < S; ++j) sum_v += stage == 0 ? v[j] : sv[j];
-      for (uint j = 0; j < S; ++j) {
-        float yy = stage == 0 ? y[j] : sy[j];
-        float vv = stage == 0 ? v[j] : sv[j];
-        dv[j] = slope(yy, vv, sum_v, w2, fs);
-      }
-      for (uint j = 0; j < S; ++j) {
-        if (stage == 0) {
-          ay[j] = v[j];
-          av[j] = dv[j];
-          sy[j] = y[j] + half_h * v[j];
-          sv[j] = v[j] + half_h * dv[j];
-        } else if (stage < 3) {
-          ay[j] += 2.0 * sv[j];
-          av[j] += 2.0 * dv[j];
-          float hh = stage == 1 ? half_h : h;
-          sy[j] = y[j] + hh * sv[j];
-          sv[j] = v[j] + hh * dv[j];
-        } else {
-          y[j] += sixth * (ay[j] + sv[j]);
-          v[j] += sixth * (av[j] + dv[j]);
-        }
+    // k1 at the state.
+    float sum_v = 0.0;
+    for (uint j = 0; j < kSources; ++j) sum_v += v[j];
+    for (uint j = 0; j < kSources; ++j) dv[j] = slope(y[j], v[j], sum_v, w2, fs);
+    for (uint j = 0; j < kSources; ++j) {
+      ay[j] = v[j];
+      av[j] = dv[j];
+      sy[j] = y[j] + half_h * v[j];
+      sv[j] = v[j] + half_h * dv[j];
+    }
+    // k2 and k3 at the midpoints.
+    for (uint stage = 1; stage < 3; ++stage) {
+      const float hh = stage == 1 ? half_h : h;
+      sum_v = 0.0;
+      for (uint j = 0; j < kSources; ++j) sum_v += sv[j];
+      for (uint j = 0; j < kSources; ++j) dv[j] = slope(sy[j], sv[j], sum_v, w2, fs);
+      for (uint j = 0; j < kSources; ++j) {
+        ay[j] += 2.0 * sv[j];
+        av[j] += 2.0 * dv[j];
+        sy[j] = y[j] + hh * sv[j];
+        sv[j] = v[j] + hh * dv[j];
       }
     }
+    // k4 at the end.
+    sum_v = 0.0;
+    for (uint j = 0; j < kSources; ++j) sum_v += sv[j];
+    for (uint j = 0; j < kSources; ++j) dv[j] = slope(sy[j], sv[j], sum_v, w2, fs);
+    for (uint j = 0; j < kSources; ++j) {
+      y[j] += sixth * (ay[j] + sv[j]);
+      v[j] += sixth * (av[j] + dv[j]);
+    }
   }
-  for (uint j = 0; j < S; ++j) {
-    state[c * S + j] = y[j];
-    state[n + c * S + j] = v[j];
+  for (uint j = 0; j < kSources; ++j) {
+    state[c * kSources + j] = y[j];
+    state[n + c * kSources + j] = v[j];
   }
 }
 

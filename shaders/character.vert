@@ -19,7 +19,7 @@ layout(location = 2) out vec3 out_albedo;
 void main() {
   SkinVertex v = vertices[gl_VertexIndex];
   vec3 world, n;
-  skin_vertex(v, uint(gl_InstanceIndex) * push.joint_count, world, n);
+  skin_vertex(v, uint(gl_InstanceIndex) * push.joint_count, 4, world, n);
   out_world_pos = world;
   out_normal = n;
   out_albedo = tinted_albedo(v, instances[gl_InstanceIndex]);

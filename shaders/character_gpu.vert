@@ -6,7 +6,7 @@
 #include "shared/cull_layout.h"
 
 layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUniforms frame; };
-layout(std430, set = 0, binding = kBindingVertices) readonly buffer Vertices { SkinVertex vertices[]; };
+layout(std430, set = 0, binding = kBindingVertices) readonly buffer Vertices { PackedSkinVertex vertices[]; };
 layout(std430, set = 0, binding = kBindingSkinMatrices) readonly buffer Skins { SkinMatrix skins[]; };
 layout(std430, set = 0, binding = kBindingInstances) readonly buffer Instances { InstanceData instances[]; };
 layout(std430, set = 0, binding = kDrawBindingVisible) readonly buffer Visible { uint visible[]; };
@@ -18,11 +18,13 @@ layout(location = 2) out vec3 out_albedo;
 
 #include "skinning.glsl"
 
+layout(constant_id = 0) const int kInfluences = 4;  // weight slots the meshes use
+
 void main() {
   const uint character = visible[push.visible_base + uint(gl_InstanceIndex)];
-  SkinVertex v = vertices[gl_VertexIndex];
+  SkinVertex v = unpack_vertex(vertices[gl_VertexIndex]);
   vec3 world, n;
-  skin_vertex(v, character * push.joint_count, world, n);
+  skin_vertex(v, character * push.joint_count, kInfluences, world, n);
   out_world_pos = world;
   out_normal = n;
   out_albedo = tinted_albedo(v, instances[character]);

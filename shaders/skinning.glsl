@@ -1,9 +1,10 @@
-// Four-bone linear-blend skinning of a bind-pose vertex with the skin matrices of one character
-// starting at skins[base] (requires the Skins buffer). Shared by character.vert and
-// character_gpu.vert.
-void skin_vertex(SkinVertex v, uint base, out vec3 world, out vec3 normal) {
+// Linear-blend skinning (up to four bones) of a bind-pose vertex with the skin matrices of one
+// character starting at skins[base] (requires the Skins buffer). `influences`: how many weight
+// slots the mesh uses (a constant, so the loop unrolls; the procedural humanoid uses two).
+// Shared by character.vert and character_gpu.vert.
+void skin_vertex(SkinVertex v, uint base, int influences, out vec3 world, out vec3 normal) {
   vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < influences; ++k) {
     float w = v.weights[k];
     SkinMatrix m = skins[base + v.joints[k]];
     r0 += w * m.rows[0];
@@ -18,4 +19,14 @@ void skin_vertex(SkinVertex v, uint base, out vec3 world, out vec3 normal) {
 vec3 tinted_albedo(SkinVertex v, InstanceData inst) {
   vec3 tint = v.color.a > 0.75 ? inst.tint_upper.rgb : (v.color.a > 0.25 ? inst.tint_lower.rgb : vec3(1.0));
   return v.color.rgb * tint;
+}
+
+SkinVertex unpack_vertex(PackedSkinVertex p) {
+  SkinVertex v;
+  v.position = vec4(p.position_color.xyz, 1.0);
+  v.color = unpackUnorm4x8(floatBitsToUint(p.position_color.w));
+  v.normal = vec4(unpackSnorm4x8(p.packed.x).xyz, 0.0);
+  v.joints = uvec4(p.packed.y & 0xffu, (p.packed.y >> 8) & 0xffu, (p.packed.y >> 16) & 0xffu, p.packed.y >> 24);
+  v.weights = vec4(unpackUnorm2x16(p.packed.z), unpackUnorm2x16(p.packed.w));
+  return v;
 }

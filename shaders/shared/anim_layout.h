@@ -22,10 +22,12 @@ GPU_CONST(uint, kAnimBindingStageB, 5);     // RK4 stage state pong
 GPU_CONST(uint, kAnimBindingSums, 6);       // RK4 accumulators (y then v), coupled path
 GPU_CONST(uint, kAnimBindingGraph, 7);      // int offsets[characters + 1], then neighbours[]
 GPU_CONST(uint, kAnimBindingEdgeWeights, 8);  // float weights[] (one per neighbour entry)
-GPU_CONST(uint, kAnimBindingStyleData, 9);  // float weights[s][learned][S], then means[s][learned]
-GPU_CONST(uint, kAnimBindingLut, 10);       // float lut[j][row][col][learned]
-GPU_CONST(uint, kAnimBindingDofMap, 11);    // DofSlot dof_map[dof_count]
-GPU_CONST(uint, kAnimBindingDofs, 12);      // float dofs[c * dof_count + d]
+// DOF groups: one vec4 per joint with DOFs, xyz = its rotation vector, w of the root's group = the
+// root height (see GpuCrowdAnimation). Fixed DOFs are means with zero weights.
+GPU_CONST(uint, kAnimBindingStyleData, 9);  // vec4 weights[(s * groups + g) * S + j], then means[s * groups + g]
+GPU_CONST(uint, kAnimBindingLut, 10);       // sampler2DArray, RGBA32F, layer j * groups + g: the maps of group g
+GPU_CONST(uint, kAnimBindingDofMap, 11);    // unused (kept free)
+GPU_CONST(uint, kAnimBindingDofs, 12);      // vec4 dofs[c * groups + g]
 GPU_CONST(uint, kAnimBindingJoints, 13);    // JointInfo joints[joint_count]
 GPU_CONST(uint, kAnimBindingSkins, 14);     // SkinMatrix skins[c * joint_count + k]
 GPU_CONST(uint, kAnimBindingFeedback, 15);  // FeedbackGpu feedback[c]
@@ -36,7 +38,7 @@ struct AnimParams {
   uint sources;
   uint styles;
   uint learned;       // learned DOFs
-  uint dof_count;     // all DOFs (learned and fixed)
+  uint groups;        // DOF groups (joints with DOFs)
   uint joint_count;
   uint lut_resolution;
   uint coupled;       // 1: between-character coupling over the graph (staged RK4 path)
@@ -52,24 +54,16 @@ struct AnimParams {
   uint left_foot;        // joint index of the left ankle
   uint right_foot;
   uint weighted;         // 1: per-edge weights present
-  uint root_height_dof;  // DOF index + 1 of the root height, 0 = none
+  uint root_height_dof;  // group + 1 whose w is the root height, 0 = fixed at root_height_fill
   uint root_joint;       // joint whose rotation is yaw(heading) * exp(root rotation vector)
-  uint pad0;
+  float root_height_fill;
   uint pad1;
 };
 
-// Where DOF d comes from: learned index (or fill value when not learned).
-struct DofSlot {
-  uint learned;   // 1 = learned, 0 = constant fill
-  uint index;     // learned index
-  float fill;
-  uint pad;
-};
-
-// Per joint: parent, local offset, and the DOFs of its rotation vector (dof index + 1, 0 = none).
+// Per joint: parent, local offset, and where its rotation vector is.
 struct JointInfo {
   vec4 offset;        // xyz metres (rest translation relative to the parent), w unused
-  ivec4 rotation;     // x, y, z: DOF index + 1 of each rotation-vector component, 0 = none; w = parent (-1 root)
+  ivec4 rotation;     // x: DOF group + 1 of the joint's rotation vector (0 = none, identity); y, z unused; w = parent (-1 root)
   vec4 inverse_bind[3];  // affine rows of the joint's inverse bind matrix
 };
 

@@ -34,6 +34,16 @@ struct SkinVertex {
   vec4 weights;    // sum to 1
 };
 
+// The same vertex packed into 32 bytes for the GPU-animated crowd (shaders/character_gpu.vert;
+// vertex fetches dominate lavapipe's vertex shader): position_color.xyz = position, .w = the
+// bits of packUnorm4x8(colour incl. tint region); packed.x = packSnorm4x8(normal, 0), .y = the
+// four joint indices as bytes (joints < 256), .z = packUnorm2x16(weights.xy), .w =
+// packUnorm2x16(weights.zw).
+struct PackedSkinVertex {
+  vec4 position_color;
+  uvec4 packed;
+};
+
 // Affine skinning matrix (world * inverse bind) stored as three rows: p' = (dot(r0,p), dot(r1,p),
 // dot(r2,p)) for p = (x, y, z, 1); 48 bytes instead of a mat4's 64.
 struct SkinMatrix {

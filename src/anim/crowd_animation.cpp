@@ -61,6 +61,24 @@ ContactRule contact_rule(const SynergyModel& model) {
   return rule;
 }
 
+CrowdStart crowd_start(const SynergyModel& model, std::span<const SynergyWalker> walkers) {
+  CrowdStart out;
+  for (const SynergyWalker& w : walkers) {
+    if (w.blend.size() != model.styles.size()) throw std::invalid_argument("walker blend size != style count");
+    float total = 0.0f, duration = 0.0f;
+    for (float b : w.blend) total += std::max(0.0f, b);
+    for (size_t s = 0; s < model.styles.size(); ++s) {
+      const float b = total > 0.0f ? std::max(0.0f, w.blend[s]) / total : (s == 0 ? 1.0f : 0.0f);
+      duration += b * model.styles[s].cycle_duration;
+    }
+    out.controls.push_back({w.start, w.heading, 1.0f / duration});
+    out.blends.insert(out.blends.end(), w.blend.begin(), w.blend.end());
+    out.phase.push_back(w.phase);
+    out.tints.push_back({w.tint_upper, w.tint_lower});
+  }
+  return out;
+}
+
 CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
                                      std::span<const CharacterControl> controls, std::span<const float> blends,
                                      std::span<const float> phase)

@@ -22,6 +22,7 @@
 #include <glm/glm.hpp>
 
 #include "anim/oscillator_drive.h"
+#include "anim/synergy_crowd.h"
 #include "anim/synergy_model.h"
 #include "shared/render_layout.h"
 
@@ -53,6 +54,16 @@ struct ContactRule {
   float stance_height = 0.12f;  // metres
 };
 ContactRule contact_rule(const SynergyModel& model);
+
+// The starting inputs of a crowd animation: controls (cadence from each walker's blended style),
+// blend rows, phases and clothing tints, from a list of walkers (e.g. synergy_grid).
+struct CrowdStart {
+  std::vector<CharacterControl> controls;
+  std::vector<float> blends;  // controls.size() x model styles
+  std::vector<float> phase;
+  std::vector<gpu::InstanceData> tints;
+};
+CrowdStart crowd_start(const SynergyModel& model, std::span<const SynergyWalker> walkers);
 
 class CrowdAnimation {
  public:

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/bench_gpu.h"
 #include "app/command.h"
 #include "app/render_scene.h"
 #include "io/input_error.h"
@@ -20,6 +21,8 @@ namespace crowdsynth {
 namespace {
 
 struct BenchOptions {
+  std::string pipeline = "gpu";
+  GpuBenchOptions gpu;
   std::string bvh;
   std::vector<int> counts{100, 1000, 5000};
   int frames = 20;
@@ -31,6 +34,7 @@ struct BenchOptions {
   int png_threads = 2;
   std::string device;
   std::string out = "out/bench";
+  bool counts_given = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -112,6 +116,18 @@ int run_bench(const BenchOptions& o) {
   vk::ContextOptions copts;
   copts.device_name = o.device;
   vk::Context ctx(vk::options_from_environment(copts));
+  if (o.pipeline == "gpu") {
+    if (!o.bvh.empty()) throw InputError("bench: --bvh needs --pipeline cpu (BVH playback is animated on the CPU)");
+    GpuBenchOptions g = o.gpu;
+    g.frames = o.frames;
+    g.warmup = o.warmup;
+    g.width = o.width;
+    g.height = o.height;
+    g.samples = o.samples;
+    if (!o.counts_given) g.counts = GpuBenchOptions{}.counts; else g.counts = o.counts;
+    run_gpu_bench(ctx, g);
+    return kExitOk;
+  }
   std::printf("crowdsynth bench: %s, %s, %dx%d, %dx MSAA, %d measured frames (+%d warm-up), PNG level %d on %d threads\n\n",
               ctx.info().name.c_str(), o.bvh.empty() ? "default synergy model" : o.bvh.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
               o.png_level, o.png_threads);
@@ -134,8 +150,22 @@ int run_bench(const BenchOptions& o) {
 Command add_bench_command(CLI::App& parent) {
   auto o = std::make_shared<BenchOptions>();
   CLI::App* sub = parent.add_subcommand("bench", "Frame-time breakdown of the offscreen renderer");
+  sub->add_option("--pipeline", o->pipeline,
+                  "gpu: animation, culling and LOD on the GPU (default); cpu: CPU animation, all characters drawn "
+                  "at full detail, with PNG export")
+      ->check(CLI::IsMember({"gpu", "cpu"}))
+      ->capture_default_str();
+  sub->add_option("--camera-distance", o->gpu.camera_distance, "GPU pipeline: camera distance from the crowd centre (m)")
+      ->check(CLI::Range(1.0f, 10000.0f))
+      ->capture_default_str();
+  sub->add_option("--cpu-steps", o->gpu.cpu_steps, "GPU pipeline: CPU reference steps per size")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   sub->add_option("--bvh", o->bvh, "Play back a BVH clip instead of the default model")->check(CLI::ExistingFile);
-  sub->add_option("--counts", o->counts, "Crowd sizes to measure")->check(CLI::Range(1, 1000000))->capture_default_str();
+  sub->add_option("--counts", o->counts, "Crowd sizes to measure (default: 1000,10000,100000 for gpu, 100,1000,5000 for cpu)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1000000))
+      ->each([o](const std::string&) { o->counts_given = true; });
   sub->add_option("--frames", o->frames, "Frames per size, including warm-up")->check(CLI::Range(2, 100000))->capture_default_str();
   sub->add_option("--warmup", o->warmup, "Warm-up frames not measured")->check(CLI::Range(0, 1000))->capture_default_str();
   sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();

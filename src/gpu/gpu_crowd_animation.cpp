@@ -10,13 +10,13 @@
 #include "io/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
+#include "vk/image.h"
 #include "vk/pipeline.h"
 #include "vk/timestamps.h"
 
 namespace crowdsynth {
 
 static_assert(sizeof(gpu::AnimParams) == 24 * 4);
-static_assert(sizeof(gpu::DofSlot) == 16);
 static_assert(sizeof(gpu::JointInfo) == 80);
 static_assert(sizeof(gpu::FeedbackGpu) == 32);
 
@@ -38,12 +38,22 @@ struct Sizes {
   VkDeviceSize controls, blends, state, dofs, skins, feedback, bounds;
 };
 
+// Joints with DOFs (one vec4 group each in the GPU layout).
+size_t joint_groups(const SynergyModel& m) {
+  std::vector<bool> used(static_cast<size_t>(m.skeleton.joint_count()), false);
+  for (const DofChannel& ch : m.dofs)
+    if (ch.kind != DofKind::RootHeight && ch.joint >= 0 && ch.joint < m.skeleton.joint_count()) used[ch.joint] = true;
+  size_t n = 0;
+  for (bool u : used) n += u;
+  return std::max<size_t>(n, 1);
+}
+
 Sizes per_character_sizes(const SynergyModel& m) {
   const VkDeviceSize S = m.sources, J = static_cast<VkDeviceSize>(m.skeleton.joint_count());
   return {sizeof(glm::vec4),
           m.styles.size() * sizeof(float),
           2 * S * sizeof(float),
-          m.dofs.size() * sizeof(float),
+          joint_groups(m) * sizeof(glm::vec4),
           J * sizeof(gpu::SkinMatrix),
           sizeof(gpu::FeedbackGpu),
           sizeof(glm::vec4)};
@@ -68,6 +78,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
       characters_(static_cast<int>(controls.size())),
       sources_(model.sources),
       learned_(static_cast<uint32_t>(model.learned_count())),
+
       dof_count_(static_cast<uint32_t>(model.dofs.size())),
       joints_(static_cast<uint32_t>(model.skeleton.joint_count())),
       controls_(controls.begin(), controls.end()),
@@ -111,46 +122,89 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
                      " MiB (at most 3/4 of it is used)");
 
   // --- shared model data -------------------------------------------------------------------
-  const uint32_t S = sources_, L = learned_, res = model.lut.resolution;
-  std::vector<float> style_data(model.styles.size() * L * (S + 1));
-  for (size_t s = 0; s < model.styles.size(); ++s) {
-    std::copy(model.styles[s].weights.begin(), model.styles[s].weights.end(), style_data.begin() + s * L * S);
-    std::copy(model.styles[s].means.begin(), model.styles[s].means.end(),
-              style_data.begin() + model.styles.size() * L * S + s * L);
+  // GPU DOF layout: one vec4 group per joint that has DOFs (xyz = its rotation vector; the root
+  // group's w = the root height). A fixed DOF is a mean with zero weights and maps.
+  const uint32_t S = sources_, res = model.lut.resolution;
+  const size_t styles = model.styles.size();
+  std::vector<int> group_of_joint(joints_, -1);
+  struct Slot {
+    int group = -1, channel = 0;
+  };
+  std::vector<Slot> slot_of_dof(dof_count_);
+  uint32_t root_joint = 0;
+  bool has_root_height = false;
+  for (const DofChannel& ch : model.dofs) {
+    if (ch.kind == DofKind::RootRotation) root_joint = static_cast<uint32_t>(ch.joint);
+    if (ch.kind == DofKind::RootHeight) {
+      has_root_height = true;
+      root_joint = static_cast<uint32_t>(std::max(ch.joint, 0));
+    }
   }
-  // LUT: file layout [i * S + j][row][col] -> GPU layout [j][row][col][i].
-  std::vector<float> lut(size_t(S) * res * res * L);
-  for (uint32_t i = 0; i < L; ++i)
-    for (uint32_t j = 0; j < S; ++j)
-      for (uint32_t t = 0; t < res * res; ++t)
-        lut[(size_t(j) * res * res + t) * L + i] = model.lut.data[(size_t(i) * S + j) * res * res + t];
-  std::vector<gpu::DofSlot> dof_map(dof_count_);
-  uint32_t root_height_dof = 0, root_joint = 0;
+  if (root_joint >= joints_ || model.skeleton.parents[root_joint] >= 0)
+    throw std::invalid_argument("the root rotation and height DOFs must be on the root joint");
+  for (uint32_t d = 0; d < dof_count_; ++d) {
+    const DofChannel& ch = model.dofs[d];
+    const int joint = ch.kind == DofKind::RootHeight ? static_cast<int>(root_joint) : ch.joint;
+    if (joint < 0 || joint >= static_cast<int>(joints_) || ch.axis > 2)
+      throw std::invalid_argument("DOF " + std::to_string(d) + " names a joint or axis out of range");
+    if (group_of_joint[joint] < 0) group_of_joint[joint] = static_cast<int>(groups_++);
+    slot_of_dof[d] = {group_of_joint[joint], ch.kind == DofKind::RootHeight ? 3 : ch.axis};
+  }
+  if (groups_ == 0) throw std::invalid_argument("the model has no DOFs");
+  const uint32_t G = groups_;
+  gpu_slot_.resize(dof_count_);
+  for (uint32_t d = 0; d < dof_count_; ++d) gpu_slot_[d] = static_cast<uint32_t>(slot_of_dof[d].group * 4 + slot_of_dof[d].channel);
+  std::vector<glm::vec4> style_data(styles * G * (S + 1), glm::vec4(0.0f));
+  std::vector<glm::vec4> lut(size_t(S) * G * res * res, glm::vec4(0.0f));
+  {
+    uint32_t i = 0;  // learned index
+    for (uint32_t d = 0; d < dof_count_; ++d) {
+      const DofChannel& ch = model.dofs[d];
+      const Slot sl = slot_of_dof[d];
+      for (size_t s = 0; s < styles; ++s) {
+        glm::vec4& mean = style_data[styles * G * S + s * G + sl.group];
+        mean[sl.channel] = ch.learned ? model.styles[s].means[i] : ch.fill;
+        if (!ch.learned) continue;
+        for (uint32_t j = 0; j < S; ++j) style_data[(s * G + sl.group) * S + j][sl.channel] = model.styles[s].weights[i * S + j];
+      }
+      if (!ch.learned) continue;
+      // LUT: file layout [i * S + j][row][col] -> texture layer j * G + group, the DOF's channel.
+      for (uint32_t j = 0; j < S; ++j)
+        for (uint32_t t = 0; t < res * res; ++t)
+          lut[(size_t(j) * G + sl.group) * res * res + t][sl.channel] = model.lut.data[(size_t(i) * S + j) * res * res + t];
+      ++i;
+    }
+  }
   std::vector<gpu::JointInfo> joint_info(joints_);
   for (uint32_t k = 0; k < joints_; ++k) {
     joint_info[k].offset = glm::vec4(model.skeleton.offsets[k], 0.0f);
-    joint_info[k].rotation = glm::ivec4(0, 0, 0, model.skeleton.parents[k]);
+    joint_info[k].rotation = glm::ivec4(group_of_joint[k] + 1, 0, 0, model.skeleton.parents[k]);
     for (int r = 0; r < 3; ++r)
       joint_info[k].inverse_bind[r] = glm::vec4(inverse_bind[k][0][r], inverse_bind[k][1][r], inverse_bind[k][2][r],
                                                 inverse_bind[k][3][r]);
   }
+  const uint32_t root_height_dof = has_root_height ? static_cast<uint32_t>(group_of_joint[root_joint] + 1) : 0u;
+  const float root_height_fill = 0.0f;
+
+  // The maps as an RGBA32F texture array sampled with bilinear filtering.
   {
-    uint32_t learned = 0;
-    for (uint32_t d = 0; d < dof_count_; ++d) {
-      const DofChannel& ch = model.dofs[d];
-      dof_map[d] = {ch.learned ? 1u : 0u, ch.learned ? learned : 0u, ch.fill, 0u};
-      if (ch.learned) ++learned;
-      if (ch.kind == DofKind::RootHeight) {
-        root_height_dof = d + 1;
-      } else {
-        if (ch.joint < 0 || ch.joint >= static_cast<int>(joints_) || ch.axis > 2)
-          throw std::invalid_argument("DOF " + std::to_string(d) + " names a joint or axis out of range");
-        joint_info[ch.joint].rotation[ch.axis] = static_cast<int>(d) + 1;
-        if (ch.kind == DofKind::RootRotation) root_joint = static_cast<uint32_t>(ch.joint);
-      }
-    }
+    VkFormatProperties fp;
+    vkGetPhysicalDeviceFormatProperties(ctx.physical_device(), VK_FORMAT_R32G32B32A32_SFLOAT, &fp);
+    if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT))
+      throw InputError("the Vulkan device cannot filter RGBA32F textures linearly (needed for the source maps)");
+    vk::ImageDesc id;
+    id.width = res;
+    id.height = res;
+    id.layers = S * G;
+    id.array_view = true;
+    id.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    id.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    id.debug_name = "source lookup table";
+    lut_image_ = vk::Image(ctx, id);
+    vk::upload_image(ctx, lut_image_, lut.data(), lut.size() * sizeof(glm::vec4));
+    lut_sampler_ = vk::create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+    shared_bytes_ += lut.size() * sizeof(glm::vec4);
   }
-  if (model.skeleton.parents[root_joint] >= 0) throw std::invalid_argument("the root rotation DOFs must be on the root");
 
   auto device_buffer = [&](const void* data, VkDeviceSize bytes, const char* name) {
     vk::Buffer b(ctx, std::max<VkDeviceSize>(bytes, 16), kStorageCopy, vk::MemoryUse::DeviceLocal, name);
@@ -158,9 +212,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     shared_bytes_ += bytes;
     return b;
   };
-  style_data_ = device_buffer(style_data.data(), style_data.size() * sizeof(float), "style weights and means");
-  lut_ = device_buffer(lut.data(), lut.size() * sizeof(float), "source lookup table");
-  dof_map_ = device_buffer(dof_map.data(), dof_map.size() * sizeof(gpu::DofSlot), "dof map");
+  style_data_ = device_buffer(style_data.data(), style_data.size() * sizeof(glm::vec4), "style weights and means");
   joint_info_ = device_buffer(joint_info.data(), joint_info.size() * sizeof(gpu::JointInfo), "joint info");
   const int32_t empty_graph[2] = {0, 0};
   graph_ = device_buffer(empty_graph, sizeof(empty_graph), "coupling graph");
@@ -191,8 +243,8 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     p.characters = static_cast<uint32_t>(characters_);
     p.sources = S;
     p.styles = static_cast<uint32_t>(model.styles.size());
-    p.learned = L;
-    p.dof_count = dof_count_;
+    p.learned = learned_;
+    p.groups = G;
     p.joint_count = joints_;
     p.lut_resolution = res;
     p.lut_extent = model.lut.extent;
@@ -207,6 +259,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     p.left_foot = static_cast<uint32_t>(find_joint(model.skeleton, "lfoot"));
     p.right_foot = static_cast<uint32_t>(find_joint(model.skeleton, "rfoot"));
     p.root_height_dof = root_height_dof;
+    p.root_height_fill = root_height_fill;
     p.root_joint = root_joint;
     *params_.mapped_as<gpu::AnimParams>() = p;
   }
@@ -229,17 +282,23 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   // --- pipelines ---------------------------------------------------------------------------
   const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
   std::vector<vk::DescriptorBinding> bindings = {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs}};
-  for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingBounds; ++b)
-    bindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs});
+  for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingBounds; ++b) {
+    if (b == gpu::kAnimBindingDofMap) continue;
+    bindings.push_back({b, b == gpu::kAnimBindingLut ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
+                                                     : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs});
+  }
   set_layout_ = vk::create_descriptor_set_layout(ctx, bindings);
   pool_ = vk::create_descriptor_pool(ctx, bindings, desc.frames_in_flight);
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s)
     sets_.push_back(vk::allocate_descriptor_set(ctx, pool_, set_layout_));
   write_params(false, false);
   layout_ = vk::create_pipeline_layout(ctx, {set_layout_.get()}, sizeof(gpu::OscillatorPush), cs);
-  oscillators_ = vk::create_compute_pipeline(ctx, "anim_oscillators.comp", layout_);
-  mix_ = vk::create_compute_pipeline(ctx, "anim_mix.comp", layout_);
-  fk_ = vk::create_compute_pipeline(ctx, "anim_fk.comp", layout_);
+  oscillators_ = vk::create_compute_pipeline(ctx, "anim_oscillators.comp", layout_, {{0, S}});
+  mix_ = vk::create_compute_pipeline(ctx, "anim_mix.comp", layout_, {{0, S}, {1, static_cast<uint32_t>(styles)}});
+  std::vector<vk::SpecializationValue> fk_constants = {{1, joints_}};
+  for (uint32_t k = 0; k < joints_; ++k)
+    fk_constants.push_back({2 + k, static_cast<uint32_t>(model.skeleton.parents[k])});
+  fk_ = vk::create_compute_pipeline(ctx, "anim_fk.comp", layout_, fk_constants);
 
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) own_slots_.emplace_back(ctx);
   own_in_flight_.assign(desc.frames_in_flight, false);
@@ -273,13 +332,13 @@ void GpuCrowdAnimation::write_params(bool coupled, bool weighted) {
                            {gpu::kAnimBindingGraph, sb, graph_.get()},
                            {gpu::kAnimBindingEdgeWeights, sb, edge_weights_.get()},
                            {gpu::kAnimBindingStyleData, sb, style_data_.get()},
-                           {gpu::kAnimBindingLut, sb, lut_.get()},
-                           {gpu::kAnimBindingDofMap, sb, dof_map_.get()},
                            {gpu::kAnimBindingDofs, sb, dofs_.get()},
                            {gpu::kAnimBindingJoints, sb, joint_info_.get()},
                            {gpu::kAnimBindingSkins, sb, skins_.get()},
                            {gpu::kAnimBindingFeedback, sb, feedback_gpu_.get()},
                            {gpu::kAnimBindingBounds, sb, bounds_.get()}});
+    vk::write_image_descriptor(ctx_, sets_[s], gpu::kAnimBindingLut, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                               lut_image_.view(), lut_sampler_.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   }
 }
 
@@ -361,7 +420,6 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt
                      VK_ACCESS_2_SHADER_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                      VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
-  if (timestamps) timestamps->write(cmd, first_stamp, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
   VkDescriptorSet set = sets_[slot];
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 0, nullptr);
   const uint32_t groups = (static_cast<uint32_t>(characters_) + gpu::kAnimWorkgroup - 1) / gpu::kAnimWorkgroup;
@@ -383,14 +441,14 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt
       }
     }
   }
-  if (timestamps) timestamps->write(cmd, first_stamp + 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  if (timestamps) timestamps->write(cmd, first_stamp, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mix_);
   vkCmdDispatch(cmd, groups, 1, 1);
   barrier(cmd);
-  if (timestamps) timestamps->write(cmd, first_stamp + 2, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  if (timestamps) timestamps->write(cmd, first_stamp + 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fk_);
   vkCmdDispatch(cmd, groups, 1, 1);
-  if (timestamps) timestamps->write(cmd, first_stamp + 3, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  if (timestamps) timestamps->write(cmd, first_stamp + 2, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
   // Results to the feedback copy, the renderer (skins: vertex shaders; bounds: culling compute)
   // and the next step.
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
@@ -458,7 +516,13 @@ GpuCrowdAnimation::Snapshot GpuCrowdAnimation::snapshot() const {
   s.y.assign(st, st + n * sources_);
   s.ydot.assign(st + n * sources_, st + 2 * n * sources_);
   const float* d = reinterpret_cast<const float*>(bytes + state_bytes);
-  s.dofs.assign(d, d + n * dof_count_);
+  s.dofs.resize(n * dof_count_);
+  for (size_t c = 0; c < n; ++c) {
+    for (uint32_t k = 0; k < dof_count_; ++k) {
+      const DofChannel& ch = model_.dofs[k];
+      s.dofs[c * dof_count_ + k] = ch.learned ? d[c * groups_ * 4 + gpu_slot_[k]] : ch.fill;
+    }
+  }
   const auto* k = reinterpret_cast<const gpu::SkinMatrix*>(bytes + state_bytes + dof_bytes);
   s.skins.assign(k, k + n * joints_);
   return s;

@@ -4,7 +4,8 @@
 //   a. shaders/anim_oscillators.comp: RK4 substeps of every character's Van der Pol oscillators
 //      (fused in registers without between-character coupling; one dispatch per RK4 stage over
 //      the CSR neighbour graph with it);
-//   b. shaders/anim_mix.comp: style blend + LUT lookup -> DOFs;
+//   b. shaders/anim_mix.comp: style blend + LUT lookup (an RGBA32F texture array, four DOFs per
+//      texel, bilinear) -> learned DOFs;
 //   c. shaders/anim_fk.comp: DOFs -> FK -> skin matrices, foot feedback, bounding centres.
 // The skin matrices stay on the GPU for the renderer (skin_buffer()); the feedback is copied to
 // a per-slot readback buffer and read when the slot comes round again.
@@ -26,6 +27,7 @@
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/handle.h"
+#include "vk/image.h"
 
 namespace crowdsynth {
 
@@ -62,8 +64,8 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   // Frame-loop integration: the caller owns the command buffer of frame slot `slot` (<
   // frames_in_flight) and has waited for that slot's previous submission. Reads the feedback the
   // slot's previous step left, uploads the controls and blends, and records the three passes and
-  // the feedback copy. With `timestamps`, writes stamps first_stamp .. first_stamp + 3 (start,
-  // after oscillators, after mix, after FK). Returns the number of oscillator substeps recorded.
+  // the feedback copy. With `timestamps`, writes stamps first_stamp .. first_stamp + 2 (after
+  // the oscillators, after the mix, after FK). Returns the number of oscillator substeps recorded.
   int record_step(VkCommandBuffer cmd, uint32_t slot, double dt, vk::TimestampPool* timestamps = nullptr,
                   uint32_t first_stamp = 0);
   // Waits for every standalone step in flight and reads its feedback (then feedback() is current).
@@ -98,10 +100,11 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   const SynergyModel& model_;
   GpuCrowdAnimationDesc desc_;
   int characters_ = 0;
-  uint32_t sources_ = 0, learned_ = 0, dof_count_ = 0, joints_ = 0;
+  uint32_t sources_ = 0, learned_ = 0, groups_ = 0, dof_count_ = 0, joints_ = 0;
   ContactRule rule_;
   std::vector<CharacterControl> controls_;
   std::vector<float> blends_;
+  std::vector<uint32_t> gpu_slot_;  // DOF -> float index within a character's DOF groups
   std::vector<CharacterFeedback> feedback_;
   double pending_s_ = 0.0;
   int64_t substeps_ = 0;
@@ -112,7 +115,9 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   std::vector<vk::Buffer> control_slots_, blend_slots_, feedback_readback_;
   std::vector<bool> slot_has_feedback_;
   vk::Buffer state_, stage_a_, stage_b_, sums_, graph_, edge_weights_;
-  vk::Buffer style_data_, lut_, dof_map_, dofs_, joint_info_, skins_, feedback_gpu_, bounds_;
+  vk::Buffer style_data_, dofs_, joint_info_, skins_, feedback_gpu_, bounds_;
+  vk::Image lut_image_;
+  vk::Handle<VkSampler> lut_sampler_;
 
   vk::Handle<VkDescriptorSetLayout> set_layout_;
   vk::Handle<VkDescriptorPool> pool_;

@@ -1,8 +1,12 @@
 #include "render/animated_crowd_renderer.h"
 
+#include <algorithm>
+#include <bit>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include <glm/gtc/packing.hpp>
 
 #include "gpu/gpu_crowd_animation.h"
 #include "vk/check.h"
@@ -15,6 +19,7 @@ namespace crowdsynth {
 static_assert(sizeof(gpu::CullParams) == 6 * 16 + 2 * 16 + 16);
 static_assert(sizeof(gpu::DrawIndexedCommand) == sizeof(VkDrawIndexedIndirectCommand));
 static_assert(sizeof(gpu::AnimatedDrawPush) == 16);
+static_assert(sizeof(gpu::PackedSkinVertex) == 32);
 
 AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base,
                                              const std::vector<MeshLod>& lods, const GpuCrowdAnimation& animation,
@@ -25,27 +30,34 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
 
   // All levels in one vertex and one index buffer; level k's draw starts at its offsets.
-  std::vector<gpu::SkinVertex> verts;
+  std::vector<gpu::PackedSkinVertex> verts;
   std::vector<uint32_t> indices;
+  uint32_t influences = 1;  // weight slots in use (the vertex shader skips the rest)
   for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
     const SkinnedMesh& m = lods[k].mesh;
     draw_template_.push_back({static_cast<uint32_t>(m.indices.size()), 0, static_cast<uint32_t>(indices.size()),
                               static_cast<int32_t>(verts.size()), 0});
     lod_triangles_[k] = static_cast<uint32_t>(m.triangle_count());
     for (size_t i = 0; i < m.vertex_count(); ++i) {
-      gpu::SkinVertex v;
-      v.position = glm::vec4(m.positions[i], 1.0f);
-      v.normal = glm::vec4(m.normals[i], 0.0f);
-      v.color = m.colors.empty() ? glm::vec4(0.7f) : m.colors[i];
-      v.joints = glm::uvec4(m.joints[i]);
-      v.weights = m.weights[i];
+      const glm::vec4 color = m.colors.empty() ? glm::vec4(0.7f) : m.colors[i];
+      const glm::vec4 w = m.weights[i];
+      uint32_t joints = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (m.joints[i][k] > 255) throw std::invalid_argument("the animated crowd supports at most 256 joints");
+        joints |= uint32_t(m.joints[i][k]) << (8 * k);
+        if (w[k] != 0.0f) influences = std::max(influences, uint32_t(k + 1));
+      }
+      gpu::PackedSkinVertex v;
+      v.position_color = glm::vec4(m.positions[i], std::bit_cast<float>(glm::packUnorm4x8(color)));
+      v.packed = glm::uvec4(glm::packSnorm4x8(glm::vec4(m.normals[i], 0.0f)), joints,
+                            glm::packUnorm2x16(glm::vec2(w.x, w.y)), glm::packUnorm2x16(glm::vec2(w.z, w.w)));
       verts.push_back(v);
     }
     indices.insert(indices.end(), m.indices.begin(), m.indices.end());
   }
-  vertices_ = vk::Buffer(ctx, verts.size() * sizeof(gpu::SkinVertex), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+  vertices_ = vk::Buffer(ctx, verts.size() * sizeof(gpu::PackedSkinVertex), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                          vk::MemoryUse::DeviceLocal, "LOD vertices");
-  vertices_.upload(ctx, verts.data(), verts.size() * sizeof(gpu::SkinVertex));
+  vertices_.upload(ctx, verts.data(), verts.size() * sizeof(gpu::PackedSkinVertex));
   indices_ = vk::Buffer(ctx, indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                         vk::MemoryUse::DeviceLocal, "LOD indices");
   indices_.upload(ctx, indices.data(), indices.size() * sizeof(uint32_t));
@@ -116,6 +128,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   pd.depth_format = desc.depth_format;
   pd.samples = desc.samples;
   pd.vertex_shader = "character_gpu.vert";
+  pd.vertex_specialization = {{0, influences}};
   pd.fragment_shader = "character.frag";
   draw_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
 }

@@ -71,7 +71,9 @@ void OffscreenRenderer::submit_frame(const SceneLook& look, const FramePasses& p
   const uint32_t s = current_slot_;
   VkCommandBuffer cmd = slots_[s].begin(ctx_);
   timestamps_[s].reset(cmd);
-  timestamps_[s].write(cmd, kStampStart, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+  // After all earlier work: lavapipe then also finishes the previous frame's rasterization first,
+  // which would otherwise be counted in the first pass of this frame.
+  timestamps_[s].write(cmd, kStampStart, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   if (passes.compute) {
     passes.compute(cmd, s, timestamps_[s]);
   } else {

@@ -1,6 +1,10 @@
 #include "vk/image.h"
 
+#include <cstring>
+
+#include "vk/buffer.h"
 #include "vk/check.h"
+#include "vk/commands.h"
 #include "vk/context.h"
 
 namespace crowdsynth::vk {
@@ -35,12 +39,45 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : desc_(desc) {
 
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = image;
-  vi.viewType = desc.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+  vi.viewType = (desc.layers > 1 || desc.array_view) ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
   vi.format = desc.format;
   vi.subresourceRange = {desc.aspect, 0, 1, 0, desc.layers};
   VkImageView view = VK_NULL_HANDLE;
   VK_CHECK(vkCreateImageView(device, &vi, nullptr, &view));
   view_ = Handle<VkImageView>(view, [device](VkImageView v) { vkDestroyImageView(device, v, nullptr); });
+}
+
+void upload_image(const Context& ctx, const Image& image, const void* texels, VkDeviceSize bytes) {
+  const ImageDesc& d = image.desc();
+  Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload, "image staging");
+  std::memcpy(staging.mapped(), texels, bytes);
+  submit_one_shot(ctx, [&](VkCommandBuffer cmd) {
+    image_barrier(cmd, image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT, d.layers);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, d.layers};
+    copy.imageExtent = {d.width, d.height, 1};
+    vkCmdCopyBufferToImage(cmd, staging.get(), image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+    image_barrier(cmd, image.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, d.layers);
+  });
+}
+
+Handle<VkSampler> create_sampler(const Context& ctx, VkFilter filter, VkSamplerAddressMode address_mode) {
+  VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  ci.magFilter = filter;
+  ci.minFilter = filter;
+  ci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  ci.addressModeU = ci.addressModeV = ci.addressModeW = address_mode;
+  ci.maxLod = 0.0f;
+  VkDevice device = ctx.device();
+  VkSampler sampler = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateSampler(device, &ci, nullptr, &sampler));
+  return Handle<VkSampler>(sampler, [device](VkSampler s) { vkDestroySampler(device, s, nullptr); });
 }
 
 }  // namespace crowdsynth::vk

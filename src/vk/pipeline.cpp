@@ -108,12 +108,30 @@ void write_image_descriptor(const Context& ctx, VkDescriptorSet set, uint32_t bi
   vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
 }
 
+namespace {
+// Specialization entries and data for `values` (one uint32_t each); info() is null when empty.
+struct Specialization {
+  explicit Specialization(const std::vector<SpecializationValue>& values) {
+    for (const auto& s : values) {
+      entries.push_back({s.constant_id, static_cast<uint32_t>(data.size() * sizeof(uint32_t)), sizeof(uint32_t)});
+      data.push_back(s.value);
+    }
+    spec = {static_cast<uint32_t>(entries.size()), entries.data(), data.size() * sizeof(uint32_t), data.data()};
+  }
+  const VkSpecializationInfo* info() const { return entries.empty() ? nullptr : &spec; }
+  std::vector<VkSpecializationMapEntry> entries;
+  std::vector<uint32_t> data;
+  VkSpecializationInfo spec{};
+};
+}  // namespace
+
 Handle<VkPipeline> create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) {
   Handle<VkShaderModule> vs = create_shader_module(ctx, desc.vertex_shader);
   Handle<VkShaderModule> fs;
+  const Specialization vertex_spec(desc.vertex_specialization);
   std::vector<VkPipelineShaderStageCreateInfo> stages;
   stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-                    VK_SHADER_STAGE_VERTEX_BIT, vs.get(), "main", nullptr});
+                    VK_SHADER_STAGE_VERTEX_BIT, vs.get(), "main", vertex_spec.info()});
   if (!desc.fragment_shader.empty()) {
     fs = create_shader_module(ctx, desc.fragment_shader);
     stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
@@ -190,17 +208,10 @@ Handle<VkPipeline> create_compute_pipeline(const Context& ctx, std::string_view 
                                            VkPipelineLayout layout,
                                            const std::vector<SpecializationValue>& specialization) {
   Handle<VkShaderModule> module = create_shader_module(ctx, shader);
-  std::vector<VkSpecializationMapEntry> entries;
-  std::vector<uint32_t> data;
-  for (const auto& s : specialization) {
-    entries.push_back({s.constant_id, static_cast<uint32_t>(data.size() * sizeof(uint32_t)), sizeof(uint32_t)});
-    data.push_back(s.value);
-  }
-  VkSpecializationInfo spec{static_cast<uint32_t>(entries.size()), entries.data(),
-                            data.size() * sizeof(uint32_t), data.data()};
+  const Specialization spec(specialization);
   VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT,
-              module.get(), "main", entries.empty() ? nullptr : &spec};
+              module.get(), "main", spec.info()};
   ci.layout = layout;
   VkDevice device = ctx.device();
   VkPipeline pipeline = VK_NULL_HANDLE;

@@ -52,6 +52,11 @@ void write_image_descriptor(const Context& ctx, VkDescriptorSet set, uint32_t bi
                             VkDescriptorType type, VkImageView view, VkSampler sampler,
                             VkImageLayout layout);
 
+struct SpecializationValue {
+  uint32_t constant_id;
+  uint32_t value;
+};
+
 struct GraphicsPipelineDesc {
   std::string_view vertex_shader;
   std::string_view fragment_shader;
@@ -66,15 +71,12 @@ struct GraphicsPipelineDesc {
   float depth_bias_slope = 0.0f;     // non-zero enables depth bias (shadow maps)
   float depth_bias_constant = 0.0f;
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  std::vector<SpecializationValue> vertex_specialization;  // constants of the vertex shader
 };
 
 // Vertex input is empty: every pipeline pulls its vertices from storage buffers.
 Handle<VkPipeline> create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc);
 
-struct SpecializationValue {
-  uint32_t constant_id;
-  uint32_t value;
-};
 Handle<VkPipeline> create_compute_pipeline(const Context& ctx, std::string_view shader,
                                            VkPipelineLayout layout,
                                            const std::vector<SpecializationValue>& specialization = {});

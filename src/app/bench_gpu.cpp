@@ -1,0 +1,107 @@
+#include "app/bench_gpu.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "anim/crowd_animation.h"
+#include "anim/humanoid_mesh.h"
+#include "anim/synergy_crowd.h"
+#include "app/render_scene.h"
+#include "io/model_file.h"
+#include "render/gpu_crowd_pipeline.h"
+#include "vk/context.h"
+
+namespace crowdsynth {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+struct GpuRow {
+  int count = 0;
+  std::array<double, 3> visible{};
+  double triangles = 0;
+  double osc = 0, mix = 0, fk = 0, cull = 0, draw = 0, readback = 0, cpu_record = 0, wall = 0;
+  double cpu_reference = 0;
+};
+
+GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const SkinnedMesh& mesh, const GpuBenchOptions& o,
+                 int count) {
+  std::vector<int> styles;
+  for (size_t s = 0; s < model.styles.size(); ++s) styles.push_back(static_cast<int>(s));
+  const CrowdStart start = crowd_start(model, synergy_grid(model, count, styles, 7));
+  GpuCrowdPipeline p(ctx, model, mesh, start.controls, start.blends, start.phase, start.tints,
+                     {uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples)});
+  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, o.camera_distance, 145.0f, 20.0f);
+  GpuRow row;
+  row.count = count;
+  int measured = 0;
+  auto consume = [&](const FinishedFrame& f) {
+    if (f.index < o.warmup) return;
+    row.osc += f.gpu.oscillators_ms;
+    row.mix += f.gpu.mix_ms;
+    row.fk += f.gpu.fk_ms;
+    row.cull += f.gpu.cull_ms;
+    row.draw += f.gpu.draw_ms;
+    row.readback += f.gpu.readback_ms + f.cpu_readback_ms;
+    const auto c = p.last_lod_counts();
+    const auto tris = p.renderer().lod_triangles();
+    for (int k = 0; k < 3; ++k) {
+      row.visible[k] += c[k];
+      row.triangles += double(c[k]) * tris[k];
+    }
+    ++measured;
+  };
+  Clock::time_point t_start{};
+  for (int64_t f = 0; f < o.frames; ++f) {
+    if (f == o.warmup) t_start = Clock::now();
+    const auto t0 = Clock::now();
+    std::optional<FinishedFrame> done = p.frame(f, 1.0 / 60.0, cam, SceneLook{});
+    if (f >= o.warmup) row.cpu_record += ms_since(t0);
+    if (done) consume(*done);
+  }
+  for (const FinishedFrame& f : p.finish()) consume(f);
+  row.wall = ms_since(t_start) / (o.frames - o.warmup);
+  row.cpu_record /= (o.frames - o.warmup);
+  for (double* v : {&row.osc, &row.mix, &row.fk, &row.cull, &row.draw, &row.readback, &row.triangles}) *v /= measured;
+  for (double& v : row.visible) v /= measured;
+
+  // The CPU reference on the same crowd and step.
+  CpuCrowdAnimation cpu(model, mesh.inverse_bind, start.controls, start.blends, start.phase);
+  const int steps = count >= 100000 ? std::min(o.cpu_steps, 2) : o.cpu_steps;
+  cpu.step(1.0 / 60.0);
+  const auto t0 = Clock::now();
+  for (int i = 0; i < steps; ++i) cpu.step(1.0 / 60.0);
+  row.cpu_reference = ms_since(t0) / steps;
+  return row;
+}
+
+}  // namespace
+
+void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
+  const SynergyModel model = decode_model(default_model_bytes(), "embedded default model");
+  const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
+  std::printf("crowdsynth bench (GPU pipeline): %s, default synergy model, %dx%d, %dx MSAA, %d measured frames "
+              "(+%d warm-up), camera %.0f m from the crowd centre\n",
+              ctx.info().name.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
+              double(o.camera_distance));
+  std::printf("GPU state per character: %zu bytes (+ %zu bytes of shared model data and LOD meshes)\n\n",
+              GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2), size_t(0));
+  std::printf("| characters | visible LOD 0/1/2 | triangles | oscillators | mix | FK | animation (a+b+c) | cull+LOD | "
+              "draw (VS skinning) | readback | CPU record | frame (wall) | CPU reference animation | CPU / GPU animation |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int count : o.counts) {
+    const GpuRow r = bench_one(ctx, model, mesh, o, count);
+    const double anim = r.osc + r.mix + r.fk;
+    std::printf("| %d | %.0f/%.0f/%.0f | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1fx |\n",
+                r.count, r.visible[0], r.visible[1], r.visible[2], r.triangles / 1e6, r.osc, r.mix, r.fk, anim, r.cull,
+                r.draw, r.readback, r.cpu_record, r.wall, r.cpu_reference, r.cpu_reference / anim);
+    std::fflush(stdout);
+  }
+  std::printf("\nAll times in ms per frame (one 1/60 s step: 2 oscillator substeps). GPU columns are timestamps;\n"
+              "CPU record is the CPU time to record and submit a frame; frame (wall) has two frames in flight.\n"
+              "CPU reference: CpuCrowdAnimation::step on one thread (oscillators, mix, FK, skin matrices).\n");
+}
+
+}  // namespace crowdsynth

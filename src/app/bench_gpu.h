@@ -1,0 +1,26 @@
+#pragma once
+// `crowdsynth bench` for the GPU crowd pipeline (the default): per-pass GPU timestamps
+// (oscillators, mix, FK, cull + LOD, draw with vertex-shader skinning, readback), CPU time per
+// frame, wall time per frame, and the CPU reference animation on the same crowd.
+#include <string>
+#include <vector>
+
+namespace crowdsynth {
+namespace vk {
+class Context;
+}
+
+struct GpuBenchOptions {
+  std::vector<int> counts{1000, 10000, 100000};
+  int frames = 12;
+  int warmup = 3;
+  int cpu_steps = 5;       // CPU reference steps per size (fewer for 100,000: at most 2)
+  int width = 1280;
+  int height = 720;
+  int samples = 1;
+  float camera_distance = 40.0f;  // street-level view into the crowd, the same for every size
+};
+
+void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& options);
+
+}  // namespace crowdsynth
