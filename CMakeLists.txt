@@ -121,7 +121,18 @@ add_custom_command(
   DEPENDS ${CROWDSYNTH_DEFAULT_MODEL} ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
   COMMENT "embedding the default model"
   VERBATIM)
-add_executable(crowdsynth ${CROWDSYNTH_APP_SOURCES} ${CROWDSYNTH_DEFAULT_MODEL_CPP})
+# The default scene (assets/scenes/default.json) is embedded the same way: `crowdsynth render`
+# without --bvh/--scene/--model renders it.
+set(CROWDSYNTH_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/assets/scenes/default.json)
+set(CROWDSYNTH_DEFAULT_SCENE_CPP ${PROJECT_BINARY_DIR}/generated/default_scene.cpp)
+add_custom_command(
+  OUTPUT ${CROWDSYNTH_DEFAULT_SCENE_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CROWDSYNTH_DEFAULT_SCENE} -DOUT=${CROWDSYNTH_DEFAULT_SCENE_CPP}
+          -DSYMBOL=default_scene_bytes -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${CROWDSYNTH_DEFAULT_SCENE} ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "embedding the default scene"
+  VERBATIM)
+add_executable(crowdsynth ${CROWDSYNTH_APP_SOURCES} ${CROWDSYNTH_DEFAULT_MODEL_CPP} ${CROWDSYNTH_DEFAULT_SCENE_CPP})
 target_link_libraries(crowdsynth PRIVATE crowdsynth_gpu crowdsynth_learn CLI11::CLI11
   PkgConfig::GLFW3 crowdsynth_warnings)
 target_compile_definitions(crowdsynth PRIVATE CROWDSYNTH_VERSION="${PROJECT_VERSION}")

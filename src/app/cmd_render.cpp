@@ -6,6 +6,7 @@
 
 #include "app/command.h"
 #include "app/render_scene.h"
+#include "app/scene_run.h"
 #include "app/progress.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
@@ -17,6 +18,8 @@ namespace {
 
 struct RenderOptions {
   std::string bvh;
+  std::string scene;
+  bool count_given = false;
   std::string model;
   std::string styles;
   int count = 100;
@@ -60,17 +63,23 @@ int run_render(const RenderOptions& o) {
   if (ec || !std::filesystem::is_directory(out))
     throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
 
-  RenderScene scene = o.bvh.empty() ? make_model_scene(o.model, o.count, o.seed, o.styles)
-                                    : make_bvh_scene(o.bvh, o.count, o.seed);
+  // --bvh: a clip on a grid; --scene (or no crowd flag at all: the embedded default scene): the
+  // crowd simulation; --model/--styles alone: the model's walkers on a grid (as before scenes).
+  if (!o.bvh.empty() && !o.scene.empty()) throw InputError("--bvh and --scene cannot be combined");
+  const bool grid = !o.model.empty() || !o.styles.empty();
+  RenderScene scene = !o.bvh.empty()                  ? make_bvh_scene(o.bvh, o.count, o.seed)
+                      : (!o.scene.empty() || !grid) ? make_scene_render(o.scene, o.model, o.count_given ? o.count : 0)
+                                                    : make_model_scene(o.model, o.count, o.seed, o.styles);
+  const int count = scene.count;
   vk::ContextOptions copts;
   copts.device_name = o.device;
   copts.validation = o.validation;
   vk::Context ctx(vk::options_from_environment(copts));
   std::fprintf(stderr, "device: %s; %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",
-               ctx.info().name.c_str(), scene.description.c_str(), o.count, scene.mesh.triangle_count(),
+               ctx.info().name.c_str(), scene.description.c_str(), count, scene.mesh.triangle_count(),
                scene.joint_count, o.width, o.height, o.samples);
 
-  OffscreenRendererDesc rdesc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), uint32_t(o.count)};
+  OffscreenRendererDesc rdesc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), uint32_t(count)};
   OffscreenRenderer renderer(ctx, scene.mesh, scene.joint_count, rdesc);
   for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.write_instances(renderer.crowd().instances(s));
 
@@ -86,7 +95,8 @@ int run_render(const RenderOptions& o) {
   for (int64_t f = 0; f < o.frames; ++f) {
     if (auto finished = renderer.begin_frame(f)) hand_over(std::move(*finished));
     glm::vec3 centroid = scene.evaluate(f / o.fps, renderer.crowd().skin_matrices(renderer.slot()));
-    renderer.submit_frame(scene.camera(centroid), look, uint32_t(o.count));
+    const Camera camera = scene.camera_path ? scene.camera_path(f / o.fps) : scene.camera(centroid);
+    renderer.submit_frame(camera, look, uint32_t(count));
   }
   for (FinishedFrame& f : renderer.finish()) hand_over(std::move(f));
   writer.finish();
@@ -107,8 +117,9 @@ Command add_render_command(CLI::App& parent) {
   CLI::App* sub = parent.add_subcommand("render", "Render a crowd offscreen to a PNG sequence");
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
   sub->add_option("--styles", o->styles, "Comma-separated model styles, assigned in turn (default: all)");
+  sub->add_option("--scene", o->scene, "Crowd scene (JSON, docs/scenes.md); the default without --bvh/--model/--styles is the embedded default scene")->check(CLI::ExistingFile);
   sub->add_option("--bvh", o->bvh, "Play back a BVH clip (looping) instead of the model")->check(CLI::ExistingFile);
-  sub->add_option("--count", o->count, "Number of characters")->check(CLI::Range(1, 1000000))->capture_default_str();
+  sub->add_option("--count", o->count, "Number of characters (with a scene: rescales its groups to about this many)")->check(CLI::Range(1, 1000000))->capture_default_str();
   sub->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 10000000))->capture_default_str();
   sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png")->capture_default_str();
   sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
@@ -120,7 +131,10 @@ Command add_render_command(CLI::App& parent) {
   sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(CLI::Range(0, 9))->capture_default_str();
   sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_flag("--validation", o->validation, "Enable Vulkan validation layers (fail on any message)");
-  return {sub, [o] { return run_render(*o); }};
+  return {sub, [o, sub] {
+            o->count_given = sub->count("--count") > 0;
+            return run_render(*o);
+          }};
 }
 
 }  // namespace crowdsynth

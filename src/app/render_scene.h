@@ -25,6 +25,8 @@ struct RenderScene {
   std::function<glm::vec3(double, std::span<gpu::SkinMatrix>)> evaluate;
   std::function<void(std::span<gpu::InstanceData>)> write_instances;
   std::shared_ptr<void> owner;  // keeps the animation's data alive
+  // Optional camera path over time (s); when empty, camera(centroid) follows the crowd.
+  std::function<Camera(double)> camera_path;
 
   // Front-left, slightly above the centroid, distance scaled to the crowd.
   Camera camera(const glm::vec3& centroid) const;

@@ -1,0 +1,90 @@
+#include "app/scene_run.h"
+
+#include <algorithm>
+
+#include "anim/humanoid_mesh.h"
+#include "crowd/scene_runner.h"
+#include "io/model_file.h"
+
+namespace crowdsynth {
+
+SynergyModel load_model_or_default(const std::string& path) {
+  return path.empty() ? decode_model(default_model_bytes(), "embedded default model") : load_model(path);
+}
+
+Scene load_scene_or_default(const std::string& path, const SynergyModel& model, int count) {
+  Scene scene;
+  if (path.empty()) {
+    const std::span<const uint8_t> bytes = default_scene_bytes();
+    scene = parse_scene(std::string(bytes.begin(), bytes.end()), "embedded default scene", style_names(model));
+  } else {
+    scene = load_scene(path, style_names(model));
+  }
+  if (count > 0) scale_scene(scene, count);
+  return scene;
+}
+
+namespace {
+
+// Piecewise-linear camera keys (held before the first and after the last).
+Camera camera_at(const std::vector<CameraKey>& keys, double t) {
+  size_t k = 0;
+  while (k + 1 < keys.size() && keys[k + 1].t <= t) ++k;
+  CameraKey a = keys[k], b = k + 1 < keys.size() ? keys[k + 1] : keys[k];
+  const float u = b.t > a.t ? float(std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0)) : 0.0f;
+  Camera c;
+  c.position = glm::mix(a.position, b.position, u);
+  c.target = glm::mix(a.target, b.target, u);
+  return c;
+}
+
+}  // namespace
+
+RenderScene make_scene_render(const std::string& scene_path, const std::string& model_path, int count) {
+  struct Data {
+    SynergyModel model;
+    Scene scene;
+    std::unique_ptr<SceneRunner> runner;
+  };
+  auto data = std::make_shared<Data>();
+  data->model = load_model_or_default(model_path);
+  data->scene = load_scene_or_default(scene_path, data->model, count);
+  data->runner = std::make_unique<SceneRunner>(data->scene, data->model, /*measure=*/false);
+  RenderScene s;
+  s.mesh = make_humanoid_mesh(data->model.skeleton);
+  s.joint_count = data->model.skeleton.joint_count();
+  s.count = data->scene.count();
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (const CharacterControl& c : data->runner->setup().controls) {
+    lo = glm::min(lo, c.position);
+    hi = glm::max(hi, c.position);
+  }
+  s.crowd_extent = std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
+  s.description = "scene " + (data->scene.name.empty() ? data->scene.source : data->scene.name) + " (" +
+                  std::to_string(data->scene.duration) + " s, CPU animation)";
+  SceneRunner* runner = data->runner.get();
+  s.evaluate = [runner](double t, std::span<gpu::SkinMatrix> out) {
+    runner->run_until(t);
+    const auto skins = runner->animation().skin_matrices();
+    std::copy(skins.begin(), skins.end(), out.begin());
+    glm::vec2 sum(0.0f);
+    for (const glm::vec2& p : runner->simulation().positions()) sum += p;
+    sum /= float(std::max(1, runner->simulation().count()));
+    return glm::vec3(sum.x, 0.0f, sum.y);
+  };
+  s.write_instances = [runner](std::span<gpu::InstanceData> out) {
+    const CrowdSetup& setup = runner->setup();
+    for (size_t i = 0; i < setup.tint_upper.size(); ++i) {
+      out[i].tint_upper = setup.tint_upper[i];
+      out[i].tint_lower = setup.tint_lower[i];
+    }
+  };
+  if (!data->scene.camera.empty()) {
+    const std::vector<CameraKey>* keys = &data->scene.camera;
+    s.camera_path = [keys](double t) { return camera_at(*keys, t); };
+  }
+  s.owner = data;
+  return s;
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,253 @@
+#include "crowd/crowd_metrics.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+namespace crowdsynth {
+namespace {
+constexpr int kSlipBins = 1000;       // 0.1 mm each
+constexpr double kSlipBin = 1.0e-4;   // metres
+constexpr float kSeparationSearch = 3.0f;  // metres: minimum separation looked for within this
+
+double percentile(const std::vector<int64_t>& hist, int64_t total, double q) {
+  if (total == 0) return 0.0;
+  const int64_t want = int64_t(std::ceil(q * double(total)));
+  int64_t seen = 0;
+  for (size_t b = 0; b < hist.size(); ++b) {
+    seen += hist[b];
+    if (seen >= want) return double(b + 1) * kSlipBin;
+  }
+  return double(hist.size()) * kSlipBin;
+}
+}  // namespace
+
+CrowdMetrics::CrowdMetrics(const CrowdSimulation& sim, double order_every)
+    : dt_(sim.scene().dt), order_every_(order_every), grid_(kSeparationSearch) {
+  const size_t n = size_t(sim.count());
+  const float r = 2.0f * sim.scene().body_radius;
+  radius2_ = r * r;
+  prev_pos_.assign(sim.positions().begin(), sim.positions().end());
+  start_pos_ = prev_pos_;
+  for (auto& f : prev_foot_) f.assign(n, glm::vec2(0.0f));
+  prev_contacts_.assign(n, 0);
+  prev_stance_.assign(n, -1);
+  hist_anchor_.assign(kSlipBins + 1, 0);
+  hist_contact_.assign(kSlipBins + 1, 0);
+  r_.scene = sim.scene().name;
+  r_.characters = int(n);
+  r_.dt = dt_;
+  r_.search_radius = kSeparationSearch;
+  r_.min_separation = kSeparationSearch;
+  r_.min_ankle_height = std::numeric_limits<double>::infinity();
+  r_.order.reserve(size_t(sim.scene().duration / order_every) + 4);
+  r_.coupling_active = sim.coupling().active();
+  if (r_.coupling_active) r_.coupling_start = sim.coupling().report(n > 3000 ? 60 : 300);
+  r_.order.push_back({0.0, gait_order_parameter(sim.feedback())});
+  next_order_ = order_every_;
+}
+
+void CrowdMetrics::slip_sample(SlipStats& s, std::vector<int64_t>& hist, double d) {
+  s.max = std::max(s.max, d);
+  ++s.samples;
+  hist[size_t(std::min<double>(kSlipBins, std::floor(d / kSlipBin)))]++;
+}
+
+void CrowdMetrics::observe(const CrowdSimulation& sim) {
+  const size_t n = size_t(sim.count());
+  const std::span<const glm::vec2> pos = sim.positions();
+  // Collisions and separation (grid over the current positions).
+  grid_.build(pos);
+  const std::span<const int32_t> order = grid_.order();
+  const float search2 = kSeparationSearch * kSeparationSearch;
+  for (size_t i = 0; i < n; ++i) {
+    grid_.for_each_row(pos[i], kSeparationSearch, [&](int32_t b, int32_t e) {
+      for (int32_t k = b; k < e; ++k) {
+        const size_t j = size_t(order[size_t(k)]);
+        if (j <= i) continue;
+        const glm::vec2 d = pos[j] - pos[i];
+        const float d2 = glm::dot(d, d);
+        if (d2 >= search2) continue;
+        const double dist = std::sqrt(double(d2));
+        if (dist < r_.min_separation || !r_.min_separation_found) {
+          r_.min_separation = std::min(r_.min_separation_found ? r_.min_separation : dist, dist);
+          r_.min_separation_found = true;
+        }
+        if (d2 < radius2_) {
+          ++r_.collision_pair_steps;
+          const glm::vec2 dp = prev_pos_[j] - prev_pos_[i];
+          if (glm::dot(dp, dp) >= radius2_) ++r_.collision_events;
+        }
+      }
+    });
+  }
+  for (size_t i = 0; i < n; ++i) path_ += double(glm::length(pos[i] - prev_pos_[i]));
+  std::copy(pos.begin(), pos.end(), prev_pos_.begin());
+
+  // Feet: slip and penetration, in the world frame of the controls that posed them.
+  const std::span<const CharacterFeedback> fb = sim.feedback();
+  const std::span<const CharacterControl> posed = sim.posed();
+  for (size_t c = 0; c < n; ++c) {
+    const glm::vec3 feet[2] = {fb[c].left_foot, fb[c].right_foot};
+    const int stance = sim.locomotion().stance(int(c));
+    for (int f = 0; f < 2; ++f) {
+      r_.min_ankle_height = std::min(r_.min_ankle_height, double(feet[f].y));
+      const glm::vec2 w = world_of(posed[c], feet[f]);
+      if (have_prev_) {
+        const uint32_t bit = f == 0 ? kLeftStance : kRightStance;
+        const double d = glm::length(w - prev_foot_[f][c]);
+        if ((fb[c].contacts & bit) && (prev_contacts_[c] & bit)) {
+          slip_sample(r_.contact_slip, hist_contact_, d);
+          sum_contact_ += d;
+        }
+        if (stance == f && prev_stance_[c] == f) {
+          slip_sample(r_.anchored_slip, hist_anchor_, d);
+          sum_anchor_ += d;
+        }
+      }
+      prev_foot_[f][c] = w;
+    }
+    prev_contacts_[c] = fb[c].contacts;
+    prev_stance_[c] = int8_t(stance);
+  }
+  have_prev_ = true;
+  const double t = sim.time();
+  if (t + 1e-9 >= next_order_) {
+    const double rr = gait_order_parameter(fb);
+    r_.order.push_back({t, rr});
+    if (rr >= 0.99 && r_.time_to_order_099 < 0.0) r_.time_to_order_099 = t;
+    next_order_ += order_every_;
+  }
+}
+
+void CrowdMetrics::observe_dofs(std::span<const float> dofs, std::span<const uint8_t> angle) {
+  if (angle.empty() || dofs.size() % angle.size() != 0) return;
+  for (auto& h : dof_hist_)
+    if (h.size() != dofs.size()) h.assign(dofs.size(), 0.0f);
+  if (dof_frames_ >= 3) {
+    const double inv = 1.0 / (dt_ * dt_ * dt_);
+    const size_t per = angle.size();
+    for (size_t k = 0; k < dofs.size(); ++k) {
+      if (!angle[k % per]) continue;
+      const double j = std::fabs(double(dofs[k]) - 3.0 * dof_hist_[0][k] + 3.0 * dof_hist_[1][k] - dof_hist_[2][k]) * inv;
+      r_.max_jerk = std::max(r_.max_jerk, j);
+      jerk_sum_ += j;
+      ++jerk_n_;
+    }
+    r_.jerk_measured = true;
+  }
+  // Shift: hist[0] = newest.
+  std::swap(dof_hist_[2], dof_hist_[1]);
+  std::swap(dof_hist_[1], dof_hist_[0]);
+  std::copy(dofs.begin(), dofs.end(), dof_hist_[0].begin());
+  dof_frames_ = std::min(dof_frames_ + 1, 3);
+}
+
+MetricsReport CrowdMetrics::report(const CrowdSimulation& sim, int lambda2_iterations) const {
+  MetricsReport r = r_;
+  r.seconds = sim.time();
+  r.steps = sim.steps();
+  r.arrival_times.assign(sim.arrival_times().begin(), sim.arrival_times().end());
+  double sum = 0.0;
+  for (int c = 0; c < sim.count(); ++c) {
+    const SceneGroup& g = sim.scene().groups[size_t(sim.setup().group_of[size_t(c)])];
+    const bool has_goal = !g.goals.empty() && sim.leaders()[size_t(c)] < 0 && g.behaviour != Behaviour::Circle;
+    r.with_goal += has_goal;
+    const double a = r.arrival_times[size_t(c)];
+    if (!std::isnan(a)) {
+      ++r.arrivals;
+      sum += a;
+      r.max_arrival = std::max(r.max_arrival, a);
+    }
+  }
+  r.mean_arrival = r.arrivals ? sum / r.arrivals : 0.0;
+  r.final_order = r.order.empty() ? 0.0 : r.order.back().second;
+  r.anchored_slip.mean = r.anchored_slip.samples ? sum_anchor_ / double(r.anchored_slip.samples) : 0.0;
+  r.contact_slip.mean = r.contact_slip.samples ? sum_contact_ / double(r.contact_slip.samples) : 0.0;
+  r.anchored_slip.p99 = percentile(hist_anchor_, r.anchored_slip.samples, 0.99);
+  r.contact_slip.p99 = percentile(hist_contact_, r.contact_slip.samples, 0.99);
+  if (!std::isfinite(r.min_ankle_height)) r.min_ankle_height = 0.0;
+  r.max_penetration = std::max(0.0, -r.min_ankle_height);
+  r.mean_jerk = jerk_n_ ? jerk_sum_ / double(jerk_n_) : 0.0;
+  r.contact_events = sim.locomotion().contact_events();
+  r.mean_speed = sim.count() && r.seconds > 0 ? path_ / sim.count() / r.seconds : 0.0;
+  if (r.coupling_active) r.coupling_end = sim.coupling().report(lambda2_iterations);
+  return r;
+}
+
+namespace {
+nlohmann::json coupling_json(const CouplingReport& c) {
+  return {{"edges", c.edges},        {"lambda2", c.lambda2},         {"lambda2_residual", c.lambda2_residual},
+          {"lambda2_exact", c.lambda2_exact}, {"contraction_margin", c.margin}, {"substep_bound_s", c.substep_bound},
+          {"weight_scale", c.weight_scale}};
+}
+nlohmann::json slip_json(const SlipStats& s) {
+  return {{"max_m", s.max}, {"mean_m", s.mean}, {"p99_m", s.p99}, {"samples", s.samples}};
+}
+}  // namespace
+
+std::string metrics_json(const MetricsReport& r, bool with_series) {
+  nlohmann::json j;
+  j["scene"] = r.scene;
+  j["characters"] = r.characters;
+  j["seconds"] = r.seconds;
+  j["steps"] = r.steps;
+  j["dt"] = r.dt;
+  j["collisions"] = {{"events", r.collision_events}, {"pair_steps", r.collision_pair_steps}};
+  j["min_separation_m"] = r.min_separation_found ? nlohmann::json(r.min_separation) : nlohmann::json(nullptr);
+  j["separation_search_radius_m"] = r.search_radius;
+  j["goals"] = {{"with_goal", r.with_goal}, {"arrivals", r.arrivals}, {"mean_time_s", r.mean_arrival},
+                {"max_time_s", r.max_arrival}};
+  if (with_series) {
+    nlohmann::json times = nlohmann::json::array();
+    for (double a : r.arrival_times) times.push_back(std::isnan(a) ? nlohmann::json(nullptr) : nlohmann::json(a));
+    j["goals"]["arrival_times_s"] = times;
+  }
+  j["order_parameter"] = {{"final", r.final_order},
+                          {"time_to_0_99_s", r.time_to_order_099 < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.time_to_order_099)}};
+  if (with_series) {
+    nlohmann::json series = nlohmann::json::array();
+    for (const auto& [t, v] : r.order) series.push_back({t, v});
+    j["order_parameter"]["series"] = series;
+  }
+  j["foot_slip"] = {{"anchored", slip_json(r.anchored_slip)}, {"contact", slip_json(r.contact_slip)}};
+  j["ground_penetration_m"] = r.max_penetration;
+  j["min_ankle_height_m"] = r.min_ankle_height;
+  j["contact_events"] = r.contact_events;
+  j["mean_speed_mps"] = r.mean_speed;
+  j["max_joint_jerk"] = r.jerk_measured ? nlohmann::json(r.max_jerk) : nlohmann::json(nullptr);
+  j["mean_joint_jerk"] = r.jerk_measured ? nlohmann::json(r.mean_jerk) : nlohmann::json(nullptr);
+  if (r.coupling_active) j["coupling"] = {{"start", coupling_json(r.coupling_start)}, {"end", coupling_json(r.coupling_end)}};
+  return j.dump(2) + "\n";
+}
+
+std::string metrics_summary(const MetricsReport& r) {
+  char buf[4096];
+  std::snprintf(buf, sizeof(buf),
+                "scene %s: %d characters, %.1f s (%lld steps)\n"
+                "collisions: %lld events, %lld pair-steps; min separation %s%.3f m\n"
+                "goals: %d/%d arrived, mean %.1f s, max %.1f s\n"
+                "order parameter: final %.3f, r >= 0.99 at %s\n"
+                "foot slip (anchored): max %.2f mm, mean %.3f mm, p99 %.2f mm per step; contact feet max %.2f mm\n"
+                "ground penetration %.1f mm; mean speed %.2f m/s; max joint jerk %s\n",
+                r.scene.c_str(), r.characters, r.seconds, (long long)r.steps, (long long)r.collision_events,
+                (long long)r.collision_pair_steps, r.min_separation_found ? "" : ">= ", r.min_separation, r.arrivals,
+                r.with_goal, r.mean_arrival, r.max_arrival, r.final_order,
+                r.time_to_order_099 < 0 ? "never" : (std::to_string(r.time_to_order_099) + " s").c_str(),
+                r.anchored_slip.max * 1e3, r.anchored_slip.mean * 1e3, r.anchored_slip.p99 * 1e3, r.contact_slip.max * 1e3,
+                r.max_penetration * 1e3, r.mean_speed,
+                r.jerk_measured ? (std::to_string(r.max_jerk) + " rad/s^3").c_str() : "n/a");
+  std::string s = buf;
+  if (r.coupling_active) {
+    std::snprintf(buf, sizeof(buf),
+                  "coupling: %d edges, lambda2 %.4g (%s), contraction margin %.3g (start %.3g), weight scale %.3g\n",
+                  r.coupling_end.edges, r.coupling_end.lambda2, r.coupling_end.lambda2_exact ? "exact" : "Lanczos estimate",
+                  r.coupling_end.margin, r.coupling_start.margin, r.coupling_end.weight_scale);
+    s += buf;
+  }
+  return s;
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,209 @@
+#include "crowd/crowd_simulation.h"
+
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace crowdsynth {
+namespace {
+
+constexpr float kNoGoal = std::numeric_limits<float>::quiet_NaN();
+// Low-pass time constants. Turn blend 0.3 s: about a third of a gait cycle, so the veer style
+// fades in over a step rather than flickering with the heading rate's step-to-step noise.
+// Velocity estimate 0.5 s: half a cycle averages out the within-cycle speed ripple of the root.
+constexpr double kTurnBlendTau = 0.3;
+constexpr double kVelocityTau = 0.5;
+
+float direction_angle(glm::vec2 v) { return std::atan2(v.x, v.y); }
+glm::vec2 forward(float heading) { return glm::vec2(std::sin(heading), std::cos(heading)); }
+
+float style_turn_rate(const SynergyModel& model, int style) {
+  if (style < 0) return 0.0f;
+  const SynergyStyle& s = model.styles[size_t(style)];
+  return std::fabs(s.curvature) * std::numbers::pi_v<float> / 180.0f / s.cycle_duration;
+}
+
+}  // namespace
+
+double gait_order_parameter(std::span<const CharacterFeedback> feedback) {
+  if (feedback.empty()) return 0.0;
+  double re = 0.0, im = 0.0;
+  for (const CharacterFeedback& f : feedback) {
+    re += std::cos(2.0 * std::numbers::pi * f.phase);
+    im += std::sin(2.0 * std::numbers::pi * f.phase);
+  }
+  return std::hypot(re, im) / double(feedback.size());
+}
+
+CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, const CrowdSetup& setup,
+                                 CrowdAnimation& animation, SimulationOptions options)
+    : scene_(scene),
+      model_(model),
+      setup_(setup),
+      anim_(animation),
+      options_(options),
+      navigation_(scene.navigation, options.threads),
+      locomotion_(setup.count(), options.feedback_lag),
+      coupling_(scene, setup.group_of, model.oscillator, int(model.sources)),
+      styles_(int(model.styles.size())) {
+  const int n = setup.count();
+  if (anim_.count() != n || anim_.style_count() != styles_)
+    throw std::invalid_argument("simulation: the animation does not match the scene's characters or the model's styles");
+  navigation_.set_obstacles(scene.circles, scene.segments);
+  // The turn styles: "left" turns increase the heading (positive curvature in the model).
+  turn_rate_left_ = style_turn_rate(model, scene.turn_left);
+  turn_rate_right_ = style_turn_rate(model, scene.turn_right);
+  position_.resize(size_t(n));
+  heading_.resize(size_t(n));
+  velocity_.resize(size_t(n));
+  for (int c = 0; c < n; ++c) {
+    const CharacterControl& ctl = setup.controls[size_t(c)];
+    position_[size_t(c)] = ctl.position;
+    heading_[size_t(c)] = ctl.heading;
+    // Until measured: the style's speed scaled by the cadence jitter.
+    float speed = 0.0f;
+    for (int s = 0; s < styles_; ++s) speed += setup.blends[size_t(c) * size_t(styles_) + size_t(s)] * model.styles[size_t(s)].speed;
+    velocity_[size_t(c)] = speed * setup.cadence_factor[size_t(c)] * forward(ctl.heading);
+  }
+  rate_.assign(size_t(n), 0.0f);
+  goal_heading_.assign(size_t(n), kNoGoal);
+  turn_mu_.assign(size_t(n), 0.0f);
+  follow_.assign(size_t(n), 1.0f);
+  speed_.assign(size_t(n), 1.0f);
+  speed_target_.assign(size_t(n), 1.0f);
+  waypoint_.assign(size_t(n), 0);
+  arrival_.assign(size_t(n), std::numeric_limits<double>::quiet_NaN());
+  posed_ = setup.controls;
+  last_written_ = setup.controls;
+  group_blend_.resize(scene.groups.size() * size_t(styles_));
+  if (options.feedback_lag == 0) locomotion_.observe(anim_.feedback(), posed_);
+  rebuild_coupling();
+}
+
+void CrowdSimulation::rebuild_coupling() {
+  if (!coupling_.active()) {
+    anim_.set_coupling(nullptr);
+    return;
+  }
+  coupling_.rebuild(position_);
+  anim_.set_coupling(&coupling_.graph());
+  last_rebuild_ = time();
+}
+
+void CrowdSimulation::behaviour() {
+  const double t = time();
+  const int n = count();
+  for (int c = 0; c < n; ++c) {
+    const size_t i = size_t(c);
+    const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];
+    const glm::vec2 p = position_[i];
+    follow_[i] = 1.0f;
+    const int leader = setup_.leader[i];
+    if (leader >= 0) {
+      const size_t l = size_t(leader);
+      glm::vec2 aim = position_[l];
+      if (g.behaviour == Behaviour::FollowLeader)
+        aim += heading_to_world(heading_[l], setup_.formation[i]) + g.follow.distance * forward(heading_[l]);
+      const glm::vec2 d = aim - p;
+      const float dist = std::sqrt(glm::dot(d, d));
+      const FollowSpec& f = g.follow;
+      follow_[i] = std::clamp(1.0f + f.kappa * (dist - f.distance) / f.distance, f.min_factor, f.max_factor);
+      goal_heading_[i] = dist > 1e-6f ? direction_angle(d) : kNoGoal;
+      continue;
+    }
+    if (g.behaviour == Behaviour::Circle) {
+      const CircleSpec& cs = g.circle;
+      const glm::vec2 r = p - cs.center;
+      const float len = std::sqrt(glm::dot(r, r));
+      if (len < 1e-4f) {
+        goal_heading_[i] = kNoGoal;
+        continue;
+      }
+      const glm::vec2 u = r / len;
+      // Tangent with increasing heading when direction = +1 (heading = radius angle + 90 deg).
+      const glm::vec2 tangent = cs.direction * glm::vec2(u.y, -u.x);
+      const glm::vec2 want = tangent - std::clamp(cs.radial_gain * (len - cs.radius), -2.0f, 2.0f) * u;
+      goal_heading_[i] = direction_angle(want);
+      continue;
+    }
+    const int w = waypoint_[i];
+    if (g.goals.empty() || w >= int(g.goals.size())) {
+      goal_heading_[i] = kNoGoal;
+      continue;
+    }
+    const glm::vec2 goal = g.goals_relative ? setup_.controls[i].position + g.goals[size_t(w)] : g.goals[size_t(w)];
+    const glm::vec2 d = goal - p;
+    if (glm::dot(d, d) < scene_.arrival_radius * scene_.arrival_radius) {
+      const bool last = w + 1 == int(g.goals.size());
+      if (last && std::isnan(arrival_[i])) arrival_[i] = t;
+      waypoint_[i] = last ? (g.loop ? 0 : w + 1) : w + 1;
+      goal_heading_[i] = kNoGoal;  // the next goal steers from the next step on
+      continue;
+    }
+    goal_heading_[i] = direction_angle(d);
+  }
+}
+
+void CrowdSimulation::step() {
+  const int n = count();
+  const float dt = float(scene_.dt);
+  const double t = time();
+  behaviour();
+  NavigationInput in{position_, heading_, velocity_, goal_heading_, {}};
+  navigation_.heading_rates(in, rate_, options_.terms, speed_target_);
+
+  for (size_t g = 0; g < scene_.groups.size(); ++g)
+    emotion_blend(scene_.groups[g], t + scene_.dt,
+                  std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
+  const float turn_alpha = float(1.0 - std::exp(-scene_.dt / kTurnBlendTau));
+  std::span<CharacterControl> controls = anim_.controls();
+  std::span<float> blends = anim_.blends();
+  for (int c = 0; c < n; ++c) {
+    const size_t i = size_t(c);
+    const float rate = rate_[i];
+    heading_[i] = wrap_angle(heading_[i] + dt * rate);
+    // Style: the group's emotion blend with the turn style mixed in.
+    float target = 0.0f;
+    if (rate > 0.0f && turn_rate_left_ > 0.0f) target = std::min(1.0f, rate / turn_rate_left_);
+    if (rate < 0.0f && turn_rate_right_ > 0.0f) target = -std::min(1.0f, -rate / turn_rate_right_);
+    turn_mu_[i] += (target - turn_mu_[i]) * turn_alpha;
+    const float mu = std::fabs(turn_mu_[i]);
+    const int turn_style = turn_mu_[i] > 0.0f ? scene_.turn_left : scene_.turn_right;
+    std::span<float> row = blends.subspan(i * size_t(styles_), size_t(styles_));
+    const float* base = group_blend_.data() + size_t(setup_.group_of[i]) * size_t(styles_);
+    for (int s = 0; s < styles_; ++s) row[size_t(s)] = (1.0f - mu) * base[s];
+    if (turn_style >= 0) row[size_t(turn_style)] += mu;
+    speed_[i] += (speed_target_[i] - speed_[i]) * turn_alpha;  // same low-pass as the turn blend
+    // Cadence: the blend's, times the character's jitter and the following factor.
+    const float cadence = blend_cadence(model_, row) * setup_.cadence_factor[i] * follow_[i] * speed_[i];
+    // Root from the planted foot.
+    const glm::vec2 next = locomotion_.next_position(c, heading_[i], position_[i]);
+    // Velocity for the predictive term: the planned one, cadence x the blend's stride (style speed
+    // x cycle duration) along the heading. The root's own velocity ripples with the gait (0.1 to
+    // 1.6 m/s within a step for the straight style), and predicting from it throws co-walking
+    // neighbours at each other.
+    float stride = 0.0f;
+    for (int s = 0; s < styles_; ++s)
+      stride += row[size_t(s)] * model_.styles[size_t(s)].speed * model_.styles[size_t(s)].cycle_duration;
+    velocity_[i] = stride * cadence * forward(heading_[i]);
+    position_[i] = next;
+    controls[i] = CharacterControl{next, heading_[i], cadence};
+  }
+  ++steps_;
+  if (scene_.coupling.radius > 0.0f && time() - last_rebuild_ >= scene_.coupling.rebuild_every - 1e-9)
+    rebuild_coupling();
+  anim_.step(scene_.dt);
+  // The feedback is of this step (lag 0) or of the previous one (lag 1, whose controls are in
+  // last_written_).
+  if (options_.feedback_lag == 0) {
+    std::copy(controls.begin(), controls.end(), posed_.begin());
+  } else {
+    posed_ = last_written_;
+    std::copy(controls.begin(), controls.end(), last_written_.begin());
+  }
+  locomotion_.observe(anim_.feedback(), posed_);
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,96 @@
+#pragma once
+// A scene run: steering (src/crowd) driving walking (a CrowdAnimation, CPU or GPU) in fixed
+// steps of scene.dt. One step:
+//   1. behaviour: goal direction (waypoints, leader, circle) and the following cadence factor
+//      w0 = w_nom clamp(1 + kappa (d - d*) / d*, g_min, g_max) (ALGORITHMS.md section 4);
+//   2. navigation dynamics: d phi / dt from the goal, avoidance and predictive terms
+//      (NavigationSystem), heading integrated by one explicit Euler step;
+//   3. style morphing: the group's emotion blend at time t, mixed with the model's veer_left or
+//      veer_right style by mu = |d phi / dt| / (that style's turn rate), low-passed (tau 0.3 s);
+//      and the cadence slowed when someone is close ahead (NavigationParams::slow_*);
+//   4. locomotion: the root placed from the planted foot (FootLocomotion);
+//   5. the coupling graph rebuilt every scene.coupling.rebuild_every seconds;
+//   6. animation.step(dt), then its feedback taken in.
+// Every phase reads the previous step's state and writes the next (two-phase), so results do not
+// depend on character order or thread count. After construction a step allocates nothing.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "anim/crowd_animation.h"
+#include "anim/synergy_model.h"
+#include "crowd/crowd_coupling.h"
+#include "crowd/crowd_setup.h"
+#include "crowd/foot_locomotion.h"
+#include "crowd/navigation.h"
+#include "crowd/scene.h"
+
+namespace crowdsynth {
+
+struct SimulationOptions {
+  int feedback_lag = 0;  // 0: the animation's feedback is of the step just taken (CPU); 1: GPU
+  int threads = 1;       // navigation worker threads (results are identical for any count)
+  NavigationTerms terms; // for tests: switch navigation terms off
+};
+
+class CrowdSimulation {
+ public:
+  // The animation must have setup.count() characters and the model's styles, and have been
+  // created from setup.controls / blends / phase. Throws std::invalid_argument otherwise.
+  CrowdSimulation(const Scene& scene, const SynergyModel& model, const CrowdSetup& setup, CrowdAnimation& animation,
+                  SimulationOptions options = {});
+
+  void step();
+  double time() const { return double(steps_) * scene_.dt; }
+  int64_t steps() const { return steps_; }
+  int count() const { return int(position_.size()); }
+
+  const Scene& scene() const { return scene_; }
+  CrowdAnimation& animation() { return anim_; }
+  std::span<const CharacterFeedback> feedback() const { return anim_.feedback(); }
+  // The controls of the step whose feedback animation.feedback() holds now.
+  std::span<const CharacterControl> posed() const { return posed_; }
+  std::span<const glm::vec2> positions() const { return position_; }
+  std::span<const float> headings() const { return heading_; }
+  std::span<const float> heading_rates() const { return rate_; }
+  std::span<const glm::vec2> velocities() const { return velocity_; }
+  // Seconds at which character c reached its last goal (NaN: not yet / no goal).
+  std::span<const double> arrival_times() const { return arrival_; }
+  std::span<const int> leaders() const { return setup_.leader; }
+  // Per character: the follow cadence factor of the last step (1 for non-followers).
+  std::span<const float> follow_factors() const { return follow_; }
+  const CrowdCoupling& coupling() const { return coupling_; }
+  const FootLocomotion& locomotion() const { return locomotion_; }
+  const CrowdSetup& setup() const { return setup_; }
+
+ private:
+  void behaviour();
+  void rebuild_coupling();
+
+  const Scene& scene_;
+  const SynergyModel& model_;
+  CrowdSetup setup_;
+  CrowdAnimation& anim_;
+  SimulationOptions options_;
+  NavigationSystem navigation_;
+  FootLocomotion locomotion_;
+  CrowdCoupling coupling_;
+  int64_t steps_ = 0;
+  double last_rebuild_ = 0.0;
+  int styles_;
+  float turn_rate_left_ = 0.0f, turn_rate_right_ = 0.0f;  // rad/s of the turn styles
+  // State (SoA).
+  std::vector<glm::vec2> position_, velocity_;
+  std::vector<float> heading_, rate_, goal_heading_, turn_mu_, follow_, speed_, speed_target_;
+  std::vector<int> waypoint_;
+  std::vector<double> arrival_;
+  std::vector<CharacterControl> posed_, last_written_;
+  std::vector<float> group_blend_;  // groups x styles, scratch
+};
+
+// The Kuramoto order parameter r = |mean_c exp(2 pi i phase_c)| of the gait phases in the
+// feedback (1: all in step). 0 for no characters.
+double gait_order_parameter(std::span<const CharacterFeedback> feedback);
+
+}  // namespace crowdsynth

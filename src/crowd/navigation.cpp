@@ -1,0 +1,235 @@
+#include "crowd/navigation.h"
+
+#include <chrono>
+#include <limits>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace crowdsynth {
+
+float wrap_angle(float a) {
+  constexpr float kPi = std::numbers::pi_v<float>, kTwoPi = 2.0f * std::numbers::pi_v<float>;
+  a = std::fmod(a, kTwoPi);
+  if (a <= -kPi) a += kTwoPi;
+  if (a > kPi) a -= kTwoPi;
+  return a;
+}
+
+float fast_atan2(float y, float x) {
+  // atan on [0, 1] by the odd minimax polynomial of Abramowitz & Stegun 4.4.49-style fits
+  // (max error ~1e-5 rad), extended by octant symmetry.
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+  if (mx == 0.0f) return 0.0f;
+  const float a = mn / mx, s = a * a;
+  float r = ((((-0.01172120f * s + 0.05265332f) * s - 0.11643287f) * s + 0.19354346f) * s - 0.33262347f) * s +
+            0.99997726f;
+  r *= a;
+  if (ay > ax) r = std::numbers::pi_v<float> * 0.5f - r;
+  if (x < 0.0f) r = std::numbers::pi_v<float> - r;
+  return y < 0.0f ? -r : r;
+}
+
+NavigationSystem::NavigationSystem(const NavigationParams& p, int threads)
+    : params_(p), grid_(p.cell_size), pool_(std::make_unique<WorkerPool>(threads)) {
+  auto positive = [](float v, const char* name) {
+    if (!(v > 0.0f) || !std::isfinite(v)) throw std::invalid_argument(std::string("navigation: ") + name + " must be > 0");
+  };
+  positive(p.sigma_phi, "sigma_phi");
+  positive(p.sigma_d, "sigma_d");
+  positive(p.predict_sigma_phi, "predict_sigma_phi");
+  positive(p.predict_sigma_d, "predict_sigma_d");
+  positive(p.obstacle_sigma_d, "obstacle_sigma_d");
+  positive(p.predict_radius, "predict_radius");
+  positive(p.horizon, "horizon");
+  positive(p.max_turn_rate, "max_turn_rate");
+  positive(p.cell_size, "cell_size");
+  if (!(p.tie_angle >= 0.0f)) throw std::invalid_argument("navigation: tie_angle must be >= 0");
+}
+
+void NavigationSystem::set_obstacles(std::vector<CircleObstacle> circles, std::vector<SegmentObstacle> segments) {
+  circles_ = std::move(circles);
+  segments_ = std::move(segments);
+}
+
+void NavigationSystem::sort_inputs(const NavigationInput& in) {
+  grid_.build(in.position);
+  const std::span<const int32_t> order = grid_.order();
+  const size_t n = order.size();
+  sx_.resize(n);
+  sz_.resize(n);
+  svx_.resize(n);
+  svz_.resize(n);
+  sid_.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const int32_t i = order[k];
+    sx_[k] = in.position[size_t(i)].x;
+    sz_[k] = in.position[size_t(i)].y;
+    svx_[k] = in.velocity[size_t(i)].x;
+    svz_[k] = in.velocity[size_t(i)].y;
+    sid_[k] = i;
+  }
+}
+
+namespace {
+
+// One repulsion term: sin(D) exp(-D^2 / (2 s_phi^2) - d^2 / (2 s_d^2)) with the tie rule, from
+// sin D and cos D (computed from vectors, so no trigonometric call but the atan2).
+inline float repulsion(float sin_d, float cos_d, float d2, float inv2_sphi2, float inv2_sd2, float tie,
+                       float cut_angle) {
+  float delta = fast_atan2(sin_d, cos_d);
+  if (std::fabs(delta) > cut_angle) return 0.0f;
+  if (std::fabs(delta) < tie) {
+    delta = tie;
+    sin_d = std::sin(tie);
+  }
+  return sin_d * std::exp(-delta * delta * inv2_sphi2 - d2 * inv2_sd2);
+}
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float> out, NavigationTerms terms,
+                                     std::span<float> speed_factor) {
+  const size_t n = in.position.size();
+  if (in.heading.size() != n || in.velocity.size() != n || in.goal_heading.size() != n || out.size() != n ||
+      (!in.goal_gain.empty() && in.goal_gain.size() != n) || (!speed_factor.empty() && speed_factor.size() != n))
+    throw std::invalid_argument("navigation: input sizes differ");
+  const auto t0 = Clock::now();
+  sort_inputs(in);
+  const auto t1 = Clock::now();
+
+  const NavigationParams& p = params_;
+  const float r_avoid = 3.0f * p.sigma_d;
+  const float r_query = std::max(r_avoid, terms.predict ? p.predict_radius : 0.0f);
+  const float r_avoid2 = r_avoid * r_avoid, r_pred2 = p.predict_radius * p.predict_radius;
+  const float pc_cut2 = 9.0f * p.predict_sigma_d * p.predict_sigma_d;
+  const float i_sphi = 0.5f / (p.sigma_phi * p.sigma_phi), i_sd = 0.5f / (p.sigma_d * p.sigma_d);
+  const float i_psphi = 0.5f / (p.predict_sigma_phi * p.predict_sigma_phi);
+  const float i_psd = 0.5f / (p.predict_sigma_d * p.predict_sigma_d);
+  const float i_osd = 0.5f / (p.obstacle_sigma_d * p.obstacle_sigma_d);
+  const float cut_phi = 3.0f * p.sigma_phi, cut_pphi = 3.0f * p.predict_sigma_phi;
+  const float r_obst = 3.0f * p.obstacle_sigma_d;
+  const float min_vv = std::max(1e-8f, p.predict_min_speed * p.predict_min_speed);
+  const bool slow = !speed_factor.empty() && p.slow_distance > 0.0f;
+  const bool neighbours = terms.avoid || terms.predict || slow;
+  const float slow_cos = std::cos(p.slow_angle);
+
+  auto body = [&](int64_t begin, int64_t end) {
+    for (int64_t ii = begin; ii < end; ++ii) {
+      const size_t i = size_t(ii);
+      const glm::vec2 pi = in.position[i];
+      const float phi = in.heading[i];
+      if (!std::isfinite(pi.x) || !std::isfinite(pi.y) || !std::isfinite(phi)) {
+        out[i] = 0.0f;
+        continue;
+      }
+      const float fx = std::sin(phi), fz = std::cos(phi);
+      const glm::vec2 vi = in.velocity[i];
+      float rate = 0.0f;
+      if (terms.goal && std::isfinite(in.goal_heading[i])) {
+        const float g = in.goal_gain.empty() ? p.goal_gain : in.goal_gain[i];
+        rate += g * std::sin(in.goal_heading[i] - phi);
+      }
+      float avoid = 0.0f, predict = 0.0f;
+      float front2 = std::numeric_limits<float>::max();
+      if (neighbours) {
+        grid_.for_each_row(pi, r_query, [&](int32_t b, int32_t e) {
+          for (int32_t k = b; k < e; ++k) {
+            const float dx = sx_[size_t(k)] - pi.x, dz = sz_[size_t(k)] - pi.y;
+            const float d2 = dx * dx + dz * dz;
+            if (d2 > r_pred2 && d2 > r_avoid2) continue;
+            if (sid_[size_t(k)] == int32_t(i)) continue;
+            if (d2 < r_avoid2 && d2 > 0.0f) {
+              const float inv_d = 1.0f / std::sqrt(d2);
+              const float ux = dx * inv_d, uz = dz * inv_d;
+              if (fx * ux + fz * uz > slow_cos) front2 = std::min(front2, d2);
+              if (terms.avoid)
+              avoid += repulsion(fx * uz - fz * ux, fz * uz + fx * ux, d2, i_sphi, i_sd, p.tie_angle, cut_phi);
+            }
+            if (terms.predict && d2 < r_pred2) {
+              const float vx = svx_[size_t(k)] - vi.x, vz = svz_[size_t(k)] - vi.y;
+              const float vv = vx * vx + vz * vz;
+              if (vv < min_vv) continue;
+              // Only approaching pairs: for the others t* = 0 and the term would repeat the
+              // instantaneous one with its wider angular width.
+              const float t = -(dx * vx + dz * vz) / vv;
+              if (!(t > 0.0f) || t > p.horizon) continue;
+              float rx = dx + vx * t, rz = dz + vz * t;
+              const float dpc2 = rx * rx + rz * rz;
+              if (dpc2 > pc_cut2) continue;
+              if (dpc2 < 1e-8f) {  // an exact collision: the direction is the current one
+                rx = dx;
+                rz = dz;
+              }
+              const float rl = std::sqrt(rx * rx + rz * rz);
+              if (rl == 0.0f) continue;
+              const float ux = rx / rl, uz = rz / rl;
+              predict += repulsion(fx * uz - fz * ux, fz * uz + fx * ux, dpc2, i_psphi, i_psd, p.tie_angle, cut_pphi);
+            }
+          }
+        });
+      }
+      rate += p.avoid_gain * avoid + p.predict_gain * predict;
+      if (terms.obstacles) {
+        float obst = 0.0f;
+        auto obstacle = [&](glm::vec2 toward, float surface_d) {
+          const float l2 = toward.x * toward.x + toward.y * toward.y;
+          if (l2 == 0.0f || surface_d > r_obst) return;
+          const float inv = 1.0f / std::sqrt(l2);
+          const float ux = toward.x * inv, uz = toward.y * inv;
+          const float d = std::max(surface_d, 0.0f);
+          obst += repulsion(fx * uz - fz * ux, fz * uz + fx * ux, d * d, i_sphi, i_osd, p.tie_angle, cut_phi);
+        };
+        for (const CircleObstacle& c : circles_) {
+          const glm::vec2 r = c.center - pi;
+          obstacle(r, std::sqrt(r.x * r.x + r.y * r.y) - c.radius);
+        }
+        for (const SegmentObstacle& s : segments_) {
+          const glm::vec2 ab = s.b - s.a;
+          const float l2 = glm::dot(ab, ab);
+          const float t = l2 > 0.0f ? std::clamp(glm::dot(pi - s.a, ab) / l2, 0.0f, 1.0f) : 0.0f;
+          const glm::vec2 r = s.a + t * ab - pi;
+          obstacle(r, std::sqrt(glm::dot(r, r)));
+        }
+        rate += p.obstacle_gain * obst;
+      }
+      out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
+      if (!speed_factor.empty())
+        speed_factor[i] = slow ? std::clamp((std::sqrt(front2) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f) : 1.0f;
+    }
+  };
+  pool_->run(int64_t(n), body);
+  const auto t2 = Clock::now();
+  grid_s_ = std::chrono::duration<double>(t1 - t0).count();
+  terms_s_ = std::chrono::duration<double>(t2 - t1).count();
+}
+
+int64_t NavigationSystem::count_neighbours(std::span<const glm::vec2> position, float radius) {
+  grid_.build(position);
+  const std::span<const int32_t> order = grid_.order();
+  sx_.resize(order.size());
+  sz_.resize(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    sx_[k] = position[size_t(order[k])].x;
+    sz_[k] = position[size_t(order[k])].y;
+  }
+  const float r2 = radius * radius;
+  int64_t total = 0;
+  for (size_t i = 0; i < position.size(); ++i) {
+    const glm::vec2 pi = position[i];
+    if (!std::isfinite(pi.x) || !std::isfinite(pi.y)) continue;
+    grid_.for_each_row(pi, radius, [&](int32_t b, int32_t e) {
+      for (int32_t k = b; k < e; ++k) {
+        const float dx = sx_[size_t(k)] - pi.x, dz = sz_[size_t(k)] - pi.y;
+        total += (dx * dx + dz * dz <= r2);
+      }
+    });
+    --total;  // itself
+  }
+  return total;
+}
+
+}  // namespace crowdsynth

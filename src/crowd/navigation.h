@@ -1,0 +1,142 @@
+#pragma once
+// Navigation dynamics of the heading (Schoener & Dose 1995; Fajen & Warren 2003; the seed's
+// "Navigation Dynamics" slide; ALGORITHMS.md section 4). For character i with heading phi_i:
+//     d phi_i/dt = g_goal sin(phi_goal_i - phi_i)
+//                + sum_j g_avoid  sin(D_ij) exp(-D_ij^2 / (2 s_phi^2))    exp(-d_ij^2 / (2 s_d^2))
+//                + sum_j g_pcoll  sin(P_ij) exp(-P_ij^2 / (2 s_phi_pc^2)) exp(-(d_ij^pc)^2 / (2 s_d_pc^2))
+//                + sum_o g_obst   sin(D_io) exp(-D_io^2 / (2 s_phi^2))    exp(-d_io^2 / (2 s_d_obst^2))
+// D_ij = phi_i - phi_ij (phi_ij: direction from i to j), P_ij the same at the predicted closest
+// approach (r = p_j - p_i, v = v_j - v_i, t* = max(0, -r.v / |v|^2), both advanced by t*), D_io
+// towards the closest point of static obstacle o (d_io: distance to its surface). Angles wrapped
+// to (-pi, pi]. Headings: 0 = +Z, forward = (sin phi, cos phi) in (x, z).
+//
+// Details the seed leaves out (ours): terms are cut off where their Gaussians fall below
+// exp(-4.5) (3 sigma in distance, 3 sigma in angle), the predictive term only looks at pairs
+// closer than predict_radius that approach (t* > 0: for the others the term would repeat the
+// instantaneous one with a wider angle; measured on a 1,000-character marching block, counting
+// them gives 667 collision events in 20 s, skipping them 114, no predictive term 0) within
+// `horizon` seconds, a repulsion at |D| below
+// `tie_angle` (dead ahead: sin D = 0 is an unstable balance, e.g. two characters exactly head-on)
+// is taken at +tie_angle, so both sides of a tie pass each other the same way (to their right in
+// heading terms), and the sum is clamped to +-max_turn_rate. Neighbours come from a uniform grid
+// with cells of cell_size metres.
+//
+// Two-phase: heading_rate[i] is computed from the read-only inputs only, so the result does not
+// depend on character order or thread count. A step allocates nothing once the grid has grown to
+// the crowd (after the first steps).
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "crowd/spatial_grid.h"
+#include "crowd/worker_pool.h"
+
+namespace crowdsynth {
+
+struct NavigationParams {
+  // Gains (1/s). Goal 1: the heading relaxes to the goal direction with a 1 s time constant (the
+  // "steering stiffness" of Fajen & Warren 2003 is of this order). Avoidance 3 and predictive 5
+  // per neighbour: one neighbour can outvote the goal. Measured on the 200-character crossing
+  // (assets/scenes/crossing.json, 45 s): avoid 2 / predict 2.5 give 206 collision events and
+  // 5815 pair-steps closer than 2 body radii, 3 / 5 give 92 and 2151. Obstacles 4: walls win.
+  float goal_gain = 1.0f;
+  float avoid_gain = 3.0f;
+  float predict_gain = 5.0f;
+  float obstacle_gain = 4.0f;
+  // Widths. Angular 0.8 rad (~45 deg): obstacles ahead matter, those beside little. Distance
+  // 0.9 m: avoidance starts ~2.5 m out (3 sigma), about one and a half strides. The predictive
+  // term's angular width is wider (1.6 rad): a near miss puts the other at ~90 deg at the closest
+  // approach, exactly the case the term exists for.
+  float sigma_phi = 0.8f;
+  float sigma_d = 0.9f;
+  float predict_sigma_phi = 1.6f;
+  float predict_sigma_d = 0.9f;
+  float obstacle_sigma_d = 0.6f;
+  // Predictive look-ahead: pairs within predict_radius metres whose closest approach is at most
+  // `horizon` seconds away (two walkers closing at 2.6 m/s cover 6 m in 2.3 s).
+  float predict_radius = 6.0f;
+  float horizon = 3.0f;
+  // Pairs closing slower than this (m/s) are left to the instantaneous term: a co-walking
+  // neighbour's relative velocity is gait ripple, and predicting from it throws walkers of a
+  // marching block at each other.
+  float predict_min_speed = 0.3f;
+  float tie_angle = 0.05f;      // rad, see above
+  float max_turn_rate = 2.0f;   // rad/s, ~115 deg/s: a brisk turn on the spot
+  float cell_size = 2.0f;       // grid cell, metres (~2 sigma_d)
+  // Speed (ours, not in the seed; the seed modulates speed by w0 only for following): the
+  // cadence is scaled by clamp((d_front - slow_stop) / slow_distance, slow_min, 1), d_front =
+  // distance to the nearest character within +-slow_angle of the heading. Without it a walker
+  // can only turn, and a dense head-on crossing jams (200 characters: 283 collision events in
+  // 30 s without, see the crossing test). slow_distance = 0 turns it off.
+  float slow_distance = 1.2f;   // metres
+  float slow_stop = 0.6f;       // metres: ~2 body radii plus a margin
+  float slow_angle = 0.5f;      // rad (~30 deg)
+  float slow_min = 0.35f;       // the slowest cadence factor
+};
+
+struct CircleObstacle {
+  glm::vec2 center{0.0f};
+  float radius = 0.5f;
+};
+struct SegmentObstacle {
+  glm::vec2 a{0.0f}, b{1.0f, 0.0f};
+};
+
+// Read-only inputs of one step, one entry per character.
+struct NavigationInput {
+  std::span<const glm::vec2> position;   // metres (x, z)
+  std::span<const float> heading;        // radians
+  std::span<const glm::vec2> velocity;   // m/s, used by the predictive term
+  std::span<const float> goal_heading;   // radians; NaN = no goal (no goal term)
+  std::span<const float> goal_gain;      // empty = params.goal_gain for all, else per character
+};
+
+// Which terms a step evaluates (tests switch terms off to compare).
+struct NavigationTerms {
+  bool goal = true, avoid = true, predict = true, obstacles = true;
+};
+
+class NavigationSystem {
+ public:
+  // Throws std::invalid_argument for non-positive widths, radii or cell size, or threads < 1.
+  NavigationSystem(const NavigationParams& params, int threads = 1);
+
+  void set_obstacles(std::vector<CircleObstacle> circles, std::vector<SegmentObstacle> segments);
+  const NavigationParams& params() const { return params_; }
+
+  // Writes d phi/dt (rad/s) for every character. Sizes must match (std::invalid_argument).
+  // speed_factor (empty, or one per character) receives the cadence factor of the slow-down rule.
+  void heading_rates(const NavigationInput& in, std::span<float> heading_rate,
+                     NavigationTerms terms = {}, std::span<float> speed_factor = {});
+
+  // Neighbour search only: builds the grid and counts, per character, the others within
+  // `radius` (for the benchmark's neighbour-search share and for tests). Returns the total.
+  int64_t count_neighbours(std::span<const glm::vec2> position, float radius);
+
+  // Time split of the last heading_rates call (seconds): grid build + sorted copy, terms.
+  double last_grid_seconds() const { return grid_s_; }
+  double last_terms_seconds() const { return terms_s_; }
+
+ private:
+  void sort_inputs(const NavigationInput& in);
+
+  NavigationParams params_;
+  SpatialGrid grid_;
+  std::unique_ptr<WorkerPool> pool_;
+  std::vector<CircleObstacle> circles_;
+  std::vector<SegmentObstacle> segments_;
+  // Inputs copied in grid order (structure of arrays), so the candidates of a row are contiguous.
+  std::vector<float> sx_, sz_, svx_, svz_;
+  std::vector<int32_t> sid_;
+  double grid_s_ = 0.0, terms_s_ = 0.0;
+};
+
+// Wraps an angle to (-pi, pi].
+float wrap_angle(float a);
+// atan2 approximation (max error 1e-5 rad), used in the inner loops.
+float fast_atan2(float y, float x);
+
+}  // namespace crowdsynth

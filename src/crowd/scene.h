@@ -1,0 +1,131 @@
+#pragma once
+// A crowd scene: who walks where, in which style, coupled to whom, seen from where, for how
+// long. Read from JSON (docs/scenes.md) by load_scene/parse_scene, which validate every field and
+// throw InputError naming the file and the field ("crossing.json: groups[1].goal: ..."). Style
+// names are resolved against the model the scene runs on, so parsing needs its style names.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "crowd/navigation.h"
+
+namespace crowdsynth {
+
+enum class PlacementPattern { Grid, Ring, Line, Random, Points };
+
+struct ScenePlacement {
+  PlacementPattern pattern = PlacementPattern::Grid;
+  glm::vec2 center{0.0f};
+  int columns = 0;                  // grid: 0 = ceil(sqrt(count))
+  glm::vec2 spacing{1.5f, 1.5f};    // grid: metres across (x) and along (z)
+  float radius = 5.0f;              // ring
+  glm::vec2 from{0.0f}, to{10.0f, 0.0f};  // line
+  glm::vec2 size{10.0f, 10.0f};     // random: rectangle around center
+  std::vector<glm::vec2> points;    // points: one per character
+  float jitter = 0.0f;              // metres, uniform +-jitter/2 added to every position
+};
+
+enum class HeadingMode { Fixed, ToGoal, Tangent };  // tangent: along the ring/circle
+
+enum class Behaviour { Walk, FollowChain, FollowLeader, Circle };
+
+struct FollowSpec {
+  float distance = 1.5f;  // d*, metres
+  float kappa = 1.0f;     // gain of w0 = w_nom clamp(1 + kappa (d - d*) / d*, g_min, g_max)
+  float min_factor = 0.5f, max_factor = 1.6f;
+};
+
+struct CircleSpec {
+  glm::vec2 center{0.0f};
+  float radius = 5.0f;
+  float direction = 1.0f;    // +1: heading increases along the circle, -1: decreases
+  float radial_gain = 1.0f;  // 1/m: steering back onto the circle
+};
+
+// A change of the group's base style: from the blend in force at `at` to `blend`, linearly over
+// `over` seconds (the seed's w = mu w^a + (1 - mu) w^b with mu linear in time).
+struct EmotionKey {
+  double at = 0.0, over = 1.0;
+  std::vector<float> blend;  // one weight per model style
+};
+
+enum class GroupTopology { None, Complete, Ring, Random };
+
+struct GroupCoupling {
+  GroupTopology topology = GroupTopology::None;
+  int degree = 6;      // random: edges drawn per member
+  float gain = 1.0f;   // 1/s, effective between-character coupling per edge
+};
+
+struct SceneGroup {
+  std::string name;
+  int count = 1;
+  ScenePlacement placement;
+  HeadingMode heading_mode = HeadingMode::Fixed;
+  float heading = 0.0f;                // radians, Fixed
+  std::vector<float> blend;            // base style blend, one weight per model style
+  std::vector<EmotionKey> emotions;    // sorted by `at`, non-overlapping
+  Behaviour behaviour = Behaviour::Walk;
+  std::vector<glm::vec2> goals;        // waypoints; empty: walk on
+  bool goals_relative = false;         // goals are offsets from each character's start
+  bool loop = false;                   // cycle through the waypoints
+  FollowSpec follow;
+  CircleSpec circle;
+  GroupCoupling coupling;
+  float cadence_jitter = 0.0f;         // relative, uniform +-jitter around the style cadence
+  float phase_spread = 1.0f;           // initial gait phases uniform in [0, spread)
+};
+
+struct CouplingPair {
+  int a = 0, b = 0;
+  float gain = 1.0f;
+};
+
+struct SceneCoupling {
+  float radius = 0.0f;        // metres; 0 = no neighbour coupling
+  float gain = 0.5f;          // 1/s per neighbour edge
+  double rebuild_every = 0.5; // seconds between graph rebuilds
+  std::vector<CouplingPair> pairs;
+};
+
+struct CameraKey {
+  double t = 0.0;
+  glm::vec3 position{0.0f, 10.0f, -20.0f};
+  glm::vec3 target{0.0f};
+};
+
+struct Scene {
+  std::string source;         // file name for messages
+  std::string name;
+  double duration = 20.0;     // seconds
+  uint64_t seed = 1;
+  double dt = 1.0 / 60.0;     // simulation step, seconds
+  float body_radius = 0.25f;  // metres: collisions are pairs closer than 2 body radii
+  float arrival_radius = 1.0f;
+  NavigationParams navigation;
+  std::vector<SceneGroup> groups;
+  std::vector<CircleObstacle> circles;
+  std::vector<SegmentObstacle> segments;
+  SceneCoupling coupling;
+  int turn_left = -1, turn_right = -1;  // model styles blended in for turns (-1: none)
+  std::vector<CameraKey> camera;        // empty: follow the crowd
+  int count() const;
+};
+
+// Parses scene JSON text. `source` names the file in messages; `styles` are the model's style
+// names (in model order). Throws InputError for malformed JSON (with line/column), unknown or
+// misspelled fields, wrong types, out-of-range values and unknown style names.
+Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& styles);
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& styles);
+
+// Scales every group's count by total / scene.count() (at least 1 per group; `points`
+// placements keep their count) and drops explicit pairs that fall out of range.
+void scale_scene(Scene& scene, int total);
+
+// Limits (the parser rejects larger values): 1,000,000 characters, 1 h, 10,000 obstacles.
+inline constexpr int kMaxSceneCharacters = 1000000;
+
+}  // namespace crowdsynth

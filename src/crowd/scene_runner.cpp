@@ -1,0 +1,46 @@
+#include "crowd/scene_runner.h"
+
+#include "anim/humanoid_mesh.h"
+#include "io/input_error.h"
+
+namespace crowdsynth {
+
+std::vector<std::string> style_names(const SynergyModel& model) {
+  std::vector<std::string> names;
+  for (const SynergyStyle& s : model.styles) names.push_back(s.name);
+  return names;
+}
+
+SceneRunner::SceneRunner(const Scene& scene, const SynergyModel& model, bool measure, SimulationOptions options)
+    : scene_(scene), model_(model) {
+  if (model.lut.resolution == 0)
+    throw InputError(scene.source + ": the model has no baked source maps (LUT); scenes need the oscillator drive");
+  setup_ = make_crowd_setup(scene, model);
+  inverse_bind_ = make_humanoid_mesh(model.skeleton).inverse_bind;
+  anim_ = std::make_unique<CpuCrowdAnimation>(model, inverse_bind_, setup_.controls, setup_.blends, setup_.phase);
+  sim_ = std::make_unique<CrowdSimulation>(scene, model, setup_, *anim_, options);
+  if (measure) {
+    metrics_ = std::make_unique<CrowdMetrics>(*sim_);
+    for (const DofChannel& d : model.dofs)
+      angle_dofs_.push_back(d.learned && (d.kind == DofKind::JointRotation || d.kind == DofKind::RootRotation));
+  }
+}
+
+void SceneRunner::step() {
+  sim_->step();
+  if (metrics_) {
+    metrics_->observe(*sim_);
+    metrics_->observe_dofs(anim_->dofs(), angle_dofs_);
+  }
+}
+
+void SceneRunner::run_until(double seconds) {
+  while (sim_->time() + 1e-9 < seconds) step();
+}
+
+MetricsReport SceneRunner::report(int lambda2_iterations) const {
+  if (!metrics_) throw std::logic_error("scene runner was created without metrics");
+  return metrics_->report(*sim_, lambda2_iterations);
+}
+
+}  // namespace crowdsynth

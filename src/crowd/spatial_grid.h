@@ -1,0 +1,68 @@
+#pragma once
+// Uniform grid over the ground plane for neighbour queries (ALGORITHMS.md section 4: "neighbours
+// from a uniform grid, so a step costs O(N), not O(N^2)").
+//
+// build() bins N points into square cells by a counting sort (O(N + cells)): `order` lists the
+// point indices cell by cell (row-major cells, points of one cell in increasing index order) and
+// `cell_start[c] .. cell_start[c+1])` is cell c's range in `order`. Because cells are row-major, the
+// cells of one row of a query box are one contiguous range of `order`, which is what
+// for_each_row() hands out. The grid covers the points' bounding box (recomputed each build), so
+// it needs no world size; the cell count is capped (max_cells) by enlarging cells when the crowd
+// is sparse and wide. Memory is kept between builds: after the first builds of a crowd a build
+// allocates nothing.
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace crowdsynth {
+
+class SpatialGrid {
+ public:
+  // cell_size: edge of a cell, metres (> 0). max_cells bounds the cells of a build (memory).
+  explicit SpatialGrid(float cell_size, int64_t max_cells = int64_t(1) << 22);
+
+  // Bins the points (x, z). Non-finite points are not binned (they have no neighbours).
+  void build(std::span<const glm::vec2> points);
+
+  // Calls row(begin, end) for every row of cells overlapping the square [p - radius, p + radius]:
+  // order()[begin, end) holds every binned point of those cells (a superset of the points within
+  // radius; callers test the distance).
+  template <typename RowFn>
+  void for_each_row(glm::vec2 p, float radius, RowFn&& row) const {
+    if (points_ == 0) return;
+    const int x0 = clamp_x(static_cast<int>(std::floor((p.x - radius - origin_.x) * inv_cell_)));
+    const int x1 = clamp_x(static_cast<int>(std::floor((p.x + radius - origin_.x) * inv_cell_)));
+    const int z0 = clamp_z(static_cast<int>(std::floor((p.y - radius - origin_.y) * inv_cell_)));
+    const int z1 = clamp_z(static_cast<int>(std::floor((p.y + radius - origin_.y) * inv_cell_)));
+    if (x0 > x1 || z0 > z1) return;
+    for (int z = z0; z <= z1; ++z) {
+      const int64_t first = int64_t(z) * columns_ + x0, last = int64_t(z) * columns_ + x1;
+      const int32_t begin = cell_start_[size_t(first)], end = cell_start_[size_t(last) + 1];
+      if (begin < end) row(begin, end);
+    }
+  }
+
+  std::span<const int32_t> order() const { return order_; }
+  float cell_size() const { return cell_; }
+  int columns() const { return columns_; }
+  int rows() const { return rows_; }
+
+ private:
+  int clamp_x(int x) const { return std::clamp(x, 0, columns_ - 1); }
+  int clamp_z(int z) const { return std::clamp(z, 0, rows_ - 1); }
+
+  float requested_cell_;
+  int64_t max_cells_;
+  float cell_ = 1.0f, inv_cell_ = 1.0f;
+  glm::vec2 origin_{0.0f};
+  int columns_ = 1, rows_ = 1;
+  int32_t points_ = 0;
+  std::vector<int32_t> cell_start_;  // cells + 1
+  std::vector<int32_t> cell_of_;     // per input point, -1 = not binned
+  std::vector<int32_t> order_;
+};
+
+}  // namespace crowdsynth
