@@ -34,3 +34,27 @@ add_test(NAME cli/render_3_frames COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} CR
 add_test(NAME cli/render_3_frames_files COMMAND sh -c
          "test $(ls ${SCRATCH}/three/frame_0000[0-2].png | wc -l) -eq 3 && test -z \"$(ls ${SCRATCH}/three | grep -v '^frame_0000[0-2].png$')\"")
 set_tests_properties(cli/render_3_frames_files PROPERTIES DEPENDS cli/render_3_frames)
+
+# Scenes: simulate runs and writes metrics; bad scenes exit 2 naming file and field; the same
+# scene renders identical frames twice (determinism).
+set(SCENES ${PROJECT_SOURCE_DIR}/assets/scenes)
+cli_test(simulate_help 0 "--metrics" -- ${CLI} simulate --help)
+cli_test(simulate_folk_dance 0 "order parameter: final" -- ${CLI} simulate --scene ${SCENES}/folk-dance.json
+         --seconds 3 --metrics ${SCRATCH}/folk_metrics.json)
+add_test(NAME cli/simulate_metrics_file COMMAND sh -c "grep -q '\"order_parameter\"' ${SCRATCH}/folk_metrics.json")
+set_tests_properties(cli/simulate_metrics_file PROPERTIES DEPENDS cli/simulate_folk_dance)
+cli_test(simulate_bad_scene 2 "unknown_style\\.json: groups\\[0\\]\\.style: unknown style 'happy'" -- ${CLI} simulate
+         --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/unknown_style.json)
+cli_test(render_bad_scene 2 "truncated\\.json:1:[0-9]+: invalid JSON" -- ${CLI} render
+         --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/truncated.json --frames 1 --out ${SCRATCH}/badscene)
+cli_test(render_bvh_and_scene 2 "cannot be combined" -- ${CLI} render --bvh ${DATA}/synthetic_walk.bvh
+         --scene ${SCENES}/folk-dance.json --frames 1 --out ${SCRATCH}/both)
+foreach(run a b)
+  add_test(NAME cli/render_scene_${run} COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} -- ${CLI} render
+           --scene ${SCENES}/folk-dance.json --frames 3 --width 160 --height 96 --samples 1 --out ${SCRATCH}/scene_${run})
+endforeach()
+add_test(NAME cli/render_scene_deterministic COMMAND sh -c
+         "for f in 00000 00001 00002; do cmp ${SCRATCH}/scene_a/frame_$f.png ${SCRATCH}/scene_b/frame_$f.png || exit 1; done")
+set_tests_properties(cli/render_scene_deterministic PROPERTIES DEPENDS "cli/render_scene_a;cli/render_scene_b")
+cli_test(render_default_scene 0 "scene default \\(20" -- ${CLI} render --frames 2 --width 160 --height 96
+         --samples 1 --out ${SCRATCH}/default_scene)

@@ -1,0 +1,146 @@
+// Locomotion from foot contacts (slip, speed from cadence, one-step-late feedback), following,
+// synchronization of coupled crowds and determinism of scene runs.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "anim/humanoid_mesh.h"
+#include "crowd_test_util.h"
+
+namespace crowdsynth {
+namespace {
+
+// A CrowdAnimation whose feedback is one step late, as the GPU one's: the contract's other case.
+class DelayedFeedback final : public CrowdAnimation {
+ public:
+  explicit DelayedFeedback(CpuCrowdAnimation& inner) : inner_(inner), delayed_(inner.feedback().begin(), inner.feedback().end()) {}
+  int count() const override { return inner_.count(); }
+  int style_count() const override { return inner_.style_count(); }
+  std::span<CharacterControl> controls() override { return inner_.controls(); }
+  std::span<float> blends() override { return inner_.blends(); }
+  void set_coupling(const CouplingGraph* g) override { inner_.set_coupling(g); }
+  void step(double dt) override {
+    delayed_.assign(inner_.feedback().begin(), inner_.feedback().end());
+    inner_.step(dt);
+  }
+  std::span<const CharacterFeedback> feedback() const override { return delayed_; }
+
+ private:
+  CpuCrowdAnimation& inner_;
+  std::vector<CharacterFeedback> delayed_;
+};
+
+const char* kWalker = R"({"duration": 20, "groups": [{"count": 1, "style": "straight", "phase_spread": 0,
+  "placement": {"pattern": "points", "points": [[0, 0]]}}]})";
+
+// Measured with the default model, straight style, 60 Hz: anchored-foot slip mean 1.18 mm, p99
+// 3.8 mm per step (CPU); the glide the foot contacts replace (root at constant speed) slips the
+// planted foot by the whole ripple of the foot's heading-frame speed. Bounds: mean 2 mm, p99 6 mm.
+TEST(FootLocomotion, StanceFootSlipIsSmall) {
+  const Scene s = test::scene_from(kWalker);
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  const MetricsReport r = run.report();
+  EXPECT_GT(r.anchored_slip.samples, 1000);
+  EXPECT_LT(r.anchored_slip.mean, 2.0e-3);
+  EXPECT_LT(r.anchored_slip.p99, 6.0e-3);
+  EXPECT_LT(r.max_penetration, 1e-3);
+  EXPECT_GT(r.contact_events, 30);  // ~2 per 1.17 s cycle
+  // It walks at about the style's speed: stride x cadence.
+  EXPECT_NEAR(r.mean_speed, test::default_model().styles[0].speed, 0.15);
+}
+
+TEST(FootLocomotion, SpeedFollowsCadence) {
+  double speed[2];
+  for (int k = 0; k < 2; ++k) {
+    const Scene s = test::scene_from(kWalker);
+    SceneRunner run(s, test::default_model());
+    // Drive the cadence through the following factor's route: scale the setup's jitter factor.
+    const_cast<CrowdSetup&>(run.simulation().setup()).cadence_factor[0] = k == 0 ? 1.0f : 1.3f;
+    run.run_until(4.0);
+    const glm::vec2 p0 = run.simulation().positions()[0];
+    run.run_until(14.0);
+    speed[k] = glm::length(run.simulation().positions()[0] - p0) / 10.0;
+  }
+  EXPECT_NEAR(speed[1] / speed[0], 1.3, 0.05) << speed[0] << " " << speed[1];
+}
+
+// Measured: with feedback one step late (horizon 2 steps) the mean anchored-foot slip is 4.4 mm
+// per step, against 1.2 mm on time: the extrapolation's error grows with the horizon squared.
+TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
+  const Scene s = test::scene_from(kWalker);
+  const SynergyModel& m = test::default_model();
+  const CrowdSetup setup = make_crowd_setup(s, m);
+  const auto ib = make_humanoid_mesh(m.skeleton).inverse_bind;
+  CpuCrowdAnimation cpu(m, ib, setup.controls, setup.blends, setup.phase);
+  DelayedFeedback late(cpu);
+  SimulationOptions o;
+  o.feedback_lag = 1;
+  CrowdSimulation sim(s, m, setup, late, o);
+  CrowdMetrics metrics(sim);
+  while (sim.time() < s.duration) {
+    sim.step();
+    metrics.observe(sim);
+  }
+  const MetricsReport r = metrics.report(sim, 10);
+  EXPECT_LT(r.anchored_slip.mean, 6.0e-3);
+  EXPECT_NEAR(r.mean_speed, m.styles[0].speed, 0.2);
+}
+
+TEST(Following, FollowerDistanceConvergesToTheDesiredValue) {
+  const Scene s = test::scene_from(R"({"duration": 40, "groups": [{"count": 2, "style": "straight",
+    "behaviour": "follow_chain", "heading": 0, "placement": {"pattern": "points", "points": [[0, 0], [0, -5]]},
+    "goal": [0, 200], "follow": {"distance": 1.5, "kappa": 1.0}}]})");
+  SceneRunner run(s, test::default_model());
+  run.run_until(25.0);
+  double sum = 0.0;
+  int n = 0;
+  while (run.simulation().time() < 40.0) {
+    run.step();
+    const auto p = run.simulation().positions();
+    sum += glm::length(p[0] - p[1]);
+    ++n;
+  }
+  EXPECT_NEAR(sum / n, 1.5, 0.2);
+}
+
+// Measured: the 1,000-character march (random group graph, degree 6, gain 2 per edge; contraction
+// margin +7.3) reaches r >= 0.99 at 3.0 s from uniformly random phases. Bound 6 s. Uncoupled, r
+// stays near 1/sqrt(1000).
+TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
+  Scene s = test::shipped_scene("march");
+  SceneRunner run(s, test::default_model());
+  EXPECT_LT(gait_order_parameter(run.simulation().feedback()), 0.2);
+  run.run_until(8.0);
+  const MetricsReport r = run.report(60);
+  EXPECT_GT(r.coupling_start.margin, 0.0);
+  EXPECT_GE(r.time_to_order_099, 0.0);
+  EXPECT_LE(r.time_to_order_099, 6.0);
+  EXPECT_GE(r.final_order, 0.99);
+
+  s.groups[0].coupling.topology = GroupTopology::None;
+  SceneRunner free(s, test::default_model());
+  free.run_until(8.0);
+  EXPECT_LT(free.report(10).final_order, 0.3);
+}
+
+TEST(Determinism, SameSceneAndSeedGiveIdenticalMetrics) {
+  const Scene s = test::shipped_scene("default");
+  std::string json[2];
+  for (int k = 0; k < 2; ++k) {
+    SimulationOptions o;
+    o.threads = k + 1;
+    SceneRunner run(s, test::default_model(), true, o);
+    run.run_until(6.0);
+    json[k] = metrics_json(run.report(), true);
+  }
+  EXPECT_EQ(json[0], json[1]);
+  Scene other = s;
+  other.seed = s.seed + 1;
+  SceneRunner run(other, test::default_model());
+  run.run_until(6.0);
+  EXPECT_NE(metrics_json(run.report(), true), json[0]);
+}
+
+}  // namespace
+}  // namespace crowdsynth

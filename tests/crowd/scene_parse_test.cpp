@@ -1,0 +1,131 @@
+// Scene files: every shipped scene loads and sets up; every malformed scene in
+// tests/bad_inputs/scene/ is rejected with an InputError naming the file and the field
+// (EXPECTED.txt); random truncations of a good scene never crash the parser.
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "crowd/crowd_setup.h"
+#include "crowd_test_util.h"
+#include "io/input_error.h"
+
+namespace crowdsynth {
+namespace {
+
+TEST(SceneParse, EveryShippedSceneLoadsAndSetsUp) {
+  const std::vector<std::string> names = {"default", "march", "following", "crossing", "emotions", "folk-dance", "stadium"};
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const Scene s = test::shipped_scene(name);
+    EXPECT_EQ(s.name, name);
+    const CrowdSetup setup = make_crowd_setup(s, test::default_model());
+    EXPECT_EQ(setup.count(), s.count());
+    for (const CharacterControl& c : setup.controls) {
+      EXPECT_TRUE(std::isfinite(c.position.x) && std::isfinite(c.position.y) && std::isfinite(c.heading));
+      EXPECT_GT(c.cadence_hz, 0.0f);
+    }
+  }
+  EXPECT_EQ(test::shipped_scene("march").count(), 1000);
+  EXPECT_GE(test::shipped_scene("stadium").count(), 10000);
+  const int d = test::shipped_scene("default").count();
+  EXPECT_GE(d, 100);
+  EXPECT_LE(d, 200);
+}
+
+TEST(SceneParse, ValuesArriveWhereTheyBelong) {
+  const Scene s = test::scene_from(R"({"duration": 12.5, "seed": 9, "dt": 0.02,
+    "navigation": {"goal_gain": 0.7, "sigma_phi_deg": 30},
+    "groups": [{"count": 3, "style": {"straight": 1, "angry": 3}, "heading": 90,
+                "placement": {"pattern": "grid", "spacing": [2, 3], "columns": 3},
+                "goals": [[1, 2], [3, 4]], "loop": true,
+                "emotions": [{"at": 2, "over": 4, "style": "elated"}],
+                "coupling": {"topology": "ring", "gain": 7}}],
+    "coupling": {"radius": 2.5, "gain": 0.4, "pairs": [[0, 2, 3.5]]}})");
+  EXPECT_DOUBLE_EQ(s.duration, 12.5);
+  EXPECT_EQ(s.seed, 9u);
+  EXPECT_DOUBLE_EQ(s.dt, 0.02);
+  EXPECT_FLOAT_EQ(s.navigation.goal_gain, 0.7f);
+  EXPECT_NEAR(s.navigation.sigma_phi, 30.0 * M_PI / 180.0, 1e-6);
+  const SceneGroup& g = s.groups[0];
+  const int straight = test::default_model().find_style("straight"), angry = test::default_model().find_style("angry");
+  EXPECT_FLOAT_EQ(g.blend[size_t(straight)], 0.25f);
+  EXPECT_FLOAT_EQ(g.blend[size_t(angry)], 0.75f);
+  EXPECT_NEAR(g.heading, M_PI / 2, 1e-6);
+  EXPECT_EQ(g.placement.spacing, glm::vec2(2, 3));
+  ASSERT_EQ(g.goals.size(), 2u);
+  EXPECT_TRUE(g.loop);
+  ASSERT_EQ(g.emotions.size(), 1u);
+  EXPECT_DOUBLE_EQ(g.emotions[0].over, 4.0);
+  EXPECT_EQ(g.coupling.topology, GroupTopology::Ring);
+  ASSERT_EQ(s.coupling.pairs.size(), 1u);
+  EXPECT_FLOAT_EQ(s.coupling.pairs[0].gain, 3.5f);
+  EXPECT_EQ(s.turn_left, test::default_model().find_style("veer_left"));
+}
+
+std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_inputs" / "scene"; }
+
+TEST(SceneParse, EveryCorpusFileIsRejectedWithFileFieldAndReason) {
+  std::map<std::string, std::string> expected;
+  std::ifstream in(corpus_dir() / "EXPECTED.txt");
+  ASSERT_TRUE(in);
+  for (std::string row; std::getline(in, row);) {
+    if (row.empty() || row[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(row);
+    for (std::string x; std::getline(ss, x, '\t');) f.push_back(x);
+    ASSERT_EQ(f.size(), 3u) << row;
+    EXPECT_FALSE(expected.count(f[0])) << "listed twice: " << f[0];
+    expected[f[0]] = f[1];
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(corpus_dir()))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  EXPECT_GE(files.size(), 30u);
+  EXPECT_EQ(files.size(), expected.size()) << "every corpus file needs one EXPECTED.txt row";
+  for (const auto& path : files) {
+    const std::string name = path.filename().string();
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(expected.count(name));
+    try {
+      const Scene s = load_scene(path, style_names(test::default_model()));
+      (void)make_crowd_setup(s, test::default_model());  // placement errors surface here
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind(path.string() + ":", 0), 0u) << msg;
+      EXPECT_NE(msg.find(expected[name]), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(SceneParse, TruncationsNeverCrash) {
+  std::ifstream in(test::source_dir() / "assets" / "scenes" / "default.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  int rejected = 0;
+  for (size_t n = 0; n < text.size(); n += 7) {
+    try {
+      (void)test::scene_from(text.substr(0, n));
+    } catch (const InputError&) {
+      ++rejected;
+    }
+  }
+  EXPECT_EQ(rejected, int((text.size() + 6) / 7));  // a prefix is never a whole scene
+}
+
+TEST(SceneParse, MissingFileNamesThePath) {
+  try {
+    (void)load_scene("/nonexistent/scene.json", {"straight"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json: cannot open"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace crowdsynth

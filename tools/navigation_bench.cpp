@@ -1,0 +1,72 @@
+// Navigation step time for 1,000 / 10,000 / 100,000 characters: the full heading-rate step
+// (grid build + sorted copy + goal, avoidance and predictive terms) and the neighbour-search
+// share (grid build + distance tests within the query radius, no terms). Characters stand on a
+// jittered square lattice at 2.0 m spacing (0.25 per square metre, a busy pedestrian street) with
+// random headings, all walking at 1.2 m/s. Prints a markdown table.
+//   navigation_bench [--threads N] [--steps S]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "crowd/navigation.h"
+
+using namespace crowdsynth;
+using Clock = std::chrono::steady_clock;
+
+int main(int argc, char** argv) {
+  int threads = 2, steps = 20;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--threads")) threads = std::max(1, std::atoi(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--steps")) steps = std::max(1, std::atoi(argv[i + 1]));
+  }
+  std::printf("| characters | threads | step ms | grid ms | terms ms | neighbour search ms (share) | neighbours/char |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int n : {1000, 10000, 100000}) {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const int side = int(std::ceil(std::sqrt(double(n))));
+    const size_t count = static_cast<size_t>(n);
+    std::vector<glm::vec2> p(count), v(count);
+    std::vector<float> phi(count), goal(count), rate(count);
+    for (int i = 0; i < n; ++i) {
+      const float jx = u(rng), jz = u(rng), h = u(rng);
+      p[size_t(i)] = glm::vec2(float(i % side) * 2.0f + jx, float(i / side) * 2.0f + jz);
+      phi[size_t(i)] = h * 6.2831853f;
+      goal[size_t(i)] = 0.0f;
+    }
+    NavigationSystem nav(NavigationParams{}, threads);
+    double total = 0.0, grid = 0.0, terms = 0.0, search = 0.0;
+    int64_t neighbours = 0;
+    for (int s = 0; s < steps + 2; ++s) {
+      for (int i = 0; i < n; ++i) v[size_t(i)] = 1.2f * glm::vec2(std::sin(phi[size_t(i)]), std::cos(phi[size_t(i)]));
+      const auto t0 = Clock::now();
+      nav.heading_rates({p, phi, v, goal, {}}, rate);
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      const auto t1 = Clock::now();
+      neighbours = nav.count_neighbours(p, NavigationParams{}.predict_radius);
+      const double sms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+      if (s >= 2) {  // warm-up: buffers grow in the first steps
+        total += ms;
+        grid += nav.last_grid_seconds() * 1e3;
+        terms += nav.last_terms_seconds() * 1e3;
+        search += sms;
+      }
+      for (int i = 0; i < n; ++i) {
+        phi[size_t(i)] += rate[size_t(i)] / 60.0f;
+        p[size_t(i)] += v[size_t(i)] / 60.0f;
+      }
+    }
+    total /= steps;
+    grid /= steps;
+    terms /= steps;
+    search /= steps;
+    // count_neighbours runs on one thread; its share is of the single-thread equivalent.
+    std::printf("| %d | %d | %.2f | %.2f | %.2f | %.2f (%.0f %%) | %.1f |\n", n, threads, total, grid, terms, search,
+                100.0 * search / (total * threads), double(neighbours) / n);
+  }
+  return 0;
+}
