@@ -86,8 +86,10 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
               "(+%d warm-up), camera %.0f m from the crowd centre\n",
               ctx.info().name.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
               double(o.camera_distance));
-  std::printf("GPU state per character: %zu bytes (+ %zu bytes of shared model data and LOD meshes)\n\n",
-              GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2), size_t(0));
+  std::printf("GPU state per character: %zu bytes of animation state (oscillators and RK4 stages, DOFs, skin\n"
+              "matrices, feedback, bounds, per-slot controls/blends/readback) + 12 bytes of visible lists + 32 bytes\n"
+              "of tints; shared: the model's maps and style data, the LOD meshes.\n\n",
+              GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2));
   std::printf("| characters | visible LOD 0/1/2 | triangles | oscillators | mix | FK | animation (a+b+c) | cull+LOD | "
               "draw (VS skinning) | readback | CPU record | frame (wall) | CPU reference animation | CPU / GPU animation |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");

@@ -1,6 +1,7 @@
 // `crowdsynth render`: renders a crowd offscreen to a PNG sequence.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <regex>
 #include <string>
 
@@ -19,6 +20,7 @@ namespace {
 struct RenderOptions {
   std::string bvh;
   std::string scene;
+  std::string animation = "gpu";
   bool count_given = false;
   std::string model;
   std::string styles;
@@ -67,21 +69,33 @@ int run_render(const RenderOptions& o) {
   // crowd simulation; --model/--styles alone: the model's walkers on a grid (as before scenes).
   if (!o.bvh.empty() && !o.scene.empty()) throw InputError("--bvh and --scene cannot be combined");
   const bool grid = !o.model.empty() || !o.styles.empty();
-  RenderScene scene = !o.bvh.empty()                  ? make_bvh_scene(o.bvh, o.count, o.seed)
-                      : (!o.scene.empty() || !grid) ? make_scene_render(o.scene, o.model, o.count_given ? o.count : 0)
-                                                    : make_model_scene(o.model, o.count, o.seed, o.styles);
-  const int count = scene.count;
+  const bool scene_run = o.bvh.empty() && (!o.scene.empty() || !grid);
+  const bool gpu_scene = scene_run && o.animation == "gpu";
+  // The GPU scene needs the device first (its animation lives there); the others are built first so
+  // that a bad input file is reported before any Vulkan work.
+  std::optional<vk::Context> context;  // declared first: destroyed after the scene's GPU objects
+  std::optional<RenderScene> built;
+  if (!gpu_scene)
+    built = !o.bvh.empty() ? make_bvh_scene(o.bvh, o.count, o.seed)
+            : scene_run    ? make_scene_render(o.scene, o.model, o.count_given ? o.count : 0)
+                           : make_model_scene(o.model, o.count, o.seed, o.styles);
   vk::ContextOptions copts;
   copts.device_name = o.device;
   copts.validation = o.validation;
-  vk::Context ctx(vk::options_from_environment(copts));
+  context.emplace(vk::options_from_environment(copts));
+  vk::Context& ctx = *context;
+  if (gpu_scene) built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+  RenderScene& scene = *built;
+  const int count = scene.count;
   std::fprintf(stderr, "device: %s; %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",
                ctx.info().name.c_str(), scene.description.c_str(), count, scene.mesh.triangle_count(),
                scene.joint_count, o.width, o.height, o.samples);
 
-  OffscreenRendererDesc rdesc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), uint32_t(count)};
+  OffscreenRendererDesc rdesc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples),
+                              scene.submit ? 1u : uint32_t(count)};
   OffscreenRenderer renderer(ctx, scene.mesh, scene.joint_count, rdesc);
-  for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.write_instances(renderer.crowd().instances(s));
+  if (!scene.submit)
+    for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.write_instances(renderer.crowd().instances(s));
 
   if (int n = remove_old_frames(out)) std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
   PngSequenceWriter writer(o.width, o.height, o.png_level, o.png_threads);
@@ -94,6 +108,10 @@ int run_render(const RenderOptions& o) {
   };
   for (int64_t f = 0; f < o.frames; ++f) {
     if (auto finished = renderer.begin_frame(f)) hand_over(std::move(*finished));
+    if (scene.submit) {
+      scene.submit(renderer, f / o.fps);
+      continue;
+    }
     glm::vec3 centroid = scene.evaluate(f / o.fps, renderer.crowd().skin_matrices(renderer.slot()));
     const Camera camera = scene.camera_path ? scene.camera_path(f / o.fps) : scene.camera(centroid);
     renderer.submit_frame(camera, look, uint32_t(count));
@@ -117,6 +135,11 @@ Command add_render_command(CLI::App& parent) {
   CLI::App* sub = parent.add_subcommand("render", "Render a crowd offscreen to a PNG sequence");
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
   sub->add_option("--styles", o->styles, "Comma-separated model styles, assigned in turn (default: all)");
+  sub->add_option("--animation", o->animation,
+                  "Scenes: gpu (compute passes, culling and LOD; the default) or cpu (the CPU reference animation, "
+                  "every character drawn at full detail)")
+      ->check(CLI::IsMember({"gpu", "cpu"}))
+      ->capture_default_str();
   sub->add_option("--scene", o->scene, "Crowd scene (JSON, docs/scenes.md); the default without --bvh/--model/--styles is the embedded default scene")->check(CLI::ExistingFile);
   sub->add_option("--bvh", o->bvh, "Play back a BVH clip (looping) instead of the model")->check(CLI::ExistingFile);
   sub->add_option("--count", o->count, "Number of characters (with a scene: rescales its groups to about this many)")->check(CLI::Range(1, 1000000))->capture_default_str();

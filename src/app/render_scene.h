@@ -15,6 +15,8 @@
 
 namespace crowdsynth {
 
+class OffscreenRenderer;
+
 struct RenderScene {
   SkinnedMesh mesh;
   int joint_count = 0;
@@ -27,6 +29,10 @@ struct RenderScene {
   std::shared_ptr<void> owner;  // keeps the animation's data alive
   // Optional camera path over time (s); when empty, camera(centroid) follows the crowd.
   std::function<Camera(double)> camera_path;
+  // GPU-animated scenes: records and submits the frame at time t itself, after
+  // renderer.begin_frame() (animation, culling and indirect draws stay on the GPU); evaluate and
+  // write_instances are then unused and the renderer needs only one instance slot.
+  std::function<void(OffscreenRenderer& renderer, double t)> submit;
 
   // Front-left, slightly above the centroid, distance scaled to the crowd.
   Camera camera(const glm::vec3& centroid) const;

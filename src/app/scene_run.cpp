@@ -3,6 +3,10 @@
 #include <algorithm>
 
 #include "anim/humanoid_mesh.h"
+#include "anim/mesh_lod.h"
+#include "gpu/gpu_crowd_animation.h"
+#include "render/animated_crowd_renderer.h"
+#include "render/offscreen_renderer.h"
 #include "crowd/scene_runner.h"
 #include "io/model_file.h"
 
@@ -40,6 +44,90 @@ Camera camera_at(const std::vector<CameraKey>& keys, double t) {
 
 }  // namespace
 
+namespace {
+
+glm::vec3 centroid_of(const CrowdSimulation& sim) {
+  glm::vec2 sum(0.0f);
+  for (const glm::vec2& p : sim.positions()) sum += p;
+  sum /= float(std::max(1, sim.count()));
+  return glm::vec3(sum.x, 0.0f, sum.y);
+}
+
+float extent_of(const CrowdSetup& setup) {
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (const CharacterControl& c : setup.controls) {
+    lo = glm::min(lo, c.position);
+    hi = glm::max(hi, c.position);
+  }
+  return std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
+}
+
+}  // namespace
+
+RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& scene_path, const std::string& model_path,
+                                  int count) {
+  struct Data {
+    SynergyModel model;
+    Scene scene;
+    std::unique_ptr<SceneRunner> runner;
+    GpuCrowdAnimation* animation = nullptr;
+    std::vector<MeshLod> lods;
+    std::vector<gpu::InstanceData> tints;
+    std::unique_ptr<AnimatedCrowdRenderer> renderer;
+  };
+  auto data = std::make_shared<Data>();
+  data->model = load_model_or_default(model_path);
+  data->scene = load_scene_or_default(scene_path, data->model, count);
+  Data* d = data.get();
+  SimulationOptions options;
+  options.feedback_lag = 1;
+  data->runner = std::make_unique<SceneRunner>(
+      data->scene, data->model, /*measure=*/false, options,
+      [&ctx, d](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
+        auto a = std::make_unique<GpuCrowdAnimation>(ctx, d->model, inverse_bind, setup.controls, setup.blends,
+                                                     setup.phase);
+        d->animation = a.get();
+        return a;
+      });
+  RenderScene s;
+  s.mesh = make_humanoid_mesh(data->model.skeleton);
+  data->lods = build_mesh_lods(s.mesh);
+  s.joint_count = data->model.skeleton.joint_count();
+  s.count = data->scene.count();
+  const CrowdSetup& setup = data->runner->setup();
+  for (size_t i = 0; i < setup.tint_upper.size(); ++i) data->tints.push_back({setup.tint_upper[i], setup.tint_lower[i]});
+  s.crowd_extent = extent_of(setup);
+  s.description = "scene " + (data->scene.name.empty() ? data->scene.source : data->scene.name) + " (" +
+                  std::to_string(data->scene.duration) + " s, GPU animation, culling and LOD)";
+  if (!data->scene.camera.empty()) {
+    const std::vector<CameraKey>* keys = &data->scene.camera;
+    s.camera_path = [keys](double t) { return camera_at(*keys, t); };
+  }
+  RenderScene framing;  // camera() and camera_path only
+  framing.crowd_extent = s.crowd_extent;
+  framing.camera_path = s.camera_path;
+  s.submit = [&ctx, d, framing](OffscreenRenderer& r, double t) {
+    d->runner->run_until(t);
+    if (!d->renderer)
+      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, *d->animation, d->tints,
+                                                            r.crowd_desc());
+    const Camera camera = framing.camera_path ? framing.camera_path(t) : framing.camera(centroid_of(d->runner->simulation()));
+    const SceneLook look;
+    d->renderer->set_frame(r.slot(), camera, r.width(), r.height(), look);
+    FramePasses passes;
+    passes.compute = [d](VkCommandBuffer cmd, uint32_t slot, vk::TimestampPool& ts) {
+      // The animation ran in its own submissions (one per simulation step): no pass here.
+      for (uint32_t k = kStampOscillators; k <= kStampPosed; ++k) ts.write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+      d->renderer->record_cull(cmd, slot);
+      ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+    };
+    passes.draw = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw(cmd, slot); };
+    r.submit_frame(look, passes);
+  };
+  s.owner = data;
+  return s;
+}
+
 RenderScene make_scene_render(const std::string& scene_path, const std::string& model_path, int count) {
   struct Data {
     SynergyModel model;
@@ -54,23 +142,15 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
   s.mesh = make_humanoid_mesh(data->model.skeleton);
   s.joint_count = data->model.skeleton.joint_count();
   s.count = data->scene.count();
-  glm::vec2 lo(1e30f), hi(-1e30f);
-  for (const CharacterControl& c : data->runner->setup().controls) {
-    lo = glm::min(lo, c.position);
-    hi = glm::max(hi, c.position);
-  }
-  s.crowd_extent = std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
+  s.crowd_extent = extent_of(data->runner->setup());
   s.description = "scene " + (data->scene.name.empty() ? data->scene.source : data->scene.name) + " (" +
                   std::to_string(data->scene.duration) + " s, CPU animation)";
   SceneRunner* runner = data->runner.get();
   s.evaluate = [runner](double t, std::span<gpu::SkinMatrix> out) {
     runner->run_until(t);
-    const auto skins = runner->animation().skin_matrices();
+    const auto skins = runner->cpu_animation()->skin_matrices();
     std::copy(skins.begin(), skins.end(), out.begin());
-    glm::vec2 sum(0.0f);
-    for (const glm::vec2& p : runner->simulation().positions()) sum += p;
-    sum /= float(std::max(1, runner->simulation().count()));
-    return glm::vec3(sum.x, 0.0f, sum.y);
+    return centroid_of(runner->simulation());
   };
   s.write_instances = [runner](std::span<gpu::InstanceData> out) {
     const CrowdSetup& setup = runner->setup();

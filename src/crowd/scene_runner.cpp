@@ -11,13 +11,20 @@ std::vector<std::string> style_names(const SynergyModel& model) {
   return names;
 }
 
-SceneRunner::SceneRunner(const Scene& scene, const SynergyModel& model, bool measure, SimulationOptions options)
+SceneRunner::SceneRunner(const Scene& scene, const SynergyModel& model, bool measure, SimulationOptions options,
+                         const AnimationFactory& factory)
     : scene_(scene), model_(model) {
   if (model.lut.resolution == 0)
     throw InputError(scene.source + ": the model has no baked source maps (LUT); scenes need the oscillator drive");
   setup_ = make_crowd_setup(scene, model);
   inverse_bind_ = make_humanoid_mesh(model.skeleton).inverse_bind;
-  anim_ = std::make_unique<CpuCrowdAnimation>(model, inverse_bind_, setup_.controls, setup_.blends, setup_.phase);
+  if (factory) {
+    anim_ = factory(setup_, inverse_bind_);
+  } else {
+    auto cpu = std::make_unique<CpuCrowdAnimation>(model, inverse_bind_, setup_.controls, setup_.blends, setup_.phase);
+    cpu_ = cpu.get();
+    anim_ = std::move(cpu);
+  }
   sim_ = std::make_unique<CrowdSimulation>(scene, model, setup_, *anim_, options);
   if (measure) {
     metrics_ = std::make_unique<CrowdMetrics>(*sim_);
@@ -30,7 +37,7 @@ void SceneRunner::step() {
   sim_->step();
   if (metrics_) {
     metrics_->observe(*sim_);
-    metrics_->observe_dofs(anim_->dofs(), angle_dofs_);
+    if (cpu_) metrics_->observe_dofs(cpu_->dofs(), angle_dofs_);
   }
 }
 
