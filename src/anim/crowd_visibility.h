@@ -15,7 +15,7 @@ struct VisibilityRule {
   glm::vec3 camera{0.0f};
   float pixels_per_metre = 1.0f;      // at 1 m distance: |P[1][1]| * viewport height / 2
   float lod0_px = 160.0f;             // about 1/4.5 of a 720-line frame: full mesh
-  float lod1_px = 60.0f;              // below this the 8 % mesh
+  float lod1_px = 60.0f;              // below this the 3.5 % mesh
   float character_height = 1.8f;      // metres
   float radius = 1.2f;                // metres around the pelvis: head, feet and swinging arms
 };

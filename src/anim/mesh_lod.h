@@ -22,7 +22,7 @@ struct MeshLod {
 // triangles. Throws std::invalid_argument for an empty mesh or ratios outside (0, 1].
 std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh, std::span<const float> ratios);
 
-// The default chain: level 1 at 30 %, level 2 at 8 % of the triangles.
+// The default chain: level 1 at 30 %, level 2 at 3.5 % of the triangles (84 of 2448 for the humanoid: enough for a figure under 60 px).
 std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh);
 
 }  // namespace crowdsynth

@@ -4,6 +4,7 @@
 // when it changes: a dense crowd on the gridded ground, every figure mid-stride, facing +Z, no
 // figure missing at the frame edges, distant figures coarser but in the same pose).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <set>
@@ -146,11 +147,11 @@ TEST_F(AnimatedCrowdTest, CharactersOutsideTheFrustumAreNotDrawn) {
 TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   CrowdInput one = grid_crowd(model_, 1, 1.0f, 23);
   const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 3.2f, 150.0f, 5.0f);
-  auto render_at = [&](float lod0_px, float lod1_px) {
+  auto render_at = [&](float lod0_px, float lod1_px, double t = 0.3) {
     auto p = pipeline(one, 320, 320);
     p->renderer().rule().lod0_px = lod0_px;
     p->renderer().rule().lod1_px = lod1_px;
-    std::vector<uint8_t> img = one_frame(*p, cam, 0.3);
+    std::vector<uint8_t> img = one_frame(*p, cam, t);
     return std::make_pair(img, p->last_lod_counts());
   };
   CrowdInput none = one;
@@ -169,7 +170,9 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   EXPECT_EQ(c0[0], 1u);
   EXPECT_EQ(c1[1], 1u);
   EXPECT_EQ(c2[2], 1u);
-  const std::vector<bool> m0 = mask(lod0), m1 = mask(lod1), m2 = mask(lod2);
+  // The reference for "a different pose": level 0 a quarter cycle later.
+  const auto [later, cl] = render_at(0.0f, 0.0f, 0.3 + 0.25 * model_.styles[0].cycle_duration);
+  const std::vector<bool> m0 = mask(lod0), m1 = mask(lod1), m2 = mask(lod2), ml = mask(later);
   auto iou = [](const std::vector<bool>& a, const std::vector<bool>& b) {
     size_t i = 0, u = 0;
     for (size_t k = 0; k < a.size(); ++k) {
@@ -180,10 +183,31 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   };
   size_t area = std::count(m0.begin(), m0.end(), true);
   EXPECT_GT(area, 3000u) << "the character fills a good part of the frame";
-  const double iou1 = iou(m0, m1), iou2 = iou(m0, m2);
-  std::printf("silhouette IoU vs level 0: level 1 %.3f, level 2 %.3f (%zu px)\n", iou1, iou2, area);
+  // Silhouette bounding boxes: the extremities (head, hands, feet) keep their vertices at every
+  // level, so a level in the same pose has nearly the same box; another pose does not.
+  auto box_difference = [](const std::vector<bool>& a, const std::vector<bool>& b) {
+    auto box = [](const std::vector<bool>& m) {
+      int x0 = 320, y0 = 320, x1 = -1, y1 = -1;
+      for (int i = 0; i < int(m.size()); ++i)
+        if (m[i]) x0 = std::min(x0, i % 320), x1 = std::max(x1, i % 320), y0 = std::min(y0, i / 320), y1 = std::max(y1, i / 320);
+      return std::array<int, 4>{x0, y0, x1, y1};
+    };
+    const auto p = box(a), q = box(b);
+    int d = 0;
+    for (int k = 0; k < 4; ++k) d = std::max(d, std::abs(p[k] - q[k]));
+    return d;
+  };
+  const double iou1 = iou(m0, m1), iou2 = iou(m0, m2), iou_later = iou(m0, ml);
+  const int box1 = box_difference(m0, m1), box2 = box_difference(m0, m2), box_later = box_difference(m0, ml);
+  std::printf("vs level 0: level 1 IoU %.3f box %d px, level 2 IoU %.3f box %d px; level 0 a quarter cycle later "
+              "IoU %.3f box %d px (%zu px)\n", iou1, box1, iou2, box2, iou_later, box_later, area);
+  // Level 2 (84 triangles, meant for figures under 60 px) is coarse seen this close, but in the
+  // same pose.
   EXPECT_GT(iou1, 0.93);
-  EXPECT_GT(iou2, 0.80);
+  EXPECT_GT(iou2, 0.65);
+  EXPECT_LE(box1, 3);
+  EXPECT_LE(box2, 3);
+  EXPECT_GT(box_later, 2 * box2) << "the reference pose is not different enough to tell";
 }
 
 TEST_F(AnimatedCrowdTest, ThousandCharactersGolden) {
