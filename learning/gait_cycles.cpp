@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -18,6 +19,11 @@
 //   0.9-1.2 s; the rejected ones on 100STYLE are standing, turning on the spot or stopping
 //   (1.25-6.2 s, i.e. >= 1.41 x median) plus partial end cycles (0.36-0.6 x median, imusim,
 //   cgspeed, 100STYLE).
+// - min_speed_mps = 0.2: the slowest accepted cycle of the default data is 0.32 m/s (100STYLE
+//   angry, inside a 53 deg turn; every other one is >= 0.56 m/s, CMU-16 slow walks 0.84 m/s),
+//   while cgspeed 131_01 (stylized start-walk-stop) has a duration-accepted cycle at -0.02 m/s
+//   (frames 787-932: stepping in place / backwards) and the standing or turning-on-the-spot cycles
+//   are at -0.04..0.01 m/s; 0.2 m/s lies between the two groups.
 // - rms_outlier_factor = 2.5: among duration-accepted cycles of CMU-16 + 100STYLE the distance to
 //   the clip's mean cycle / the clip median is 1.54 at the 90th, 2.0 at the 95th percentile and
 //   2.32 at most, so 2.5 keeps all genuine walking and catches gross mis-segmentations.
@@ -171,7 +177,7 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
     throw std::invalid_argument(motion.source + ": motion and joint-angle track differ in length");
   if (options.samples < 4) throw std::invalid_argument("gait cycles: samples must be >= 4");
   if (!(options.min_duration_ratio < options.max_duration_ratio) ||
-      !(options.rms_outlier_factor > 0))
+      !(options.rms_outlier_factor > 0) || std::isnan(options.min_speed_mps))
     throw std::invalid_argument("gait cycles: invalid outlier thresholds");
   ClipCycles out;
   out.source = motion.source;
@@ -231,6 +237,14 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
                     " x the clip median " + std::to_string(out.median_duration_s) + " s (allowed " +
                     std::to_string(options.min_duration_ratio) + ".." +
                     std::to_string(options.max_duration_ratio) + ")";
+    } else if (c.speed_mps < options.min_speed_mps) {
+      c.accepted = false;
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "mean forward speed %.2f m/s is below %.2f m/s (walking in place, backwards or too "
+                    "slowly)",
+                    c.speed_mps, options.min_speed_mps);
+      c.rejection = text;
     }
   }
   Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(kJointAngleDofCount, options.samples);

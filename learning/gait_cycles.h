@@ -24,6 +24,10 @@ struct GaitCycleOptions {
   // Cycles whose duration lies outside [min, max] x the clip's median are rejected.
   double min_duration_ratio = 0.7;
   double max_duration_ratio = 1.4;
+  // Cycles whose mean forward speed (canonical body, m/s, along the heading) is below this are
+  // rejected: walking in place, backwards or shuffling is not the forward walk the model learns.
+  // -infinity disables the test (tests of the synthetic walk in place).
+  double min_speed_mps = 0.2;
   // Cycles whose RMS distance (over all DOFs and samples, DOF units) to the clip's mean cycle is
   // above this factor x the clip's median distance are rejected (needs >= 3 cycles in the clip).
   double rms_outlier_factor = 2.5;

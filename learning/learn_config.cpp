@@ -1,6 +1,7 @@
 #include "learn_config.h"
 
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -13,22 +14,59 @@ namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void fail(const std::filesystem::path& src, const std::string& field, const std::string& what) {
+// Longest style name: long enough for any descriptive name, short enough for table columns.
+constexpr size_t kMaxStyleNameLength = 64;
+
+[[noreturn]] void fail(const std::filesystem::path& src, const std::string& field,
+                       const std::string& what) {
   throw InputError(src.string() + ": " + field + ": " + what);
 }
 
-const json& member(const json& j, const char* key, const std::filesystem::path& src, const std::string& at) {
-  if (!j.is_object() || !j.contains(key)) fail(src, at + key, "missing");
+// Rejects members of `j` not in `known` (field prefix `at`, e.g. "styles[0].").
+void check_fields(const json& j, const std::set<std::string>& known,
+                  const std::filesystem::path& src, const std::string& at) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (known.count(it.key())) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    fail(src, at + it.key(), "unknown field (known: " + list + ")");
+  }
+}
+
+const json& member(const json& j, const char* key, const std::filesystem::path& src,
+                   const std::string& at) {
+  if (!j.contains(key)) fail(src, at + key, "missing");
   return j.at(key);
 }
 
-int get_int(const json& j, const char* key, int fallback, int lo, int hi, const std::filesystem::path& src) {
+std::string non_empty_string(const json& j, const char* key, const std::filesystem::path& src,
+                             const std::string& at) {
+  const json& v = member(j, key, src, at);
+  if (!v.is_string() || v.get<std::string>().empty())
+    fail(src, at + key, "must be a non-empty string");
+  return v.get<std::string>();
+}
+
+int get_int(const json& j, const char* key, int fallback, int lo, int hi,
+            const std::filesystem::path& src) {
   if (!j.contains(key)) return fallback;
   const json& v = j.at(key);
-  if (!v.is_number_integer()) fail(src, key, "must be an integer");
+  const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
+  if (!v.is_number_integer())
+    fail(src, key, "must be an integer in " + range + ", got " + v.dump());
   const auto x = v.get<long long>();
-  if (x < lo || x > hi) fail(src, key, std::to_string(x) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
+  if (x < lo || x > hi) fail(src, key, std::to_string(x) + " is outside " + range);
   return static_cast<int>(x);
+}
+
+bool valid_style_name(const std::string& name) {
+  if (name.empty() || name.size() > kMaxStyleNameLength) return false;
+  for (char ch : name) {
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.';
+    if (!ok) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -37,13 +75,15 @@ std::vector<MocapClipEntry> LearnConfig::entries(bool held_out) const {
   std::vector<MocapClipEntry> out;
   for (const LearnStyle& s : styles)
     for (const LearnClip& c : s.clips)
-      if (c.held_out == held_out) out.push_back({c.file, load_joint_map(c.map_file), s.name});
+      if (c.held_out == held_out) out.push_back({c.file, c.map, s.name});
   return out;
 }
 
-LearnConfig load_learn_config(const std::filesystem::path& path, const std::filesystem::path& mocap_dir) {
+LearnConfig load_learn_config(const std::filesystem::path& path,
+                              const std::filesystem::path& mocap_dir) {
   std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot read the learner config");
+  if (!in || std::filesystem::is_directory(path))
+    throw InputError(path.string() + ": cannot read the learner config");
   std::stringstream text;
   text << in.rdbuf();
   json j;
@@ -53,9 +93,7 @@ LearnConfig load_learn_config(const std::filesystem::path& path, const std::file
     throw InputError(path.string() + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) fail(path, "(top level)", "must be an object");
-  static const std::set<std::string> known = {"samples_per_cycle", "sources", "styles", "comment"};
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (!known.count(it.key())) fail(path, it.key(), "unknown field");
+  check_fields(j, {"samples_per_cycle", "sources", "styles", "comment"}, path, "");
 
   LearnConfig c;
   c.source = path;
@@ -64,33 +102,56 @@ LearnConfig load_learn_config(const std::filesystem::path& path, const std::file
   const json& styles = member(j, "styles", path, "");
   if (!styles.is_array() || styles.empty()) fail(path, "styles", "must be a non-empty array");
   std::set<std::string> names;
-  const std::filesystem::path maps = path.parent_path() / "joint_maps";
+  std::map<std::filesystem::path, std::string> used;  // clip file -> the field that lists it
+  const std::filesystem::path folder = path.parent_path();
+  const std::filesystem::path maps = folder / "joint_maps";
   for (size_t s = 0; s < styles.size(); ++s) {
-    const std::string at = "styles[" + std::to_string(s) + "].";
     LearnStyle style;
-    const json& name = member(styles[s], "name", path, at);
-    if (!name.is_string() || name.get<std::string>().empty()) fail(path, at + "name", "must be a non-empty string");
-    style.name = name.get<std::string>();
-    if (!names.insert(style.name).second) fail(path, at + "name", "duplicate style '" + style.name + "'");
+    style.field = "styles[" + std::to_string(s) + "]";
+    const std::string at = style.field + ".";
+    if (!styles[s].is_object())
+      fail(path, style.field, "must be an object with \"name\" and \"clips\"");
+    check_fields(styles[s], {"name", "clips", "comment"}, path, at);
+    style.name = non_empty_string(styles[s], "name", path, at);
+    if (!valid_style_name(style.name))
+      fail(path, at + "name",
+           "'" + style.name + "' may only contain letters, digits, '_', '-' and '.' (at most " +
+               std::to_string(kMaxStyleNameLength) + " characters)");
+    if (!names.insert(style.name).second)
+      fail(path, at + "name", "duplicate style '" + style.name + "'");
     const json& clips = member(styles[s], "clips", path, at);
-    if (!clips.is_array() || clips.empty()) fail(path, at + "clips", "must be a non-empty array");
+    if (!clips.is_array() || clips.empty())
+      fail(path, at + "clips", "style '" + style.name + "' needs a non-empty array of clips");
     for (size_t k = 0; k < clips.size(); ++k) {
-      const std::string cat = at + "clips[" + std::to_string(k) + "].";
-      const json& file = member(clips[k], "file", path, cat);
-      const json& map = member(clips[k], "map", path, cat);
-      if (!file.is_string()) fail(path, cat + "file", "must be a string");
-      if (!map.is_string()) fail(path, cat + "map", "must be a string");
       LearnClip clip;
-      clip.file = mocap_dir / file.get<std::string>();
-      if (!std::filesystem::is_regular_file(clip.file)) fail(path, cat + "file", clip.file.string() + " does not exist");
-      clip.map_name = map.get<std::string>();
-      clip.map_file = clip.map_name.find('/') != std::string::npos || clip.map_name.ends_with(".json")
-                          ? std::filesystem::path(clip.map_name)
-                          : maps / (clip.map_name + ".json");
+      clip.field = at + "clips[" + std::to_string(k) + "]";
+      const std::string cat = clip.field + ".";
+      if (!clips[k].is_object())
+        fail(path, clip.field, "must be an object with \"file\" and \"map\"");
+      check_fields(clips[k], {"file", "map", "held_out", "comment"}, path, cat);
+      const std::string file = non_empty_string(clips[k], "file", path, cat);
+      clip.map_name = non_empty_string(clips[k], "map", path, cat);
+      clip.file = mocap_dir / file;
+      if (!std::filesystem::exists(clip.file))
+        fail(path, cat + "file", clip.file.string() + " does not exist");
+      if (!std::filesystem::is_regular_file(clip.file))
+        fail(path, cat + "file", clip.file.string() + " is not a file");
+      const auto [it, fresh] =
+          used.try_emplace(std::filesystem::weakly_canonical(clip.file), clip.field);
+      if (!fresh) fail(path, cat + "file", file + " is already listed in " + it->second);
+      const bool is_path =
+          clip.map_name.find('/') != std::string::npos || clip.map_name.ends_with(".json");
+      clip.map_file = is_path ? folder / clip.map_name : maps / (clip.map_name + ".json");
       if (!std::filesystem::is_regular_file(clip.map_file))
         fail(path, cat + "map", "joint map " + clip.map_file.string() + " does not exist");
+      try {
+        clip.map = load_joint_map(clip.map_file);
+      } catch (const InputError& e) {
+        fail(path, cat + "map", e.what());
+      }
       if (clips[k].contains("held_out")) {
-        if (!clips[k]["held_out"].is_boolean()) fail(path, cat + "held_out", "must be true or false");
+        if (!clips[k]["held_out"].is_boolean())
+          fail(path, cat + "held_out", "must be true or false");
         clip.held_out = clips[k]["held_out"].get<bool>();
       }
       style.clips.push_back(std::move(clip));
@@ -101,6 +162,18 @@ LearnConfig load_learn_config(const std::filesystem::path& path, const std::file
     c.styles.push_back(std::move(style));
   }
   return c;
+}
+
+MocapDataset build_training_dataset(const LearnConfig& config, const MocapDatasetOptions& options) {
+  try {
+    return build_mocap_dataset(config.entries(false), options);
+  } catch (const StyleWithoutCycles& e) {
+    std::string field = "styles[?]";
+    for (const LearnStyle& s : config.styles)
+      if (s.name == e.style()) field = s.field;
+    throw InputError(config.source.string() + ": " + field + " '" + e.style() +
+                     "': no accepted gait cycle: " + e.detail());
+  }
 }
 
 }  // namespace crowdsynth::learn

@@ -245,11 +245,10 @@ HeldOutDataset build_held_out_dataset(const std::vector<MocapClipEntry>& entries
     MocapDataset one;
     try {
       one = build_mocap_dataset({entries[e]}, keep_all);
-    } catch (const InputError&) {
-      throw;  // unreadable or invalid file: an error, as for the training set
-    } catch (const std::runtime_error& err) {
+    } catch (const StyleWithoutCycles& err) {
       // No accepted cycle in this clip: reported, not fatal (held-out cycles are optional).
-      out.skipped.push_back(entries[e].path.string() + ": " + err.what());
+      // Other errors (unreadable or invalid files) propagate, as for the training set.
+      out.skipped.push_back(err.what());
       continue;
     }
     auto [it, inserted] = style_index.try_emplace(entries[e].style, static_cast<int>(rep.styles.size()));

@@ -1,6 +1,7 @@
 #include "mocap_dataset.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <stdexcept>
@@ -9,6 +10,25 @@
 #include "retarget.h"
 
 namespace crowdsynth::learn {
+namespace {
+
+std::string no_cycle_reason(const ClipCycles& cycles) {
+  if (cycles.cycles.empty()) {
+    const size_t strikes = cycles.contacts.left.strikes.size();
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "no gait cycle detected (%zu left heel strike%s in %.2f s; a cycle runs from one "
+                  "left heel strike to the next)",
+                  strikes, strikes == 1 ? "" : "s", cycles.duration_s);
+    return text;
+  }
+  std::string out = "all " + std::to_string(cycles.cycles.size()) + " cycles rejected:";
+  for (size_t c = 0; c < cycles.cycles.size(); ++c)
+    out += (c ? "; #" : " #") + std::to_string(c) + " " + cycles.cycles[c].rejection;
+  return out;
+}
+
+}  // namespace
 
 MocapDataset build_mocap_dataset(const std::vector<MocapClipEntry>& entries,
                                  const MocapDatasetOptions& options) {
@@ -41,6 +61,7 @@ MocapDataset build_mocap_dataset(const std::vector<MocapClipEntry>& entries,
     cr.scale = motion.scale;
     cr.cycles_found = static_cast<int>(cycles.cycles.size());
     cr.cycles_accepted = cycles.accepted();
+    if (cr.cycles_accepted == 0) cr.no_cycle_reason = no_cycle_reason(cycles);
     StyleReport& sr = rep.styles[style_index[entry.style]];
     sr.clips.push_back(cr.path);
     for (size_t c = 0; c < cycles.cycles.size(); ++c) {
@@ -68,12 +89,10 @@ MocapDataset build_mocap_dataset(const std::vector<MocapClipEntry>& entries,
   }
   for (StyleReport& s : rep.styles) {
     if (s.cycles == 0) {
-      std::string msg = "mocap data set: style '" + s.name + "' has no accepted gait cycle (clips:";
-      for (const std::string& c : s.clips) msg += " " + c;
-      msg += "); rejected:";
-      for (const RejectedCycle& r : rep.rejected)
-        msg += " [" + r.clip + " #" + std::to_string(r.cycle) + ": " + r.reason + "]";
-      throw std::runtime_error(msg);
+      std::string detail;
+      for (const ClipReport& c : rep.clips)
+        if (c.style == s.name) detail += (detail.empty() ? "" : "; ") + c.path + ": " + c.no_cycle_reason;
+      throw StyleWithoutCycles(s.name, detail);
     }
     const double n = s.cycles;
     s.mean_duration_s /= n;
@@ -110,7 +129,8 @@ MocapDataset build_mocap_dataset(const std::vector<MocapClipEntry>& entries,
       rep.kept_names.push_back(dof_name(d));
     }
   }
-  if (rep.kept_dofs.empty()) throw std::runtime_error("mocap data set: every DOF is near-constant");
+  if (rep.kept_dofs.empty())
+    throw InputError("mocap data set: every DOF is near-constant over the accepted cycles");
   if (!rep.dropped.empty()) {
     for (Trial& t : out.trials) {
       Eigen::MatrixXd x(static_cast<Eigen::Index>(rep.kept_dofs.size()), t.x.cols());

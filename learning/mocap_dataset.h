@@ -8,6 +8,7 @@
 
 #include "canonical_skeleton.h"
 #include "gait_cycles.h"
+#include "io/input_error.h"
 #include "joint_angles.h"
 #include "trial_set.h"
 
@@ -51,6 +52,10 @@ struct ClipReport {
   double scale = 1.0;  // canonical / source leg length
   int cycles_found = 0;
   int cycles_accepted = 0;
+  // Why the clip gave no training cycle (empty when cycles_accepted > 0): "no gait cycle
+  // detected (...)" when it has fewer than two left heel strikes (standing, too short, feet never
+  // leave the floor), else "all N cycles rejected: #0 <reason>; #1 <reason>; ...".
+  std::string no_cycle_reason;
   std::vector<GaitCycle> cycles;  // every cycle with its measurements (x kept for accepted ones)
 };
 
@@ -99,10 +104,25 @@ struct MocapDataset {
   MocapDatasetReport report;
 };
 
+// A style that ends with no accepted gait cycle. what() is one line:
+//   "style '<style>' has no accepted gait cycle: <detail>"
+// where detail lists, per clip of the style, "<file>: <ClipReport::no_cycle_reason>" ("; "-separated).
+class StyleWithoutCycles : public InputError {
+ public:
+  StyleWithoutCycles(const std::string& style, const std::string& detail)
+      : InputError("style '" + style + "' has no accepted gait cycle: " + detail), style_(style), detail_(detail) {}
+  const std::string& style() const { return style_; }
+  const std::string& detail() const { return detail_; }
+
+ private:
+  std::string style_, detail_;
+};
+
 // Builds the data set. Throws InputError for unreadable or invalid BVH files and mismatched joint
-// maps (naming the clip, the map and the joint), std::invalid_argument for an empty entry list or
-// options that gait_cycles rejects, and std::runtime_error when no cycle is accepted in some style
-// (the message lists the clips and the rejection reasons) or every DOF is dropped.
+// maps (naming the clip, the map and the joint), StyleWithoutCycles when no cycle is accepted in
+// some style, InputError when every DOF is near-constant, and std::invalid_argument for an empty
+// entry list or options that gait_cycles rejects. Clips without an accepted cycle in a style that
+// has others are not an error: their ClipReport::no_cycle_reason says why.
 MocapDataset build_mocap_dataset(const std::vector<MocapClipEntry>& entries,
                                  const MocapDatasetOptions& options = {});
 

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include "anechoic.h"
 #include "app/command.h"
 #include "io/input_error.h"
@@ -34,6 +36,17 @@ constexpr const char* kStraightStyle = "straight";
 std::filesystem::path default_mocap_dir() {
   if (const char* env = std::getenv("CROWDSYNTH_MOCAP_DIR"); env && *env) return env;
   return "../shared/mocap";
+}
+
+// Checks, without creating anything, that `folder` (empty: the current folder) is a writable
+// folder or can be created: its nearest existing ancestor must be a writable folder. InputError
+// naming the flag otherwise.
+void check_writable_folder(const std::filesystem::path& folder, const char* flag) {
+  std::filesystem::path dir = std::filesystem::absolute(folder.empty() ? std::filesystem::path(".") : folder);
+  while (!std::filesystem::exists(dir) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
+  if (!std::filesystem::is_directory(dir) || ::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(std::string(flag) + ": cannot write to " + folder.string() + " (" + dir.string() +
+                     (std::filesystem::is_directory(dir) ? " is not writable)" : " is not a folder)"));
 }
 
 // The learning report (learning_report.h): sweep of anechoic / PCA / FastICA, markdown, JSON, plots.
@@ -81,12 +94,19 @@ int run_learn(const LearnOptions& o) {
   if (!std::filesystem::is_directory(mocap))
     throw InputError("learn: mocap folder " + mocap.string() + " does not exist (use --mocap or CROWDSYNTH_MOCAP_DIR)");
   learn::LearnConfig config = learn::load_learn_config(o.config, mocap);
+  // Output folders are checked before the (long) run, so a typo fails at once.
+  check_writable_folder(std::filesystem::path(o.out).parent_path(), "--out");
+  if (!o.report.empty()) check_writable_folder(o.report, "--report");
   if (o.sources > 0) config.sources = o.sources;
 
   std::fprintf(stderr, "learn: %zu styles from %s\n", config.styles.size(), o.config.c_str());
   learn::MocapDatasetOptions dopt;
   dopt.cycles.samples = config.samples_per_cycle;
-  learn::MocapDataset data = learn::build_mocap_dataset(config.entries(false), dopt);
+  learn::MocapDataset data = learn::build_training_dataset(config, dopt);
+  for (const learn::ClipReport& c : data.report.clips)
+    if (!c.no_cycle_reason.empty())
+      std::fprintf(stderr, "learn: warning: %s (style '%s') gives no training cycle: %s\n", c.path.c_str(),
+                   c.style.c_str(), c.no_cycle_reason.c_str());
   for (const learn::StyleReport& s : data.report.styles)
     std::fprintf(stderr, "  %-12s %3d cycles from %zu clips, %.2f s/cycle, %.2f m/s, %+.1f deg/cycle\n",
                  s.name.c_str(), s.cycles, s.clips.size(), s.mean_duration_s, s.mean_speed_mps, s.mean_curvature_deg);

@@ -34,3 +34,17 @@ add_test(NAME cli/render_3_frames COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} CR
 add_test(NAME cli/render_3_frames_files COMMAND sh -c
          "test $(ls ${SCRATCH}/three/frame_0000[0-2].png | wc -l) -eq 3 && test -z \"$(ls ${SCRATCH}/three | grep -v '^frame_0000[0-2].png$')\"")
 set_tests_properties(cli/render_3_frames_files PROPERTIES DEPENDS cli/render_3_frames)
+
+# Learner bad input: every config of tests/bad_inputs/learn/ exits 2 with its one-line message and
+# leaves no model file (learn_bad_inputs.sh); output folders are checked before the run.
+set(LEARN_BAD ${PROJECT_SOURCE_DIR}/tests/bad_inputs/learn)
+add_test(NAME cli/learn_bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learn_bad_inputs.sh ${CLI} ${LEARN_BAD}
+         ${SCRATCH}/learn_bad)
+cli_test(learn_missing_config 2 "--config.*no_such\\.json" -- ${CLI} learn --config ${SCRATCH}/no_such.json)
+cli_test(learn_missing_mocap 2 "mocap folder .*/no_such_mocap does not exist" -- ${CLI} learn
+         --config ${LEARN_BAD}/walk_in_place_clip.json --mocap ${SCRATCH}/no_such_mocap)
+cli_test(learn_unwritable_out 2 "--out: cannot write to .*synthetic_walk\\.bvh.*is not a folder" -- ${CLI} learn
+         --config ${LEARN_BAD}/walk_in_place_clip.json --mocap ${LEARN_BAD} --out ${DATA}/synthetic_walk.bvh/m.csm)
+cli_test(learn_unwritable_report 2 "--report: cannot write to" -- ${CLI} learn
+         --config ${LEARN_BAD}/walk_in_place_clip.json --mocap ${LEARN_BAD} --out ${SCRATCH}/learn_report_unwritable.csm
+         --report ${DATA}/synthetic_walk.bvh/report)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "io/bvh.h"
@@ -27,11 +28,18 @@ Prepared prepare(const BvhClip& clip, const JointMap& map, const GaitCycleOption
   return p;
 }
 
+// The synthetic walk stays in place, so these tests switch the minimum-speed rejection off.
+GaitCycleOptions in_place_options() {
+  GaitCycleOptions o;
+  o.min_speed_mps = -std::numeric_limits<double>::infinity();
+  return o;
+}
+
 TEST(GaitCycles, SyntheticWalkSegmentsAtTheKnownPeriod) {
   testing::SyntheticWalk w;  // P = 1 s, 60 fps, 6 s
   const BvhClip clip =
       parse_bvh(testing::synthetic_walk_bvh(w), "synthetic.bvh", LengthUnit::Centimetres);
-  const Prepared p = prepare(clip, identity_joint_map());
+  const Prepared p = prepare(clip, identity_joint_map(), in_place_options());
   const std::vector<int>& s = p.cycles.contacts.left.strikes;
   ASSERT_EQ(s.size(), 6u);  // one left landing per period, at t = 0.4 + k s
   for (size_t i = 0; i + 1 < s.size(); ++i) EXPECT_EQ(s[i + 1] - s[i], 60);
@@ -69,6 +77,26 @@ TEST(GaitCycles, SyntheticWalkSegmentsAtTheKnownPeriod) {
     }
     EXPECT_LT(worst, 2e-3) << "resampled cycle vs analytic";
   }
+}
+
+// With the default options the same cycles are found but every one is rejected: a walk in place
+// is not the forward walk the model learns.
+TEST(GaitCycles, WalkInPlaceIsRejectedForItsSpeed) {
+  testing::SyntheticWalk w;
+  const BvhClip clip =
+      parse_bvh(testing::synthetic_walk_bvh(w), "synthetic.bvh", LengthUnit::Centimetres);
+  const Prepared p = prepare(clip, identity_joint_map());
+  ASSERT_EQ(p.cycles.cycles.size(), 5u);
+  EXPECT_EQ(p.cycles.accepted(), 0);
+  for (const GaitCycle& c : p.cycles.cycles)
+    EXPECT_NE(c.rejection.find("mean forward speed 0.00 m/s is below 0.20 m/s"), std::string::npos)
+        << c.rejection;
+  // The threshold is a plain comparison with the cycle's measured speed.
+  GaitCycleOptions o;
+  o.min_speed_mps = -0.01;
+  EXPECT_EQ(prepare(clip, identity_joint_map(), o).cycles.accepted(), 5);
+  o.min_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(prepare(clip, identity_joint_map(), o), std::invalid_argument);
 }
 
 TEST(GaitCycles, ResampleCycleIsPeriodicAndValidates) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 
 #include "io/bvh.h"
 #include "io/input_error.h"
@@ -33,6 +34,7 @@ TEST(MocapDataset, SyntheticStylesBecomeGroups) {
   };
   MocapDatasetOptions o;
   o.cycles.samples = 32;
+  o.cycles.min_speed_mps = -std::numeric_limits<double>::infinity();  // the walk is in place
   const MocapDataset d = build_mocap_dataset(entries, o);
   ASSERT_EQ(d.trials.size(), 15u);  // 5 cycles per 6 s clip
   ASSERT_EQ(d.origins.size(), d.trials.size());
@@ -86,7 +88,15 @@ TEST(MocapDataset, BadInputs) {
   w.duration_s = 0.8;
   const std::filesystem::path short_clip = dir / "short.bvh";
   std::ofstream(short_clip) << testing::synthetic_walk_bvh(w);
-  EXPECT_THROW(build_mocap_dataset({{short_clip, identity_joint_map(), "x"}}), std::runtime_error);
+  try {
+    build_mocap_dataset({{short_clip, identity_joint_map(), "x"}});
+    FAIL();
+  } catch (const StyleWithoutCycles& e) {
+    EXPECT_EQ(e.style(), "x");
+    EXPECT_EQ(std::string(e.what()), "style 'x' has no accepted gait cycle: " + short_clip.string() +
+                                         ": no gait cycle detected (1 left heel strike in 0.80 s; a "
+                                         "cycle runs from one left heel strike to the next)");
+  }
 }
 
 // 100STYLE takes (SOURCES.md section 5): 60-87 s each, so tens of cycles; the clip-level speed
