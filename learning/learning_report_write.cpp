@@ -182,6 +182,9 @@ std::string report_markdown(const LearningReport& r, const std::vector<std::stri
         "|---|---|---|---|---:|---:|---:|---:|---:|\n";
   clips_table(md, r.training, "training");
   clips_table(md, r.held_out, "held-out");
+  for (const MocapDatasetReport* rep : {&r.training, &r.held_out})
+    for (const ClipReport& c : rep->clips)
+      if (!c.no_cycle_reason.empty()) md << "\n- " << file_name(c.path) << " gives no cycle: " << c.no_cycle_reason;
   md << "\n### Rejected cycles\n\n";
   if (r.training.rejected.empty() && r.held_out.rejected.empty()) {
     md << "None.\n";
@@ -275,7 +278,7 @@ json report_json(const LearningReport& r) {
     for (const ClipReport& c : rep->clips)
       d["clips"].push_back({{"path", c.path}, {"style", c.style}, {"map", c.map}, {"frames", c.frames},
                             {"duration_s", c.duration_s}, {"scale", c.scale}, {"cycles_found", c.cycles_found},
-                            {"cycles_accepted", c.cycles_accepted}});
+                            {"cycles_accepted", c.cycles_accepted}, {"no_cycle_reason", c.no_cycle_reason}});
     d["rejected"] = json::array();
     for (const RejectedCycle& c : rep->rejected)
       d["rejected"].push_back({{"clip", c.clip}, {"cycle", c.cycle}, {"start_frame", c.start_frame},

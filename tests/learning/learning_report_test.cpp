@@ -169,6 +169,10 @@ LearningReport synthetic_report() {
   }
   r.training.dropped.push_back({12, "ltoes.rx", 1e-9, 0.0, "near-constant"});
   r.training.rejected.push_back({"clip0.bvh", 4, 100, 130, "duration 1.6 x the median"});
+  ClipReport standing;
+  standing.path = "standing.bvh";
+  standing.no_cycle_reason = "no gait cycle detected (0 left heel strikes in 2.00 s)";
+  r.training.clips.push_back(standing);
   // Only the tables' shape matters here: the lightest anechoic fit.
   r.options = default_sweep_options();
   r.options.anechoic.max_iterations = 10;
@@ -191,6 +195,8 @@ TEST(LearningReport, JsonAndMarkdownHoldEveryTable) {
   EXPECT_EQ(j["data"]["kept_dofs"].size(), 12u);
   EXPECT_EQ(j["data"]["dropped_dofs"][0]["name"], "ltoes.rx");
   EXPECT_EQ(j["data"]["training"]["rejected"].size(), 1u);
+  EXPECT_EQ(j["data"]["training"]["clips"].back()["no_cycle_reason"],
+            "no gait cycle detected (0 left heel strikes in 2.00 s)");
   EXPECT_EQ(j["data"]["training"]["styles"].size(), 2u);
   ASSERT_EQ(j["cases"].size(), 2u);
   for (const auto& c : j["cases"]) {
@@ -218,7 +224,8 @@ TEST(LearningReport, JsonAndMarkdownHoldEveryTable) {
   std::stringstream md;
   md << mdin.rdbuf();
   for (const char* s : {"## Run", "### Training styles", "### Rejected cycles", "ltoes.rx", "## Claim",
-                        "### straight, raw", "### all styles, unit variance", "Mean cycles", "| ceiling |"})
+                        "### straight, raw", "### all styles, unit variance", "Mean cycles", "| ceiling |",
+                        "- standing.bvh gives no cycle: no gait cycle detected (0 left heel strikes"})
     EXPECT_NE(md.str().find(s), std::string::npos) << s;
   if (gnuplot_available()) {
     EXPECT_TRUE(w.warnings.empty()) << w.warnings[0];
