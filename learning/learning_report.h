@@ -5,9 +5,10 @@
 // ran. Computation here; markdown/JSON in learning_report_write.h, plots in
 // learning_report_plots.h.
 //
-// Held-out VAF: a method's sources (and, for the anechoic model, its delays) are frozen and only
-// the per-style weights and means are refitted to the held-out cycles (refit.h), so the numbers
-// measure how well the learned temporal components generalise to cycles they were not fitted on.
+// Held-out VAF: a method's sources are frozen and the per-style weights and means are refitted to
+// the held-out cycles (refit.h), with the delays frozen too (every method) or, for the anechoic
+// model only, refitted as well (SweepRow::held_delays), so the numbers measure how well the
+// learned temporal components generalise to cycles they were not fitted on.
 #include <Eigen/Dense>
 #include <limits>
 #include <string>
@@ -108,14 +109,18 @@ struct SweepOptions {
   FastIcaOptions fastica;
 };
 
-// The sweep's anechoic options, lighter than the model fit's (AnechoicOptions defaults): 1
-// marginal start instead of 4, plus the PCA start, no stagewise start, no periodic delay reseating
-// (reseat_every 0; the ALS still reseats when it stalls), at most 100 coarse-band ALS iterations
-// per start, 2 runs, 50 full-band iterations, one thread per fit (the cases run in parallel);
-// held-out delay refits at most 30 alternations. Measured on the default config (2 loaded
-// cores): the n = 8 fits took 20-35 s with the defaults, 3 s (straight) and 14 s (all styles) so;
-// n = 3 training VAF 0.8424 vs 0.8425 (straight) and 0.2877 vs 0.2919 (all styles) with the full
-// options; 30 vs 200 refit alternations change the held-out VAF by < 0.0003.
+// The sweep's anechoic options, lighter than the model fit's (AnechoicOptions defaults: starts
+// stagewise, marginal 0, marginal 1, PCA, marginal 2, marginal 3, at most 4 of them run, each by
+// at most 300 coarse-band ALS iterations with a delay reseat every 5th, then at most 100
+// full-band iterations). The sweep's: restarts 1 and no stagewise start, so two starts, marginal 0
+// then PCA (zero delays), both run (max_runs 2); at most 100 coarse-band ALS iterations each, no
+// periodic delay reseating (reseat_every 0; the ALS still reseats when it stalls); the better one
+// refined by at most 50 full-band iterations; one thread per fit (the cases run in parallel,
+// SweepOptions::threads). Held-out delay refits run at most 30 alternations (RefitOptions: 200).
+// FastICA keeps its defaults. Measured on the default config (2 loaded cores, learner 0.1): the
+// n = 8 fits took 20-35 s with the model fit's options, 3 s (straight) and 14 s (all styles) with
+// these; n = 3 training VAF 0.8424 vs 0.8425 (straight) and 0.2877 vs 0.2919 (all styles) with the
+// model fit's options; 30 vs 200 refit alternations change the held-out VAF by < 0.0003.
 SweepOptions default_sweep_options();
 
 // DOFs whose training standard deviation is below this fraction of the largest DOF's are not
@@ -161,6 +166,7 @@ TrialSet select_group(const TrialSet& trials, int group);
 // The learner's run that the report describes (filled by the caller).
 struct LearnerRun {
   std::string config;
+  AnechoicOptions fit_options;  // of the model-file fit
   int samples_per_cycle = 0;
   int sources = 0;
   std::uint64_t seed = 1;

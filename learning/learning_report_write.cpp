@@ -50,6 +50,17 @@ const SweepRow* row_of(const SweepCase& c, ReportMethod m, int n) {
   return nullptr;
 }
 
+// The starts and iteration limits of an anechoic fit, e.g. "starts: stagewise, 4 marginal, PCA; at
+// most 4 runs of <= 300 coarse-band ALS iterations (reseat every 5), <= 100 full-band".
+std::string describe(const AnechoicOptions& o) {
+  std::ostringstream s;
+  s << "starts: " << (o.stagewise_start ? "stagewise, " : "") << o.restarts << " marginal"
+    << (o.pca_start ? ", PCA" : "") << "; at most " << o.max_runs << " runs of <= " << o.max_iterations
+    << " coarse-band ALS iterations (reseat every " << o.reseat_every << "), <= " << o.fine_iterations
+    << " full-band";
+  return s.str();
+}
+
 void styles_table(std::ostringstream& md, const MocapDatasetReport& rep) {
   md << "| style | group | clips | cycles | s/cycle | m/s (canonical) | deg/cycle | |deg|/cycle |\n"
         "|---|---:|---|---:|---:|---:|---:|---:|\n";
@@ -157,15 +168,11 @@ std::string report_markdown(const LearningReport& r, const std::vector<std::stri
   md << "| model fit: ALS iterations / converged | " << run.fit.iterations << " / "
      << (run.fit.converged ? "yes" : "no") << " |\n";
   md << "| data set (training + held-out) | " << num(run.data_seconds, 1) << " s |\n";
-  md << "| model fit (" << AnechoicOptions{}.restarts << " marginal restarts, <= "
-     << AnechoicOptions{}.max_iterations << " ALS iterations) | " << num(run.fit_seconds, 1) << " s |\n";
-  md << "| report sweep (" << r.cases.size() << " cases x " << r.options.max_sources
-     << " n x 3 methods; anechoic " << r.options.anechoic.restarts << " marginal restart(s)"
-     << (r.options.anechoic.pca_start ? " + PCA start" : "") << (r.options.anechoic.stagewise_start ? " + stagewise start" : "")
-     << ", <= " << r.options.anechoic.max_iterations << " ALS iterations, reseat every "
-     << r.options.anechoic.reseat_every << "; delay refit <= " << r.options.refit.max_iterations << " alternations; "
-     << r.options.threads << " threads) | "
-     << num(r.sweep_seconds, 1) << " s |\n";
+  md << "| model fit (" << describe(run.fit_options) << "; ran " << run.fit.start_kind.size() << ") | "
+     << num(run.fit_seconds, 1) << " s |\n";
+  md << "| report sweep (" << r.cases.size() << " cases x " << r.options.max_sources << " n x 3 methods; anechoic "
+     << describe(r.options.anechoic) << "; delay refit <= " << r.options.refit.max_iterations
+     << " alternations; " << r.options.threads << " threads) | " << num(r.sweep_seconds, 1) << " s |\n";
   for (const SweepCase& c : r.cases)
     md << "| sweep: " << c.data << ", " << scaling_name(c.unit_variance) << " | " << num(c.seconds, 1) << " s |\n";
 
@@ -256,7 +263,9 @@ json report_json(const LearningReport& r) {
               {"sweep_seconds", r.sweep_seconds},
               {"training_vaf", jnum(run.fit.training_vaf)},
               {"iterations", run.fit.iterations},
-              {"converged", run.fit.converged}};
+              {"converged", run.fit.converged},
+              {"fit_options", describe(run.fit_options)},
+              {"fit_starts_run", run.fit.start_kind}};
   j["sweep_options"] = {{"max_sources", r.options.max_sources},
                         {"anechoic_restarts", r.options.anechoic.restarts},
                         {"anechoic_max_iterations", r.options.anechoic.max_iterations},

@@ -52,7 +52,8 @@ void check_writable_folder(const std::filesystem::path& folder, const char* flag
 // The learning report (learning_report.h): sweep of anechoic / PCA / FastICA, markdown, JSON, plots.
 template <typename Elapsed>
 void write_report(const LearnOptions& o, const learn::LearnConfig& config, const learn::MocapDataset& data,
-                  const learn::HeldOutDataset& held, const learn::AnechoicFit& fit, double data_seconds,
+                  const learn::HeldOutDataset& held, const learn::AnechoicOptions& fit_options,
+                  const learn::AnechoicFit& fit, double data_seconds,
                   double fit_seconds, Elapsed elapsed) {
   learn::LearningReport report;
   report.run.config = o.config;
@@ -60,6 +61,7 @@ void write_report(const LearnOptions& o, const learn::LearnConfig& config, const
   report.run.sources = config.sources;
   report.run.seed = o.seed;
   report.run.fit = fit;
+  report.run.fit_options = fit_options;
   report.run.data_seconds = data_seconds;
   report.run.fit_seconds = fit_seconds;
   report.training = data.report;
@@ -156,7 +158,7 @@ int run_learn(const LearnOptions& o) {
   std::printf("wrote %s (%ju bytes, %zu styles, %u sources, %zu learned DOFs) in %.1f s\n", out.c_str(),
               static_cast<uintmax_t>(std::filesystem::file_size(out)), model.styles.size(), model.sources,
               model.learned_count(), elapsed());
-  if (!o.report.empty()) write_report(o, config, data, held, fit, data_seconds, fit_seconds, elapsed);
+  if (!o.report.empty()) write_report(o, config, data, held, aopt, fit, data_seconds, fit_seconds, elapsed);
   return kExitOk;
 }
 

@@ -192,6 +192,10 @@ TEST(LearningReport, JsonAndMarkdownHoldEveryTable) {
   ASSERT_TRUE(in);
   const nlohmann::json j = nlohmann::json::parse(in);  // throws (fails the test) if malformed
   ASSERT_TRUE(j.contains("run"));
+  // The model fit's options as the run used them (AnechoicOptions defaults here).
+  EXPECT_EQ(j["run"]["fit_options"],
+            "starts: stagewise, 4 marginal, PCA; at most 4 runs of <= 300 coarse-band ALS iterations "
+            "(reseat every 5), <= 100 full-band");
   EXPECT_EQ(j["data"]["kept_dofs"].size(), 12u);
   EXPECT_EQ(j["data"]["dropped_dofs"][0]["name"], "ltoes.rx");
   EXPECT_EQ(j["data"]["training"]["rejected"].size(), 1u);
