@@ -20,5 +20,6 @@ Command add_render_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);
 Command add_bench_command(CLI::App& parent);
 Command add_learn_command(CLI::App& parent);
+Command add_export_bvh_command(CLI::App& parent);
 
 }  // namespace crowdsynth

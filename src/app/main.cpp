@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("crowdsynth ") + CROWDSYNTH_VERSION);
   app.require_subcommand(1, 1);
   std::vector<Command> commands = {add_render_command(app), add_info_command(app), add_bench_command(app),
-                                   add_learn_command(app)};
+                                   add_learn_command(app), add_export_bvh_command(app)};
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     std::string names;

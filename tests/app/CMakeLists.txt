@@ -48,3 +48,41 @@ cli_test(learn_unwritable_out 2 "--out: cannot write to .*synthetic_walk\\.bvh.*
 cli_test(learn_unwritable_report 2 "--report: cannot write to" -- ${CLI} learn
          --config ${LEARN_BAD}/walk_in_place_clip.json --mocap ${LEARN_BAD} --out ${SCRATCH}/learn_report_unwritable.csm
          --report ${DATA}/synthetic_walk.bvh/report)
+
+# export-bvh: a synthesized walk as BVH (the round trip itself is tests/anim/synthesized_walk_test).
+cli_test(export_bvh 0 "wrote .*walk\\.bvh \\(36 frames at 24 fps, style angry, oscillator drive\\)" -- ${CLI}
+         export-bvh --out ${SCRATCH}/walk.bvh --style angry --seconds 1.5 --fps 24)
+add_test(NAME cli/export_bvh_file COMMAND sh -c
+         "grep -q '^ROOT pelvis' ${SCRATCH}/walk.bvh && grep -q '^Frames: 36$' ${SCRATCH}/walk.bvh && grep -q '^Frame Time: 0.041666667$' ${SCRATCH}/walk.bvh && test $(sed -n '/^Frame Time/,$p' ${SCRATCH}/walk.bvh | wc -l) -eq 37")
+set_tests_properties(cli/export_bvh_file PROPERTIES DEPENDS cli/export_bvh)
+cli_test(export_bvh_reimports 0 "wrote 1 frames" -- ${CLI} render --bvh ${SCRATCH}/walk.bvh --count 1 --frames 1
+         --width 64 --height 64 --out ${SCRATCH}/export_reimport)
+set_tests_properties(cli/export_bvh_reimports PROPERTIES DEPENDS cli/export_bvh)
+cli_test(export_bvh_blend_phase 0 "blend straight=0.5,rushed=1.5, phase drive" -- ${CLI} export-bvh
+         --out ${SCRATCH}/blend.bvh --blend straight=0.5,rushed=1.5 --drive phase --seconds 0.5)
+cli_test(export_bvh_unknown_style 2 "unknown style 'sad' \\(the model has: straight, " -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --style sad)
+cli_test(export_bvh_blend_unknown_style 2 "unknown style 'sad'" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh
+         --blend straight=1,sad=1)
+cli_test(export_bvh_blend_syntax 2 "--blend: 'straight' is not name=weight" -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --blend straight)
+cli_test(export_bvh_blend_negative 2 "--blend: weight '-1' of style 'angry' is not a finite number >= 0" -- ${CLI}
+         export-bvh --out ${SCRATCH}/bad.bvh --blend straight=1,angry=-1)
+cli_test(export_bvh_blend_zero 2 "--blend: the weights sum to 0" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh
+         --blend straight=0)
+cli_test(export_bvh_blend_twice 2 "--blend: style 'angry' is given twice" -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --blend angry=1,angry=2)
+cli_test(export_bvh_style_and_blend 2 "excludes" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh --style angry
+         --blend straight=1)
+cli_test(export_bvh_seconds_zero 2 "--seconds: must be a positive number of seconds, got 0" -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --seconds 0)
+cli_test(export_bvh_seconds_negative 2 "--seconds: must be a positive number of seconds, got -3" -- ${CLI}
+         export-bvh --out ${SCRATCH}/bad.bvh --seconds -3)
+cli_test(export_bvh_bad_drive 2 "--drive" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh --drive spline)
+cli_test(export_bvh_no_out 2 "--out is required" -- ${CLI} export-bvh)
+cli_test(export_bvh_missing_folder 2 "--out: cannot write .*/no_such_folder/x\\.bvh: .* is not an existing folder"
+         -- ${CLI} export-bvh --out ${SCRATCH}/no_such_folder/x.bvh)
+cli_test(export_bvh_unwritable 2 "--out: cannot write /proc/" -- ${CLI} export-bvh --out /proc/crowdsynth_walk.bvh)
+add_test(NAME cli/export_bvh_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/bad.bvh")
+set_tests_properties(cli/export_bvh_bad_left_nothing PROPERTIES DEPENDS
+  "cli/export_bvh_unknown_style;cli/export_bvh_blend_unknown_style;cli/export_bvh_blend_syntax;cli/export_bvh_blend_negative;cli/export_bvh_blend_zero;cli/export_bvh_blend_twice;cli/export_bvh_style_and_blend;cli/export_bvh_seconds_zero;cli/export_bvh_seconds_negative;cli/export_bvh_bad_drive")
