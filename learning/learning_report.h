@@ -117,10 +117,13 @@ struct SweepOptions {
 // periodic delay reseating (reseat_every 0; the ALS still reseats when it stalls); the better one
 // refined by at most 50 full-band iterations; one thread per fit (the cases run in parallel,
 // SweepOptions::threads). Held-out delay refits run at most 30 alternations (RefitOptions: 200).
-// FastICA keeps its defaults. Measured on the default config (2 loaded cores, learner 0.1): the
-// n = 8 fits took 20-35 s with the model fit's options, 3 s (straight) and 14 s (all styles) with
-// these; n = 3 training VAF 0.8424 vs 0.8425 (straight) and 0.2877 vs 0.2919 (all styles) with the
-// model fit's options; 30 vs 200 refit alternations change the held-out VAF by < 0.0003.
+// FastICA keeps its defaults. Measured on the default config, 2 shared cores: learner 0.2 (the
+// final start selection), the sweep's n = 8 anechoic fits + refits take 1.8-2.6 s (straight) and
+// 7-9 s (all styles), the whole sweep 30 s; all-styles n = 3 training VAF 0.2906 with these options
+// vs 0.2907 with the model fit's. Learner 0.1: the n = 8 fits took 20-35 s with the model fit's
+// options, 3 s (straight) and 14 s (all styles) with these; n = 3 training VAF 0.8424 vs 0.8425
+// (straight) and 0.2877 vs 0.2919 (all styles); 30 vs 200 refit alternations changed the held-out
+// VAF by < 0.0003.
 SweepOptions default_sweep_options();
 
 // DOFs whose training standard deviation is below this fraction of the largest DOF's are not
