@@ -166,7 +166,15 @@ LearnConfig load_learn_config(const std::filesystem::path& path,
 
 MocapDataset build_training_dataset(const LearnConfig& config, const MocapDatasetOptions& options) {
   try {
-    return build_mocap_dataset(config.entries(false), options);
+    MocapDataset data = build_mocap_dataset(config.entries(false), options);
+    const size_t rows = data.report.kept_dofs.size() * data.report.styles.size();
+    if (static_cast<size_t>(config.sources) > rows)
+      fail(config.source, "sources",
+           std::to_string(config.sources) +
+               " sources need as many stacked rows (learned DOFs x styles); the data set has " +
+               std::to_string(data.report.kept_dofs.size()) + " learned DOFs x " +
+               std::to_string(data.report.styles.size()) + " styles = " + std::to_string(rows));
+    return data;
   } catch (const StyleWithoutCycles& e) {
     std::string field = "styles[?]";
     for (const LearnStyle& s : config.styles)

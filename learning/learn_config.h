@@ -63,6 +63,8 @@ LearnConfig load_learn_config(const std::filesystem::path& path,
 // build_mocap_dataset over the config's training clips; a style left without an accepted cycle
 // is rethrown as an InputError naming the config file and the style's field:
 //   "default.json: styles[1] 'mj': no accepted gait cycle: <clip>: <reason>; <clip>: <reason>"
+// and more sources than the fit can have (config.sources > learned DOFs x styles) is an
+// InputError naming "sources".
 MocapDataset build_training_dataset(const LearnConfig& config, const MocapDatasetOptions& options);
 
 }  // namespace crowdsynth::learn

@@ -86,3 +86,10 @@ cli_test(export_bvh_unwritable 2 "--out: cannot write /proc/" -- ${CLI} export-b
 add_test(NAME cli/export_bvh_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/bad.bvh")
 set_tests_properties(cli/export_bvh_bad_left_nothing PROPERTIES DEPENDS
   "cli/export_bvh_unknown_style;cli/export_bvh_blend_unknown_style;cli/export_bvh_blend_syntax;cli/export_bvh_blend_negative;cli/export_bvh_blend_zero;cli/export_bvh_blend_twice;cli/export_bvh_style_and_blend;cli/export_bvh_seconds_zero;cli/export_bvh_seconds_negative;cli/export_bvh_bad_drive")
+
+# The learner end to end on a tiny synthetic clip, then export-bvh from the model it wrote.
+cli_test(learn_smoke 0 "wrote .*learn_smoke\\.csm \\([0-9]+ bytes, 1 styles, 2 sources, 7 learned DOFs\\)" -- ${CLI}
+         learn --config ${DATA}/learn_smoke.json --mocap ${DATA} --out ${SCRATCH}/learn_smoke.csm)
+cli_test(learn_smoke_export 0 "wrote .*learn_smoke\\.bvh \\(10 frames at 20 fps, style legs, oscillator drive\\)" --
+         ${CLI} export-bvh --model ${SCRATCH}/learn_smoke.csm --out ${SCRATCH}/learn_smoke.bvh --seconds 0.5 --fps 20)
+set_tests_properties(cli/learn_smoke_export PROPERTIES DEPENDS cli/learn_smoke)
