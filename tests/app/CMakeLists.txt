@@ -58,3 +58,62 @@ add_test(NAME cli/render_scene_deterministic COMMAND sh -c
 set_tests_properties(cli/render_scene_deterministic PROPERTIES DEPENDS "cli/render_scene_a;cli/render_scene_b")
 cli_test(render_default_scene 0 "scene default \\(20" -- ${CLI} render --frames 2 --width 160 --height 96
          --samples 1 --out ${SCRATCH}/default_scene)
+
+# Learner bad input: every config of tests/bad_inputs/learn/ exits 2 with its one-line message and
+# leaves no model file (learn_bad_inputs.sh); output folders are checked before the run.
+set(LEARN_BAD ${PROJECT_SOURCE_DIR}/tests/bad_inputs/learn)
+add_test(NAME cli/learn_bad_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learn_bad_inputs.sh ${CLI} ${LEARN_BAD}
+         ${SCRATCH}/learn_bad)
+cli_test(learn_missing_config 2 "--config.*no_such\\.json" -- ${CLI} learn --config ${SCRATCH}/no_such.json)
+cli_test(learn_missing_mocap 2 "mocap folder .*/no_such_mocap does not exist" -- ${CLI} learn
+         --config ${LEARN_BAD}/walk_in_place_clip.json --mocap ${SCRATCH}/no_such_mocap)
+cli_test(learn_unwritable_out 2 "--out: cannot write to .*synthetic_walk\\.bvh.*is not a folder" -- ${CLI} learn
+         --config ${LEARN_BAD}/walk_in_place_clip.json --mocap ${LEARN_BAD} --out ${DATA}/synthetic_walk.bvh/m.csm)
+cli_test(learn_unwritable_report 2 "--report: cannot write to" -- ${CLI} learn
+         --config ${LEARN_BAD}/walk_in_place_clip.json --mocap ${LEARN_BAD} --out ${SCRATCH}/learn_report_unwritable.csm
+         --report ${DATA}/synthetic_walk.bvh/report)
+
+# export-bvh: a synthesized walk as BVH (the round trip itself is tests/anim/synthesized_walk_test).
+cli_test(export_bvh 0 "wrote .*walk\\.bvh \\(36 frames at 24 fps, style angry, oscillator drive\\)" -- ${CLI}
+         export-bvh --out ${SCRATCH}/walk.bvh --style angry --seconds 1.5 --fps 24)
+add_test(NAME cli/export_bvh_file COMMAND sh -c
+         "grep -q '^ROOT pelvis' ${SCRATCH}/walk.bvh && grep -q '^Frames: 36$' ${SCRATCH}/walk.bvh && grep -q '^Frame Time: 0.041666667$' ${SCRATCH}/walk.bvh && test $(sed -n '/^Frame Time/,$p' ${SCRATCH}/walk.bvh | wc -l) -eq 37")
+set_tests_properties(cli/export_bvh_file PROPERTIES DEPENDS cli/export_bvh)
+cli_test(export_bvh_reimports 0 "wrote 1 frames" -- ${CLI} render --bvh ${SCRATCH}/walk.bvh --count 1 --frames 1
+         --width 64 --height 64 --out ${SCRATCH}/export_reimport)
+set_tests_properties(cli/export_bvh_reimports PROPERTIES DEPENDS cli/export_bvh)
+cli_test(export_bvh_blend_phase 0 "blend straight=0.5,rushed=1.5, phase drive" -- ${CLI} export-bvh
+         --out ${SCRATCH}/blend.bvh --blend straight=0.5,rushed=1.5 --drive phase --seconds 0.5)
+cli_test(export_bvh_unknown_style 2 "unknown style 'sad' \\(the model has: straight, " -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --style sad)
+cli_test(export_bvh_blend_unknown_style 2 "unknown style 'sad'" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh
+         --blend straight=1,sad=1)
+cli_test(export_bvh_blend_syntax 2 "--blend: 'straight' is not name=weight" -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --blend straight)
+cli_test(export_bvh_blend_negative 2 "--blend: weight '-1' of style 'angry' is not a finite number >= 0" -- ${CLI}
+         export-bvh --out ${SCRATCH}/bad.bvh --blend straight=1,angry=-1)
+cli_test(export_bvh_blend_zero 2 "--blend: the weights sum to 0" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh
+         --blend straight=0)
+cli_test(export_bvh_blend_twice 2 "--blend: style 'angry' is given twice" -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --blend angry=1,angry=2)
+cli_test(export_bvh_style_and_blend 2 "excludes" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh --style angry
+         --blend straight=1)
+cli_test(export_bvh_seconds_zero 2 "--seconds: must be a positive number of seconds, got 0" -- ${CLI} export-bvh
+         --out ${SCRATCH}/bad.bvh --seconds 0)
+cli_test(export_bvh_seconds_negative 2 "--seconds: must be a positive number of seconds, got -3" -- ${CLI}
+         export-bvh --out ${SCRATCH}/bad.bvh --seconds -3)
+cli_test(export_bvh_bad_drive 2 "--drive" -- ${CLI} export-bvh --out ${SCRATCH}/bad.bvh --drive spline)
+cli_test(export_bvh_no_out 2 "--out is required" -- ${CLI} export-bvh)
+cli_test(export_bvh_missing_folder 2 "--out: cannot write .*/no_such_folder/x\\.bvh: .* is not an existing folder"
+         -- ${CLI} export-bvh --out ${SCRATCH}/no_such_folder/x.bvh)
+cli_test(export_bvh_unwritable 2 "--out: cannot write /proc/" -- ${CLI} export-bvh --out /proc/crowdsynth_walk.bvh)
+add_test(NAME cli/export_bvh_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/bad.bvh")
+set_tests_properties(cli/export_bvh_bad_left_nothing PROPERTIES DEPENDS
+  "cli/export_bvh_unknown_style;cli/export_bvh_blend_unknown_style;cli/export_bvh_blend_syntax;cli/export_bvh_blend_negative;cli/export_bvh_blend_zero;cli/export_bvh_blend_twice;cli/export_bvh_style_and_blend;cli/export_bvh_seconds_zero;cli/export_bvh_seconds_negative;cli/export_bvh_bad_drive")
+
+# The learner end to end on a tiny synthetic clip, then export-bvh from the model it wrote.
+cli_test(learn_smoke 0 "wrote .*learn_smoke\\.csm \\([0-9]+ bytes, 1 styles, 2 sources, 7 learned DOFs\\)" -- ${CLI}
+         learn --config ${DATA}/learn_smoke.json --mocap ${DATA} --out ${SCRATCH}/learn_smoke.csm)
+cli_test(learn_smoke_export 0 "wrote .*learn_smoke\\.bvh \\(10 frames at 20 fps, style legs, oscillator drive\\)" --
+         ${CLI} export-bvh --model ${SCRATCH}/learn_smoke.csm --out ${SCRATCH}/learn_smoke.bvh --seconds 0.5 --fps 20)
+set_tests_properties(cli/learn_smoke_export PROPERTIES DEPENDS cli/learn_smoke)
