@@ -1,16 +1,21 @@
-// `crowdsynth render`: renders a crowd offscreen to a PNG sequence.
+// `crowdsynth render`: renders a crowd offscreen to a PNG sequence (resumable, see
+// app/frame_folder.h) or streams it to ffmpeg as a video. SIGINT/SIGTERM stop after the frames
+// in flight: a PNG sequence keeps its complete frames (exit 130/143), a video is discarded.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <regex>
 #include <string>
 
 #include "app/command.h"
+#include "app/frame_folder.h"
+#include "app/interrupt.h"
 #include "app/render_scene.h"
 #include "app/scene_run.h"
 #include "app/progress.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
+#include "io/video_writer.h"
 #include "render/offscreen_renderer.h"
 #include "vk/context.h"
 
@@ -22,11 +27,14 @@ struct RenderOptions {
   std::string scene;
   std::string animation = "gpu";
   bool count_given = false;
+  bool out_given = false;
   std::string model;
   std::string styles;
   int count = 100;
   int frames = 90;
   std::string out = "out/render";
+  std::string video;
+  bool resume = false;
   int width = 1280;
   int height = 720;
   double fps = 30.0;
@@ -38,31 +46,50 @@ struct RenderOptions {
   bool validation = false;
 };
 
-// Removes frame_NNNNN.png files (and stale .tmp) a previous run left, so the folder holds
-// exactly this run's sequence. Other files are left alone.
-int remove_old_frames(const std::filesystem::path& dir) {
-  static const std::regex pattern(R"(frame_\d{5,}\.png(\.tmp)?)");
-  int removed = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern)) {
-      std::filesystem::remove(e.path());
-      ++removed;
-    }
-  }
-  return removed;
+std::string number_text(double v) {
+  char s[40];
+  std::snprintf(s, sizeof(s), "%.17g", v);
+  return s;
 }
 
-std::filesystem::path frame_path(const std::filesystem::path& dir, int64_t index) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "frame_%05lld.png", static_cast<long long>(index));
-  return dir / name;
+// What decides the bytes of the frames: a resumed sequence must match all of it.
+RenderSettings render_settings(const RenderOptions& o, const std::string& device) {
+  auto input = [](const std::string& path, const char* absent) {
+    return path.empty() ? std::string(absent) : path + " (" + file_fingerprint(path) + ")";
+  };
+  return {{"crowdsynth", CROWDSYNTH_VERSION},
+          {"bvh", input(o.bvh, "none")},
+          {"scene", input(o.scene, "embedded default")},
+          {"model", input(o.model, "embedded default")},
+          {"styles", o.styles},
+          {"animation", o.animation},
+          {"count", o.count_given ? std::to_string(o.count) : "default"},
+          {"width", std::to_string(o.width)},
+          {"height", std::to_string(o.height)},
+          {"fps", number_text(o.fps)},
+          {"samples", std::to_string(o.samples)},
+          {"seed", std::to_string(o.seed)},
+          {"png_level", std::to_string(o.png_level)},
+          {"device", device}};
 }
 
 int run_render(const RenderOptions& o) {
-  const std::filesystem::path out(o.out);
+  const bool video = !o.video.empty();
+  if (video && o.resume) throw InputError("--video and --resume cannot be combined (resume continues a PNG sequence)");
+  if (video && o.out_given) throw InputError("--video and --out cannot be combined (a video is written instead of PNGs)");
+  const std::filesystem::path out(video ? std::filesystem::path(o.video).parent_path() : std::filesystem::path(o.out));
+  if (video) {
+    video_container(o.video);  // bad extension: InputError before any work
+    if (o.width % 2 || o.height % 2)
+      throw InputError("--video needs an even --width and --height (H.264 yuv420p), not " + std::to_string(o.width) +
+                       "x" + std::to_string(o.height));
+    if (find_program("ffmpeg").empty())
+      throw std::runtime_error("--video needs ffmpeg, which is not on PATH (install it, e.g. with tools/setup, or "
+                               "render a PNG sequence without --video)");
+  }
   std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !std::filesystem::is_directory(out))
+  if (!out.empty()) std::filesystem::create_directories(out, ec);
+  if (ec || (!out.empty() && !std::filesystem::is_directory(out)))
     throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
 
   // --bvh: a clip on a grid; --scene (or no crowd flag at all: the embedded default scene): the
@@ -84,6 +111,26 @@ int run_render(const RenderOptions& o) {
   copts.validation = o.validation;
   context.emplace(vk::options_from_environment(copts));
   vk::Context& ctx = *context;
+
+  // The PNG folder: a fresh run replaces an earlier sequence; --resume checks that the folder's
+  // sequence was made with the same settings and continues at its first missing frame.
+  int64_t first = 0;
+  if (!video) {
+    const RenderSettings settings = render_settings(o, ctx.info().name);
+    if (o.resume) {
+      check_render_manifest(out, settings);
+      if (int n = remove_partial_frames(out)) std::fprintf(stderr, "removed %d partly written frames in %s\n", n, out.c_str());
+      first = first_missing_frame(out, o.frames);
+      if (first == o.frames) {
+        std::printf("nothing to resume: all %d frames are in %s\n", o.frames, std::filesystem::absolute(out).c_str());
+        return kExitOk;
+      }
+    } else {
+      if (int n = remove_frames(out)) std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
+      write_render_manifest(out, settings);
+    }
+  }
+
   if (gpu_scene) built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
   RenderScene& scene = *built;
   const int count = scene.count;
@@ -97,16 +144,39 @@ int run_render(const RenderOptions& o) {
   if (!scene.submit)
     for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.write_instances(renderer.crowd().instances(s));
 
-  if (int n = remove_old_frames(out)) std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
-  PngSequenceWriter writer(o.width, o.height, o.png_level, o.png_threads);
-  Progress progress("render", o.frames);
+  InterruptScope interrupts;
+  // Resume: the simulation is deterministic, so stepping it through the frames already on disk
+  // (same times, same order, nothing drawn) leaves it where the interrupted run was.
+  if (first > 0) {
+    std::fprintf(stderr, "resuming at frame %lld: re-simulating the frames before it\n", static_cast<long long>(first));
+    std::vector<gpu::SkinMatrix> scratch;
+    if (!scene.advance) scratch.resize(size_t(count) * size_t(scene.joint_count));
+    for (int64_t f = 0; f < first && !interrupt_signal(); ++f) {
+      if (scene.advance)
+        scene.advance(f / o.fps);
+      else
+        scene.evaluate(f / o.fps, scratch);
+    }
+  }
+
+  std::optional<PngSequenceWriter> pngs;
+  std::optional<VideoWriter> movie;
+  if (video)
+    movie.emplace(o.video, VideoSettings{o.width, o.height, o.fps});
+  else
+    pngs.emplace(o.width, o.height, o.png_level, o.png_threads);
+  Progress progress(video ? "render (video)" : "render", o.frames - first);
   SceneLook look;
   int64_t done = 0;
   auto hand_over = [&](FinishedFrame&& f) {
-    writer.submit(frame_path(out, f.index), std::move(f.rgba));
+    if (movie)
+      movie->submit(std::move(f.rgba));
+    else
+      pngs->submit(frame_path(out, f.index), std::move(f.rgba));
     progress.update(++done);
   };
-  for (int64_t f = 0; f < o.frames; ++f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int64_t f = first; f < o.frames && !interrupt_signal(); ++f) {
     if (auto finished = renderer.begin_frame(f)) hand_over(std::move(*finished));
     if (scene.submit) {
       scene.submit(renderer, f / o.fps);
@@ -116,15 +186,33 @@ int run_render(const RenderOptions& o) {
     const Camera camera = scene.camera_path ? scene.camera_path(f / o.fps) : scene.camera(centroid);
     renderer.submit_frame(camera, look, uint32_t(count));
   }
+  // The frames in flight are finished and written even when interrupted.
   for (FinishedFrame& f : renderer.finish()) hand_over(std::move(f));
-  writer.finish();
+  const int sig = interrupt_signal();
+  if (pngs) pngs->finish();
+  if (movie && sig) movie->abandon();
+  if (movie && !sig) movie->finish();
   progress.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (ctx.validation_message_count() > 0) {
     std::fprintf(stderr, "crowdsynth: error: %llu Vulkan validation messages\n",
                  static_cast<unsigned long long>(ctx.validation_message_count()));
     return kExitFailure;
   }
-  std::printf("wrote %d frames to %s\n", o.frames, std::filesystem::absolute(out).c_str());
+  if (sig) {
+    if (movie)
+      std::fprintf(stderr, "crowdsynth: interrupted by %s after %lld frames; no video written\n", signal_name(sig),
+                   static_cast<long long>(done));
+    else
+      std::fprintf(stderr,
+                   "crowdsynth: interrupted by %s; frames 0-%lld are complete in %s (continue with the same "
+                   "command and --resume)\n",
+                   signal_name(sig), static_cast<long long>(first + done - 1), out.c_str());
+    return interrupted_exit_code(sig);
+  }
+  std::printf("wrote %lld frames to %s (%.1f ms per frame)\n", static_cast<long long>(done),
+              std::filesystem::absolute(video ? std::filesystem::path(o.video) : out).c_str(),
+              done ? 1e3 * seconds / double(done) : 0.0);
   return kExitOk;
 }
 
@@ -132,7 +220,7 @@ int run_render(const RenderOptions& o) {
 
 Command add_render_command(CLI::App& parent) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* sub = parent.add_subcommand("render", "Render a crowd offscreen to a PNG sequence");
+  CLI::App* sub = parent.add_subcommand("render", "Render a crowd offscreen to a PNG sequence or a video");
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
   sub->add_option("--styles", o->styles, "Comma-separated model styles, assigned in turn (default: all)");
   sub->add_option("--animation", o->animation,
@@ -144,7 +232,11 @@ Command add_render_command(CLI::App& parent) {
   sub->add_option("--bvh", o->bvh, "Play back a BVH clip (looping) instead of the model")->check(CLI::ExistingFile);
   sub->add_option("--count", o->count, "Number of characters (with a scene: rescales its groups to about this many)")->check(CLI::Range(1, 1000000))->capture_default_str();
   sub->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 10000000))->capture_default_str();
-  sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png")->capture_default_str();
+  sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png (and render.json, the settings --resume checks)")->capture_default_str();
+  sub->add_option("--video", o->video,
+                  "Write an H.264 video (.mp4, .mov or .mkv; yuv420p at --fps) through ffmpeg instead of PNG frames");
+  sub->add_flag("--resume", o->resume,
+                "Continue an interrupted PNG sequence in --out (same settings) at its first missing frame");
   sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
   sub->add_option("--height", o->height, "Image height")->check(CLI::Range(16, 8192))->capture_default_str();
   sub->add_option("--fps", o->fps, "Frames per second of animation time")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
@@ -156,6 +248,7 @@ Command add_render_command(CLI::App& parent) {
   sub->add_flag("--validation", o->validation, "Enable Vulkan validation layers (fail on any message)");
   return {sub, [o, sub] {
             o->count_given = sub->count("--count") > 0;
+            o->out_given = sub->count("--out") > 0;
             return run_render(*o);
           }};
 }

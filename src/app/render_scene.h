@@ -33,6 +33,9 @@ struct RenderScene {
   // renderer.begin_frame() (animation, culling and indirect draws stay on the GPU); evaluate and
   // write_instances are then unused and the renderer needs only one instance slot.
   std::function<void(OffscreenRenderer& renderer, double t)> submit;
+  // Optional: advances the animation to time t without drawing (render --resume re-simulates the
+  // frames already on disk with it). When empty, evaluate() into a scratch buffer does the same.
+  std::function<void(double)> advance;
 
   // Front-left, slightly above the centroid, distance scaled to the crowd.
   Camera camera(const glm::vec3& centroid) const;

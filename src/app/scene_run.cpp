@@ -124,6 +124,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
     passes.draw = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw(cmd, slot); };
     r.submit_frame(look, passes);
   };
+  s.advance = [d](double t) { d->runner->run_until(t); };
   s.owner = data;
   return s;
 }

@@ -27,12 +27,13 @@ cli_test(no_vulkan_device 1 "no Vulkan (driver|device)" VK_DRIVER_FILES=/nonexis
 cli_test(render_no_device 1 "no Vulkan (driver|device)" VK_DRIVER_FILES=/nonexistent/icd.json -- ${CLI}
          render --bvh ${DATA}/synthetic_walk.bvh --frames 1 --out ${SCRATCH}/nodevice)
 
-# Three frames end to end, with validation on; then the folder must hold exactly three PNGs.
+# Three frames end to end, with validation on; then the folder must hold exactly three PNGs
+# (and render.json, the settings --resume checks).
 add_test(NAME cli/render_3_frames COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} CROWDSYNTH_VALIDATION=1 --
          ${CLI} render --bvh ${DATA}/synthetic_walk.bvh --count 4 --frames 3 --width 320 --height 180
          --out ${SCRATCH}/three)
 add_test(NAME cli/render_3_frames_files COMMAND sh -c
-         "test $(ls ${SCRATCH}/three/frame_0000[0-2].png | wc -l) -eq 3 && test -z \"$(ls ${SCRATCH}/three | grep -v '^frame_0000[0-2].png$')\"")
+         "test $(ls ${SCRATCH}/three/frame_0000[0-2].png | wc -l) -eq 3 && test -z \"$(ls ${SCRATCH}/three | grep -v -e '^frame_0000[0-2].png$' -e '^render.json$')\"")
 set_tests_properties(cli/render_3_frames_files PROPERTIES DEPENDS cli/render_3_frames)
 
 # Scenes: simulate runs and writes metrics; bad scenes exit 2 naming file and field; the same
@@ -58,3 +59,41 @@ add_test(NAME cli/render_scene_deterministic COMMAND sh -c
 set_tests_properties(cli/render_scene_deterministic PROPERTIES DEPENDS "cli/render_scene_a;cli/render_scene_b")
 cli_test(render_default_scene 0 "scene default \\(20" -- ${CLI} render --frames 2 --width 160 --height 96
          --samples 1 --out ${SCRATCH}/default_scene)
+
+# Video output (--video): the stream ffprobe reads back, and clear failures without ffmpeg or
+# when it fails; each leaves nothing half-written. Bad combinations exit 2 before any work.
+foreach(case stream no_ffmpeg ffmpeg_fails)
+  add_test(NAME cli/render_video_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_video.sh ${case} ${CLI}
+           ${SCRATCH} ${SCENES}/folk-dance.json)
+  set_tests_properties(cli/render_video_${case} PROPERTIES ENVIRONMENT "${LVP};CROWDSYNTH_VALIDATION=1"
+                       SKIP_RETURN_CODE 77)
+endforeach()
+cli_test(render_video_odd_size 2 "even --width and --height" -- ${CLI} render --width 321 --height 180
+         --frames 1 --video ${SCRATCH}/odd.mp4)
+cli_test(render_video_bad_extension 2 "unsupported extension '\\.avi'" -- ${CLI} render --frames 1
+         --video ${SCRATCH}/clip.avi)
+cli_test(render_video_and_resume 2 "--video and --resume cannot be combined" -- ${CLI} render --frames 1
+         --video ${SCRATCH}/clip.mp4 --resume)
+
+# Interrupts and --resume: SIGINT/SIGTERM/SIGKILL mid-run leave only complete PNGs, and resuming
+# reproduces the uninterrupted sequence byte for byte.
+add_test(NAME cli/render_interrupt_reference COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt.sh reference
+         ${CLI} ${SCRATCH} ${SCENES}/folk-dance.json)
+foreach(case sigint sigterm sigkill)
+  add_test(NAME cli/render_interrupt_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt.sh ${case}
+           ${CLI} ${SCRATCH} ${SCENES}/folk-dance.json)
+  set_tests_properties(cli/render_interrupt_${case} PROPERTIES DEPENDS cli/render_interrupt_reference)
+endforeach()
+set_tests_properties(cli/render_interrupt_reference cli/render_interrupt_sigint cli/render_interrupt_sigterm
+                     cli/render_interrupt_sigkill PROPERTIES ENVIRONMENT "${LVP};CROWDSYNTH_VALIDATION=1")
+# Resuming checks the folder's render.json: another size, or a folder without one, is refused.
+cli_test(render_resume_other_settings 2 "was rendered with width = 96, this run has 128" -- ${CLI} render
+         --scene ${SCENES}/folk-dance.json --frames 200 --width 128 --height 64 --samples 1
+         --out ${SCRATCH}/interrupt_reference --resume)
+set_tests_properties(cli/render_resume_other_settings PROPERTIES DEPENDS cli/render_interrupt_reference)
+cli_test(render_resume_no_manifest 2 "render\\.json not found" -- ${CLI} render --frames 2 --width 96 --height 64
+         --out ${SCRATCH}/resume_empty --resume)
+cli_test(render_resume_complete 0 "nothing to resume: all 300 frames" -- ${CLI} render --scene
+         ${SCENES}/folk-dance.json --frames 300 --width 96 --height 64 --samples 1 --png-threads 1
+         --out ${SCRATCH}/interrupt_reference --resume)
+set_tests_properties(cli/render_resume_complete PROPERTIES DEPENDS cli/render_interrupt_reference)

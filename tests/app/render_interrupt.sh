@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# render_interrupt.sh CASE CLI SCRATCH SCENE: interrupting `crowdsynth render` and --resume.
+#   reference: an uninterrupted run of the sequence (the other cases compare with it).
+#   sigint / sigterm: the signal arrives mid-run -> exit 130 / 143, only complete PNGs (each
+#               ends with the IEND chunk, no .tmp files), fewer than all frames; then --resume
+#               finishes the sequence and every frame equals the reference byte for byte.
+#   sigkill:    killed hard (temporary files may stay) -> --resume removes them, fills the gaps
+#               and matches the reference.
+set -u
+case_name=$1; cli=$2; scratch=$3; scene=$4
+frames=300
+ref=$scratch/interrupt_reference
+dir=$scratch/interrupt_$case_name
+fail() { echo "FAIL: $*"; exit 1; }
+args=(render --scene "$scene" --frames $frames --width 96 --height 64 --samples 1 --png-threads 1)
+
+complete_pngs_only() {
+  local n=0
+  for f in "$1"/*; do
+    case $(basename "$f") in
+      render.json) ;;
+      frame_?????.png)
+        [ "$(tail -c 12 "$f" | od -An -tx1 | tr -d ' \n')" = "0000000049454e44ae426082" ] \
+          || fail "$f is not a complete PNG"
+        n=$((n + 1)) ;;
+      *) fail "unexpected file $f" ;;
+    esac
+  done
+  echo "$n complete frames"
+  [ "$n" -lt $frames ] || fail "the run was not interrupted (all $frames frames written)"
+}
+
+same_as_reference() {
+  for i in $(seq -f %05g 0 $((frames - 1))); do
+    cmp "$ref/frame_$i.png" "$1/frame_$i.png" || fail "frame $i differs from the uninterrupted run"
+  done
+  echo "all $frames frames equal the uninterrupted run"
+}
+
+# Starts a render in the background and sends $1 once frame 5 exists.
+interrupt_with() {
+  rm -rf "$dir"
+  "$cli" "${args[@]}" --out "$dir" > "$dir.log" 2>&1 &
+  local pid=$!
+  for _ in $(seq 1 3000); do [ -f "$dir/frame_00005.png" ] && break; sleep 0.01; done
+  kill -s "$1" $pid
+  wait $pid; rc=$?
+  cat "$dir.log"
+}
+
+resume() {
+  out=$("$cli" "${args[@]}" --out "$dir" --resume 2>&1) || fail "resume failed: $out"
+  echo "$out"
+  echo "$out" | grep -q "resuming at frame" || fail "resume did not continue the sequence"
+}
+
+case $case_name in
+reference)
+  rm -rf "$ref"
+  "$cli" "${args[@]}" --out "$ref" || fail "reference render failed"
+  [ -f "$ref/frame_$(printf %05d $((frames - 1))).png" ] || fail "reference incomplete"
+  ;;
+sigint | sigterm)
+  sig=${case_name#sig}; sig=${sig^^}
+  interrupt_with "$sig"
+  want=$([ "$sig" = INT ] && echo 130 || echo 143)
+  [ "$rc" -eq "$want" ] || fail "exit code $rc, expected $want"
+  grep -q "interrupted by SIG$sig" "$dir.log" || fail "no interruption message"
+  complete_pngs_only "$dir"
+  resume
+  same_as_reference "$dir"
+  ;;
+sigkill)
+  interrupt_with KILL
+  [ "$rc" -eq 137 ] || fail "exit code $rc, expected 137"
+  # Simulate the worst case of a hard kill: a half-written temporary and a gap in the sequence.
+  last=$(ls "$dir" | grep -c '^frame_.*\.png$')
+  head -c 100 "$ref/frame_00001.png" > "$dir/frame_$(printf %05d $last).png.tmp"
+  rm -f "$dir/frame_00003.png"
+  resume
+  [ -z "$(ls "$dir" | grep '\.tmp$')" ] || fail "temporary files left"
+  same_as_reference "$dir"
+  ;;
+*) fail "unknown case $case_name" ;;
+esac
+echo "ok: $case_name"

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# render_video.sh CASE CLI SCRATCH SCENE: `crowdsynth render --video` end to end (run with
+# VK_DRIVER_FILES pinned to lavapipe by CTest).
+#   stream:     12 frames at 24 fps, 320x180 -> ffprobe: h264, yuv420p, 320x180, 24/1, 12 frames;
+#               no PNG, no temporary file next to it. Exit 77 (skip) without ffmpeg/ffprobe.
+#   no_ffmpeg:  PATH without ffmpeg -> exit 1 naming ffmpeg, nothing written.
+#   ffmpeg_fails: an ffmpeg that fails after reading its input -> exit 1 with its message, no
+#               video and no temporary file.
+set -u
+case_name=$1; cli=$2; scratch=$3; scene=$4
+dir=$scratch/video_$case_name
+rm -rf "$dir"; mkdir -p "$dir"
+fail() { echo "FAIL: $*"; exit 1; }
+render() { "$cli" render --scene "$scene" --width 320 --height 180 --samples 1 "$@"; }
+
+case $case_name in
+stream)
+  if ! command -v ffmpeg >/dev/null || ! command -v ffprobe >/dev/null; then
+    echo "SKIP: ffmpeg/ffprobe not installed (tools/setup installs them)"; exit 77
+  fi
+  out=$(render --frames 12 --fps 24 --video "$dir/crowd.mp4" 2>&1) || fail "render failed: $out"
+  echo "$out"
+  echo "$out" | grep -q "wrote 12 frames" || fail "no 'wrote 12 frames' line"
+  probe=$(ffprobe -v error -select_streams v:0 -count_frames -of default=noprint_wrappers=1 \
+    -show_entries stream=codec_name,pix_fmt,width,height,r_frame_rate,nb_read_frames "$dir/crowd.mp4") \
+    || fail "ffprobe cannot read the video"
+  echo "$probe"
+  for want in codec_name=h264 pix_fmt=yuv420p width=320 height=180 r_frame_rate=24/1 nb_read_frames=12; do
+    echo "$probe" | grep -qx "$want" || fail "ffprobe does not report $want"
+  done
+  [ "$(ls "$dir")" = "crowd.mp4" ] || fail "unexpected files: $(ls "$dir")"
+  ;;
+no_ffmpeg)
+  out=$(PATH=/nonexistent "$cli" render --scene "$scene" --width 320 --height 180 --frames 2 \
+        --video "$dir/crowd.mp4" 2>&1); rc=$?
+  echo "$out"
+  [ $rc -eq 1 ] || fail "exit code $rc, expected 1"
+  echo "$out" | grep -q "needs ffmpeg, which is not on PATH" || fail "no clear message"
+  [ -z "$(ls "$dir")" ] || fail "files written: $(ls "$dir")"
+  ;;
+ffmpeg_fails)
+  mkdir -p "$dir/bin"
+  printf '#!/bin/sh\ncat > /dev/null\necho "fake ffmpeg: encoder exploded" >&2\nexit 5\n' > "$dir/bin/ffmpeg"
+  chmod +x "$dir/bin/ffmpeg"
+  out=$(PATH="$dir/bin:$PATH" render --frames 3 --video "$dir/crowd.mp4" 2>&1); rc=$?
+  echo "$out"
+  [ $rc -eq 1 ] || fail "exit code $rc, expected 1"
+  echo "$out" | grep -q "ffmpeg failed (exit code 5)" || fail "no exit status in the message"
+  echo "$out" | grep -q "encoder exploded" || fail "ffmpeg's message is not shown"
+  [ "$(ls "$dir")" = "bin" ] || fail "files written: $(ls "$dir")"
+  ;;
+*) fail "unknown case $case_name" ;;
+esac
+echo "ok: $case_name"
