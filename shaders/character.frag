@@ -13,7 +13,7 @@ layout(location = 0) out vec4 out_color;
 
 void main() {
   vec3 n = normalize(in_normal);
-  vec3 c = shade(in_albedo, n, in_world_pos, 1.0);
+  vec3 c = shade(in_albedo, n, in_world_pos, sun_visibility(in_world_pos, n));
   // A faint rim term separates figures from the ground at grazing view angles.
   vec3 v = normalize(frame.camera_position.xyz - in_world_pos);
   c += 0.08 * pow(1.0 - max(dot(n, v), 0.0), 3.0) * frame.sky_color.rgb;

@@ -16,6 +16,8 @@ layout(location = 2) out vec3 out_albedo;
 
 #include "skinning.glsl"
 
+layout(constant_id = 1) const int kShadowPass = 0;  // 1: the sun's shadow pass (depth only)
+
 void main() {
   SkinVertex v = vertices[gl_VertexIndex];
   vec3 world, n;
@@ -23,5 +25,5 @@ void main() {
   out_world_pos = world;
   out_normal = n;
   out_albedo = tinted_albedo(v, instances[gl_InstanceIndex]);
-  gl_Position = frame.view_proj * vec4(world, 1.0);
+  gl_Position = (kShadowPass != 0 ? frame.light_view_proj : frame.view_proj) * vec4(world, 1.0);
 }

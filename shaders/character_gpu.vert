@@ -19,6 +19,7 @@ layout(location = 2) out vec3 out_albedo;
 #include "skinning.glsl"
 
 layout(constant_id = 0) const int kInfluences = 4;  // weight slots the meshes use
+layout(constant_id = 1) const int kShadowPass = 0;  // 1: the sun's shadow pass (depth only)
 
 void main() {
   const uint character = visible[push.visible_base + uint(gl_InstanceIndex)];
@@ -28,5 +29,5 @@ void main() {
   out_world_pos = world;
   out_normal = n;
   out_albedo = tinted_albedo(v, instances[character]);
-  gl_Position = frame.view_proj * vec4(world, 1.0);
+  gl_Position = (kShadowPass != 0 ? frame.light_view_proj : frame.view_proj) * vec4(world, 1.0);
 }

@@ -28,6 +28,6 @@ void main() {
   vec3 albedo = frame.ground_color.rgb;
   albedo = mix(albedo, albedo * 0.62, minor * 0.6);
   albedo = mix(albedo, albedo * 0.45, major * 0.8);
-  vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), in_world_pos, 1.0);
+  vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), in_world_pos, sun_visibility(in_world_pos, vec3(0.0, 1.0, 0.0)));
   out_color = vec4(tonemap(apply_fog(c, in_world_pos)), 1.0);
 }

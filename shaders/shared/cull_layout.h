@@ -17,6 +17,7 @@ GPU_CONST(uint, kCullBindingVisible, 3);   // uint visible[lod * characters + k]
 
 // Draw-pass bindings (set 0 of character_gpu.vert, after the renderer's own 0..3).
 GPU_CONST(uint, kDrawBindingVisible, 4);   // the visible list above
+GPU_CONST(uint, kDrawBindingBounds, 6);    // vec4 bounds[c] for the contact shadows
 
 struct CullParams {
   vec4 planes[6];     // frustum planes (xyz unit normal pointing inside, w offset)

@@ -11,6 +11,7 @@ GPU_CONST(uint, kBindingFrameUniforms, 0);   // FrameUniforms (UBO)
 GPU_CONST(uint, kBindingVertices, 1);        // SkinVertex[] of the character mesh (SSBO)
 GPU_CONST(uint, kBindingSkinMatrices, 2);    // SkinMatrix[instance * joint_count + joint] (SSBO)
 GPU_CONST(uint, kBindingInstances, 3);       // InstanceData[instance] (SSBO)
+GPU_CONST(uint, kBindingShadowMap, 5);       // the sun's shadow map (sampler2DShadow, fragment)
 
 // Per-frame camera and lighting. Directions point *towards* the light; colours are linear.
 struct FrameUniforms {
@@ -23,6 +24,9 @@ struct FrameUniforms {
   vec4 fog_color;         // rgb, a = density per metre (exponential-squared fog)
   vec4 ground_params;     // x = grid spacing (m), y = line width (m), z = half extent (m), w unused
   vec4 ground_color;      // base albedo of the ground plane
+  mat4 light_view_proj;   // world -> sun shadow map clip space (SunShadow::view_proj)
+  vec4 shadow_params;     // x = shadow texel (m), y = shadow fade distance (m), z = sun shadow
+                          // strength (0: off), w = contact shadow strength
 };
 
 // One vertex of the bind-pose character mesh (vertex pulling, 80 bytes).

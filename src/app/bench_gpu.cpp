@@ -22,7 +22,7 @@ struct GpuRow {
   int count = 0;
   std::array<double, 3> visible{};
   double triangles = 0;
-  double osc = 0, mix = 0, fk = 0, cull = 0, draw = 0, readback = 0, cpu_record = 0, wall = 0;
+  double osc = 0, mix = 0, fk = 0, cull = 0, shadow = 0, draw = 0, readback = 0, cpu_record = 0, wall = 0;
   double cpu_reference = 0;
 };
 
@@ -43,6 +43,7 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
     row.mix += f.gpu.mix_ms;
     row.fk += f.gpu.fk_ms;
     row.cull += f.gpu.cull_ms;
+    row.shadow += f.gpu.shadow_ms;
     row.draw += f.gpu.draw_ms;
     row.readback += f.gpu.readback_ms + f.cpu_readback_ms;
     const auto c = p.last_lod_counts();
@@ -64,7 +65,7 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
   for (const FinishedFrame& f : p.finish()) consume(f);
   row.wall = ms_since(t_start) / (o.frames - o.warmup);
   row.cpu_record /= (o.frames - o.warmup);
-  for (double* v : {&row.osc, &row.mix, &row.fk, &row.cull, &row.draw, &row.readback, &row.triangles}) *v /= measured;
+  for (double* v : {&row.osc, &row.mix, &row.fk, &row.cull, &row.shadow, &row.draw, &row.readback, &row.triangles}) *v /= measured;
   for (double& v : row.visible) v /= measured;
 
   // The CPU reference on the same crowd and step.
@@ -91,14 +92,14 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
               "of tints; shared: the model's maps and style data, the LOD meshes.\n\n",
               GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2));
   std::printf("| characters | visible LOD 0/1/2 | triangles | oscillators | mix | FK | animation (a+b+c) | cull+LOD | "
-              "draw (VS skinning) | readback | CPU record | frame (wall) | CPU reference animation | CPU / GPU animation |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+              "sun shadow map | draw (VS skinning) | readback | CPU record | frame (wall) | CPU reference animation | CPU / GPU animation |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int count : o.counts) {
     const GpuRow r = bench_one(ctx, model, mesh, o, count);
     const double anim = r.osc + r.mix + r.fk;
-    std::printf("| %d | %.0f/%.0f/%.0f | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1fx |\n",
+    std::printf("| %d | %.0f/%.0f/%.0f | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1fx |\n",
                 r.count, r.visible[0], r.visible[1], r.visible[2], r.triangles / 1e6, r.osc, r.mix, r.fk, anim, r.cull,
-                r.draw, r.readback, r.cpu_record, r.wall, r.cpu_reference, r.cpu_reference / anim);
+                r.shadow, r.draw, r.readback, r.cpu_record, r.wall, r.cpu_reference, r.cpu_reference / anim);
     std::fflush(stdout);
   }
   std::printf("\nAll times in ms per frame (one 1/60 s step: 2 oscillator substeps). GPU columns are timestamps;\n"

@@ -121,6 +121,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
       d->renderer->record_cull(cmd, slot);
       ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
     };
+    passes.shadow = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw_shadow(cmd, slot); };
     passes.draw = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw(cmd, slot); };
     r.submit_frame(look, passes);
   };

@@ -71,9 +71,17 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   visible_ = vk::Buffer(ctx, VkDeviceSize(gpu::kLodLevels) * characters_ * sizeof(uint32_t),
                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                         vk::MemoryUse::DeviceLocal, "visible lists");
+  shadow_draws_ = vk::Buffer(ctx, draws_.size(),
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             vk::MemoryUse::DeviceLocal, "shadow indirect draws");
+  shadow_visible_ = vk::Buffer(ctx, visible_.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal,
+                               "shadow caster lists");
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
     cull_params_.emplace_back(ctx, sizeof(gpu::CullParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload,
                               "cull parameters");
+    shadow_cull_params_.emplace_back(ctx, sizeof(gpu::CullParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                     vk::MemoryUse::Upload, "shadow cull parameters");
     stats_.emplace_back(ctx, gpu::kLodLevels * sizeof(gpu::DrawIndexedCommand), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                         vk::MemoryUse::Readback, "LOD counts");
     std::memset(stats_.back().mapped(), 0, stats_.back().size());
@@ -87,15 +95,18 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       {gpu::kCullBindingDraws, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
       {gpu::kCullBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
   cull_layout_ = vk::create_descriptor_set_layout(ctx, cull_bindings);
-  cull_pool_ = vk::create_descriptor_pool(ctx, cull_bindings, desc.frames_in_flight);
+  cull_pool_ = vk::create_descriptor_pool(ctx, cull_bindings, 2 * desc.frames_in_flight);
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
-    VkDescriptorSet set = vk::allocate_descriptor_set(ctx, cull_pool_, cull_layout_);
-    vk::write_descriptors(ctx, set,
-                          {{gpu::kCullBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cull_params_[s].get()},
-                           {gpu::kCullBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.bounds_buffer()},
-                           {gpu::kCullBindingDraws, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, draws_.get()},
-                           {gpu::kCullBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, visible_.get()}});
-    cull_sets_.push_back(set);
+    for (const bool sun : {false, true}) {
+      VkDescriptorSet set = vk::allocate_descriptor_set(ctx, cull_pool_, cull_layout_);
+      vk::write_descriptors(
+          ctx, set,
+          {{gpu::kCullBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, (sun ? shadow_cull_params_ : cull_params_)[s].get()},
+           {gpu::kCullBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.bounds_buffer()},
+           {gpu::kCullBindingDraws, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (sun ? shadow_draws_ : draws_).get()},
+           {gpu::kCullBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (sun ? shadow_visible_ : visible_).get()}});
+      (sun ? shadow_cull_sets_ : cull_sets_).push_back(set);
+    }
   }
   cull_pipeline_layout_ = vk::create_pipeline_layout(ctx, {cull_layout_.get()}, 0, 0);
   cull_pipeline_ = vk::create_compute_pipeline(ctx, "anim_cull.comp", cull_pipeline_layout_);
@@ -108,18 +119,27 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
       {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
       {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
-      {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs}};
+      {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
+      {gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+      {gpu::kDrawBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs}};
   draw_layout_ = vk::create_descriptor_set_layout(ctx, draw_bindings);
-  draw_pool_ = vk::create_descriptor_pool(ctx, draw_bindings, desc.frames_in_flight);
+  draw_pool_ = vk::create_descriptor_pool(ctx, draw_bindings, 2 * desc.frames_in_flight);
+  const ShadowMap& shadow = base.shadow_map();
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
-    VkDescriptorSet set = vk::allocate_descriptor_set(ctx, draw_pool_, draw_layout_);
-    vk::write_descriptors(ctx, set,
-                          {{gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, base.uniform_buffer(s)},
-                           {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vertices_.get()},
-                           {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.skin_buffer()},
-                           {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, tints_.get()},
-                           {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, visible_.get()}});
-    draw_sets_.push_back(set);
+    for (const bool sun : {false, true}) {
+      VkDescriptorSet set = vk::allocate_descriptor_set(ctx, draw_pool_, draw_layout_);
+      vk::write_descriptors(
+          ctx, set,
+          {{gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, base.uniform_buffer(s)},
+           {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vertices_.get()},
+           {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.skin_buffer()},
+           {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, tints_.get()},
+           {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (sun ? shadow_visible_ : visible_).get()},
+           {gpu::kDrawBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.bounds_buffer()}});
+      vk::write_image_descriptor(ctx, set, gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                 shadow.view(), shadow.sampler(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      (sun ? shadow_draw_sets_ : draw_sets_).push_back(set);
+    }
   }
   draw_pipeline_layout_ = vk::create_pipeline_layout(ctx, {draw_layout_.get()}, sizeof(gpu::AnimatedDrawPush), vs);
   vk::GraphicsPipelineDesc pd;
@@ -131,12 +151,35 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   pd.vertex_specialization = {{0, influences}};
   pd.fragment_shader = "character.frag";
   draw_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+
+  vk::GraphicsPipelineDesc sd;  // the sun's depth pass (as CrowdRenderer's)
+  sd.layout = draw_pipeline_layout_;
+  sd.color_format = VK_FORMAT_UNDEFINED;
+  sd.depth_format = ShadowMap::kFormat;
+  sd.vertex_shader = "character_gpu.vert";
+  sd.vertex_specialization = {{0, influences}, {1, 1}};
+  sd.cull_mode = VK_CULL_MODE_NONE;
+  sd.depth_bias_constant = kShadowBiasConstant;
+  sd.depth_bias_slope = kShadowBiasSlope;
+  shadow_pipeline_ = vk::create_graphics_pipeline(ctx, sd);
+
+  vk::GraphicsPipelineDesc cd;  // contact discs: blended over the ground, depth tested, not written
+  cd.layout = draw_pipeline_layout_;
+  cd.color_format = desc.color_format;
+  cd.depth_format = desc.depth_format;
+  cd.samples = desc.samples;
+  cd.vertex_shader = "contact_shadow.vert";
+  cd.fragment_shader = "contact_shadow.frag";
+  cd.cull_mode = VK_CULL_MODE_NONE;
+  cd.depth_write = false;
+  cd.alpha_blend = true;
+  contact_pipeline_ = vk::create_graphics_pipeline(ctx, cd);
 }
 
 void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
                                       const SceneLook& look) {
   const float aspect = float(width) / float(height);
-  base_.set_frame(slot, camera, aspect, look);
+  const SunShadow sun = base_.set_frame(slot, camera, aspect, look);
   const glm::mat4 proj = camera.projection(aspect);
   const VisibilityRule fresh = visibility_rule(proj * camera.view(), camera.position, proj, float(height));
   rule_.planes = fresh.planes;
@@ -148,6 +191,10 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
   p.lod = glm::vec4(rule_.lod0_px, rule_.lod1_px, rule_.character_height, rule_.radius);
   p.characters = characters_;
   *cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
+  // The sun's casters: inside the shadow map's box, at the level of detail the camera gives them.
+  for (int i = 0; i < 6; ++i) p.planes[i] = sun.planes[i];
+  p.characters = look.shadows ? characters_ : 0;
+  *shadow_cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
 }
 
 void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot) {
@@ -157,12 +204,15 @@ void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot) {
                      0, VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 0);
   vkCmdUpdateBuffer(cmd, draws_.get(), 0, draw_template_.size() * sizeof(gpu::DrawIndexedCommand),
                     draw_template_.data());
+  vkCmdUpdateBuffer(cmd, shadow_draws_.get(), 0, draw_template_.size() * sizeof(gpu::DrawIndexedCommand),
+                    draw_template_.data());
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
-  VkDescriptorSet set = cull_sets_.at(slot);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_layout_, 0, 1, &set, 0, nullptr);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_);
-  vkCmdDispatch(cmd, (characters_ + gpu::kCullWorkgroup - 1) / gpu::kCullWorkgroup, 1, 1);
+  for (VkDescriptorSet set : {cull_sets_.at(slot), shadow_cull_sets_.at(slot)}) {
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_layout_, 0, 1, &set, 0, nullptr);
+    vkCmdDispatch(cmd, (characters_ + gpu::kCullWorkgroup - 1) / gpu::kCullWorkgroup, 1, 1);
+  }
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
                          VK_PIPELINE_STAGE_2_TRANSFER_BIT,
@@ -173,12 +223,27 @@ void AnimatedCrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot) const {
   base_.draw(cmd, slot, 0);  // ground
   VkDescriptorSet set = draw_sets_.at(slot);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 0, 1, &set, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, contact_pipeline_);
+  vkCmdDraw(cmd, 6, characters_, 0, 0);  // off-screen discs are clipped; the strength 0 when shadows are off
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_);
   vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
   for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
     const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), k * characters_, 0, 0};
     vkCmdPushConstants(cmd, draw_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
     vkCmdDrawIndexedIndirect(cmd, draws_.get(), k * sizeof(gpu::DrawIndexedCommand), 1,
+                             sizeof(gpu::DrawIndexedCommand));
+  }
+}
+
+void AnimatedCrowdRenderer::draw_shadow(VkCommandBuffer cmd, uint32_t slot) const {
+  VkDescriptorSet set = shadow_draw_sets_.at(slot);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 0, 1, &set, 0, nullptr);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline_);
+  vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
+    const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), k * characters_, 0, 0};
+    vkCmdPushConstants(cmd, draw_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+    vkCmdDrawIndexedIndirect(cmd, shadow_draws_.get(), k * sizeof(gpu::DrawIndexedCommand), 1,
                              sizeof(gpu::DrawIndexedCommand));
   }
 }

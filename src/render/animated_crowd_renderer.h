@@ -5,8 +5,13 @@
 // vertex shader from the animation's skin matrices (shaders/character_gpu.vert). The ground,
 // frame uniforms and light come from the CrowdRenderer it is given.
 //
+// The sun's shadow pass culls the characters a second time against the shadow map's box (so
+// characters outside the view still cast into it; levels of detail by the camera distance as in
+// the view) and draws those lists depth-only; draw() adds a soft contact disc under every
+// character (shaders/contact_shadow.*) between the ground and the characters.
+//
 // Per frame: set_frame(), then record_cull() (and optionally record_stats()) before rendering
-// starts, and draw() inside it; lod_counts(slot) reads the counts of the slot's last
+// starts, draw_shadow() inside the shadow map's pass and draw() inside the main one; lod_counts(slot) reads the counts of the slot's last
 // frame once its fence has been waited for.
 #include <array>
 #include <cstdint>
@@ -43,6 +48,7 @@ class AnimatedCrowdRenderer {
 
   void record_cull(VkCommandBuffer cmd, uint32_t slot);
   void draw(VkCommandBuffer cmd, uint32_t slot) const;
+  void draw_shadow(VkCommandBuffer cmd, uint32_t slot) const;
   // Copies the instance counts to the slot's readback buffer (record after record_cull).
   void record_stats(VkCommandBuffer cmd, uint32_t slot);
   std::array<uint32_t, gpu::kLodLevels> lod_counts(uint32_t slot) const;
@@ -60,12 +66,13 @@ class AnimatedCrowdRenderer {
   std::array<uint32_t, gpu::kLodLevels> lod_triangles_{};
   std::vector<gpu::DrawIndexedCommand> draw_template_;
   vk::Buffer vertices_, indices_, tints_, draws_, visible_;
-  std::vector<vk::Buffer> cull_params_, stats_;
+  vk::Buffer shadow_draws_, shadow_visible_;  // the sun's lists (second cull)
+  std::vector<vk::Buffer> cull_params_, shadow_cull_params_, stats_;
   vk::Handle<VkDescriptorSetLayout> cull_layout_, draw_layout_;
   vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;
-  std::vector<VkDescriptorSet> cull_sets_, draw_sets_;
+  std::vector<VkDescriptorSet> cull_sets_, draw_sets_, shadow_cull_sets_, shadow_draw_sets_;
   vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
-  vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_;
+  vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_, shadow_pipeline_, contact_pipeline_;
 };
 
 }  // namespace crowdsynth

@@ -9,7 +9,8 @@
 
 namespace crowdsynth {
 
-static_assert(sizeof(gpu::FrameUniforms) == 64 + 8 * 16);
+static_assert(sizeof(gpu::FrameUniforms) == 64 + 8 * 16 + 64 + 16);
+static_assert(offsetof(gpu::FrameUniforms, light_view_proj) == 64 + 8 * 16);
 static_assert(sizeof(gpu::SkinVertex) == 80);
 static_assert(offsetof(gpu::SkinVertex, joints) == 48);
 static_assert(sizeof(gpu::SkinMatrix) == 48);
@@ -23,7 +24,7 @@ glm::vec3 tonemap(glm::vec3 c) {
 
 CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, int joint_count,
                              const CrowdRendererDesc& desc)
-    : desc_(desc), joint_count_(joint_count) {
+    : desc_(desc), joint_count_(joint_count), shadow_map_(ctx) {
   if (mesh.positions.empty() || mesh.indices.empty())
     throw std::invalid_argument("character mesh is empty");
   if (desc.max_instances == 0) throw std::invalid_argument("max_instances must be > 0");
@@ -61,6 +62,7 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
       {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
       {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
       {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+      {gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
   };
   set_layout_ = vk::create_descriptor_set_layout(ctx, bindings);
   pool_ = vk::create_descriptor_pool(ctx, bindings, desc.frames_in_flight);
@@ -71,6 +73,8 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
                            {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vertices_.get()},
                            {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, skins_[s].get()},
                            {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instance_data_[s].get()}});
+    vk::write_image_descriptor(ctx, set, gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                               shadow_map_.view(), shadow_map_.sampler(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     sets_.push_back(set);
   }
   layout_ = vk::create_pipeline_layout(ctx, {set_layout_.get()}, sizeof(gpu::CharacterPush),
@@ -88,6 +92,17 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
   pd.fragment_shader = "ground.frag";
   pd.cull_mode = VK_CULL_MODE_NONE;
   ground_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+
+  vk::GraphicsPipelineDesc sd;  // depth only, both faces (the humanoid's parts are not all closed)
+  sd.layout = layout_;
+  sd.color_format = VK_FORMAT_UNDEFINED;
+  sd.depth_format = ShadowMap::kFormat;
+  sd.vertex_shader = "character.vert";
+  sd.vertex_specialization = {{1, 1}};
+  sd.cull_mode = VK_CULL_MODE_NONE;
+  sd.depth_bias_constant = kShadowBiasConstant;
+  sd.depth_bias_slope = kShadowBiasSlope;
+  shadow_pipeline_ = vk::create_graphics_pipeline(ctx, sd);
 }
 
 std::span<gpu::SkinMatrix> CrowdRenderer::skin_matrices(uint32_t slot) {
@@ -98,7 +113,8 @@ std::span<gpu::InstanceData> CrowdRenderer::instances(uint32_t slot) {
   return {instance_data_.at(slot).mapped_as<gpu::InstanceData>(), desc_.max_instances};
 }
 
-void CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look) {
+SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look) {
+  const SunShadow sun = fit_sun_shadow(camera, aspect, look.sun_direction, look.shadow_distance, shadow_map_.size());
   gpu::FrameUniforms u{};
   u.view_proj = camera.view_projection(aspect);
   u.camera_position = glm::vec4(camera.position, 1.0f);
@@ -109,7 +125,11 @@ void CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float aspect,
   u.fog_color = glm::vec4(look.fog_color, look.fog_density);
   u.ground_params = glm::vec4(look.grid_spacing, look.grid_line_width, look.ground_half_extent, 0.0f);
   u.ground_color = glm::vec4(look.ground_color, 1.0f);
+  u.light_view_proj = sun.view_proj;
+  u.shadow_params = glm::vec4(sun.texel_metres, sun.max_distance, look.shadows ? look.shadow_strength : 0.0f,
+                              look.shadows ? look.contact_shadow_strength : 0.0f);
   *uniforms_.at(slot).mapped_as<gpu::FrameUniforms>() = u;
+  return sun;
 }
 
 void CrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const {
@@ -121,6 +141,18 @@ void CrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_c
   if (instance_count == 0) return;
   gpu::CharacterPush push{static_cast<uint32_t>(joint_count_), 0, 0, 0};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, character_pipeline_);
+  vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+  vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd, index_count_, instance_count, 0, 0, 0);
+}
+
+void CrowdRenderer::draw_shadow(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const {
+  if (instance_count > desc_.max_instances) throw std::out_of_range("instance_count > max_instances");
+  if (instance_count == 0) return;
+  VkDescriptorSet set = sets_.at(slot);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set, 0, nullptr);
+  gpu::CharacterPush push{static_cast<uint32_t>(joint_count_), 0, 0, 0};
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline_);
   vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
   vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
   vkCmdDrawIndexed(cmd, index_count_, instance_count, 0, 0, 0);

@@ -10,6 +10,8 @@
 
 #include "anim/skinned_mesh.h"
 #include "render/camera.h"
+#include "render/shadow_map.h"
+#include "render/sun_shadow.h"
 #include "shared/render_layout.h"
 #include "vk/buffer.h"
 #include "vk/handle.h"
@@ -32,11 +34,21 @@ struct SceneLook {
   float grid_spacing = 1.0f;                  // metres
   float grid_line_width = 0.03f;              // metres
   float ground_half_extent = 400.0f;          // metres
+  // Shadows (values chosen by looking at the golden scenes, tests/golden/*.png):
+  bool shadows = true;                        // sun shadow map and contact shadows
+  float shadow_distance = 60.0f;              // metres from the camera the sun's map covers (then fades)
+  float shadow_strength = 0.8f;               // 1: shadowed points get no direct sun (ambient only)
+  float contact_shadow_strength = 0.45f;      // darkening at the centre of a character's contact disc
 };
 
 // C++ twin of tonemap() in shaders/lighting.glsl: the clear colour goes through the same curve
 // as fogged geometry, so the horizon has no seam.
 glm::vec3 tonemap(glm::vec3 c);
+
+// Depth bias of the shadow passes (with the normal offset in lighting.glsl): the smallest values
+// without acne on the ground and the characters' flanks in the golden scenes.
+inline constexpr float kShadowBiasConstant = 1.0f;
+inline constexpr float kShadowBiasSlope = 1.5f;
 
 struct CrowdRendererDesc {
   uint32_t max_instances = 1;
@@ -61,8 +73,9 @@ class CrowdRenderer {
   // Host-mapped per-slot arrays to fill before draw(): [instance * joint_count + joint].
   std::span<gpu::SkinMatrix> skin_matrices(uint32_t slot);
   std::span<gpu::InstanceData> instances(uint32_t slot);
-  // Writes camera and lighting for `slot`.
-  void set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look);
+  // Writes camera, lighting and the sun's shadow projection (fitted to the camera) for `slot`;
+  // returns that projection (its planes cull the shadow casters).
+  SunShadow set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look);
 
   // The slot's frame uniforms (for other passes drawing into the same frame).
   VkBuffer uniform_buffer(uint32_t slot) const { return uniforms_.at(slot).get(); }
@@ -70,6 +83,11 @@ class CrowdRenderer {
 
   // Records the ground and `instance_count` characters (<= max_instances).
   void draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const;
+  // Records `instance_count` characters into the shadow map (inside ShadowMap::begin/end).
+  void draw_shadow(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const;
+
+  // The sun's shadow map every lit pass samples (binding kBindingShadowMap).
+  const ShadowMap& shadow_map() const { return shadow_map_; }
 
  private:
   CrowdRendererDesc desc_;
@@ -86,6 +104,8 @@ class CrowdRenderer {
   vk::Handle<VkPipelineLayout> layout_;
   vk::Handle<VkPipeline> character_pipeline_;
   vk::Handle<VkPipeline> ground_pipeline_;
+  vk::Handle<VkPipeline> shadow_pipeline_;
+  ShadowMap shadow_map_;
 };
 
 }  // namespace crowdsynth

@@ -29,6 +29,7 @@ std::optional<FinishedFrame> GpuCrowdPipeline::frame(int64_t index, double dt, c
     renderer_->record_stats(cmd, s);
     ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
   };
+  passes.shadow = [&](VkCommandBuffer cmd, uint32_t s) { renderer_->draw_shadow(cmd, s); };
   passes.draw = [&](VkCommandBuffer cmd, uint32_t s) { renderer_->draw(cmd, s); };
   offscreen_->submit_frame(look, passes);
   return done;

@@ -42,7 +42,8 @@ FinishedFrame OffscreenRenderer::collect(uint32_t slot) {
   f.gpu.mix_ms = (ns[kStampMixed] - ns[kStampOscillators]) * 1e-6;
   f.gpu.fk_ms = (ns[kStampPosed] - ns[kStampMixed]) * 1e-6;
   f.gpu.cull_ms = (ns[kStampCulled] - ns[kStampPosed]) * 1e-6;
-  f.gpu.draw_ms = (ns[kStampDrawn] - ns[kStampCulled]) * 1e-6;
+  f.gpu.shadow_ms = (ns[kStampShadowed] - ns[kStampCulled]) * 1e-6;
+  f.gpu.draw_ms = (ns[kStampDrawn] - ns[kStampShadowed]) * 1e-6;
   f.gpu.readback_ms = (ns[kStampCopied] - ns[kStampDrawn]) * 1e-6;
   auto t0 = std::chrono::steady_clock::now();
   f.rgba.resize(size_t(desc_.width) * desc_.height * 4);
@@ -63,6 +64,7 @@ std::optional<FinishedFrame> OffscreenRenderer::begin_frame(int64_t index) {
 void OffscreenRenderer::submit_frame(const Camera& camera, const SceneLook& look, uint32_t instance_count) {
   crowd_.set_frame(current_slot_, camera, float(desc_.width) / float(desc_.height), look);
   FramePasses passes;
+  passes.shadow = [&](VkCommandBuffer cmd, uint32_t slot) { crowd_.draw_shadow(cmd, slot, instance_count); };
   passes.draw = [&](VkCommandBuffer cmd, uint32_t slot) { crowd_.draw(cmd, slot, instance_count); };
   submit_frame(look, passes);
 }
@@ -80,6 +82,11 @@ void OffscreenRenderer::submit_frame(const SceneLook& look, const FramePasses& p
     for (uint32_t k = kStampOscillators; k <= kStampCulled; ++k)
       timestamps_[s].write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
   }
+  // The shadow map is cleared every frame (lit), so it is valid even without casters.
+  crowd_.shadow_map().begin(cmd);
+  if (passes.shadow && look.shadows) passes.shadow(cmd, s);
+  crowd_.shadow_map().end(cmd);
+  timestamps_[s].write(cmd, kStampShadowed, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT);
   const glm::vec3 sky = tonemap(look.fog_color);
   const float clear[4] = {sky.r, sky.g, sky.b, 1.0f};
   target_.begin_rendering(cmd, clear);

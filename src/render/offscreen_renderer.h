@@ -26,6 +26,7 @@ struct OffscreenRendererDesc {
 struct GpuFrameTimes {
   // Passes recorded by FramePasses::compute (0 when there are none): GPU animation and culling.
   double oscillators_ms = 0.0, mix_ms = 0.0, fk_ms = 0.0, cull_ms = 0.0;
+  double shadow_ms = 0.0;    // the sun's shadow map: clear + shadow casters
   double draw_ms = 0.0;      // ground + characters, including the MSAA resolve
   double readback_ms = 0.0;  // image -> buffer copy
 };
@@ -46,15 +47,19 @@ enum : uint32_t {
   kStampMixed,
   kStampPosed,
   kStampCulled,
+  kStampShadowed,
   kStampDrawn,
   kStampCopied,
   kStampCount
 };
 
 // What a frame records besides the readback: compute work before rendering (it writes the
-// stamps kStampOscillators .. kStampCulled of `timestamps`), and the draws inside it.
+// stamps kStampOscillators .. kStampCulled of `timestamps`), the shadow casters (depth only,
+// into the crowd renderer's shadow map; skipped when SceneLook::shadows is off) and the draws of
+// the main pass.
 struct FramePasses {
   std::function<void(VkCommandBuffer, uint32_t slot, vk::TimestampPool& timestamps)> compute;
+  std::function<void(VkCommandBuffer, uint32_t slot)> shadow;
   std::function<void(VkCommandBuffer, uint32_t slot)> draw;
 };
 

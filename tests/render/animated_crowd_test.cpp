@@ -2,7 +2,9 @@
 // outside the frustum, the same pose at every level of detail, and a golden image of 1,000
 // characters walking on the model's oscillators (look at tests/golden/animated_crowd_1000.png
 // when it changes: a dense crowd on the gridded ground, every figure mid-stride, facing +Z, no
-// figure missing at the frame edges, distant figures coarser but in the same pose).
+// figure missing at the frame edges, distant figures coarser but in the same pose, each with a
+// soft sun shadow falling to the lower right of the frame and a faint contact disc at its feet;
+// no speckles (shadow acne) on the ground or the figures).
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -198,6 +200,33 @@ TEST_F(AnimatedCrowdTest, ThousandCharactersGolden) {
   std::printf("LOD counts %u %u %u\n", counts[0], counts[1], counts[2]);
   EXPECT_GT(counts[1] + counts[2], 500u);
   EXPECT_TRUE(test::matches_golden("animated_crowd_1000", img, 640, 360));
+}
+
+// Shadows only take light away: the same frame with and without them differs by darker pixels
+// (the sun's shadows of nine characters on the ground and on each other, their contact discs),
+// never by brighter ones; the characters cast enough to see.
+TEST_F(AnimatedCrowdTest, ShadowsOnlyDarkenTheFrame) {
+  CrowdInput c = grid_crowd(model_, 9, 1.6f, 25);
+  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 9.0f, 150.0f, 30.0f);
+  auto render = [&](bool shadows) {
+    auto p = pipeline(c, 320, 180);
+    SceneLook look;
+    look.shadows = shadows;
+    EXPECT_FALSE(p->frame(0, 0.0, cam, look).has_value());
+    std::vector<FinishedFrame> f = p->finish();
+    EXPECT_EQ(f.size(), 1u);
+    return std::move(f.at(0).rgba);
+  };
+  const std::vector<uint8_t> plain = render(false), shaded = render(true);
+  int darker = 0, brighter = 0;
+  for (size_t i = 0; i < plain.size(); i += 4) {
+    const int a = plain[i] + plain[i + 1] + plain[i + 2], b = shaded[i] + shaded[i + 1] + shaded[i + 2];
+    darker += b < a - 30;
+    brighter += b > a + 3;
+  }
+  std::printf("shadows: %d pixels darker, %d brighter of %zu\n", darker, brighter, plain.size() / 4);
+  EXPECT_GT(darker, 1500);
+  EXPECT_EQ(brighter, 0);
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Golden images of the foundation's renderer: grid crowds of procedural humanoids playing back
 // real mocap (skipped without ../shared/mocap), and a synthetic clip that needs no data.
 // Look at tests/golden/*.png when they change: figures must be recognisably human, lit, standing
-// on the gridded ground, mid-stride.
+// on the gridded ground, mid-stride, each casting one soft sun shadow to the lower right (no
+// contact discs on this CPU-animated path, no speckled acne).
 #include <cmath>
 #include <vector>
 
