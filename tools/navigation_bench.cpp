@@ -2,8 +2,10 @@
 // (grid build + sorted copy + goal, avoidance and predictive terms) and the neighbour-search
 // share (grid build + distance tests within the query radius, no terms). Characters stand on a
 // jittered square lattice at 2.0 m spacing (0.25 per square metre, a busy pedestrian street) with
-// random headings, all walking at 1.2 m/s. Prints a markdown table.
+// random headings, all walking at 1.2 m/s. Prints a markdown table: mean and best step of
+// `steps` (on a shared machine the best is the one least disturbed by other load).
 //   navigation_bench [--threads N] [--steps S]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,8 +25,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--threads")) threads = std::max(1, std::atoi(argv[i + 1]));
     if (!std::strcmp(argv[i], "--steps")) steps = std::max(1, std::atoi(argv[i + 1]));
   }
-  std::printf("| characters | threads | step ms | grid ms | terms ms | neighbour search ms (share) | neighbours/char |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| characters | threads | step ms (mean) | step ms (best) | grid ms | terms ms | neighbour search ms (share) | neighbours/char |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n : {1000, 10000, 100000}) {
     std::mt19937_64 rng(42);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
       goal[size_t(i)] = 0.0f;
     }
     NavigationSystem nav(NavigationParams{}, threads);
-    double total = 0.0, grid = 0.0, terms = 0.0, search = 0.0;
+    double total = 0.0, best = 1e30, grid = 0.0, terms = 0.0, search = 0.0;
     int64_t neighbours = 0;
     for (int s = 0; s < steps + 2; ++s) {
       for (int i = 0; i < n; ++i) v[size_t(i)] = 1.2f * glm::vec2(std::sin(phi[size_t(i)]), std::cos(phi[size_t(i)]));
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
       const double sms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
       if (s >= 2) {  // warm-up: buffers grow in the first steps
         total += ms;
+        best = std::min(best, ms);
         grid += nav.last_grid_seconds() * 1e3;
         terms += nav.last_terms_seconds() * 1e3;
         search += sms;
@@ -65,7 +68,7 @@ int main(int argc, char** argv) {
     terms /= steps;
     search /= steps;
     // count_neighbours runs on one thread; its share is of the single-thread equivalent.
-    std::printf("| %d | %d | %.2f | %.2f | %.2f | %.2f (%.0f %%) | %.1f |\n", n, threads, total, grid, terms, search,
+    std::printf("| %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f (%.0f %%) | %.1f |\n", n, threads, total, best, grid, terms, search,
                 100.0 * search / (total * threads), double(neighbours) / n);
   }
   return 0;

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "crowd/float_lanes.h"
+
 namespace crowdsynth {
 
 float wrap_angle(float a) {
@@ -57,10 +59,8 @@ void NavigationSystem::sort_inputs(const NavigationInput& in) {
   grid_.build(in.position);
   const std::span<const int32_t> order = grid_.order();
   const size_t n = order.size();
-  sx_.resize(n);
-  sz_.resize(n);
-  svx_.resize(n);
-  svz_.resize(n);
+  // Padded by a lane width: the pair kernel loads four candidates at a time (and masks the rest).
+  for (std::vector<float>* v : {&sx_, &sz_, &svx_, &svz_}) v->assign(n + lanes::kWidth, 0.0f);
   sid_.resize(n);
   for (size_t k = 0; k < n; ++k) {
     const int32_t i = order[k];
@@ -75,7 +75,7 @@ void NavigationSystem::sort_inputs(const NavigationInput& in) {
 namespace {
 
 // One repulsion term: sin(D) exp(-D^2 / (2 s_phi^2) - d^2 / (2 s_d^2)) with the tie rule, from
-// sin D and cos D (computed from vectors, so no trigonometric call but the atan2).
+// sin D and cos D (computed from vectors, so no trigonometric call but the atan2). Obstacles.
 inline float repulsion(float sin_d, float cos_d, float d2, float inv2_sphi2, float inv2_sd2, float tie,
                        float cut_angle) {
   float delta = fast_atan2(sin_d, cos_d);
@@ -86,6 +86,129 @@ inline float repulsion(float sin_d, float cos_d, float d2, float inv2_sphi2, flo
   }
   return sin_d * std::exp(-delta * delta * inv2_sphi2 - d2 * inv2_sd2);
 }
+
+using lanes::F4;
+using lanes::splat;
+
+// The same term on four pairs at once (zero where the angular cutoff drops it); exp by
+// lanes::exp_neg, so a term differs from the scalar one by float rounding only (~2e-7 relative).
+inline F4 repulsion(F4 sin_d, F4 cos_d, F4 d2, F4 inv2_sphi2, F4 inv2_sd2, F4 tie, F4 sin_tie, F4 cut_angle) {
+  F4 delta = lanes::atan2(sin_d, cos_d);
+  const F4 ad = lanes::abs(delta);
+  const F4 tied = ad < tie;
+  delta = lanes::select(tied, tie, delta);
+  sin_d = lanes::select(tied, sin_tie, sin_d);
+  return lanes::and_not(ad > cut_angle, sin_d * lanes::exp_neg(-delta * delta * inv2_sphi2 - d2 * inv2_sd2));
+}
+
+// The pair terms of one character i, in two stages, both branch-free over lanes. Stage 1
+// (candidates()) runs the cheap cutoff tests of navigation.h (distance, approaching within the
+// horizon, closest approach) on four grid candidates at a time, straight from the sorted arrays,
+// and appends the survivors to stack buffers; stage 2 (flush_avoid(), flush_predict()) evaluates
+// the angular terms (atan2, exp) on the survivors only: in a 0.25 / m^2 crowd ~6 and ~8 of the
+// ~27 characters within the query radius. A step allocates nothing.
+constexpr int kSurvivors = 64;  // buffer entries; flushed when fewer than a lane width are left
+struct PairConstants {
+  F4 r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos;
+  F4 i_sphi, i_sd, i_psphi, i_psd, cut_phi, cut_pphi, tie, sin_tie;
+  bool avoid, predict;
+};
+
+class PairTerms {
+ public:
+  PairTerms(const PairConstants& k, float fx, float fz, glm::vec2 pi, glm::vec2 vi)
+      : k_(k), fx_(splat(fx)), fz_(splat(fz)), xi_(splat(pi.x)), zi_(splat(pi.y)), vx_(splat(vi.x)), vz_(splat(vi.y)) {}
+
+  // Candidates [b, e) of the sorted arrays (readable up to e + 3: the arrays are padded).
+  void candidates(const float* sx, const float* sz, const float* svx, const float* svz, int32_t b, int32_t e) {
+    const F4 zero = splat(0.0f);
+    for (int32_t l = b; l < e; l += lanes::kWidth) {
+      const F4 valid = lanes::iota() < splat(float(e - l));
+      const F4 dx = lanes::loadu(sx + l) - xi_, dz = lanes::loadu(sz + l) - zi_;
+      const F4 d2 = dx * dx + dz * dz;
+      // d2 = 0: itself (or someone on the very same spot): no term is defined.
+      const int near = lanes::bits(valid & (d2 > zero) & (d2 < k_.r_avoid2));
+      alignas(16) float xs[lanes::kWidth], zs[lanes::kWidth], d2s[lanes::kWidth];
+      if (near != 0) {
+        lanes::store(xs, dx);
+        lanes::store(zs, dz);
+        lanes::store(d2s, d2);
+        for (int q = 0; q < lanes::kWidth; ++q) {  // append (store always, count the survivors)
+          ax_[na_] = xs[q];
+          az_[na_] = zs[q];
+          ad2_[na_] = d2s[q];
+          na_ += (near >> q) & 1;
+        }
+        if (na_ > kSurvivors - lanes::kWidth) flush_avoid();
+      }
+      if (!k_.predict) continue;
+      const F4 vx = lanes::loadu(svx + l) - vx_, vz = lanes::loadu(svz + l) - vz_;
+      const F4 vv = vx * vx + vz * vz;
+      F4 ok = lanes::and_not(vv < k_.min_vv, valid & (d2 < k_.r_pred2));
+      // Only approaching pairs (t* > 0) within the horizon.
+      const F4 t = -(dx * vx + dz * vz) / vv;
+      ok = lanes::and_not(t > k_.horizon, ok & (t > zero));
+      F4 rx = dx + vx * t, rz = dz + vz * t;
+      const F4 dpc2 = rx * rx + rz * rz;
+      ok = lanes::and_not(dpc2 > k_.pc_cut2, ok);
+      const F4 exact = dpc2 < k_.tiny;  // an exact collision: the direction is the current one
+      rx = lanes::select(exact, dx, rx);
+      rz = lanes::select(exact, dz, rz);
+      const int keep = lanes::bits(lanes::and_not(rx * rx + rz * rz == zero, ok));
+      if (keep == 0) continue;
+      lanes::store(xs, rx);
+      lanes::store(zs, rz);
+      lanes::store(d2s, dpc2);
+      for (int q = 0; q < lanes::kWidth; ++q) {
+        px_[np_] = xs[q];
+        pz_[np_] = zs[q];
+        pd2_[np_] = d2s[q];
+        np_ += (keep >> q) & 1;
+      }
+      if (np_ > kSurvivors - lanes::kWidth) flush_predict();
+    }
+  }
+
+  // Stage 2 on the buffered survivors. After the last candidates, flush both, then read the sums.
+  void flush_avoid() {
+    const F4 one = splat(1.0f), none = splat(std::numeric_limits<float>::max());
+    for (int l = 0; l < na_; l += lanes::kWidth) {
+      const F4 valid = lanes::iota() < splat(float(na_ - l));
+      const F4 dx = lanes::load(ax_ + l), dz = lanes::load(az_ + l), d2 = lanes::load(ad2_ + l);
+      const F4 inv_d = one / lanes::sqrt(d2);
+      const F4 ux = dx * inv_d, uz = dz * inv_d;
+      const F4 sin_d = fx_ * uz - fz_ * ux, cos_d = fz_ * uz + fx_ * ux;
+      front2_ = lanes::min(front2_, lanes::select(valid & (cos_d > k_.slow_cos), d2, none));
+      if (k_.avoid)
+        avoid_ = avoid_ + (valid & repulsion(sin_d, cos_d, d2, k_.i_sphi, k_.i_sd, k_.tie, k_.sin_tie, k_.cut_phi));
+    }
+    na_ = 0;
+  }
+  void flush_predict() {
+    for (int l = 0; l < np_; l += lanes::kWidth) {
+      const F4 valid = lanes::iota() < splat(float(np_ - l));
+      const F4 rx = lanes::load(px_ + l), rz = lanes::load(pz_ + l), dpc2 = lanes::load(pd2_ + l);
+      const F4 rl = lanes::sqrt(rx * rx + rz * rz);
+      const F4 ux = rx / rl, uz = rz / rl;
+      predict_ = predict_ + (valid & repulsion(fx_ * uz - fz_ * ux, fz_ * uz + fx_ * ux, dpc2, k_.i_psphi, k_.i_psd,
+                                               k_.tie, k_.sin_tie, k_.cut_pphi));
+    }
+    np_ = 0;
+  }
+  float avoid() const { return lanes::sum(avoid_); }
+  float predict() const { return lanes::sum(predict_); }
+  float front2() const { return lanes::min_of(front2_); }  // nearest squared distance ahead
+
+ private:
+  const PairConstants& k_;
+  F4 fx_, fz_, xi_, zi_, vx_, vz_;  // forward, position and velocity of i
+  F4 avoid_ = splat(0.0f), predict_ = splat(0.0f), front2_ = splat(std::numeric_limits<float>::max());
+  int na_ = 0, np_ = 0;
+  // Survivors: inside the avoidance radius (offset, squared distance); predictive term not cut
+  // off (offset at the closest approach, its squared length).
+  alignas(16) float ax_[kSurvivors], az_[kSurvivors], ad2_[kSurvivors];
+  alignas(16) float px_[kSurvivors], pz_[kSurvivors], pd2_[kSurvivors];
+};
 
 using Clock = std::chrono::steady_clock;
 
@@ -104,25 +227,39 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   const NavigationParams& p = params_;
   const float r_avoid = 3.0f * p.sigma_d;
   const float r_query = std::max(r_avoid, terms.predict ? p.predict_radius : 0.0f);
-  const float r_avoid2 = r_avoid * r_avoid, r_pred2 = p.predict_radius * p.predict_radius;
-  const float pc_cut2 = 9.0f * p.predict_sigma_d * p.predict_sigma_d;
-  const float i_sphi = 0.5f / (p.sigma_phi * p.sigma_phi), i_sd = 0.5f / (p.sigma_d * p.sigma_d);
-  const float i_psphi = 0.5f / (p.predict_sigma_phi * p.predict_sigma_phi);
-  const float i_psd = 0.5f / (p.predict_sigma_d * p.predict_sigma_d);
   const float i_osd = 0.5f / (p.obstacle_sigma_d * p.obstacle_sigma_d);
-  const float cut_phi = 3.0f * p.sigma_phi, cut_pphi = 3.0f * p.predict_sigma_phi;
+  const float i_sphi = 0.5f / (p.sigma_phi * p.sigma_phi);
+  const float cut_phi = 3.0f * p.sigma_phi;
   const float r_obst = 3.0f * p.obstacle_sigma_d;
-  const float min_vv = std::max(1e-8f, p.predict_min_speed * p.predict_min_speed);
   const bool slow = !speed_factor.empty() && p.slow_distance > 0.0f;
   const bool neighbours = terms.avoid || terms.predict || slow;
-  const float slow_cos = std::cos(p.slow_angle);
+  PairConstants k;
+  k.r_avoid2 = splat(r_avoid * r_avoid);
+  k.r_pred2 = splat(p.predict_radius * p.predict_radius);
+  k.min_vv = splat(std::max(1e-8f, p.predict_min_speed * p.predict_min_speed));
+  k.horizon = splat(p.horizon);
+  k.pc_cut2 = splat(9.0f * p.predict_sigma_d * p.predict_sigma_d);
+  k.tiny = splat(1e-8f);
+  k.slow_cos = splat(std::cos(p.slow_angle));
+  k.i_sphi = splat(i_sphi);
+  k.i_sd = splat(0.5f / (p.sigma_d * p.sigma_d));
+  k.i_psphi = splat(0.5f / (p.predict_sigma_phi * p.predict_sigma_phi));
+  k.i_psd = splat(0.5f / (p.predict_sigma_d * p.predict_sigma_d));
+  k.cut_phi = splat(cut_phi);
+  k.cut_pphi = splat(3.0f * p.predict_sigma_phi);
+  k.tie = splat(p.tie_angle);
+  k.sin_tie = splat(std::sin(p.tie_angle));
+  k.avoid = terms.avoid;
+  k.predict = terms.predict;
 
+  // Characters in grid order (sid_): the candidates of neighbouring characters are neighbouring
+  // memory. Each writes only its own outputs, so the order does not change any result.
   auto body = [&](int64_t begin, int64_t end) {
-    for (int64_t ii = begin; ii < end; ++ii) {
-      const size_t i = size_t(ii);
-      const glm::vec2 pi = in.position[i];
+    for (int64_t kk = begin; kk < end; ++kk) {
+      const size_t i = size_t(sid_[size_t(kk)]);
+      const glm::vec2 pi(sx_[size_t(kk)], sz_[size_t(kk)]);
       const float phi = in.heading[i];
-      if (!std::isfinite(pi.x) || !std::isfinite(pi.y) || !std::isfinite(phi)) {
+      if (!std::isfinite(phi)) {
         out[i] = 0.0f;
         continue;
       }
@@ -133,46 +270,15 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
         const float g = in.goal_gain.empty() ? p.goal_gain : in.goal_gain[i];
         rate += g * std::sin(in.goal_heading[i] - phi);
       }
-      float avoid = 0.0f, predict = 0.0f;
-      float front2 = std::numeric_limits<float>::max();
+      PairTerms pairs(k, fx, fz, pi, vi);
       if (neighbours) {
-        grid_.for_each_row(pi, r_query, [&](int32_t b, int32_t e) {
-          for (int32_t k = b; k < e; ++k) {
-            const float dx = sx_[size_t(k)] - pi.x, dz = sz_[size_t(k)] - pi.y;
-            const float d2 = dx * dx + dz * dz;
-            if (d2 > r_pred2 && d2 > r_avoid2) continue;
-            if (sid_[size_t(k)] == int32_t(i)) continue;
-            if (d2 < r_avoid2 && d2 > 0.0f) {
-              const float inv_d = 1.0f / std::sqrt(d2);
-              const float ux = dx * inv_d, uz = dz * inv_d;
-              if (fx * ux + fz * uz > slow_cos) front2 = std::min(front2, d2);
-              if (terms.avoid)
-              avoid += repulsion(fx * uz - fz * ux, fz * uz + fx * ux, d2, i_sphi, i_sd, p.tie_angle, cut_phi);
-            }
-            if (terms.predict && d2 < r_pred2) {
-              const float vx = svx_[size_t(k)] - vi.x, vz = svz_[size_t(k)] - vi.y;
-              const float vv = vx * vx + vz * vz;
-              if (vv < min_vv) continue;
-              // Only approaching pairs: for the others t* = 0 and the term would repeat the
-              // instantaneous one with its wider angular width.
-              const float t = -(dx * vx + dz * vz) / vv;
-              if (!(t > 0.0f) || t > p.horizon) continue;
-              float rx = dx + vx * t, rz = dz + vz * t;
-              const float dpc2 = rx * rx + rz * rz;
-              if (dpc2 > pc_cut2) continue;
-              if (dpc2 < 1e-8f) {  // an exact collision: the direction is the current one
-                rx = dx;
-                rz = dz;
-              }
-              const float rl = std::sqrt(rx * rx + rz * rz);
-              if (rl == 0.0f) continue;
-              const float ux = rx / rl, uz = rz / rl;
-              predict += repulsion(fx * uz - fz * ux, fz * uz + fx * ux, dpc2, i_psphi, i_psd, p.tie_angle, cut_pphi);
-            }
-          }
+        grid_.for_each_row_in_disc(pi, r_query, [&](int32_t b, int32_t e) {
+          pairs.candidates(sx_.data(), sz_.data(), svx_.data(), svz_.data(), b, e);
         });
+        pairs.flush_avoid();
+        pairs.flush_predict();
       }
-      rate += p.avoid_gain * avoid + p.predict_gain * predict;
+      rate += p.avoid_gain * pairs.avoid() + p.predict_gain * pairs.predict();
       if (terms.obstacles) {
         float obst = 0.0f;
         auto obstacle = [&](glm::vec2 toward, float surface_d) {
@@ -197,11 +303,16 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
         rate += p.obstacle_gain * obst;
       }
       out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
-      if (!speed_factor.empty())
+      if (!speed_factor.empty()) {
+        const float front2 = pairs.front2();
         speed_factor[i] = slow ? std::clamp((std::sqrt(front2) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f) : 1.0f;
+      }
     }
   };
-  pool_->run(int64_t(n), body);
+  pool_->run(int64_t(sid_.size()), body);
+  // Characters off the grid (non-finite position) get no turn.
+  for (size_t i = 0; i < n; ++i)
+    if (grid_.cell_of(i) < 0) out[i] = 0.0f;
   const auto t2 = Clock::now();
   grid_s_ = std::chrono::duration<double>(t1 - t0).count();
   terms_s_ = std::chrono::duration<double>(t2 - t1).count();

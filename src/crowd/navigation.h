@@ -21,6 +21,14 @@
 // heading terms), and the sum is clamped to +-max_turn_rate. Neighbours come from a uniform grid
 // with cells of cell_size metres.
 //
+// Evaluation (navigation.cpp): characters are visited in grid order; each one's candidates come
+// from the grid rows trimmed to its query disc, four at a time through a branch-free kernel
+// (float_lanes.h, SSE2) that first applies the cutoffs above and then evaluates atan2 and exp only
+// on the surviving pairs; exp is a polynomial (relative error ~2e-7), so a term differs from the
+// plain definition by float rounding (tests/crowd/navigation_test.cpp compares with an all-pairs
+// evaluation). The terms are not antisymmetric (each depends on its own character's heading), so
+// every pair is evaluated from both ends.
+//
 // Two-phase: heading_rate[i] is computed from the read-only inputs only, so the result does not
 // depend on character order or thread count. A step allocates nothing once the grid has grown to
 // the crowd (after the first steps).

@@ -11,6 +11,7 @@
 // is sparse and wide. Memory is kept between builds: after the first builds of a crowd a build
 // allocates nothing.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -44,6 +45,30 @@ class SpatialGrid {
       if (begin < end) row(begin, end);
     }
   }
+
+  // As for_each_row, with each row's cells trimmed to those overlapping the disc of `radius`
+  // around p (widened by 1/1000 of a cell against rounding): the same points within radius and in
+  // the same order, fewer candidates outside it (a disc covers pi/4 of its square).
+  template <typename RowFn>
+  void for_each_row_in_disc(glm::vec2 p, float radius, RowFn&& row) const {
+    if (points_ == 0) return;
+    const float qx = (p.x - origin_.x) * inv_cell_, qz = (p.y - origin_.y) * inv_cell_;
+    const float rc = radius * inv_cell_ + 1e-3f;
+    const int z0 = clamp_z(static_cast<int>(std::floor(qz - rc))), z1 = clamp_z(static_cast<int>(std::floor(qz + rc)));
+    if (static_cast<int>(std::floor(qz + rc)) < 0 || static_cast<int>(std::floor(qz - rc)) >= rows_) return;
+    for (int z = z0; z <= z1; ++z) {
+      const float dz = qz < float(z) ? float(z) - qz : (qz > float(z + 1) ? qz - float(z + 1) : 0.0f);
+      if (dz > rc) continue;
+      const float half = std::sqrt(rc * rc - dz * dz);
+      const int fx0 = static_cast<int>(std::floor(qx - half)), fx1 = static_cast<int>(std::floor(qx + half));
+      if (fx1 < 0 || fx0 >= columns_) continue;
+      const int64_t first = int64_t(z) * columns_ + clamp_x(fx0), last = int64_t(z) * columns_ + clamp_x(fx1);
+      const int32_t begin = cell_start_[size_t(first)], end = cell_start_[size_t(last) + 1];
+      if (begin < end) row(begin, end);
+    }
+  }
+  // The cell of input point i in the last build, -1 when it was not binned (not finite).
+  int32_t cell_of(size_t i) const { return cell_of_[i]; }
 
   std::span<const int32_t> order() const { return order_; }
   float cell_size() const { return cell_; }
