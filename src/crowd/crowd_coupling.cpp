@@ -119,6 +119,52 @@ void CrowdCoupling::rebuild(std::span<const glm::vec2> position) {
   }
 }
 
+void CrowdCoupling::component_reports(int max_iterations, CouplingReport& r) const {
+  const int n = graph_.nodes();
+  std::vector<int32_t> component(size_t(n), -1), members, local(size_t(n), -1);
+  CouplingGraph sub;
+  for (int start = 0; start < n; ++start) {
+    if (component[size_t(start)] >= 0) continue;
+    // Breadth-first over the (symmetric) rows: members in visiting order, then sorted.
+    members.assign(1, start);
+    component[size_t(start)] = start;
+    for (size_t q = 0; q < members.size(); ++q)
+      for (int32_t e = graph_.offsets[size_t(members[q])]; e < graph_.offsets[size_t(members[q]) + 1]; ++e) {
+        const int32_t b = graph_.neighbours[size_t(e)];
+        if (component[size_t(b)] < 0) {
+          component[size_t(b)] = start;
+          members.push_back(b);
+        }
+      }
+    if (members.size() < 2) {
+      ++r.uncoupled;
+      continue;
+    }
+    std::sort(members.begin(), members.end());
+    for (size_t k = 0; k < members.size(); ++k) local[size_t(members[k])] = int32_t(k);
+    sub.offsets.assign(1, 0);
+    sub.neighbours.clear();
+    sub.weights.clear();
+    for (int32_t a : members) {
+      for (int32_t e = graph_.offsets[size_t(a)]; e < graph_.offsets[size_t(a) + 1]; ++e) {
+        sub.neighbours.push_back(local[size_t(graph_.neighbours[size_t(e)])]);
+        sub.weights.push_back(graph_.weights[size_t(e)]);
+      }
+      sub.offsets.push_back(int32_t(sub.neighbours.size()));
+    }
+    const AlgebraicConnectivity ac = algebraic_connectivity(sub, max_iterations);
+    r.components.push_back({int(members.size()), members.front(), ac.lambda2, ac.residual, ac.exact,
+                            between_character_margin(osc_, ac.lambda2)});
+  }
+  std::stable_sort(r.components.begin(), r.components.end(),
+                   [](const ComponentReport& a, const ComponentReport& b) { return a.size > b.size; });
+  for (size_t k = 0; k < r.components.size(); ++k) {
+    const double m = r.components[k].margin;
+    r.min_component_margin = k == 0 ? m : std::min(r.min_component_margin, m);
+    r.components_positive += m > 0.0;
+  }
+}
+
 CouplingReport CrowdCoupling::report(int max_iterations) const {
   CouplingReport r;
   r.edges = int(edges_.size());
@@ -131,6 +177,7 @@ CouplingReport CrowdCoupling::report(int max_iterations) const {
     r.lambda2_exact = ac.exact;
   }
   r.margin = between_character_margin(osc_, r.lambda2);
+  component_reports(max_iterations, r);
   return r;
 }
 

@@ -26,6 +26,16 @@
 
 namespace crowdsynth {
 
+// One connected component of the coupling graph (characters joined by coupling edges).
+struct ComponentReport {
+  int size = 0;                // characters
+  int first = 0;               // lowest character index in it
+  double lambda2 = 0.0;        // algebraic connectivity of the component alone
+  double lambda2_residual = 0.0;
+  bool lambda2_exact = false;
+  double margin = 0.0;         // beta lambda2 - lambda k: > 0: this component synchronizes
+};
+
 struct CouplingReport {
   int edges = 0;               // undirected edges (listed pairs)
   double lambda2 = 0.0;        // algebraic connectivity of the weighted graph
@@ -34,6 +44,12 @@ struct CouplingReport {
   double margin = 0.0;         // beta lambda2 - lambda k (> 0: synchronization guaranteed)
   double substep_bound = 0.0;  // stable_substep_bound, seconds
   double weight_scale = 1.0;   // < 1: weights reduced for stability
+  // Per connected component with >= 2 characters (groups coupled separately: the whole graph's
+  // lambda_2 is 0, but each group can still be guaranteed to synchronize), largest first.
+  std::vector<ComponentReport> components;
+  int uncoupled = 0;           // characters without any coupling edge
+  double min_component_margin = 0.0;  // over `components` (0 when there are none)
+  int components_positive = 0; // components with margin > 0
 };
 
 class CrowdCoupling {
@@ -49,9 +65,11 @@ class CrowdCoupling {
   double weight_scale() const { return scale_; }
   // Spectral check of the current graph (Lanczos, up to max_iterations; expensive for large
   // crowds: call at setup and at the end, not per step).
+  // Also per connected component (CouplingReport::components).
   CouplingReport report(int max_iterations) const;
 
  private:
+  void component_reports(int max_iterations, CouplingReport& r) const;
   struct Edge {
     int32_t a, b;
     float w;

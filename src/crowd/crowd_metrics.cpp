@@ -155,6 +155,10 @@ MetricsReport CrowdMetrics::report(const CrowdSimulation& sim, int lambda2_itera
     const SceneGroup& g = sim.scene().groups[size_t(sim.setup().group_of[size_t(c)])];
     const bool has_goal = !g.goals.empty() && sim.leaders()[size_t(c)] < 0 && g.behaviour != Behaviour::Circle;
     r.with_goal += has_goal;
+    r.looping += has_goal && g.loop;
+    r.waypoints_reached += sim.waypoints_reached()[size_t(c)];
+    r.reached_any += sim.waypoints_reached()[size_t(c)] > 0;
+    r.laps += sim.laps()[size_t(c)];
     const double a = r.arrival_times[size_t(c)];
     if (!std::isnan(a)) {
       ++r.arrivals;
@@ -178,10 +182,22 @@ MetricsReport CrowdMetrics::report(const CrowdSimulation& sim, int lambda2_itera
 }
 
 namespace {
+constexpr size_t kComponentsListed = 16;  // the largest components, by size, in the JSON
+
 nlohmann::json coupling_json(const CouplingReport& c) {
-  return {{"edges", c.edges},        {"lambda2", c.lambda2},         {"lambda2_residual", c.lambda2_residual},
-          {"lambda2_exact", c.lambda2_exact}, {"contraction_margin", c.margin}, {"substep_bound_s", c.substep_bound},
-          {"weight_scale", c.weight_scale}};
+  nlohmann::json j = {{"edges", c.edges},        {"lambda2", c.lambda2},         {"lambda2_residual", c.lambda2_residual},
+                      {"lambda2_exact", c.lambda2_exact}, {"contraction_margin", c.margin}, {"substep_bound_s", c.substep_bound},
+                      {"weight_scale", c.weight_scale}};
+  nlohmann::json list = nlohmann::json::array();
+  for (size_t k = 0; k < std::min(kComponentsListed, c.components.size()); ++k) {
+    const ComponentReport& p = c.components[k];
+    list.push_back({{"size", p.size}, {"first", p.first}, {"lambda2", p.lambda2}, {"lambda2_exact", p.lambda2_exact},
+                    {"contraction_margin", p.margin}});
+  }
+  j["components"] = {{"count", c.components.size()}, {"positive_margin", c.components_positive},
+                     {"uncoupled_characters", c.uncoupled}, {"min_contraction_margin", c.min_component_margin},
+                     {"largest", list}};
+  return j;
 }
 nlohmann::json slip_json(const SlipStats& s) {
   return {{"max_m", s.max}, {"mean_m", s.mean}, {"p99_m", s.p99}, {"samples", s.samples}};
@@ -198,8 +214,10 @@ std::string metrics_json(const MetricsReport& r, bool with_series) {
   j["collisions"] = {{"events", r.collision_events}, {"pair_steps", r.collision_pair_steps}};
   j["min_separation_m"] = r.min_separation_found ? nlohmann::json(r.min_separation) : nlohmann::json(nullptr);
   j["separation_search_radius_m"] = r.search_radius;
-  j["goals"] = {{"with_goal", r.with_goal}, {"arrivals", r.arrivals}, {"mean_time_s", r.mean_arrival},
-                {"max_time_s", r.max_arrival}};
+  j["goals"] = {{"with_goal", r.with_goal},   {"arrivals", r.arrivals},
+                {"mean_time_s", r.mean_arrival}, {"max_time_s", r.max_arrival},
+                {"looping", r.looping},       {"waypoints_reached", r.waypoints_reached},
+                {"reached_a_waypoint", r.reached_any}, {"laps", r.laps}};
   if (with_series) {
     nlohmann::json times = nlohmann::json::array();
     for (double a : r.arrival_times) times.push_back(std::isnan(a) ? nlohmann::json(nullptr) : nlohmann::json(a));
@@ -228,17 +246,19 @@ std::string metrics_summary(const MetricsReport& r) {
   std::snprintf(buf, sizeof(buf),
                 "scene %s: %d characters, %.1f s (%lld steps)\n"
                 "collisions: %lld events, %lld pair-steps; min separation %s%.3f m\n"
-                "goals: %d/%d arrived, mean %.1f s, max %.1f s\n"
+                "goals: %d/%d arrived, mean %.1f s, max %.1f s; %lld waypoints reached by %d, %lld laps (%d looping)\n"
                 "order parameter: final %.3f, r >= 0.99 at %s\n"
                 "foot slip (anchored): max %.2f mm, mean %.3f mm, p99 %.2f mm per step; contact feet max %.2f mm\n"
                 "ground penetration %.1f mm; mean speed %.2f m/s; max joint jerk %s\n",
                 r.scene.c_str(), r.characters, r.seconds, (long long)r.steps, (long long)r.collision_events,
                 (long long)r.collision_pair_steps, r.min_separation_found ? "" : ">= ", r.min_separation, r.arrivals,
-                r.with_goal, r.mean_arrival, r.max_arrival, r.final_order,
+                r.with_goal, r.mean_arrival, r.max_arrival, (long long)r.waypoints_reached, r.reached_any,
+                (long long)r.laps, r.looping, r.final_order,
                 r.time_to_order_099 < 0 ? "never" : (std::to_string(r.time_to_order_099) + " s").c_str(),
                 r.anchored_slip.max * 1e3, r.anchored_slip.mean * 1e3, r.anchored_slip.p99 * 1e3, r.contact_slip.max * 1e3,
                 r.max_penetration * 1e3, r.mean_speed,
-                r.jerk_measured ? (std::to_string(r.max_jerk) + " rad/s^3").c_str() : "n/a");
+                r.jerk_measured ? (std::to_string(r.max_jerk) + " rad/s^3").c_str()
+                                : "not measured (needs the CPU animation's DOFs)");
   std::string s = buf;
   if (r.coupling_active) {
     std::snprintf(buf, sizeof(buf),
@@ -246,6 +266,15 @@ std::string metrics_summary(const MetricsReport& r) {
                   r.coupling_end.edges, r.coupling_end.lambda2, r.coupling_end.lambda2_exact ? "exact" : "Lanczos estimate",
                   r.coupling_end.margin, r.coupling_start.margin, r.coupling_end.weight_scale);
     s += buf;
+    const CouplingReport& c = r.coupling_end;
+    if (!c.components.empty()) {
+      std::snprintf(buf, sizeof(buf),
+                    "coupling per component: %zu components (largest %d characters, margin %.3g), %d with margin > 0, "
+                    "min margin %.3g; %d characters uncoupled\n",
+                    c.components.size(), c.components[0].size, c.components[0].margin, c.components_positive,
+                    c.min_component_margin, c.uncoupled);
+      s += buf;
+    }
   }
   return s;
 }

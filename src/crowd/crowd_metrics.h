@@ -2,7 +2,8 @@
 // What `crowdsynth simulate` measures while a scene runs (observe() after every step):
 //   - collisions: events = a pair coming closer than 2 body radii (centre distance) having been
 //     farther the step before; pair-steps = steps x pairs spent that close; minimum separation;
-//   - goal arrivals: how many characters with goals reached their last one, and when;
+//   - goal arrivals: how many characters with goals reached their last one (on a looping route:
+//     completed the first lap), and when; every waypoint reached and laps completed;
 //   - synchrony: the Kuramoto order parameter of the gait phases over time, and the first time
 //     it reached 0.99;
 //   - foot skating: per step, the horizontal world displacement of the planted (anchored) foot
@@ -42,7 +43,11 @@ struct MetricsReport {
   double min_separation = 0.0;   // metres (centre distance); search_radius when no pair came closer
   bool min_separation_found = false;
   double search_radius = 0.0;
-  int with_goal = 0, arrivals = 0;
+  int with_goal = 0, arrivals = 0;               // arrivals: last waypoint (looping: first lap) reached
+  int looping = 0;                               // characters with goals on a looping route
+  int64_t waypoints_reached = 0;                 // every waypoint reached by anyone (loops revisit)
+  int reached_any = 0;                           // characters that reached at least one waypoint
+  int64_t laps = 0;                              // completed laps of looping routes
   double mean_arrival = 0.0, max_arrival = 0.0;  // seconds
   std::vector<double> arrival_times;             // per character, NaN = none
   std::vector<std::pair<double, double>> order;  // (t, r)

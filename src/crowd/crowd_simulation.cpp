@@ -74,6 +74,8 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   speed_.assign(size_t(n), 1.0f);
   speed_target_.assign(size_t(n), 1.0f);
   waypoint_.assign(size_t(n), 0);
+  reached_.assign(size_t(n), 0);
+  laps_.assign(size_t(n), 0);
   arrival_.assign(size_t(n), std::numeric_limits<double>::quiet_NaN());
   posed_ = setup.controls;
   last_written_ = setup.controls;
@@ -137,6 +139,8 @@ void CrowdSimulation::behaviour() {
     const glm::vec2 d = goal - p;
     if (glm::dot(d, d) < scene_.arrival_radius * scene_.arrival_radius) {
       const bool last = w + 1 == int(g.goals.size());
+      ++reached_[i];
+      if (last && g.loop) ++laps_[i];
       if (last && std::isnan(arrival_[i])) arrival_[i] = t;
       waypoint_[i] = last ? (g.loop ? 0 : w + 1) : w + 1;
       goal_heading_[i] = kNoGoal;  // the next goal steers from the next step on

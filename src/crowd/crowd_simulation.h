@@ -55,8 +55,13 @@ class CrowdSimulation {
   std::span<const float> headings() const { return heading_; }
   std::span<const float> heading_rates() const { return rate_; }
   std::span<const glm::vec2> velocities() const { return velocity_; }
-  // Seconds at which character c reached its last goal (NaN: not yet / no goal).
+  // Seconds at which character c reached its last goal, on a looping route the end of its first
+  // lap (NaN: not yet / no goal).
   std::span<const double> arrival_times() const { return arrival_; }
+  // Per character: waypoints reached so far (every visit on a looping route counts) and laps
+  // completed (looping routes: the last waypoint reached).
+  std::span<const int> waypoints_reached() const { return reached_; }
+  std::span<const int> laps() const { return laps_; }
   std::span<const int> leaders() const { return setup_.leader; }
   // Per character: the follow cadence factor of the last step (1 for non-followers).
   std::span<const float> follow_factors() const { return follow_; }
@@ -83,7 +88,7 @@ class CrowdSimulation {
   // State (SoA).
   std::vector<glm::vec2> position_, velocity_;
   std::vector<float> heading_, rate_, goal_heading_, turn_mu_, follow_, speed_, speed_target_;
-  std::vector<int> waypoint_;
+  std::vector<int> waypoint_, reached_, laps_;
   std::vector<double> arrival_;
   std::vector<CharacterControl> posed_, last_written_;
   std::vector<float> group_blend_;  // groups x styles, scratch

@@ -124,6 +124,26 @@ TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
   EXPECT_LT(free.report(10).final_order, 0.3);
 }
 
+// A looping route counts every waypoint reached and every lap; its arrival is the end of the
+// first lap. One walker shuttling between two points 8 m apart at ~1.3 m/s: a leg takes ~6-7 s
+// (plus the turn), so 40 s give at least 4 waypoints and 2 laps.
+TEST(Goals, LoopingRoutesCountWaypointsAndLaps) {
+  const Scene s = test::scene_from(R"({"duration": 40, "groups": [{"count": 1, "style": "straight",
+    "heading": 0, "placement": {"pattern": "points", "points": [[0, 0]]}, "goals": [[0, 8], [0, 0]], "loop": true}]})");
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  const MetricsReport r = run.report();
+  EXPECT_EQ(r.with_goal, 1);
+  EXPECT_EQ(r.looping, 1);
+  EXPECT_GE(r.waypoints_reached, 4);
+  EXPECT_LE(r.waypoints_reached, 8);
+  EXPECT_EQ(r.laps, r.waypoints_reached / 2);
+  EXPECT_EQ(r.reached_any, 1);
+  ASSERT_EQ(r.arrivals, 1);
+  EXPECT_GT(r.mean_arrival, 8.0);   // two legs of 8 m
+  EXPECT_LT(r.mean_arrival, 25.0);
+}
+
 TEST(Determinism, SameSceneAndSeedGiveIdenticalMetrics) {
   const Scene s = test::shipped_scene("default");
   std::string json[2];
