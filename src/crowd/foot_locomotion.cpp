@@ -34,7 +34,11 @@ void FootLocomotion::observe(std::span<const CharacterFeedback> feedback, std::s
     int s = stance_[c];
     int next = s;
     if (s < 0) {
-      next = feet[0].y <= feet[1].y ? 0 : 1;
+      // The first stance foot: the one travelling backwards faster (the planted one), which
+      // needs two samples. Picking the lower foot from the first sample alone anchored the
+      // swinging foot whenever both were about as low, and the start-up slipped by up to 110 mm
+      // in one step (default scene, measured); until then the root stays where it was placed.
+      if (samples_[c] >= 2) next = (last_[0][c].y - prev_[0][c].y) <= (last_[1][c].y - prev_[1][c].y) ? 0 : 1;
     } else if (samples_[c] >= 2) {
       // The planted foot carries the body: it is the one travelling backwards in the heading
       // frame (forward velocity -speed). Hand over when the other foot moves backwards faster and

@@ -20,7 +20,7 @@
 // step m + horizon (horizon = 1 on the CPU, whose feedback is of the step just taken, 2 on the
 // GPU, whose feedback is one step late), with the foot extrapolated over the horizon by the
 // quadratic through its last three feedback samples (measured: the mean anchored-foot slip of
-// a straight walker drops from 1.1 mm to PLACEHOLDER mm per step against linear extrapolation). The anchor never moves between events, so the error of the
+// a straight walker is 1.2 mm per step, tests/crowd/crowd_behaviour_test.cpp). The anchor never moves between events, so the error of the
 // extrapolation does not accumulate: it is the foot's heading-frame acceleration times
 // (horizon dt)^2, measured in tests/crowd/foot_locomotion_test.cpp.
 #include <cmath>
@@ -55,7 +55,7 @@ class FootLocomotion {
   void observe(std::span<const CharacterFeedback> feedback, std::span<const CharacterControl> posed);
 
   // Root position for the next step of character c at heading `heading`; `fallback` until the
-  // character's first feedback has arrived.
+  // character's stance foot is known (its second feedback sample).
   glm::vec2 next_position(int c, float heading, glm::vec2 fallback) const;
 
   int feedback_lag() const { return lag_; }

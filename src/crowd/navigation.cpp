@@ -109,7 +109,8 @@ inline F4 repulsion(F4 sin_d, F4 cos_d, F4 d2, F4 inv2_sphi2, F4 inv2_sd2, F4 ti
 // ~27 characters within the query radius. A step allocates nothing.
 constexpr int kSurvivors = 64;  // buffer entries; flushed when fewer than a lane width are left
 struct PairConstants {
-  F4 r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos;
+  F4 r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos, min_speed, inv_min_speed, inv_ramp;
+  bool ramp;
   F4 i_sphi, i_sd, i_psphi, i_psd, cut_phi, cut_pphi, tie, sin_tie;
   bool avoid, predict;
 };
@@ -156,6 +157,11 @@ class PairTerms {
       rz = lanes::select(exact, dz, rz);
       const int keep = lanes::bits(lanes::and_not(rx * rx + rz * rz == zero, ok));
       if (keep == 0) continue;
+      alignas(16) float ws[lanes::kWidth];
+      const F4 one = splat(1.0f);
+      lanes::store(ws, k_.ramp ? lanes::min(one, t * k_.inv_ramp) *
+                                     lanes::min(one, (lanes::sqrt(vv) - k_.min_speed) * k_.inv_min_speed)
+                               : one);
       lanes::store(xs, rx);
       lanes::store(zs, rz);
       lanes::store(d2s, dpc2);
@@ -163,6 +169,7 @@ class PairTerms {
         px_[np_] = xs[q];
         pz_[np_] = zs[q];
         pd2_[np_] = d2s[q];
+        pw_[np_] = ws[q];
         np_ += (keep >> q) & 1;
       }
       if (np_ > kSurvivors - lanes::kWidth) flush_predict();
@@ -190,8 +197,9 @@ class PairTerms {
       const F4 rx = lanes::load(px_ + l), rz = lanes::load(pz_ + l), dpc2 = lanes::load(pd2_ + l);
       const F4 rl = lanes::sqrt(rx * rx + rz * rz);
       const F4 ux = rx / rl, uz = rz / rl;
-      predict_ = predict_ + (valid & repulsion(fx_ * uz - fz_ * ux, fz_ * uz + fx_ * ux, dpc2, k_.i_psphi, k_.i_psd,
-                                               k_.tie, k_.sin_tie, k_.cut_pphi));
+      predict_ = predict_ + (valid & (lanes::load(pw_ + l) * repulsion(fx_ * uz - fz_ * ux, fz_ * uz + fx_ * ux, dpc2,
+                                                                       k_.i_psphi, k_.i_psd, k_.tie, k_.sin_tie,
+                                                                       k_.cut_pphi)));
     }
     np_ = 0;
   }
@@ -207,7 +215,7 @@ class PairTerms {
   // Survivors: inside the avoidance radius (offset, squared distance); predictive term not cut
   // off (offset at the closest approach, its squared length).
   alignas(16) float ax_[kSurvivors], az_[kSurvivors], ad2_[kSurvivors];
-  alignas(16) float px_[kSurvivors], pz_[kSurvivors], pd2_[kSurvivors];
+  alignas(16) float px_[kSurvivors], pz_[kSurvivors], pd2_[kSurvivors], pw_[kSurvivors];  // pw_: ramp weight
 };
 
 using Clock = std::chrono::steady_clock;
@@ -240,6 +248,10 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   k.horizon = splat(p.horizon);
   k.pc_cut2 = splat(9.0f * p.predict_sigma_d * p.predict_sigma_d);
   k.tiny = splat(1e-8f);
+  k.ramp = p.predict_ramp > 0.0f;
+  k.inv_ramp = splat(k.ramp ? 1.0f / p.predict_ramp : 0.0f);
+  k.min_speed = splat(p.predict_min_speed);
+  k.inv_min_speed = splat(p.predict_min_speed > 0.0f ? 1.0f / p.predict_min_speed : 1e30f);
   k.slow_cos = splat(std::cos(p.slow_angle));
   k.i_sphi = splat(i_sphi);
   k.i_sd = splat(0.5f / (p.sigma_d * p.sigma_d));

@@ -71,6 +71,14 @@ struct NavigationParams {
   // neighbour's relative velocity is gait ripple, and predicting from it throws walkers of a
   // marching block at each other.
   float predict_min_speed = 0.3f;
+  // The predictive term fades in over predict_ramp seconds of t* (weight min(1, t* / ramp)) and
+  // over one predict_min_speed of closing speed (min(1, (|v| - min_speed) / min_speed)) instead of
+  // switching on at t* = 0 and |v| = min_speed: switched, a walker beside another whose relative
+  // velocity flickers between approaching and receding had the whole term (up to 5 rad/s) turn on
+  // and off from one step to the next, so its heading chattered (rate alternating +-0.7 rad/s
+  // every step) and the foot extrapolation turned the chatter into 60-110 mm slips (measured on
+  // the default scene's "angry" group and the emotions scene). 0 = the switched term.
+  float predict_ramp = 0.5f;  // seconds
   float tie_angle = 0.05f;      // rad, see above
   float max_turn_rate = 2.0f;   // rad/s, ~115 deg/s: a brisk turn on the spot
   float cell_size = 2.0f;       // grid cell, metres (~2 sigma_d)

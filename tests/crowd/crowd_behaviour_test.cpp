@@ -87,6 +87,23 @@ TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
   EXPECT_NEAR(r.mean_speed, m.styles[0].speed, 0.2);
 }
 
+// Large single-step slips came from heading chatter: the predictive term switched on and off as a
+// neighbour's relative velocity flickered between approaching and receding (NavigationParams::
+// predict_ramp). Measured on the emotions scene (24 walkers shuttling around a pillar, 30 s):
+// max anchored slip 66.5 mm per step with the switched term, 50.4 mm with the ramp. Bound 56 mm;
+// the switched term must stay above it (the bound means something).
+TEST(FootLocomotion, NoChatterSlipsInTheEmotionsScene) {
+  Scene s = test::shipped_scene("emotions");
+  SceneRunner run(s, test::default_model());
+  run.run_until(20.0);
+  const MetricsReport r = run.report(10);
+  EXPECT_LT(r.anchored_slip.max, 0.056);
+  s.navigation.predict_ramp = 0.0f;
+  SceneRunner switched(s, test::default_model());
+  switched.run_until(20.0);
+  EXPECT_GT(switched.report(10).anchored_slip.max, 0.056);
+}
+
 TEST(Following, FollowerDistanceConvergesToTheDesiredValue) {
   const Scene s = test::scene_from(R"({"duration": 40, "groups": [{"count": 2, "style": "straight",
     "behaviour": "follow_chain", "heading": 0, "placement": {"pattern": "points", "points": [[0, 0], [0, -5]]},

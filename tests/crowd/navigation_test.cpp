@@ -111,7 +111,9 @@ std::vector<float> reference_rates(const NavigationParams& p, const std::vector<
       const float dpc2 = glm::dot(r, r);
       if (dpc2 > 9.0f * p.predict_sigma_d * p.predict_sigma_d) continue;
       const glm::vec2 u = glm::normalize(r);
-      predict += rep(fx * u.y - fz * u.x, fz * u.y + fx * u.x, dpc2, p.predict_sigma_phi, p.predict_sigma_d);
+      const float w = std::min(1.0f, t / p.predict_ramp) *
+                      std::min(1.0f, (std::sqrt(vv) - p.predict_min_speed) / p.predict_min_speed);
+      predict += w * rep(fx * u.y - fz * u.x, fz * u.y + fx * u.x, dpc2, p.predict_sigma_phi, p.predict_sigma_d);
     }
     rate += p.avoid_gain * avoid + p.predict_gain * predict;
     out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
