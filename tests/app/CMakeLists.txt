@@ -58,3 +58,12 @@ add_test(NAME cli/render_scene_deterministic COMMAND sh -c
 set_tests_properties(cli/render_scene_deterministic PROPERTIES DEPENDS "cli/render_scene_a;cli/render_scene_b")
 cli_test(render_default_scene 0 "scene default \\(20" -- ${CLI} render --frames 2 --width 160 --height 96
          --samples 1 --out ${SCRATCH}/default_scene)
+
+# simulate on the GPU animation (lavapipe, validation on): metrics come out, the jerk is
+# reported as not measured.
+cli_test(simulate_gpu_animation 0 "max joint jerk not measured" CROWDSYNTH_VALIDATION=1 -- ${CLI} simulate
+         --scene ${SCENES}/folk-dance.json --seconds 2 --animation gpu --metrics ${SCRATCH}/folk_gpu_metrics.json)
+add_test(NAME cli/simulate_gpu_metrics_file COMMAND sh -c
+         "grep -q '\"max_joint_jerk\": null' ${SCRATCH}/folk_gpu_metrics.json && grep -q '\"contact_events\"' ${SCRATCH}/folk_gpu_metrics.json")
+set_tests_properties(cli/simulate_gpu_metrics_file PROPERTIES DEPENDS cli/simulate_gpu_animation)
+cli_test(simulate_bad_animation 2 "--animation" -- ${CLI} simulate --animation vulkan)
