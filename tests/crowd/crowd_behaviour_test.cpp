@@ -104,6 +104,34 @@ TEST(FootLocomotion, NoChatterSlipsInTheEmotionsScene) {
   EXPECT_GT(switched.report(10).anchored_slip.max, 0.056);
 }
 
+// Style-blend smoothness: one walker changes emotion (straight -> angry, linear over `over`
+// seconds); the largest joint-angle jerk of the run must stay within 2x that of a steady walk in
+// either style. An abrupt change (one step) must exceed it, or the bound would not mean anything.
+// Measured (default model, 60 Hz, 12 s): steady straight 1,789 rad/s^3, steady angry 19,732,
+// straight -> angry over 2 s 19,464, over one step 265,454.
+double max_jerk_of(const char* emotions, double seconds) {
+  const std::string json = std::string(R"({"duration": 12, "groups": [{"count": 1, "style": "straight", "phase_spread": 0,
+    "placement": {"pattern": "points", "points": [[0, 0]]})") +
+                           (*emotions ? std::string(R"(, "emotions": )") + emotions : std::string()) + "}]}";
+  const Scene s = test::scene_from(json);
+  SceneRunner run(s, test::default_model());
+  run.run_until(seconds);
+  const MetricsReport r = run.report(10);
+  EXPECT_TRUE(r.jerk_measured);
+  return r.max_jerk;
+}
+
+TEST(StyleMorphing, EmotionTransitionJerkStaysWithinTwiceTheSteadyWalk) {
+  const double straight = max_jerk_of("", 12.0);
+  const double angry = max_jerk_of(R"([{"at": 0, "over": 0.001, "style": "angry"}])", 12.0);
+  const double steady = std::max(straight, angry);
+  const double smooth = max_jerk_of(R"([{"at": 5, "over": 2, "style": "angry"}])", 12.0);
+  const double abrupt = max_jerk_of(R"([{"at": 5, "over": 0.001, "style": "angry"}])", 12.0);
+  EXPECT_GT(straight, 0.0);
+  EXPECT_LE(smooth, 2.0 * steady) << "straight " << straight << " angry " << angry << " transition " << smooth;
+  EXPECT_GT(abrupt, 2.0 * steady) << "abrupt " << abrupt;
+}
+
 TEST(Following, FollowerDistanceConvergesToTheDesiredValue) {
   const Scene s = test::scene_from(R"({"duration": 40, "groups": [{"count": 2, "style": "straight",
     "behaviour": "follow_chain", "heading": 0, "placement": {"pattern": "points", "points": [[0, 0], [0, -5]]},
