@@ -156,3 +156,12 @@ cli_test(render_resume_complete 0 "nothing to resume: all 300 frames" -- ${CLI} 
          ${SCENES}/folk-dance.json --frames 300 --width 96 --height 64 --samples 1 --png-threads 1
          --out ${SCRATCH}/interrupt_reference --resume)
 set_tests_properties(cli/render_resume_complete PROPERTIES DEPENDS cli/render_interrupt_reference)
+
+# simulate on the GPU animation (lavapipe, validation on): metrics come out, the jerk is
+# reported as not measured.
+cli_test(simulate_gpu_animation 0 "max joint jerk not measured" CROWDSYNTH_VALIDATION=1 -- ${CLI} simulate
+         --scene ${SCENES}/folk-dance.json --seconds 2 --animation gpu --metrics ${SCRATCH}/folk_gpu_metrics.json)
+add_test(NAME cli/simulate_gpu_metrics_file COMMAND sh -c
+         "grep -q '\"max_joint_jerk\": null' ${SCRATCH}/folk_gpu_metrics.json && grep -q '\"contact_events\"' ${SCRATCH}/folk_gpu_metrics.json")
+set_tests_properties(cli/simulate_gpu_metrics_file PROPERTIES DEPENDS cli/simulate_gpu_animation)
+cli_test(simulate_bad_animation 2 "--animation" -- ${CLI} simulate --animation vulkan)

@@ -89,6 +89,51 @@ TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
   EXPECT_NEAR(r.mean_speed, m.styles[0].speed, 0.2);
 }
 
+// Large single-step slips came from heading chatter: the predictive term switched on and off as a
+// neighbour's relative velocity flickered between approaching and receding (NavigationParams::
+// predict_ramp). Measured on the emotions scene (24 walkers shuttling around a pillar, 30 s):
+// max anchored slip 66.5 mm per step with the switched term, 50.4 mm with the ramp. Bound 56 mm;
+// the switched term must stay above it (the bound means something).
+TEST(FootLocomotion, NoChatterSlipsInTheEmotionsScene) {
+  Scene s = test::shipped_scene("emotions");
+  SceneRunner run(s, test::default_model());
+  run.run_until(20.0);
+  const MetricsReport r = run.report(10);
+  EXPECT_LT(r.anchored_slip.max, 0.056);
+  s.navigation.predict_ramp = 0.0f;
+  SceneRunner switched(s, test::default_model());
+  switched.run_until(20.0);
+  EXPECT_GT(switched.report(10).anchored_slip.max, 0.056);
+}
+
+// Style-blend smoothness: one walker changes emotion (straight -> angry, linear over `over`
+// seconds); the largest joint-angle jerk of the run must stay within 2x that of a steady walk in
+// either style. An abrupt change (one step) must exceed it, or the bound would not mean anything.
+// Measured (default model, 60 Hz, 12 s): steady straight 1,789 rad/s^3, steady angry 19,732,
+// straight -> angry over 2 s 19,464, over one step 265,454.
+double max_jerk_of(const char* emotions, double seconds) {
+  const std::string json = std::string(R"({"duration": 12, "groups": [{"count": 1, "style": "straight", "phase_spread": 0,
+    "placement": {"pattern": "points", "points": [[0, 0]]})") +
+                           (*emotions ? std::string(R"(, "emotions": )") + emotions : std::string()) + "}]}";
+  const Scene s = test::scene_from(json);
+  SceneRunner run(s, test::default_model());
+  run.run_until(seconds);
+  const MetricsReport r = run.report(10);
+  EXPECT_TRUE(r.jerk_measured);
+  return r.max_jerk;
+}
+
+TEST(StyleMorphing, EmotionTransitionJerkStaysWithinTwiceTheSteadyWalk) {
+  const double straight = max_jerk_of("", 12.0);
+  const double angry = max_jerk_of(R"([{"at": 0, "over": 0.001, "style": "angry"}])", 12.0);
+  const double steady = std::max(straight, angry);
+  const double smooth = max_jerk_of(R"([{"at": 5, "over": 2, "style": "angry"}])", 12.0);
+  const double abrupt = max_jerk_of(R"([{"at": 5, "over": 0.001, "style": "angry"}])", 12.0);
+  EXPECT_GT(straight, 0.0);
+  EXPECT_LE(smooth, 2.0 * steady) << "straight " << straight << " angry " << angry << " transition " << smooth;
+  EXPECT_GT(abrupt, 2.0 * steady) << "abrupt " << abrupt;
+}
+
 TEST(Following, FollowerDistanceConvergesToTheDesiredValue) {
   const Scene s = test::scene_from(R"({"duration": 40, "groups": [{"count": 2, "style": "straight",
     "behaviour": "follow_chain", "heading": 0, "placement": {"pattern": "points", "points": [[0, 0], [0, -5]]},
@@ -124,6 +169,26 @@ TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
   SceneRunner free(s, test::default_model());
   free.run_until(8.0);
   EXPECT_LT(free.report(10).final_order, 0.3);
+}
+
+// A looping route counts every waypoint reached and every lap; its arrival is the end of the
+// first lap. One walker shuttling between two points 8 m apart at ~1.3 m/s: a leg takes ~6-7 s
+// (plus the turn), so 40 s give at least 4 waypoints and 2 laps.
+TEST(Goals, LoopingRoutesCountWaypointsAndLaps) {
+  const Scene s = test::scene_from(R"({"duration": 40, "groups": [{"count": 1, "style": "straight",
+    "heading": 0, "placement": {"pattern": "points", "points": [[0, 0]]}, "goals": [[0, 8], [0, 0]], "loop": true}]})");
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  const MetricsReport r = run.report();
+  EXPECT_EQ(r.with_goal, 1);
+  EXPECT_EQ(r.looping, 1);
+  EXPECT_GE(r.waypoints_reached, 4);
+  EXPECT_LE(r.waypoints_reached, 8);
+  EXPECT_EQ(r.laps, r.waypoints_reached / 2);
+  EXPECT_EQ(r.reached_any, 1);
+  ASSERT_EQ(r.arrivals, 1);
+  EXPECT_GT(r.mean_arrival, 8.0);   // two legs of 8 m
+  EXPECT_LT(r.mean_arrival, 25.0);
 }
 
 TEST(Determinism, SameSceneAndSeedGiveIdenticalMetrics) {
