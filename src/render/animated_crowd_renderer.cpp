@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -191,8 +192,12 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
   p.lod = glm::vec4(rule_.lod0_px, rule_.lod1_px, rule_.character_height, rule_.radius);
   p.characters = characters_;
   *cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
-  // The sun's casters: inside the shadow map's box, at the level of detail the camera gives them.
+  // The sun's casters: inside the shadow map's box, one level coarser than the camera gives them
+  // (a shadow is a blurred silhouette on the ground; the shadow pass costs as much as the main
+  // one per triangle): figures that are drawn at level 0 cast with level 1, all others with 2.
   for (int i = 0; i < 6; ++i) p.planes[i] = sun.planes[i];
+  p.lod.x = std::numeric_limits<float>::infinity();
+  p.lod.y = rule_.lod0_px;
   p.characters = look.shadows ? characters_ : 0;
   *shadow_cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
 }

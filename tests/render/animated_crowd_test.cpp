@@ -63,8 +63,9 @@ class AnimatedCrowdTest : public test::VkTest {
     return std::make_unique<GpuCrowdPipeline>(ctx(), model_, mesh_, c.controls, c.blends, c.phase, c.tints,
                                               GpuCrowdPipelineDesc{w, h, samples});
   }
-  static std::vector<uint8_t> one_frame(GpuCrowdPipeline& p, const Camera& cam, double dt = 0.0) {
-    EXPECT_FALSE(p.frame(0, dt, cam, SceneLook{}).has_value());
+  static std::vector<uint8_t> one_frame(GpuCrowdPipeline& p, const Camera& cam, double dt = 0.0,
+                                        const SceneLook& look = {}) {
+    EXPECT_FALSE(p.frame(0, dt, cam, look).has_value());
     std::vector<FinishedFrame> f = p.finish();
     EXPECT_EQ(f.size(), 1u);
     return std::move(f.at(0).rgba);
@@ -149,17 +150,21 @@ TEST_F(AnimatedCrowdTest, CharactersOutsideTheFrustumAreNotDrawn) {
 TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   CrowdInput one = grid_crowd(model_, 1, 1.0f, 23);
   const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 3.2f, 150.0f, 5.0f);
+  // Without the sun's shadow: it is cast at a coarser level than the figure (see
+  // AnimatedCrowdRenderer::set_frame) and would enter the silhouettes compared here.
+  SceneLook no_shadow;
+  no_shadow.shadows = false;
   auto render_at = [&](float lod0_px, float lod1_px, double t = 0.3) {
     auto p = pipeline(one, 320, 320);
     p->renderer().rule().lod0_px = lod0_px;
     p->renderer().rule().lod1_px = lod1_px;
-    std::vector<uint8_t> img = one_frame(*p, cam, t);
+    std::vector<uint8_t> img = one_frame(*p, cam, t, no_shadow);
     return std::make_pair(img, p->last_lod_counts());
   };
   CrowdInput none = one;
   none.controls[0].position = {0.0f, -100.0f};
   auto empty = pipeline(none, 320, 320);
-  const std::vector<uint8_t> background = one_frame(*empty, cam, 0.3);
+  const std::vector<uint8_t> background = one_frame(*empty, cam, 0.3, no_shadow);
   auto mask = [&](const std::vector<uint8_t>& img) {
     std::vector<bool> m(img.size() / 4);
     for (size_t i = 0; i < m.size(); ++i)
