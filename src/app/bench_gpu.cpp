@@ -10,7 +10,9 @@
 #include "app/render_scene.h"
 #include "io/model_file.h"
 #include "render/gpu_crowd_pipeline.h"
+#include "vk/commands.h"
 #include "vk/context.h"
+#include "vk/timestamps.h"
 
 namespace crowdsynth {
 namespace {
@@ -36,12 +38,35 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
   const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, o.camera_distance, 145.0f, 20.0f);
   GpuRow row;
   row.count = count;
+
+  // Animation alone: each step submitted and waited for, so the passes' timestamps are not
+  // shared with the previous frame's rasterization (lavapipe rasterizes on its worker threads
+  // after the draw commands were consumed, overlapping the next frame's compute).
+  {
+    vk::TimestampPool ts(ctx, 4);
+    const int steps = o.frames;
+    int n = 0;
+    for (int i = 0; i < steps; ++i) {
+      vk::submit_one_shot(ctx, [&](VkCommandBuffer cmd) {
+        ts.reset(cmd);
+        ts.write(cmd, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
+        p.animation().record_step(cmd, 0, 1.0 / 60.0, &ts, 1);
+      });
+      const std::vector<double> ns = ts.read_ns(ctx, 4);
+      if (i < o.warmup) continue;
+      row.osc += (ns[1] - ns[0]) * 1e-6;
+      row.mix += (ns[2] - ns[1]) * 1e-6;
+      row.fk += (ns[3] - ns[2]) * 1e-6;
+      ++n;
+    }
+    row.osc /= n;
+    row.mix /= n;
+    row.fk /= n;
+  }
+
   int measured = 0;
   auto consume = [&](const FinishedFrame& f) {
     if (f.index < o.warmup) return;
-    row.osc += f.gpu.oscillators_ms;
-    row.mix += f.gpu.mix_ms;
-    row.fk += f.gpu.fk_ms;
     row.cull += f.gpu.cull_ms;
     row.shadow += f.gpu.shadow_ms;
     row.draw += f.gpu.draw_ms;
@@ -65,7 +90,7 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
   for (const FinishedFrame& f : p.finish()) consume(f);
   row.wall = ms_since(t_start) / (o.frames - o.warmup);
   row.cpu_record /= (o.frames - o.warmup);
-  for (double* v : {&row.osc, &row.mix, &row.fk, &row.cull, &row.shadow, &row.draw, &row.readback, &row.triangles}) *v /= measured;
+  for (double* v : {&row.cull, &row.shadow, &row.draw, &row.readback, &row.triangles}) *v /= measured;
   for (double& v : row.visible) v /= measured;
 
   // The CPU reference on the same crowd and step.
@@ -102,9 +127,12 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
                 r.shadow, r.draw, r.readback, r.cpu_record, r.wall, r.cpu_reference, r.cpu_reference / anim);
     std::fflush(stdout);
   }
-  std::printf("\nAll times in ms per frame (one 1/60 s step: 2 oscillator substeps). GPU columns are timestamps;\n"
-              "CPU record is the CPU time to record and submit a frame; frame (wall) has two frames in flight.\n"
-              "CPU reference: CpuCrowdAnimation::step on one thread (oscillators, mix, FK, skin matrices).\n");
+  std::printf("\nAll times in ms per frame (one 1/60 s step: 2 oscillator substeps). Oscillators, mix and FK are\n"
+              "timestamps of the animation alone (each step submitted and waited for); cull, shadow and draw are\n"
+              "timestamps inside the pipelined frames (on lavapipe they overlap the previous frame's rasterization);\n"
+              "CPU record is the CPU time to wait for the slot, record and submit a frame; frame (wall) has two\n"
+              "frames in flight. CPU reference: CpuCrowdAnimation::step on one thread (oscillators, mix, FK, skin\n"
+              "matrices).\n");
 }
 
 }  // namespace crowdsynth
