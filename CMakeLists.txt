@@ -28,8 +28,27 @@ endif()
 if(CROWDSYNTH_WERROR)
   target_compile_options(crowdsynth_warnings INTERFACE -Werror)
 endif()
+option(CROWDSYNTH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; implies the sanitizers)" OFF)
+if(CROWDSYNTH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CROWDSYNTH_FUZZ=ON needs clang (libFuzzer): configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(CROWDSYNTH_SANITIZE ON)
+  # Coverage instrumentation for every library the targets link; -fsanitize=fuzzer (libFuzzer's
+  # main) is added to the fuzz executables only (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+# ASan + UBSan for everything built in this folder (build-asan/, build-fuzz/); UBSan findings
+# abort instead of printing and continuing, so a test or fuzz target fails on them. Line tables
+# only, for symbolized reports at little compile cost.
+# -O1 instead of Release's -O3: what the ASan documentation recommends ("reasonable performance"),
+# and it compiles faster, which matters on the 2-core CI machine that builds this tree twice.
 if(CROWDSYNTH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  string(REPLACE "-O3" "-O1" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
+  string(REPLACE "-O3" "-O1" CMAKE_C_FLAGS_RELEASE "${CMAKE_C_FLAGS_RELEASE}")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -132,10 +151,16 @@ add_custom_command(
   DEPENDS ${CROWDSYNTH_DEFAULT_SCENE} ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
   COMMENT "embedding the default scene"
   VERBATIM)
-add_executable(crowdsynth ${CROWDSYNTH_APP_SOURCES} ${CROWDSYNTH_DEFAULT_MODEL_CPP} ${CROWDSYNTH_DEFAULT_SCENE_CPP})
-target_link_libraries(crowdsynth PRIVATE crowdsynth_gpu crowdsynth_learn CLI11::CLI11
-  PkgConfig::GLFW3 crowdsynth_warnings)
-target_compile_definitions(crowdsynth PRIVATE CROWDSYNTH_VERSION="${PROJECT_VERSION}")
+# Everything but main() is a library, so the fuzz targets (tests/fuzz) can parse a command line
+# without running it.
+list(REMOVE_ITEM CROWDSYNTH_APP_SOURCES ${PROJECT_SOURCE_DIR}/src/app/main.cpp)
+add_library(crowdsynth_app STATIC ${CROWDSYNTH_APP_SOURCES} ${CROWDSYNTH_DEFAULT_MODEL_CPP}
+  ${CROWDSYNTH_DEFAULT_SCENE_CPP})
+target_link_libraries(crowdsynth_app PUBLIC crowdsynth_gpu crowdsynth_learn CLI11::CLI11
+  PkgConfig::GLFW3 PRIVATE crowdsynth_warnings)
+target_compile_definitions(crowdsynth_app PRIVATE CROWDSYNTH_VERSION="${PROJECT_VERSION}")
+add_executable(crowdsynth src/app/main.cpp)
+target_link_libraries(crowdsynth PRIVATE crowdsynth_app crowdsynth_warnings)
 
 # --- tools: measurement and maintenance programs, one per tools/*.cpp ---------------------------
 file(GLOB CROWDSYNTH_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
@@ -149,4 +174,7 @@ endforeach()
 if(CROWDSYNTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CROWDSYNTH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

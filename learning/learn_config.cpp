@@ -46,10 +46,15 @@ LearnConfig load_learn_config(const std::filesystem::path& path, const std::file
   if (!in) throw InputError(path.string() + ": cannot read the learner config");
   std::stringstream text;
   text << in.rdbuf();
+  return parse_learn_config(text.str(), path, mocap_dir);
+}
+
+LearnConfig parse_learn_config(const std::string& text, const std::filesystem::path& path,
+                               const std::filesystem::path& mocap_dir) {
   json j;
   try {
-    j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+    j = json::parse(text);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range.406 for "1e999"
     throw InputError(path.string() + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) fail(path, "(top level)", "must be an object");

@@ -45,4 +45,9 @@ struct LearnConfig {
 // (e.g. "default.json: styles[2].clips[0].file: ... does not exist").
 LearnConfig load_learn_config(const std::filesystem::path& path, const std::filesystem::path& mocap_dir);
 
+// The same from the config's text (what load_learn_config does after reading `path`): `path`
+// names the config in messages and locates its joint_maps/ folder. Throws InputError likewise.
+LearnConfig parse_learn_config(const std::string& text, const std::filesystem::path& path,
+                               const std::filesystem::path& mocap_dir);
+
 }  // namespace crowdsynth::learn

@@ -10,11 +10,9 @@ namespace crowdsynth {
 namespace {
 
 constexpr float kNoGoal = std::numeric_limits<float>::quiet_NaN();
-// Low-pass time constants. Turn blend 0.3 s: about a third of a gait cycle, so the veer style
+// Low-pass time constant of the turn blend, 0.3 s: about a third of a gait cycle, so the veer style
 // fades in over a step rather than flickering with the heading rate's step-to-step noise.
-// Velocity estimate 0.5 s: half a cycle averages out the within-cycle speed ripple of the root.
 constexpr double kTurnBlendTau = 0.3;
-constexpr double kVelocityTau = 0.5;
 
 float direction_angle(glm::vec2 v) { return std::atan2(v.x, v.y); }
 glm::vec2 forward(float heading) { return glm::vec2(std::sin(heading), std::cos(heading)); }

@@ -358,6 +358,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const size_t colon = what.find("parse error");
     if (colon != std::string::npos) what = what.substr(colon);
     throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON (" + what + ")");
+  } catch (const json::exception& e) {
+    // Not a syntax error but a value the parser cannot hold (e.g. out_of_range.406, a number
+    // literal beyond double: "1e999"); the message quotes the literal.
+    throw InputError(source + ": invalid JSON (" + e.what() + ")");
   }
   const Node root(doc, "", source);
   root.require_object({"name", "duration", "seed", "dt", "body_radius", "arrival_radius", "navigation", "groups",

@@ -12,8 +12,7 @@ std::vector<std::string> style_names(const SynergyModel& model) {
 }
 
 SceneRunner::SceneRunner(const Scene& scene, const SynergyModel& model, bool measure, SimulationOptions options,
-                         const AnimationFactory& factory)
-    : scene_(scene), model_(model) {
+                         const AnimationFactory& factory) {
   if (model.lut.resolution == 0)
     throw InputError(scene.source + ": the model has no baked source maps (LUT); scenes need the oscillator drive");
   setup_ = make_crowd_setup(scene, model);

@@ -47,8 +47,6 @@ class SceneRunner {
   const std::vector<glm::mat4>& inverse_bind() const { return inverse_bind_; }
 
  private:
-  const Scene& scene_;
-  const SynergyModel& model_;
   CrowdSetup setup_;
   std::vector<glm::mat4> inverse_bind_;
   std::unique_ptr<CrowdAnimation> anim_;

@@ -2,6 +2,8 @@
 // glTF 2.0 (via tinygltf) for skinned characters: write a Skeleton + SkinnedMesh as .gltf/.glb
 // and read one back (ours, or any file with a skinned mesh, such as the KayKit characters).
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "anim/skeleton.h"
 #include "anim/skinned_mesh.h"
@@ -53,5 +55,11 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
 // types, sparse accessors, non-triangle primitives, more than 4 influences (non-zero WEIGHTS_1),
 // negative or all-zero weights, non-finite values, node cycles or nodes with two parents.
 GltfCharacter load_gltf_character(const std::filesystem::path& path);
+
+// The same from bytes already in memory (what load_gltf_character does after reading the file):
+// `source` names the input in messages, external buffer URIs are resolved against `base_dir`.
+// Throws InputError as load_gltf_character does.
+GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, const std::string& source,
+                                   const std::filesystem::path& base_dir);
 
 }  // namespace crowdsynth

@@ -223,13 +223,18 @@ bool ignore_images(tinygltf::Image*, const int, std::string*, std::string*, int,
   return true;  // textures are not used: keep tinygltf from decoding them
 }
 
-tinygltf::Model parse_file(const std::filesystem::path& path) {
+std::vector<unsigned char> read_file(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open");
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
                                    std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(file + ": read error");
+  return bytes;
+}
+
+tinygltf::Model parse_bytes(const std::vector<unsigned char>& bytes, const std::string& file,
+                            const std::filesystem::path& base_dir) {
   if (bytes.empty()) throw InputError(file + ": empty file");
   if (bytes.size() > std::numeric_limits<int32_t>::max())
     throw InputError(file + ": larger than 2 GiB");
@@ -239,7 +244,7 @@ tinygltf::Model parse_file(const std::filesystem::path& path) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(ignore_images, nullptr);
   std::string err, warn;
-  const std::string base = path.parent_path().string();
+  const std::string base = base_dir.string();
   const unsigned size = static_cast<unsigned>(bytes.size());
   const bool ok =
       binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, base)
@@ -502,8 +507,13 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
 }  // namespace
 
 GltfCharacter load_gltf_character(const std::filesystem::path& path) {
-  const tinygltf::Model model = parse_file(path);
-  const Reader r{path.string(), model};
+  return parse_gltf_character(read_file(path), path.string(), path.parent_path());
+}
+
+GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, const std::string& source,
+                                   const std::filesystem::path& base_dir) {
+  const tinygltf::Model model = parse_bytes(bytes, source, base_dir);
+  const Reader r{source, model};
   const int node_count = static_cast<int>(model.nodes.size());
   // The skin: the one used by the first node that has a mesh and a skin.
   if (model.skins.empty()) r.fail("no skin (a skinned character needs exactly one skin)");

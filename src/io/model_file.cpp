@@ -55,7 +55,7 @@ class Reader {
   std::vector<float> floats(uint64_t count, const char* what) {
     if (count > (data_.size() - pos_) / 4) fail(std::string(what) + ": truncated (needs " + std::to_string(count) + " values)");
     std::vector<float> v(count);
-    std::memcpy(v.data(), data_.data() + pos_, count * 4);
+    if (count > 0) std::memcpy(v.data(), data_.data() + pos_, count * 4);  // v.data() is null when empty
     pos_ += count * 4;
     return v;
   }

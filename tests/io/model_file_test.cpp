@@ -210,6 +210,39 @@ TEST(ModelFile, NonFiniteAndInconsistentValuesAreRejected) {
   EXPECT_NE(error_of(b).find("not finite"), std::string::npos) << "error: '" << error_of(b) << "'";
 }
 
+// Regression (fuzz_model_file): a LUTS section declaring resolution 0 reads zero LUT values, and
+// the reader called memcpy(nullptr, ..., 0) on the empty vector (undefined behaviour, reported by
+// UBSan in build-asan/). It must decode to a model without a LUT.
+TEST(ModelFile, LutSectionOfResolutionZeroDecodesWithoutALut) {
+  SynergyModel m = small_model();
+  m.lut = {};
+  std::vector<uint8_t> bytes = encode_model(m);  // no LUTS section: resolution 0 is not written
+  auto put32 = [&](uint32_t v) {
+    for (int b = 0; b < 4; ++b) bytes.push_back(static_cast<uint8_t>(v >> (8 * b)));
+  };
+  auto put_float = [&](float f) {
+    uint32_t v;
+    std::memcpy(&v, &f, 4);
+    put32(v);
+  };
+  put32(uint32_t('L') | uint32_t('U') << 8 | uint32_t('T') << 16 | uint32_t('S') << 24);
+  put32(0);  // flags
+  put32(16);  // payload size, 64-bit little endian
+  put32(0);
+  put32(0);  // resolution 0
+  put_float(1.5f);  // extent, amplitude, period factor: SynergyLut's defaults
+  put_float(2.0f);
+  put_float(1.0f);
+  uint32_t count;
+  std::memcpy(&count, bytes.data() + 12, 4);
+  ++count;
+  std::memcpy(bytes.data() + 12, &count, 4);
+  const SynergyModel decoded = decode_model(bytes, "lut0.csm");
+  EXPECT_EQ(decoded.lut.resolution, 0u);
+  EXPECT_TRUE(decoded.lut.data.empty());
+  expect_equal(m, decoded);
+}
+
 TEST(ModelFile, MissingFileIsAnInputError) {
   EXPECT_THROW(load_model(test::source_dir() / "no_such_model.csm"), InputError);
 }

@@ -1,0 +1,22 @@
+// libFuzzer target: parse_scene on arbitrary text against the default model's style names.
+// Bad input must end in InputError; anything else is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "crowd/scene.h"
+#include "io/input_error.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace crowdsynth;
+  // The styles of assets/default_model.csm, in model order (what `crowdsynth render --scene` uses).
+  static const std::vector<std::string> styles = {"straight", "brisk", "veer_left", "veer_right",
+                                                  "angry",    "elated", "rushed"};
+  try {
+    const Scene scene = parse_scene(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json", styles);
+    (void)scene.count();
+  } catch (const InputError&) {
+  }
+  return 0;
+}
