@@ -53,4 +53,23 @@ foreach(src ${TEST_SOURCES})
     SKIP_RETURN_CODE 77 TIMEOUT 900)
 endforeach()
 
+# Under CROWDSYNTH_SANITIZE (build-asan/, build-fuzz/) every test gets the sanitizer options:
+# abort on the first report, leak checking on, and the suppressions of tools/sanitizers/lsan.supp
+# (Vulkan validation layer and driver only, see there; src/vk/context.cpp keeps both mapped in
+# sanitizer builds so that LeakSanitizer can name them). No UBSan suppressions.
+# Called at the end of each tests folder (set_property(TEST) only sees the folder's own tests).
+function(crowdsynth_sanitizer_env)
+  if(NOT CROWDSYNTH_SANITIZE)
+    return()
+  endif()
+  get_property(all DIRECTORY PROPERTY TESTS)
+  if(all)
+    set_property(TEST ${all} APPEND PROPERTY ENVIRONMENT
+      "ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp:print_suppressions=0"
+      "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
+endfunction()
+
 add_subdirectory(app)
+crowdsynth_sanitizer_env()

@@ -8,6 +8,18 @@
 
 #include "vk/check.h"
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CROWDSYNTH_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define CROWDSYNTH_ASAN 1
+#endif
+#ifdef CROWDSYNTH_ASAN
+#include <dlfcn.h>
+#endif
+
 namespace crowdsynth::vk {
 namespace {
 
@@ -162,7 +174,25 @@ std::vector<DeviceInfo> list_devices() {
   return out;
 }
 
+#ifdef CROWDSYNTH_ASAN
+// Sanitizer builds only: the loader dlclose()s the validation layer and the driver when the
+// instance is destroyed, so LeakSanitizer (which runs at exit) sees their allocations as
+// "<unknown module>" and tools/sanitizers/lsan.supp cannot name them. Loading both once more with
+// RTLD_NODELETE (and RTLD_LOCAL: no symbol of theirs interposes on the loader's) keeps them mapped.
+static void keep_vulkan_libraries_mapped() {
+  static const bool done = [] {
+    for (const char* lib : {"libVkLayer_khronos_validation.so", "libvulkan_lvp.so"})
+      (void)dlopen(lib, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);  // absent: nothing to keep
+    return true;
+  }();
+  (void)done;
+}
+#endif
+
 Context::Context(const ContextOptions& options) : print_validation_(options.print_validation) {
+#ifdef CROWDSYNTH_ASAN
+  keep_vulkan_libraries_mapped();
+#endif
   if (options.validation && !layer_available(kValidationLayer))
     throw std::runtime_error(std::string("Vulkan validation was requested but ") + kValidationLayer +
                              " is not installed (Debian: vulkan-validationlayers)");

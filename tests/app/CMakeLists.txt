@@ -58,3 +58,4 @@ add_test(NAME cli/render_scene_deterministic COMMAND sh -c
 set_tests_properties(cli/render_scene_deterministic PROPERTIES DEPENDS "cli/render_scene_a;cli/render_scene_b")
 cli_test(render_default_scene 0 "scene default \\(20" -- ${CLI} render --frames 2 --width 160 --height 96
          --samples 1 --out ${SCRATCH}/default_scene)
+crowdsynth_sanitizer_env()
