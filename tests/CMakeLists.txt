@@ -27,7 +27,9 @@ else()
   target_link_libraries(crowdsynth_gpu_test_support INTERFACE crowdsynth_test_support crowdsynth_gpu)
 endif()
 
-set(GPU_TEST_ENV "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=1"
+# CROWDSYNTH_VALIDATION=sync: core validation plus synchronization validation (hazards between
+# commands); any message fails the test (support/gpu/vk_test_context.h).
+set(GPU_TEST_ENV "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=sync"
   "VK_LOADER_LAYERS_DISABLE=" "LP_NUM_THREADS=2")
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)

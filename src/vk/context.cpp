@@ -198,6 +198,7 @@ Context::Context(const ContextOptions& options) : print_validation_(options.prin
                              " is not installed (Debian: vulkan-validationlayers)");
   const bool debug_utils = instance_extension_available(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   validation_enabled_ = options.validation;
+  sync_validation_enabled_ = options.validation && options.synchronization_validation;
   instance_ = create_instance(options.validation, options.synchronization_validation, debug_utils);
 
   try {

@@ -22,8 +22,8 @@ struct ContextOptions {
   bool print_validation = true;   // print each validation message to stderr
 };
 
-// Validation is also switched on by the environment: CROWDSYNTH_VALIDATION=1 (tests set it),
-// CROWDSYNTH_VALIDATION=sync for synchronization validation as well.
+// Validation is also switched on by the environment: CROWDSYNTH_VALIDATION=1,
+// CROWDSYNTH_VALIDATION=sync for synchronization validation as well (tests set sync).
 ContextOptions options_from_environment(ContextOptions base);
 
 struct DeviceInfo {
@@ -73,6 +73,8 @@ class Context {
   uint64_t validation_message_count() const { return validation_count_.load(); }
   std::vector<std::string> validation_messages() const;
   bool validation_enabled() const { return validation_enabled_; }
+  // Synchronization validation (hazards between commands) is on as well.
+  bool synchronization_validation_enabled() const { return sync_validation_enabled_; }
 
   // Sets a debug name on an object (no-op without VK_EXT_debug_utils).
   void set_name(VkObjectType type, uint64_t handle, const char* name) const;
@@ -96,6 +98,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_properties_{};
   DeviceInfo info_;
   bool validation_enabled_ = false;
+  bool sync_validation_enabled_ = false;
   bool print_validation_ = true;
   PFN_vkSetDebugUtilsObjectNameEXT set_object_name_ = nullptr;
   std::atomic<uint64_t> validation_count_{0};

@@ -3,7 +3,9 @@ set(CLI $<TARGET_FILE:crowdsynth>)
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
 set(DATA ${PROJECT_SOURCE_DIR}/tests/data)
 set(SCRATCH ${PROJECT_BINARY_DIR}/test_scratch/cli)
-set(LVP "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}")
+# Every CLI run is pinned to lavapipe with validation and synchronization validation on (render
+# exits 1 on any validation message).
+set(LVP "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=sync")
 
 function(cli_test name code regex)
   add_test(NAME cli/${name} COMMAND ${EXPECT} ${code} ${regex} ${LVP} ${ARGN})
@@ -28,7 +30,7 @@ cli_test(render_no_device 1 "no Vulkan (driver|device)" VK_DRIVER_FILES=/nonexis
          render --bvh ${DATA}/synthetic_walk.bvh --frames 1 --out ${SCRATCH}/nodevice)
 
 # Three frames end to end, with validation on; then the folder must hold exactly three PNGs.
-add_test(NAME cli/render_3_frames COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} CROWDSYNTH_VALIDATION=1 --
+add_test(NAME cli/render_3_frames COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} --
          ${CLI} render --bvh ${DATA}/synthetic_walk.bvh --count 4 --frames 3 --width 320 --height 180
          --out ${SCRATCH}/three)
 add_test(NAME cli/render_3_frames_files COMMAND sh -c

@@ -2,6 +2,7 @@
 // with a padded row pitch, timestamps, and the validation gate itself.
 #include <cstring>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -93,7 +94,8 @@ TEST_F(VkTest, TimestampsAreMonotonic) {
     pool.reset(cmd);
     pool.write(cmd, 0, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
     vkCmdFillBuffer(cmd, a.get(), 0, VK_WHOLE_SIZE, 0x12345678u);
-    vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+    // ALL_TRANSFER, not CLEAR: see SynchronizationGateCatchesAMissingBarrier.
+    vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
     pool.write(cmd, 1, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT);
     VkBufferCopy region{0, 0, 1 << 20};
@@ -127,6 +129,45 @@ TEST_F(VkTest, ValidationGateCatchesMisuse) {
   VkResult r = vkCreateBuffer(ctx().device(), &ci, nullptr, &buffer);
   if (r == VK_SUCCESS) vkDestroyBuffer(ctx().device(), buffer, nullptr);
   EXPECT_GE(take_validation_messages(), 1u);
+}
+
+// The synchronization gate works: a transfer write (fill) followed by a transfer read (copy) of the
+// same buffer with no barrier between them is a read-after-write hazard, reported by
+// synchronization validation (CTest runs every GPU test with CROWDSYNTH_VALIDATION=sync); the same
+// commands with the barrier are clean.
+TEST_F(VkTest, SynchronizationGateCatchesAMissingBarrier) {
+  ASSERT_TRUE(ctx().synchronization_validation_enabled())
+      << "GPU tests must run with CROWDSYNTH_VALIDATION=sync (tests/CMakeLists.txt sets it)";
+  constexpr VkDeviceSize kBytes = 4096;
+  const VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  vk::Buffer src(ctx(), kBytes, usage, vk::MemoryUse::DeviceLocal, "sync gate source");
+  vk::Buffer dst(ctx(), kBytes, usage, vk::MemoryUse::Readback, "sync gate destination");
+  auto record = [&](bool with_barrier) {
+    vk::submit_one_shot(ctx(), [&](VkCommandBuffer cmd) {
+      vkCmdFillBuffer(cmd, src.get(), 0, kBytes, 0x5a5a5a5au);
+      // Source stage ALL_TRANSFER (= CLEAR | COPY | ...): the spec puts vkCmdFillBuffer in the
+      // CLEAR stage, the validation layer of Debian 12 (1.3.239) tracks it in COPY and reports a
+      // CLEAR-only barrier as a hazard (Vulkan-ValidationLayers issue 7406, fixed in 1.3.280 by
+      // PR 7543). ALL_TRANSFER is correct under both readings.
+      if (with_barrier)
+        vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                           VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+      const VkBufferCopy region{0, 0, kBytes};
+      vkCmdCopyBuffer(cmd, src.get(), dst.get(), 1, &region);
+      vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    });
+  };
+  record(false);
+  const uint64_t broken = take_validation_messages();
+  EXPECT_GE(broken, 1u) << "a fill followed by a copy without a barrier was not reported";
+  bool hazard = false;
+  for (const std::string& m : ctx().validation_messages()) hazard |= m.find("SYNC-HAZARD-READ") != std::string::npos;
+  EXPECT_TRUE(hazard) << "no SYNC-HAZARD-READ-AFTER-WRITE among the messages";
+  record(true);
+  EXPECT_EQ(take_validation_messages(), 0u) << "the same commands with the barrier were reported";
+  dst.invalidate(ctx());
+  EXPECT_EQ(dst.mapped_as<uint32_t>()[kBytes / 4 - 1], 0x5a5a5a5au);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // GPU tests share one Vulkan context per test binary, created with validation on (tests run
-// with CROWDSYNTH_VALIDATION=1 and VK_DRIVER_FILES pinned to lavapipe by CTest). Every test
+// with CROWDSYNTH_VALIDATION=sync and VK_DRIVER_FILES pinned to lavapipe by CTest). Every test
 // that uses it fails if any validation message appeared while it ran.
 #include <memory>
 
