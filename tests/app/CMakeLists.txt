@@ -60,4 +60,19 @@ add_test(NAME cli/render_scene_deterministic COMMAND sh -c
 set_tests_properties(cli/render_scene_deterministic PROPERTIES DEPENDS "cli/render_scene_a;cli/render_scene_b")
 cli_test(render_default_scene 0 "scene default \\(20" -- ${CLI} render --frames 2 --width 160 --height 96
          --samples 1 --out ${SCRATCH}/default_scene)
+
+# Determinism across lavapipe thread counts: the same scene (GPU animation and culling, 4x MSAA)
+# rendered with LP_NUM_THREADS=1, 2 and 4 must give byte-identical PNGs. The culling pass fills
+# the per-LOD visible lists with atomics, so the draw order of instances varies between runs; the
+# image must not (opaque, depth-tested geometry).
+foreach(threads 1 2 4)
+  add_test(NAME cli/render_lp_threads_${threads} COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP}
+           LP_NUM_THREADS=${threads} -- ${CLI} render --scene ${SCENES}/crossing.json --frames 3 --width 192
+           --height 108 --samples 4 --out ${SCRATCH}/lp_threads_${threads})
+endforeach()
+add_test(NAME cli/render_lp_threads_identical COMMAND sh -c
+         "for f in 00000 00001 00002; do for t in 2 4; do cmp ${SCRATCH}/lp_threads_1/frame_$f.png ${SCRATCH}/lp_threads_$t/frame_$f.png || exit 1; done; done")
+set_tests_properties(cli/render_lp_threads_identical PROPERTIES
+  DEPENDS "cli/render_lp_threads_1;cli/render_lp_threads_2;cli/render_lp_threads_4")
+
 crowdsynth_sanitizer_env()
