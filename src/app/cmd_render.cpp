@@ -59,12 +59,6 @@ std::filesystem::path frame_path(const std::filesystem::path& dir, int64_t index
 }
 
 int run_render(const RenderOptions& o) {
-  const std::filesystem::path out(o.out);
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !std::filesystem::is_directory(out))
-    throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
-
   // --bvh: a clip on a grid; --scene (or no crowd flag at all: the embedded default scene): the
   // crowd simulation; --model/--styles alone: the model's walkers on a grid (as before scenes).
   if (!o.bvh.empty() && !o.scene.empty()) throw InputError("--bvh and --scene cannot be combined");
@@ -85,6 +79,12 @@ int run_render(const RenderOptions& o) {
   context.emplace(vk::options_from_environment(copts));
   vk::Context& ctx = *context;
   if (gpu_scene) built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+  // The output folder only once every input has loaded: bad input leaves nothing behind.
+  const std::filesystem::path out(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out))
+    throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
   RenderScene& scene = *built;
   const int count = scene.count;
   std::fprintf(stderr, "device: %s; %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",

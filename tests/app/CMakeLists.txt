@@ -75,4 +75,18 @@ add_test(NAME cli/render_lp_threads_identical COMMAND sh -c
 set_tests_properties(cli/render_lp_threads_identical PROPERTIES
   DEPENDS "cli/render_lp_threads_1;cli/render_lp_threads_2;cli/render_lp_threads_4")
 
+# Malformed model files (tests/bad_inputs/model, EXPECTED.txt: file, text, defect): each is one
+# error line naming the file, exit 2, and no output folder.
+set(BAD_MODELS ${PROJECT_SOURCE_DIR}/tests/bad_inputs/model)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BAD_MODELS}/EXPECTED.txt)
+file(STRINGS ${BAD_MODELS}/EXPECTED.txt bad_model_rows REGEX "^[^#]")
+foreach(row ${bad_model_rows})
+  string(REPLACE "\t" ";" fields "${row}")
+  list(GET fields 0 file)
+  list(GET fields 1 text)
+  get_filename_component(stem ${file} NAME_WE)
+  add_test(NAME cli/bad_model_${stem} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh ${CLI}
+           ${BAD_MODELS}/${file} "${text}" ${SCRATCH}/bad_model_${stem})
+  set_tests_properties(cli/bad_model_${stem} PROPERTIES ENVIRONMENT "${LVP}")
+endforeach()
 crowdsynth_sanitizer_env()

@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Writes the malformed model files in this folder from the committed fixture tests/data/model_v1.csm
+(3 joints, 5 DOFs of which 4 learned, 2 sources x 8 samples, 2 styles, a 4x4 LUT) and EXPECTED.txt,
+one line per file: name<TAB>text the error must contain<TAB>defect.
+tests/io/model_bad_input_test.cpp loads each (load_model must throw InputError starting with the
+path); tests/app/CMakeLists.txt runs `crowdsynth render --model` on each (exit 2, one error line
+naming the file, no output folder). Run it again after changing the fixture or the format."""
+import math
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FIXTURE = os.path.join(HERE, '..', '..', 'data', 'model_v1.csm')
+base = open(FIXTURE, 'rb').read()
+
+
+def sections(b):
+    """{tag: (header offset, payload offset, payload size)} of the fixture."""
+    out, pos = {}, 16
+    for _ in range(struct.unpack_from('<I', b, 12)[0]):
+        tag, _, size = struct.unpack_from('<4sIQ', b, pos)
+        out[tag.decode()] = (pos, pos + 16, size)
+        pos = (pos + 16 + size + 3) // 4 * 4
+    return out
+
+
+S = sections(base)
+# Field offsets inside the payloads (see encode_model in src/io/model_file.cpp).
+JOINT0 = 4                 # SKEL: u32 count, then per joint i32 parent, 3 f32 offset, u8 end site, u16 name length, name
+DOF0 = 4                   # DOFS: u32 count, then per DOF u8 kind, i32 joint, u8 axis, u8 learned, f32 fill
+SRC_SAMPLES = 8            # SRCS: u32 sources, u32 samples, sources x samples f32, learned x sources f32 delays
+SRC_DELAYS = 8 + 2 * 8 * 4
+STYLE0 = 4                 # STYL: u32 count, then per style u16 name length, name, 7 f32, means, weights
+name_len = struct.unpack_from('<H', base, S['STYL'][1] + STYLE0)[0]
+STYLE0_FLOATS = STYLE0 + 2 + name_len   # cycle duration, speed, curvature, 4 contact phases
+STYLE0_MEANS = STYLE0_FLOATS + 7 * 4
+STYLE0_WEIGHTS = STYLE0_MEANS + 4 * 4
+
+
+def put(b, section, offset, fmt, value):
+    b = bytearray(b)
+    struct.pack_into(fmt, b, S[section][1] + offset if section else offset, value)
+    return bytes(b)
+
+
+def header_field(section, offset, fmt, value):  # in a section's 16-byte header
+    b = bytearray(base)
+    struct.pack_into(fmt, b, S[section][0] + offset, value)
+    return bytes(b)
+
+
+nan, inf = float('nan'), float('inf')
+cases = [
+    # (file, bytes, expected text, defect)
+    ('empty.csm', b'', 'truncated', 'zero bytes'),
+    ('magic_only.csm', base[:8], 'truncated', 'the magic and nothing else'),
+    ('header_truncated.csm', base[:14], 'truncated', 'the header cut in the section count'),
+    ('bad_magic.csm', b'CSYNMODX' + base[8:], 'bad magic', 'last magic byte changed'),
+    ('text_file.csm', b'HIERARCHY\nROOT Hips\n{\n}\n', 'bad magic', 'a BVH text, not a model'),
+    ('version_0.csm', put(base, None, 8, '<I', 0), 'model file version 0 is not supported', 'version 0'),
+    ('version_2.csm', put(base, None, 8, '<I', 2), 'model file version 2 is not supported', 'a future version'),
+    ('version_huge.csm', put(base, None, 8, '<I', 0xFFFFFFFF), 'model file version 4294967295', 'version 2^32-1'),
+    ('section_count_huge.csm', put(base, None, 12, '<I', 0xFFFFFFFF), 'section count 4294967295 exceeds the limit 64', 'absurd section count'),
+    ('section_count_zero.csm', put(base, None, 12, '<I', 0), 'bytes after the last section', 'no sections declared, all present'),
+    ('section_count_plus_one.csm', put(base, None, 12, '<I', 8), 'section 7: truncated', 'one section more than the file has'),
+    ('section_header_truncated.csm', base[:S['DOFS'][0] + 10], 'section 1: truncated', 'cut inside the second section header'),
+    ('payload_truncated.csm', base[:S['SRCS'][1] + 40], 'section 2: payload of 104 bytes runs past the end', 'cut inside the SRCS payload'),
+    ('last_byte_missing.csm', base[:-1], 'section 6: padding after the payload is missing', 'one byte short (of the final padding)'),
+    ('last_payload_byte_missing.csm', base[:-3], 'section 6: payload of 30 bytes runs past the end', 'padding and the last payload byte cut'),
+    ('section_size_huge.csm', header_field('SKEL', 8, '<Q', 1 << 62), 'section 0: payload of 4611686018427387904 bytes runs past the end', 'absurd payload size'),
+    ('section_size_short.csm', header_field('SKEL', 8, '<Q', 80), 'section 1: unsupported flags', 'SKEL size one byte short: the next header is read 4 bytes early'),
+    ('section_size_long.csm', header_field('SKEL', 8, '<Q', 84), 'section SKEL: 3 unexpected bytes at the end', 'SKEL size eats the padding'),
+    ('section_flags.csm', header_field('DOFS', 4, '<I', 1), 'section 1: unsupported flags', 'non-zero section flags'),
+    ('duplicate_section.csm', header_field('DOFS', 0, '<4s', b'SKEL'), 'section 1: duplicate section', 'two SKEL sections'),
+    ('missing_osci.csm', header_field('OSCI', 0, '<4s', b'XXXX'), 'missing section OSCI', 'the OSCI section renamed'),
+    ('trailing_bytes.csm', base + b'\0\0\0\0', '4 bytes after the last section', 'four zero bytes appended'),
+    ('joint_count_huge.csm', put(base, 'SKEL', 0, '<I', 1000000), 'joint count 1000000 exceeds the limit 1024', 'absurd joint count'),
+    ('joint_count_plus_one.csm', put(base, 'SKEL', 0, '<I', 4), 'section SKEL: truncated', 'one joint more than stored'),
+    ('joint_name_huge.csm', put(base, 'SKEL', JOINT0 + 17, '<H', 60000), 'joint: name longer than 256', 'name length 60000'),
+    ('joint_parent_out_of_range.csm', put(base, 'SKEL', JOINT0, '<i', 7), 'skeleton:', 'root joint parent 7 of 3'),
+    ('joint_offset_nan.csm', put(base, 'SKEL', JOINT0 + 4, '<f', nan), 'offset is not finite', 'NaN offset'),
+    ('joint_offset_inf.csm', put(base, 'SKEL', JOINT0 + 8, '<f', inf), 'offset is not finite', 'infinite offset'),
+    ('dof_count_huge.csm', put(base, 'DOFS', 0, '<I', 0x7FFFFFFF), 'DOF count 2147483647 exceeds the limit 4096', 'absurd DOF count'),
+    ('dof_kind_unknown.csm', put(base, 'DOFS', DOF0, '<B', 7), 'DOF 0: unknown kind 7', 'DOF kind 7'),
+    ('dof_joint_out_of_range.csm', put(base, 'DOFS', DOF0 + 1, '<i', 9999), 'DOF 0: joint index out of range', 'DOF joint 9999 of 3'),
+    ('dof_joint_negative.csm', put(base, 'DOFS', DOF0 + 1, '<i', -2), 'DOF 0: joint index out of range', 'DOF joint -2'),
+    ('dof_axis_out_of_range.csm', put(base, 'DOFS', DOF0 + 5, '<B', 5), 'DOF 0: axis out of range', 'axis 5'),
+    ('dof_fill_nan.csm', put(base, 'DOFS', DOF0 + 7, '<f', nan), 'DOF 0: fill value is not finite', 'NaN fill value'),
+    ('source_count_huge.csm', put(base, 'SRCS', 0, '<I', 1000), 'source count 1000 exceeds the limit 64', 'absurd source count'),
+    ('source_count_zero.csm', put(base, 'SRCS', 0, '<I', 0), 'section SRCS: 96 unexpected bytes at the end', 'zero sources, data left over'),
+    ('samples_huge.csm', put(base, 'SRCS', 4, '<I', 100000), 'samples per cycle 100000 exceeds the limit 4096', 'absurd sample count'),
+    ('samples_too_many.csm', put(base, 'SRCS', 4, '<I', 4000), 'source samples: truncated (needs 8000 values)', 'more samples than stored'),
+    ('source_sample_nan.csm', put(base, 'SRCS', SRC_SAMPLES + 12, '<f', nan), 'source samples are not finite', 'NaN source sample'),
+    ('source_sample_inf.csm', put(base, 'SRCS', SRC_SAMPLES, '<f', -inf), 'source samples are not finite', '-Inf source sample'),
+    ('delay_nan.csm', put(base, 'SRCS', SRC_DELAYS + 4, '<f', nan), 'delays are not finite', 'NaN delay'),
+    ('style_count_huge.csm', put(base, 'STYL', 0, '<I', 100000), 'style count 100000 exceeds the limit 256', 'absurd style count'),
+    ('style_count_zero.csm', put(base, 'STYL', 0, '<I', 0), 'section STYL: 169 unexpected bytes at the end', 'zero styles, data left over'),
+    ('style_cycle_nan.csm', put(base, 'STYL', STYLE0_FLOATS, '<f', nan), 'cycle duration outside 0.2..5 s', 'NaN cycle duration'),
+    ('style_cycle_zero.csm', put(base, 'STYL', STYLE0_FLOATS, '<f', 0.0), 'cycle duration outside 0.2..5 s', 'zero cycle duration'),
+    ('style_speed_negative.csm', put(base, 'STYL', STYLE0_FLOATS + 4, '<f', -1.0), 'speed outside 0..10 m/s', 'negative speed'),
+    ('style_contact_phase.csm', put(base, 'STYL', STYLE0_FLOATS + 12, '<f', 1.5), 'contact phase outside 0..1', 'contact phase 1.5'),
+    ('style_weight_inf.csm', put(base, 'STYL', STYLE0_WEIGHTS, '<f', inf), 'values are not finite', 'infinite style weight'),
+    ('style_mean_nan.csm', put(base, 'STYL', STYLE0_MEANS, '<f', nan), 'values are not finite', 'NaN style mean'),
+    ('oscillator_dt_nan.csm', put(base, 'OSCI', 40, '<d', nan), 'oscillator parameters are not finite', 'NaN dt'),
+    ('oscillator_lambda_negative.csm', put(base, 'OSCI', 0, '<d', -1.0), 'oscillator parameters out of range', 'negative lambda'),
+    ('lut_resolution_huge.csm', put(base, 'LUTS', 0, '<I', 5000), 'LUT resolution 5000 exceeds the limit 1024', 'absurd LUT resolution'),
+    ('lut_resolution_large.csm', put(base, 'LUTS', 0, '<I', 1000), 'LUT data: truncated', 'LUT larger than stored'),
+    ('lut_extent_nan.csm', put(base, 'LUTS', 4, '<f', nan), 'LUT extent must be > 0', 'NaN LUT extent'),
+    ('lut_value_nan.csm', put(base, 'LUTS', 16 + 8, '<f', nan), 'LUT values are not finite', 'NaN LUT value'),
+    ('provenance_length_huge.csm', put(base, 'PROV', 0, '<I', 0xFFFFFFFF), 'provenance length 4294967295 exceeds the limit', 'absurd provenance length'),
+    ('provenance_length_long.csm', put(base, 'PROV', 0, '<I', 1000), 'section PROV: truncated', 'provenance longer than stored'),
+]
+
+for old in os.listdir(HERE):
+    if old.endswith('.csm'):
+        os.remove(os.path.join(HERE, old))
+with open(os.path.join(HERE, 'EXPECTED.txt'), 'w') as f:
+    f.write('# One line per malformed model file in this folder (written by make_bad_models.py from\n'
+            '# tests/data/model_v1.csm): file<TAB>text the message must contain<TAB>defect.\n')
+    for name, data, text, defect in cases:
+        assert data != base, name
+        with open(os.path.join(HERE, name), 'wb') as out:
+            out.write(data)
+        f.write(f'{name}\t{text}\t{defect}\n')
+print(f'wrote {len(cases)} files')
