@@ -67,4 +67,9 @@ LearnConfig load_learn_config(const std::filesystem::path& path,
 // InputError naming "sources".
 MocapDataset build_training_dataset(const LearnConfig& config, const MocapDatasetOptions& options);
 
+// The same from the config's text (what load_learn_config does after reading `path`): `path`
+// names the config in messages and locates its joint_maps/ folder. Throws InputError likewise.
+LearnConfig parse_learn_config(const std::string& text, const std::filesystem::path& path,
+                               const std::filesystem::path& mocap_dir);
+
 }  // namespace crowdsynth::learn

@@ -27,7 +27,9 @@ else()
   target_link_libraries(crowdsynth_gpu_test_support INTERFACE crowdsynth_test_support crowdsynth_gpu)
 endif()
 
-set(GPU_TEST_ENV "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=1"
+# CROWDSYNTH_VALIDATION=sync: core validation plus synchronization validation (hazards between
+# commands); any message fails the test (support/gpu/vk_test_context.h).
+set(GPU_TEST_ENV "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=sync"
   "VK_LOADER_LAYERS_DISABLE=" "LP_NUM_THREADS=2")
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)
@@ -53,4 +55,23 @@ foreach(src ${TEST_SOURCES})
     SKIP_RETURN_CODE 77 TIMEOUT 900)
 endforeach()
 
+# Under CROWDSYNTH_SANITIZE (build-asan/, build-fuzz/) every test gets the sanitizer options:
+# abort on the first report, leak checking on, and the suppressions of tools/sanitizers/lsan.supp
+# (Vulkan validation layer and driver only, see there; src/vk/context.cpp keeps both mapped in
+# sanitizer builds so that LeakSanitizer can name them). No UBSan suppressions.
+# Called at the end of each tests folder (set_property(TEST) only sees the folder's own tests).
+function(crowdsynth_sanitizer_env)
+  if(NOT CROWDSYNTH_SANITIZE)
+    return()
+  endif()
+  get_property(all DIRECTORY PROPERTY TESTS)
+  if(all)
+    set_property(TEST ${all} APPEND PROPERTY ENVIRONMENT
+      "ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+      "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/sanitizers/lsan.supp:print_suppressions=0"
+      "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
+endfunction()
+
 add_subdirectory(app)
+crowdsynth_sanitizer_env()

@@ -87,11 +87,6 @@ int run_render(const RenderOptions& o) {
       throw std::runtime_error("--video needs ffmpeg, which is not on PATH (install it, e.g. with tools/setup, or "
                                "render a PNG sequence without --video)");
   }
-  std::error_code ec;
-  if (!out.empty()) std::filesystem::create_directories(out, ec);
-  if (ec || (!out.empty() && !std::filesystem::is_directory(out)))
-    throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
-
   // --bvh: a clip on a grid; --scene (or no crowd flag at all: the embedded default scene): the
   // crowd simulation; --model/--styles alone: the model's walkers on a grid (as before scenes).
   if (!o.bvh.empty() && !o.scene.empty()) throw InputError("--bvh and --scene cannot be combined");
@@ -112,6 +107,15 @@ int run_render(const RenderOptions& o) {
   context.emplace(vk::options_from_environment(copts));
   vk::Context& ctx = *context;
 
+  if (gpu_scene) built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+  // The output folder only once every input has loaded: bad input leaves nothing behind.
+  {
+    std::error_code ec;
+    if (!out.empty()) std::filesystem::create_directories(out, ec);
+    if (ec || (!out.empty() && !std::filesystem::is_directory(out)))
+      throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
+  }
+
   // The PNG folder: a fresh run replaces an earlier sequence; --resume checks that the folder's
   // sequence was made with the same settings and continues at its first missing frame.
   int64_t first = 0;
@@ -131,7 +135,6 @@ int run_render(const RenderOptions& o) {
     }
   }
 
-  if (gpu_scene) built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
   RenderScene& scene = *built;
   const int count = scene.count;
   std::fprintf(stderr, "device: %s; %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",

@@ -3,7 +3,9 @@ set(CLI $<TARGET_FILE:crowdsynth>)
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
 set(DATA ${PROJECT_SOURCE_DIR}/tests/data)
 set(SCRATCH ${PROJECT_BINARY_DIR}/test_scratch/cli)
-set(LVP "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}")
+# Every CLI run is pinned to lavapipe with validation and synchronization validation on (render
+# exits 1 on any validation message).
+set(LVP "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=sync")
 
 function(cli_test name code regex)
   add_test(NAME cli/${name} COMMAND ${EXPECT} ${code} ${regex} ${LVP} ${ARGN})
@@ -29,7 +31,7 @@ cli_test(render_no_device 1 "no Vulkan (driver|device)" VK_DRIVER_FILES=/nonexis
 
 # Three frames end to end, with validation on; then the folder must hold exactly three PNGs
 # (and render.json, the settings --resume checks).
-add_test(NAME cli/render_3_frames COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} CROWDSYNTH_VALIDATION=1 --
+add_test(NAME cli/render_3_frames COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} --
          ${CLI} render --bvh ${DATA}/synthetic_walk.bvh --count 4 --frames 3 --width 320 --height 180
          --out ${SCRATCH}/three)
 add_test(NAME cli/render_3_frames_files COMMAND sh -c
@@ -124,7 +126,7 @@ set_tests_properties(cli/learn_smoke_export PROPERTIES DEPENDS cli/learn_smoke)
 foreach(case stream no_ffmpeg ffmpeg_fails)
   add_test(NAME cli/render_video_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_video.sh ${case} ${CLI}
            ${SCRATCH} ${SCENES}/folk-dance.json)
-  set_tests_properties(cli/render_video_${case} PROPERTIES ENVIRONMENT "${LVP};CROWDSYNTH_VALIDATION=1"
+  set_tests_properties(cli/render_video_${case} PROPERTIES ENVIRONMENT "${LVP}"
                        SKIP_RETURN_CODE 77)
 endforeach()
 cli_test(render_video_odd_size 2 "even --width and --height" -- ${CLI} render --width 321 --height 180
@@ -144,7 +146,7 @@ foreach(case sigint sigterm sigkill)
   set_tests_properties(cli/render_interrupt_${case} PROPERTIES DEPENDS cli/render_interrupt_reference)
 endforeach()
 set_tests_properties(cli/render_interrupt_reference cli/render_interrupt_sigint cli/render_interrupt_sigterm
-                     cli/render_interrupt_sigkill PROPERTIES ENVIRONMENT "${LVP};CROWDSYNTH_VALIDATION=1")
+                     cli/render_interrupt_sigkill PROPERTIES ENVIRONMENT "${LVP}")
 # Resuming checks the folder's render.json: another size, or a folder without one, is refused.
 cli_test(render_resume_other_settings 2 "was rendered with width = 96, this run has 128" -- ${CLI} render
          --scene ${SCENES}/folk-dance.json --frames 200 --width 128 --height 64 --samples 1
@@ -159,9 +161,39 @@ set_tests_properties(cli/render_resume_complete PROPERTIES DEPENDS cli/render_in
 
 # simulate on the GPU animation (lavapipe, validation on): metrics come out, the jerk is
 # reported as not measured.
-cli_test(simulate_gpu_animation 0 "max joint jerk not measured" CROWDSYNTH_VALIDATION=1 -- ${CLI} simulate
+cli_test(simulate_gpu_animation 0 "max joint jerk not measured" -- ${CLI} simulate
          --scene ${SCENES}/folk-dance.json --seconds 2 --animation gpu --metrics ${SCRATCH}/folk_gpu_metrics.json)
 add_test(NAME cli/simulate_gpu_metrics_file COMMAND sh -c
          "grep -q '\"max_joint_jerk\": null' ${SCRATCH}/folk_gpu_metrics.json && grep -q '\"contact_events\"' ${SCRATCH}/folk_gpu_metrics.json")
 set_tests_properties(cli/simulate_gpu_metrics_file PROPERTIES DEPENDS cli/simulate_gpu_animation)
 cli_test(simulate_bad_animation 2 "--animation" -- ${CLI} simulate --animation vulkan)
+
+# Determinism across lavapipe thread counts: the same scene (GPU animation and culling, 4x MSAA)
+# rendered with LP_NUM_THREADS=1, 2 and 4 must give byte-identical PNGs. The culling pass fills
+# the per-LOD visible lists with atomics, so the draw order of instances varies between runs; the
+# image must not (opaque, depth-tested geometry).
+foreach(threads 1 2 4)
+  add_test(NAME cli/render_lp_threads_${threads} COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP}
+           LP_NUM_THREADS=${threads} -- ${CLI} render --scene ${SCENES}/crossing.json --frames 3 --width 192
+           --height 108 --samples 4 --out ${SCRATCH}/lp_threads_${threads})
+endforeach()
+add_test(NAME cli/render_lp_threads_identical COMMAND sh -c
+         "for f in 00000 00001 00002; do for t in 2 4; do cmp ${SCRATCH}/lp_threads_1/frame_$f.png ${SCRATCH}/lp_threads_$t/frame_$f.png || exit 1; done; done")
+set_tests_properties(cli/render_lp_threads_identical PROPERTIES
+  DEPENDS "cli/render_lp_threads_1;cli/render_lp_threads_2;cli/render_lp_threads_4")
+
+# Malformed model files (tests/bad_inputs/model, EXPECTED.txt: file, text, defect): each is one
+# error line naming the file, exit 2, and no output folder.
+set(BAD_MODELS ${PROJECT_SOURCE_DIR}/tests/bad_inputs/model)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BAD_MODELS}/EXPECTED.txt)
+file(STRINGS ${BAD_MODELS}/EXPECTED.txt bad_model_rows REGEX "^[^#]")
+foreach(row ${bad_model_rows})
+  string(REPLACE "\t" ";" fields "${row}")
+  list(GET fields 0 file)
+  list(GET fields 1 text)
+  get_filename_component(stem ${file} NAME_WE)
+  add_test(NAME cli/bad_model_${stem} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh ${CLI}
+           ${BAD_MODELS}/${file} "${text}" ${SCRATCH}/bad_model_${stem})
+  set_tests_properties(cli/bad_model_${stem} PROPERTIES ENVIRONMENT "${LVP}")
+endforeach()
+crowdsynth_sanitizer_env()
