@@ -13,13 +13,16 @@
 namespace crowdsynth::learn {
 namespace {
 
-// A scratch folder with mocap/walk.bvh and joint_maps/map.json (contents are not read here).
+// A scratch folder with mocap/walk.bvh and walk2.bvh (not read here) and joint_maps/map.json (a real joint map:
+// the reader loads maps while it reads the config).
 std::filesystem::path config_folder() {
   const std::filesystem::path dir = test::scratch_dir("learn_config");
   std::filesystem::create_directories(dir / "mocap");
   std::filesystem::create_directories(dir / "joint_maps");
   std::ofstream(dir / "mocap" / "walk.bvh") << "HIERARCHY\n";
-  std::ofstream(dir / "joint_maps" / "map.json") << "{}\n";
+  std::ofstream(dir / "mocap" / "walk2.bvh") << "HIERARCHY\n";
+  std::filesystem::copy_file(test::source_dir() / "learning" / "configs" / "joint_maps" / "cmu16_retargeted.json",
+                             dir / "joint_maps" / "map.json", std::filesystem::copy_options::overwrite_existing);
   return dir;
 }
 
@@ -37,7 +40,7 @@ TEST(LearnConfig, ResolvesClipsAndMaps) {
   const std::filesystem::path dir = config_folder();
   const LearnConfig c = parse_learn_config(
       R"({"sources": 4, "styles": [{"name": "straight", "clips": [
-           {"file": "walk.bvh", "map": "map"}, {"file": "walk.bvh", "map": "map", "held_out": true}]}]})",
+           {"file": "walk.bvh", "map": "map"}, {"file": "walk2.bvh", "map": "map", "held_out": true}]}]})",
       dir / "config.json", dir / "mocap");
   EXPECT_EQ(c.sources, 4);
   EXPECT_EQ(c.samples_per_cycle, 64);
