@@ -3,6 +3,8 @@ set(CLI $<TARGET_FILE:crowdsynth>)
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
 set(DATA ${PROJECT_SOURCE_DIR}/tests/data)
 set(SCRATCH ${PROJECT_BINARY_DIR}/test_scratch/cli)
+# Created at configure time: tests write into it in any order (ctest -j), and a fresh build has none.
+file(MAKE_DIRECTORY ${SCRATCH})
 # Every CLI run is pinned to lavapipe with validation and synchronization validation on (render
 # exits 1 on any validation message).
 set(LVP "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=sync")
