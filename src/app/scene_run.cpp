@@ -119,7 +119,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
       // The animation ran in its own submissions (one per simulation step): no pass here.
       for (uint32_t k = kStampOscillators; k <= kStampPosed; ++k) ts.write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
       d->renderer->record_cull(cmd, slot);
-      ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+      ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
     };
     passes.shadow = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw_shadow(cmd, slot); };
     passes.draw = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw(cmd, slot); };

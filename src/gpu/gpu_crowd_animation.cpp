@@ -441,14 +441,14 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt
       }
     }
   }
-  if (timestamps) timestamps->write(cmd, first_stamp, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  if (timestamps) timestamps->write(cmd, first_stamp, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mix_);
   vkCmdDispatch(cmd, groups, 1, 1);
   barrier(cmd);
-  if (timestamps) timestamps->write(cmd, first_stamp + 1, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  if (timestamps) timestamps->write(cmd, first_stamp + 1, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, fk_);
   vkCmdDispatch(cmd, groups, 1, 1);
-  if (timestamps) timestamps->write(cmd, first_stamp + 2, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+  if (timestamps) timestamps->write(cmd, first_stamp + 2, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   // Results to the feedback copy, the renderer (skins: vertex shaders; bounds: culling compute)
   // and the next step.
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,

@@ -27,7 +27,7 @@ std::optional<FinishedFrame> GpuCrowdPipeline::frame(int64_t index, double dt, c
     animation_->record_step(cmd, s, dt, &ts, kStampOscillators);
     renderer_->record_cull(cmd, s);
     renderer_->record_stats(cmd, s);
-    ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT);
+    ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   };
   passes.shadow = [&](VkCommandBuffer cmd, uint32_t s) { renderer_->draw_shadow(cmd, s); };
   passes.draw = [&](VkCommandBuffer cmd, uint32_t s) { renderer_->draw(cmd, s); };
