@@ -80,10 +80,7 @@ TEST(SceneParse, EveryCorpusFileIsRejectedWithFileFieldAndReason) {
     EXPECT_FALSE(expected.count(f[0])) << "listed twice: " << f[0];
     expected[f[0]] = f[1];
   }
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(corpus_dir()))
-    if (e.path().extension() == ".json") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".json");
   EXPECT_GE(files.size(), 30u);
   EXPECT_EQ(files.size(), expected.size()) << "every corpus file needs one EXPECTED.txt row";
   for (const auto& path : files) {

@@ -50,10 +50,7 @@ std::map<std::string, Expectation> read_manifest() {
 
 TEST(BvhBadInput, EveryCorpusFileIsRejectedWithFileLineAndReason) {
   const std::map<std::string, Expectation> manifest = read_manifest();
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(corpus_dir()))
-    if (e.path().extension() == ".bvh") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".bvh");
   EXPECT_GE(files.size(), 30u);
   EXPECT_EQ(files.size(), manifest.size()) << "every corpus file needs one EXPECTED.txt row";
 

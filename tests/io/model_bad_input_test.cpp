@@ -40,10 +40,7 @@ std::map<std::string, std::string> read_manifest() {
 
 TEST(ModelBadInput, EveryCorpusFileIsRejectedWithFileAndReason) {
   const std::map<std::string, std::string> manifest = read_manifest();
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(corpus_dir()))
-    if (e.path().extension() == ".csm") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".csm");
   EXPECT_GE(files.size(), 30u);
   EXPECT_EQ(files.size(), manifest.size()) << "every corpus file needs one EXPECTED.txt row";
   for (const std::filesystem::path& path : files) {

@@ -58,10 +58,7 @@ void load_and_build(const std::filesystem::path& config) {
 
 TEST(LearnBadInput, EveryCorpusConfigIsRejectedWithFileFieldAndReason) {
   const std::map<std::string, Expectation> manifest = read_manifest();
-  std::vector<std::filesystem::path> configs;
-  for (const auto& e : std::filesystem::directory_iterator(corpus_dir()))
-    if (e.path().extension() == ".json") configs.push_back(e.path());
-  std::sort(configs.begin(), configs.end());
+  const std::vector<std::filesystem::path> configs = test::corpus_files(corpus_dir(), ".json");
   EXPECT_GE(configs.size(), 35u);
   EXPECT_EQ(configs.size(), manifest.size()) << "every corpus config needs one EXPECTED.txt row";
   for (const std::filesystem::path& path : configs) {

@@ -35,4 +35,12 @@ std::vector<std::filesystem::path> mocap_bvh_files() {
   return files;
 }
 
+std::vector<std::filesystem::path> corpus_files(const std::filesystem::path& dir, const std::string& extension) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == extension) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 }  // namespace crowdsynth::test

@@ -16,6 +16,8 @@ std::filesystem::path scratch_dir(const std::string& name);
 std::optional<std::filesystem::path> mocap_dir();
 // Every *.bvh under the mocap folder, sorted; empty when the folder is absent.
 std::vector<std::filesystem::path> mocap_bvh_files();
+// The files of a bad-input corpus folder with `extension` (".bvh"), sorted by path.
+std::vector<std::filesystem::path> corpus_files(const std::filesystem::path& dir, const std::string& extension);
 
 }  // namespace crowdsynth::test
 
