@@ -167,7 +167,7 @@ file(GLOB CROWDSYNTH_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 foreach(src ${CROWDSYNTH_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE crowdsynth_gpu crowdsynth_learn crowdsynth_warnings)
+  target_link_libraries(${name} PRIVATE crowdsynth_app crowdsynth_gpu crowdsynth_learn crowdsynth_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
 endforeach()
 

@@ -1,6 +1,8 @@
 #include "vk/commands.h"
 
+#include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <utility>
 
 #include "vk/check.h"
@@ -16,6 +18,33 @@ void wait_fence(VkDevice device, VkFence fence) {
   VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, kFenceTimeoutNs);
   if (r == VK_TIMEOUT) throw VulkanError(r, "GPU did not finish a submission within 60 s");
   VK_CHECK(r);
+}
+
+// Fault injection for the hardening tests (docs/hardening.md): CROWDSYNTH_INJECT_DEVICE_LOST=N
+// makes the N-th FrameSlot submission of the process (1-based) report VK_ERROR_DEVICE_LOST
+// instead of submitting, as vkQueueSubmit does on a lost device, so the tests can show what a user
+// sees when a GPU is lost mid-run. Unset, empty, 0 or not a number: off.
+uint64_t injected_device_loss_submission() {
+  static const uint64_t n = [] {
+    const char* v = std::getenv("CROWDSYNTH_INJECT_DEVICE_LOST");
+    if (!v || !*v) return uint64_t{0};
+    char* end = nullptr;
+    const unsigned long long parsed = std::strtoull(v, &end, 10);
+    return *end == '\0' ? uint64_t(parsed) : uint64_t{0};
+  }();
+  return n;
+}
+
+VkResult queue_submit(VkQueue queue, const VkSubmitInfo& si, VkFence fence) {
+  static std::atomic<uint64_t> submissions{0};
+  const uint64_t lost_at = injected_device_loss_submission();
+  if (lost_at != 0 && submissions.fetch_add(1) + 1 >= lost_at) {
+    // The fence is still signalled (an empty submission), so the clean-up after the error does not
+    // wait 60 s for work that never ran; a really lost device returns from such waits at once too.
+    vkQueueSubmit(queue, 0, nullptr, fence);
+    return VK_ERROR_DEVICE_LOST;
+  }
+  return vkQueueSubmit(queue, 1, &si, fence);
 }
 }  // namespace
 
@@ -61,25 +90,39 @@ FrameSlot::FrameSlot(const Context& ctx) : device_(ctx.device()), pool_(ctx.comm
   fence_ = Handle<VkFence>(fence, [device](VkFence f) { vkDestroyFence(device, f, nullptr); });
 }
 
+// A slot's command buffer and fence may be freed only once its last submission has completed;
+// after an error (a lost device, a failed frame) the loop may not have waited for it, so the slot
+// waits itself. The result is ignored: a lost device returns at once, and nothing can be done
+// about an error here anyway.
+void FrameSlot::release() noexcept {
+  if (fence_ && submitted_) {
+    VkFence fence = fence_.get();
+    vkWaitForFences(device_, 1, &fence, VK_TRUE, kFenceTimeoutNs);
+  }
+  if (cmd_) vkFreeCommandBuffers(device_, pool_, 1, &cmd_);
+  cmd_ = VK_NULL_HANDLE;
+  fence_ = Handle<VkFence>();
+}
+
 FrameSlot& FrameSlot::operator=(FrameSlot&& other) noexcept {
   if (this != &other) {
-    if (cmd_) vkFreeCommandBuffers(device_, pool_, 1, &cmd_);
+    release();
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
     pool_ = std::exchange(other.pool_, VK_NULL_HANDLE);
     cmd_ = std::exchange(other.cmd_, VK_NULL_HANDLE);
     fence_ = std::move(other.fence_);
+    submitted_ = std::exchange(other.submitted_, false);
   }
   return *this;
 }
 
-FrameSlot::~FrameSlot() {
-  if (cmd_) vkFreeCommandBuffers(device_, pool_, 1, &cmd_);
-}
+FrameSlot::~FrameSlot() { release(); }
 
 VkCommandBuffer FrameSlot::begin(const Context& ctx) {
   wait(ctx);
   VkFence fence = fence_.get();
   VK_CHECK(vkResetFences(device_, 1, &fence));
+  submitted_ = false;  // the fence is unsignalled until the next submission
   VK_CHECK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -92,7 +135,10 @@ void FrameSlot::submit(const Context& ctx) {
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cmd_;
-  VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &si, fence_.get()));
+  const VkResult r = queue_submit(ctx.queue(), si, fence_.get());
+  // The fence will signal unless vkQueueSubmit itself failed (an injected loss signals it too).
+  submitted_ = r == VK_SUCCESS || injected_device_loss_submission() != 0;
+  VK_CHECK(r);
 }
 
 void FrameSlot::wait(const Context&) const { wait_fence(device_, fence_.get()); }

@@ -35,10 +35,13 @@ class FrameSlot {
   VkCommandBuffer command_buffer() const { return cmd_; }
 
  private:
+  void release() noexcept;
+
   VkDevice device_ = VK_NULL_HANDLE;
   VkCommandPool pool_ = VK_NULL_HANDLE;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   Handle<VkFence> fence_;
+  bool submitted_ = false;  // a submission signals fence_ (created signalled: nothing to wait for)
 };
 
 // A full pipeline barrier between two stage/access sets for global memory (synchronization2).

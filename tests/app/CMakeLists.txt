@@ -142,13 +142,15 @@ cli_test(render_video_and_resume 2 "--video and --resume cannot be combined" -- 
 # reproduces the uninterrupted sequence byte for byte.
 add_test(NAME cli/render_interrupt_reference COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt.sh reference
          ${CLI} ${SCRATCH} ${SCENES}/folk-dance.json)
-foreach(case sigint sigterm sigkill)
+foreach(case sigint sigterm sigkill device-lost full-disk)
   add_test(NAME cli/render_interrupt_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_interrupt.sh ${case}
            ${CLI} ${SCRATCH} ${SCENES}/folk-dance.json)
   set_tests_properties(cli/render_interrupt_${case} PROPERTIES DEPENDS cli/render_interrupt_reference)
 endforeach()
 set_tests_properties(cli/render_interrupt_reference cli/render_interrupt_sigint cli/render_interrupt_sigterm
-                     cli/render_interrupt_sigkill PROPERTIES ENVIRONMENT "${LVP}")
+                     cli/render_interrupt_sigkill cli/render_interrupt_device-lost cli/render_interrupt_full-disk
+                     PROPERTIES ENVIRONMENT "${LVP}")
+set_tests_properties(cli/render_interrupt_full-disk PROPERTIES SKIP_RETURN_CODE 77)
 # Resuming checks the folder's render.json: another size, or a folder without one, is refused.
 cli_test(render_resume_other_settings 2 "was rendered with width = 96, this run has 128" -- ${CLI} render
          --scene ${SCENES}/folk-dance.json --frames 200 --width 128 --height 64 --samples 1

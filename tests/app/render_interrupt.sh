@@ -6,6 +6,13 @@
 #               finishes the sequence and every frame equals the reference byte for byte.
 #   sigkill:    killed hard (temporary files may stay) -> --resume removes them, fills the gaps
 #               and matches the reference.
+#   device-lost: the GPU reports VK_ERROR_DEVICE_LOST at the 40th frame submission (fault
+#               injection, src/vk/commands.cpp) -> exit 1 with a message saying so, only complete
+#               PNGs; --resume finishes the sequence and matches the reference.
+#   full-disk:  the output folder is a 160 KiB tmpfs (mounted in a private mount namespace with
+#               `unshare -rm`; skipped, exit 77, where that is not allowed) -> exit 1 naming the
+#               frame and "No space left on device", no temporary files, every frame on the disk
+#               equals the reference.
 set -u
 case_name=$1; cli=$2; scratch=$3; scene=$4
 frames=300
@@ -80,6 +87,46 @@ sigkill)
   resume
   [ -z "$(ls "$dir" | grep '\.tmp$')" ] || fail "temporary files left"
   same_as_reference "$dir"
+  ;;
+device-lost)
+  rm -rf "$dir"
+  CROWDSYNTH_INJECT_DEVICE_LOST=40 "$cli" "${args[@]}" --out "$dir" > "$dir.log" 2>&1; rc=$?
+  cat "$dir.log"
+  [ "$rc" -eq 1 ] || fail "exit code $rc, expected 1"
+  grep -q "VK_ERROR_DEVICE_LOST" "$dir.log" || fail "the message does not name the device loss"
+  ! grep -qi "validation" "$dir.log" || fail "Vulkan validation messages while handling the loss"
+  complete_pngs_only "$dir"
+  resume
+  same_as_reference "$dir"
+  ;;
+full-disk)
+  if ! unshare -rm true 2>/dev/null; then
+    echo "SKIP: cannot make a private mount namespace here (unshare -rm)"; exit 77
+  fi
+  rm -rf "$dir"; mkdir -p "$dir"
+  # Inside the namespace: mount, render into the small disk, check what is on it before the
+  # mount goes away with the namespace.
+  unshare -rm bash -c '
+    set -u; dir=$1; ref=$2; shift 2
+    mount -t tmpfs -o size=160k tmpfs "$dir" || { echo "SKIP: tmpfs mount refused"; exit 77; }
+    "$@" --out "$dir" > "$dir.log" 2>&1; rc=$?
+    cat "$dir.log"
+    [ "$rc" -eq 1 ] || { echo "FAIL: exit code $rc, expected 1"; exit 1; }
+    grep -q "No space left on device" "$dir.log" || { echo "FAIL: no disk-full message"; exit 1; }
+    grep -q "frame_[0-9]*\.png" "$dir.log" || { echo "FAIL: the message does not name the frame"; exit 1; }
+    n=0
+    for f in "$dir"/*; do
+      case $(basename "$f") in
+        render.json) ;;
+        frame_?????.png) cmp "$f" "$ref/$(basename "$f")" || { echo "FAIL: $f differs"; exit 1; }; n=$((n + 1)) ;;
+        *) echo "FAIL: unexpected file $f"; exit 1 ;;
+      esac
+    done
+    [ "$n" -gt 0 ] || { echo "FAIL: no frame fitted (the disk is too small for the test)"; exit 1; }
+    echo "$n complete frames on the full disk, each equal to the reference"
+  ' full-disk "$dir" "$ref" "$cli" "${args[@]}"
+  rc=$?
+  [ "$rc" -eq 0 ] || exit "$rc"
   ;;
 *) fail "unknown case $case_name" ;;
 esac
