@@ -3,15 +3,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "anim/synthesized_walk.h"
 #include "app/command.h"
+#include "app/output_check.h"
 #include "app/render_scene.h"
+#include "app/walk_choice.h"
 #include "io/bvh_write.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
@@ -35,68 +34,6 @@ std::string format_number(double v) {
   return buf;
 }
 
-std::string style_names(const SynergyModel& m) {
-  std::string known;
-  for (const SynergyStyle& s : m.styles) known += (known.empty() ? "" : ", ") + s.name;
-  return known;
-}
-
-int style_index(const SynergyModel& m, const std::string& name) {
-  const int s = m.find_style(name);
-  if (s < 0)
-    throw InputError("unknown style '" + name + "' (the model has: " + style_names(m) + ")");
-  return s;
-}
-
-// "--blend name=w,name=w": weights >= 0 (finite), each style at most once, not all zero.
-std::vector<float> parse_blend(const SynergyModel& m, const std::string& text) {
-  std::vector<float> blend(m.styles.size(), 0.0f);
-  std::vector<bool> seen(m.styles.size(), false);
-  std::stringstream list(text);
-  int terms = 0;
-  for (std::string term; std::getline(list, term, ',');) {
-    const size_t eq = term.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == term.size())
-      throw InputError("--blend: '" + term +
-                       "' is not name=weight (e.g. --blend straight=0.7,angry=0.3)");
-    const int s = style_index(m, term.substr(0, eq));
-    const std::string value = term.substr(eq + 1);
-    size_t used = 0;
-    double w = 0.0;
-    try {
-      w = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != value.size() || !std::isfinite(w) || w < 0.0)
-      throw InputError("--blend: weight '" + value + "' of style '" + term.substr(0, eq) +
-                       "' is not a finite number >= 0");
-    if (seen[s]) throw InputError("--blend: style '" + term.substr(0, eq) + "' is given twice");
-    seen[s] = true;
-    blend[s] = static_cast<float>(w);
-    ++terms;
-  }
-  if (terms == 0) throw InputError("--blend: no name=weight terms in '" + text + "'");
-  float total = 0.0f;
-  for (float w : blend) total += w;
-  if (!(total > 0.0f)) throw InputError("--blend: the weights sum to 0");
-  return blend;
-}
-
-// The output's folder must exist and be writable (checked before synthesizing).
-void check_output(const std::filesystem::path& out) {
-  const std::filesystem::path dir =
-      out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(dir))
-    throw InputError("--out: cannot write " + out.string() + ": " + dir.string() +
-                     " is not an existing folder");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError("--out: cannot write " + out.string() + ": " + dir.string() +
-                     " is not writable");
-  if (std::filesystem::is_directory(out))
-    throw InputError("--out: " + out.string() + " is a folder");
-}
-
 int run_export(const ExportOptions& o) {
   if (!(o.seconds > 0.0) || !std::isfinite(o.seconds))
     throw InputError("--seconds: must be a positive number of seconds, got " +
@@ -105,29 +42,12 @@ int run_export(const ExportOptions& o) {
   if (frames_exact > 10'000'000.0)
     throw InputError("--seconds x --fps: more than 10,000,000 frames");
   const int frames = std::max(1, static_cast<int>(std::lround(frames_exact)));
-  check_output(o.out);
+  check_output_file(o.out);
   const SynergyModel model = o.model.empty()
                                  ? decode_model(default_model_bytes(), "embedded default model")
                                  : load_model(o.model);
-  std::vector<float> blend(model.styles.size(), 0.0f);
-  std::string what;
-  if (!o.blend.empty()) {
-    blend = parse_blend(model, o.blend);
-    what = "blend " + o.blend;
-  } else {
-    const int s = o.style.empty() ? 0 : style_index(model, o.style);
-    blend[s] = 1.0f;
-    what = "style " + model.styles[s].name;
-  }
-  SynergyCrowd::Drive drive =
-      model.lut.resolution > 0 ? SynergyCrowd::Drive::Oscillators : SynergyCrowd::Drive::Phase;
-  if (o.drive == "phase") drive = SynergyCrowd::Drive::Phase;
-  if (o.drive == "oscillators") {
-    if (model.lut.resolution == 0)
-      throw InputError("--drive oscillators: the model has no baked LUT (use --drive phase)");
-    drive = SynergyCrowd::Drive::Oscillators;
-  }
-  const SynthesizedWalk walk = synthesize_walk(model, blend, frames, 1.0 / o.fps, drive);
+  const WalkChoice choice = choose_walk(model, o.style, o.blend, o.drive);
+  const SynthesizedWalk walk = synthesize_walk(model, choice.blend, frames, 1.0 / o.fps, choice.drive);
   try {
     write_bvh(o.out, model.skeleton,
               {walk.frame_count, walk.frame_time, walk.local_rotations, walk.root_positions});
@@ -137,7 +57,7 @@ int run_export(const ExportOptions& o) {
     throw InputError(std::string("--out: ") + e.what());
   }
   std::printf("wrote %s (%d frames at %g fps, %s, %s drive)\n", o.out.c_str(), frames, o.fps,
-              what.c_str(), drive == SynergyCrowd::Drive::Oscillators ? "oscillator" : "phase");
+              choice.description.c_str(), choice.drive == SynergyCrowd::Drive::Oscillators ? "oscillator" : "phase");
   return kExitOk;
 }
 

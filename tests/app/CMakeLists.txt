@@ -116,6 +116,68 @@ add_test(NAME cli/export_bvh_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH
 set_tests_properties(cli/export_bvh_bad_left_nothing PROPERTIES DEPENDS
   "cli/export_bvh_unknown_style;cli/export_bvh_blend_unknown_style;cli/export_bvh_blend_syntax;cli/export_bvh_blend_negative;cli/export_bvh_blend_zero;cli/export_bvh_blend_twice;cli/export_bvh_style_and_blend;cli/export_bvh_seconds_zero;cli/export_bvh_seconds_negative;cli/export_bvh_bad_drive")
 
+# export-gltf: scene characters and a synthesized walk as animated skinned glTF (the round trip,
+# structure and FK twin are tests/io/gltf_animation_test); bad flags exit 2 and write nothing.
+set(GLTF_SCENE ${SCENES}/folk-dance.json)
+foreach(run a b)
+  cli_test(export_gltf_scene_${run} 0
+           "wrote .*crowd_${run}\\.glb \\(3 characters, 61 keyframes at 30 fps over 2 s, scene folk-dance\\)" -- ${CLI}
+           export-gltf --scene ${GLTF_SCENE} --characters 0,5,12 --seconds 2 --out ${SCRATCH}/crowd_${run}.glb)
+endforeach()
+# A GLB: magic "glTF", version 2, total length field = file size; the same scene twice, same bytes.
+add_test(NAME cli/export_gltf_scene_file COMMAND sh -c
+         "f=${SCRATCH}/crowd_a.glb; test \"$(head -c 4 $f)\" = glTF && test $(od -An -tu4 -j4 -N4 $f) -eq 2 && test $(od -An -tu4 -j8 -N4 $f) -eq $(stat -c %s $f) && cmp $f ${SCRATCH}/crowd_b.glb && ! test -e $f.tmp")
+set_tests_properties(cli/export_gltf_scene_file PROPERTIES DEPENDS "cli/export_gltf_scene_a;cli/export_gltf_scene_b")
+cli_test(export_gltf_text 0 "wrote .*crowd\\.gltf \\(1 character, 13 keyframes at 24 fps over 0\\.5 s, scene folk-dance\\)"
+         -- ${CLI} export-gltf --scene ${GLTF_SCENE} --characters 7 --seconds 0.5 --fps 24 --out ${SCRATCH}/crowd.gltf)
+add_test(NAME cli/export_gltf_text_file COMMAND sh -c
+         "grep -q '\"animations\"' ${SCRATCH}/crowd.gltf && grep -q 'data:application/octet-stream;base64,' ${SCRATCH}/crowd.gltf && grep -q '\"c7_pelvis\"' ${SCRATCH}/crowd.gltf")
+set_tests_properties(cli/export_gltf_text_file PROPERTIES DEPENDS cli/export_gltf_text)
+cli_test(export_gltf_default_scene 0 "wrote .*default_scene\\.glb \\(2 characters, 4 keyframes at 10 fps over 0\\.3 s, scene default\\)"
+         -- ${CLI} export-gltf --characters 3,140 --seconds 0.3 --fps 10 --out ${SCRATCH}/default_scene.glb)
+cli_test(export_gltf_walk 0 "wrote .*walk\\.glb \\(1 character, 25 keyframes at 24 fps over 1 s, style angry, oscillator drive\\)"
+         -- ${CLI} export-gltf --style angry --seconds 1 --fps 24 --out ${SCRATCH}/walk.glb)
+cli_test(export_gltf_walk_blend 0 "blend straight=0.5,rushed=1.5, phase drive" -- ${CLI} export-gltf
+         --blend straight=0.5,rushed=1.5 --drive phase --seconds 0.5 --out ${SCRATCH}/walk_blend.gltf)
+set(GLTF_BAD ${SCRATCH}/bad_export.glb)
+cli_test(export_gltf_unknown_character 2
+         "--characters: character 20 is not in the scene \\(.*folk-dance\\.json has 20 characters, 0 \\.\\. 19\\)"
+         -- ${CLI} export-gltf --scene ${GLTF_SCENE} --characters 0,20 --out ${GLTF_BAD})
+cli_test(export_gltf_character_syntax 2 "--characters: 'x' is not a character index" -- ${CLI} export-gltf
+         --scene ${GLTF_SCENE} --characters 1,x --out ${GLTF_BAD})
+cli_test(export_gltf_character_negative 2 "--characters: '-1' is not a character index" -- ${CLI} export-gltf
+         --scene ${GLTF_SCENE} --characters=-1 --out ${GLTF_BAD})
+cli_test(export_gltf_character_twice 2 "--characters: character 5 is given twice" -- ${CLI} export-gltf
+         --scene ${GLTF_SCENE} --characters 5,1,5 --out ${GLTF_BAD})
+cli_test(export_gltf_scene_without_characters 2 "--characters: required with --scene" -- ${CLI} export-gltf
+         --scene ${GLTF_SCENE} --out ${GLTF_BAD})
+cli_test(export_gltf_seconds_negative 2 "--seconds: must be a positive number of seconds, got -2" -- ${CLI}
+         export-gltf --scene ${GLTF_SCENE} --characters 0 --seconds -2 --out ${GLTF_BAD})
+cli_test(export_gltf_seconds_zero_walk 2 "--seconds: must be a positive number of seconds, got 0" -- ${CLI}
+         export-gltf --seconds 0 --out ${GLTF_BAD})
+cli_test(export_gltf_fps_above_step_rate 2 "--fps: at most the scene's step rate, 60 \\(its dt is 0\\.0166667 s\\)"
+         -- ${CLI} export-gltf --scene ${GLTF_SCENE} --characters 0 --fps 120 --out ${GLTF_BAD})
+cli_test(export_gltf_bad_extension 2 "--out: .*crowd\\.fbx: the extension must be \\.glb \\(binary\\) or \\.gltf \\(text\\)"
+         -- ${CLI} export-gltf --scene ${GLTF_SCENE} --characters 0 --out ${SCRATCH}/crowd.fbx)
+cli_test(export_gltf_bad_scene 2 "unknown_style\\.json: groups\\[0\\]\\.style: unknown style 'happy'" -- ${CLI}
+         export-gltf --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/unknown_style.json --characters 0
+         --out ${GLTF_BAD})
+cli_test(export_gltf_missing_scene 2 "--scene: File does not exist" -- ${CLI} export-gltf
+         --scene ${SCRATCH}/no_such_scene.json --characters 0 --out ${GLTF_BAD})
+cli_test(export_gltf_style_with_scene 2 "excludes" -- ${CLI} export-gltf --scene ${GLTF_SCENE} --characters 0
+         --style angry --out ${GLTF_BAD})
+cli_test(export_gltf_unknown_style 2 "unknown style 'sad' \\(the model has: straight, " -- ${CLI} export-gltf
+         --style sad --out ${GLTF_BAD})
+cli_test(export_gltf_too_long 2 "more than 20,000,000 joint keyframes" -- ${CLI} export-gltf
+         --characters 0,1,2,3,4,5,6,7,8,9 --seconds 36000 --fps 60 --out ${GLTF_BAD})
+cli_test(export_gltf_missing_folder 2 "--out: cannot write .*/no_such_folder/x\\.glb: .* is not an existing folder"
+         -- ${CLI} export-gltf --style angry --out ${SCRATCH}/no_such_folder/x.glb)
+cli_test(export_gltf_unwritable 2 "--out: cannot write /proc/" -- ${CLI} export-gltf --out /proc/crowdsynth.glb)
+add_test(NAME cli/export_gltf_bad_left_nothing COMMAND sh -c
+         "! test -e ${GLTF_BAD} && ! test -e ${GLTF_BAD}.tmp && ! test -e ${SCRATCH}/crowd.fbx")
+set_tests_properties(cli/export_gltf_bad_left_nothing PROPERTIES DEPENDS
+  "cli/export_gltf_unknown_character;cli/export_gltf_character_syntax;cli/export_gltf_character_negative;cli/export_gltf_character_twice;cli/export_gltf_scene_without_characters;cli/export_gltf_seconds_negative;cli/export_gltf_seconds_zero_walk;cli/export_gltf_fps_above_step_rate;cli/export_gltf_bad_extension;cli/export_gltf_bad_scene;cli/export_gltf_missing_scene;cli/export_gltf_style_with_scene;cli/export_gltf_unknown_style;cli/export_gltf_too_long")
+
 # The learner end to end on a tiny synthetic clip, then export-bvh from the model it wrote.
 cli_test(learn_smoke 0 "wrote .*learn_smoke\\.csm \\([0-9]+ bytes, 1 styles, 2 sources, 7 learned DOFs\\)" -- ${CLI}
          learn --config ${DATA}/learn_smoke.json --mocap ${DATA} --out ${SCRATCH}/learn_smoke.csm)

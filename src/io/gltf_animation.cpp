@@ -1,0 +1,250 @@
+#include "io/gltf_animation.h"
+
+// Writing an animated crowd as glTF: shared geometry accessors, per-character joint nodes, skins,
+// tinted colours and animation channels (layout in gltf_animation.h).
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <tiny_gltf.h>
+
+#include "io/atomic_file.h"
+
+namespace crowdsynth {
+namespace {
+
+constexpr int kU16 = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+              kU32 = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, kF32 = TINYGLTF_COMPONENT_TYPE_FLOAT;
+
+// Appends `values` to buffer 0 as a new, 4-byte aligned, tightly packed buffer view (target 0 =
+// none) and an accessor over all of it; returns the accessor index.
+template <typename T>
+int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int component_type, int type,
+                 int target) {
+  std::vector<unsigned char>& data = model.buffers[0].data;
+  data.resize((data.size() + 3) / 4 * 4, 0);
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = data.size();
+  view.byteLength = values.size() * sizeof(T);
+  view.target = target;
+  const auto* p = reinterpret_cast<const unsigned char*>(values.data());
+  data.insert(data.end(), p, p + view.byteLength);
+  model.bufferViews.push_back(view);
+  tinygltf::Accessor a;
+  a.bufferView = static_cast<int>(model.bufferViews.size() - 1);
+  a.byteOffset = 0;
+  a.componentType = component_type;
+  a.type = type;
+  a.count = values.size();
+  model.accessors.push_back(a);
+  return static_cast<int>(model.accessors.size() - 1);
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::quat& q) { return finite(glm::vec3(q.x, q.y, q.z)) && std::isfinite(q.w); }
+
+void check_inputs(const Skeleton& skeleton, const SkinnedMesh& mesh, std::span<const float> times,
+                  std::span<const GltfCharacterTrack> characters) {
+  skeleton.validate();
+  mesh.validate(skeleton.joint_count());
+  if (characters.empty()) throw std::invalid_argument("glTF animation: no characters");
+  if (times.empty()) throw std::invalid_argument("glTF animation: no keyframe times");
+  for (size_t k = 0; k < times.size(); ++k) {
+    if (!std::isfinite(times[k]) || times[k] < 0.0f)
+      throw std::invalid_argument("glTF animation: keyframe time " + std::to_string(k) +
+                                  " is negative or not finite");
+    if (k > 0 && !(times[k] > times[k - 1]))
+      throw std::invalid_argument("glTF animation: keyframe times are not strictly increasing at " +
+                                  std::to_string(k));
+  }
+  const size_t frames = times.size(), joints = size_t(skeleton.joint_count());
+  for (const GltfCharacterTrack& c : characters) {
+    if (c.local_rotations.size() != frames * joints || c.root_translations.size() != frames)
+      throw std::invalid_argument("glTF animation: character '" + c.name + "' has " +
+                                  std::to_string(c.local_rotations.size()) + " rotations and " +
+                                  std::to_string(c.root_translations.size()) + " root positions for " +
+                                  std::to_string(frames) + " keyframes x " + std::to_string(joints) +
+                                  " joints");
+    for (const glm::quat& q : c.local_rotations)
+      if (!finite(q) || !(glm::dot(q, q) > 0.0f))
+        throw std::invalid_argument("glTF animation: character '" + c.name +
+                                    "' has a zero or non-finite rotation");
+    for (const glm::vec3& p : c.root_translations)
+      if (!finite(p))
+        throw std::invalid_argument("glTF animation: character '" + c.name +
+                                    "' has a non-finite root position");
+  }
+}
+
+// Joint j's rotations over all keyframes as (x, y, z, w), glTF's order: normalized, each in the
+// hemisphere of the one before.
+std::vector<glm::vec4> rotation_track(const GltfCharacterTrack& c, int joints, int j, size_t frames) {
+  std::vector<glm::vec4> out;
+  out.reserve(frames);
+  glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
+  for (size_t k = 0; k < frames; ++k) {
+    glm::quat q = glm::normalize(c.local_rotations[k * size_t(joints) + size_t(j)]);
+    if (k > 0 && glm::dot(q, previous) < 0.0f) q = -q;
+    previous = q;
+    out.emplace_back(q.x, q.y, q.z, q.w);
+  }
+  return out;
+}
+
+// The mesh's colours with the character's clothing tints applied as the renderer does
+// (shaders/skinning.glsl: alpha > 0.75 upper, > 0.25 lower, else untinted); alpha set to 1.
+std::vector<glm::vec4> tinted_colors(const SkinnedMesh& mesh, const GltfCharacterTrack& c) {
+  std::vector<glm::vec4> out(mesh.colors.size());
+  for (size_t v = 0; v < out.size(); ++v) {
+    const glm::vec4 base = mesh.colors[v];
+    const glm::vec3 tint = base.a > 0.75f   ? glm::vec3(c.tint_upper)
+                           : base.a > 0.25f ? glm::vec3(c.tint_lower)
+                                            : glm::vec3(1.0f);
+    out[v] = glm::vec4(glm::clamp(glm::vec3(base) * tint, 0.0f, 1.0f), 1.0f);
+  }
+  return out;
+}
+
+bool is_text_gltf(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  if (ext != ".gltf" && ext != ".glb")
+    throw std::invalid_argument(path.string() + ": the extension must be .glb or .gltf");
+  return ext == ".gltf";
+}
+
+}  // namespace
+
+void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skeleton,
+                         const SkinnedMesh& mesh, std::span<const float> times,
+                         std::span<const GltfCharacterTrack> characters) {
+  const bool text = is_text_gltf(path);
+  check_inputs(skeleton, mesh, times, characters);
+  const int joints = skeleton.joint_count();
+  const size_t frames = times.size();
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "crowdsynth";
+  model.buffers.resize(1);
+
+  // Shared accessors: geometry, inverse bind matrices, keyframe times.
+  const int array = TINYGLTF_TARGET_ARRAY_BUFFER;
+  const int positions = add_accessor(model, mesh.positions, kF32, TINYGLTF_TYPE_VEC3, array);
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  model.accessors[positions].minValues = {lo.x, lo.y, lo.z};  // required for POSITION
+  model.accessors[positions].maxValues = {hi.x, hi.y, hi.z};
+  const int normals = add_accessor(model, mesh.normals, kF32, TINYGLTF_TYPE_VEC3, array);
+  const int joint_ids = add_accessor(model, mesh.joints, kU16, TINYGLTF_TYPE_VEC4, array);
+  const int weights = add_accessor(model, mesh.weights, kF32, TINYGLTF_TYPE_VEC4, array);
+  const int indices = add_accessor(model, mesh.indices, kU32, TINYGLTF_TYPE_SCALAR,
+                                   TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  const int inverse_bind = add_accessor(model, mesh.inverse_bind, kF32, TINYGLTF_TYPE_MAT4, 0);
+  const int input = add_accessor(model, std::vector<float>(times.begin(), times.end()), kF32,
+                                 TINYGLTF_TYPE_SCALAR, 0);
+  model.accessors[input].minValues = {times.front()};  // required for animation inputs
+  model.accessors[input].maxValues = {times.back()};
+
+  tinygltf::Material material;
+  material.name = "vertex_color";
+  material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 0.8;
+  model.materials.push_back(material);
+
+  tinygltf::Scene scene;
+  tinygltf::Animation animation;
+  animation.name = "crowd";
+  for (size_t c = 0; c < characters.size(); ++c) {
+    const GltfCharacterTrack& track = characters[c];
+    const int base = static_cast<int>(model.nodes.size());
+    tinygltf::Node group;
+    group.name = track.name;
+    group.children = {base + 1, base + 1 + joints};
+    model.nodes.push_back(group);
+    scene.nodes.push_back(base);
+    for (int j = 0; j < joints; ++j) {
+      tinygltf::Node node;
+      node.name = track.name + "_" + skeleton.names[j];
+      const glm::vec3 t = j == 0 ? track.root_translations[0] : skeleton.offsets[j];
+      node.translation = {t.x, t.y, t.z};
+      const glm::quat q = glm::normalize(track.local_rotations[size_t(j)]);
+      node.rotation = {q.x, q.y, q.z, q.w};
+      if (skeleton.is_end_site[j]) {
+        tinygltf::Value::Object extras;
+        extras["crowdsynth_end_site"] = tinygltf::Value(true);
+        node.extras = tinygltf::Value(extras);
+      }
+      model.nodes.push_back(node);
+      if (skeleton.parents[j] >= 0)
+        model.nodes[size_t(base + 1 + skeleton.parents[j])].children.push_back(base + 1 + j);
+    }
+    tinygltf::Node mesh_node;
+    mesh_node.name = track.name + "_mesh";
+    mesh_node.mesh = static_cast<int>(c);
+    mesh_node.skin = static_cast<int>(c);
+    model.nodes.push_back(mesh_node);
+
+    tinygltf::Skin skin;
+    skin.name = track.name;
+    for (int j = 0; j < joints; ++j) skin.joints.push_back(base + 1 + j);
+    skin.skeleton = base + 1;
+    skin.inverseBindMatrices = inverse_bind;
+    model.skins.push_back(skin);
+
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = positions;
+    prim.attributes["NORMAL"] = normals;
+    prim.attributes["JOINTS_0"] = joint_ids;
+    prim.attributes["WEIGHTS_0"] = weights;
+    prim.attributes["COLOR_0"] =
+        add_accessor(model, tinted_colors(mesh, track), kF32, TINYGLTF_TYPE_VEC4, array);
+    prim.indices = indices;
+    prim.material = 0;
+    tinygltf::Mesh gmesh;
+    gmesh.name = track.name;
+    gmesh.primitives.push_back(prim);
+    model.meshes.push_back(gmesh);
+
+    // Channels: root translation, then one rotation per joint.
+    auto add_channel = [&](int node, const char* property, int output) {
+      tinygltf::AnimationSampler sampler;
+      sampler.input = input;
+      sampler.output = output;
+      sampler.interpolation = "LINEAR";
+      animation.samplers.push_back(sampler);
+      tinygltf::AnimationChannel channel;
+      channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+      channel.target_node = node;
+      channel.target_path = property;
+      animation.channels.push_back(channel);
+    };
+    add_channel(base + 1, "translation",
+                add_accessor(model, track.root_translations, kF32, TINYGLTF_TYPE_VEC3, 0));
+    for (int j = 0; j < joints; ++j)
+      add_channel(base + 1 + j, "rotation",
+                  add_accessor(model, rotation_track(track, joints, j, frames), kF32,
+                               TINYGLTF_TYPE_VEC4, 0));
+  }
+  model.animations.push_back(animation);
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+
+  std::ostringstream out(std::ios::binary);
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, out, text, !text))
+    throw std::runtime_error(path.string() + ": glTF serialization failed");
+  const std::string bytes = out.str();
+  write_file_atomic(path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()),
+                                                   bytes.size()));
+}
+
+}  // namespace crowdsynth
