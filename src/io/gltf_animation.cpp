@@ -164,12 +164,12 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
   animation.name = "crowd";
   for (size_t c = 0; c < characters.size(); ++c) {
     const GltfCharacterTrack& track = characters[c];
+    // Joint j is node base + j; the mesh node base + joints. Both the root joint and the mesh
+    // node are scene roots (a skinned mesh node's own transform is ignored, so it has none and
+    // no parent: the validator's NODE_SKINNED_MESH_NON_ROOT).
     const int base = static_cast<int>(model.nodes.size());
-    tinygltf::Node group;
-    group.name = track.name;
-    group.children = {base + 1, base + 1 + joints};
-    model.nodes.push_back(group);
     scene.nodes.push_back(base);
+    scene.nodes.push_back(base + joints);
     for (int j = 0; j < joints; ++j) {
       tinygltf::Node node;
       node.name = track.name + "_" + skeleton.names[j];
@@ -184,7 +184,7 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
       }
       model.nodes.push_back(node);
       if (skeleton.parents[j] >= 0)
-        model.nodes[size_t(base + 1 + skeleton.parents[j])].children.push_back(base + 1 + j);
+        model.nodes[size_t(base + skeleton.parents[j])].children.push_back(base + j);
     }
     tinygltf::Node mesh_node;
     mesh_node.name = track.name + "_mesh";
@@ -194,8 +194,8 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
 
     tinygltf::Skin skin;
     skin.name = track.name;
-    for (int j = 0; j < joints; ++j) skin.joints.push_back(base + 1 + j);
-    skin.skeleton = base + 1;
+    for (int j = 0; j < joints; ++j) skin.joints.push_back(base + j);
+    skin.skeleton = base;
     skin.inverseBindMatrices = inverse_bind;
     model.skins.push_back(skin);
 
@@ -227,10 +227,10 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
       channel.target_path = property;
       animation.channels.push_back(channel);
     };
-    add_channel(base + 1, "translation",
+    add_channel(base, "translation",
                 add_accessor(model, track.root_translations, kF32, TINYGLTF_TYPE_VEC3, 0));
     for (int j = 0; j < joints; ++j)
-      add_channel(base + 1 + j, "rotation",
+      add_channel(base + j, "rotation",
                   add_accessor(model, rotation_track(track, joints, j, frames), kF32,
                                TINYGLTF_TYPE_VEC4, 0));
   }

@@ -27,7 +27,7 @@ namespace crowdsynth {
 //    colour alpha 1 / 0.5, shaders/shared/render_layout.h), baked into this character's COLOR_0
 //    so a viewer shows the same clothes as our renderer.
 struct GltfCharacterTrack {
-  std::string name;  // node name prefix ("c12" -> nodes "c12", "c12_pelvis", ..., "c12_mesh")
+  std::string name;  // node name prefix ("c12" -> nodes "c12_pelvis", ..., "c12_mesh")
   std::vector<glm::quat> local_rotations;
   std::vector<glm::vec3> root_translations;
   glm::vec4 tint_upper{1.0f};
@@ -37,12 +37,12 @@ struct GltfCharacterTrack {
 // Writes the characters as an animated skinned glTF 2.0 file: binary .glb, or .gltf with
 // base64-embedded buffers (extension, case-insensitive; anything else is std::invalid_argument).
 //
-// Layout, for character c with J joints (node base b = c (J + 2)):
-//   node b       "<name>": no transform, children = [b + 1 (root joint), b + 1 + J (mesh node)]
-//   node b+1+j   "<name>_<joint>": translation = skeleton.offsets[j] (the root's = its first
+// Layout, for character c with J joints (node base b = c (J + 1)); the scene's roots are, per
+// character, its root joint and its mesh node:
+//   node b+j     "<name>_<joint>": translation = skeleton.offsets[j] (the root's = its first
 //                root translation), rotation = its first keyframe, children = its child joints
-//   node b+1+J   "<name>_mesh": mesh c, skin c
-//   skin c       joints = nodes b+1 .. b+J in skeleton order, skeleton = b + 1, the shared
+//   node b+J     "<name>_mesh": mesh c, skin c, no transform (ignored for skinned meshes)
+//   skin c       joints = nodes b .. b+J-1 in skeleton order, skeleton = b, the shared
 //                inverseBindMatrices accessor (mesh.inverse_bind)
 //   mesh c       one triangle primitive; POSITION (min/max), NORMAL, JOINTS_0, WEIGHTS_0 and the
 //                indices are shared by all meshes; COLOR_0 (float RGBA, alpha 1) is the

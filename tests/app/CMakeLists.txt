@@ -139,6 +139,13 @@ cli_test(export_gltf_walk 0 "wrote .*walk\\.glb \\(1 character, 25 keyframes at 
          -- ${CLI} export-gltf --style angry --seconds 1 --fps 24 --out ${SCRATCH}/walk.glb)
 cli_test(export_gltf_walk_blend 0 "blend straight=0.5,rushed=1.5, phase drive" -- ${CLI} export-gltf
          --blend straight=0.5,rushed=1.5 --drive phase --seconds 0.5 --out ${SCRATCH}/walk_blend.gltf)
+# The Khronos glTF-Validator on the exports: no errors, no warnings (skipped, exit 77, when node or
+# the npm package gltf-validator is not installed; see gltf_validate.sh).
+add_test(NAME cli/export_gltf_khronos_validator COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validate.sh
+         ${SCRATCH}/crowd_a.glb ${SCRATCH}/crowd.gltf ${SCRATCH}/default_scene.glb ${SCRATCH}/walk.glb
+         ${SCRATCH}/walk_blend.gltf)
+set_tests_properties(cli/export_gltf_khronos_validator PROPERTIES SKIP_RETURN_CODE 77 DEPENDS
+  "cli/export_gltf_scene_a;cli/export_gltf_text;cli/export_gltf_default_scene;cli/export_gltf_walk;cli/export_gltf_walk_blend")
 set(GLTF_BAD ${SCRATCH}/bad_export.glb)
 cli_test(export_gltf_unknown_character 2
          "--characters: character 20 is not in the scene \\(.*folk-dance\\.json has 20 characters, 0 \\.\\. 19\\)"

@@ -229,7 +229,7 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
   const int joints = model.skeleton.joint_count();
   ASSERT_EQ(m.skins.size(), characters.size());
   ASSERT_EQ(m.meshes.size(), characters.size());
-  ASSERT_EQ(m.nodes.size(), characters.size() * size_t(joints + 2));
+  ASSERT_EQ(m.nodes.size(), characters.size() * size_t(joints + 1));
   ASSERT_EQ(m.animations.size(), 1u);
   EXPECT_EQ(m.animations[0].channels.size(), characters.size() * size_t(joints + 1));
   const tinygltf::Accessor& input = m.accessors[size_t(m.animations[0].samplers[0].input)];
