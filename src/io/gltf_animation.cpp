@@ -15,6 +15,7 @@
 #include <tiny_gltf.h>
 
 #include "io/atomic_file.h"
+#include "io/gltf_character.h"
 
 namespace crowdsynth {
 namespace {
@@ -179,7 +180,7 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
       node.rotation = {q.x, q.y, q.z, q.w};
       if (skeleton.is_end_site[j]) {
         tinygltf::Value::Object extras;
-        extras["crowdsynth_end_site"] = tinygltf::Value(true);
+        extras[kGltfEndSiteExtra] = tinygltf::Value(true);
         node.extras = tinygltf::Value(extras);
       }
       model.nodes.push_back(node);

@@ -22,6 +22,7 @@
 #include "anim/synthesized_walk.h"
 #include "crowd/crowd_test_util.h"
 #include "crowd/scene_recording.h"
+#include "io/gltf_character.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {
@@ -246,6 +247,7 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
     for (int j = 0; j < joints; ++j) {
       const tinygltf::Node& node = m.nodes[size_t(skin.joints[size_t(j)])];
       EXPECT_EQ(node.name, "c" + std::to_string(characters[c]) + "_" + model.skeleton.names[size_t(j)]);
+      EXPECT_EQ(node.extras.Has(kGltfEndSiteExtra), model.skeleton.is_end_site[size_t(j)] != 0);
       const int p = model.skeleton.parents[size_t(j)];
       if (p >= 0) {
         EXPECT_EQ(parent_node[size_t(skin.joints[size_t(j)])], skin.joints[size_t(p)]);
