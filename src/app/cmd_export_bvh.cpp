@@ -47,7 +47,8 @@ int run_export(const ExportOptions& o) {
                                  ? decode_model(default_model_bytes(), "embedded default model")
                                  : load_model(o.model);
   const WalkChoice choice = choose_walk(model, o.style, o.blend, o.drive);
-  const SynthesizedWalk walk = synthesize_walk(model, choice.blend, frames, 1.0 / o.fps, choice.drive);
+  const SynthesizedWalk walk =
+      synthesize_walk(model, choice.blend, frames, 1.0 / o.fps, choice.drive);
   try {
     write_bvh(o.out, model.skeleton,
               {walk.frame_count, walk.frame_time, walk.local_rotations, walk.root_positions});
@@ -57,7 +58,8 @@ int run_export(const ExportOptions& o) {
     throw InputError(std::string("--out: ") + e.what());
   }
   std::printf("wrote %s (%d frames at %g fps, %s, %s drive)\n", o.out.c_str(), frames, o.fps,
-              choice.description.c_str(), choice.drive == SynergyCrowd::Drive::Oscillators ? "oscillator" : "phase");
+              choice.description.c_str(),
+              choice.drive == SynergyCrowd::Drive::Oscillators ? "oscillator" : "phase");
   return kExitOk;
 }
 

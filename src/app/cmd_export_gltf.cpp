@@ -60,10 +60,12 @@ std::vector<int> parse_characters(const std::string& text, int count, const std:
       used = 0;
     }
     if (term.empty() || used != term.size() || !std::isdigit(static_cast<unsigned char>(term[0])))
-      throw InputError("--characters: '" + term + "' is not a character index (e.g. --characters 0,5,12)");
+      throw InputError("--characters: '" + term +
+                       "' is not a character index (e.g. --characters 0,5,12)");
     if (v >= count)
-      throw InputError("--characters: character " + term + " is not in the scene (" + scene + " has " +
-                       std::to_string(count) + " characters, 0 .. " + std::to_string(count - 1) + ")");
+      throw InputError("--characters: character " + term + " is not in the scene (" + scene +
+                       " has " + std::to_string(count) + " characters, 0 .. " +
+                       std::to_string(count - 1) + ")");
     if (std::find(out.begin(), out.end(), int(v)) != out.end())
       throw InputError("--characters: character " + term + " is given twice");
     out.push_back(int(v));
@@ -74,9 +76,11 @@ std::vector<int> parse_characters(const std::string& text, int count, const std:
 
 void check_extension(const std::filesystem::path& out) {
   std::string ext = out.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext != ".glb" && ext != ".gltf")
-    throw InputError("--out: " + out.string() + ": the extension must be .glb (binary) or .gltf (text)");
+    throw InputError("--out: " + out.string() +
+                     ": the extension must be .glb (binary) or .gltf (text)");
 }
 
 void check_size(double characters, double keyframes, int joints) {
@@ -101,19 +105,22 @@ void write(const ExportGltfOptions& o, const SynergyModel& model, std::span<cons
 int export_scene(const ExportGltfOptions& o, const SynergyModel& model) {
   const Scene scene = load_scene_or_default(o.scene, model);
   const std::string scene_name = o.scene.empty() ? "the embedded default scene" : o.scene;
-  if (o.characters.empty()) throw InputError("--characters: required with --scene (e.g. --characters 0,5,12)");
+  if (o.characters.empty())
+    throw InputError("--characters: required with --scene (e.g. --characters 0,5,12)");
   const std::vector<int> characters = parse_characters(o.characters, scene.count(), scene_name);
   const double seconds = o.seconds_given ? o.seconds : scene.duration;
   if (o.fps * scene.dt > 1.0 + 1e-9)
     throw InputError("--fps: at most the scene's step rate, " + format_number(1.0 / scene.dt) +
                      " (its dt is " + format_number(scene.dt) + " s)");
-  check_size(double(characters.size()), std::round(seconds * o.fps) + 1.0, model.skeleton.joint_count());
+  check_size(double(characters.size()), std::round(seconds * o.fps) + 1.0,
+             model.skeleton.joint_count());
   const SceneKeyframes keys = scene_keyframes(scene.dt, seconds, o.fps);
   SceneRunner runner(scene, model, /*measure=*/false);
   const std::vector<GltfCharacterTrack> tracks = record_scene(runner, characters, keys);
   write(o, model, keys.times, tracks);
-  std::printf("wrote %s (%zu character%s, %zu keyframes at %g fps over %g s, scene %s)\n", o.out.c_str(),
-              tracks.size(), tracks.size() == 1 ? "" : "s", keys.times.size(), o.fps, double(keys.times.back()),
+  std::printf("wrote %s (%zu character%s, %zu keyframes at %g fps over %g s, scene %s)\n",
+              o.out.c_str(), tracks.size(), tracks.size() == 1 ? "" : "s", keys.times.size(), o.fps,
+              double(keys.times.back()),
               scene.name.empty() ? scene_name.c_str() : scene.name.c_str());
   return kExitOk;
 }
@@ -123,7 +130,8 @@ int export_walk(const ExportGltfOptions& o, const SynergyModel& model) {
   const double keyframes = std::round(seconds * o.fps) + 1.0;
   check_size(1.0, keyframes, model.skeleton.joint_count());
   const WalkChoice choice = choose_walk(model, o.style, o.blend, o.drive);
-  const SynthesizedWalk walk = synthesize_walk(model, choice.blend, int(keyframes), 1.0 / o.fps, choice.drive);
+  const SynthesizedWalk walk =
+      synthesize_walk(model, choice.blend, int(keyframes), 1.0 / o.fps, choice.drive);
   std::vector<float> times(size_t(walk.frame_count));
   for (int f = 0; f < walk.frame_count; ++f) times[size_t(f)] = float(f * walk.frame_time);
   GltfCharacterTrack track;
@@ -131,15 +139,17 @@ int export_walk(const ExportGltfOptions& o, const SynergyModel& model) {
   track.local_rotations = walk.local_rotations;
   track.root_translations = walk.root_positions;
   write(o, model, times, std::span<const GltfCharacterTrack>(&track, 1));
-  std::printf("wrote %s (1 character, %d keyframes at %g fps over %g s, %s, %s drive)\n", o.out.c_str(),
-              walk.frame_count, o.fps, double(times.back()), choice.description.c_str(),
+  std::printf("wrote %s (1 character, %d keyframes at %g fps over %g s, %s, %s drive)\n",
+              o.out.c_str(), walk.frame_count, o.fps, double(times.back()),
+              choice.description.c_str(),
               choice.drive == SynergyCrowd::Drive::Oscillators ? "oscillator" : "phase");
   return kExitOk;
 }
 
 int run_export_gltf(const ExportGltfOptions& o) {
   if (o.seconds_given && (!(o.seconds > 0.0) || !std::isfinite(o.seconds)))
-    throw InputError("--seconds: must be a positive number of seconds, got " + format_number(o.seconds));
+    throw InputError("--seconds: must be a positive number of seconds, got " +
+                     format_number(o.seconds));
   check_extension(o.out);
   check_output_file(o.out);
   const SynergyModel model = load_model_or_default(o.model);
@@ -152,29 +162,38 @@ int run_export_gltf(const ExportGltfOptions& o) {
 Command add_export_gltf_command(CLI::App& parent) {
   auto o = std::make_shared<ExportGltfOptions>();
   CLI::App* sub = parent.add_subcommand(
-      "export-gltf", "Write characters of a scene (or one synthesized walk) as an animated skinned glTF");
-  sub->add_option("--out", o->out, "glTF file to write: .glb (binary) or .gltf (text, embedded buffers)")
+      "export-gltf",
+      "Write characters of a scene (or one synthesized walk) as an animated skinned glTF");
+  sub->add_option("--out", o->out,
+                  "glTF file to write: .glb (binary) or .gltf (text, embedded buffers)")
       ->required();
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")
       ->check(CLI::ExistingFile);
   CLI::Option* scene =
-      sub->add_option("--scene", o->scene, "Scene file (JSON, docs/scenes.md; default with --characters: the "
-                                           "embedded default scene)")
+      sub->add_option("--scene", o->scene,
+                      "Scene file (JSON, docs/scenes.md; default with --characters: the "
+                      "embedded default scene)")
           ->check(CLI::ExistingFile);
-  CLI::Option* characters = sub->add_option(
-      "--characters", o->characters, "Scene characters to export, by index (e.g. 0,5,12); selects the scene mode");
-  sub->add_option("--seconds", o->seconds, "Length in seconds (> 0; default: the scene's duration, or 5 for a walk)")
+  CLI::Option* characters =
+      sub->add_option("--characters", o->characters,
+                      "Scene characters to export, by index (e.g. 0,5,12); selects the scene mode");
+  sub->add_option("--seconds", o->seconds,
+                  "Length in seconds (> 0; default: the scene's duration, or 5 for a walk)")
       ->each([o](const std::string&) { o->seconds_given = true; });
-  sub->add_option("--fps", o->fps, "Keyframes per second (scene mode: at most the scene's step rate)")
+  sub->add_option("--fps", o->fps,
+                  "Keyframes per second (scene mode: at most the scene's step rate)")
       ->check(CLI::Range(1.0, 1000.0))
       ->capture_default_str();
-  CLI::Option* style = sub->add_option("--style", o->style, "Without a scene: model style to walk in (default: the first)");
+  CLI::Option* style = sub->add_option(
+      "--style", o->style, "Without a scene: model style to walk in (default: the first)");
   CLI::Option* blend = sub->add_option(
-      "--blend", o->blend, "Without a scene: blend of styles, name=weight,name=weight (weights >= 0, normalized)");
-  CLI::Option* drive = sub->add_option("--drive", o->drive,
-                                       "Without a scene: oscillators or phase (default: oscillators when the model "
-                                       "has a LUT)")
-                           ->check(CLI::IsMember({"oscillators", "phase"}));
+      "--blend", o->blend,
+      "Without a scene: blend of styles, name=weight,name=weight (weights >= 0, normalized)");
+  CLI::Option* drive =
+      sub->add_option("--drive", o->drive,
+                      "Without a scene: oscillators or phase (default: oscillators when the model "
+                      "has a LUT)")
+          ->check(CLI::IsMember({"oscillators", "phase"}));
   style->excludes(blend);
   for (CLI::Option* walk_only : {style, blend, drive}) {
     walk_only->excludes(scene);

@@ -59,8 +59,8 @@ std::vector<float> parse_blend(const SynergyModel& m, const std::string& text) {
 
 }  // namespace
 
-WalkChoice choose_walk(const SynergyModel& model, const std::string& style, const std::string& blend,
-                       const std::string& drive) {
+WalkChoice choose_walk(const SynergyModel& model, const std::string& style,
+                       const std::string& blend, const std::string& drive) {
   WalkChoice w;
   w.blend.assign(model.styles.size(), 0.0f);
   if (!blend.empty()) {
@@ -71,7 +71,8 @@ WalkChoice choose_walk(const SynergyModel& model, const std::string& style, cons
     w.blend[s] = 1.0f;
     w.description = "style " + model.styles[s].name;
   }
-  w.drive = model.lut.resolution > 0 ? SynergyCrowd::Drive::Oscillators : SynergyCrowd::Drive::Phase;
+  w.drive =
+      model.lut.resolution > 0 ? SynergyCrowd::Drive::Oscillators : SynergyCrowd::Drive::Phase;
   if (drive == "phase") w.drive = SynergyCrowd::Drive::Phase;
   if (drive == "oscillators") {
     if (model.lut.resolution == 0)

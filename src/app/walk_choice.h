@@ -20,7 +20,7 @@ struct WalkChoice {
 // "oscillators", "phase" or empty (oscillators when the model has a LUT, else phase).
 // Throws InputError naming the flag: unknown style (listing the model's), a malformed term, a
 // bad or repeated weight, all-zero weights, the oscillator drive without a LUT.
-WalkChoice choose_walk(const SynergyModel& model, const std::string& style, const std::string& blend,
-                       const std::string& drive);
+WalkChoice choose_walk(const SynergyModel& model, const std::string& style,
+                       const std::string& blend, const std::string& drive);
 
 }  // namespace crowdsynth

@@ -7,10 +7,12 @@
 namespace crowdsynth {
 
 SceneKeyframes scene_keyframes(double dt, double seconds, double fps) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("scene_keyframes: dt must be positive");
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("scene_keyframes: dt must be positive");
   if (!(seconds > 0.0) || !std::isfinite(seconds))
     throw std::invalid_argument("scene_keyframes: seconds must be positive");
-  if (!(fps > 0.0) || !std::isfinite(fps)) throw std::invalid_argument("scene_keyframes: fps must be positive");
+  if (!(fps > 0.0) || !std::isfinite(fps))
+    throw std::invalid_argument("scene_keyframes: fps must be positive");
   const double steps_per_frame = 1.0 / (fps * dt);
   // A relative 1e-9 slack so that fps == 1 / dt, computed in doubles, is accepted.
   if (steps_per_frame < 1.0 - 1e-9)
@@ -30,7 +32,8 @@ SceneKeyframes scene_keyframes(double dt, double seconds, double fps) {
 std::vector<GltfCharacterTrack> record_scene(SceneRunner& runner, std::span<const int> characters,
                                              const SceneKeyframes& keys) {
   const CpuCrowdAnimation* cpu = runner.cpu_animation();
-  if (!cpu) throw std::invalid_argument("record_scene: the scene does not run on the CPU animation");
+  if (!cpu)
+    throw std::invalid_argument("record_scene: the scene does not run on the CPU animation");
   if (keys.steps.empty() || runner.simulation().steps() > keys.steps.front())
     throw std::invalid_argument("record_scene: the run is already past the first keyframe");
   const int count = runner.simulation().count();
@@ -41,8 +44,8 @@ std::vector<GltfCharacterTrack> record_scene(SceneRunner& runner, std::span<cons
   for (size_t i = 0; i < characters.size(); ++i) {
     const int c = characters[i];
     if (c < 0 || c >= count)
-      throw std::invalid_argument("record_scene: character " + std::to_string(c) + " is not in the scene (0 .. " +
-                                  std::to_string(count - 1) + ")");
+      throw std::invalid_argument("record_scene: character " + std::to_string(c) +
+                                  " is not in the scene (0 .. " + std::to_string(count - 1) + ")");
     tracks[i].name = "c" + std::to_string(c);
     tracks[i].tint_upper = setup.tint_upper[size_t(c)];
     tracks[i].tint_lower = setup.tint_lower[size_t(c)];
@@ -56,7 +59,8 @@ std::vector<GltfCharacterTrack> record_scene(SceneRunner& runner, std::span<cons
       const glm::mat4* w = world.data() + size_t(characters[i]) * size_t(joints);
       for (int j = 0; j < joints; ++j) {
         const int p = skeleton.parents[size_t(j)];
-        const glm::mat3 r = p < 0 ? glm::mat3(w[j]) : glm::transpose(glm::mat3(w[p])) * glm::mat3(w[j]);
+        const glm::mat3 r =
+            p < 0 ? glm::mat3(w[j]) : glm::transpose(glm::mat3(w[p])) * glm::mat3(w[j]);
         tracks[i].local_rotations.push_back(glm::normalize(glm::quat_cast(r)));
       }
       tracks[i].root_translations.push_back(glm::vec3(w[0][3]));

@@ -48,8 +48,12 @@ int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int compo
   return static_cast<int>(model.accessors.size() - 1);
 }
 
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-bool finite(const glm::quat& q) { return finite(glm::vec3(q.x, q.y, q.z)) && std::isfinite(q.w); }
+bool finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+bool finite(const glm::quat& q) {
+  return finite(glm::vec3(q.x, q.y, q.z)) && std::isfinite(q.w);
+}
 
 void check_inputs(const Skeleton& skeleton, const SkinnedMesh& mesh, std::span<const float> times,
                   std::span<const GltfCharacterTrack> characters) {
@@ -70,9 +74,9 @@ void check_inputs(const Skeleton& skeleton, const SkinnedMesh& mesh, std::span<c
     if (c.local_rotations.size() != frames * joints || c.root_translations.size() != frames)
       throw std::invalid_argument("glTF animation: character '" + c.name + "' has " +
                                   std::to_string(c.local_rotations.size()) + " rotations and " +
-                                  std::to_string(c.root_translations.size()) + " root positions for " +
-                                  std::to_string(frames) + " keyframes x " + std::to_string(joints) +
-                                  " joints");
+                                  std::to_string(c.root_translations.size()) +
+                                  " root positions for " + std::to_string(frames) +
+                                  " keyframes x " + std::to_string(joints) + " joints");
     for (const glm::quat& q : c.local_rotations)
       if (!finite(q) || !(glm::dot(q, q) > 0.0f))
         throw std::invalid_argument("glTF animation: character '" + c.name +
@@ -86,7 +90,8 @@ void check_inputs(const Skeleton& skeleton, const SkinnedMesh& mesh, std::span<c
 
 // Joint j's rotations over all keyframes as (x, y, z, w), glTF's order: normalized, each in the
 // hemisphere of the one before.
-std::vector<glm::vec4> rotation_track(const GltfCharacterTrack& c, int joints, int j, size_t frames) {
+std::vector<glm::vec4> rotation_track(const GltfCharacterTrack& c, int joints, int j,
+                                      size_t frames) {
   std::vector<glm::vec4> out;
   out.reserve(frames);
   glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
@@ -115,7 +120,8 @@ std::vector<glm::vec4> tinted_colors(const SkinnedMesh& mesh, const GltfCharacte
 
 bool is_text_gltf(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return std::tolower(ch); });
   if (ext != ".gltf" && ext != ".glb")
     throw std::invalid_argument(path.string() + ": the extension must be .glb or .gltf");
   return ext == ".gltf";
@@ -244,8 +250,8 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
   if (!writer.WriteGltfSceneToStream(&model, out, text, !text))
     throw std::runtime_error(path.string() + ": glTF serialization failed");
   const std::string bytes = out.str();
-  write_file_atomic(path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()),
-                                                   bytes.size()));
+  write_file_atomic(
+      path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace crowdsynth

@@ -40,7 +40,8 @@ TEST(SceneKeyframes, OtherRatesSnapWithinHalfAStep) {
 }
 
 TEST(SceneKeyframes, RejectsBadArguments) {
-  EXPECT_THROW(scene_keyframes(1.0 / 60.0, 1.0, 61.0), std::invalid_argument);  // above the step rate
+  EXPECT_THROW(scene_keyframes(1.0 / 60.0, 1.0, 61.0),
+               std::invalid_argument);  // above the step rate
   EXPECT_THROW(scene_keyframes(1.0 / 60.0, 0.0, 30.0), std::invalid_argument);
   EXPECT_THROW(scene_keyframes(1.0 / 60.0, -1.0, 30.0), std::invalid_argument);
   EXPECT_THROW(scene_keyframes(1.0 / 60.0, NAN, 30.0), std::invalid_argument);
@@ -56,7 +57,8 @@ TEST(SceneRecording, TracksRebuildWorldJoints) {
   const SceneKeyframes keys = scene_keyframes(scene.dt, 1.0, 20.0);
   const std::vector<int> chosen = {19, 3};
   SceneRunner a(scene, model, false), b(scene, model, false), twin(scene, model, false);
-  const std::vector<GltfCharacterTrack> ta = record_scene(a, chosen, keys), tb = record_scene(b, chosen, keys);
+  const std::vector<GltfCharacterTrack> ta = record_scene(a, chosen, keys),
+                                        tb = record_scene(b, chosen, keys);
   ASSERT_EQ(ta.size(), 2u);
   EXPECT_EQ(ta[0].name, "c19");
   EXPECT_EQ(ta[1].name, "c3");
@@ -66,9 +68,11 @@ TEST(SceneRecording, TracksRebuildWorldJoints) {
     ASSERT_EQ(ta[i].local_rotations.size(), keys.steps.size() * size_t(joints));
     ASSERT_EQ(ta[i].root_translations.size(), keys.steps.size());
     EXPECT_EQ(std::memcmp(ta[i].local_rotations.data(), tb[i].local_rotations.data(),
-                          ta[i].local_rotations.size() * sizeof(glm::quat)), 0);
+                          ta[i].local_rotations.size() * sizeof(glm::quat)),
+              0);
     EXPECT_EQ(std::memcmp(ta[i].root_translations.data(), tb[i].root_translations.data(),
-                          ta[i].root_translations.size() * sizeof(glm::vec3)), 0);
+                          ta[i].root_translations.size() * sizeof(glm::vec3)),
+              0);
   }
   std::vector<glm::mat4> world(static_cast<size_t>(joints));
   std::vector<glm::vec3> translations = model.skeleton.offsets;
@@ -78,11 +82,14 @@ TEST(SceneRecording, TracksRebuildWorldJoints) {
     for (size_t i = 0; i < chosen.size(); ++i) {
       translations[0] = ta[i].root_translations[k];
       forward_kinematics(model.skeleton,
-                         std::span<const glm::quat>(ta[i].local_rotations).subspan(k * size_t(joints), size_t(joints)),
+                         std::span<const glm::quat>(ta[i].local_rotations)
+                             .subspan(k * size_t(joints), size_t(joints)),
                          translations, glm::mat4(1.0f), world);
       for (int j = 0; j < joints; ++j) {
-        const glm::mat4& cpu = twin.cpu_animation()->world_joints()[size_t(chosen[i]) * size_t(joints) + size_t(j)];
-        for (int c = 0; c < 4; ++c) max_error = std::max(max_error, glm::length(cpu[c] - world[size_t(j)][c]));
+        const glm::mat4& cpu =
+            twin.cpu_animation()->world_joints()[size_t(chosen[i]) * size_t(joints) + size_t(j)];
+        for (int c = 0; c < 4; ++c)
+          max_error = std::max(max_error, glm::length(cpu[c] - world[size_t(j)][c]));
       }
     }
   }

@@ -43,10 +43,13 @@ tinygltf::Model reimport(const std::filesystem::path& path) {
 
 size_t component_size(int type) {
   switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    default:
+      return 0;
   }
 }
 
@@ -58,9 +61,11 @@ std::vector<float> floats_of(const tinygltf::Model& m, int index, int* n = nullp
   if (n) *n = comps;
   const tinygltf::BufferView& v = m.bufferViews.at(size_t(a.bufferView));
   const size_t stride = v.byteStride ? v.byteStride : size_t(comps) * 4;
-  const unsigned char* base = m.buffers.at(size_t(v.buffer)).data.data() + v.byteOffset + a.byteOffset;
+  const unsigned char* base =
+      m.buffers.at(size_t(v.buffer)).data.data() + v.byteOffset + a.byteOffset;
   std::vector<float> out(a.count * size_t(comps));
-  for (size_t e = 0; e < a.count; ++e) std::memcpy(&out[e * size_t(comps)], base + e * stride, size_t(comps) * 4);
+  for (size_t e = 0; e < a.count; ++e)
+    std::memcpy(&out[e * size_t(comps)], base + e * stride, size_t(comps) * 4);
   return out;
 }
 
@@ -71,7 +76,8 @@ void check_structure(const tinygltf::Model& m) {
     ASSERT_LT(size_t(v.buffer), m.buffers.size());
     EXPECT_LE(v.byteOffset + v.byteLength, m.buffers[size_t(v.buffer)].data.size()) << "view " << i;
     EXPECT_EQ(v.byteOffset % 4, 0u) << "view " << i;
-    EXPECT_TRUE(v.byteStride == 0 || (v.byteStride >= 4 && v.byteStride <= 252 && v.byteStride % 4 == 0));
+    EXPECT_TRUE(v.byteStride == 0 ||
+                (v.byteStride >= 4 && v.byteStride <= 252 && v.byteStride % 4 == 0));
   }
   for (size_t i = 0; i < m.accessors.size(); ++i) {
     const tinygltf::Accessor& a = m.accessors[i];
@@ -103,7 +109,8 @@ void check_structure(const tinygltf::Model& m) {
       const std::vector<float> xyz = floats_of(m, p.attributes.at("POSITION"));
       for (int c = 0; c < 3; ++c) {
         float lo = 1e30f, hi = -1e30f;
-        for (size_t e = 0; e < pos.count; ++e) lo = std::min(lo, xyz[e * 3 + size_t(c)]), hi = std::max(hi, xyz[e * 3 + size_t(c)]);
+        for (size_t e = 0; e < pos.count; ++e)
+          lo = std::min(lo, xyz[e * 3 + size_t(c)]), hi = std::max(hi, xyz[e * 3 + size_t(c)]);
         EXPECT_EQ(float(pos.minValues[size_t(c)]), lo);
         EXPECT_EQ(float(pos.maxValues[size_t(c)]), hi);
       }
@@ -127,7 +134,8 @@ void check_structure(const tinygltf::Model& m) {
     ASSERT_EQ(seen[size_t(n)]++, 0) << "node " << n << " reached twice";
     for (int c : m.nodes[size_t(n)].children) stack.push_back(c);
   }
-  for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], 1) << "node " << i << " not in the scene";
+  for (size_t i = 0; i < seen.size(); ++i)
+    EXPECT_EQ(seen[i], 1) << "node " << i << " not in the scene";
   // Skins: joints in range, one inverse bind matrix per joint.
   for (const tinygltf::Skin& s : m.skins) {
     for (int j : s.joints) EXPECT_LT(size_t(j), m.nodes.size());
@@ -142,7 +150,8 @@ void check_structure(const tinygltf::Model& m) {
     for (const tinygltf::AnimationChannel& ch : anim.channels) {
       ASSERT_LT(size_t(ch.sampler), anim.samplers.size());
       ASSERT_LT(size_t(ch.target_node), m.nodes.size());
-      EXPECT_EQ(targets[std::make_pair(ch.target_node, ch.target_path)]++, 0) << "two channels on one target";
+      EXPECT_EQ(targets[std::make_pair(ch.target_node, ch.target_path)]++, 0)
+          << "two channels on one target";
       const tinygltf::AnimationSampler& s = anim.samplers[size_t(ch.sampler)];
       EXPECT_EQ(s.interpolation, "LINEAR");
       const tinygltf::Accessor& in = m.accessors[size_t(s.input)];
@@ -159,8 +168,8 @@ void check_structure(const tinygltf::Model& m) {
       if (ch.target_path == "rotation") {
         ASSERT_EQ(comps, 4);
         for (size_t e = 0; e < out.size(); e += 4) {
-          const float norm = std::sqrt(out[e] * out[e] + out[e + 1] * out[e + 1] + out[e + 2] * out[e + 2] +
-                                       out[e + 3] * out[e + 3]);
+          const float norm = std::sqrt(out[e] * out[e] + out[e + 1] * out[e + 1] +
+                                       out[e + 2] * out[e + 2] + out[e + 3] * out[e + 3]);
           ASSERT_NEAR(norm, 1.0f, 1e-6f);
         }
       } else {
@@ -179,8 +188,11 @@ std::vector<glm::mat4> evaluate_nodes(const tinygltf::Model& m, size_t k) {
   for (size_t i = 0; i < m.nodes.size(); ++i) {
     const tinygltf::Node& n = m.nodes[i];
     EXPECT_TRUE(n.matrix.empty() && n.scale.empty());
-    if (n.translation.size() == 3) t[i] = glm::vec3(n.translation[0], n.translation[1], n.translation[2]);
-    if (n.rotation.size() == 4) r[i] = glm::quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+    if (n.translation.size() == 3)
+      t[i] = glm::vec3(n.translation[0], n.translation[1], n.translation[2]);
+    if (n.rotation.size() == 4)
+      r[i] = glm::quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]),
+                       float(n.rotation[2]));
   }
   for (const tinygltf::AnimationChannel& ch : m.animations.at(0).channels) {
     const std::vector<float> v = floats_of(m, m.animations[0].samplers[size_t(ch.sampler)].output);
@@ -197,7 +209,8 @@ std::vector<glm::mat4> evaluate_nodes(const tinygltf::Model& m, size_t k) {
   while (!stack.empty()) {
     const auto [node, parent] = stack.back();
     stack.pop_back();
-    global[size_t(node)] = parent * glm::translate(glm::mat4(1.0f), t[size_t(node)]) * glm::mat4_cast(r[size_t(node)]);
+    global[size_t(node)] =
+        parent * glm::translate(glm::mat4(1.0f), t[size_t(node)]) * glm::mat4_cast(r[size_t(node)]);
     for (int c : m.nodes[size_t(node)].children) stack.push_back({c, global[size_t(node)]});
   }
   return global;
@@ -220,7 +233,8 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
     SceneRunner runner(scene, model, false);
     tracks = record_scene(runner, characters, keys);
   }
-  const std::filesystem::path path = test::scratch_dir("gltf_animation") / (std::string("crowd") + GetParam());
+  const std::filesystem::path path =
+      test::scratch_dir("gltf_animation") / (std::string("crowd") + GetParam());
   const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
   save_gltf_animation(path, model.skeleton, mesh, keys.times, tracks);
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
@@ -246,7 +260,8 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
     ASSERT_EQ(skin.joints.size(), size_t(joints));
     for (int j = 0; j < joints; ++j) {
       const tinygltf::Node& node = m.nodes[size_t(skin.joints[size_t(j)])];
-      EXPECT_EQ(node.name, "c" + std::to_string(characters[c]) + "_" + model.skeleton.names[size_t(j)]);
+      EXPECT_EQ(node.name,
+                "c" + std::to_string(characters[c]) + "_" + model.skeleton.names[size_t(j)]);
       EXPECT_EQ(node.extras.Has(kGltfEndSiteExtra), model.skeleton.is_end_site[size_t(j)] != 0);
       const int p = model.skeleton.parents[size_t(j)];
       if (p >= 0) {
@@ -276,11 +291,14 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
     const std::vector<glm::mat4> global = evaluate_nodes(m, k);
     for (size_t c = 0; c < characters.size(); ++c)
       for (int j = 0; j < joints; ++j) {
-        const glm::mat4& cpu = twin.cpu_animation()->world_joints()[size_t(characters[c]) * size_t(joints) + size_t(j)];
+        const glm::mat4& cpu =
+            twin.cpu_animation()
+                ->world_joints()[size_t(characters[c]) * size_t(joints) + size_t(j)];
         const glm::mat4& file = global[size_t(m.skins[c].joints[size_t(j)])];
         max_error = std::max(max_error, glm::length(glm::vec3(cpu[3]) - glm::vec3(file[3])));
         for (int a = 0; a < 3; ++a)
-          max_axis_error = std::max(max_axis_error, glm::length(glm::vec3(cpu[a]) - glm::vec3(file[a])));
+          max_axis_error =
+              std::max(max_axis_error, glm::length(glm::vec3(cpu[a]) - glm::vec3(file[a])));
       }
   }
   std::printf("max joint position error %.3g m, max joint axis error %.3g\n", double(max_error),
@@ -288,7 +306,8 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
   EXPECT_LT(max_error, 1e-5f);
   EXPECT_LT(max_axis_error, 1e-5f);
   // The characters really move: the root travels and the joints turn between keyframes.
-  const glm::vec3 start = tracks[0].root_translations.front(), end = tracks[0].root_translations.back();
+  const glm::vec3 start = tracks[0].root_translations.front(),
+                  end = tracks[0].root_translations.back();
   EXPECT_GT(glm::length(end - start), 0.5f);
 }
 
@@ -300,7 +319,8 @@ TEST(GltfAnimation, SynthesizedWalkMatchesForwardKinematics) {
   const SynergyModel& model = test::default_model();
   std::vector<float> blend(model.styles.size(), 0.0f);
   blend[0] = 1.0f;
-  const SynthesizedWalk walk = synthesize_walk(model, blend, 31, 1.0 / 30.0, SynergyCrowd::Drive::Oscillators);
+  const SynthesizedWalk walk =
+      synthesize_walk(model, blend, 31, 1.0 / 30.0, SynergyCrowd::Drive::Oscillators);
   GltfCharacterTrack track;
   track.name = "walk";
   track.local_rotations = walk.local_rotations;
@@ -310,7 +330,8 @@ TEST(GltfAnimation, SynthesizedWalkMatchesForwardKinematics) {
   for (int f = 0; f < walk.frame_count; ++f) times.push_back(float(f / 30.0));
   const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
   const std::filesystem::path path = test::scratch_dir("gltf_animation_walk") / "walk.glb";
-  save_gltf_animation(path, model.skeleton, mesh, times, std::span<const GltfCharacterTrack>(&track, 1));
+  save_gltf_animation(path, model.skeleton, mesh, times,
+                      std::span<const GltfCharacterTrack>(&track, 1));
   const tinygltf::Model m = reimport(path);
   check_structure(m);
   const int joints = model.skeleton.joint_count();
@@ -320,20 +341,24 @@ TEST(GltfAnimation, SynthesizedWalkMatchesForwardKinematics) {
   for (int f = 0; f < walk.frame_count; ++f) {
     translations[0] = walk.root_positions[size_t(f)];
     forward_kinematics(model.skeleton,
-                       std::span<const glm::quat>(walk.local_rotations).subspan(size_t(f) * size_t(joints), size_t(joints)),
+                       std::span<const glm::quat>(walk.local_rotations)
+                           .subspan(size_t(f) * size_t(joints), size_t(joints)),
                        translations, glm::mat4(1.0f), world);
     const std::vector<glm::mat4> global = evaluate_nodes(m, size_t(f));
     for (int j = 0; j < joints; ++j)
-      max_error = std::max(max_error, glm::length(glm::vec3(world[size_t(j)][3]) -
-                                                  glm::vec3(global[size_t(m.skins[0].joints[size_t(j)])][3])));
+      max_error = std::max(max_error,
+                           glm::length(glm::vec3(world[size_t(j)][3]) -
+                                       glm::vec3(global[size_t(m.skins[0].joints[size_t(j)])][3])));
   }
   EXPECT_LT(max_error, 1e-5f);  // float rounding, as in the scene test above
   // Upper clothing (alpha 1 in the mesh) carries the tint; skin (alpha 0) does not.
-  const std::vector<float> colors = floats_of(m, m.meshes[0].primitives[0].attributes.at("COLOR_0"));
+  const std::vector<float> colors =
+      floats_of(m, m.meshes[0].primitives[0].attributes.at("COLOR_0"));
   bool upper = false, untinted = false;
   for (size_t v = 0; v < mesh.colors.size(); ++v) {
-    const glm::vec3 expect = mesh.colors[v].a > 0.75f ? glm::vec3(mesh.colors[v]) * glm::vec3(0.5f, 0.25f, 1.0f)
-                                                      : glm::vec3(mesh.colors[v]);
+    const glm::vec3 expect = mesh.colors[v].a > 0.75f
+                                 ? glm::vec3(mesh.colors[v]) * glm::vec3(0.5f, 0.25f, 1.0f)
+                                 : glm::vec3(mesh.colors[v]);
     upper |= mesh.colors[v].a > 0.75f;
     untinted |= mesh.colors[v].a < 0.25f;
     ASSERT_NEAR(colors[v * 4], expect.x, 1e-6f);
@@ -354,7 +379,8 @@ TEST(GltfAnimation, RotationsAreNormalizedAndSignContinuous) {
   const std::vector<float> times = {0.0f, 0.5f, 1.0f, 1.5f};
   for (size_t f = 0; f < times.size(); ++f) {
     for (int j = 0; j < joints; ++j) {
-      const glm::quat q = glm::angleAxis(0.3f * float(f) + 0.1f * float(j), glm::normalize(glm::vec3(1, 2, 3)));
+      const glm::quat q =
+          glm::angleAxis(0.3f * float(f) + 0.1f * float(j), glm::normalize(glm::vec3(1, 2, 3)));
       track.local_rotations.push_back((f % 2 ? -2.0f : 3.0f) * q);
     }
     track.root_translations.push_back(glm::vec3(0.0f, 1.0f, float(f)));
@@ -368,7 +394,8 @@ TEST(GltfAnimation, RotationsAreNormalizedAndSignContinuous) {
     if (ch.target_path != "rotation") continue;
     const std::vector<float> v = floats_of(m, m.animations[0].samplers[size_t(ch.sampler)].output);
     for (size_t e = 4; e < v.size(); e += 4)
-      EXPECT_GT(v[e] * v[e - 4] + v[e + 1] * v[e - 3] + v[e + 2] * v[e - 2] + v[e + 3] * v[e - 1], 0.0f);
+      EXPECT_GT(v[e] * v[e - 4] + v[e + 1] * v[e - 3] + v[e + 2] * v[e - 2] + v[e + 3] * v[e - 1],
+                0.0f);
   }
 }
 
@@ -385,12 +412,15 @@ TEST(GltfAnimation, BadInputsThrowAndWriteNothing) {
   const std::filesystem::path dir = test::scratch_dir("gltf_animation_bad");
   auto expect_throw = [&](const std::filesystem::path& file, std::span<const float> t,
                           const std::vector<GltfCharacterTrack>& tracks) {
-    EXPECT_THROW(save_gltf_animation(dir / file, model.skeleton, mesh, t, tracks), std::invalid_argument) << file;
+    EXPECT_THROW(save_gltf_animation(dir / file, model.skeleton, mesh, t, tracks),
+                 std::invalid_argument)
+        << file;
     EXPECT_FALSE(std::filesystem::exists(dir / file));
   };
   expect_throw("a.fbx", times, {good});
   expect_throw("b.glb", times, {});
-  const std::vector<float> repeated = {0.0f, 0.0f}, negative = {-1.0f, 0.0f}, nan = {0.0f, std::nanf("")};
+  const std::vector<float> repeated = {0.0f, 0.0f}, negative = {-1.0f, 0.0f},
+                           nan = {0.0f, std::nanf("")};
   expect_throw("c.glb", repeated, {good});
   expect_throw("d.glb", negative, {good});
   expect_throw("e.glb", nan, {good});
