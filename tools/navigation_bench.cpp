@@ -4,7 +4,9 @@
 // jittered square lattice at 2.0 m spacing (0.25 per square metre, a busy pedestrian street) with
 // random headings, all walking at 1.2 m/s. Prints a markdown table: mean and best step of
 // `steps` (on a shared machine the best is the one least disturbed by other load).
-//   navigation_bench [--threads N] [--steps S]
+// --predict-every K evaluates the predictive term every K steps per character (NavigationParams::
+// predict_every; 1, the default, every step).
+//   navigation_bench [--threads N] [--steps S] [--predict-every K]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,11 +22,13 @@ using namespace crowdsynth;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
-  int threads = 2, steps = 20;
+  int threads = 2, steps = 20, predict_every = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--threads")) threads = std::max(1, std::atoi(argv[i + 1]));
     if (!std::strcmp(argv[i], "--steps")) steps = std::max(1, std::atoi(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--predict-every")) predict_every = std::max(1, std::atoi(argv[i + 1]));
   }
+  std::printf("predictive term every %d step%s per character\n\n", predict_every, predict_every == 1 ? "" : "s");
   std::printf("| characters | threads | step ms (mean) | step ms (best) | grid ms | terms ms | neighbour search ms (share) | neighbours/char |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n : {1000, 10000, 100000}) {
@@ -40,7 +44,9 @@ int main(int argc, char** argv) {
       phi[size_t(i)] = h * 6.2831853f;
       goal[size_t(i)] = 0.0f;
     }
-    NavigationSystem nav(NavigationParams{}, threads);
+    NavigationParams params;
+    params.predict_every = predict_every;
+    NavigationSystem nav(params, threads);
     double total = 0.0, best = 1e30, grid = 0.0, terms = 0.0, search = 0.0;
     int64_t neighbours = 0;
     for (int s = 0; s < steps + 2; ++s) {

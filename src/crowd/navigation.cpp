@@ -48,6 +48,7 @@ NavigationSystem::NavigationSystem(const NavigationParams& p, int threads)
   positive(p.max_turn_rate, "max_turn_rate");
   positive(p.cell_size, "cell_size");
   if (!(p.tie_angle >= 0.0f)) throw std::invalid_argument("navigation: tie_angle must be >= 0");
+  if (p.predict_every < 1) throw std::invalid_argument("navigation: predict_every must be >= 1");
 }
 
 void NavigationSystem::set_obstacles(std::vector<CircleObstacle> circles, std::vector<SegmentObstacle> segments) {
@@ -112,13 +113,15 @@ struct PairConstants {
   F4 r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos, min_speed, inv_min_speed, inv_ramp;
   bool ramp;
   F4 i_sphi, i_sd, i_psphi, i_psd, cut_phi, cut_pphi, tie, sin_tie;
-  bool avoid, predict;
+  bool avoid;
 };
 
 class PairTerms {
  public:
-  PairTerms(const PairConstants& k, float fx, float fz, glm::vec2 pi, glm::vec2 vi)
-      : k_(k), fx_(splat(fx)), fz_(splat(fz)), xi_(splat(pi.x)), zi_(splat(pi.y)), vx_(splat(vi.x)), vz_(splat(vi.y)) {}
+  // predict: evaluate the predictive term for this character (false: a step that reuses its last).
+  PairTerms(const PairConstants& k, bool predict, float fx, float fz, glm::vec2 pi, glm::vec2 vi)
+      : k_(k), predict_on_(predict), fx_(splat(fx)), fz_(splat(fz)), xi_(splat(pi.x)), zi_(splat(pi.y)),
+        vx_(splat(vi.x)), vz_(splat(vi.y)) {}
 
   // Candidates [b, e) of the sorted arrays (readable up to e + 3: the arrays are padded).
   void candidates(const float* sx, const float* sz, const float* svx, const float* svz, int32_t b, int32_t e) {
@@ -142,7 +145,7 @@ class PairTerms {
         }
         if (na_ > kSurvivors - lanes::kWidth) flush_avoid();
       }
-      if (!k_.predict) continue;
+      if (!predict_on_) continue;
       const F4 vx = lanes::loadu(svx + l) - vx_, vz = lanes::loadu(svz + l) - vz_;
       const F4 vv = vx * vx + vz * vz;
       F4 ok = lanes::and_not(vv < k_.min_vv, valid & (d2 < k_.r_pred2));
@@ -209,6 +212,7 @@ class PairTerms {
 
  private:
   const PairConstants& k_;
+  bool predict_on_;
   F4 fx_, fz_, xi_, zi_, vx_, vz_;  // forward, position and velocity of i
   F4 avoid_ = splat(0.0f), predict_ = splat(0.0f), front2_ = splat(std::numeric_limits<float>::max());
   int na_ = 0, np_ = 0;
@@ -262,7 +266,13 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   k.tie = splat(p.tie_angle);
   k.sin_tie = splat(std::sin(p.tie_angle));
   k.avoid = terms.avoid;
-  k.predict = terms.predict;
+  // Predictive term every `predict_every` steps per character, staggered by index (navigation.h):
+  // a character refreshes its sum when (step + i) % every == 0 and reuses it in between. A new
+  // crowd size (or the first step) refreshes everybody.
+  const int64_t every = std::max(1, p.predict_every);
+  const bool refresh_all = predict_held_.size() != n || every == 1;
+  if (predict_held_.size() != n) predict_held_.assign(n, 0.0f);
+  const int64_t step = predict_step_++;
 
   // Characters in grid order (sid_): the candidates of neighbouring characters are neighbouring
   // memory. Each writes only its own outputs, so the order does not change any result.
@@ -282,15 +292,21 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
         const float g = in.goal_gain.empty() ? p.goal_gain : in.goal_gain[i];
         rate += g * std::sin(in.goal_heading[i] - phi);
       }
-      PairTerms pairs(k, fx, fz, pi, vi);
+      const bool refresh = terms.predict && (refresh_all || (step + int64_t(i)) % every == 0);
+      PairTerms pairs(k, refresh, fx, fz, pi, vi);
       if (neighbours) {
-        grid_.for_each_row_in_disc(pi, r_query, [&](int32_t b, int32_t e) {
+        grid_.for_each_row_in_disc(pi, refresh ? r_query : r_avoid, [&](int32_t b, int32_t e) {
           pairs.candidates(sx_.data(), sz_.data(), svx_.data(), svz_.data(), b, e);
         });
         pairs.flush_avoid();
         pairs.flush_predict();
       }
-      rate += p.avoid_gain * pairs.avoid() + p.predict_gain * pairs.predict();
+      float predicted = 0.0f;
+      if (terms.predict) {
+        if (refresh) predict_held_[i] = pairs.predict();  // only this character's entry: two-phase
+        predicted = predict_held_[i];
+      }
+      rate += p.avoid_gain * pairs.avoid() + p.predict_gain * predicted;
       if (terms.obstacles) {
         float obst = 0.0f;
         auto obstacle = [&](glm::vec2 toward, float surface_d) {

@@ -79,6 +79,13 @@ struct NavigationParams {
   // every step) and the foot extrapolation turned the chatter into 60-110 mm slips (measured on
   // the default scene's "angry" group and the emotions scene). 0 = the switched term.
   float predict_ramp = 0.5f;  // seconds
+  // The predictive term is evaluated for each character every predict_every steps (staggered:
+  // character i on the steps where (step + i) % predict_every == 0) and its last sum reused in
+  // between; 1 = every step. It dominates a step's cost (its 6 m query disc holds ~5x the
+  // candidates of the 2.7 m instantaneous one), and a sum at most predict_every - 1 steps old
+  // (33 ms at 60 Hz for 3) is far inside a walker's reaction time (~200 ms); the crowd metrics of
+  // the shipped scenes with 1 and 3 are in docs/scenes.md.
+  int predict_every = 1;
   float tie_angle = 0.05f;      // rad, see above
   float max_turn_rate = 2.0f;   // rad/s, ~115 deg/s: a brisk turn on the spot
   float cell_size = 2.0f;       // grid cell, metres (~2 sigma_d)
@@ -147,6 +154,9 @@ class NavigationSystem {
   // Inputs copied in grid order (structure of arrays), so the candidates of a row are contiguous.
   std::vector<float> sx_, sz_, svx_, svz_;
   std::vector<int32_t> sid_;
+  // Predictive sums per character (original index) reused between refreshes, and the step count.
+  std::vector<float> predict_held_;
+  int64_t predict_step_ = 0;
   double grid_s_ = 0.0, terms_s_ = 0.0;
 };
 

@@ -221,5 +221,58 @@ TEST(Navigation, CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound) {
   EXPECT_GT(blind.report().collision_events, 2 * r.collision_events);
 }
 
+// predict_every = 3: the first step evaluates every character's predictive term; afterwards a
+// character refreshes it on the steps where (step + i) % 3 == 0 and otherwise adds the sum of its
+// last refresh to this step's goal and avoidance terms. Checked against plain systems (every
+// step) on the same inputs: refreshed characters match exactly, the others within float
+// rounding of "instantaneous terms now + predictive term then".
+TEST(Navigation, PredictiveTermEveryThirdStepReusesItsLastSum) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int n = 1200;
+  std::vector<glm::vec2> p, v;
+  std::vector<float> phi, goal;
+  for (int i = 0; i < n; ++i) {
+    p.push_back(glm::vec2(50.0f * u(rng), 50.0f * u(rng)));
+    phi.push_back(6.2831853f * u(rng) - 3.14159265f);
+    v.push_back((0.6f + u(rng)) * glm::vec2(std::sin(phi.back()), std::cos(phi.back())));
+    goal.push_back(6.2831853f * u(rng) - 3.14159265f);
+  }
+  NavigationParams every_step;
+  every_step.max_turn_rate = 1e6f;  // no clamping, so the terms add up exactly as stated
+  NavigationParams sliced = every_step;
+  sliced.predict_every = 3;
+  NavigationSystem full(every_step, 2), slice(sliced, 2), slice_one_thread(sliced, 1);
+  std::vector<float> held(size_t(n), 0.0f);  // predictive part of each character's last refresh
+  int reused = 0, refreshed = 0;
+  for (int step = 0; step < 5; ++step) {
+    const size_t count = static_cast<size_t>(n);
+    std::vector<float> all(count), instant(count), got(count), got1(count);
+    full.heading_rates({p, phi, v, goal, {}}, all);
+    full.heading_rates({p, phi, v, goal, {}}, instant, {true, true, false, true});
+    slice.heading_rates({p, phi, v, goal, {}}, got);
+    slice_one_thread.heading_rates({p, phi, v, goal, {}}, got1);
+    EXPECT_EQ(got, got1) << "step " << step;
+    for (int i = 0; i < n; ++i) {
+      const bool refresh = step == 0 || (step + i) % 3 == 0;
+      if (refresh) {
+        ASSERT_EQ(got[size_t(i)], all[size_t(i)]) << "step " << step << " character " << i;
+        held[size_t(i)] = all[size_t(i)] - instant[size_t(i)];
+        ++refreshed;
+      } else {
+        ASSERT_NEAR(got[size_t(i)], instant[size_t(i)] + held[size_t(i)], 2e-5f) << "step " << step << " character " << i;
+        reused += std::fabs(all[size_t(i)] - got[size_t(i)]) > 1e-3f;  // the reuse made a difference
+      }
+    }
+    for (int i = 0; i < n; ++i) {  // walk on, so the predictive sums change from step to step
+      phi[size_t(i)] += all[size_t(i)] * 0.05f;
+      p[size_t(i)] += v[size_t(i)] * 0.25f;
+    }
+  }
+  EXPECT_GT(reused, 100);
+  EXPECT_GT(refreshed, n);
+  EXPECT_THROW(NavigationSystem([] { NavigationParams q; q.predict_every = 0; return q; }(), 1), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace crowdsynth
