@@ -1,6 +1,7 @@
 # One GoogleTest executable and one CTest entry per tests/<module>/<unit>_test.cpp.
 # The module decides the library it links: io/anim/crowd -> core, vk/gpu/render -> gpu,
-# learning -> learn. GPU tests run on lavapipe (pinned with VK_DRIVER_FILES) with validation on.
+# learning -> learn, app -> the CLI library. GPU tests run on lavapipe (pinned with VK_DRIVER_FILES)
+# with validation on.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -44,6 +45,10 @@ foreach(src ${TEST_SOURCES})
     target_link_libraries(${target} PRIVATE crowdsynth_gpu_test_support)
     add_test(NAME ${module}/${unit} COMMAND ${target})
     set_tests_properties(${module}/${unit} PROPERTIES ENVIRONMENT "${GPU_TEST_ENV}" LABELS gpu)
+  elseif(module STREQUAL "app")
+    # Units of the CLI that need no window or device (e.g. the viewer's input handling).
+    target_link_libraries(${target} PRIVATE crowdsynth_test_support crowdsynth_app)
+    add_test(NAME ${module}/${unit} COMMAND ${target})
   elseif(module STREQUAL "learning")
     target_link_libraries(${target} PRIVATE crowdsynth_test_support crowdsynth_learn)
     add_test(NAME ${module}/${unit} COMMAND ${target})

@@ -11,7 +11,8 @@ Cli::Cli() : app_{"crowdsynth: learned movement primitives for large animated cr
   app_.set_version_flag("--version", std::string("crowdsynth ") + CROWDSYNTH_VERSION);
   app_.require_subcommand(1, 1);
   commands_ = {add_render_command(app_), add_info_command(app_), add_bench_command(app_),
-               add_learn_command(app_), add_simulate_command(app_), add_export_bvh_command(app_)};
+               add_learn_command(app_), add_simulate_command(app_), add_export_bvh_command(app_),
+               add_view_command(app_)};
 }
 
 std::optional<int> Cli::parse(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {

@@ -22,5 +22,6 @@ Command add_bench_command(CLI::App& parent);
 Command add_learn_command(CLI::App& parent);
 Command add_simulate_command(CLI::App& parent);
 Command add_export_bvh_command(CLI::App& parent);
+Command add_view_command(CLI::App& parent);
 
 }  // namespace crowdsynth

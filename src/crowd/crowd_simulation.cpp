@@ -1,10 +1,12 @@
 #include "crowd/crowd_simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace crowdsynth {
 namespace {
@@ -78,6 +80,14 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   posed_ = setup.controls;
   last_written_ = setup.controls;
   group_blend_.resize(scene.groups.size() * size_t(styles_));
+  for (size_t g = 0; g < scene.groups.size(); ++g)
+    emotion_blend(scene.groups[g], 0.0, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
+  goal_override_.resize(scene.groups.size());
+  style_change_.resize(scene.groups.size());
+  for (StyleChange& c : style_change_) {
+    c.from.resize(size_t(styles_));
+    c.to.resize(size_t(styles_));
+  }
   if (options.feedback_lag == 0) locomotion_.observe(anim_.feedback(), posed_);
   rebuild_coupling();
 }
@@ -111,6 +121,12 @@ void CrowdSimulation::behaviour() {
       const FollowSpec& f = g.follow;
       follow_[i] = std::clamp(1.0f + f.kappa * (dist - f.distance) / f.distance, f.min_factor, f.max_factor);
       goal_heading_[i] = dist > 1e-6f ? direction_angle(d) : kNoGoal;
+      continue;
+    }
+    if (const std::optional<glm::vec2>& sent = goal_override_[size_t(setup_.group_of[i])]) {
+      const glm::vec2 d = *sent - p;
+      const bool arrived = glm::dot(d, d) < scene_.arrival_radius * scene_.arrival_radius;
+      goal_heading_[i] = arrived ? kNoGoal : direction_angle(d);
       continue;
     }
     if (g.behaviour == Behaviour::Circle) {
@@ -157,8 +173,7 @@ void CrowdSimulation::step() {
   navigation_.heading_rates(in, rate_, options_.terms, speed_target_);
 
   for (size_t g = 0; g < scene_.groups.size(); ++g)
-    emotion_blend(scene_.groups[g], t + scene_.dt,
-                  std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
+    group_base_blend(g, t + scene_.dt, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
   const float turn_alpha = float(1.0 - std::exp(-scene_.dt / kTurnBlendTau));
   std::span<CharacterControl> controls = anim_.controls();
   std::span<float> blends = anim_.blends();
@@ -206,6 +221,41 @@ void CrowdSimulation::step() {
     std::copy(controls.begin(), controls.end(), last_written_.begin());
   }
   locomotion_.observe(anim_.feedback(), posed_);
+}
+
+void CrowdSimulation::group_base_blend(size_t group, double t, std::span<float> out) const {
+  const StyleChange& c = style_change_[group];
+  if (!c.active) {
+    emotion_blend(scene_.groups[group], t, out);
+    return;
+  }
+  const float mu = float(std::clamp((t - c.at) / c.over, 0.0, 1.0));
+  for (size_t s = 0; s < out.size(); ++s) out[s] = mu * c.to[s] + (1.0f - mu) * c.from[s];
+}
+
+void CrowdSimulation::set_group_goal(int group, glm::vec2 goal) {
+  goal_override_.at(size_t(group)) = goal;
+}
+
+std::optional<glm::vec2> CrowdSimulation::group_goal(int group) const { return goal_override_.at(size_t(group)); }
+
+void CrowdSimulation::set_group_style(int group, std::span<const float> blend, double over) {
+  StyleChange& c = style_change_.at(size_t(group));
+  if (blend.size() != size_t(styles_))
+    throw std::invalid_argument("set_group_style: the blend has " + std::to_string(blend.size()) +
+                                " weights, the model has " + std::to_string(styles_) + " styles");
+  if (!(over > 0.0)) throw std::invalid_argument("set_group_style: the change must last > 0 s");
+  const std::span<const float> now = group_blend(group);
+  std::copy(now.begin(), now.end(), c.from.begin());
+  std::copy(blend.begin(), blend.end(), c.to.begin());
+  c.at = time();
+  c.over = over;
+  c.active = true;
+}
+
+std::span<const float> CrowdSimulation::group_blend(int group) const {
+  if (group < 0 || size_t(group) >= scene_.groups.size()) throw std::out_of_range("group_blend: no such group");
+  return std::span<const float>(group_blend_.data() + size_t(group) * size_t(styles_), size_t(styles_));
 }
 
 }  // namespace crowdsynth

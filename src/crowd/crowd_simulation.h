@@ -15,6 +15,7 @@
 // depend on character order or thread count. After construction a step allocates nothing.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -69,7 +70,30 @@ class CrowdSimulation {
   const FootLocomotion& locomotion() const { return locomotion_; }
   const CrowdSetup& setup() const { return setup_; }
 
+  // Interactive changes (crowdsynth view). set_group_goal sends every member of `group` that has
+  // no leader to the world position `goal` (metres, ground x/z) from the next step on, replacing
+  // the group's waypoints or circle; members within scene.arrival_radius stop steering (and steer
+  // back when they drift out), followers keep following. Throws std::out_of_range for a bad group.
+  void set_group_goal(int group, glm::vec2 goal);
+  // The goal set by set_group_goal, if any.
+  std::optional<glm::vec2> group_goal(int group) const;
+  // Changes the group's base style from the blend in force now to `blend` (one weight per model
+  // style), linearly over `over` seconds (> 0), as a scene emotion key would; the group's later
+  // scene emotion keys no longer apply. Throws std::invalid_argument for a blend of the wrong size
+  // and std::out_of_range for a bad group.
+  void set_group_style(int group, std::span<const float> blend, double over);
+  // The group's base style blend of the last step (one weight per model style).
+  std::span<const float> group_blend(int group) const;
+
  private:
+  // A style change of one group made through set_group_style.
+  struct StyleChange {
+    bool active = false;
+    double at = 0.0, over = 1.0;
+    std::vector<float> from, to;
+  };
+  void group_base_blend(size_t group, double t, std::span<float> out) const;
+
   void behaviour();
   void rebuild_coupling();
 
@@ -91,7 +115,9 @@ class CrowdSimulation {
   std::vector<int> waypoint_, reached_, laps_;
   std::vector<double> arrival_;
   std::vector<CharacterControl> posed_, last_written_;
-  std::vector<float> group_blend_;  // groups x styles, scratch
+  std::vector<float> group_blend_;  // groups x styles, of the last step
+  std::vector<std::optional<glm::vec2>> goal_override_;  // per group (set_group_goal)
+  std::vector<StyleChange> style_change_;                 // per group (set_group_style)
 };
 
 // The Kuramoto order parameter r = |mean_c exp(2 pi i phase_c)| of the gait phases in the

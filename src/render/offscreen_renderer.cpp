@@ -45,6 +45,10 @@ FinishedFrame OffscreenRenderer::collect(uint32_t slot) {
   f.gpu.shadow_ms = (ns[kStampShadowed] - ns[kStampCulled]) * 1e-6;
   f.gpu.draw_ms = (ns[kStampDrawn] - ns[kStampShadowed]) * 1e-6;
   f.gpu.readback_ms = (ns[kStampCopied] - ns[kStampDrawn]) * 1e-6;
+  if (!desc_.readback) {
+    in_flight_[slot] = -1;
+    return f;
+  }
   auto t0 = std::chrono::steady_clock::now();
   f.rgba.resize(size_t(desc_.width) * desc_.height * 4);
   target_.read_pixels(ctx_, slot, f.rgba);
@@ -93,7 +97,10 @@ void OffscreenRenderer::submit_frame(const SceneLook& look, const FramePasses& p
   if (passes.draw) passes.draw(cmd, s);
   target_.end_rendering(cmd);
   timestamps_[s].write(cmd, kStampDrawn, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT);
-  target_.record_readback(cmd, s);
+  if (desc_.readback)
+    target_.record_readback(cmd, s);
+  else
+    target_.record_transfer_source(cmd);
   timestamps_[s].write(cmd, kStampCopied, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT);
   slots_[s].submit(ctx_);
 }

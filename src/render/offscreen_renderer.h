@@ -20,6 +20,9 @@ struct OffscreenRendererDesc {
   uint32_t height = 720;
   uint32_t samples = 1;          // MSAA sample count (1, 2, 4, 8)
   uint32_t max_instances = 1;
+  // false (crowdsynth view): no copy to host memory; each frame ends with resolved_image() in
+  // TRANSFER_SRC_OPTIMAL for the caller's own transfer commands, and FinishedFrame::rgba is empty.
+  bool readback = true;
 };
 
 // GPU time of one frame's passes, from timestamps (milliseconds).
@@ -84,6 +87,8 @@ class OffscreenRenderer {
   // Waits for all frames in flight and returns them in submission order.
   std::vector<FinishedFrame> finish();
 
+  // The single-sample image each frame ends in (TRANSFER_SRC_OPTIMAL after submit_frame).
+  VkImage resolved_image() const { return target_.resolved_image(); }
   uint32_t width() const { return desc_.width; }
   uint32_t height() const { return desc_.height; }
 

@@ -115,7 +115,18 @@ DeviceInfo describe(VkPhysicalDevice pd) {
   return info;
 }
 
-VkInstance create_instance(bool validation, bool sync_validation, bool debug_utils) {
+bool device_extension_available(VkPhysicalDevice pd, const char* name) {
+  uint32_t count = 0;
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &count, nullptr);
+  std::vector<VkExtensionProperties> exts(count);
+  vkEnumerateDeviceExtensionProperties(pd, nullptr, &count, exts.data());
+  return std::any_of(exts.begin(), exts.end(), [&](const VkExtensionProperties& e) {
+    return std::strcmp(e.extensionName, name) == 0;
+  });
+}
+
+VkInstance create_instance(bool validation, bool sync_validation, bool debug_utils,
+                           const std::vector<std::string>& extra_extensions = {}) {
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "crowdsynth";
   app.pEngineName = "crowdsynth";
@@ -125,6 +136,7 @@ VkInstance create_instance(bool validation, bool sync_validation, bool debug_uti
   std::vector<const char*> extensions;
   if (validation) layers.push_back(kValidationLayer);
   if (debug_utils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  for (const std::string& e : extra_extensions) extensions.push_back(e.c_str());
 
   VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
   VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
@@ -199,7 +211,12 @@ Context::Context(const ContextOptions& options) : print_validation_(options.prin
   const bool debug_utils = instance_extension_available(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   validation_enabled_ = options.validation;
   sync_validation_enabled_ = options.validation && options.synchronization_validation;
-  instance_ = create_instance(options.validation, options.synchronization_validation, debug_utils);
+  for (const std::string& e : options.instance_extensions)
+    if (!instance_extension_available(e.c_str()))
+      throw std::runtime_error("the Vulkan loader lacks the instance extension " + e +
+                               " that presenting to a window needs");
+  instance_ = create_instance(options.validation, options.synchronization_validation, debug_utils,
+                              options.instance_extensions);
 
   try {
     if (debug_utils) {
@@ -229,6 +246,10 @@ Context::Context(const ContextOptions& options) : print_validation_(options.prin
     std::string seen;
     for (size_t i = 0; i < devices.size(); ++i) {
       DeviceInfo d = describe(devices[i]);
+      if (d.suitable && options.swapchain && !device_extension_available(devices[i], VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
+        d.suitable = false;
+        d.unsuitable_reason = "cannot present: no VK_KHR_swapchain";
+      }
       seen += (seen.empty() ? "" : ", ") + ("'" + d.name + "'") +
               (d.suitable ? "" : " (" + d.unsuitable_reason + ")");
       if (!d.suitable) continue;
@@ -283,6 +304,11 @@ Context::Context(const ContextOptions& options) : print_validation_(options.prin
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f};
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    const char* swapchain_extension = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+    if (options.swapchain) {
+      dci.enabledExtensionCount = 1;
+      dci.ppEnabledExtensionNames = &swapchain_extension;
+    }
     VK_CHECK(vkCreateDevice(physical_device_, &dci, nullptr, &device_));
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
 

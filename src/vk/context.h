@@ -20,6 +20,12 @@ struct ContextOptions {
   bool validation = false;        // enable VK_LAYER_KHRONOS_validation (error if missing)
   bool synchronization_validation = false;  // also VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION
   bool print_validation = true;   // print each validation message to stderr
+  // Presentation (crowdsynth view): instance extensions the window system needs (e.g. from
+  // glfwGetRequiredInstanceExtensions; an error names any the loader lacks), and whether the
+  // device must offer VK_KHR_swapchain (devices without it are then unsuitable). Both empty/off
+  // for offscreen use.
+  std::vector<std::string> instance_extensions;
+  bool swapchain = false;
 };
 
 // Validation is also switched on by the environment: CROWDSYNTH_VALIDATION=1,

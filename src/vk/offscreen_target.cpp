@@ -9,10 +9,10 @@
 
 namespace crowdsynth::vk {
 namespace {
-// Stages/accesses of the previous frame's last use of each image (copy or attachment writes),
-// which the next frame's layout transition must wait for.
+// Stages/accesses of the previous frame's last use of each image (copy, blit or attachment
+// writes), which the next frame's layout transition must wait for.
 constexpr VkPipelineStageFlags2 kColorStages =
-    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COPY_BIT;
+    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT;
 constexpr VkPipelineStageFlags2 kDepthStages =
     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
 }  // namespace
@@ -119,6 +119,13 @@ void OffscreenTarget::record_readback(VkCommandBuffer cmd, uint32_t slot) {
   vkCmdCopyImageToBuffer(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.at(slot).get(), 1, &region);
   memory_barrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                  VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+}
+
+void OffscreenTarget::record_transfer_source(VkCommandBuffer cmd) {
+  image_barrier(cmd, resolved_image(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
 void OffscreenTarget::read_pixels(const Context& ctx, uint32_t slot, std::span<uint8_t> out) const {

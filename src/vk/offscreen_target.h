@@ -36,6 +36,11 @@ class OffscreenTarget {
   // Records a copy of the (resolved) colour image into readback slot `slot`, with the barrier
   // that makes it visible to the host once the submission's fence signals.
   void record_readback(VkCommandBuffer cmd, uint32_t slot);
+  // Instead of record_readback (a viewer that copies the image itself): transitions the
+  // (resolved) colour image to TRANSFER_SRC_OPTIMAL, its attachment writes visible to every
+  // transfer command recorded or submitted after it (copies and blits). The next frame's
+  // begin_rendering waits for such copy and blit reads.
+  void record_transfer_source(VkCommandBuffer cmd);
   // Tightly packed RGBA8 rows (width * 4 bytes each) from slot `slot`; `out` must hold
   // width * height * 4 bytes. Call only after the submission that recorded the copy completed.
   void read_pixels(const Context& ctx, uint32_t slot, std::span<uint8_t> out) const;
@@ -43,6 +48,8 @@ class OffscreenTarget {
   const OffscreenTargetDesc& desc() const { return desc_; }
   uint32_t row_pitch() const { return row_pitch_; }
   VkImage color_image() const { return color_.get(); }
+  // The single-sample image a frame ends in: the resolve target with MSAA, else the colour image.
+  VkImage resolved_image() const { return desc_.samples != VK_SAMPLE_COUNT_1_BIT ? resolve_.get() : color_.get(); }
 
  private:
   OffscreenTargetDesc desc_;

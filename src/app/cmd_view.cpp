@@ -1,0 +1,211 @@
+// `crowdsynth view`: a window showing a scene live, the same GPU crowd renderer as `render`
+// drawing offscreen, blitted to a swapchain image under a text line (fps, frame time, character
+// count). Mouse: orbit (left drag), pan (right/middle drag), zoom (wheel), click the ground to
+// send the selected group there. Keys: app/view_input.h. --frames, --script, --screenshot and
+// --state-out make it scriptable (tests run it under Xvfb).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <span>
+#include <thread>
+#include <vector>
+
+#include "app/command.h"
+#include "app/scene_run.h"
+#include "app/view_input.h"
+#include "app/view_present.h"
+#include "app/view_scene.h"
+#include "app/view_script.h"
+#include "app/view_state.h"
+#include "app/view_window.h"
+#include "io/input_error.h"
+#include "io/png_writer.h"
+#include "vk/context.h"
+#include "vk/swapchain.h"
+
+namespace crowdsynth {
+namespace {
+
+struct ViewOptions {
+  std::string scene, model, script, screenshot, state_out, device;
+  int count = 0;
+  int width = 1280, height = 720, samples = 4;
+  int64_t frames = 0;
+  double frame_dt = 0.0;
+  bool vsync = false, validation = false;
+};
+
+// Seconds a style key's change takes: the ~1 s of the scenes' emotion keys (assets/scenes).
+constexpr double kStyleChangeSeconds = 1.0;
+// Wall-clock frame time is clamped to this, so a stall (window drag, breakpoint) does not make
+// the crowd jump ahead.
+constexpr double kMaxFrameSeconds = 0.25;
+
+void check_output_folder(const std::string& path, const char* flag) {
+  if (path.empty()) return;
+  const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
+  if (!std::filesystem::is_directory(parent))
+    throw InputError(std::string(flag) + ": cannot write " + path + ": " + parent.string() + " is not an existing folder");
+  if (std::filesystem::is_directory(path)) throw InputError(std::string(flag) + ": " + path + " is a folder");
+}
+
+// The style of the group's blend with the largest weight.
+int dominant_style(std::span<const float> blend) {
+  int best = 0;
+  for (size_t s = 1; s < blend.size(); ++s)
+    if (blend[s] > blend[size_t(best)]) best = int(s);
+  return best;
+}
+
+int run_view(const ViewOptions& o) {
+  // Inputs first: bad files and flags exit 2 before any window or Vulkan work.
+  const std::vector<ScriptedEvent> script = o.script.empty() ? std::vector<ScriptedEvent>{} : load_view_script(o.script);
+  check_output_folder(o.screenshot, "--screenshot");
+  check_output_folder(o.state_out, "--state-out");
+  const SynergyModel model = load_model_or_default(o.model);
+  const Scene scene = load_scene_or_default(o.scene, model, o.count);
+  const std::vector<std::string> styles = style_names(model);
+
+  ViewWindow window(o.width, o.height, "crowdsynth view");
+  vk::ContextOptions copts;
+  copts.device_name = o.device;
+  copts.validation = o.validation;
+  copts.instance_extensions = window.required_instance_extensions();
+  copts.swapchain = true;
+  vk::Context ctx(vk::options_from_environment(copts));
+  VkExtent2D size = window.framebuffer_size();
+  ViewScene view(ctx, model, scene, std::max(1u, size.width), std::max(1u, size.height), uint32_t(o.samples));
+  vk::Swapchain swapchain(ctx, window.create_surface(ctx.instance()), size, vk::SwapchainDesc{o.vsync});
+  if (!o.screenshot.empty() && !swapchain.readable())
+    throw std::runtime_error("--screenshot: the window's swapchain images cannot be read back on this device");
+  ViewPresenter presenter(ctx);
+  ViewControls controls(CameraController(view.start_camera()), int(scene.groups.size()), int(styles.size()));
+  std::fprintf(stderr, "device: %s; scene %s: %d characters in %zu groups; %ux%u, %dx MSAA, %s\n",
+               ctx.info().name.c_str(), scene.name.empty() ? scene.source.c_str() : scene.name.c_str(), view.count(),
+               scene.groups.size(), size.width, size.height, o.samples, o.vsync ? "vsync" : "no vsync");
+
+  std::vector<ViewEvent> events;
+  events.reserve(4096);
+  std::vector<float> onehot(styles.size(), 0.0f);
+  size_t next_scripted = 0;
+  double sim_t = 0.0, smoothed_ms = 0.0;
+  char text[256], title[160];
+  int64_t presented = 0;
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last = Clock::now(), first_presented{}, end{}, last_title{};
+  double last_frame_ms = 0.0;
+  for (;;) {
+    events.clear();
+    window.poll(events);
+    for (; next_scripted < script.size() && script[next_scripted].frame <= presented; ++next_scripted)
+      events.push_back(script[next_scripted].event);
+    size = window.framebuffer_size();
+    for (const ViewEvent& e : events) controls.handle(e, float(size.width), float(size.height));
+    CrowdSimulation& sim = view.simulation();
+    if (std::optional<glm::vec2> goal = controls.take_goal()) sim.set_group_goal(controls.selected_group(), *goal);
+    if (std::optional<int> style = controls.take_style()) {
+      std::fill(onehot.begin(), onehot.end(), 0.0f);
+      onehot[size_t(*style)] = 1.0f;
+      sim.set_group_style(controls.selected_group(), onehot, kStyleChangeSeconds);
+    }
+    const bool last_frame = controls.quit_requested() || window.close_requested() ||
+                            (o.frames > 0 && presented + 1 >= o.frames);
+
+    // The frame shows the simulation at sim_t: steps asked for while paused are taken first; the
+    // clock advances after the frame (so frame 0 shows t = 0, as `render` does).
+    if (controls.paused()) {
+      if (controls.pending_steps() > 0) sim_t = double(sim.steps() + controls.pending_steps()) * scene.dt;
+      controls.take_steps();
+    }
+    sim_t = std::max(sim_t, sim.time());
+
+    std::optional<vk::SwapchainFrame> frame = swapchain.acquire(size);
+    if (!frame) {  // minimised or recreated: try again shortly
+      if (last_frame && presented > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    view.resize(frame->extent.width, frame->extent.height);
+    view.render(sim_t, controls.camera().camera());
+    const int g = controls.selected_group();
+    const std::span<const float> blend = sim.group_blend(g);
+    std::snprintf(text, sizeof(text), "%.1f fps %.1f ms | %d characters | t %.2f s x%g%s | group %d/%zu %s: %s",
+                  smoothed_ms > 0.0 ? 1e3 / smoothed_ms : 0.0, last_frame_ms, view.count(), sim.time(),
+                  controls.time_scale(), controls.paused() ? " paused" : "", g + 1, scene.groups.size(),
+                  scene.groups[size_t(g)].name.c_str(), styles[size_t(dominant_style(blend))].c_str());
+    const bool shot = last_frame && !o.screenshot.empty();
+    presenter.record(*frame, swapchain.bgra(), view.image(), view.width(), view.height(), text, shot);
+    swapchain.present(*frame);
+    ++presented;
+
+    // Frame time: from one present to the next (everything the loop does).
+    const Clock::time_point done = Clock::now();
+    last_frame_ms = std::chrono::duration<double, std::milli>(done - last).count();
+    const double wall_dt = std::min(kMaxFrameSeconds, last_frame_ms * 1e-3);
+    last = end = done;
+    if (!controls.paused()) sim_t += (o.frame_dt > 0.0 ? o.frame_dt : wall_dt) * controls.time_scale();
+    smoothed_ms = smoothed_ms > 0.0 ? 0.9 * smoothed_ms + 0.1 * last_frame_ms : last_frame_ms;
+    if (presented == 1) first_presented = done;
+    if (done - last_title > std::chrono::milliseconds(500)) {
+      std::snprintf(title, sizeof(title), "crowdsynth view - %.1f fps - %d characters", 1e3 / smoothed_ms, view.count());
+      window.set_title(title);
+      last_title = done;
+    }
+    if (last_frame) {
+      if (shot) {
+        swapchain.wait(frame->slot);
+        uint32_t w = 0, h = 0;
+        const std::vector<uint8_t> rgba = presenter.read_screenshot(w, h);
+        write_png(o.screenshot, rgba, int(w), int(h), 3);
+      }
+      break;
+    }
+  }
+  ctx.wait_idle();
+  const double seconds = std::chrono::duration<double>(end - first_presented).count();
+  if (!o.state_out.empty()) write_view_state(o.state_out, view.simulation(), styles, controls, presented);
+  if (ctx.validation_message_count() > 0) {
+    std::fprintf(stderr, "crowdsynth: error: %llu Vulkan validation messages\n",
+                 static_cast<unsigned long long>(ctx.validation_message_count()));
+    return kExitFailure;
+  }
+  // The first frame (pipeline warm-up) is not in the rate.
+  std::printf("viewed %lld frames: %.1f fps over the last %lld (%.1f ms a frame), %ux%u, %d characters\n",
+              static_cast<long long>(presented), presented > 1 ? double(presented - 1) / seconds : 0.0,
+              static_cast<long long>(presented - 1), presented > 1 ? 1e3 * seconds / double(presented - 1) : 0.0,
+              view.width(), view.height(), view.count());
+  if (!o.screenshot.empty()) std::printf("wrote %s\n", std::filesystem::absolute(o.screenshot).c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_view_command(CLI::App& parent) {
+  auto o = std::make_shared<ViewOptions>();
+  CLI::App* sub = parent.add_subcommand("view", "Show a scene live in a window (orbit, pan, zoom, send groups, change styles)");
+  sub->add_option("--scene", o->scene, "Crowd scene (JSON, docs/scenes.md; default: the embedded default scene)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
+  sub->add_option("--count", o->count, "Rescale the scene's groups to about this many characters")->check(CLI::Range(1, 1000000));
+  sub->add_option("--width", o->width, "Window width")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--height", o->height, "Window height")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--samples", o->samples, "MSAA samples (1, 2, 4, 8)")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
+  sub->add_option("--frames", o->frames, "Quit after this many frames (0: when the window is closed or on Escape/Q)")
+      ->check(CLI::Range(int64_t(0), int64_t(1000000000)))->capture_default_str();
+  sub->add_option("--frame-dt", o->frame_dt, "Simulated seconds per frame (0: the wall-clock frame time)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  sub->add_option("--script", o->script, "Timed input events (docs/viewer.md), e.g. 'at frame 5 click 640 360'")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--screenshot", o->screenshot, "Write the last presented frame as PNG");
+  sub->add_option("--state-out", o->state_out, "Write the final view and simulation state as JSON (goals, styles, camera)");
+  sub->add_flag("--vsync", o->vsync, "Wait for vertical sync (FIFO presentation)");
+  sub->add_option("--device", o->device, "Vulkan device name (substring), e.g. llvmpipe");
+  sub->add_flag("--validation", o->validation, "Enable Vulkan validation layers (fail on any message)");
+  return {sub, [o] { return run_view(*o); }};
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,112 @@
+#include "app/view_scene.h"
+
+#include <algorithm>
+
+#include "anim/humanoid_mesh.h"
+#include "app/render_scene.h"
+#include "gpu/gpu_crowd_animation.h"
+#include "render/animated_crowd_renderer.h"
+#include "render/offscreen_renderer.h"
+#include "vk/context.h"
+
+namespace crowdsynth {
+namespace {
+
+// Metres across the starting formation (the framing of RenderScene::camera).
+float extent_of(const CrowdSetup& setup) {
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (const CharacterControl& c : setup.controls) {
+    lo = glm::min(lo, c.position);
+    hi = glm::max(hi, c.position);
+  }
+  return std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
+}
+
+}  // namespace
+
+ViewScene::ViewScene(const vk::Context& ctx, const SynergyModel& model, const Scene& scene, uint32_t width,
+                     uint32_t height, uint32_t samples)
+    : ctx_(ctx), model_(model), scene_(scene), width_(width), height_(height), samples_(samples) {
+  SimulationOptions options;
+  options.feedback_lag = 1;  // the GPU animation's feedback is one step late
+  runner_ = std::make_unique<SceneRunner>(
+      scene, model, /*measure=*/false, options,
+      [this](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
+        auto a = std::make_unique<GpuCrowdAnimation>(ctx_, model_, inverse_bind, setup.controls, setup.blends,
+                                                     setup.phase);
+        animation_ = a.get();
+        return a;
+      });
+  mesh_ = make_humanoid_mesh(model.skeleton);
+  lods_ = build_mesh_lods(mesh_);
+  const CrowdSetup& setup = runner_->setup();
+  for (size_t i = 0; i < setup.tint_upper.size(); ++i) tints_.push_back({setup.tint_upper[i], setup.tint_lower[i]});
+  extent_ = extent_of(setup);
+  build_target();
+}
+
+ViewScene::~ViewScene() {
+  ctx_.wait_idle();
+  renderer_.reset();
+  offscreen_.reset();
+}
+
+void ViewScene::build_target() {
+  renderer_.reset();
+  offscreen_.reset();
+  OffscreenRendererDesc desc{width_, height_, samples_, 1};
+  desc.readback = false;
+  offscreen_ = std::make_unique<OffscreenRenderer>(ctx_, mesh_, model_.skeleton.joint_count(), desc);
+  renderer_ = std::make_unique<AnimatedCrowdRenderer>(ctx_, offscreen_->crowd(), lods_, *animation_, tints_,
+                                                      offscreen_->crowd_desc());
+  frame_ = 0;
+}
+
+void ViewScene::resize(uint32_t width, uint32_t height) {
+  if (width == width_ && height == height_) return;
+  ctx_.wait_idle();
+  width_ = width;
+  height_ = height;
+  build_target();
+}
+
+Camera ViewScene::start_camera() const {
+  if (!scene_.camera.empty()) {
+    // The camera path at t = 0: the last key at or before 0, else the first (keys are held).
+    const CameraKey* key = &scene_.camera.front();
+    for (const CameraKey& k : scene_.camera)
+      if (k.t <= 0.0) key = &k;
+    Camera c;
+    c.position = key->position;
+    c.target = key->target;
+    return c;
+  }
+  glm::vec2 sum(0.0f);
+  for (const glm::vec2& p : runner_->simulation().positions()) sum += p;
+  sum /= float(std::max(1, runner_->simulation().count()));
+  RenderScene framing;
+  framing.crowd_extent = extent_;
+  return framing.camera(glm::vec3(sum.x, 0.0f, sum.y));
+}
+
+void ViewScene::render(double t, const Camera& camera) {
+  (void)offscreen_->begin_frame(frame_++);  // no readback: nothing to collect
+  runner_->run_until(t);
+  const uint32_t slot = offscreen_->slot();
+  const SceneLook look;
+  renderer_->set_frame(slot, camera, width_, height_, look);
+  FramePasses passes;
+  passes.compute = [this](VkCommandBuffer cmd, uint32_t s, vk::TimestampPool& ts) {
+    // The animation ran in its own submissions (one per simulation step): no pass here.
+    for (uint32_t k = kStampOscillators; k <= kStampPosed; ++k) ts.write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+    renderer_->record_cull(cmd, s);
+    ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
+  };
+  passes.shadow = [this](VkCommandBuffer cmd, uint32_t s) { renderer_->draw_shadow(cmd, s); };
+  passes.draw = [this](VkCommandBuffer cmd, uint32_t s) { renderer_->draw(cmd, s); };
+  offscreen_->submit_frame(look, passes);
+}
+
+VkImage ViewScene::image() const { return offscreen_->resolved_image(); }
+
+}  // namespace crowdsynth

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# view_xvfb.sh CASE CLI CHECKER SCRATCH: `crowdsynth view` in a virtual X server (Xvfb, 24-bit
+# screen), with the environment of the CLI tests (lavapipe, validation incl. synchronization;
+# view exits 1 on any validation message). Exit 77 (skipped) without xvfb-run.
+#   compare: frame 0 of the default scene, 640x360, must match `render` of the same frame (same
+#            camera: the scene's first camera key) below the text band, which must hold text.
+#   script:  a scripted run (group selection, a click at the window centre, a style key, pause,
+#            single step); the state file must show the group sent to the orbit target (0, 5),
+#            its style blending in, the pause and the step.
+set -u
+case=$1; cli=$2; checker=$3; out=$4/view_$1
+command -v xvfb-run >/dev/null || { echo "xvfb-run not installed: skipped"; exit 77; }
+rm -rf "$out" && mkdir -p "$out"
+xvfb() { xvfb-run -a -s "-screen 0 1280x720x24" "$@"; }
+fail() { echo "FAIL: $*"; exit 1; }
+
+case $case in
+  compare)
+    xvfb "$cli" view --width 640 --height 360 --samples 1 --frames 1 --screenshot "$out/view.png" \
+      >"$out/view.log" 2>&1 || { cat "$out/view.log"; fail "view exited $?"; }
+    cat "$out/view.log"
+    "$cli" render --frames 1 --width 640 --height 360 --samples 1 --out "$out/render" >"$out/render.log" 2>&1 \
+      || { cat "$out/render.log"; fail "render failed"; }
+    # Text band: 14 font pixels x scale 2 (render/overlay_text.h, app/view_present.h).
+    "$checker" "$out/view.png" "$out/render/frame_00000.png" 28 || exit 1
+    ;;
+  script)
+    cat >"$out/input.txt" <<'SCRIPT'
+# group 2 (east-bound), sent to the point under the window centre, style 4, then pause and step
+at frame 1 key tab
+at frame 2 click 320 180
+at frame 3 key 4
+at frame 5 key space
+at frame 6 key .
+SCRIPT
+    xvfb "$cli" view --width 640 --height 360 --samples 1 --frames 8 --frame-dt 0.05 --script "$out/input.txt" \
+      --screenshot "$out/view.png" --state-out "$out/state.json" >"$out/view.log" 2>&1 \
+      || { cat "$out/view.log"; fail "view exited with an error"; }
+    cat "$out/view.log" "$out/state.json"
+    test -s "$out/view.png" || fail "no screenshot"
+    grep -q '"frames": 8,' "$out/state.json" || fail "not 8 frames"
+    grep -q '"selected_group": 1,' "$out/state.json" || fail "Tab did not select group 2"
+    grep -q '"paused": true,' "$out/state.json" || fail "space did not pause"
+    # 5 frames of 0.05 s run (0.25 s, 15 or 16 steps of 1/60 s), then one single step.
+    awk '/"time":/ { gsub(/[",]/, ""); t = $2; exit !(t > 0.26 && t < 0.29) }' "$out/state.json" \
+      || fail "time is not 0.25 s plus one step"
+    group=$(grep '"name": "east-bound"' "$out/state.json") || fail "no east-bound group"
+    echo "$group" | awk '{
+        match($0, /"goal": \[[^]]*\]/); split(substr($0, RSTART + 9, RLENGTH - 10), g, ", ");
+        exit !(g[1] > -0.1 && g[1] < 0.1 && g[2] > 4.9 && g[2] < 5.1) }' \
+      || fail "the click did not send east-bound to the orbit target (0, 5)"
+    # Style 4 (the model's 4th style) blends in over 1 s from frame 3 (t = 0.15): partly there.
+    echo "$group" | awk '{
+        match($0, /"blend": \{[^}]*\}/); n = split(substr($0, RSTART + 10, RLENGTH - 11), kv, ", ");
+        split(kv[4], w, ": "); exit !(n >= 4 && w[2] > 0.05 && w[2] < 0.5) }' \
+      || fail "style 4 is not blending in"
+    test "$(grep -c '"goal": null' "$out/state.json")" -eq 5 || fail "other groups got a goal"
+    ;;
+  *) fail "unknown case $case" ;;
+esac
+echo "ok"
