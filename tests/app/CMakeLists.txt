@@ -199,18 +199,18 @@ foreach(row ${bad_model_rows})
   set_tests_properties(cli/bad_model_${stem} PROPERTIES ENVIRONMENT "${LVP}")
 endforeach()
 # The interactive viewer (docs/viewer.md). Without a display it fails cleanly; bad input exits 2
-# before any window opens (DISPLAY unset shows that no window was needed for the check). Under
+# before any window opens (DISPLAY empty shows that no window was needed for the check). Under
 # Xvfb (tests/app/view_xvfb.sh): frame 0 matches `render` of the same scene, camera and size,
 # with the text line in its band; a scripted run sends a group, changes its style, pauses and
 # steps, checked in the state file. Validation (incl. synchronization) is on in all of them.
 cli_test(view_help 0 "--screenshot" -- ${CLI} view --help)
-cli_test(view_no_display 1 "cannot open a window: .*DISPLAY" -u DISPLAY -- ${CLI} view --frames 1)
-cli_test(view_bad_script 2 "unknown_command\\.txt:2: unknown command 'wave'" -u DISPLAY -- ${CLI} view --frames 1
+cli_test(view_no_display 1 "cannot open a window: .*display" DISPLAY= -- ${CLI} view --frames 1)
+cli_test(view_bad_script 2 "unknown_command\\.txt:2: unknown command 'wave'" DISPLAY= -- ${CLI} view --frames 1
          --script ${PROJECT_SOURCE_DIR}/tests/bad_inputs/view_script/unknown_command.txt)
-cli_test(view_bad_scene 2 "truncated\\.json:1:[0-9]+: invalid JSON" -u DISPLAY -- ${CLI} view --frames 1
+cli_test(view_bad_scene 2 "truncated\\.json:1:[0-9]+: invalid JSON" DISPLAY= -- ${CLI} view --frames 1
          --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/truncated.json)
 cli_test(view_screenshot_no_folder 2 "--screenshot: cannot write .*no_such_folder/v\\.png: .* is not an existing folder"
-         -u DISPLAY -- ${CLI} view --frames 1 --screenshot ${SCRATCH}/no_such_folder/v.png)
+         DISPLAY= -- ${CLI} view --frames 1 --screenshot ${SCRATCH}/no_such_folder/v.png)
 add_executable(compare_view_screenshot compare_view_screenshot.cpp)
 target_link_libraries(compare_view_screenshot PRIVATE crowdsynth_core crowdsynth_warnings)
 foreach(case compare script)

@@ -26,10 +26,10 @@ case $case in
     ;;
   script)
     cat >"$out/input.txt" <<'SCRIPT'
-# group 2 (east-bound), sent to the point under the window centre, style 4, then pause and step
+# group 2 (east-bound), sent to the point under the window centre, style 5 (angry), then pause and step
 at frame 1 key tab
 at frame 2 click 320 180
-at frame 3 key 4
+at frame 3 key 5
 at frame 5 key space
 at frame 6 key .
 SCRIPT
@@ -49,11 +49,11 @@ SCRIPT
         match($0, /"goal": \[[^]]*\]/); split(substr($0, RSTART + 9, RLENGTH - 10), g, ", ");
         exit !(g[1] > -0.1 && g[1] < 0.1 && g[2] > 4.9 && g[2] < 5.1) }' \
       || fail "the click did not send east-bound to the orbit target (0, 5)"
-    # Style 4 (the model's 4th style) blends in over 1 s from frame 3 (t = 0.15): partly there.
+    # Style 5 (the model's 5th, angry) blends in over 1 s from frame 3 (t = 0.15): partly there.
     echo "$group" | awk '{
         match($0, /"blend": \{[^}]*\}/); n = split(substr($0, RSTART + 10, RLENGTH - 11), kv, ", ");
-        split(kv[4], w, ": "); exit !(n >= 4 && w[2] > 0.05 && w[2] < 0.5) }' \
-      || fail "style 4 is not blending in"
+        split(kv[5], w, ": "); exit !(n >= 5 && w[2] > 0.05 && w[2] < 0.5) }' \
+      || fail "style 5 is not blending in"
     test "$(grep -c '"goal": null' "$out/state.json")" -eq 5 || fail "other groups got a goal"
     ;;
   *) fail "unknown case $case" ;;
