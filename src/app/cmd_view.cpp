@@ -101,8 +101,16 @@ int run_view(const ViewOptions& o) {
   for (;;) {
     events.clear();
     window.poll(events);
-    for (; next_scripted < script.size() && script[next_scripted].frame <= presented; ++next_scripted)
-      events.push_back(script[next_scripted].event);
+    bool resized = false;
+    for (; next_scripted < script.size() && script[next_scripted].frame <= presented; ++next_scripted) {
+      const ViewEvent& e = script[next_scripted].event;
+      if (e.type == ViewEvent::Type::Resize) {
+        window.set_size(int(e.x), int(e.y));
+        resized = true;
+      }
+      events.push_back(e);
+    }
+    if (resized) window.poll(events);  // the window system's answer (its new framebuffer size)
     size = window.framebuffer_size();
     for (const ViewEvent& e : events) controls.handle(e, float(size.width), float(size.height));
     CrowdSimulation& sim = view.simulation();

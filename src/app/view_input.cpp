@@ -53,6 +53,7 @@ void ViewControls::key(const ViewEvent& e) {
 void ViewControls::handle(const ViewEvent& e, float width, float height) {
   switch (e.type) {
     case ViewEvent::Type::Key: key(e); break;
+    case ViewEvent::Type::Resize: break;  // the window's business
     case ViewEvent::Type::Scroll: camera_.zoom(e.scroll); break;
     case ViewEvent::Type::Button:
       if (e.pressed) {

@@ -18,7 +18,8 @@ enum class ViewKey : uint8_t { Other, Space, Period, N, Plus, Minus, Tab, Digit,
 enum class MouseButton : uint8_t { Left, Right, Middle };
 
 struct ViewEvent {
-  enum class Type : uint8_t { Key, Button, Move, Scroll };
+  // Resize: a window size request (x, y = width, height), made by scripts; the window applies it.
+  enum class Type : uint8_t { Key, Button, Move, Scroll, Resize };
   Type type = Type::Key;
   ViewKey key = ViewKey::Other;
   int digit = 0;          // Digit: 1..9

@@ -107,7 +107,7 @@ std::vector<ScriptedEvent> parse_view_script(const std::string& text, const std:
     if (frame < 0 || frame != std::floor(frame) || frame > 1e12)
       throw InputError(where + ": frame number must be a whole number >= 0");
     const int64_t f = int64_t(frame);
-    const std::string command = r.word("command (click, key, drag or scroll)");
+    const std::string command = r.word("command (click, key, drag, scroll or resize)");
     if (command == "click") {
       const double x = r.number("x"), y = r.number("y");
       out.push_back({f, pointer(ViewEvent::Type::Button, MouseButton::Left, true, x, y)});
@@ -125,8 +125,17 @@ std::vector<ScriptedEvent> parse_view_script(const std::string& text, const std:
       e.type = ViewEvent::Type::Scroll;
       e.scroll = float(r.number("wheel notches"));
       out.push_back({f, e});
+    } else if (command == "resize") {
+      const double w = r.number("width"), h = r.number("height");
+      if (w < 16 || w > 8192 || h < 16 || h > 8192 || w != std::floor(w) || h != std::floor(h))
+        throw InputError(where + ": resize needs whole numbers of pixels in 16..8192");
+      ViewEvent e;
+      e.type = ViewEvent::Type::Resize;
+      e.x = float(w);
+      e.y = float(h);
+      out.push_back({f, e});
     } else {
-      throw InputError(where + ": unknown command '" + command + "' (click, key, drag or scroll)");
+      throw InputError(where + ": unknown command '" + command + "' (click, key, drag, scroll or resize)");
     }
     r.end();
   }

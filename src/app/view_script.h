@@ -9,6 +9,7 @@
 //   at frame 8 drag left 100 100 300 120 press at (x0, y0), move to (x1, y1), release (left,
 //                                        right or middle button)
 //   at frame 9 scroll 2                  wheel notches (positive zooms in)
+//   at frame 10 resize 480 270           resize the window to width x height pixels (16..8192)
 #include <cstdint>
 #include <filesystem>
 #include <string>

@@ -107,6 +107,8 @@ void ViewWindow::poll(std::vector<ViewEvent>& out) {
 
 void ViewWindow::set_title(const char* title) { glfwSetWindowTitle(window_, title); }
 
+void ViewWindow::set_size(int width, int height) { glfwSetWindowSize(window_, width, height); }
+
 glm::vec2 ViewWindow::to_pixels(double x, double y) const {
   // Cursor positions are in screen coordinates; the framebuffer may be larger (HiDPI).
   int ww = 0, wh = 0, fw = 0, fh = 0;

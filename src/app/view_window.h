@@ -32,6 +32,8 @@ class ViewWindow {
   // Processes pending window events and appends the input events among them to `out`.
   void poll(std::vector<ViewEvent>& out);
   void set_title(const char* title);
+  // Asks the window system for a new size (in screen coordinates); framebuffer_size() follows.
+  void set_size(int width, int height);
 
  private:
   static void on_key(GLFWwindow* w, int key, int scancode, int action, int mods);

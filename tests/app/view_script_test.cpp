@@ -17,9 +17,10 @@ TEST(ViewScript, ParsesEveryCommand) {
       "at frame 8 key 2\n"
       "at frame 9 drag right 10 20 30.5 40\n"
       "at frame 10 scroll -1.5\n"
-      "at frame 11 key space\n",
+      "at frame 11 key space\n"
+      "at frame 12 resize 480 270\n",
       "demo.txt");
-  ASSERT_EQ(s.size(), 9u);
+  ASSERT_EQ(s.size(), 10u);
   // Sorted by frame; file order within a frame.
   EXPECT_EQ(s[0].frame, 5);
   EXPECT_EQ(s[0].event.type, ViewEvent::Type::Button);
@@ -41,6 +42,9 @@ TEST(ViewScript, ParsesEveryCommand) {
   EXPECT_EQ(s[7].event.type, ViewEvent::Type::Scroll);
   EXPECT_EQ(s[7].event.scroll, -1.5f);
   EXPECT_EQ(s[8].event.key, ViewKey::Space);
+  EXPECT_EQ(s[9].event.type, ViewEvent::Type::Resize);
+  EXPECT_EQ(s[9].event.x, 480.0f);
+  EXPECT_EQ(s[9].event.y, 270.0f);
 }
 
 TEST(ViewScript, ScriptedClickSendsTheSelectedGroup) {
@@ -80,6 +84,8 @@ TEST(ViewScript, BadLinesNameFileAndLine) {
   expect_error("at frame 1 key f13\n", "bad.txt:1: unknown key 'f13'");
   expect_error("at frame 1 drag sideways 1 2 3 4\n", "bad.txt:1: unknown mouse button 'sideways'");
   expect_error("at frame 1 scroll nan\n", "bad.txt:1: wheel notches 'nan' is not a number");
+  expect_error("at frame 1 resize 8 100\n", "bad.txt:1: resize needs whole numbers of pixels in 16..8192");
+  expect_error("at frame 1 resize 100\n", "bad.txt:1: missing height");
 }
 
 }  // namespace

@@ -7,6 +7,9 @@
 #   script:  a scripted run (group selection, a click at the window centre, a style key, pause,
 #            single step); the state file must show the group sent to the orbit target (0, 5),
 #            its style blending in, the pause and the step.
+#   resize:  a scripted orbit drag, wheel zoom and window resize (swapchain and offscreen target
+#            recreated); the screenshot must have the new size, the camera the dragged angle and
+#            zoomed distance.
 set -u
 case=$1; cli=$2; checker=$3; out=$4/view_$1
 command -v xvfb-run >/dev/null || { echo "xvfb-run not installed: skipped"; exit 77; }
@@ -55,6 +58,25 @@ SCRIPT
         split(kv[5], w, ": "); exit !(n >= 5 && w[2] > 0.05 && w[2] < 0.5) }' \
       || fail "style 5 is not blending in"
     test "$(grep -c '"goal": null' "$out/state.json")" -eq 5 || fail "other groups got a goal"
+    ;;
+  resize)
+    cat >"$out/input.txt" <<'SCRIPT'
+at frame 1 drag left 200 200 300 200
+at frame 1 scroll 2
+at frame 2 resize 480 270
+SCRIPT
+    xvfb "$cli" view --width 640 --height 360 --samples 4 --frames 6 --frame-dt 0.05 --script "$out/input.txt" \
+      --screenshot "$out/view.png" --state-out "$out/state.json" >"$out/view.log" 2>&1 \
+      || { cat "$out/view.log"; fail "view exited with an error"; }
+    cat "$out/view.log" "$out/state.json"
+    # PNG IHDR: width and height, big-endian, at bytes 16..23.
+    size=$(od -An -tu1 -j16 -N8 "$out/view.png" | awk '{ print $3 * 256 + $4 "x" $7 * 256 + $8 }')
+    test "$size" = "480x270" || fail "screenshot is $size, not 480x270"
+    # The default scene's first camera key: distance 32.26 m, azimuth -3.95 degrees. The drag:
+    # 100 pixels x 0.3 degrees; the wheel: 2 notches x 0.85.
+    awk '/"camera":/ { gsub(/[,}\]]/, " "); for (i = 1; i <= NF; ++i) { if ($i == "\"distance\":") d = $(i + 1);
+         if ($i == "\"azimuth\":") a = $(i + 1) } exit !(d > 23.2 && d < 23.4 && a > 25.9 && a < 26.2) }' \
+      "$out/state.json" || fail "the drag and the wheel did not orbit and zoom the camera"
     ;;
   *) fail "unknown case $case" ;;
 esac
