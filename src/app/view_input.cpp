@@ -66,7 +66,7 @@ void ViewControls::handle(const ViewEvent& e, float width, float height) {
         handle(ViewEvent{ViewEvent::Type::Move, ViewKey::Other, 0, false, e.button, false, e.x, e.y, 0.0f}, width,
                height);
         dragging_ = false;
-        if (!moved_ && drag_button_ == MouseButton::Left)
+        if (!moved_ && drag_button_ == MouseButton::Left && width > 0.0f && height > 0.0f)
           goal_ = ground_hit(pick_ray(camera_.camera(), e.x, e.y, width, height));
       }
       break;

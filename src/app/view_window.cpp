@@ -81,7 +81,11 @@ ViewWindow::~ViewWindow() {
 std::vector<std::string> ViewWindow::required_instance_extensions() const {
   uint32_t count = 0;
   const char** names = glfwGetRequiredInstanceExtensions(&count);
-  if (!names) throw std::runtime_error("cannot present to a window: " + last_glfw_error());
+  if (!names)
+    throw std::runtime_error("cannot present to a window: no Vulkan driver offers window surfaces (VK_KHR_surface and "
+                             "the X11 surface extension); install mesa-vulkan-drivers (lavapipe) or a GPU driver, or "
+                             "check VK_DRIVER_FILES" +
+                             (last_glfw_error().empty() ? std::string() : " (" + last_glfw_error() + ")"));
   return std::vector<std::string>(names, names + count);
 }
 

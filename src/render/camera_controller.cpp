@@ -69,7 +69,7 @@ Ray pick_ray(const Camera& camera, float x, float y, float width, float height) 
 std::optional<glm::vec2> ground_hit(const Ray& ray, float ground_y) {
   if (std::fabs(ray.direction.y) < 1e-6f) return std::nullopt;
   const float t = (ground_y - ray.origin.y) / ray.direction.y;
-  if (t < 0.0f) return std::nullopt;
+  if (!std::isfinite(t) || t < 0.0f) return std::nullopt;
   const glm::vec3 p = ray.origin + t * ray.direction;
   return glm::vec2(p.x, p.z);
 }

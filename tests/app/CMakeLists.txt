@@ -202,7 +202,8 @@ endforeach()
 # before any window opens (DISPLAY empty shows that no window was needed for the check). Under
 # Xvfb (tests/app/view_xvfb.sh): frame 0 matches `render` of the same scene, camera and size,
 # with the text line in its band; a scripted run sends a group, changes its style, pauses and
-# steps, checked in the state file; a scripted drag, zoom and window resize (swapchain recreation).
+# steps, checked in the state file; a scripted drag, zoom and window resize (swapchain recreation);
+# a display without a Vulkan driver fails with one line.
 # Validation (incl. synchronization) is on in all of them.
 cli_test(view_help 0 "--screenshot" -- ${CLI} view --help)
 cli_test(view_no_display 1 "cannot open a window: .*display" DISPLAY= -- ${CLI} view --frames 1)
@@ -214,7 +215,7 @@ cli_test(view_screenshot_no_folder 2 "--screenshot: cannot write .*no_such_folde
          DISPLAY= -- ${CLI} view --frames 1 --screenshot ${SCRATCH}/no_such_folder/v.png)
 add_executable(compare_view_screenshot compare_view_screenshot.cpp)
 target_link_libraries(compare_view_screenshot PRIVATE crowdsynth_core crowdsynth_warnings)
-foreach(case compare script resize)
+foreach(case compare script resize no_device)
   add_test(NAME cli/view_xvfb_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_xvfb.sh ${case} ${CLI}
            $<TARGET_FILE:compare_view_screenshot> ${SCRATCH})
   set_tests_properties(cli/view_xvfb_${case} PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77)

@@ -78,6 +78,10 @@ TEST(ViewInput, ClickAtTheCentrePicksTheOrbitTarget) {
   low.handle(button(MouseButton::Left, true, kW / 2, 1.0f), kW, kH);
   low.handle(button(MouseButton::Left, false, kW / 2, 1.0f), kW, kH);
   EXPECT_FALSE(low.take_goal().has_value());
+  // A minimised window (zero size) picks nothing either.
+  c.handle(button(MouseButton::Left, true, 0.0f, 0.0f), 0.0f, 0.0f);
+  c.handle(button(MouseButton::Left, false, 0.0f, 0.0f), 0.0f, 0.0f);
+  EXPECT_FALSE(c.take_goal().has_value());
 }
 
 TEST(ViewInput, SmallJitterIsStillAClickButADragOrbits) {

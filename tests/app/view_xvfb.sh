@@ -10,6 +10,7 @@
 #   resize:  a scripted orbit drag, wheel zoom and window resize (swapchain and offscreen target
 #            recreated); the screenshot must have the new size, the camera the dragged angle and
 #            zoomed distance.
+#   no_device: a display but no Vulkan driver: one error line, exit 1, nothing written.
 set -u
 case=$1; cli=$2; checker=$3; out=$4/view_$1
 command -v xvfb-run >/dev/null || { echo "xvfb-run not installed: skipped"; exit 77; }
@@ -77,6 +78,16 @@ SCRIPT
     awk '/"camera":/ { gsub(/[,}\]]/, " "); for (i = 1; i <= NF; ++i) { if ($i == "\"distance\":") d = $(i + 1);
          if ($i == "\"azimuth\":") a = $(i + 1) } exit !(d > 23.2 && d < 23.4 && a > 25.9 && a < 26.2) }' \
       "$out/state.json" || fail "the drag and the wheel did not orbit and zoom the camera"
+    ;;
+  no_device)
+    # No Vulkan driver at all: one line, exit 1, no screenshot.
+    VK_DRIVER_FILES=/nonexistent/icd.json xvfb "$cli" view --frames 1 --screenshot "$out/view.png" >"$out/view.log" 2>&1
+    rc=$?
+    cat "$out/view.log"
+    test $rc -eq 1 || fail "exit code $rc, not 1"
+    grep -Eq "^crowdsynth: error: .*(no Vulkan driver|no Vulkan device)" "$out/view.log" || fail "no clear error line"
+    test "$(wc -l <"$out/view.log")" -eq 1 || fail "more than one line of output"
+    test ! -e "$out/view.png" || fail "a screenshot was written"
     ;;
   *) fail "unknown case $case" ;;
 esac
