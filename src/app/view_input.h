@@ -45,6 +45,8 @@ class ViewControls {
   // Below this many pixels of movement a press and release is a click (picks the ground), above
   // it a drag (moves the camera): a few pixels of hand jitter, as desktop toolkits allow.
   static constexpr float kClickSlop = 4.0f;
+  // Time scale range: 1/16 shows a gait cycle (~1.2 s) over ~20 s; 8 stays within the 0.25 s
+  // wall-clock clamp of a frame at 60 simulation steps a second (120 steps a frame at most).
   static constexpr double kMinTimeScale = 1.0 / 16.0, kMaxTimeScale = 8.0;
 
   ViewControls(const CameraController& camera, int groups, int styles);
