@@ -23,5 +23,6 @@ Command add_learn_command(CLI::App& parent);
 Command add_simulate_command(CLI::App& parent);
 Command add_export_bvh_command(CLI::App& parent);
 Command add_export_gltf_command(CLI::App& parent);
+Command add_view_command(CLI::App& parent);
 
 }  // namespace crowdsynth
