@@ -1,6 +1,8 @@
 // `crowdsynth render`: renders a crowd offscreen to a PNG sequence (resumable, see
 // app/frame_folder.h) or streams it to ffmpeg as a video. SIGINT/SIGTERM stop after the frames
 // in flight: a PNG sequence keeps its complete frames (exit 130/143), a video is discarded.
+// --frames A:B renders frames A .. B-1 only (a render farm's share, docs/farm.md), from a
+// recorded state (--state, nothing simulated) or by simulating the frames before A first.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -25,13 +27,18 @@ namespace {
 struct RenderOptions {
   std::string bvh;
   std::string scene;
+  std::string state;
+  std::string frames_text = "90";
+  bool fps_given = false;
   std::string animation = "gpu";
   bool count_given = false;
   bool out_given = false;
   std::string model;
   std::string styles;
   int count = 100;
-  int frames = 90;
+  int64_t first = 0;   // --frames A:B: [first, frames); --frames N: [0, N)
+  int64_t frames = 90;
+  bool range = false;  // A:B given (the folder is shared with other ranges)
   std::string out = "out/render";
   std::string video;
   bool resume = false;
@@ -59,7 +66,8 @@ RenderSettings render_settings(const RenderOptions& o, const std::string& device
   };
   return {{"crowdsynth", CROWDSYNTH_VERSION},
           {"bvh", input(o.bvh, "none")},
-          {"scene", input(o.scene, "embedded default")},
+          {"scene", o.state.empty() ? input(o.scene, "embedded default") : std::string("none")},
+          {"state", input(o.state, "none")},
           {"model", input(o.model, "embedded default")},
           {"styles", o.styles},
           {"animation", o.animation},
@@ -73,7 +81,42 @@ RenderSettings render_settings(const RenderOptions& o, const std::string& device
           {"device", device}};
 }
 
-int run_render(const RenderOptions& o) {
+// --frames N (frames 0 .. N-1) or A:B (frames A .. B-1, half-open as a Python slice; A < B).
+void parse_frames(RenderOptions& o) {
+  const std::string& t = o.frames_text;
+  if (t.empty()) {  // --state without --frames: every recorded frame (set once the file is read)
+    o.first = 0;
+    o.frames = 0;
+    return;
+  }
+  auto number = [&](const std::string& part) -> int64_t {
+    if (part.empty() || part.size() > 8 || part.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--frames: expected N or A:B (whole numbers, frames A .. B-1), got '" + t + "'");
+    return std::stoll(part);
+  };
+  const size_t colon = t.find(':');
+  if (colon == std::string::npos) {
+    o.first = 0;
+    o.frames = number(t);
+    if (o.frames < 1 || o.frames > 10000000) throw InputError("--frames: " + t + " is not in [1, 10000000]");
+    return;
+  }
+  o.range = true;
+  o.first = number(t.substr(0, colon));
+  o.frames = number(t.substr(colon + 1));
+  if (o.first >= o.frames)
+    throw InputError("--frames " + t + ": the range A:B renders frames A .. B-1 and needs A < B");
+  if (o.frames > 10000000) throw InputError("--frames " + t + ": B is past 10000000");
+}
+
+int run_render(RenderOptions& o) {
+  parse_frames(o);
+  if (!o.state.empty()) {
+    if (!o.scene.empty() || !o.bvh.empty() || !o.styles.empty())
+      throw InputError("--state cannot be combined with --scene, --bvh or --styles (the recording is the scene)");
+    if (o.count_given) throw InputError("--state cannot be combined with --count (the recording has its characters)");
+    if (o.animation != "gpu") throw InputError("--state draws on the GPU animation; --animation " + o.animation + " cannot be combined with it");
+  }
   const bool video = !o.video.empty();
   if (video && o.resume) throw InputError("--video and --resume cannot be combined (resume continues a PNG sequence)");
   if (video && o.out_given) throw InputError("--video and --out cannot be combined (a video is written instead of PNGs)");
@@ -91,8 +134,9 @@ int run_render(const RenderOptions& o) {
   // crowd simulation; --model/--styles alone: the model's walkers on a grid (as before scenes).
   if (!o.bvh.empty() && !o.scene.empty()) throw InputError("--bvh and --scene cannot be combined");
   const bool grid = !o.model.empty() || !o.styles.empty();
-  const bool scene_run = o.bvh.empty() && (!o.scene.empty() || !grid);
-  const bool gpu_scene = scene_run && o.animation == "gpu";
+  const bool from_state = !o.state.empty();
+  const bool scene_run = !from_state && o.bvh.empty() && (!o.scene.empty() || !grid);
+  const bool gpu_scene = from_state || (scene_run && o.animation == "gpu");
   // The GPU scene needs the device first (its animation lives there); the others are built first so
   // that a bad input file is reported before any Vulkan work.
   std::optional<vk::Context> context;  // declared first: destroyed after the scene's GPU objects
@@ -107,7 +151,21 @@ int run_render(const RenderOptions& o) {
   context.emplace(vk::options_from_environment(copts));
   vk::Context& ctx = *context;
 
-  if (gpu_scene) built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+  if (from_state) {
+    StateRender state = make_state_render(ctx, o.state, o.model);
+    if (o.fps_given && o.fps != state.fps)
+      throw InputError("--fps " + number_text(o.fps) + ": " + o.state + " was recorded at " + number_text(state.fps) +
+                       " fps (leave --fps out)");
+    o.fps = state.fps;
+    if (o.frames == 0) o.frames = int64_t(state.frames);
+    if (uint64_t(o.frames) > state.frames)
+      throw InputError("--frames " + o.frames_text + ": " + o.state + " has " + std::to_string(state.frames) +
+                       " frames (0 .. " + std::to_string(state.frames - 1) + ")");
+    state.check_frames(o.first, o.frames);  // every frame of the range is valid before anything is written
+    built = std::move(state.scene);
+  } else if (gpu_scene) {
+    built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+  }
   // The output folder only once every input has loaded: bad input leaves nothing behind.
   {
     std::error_code ec;
@@ -118,20 +176,50 @@ int run_render(const RenderOptions& o) {
 
   // The PNG folder: a fresh run replaces an earlier sequence; --resume checks that the folder's
   // sequence was made with the same settings and continues at its first missing frame.
-  int64_t first = 0;
+  // A range run shares the folder with the other ranges: it touches only its own frames and
+  // keeps its settings in render_A_B.json.
+  const std::string manifest = o.range ? "render_" + std::to_string(o.first) + "_" + std::to_string(o.frames) + ".json"
+                                       : std::string("render.json");
+  auto first_missing = [&] {
+    std::error_code ec;
+    int64_t f = o.first;
+    while (f < o.frames && std::filesystem::is_regular_file(frame_path(out, f), ec)) ++f;
+    return f;
+  };
+  auto remove_range = [&] {
+    int n = 0;
+    for (int64_t f = o.first; f < o.frames; ++f) {
+      std::error_code ec;
+      std::filesystem::path p = frame_path(out, f);
+      n += std::filesystem::remove(p, ec) ? 1 : 0;
+      p += ".tmp";
+      std::filesystem::remove(p, ec);
+    }
+    return n;
+  };
+  int64_t first = o.first;
   if (!video) {
     const RenderSettings settings = render_settings(o, ctx.info().name);
     if (o.resume) {
-      check_render_manifest(out, settings);
-      if (int n = remove_partial_frames(out)) std::fprintf(stderr, "removed %d partly written frames in %s\n", n, out.c_str());
-      first = first_missing_frame(out, o.frames);
+      check_render_manifest(out, settings, manifest);
+      if (o.range) {
+        for (int64_t f = o.first; f < o.frames; ++f) {
+          std::error_code ec;
+          std::filesystem::remove(frame_path(out, f).string() + ".tmp", ec);
+        }
+      } else if (int n = remove_partial_frames(out)) {
+        std::fprintf(stderr, "removed %d partly written frames in %s\n", n, out.c_str());
+      }
+      first = first_missing();
       if (first == o.frames) {
-        std::printf("nothing to resume: all %d frames are in %s\n", o.frames, std::filesystem::absolute(out).c_str());
+        std::printf("nothing to resume: all %lld frames are in %s\n", static_cast<long long>(o.frames - o.first),
+                    std::filesystem::absolute(out).c_str());
         return kExitOk;
       }
     } else {
-      if (int n = remove_frames(out)) std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
-      write_render_manifest(out, settings);
+      if (int n = o.range ? remove_range() : remove_frames(out))
+        std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
+      write_render_manifest(out, settings, manifest);
     }
   }
 
@@ -150,8 +238,9 @@ int run_render(const RenderOptions& o) {
   InterruptScope interrupts;
   // Resume: the simulation is deterministic, so stepping it through the frames already on disk
   // (same times, same order, nothing drawn) leaves it where the interrupted run was.
-  if (first > 0) {
-    std::fprintf(stderr, "resuming at frame %lld: re-simulating the frames before it\n", static_cast<long long>(first));
+  if (first > 0 && !from_state) {
+    std::fprintf(stderr, "%s at frame %lld: re-simulating the frames before it\n", first > o.first ? "resuming" : "starting",
+                 static_cast<long long>(first));
     std::vector<gpu::SkinMatrix> scratch;
     if (!scene.advance) scratch.resize(size_t(count) * size_t(scene.joint_count));
     for (int64_t f = 0; f < first && !interrupt_signal(); ++f) {
@@ -208,9 +297,10 @@ int run_render(const RenderOptions& o) {
                    static_cast<long long>(done));
     else
       std::fprintf(stderr,
-                   "crowdsynth: interrupted by %s; frames 0-%lld are complete in %s (continue with the same "
+                   "crowdsynth: interrupted by %s; frames %lld-%lld are complete in %s (continue with the same "
                    "command and --resume)\n",
-                   signal_name(sig), static_cast<long long>(first + done - 1), out.c_str());
+                   signal_name(sig), static_cast<long long>(o.first), static_cast<long long>(first + done - 1),
+                   out.c_str());
     return interrupted_exit_code(sig);
   }
   std::printf("wrote %lld frames to %s (%.1f ms per frame)\n", static_cast<long long>(done),
@@ -234,7 +324,11 @@ Command add_render_command(CLI::App& parent) {
   sub->add_option("--scene", o->scene, "Crowd scene (JSON, docs/scenes.md); the default without --bvh/--model/--styles is the embedded default scene")->check(CLI::ExistingFile);
   sub->add_option("--bvh", o->bvh, "Play back a BVH clip (looping) instead of the model")->check(CLI::ExistingFile);
   sub->add_option("--count", o->count, "Number of characters (with a scene: rescales its groups to about this many)")->check(CLI::Range(1, 1000000))->capture_default_str();
-  sub->add_option("--frames", o->frames, "Number of frames")->check(CLI::Range(1, 10000000))->capture_default_str();
+  sub->add_option("--frames", o->frames_text,
+                  "N: frames 0 .. N-1 (default 90; with --state: all recorded frames); A:B: frames A .. B-1 only, "
+                  "named as in the full sequence (a render farm's share; docs/farm.md)");
+  sub->add_option("--state", o->state, "Render a recording of `simulate --out` (no simulation; docs/farm.md)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png (and render.json, the settings --resume checks)")->capture_default_str();
   sub->add_option("--video", o->video,
                   "Write an H.264 video (.mp4, .mov or .mkv; yuv420p at --fps) through ffmpeg instead of PNG frames");
@@ -252,7 +346,10 @@ Command add_render_command(CLI::App& parent) {
   return {sub, [o, sub] {
             o->count_given = sub->count("--count") > 0;
             o->out_given = sub->count("--out") > 0;
-            return run_render(*o);
+            o->fps_given = sub->count("--fps") > 0;
+            RenderOptions run = *o;
+            if (sub->count("--frames") == 0) run.frames_text = run.state.empty() ? "90" : "";
+            return run_render(run);
           }};
 }
 

@@ -1,6 +1,9 @@
-// `crowdsynth simulate`: runs a scene without rendering and reports its metrics.
+// `crowdsynth simulate`: runs a scene without rendering and reports its metrics, or (--out)
+// records the state every output frame needs for `render --state` (io/crowd_state.h).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,7 +12,11 @@
 #include "app/scene_run.h"
 #include "crowd/scene_runner.h"
 #include "gpu/gpu_crowd_animation.h"
+#include "app/interrupt.h"
+#include "app/progress.h"
 #include "io/atomic_file.h"
+#include "io/crowd_state.h"
+#include "io/input_error.h"
 #include "vk/context.h"
 
 namespace crowdsynth {
@@ -25,9 +32,97 @@ struct SimulateOptions {
   int count = 0;
   int threads = 1;
   bool series = false;
+  std::string out;
+  double fps = 30.0;
+  int64_t frames = 0;  // 0: seconds x fps
+  bool validation = false;
 };
 
+// --out: the scene on the GPU animation exactly as `render --scene` runs it (make_gpu_scene_run),
+// one state record per output frame f at t = f / fps, taken after the simulation reached t.
+int run_record(const SimulateOptions& o, bool animation_given) {
+  if (animation_given && o.animation != "gpu")
+    throw InputError("--out records the GPU animation (what render draws); --animation " + o.animation +
+                     " cannot be combined with it");
+  if (!o.metrics.empty()) throw InputError("--out and --metrics cannot be combined (record first, measure separately)");
+  if (o.series) throw InputError("--series needs --metrics, not --out");
+  if (o.threads != 1) throw InputError("--threads does not apply to --out (the recording runs on one thread)");
+  {
+    const std::filesystem::path parent = std::filesystem::absolute(o.out).parent_path();
+    if (!std::filesystem::is_directory(parent))
+      throw InputError("--out: cannot write " + o.out + ": " + parent.string() + " is not an existing folder");
+  }
+  // Bad model or scene files are reported before any Vulkan work.
+  {
+    const SynergyModel model = load_model_or_default(o.model);
+    (void)load_scene_or_default(o.scene, model, o.count);
+  }
+  vk::ContextOptions copts;
+  copts.device_name = o.device;
+  copts.validation = o.validation;
+  vk::Context ctx(vk::options_from_environment(copts));
+  std::fprintf(stderr, "device: %s\n", ctx.info().name.c_str());
+  std::unique_ptr<GpuSceneRun> run = make_gpu_scene_run(ctx, o.scene, o.model, o.count);
+  const double seconds = o.seconds > 0.0 ? o.seconds : run->scene.duration;
+  const int64_t frames = o.frames > 0 ? o.frames : std::max<int64_t>(1, int64_t(std::floor(seconds * o.fps + 1e-6)));
+  const int n = run->scene.count();
+  CrowdStateHeader h;
+  h.characters = uint32_t(n);
+  h.styles = uint32_t(run->model.styles.size());
+  h.sources = run->model.sources;
+  h.joints = uint32_t(run->model.skeleton.joint_count());
+  h.frames = uint64_t(frames);
+  h.fps = o.fps;
+  h.model_fingerprint = model_fingerprint(o.model);
+  h.scene_fingerprint = scene_fingerprint(o.scene, o.count);
+  const CrowdSetup& setup = run->runner->setup();
+  std::vector<CrowdStateTint> tints(static_cast<size_t>(n));
+  for (size_t c = 0; c < tints.size(); ++c) tints[c] = {setup.tint_upper[c], setup.tint_lower[c]};
+  CrowdStateWriter writer(o.out, h, tints);
+  CrowdStateFrame frame;
+  frame.controls.resize(size_t(n));
+  InterruptScope interrupts;
+  Progress progress("record", frames);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int64_t f = 0; f < frames; ++f) {
+    if (interrupt_signal()) {
+      std::fprintf(stderr, "crowdsynth: interrupted by %s; no state file written\n", signal_name(interrupt_signal()));
+      return interrupted_exit_code(interrupt_signal());
+    }
+    const double t = double(f) / o.fps;  // as render's frame loop
+    run->run_until(t);
+    GpuCrowdAnimation& a = *run->animation;
+    a.drain();
+    GpuCrowdAnimation::Snapshot snap = a.snapshot();
+    std::span<CharacterControl> controls = a.controls();
+    for (size_t c = 0; c < controls.size(); ++c)
+      frame.controls[c] = glm::vec4(controls[c].position, controls[c].heading, controls[c].cadence_hz);
+    frame.blends.assign(a.blends().begin(), a.blends().end());
+    frame.y = std::move(snap.y);
+    frame.ydot = std::move(snap.ydot);
+    const Camera camera = run->camera(t);
+    frame.camera_position = camera.position;
+    frame.camera_target = camera.target;
+    frame.camera_fov_degrees = camera.fov_y_degrees;
+    writer.add(frame);
+    progress.update(f + 1);
+  }
+  progress.finish();
+  if (ctx.validation_message_count() > 0) {
+    std::fprintf(stderr, "crowdsynth: error: %llu Vulkan validation messages\n",
+                 static_cast<unsigned long long>(ctx.validation_message_count()));
+    return kExitFailure;
+  }
+  writer.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("wrote %lld frames of %d characters at %g fps to %s (%llu bytes, %.1f s wall)\n",
+              static_cast<long long>(frames), n, o.fps, o.out.c_str(),
+              static_cast<unsigned long long>(std::filesystem::file_size(o.out)), wall);
+  return kExitOk;
+}
+
 int run_simulate(const SimulateOptions& o) {
+  if (o.out.empty() && o.frames > 0) throw InputError("--frames needs --out (the number of recorded frames)");
   const SynergyModel model = load_model_or_default(o.model);
   const Scene scene = load_scene_or_default(o.scene, model, o.count);
   SimulationOptions sim;
@@ -87,7 +182,19 @@ Command add_simulate_command(CLI::App& parent) {
       ->capture_default_str();
   sub->add_option("--device", o->device, "With --animation gpu: Vulkan device name (substring), e.g. llvmpipe");
   sub->add_flag("--series", o->series, "Include the order-parameter series and per-character arrival times in the JSON");
-  return {sub, [o] { return run_simulate(*o); }};
+  sub->add_option("--out", o->out,
+                  "Record the state of every output frame to this file for `render --state` (docs/farm.md); runs the "
+                  "GPU animation as render does and writes no metrics");
+  sub->add_option("--fps", o->fps, "With --out: output frames per second of scene time")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  sub->add_option("--frames", o->frames, "With --out: number of frames (default: --seconds or the duration x --fps)")
+      ->check(CLI::Range(int64_t(1), int64_t(10000000)));
+  sub->add_flag("--validation", o->validation, "With --out: enable Vulkan validation layers (fail on any message)");
+  return {sub, [o, sub] {
+            if (!o->out.empty()) return run_record(*o, sub->count("--animation") > 0);
+            return run_simulate(*o);
+          }};
 }
 
 }  // namespace crowdsynth

@@ -14,7 +14,6 @@
 namespace crowdsynth {
 namespace {
 
-constexpr const char* kManifestName = "render.json";
 constexpr int kManifestVersion = 1;
 
 int remove_matching(const std::filesystem::path& dir, const std::regex& pattern) {
@@ -70,18 +69,18 @@ std::string file_fingerprint(const std::filesystem::path& path) {
   return hex;
 }
 
-void write_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings) {
+void write_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings, const std::string& name) {
   nlohmann::json j;
   j["crowdsynth_render"] = kManifestVersion;
   j["settings"] = settings;
   const std::string text = j.dump(2) + "\n";
   write_file_atomic(
-      dir / kManifestName,
+      dir / name,
       std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
 }
 
-void check_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings) {
-  const std::filesystem::path file = dir / kManifestName;
+void check_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings, const std::string& name) {
+  const std::filesystem::path file = dir / name;
   std::ifstream in(file);
   if (!in)
     throw InputError(

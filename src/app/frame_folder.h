@@ -26,10 +26,13 @@ using RenderSettings = std::map<std::string, std::string>;
 // different input). Throws InputError when the file cannot be read.
 std::string file_fingerprint(const std::filesystem::path& path);
 
-// Writes <dir>/render.json atomically. Throws std::runtime_error on I/O failure.
-void write_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings);
-// Throws InputError when <dir>/render.json is missing or unreadable, or when a setting differs
+// Writes <dir>/<name> (render.json; a frame range's render_A_B.json) atomically. Throws
+// std::runtime_error on I/O failure.
+void write_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings,
+                           const std::string& name = "render.json");
+// Throws InputError when <dir>/<name> is missing or unreadable, or when a setting differs
 // (the message names the setting and both values).
-void check_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings);
+void check_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings,
+                           const std::string& name = "render.json");
 
 }  // namespace crowdsynth

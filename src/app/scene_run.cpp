@@ -1,6 +1,9 @@
 #include "app/scene_run.h"
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "anim/humanoid_mesh.h"
 #include "anim/mesh_lod.h"
@@ -8,6 +11,8 @@
 #include "render/animated_crowd_renderer.h"
 #include "render/offscreen_renderer.h"
 #include "crowd/scene_runner.h"
+#include "io/crowd_state.h"
+#include "io/input_error.h"
 #include "io/model_file.h"
 
 namespace crowdsynth {
@@ -30,19 +35,33 @@ Scene load_scene_or_default(const std::string& path, const SynergyModel& model, 
 
 namespace {
 
-// Piecewise-linear camera keys (held before the first and after the last).
-Camera camera_at(const std::vector<CameraKey>& keys, double t) {
-  size_t k = 0;
-  while (k + 1 < keys.size() && keys[k + 1].t <= t) ++k;
-  CameraKey a = keys[k], b = k + 1 < keys.size() ? keys[k + 1] : keys[k];
-  const float u = b.t > a.t ? float(std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0)) : 0.0f;
+Camera to_camera(const CameraPose& p) {
   Camera c;
-  c.position = glm::mix(a.position, b.position, u);
-  c.target = glm::mix(a.target, b.target, u);
+  c.position = p.position;
+  c.target = p.target;
+  c.fov_y_degrees = p.fov_y_degrees;
   return c;
 }
 
+std::vector<uint8_t> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": cannot read");
+  return bytes;
+}
+
 }  // namespace
+
+uint64_t model_fingerprint(const std::string& path) {
+  return path.empty() ? fnv1a64(default_model_bytes()) : fnv1a64(file_bytes(path));
+}
+
+uint64_t scene_fingerprint(const std::string& path, int count) {
+  const uint64_t h = path.empty() ? fnv1a64(default_scene_bytes()) : fnv1a64(file_bytes(path));
+  const std::string c = std::to_string(count);
+  return fnv1a64(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(c.data()), c.size()), h);
+}
 
 namespace {
 
@@ -64,54 +83,87 @@ float extent_of(const CrowdSetup& setup) {
 
 }  // namespace
 
-RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& scene_path, const std::string& model_path,
-                                  int count) {
-  struct Data {
-    SynergyModel model;
-    Scene scene;
-    std::unique_ptr<SceneRunner> runner;
-    GpuCrowdAnimation* animation = nullptr;
-    std::vector<MeshLod> lods;
-    std::vector<gpu::InstanceData> tints;
-    std::unique_ptr<AnimatedCrowdRenderer> renderer;
-  };
-  auto data = std::make_shared<Data>();
-  data->model = load_model_or_default(model_path);
-  data->scene = load_scene_or_default(scene_path, data->model, count);
-  Data* d = data.get();
+SceneCameraRig::SceneCameraRig(const Scene& scene, const CrowdSetup& setup)
+    : spec_(scene.camera), crowd_extent_(extent_of(setup)) {
+  if (!spec_.follow) return;
+  const int c = spec_.follow_spec.character;
+  if (c >= setup.count())
+    throw InputError(scene.source + ": camera.follow.character: " + std::to_string(c) + " is not in the scene (" +
+                     std::to_string(setup.count()) + " characters" + ")");
+  follow_.emplace(spec_.follow_spec, setup.controls[size_t(c)].position);
+}
+
+void SceneCameraRig::step(double dt, std::span<const glm::vec2> positions) {
+  if (follow_) follow_->step(dt, positions[size_t(spec_.follow_spec.character)]);
+}
+
+Camera SceneCameraRig::at(double t, std::span<const glm::vec2> positions) const {
+  if (!spec_.keys.empty()) return to_camera(camera_keys_at(spec_.keys, spec_.interpolation, t));
+  if (follow_) return to_camera(follow_->pose());
+  glm::vec2 sum(0.0f);
+  for (const glm::vec2& p : positions) sum += p;
+  sum /= float(std::max<size_t>(1, positions.size()));
+  RenderScene framing;
+  framing.crowd_extent = crowd_extent_;
+  return framing.camera(glm::vec3(sum.x, 0.0f, sum.y));
+}
+
+void run_scene_until(SceneRunner& runner, SceneCameraRig& rig, double t) {
+  const double dt = runner.simulation().scene().dt;
+  while (runner.simulation().time() + 1e-9 < t) {
+    runner.step();
+    rig.step(dt, runner.simulation().positions());
+  }
+}
+
+std::unique_ptr<GpuSceneRun> make_gpu_scene_run(const vk::Context& ctx, const std::string& scene_path,
+                                                const std::string& model_path, int count) {
+  auto run = std::make_unique<GpuSceneRun>();
+  run->model = load_model_or_default(model_path);
+  run->scene = load_scene_or_default(scene_path, run->model, count);
+  GpuSceneRun* d = run.get();
   SimulationOptions options;
   options.feedback_lag = 1;
-  data->runner = std::make_unique<SceneRunner>(
-      data->scene, data->model, /*measure=*/false, options,
+  run->runner = std::make_unique<SceneRunner>(
+      run->scene, run->model, /*measure=*/false, options,
       [&ctx, d](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
         auto a = std::make_unique<GpuCrowdAnimation>(ctx, d->model, inverse_bind, setup.controls, setup.blends,
                                                      setup.phase);
         d->animation = a.get();
         return a;
       });
+  run->rig = std::make_unique<SceneCameraRig>(run->scene, run->runner->setup());
+  return run;
+}
+
+RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& scene_path, const std::string& model_path,
+                                  int count) {
+  struct Data {
+    std::unique_ptr<GpuSceneRun> run;
+    std::vector<MeshLod> lods;
+    std::vector<gpu::InstanceData> tints;
+    std::unique_ptr<AnimatedCrowdRenderer> renderer;
+  };
+  auto data = std::make_shared<Data>();
+  data->run = make_gpu_scene_run(ctx, scene_path, model_path, count);
+  Data* d = data.get();
+  GpuSceneRun& run = *data->run;
   RenderScene s;
-  s.mesh = make_humanoid_mesh(data->model.skeleton);
+  s.mesh = make_humanoid_mesh(run.model.skeleton);
   data->lods = build_mesh_lods(s.mesh);
-  s.joint_count = data->model.skeleton.joint_count();
-  s.count = data->scene.count();
-  const CrowdSetup& setup = data->runner->setup();
+  s.joint_count = run.model.skeleton.joint_count();
+  s.count = run.scene.count();
+  const CrowdSetup& setup = run.runner->setup();
   for (size_t i = 0; i < setup.tint_upper.size(); ++i) data->tints.push_back({setup.tint_upper[i], setup.tint_lower[i]});
   s.crowd_extent = extent_of(setup);
-  s.description = "scene " + (data->scene.name.empty() ? data->scene.source : data->scene.name) + " (" +
-                  std::to_string(data->scene.duration) + " s, GPU animation, culling and LOD)";
-  if (!data->scene.camera.empty()) {
-    const std::vector<CameraKey>* keys = &data->scene.camera;
-    s.camera_path = [keys](double t) { return camera_at(*keys, t); };
-  }
-  RenderScene framing;  // camera() and camera_path only
-  framing.crowd_extent = s.crowd_extent;
-  framing.camera_path = s.camera_path;
-  s.submit = [&ctx, d, framing](OffscreenRenderer& r, double t) {
-    d->runner->run_until(t);
+  s.description = "scene " + (run.scene.name.empty() ? run.scene.source : run.scene.name) + " (" +
+                  std::to_string(run.scene.duration) + " s, GPU animation, culling and LOD)";
+  s.submit = [&ctx, d](OffscreenRenderer& r, double t) {
+    d->run->run_until(t);
     if (!d->renderer)
-      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, *d->animation, d->tints,
+      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, *d->run->animation, d->tints,
                                                             r.crowd_desc());
-    const Camera camera = framing.camera_path ? framing.camera_path(t) : framing.camera(centroid_of(d->runner->simulation()));
+    const Camera camera = d->run->camera(t);
     const SceneLook look;
     d->renderer->set_frame(r.slot(), camera, r.width(), r.height(), look);
     FramePasses passes;
@@ -125,7 +177,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
     passes.draw = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw(cmd, slot); };
     r.submit_frame(look, passes);
   };
-  s.advance = [d](double t) { d->runner->run_until(t); };
+  s.advance = [d](double t) { d->run->run_until(t); };
   s.owner = data;
   return s;
 }
@@ -135,11 +187,13 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
     SynergyModel model;
     Scene scene;
     std::unique_ptr<SceneRunner> runner;
+    std::unique_ptr<SceneCameraRig> rig;
   };
   auto data = std::make_shared<Data>();
   data->model = load_model_or_default(model_path);
   data->scene = load_scene_or_default(scene_path, data->model, count);
   data->runner = std::make_unique<SceneRunner>(data->scene, data->model, /*measure=*/false);
+  data->rig = std::make_unique<SceneCameraRig>(data->scene, data->runner->setup());
   RenderScene s;
   s.mesh = make_humanoid_mesh(data->model.skeleton);
   s.joint_count = data->model.skeleton.joint_count();
@@ -147,26 +201,113 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
   s.crowd_extent = extent_of(data->runner->setup());
   s.description = "scene " + (data->scene.name.empty() ? data->scene.source : data->scene.name) + " (" +
                   std::to_string(data->scene.duration) + " s, CPU animation)";
-  SceneRunner* runner = data->runner.get();
-  s.evaluate = [runner](double t, std::span<gpu::SkinMatrix> out) {
-    runner->run_until(t);
-    const auto skins = runner->cpu_animation()->skin_matrices();
+  Data* d = data.get();
+  s.evaluate = [d](double t, std::span<gpu::SkinMatrix> out) {
+    run_scene_until(*d->runner, *d->rig, t);
+    const auto skins = d->runner->cpu_animation()->skin_matrices();
     std::copy(skins.begin(), skins.end(), out.begin());
-    return centroid_of(runner->simulation());
+    return centroid_of(d->runner->simulation());
   };
-  s.write_instances = [runner](std::span<gpu::InstanceData> out) {
-    const CrowdSetup& setup = runner->setup();
+  s.write_instances = [d](std::span<gpu::InstanceData> out) {
+    const CrowdSetup& setup = d->runner->setup();
     for (size_t i = 0; i < setup.tint_upper.size(); ++i) {
       out[i].tint_upper = setup.tint_upper[i];
       out[i].tint_lower = setup.tint_lower[i];
     }
   };
-  if (!data->scene.camera.empty()) {
-    const std::vector<CameraKey>* keys = &data->scene.camera;
-    s.camera_path = [keys](double t) { return camera_at(*keys, t); };
-  }
+  // The rig frames the crowd itself when the scene has no camera (the same framing as camera()).
+  s.camera_path = [d](double t) { return d->rig->at(t, d->runner->simulation().positions()); };
   s.owner = data;
   return s;
+}
+
+StateRender make_state_render(const vk::Context& ctx, const std::string& state_path, const std::string& model_path) {
+  struct Data {
+    SynergyModel model;
+    std::unique_ptr<CrowdStateReader> reader;
+    CrowdStateFrame frame;
+    std::unique_ptr<GpuCrowdAnimation> animation;
+    std::vector<MeshLod> lods;
+    std::vector<gpu::InstanceData> tints;
+    std::unique_ptr<AnimatedCrowdRenderer> renderer;
+    double fps = 30.0;
+  };
+  auto data = std::make_shared<Data>();
+  data->model = load_model_or_default(model_path);
+  data->reader = std::make_unique<CrowdStateReader>(state_path);
+  const CrowdStateHeader& h = data->reader->header();
+  const SynergyModel& model = data->model;
+  const std::string model_name = model_path.empty() ? std::string("the embedded default model") : model_path;
+  if (h.model_fingerprint != model_fingerprint(model_path))
+    throw InputError(state_path + ": was recorded with another model than " + model_name +
+                     " (model fingerprints differ; pass the --model it was recorded with)");
+  if (h.styles != model.styles.size() || h.sources != model.sources ||
+      h.joints != uint32_t(model.skeleton.joint_count()))
+    throw InputError(state_path + ": sizes (" + std::to_string(h.styles) + " styles, " + std::to_string(h.sources) +
+                     " sources, " + std::to_string(h.joints) + " joints) do not match " + model_name);
+  if (model.lut.resolution == 0) throw InputError(model_name + ": the model has no baked source maps (LUT)");
+  data->fps = h.fps;
+  for (const CrowdStateTint& t : data->reader->tints()) data->tints.push_back({t.upper, t.lower});
+
+  StateRender out;
+  RenderScene& s = out.scene;
+  out.fps = h.fps;
+  out.frames = h.frames;
+  s.mesh = make_humanoid_mesh(model.skeleton);
+  data->lods = build_mesh_lods(s.mesh);
+  s.joint_count = model.skeleton.joint_count();
+  s.count = int(h.characters);
+  s.description = "recorded state " + state_path + " (" + std::to_string(h.frames) + " frames at " +
+                  std::to_string(h.fps) + " fps, GPU mix + FK, culling and LOD)";
+  // The animation starts from frame 0's controls; every frame then overwrites its inputs.
+  data->reader->read_frame(0, data->frame);
+  std::vector<CharacterControl> controls(h.characters);
+  for (size_t c = 0; c < controls.size(); ++c) {
+    const glm::vec4 k = data->frame.controls[c];
+    controls[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w};
+  }
+  const std::vector<float> phase(h.characters, 0.0f);
+  data->animation = std::make_unique<GpuCrowdAnimation>(ctx, data->model, s.mesh.inverse_bind, controls,
+                                                        data->frame.blends, phase);
+  Data* d = data.get();
+  s.submit = [&ctx, d](OffscreenRenderer& r, double t) {
+    // t = f / fps exactly as the render loop computes it; the nearest frame index is f.
+    const auto f = uint64_t(std::llround(t * d->fps));
+    d->reader->read_frame(f, d->frame);
+    GpuCrowdAnimation& a = *d->animation;
+    std::span<CharacterControl> ctl = a.controls();
+    for (size_t c = 0; c < ctl.size(); ++c) {
+      const glm::vec4 k = d->frame.controls[c];
+      ctl[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w};
+    }
+    std::copy(d->frame.blends.begin(), d->frame.blends.end(), a.blends().begin());
+    a.set_oscillator_state(d->frame.y, d->frame.ydot);
+    a.step(0.0);  // no oscillator substep: mix + FK of the recorded state, as the recorded step posed it
+    if (!d->renderer)
+      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, a, d->tints, r.crowd_desc());
+    Camera camera;
+    camera.position = d->frame.camera_position;
+    camera.target = d->frame.camera_target;
+    camera.fov_y_degrees = d->frame.camera_fov_degrees;
+    const SceneLook look;
+    d->renderer->set_frame(r.slot(), camera, r.width(), r.height(), look);
+    FramePasses passes;
+    passes.compute = [d](VkCommandBuffer cmd, uint32_t slot, vk::TimestampPool& ts) {
+      for (uint32_t k = kStampOscillators; k <= kStampPosed; ++k) ts.write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+      d->renderer->record_cull(cmd, slot);
+      ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
+    };
+    passes.shadow = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw_shadow(cmd, slot); };
+    passes.draw = [d](VkCommandBuffer cmd, uint32_t slot) { d->renderer->draw(cmd, slot); };
+    r.submit_frame(look, passes);
+  };
+  s.advance = [](double) {};  // nothing to re-simulate: every frame is recorded
+  out.check_frames = [d](int64_t first, int64_t end) {
+    CrowdStateFrame scratch;
+    for (int64_t f = first; f < end; ++f) d->reader->read_frame(uint64_t(f), scratch);
+  };
+  s.owner = data;
+  return out;
 }
 
 }  // namespace crowdsynth

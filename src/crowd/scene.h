@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "crowd/camera_path.h"
 #include "crowd/navigation.h"
 
 namespace crowdsynth {
@@ -91,10 +92,13 @@ struct SceneCoupling {
   std::vector<CouplingPair> pairs;
 };
 
-struct CameraKey {
-  double t = 0.0;
-  glm::vec3 position{0.0f, 10.0f, -20.0f};
-  glm::vec3 target{0.0f};
+// The scene's camera (crowd/camera_path.h): keys (interpolated linearly or smoothly), a
+// character to follow, or neither (the renderer frames the crowd's centroid).
+struct SceneCamera {
+  std::vector<CameraKey> keys;  // empty: no keys
+  CameraInterpolation interpolation = CameraInterpolation::Linear;
+  bool follow = false;          // follow_spec is in use (keys are then empty)
+  CameraFollowSpec follow_spec;
 };
 
 struct Scene {
@@ -111,7 +115,7 @@ struct Scene {
   std::vector<SegmentObstacle> segments;
   SceneCoupling coupling;
   int turn_left = -1, turn_right = -1;  // model styles blended in for turns (-1: none)
-  std::vector<CameraKey> camera;        // empty: follow the crowd
+  SceneCamera camera;                   // no keys and no follow: frame the crowd
   int count() const;
 };
 

@@ -340,6 +340,50 @@ int Scene::count() const {
   return n;
 }
 
+namespace {
+
+// "camera": {"keys": [...], "interpolation": "linear" | "smooth"} or {"follow": {...}}.
+void parse_camera(const Node& c, int64_t characters, SceneCamera& out) {
+  c.require_object({"keys", "interpolation", "follow"});
+  if (c.has("keys") == c.has("follow")) c.fail("expected exactly one of 'keys' or 'follow'");
+  if (c.has("follow")) {
+    if (c.has("interpolation")) c["interpolation"].fail("applies to 'keys' only, not to 'follow'");
+    const Node f = c["follow"];
+    f.require_object({"character", "offset", "target_height", "smoothing", "fov"});
+    if (!f.has("character")) f.fail("missing field 'character'");
+    CameraFollowSpec& spec = out.follow_spec;
+    spec.character = int(f["character"].integer(0, std::max<int64_t>(0, characters - 1)));
+    if (f.has("offset")) spec.offset = f["offset"].point3();
+    if (f.has("target_height")) spec.target_height = float(f["target_height"].number(-100.0, 100.0));
+    if (f.has("smoothing")) spec.smoothing = float(f["smoothing"].number(0.01, 60.0));
+    if (f.has("fov")) spec.fov_y_degrees = float(f["fov"].number(1.0, 170.0));
+    if (glm::length(spec.offset - glm::vec3(0.0f, spec.target_height, 0.0f)) <= 1e-3f)
+      f["offset"].fail("puts the camera on the point it looks at");
+    out.follow = true;
+    return;
+  }
+  if (c.has("interpolation"))
+    out.interpolation = c["interpolation"].choice<CameraInterpolation>(
+        {{"linear", CameraInterpolation::Linear}, {"smooth", CameraInterpolation::Smooth}});
+  const Node ks = c["keys"];
+  const size_t k = ks.array_size(1, 10000);
+  for (size_t i = 0; i < k; ++i) {
+    const Node key = ks.at(i);
+    key.require_object({"t", "position", "target", "fov"});
+    if (!key.has("t") || !key.has("position") || !key.has("target")) key.fail("a key needs 't', 'position' and 'target'");
+    CameraKey ck;
+    ck.t = key["t"].number(0.0, kMaxDuration);
+    ck.position = key["position"].point3();
+    ck.target = key["target"].point3();
+    if (key.has("fov")) ck.fov_y_degrees = float(key["fov"].number(1.0, 170.0));
+    if (!out.keys.empty() && ck.t <= out.keys.back().t) key["t"].fail("camera keys must have increasing times");
+    if (glm::length(ck.position - ck.target) <= 1e-3f) key.fail("position and target coincide");
+    out.keys.push_back(ck);
+  }
+}
+
+}  // namespace
+
 Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& styles) {
   json doc;
   try {
@@ -449,25 +493,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       if (styles[i] == "veer_right") s.turn_right = int(i);
     }
   }
-  if (root.has("camera")) {
-    const Node c = root["camera"];
-    c.require_object({"keys"});
-    if (!c.has("keys")) c.fail("missing field 'keys'");
-    const Node ks = c["keys"];
-    const size_t k = ks.array_size(1, 10000);
-    for (size_t i = 0; i < k; ++i) {
-      const Node key = ks.at(i);
-      key.require_object({"t", "position", "target"});
-      if (!key.has("t") || !key.has("position") || !key.has("target")) key.fail("a key needs 't', 'position' and 'target'");
-      CameraKey ck;
-      ck.t = key["t"].number(0.0, kMaxDuration);
-      ck.position = key["position"].point3();
-      ck.target = key["target"].point3();
-      if (!s.camera.empty() && ck.t <= s.camera.back().t) key["t"].fail("camera keys must have increasing times");
-      if (glm::length(ck.position - ck.target) <= 1e-3f) key.fail("position and target coincide");
-      s.camera.push_back(ck);
-    }
-  }
+  if (root.has("camera")) parse_camera(root["camera"], total, s.camera);
   return s;
 }
 

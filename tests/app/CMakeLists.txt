@@ -198,4 +198,43 @@ foreach(row ${bad_model_rows})
            ${BAD_MODELS}/${file} "${text}" ${SCRATCH}/bad_model_${stem})
   set_tests_properties(cli/bad_model_${stem} PROPERTIES ENVIRONMENT "${LVP}")
 endforeach()
+# Render farm (docs/farm.md): the frame-range mapping partitions every sequence; the Slurm and
+# Kubernetes job files parse; a recorded scene (follow camera) renders byte-identical frames in
+# one run, as 4 parallel ranges through tools/farm/render-share and as a plain render --scene.
+set(FARM ${PROJECT_SOURCE_DIR}/tools/farm)
+add_test(NAME cli/farm_frame_range COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_frame_range.sh ${FARM}/frame-range)
+add_test(NAME cli/farm_job_syntax COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_job_syntax.sh ${FARM})
+set_tests_properties(cli/farm_job_syntax PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli/farm_ranges COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_ranges.sh ${CLI} ${DATA}/farm_follow.json
+         ${SCRATCH}/farm 8)
+set_tests_properties(cli/farm_ranges PROPERTIES ENVIRONMENT "${LVP}")
+# Bad farm input: one line, exit 2, nothing written (the state file is the one farm_ranges records).
+set(FARM_STATE ${SCRATCH}/farm/state.bin)
+cli_test(farm_frames_reversed 2 "--frames 5:3: the range A:B renders frames A \\.\\. B-1 and needs A < B" -- ${CLI}
+         render --frames 5:3 --out ${SCRATCH}/farm_bad)
+cli_test(farm_frames_syntax 2 "--frames: expected N or A:B .*got '2:x'" -- ${CLI} render --frames 2:x
+         --out ${SCRATCH}/farm_bad)
+cli_test(farm_frames_zero 2 "--frames: 0 is not in \\[1, 10000000\\]" -- ${CLI} render --frames 0 --out ${SCRATCH}/farm_bad)
+cli_test(farm_state_past_end 2 "--frames 6:12: .*state\\.bin has 8 frames \\(0 \\.\\. 7\\)" -- ${CLI} render
+         --state ${FARM_STATE} --frames 6:12 --out ${SCRATCH}/farm_bad)
+cli_test(farm_state_other_model 2 "state\\.bin: was recorded with another model than .*model_v1\\.csm" -- ${CLI} render
+         --state ${FARM_STATE} --model ${DATA}/model_v1.csm --out ${SCRATCH}/farm_bad)
+cli_test(farm_state_and_scene 2 "--state cannot be combined with --scene" -- ${CLI} render --state ${FARM_STATE}
+         --scene ${DATA}/farm_follow.json --out ${SCRATCH}/farm_bad)
+cli_test(farm_state_fps 2 "--fps 24: .*recorded at 30 fps" -- ${CLI} render --state ${FARM_STATE} --fps 24
+         --out ${SCRATCH}/farm_bad)
+cli_test(farm_state_truncated 2 "truncated_frame\\.csst: size [0-9]+ bytes, expected [0-9]+ .*\\(truncated\\)" -- ${CLI}
+         render --state ${PROJECT_SOURCE_DIR}/tests/bad_inputs/state/truncated_frame.csst --out ${SCRATCH}/farm_bad)
+cli_test(farm_record_cpu 2 "--out records the GPU animation" -- ${CLI} simulate --scene ${DATA}/farm_follow.json
+         --animation cpu --out ${SCRATCH}/farm_bad.bin)
+cli_test(farm_record_no_folder 2 "--out: cannot write .*no_such_folder/s\\.bin" -- ${CLI} simulate
+         --scene ${DATA}/farm_follow.json --out ${SCRATCH}/no_such_folder/s.bin)
+cli_test(farm_record_bad_scene 2 "camera_follow_character_out_of_range\\.json: camera\\.follow\\.character: must be in" -- ${CLI}
+         simulate --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/camera_follow_character_out_of_range.json
+         --out ${SCRATCH}/farm_bad.bin)
+set_tests_properties(cli/farm_state_past_end cli/farm_state_other_model cli/farm_state_and_scene cli/farm_state_fps
+                     PROPERTIES DEPENDS cli/farm_ranges)
+add_test(NAME cli/farm_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/farm_bad && ! test -e ${SCRATCH}/farm_bad.bin && ! test -e ${SCRATCH}/farm_bad.bin.tmp")
+set_tests_properties(cli/farm_bad_left_nothing PROPERTIES DEPENDS
+  "cli/farm_frames_reversed;cli/farm_frames_syntax;cli/farm_frames_zero;cli/farm_state_past_end;cli/farm_state_other_model;cli/farm_state_and_scene;cli/farm_state_fps;cli/farm_state_truncated;cli/farm_record_cpu;cli/farm_record_no_folder;cli/farm_record_bad_scene")
 crowdsynth_sanitizer_env()

@@ -65,6 +65,31 @@ TEST(SceneParse, ValuesArriveWhereTheyBelong) {
   EXPECT_EQ(s.turn_left, test::default_model().find_style("veer_left"));
 }
 
+TEST(SceneParse, CameraKeysAndFollowArriveWhereTheyBelong) {
+  const char* group = R"("groups": [{"count": 3, "style": "straight", "placement": {"pattern": "line", "from": [0, 0], "to": [4, 0]}}])";
+  const Scene plain = test::scene_from(std::string(R"({"duration": 5, "camera": {"keys": [{"t": 0, "position": [0, 5, -9], "target": [0, 1, 0]}]}, )") + group + "}");
+  EXPECT_EQ(plain.camera.interpolation, CameraInterpolation::Linear) << "the original format stays linear";
+  EXPECT_FALSE(plain.camera.follow);
+  ASSERT_EQ(plain.camera.keys.size(), 1u);
+  EXPECT_EQ(plain.camera.keys[0].fov_y_degrees, 40.0f);
+  const Scene smooth = test::scene_from(std::string(R"({"duration": 5, "camera": {"interpolation": "smooth", "keys": [
+      {"t": 0, "position": [0, 5, -9], "target": [0, 1, 0], "fov": 30},
+      {"t": 2, "position": [3, 5, -9], "target": [0, 1, 0], "fov": 50}]}, )") + group + "}");
+  EXPECT_EQ(smooth.camera.interpolation, CameraInterpolation::Smooth);
+  ASSERT_EQ(smooth.camera.keys.size(), 2u);
+  EXPECT_EQ(smooth.camera.keys[1].fov_y_degrees, 50.0f);
+  EXPECT_EQ(smooth.camera.keys[1].position, glm::vec3(3, 5, -9));
+  const Scene follow = test::scene_from(std::string(R"({"duration": 5, "camera": {"follow": {"character": 2,
+      "offset": [1, 2, -3], "target_height": 0.8, "smoothing": 1.5, "fov": 55}}, )") + group + "}");
+  EXPECT_TRUE(follow.camera.follow);
+  EXPECT_TRUE(follow.camera.keys.empty());
+  EXPECT_EQ(follow.camera.follow_spec.character, 2);
+  EXPECT_EQ(follow.camera.follow_spec.offset, glm::vec3(1, 2, -3));
+  EXPECT_FLOAT_EQ(follow.camera.follow_spec.target_height, 0.8f);
+  EXPECT_FLOAT_EQ(follow.camera.follow_spec.smoothing, 1.5f);
+  EXPECT_FLOAT_EQ(follow.camera.follow_spec.fov_y_degrees, 55.0f);
+}
+
 std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_inputs" / "scene"; }
 
 TEST(SceneParse, EveryCorpusFileIsRejectedWithFileFieldAndReason) {

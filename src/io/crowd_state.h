@@ -1,0 +1,123 @@
+#pragma once
+// Recorded crowd state (`crowdsynth simulate --out state.bin`, read by `render --state`): per
+// output frame, everything the GPU animation's mix + FK passes and the renderer need to draw that
+// frame without re-simulating it.
+//
+// File layout, version 1 (little-endian, no padding; every float is IEEE-754 binary32, the exact
+// value the GPU consumes, so nothing narrower would reproduce the frames bit for bit):
+//   offset  size  field
+//        0     8  magic "CSSTATE1"
+//        8     4  u32 version (1)
+//       12     4  u32 header bytes (64)
+//       16     4  u32 characters        (1 .. 1,000,000)
+//       20     4  u32 styles            (1 .. 64, the model's styles)
+//       24     4  u32 sources           (1 .. 64, oscillators per character)
+//       28     4  u32 joints            (1 .. 1024, the model's skeleton)
+//       32     8  u64 frames            (1 .. 10,000,000)
+//       40     8  f64 fps               ([1, 1000], frame f shows time f / fps)
+//       48     8  u64 model fingerprint (FNV-1a 64 of the model file's bytes)
+//       56     8  u64 scene fingerprint (FNV-1a 64 of the scene file's bytes and --count)
+//       64        tints: characters x 8 f32 (upper RGBA, lower RGBA; finite)
+//        then     frames x frame record, each frame_bytes(header) long:
+//                   7 f32 camera: position xyz, target xyz, vertical fov (degrees, (0, 180));
+//                                 position and target at least 1 mm apart
+//                   characters x 4 f32 control: root x, root z, heading (rad), cadence (Hz, > 0)
+//                   characters x styles f32 blend weights (finite, >= 0)
+//                   characters x sources f32 oscillator y, then the same for y' (finite)
+// The file size must be exactly 64 + tints + frames x frame_bytes. Frames have a fixed size, so a
+// range render seeks straight to its first frame.
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace crowdsynth {
+
+inline constexpr uint32_t kCrowdStateVersion = 1;
+inline constexpr uint32_t kCrowdStateHeaderBytes = 64;
+
+struct CrowdStateHeader {
+  uint32_t characters = 0, styles = 0, sources = 0, joints = 0;
+  uint64_t frames = 0;
+  double fps = 30.0;
+  uint64_t model_fingerprint = 0, scene_fingerprint = 0;
+};
+
+// One character's clothing tints (as gpu::InstanceData's).
+struct CrowdStateTint {
+  glm::vec4 upper{1.0f}, lower{1.0f};
+};
+
+// One frame: the camera, then per character the control, blend row and oscillator state of the
+// simulation step the frame shows.
+struct CrowdStateFrame {
+  glm::vec3 camera_position{0.0f}, camera_target{0.0f};
+  float camera_fov_degrees = 40.0f;
+  std::vector<glm::vec4> controls;  // characters: x, z, heading, cadence
+  std::vector<float> blends;        // characters x styles
+  std::vector<float> y, ydot;       // characters x sources each
+};
+
+// Bytes of one frame record.
+uint64_t crowd_state_frame_bytes(const CrowdStateHeader& h);
+
+// FNV-1a, 64 bit (the fingerprints above).
+uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
+
+// Streams a state file to "<path>.tmp" and renames it to `path` in finish(); destroyed without
+// finish() (an exception, an interrupt) it removes the temporary file. Throws InputError for a
+// header outside the limits above or a frame of the wrong sizes or with bad values (the reader's
+// checks, so nothing is written that cannot be read), std::runtime_error on I/O failure.
+class CrowdStateWriter {
+ public:
+  CrowdStateWriter(std::filesystem::path path, const CrowdStateHeader& header, std::span<const CrowdStateTint> tints);
+  ~CrowdStateWriter();
+  CrowdStateWriter(const CrowdStateWriter&) = delete;
+  CrowdStateWriter& operator=(const CrowdStateWriter&) = delete;
+  void add(const CrowdStateFrame& frame);
+  // Throws std::logic_error unless exactly header.frames frames were added.
+  void finish();
+
+ private:
+  std::filesystem::path path_, tmp_;
+  CrowdStateHeader header_;
+  std::ofstream out_;
+  std::vector<float> scratch_;
+  uint64_t added_ = 0;
+  bool finished_ = false;
+};
+
+// Reads a state file: the constructor validates the header, the tints and the file size; a frame
+// is validated when it is read. Every problem is an InputError "<file>: <what>" in one line.
+class CrowdStateReader {
+ public:
+  explicit CrowdStateReader(const std::filesystem::path& path);
+  // The same over bytes in memory (kept by reference; `source` names them in messages).
+  CrowdStateReader(std::span<const uint8_t> bytes, std::string source);
+  ~CrowdStateReader();
+  CrowdStateReader(const CrowdStateReader&) = delete;
+  CrowdStateReader& operator=(const CrowdStateReader&) = delete;
+
+  const CrowdStateHeader& header() const { return header_; }
+  const std::vector<CrowdStateTint>& tints() const { return tints_; }
+  const std::string& source() const { return source_; }
+  // Frame f (< header().frames) into `frame` (resized as needed).
+  void read_frame(uint64_t f, CrowdStateFrame& frame);
+
+  class Bytes;  // the file or the memory behind the reader
+
+ private:
+  void open();
+  std::string source_;
+  std::unique_ptr<Bytes> bytes_;
+  CrowdStateHeader header_;
+  std::vector<CrowdStateTint> tints_;
+  std::vector<float> scratch_;
+};
+
+}  // namespace crowdsynth

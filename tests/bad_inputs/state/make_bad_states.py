@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""Writes the committed state fixture tests/data/state_v1.csst and the malformed state files of
+this folder (with EXPECTED.txt) from it. Layout: src/io/crowd_state.h. Run from anywhere:
+    python3 tests/bad_inputs/state/make_bad_states.py
+"""
+import math
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FIXTURE = os.path.join(HERE, "..", "..", "data", "state_v1.csst")
+
+CHARACTERS, STYLES, SOURCES, JOINTS, FRAMES, FPS = 2, 2, 3, 3, 3, 30.0
+MODEL_FP, SCENE_FP = 0x0123456789ABCDEF, 0xFEDCBA9876543210
+HEADER = 64
+TINTS = CHARACTERS * 32
+FRAME_FLOATS = 7 + CHARACTERS * (4 + STYLES + 2 * SOURCES)
+FRAME = 4 * FRAME_FLOATS
+
+
+def header(magic=b"CSSTATE1", version=1, header_bytes=HEADER, characters=CHARACTERS, styles=STYLES,
+           sources=SOURCES, joints=JOINTS, frames=FRAMES, fps=FPS):
+    return magic + struct.pack("<IIIIIIQdQQ", version, header_bytes, characters, styles, sources, joints, frames,
+                               fps, MODEL_FP, SCENE_FP)
+
+
+def tints():
+    out = b""
+    for c in range(CHARACTERS):
+        out += struct.pack("<8f", 0.8, 0.2 + 0.1 * c, 0.1, 1.0, 0.2, 0.3, 0.6 - 0.1 * c, 1.0)
+    return out
+
+
+def frame_floats(f):
+    """Frame f: camera, then controls, blends, y, y' of every character (values exact in binary32)."""
+    v = [0.0, 4.0, -10.0 + f, 0.0, 1.0, 0.0, 40.0]
+    for c in range(CHARACTERS):
+        v += [1.5 * c + 0.25 * f, 0.5 * f, 0.125 * c, 1.0 + 0.0625 * c]
+    for c in range(CHARACTERS):
+        v += [1.0, 0.5 * c]
+    for c in range(CHARACTERS):
+        v += [0.25 * (c + 1) * (s + 1) - 0.5 * f for s in range(SOURCES)]
+    for c in range(CHARACTERS):
+        v += [-0.125 * (s + 1) + 0.25 * c for s in range(SOURCES)]
+    assert len(v) == FRAME_FLOATS
+    return v
+
+
+def frames(n=FRAMES):
+    return b"".join(struct.pack("<%df" % FRAME_FLOATS, *frame_floats(f)) for f in range(n))
+
+
+def good():
+    return header() + tints() + frames()
+
+
+def patch_float(data, offset, value):
+    return data[:offset] + struct.pack("<f", value) + data[offset + 4:]
+
+
+def frame_offset(f, index):
+    """Byte offset of float `index` of frame f."""
+    return HEADER + TINTS + f * FRAME + 4 * index
+
+
+CONTROLS = 7
+BLENDS = CONTROLS + 4 * CHARACTERS
+Y = BLENDS + STYLES * CHARACTERS
+YDOT = Y + SOURCES * CHARACTERS
+
+g = good()
+cases = [
+    ("empty.csst", b"", "truncated", "zero bytes"),
+    ("magic_only.csst", b"CSSTATE1", "truncated", "the magic and nothing else"),
+    ("header_cut.csst", g[:40], "truncated", "the header cut at 40 bytes"),
+    ("bad_magic.csst", b"CSSTATE9" + g[8:], "bad magic", "another magic"),
+    ("model_file.csst", b"CSYNMODL" + g[8:], "bad magic", "a model file's kind of magic"),
+    ("text_file.csst", b"this is not a state file at all, it is text\n" * 3, "bad magic", "text"),
+    ("version_0.csst", header(version=0) + g[HEADER:], "version 0 is not supported", "version 0"),
+    ("version_2.csst", header(version=2) + g[HEADER:], "version 2 is not supported", "a future version"),
+    ("version_huge.csst", header(version=0xFFFFFFFF) + g[HEADER:], "is not supported", "version 2^32-1"),
+    ("header_bytes_wrong.csst", header(header_bytes=72) + g[HEADER:], "header bytes 72", "header size field"),
+    ("characters_zero.csst", header(characters=0) + g[HEADER:], "characters 0 is out of range", "no characters"),
+    ("characters_huge.csst", header(characters=0xFFFFFFFF) + g[HEADER:], "characters 4294967295 is out of range",
+     "absurd character count"),
+    ("styles_zero.csst", header(styles=0) + g[HEADER:], "styles 0 is out of range", "no styles"),
+    ("styles_huge.csst", header(styles=100000) + g[HEADER:], "styles 100000 is out of range", "absurd styles"),
+    ("sources_zero.csst", header(sources=0) + g[HEADER:], "sources 0 is out of range", "no sources"),
+    ("sources_huge.csst", header(sources=65) + g[HEADER:], "sources 65 is out of range", "too many sources"),
+    ("joints_zero.csst", header(joints=0) + g[HEADER:], "joints 0 is out of range", "no joints"),
+    ("joints_huge.csst", header(joints=5000) + g[HEADER:], "joints 5000 is out of range", "absurd joints"),
+    ("frames_zero.csst", header(frames=0) + g[HEADER:HEADER + TINTS], "frames 0 is out of range", "no frames"),
+    ("frames_huge.csst", header(frames=2**63) + g[HEADER:], "frames 9223372036854775808 is out of range",
+     "absurd frame count (would overflow the size)"),
+    ("fps_zero.csst", header(fps=0.0) + g[HEADER:], "fps 0 is not in [1, 1000]", "fps 0"),
+    ("fps_nan.csst", header(fps=float("nan")) + g[HEADER:], "fps nan is not in [1, 1000]", "fps NaN"),
+    ("fps_inf.csst", header(fps=float("inf")) + g[HEADER:], "fps inf is not in [1, 1000]", "fps infinite"),
+    ("fps_huge.csst", header(fps=5000.0) + g[HEADER:], "fps 5000 is not in [1, 1000]", "fps too high"),
+    ("truncated_tints.csst", g[:HEADER + 20], "(truncated)", "cut inside the tints"),
+    ("truncated_frame.csst", g[:-10], "(truncated)", "the last frame cut short"),
+    ("missing_frame.csst", g[:-FRAME], "(truncated)", "one frame fewer than the header says"),
+    ("trailing_bytes.csst", g + b"\0\0\0\0", "(trailing bytes)", "four bytes after the last frame"),
+    ("extra_frame.csst", g + frames(1), "(trailing bytes)", "one frame more than the header says"),
+    ("frames_count_low.csst", header(frames=2) + g[HEADER:], "(trailing bytes)", "header frames 2, data for 3"),
+    ("tint_nan.csst", patch_float(g, HEADER + 4, float("nan")), "tints: character 0: not finite", "NaN tint"),
+    ("camera_nan.csst", patch_float(g, frame_offset(0, 1), float("nan")), "frame 0: camera: not finite", "NaN camera"),
+    ("camera_coincide.csst", patch_float(patch_float(patch_float(g, frame_offset(1, 0), 0.0), frame_offset(1, 1), 1.0),
+                                         frame_offset(1, 2), 0.0),
+     "frame 1: camera: position and target coincide", "camera at its target"),
+    ("fov_zero.csst", patch_float(g, frame_offset(2, 6), 0.0), "frame 2: camera: fov 0 is not in (0, 180)", "fov 0"),
+    ("fov_huge.csst", patch_float(g, frame_offset(0, 6), 200.0), "frame 0: camera: fov 200 is not in (0, 180)",
+     "fov 200"),
+    ("control_inf.csst", patch_float(g, frame_offset(1, CONTROLS + 4), float("inf")),
+     "frame 1: character 1: control: not finite", "infinite root x"),
+    ("cadence_zero.csst", patch_float(g, frame_offset(0, CONTROLS + 3), 0.0), "frame 0: character 0: cadence 0 is not > 0",
+     "cadence 0"),
+    ("cadence_negative.csst", patch_float(g, frame_offset(2, CONTROLS + 7), -1.0),
+     "frame 2: character 1: cadence -1 is not > 0", "negative cadence"),
+    ("blend_negative.csst", patch_float(g, frame_offset(1, BLENDS + 1), -0.5),
+     "frame 1: character 0: blend -0.5 is not a finite weight >= 0", "negative blend"),
+    ("blend_nan.csst", patch_float(g, frame_offset(0, BLENDS + 2), float("nan")),
+     "frame 0: character 1: blend nan is not a finite weight >= 0", "NaN blend"),
+    ("y_nan.csst", patch_float(g, frame_offset(2, Y + 4), float("nan")), "frame 2: character 1: oscillator y not finite",
+     "NaN oscillator y"),
+    ("ydot_inf.csst", patch_float(g, frame_offset(1, YDOT), float("-inf")),
+     "frame 1: character 0: oscillator y' not finite", "infinite oscillator y'"),
+]
+
+if __name__ == "__main__":
+    with open(FIXTURE, "wb") as f:
+        f.write(g)
+    for name in os.listdir(HERE):
+        if name.endswith(".csst"):
+            os.remove(os.path.join(HERE, name))
+    rows = ["# One line per malformed state file in this folder (written by make_bad_states.py from",
+            "# tests/data/state_v1.csst): file<TAB>text the message must contain<TAB>defect."]
+    for name, data, expect, what in cases:
+        with open(os.path.join(HERE, name), "wb") as f:
+            f.write(data)
+        rows.append("\t".join([name, expect, what]))
+    with open(os.path.join(HERE, "EXPECTED.txt"), "w") as f:
+        f.write("\n".join(rows) + "\n")
+    print("wrote %d bad state files and %s (%d bytes)" % (len(cases), FIXTURE, len(g)))

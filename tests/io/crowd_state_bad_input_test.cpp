@@ -1,0 +1,79 @@
+// Malformed state files: every file in tests/bad_inputs/state/ (written by make_bad_states.py from
+// the committed fixture tests/data/state_v1.csst) must be rejected, when opened or when its frames
+// are read, with one InputError line that starts with the file's path and says what is wrong
+// (tests/bad_inputs/state/EXPECTED.txt).
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "io/input_error.h"
+#include "io/crowd_state.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_inputs" / "state"; }
+
+// file -> text the message must contain
+std::map<std::string, std::string> read_manifest() {
+  std::map<std::string, std::string> out;
+  std::ifstream in(corpus_dir() / "EXPECTED.txt");
+  EXPECT_TRUE(in) << "cannot read " << (corpus_dir() / "EXPECTED.txt");
+  std::string row;
+  while (std::getline(in, row)) {
+    if (row.empty() || row[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(row);
+    for (std::string f; std::getline(ss, f, '\t');) fields.push_back(f);
+    EXPECT_EQ(fields.size(), 3u) << "bad manifest row: " << row;
+    if (fields.size() != 3) continue;
+    EXPECT_FALSE(out.count(fields[0])) << "listed twice: " << fields[0];
+    out[fields[0]] = fields[1];
+  }
+  return out;
+}
+
+TEST(StateBadInput, EveryCorpusFileIsRejectedWithFileAndReason) {
+  const std::map<std::string, std::string> manifest = read_manifest();
+  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".csst");
+  EXPECT_GE(files.size(), 30u);
+  EXPECT_EQ(files.size(), manifest.size()) << "every corpus file needs one EXPECTED.txt row";
+  for (const std::filesystem::path& path : files) {
+    const std::string name = path.filename().string();
+    SCOPED_TRACE(name);
+    const auto it = manifest.find(name);
+    if (it == manifest.end()) {
+      ADD_FAILURE() << name << " is not in EXPECTED.txt";
+      continue;
+    }
+    try {
+      CrowdStateReader reader(path);
+      CrowdStateFrame frame;
+      for (uint64_t f = 0; f < reader.header().frames; ++f) reader.read_frame(f, frame);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind(path.string() + ": ", 0), 0u) << "message does not start with the path: " << msg;
+      EXPECT_NE(msg.find(it->second), std::string::npos) << "expected '" << it->second << "' in: " << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << "not one line: " << msg;
+    }
+  }
+}
+
+// The fixture the corpus is made from must itself load, or every case above would pass trivially.
+TEST(StateBadInput, TheFixtureTheCorpusIsMadeFromLoads) {
+  CrowdStateReader reader(test::source_dir() / "tests" / "data" / "state_v1.csst");
+  EXPECT_EQ(reader.header().characters, 2u);
+  EXPECT_EQ(reader.header().frames, 3u);
+  CrowdStateFrame frame;
+  for (uint64_t f = 0; f < 3; ++f) reader.read_frame(f, frame);
+}
+
+}  // namespace
+}  // namespace crowdsynth
