@@ -1,6 +1,6 @@
 # One GoogleTest executable and one CTest entry per tests/<module>/<unit>_test.cpp.
 # The module decides the library it links: io/anim/crowd -> core, vk/gpu/render -> gpu,
-# learning -> learn. GPU tests run on lavapipe (pinned with VK_DRIVER_FILES) with validation on.
+# app -> the CLI's library (on the GPU setup), learning -> learn. GPU tests run on lavapipe (pinned with VK_DRIVER_FILES) with validation on.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -42,6 +42,11 @@ foreach(src ${TEST_SOURCES})
   target_link_libraries(${target} PRIVATE GTest::gtest_main crowdsynth_warnings)
   if(module STREQUAL "vk" OR module STREQUAL "gpu" OR module STREQUAL "render")
     target_link_libraries(${target} PRIVATE crowdsynth_gpu_test_support)
+    add_test(NAME ${module}/${unit} COMMAND ${target})
+    set_tests_properties(${module}/${unit} PROPERTIES ENVIRONMENT "${GPU_TEST_ENV}" LABELS gpu)
+  elseif(module STREQUAL "app")
+    # CLI-layer units (scene_run and friends) that render: the app library on the GPU test setup.
+    target_link_libraries(${target} PRIVATE crowdsynth_app crowdsynth_gpu_test_support)
     add_test(NAME ${module}/${unit} COMMAND ${target})
     set_tests_properties(${module}/${unit} PROPERTIES ENVIRONMENT "${GPU_TEST_ENV}" LABELS gpu)
   elseif(module STREQUAL "learning")
