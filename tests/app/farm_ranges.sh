@@ -27,6 +27,13 @@ done
 test "$(ls "$d/ranges" | grep -c '^frame_')" -eq "$frames"
 test "$(ls "$d/ranges" | grep -c '^render_[0-9]*_[0-9]*\.json$')" -eq 4
 test -z "$(ls "$d/ranges" | grep -v -e '^frame_[0-9]*\.png$' -e '^render_[0-9]*_[0-9]*\.json$')"
+# A lost frame of one share is redone alone with --resume (the share's own manifest), identical.
+r1=$("$farm/frame-range" 1 4 "$frames")
+lost=$(printf 'frame_%05d.png' $(( ${r1#*:} - 1 )))
+rm "$d/ranges/$lost"
+"$farm/render-share" 1 4 "$frames" "$d/state.bin" "$d/ranges" "${size[@]}" --resume | grep -q "wrote 1 frames"
+cmp "$d/one/$lost" "$d/ranges/$lost"
+"$farm/render-share" 1 4 "$frames" "$d/state.bin" "$d/ranges" "${size[@]}" --resume | grep -q "nothing to resume"
 # Frames differ over time (the comparison is not of identical still images).
 ! cmp -s "$d/one/frame_00000.png" "$d/one/$(printf 'frame_%05d.png' $((frames - 1)))"
 echo "ok: $n frames identical in one run, 4 parallel ranges and a plain render --scene"
