@@ -288,8 +288,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
       ctl[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w};
     }
     std::copy(d->frame.blends.begin(), d->frame.blends.end(), a.blends().begin());
-    a.set_oscillator_state(d->frame.y, d->frame.ydot);
-    a.step(0.0);  // no oscillator substep: mix + FK of the recorded state, as the recorded step posed it
+    a.replay_step(d->frame.y, d->frame.ydot);  // mix + FK of the recorded state, as the recorded step posed it
     if (!d->renderer)
       d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, a, d->tints, r.crowd_desc());
     Camera camera;

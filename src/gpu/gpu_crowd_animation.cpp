@@ -468,6 +468,36 @@ void GpuCrowdAnimation::step(double dt) {
   next_own_slot_ = (next_own_slot_ + 1) % desc_.frames_in_flight;
   VkCommandBuffer cmd = own_slots_[slot].begin(ctx_);  // waits for this slot's previous step
   record_step(cmd, slot, dt);
+  submit_own_step(slot);
+}
+
+void GpuCrowdAnimation::replay_step(std::span<const float> y, std::span<const float> ydot) {
+  const size_t n = size_t(characters_) * sources_;
+  if (y.size() != n || ydot.size() != n) throw std::invalid_argument("oscillator state size mismatch");
+  if (state_uploads_.empty())
+    for (uint32_t s = 0; s < desc_.frames_in_flight; ++s)
+      state_uploads_.emplace_back(ctx_, state_.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload,
+                                  "replayed oscillator state");
+  const uint32_t slot = next_own_slot_;
+  next_own_slot_ = (next_own_slot_ + 1) % desc_.frames_in_flight;
+  // Waits for this slot's previous step, so its upload buffer is free.
+  VkCommandBuffer cmd = own_slots_[slot].begin(ctx_);
+  float* upload = state_uploads_[slot].mapped_as<float>();
+  std::memcpy(upload, y.data(), n * sizeof(float));
+  std::memcpy(upload + n, ydot.data(), n * sizeof(float));
+  // Earlier passes that read or wrote the state finish before the copy overwrites it; record_step's
+  // first barrier then makes the copy visible to the passes.
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                     VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                     VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  const VkBufferCopy copy{0, 0, static_cast<VkDeviceSize>(2 * n * sizeof(float))};
+  vkCmdCopyBuffer(cmd, state_uploads_[slot].get(), state_.get(), 1, &copy);
+  pending_s_ = 0.0;  // the replayed state is that of whole substeps: none is pending
+  record_step(cmd, slot, 0.0);
+  submit_own_step(slot);
+}
+
+void GpuCrowdAnimation::submit_own_step(uint32_t slot) {
   own_slots_[slot].submit(ctx_);
   own_in_flight_[slot] = true;
   // Feedback of the previous step: wait for it (it was submitted before this one).

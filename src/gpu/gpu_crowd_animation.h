@@ -84,6 +84,13 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   // Overwrites the oscillator state (characters x sources each), e.g. to start a twin test from
   // a CPU state. Waits for the device.
   void set_oscillator_state(std::span<const float> y, std::span<const float> ydot);
+  // Recorded-state replay (render --state, app/scene_run.h): a standalone step of 0 s from the
+  // oscillator state y, y' (characters x sources each) instead of the current one, i.e. mix + FK
+  // of that state with the current controls and blends, as set_oscillator_state + step(0) but
+  // without waiting for the device: the state is copied from a per-slot upload buffer (allocated
+  // on first use) at the start of the step's own submission. Throws std::invalid_argument for
+  // wrong sizes.
+  void replay_step(std::span<const float> y, std::span<const float> ydot);
 
   const ContactRule& rule() const { return rule_; }
   int64_t substeps() const { return substeps_; }
@@ -95,6 +102,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   void write_params(bool coupled, bool weighted);
   void read_feedback(uint32_t slot);
   void barrier(VkCommandBuffer cmd) const;
+  void submit_own_step(uint32_t slot);
 
   const vk::Context& ctx_;
   const SynergyModel& model_;
@@ -129,6 +137,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   std::vector<vk::FrameSlot> own_slots_;
   std::vector<bool> own_in_flight_;
   uint32_t next_own_slot_ = 0;
+  std::vector<vk::Buffer> state_uploads_;  // replay_step: one per frame slot, on first use
 };
 
 }  // namespace crowdsynth

@@ -1,9 +1,10 @@
 // Replaying a recorded state on the GPU animation (what `render --state` does per frame): a
 // scene runs on GpuCrowdAnimation as `render --scene` runs it (feedback one step late, coupled
-// oscillators); at several times its oscillator state, controls and blends are taken, and a
-// second, fresh animation given exactly those inputs (set_oscillator_state, then a step of 0 s:
-// mix + FK without an oscillator substep) must produce the same skin matrices bit for bit. That
-// is the property that makes a range render's frames identical to a full run's.
+// oscillators); at several times its oscillator state, controls and blends are taken, and two
+// fresh animations given exactly those inputs must produce the same skin matrices bit for bit:
+// one through set_oscillator_state and a step of 0 s (mix + FK without an oscillator substep),
+// one through replay_step (the same without waiting for the device, as render --state uses it).
+// That is the property that makes a range render's frames identical to a full run's.
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -43,6 +44,7 @@ TEST_F(GpuStateReplay, RecordedInputsReposeEveryCharacterBitForBit) {
   const std::vector<float> zero_phase(size_t(scene.count()), 0.0f);
   // The replaying animation starts elsewhere (phase 0, the setup's controls) on purpose.
   GpuCrowdAnimation replay(ctx(), model, inverse_bind, runner.setup().controls, runner.setup().blends, zero_phase);
+  GpuCrowdAnimation streamed(ctx(), model, inverse_bind, runner.setup().controls, runner.setup().blends, zero_phase);
   int compared = 0;
   for (double t : {0.0, 0.05, 0.4, 1.0, 2.5}) {
     SCOPED_TRACE(t);
@@ -54,12 +56,18 @@ TEST_F(GpuStateReplay, RecordedInputsReposeEveryCharacterBitForBit) {
     replay.set_oscillator_state(want.y, want.ydot);
     replay.step(0.0);
     replay.drain();
-    const GpuCrowdAnimation::Snapshot got = replay.snapshot();
-    ASSERT_EQ(got.skins.size(), want.skins.size());
-    EXPECT_EQ(std::memcmp(got.skins.data(), want.skins.data(), want.skins.size() * sizeof(gpu::SkinMatrix)), 0)
-        << "skin matrices differ";
-    EXPECT_EQ(got.y, want.y) << "a 0 s step must not advance the oscillators";
-    EXPECT_EQ(got.dofs, want.dofs);
+    std::copy(recorded->controls().begin(), recorded->controls().end(), streamed.controls().begin());
+    std::copy(recorded->blends().begin(), recorded->blends().end(), streamed.blends().begin());
+    streamed.replay_step(want.y, want.ydot);
+    streamed.drain();
+    for (const GpuCrowdAnimation* a : {&replay, &streamed}) {
+      const GpuCrowdAnimation::Snapshot got = a->snapshot();
+      ASSERT_EQ(got.skins.size(), want.skins.size());
+      EXPECT_EQ(std::memcmp(got.skins.data(), want.skins.data(), want.skins.size() * sizeof(gpu::SkinMatrix)), 0)
+          << "skin matrices differ";
+      EXPECT_EQ(got.y, want.y) << "a 0 s step must not advance the oscillators";
+      EXPECT_EQ(got.dofs, want.dofs);
+    }
     ++compared;
   }
   EXPECT_EQ(compared, 5);
