@@ -33,7 +33,8 @@ double tangent(std::span<const CameraKey> keys, size_t i, int c) {
 
 }  // namespace
 
-CameraPose camera_keys_at(std::span<const CameraKey> keys, CameraInterpolation interpolation, double t) {
+CameraPose camera_keys_at(std::span<const CameraKey> keys, CameraInterpolation interpolation,
+                          double t) {
   CameraPose pose;
   if (keys.empty()) return pose;
   size_t k = 0;
@@ -52,13 +53,16 @@ CameraPose camera_keys_at(std::span<const CameraKey> keys, CameraInterpolation i
   if (interpolation == CameraInterpolation::Linear) {
     // As the original scene format: glm::mix in float.
     const float uf = float(u);
-    for (int c = 0; c < 7; ++c) v[c] = double(glm::mix(float(channel(a, c)), float(channel(b, c)), uf));
+    for (int c = 0; c < 7; ++c)
+      v[c] = double(glm::mix(float(channel(a, c)), float(channel(b, c)), uf));
   } else {
     // Cubic Hermite basis on [a.t, b.t].
     const double u2 = u * u, u3 = u2 * u;
-    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+                 h11 = u3 - u2;
     for (int c = 0; c < 7; ++c)
-      v[c] = h00 * channel(a, c) + h10 * h * tangent(keys, k, c) + h01 * channel(b, c) + h11 * h * tangent(keys, k + 1, c);
+      v[c] = h00 * channel(a, c) + h10 * h * tangent(keys, k, c) + h01 * channel(b, c) +
+             h11 * h * tangent(keys, k + 1, c);
   }
   pose.position = glm::vec3(float(v[0]), float(v[1]), float(v[2]));
   pose.target = glm::vec3(float(v[3]), float(v[4]), float(v[5]));
@@ -66,7 +70,8 @@ CameraPose camera_keys_at(std::span<const CameraKey> keys, CameraInterpolation i
   return pose;
 }
 
-FollowCamera::FollowCamera(const CameraFollowSpec& spec, glm::vec2 start) : spec_(spec), point_(start) {}
+FollowCamera::FollowCamera(const CameraFollowSpec& spec, glm::vec2 start)
+    : spec_(spec), point_(start) {}
 
 void FollowCamera::step(double dt, glm::vec2 character) {
   if (!(dt > 0.0)) return;

@@ -48,14 +48,15 @@ struct CameraKey {
 
 // The pose at time t from keys (increasing t, at least one): the first key before it, the last
 // after it, interpolated in between (see the file comment). Allocates nothing.
-CameraPose camera_keys_at(std::span<const CameraKey> keys, CameraInterpolation interpolation, double t);
+CameraPose camera_keys_at(std::span<const CameraKey> keys, CameraInterpolation interpolation,
+                          double t);
 
 // A follow camera's parameters (scene JSON "camera": {"follow": ...}).
 struct CameraFollowSpec {
-  int character = 0;                      // index into the scene's characters
-  glm::vec3 offset{0.0f, 3.0f, -6.0f};    // eye = tracked ground point + offset (world axes), metres
-  float target_height = 1.0f;             // look at the tracked point this high above the ground, metres
-  float smoothing = 0.5f;                 // seconds: the spring's time constant 1 / omega (> 0)
+  int character = 0;                    // index into the scene's characters
+  glm::vec3 offset{0.0f, 3.0f, -6.0f};  // eye = tracked ground point + offset (world axes), metres
+  float target_height = 1.0f;  // look at the tracked point this high above the ground, metres
+  float smoothing = 0.5f;      // seconds: the spring's time constant 1 / omega (> 0)
   float fov_y_degrees = 40.0f;
 };
 

@@ -10,7 +10,8 @@
 
 namespace crowdsynth {
 
-static_assert(std::endian::native == std::endian::little, "the state file is little-endian; add byte swapping");
+static_assert(std::endian::native == std::endian::little,
+              "the state file is little-endian; add byte swapping");
 
 namespace {
 
@@ -19,7 +20,8 @@ constexpr char kMagic[8] = {'C', 'S', 'S', 'T', 'A', 'T', 'E', '1'};
 // sizes and the frame count (10,000,000 frames: 92 hours at 30 fps).
 constexpr uint32_t kMaxCharacters = 1000000, kMaxStyles = 64, kMaxSources = 64, kMaxJoints = 1024;
 constexpr uint64_t kMaxFrames = 10000000;
-constexpr float kMinCameraDistance = 1e-3f;  // metres, as the scene parser's "position and target coincide"
+constexpr float kMinCameraDistance =
+    1e-3f;  // metres, as the scene parser's "position and target coincide"
 
 std::string fmt(double v) {
   char s[40];
@@ -34,15 +36,16 @@ uint64_t floats_per_frame(const CrowdStateHeader& h) {
 void check_header(const CrowdStateHeader& h, const std::string& source) {
   auto range = [&](const char* name, uint64_t v, uint64_t lo, uint64_t hi) {
     if (v < lo || v > hi)
-      throw InputError(source + ": " + name + " " + std::to_string(v) + " is out of range [" + std::to_string(lo) +
-                       ", " + std::to_string(hi) + "]");
+      throw InputError(source + ": " + name + " " + std::to_string(v) + " is out of range [" +
+                       std::to_string(lo) + ", " + std::to_string(hi) + "]");
   };
   range("characters", h.characters, 1, kMaxCharacters);
   range("styles", h.styles, 1, kMaxStyles);
   range("sources", h.sources, 1, kMaxSources);
   range("joints", h.joints, 1, kMaxJoints);
   range("frames", h.frames, 1, kMaxFrames);
-  if (!(h.fps >= 1.0 && h.fps <= 1000.0)) throw InputError(source + ": fps " + fmt(h.fps) + " is not in [1, 1000]");
+  if (!(h.fps >= 1.0 && h.fps <= 1000.0))
+    throw InputError(source + ": fps " + fmt(h.fps) + " is not in [1, 1000]");
 }
 
 void check_tint(const CrowdStateTint& t, size_t c, const std::string& source) {
@@ -57,8 +60,10 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
   for (int k = 0; k < 7; ++k)
     if (!std::isfinite(r[k])) throw InputError(where + "camera: not finite");
   const glm::vec3 pos(r[0], r[1], r[2]), target(r[3], r[4], r[5]);
-  if (!(glm::length(pos - target) >= kMinCameraDistance)) throw InputError(where + "camera: position and target coincide");
-  if (!(r[6] > 0.0f && r[6] < 180.0f)) throw InputError(where + "camera: fov " + fmt(r[6]) + " is not in (0, 180)");
+  if (!(glm::length(pos - target) >= kMinCameraDistance))
+    throw InputError(where + "camera: position and target coincide");
+  if (!(r[6] > 0.0f && r[6] < 180.0f))
+    throw InputError(where + "camera: fov " + fmt(r[6]) + " is not in (0, 180)");
   const size_t n = h.characters;
   const float* controls = r + 7;
   const float* blends = controls + 4 * n;
@@ -66,17 +71,20 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
   for (size_t c = 0; c < n; ++c) {
     const std::string who = where + "character " + std::to_string(c) + ": ";
     for (int k = 0; k < 4; ++k)
-      if (!std::isfinite(controls[4 * c + size_t(k)])) throw InputError(who + "control: not finite");
-    if (!(controls[4 * c + 3] > 0.0f)) throw InputError(who + "cadence " + fmt(controls[4 * c + 3]) + " is not > 0");
+      if (!std::isfinite(controls[4 * c + size_t(k)]))
+        throw InputError(who + "control: not finite");
+    if (!(controls[4 * c + 3] > 0.0f))
+      throw InputError(who + "cadence " + fmt(controls[4 * c + 3]) + " is not > 0");
     for (size_t s = 0; s < h.styles; ++s) {
       const float b = blends[c * h.styles + s];
-      if (!std::isfinite(b) || b < 0.0f) throw InputError(who + "blend " + fmt(b) + " is not a finite weight >= 0");
+      if (!std::isfinite(b) || b < 0.0f)
+        throw InputError(who + "blend " + fmt(b) + " is not a finite weight >= 0");
     }
   }
   for (size_t i = 0; i < 2 * n * h.sources; ++i)
     if (!std::isfinite(osc[i]))
-      throw InputError(where + "character " + std::to_string((i % (n * h.sources)) / h.sources) + ": oscillator " +
-                       (i < n * h.sources ? "y" : "y'") + " not finite");
+      throw InputError(where + "character " + std::to_string((i % (n * h.sources)) / h.sources) +
+                       ": oscillator " + (i < n * h.sources ? "y" : "y'") + " not finite");
 }
 
 template <typename T>
@@ -94,7 +102,9 @@ T get(const uint8_t* p) {
 
 }  // namespace
 
-uint64_t crowd_state_frame_bytes(const CrowdStateHeader& h) { return 4 * floats_per_frame(h); }
+uint64_t crowd_state_frame_bytes(const CrowdStateHeader& h) {
+  return 4 * floats_per_frame(h);
+}
 
 uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed) {
   uint64_t x = seed;
@@ -147,9 +157,11 @@ CrowdStateWriter::~CrowdStateWriter() {
 
 void CrowdStateWriter::add(const CrowdStateFrame& frame) {
   const size_t n = header_.characters;
-  if (added_ >= header_.frames) throw std::logic_error("state writer: more frames than the header's " + std::to_string(header_.frames));
-  if (frame.controls.size() != n || frame.blends.size() != n * header_.styles || frame.y.size() != n * header_.sources ||
-      frame.ydot.size() != n * header_.sources)
+  if (added_ >= header_.frames)
+    throw std::logic_error("state writer: more frames than the header's " +
+                           std::to_string(header_.frames));
+  if (frame.controls.size() != n || frame.blends.size() != n * header_.styles ||
+      frame.y.size() != n * header_.sources || frame.ydot.size() != n * header_.sources)
     throw std::logic_error("state writer: frame sizes do not match the header");
   float* r = scratch_.data();
   for (int k = 0; k < 3; ++k) r[k] = frame.camera_position[k];
@@ -164,20 +176,23 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
   r += frame.y.size();
   std::memcpy(r, frame.ydot.data(), frame.ydot.size() * sizeof(float));
   check_frame(header_, scratch_.data(), added_, path_.string());
-  out_.write(reinterpret_cast<const char*>(scratch_.data()), std::streamsize(scratch_.size() * sizeof(float)));
+  out_.write(reinterpret_cast<const char*>(scratch_.data()),
+             std::streamsize(scratch_.size() * sizeof(float)));
   if (!out_) throw std::runtime_error("cannot write " + tmp_.string() + " (disk full?)");
   ++added_;
 }
 
 void CrowdStateWriter::finish() {
   if (added_ != header_.frames)
-    throw std::logic_error("state writer: " + std::to_string(added_) + " frames added, the header says " +
-                           std::to_string(header_.frames));
+    throw std::logic_error("state writer: " + std::to_string(added_) +
+                           " frames added, the header says " + std::to_string(header_.frames));
   out_.close();
   if (!out_) throw std::runtime_error("cannot write " + tmp_.string());
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp_.string() + " to " + path_.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename " + tmp_.string() + " to " + path_.string() + ": " +
+                             ec.message());
   finished_ = true;
 }
 
@@ -197,7 +212,9 @@ class MemoryBytes final : public CrowdStateReader::Bytes {
  public:
   explicit MemoryBytes(std::span<const uint8_t> b) : b_(b) {}
   uint64_t size() const override { return b_.size(); }
-  void read(uint64_t offset, size_t n, void* dst) override { std::memcpy(dst, b_.data() + offset, n); }
+  void read(uint64_t offset, size_t n, void* dst) override {
+    std::memcpy(dst, b_.data() + offset, n);
+  }
 
  private:
   std::span<const uint8_t> b_;
@@ -205,7 +222,8 @@ class MemoryBytes final : public CrowdStateReader::Bytes {
 
 class FileBytes final : public CrowdStateReader::Bytes {
  public:
-  explicit FileBytes(const std::filesystem::path& path) : path_(path.string()), in_(path, std::ios::binary) {
+  explicit FileBytes(const std::filesystem::path& path)
+      : path_(path.string()), in_(path, std::ios::binary) {
     if (!in_) throw InputError(path_ + ": cannot open state file");
     in_.seekg(0, std::ios::end);
     const std::streamoff end = in_.tellg();
@@ -242,21 +260,24 @@ CrowdStateReader::~CrowdStateReader() = default;
 void CrowdStateReader::open() {
   const uint64_t size = bytes_->size();
   if (size < 16)
-    throw InputError(source_ + ": truncated: " + std::to_string(size) + " bytes, a state file starts with a " +
+    throw InputError(source_ + ": truncated: " + std::to_string(size) +
+                     " bytes, a state file starts with a " +
                      std::to_string(kCrowdStateHeaderBytes) + "-byte header");
   uint8_t head[kCrowdStateHeaderBytes];
   bytes_->read(0, 16, head);
-  if (std::memcmp(head, kMagic, 8) != 0) throw InputError(source_ + ": not a crowd state file (bad magic)");
+  if (std::memcmp(head, kMagic, 8) != 0)
+    throw InputError(source_ + ": not a crowd state file (bad magic)");
   const uint32_t version = get<uint32_t>(head + 8), header_bytes = get<uint32_t>(head + 12);
   if (version != kCrowdStateVersion)
-    throw InputError(source_ + ": version " + std::to_string(version) + " is not supported (this build reads version " +
+    throw InputError(source_ + ": version " + std::to_string(version) +
+                     " is not supported (this build reads version " +
                      std::to_string(kCrowdStateVersion) + ")");
   if (header_bytes != kCrowdStateHeaderBytes)
-    throw InputError(source_ + ": header bytes " + std::to_string(header_bytes) + " (version 1 has " +
-                     std::to_string(kCrowdStateHeaderBytes) + ")");
+    throw InputError(source_ + ": header bytes " + std::to_string(header_bytes) +
+                     " (version 1 has " + std::to_string(kCrowdStateHeaderBytes) + ")");
   if (size < kCrowdStateHeaderBytes)
-    throw InputError(source_ + ": truncated: " + std::to_string(size) + " bytes, the header alone has " +
-                     std::to_string(kCrowdStateHeaderBytes));
+    throw InputError(source_ + ": truncated: " + std::to_string(size) +
+                     " bytes, the header alone has " + std::to_string(kCrowdStateHeaderBytes));
   bytes_->read(0, kCrowdStateHeaderBytes, head);
   CrowdStateHeader h;
   h.characters = get<uint32_t>(head + 16);
@@ -270,10 +291,12 @@ void CrowdStateReader::open() {
   check_header(h, source_);
   // Sizes are bounded by the limits above: no overflow (at most ~8e15 bytes).
   const uint64_t tint_bytes = uint64_t(h.characters) * 32;
-  const uint64_t expected = kCrowdStateHeaderBytes + tint_bytes + h.frames * crowd_state_frame_bytes(h);
+  const uint64_t expected =
+      kCrowdStateHeaderBytes + tint_bytes + h.frames * crowd_state_frame_bytes(h);
   if (size != expected)
-    throw InputError(source_ + ": size " + std::to_string(size) + " bytes, expected " + std::to_string(expected) + " for " +
-                     std::to_string(h.frames) + " frames of " + std::to_string(h.characters) + " characters (" +
+    throw InputError(source_ + ": size " + std::to_string(size) + " bytes, expected " +
+                     std::to_string(expected) + " for " + std::to_string(h.frames) + " frames of " +
+                     std::to_string(h.characters) + " characters (" +
                      (size < expected ? "truncated" : "trailing bytes") + ")");
   header_ = h;
   std::vector<float> t(size_t(h.characters) * 8);
@@ -291,7 +314,8 @@ void CrowdStateReader::read_frame(uint64_t f, CrowdStateFrame& frame) {
   if (f >= header_.frames)
     throw InputError(source_ + ": frame " + std::to_string(f) + " is past the last frame (" +
                      std::to_string(header_.frames) + " frames)");
-  const uint64_t offset = kCrowdStateHeaderBytes + uint64_t(header_.characters) * 32 + f * crowd_state_frame_bytes(header_);
+  const uint64_t offset = kCrowdStateHeaderBytes + uint64_t(header_.characters) * 32 +
+                          f * crowd_state_frame_bytes(header_);
   bytes_->read(offset, scratch_.size() * sizeof(float), scratch_.data());
   check_frame(header_, scratch_.data(), f, source_);
   const size_t n = header_.characters;

@@ -75,7 +75,8 @@ uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222
 // checks, so nothing is written that cannot be read), std::runtime_error on I/O failure.
 class CrowdStateWriter {
  public:
-  CrowdStateWriter(std::filesystem::path path, const CrowdStateHeader& header, std::span<const CrowdStateTint> tints);
+  CrowdStateWriter(std::filesystem::path path, const CrowdStateHeader& header,
+                   std::span<const CrowdStateTint> tints);
   ~CrowdStateWriter();
   CrowdStateWriter(const CrowdStateWriter&) = delete;
   CrowdStateWriter& operator=(const CrowdStateWriter&) = delete;

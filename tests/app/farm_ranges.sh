@@ -2,7 +2,8 @@
 # The render farm end to end: record a scene (simulate --out), render it in one run from the
 # recording, as 4 ranges in parallel (GNU parallel running tools/farm/render-share, i.e. the
 # frame-range mapping the Slurm and Kubernetes jobs use) into one shared folder, and with a plain
-# `render --scene`; every frame must be byte-identical across the three.
+# `render --scene`; every frame must be byte-identical across the three (and across a range of
+# the plain scene and a share redone with --resume).
 # Usage: farm_ranges.sh CROWDSYNTH SCENE SCRATCH FRAMES
 set -euo pipefail
 cli=$1 scene=$2 d=$3 frames=$4
@@ -27,6 +28,10 @@ done
 test "$(ls "$d/ranges" | grep -c '^frame_')" -eq "$frames"
 test "$(ls "$d/ranges" | grep -c '^render_[0-9]*_[0-9]*\.json$')" -eq 4
 test -z "$(ls "$d/ranges" | grep -v -e '^frame_[0-9]*\.png$' -e '^render_[0-9]*_[0-9]*\.json$')"
+# A range of a plain scene (no recording: the frames before it are simulated undrawn) is the same.
+"$cli" render --scene "$scene" --frames 3:$frames "${size[@]}" --out "$d/scene_range"
+for ((f = 3; f < frames; f++)); do name=$(printf 'frame_%05d.png' "$f"); cmp "$d/one/$name" "$d/scene_range/$name"; done
+! test -e "$d/scene_range/frame_00002.png"
 # A lost frame of one share is redone alone with --resume (the share's own manifest), identical.
 r1=$("$farm/frame-range" 1 4 "$frames")
 lost=$(printf 'frame_%05d.png' $(( ${r1#*:} - 1 )))

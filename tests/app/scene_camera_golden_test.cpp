@@ -17,14 +17,16 @@ namespace {
 class SceneCameraGolden : public test::VkTest {};
 
 TEST_F(SceneCameraGolden, SmoothKeyedCameraFrame) {
-  const std::string path = (test::source_dir() / "tests" / "data" / "farm_smooth_keys.json").string();
+  const std::string path =
+      (test::source_dir() / "tests" / "data" / "farm_smooth_keys.json").string();
   const SynergyModel model = load_model_or_default("");
   const Scene scene = load_scene_or_default(path, model);
   ASSERT_EQ(scene.camera.interpolation, CameraInterpolation::Smooth);
   const double t = 2.2;
   const CameraPose smooth = camera_keys_at(scene.camera.keys, CameraInterpolation::Smooth, t);
   const CameraPose linear = camera_keys_at(scene.camera.keys, CameraInterpolation::Linear, t);
-  ASSERT_GT(glm::length(smooth.position - linear.position), 0.2f) << "the frame must tell the paths apart";
+  ASSERT_GT(glm::length(smooth.position - linear.position), 0.2f)
+      << "the frame must tell the paths apart";
 
   RenderScene s = make_gpu_scene_render(ctx(), path, "", 0);
   const uint32_t width = 320, height = 180;

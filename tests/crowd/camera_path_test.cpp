@@ -46,7 +46,8 @@ TEST(CameraPath, LinearIsTheOriginalGlmMix) {
   const double t = 1.7;
   const float u = float((t - 1.5) / 0.5);
   EXPECT_EQ(position(k, CameraInterpolation::Linear, t), glm::mix(k[1].position, k[2].position, u));
-  EXPECT_EQ(camera_keys_at(k, CameraInterpolation::Linear, t).target, glm::mix(k[1].target, k[2].target, u));
+  EXPECT_EQ(camera_keys_at(k, CameraInterpolation::Linear, t).target,
+            glm::mix(k[1].target, k[2].target, u));
 }
 
 TEST(CameraPath, SmoothIsC1InTimeAcrossEveryKeyAndLinearIsNot) {
@@ -54,7 +55,8 @@ TEST(CameraPath, SmoothIsC1InTimeAcrossEveryKeyAndLinearIsNot) {
   const double h = 1e-4;
   auto velocity_jump = [&](CameraInterpolation m, double t) {
     const glm::dvec3 left = (glm::dvec3(position(k, m, t)) - glm::dvec3(position(k, m, t - h))) / h;
-    const glm::dvec3 right = (glm::dvec3(position(k, m, t + h)) - glm::dvec3(position(k, m, t))) / h;
+    const glm::dvec3 right =
+        (glm::dvec3(position(k, m, t + h)) - glm::dvec3(position(k, m, t))) / h;
     return glm::length(right - left);
   };
   // Interior keys, and the ends where the path meets the held pose.
@@ -67,7 +69,8 @@ TEST(CameraPath, SmoothIsC1InTimeAcrossEveryKeyAndLinearIsNot) {
   EXPECT_GT(velocity_jump(CameraInterpolation::Linear, k[1].t), 1.0);
   // And the smooth path's velocity is continuous everywhere in between, too (sampled).
   double worst = 0.0;
-  for (double t = 0.01; t < 4.5; t += 0.0371) worst = std::max(worst, velocity_jump(CameraInterpolation::Smooth, t));
+  for (double t = 0.01; t < 4.5; t += 0.0371)
+    worst = std::max(worst, velocity_jump(CameraInterpolation::Smooth, t));
   EXPECT_LT(worst, 0.05);
 }
 
@@ -112,7 +115,8 @@ TEST(CameraPath, FollowStartsOnTheCharacterAndConvergesToTheOffset) {
     previous_distance = d;
     previous = now;
   }
-  EXPECT_NEAR(glm::length(cam.pose().position - (glm::vec3(goal.x, 0.0f, goal.y) + spec.offset)), 0.0f, 1e-4f);
+  EXPECT_NEAR(glm::length(cam.pose().position - (glm::vec3(goal.x, 0.0f, goal.y) + spec.offset)),
+              0.0f, 1e-4f);
 }
 
 TEST(CameraPath, FollowLagsAWalkerByTwoVelocitiesOverOmega) {

@@ -1,6 +1,7 @@
 // libFuzzer target: the crowd state reader (io/crowd_state.h) on arbitrary bytes. Bad input must
 // end in InputError; whatever the reader accepts must hold only finite values, in-range sizes, and
 // write back (CrowdStateWriter) to the same bytes. Anything else is a finding.
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <span>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "io/crowd_state.h"
@@ -38,15 +38,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!(c.w > 0.0f)) std::abort();
   }
   // Write it back and compare the bytes.
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("fuzz_state_" + std::to_string(::getpid()) + ".csst");
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("fuzz_state_" + std::to_string(::getpid()) + ".csst");
   {
     CrowdStateWriter writer(path, header, tints);
     for (const CrowdStateFrame& fr : frames) writer.add(fr);
     writer.finish();
   }
   std::ifstream in(path, std::ios::binary);
-  const std::vector<uint8_t> again((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<uint8_t> again((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
   std::filesystem::remove(path);
   if (again.size() != size || !std::equal(again.begin(), again.end(), data)) std::abort();
   return 0;

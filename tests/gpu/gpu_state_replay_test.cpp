@@ -34,8 +34,8 @@ TEST_F(GpuStateReplay, RecordedInputsReposeEveryCharacterBitForBit) {
   options.feedback_lag = 1;
   SceneRunner runner(scene, model, /*measure=*/false, options,
                      [&](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) {
-                       auto a = std::make_unique<GpuCrowdAnimation>(ctx(), model, inverse_bind, setup.controls,
-                                                                    setup.blends, setup.phase);
+                       auto a = std::make_unique<GpuCrowdAnimation>(
+                           ctx(), model, inverse_bind, setup.controls, setup.blends, setup.phase);
                        recorded = a.get();
                        return std::unique_ptr<CrowdAnimation>(std::move(a));
                      });
@@ -43,8 +43,10 @@ TEST_F(GpuStateReplay, RecordedInputsReposeEveryCharacterBitForBit) {
   const std::vector<glm::mat4> inverse_bind = make_humanoid_mesh(model.skeleton).inverse_bind;
   const std::vector<float> zero_phase(size_t(scene.count()), 0.0f);
   // The replaying animation starts elsewhere (phase 0, the setup's controls) on purpose.
-  GpuCrowdAnimation replay(ctx(), model, inverse_bind, runner.setup().controls, runner.setup().blends, zero_phase);
-  GpuCrowdAnimation streamed(ctx(), model, inverse_bind, runner.setup().controls, runner.setup().blends, zero_phase);
+  GpuCrowdAnimation replay(ctx(), model, inverse_bind, runner.setup().controls,
+                           runner.setup().blends, zero_phase);
+  GpuCrowdAnimation streamed(ctx(), model, inverse_bind, runner.setup().controls,
+                             runner.setup().blends, zero_phase);
   int compared = 0;
   for (double t : {0.0, 0.05, 0.4, 1.0, 2.5}) {
     SCOPED_TRACE(t);
@@ -56,14 +58,17 @@ TEST_F(GpuStateReplay, RecordedInputsReposeEveryCharacterBitForBit) {
     replay.set_oscillator_state(want.y, want.ydot);
     replay.step(0.0);
     replay.drain();
-    std::copy(recorded->controls().begin(), recorded->controls().end(), streamed.controls().begin());
+    std::copy(recorded->controls().begin(), recorded->controls().end(),
+              streamed.controls().begin());
     std::copy(recorded->blends().begin(), recorded->blends().end(), streamed.blends().begin());
     streamed.replay_step(want.y, want.ydot);
     streamed.drain();
     for (const GpuCrowdAnimation* a : {&replay, &streamed}) {
       const GpuCrowdAnimation::Snapshot got = a->snapshot();
       ASSERT_EQ(got.skins.size(), want.skins.size());
-      EXPECT_EQ(std::memcmp(got.skins.data(), want.skins.data(), want.skins.size() * sizeof(gpu::SkinMatrix)), 0)
+      EXPECT_EQ(std::memcmp(got.skins.data(), want.skins.data(),
+                            want.skins.size() * sizeof(gpu::SkinMatrix)),
+                0)
           << "skin matrices differ";
       EXPECT_EQ(got.y, want.y) << "a 0 s step must not advance the oscillators";
       EXPECT_EQ(got.dofs, want.dofs);
@@ -76,7 +81,9 @@ TEST_F(GpuStateReplay, RecordedInputsReposeEveryCharacterBitForBit) {
   recorded->drain();
   const GpuCrowdAnimation::Snapshot later = recorded->snapshot();
   const GpuCrowdAnimation::Snapshot last = replay.snapshot();
-  EXPECT_NE(std::memcmp(later.skins.data(), last.skins.data(), last.skins.size() * sizeof(gpu::SkinMatrix)), 0);
+  EXPECT_NE(std::memcmp(later.skins.data(), last.skins.data(),
+                        last.skins.size() * sizeof(gpu::SkinMatrix)),
+            0);
 }
 
 }  // namespace

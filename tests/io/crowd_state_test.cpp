@@ -47,11 +47,15 @@ CrowdStateFrame test_frame(const CrowdStateHeader& h, uint64_t f) {
   CrowdStateFrame fr;
   const size_t n = h.characters;
   // Floats with full mantissas (not round numbers) so that any narrowing would show.
-  auto v = [&](size_t i) { return std::bit_cast<float>(uint32_t(0x3f800000u + 2654435761u * uint32_t(i + 97 * f)) & 0x3fffffffu); };
+  auto v = [&](size_t i) {
+    return std::bit_cast<float>(uint32_t(0x3f800000u + 2654435761u * uint32_t(i + 97 * f)) &
+                                0x3fffffffu);
+  };
   fr.camera_position = glm::vec3(v(1), v(2) + 5.0f, v(3));
   fr.camera_target = glm::vec3(v(4), v(5), v(6) - 9.0f);
   fr.camera_fov_degrees = 30.0f + v(7);
-  for (size_t c = 0; c < n; ++c) fr.controls.push_back(glm::vec4(v(10 + c), -v(20 + c), v(30 + c), 0.5f + v(40 + c)));
+  for (size_t c = 0; c < n; ++c)
+    fr.controls.push_back(glm::vec4(v(10 + c), -v(20 + c), v(30 + c), 0.5f + v(40 + c)));
   for (size_t i = 0; i < n * h.styles; ++i) fr.blends.push_back(v(100 + i));
   for (size_t i = 0; i < n * h.sources; ++i) fr.y.push_back(-v(200 + i));
   for (size_t i = 0; i < n * h.sources; ++i) fr.ydot.push_back(v(300 + i));
@@ -92,14 +96,17 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
     EXPECT_EQ(std::memcmp(&got.camera_position, &want.camera_position, sizeof(glm::vec3)), 0);
     EXPECT_EQ(std::memcmp(&got.camera_target, &want.camera_target, sizeof(glm::vec3)), 0);
     EXPECT_EQ(got.camera_fov_degrees, want.camera_fov_degrees);
-    EXPECT_EQ(std::memcmp(got.controls.data(), want.controls.data(), want.controls.size() * sizeof(glm::vec4)), 0);
+    EXPECT_EQ(std::memcmp(got.controls.data(), want.controls.data(),
+                          want.controls.size() * sizeof(glm::vec4)),
+              0);
     EXPECT_EQ(got.blends, want.blends);
     EXPECT_EQ(got.y, want.y);
     EXPECT_EQ(got.ydot, want.ydot);
   }
   // The same bytes in memory read the same.
   std::ifstream in(path, std::ios::binary);
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
   CrowdStateReader m(bytes, "memory");
   CrowdStateFrame a, b;
   m.read_frame(2, a);
