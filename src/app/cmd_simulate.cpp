@@ -36,6 +36,7 @@ struct SimulateOptions {
   double fps = 30.0;
   int64_t frames = 0;  // 0: seconds x fps
   bool validation = false;
+  bool fps_given = false;
 };
 
 // --out: the scene on the GPU animation exactly as `render --scene` runs it (make_gpu_scene_run),
@@ -123,6 +124,7 @@ int run_record(const SimulateOptions& o, bool animation_given) {
 
 int run_simulate(const SimulateOptions& o) {
   if (o.out.empty() && o.frames > 0) throw InputError("--frames needs --out (the number of recorded frames)");
+  if (o.out.empty() && o.fps_given) throw InputError("--fps needs --out (the recording's frame rate)");
   const SynergyModel model = load_model_or_default(o.model);
   const Scene scene = load_scene_or_default(o.scene, model, o.count);
   SimulationOptions sim;
@@ -192,6 +194,7 @@ Command add_simulate_command(CLI::App& parent) {
       ->check(CLI::Range(int64_t(1), int64_t(10000000)));
   sub->add_flag("--validation", o->validation, "With --out: enable Vulkan validation layers (fail on any message)");
   return {sub, [o, sub] {
+            o->fps_given = sub->count("--fps") > 0;
             if (!o->out.empty()) return run_record(*o, sub->count("--animation") > 0);
             return run_simulate(*o);
           }};

@@ -232,6 +232,7 @@ cli_test(farm_record_no_folder 2 "--out: cannot write .*no_such_folder/s\\.bin" 
 cli_test(farm_record_bad_scene 2 "camera_follow_character_out_of_range\\.json: camera\\.follow\\.character: must be in" -- ${CLI}
          simulate --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/camera_follow_character_out_of_range.json
          --out ${SCRATCH}/farm_bad.bin)
+cli_test(farm_simulate_fps_without_out 2 "--fps needs --out" -- ${CLI} simulate --scene ${DATA}/farm_follow.json --fps 24)
 set_tests_properties(cli/farm_state_past_end cli/farm_state_other_model cli/farm_state_and_scene cli/farm_state_fps
                      PROPERTIES DEPENDS cli/farm_ranges)
 add_test(NAME cli/farm_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/farm_bad && ! test -e ${SCRATCH}/farm_bad.bin && ! test -e ${SCRATCH}/farm_bad.bin.tmp")
