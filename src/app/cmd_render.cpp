@@ -186,14 +186,15 @@ int run_render(RenderOptions& o) {
     while (f < o.frames && std::filesystem::is_regular_file(frame_path(out, f), ec)) ++f;
     return f;
   };
-  auto remove_range = [&] {
+  // The range's partly written frames, and with `complete` its finished ones too; returns how
+  // many finished frames were removed.
+  auto remove_range = [&](bool complete) {
     int n = 0;
     for (int64_t f = o.first; f < o.frames; ++f) {
       std::error_code ec;
-      std::filesystem::path p = frame_path(out, f);
-      n += std::filesystem::remove(p, ec) ? 1 : 0;
-      p += ".tmp";
-      std::filesystem::remove(p, ec);
+      const std::filesystem::path p = frame_path(out, f);
+      if (complete) n += std::filesystem::remove(p, ec) ? 1 : 0;
+      std::filesystem::remove(p.string() + ".tmp", ec);
     }
     return n;
   };
@@ -203,10 +204,7 @@ int run_render(RenderOptions& o) {
     if (o.resume) {
       check_render_manifest(out, settings, manifest);
       if (o.range) {
-        for (int64_t f = o.first; f < o.frames; ++f) {
-          std::error_code ec;
-          std::filesystem::remove(frame_path(out, f).string() + ".tmp", ec);
-        }
+        remove_range(/*complete=*/false);
       } else if (int n = remove_partial_frames(out)) {
         std::fprintf(stderr, "removed %d partly written frames in %s\n", n, out.c_str());
       }
@@ -217,7 +215,7 @@ int run_render(RenderOptions& o) {
         return kExitOk;
       }
     } else {
-      if (int n = o.range ? remove_range() : remove_frames(out))
+      if (int n = o.range ? remove_range(/*complete=*/true) : remove_frames(out))
         std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
       write_render_manifest(out, settings, manifest);
     }
