@@ -1,9 +1,12 @@
 #include "app/view_scene.h"
 
 #include <algorithm>
+#include <optional>
+#include <span>
 
 #include "anim/humanoid_mesh.h"
 #include "app/render_scene.h"
+#include "crowd/camera_path.h"
 #include "gpu/gpu_crowd_animation.h"
 #include "render/animated_crowd_renderer.h"
 #include "render/offscreen_renderer.h"
@@ -71,14 +74,20 @@ void ViewScene::resize(uint32_t width, uint32_t height) {
 }
 
 Camera ViewScene::start_camera() const {
-  if (!scene_.camera.empty()) {
-    // The camera path at t = 0: the last key at or before 0, else the first (keys are held).
-    const CameraKey* key = &scene_.camera.front();
-    for (const CameraKey& k : scene_.camera)
-      if (k.t <= 0.0) key = &k;
+  // The scene's camera at t = 0: its keys (as `render` interpolates them), or the follow camera
+  // on its character's start; the viewer's orbit controller takes over from there.
+  const SceneCamera& sc = scene_.camera;
+  std::optional<CameraPose> pose;
+  const std::span<const glm::vec2> start = runner_->simulation().positions();
+  if (!sc.keys.empty())
+    pose = camera_keys_at(sc.keys, sc.interpolation, 0.0);
+  else if (sc.follow && sc.follow_spec.character >= 0 && size_t(sc.follow_spec.character) < start.size())
+    pose = FollowCamera(sc.follow_spec, start[size_t(sc.follow_spec.character)]).pose();
+  if (pose) {
     Camera c;
-    c.position = key->position;
-    c.target = key->target;
+    c.position = pose->position;
+    c.target = pose->target;
+    c.fov_y_degrees = pose->fov_y_degrees;
     return c;
   }
   glm::vec2 sum(0.0f);
