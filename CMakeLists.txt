@@ -113,6 +113,9 @@ target_link_libraries(crowdsynth_core PUBLIC glm::glm Threads::Threads nlohmann_
   TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer ${STB_LIBRARY} PNG::PNG PRIVATE crowdsynth_warnings)
 target_compile_definitions(crowdsynth_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
   GLM_ENABLE_EXPERIMENTAL)
+# Built-in character names ("knight") resolve to assets/characters/<name>.json of the source tree.
+set_property(SOURCE src/io/character_file.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  CROWDSYNTH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # --- gpu: Vulkan core, GPU passes, renderer ---------------------------------------------------
 file(GLOB CROWDSYNTH_GPU_SOURCES CONFIGURE_DEPENDS src/vk/*.cpp src/gpu/*.cpp src/render/*.cpp)

@@ -58,6 +58,7 @@ ContactRule contact_rule(const SynergyModel& model) {
   std::sort(heights.begin(), heights.end());
   const size_t k = std::min(heights.size() - 1, static_cast<size_t>(share * float(heights.size())));
   rule.stance_height = heights[k];
+  rule.ankle_height = heights[k / 2];
   return rule;
 }
 
@@ -82,8 +83,19 @@ CrowdStart crowd_start(const SynergyModel& model, std::span<const SynergyWalker>
 CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
                                      std::span<const CharacterControl> controls, std::span<const float> blends,
                                      std::span<const float> phase)
+    : CpuCrowdAnimation(model, [&] {
+        const int joints = model.skeleton.joint_count();
+        if (static_cast<int>(inverse_bind.size()) != joints)
+          throw std::invalid_argument("mesh is bound to " + std::to_string(inverse_bind.size()) +
+                                      " joints, the model's skeleton has " + std::to_string(joints));
+        return uniform_bodies(model.skeleton, inverse_bind, controls.size());
+      }(), controls, blends, phase) {}
+
+CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, const CrowdBodies& bodies,
+                                     std::span<const CharacterControl> controls, std::span<const float> blends,
+                                     std::span<const float> phase)
     : model_(model),
-      inverse_bind_(inverse_bind.begin(), inverse_bind.end()),
+      bodies_(bodies),
       controls_(controls.begin(), controls.end()),
       blends_(blends.begin(), blends.end()),
       drive_(model,
@@ -95,9 +107,7 @@ CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, std::span<const 
              phase),
       rule_(contact_rule(model)) {
   const int joints = model.skeleton.joint_count();
-  if (static_cast<int>(inverse_bind_.size()) != joints)
-    throw std::invalid_argument("mesh is bound to " + std::to_string(inverse_bind_.size()) +
-                                " joints, the model's skeleton has " + std::to_string(joints));
+  bodies_.validate(model.skeleton, controls_.size());
   if (blends_.size() != controls_.size() * model.styles.size())
     throw std::invalid_argument("blends must hold one weight per character and style");
   left_foot_ = require_joint(model.skeleton, "lfoot");
@@ -141,11 +151,18 @@ void CpuCrowdAnimation::pose_character(int c) {
   blend_styles(model_, std::span<const float>(blends_.data() + size_t(c) * styles, styles), weights_, means_);
   drive_.mix(c, weights_, means_, dofs);
   const float height = pose_from_dofs(model_, dofs, control.heading, rotations_);
-  translations_[0] = glm::vec3(control.position.x, height, control.position.y);
+  const CharacterBody& body = bodies_.characters[c];
+  const BodyType& type = bodies_.types[body.type];
+  std::copy(type.skeleton.offsets.begin(), type.skeleton.offsets.end(), translations_.begin());
+  translations_[0] = glm::vec3(control.position.x, body_root_height(type, height), control.position.y);
   std::span<glm::mat4> world(world_.data() + size_t(c) * joints, joints);
-  forward_kinematics(model_.skeleton, rotations_, translations_, glm::mat4(1.0f), world);
+  forward_kinematics(type.skeleton, rotations_, translations_, glm::mat4(1.0f), world);
+  if (body.height_scale != 1.0f || body.width_scale != 1.0f) {
+    const glm::mat4 size = body_scale_matrix(control, body);
+    for (glm::mat4& m : world) m = size * m;
+  }
   gpu::SkinMatrix* skin = skins_.data() + size_t(c) * joints;
-  for (int j = 0; j < joints; ++j) skin[j] = to_skin_matrix(world[j] * inverse_bind_[j]);
+  for (int j = 0; j < joints; ++j) skin[j] = to_skin_matrix(world[j] * type.inverse_bind[j]);
 
   // Feet in the heading frame: undo the root's ground position and heading.
   const float cs = std::cos(control.heading), sn = std::sin(control.heading);
@@ -158,8 +175,8 @@ void CpuCrowdAnimation::pose_character(int c) {
   fb.left_foot = to_heading_frame(world[left_foot_]);
   fb.right_foot = to_heading_frame(world[right_foot_]);
   fb.phase = static_cast<float>(drive_.phase(c));
-  fb.contacts = (fb.left_foot.y < rule_.stance_height ? kLeftStance : 0u) |
-                (fb.right_foot.y < rule_.stance_height ? kRightStance : 0u);
+  const float stance = body_stance_height(type, body, rule_.stance_height);
+  fb.contacts = (fb.left_foot.y < stance ? kLeftStance : 0u) | (fb.right_foot.y < stance ? kRightStance : 0u);
 }
 
 }  // namespace crowdsynth

@@ -21,6 +21,7 @@
 
 #include <glm/glm.hpp>
 
+#include "anim/crowd_bodies.h"
 #include "anim/oscillator_drive.h"
 #include "anim/synergy_crowd.h"
 #include "anim/synergy_model.h"
@@ -50,8 +51,11 @@ struct CharacterFeedback {
 // lower than `stance_height` above the ground. contact_rule() measures the ankle heights of the
 // model's first style over one phase-driven cycle and sets stance_height so that each foot is in
 // stance for about the share of the cycle the style's contact windows give.
+// ankle_height: the median ankle height of the stance samples (a planted foot's ankle above the
+// ground, what retarget_character lines characters' ankles up with).
 struct ContactRule {
   float stance_height = 0.12f;  // metres
+  float ankle_height = 0.08f;   // metres
 };
 ContactRule contact_rule(const SynergyModel& model);
 
@@ -93,6 +97,10 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   CpuCrowdAnimation(const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
                     std::span<const CharacterControl> controls, std::span<const float> blends,
                     std::span<const float> phase);
+  // The same with several body types and per-character sizes (crowd_bodies.h); `bodies` must
+  // validate against the model's skeleton (std::invalid_argument otherwise).
+  CpuCrowdAnimation(const SynergyModel& model, const CrowdBodies& bodies, std::span<const CharacterControl> controls,
+                    std::span<const float> blends, std::span<const float> phase);
 
   int count() const override { return static_cast<int>(controls_.size()); }
   int style_count() const override { return static_cast<int>(model_.styles.size()); }
@@ -106,7 +114,8 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   const OscillatorDrive& drive() const { return drive_; }
   OscillatorDrive& drive() { return drive_; }
   // Results of the last step: count() x joints skin matrices (world * inverse bind), the full
-  // DOF vectors (count() x model.dofs.size()) and world joint matrices (count() x joints).
+  // DOF vectors (count() x model.dofs.size()) and world joint matrices (count() x joints,
+  // including the body's size transform).
   std::span<const gpu::SkinMatrix> skin_matrices() const { return skins_; }
   std::span<const float> dofs() const { return dofs_; }
   std::span<const glm::mat4> world_joints() const { return world_; }
@@ -116,7 +125,7 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   void pose_character(int c);
 
   const SynergyModel& model_;
-  std::vector<glm::mat4> inverse_bind_;
+  CrowdBodies bodies_;
   std::vector<CharacterControl> controls_;
   std::vector<float> blends_;
   OscillatorDrive drive_;

@@ -18,6 +18,7 @@ SkinnedMesh compact(const SkinnedMesh& src, const std::vector<uint32_t>& indices
   out.joints.resize(unique);
   out.weights.resize(unique);
   if (!src.colors.empty()) out.colors.resize(unique);
+  if (!src.uvs.empty()) out.uvs.resize(unique);
   for (size_t v = 0; v < src.vertex_count(); ++v) {
     const uint32_t to = remap[v];
     if (to == ~0u) continue;
@@ -26,6 +27,7 @@ SkinnedMesh compact(const SkinnedMesh& src, const std::vector<uint32_t>& indices
     out.joints[to] = src.joints[v];
     out.weights[to] = src.weights[v];
     if (!src.colors.empty()) out.colors[to] = src.colors[v];
+    if (!src.uvs.empty()) out.uvs[to] = src.uvs[v];
   }
   out.indices.resize(indices.size());
   meshopt_remapIndexBuffer(out.indices.data(), indices.data(), indices.size(), remap.data());

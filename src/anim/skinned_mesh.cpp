@@ -26,6 +26,8 @@ void SkinnedMesh::validate(int joint_count) const {
          "), joints (" + std::to_string(joints.size()) + "), weights (" +
          std::to_string(weights.size()) + ") and colors (" + std::to_string(colors.size()) +
          ") differ in length");
+  if (!uvs.empty() && uvs.size() != n)
+    fail("uvs (" + std::to_string(uvs.size()) + ") and positions (" + std::to_string(n) + ") differ in length");
   if (joint_count <= 0) fail("joint count " + std::to_string(joint_count) + " is not positive");
   if (inverse_bind.size() != static_cast<size_t>(joint_count))
     fail("inverse_bind has " + std::to_string(inverse_bind.size()) + " matrices for " +
@@ -37,7 +39,8 @@ void SkinnedMesh::validate(int joint_count) const {
       fail("index " + std::to_string(i) + " is " + std::to_string(indices[i]) + " but there are " +
            std::to_string(n) + " vertices");
   for (size_t v = 0; v < n; ++v) {
-    if (!finite(positions[v]) || !finite(normals[v]) || !finite(weights[v]) || !finite(colors[v]))
+    if (!finite(positions[v]) || !finite(normals[v]) || !finite(weights[v]) || !finite(colors[v]) ||
+        (!uvs.empty() && !(std::isfinite(uvs[v].x) && std::isfinite(uvs[v].y))))
       fail("vertex " + std::to_string(v) + " has a non-finite attribute");
     float sum = 0.0f;
     for (int k = 0; k < 4; ++k) {

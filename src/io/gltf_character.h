@@ -7,12 +7,14 @@
 
 #include "anim/skeleton.h"
 #include "anim/skinned_mesh.h"
+#include "anim/texture_image.h"
 
 namespace crowdsynth {
 
 struct GltfCharacter {
   Skeleton skeleton;
   SkinnedMesh mesh;
+  TextureImage base_color;  // the materials' base-colour texture (empty when untextured)
 };
 
 // Node "extras" key that marks a joint as a BVH End Site ({"crowdsynth_end_site": true}), so
@@ -47,13 +49,18 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
 //  - Mesh: triangles, strips and fans (as a triangle list); POSITION, JOINTS_0 and WEIGHTS_0
 //    required; float or normalized integer weights/colours/normals (KHR_mesh_quantization-style
 //    integer positions too); weights renormalized to sum 1; missing NORMAL computed (smooth,
-//    area-weighted); colour = COLOR_0 (or white) x material baseColorFactor; textures ignored.
+//    area-weighted); colour = COLOR_0 (or white) x material baseColorFactor.
+//  - Texture: when the primitives' material has a baseColorTexture, TEXCOORD_0 (float or
+//    normalized integers) goes to mesh.uvs and the image (PNG/JPEG, decoded with stb_image to
+//    RGBA8) to base_color. Every primitive must then use the same texture (one texture per
+//    character), with texCoord 0.
 //    inverse_bind[j] = translate(-rest position of joint j).
 // Throws InputError naming the file and the problem: not glTF / malformed JSON or GLB chunks,
 // no skin, indices (nodes, children, skins, meshes, accessors, buffer views, buffers, materials,
 // joints, vertex indices) out of range, accessor ranges outside their buffers, wrong accessor
 // types, sparse accessors, non-triangle primitives, more than 4 influences (non-zero WEIGHTS_1),
-// negative or all-zero weights, non-finite values, node cycles or nodes with two parents.
+// negative or all-zero weights, non-finite values, node cycles or nodes with two parents,
+// textured and untextured or differently textured primitives, an image that does not decode.
 GltfCharacter load_gltf_character(const std::filesystem::path& path);
 
 // The same from bytes already in memory (what load_gltf_character does after reading the file):

@@ -14,6 +14,7 @@
 #include <system_error>
 #include <vector>
 
+#include <stb_image.h>
 #include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -218,9 +219,49 @@ void check_glb(const std::string& file, const std::vector<unsigned char>& bytes)
     fail(cat("the BIN chunk (", u32(json_end), " bytes) runs past the end of the GLB"));
 }
 
-bool ignore_images(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                   const unsigned char*, int, void*) {
-  return true;  // textures are not used: keep tinygltf from decoding them
+// Keeps each image's encoded bytes (width 0 marks them encoded): only the base-colour texture is
+// decoded, later, by decode_texture.
+bool keep_encoded_images(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                         const unsigned char* bytes, int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  image->width = image->height = 0;
+  return true;
+}
+
+// Decodes texture `index` of the model to RGBA8.
+TextureImage decode_texture(const Reader& r, int index) {
+  const auto& m = r.model;
+  if (index < 0 || static_cast<size_t>(index) >= m.textures.size())
+    r.fail("texture ", index, " is out of range (", m.textures.size(), " textures)");
+  const int source = m.textures[index].source;
+  if (source < 0 || static_cast<size_t>(source) >= m.images.size())
+    r.fail("texture ", index, " refers to image ", source, " of ", m.images.size());
+  const tinygltf::Image& image = m.images[source];
+  std::vector<unsigned char> encoded = image.image;
+  if (encoded.empty() && image.bufferView >= 0) {  // stored in a buffer view (GLB)
+    if (static_cast<size_t>(image.bufferView) >= m.bufferViews.size())
+      r.fail("image ", source, ": bufferView ", image.bufferView, " is out of range");
+    const tinygltf::BufferView& v = m.bufferViews[image.bufferView];
+    if (v.buffer < 0 || static_cast<size_t>(v.buffer) >= m.buffers.size() ||
+        v.byteOffset > m.buffers[v.buffer].data.size() ||
+        v.byteLength > m.buffers[v.buffer].data.size() - v.byteOffset)
+      r.fail("image ", source, ": bufferView ", image.bufferView, " exceeds its buffer");
+    const unsigned char* b = m.buffers[v.buffer].data.data() + v.byteOffset;
+    encoded.assign(b, b + v.byteLength);
+  }
+  if (encoded.empty() || encoded.size() > size_t(std::numeric_limits<int>::max()))
+    r.fail("image ", source, " has no data");
+  int w = 0, h = 0, channels = 0;
+  unsigned char* texels =
+      stbi_load_from_memory(encoded.data(), static_cast<int>(encoded.size()), &w, &h, &channels, 4);
+  if (!texels) r.fail("image ", source, " cannot be decoded: ", stbi_failure_reason());
+  TextureImage out;
+  out.width = static_cast<uint32_t>(w);
+  out.height = static_cast<uint32_t>(h);
+  out.rgba.assign(texels, texels + size_t(w) * size_t(h) * 4);
+  stbi_image_free(texels);
+  if (w > 16384 || h > 16384) r.fail("image ", source, " is ", w, "x", h, " (at most 16384x16384)");
+  return out;
 }
 
 std::vector<unsigned char> read_file(const std::filesystem::path& path) {
@@ -242,7 +283,7 @@ tinygltf::Model parse_bytes(const std::vector<unsigned char>& bytes, const std::
   if (binary) check_glb(file, bytes);
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(ignore_images, nullptr);
+  loader.SetImageLoader(keep_encoded_images, nullptr);
   std::string err, warn;
   const std::string base = base_dir.string();
   const unsigned size = static_cast<unsigned>(bytes.size());
@@ -382,8 +423,9 @@ struct Bind {
 };
 
 // Appends one primitive of `mesh_index` to `out`, in the rest pose.
+// `texture`: the base-colour texture of the primitives so far (-2: none seen yet, -1: untextured).
 void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bind,
-                      SkinnedMesh& out) {
+                      SkinnedMesh& out, int& texture) {
   const tinygltf::Primitive& prim = r.model.meshes[mesh_index].primitives[pi];
   const std::string where = cat("mesh ", mesh_index, " primitive ", pi);
   const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
@@ -421,14 +463,28 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
     normals = view("NORMAL", {TINYGLTF_TYPE_VEC3}, {kF32, kI8, kI16}, 1);
   if (attribute("COLOR_0") != -2)
     colors = view("COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4}, {kF32, kU8, kU16}, 1);
-  glm::vec4 factor(1.0f);  // the material's base colour multiplies COLOR_0 (textures are ignored)
+  glm::vec4 factor(1.0f);  // the material's base colour multiplies COLOR_0
+  int prim_texture = -1;
   if (prim.material >= 0) {
     if (static_cast<size_t>(prim.material) >= r.model.materials.size())
       r.fail(where, ": material ", prim.material, " is out of range (", r.model.materials.size(),
              " materials)");
-    const std::vector<double>& f =
-        r.model.materials[prim.material].pbrMetallicRoughness.baseColorFactor;
+    const tinygltf::PbrMetallicRoughness& pbr = r.model.materials[prim.material].pbrMetallicRoughness;
+    const std::vector<double>& f = pbr.baseColorFactor;
     if (f.size() == 4) factor = glm::vec4(f[0], f[1], f[2], f[3]);
+    prim_texture = pbr.baseColorTexture.index;
+    if (prim_texture >= 0 && pbr.baseColorTexture.texCoord != 0)
+      r.fail(where, ": baseColorTexture uses TEXCOORD_", pbr.baseColorTexture.texCoord,
+             " (only TEXCOORD_0 is supported)");
+  }
+  if (texture != -2 && texture != prim_texture)
+    r.fail(where, ": uses base-colour texture ", prim_texture, " but an earlier primitive uses ", texture,
+           " (one texture per character)");
+  texture = prim_texture;
+  AccessorView uvs;
+  if (prim_texture >= 0) {
+    if (attribute("TEXCOORD_0") == -2) r.fail(where, " is textured but has no TEXCOORD_0");
+    uvs = view("TEXCOORD_0", {TINYGLTF_TYPE_VEC2}, {kF32, kU8, kU16}, 1);
   }
   const size_t count = pos.count, skin_joints = bind.to_rest.size();
   if (out.positions.size() + count > std::numeric_limits<uint32_t>::max())
@@ -476,6 +532,11 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
     out.joints.push_back(jv);
     out.weights.push_back(wv);
     out.colors.push_back(color * factor);
+    if (uvs.data) {
+      const glm::vec2 uv(uvs.get(v, 0), uvs.get(v, 1));
+      if (!std::isfinite(uv.x + uv.y)) r.fail(where, " vertex ", v, " has a non-finite TEXCOORD_0");
+      out.uvs.push_back(uv);
+    }
   }
   // Indices (or 0..count-1) as a triangle list.
   std::vector<uint32_t> idx(count);
@@ -561,15 +622,17 @@ GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, cons
                    std::abs(bind.to_rest[k][c / 4][c % 4] - (c % 5 == 0 ? 1.0f : 0.0f)) > 1e-5f;
   }
   // Every primitive of every node skinned by this skin, merged.
+  int texture = -2;
   for (int ni = 0; ni < node_count; ++ni) {
     const tinygltf::Node& node = model.nodes[ni];
     if (node.skin != skin_index || node.mesh < 0) continue;
     if (static_cast<size_t>(node.mesh) >= model.meshes.size())
       r.fail("node ", ni, " refers to mesh ", node.mesh, " of ", model.meshes.size());
     for (size_t pi = 0; pi < model.meshes[node.mesh].primitives.size(); ++pi)
-      append_primitive(r, node.mesh, pi, bind, out.mesh);
+      append_primitive(r, node.mesh, pi, bind, out.mesh, texture);
   }
   if (out.mesh.indices.empty()) r.fail("the skinned meshes have no triangles");
+  if (texture >= 0) out.base_color = decode_texture(r, texture);
   for (const glm::vec3& p : position)
     out.mesh.inverse_bind.push_back(glm::translate(glm::mat4(1.0f), -p));
   try {

@@ -1,0 +1,59 @@
+#include "anim/crowd_bodies.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "anim/crowd_animation.h"
+
+namespace crowdsynth {
+
+void CrowdBodies::validate(const Skeleton& canonical, size_t count) const {
+  if (types.empty()) throw std::invalid_argument("crowd bodies: no body types");
+  for (size_t t = 0; t < types.size(); ++t) {
+    const BodyType& b = types[t];
+    if (b.skeleton.parents != canonical.parents)
+      throw std::invalid_argument("crowd bodies: type " + std::to_string(t) + " is not on the canonical skeleton");
+    if (b.inverse_bind.size() != canonical.parents.size())
+      throw std::invalid_argument("crowd bodies: type " + std::to_string(t) + " has " +
+                                  std::to_string(b.inverse_bind.size()) + " inverse bind matrices for " +
+                                  std::to_string(canonical.parents.size()) + " joints");
+    if (!std::isfinite(b.root_height_scale) || !std::isfinite(b.root_height_offset) || !(b.root_height_scale > 0.0f))
+      throw std::invalid_argument("crowd bodies: type " + std::to_string(t) + " has a bad root height map");
+  }
+  if (characters.size() != count)
+    throw std::invalid_argument("crowd bodies: " + std::to_string(characters.size()) + " bodies for " +
+                                std::to_string(count) + " characters");
+  for (size_t c = 0; c < characters.size(); ++c) {
+    const CharacterBody& b = characters[c];
+    if (b.type >= types.size() || !(b.height_scale > 0.0f) || !(b.width_scale > 0.0f) ||
+        !std::isfinite(b.height_scale) || !std::isfinite(b.width_scale))
+      throw std::invalid_argument("crowd bodies: character " + std::to_string(c) + " has a bad type or scale");
+  }
+}
+
+CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4> inverse_bind, size_t count) {
+  CrowdBodies out;
+  out.types.push_back({canonical, std::vector<glm::mat4>(inverse_bind.begin(), inverse_bind.end()), 1.0f, 0.0f});
+  out.characters.assign(count, CharacterBody{});
+  return out;
+}
+
+glm::mat4 body_scale_matrix(const CharacterControl& control, const CharacterBody& body) {
+  if (body.height_scale == 1.0f && body.width_scale == 1.0f) return glm::mat4(1.0f);
+  const float h = body.height_scale, w = body.width_scale;
+  const float cs = std::cos(control.heading), sn = std::sin(control.heading);
+  // rotateY(heading) maps the heading frame's lateral axis (1,0,0) to (cos, 0, -sin) and its
+  // forward axis (0,0,1) to (sin, 0, cos); M = h I + h (w - 1) lateral lateral^T on x/z.
+  const glm::vec3 lateral(cs, 0.0f, -sn);
+  glm::mat4 m(h);
+  m[3][3] = 1.0f;
+  for (int col = 0; col < 3; ++col)
+    for (int row = 0; row < 3; ++row) m[col][row] += h * (w - 1.0f) * lateral[row] * lateral[col];
+  const glm::vec3 g(control.position.x, 0.0f, control.position.y);
+  return glm::translate(glm::mat4(1.0f), g) * m * glm::translate(glm::mat4(1.0f), -g);
+}
+
+}  // namespace crowdsynth

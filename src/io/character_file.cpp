@@ -1,0 +1,84 @@
+#include "io/character_file.h"
+
+#include <cctype>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/gltf_character.h"
+#include "io/input_error.h"
+
+namespace crowdsynth {
+
+using nlohmann::json;
+
+CharacterFile parse_character_file(const std::string& text, const std::string& source,
+                                   const std::filesystem::path& base_dir) {
+  auto fail = [&](const std::string& what) -> void { throw InputError(source + ": " + what); };
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(source + ": invalid JSON (" + std::string(e.what()) + ")");
+  }
+  if (!doc.is_object()) fail("expected a JSON object");
+  CharacterFile out;
+  out.source = source;
+  out.name = std::filesystem::path(source).stem().string();
+  for (const auto& [key, value] : doc.items()) {
+    if (key == "name") {
+      if (!value.is_string() || value.get<std::string>().empty()) fail("name: expected a non-empty string");
+      out.name = value.get<std::string>();
+    } else if (key == "gltf") {
+      if (!value.is_string() || value.get<std::string>().empty()) fail("gltf: expected a non-empty string (a path)");
+      out.gltf = base_dir / value.get<std::string>();
+    } else if (key == "joint_map") {
+      if (!value.is_object() || value.empty())
+        fail("joint_map: expected a non-empty object (canonical joint -> character joint)");
+      for (const auto& [can, chr] : value.items()) {
+        if (!chr.is_string() || chr.get<std::string>().empty())
+          fail("joint_map." + can + ": expected a non-empty string (a joint of the character)");
+        out.joint_map.pairs.emplace_back(can, chr.get<std::string>());
+      }
+    } else {
+      fail("unknown field '" + key + "' (expected name, gltf, joint_map)");
+    }
+  }
+  if (out.gltf.empty()) fail("gltf: missing");
+  if (out.joint_map.pairs.empty()) fail("joint_map: missing");
+  return out;
+}
+
+CharacterFile load_character_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_character_file(ss.str(), path.string(), path.parent_path());
+}
+
+std::filesystem::path resolve_character(const std::string& spec, const std::filesystem::path& scene_dir,
+                                        const std::string& where) {
+  bool name = !spec.empty();
+  for (char ch : spec)
+    name = name && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_');
+  if (!name) return scene_dir / spec;
+  const std::filesystem::path builtin = std::filesystem::path(CROWDSYNTH_ASSET_DIR) / "characters" / (spec + ".json");
+  if (!std::filesystem::exists(builtin))
+    throw InputError(where + ": unknown built-in character '" + spec + "' (no " + builtin.string() +
+                     "; give a path to a character .json instead)");
+  return builtin;
+}
+
+LoadedCharacter load_character_body(const std::filesystem::path& path, const Skeleton& canonical, float ankle_height) {
+  const CharacterFile file = load_character_file(path);
+  const GltfCharacter gltf = load_gltf_character(file.gltf);
+  LoadedCharacter out;
+  out.name = file.name;
+  out.body = retarget_character(canonical, ankle_height, gltf.skeleton, gltf.mesh, file.joint_map, file.source);
+  out.texture = gltf.base_color;
+  return out;
+}
+
+}  // namespace crowdsynth

@@ -1,0 +1,273 @@
+// Retargeting (anim/retarget.h): a synthetic character with other names, other bone lengths, a
+// T-pose and extra joints, checked against properties that hold only if the maths is right (the
+// skinned mesh stays attached at every joint in random poses, bone lengths are the character's,
+// the rest pose follows the canonical directions, feet stand on the ground, unmapped joints are
+// rigid), the self-retarget identity, the errors, and the KayKit Knight with the shipped map.
+#include "anim/retarget.h"
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "anim/forward_kinematics.h"
+#include "anim/humanoid_mesh.h"
+#include "io/character_file.h"
+#include "io/input_error.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+Skeleton make_skeleton(const std::vector<std::tuple<std::string, std::string, glm::vec3>>& joints) {
+  Skeleton s;
+  for (const auto& [name, parent, offset] : joints) {
+    s.names.push_back(name);
+    s.parents.push_back(parent.empty() ? -1 : s.find(parent));
+    s.offsets.push_back(offset);
+    s.is_end_site.push_back(0);
+  }
+  s.validate();
+  return s;
+}
+
+// The canonical topology (CMU 16, as learning/canonical_skeleton.cpp, without end sites), metres.
+Skeleton canonical() {
+  std::vector<std::tuple<std::string, std::string, glm::vec3>> j = {{"pelvis", "", {0, 0.87f, 0}}};
+  for (const std::string p : {"l", "r"}) {
+    const float x = p == "l" ? 1.0f : -1.0f;
+    j.push_back({p + "femur", "pelvis", {0.1145f * x, 0, 0}});
+    j.push_back({p + "tibia", p + "femur", {0, -0.4203f, 0}});
+    j.push_back({p + "foot", p + "tibia", {0, -0.3993f, 0}});
+    j.push_back({p + "toes", p + "foot", {0, 0, 0.1178f}});
+  }
+  j.push_back({"thorax", "pelvis", {0, 0.1126f, -0.05f}});
+  j.push_back({"head", "thorax", {0, 0.438f, 0}});
+  for (const std::string p : {"l", "r"}) {
+    const float x = p == "l" ? 1.0f : -1.0f;
+    j.push_back({p + "clavicle", "thorax", {0, 0.3986f, 0}});
+    j.push_back({p + "humerus", p + "clavicle", {0.1738f * x, 0.0496f, 0}});
+    j.push_back({p + "radius", p + "humerus", {0, -0.2756f, 0}});
+    j.push_back({p + "hand", p + "radius", {0, -0.2693f, 0}});
+  }
+  return make_skeleton(j);
+}
+
+// A short, T-posed character with its own names, a root above the hips, an IK helper and a
+// weapon under the left hand (both unmapped).
+Skeleton character() {
+  std::vector<std::tuple<std::string, std::string, glm::vec3>> j = {
+      {"root", "", {0, 0.06f, 0}}, {"hips", "root", {0, 0.39f, 0}}, {"ik_helper", "root", {0.3f, 0.2f, 0.5f}}};
+  for (const std::string p : {"L", "R"}) {
+    const float x = p == "L" ? 1.0f : -1.0f;
+    j.push_back({"thigh" + p, "hips", {0.12f * x, 0.05f, 0}});
+    j.push_back({"shin" + p, "thigh" + p, {0, -0.22f, 0.01f}});
+    j.push_back({"ankle" + p, "shin" + p, {0, -0.18f, -0.01f}});
+    j.push_back({"toe" + p, "ankle" + p, {0, 0, 0.12f}});
+  }
+  j.push_back({"spine", "hips", {0, 0.15f, 0}});
+  j.push_back({"chest", "spine", {0, 0.2f, 0}});
+  j.push_back({"skull", "chest", {0, 0.25f, 0}});
+  for (const std::string p : {"L", "R"}) {
+    const float x = p == "L" ? 1.0f : -1.0f;
+    j.push_back({"arm" + p, "chest", {0.2f * x, 0.12f, 0}});
+    j.push_back({"forearm" + p, "arm" + p, {0.2f * x, 0, 0}});   // T-pose: along +-x
+    j.push_back({"wrist" + p, "forearm" + p, {0.19f * x, 0, 0}});
+  }
+  j.push_back({"sword", "wristL", {0.05f, 0, 0.3f}});
+  return make_skeleton(j);
+}
+
+JointMap character_map() {
+  JointMap m;
+  m.pairs = {{"pelvis", "hips"}, {"thorax", "spine"}, {"head", "skull"}};
+  for (const auto& [c, k] : {std::pair<std::string, std::string>{"l", "L"}, {"r", "R"}}) {
+    m.pairs.insert(m.pairs.end(), {{c + "femur", "thigh" + k}, {c + "tibia", "shin" + k}, {c + "foot", "ankle" + k},
+                                   {c + "toes", "toe" + k}, {c + "humerus", "arm" + k},
+                                   {c + "radius", "forearm" + k}, {c + "hand", "wrist" + k}});
+  }
+  return m;
+}
+
+// One vertex at every character joint, weighted fully to it; plus a sole vertex 4 cm under each
+// ankle (the character's ground).
+SkinnedMesh joint_mesh(const Skeleton& s) {
+  std::vector<glm::mat4> world(s.joint_count());
+  rest_pose(s, world);
+  SkinnedMesh m;
+  auto add = [&](glm::vec3 p, int joint) {
+    m.positions.push_back(p);
+    m.normals.push_back({0, 1, 0});
+    m.joints.push_back(glm::u16vec4(joint, 0, 0, 0));
+    m.weights.push_back({1, 0, 0, 0});
+    m.colors.push_back(glm::vec4(1.0f));
+  };
+  for (int j = 0; j < s.joint_count(); ++j) add(glm::vec3(world[j][3]), j);
+  for (const char* a : {"ankleL", "ankleR"}) add(glm::vec3(world[s.find(a)][3]) - glm::vec3(0, 0.04f, 0), s.find(a));
+  m.indices = {0, 1, 2};
+  for (int j = 0; j < s.joint_count(); ++j) m.inverse_bind.push_back(glm::inverse(world[j]));
+  return m;
+}
+
+glm::vec3 skin_point(const RetargetedBody& b, const std::vector<glm::mat4>& world, size_t vertex) {
+  const int c = b.mesh.joints[vertex][0];
+  return glm::vec3(world[c] * b.mesh.inverse_bind[c] * glm::vec4(b.mesh.positions[vertex], 1.0f));
+}
+
+std::vector<glm::mat4> pose(const RetargetedBody& b, std::mt19937& rng, float root_height, bool rest) {
+  std::uniform_real_distribution<float> u(-0.8f, 0.8f);
+  const int n = b.skeleton.joint_count();
+  std::vector<glm::quat> rot(n, glm::quat(1, 0, 0, 0));
+  if (!rest)
+    for (glm::quat& q : rot) q = glm::quat(glm::vec3(u(rng), u(rng), u(rng)));
+  std::vector<glm::vec3> t = b.skeleton.offsets;
+  t[0] = glm::vec3(0.3f, b.root_height_scale * root_height + b.root_height_offset, -0.2f);
+  std::vector<glm::mat4> world(n);
+  forward_kinematics(b.skeleton, rot, t, glm::mat4(1.0f), world);
+  return world;
+}
+
+constexpr float kAnkleHeight = 0.08f;  // canonical planted ankle height used below
+
+TEST(Retarget, MeshStaysAttachedAtEveryJointInRandomPoses) {
+  const Skeleton can = canonical(), chr = character();
+  const RetargetedBody b = retarget_character(can, kAnkleHeight, chr, joint_mesh(chr), character_map(), "test map");
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::vector<glm::mat4> world = pose(b, rng, 0.9f, false);
+    for (const auto& [cn, kn] : character_map().pairs) {
+      const int c = can.find(cn), k = chr.find(kn);
+      // The vertex at character joint k (bound to k, hence to c) sits on canonical joint c.
+      EXPECT_LT(glm::distance(skin_point(b, world, k), glm::vec3(world[c][3])), 1e-4f) << cn;
+      // The vertex at k skinned with the parent's transform lands there too: no gap at the joint.
+      if (b.skeleton.parents[c] < 0) continue;
+      int a = b.skeleton.parents[c];
+      while (b.driven[a] < 0) a = b.skeleton.parents[a];
+      const glm::vec3 via_parent = glm::vec3(world[a] * b.mesh.inverse_bind[a] * glm::vec4(b.mesh.positions[k], 1.0f));
+      if (b.skeleton.parents[c] == a) {
+        EXPECT_LT(glm::distance(via_parent, glm::vec3(world[c][3])), 1e-4f) << cn << " from " << can.names[a];
+        // Bone lengths are the character's.
+        const float len = glm::distance(glm::vec3(world[c][3]), glm::vec3(world[a][3]));
+        EXPECT_NEAR(len, glm::distance(b.mesh.positions[k], b.mesh.positions[b.driven[a]]), 1e-4f) << cn;
+      }
+    }
+    // The sword (unmapped, under the left wrist) and the helper (unmapped, under the root) move
+    // rigidly with their mapped joint / the root.
+    const glm::vec3 sword = skin_point(b, world, chr.find("sword"));
+    const glm::vec3 hand = glm::vec3(world[can.find("lhand")][3]);
+    EXPECT_NEAR(glm::distance(sword, hand), glm::length(chr.offsets[chr.find("sword")]), 1e-4f);
+    EXPECT_EQ(b.mesh.joints[chr.find("ik_helper")][0], 0);
+  }
+}
+
+TEST(Retarget, RestPoseFollowsTheCanonicalDirectionsAndStandsOnTheGround) {
+  const Skeleton can = canonical(), chr = character();
+  const RetargetedBody b = retarget_character(can, kAnkleHeight, chr, joint_mesh(chr), character_map(), "test map");
+  std::mt19937 rng(1);
+  // The canonical standing root height: the leg drop plus the planted ankle height.
+  const float standing = 0.4203f + 0.3993f + kAnkleHeight;
+  const std::vector<glm::mat4> world = pose(b, rng, standing, true);
+  // T-posed arms hang down like the canonical rest pose.
+  for (const char* w : {"wristL", "wristR"}) {
+    const glm::vec3 wrist = skin_point(b, world, chr.find(w));
+    const glm::vec3 shoulder = skin_point(b, world, chr.find(std::string("arm") + w[5]));
+    EXPECT_NEAR(glm::distance(wrist, shoulder), 0.39f, 1e-4f);
+    EXPECT_NEAR(wrist.x, shoulder.x, 1e-4f);
+    EXPECT_LT(wrist.y, shoulder.y - 0.38f);
+  }
+  // The soles (4 cm under the ankles) are on the ground.
+  const size_t sole = static_cast<size_t>(chr.joint_count());
+  for (size_t v : {sole, sole + 1}) EXPECT_NEAR(skin_point(b, world, v).y, 0.0f, 1e-4f);
+  EXPECT_GT(b.root_height_scale, 0.3f);
+  EXPECT_LT(b.root_height_scale, 0.6f);
+}
+
+TEST(Retarget, SelfRetargetIsTheIdentity) {
+  const Skeleton can = canonical();
+  const SkinnedMesh mesh = make_humanoid_mesh(can);
+  JointMap self;
+  for (const std::string& n : can.names) self.pairs.emplace_back(n, n);
+  float ground = 1e9f;
+  for (const glm::vec3& p : mesh.positions) ground = std::min(ground, p.y);
+  std::vector<glm::mat4> rest(can.joint_count());
+  rest_pose(can, rest);
+  const float ankle = rest[can.find("lfoot")][3][1] - ground;
+  const RetargetedBody b = retarget_character(can, ankle, can, mesh, self, "self");
+  EXPECT_NEAR(b.root_height_scale, 1.0f, 1e-6f);
+  EXPECT_NEAR(b.root_height_offset, 0.0f, 1e-5f);
+  for (int j = 1; j < can.joint_count(); ++j) EXPECT_LT(glm::distance(b.skeleton.offsets[j], can.offsets[j]), 1e-5f);
+  for (int j = 0; j < can.joint_count(); ++j)
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) EXPECT_NEAR(b.mesh.inverse_bind[j][c][r], mesh.inverse_bind[j][c][r], 1e-5f);
+  EXPECT_EQ(b.mesh.joints, mesh.joints);
+}
+
+std::string error_of(const JointMap& map) {
+  const Skeleton chr = character();
+  try {
+    retarget_character(canonical(), kAnkleHeight, chr, joint_mesh(chr), map, "bad.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Retarget, BadJointMapsAreInputErrors) {
+  JointMap m = character_map();
+  m.pairs.push_back({"lknee", "shinL"});
+  EXPECT_EQ(error_of(m), "bad.json: joint_map: 'lknee' is not a canonical joint");
+  m = character_map();
+  m.pairs[0].second = "pelvis_bone";
+  EXPECT_EQ(error_of(m), "bad.json: joint_map: 'pelvis_bone' (for 'pelvis') is not a joint of the character");
+  m = character_map();
+  m.pairs.push_back({"lclavicle", "chest"});
+  m.pairs.push_back({"rclavicle", "chest"});
+  EXPECT_EQ(error_of(m), "bad.json: joint_map: character joint 'chest' is mapped twice");
+  m = character_map();
+  m.pairs.erase(m.pairs.begin());
+  EXPECT_EQ(error_of(m), "bad.json: joint_map: the canonical root 'pelvis' must be mapped");
+  m = character_map();
+  for (auto& p : m.pairs) {
+    if (p.first == "ltibia") p.second = "shinR";
+    if (p.first == "rtibia") p.second = "shinL";
+  }
+  EXPECT_NE(error_of(m).find("mismatched rest pose topology: canonical 'ltibia' is below 'lfemur'"), std::string::npos)
+      << error_of(m);
+}
+
+// The shipped Knight map on the real file: the retargeted Knight stands with its feet on the
+// ground, arms down, in the canonical rest pose.
+TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  const Skeleton can = canonical();
+  const LoadedCharacter k =
+      load_character_body(test::source_dir() / "assets" / "characters" / "knight.json", can, kAnkleHeight);
+  EXPECT_FALSE(k.texture.empty());
+  EXPECT_EQ(k.body.mesh.uvs.size(), k.body.mesh.vertex_count());
+  std::mt19937 rng(1);
+  const std::vector<glm::mat4> world = pose(k.body, rng, 0.4203f + 0.3993f + kAnkleHeight, true);
+  std::vector<glm::mat4> skin(world.size());
+  for (size_t j = 0; j < world.size(); ++j) skin[j] = world[j] * k.body.mesh.inverse_bind[j];
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (size_t v = 0; v < k.body.mesh.vertex_count(); ++v) {
+    glm::vec4 p(0.0f);
+    for (int i = 0; i < 4; ++i) p += k.body.mesh.weights[v][i] * (skin[k.body.mesh.joints[v][i]] * glm::vec4(k.body.mesh.positions[v], 1));
+    lo = glm::min(lo, glm::vec3(p));
+    hi = glm::max(hi, glm::vec3(p));
+  }
+  // Soles on the ground, within the tilt the canonical rest pose gives the foot (its ankle-to-toe
+  // bone is horizontal there; the Knight's points down-forward).
+  EXPECT_NEAR(lo.y, 0.0f, 0.04f);
+  EXPECT_GT(hi.y, 2.0f);  // the Knight's (large) helmetless head keeps its size
+  for (const std::string side : {"l", "r"}) {
+    const glm::vec3 hand(world[can.find(side + "hand")][3]), shoulder(world[can.find(side + "humerus")][3]);
+    EXPECT_LT(hand.y, shoulder.y - 0.4f);  // the T-posed arms hang down
+    EXPECT_NEAR(hand.x, shoulder.x, 1e-3f);
+  }
+}
+
+}  // namespace
+}  // namespace crowdsynth
