@@ -13,6 +13,7 @@ layout(std430, set = 0, binding = kAnimBindingGraph) readonly buffer Graph { int
 layout(std430, set = 0, binding = kAnimBindingEdgeWeights) readonly buffer EdgeWeights { float edge_weights[]; };
 layout(std430, set = 0, binding = kAnimBindingStyleData) readonly buffer StyleData { vec4 style_data[]; };
 layout(set = 0, binding = kAnimBindingLut) uniform sampler2DArray lut;
+layout(std430, set = 0, binding = kAnimBindingBodies) readonly buffer Bodies { CharacterBodyGpu bodies[]; };
 layout(std430, set = 0, binding = kAnimBindingDofs) buffer Dofs { vec4 dofs[]; };
 layout(std430, set = 0, binding = kAnimBindingJoints) readonly buffer Joints { JointInfo joints[]; };
 layout(std430, set = 0, binding = kAnimBindingSkins) writeonly buffer Skins { SkinMatrix skins[]; };

@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Pass d: frustum culling and LOD selection of every character into the per-LOD visible lists
-// and the instance counts of the indirect draws (CPU twin: classify_character in
+// (one set of lists per mesh type, the character's body type in bounds[c].w) and the instance counts of the indirect draws (CPU twin: classify_character in
 // src/anim/crowd_visibility.cpp). The order within a list depends on the atomics' order; the
 // image does not (opaque geometry, depth test).
 #include "shared/cull_layout.h"
@@ -21,6 +21,7 @@ void main() {
     if (dot(P.planes[i].xyz, centre) + P.planes[i].w < -radius) return;
   const float height_px = P.lod.z * P.camera.w / max(distance(P.camera.xyz, centre), 1e-3);
   const uint lod = height_px >= P.lod.x ? 0u : (height_px >= P.lod.y ? 1u : 2u);
-  const uint k = atomicAdd(draws[lod].instance_count, 1u);
-  visible[lod * P.characters + k] = c;
+  const uint list = min(uint(bounds[c].w), P.meshes - 1u) * kLodLevels + lod;
+  const uint k = atomicAdd(draws[list].instance_count, 1u);
+  visible[list * P.characters + k] = c;
 }

@@ -1,6 +1,6 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Pass c: joint rotation vectors (one vec4 group per joint from the mix pass; the root's w is
+// Pass c (per character with its body type's joint table and size, anim/crowd_bodies.h): joint rotation vectors (one vec4 group per joint from the mix pass; the root's w is
 // the root height) -> local rotations (exp map; the root gets yaw(heading) * exp(root rotation
 // vector)) -> forward kinematics at the control's ground position -> skin matrices (world *
 // inverse bind), foot feedback in the heading frame and the character's bounding centre. CPU
@@ -27,11 +27,20 @@ vec4 exp_map(vec3 r) {  // rotation_vector_to_quat
   return vec4(sin(0.5 * angle) * (r / angle), cos(0.5 * angle));
 }
 
-// Skin matrix rows of joint world transform (q, p) times the joint's inverse bind matrix.
-void write_skin(uint index, vec4 q, vec3 p, JointInfo info) {
-  const vec3 row0 = vec3(1.0 - 2.0 * (q.y * q.y + q.z * q.z), 2.0 * (q.x * q.y - q.w * q.z), 2.0 * (q.x * q.z + q.w * q.y));
-  const vec3 row1 = vec3(2.0 * (q.x * q.y + q.w * q.z), 1.0 - 2.0 * (q.x * q.x + q.z * q.z), 2.0 * (q.y * q.z - q.w * q.x));
-  const vec3 row2 = vec3(2.0 * (q.x * q.z - q.w * q.y), 2.0 * (q.y * q.z + q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y));
+// Skin matrix rows of joint world transform (q, p) times the joint's inverse bind matrix; with
+// `scaled`, the rotation is premultiplied by the character's size matrix `size` (p is already
+// scaled).
+void write_skin(uint index, vec4 q, vec3 p, JointInfo info, bool scaled, mat3 size) {
+  vec3 row0 = vec3(1.0 - 2.0 * (q.y * q.y + q.z * q.z), 2.0 * (q.x * q.y - q.w * q.z), 2.0 * (q.x * q.z + q.w * q.y));
+  vec3 row1 = vec3(2.0 * (q.x * q.y + q.w * q.z), 1.0 - 2.0 * (q.x * q.x + q.z * q.z), 2.0 * (q.y * q.z - q.w * q.x));
+  vec3 row2 = vec3(2.0 * (q.x * q.z - q.w * q.y), 2.0 * (q.y * q.z + q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y));
+  if (scaled) {  // rows of size * R (size is symmetric: size[i] is row i and column i)
+    const mat3 r = mat3(row0, row1, row2);  // columns = rows of R, i.e. transpose(R)
+    const mat3 m = transpose(size * transpose(r));
+    row0 = m[0];
+    row1 = m[1];
+    row2 = m[2];
+  }
   SkinMatrix m;
   m.rows[0] = row0.x * info.inverse_bind[0] + row0.y * info.inverse_bind[1] + row0.z * info.inverse_bind[2] + vec4(0, 0, 0, p.x);
   m.rows[1] = row1.x * info.inverse_bind[0] + row1.y * info.inverse_bind[1] + row1.z * info.inverse_bind[2] + vec4(0, 0, 0, p.y);
@@ -58,14 +67,22 @@ void main() {
   const vec4 control = controls[c];
   const float heading = control.z;
   const vec4 root_yaw = vec4(0.0, sin(0.5 * heading), 0.0, cos(0.5 * heading));
-  const float height = P.root_height_dof > 0 ? dofs[base + P.root_height_dof - 1].w : P.root_height_fill;
+  const CharacterBodyGpu body = bodies[c];
+  const float animated = P.root_height_dof > 0 ? dofs[base + P.root_height_dof - 1].w : P.root_height_fill;
+  const float height = body.root_scale * animated + body.root_offset;
+  // Size (crowd_bodies.h): h I + h (w - 1) lateral lateral^T on x/z, about the ground point.
+  const bool scaled = body.scaled != 0u;
+  const vec3 ground = vec3(control.x, 0.0, control.y);
+  const vec3 lateral = vec3(cos(heading), 0.0, -sin(heading));
+  const float h = body.height_scale;
+  const mat3 size = h * mat3(1.0) + h * (body.width_scale - 1.0) * outerProduct(lateral, lateral);
 
   vec4 rot[kAnimMaxJoints];
   vec3 pos[kAnimMaxJoints];
   vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
 #define FK_JOINT(k)                                                                              \
   if (k < kJoints) {                                                                             \
-    const JointInfo info = joints[k];                                                            \
+    const JointInfo info = joints[body.joint_base + uint(k)];                                    \
     const int group = info.rotation.x;                                                           \
     vec4 local = group > 0 ? exp_map(dofs[base + uint(group - 1)].xyz) : vec4(0.0, 0.0, 0.0, 1.0); \
     if (kParent##k < 0) {                                                                        \
@@ -76,10 +93,11 @@ void main() {
       rot[k] = quat_mul(rot[max(kParent##k, 0)], local);                                         \
       pos[k] = pos[max(kParent##k, 0)] + quat_rotate(rot[max(kParent##k, 0)], info.offset.xyz);  \
     }                                                                                            \
-    write_skin(c * J + uint(k), rot[k], pos[k], info);                                           \
-    if (uint(k) == P.left_foot) lfoot = pos[k];                                                  \
-    if (uint(k) == P.right_foot) rfoot = pos[k];                                                 \
-    if (uint(k) == P.root_joint) centre = pos[k];                                                \
+    const vec3 placed = scaled ? ground + size * (pos[k] - ground) : pos[k];                     \
+    write_skin(c * J + uint(k), rot[k], placed, info, scaled, size);                             \
+    if (uint(k) == P.left_foot) lfoot = placed;                                                  \
+    if (uint(k) == P.right_foot) rfoot = placed;                                                 \
+    if (uint(k) == P.root_joint) centre = placed;                                                \
   }
   FK_JOINT(0) FK_JOINT(1) FK_JOINT(2) FK_JOINT(3) FK_JOINT(4) FK_JOINT(5) FK_JOINT(6) FK_JOINT(7)
   FK_JOINT(8) FK_JOINT(9) FK_JOINT(10) FK_JOINT(11) FK_JOINT(12) FK_JOINT(13) FK_JOINT(14) FK_JOINT(15)
@@ -96,8 +114,8 @@ void main() {
   const float w0 = character_w0(c);
   float phase = atan(-state[P.characters * S + c * S] / w0, state[c * S]) / kTwoPi;
   phase -= floor(phase);
-  const uint contacts = (lf.y < P.stance_height ? 1u : 0u) | (rf.y < P.stance_height ? 2u : 0u);
+  const uint contacts = (lf.y < body.stance_height ? 1u : 0u) | (rf.y < body.stance_height ? 2u : 0u);
   feedback[c].left_foot = vec4(lf, phase);
   feedback[c].right_foot = vec4(rf, float(contacts));
-  bounds[c] = vec4(centre, 1.0);
+  bounds[c] = vec4(centre, float(body.type));
 }

@@ -1,21 +1,4 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-#include "shared/render_layout.h"
-
-layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUniforms frame; };
-
-#include "lighting.glsl"
-
-layout(location = 0) in vec3 in_world_pos;
-layout(location = 1) in vec3 in_normal;
-layout(location = 2) in vec3 in_albedo;
-layout(location = 0) out vec4 out_color;
-
-void main() {
-  vec3 n = normalize(in_normal);
-  vec3 c = shade(in_albedo, n, in_world_pos, sun_visibility(in_world_pos, n));
-  // A faint rim term separates figures from the ground at grazing view angles.
-  vec3 v = normalize(frame.camera_position.xyz - in_world_pos);
-  c += 0.08 * pow(1.0 - max(dot(n, v), 0.0), 3.0) * frame.sky_color.rgb;
-  out_color = vec4(tonemap(apply_fog(c, in_world_pos)), 1.0);
-}
+// A character lit with its vertex colours (see character_shading.glsl).
+#include "character_shading.glsl"

@@ -15,11 +15,15 @@ layout(push_constant) uniform Push { AnimatedDrawPush push; };
 layout(location = 0) out vec3 out_world_pos;
 layout(location = 1) out vec3 out_normal;
 layout(location = 2) out vec3 out_albedo;
+layout(location = 3) out vec2 out_uv;
 
 #include "skinning.glsl"
 
 layout(constant_id = 0) const int kInfluences = 4;  // weight slots the meshes use
 layout(constant_id = 1) const int kShadowPass = 0;  // 1: the sun's shadow pass (depth only)
+// 1: a textured mesh: position_color.w holds packHalf2x16(uv) instead of the colour, the albedo is
+// white (character_textured.frag multiplies the texture in) and tints do not apply.
+layout(constant_id = 2) const int kTextured = 0;
 
 void main() {
   const uint character = visible[push.visible_base + uint(gl_InstanceIndex)];
@@ -28,6 +32,12 @@ void main() {
   skin_vertex(v, character * push.joint_count, kInfluences, world, n);
   out_world_pos = world;
   out_normal = n;
-  out_albedo = tinted_albedo(v, instances[character]);
+  if (kTextured != 0) {
+    out_uv = unpackHalf2x16(floatBitsToUint(vertices[gl_VertexIndex].position_color.w));
+    out_albedo = vec3(1.0);
+  } else {
+    out_uv = vec2(0.0);
+    out_albedo = tinted_albedo(v, instances[character]);
+  }
   gl_Position = (kShadowPass != 0 ? frame.light_view_proj : frame.view_proj) * vec4(world, 1.0);
 }

@@ -26,12 +26,12 @@ GPU_CONST(uint, kAnimBindingEdgeWeights, 8);  // float weights[] (one per neighb
 // root height (see GpuCrowdAnimation). Fixed DOFs are means with zero weights.
 GPU_CONST(uint, kAnimBindingStyleData, 9);  // vec4 weights[(s * groups + g) * S + j], then means[s * groups + g]
 GPU_CONST(uint, kAnimBindingLut, 10);       // sampler2DArray, RGBA32F, layer j * groups + g: the maps of group g
-GPU_CONST(uint, kAnimBindingDofMap, 11);    // unused (kept free)
+GPU_CONST(uint, kAnimBindingBodies, 11);    // CharacterBodyGpu bodies[c] (anim/crowd_bodies.h)
 GPU_CONST(uint, kAnimBindingDofs, 12);      // vec4 dofs[c * groups + g]
-GPU_CONST(uint, kAnimBindingJoints, 13);    // JointInfo joints[joint_count]
+GPU_CONST(uint, kAnimBindingJoints, 13);    // JointInfo joints[type * joint_count + k]: one table per body type
 GPU_CONST(uint, kAnimBindingSkins, 14);     // SkinMatrix skins[c * joint_count + k]
 GPU_CONST(uint, kAnimBindingFeedback, 15);  // FeedbackGpu feedback[c]
-GPU_CONST(uint, kAnimBindingBounds, 16);    // vec4 bounds[c] = (pelvis world xyz, 1)
+GPU_CONST(uint, kAnimBindingBounds, 16);    // vec4 bounds[c] = (pelvis world xyz, body type as float)
 
 struct AnimParams {
   uint characters;
@@ -50,7 +50,7 @@ struct AnimParams {
   float alpha;
   float beta;
   float dt;
-  float stance_height;
+  float stance_height;   // canonical stance threshold (per character: CharacterBodyGpu)
   uint left_foot;        // joint index of the left ankle
   uint right_foot;
   uint weighted;         // 1: per-edge weights present
@@ -65,6 +65,19 @@ struct JointInfo {
   vec4 offset;        // xyz metres (rest translation relative to the parent), w unused
   ivec4 rotation;     // x: DOF group + 1 of the joint's rotation vector (0 = none, identity); y, z unused; w = parent (-1 root)
   vec4 inverse_bind[3];  // affine rows of the joint's inverse bind matrix
+};
+
+// Per character: its body type's joint table, size and root height map (CrowdBodies, the CPU
+// twin's body_root_height / body_stance_height / body_scale_matrix).
+struct CharacterBodyGpu {
+  uint joint_base;      // first JointInfo of the type: type * joint_count
+  uint type;            // body type (the renderer's mesh), written to bounds[c].w
+  float height_scale;   // size: diag(h w, h, h) in the heading frame about the ground point
+  float width_scale;
+  float root_scale;     // root height = root_scale * animated height + root_offset
+  float root_offset;
+  float stance_height;  // the character's stance threshold (metres, ankle height)
+  uint scaled;          // 1 when height_scale or width_scale != 1
 };
 
 struct FeedbackGpu {

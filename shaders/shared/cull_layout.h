@@ -12,8 +12,8 @@ GPU_CONST(uint, kCullWorkgroup, 64);
 
 GPU_CONST(uint, kCullBindingParams, 0);    // CullParams (UBO)
 GPU_CONST(uint, kCullBindingBounds, 1);    // vec4 bounds[c] (GpuCrowdAnimation)
-GPU_CONST(uint, kCullBindingDraws, 2);     // DrawIndexedCommand draws[kLodLevels]
-GPU_CONST(uint, kCullBindingVisible, 3);   // uint visible[lod * characters + k] = character
+GPU_CONST(uint, kCullBindingDraws, 2);     // DrawIndexedCommand draws[mesh * kLodLevels + lod]
+GPU_CONST(uint, kCullBindingVisible, 3);   // uint visible[(mesh * kLodLevels + lod) * characters + k] = character
 
 // Draw-pass bindings (set 0 of character_gpu.vert, after the renderer's own 0..3).
 GPU_CONST(uint, kDrawBindingVisible, 4);   // the visible list above
@@ -24,7 +24,7 @@ struct CullParams {
   vec4 camera;        // xyz camera position, w = pixels per metre at 1 m distance (|P11| H / 2)
   vec4 lod;           // x = LOD 0 min height (px), y = LOD 1 min height (px), z = character height (m), w = bounding radius (m)
   uint characters;
-  uint pad0;
+  uint meshes;        // mesh types; a character's is bounds[c].w (its body type), clamped
   uint pad1;
   uint pad2;
 };
@@ -40,7 +40,7 @@ struct DrawIndexedCommand {
 
 struct AnimatedDrawPush {
   uint joint_count;
-  uint visible_base;   // lod * characters
+  uint visible_base;   // (mesh * kLodLevels + lod) * characters
   uint pad0;
   uint pad1;
 };

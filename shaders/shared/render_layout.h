@@ -12,6 +12,8 @@ GPU_CONST(uint, kBindingVertices, 1);        // SkinVertex[] of the character me
 GPU_CONST(uint, kBindingSkinMatrices, 2);    // SkinMatrix[instance * joint_count + joint] (SSBO)
 GPU_CONST(uint, kBindingInstances, 3);       // InstanceData[instance] (SSBO)
 GPU_CONST(uint, kBindingShadowMap, 5);       // the sun's shadow map (sampler2DShadow, fragment)
+// Set 1 of the animated crowd's textured draws (one set per mesh type).
+GPU_CONST(uint, kBindingBaseColor, 0);       // the mesh's base-colour texture (sampler2D, sRGB)
 
 // Per-frame camera and lighting. Directions point *towards* the light; colours are linear.
 struct FrameUniforms {
@@ -40,7 +42,8 @@ struct SkinVertex {
 
 // The same vertex packed into 32 bytes for the GPU-animated crowd (shaders/character_gpu.vert;
 // vertex fetches dominate lavapipe's vertex shader): position_color.xyz = position, .w = the
-// bits of packUnorm4x8(colour incl. tint region); packed.x = packSnorm4x8(normal, 0), .y = the
+// bits of packUnorm4x8(colour incl. tint region), or of packHalf2x16(uv) for a textured mesh
+// (character_gpu.vert's kTextured); packed.x = packSnorm4x8(normal, 0), .y = the
 // four joint indices as bytes (joints < 256), .z = packUnorm2x16(weights.xy), .w =
 // packUnorm2x16(weights.zw).
 struct PackedSkinVertex {

@@ -7,7 +7,9 @@
 #include "gpu/gpu_crowd_animation.h"
 #include "render/animated_crowd_renderer.h"
 #include "render/offscreen_renderer.h"
+#include "crowd/scene_bodies.h"
 #include "crowd/scene_runner.h"
+#include "io/input_error.h"
 #include "io/model_file.h"
 
 namespace crowdsynth {
@@ -71,27 +73,31 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
     Scene scene;
     std::unique_ptr<SceneRunner> runner;
     GpuCrowdAnimation* animation = nullptr;
-    std::vector<MeshLod> lods;
+    SceneBodies bodies;
+    std::vector<CrowdMesh> meshes;  // per body type; textures point into bodies.textures
     std::vector<gpu::InstanceData> tints;
     std::unique_ptr<AnimatedCrowdRenderer> renderer;
   };
   auto data = std::make_shared<Data>();
   data->model = load_model_or_default(model_path);
   data->scene = load_scene_or_default(scene_path, data->model, count);
+  RenderScene s;
+  s.mesh = make_humanoid_mesh(data->model.skeleton);
+  data->bodies = make_scene_bodies(data->scene, data->model, s.mesh);
+  for (size_t t = 0; t < data->bodies.meshes.size(); ++t)
+    data->meshes.push_back({build_mesh_lods(data->bodies.meshes[t]), &data->bodies.textures[t]});
   Data* d = data.get();
   SimulationOptions options;
   options.feedback_lag = 1;
   data->runner = std::make_unique<SceneRunner>(
       data->scene, data->model, /*measure=*/false, options,
       [&ctx, d](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
-        auto a = std::make_unique<GpuCrowdAnimation>(ctx, d->model, inverse_bind, setup.controls, setup.blends,
+        (void)inverse_bind;  // the humanoid's, also in d->bodies (type 0)
+        auto a = std::make_unique<GpuCrowdAnimation>(ctx, d->model, d->bodies.bodies, setup.controls, setup.blends,
                                                      setup.phase);
         d->animation = a.get();
         return a;
       });
-  RenderScene s;
-  s.mesh = make_humanoid_mesh(data->model.skeleton);
-  data->lods = build_mesh_lods(s.mesh);
   s.joint_count = data->model.skeleton.joint_count();
   s.count = data->scene.count();
   const CrowdSetup& setup = data->runner->setup();
@@ -109,7 +115,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
   s.submit = [&ctx, d, framing](OffscreenRenderer& r, double t) {
     d->runner->run_until(t);
     if (!d->renderer)
-      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, *d->animation, d->tints,
+      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->meshes, *d->animation, d->tints,
                                                             r.crowd_desc());
     const Camera camera = framing.camera_path ? framing.camera_path(t) : framing.camera(centroid_of(d->runner->simulation()));
     const SceneLook look;
@@ -139,6 +145,10 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
   auto data = std::make_shared<Data>();
   data->model = load_model_or_default(model_path);
   data->scene = load_scene_or_default(scene_path, data->model, count);
+  for (size_t g = 0; g < data->scene.groups.size(); ++g)
+    if (!data->scene.groups[g].character.empty())
+      throw InputError(data->scene.source + ": groups[" + std::to_string(g) +
+                       "].character: characters other than the procedural humanoid need --animation gpu");
   data->runner = std::make_unique<SceneRunner>(data->scene, data->model, /*measure=*/false);
   RenderScene s;
   s.mesh = make_humanoid_mesh(data->model.skeleton);

@@ -77,6 +77,13 @@ struct SceneGroup {
   GroupCoupling coupling;
   float cadence_jitter = 0.0f;         // relative, uniform +-jitter around the style cadence
   float phase_spread = 1.0f;           // initial gait phases uniform in [0, spread)
+  // Look (docs/scenes.md "Characters"): the body the group wears, "" = the procedural humanoid;
+  // otherwise a built-in name ("knight") or a character .json path relative to the scene file,
+  // resolved by whoever builds the crowd (io/character_file.h resolve_character).
+  std::string character;
+  float height_scale = 1.0f;           // mean size factor of the group's characters
+  float height_jitter = 0.0f;          // relative, uniform +-jitter around height_scale (seeded)
+  float width_jitter = 0.0f;           // relative, uniform +-jitter of the lateral size (seeded)
 };
 
 struct CouplingPair {
@@ -99,6 +106,7 @@ struct CameraKey {
 
 struct Scene {
   std::string source;         // file name for messages
+  std::filesystem::path directory;  // the scene file's folder (load_scene), for relative paths
   std::string name;
   double duration = 20.0;     // seconds
   uint64_t seed = 1;

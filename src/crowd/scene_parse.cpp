@@ -208,7 +208,8 @@ ScenePlacement parse_placement(const Node& n, int count) {
 
 SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   n.require_object({"name", "count", "placement", "heading", "style", "emotions", "behaviour", "goal", "goals",
-                    "goals_relative", "loop", "follow", "circle", "coupling", "cadence_jitter", "phase_spread"});
+                    "goals_relative", "loop", "follow", "circle", "coupling", "cadence_jitter", "phase_spread",
+                    "character", "height_scale", "height_jitter", "width_jitter"});
   SceneGroup g;
   if (n.has("name")) g.name = n["name"].string();
   if (!n.has("count")) n.fail("missing field 'count'");
@@ -300,6 +301,13 @@ SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   }
   if (n.has("cadence_jitter")) g.cadence_jitter = float(n["cadence_jitter"].number(0.0, 0.5));
   if (n.has("phase_spread")) g.phase_spread = float(n["phase_spread"].number(0.0, 1.0));
+  if (n.has("character")) {
+    g.character = n["character"].string();
+    if (g.character.empty()) n["character"].fail("expected a built-in character name or a character file path");
+  }
+  if (n.has("height_scale")) g.height_scale = float(n["height_scale"].number(0.25, 4.0));
+  if (n.has("height_jitter")) g.height_jitter = float(n["height_jitter"].number(0.0, 0.5));
+  if (n.has("width_jitter")) g.width_jitter = float(n["width_jitter"].number(0.0, 0.5));
   return g;
 }
 
@@ -477,7 +485,9 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(path.string() + ": cannot read scene file");
-  return parse_scene(text.str(), path.string(), styles);
+  Scene scene = parse_scene(text.str(), path.string(), styles);
+  scene.directory = path.parent_path();
+  return scene;
 }
 
 void scale_scene(Scene& scene, int total) {

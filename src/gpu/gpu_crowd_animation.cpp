@@ -1,6 +1,7 @@
 #include "gpu/gpu_crowd_animation.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -19,6 +20,8 @@ namespace crowdsynth {
 static_assert(sizeof(gpu::AnimParams) == 24 * 4);
 static_assert(sizeof(gpu::JointInfo) == 80);
 static_assert(sizeof(gpu::FeedbackGpu) == 32);
+static_assert(sizeof(gpu::CharacterBodyGpu) == 32);
+static_assert(offsetof(gpu::CharacterBodyGpu, stance_height) == 24);
 
 namespace {
 
@@ -35,7 +38,7 @@ int find_joint(const Skeleton& s, const char* name) {
 }
 
 struct Sizes {
-  VkDeviceSize controls, blends, state, dofs, skins, feedback, bounds;
+  VkDeviceSize controls, blends, state, dofs, skins, feedback, bounds, bodies;
 };
 
 // Joints with DOFs (one vec4 group each in the GPU layout).
@@ -56,7 +59,8 @@ Sizes per_character_sizes(const SynergyModel& m) {
           joint_groups(m) * sizeof(glm::vec4),
           J * sizeof(gpu::SkinMatrix),
           sizeof(gpu::FeedbackGpu),
-          sizeof(glm::vec4)};
+          sizeof(glm::vec4),
+          sizeof(gpu::CharacterBodyGpu)};
 }
 
 }  // namespace
@@ -64,12 +68,23 @@ Sizes per_character_sizes(const SynergyModel& m) {
 size_t GpuCrowdAnimation::gpu_state_bytes_per_character(const SynergyModel& m, uint32_t frames_in_flight) {
   const Sizes s = per_character_sizes(m);
   // state + stage A + stage B + sums (same size each), per-slot controls/blends/readback.
-  return size_t(4 * s.state + s.dofs + s.skins + s.feedback + s.bounds +
+  return size_t(4 * s.state + s.dofs + s.skins + s.feedback + s.bounds + s.bodies +
                 frames_in_flight * (s.controls + s.blends + s.feedback));
 }
 
 GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model,
                                      std::span<const glm::mat4> inverse_bind,
+                                     std::span<const CharacterControl> controls, std::span<const float> blends,
+                                     std::span<const float> phase, const GpuCrowdAnimationDesc& desc)
+    : GpuCrowdAnimation(ctx, model, [&] {
+        if (inverse_bind.size() != static_cast<size_t>(model.skeleton.joint_count()))
+          throw std::invalid_argument("mesh is bound to " + std::to_string(inverse_bind.size()) +
+                                      " joints, the model's skeleton has " +
+                                      std::to_string(model.skeleton.joint_count()));
+        return uniform_bodies(model.skeleton, inverse_bind, controls.size());
+      }(), controls, blends, phase, desc) {}
+
+GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model, const CrowdBodies& bodies,
                                      std::span<const CharacterControl> controls, std::span<const float> blends,
                                      std::span<const float> phase, const GpuCrowdAnimationDesc& desc)
     : ctx_(ctx),
@@ -88,9 +103,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   if (phase.size() != controls.size()) throw std::invalid_argument("one phase per character is needed");
   if (blends_.size() != controls_.size() * model.styles.size())
     throw std::invalid_argument("blends must hold one weight per character and style");
-  if (inverse_bind.size() != joints_)
-    throw std::invalid_argument("mesh is bound to " + std::to_string(inverse_bind.size()) +
-                                " joints, the model's skeleton has " + std::to_string(joints_));
+  bodies.validate(model.skeleton, controls.size());
   if (sources_ == 0 || sources_ > gpu::kAnimMaxSources || model.styles.empty() ||
       model.styles.size() > gpu::kAnimMaxStyles || joints_ > gpu::kAnimMaxJoints)
     throw std::invalid_argument("the model exceeds the GPU animation limits (" + std::to_string(gpu::kAnimMaxSources) +
@@ -175,13 +188,30 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
       ++i;
     }
   }
-  std::vector<gpu::JointInfo> joint_info(joints_);
-  for (uint32_t k = 0; k < joints_; ++k) {
-    joint_info[k].offset = glm::vec4(model.skeleton.offsets[k], 0.0f);
-    joint_info[k].rotation = glm::ivec4(group_of_joint[k] + 1, 0, 0, model.skeleton.parents[k]);
-    for (int r = 0; r < 3; ++r)
-      joint_info[k].inverse_bind[r] = glm::vec4(inverse_bind[k][0][r], inverse_bind[k][1][r], inverse_bind[k][2][r],
-                                                inverse_bind[k][3][r]);
+  // One joint table per body type (offsets = the type's bone lengths, its inverse binds).
+  std::vector<gpu::JointInfo> joint_info(bodies.types.size() * joints_);
+  for (size_t t = 0; t < bodies.types.size(); ++t) {
+    const BodyType& type = bodies.types[t];
+    for (uint32_t k = 0; k < joints_; ++k) {
+      gpu::JointInfo& info = joint_info[t * joints_ + k];
+      info.offset = glm::vec4(type.skeleton.offsets[k], 0.0f);
+      info.rotation = glm::ivec4(group_of_joint[k] + 1, 0, 0, model.skeleton.parents[k]);
+      const glm::mat4& ib = type.inverse_bind[k];
+      for (int r = 0; r < 3; ++r) info.inverse_bind[r] = glm::vec4(ib[0][r], ib[1][r], ib[2][r], ib[3][r]);
+    }
+  }
+  std::vector<gpu::CharacterBodyGpu> body_data(n);
+  for (VkDeviceSize c = 0; c < n; ++c) {
+    const CharacterBody& b = bodies.characters[c];
+    const BodyType& type = bodies.types[b.type];
+    body_data[c] = {b.type * joints_,
+                    b.type,
+                    b.height_scale,
+                    b.width_scale,
+                    type.root_height_scale,
+                    type.root_height_offset,
+                    body_stance_height(type, b, rule_.stance_height),
+                    (b.height_scale != 1.0f || b.width_scale != 1.0f) ? 1u : 0u};
   }
   const uint32_t root_height_dof = has_root_height ? static_cast<uint32_t>(group_of_joint[root_joint] + 1) : 0u;
   const float root_height_fill = 0.0f;
@@ -214,6 +244,8 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   };
   style_data_ = device_buffer(style_data.data(), style_data.size() * sizeof(glm::vec4), "style weights and means");
   joint_info_ = device_buffer(joint_info.data(), joint_info.size() * sizeof(gpu::JointInfo), "joint info");
+  bodies_ = device_buffer(body_data.data(), body_data.size() * sizeof(gpu::CharacterBodyGpu), "character bodies");
+  shared_bytes_ -= body_data.size() * sizeof(gpu::CharacterBodyGpu);  // per character, not shared
   const int32_t empty_graph[2] = {0, 0};
   graph_ = device_buffer(empty_graph, sizeof(empty_graph), "coupling graph");
   edge_weights_ = device_buffer(nullptr, 16, "coupling edge weights");
@@ -283,7 +315,6 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
   std::vector<vk::DescriptorBinding> bindings = {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs}};
   for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingBounds; ++b) {
-    if (b == gpu::kAnimBindingDofMap) continue;
     bindings.push_back({b, b == gpu::kAnimBindingLut ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs});
   }
@@ -332,6 +363,7 @@ void GpuCrowdAnimation::write_params(bool coupled, bool weighted) {
                            {gpu::kAnimBindingGraph, sb, graph_.get()},
                            {gpu::kAnimBindingEdgeWeights, sb, edge_weights_.get()},
                            {gpu::kAnimBindingStyleData, sb, style_data_.get()},
+                           {gpu::kAnimBindingBodies, sb, bodies_.get()},
                            {gpu::kAnimBindingDofs, sb, dofs_.get()},
                            {gpu::kAnimBindingJoints, sb, joint_info_.get()},
                            {gpu::kAnimBindingSkins, sb, skins_.get()},

@@ -49,6 +49,12 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
                     std::span<const CharacterControl> controls, std::span<const float> blends,
                     std::span<const float> phase, const GpuCrowdAnimationDesc& desc = {});
+  // The same with several body types (one joint table each) and per-character sizes
+  // (anim/crowd_bodies.h, as CpuCrowdAnimation); `bodies` must validate against the model's
+  // skeleton (std::invalid_argument otherwise).
+  GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model, const CrowdBodies& bodies,
+                    std::span<const CharacterControl> controls, std::span<const float> blends,
+                    std::span<const float> phase, const GpuCrowdAnimationDesc& desc = {});
   ~GpuCrowdAnimation() override;
 
   int count() const override { return characters_; }
@@ -115,7 +121,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   std::vector<vk::Buffer> control_slots_, blend_slots_, feedback_readback_;
   std::vector<bool> slot_has_feedback_;
   vk::Buffer state_, stage_a_, stage_b_, sums_, graph_, edge_weights_;
-  vk::Buffer style_data_, dofs_, joint_info_, skins_, feedback_gpu_, bounds_;
+  vk::Buffer style_data_, dofs_, joint_info_, bodies_, skins_, feedback_gpu_, bounds_;
   vk::Image lut_image_;
   vk::Handle<VkSampler> lut_sampler_;
 

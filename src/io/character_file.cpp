@@ -33,6 +33,10 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
     } else if (key == "gltf") {
       if (!value.is_string() || value.get<std::string>().empty()) fail("gltf: expected a non-empty string (a path)");
       out.gltf = base_dir / value.get<std::string>();
+    } else if (key == "scale") {
+      if (!value.is_number() || !(value.get<double>() > 0.0 && value.get<double>() <= 100.0))
+        fail("scale: expected a number in (0, 100] (metres per glTF unit)");
+      out.scale = value.get<float>();
     } else if (key == "joint_map") {
       if (!value.is_object() || value.empty())
         fail("joint_map: expected a non-empty object (canonical joint -> character joint)");
@@ -42,7 +46,7 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
         out.joint_map.pairs.emplace_back(can, chr.get<std::string>());
       }
     } else {
-      fail("unknown field '" + key + "' (expected name, gltf, joint_map)");
+      fail("unknown field '" + key + "' (expected name, gltf, scale, joint_map)");
     }
   }
   if (out.gltf.empty()) fail("gltf: missing");
@@ -73,7 +77,12 @@ std::filesystem::path resolve_character(const std::string& spec, const std::file
 
 LoadedCharacter load_character_body(const std::filesystem::path& path, const Skeleton& canonical, float ankle_height) {
   const CharacterFile file = load_character_file(path);
-  const GltfCharacter gltf = load_gltf_character(file.gltf);
+  GltfCharacter gltf = load_gltf_character(file.gltf);
+  if (file.scale != 1.0f) {
+    for (glm::vec3& o : gltf.skeleton.offsets) o *= file.scale;
+    for (glm::vec3& p : gltf.mesh.positions) p *= file.scale;
+    for (glm::mat4& m : gltf.mesh.inverse_bind) m[3] = glm::vec4(glm::vec3(m[3]) * file.scale, 1.0f);
+  }
   LoadedCharacter out;
   out.name = file.name;
   out.body = retarget_character(canonical, ankle_height, gltf.skeleton, gltf.mesh, file.joint_map, file.source);

@@ -22,39 +22,65 @@ static_assert(sizeof(gpu::DrawIndexedCommand) == sizeof(VkDrawIndexedIndirectCom
 static_assert(sizeof(gpu::AnimatedDrawPush) == 16);
 static_assert(sizeof(gpu::PackedSkinVertex) == 32);
 
+namespace {
+
+std::vector<CrowdMesh> one_mesh(const std::vector<MeshLod>& lods) {
+  std::vector<CrowdMesh> m(1);
+  m[0].lods = lods;
+  return m;
+}
+
+}  // namespace
+
 AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base,
                                              const std::vector<MeshLod>& lods, const GpuCrowdAnimation& animation,
                                              std::span<const gpu::InstanceData> tints, const CrowdRendererDesc& desc)
-    : ctx_(ctx), base_(base), characters_(static_cast<uint32_t>(animation.count())), joint_count_(base.joint_count()) {
-  if (lods.size() != gpu::kLodLevels)
-    throw std::invalid_argument("the animated crowd needs " + std::to_string(gpu::kLodLevels) + " levels of detail");
-  if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
+    : AnimatedCrowdRenderer(ctx, base, one_mesh(lods), animation, tints, desc) {}
 
-  // All levels in one vertex and one index buffer; level k's draw starts at its offsets.
+AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base,
+                                             std::span<const CrowdMesh> meshes, const GpuCrowdAnimation& animation,
+                                             std::span<const gpu::InstanceData> tints, const CrowdRendererDesc& desc)
+    : ctx_(ctx), base_(base), characters_(static_cast<uint32_t>(animation.count())), joint_count_(base.joint_count()) {
+  if (meshes.empty()) throw std::invalid_argument("the animated crowd needs at least one mesh");
+  if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
+  const uint32_t lists = static_cast<uint32_t>(meshes.size()) * gpu::kLodLevels;
+
+  // All meshes' levels in one vertex and one index buffer; list m * kLodLevels + k draws level k
+  // of mesh m from its offsets.
   std::vector<gpu::PackedSkinVertex> verts;
   std::vector<uint32_t> indices;
   uint32_t influences = 1;  // weight slots in use (the vertex shader skips the rest)
-  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
-    const SkinnedMesh& m = lods[k].mesh;
-    draw_template_.push_back({static_cast<uint32_t>(m.indices.size()), 0, static_cast<uint32_t>(indices.size()),
-                              static_cast<int32_t>(verts.size()), 0});
-    lod_triangles_[k] = static_cast<uint32_t>(m.triangle_count());
-    for (size_t i = 0; i < m.vertex_count(); ++i) {
-      const glm::vec4 color = m.colors.empty() ? glm::vec4(0.7f) : m.colors[i];
-      const glm::vec4 w = m.weights[i];
-      uint32_t joints = 0;
-      for (int k = 0; k < 4; ++k) {
-        if (m.joints[i][k] > 255) throw std::invalid_argument("the animated crowd supports at most 256 joints");
-        joints |= uint32_t(m.joints[i][k]) << (8 * k);
-        if (w[k] != 0.0f) influences = std::max(influences, uint32_t(k + 1));
+  for (const CrowdMesh& mesh : meshes) {
+    if (mesh.lods.size() != gpu::kLodLevels)
+      throw std::invalid_argument("the animated crowd needs " + std::to_string(gpu::kLodLevels) + " levels of detail");
+    const bool textured = mesh.texture && !mesh.texture->empty();
+    textured_.push_back(textured ? 1 : 0);
+    lod_triangles_.emplace_back();
+    for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
+      const SkinnedMesh& m = mesh.lods[k].mesh;
+      if (textured && m.uvs.size() != m.vertex_count())
+        throw std::invalid_argument("a textured crowd mesh needs texture coordinates");
+      draw_template_.push_back({static_cast<uint32_t>(m.indices.size()), 0, static_cast<uint32_t>(indices.size()),
+                                static_cast<int32_t>(verts.size()), 0});
+      lod_triangles_.back()[k] = static_cast<uint32_t>(m.triangle_count());
+      for (size_t i = 0; i < m.vertex_count(); ++i) {
+        const glm::vec4 color = m.colors.empty() ? glm::vec4(0.7f) : m.colors[i];
+        const glm::vec4 w = m.weights[i];
+        uint32_t joints = 0;
+        for (int c = 0; c < 4; ++c) {
+          if (m.joints[i][c] > 255) throw std::invalid_argument("the animated crowd supports at most 256 joints");
+          joints |= uint32_t(m.joints[i][c]) << (8 * c);
+          if (w[c] != 0.0f) influences = std::max(influences, uint32_t(c + 1));
+        }
+        const uint32_t look = textured ? glm::packHalf2x16(m.uvs[i]) : glm::packUnorm4x8(color);
+        gpu::PackedSkinVertex v;
+        v.position_color = glm::vec4(m.positions[i], std::bit_cast<float>(look));
+        v.packed = glm::uvec4(glm::packSnorm4x8(glm::vec4(m.normals[i], 0.0f)), joints,
+                              glm::packUnorm2x16(glm::vec2(w.x, w.y)), glm::packUnorm2x16(glm::vec2(w.z, w.w)));
+        verts.push_back(v);
       }
-      gpu::PackedSkinVertex v;
-      v.position_color = glm::vec4(m.positions[i], std::bit_cast<float>(glm::packUnorm4x8(color)));
-      v.packed = glm::uvec4(glm::packSnorm4x8(glm::vec4(m.normals[i], 0.0f)), joints,
-                            glm::packUnorm2x16(glm::vec2(w.x, w.y)), glm::packUnorm2x16(glm::vec2(w.z, w.w)));
-      verts.push_back(v);
+      indices.insert(indices.end(), m.indices.begin(), m.indices.end());
     }
-    indices.insert(indices.end(), m.indices.begin(), m.indices.end());
   }
   vertices_ = vk::Buffer(ctx, verts.size() * sizeof(gpu::PackedSkinVertex), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                          vk::MemoryUse::DeviceLocal, "LOD vertices");
@@ -62,14 +88,41 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   indices_ = vk::Buffer(ctx, indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                         vk::MemoryUse::DeviceLocal, "LOD indices");
   indices_.upload(ctx, indices.data(), indices.size() * sizeof(uint32_t));
+
+  // Base-colour textures: set 1 of the textured draws, one set per textured mesh.
+  const std::vector<vk::DescriptorBinding> texture_bindings = {
+      {gpu::kBindingBaseColor, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+  texture_layout_ = vk::create_descriptor_set_layout(ctx, texture_bindings);
+  texture_sets_.assign(meshes.size(), VK_NULL_HANDLE);
+  textures_.resize(meshes.size());
+  if (std::find(textured_.begin(), textured_.end(), 1) != textured_.end()) {
+    texture_pool_ = vk::create_descriptor_pool(ctx, texture_bindings, static_cast<uint32_t>(meshes.size()));
+    texture_sampler_ = vk::create_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT);
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      if (!textured_[m]) continue;
+      const TextureImage& t = *meshes[m].texture;
+      vk::ImageDesc id;
+      id.width = t.width;
+      id.height = t.height;
+      id.format = VK_FORMAT_R8G8B8A8_SRGB;
+      id.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+      id.debug_name = "character base colour";
+      textures_[m] = vk::Image(ctx, id);
+      vk::upload_image(ctx, textures_[m], t.rgba.data(), t.rgba.size());
+      texture_sets_[m] = vk::allocate_descriptor_set(ctx, texture_pool_, texture_layout_);
+      vk::write_image_descriptor(ctx, texture_sets_[m], gpu::kBindingBaseColor,
+                                 VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, textures_[m].view(), texture_sampler_,
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    }
+  }
   tints_ = vk::Buffer(ctx, tints.size() * sizeof(gpu::InstanceData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                       vk::MemoryUse::DeviceLocal, "character tints");
   tints_.upload(ctx, tints.data(), tints.size() * sizeof(gpu::InstanceData));
-  draws_ = vk::Buffer(ctx, gpu::kLodLevels * sizeof(gpu::DrawIndexedCommand),
+  draws_ = vk::Buffer(ctx, lists * sizeof(gpu::DrawIndexedCommand),
                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
                           VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                       vk::MemoryUse::DeviceLocal, "indirect draws");
-  visible_ = vk::Buffer(ctx, VkDeviceSize(gpu::kLodLevels) * characters_ * sizeof(uint32_t),
+  visible_ = vk::Buffer(ctx, VkDeviceSize(lists) * characters_ * sizeof(uint32_t),
                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                         vk::MemoryUse::DeviceLocal, "visible lists");
   shadow_draws_ = vk::Buffer(ctx, draws_.size(),
@@ -83,7 +136,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
                               "cull parameters");
     shadow_cull_params_.emplace_back(ctx, sizeof(gpu::CullParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                      vk::MemoryUse::Upload, "shadow cull parameters");
-    stats_.emplace_back(ctx, gpu::kLodLevels * sizeof(gpu::DrawIndexedCommand), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+    stats_.emplace_back(ctx, lists * sizeof(gpu::DrawIndexedCommand), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                         vk::MemoryUse::Readback, "LOD counts");
     std::memset(stats_.back().mapped(), 0, stats_.back().size());
   }
@@ -142,7 +195,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       (sun ? shadow_draw_sets_ : draw_sets_).push_back(set);
     }
   }
-  draw_pipeline_layout_ = vk::create_pipeline_layout(ctx, {draw_layout_.get()}, sizeof(gpu::AnimatedDrawPush), vs);
+  draw_pipeline_layout_ = vk::create_pipeline_layout(ctx, {draw_layout_.get(), texture_layout_.get()},
+                                                     sizeof(gpu::AnimatedDrawPush), vs);
   vk::GraphicsPipelineDesc pd;
   pd.layout = draw_pipeline_layout_;
   pd.color_format = desc.color_format;
@@ -152,6 +206,11 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   pd.vertex_specialization = {{0, influences}};
   pd.fragment_shader = "character.frag";
   draw_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+  if (texture_pool_) {
+    pd.fragment_shader = "character_textured.frag";
+    pd.vertex_specialization = {{0, influences}, {2, 1}};
+    textured_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+  }
 
   vk::GraphicsPipelineDesc sd;  // the sun's depth pass (as CrowdRenderer's)
   sd.layout = draw_pipeline_layout_;
@@ -191,6 +250,7 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
   p.camera = glm::vec4(rule_.camera, rule_.pixels_per_metre);
   p.lod = glm::vec4(rule_.lod0_px, rule_.lod1_px, rule_.character_height, rule_.radius);
   p.characters = characters_;
+  p.meshes = static_cast<uint32_t>(textured_.size());
   *cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
   // The sun's casters: inside the shadow map's box, one level coarser than the camera gives them
   // (a shadow is a blurred silhouette on the ground; the shadow pass costs as much as the main
@@ -224,33 +284,39 @@ void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot) {
                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
+void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, const vk::Buffer& draws, bool shadow) const {
+  vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+  for (uint32_t m = 0; m < textured_.size(); ++m) {
+    if (!shadow) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, textured_[m] ? textured_pipeline_ : draw_pipeline_);
+      if (textured_[m])
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 1, 1, &texture_sets_[m],
+                                0, nullptr);
+    }
+    for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
+      const uint32_t list = m * gpu::kLodLevels + k;
+      const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), list * characters_, 0, 0};
+      vkCmdPushConstants(cmd, draw_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
+      vkCmdDrawIndexedIndirect(cmd, draws.get(), list * sizeof(gpu::DrawIndexedCommand), 1,
+                               sizeof(gpu::DrawIndexedCommand));
+    }
+  }
+}
+
 void AnimatedCrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot) const {
   base_.draw(cmd, slot, 0);  // ground
   VkDescriptorSet set = draw_sets_.at(slot);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 0, 1, &set, 0, nullptr);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, contact_pipeline_);
   vkCmdDraw(cmd, 6, characters_, 0, 0);  // off-screen discs are clipped; the strength 0 when shadows are off
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_);
-  vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
-  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
-    const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), k * characters_, 0, 0};
-    vkCmdPushConstants(cmd, draw_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
-    vkCmdDrawIndexedIndirect(cmd, draws_.get(), k * sizeof(gpu::DrawIndexedCommand), 1,
-                             sizeof(gpu::DrawIndexedCommand));
-  }
+  record_draws(cmd, draws_, false);
 }
 
 void AnimatedCrowdRenderer::draw_shadow(VkCommandBuffer cmd, uint32_t slot) const {
   VkDescriptorSet set = shadow_draw_sets_.at(slot);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 0, 1, &set, 0, nullptr);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline_);
-  vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
-  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
-    const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), k * characters_, 0, 0};
-    vkCmdPushConstants(cmd, draw_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
-    vkCmdDrawIndexedIndirect(cmd, shadow_draws_.get(), k * sizeof(gpu::DrawIndexedCommand), 1,
-                             sizeof(gpu::DrawIndexedCommand));
-  }
+  record_draws(cmd, shadow_draws_, true);
 }
 
 void AnimatedCrowdRenderer::record_stats(VkCommandBuffer cmd, uint32_t slot) {
@@ -265,11 +331,12 @@ std::array<uint32_t, gpu::kLodLevels> AnimatedCrowdRenderer::lod_counts(uint32_t
   b.invalidate(ctx_);
   const auto* d = b.mapped_as<const gpu::DrawIndexedCommand>();
   std::array<uint32_t, gpu::kLodLevels> out{};
-  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) out[k] = d[k].instance_count;
+  for (uint32_t list = 0; list < textured_.size() * gpu::kLodLevels; ++list)
+    out[list % gpu::kLodLevels] += d[list].instance_count;
   return out;
 }
 
-std::vector<uint32_t> AnimatedCrowdRenderer::visible(int lod) const {
+std::vector<uint32_t> AnimatedCrowdRenderer::visible(int lod, int mesh) const {
   VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
   vk::Buffer rb(ctx_, visible_.size() + draws_.size(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback,
                 "visible readback");
@@ -283,8 +350,9 @@ std::vector<uint32_t> AnimatedCrowdRenderer::visible(int lod) const {
   rb.invalidate(ctx_);
   const auto* bytes = rb.mapped_as<const uint8_t>();
   const auto* draws = reinterpret_cast<const gpu::DrawIndexedCommand*>(bytes + visible_.size());
-  const auto* list = reinterpret_cast<const uint32_t*>(bytes) + size_t(lod) * characters_;
-  return std::vector<uint32_t>(list, list + draws[lod].instance_count);
+  const size_t index = size_t(mesh) * gpu::kLodLevels + size_t(lod);
+  const auto* list = reinterpret_cast<const uint32_t*>(bytes) + index * characters_;
+  return std::vector<uint32_t>(list, list + draws[index].instance_count);
 }
 
 }  // namespace crowdsynth

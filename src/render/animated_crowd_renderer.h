@@ -22,21 +22,36 @@
 
 #include "anim/crowd_visibility.h"
 #include "anim/mesh_lod.h"
+#include "anim/texture_image.h"
 #include "render/camera.h"
 #include "render/crowd_renderer.h"
 #include "shared/cull_layout.h"
 #include "vk/buffer.h"
 #include "vk/handle.h"
+#include "vk/image.h"
 
 namespace crowdsynth {
 
 class GpuCrowdAnimation;
+
+// One mesh type of the crowd: what the characters of one body type (CrowdBodies) look like.
+struct CrowdMesh {
+  std::vector<MeshLod> lods;             // kLodLevels levels bound to the canonical skeleton
+  const TextureImage* texture = nullptr; // base colour (needs lods' uvs); null or empty: vertex colours
+};
 
 class AnimatedCrowdRenderer {
  public:
   // `lods`: kLodLevels meshes bound to the animation's skeleton (build_mesh_lods); `tints`: one
   // per character. Throws std::invalid_argument for a wrong number of levels or tints.
   AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base, const std::vector<MeshLod>& lods,
+                        const GpuCrowdAnimation& animation, std::span<const gpu::InstanceData> tints,
+                        const CrowdRendererDesc& desc);
+  // Several mesh types: character c is drawn with meshes[its body type] (the FK pass writes the
+  // type to bounds[c].w; types past the last mesh use the last), one set of indirect draws per
+  // mesh. Textured meshes are shaded with character_textured.frag and are not tinted.
+  // Throws std::invalid_argument as above, for no meshes, or a texture without uvs.
+  AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base, std::span<const CrowdMesh> meshes,
                         const GpuCrowdAnimation& animation, std::span<const gpu::InstanceData> tints,
                         const CrowdRendererDesc& desc);
 
@@ -52,10 +67,15 @@ class AnimatedCrowdRenderer {
   // Copies the instance counts to the slot's readback buffer (record after record_cull).
   void record_stats(VkCommandBuffer cmd, uint32_t slot);
   std::array<uint32_t, gpu::kLodLevels> lod_counts(uint32_t slot) const;
-  // The visible list of level `lod` in the slot's last frame (waits for the device; tests).
-  std::vector<uint32_t> visible(int lod) const;
+  // lod_counts: instances per level summed over the mesh types.
+  // The visible list of level `lod` of mesh `mesh` in the slot's last frame (waits for the
+  // device; tests).
+  std::vector<uint32_t> visible(int lod, int mesh = 0) const;
 
-  std::array<uint32_t, gpu::kLodLevels> lod_triangles() const { return lod_triangles_; }
+  // Triangles per level of mesh 0, and of mesh `mesh`.
+  std::array<uint32_t, gpu::kLodLevels> lod_triangles() const { return lod_triangles_.at(0); }
+  std::array<uint32_t, gpu::kLodLevels> lod_triangles(int mesh) const { return lod_triangles_.at(mesh); }
+  int mesh_count() const { return static_cast<int>(textured_.size()); }
 
  private:
   const vk::Context& ctx_;
@@ -63,7 +83,14 @@ class AnimatedCrowdRenderer {
   uint32_t characters_ = 0;
   int joint_count_ = 0;
   VisibilityRule rule_;
-  std::array<uint32_t, gpu::kLodLevels> lod_triangles_{};
+  std::vector<std::array<uint32_t, gpu::kLodLevels>> lod_triangles_;
+  std::vector<uint8_t> textured_;  // per mesh
+  std::vector<vk::Image> textures_;
+  vk::Handle<VkSampler> texture_sampler_;
+  vk::Handle<VkDescriptorSetLayout> texture_layout_;
+  vk::Handle<VkDescriptorPool> texture_pool_;
+  std::vector<VkDescriptorSet> texture_sets_;  // per mesh (VK_NULL_HANDLE when untextured)
+  void record_draws(VkCommandBuffer cmd, const vk::Buffer& draws, bool shadow) const;
   std::vector<gpu::DrawIndexedCommand> draw_template_;
   vk::Buffer vertices_, indices_, tints_, draws_, visible_;
   vk::Buffer shadow_draws_, shadow_visible_;  // the sun's lists (second cull)
@@ -72,7 +99,7 @@ class AnimatedCrowdRenderer {
   vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;
   std::vector<VkDescriptorSet> cull_sets_, draw_sets_, shadow_cull_sets_, shadow_draw_sets_;
   vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
-  vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_, shadow_pipeline_, contact_pipeline_;
+  vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_, textured_pipeline_, shadow_pipeline_, contact_pipeline_;
 };
 
 }  // namespace crowdsynth

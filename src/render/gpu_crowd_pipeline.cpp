@@ -1,18 +1,32 @@
 #include "render/gpu_crowd_pipeline.h"
 
+#include <stdexcept>
+
 namespace crowdsynth {
 
 GpuCrowdPipeline::GpuCrowdPipeline(const vk::Context& ctx, const SynergyModel& model, const SkinnedMesh& mesh,
                                    std::span<const CharacterControl> controls, std::span<const float> blends,
                                    std::span<const float> phase, std::span<const gpu::InstanceData> tints,
                                    const GpuCrowdPipelineDesc& desc)
-    : lods_(build_mesh_lods(mesh)) {
+    : GpuCrowdPipeline(ctx, model, uniform_bodies(model.skeleton, mesh.inverse_bind, controls.size()),
+                       std::span<const SkinnedMesh>(&mesh, 1), std::vector<TextureImage>(1), controls, blends, phase,
+                       tints, desc) {}
+
+GpuCrowdPipeline::GpuCrowdPipeline(const vk::Context& ctx, const SynergyModel& model, const CrowdBodies& bodies,
+                                   std::span<const SkinnedMesh> meshes, std::span<const TextureImage> textures,
+                                   std::span<const CharacterControl> controls, std::span<const float> blends,
+                                   std::span<const float> phase, std::span<const gpu::InstanceData> tints,
+                                   const GpuCrowdPipelineDesc& desc)
+    : textures_(textures.begin(), textures.end()) {
+  if (meshes.size() != bodies.types.size() || textures.size() != bodies.types.size())
+    throw std::invalid_argument("one mesh and one texture per body type are needed");
+  for (size_t t = 0; t < meshes.size(); ++t) meshes_.push_back({build_mesh_lods(meshes[t]), &textures_[t]});
   offscreen_ = std::make_unique<OffscreenRenderer>(
-      ctx, lods_[0].mesh, model.skeleton.joint_count(),
+      ctx, meshes_[0].lods[0].mesh, model.skeleton.joint_count(),
       OffscreenRendererDesc{desc.width, desc.height, desc.samples, 1});
-  animation_ = std::make_unique<GpuCrowdAnimation>(ctx, model, mesh.inverse_bind, controls, blends, phase,
+  animation_ = std::make_unique<GpuCrowdAnimation>(ctx, model, bodies, controls, blends, phase,
                                                    GpuCrowdAnimationDesc{OffscreenRenderer::kFramesInFlight});
-  renderer_ = std::make_unique<AnimatedCrowdRenderer>(ctx, offscreen_->crowd(), lods_, *animation_, tints,
+  renderer_ = std::make_unique<AnimatedCrowdRenderer>(ctx, offscreen_->crowd(), meshes_, *animation_, tints,
                                                       offscreen_->crowd_desc());
 }
 

@@ -29,11 +29,20 @@ class GpuCrowdPipeline {
                    std::span<const CharacterControl> controls, std::span<const float> blends,
                    std::span<const float> phase, std::span<const gpu::InstanceData> tints,
                    const GpuCrowdPipelineDesc& desc);
+  // Several body types (anim/crowd_bodies.h): `meshes[t]` is the full-detail mesh of type t
+  // (bound to the model's skeleton, levels made here) and `textures[t]` its base colour (empty:
+  // vertex colours); one set of indirect draws per type. Throws std::invalid_argument when the
+  // counts differ from bodies.types.
+  GpuCrowdPipeline(const vk::Context& ctx, const SynergyModel& model, const CrowdBodies& bodies,
+                   std::span<const SkinnedMesh> meshes, std::span<const TextureImage> textures,
+                   std::span<const CharacterControl> controls, std::span<const float> blends,
+                   std::span<const float> phase, std::span<const gpu::InstanceData> tints,
+                   const GpuCrowdPipelineDesc& desc);
 
   GpuCrowdAnimation& animation() { return *animation_; }
   AnimatedCrowdRenderer& renderer() { return *renderer_; }
   OffscreenRenderer& offscreen() { return *offscreen_; }
-  const std::vector<MeshLod>& lods() const { return lods_; }
+  const std::vector<MeshLod>& lods() const { return meshes_.front().lods; }  // of type 0
 
   // Frame `index`: advances the animation by dt (after the controls and blends were set), culls
   // and draws from `camera`. Returns the frame previously rendered in the slot, if any, with
@@ -43,7 +52,8 @@ class GpuCrowdPipeline {
   std::array<uint32_t, gpu::kLodLevels> last_lod_counts() const { return last_counts_; }
 
  private:
-  std::vector<MeshLod> lods_;
+  std::vector<TextureImage> textures_;
+  std::vector<CrowdMesh> meshes_;  // textures point into textures_
   std::unique_ptr<OffscreenRenderer> offscreen_;
   std::unique_ptr<GpuCrowdAnimation> animation_;
   std::unique_ptr<AnimatedCrowdRenderer> renderer_;

@@ -261,10 +261,12 @@ TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
   // Soles on the ground, within the tilt the canonical rest pose gives the foot (its ankle-to-toe
   // bone is horizontal there; the Knight's points down-forward).
   EXPECT_NEAR(lo.y, 0.0f, 0.04f);
-  EXPECT_GT(hi.y, 2.0f);  // the Knight's (large) helmetless head keeps its size
+  // knight.json scales the file by 0.7: the Knight (2.32 units, a large head) is 1.62 m tall.
+  EXPECT_NEAR(hi.y, 1.62f, 0.02f);
   for (const std::string side : {"l", "r"}) {
     const glm::vec3 hand(world[can.find(side + "hand")][3]), shoulder(world[can.find(side + "humerus")][3]);
-    EXPECT_LT(hand.y, shoulder.y - 0.4f);  // the T-posed arms hang down
+    // The T-posed arms hang down: the wrist is the arm's length (0.7 x 0.502) below the shoulder.
+    EXPECT_NEAR(shoulder.y - hand.y, 0.7f * 0.502f, 0.005f);
     EXPECT_NEAR(hand.x, shoulder.x, 1e-3f);
   }
 }

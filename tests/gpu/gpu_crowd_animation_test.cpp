@@ -15,6 +15,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/crowd_animation.h"
 #include "anim/humanoid_mesh.h"
@@ -129,6 +130,52 @@ TEST_F(GpuCrowdAnimationTest, EveryPassMatchesTheCpuTwinUncoupled) {
   const Errors e = compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback());
   expect_within(e, 1.0, 1000);
   RecordProperty("max_dof_error_rad", std::to_string(e.dofs));
+}
+
+// Several body types and sizes (anim/crowd_bodies.h): a second type with other bone lengths, a
+// rotated binding and a root height map, and per-character height/width scales; every pass,
+// the skin matrices and the feedback (which the sizes scale) still match the CPU twin.
+TEST_F(GpuCrowdAnimationTest, BodyTypesAndSizesMatchTheCpuTwin) {
+  const Crowd crowd = random_crowd(model_, 500, 12);
+  CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
+  BodyType other = bodies.types[0];
+  for (glm::vec3& o : other.skeleton.offsets) o *= 0.7f;
+  const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), 0.6f, glm::normalize(glm::vec3(1, 2, 0.5f)));
+  for (glm::mat4& ib : other.inverse_bind) ib = turn * ib;
+  other.root_height_scale = 0.7f;
+  other.root_height_offset = 0.05f;
+  bodies.types.push_back(other);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  int scaled = 0;
+  for (CharacterBody& b : bodies.characters) {
+    b.type = unit(rng) < 0.5f ? 1u : 0u;
+    if (unit(rng) < 0.7f) {
+      b.height_scale = 0.8f + 0.4f * unit(rng);
+      b.width_scale = 0.85f + 0.3f * unit(rng);
+      ++scaled;
+    }
+  }
+  CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  for (double dt : {1.0 / 60.0, 0.037, 1.0 / 30.0}) {
+    cpu.step(dt);
+    gpu.step(dt);
+  }
+  gpu.drain();
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 1.0, 500);
+  // The sizes reach the feedback: a scaled character's feet are its unscaled twin's, scaled.
+  EXPECT_GT(scaled, 300);
+  CrowdBodies plain = bodies;
+  for (CharacterBody& b : plain.characters) b.height_scale = b.width_scale = 1.0f;
+  CpuCrowdAnimation unscaled(model_, plain, crowd.controls, crowd.blends, crowd.phase);
+  for (double dt : {1.0 / 60.0, 0.037, 1.0 / 30.0}) unscaled.step(dt);
+  for (size_t c = 0; c < bodies.characters.size(); ++c) {
+    const CharacterBody& b = bodies.characters[c];
+    const glm::vec3 expect = unscaled.feedback()[c].left_foot * glm::vec3(b.height_scale * b.width_scale,
+                                                                          b.height_scale, b.height_scale);
+    EXPECT_LT(glm::distance(gpu.feedback()[c].left_foot, expect), 1e-4f) << c;
+  }
 }
 
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
