@@ -198,4 +198,27 @@ foreach(row ${bad_model_rows})
            ${BAD_MODELS}/${file} "${text}" ${SCRATCH}/bad_model_${stem})
   set_tests_properties(cli/bad_model_${stem} PROPERTIES ENVIRONMENT "${LVP}")
 endforeach()
+# Characters (docs/characters.md): a scene whose group names a broken character file or an unknown
+# built-in exits 2 naming the scene, the group and the problem; characters need the GPU animation;
+# with the shared KayKit Knight present, the knights scene renders and is deterministic.
+cli_test(render_bad_character 2
+         "bad_character_scene\\.json: groups\\[0\\]\\.character: .*topology_mismatch\\.json: mismatched rest pose topology"
+         -- ${CLI} render --scene ${DATA}/bad_character_scene.json --frames 1 --width 64 --height 48 --out ${SCRATCH}/badchar)
+cli_test(render_unknown_character 2 "groups\\[0\\]\\.character: unknown built-in character 'dragon'"
+         -- ${CLI} render --scene ${DATA}/unknown_character_scene.json --frames 1 --width 64 --height 48
+         --out ${SCRATCH}/unknownchar)
+cli_test(render_character_cpu_animation 2 "characters other than the procedural humanoid need --animation gpu"
+         -- ${CLI} render --scene ${SCENES}/knights.json --animation cpu --frames 1 --width 64 --height 48
+         --out ${SCRATCH}/knights_cpu)
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/mocap/kaykit-adventurers/Knight.glb)
+  foreach(run a b)
+    add_test(NAME cli/render_knights_${run} COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} -- ${CLI} render
+             --scene ${SCENES}/knights.json --frames 3 --width 160 --height 120 --samples 1 --out ${SCRATCH}/knights_${run})
+  endforeach()
+  add_test(NAME cli/render_knights_deterministic COMMAND sh -c
+           "for f in 00000 00001 00002; do cmp ${SCRATCH}/knights_a/frame_$f.png ${SCRATCH}/knights_b/frame_$f.png || exit 1; done")
+  set_tests_properties(cli/render_knights_deterministic PROPERTIES DEPENDS "cli/render_knights_a;cli/render_knights_b")
+endif()
+
 crowdsynth_sanitizer_env()
+
