@@ -14,11 +14,11 @@
 #include <system_error>
 #include <vector>
 
-#include <stb_image.h>
 #include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "io/gltf_texture.h"
 #include "io/input_error.h"
 
 namespace crowdsynth {
@@ -219,51 +219,6 @@ void check_glb(const std::string& file, const std::vector<unsigned char>& bytes)
     fail(cat("the BIN chunk (", u32(json_end), " bytes) runs past the end of the GLB"));
 }
 
-// Keeps each image's encoded bytes (width 0 marks them encoded): only the base-colour texture is
-// decoded, later, by decode_texture.
-bool keep_encoded_images(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                         const unsigned char* bytes, int size, void*) {
-  image->image.assign(bytes, bytes + size);
-  image->width = image->height = 0;
-  return true;
-}
-
-// Decodes texture `index` of the model to RGBA8.
-TextureImage decode_texture(const Reader& r, int index) {
-  const auto& m = r.model;
-  if (index < 0 || static_cast<size_t>(index) >= m.textures.size())
-    r.fail("texture ", index, " is out of range (", m.textures.size(), " textures)");
-  const int source = m.textures[index].source;
-  if (source < 0 || static_cast<size_t>(source) >= m.images.size())
-    r.fail("texture ", index, " refers to image ", source, " of ", m.images.size());
-  const tinygltf::Image& image = m.images[source];
-  std::vector<unsigned char> encoded = image.image;
-  if (encoded.empty() && image.bufferView >= 0) {  // stored in a buffer view (GLB)
-    if (static_cast<size_t>(image.bufferView) >= m.bufferViews.size())
-      r.fail("image ", source, ": bufferView ", image.bufferView, " is out of range");
-    const tinygltf::BufferView& v = m.bufferViews[image.bufferView];
-    if (v.buffer < 0 || static_cast<size_t>(v.buffer) >= m.buffers.size() ||
-        v.byteOffset > m.buffers[v.buffer].data.size() ||
-        v.byteLength > m.buffers[v.buffer].data.size() - v.byteOffset)
-      r.fail("image ", source, ": bufferView ", image.bufferView, " exceeds its buffer");
-    const unsigned char* b = m.buffers[v.buffer].data.data() + v.byteOffset;
-    encoded.assign(b, b + v.byteLength);
-  }
-  if (encoded.empty() || encoded.size() > size_t(std::numeric_limits<int>::max()))
-    r.fail("image ", source, " has no data");
-  int w = 0, h = 0, channels = 0;
-  unsigned char* texels =
-      stbi_load_from_memory(encoded.data(), static_cast<int>(encoded.size()), &w, &h, &channels, 4);
-  if (!texels) r.fail("image ", source, " cannot be decoded: ", stbi_failure_reason());
-  TextureImage out;
-  out.width = static_cast<uint32_t>(w);
-  out.height = static_cast<uint32_t>(h);
-  out.rgba.assign(texels, texels + size_t(w) * size_t(h) * 4);
-  stbi_image_free(texels);
-  if (w > 16384 || h > 16384) r.fail("image ", source, " is ", w, "x", h, " (at most 16384x16384)");
-  return out;
-}
-
 std::vector<unsigned char> read_file(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
@@ -283,7 +238,7 @@ tinygltf::Model parse_bytes(const std::vector<unsigned char>& bytes, const std::
   if (binary) check_glb(file, bytes);
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(keep_encoded_images, nullptr);
+  loader.SetImageLoader(keep_encoded_gltf_image, nullptr);
   std::string err, warn;
   const std::string base = base_dir.string();
   const unsigned size = static_cast<unsigned>(bytes.size());
@@ -632,7 +587,7 @@ GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, cons
       append_primitive(r, node.mesh, pi, bind, out.mesh, texture);
   }
   if (out.mesh.indices.empty()) r.fail("the skinned meshes have no triangles");
-  if (texture >= 0) out.base_color = decode_texture(r, texture);
+  if (texture >= 0) out.base_color = decode_gltf_texture(model, texture, source);
   for (const glm::vec3& p : position)
     out.mesh.inverse_bind.push_back(glm::translate(glm::mat4(1.0f), -p));
   try {

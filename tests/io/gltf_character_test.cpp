@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -332,6 +333,20 @@ TEST(GltfCharacter, LoadsTheKnight) {
   for (const glm::vec3& p : c.mesh.positions) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
   EXPECT_NEAR(lo, 0.0f, 0.01f);    // feet on the ground
   EXPECT_NEAR(hi, 2.315f, 0.01f);  // top of the helmeted head (a big-headed toy figure)
+  // The base-colour texture (a 1024 x 1024 PNG palette) and a texture coordinate per vertex.
+  EXPECT_EQ(c.base_color.width, 1024u);
+  EXPECT_EQ(c.base_color.height, 1024u);
+  ASSERT_EQ(c.base_color.rgba.size(), 1024u * 1024u * 4u);
+  ASSERT_EQ(c.mesh.uvs.size(), c.mesh.vertex_count());
+  std::set<uint32_t> colours;  // the texels under the vertices: many palette colours, opaque
+  for (const glm::vec2& uv : c.mesh.uvs) {
+    EXPECT_TRUE(uv.x >= 0.0f && uv.x <= 1.0f && uv.y >= 0.0f && uv.y <= 1.0f);
+    const uint32_t x = std::min(1023u, uint32_t(uv.x * 1024.0f)), y = std::min(1023u, uint32_t(uv.y * 1024.0f));
+    const uint8_t* t = &c.base_color.rgba[(size_t(y) * 1024 + x) * 4];
+    EXPECT_EQ(t[3], 255);
+    colours.insert(uint32_t(t[0]) << 16 | uint32_t(t[1]) << 8 | t[2]);
+  }
+  EXPECT_GT(colours.size(), 10u);
 }
 
 // Each bad file fails with an InputError naming the file and containing the expected text.
