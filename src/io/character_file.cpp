@@ -37,6 +37,12 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
       if (!value.is_number() || !(value.get<double>() > 0.0 && value.get<double>() <= 100.0))
         fail("scale: expected a number in (0, 100] (metres per glTF unit)");
       out.scale = value.get<float>();
+    } else if (key == "attach") {
+      if (!value.is_array()) fail("attach: expected an array of node names");
+      for (const auto& n : value) {
+        if (!n.is_string() || n.get<std::string>().empty()) fail("attach: expected an array of node names");
+        out.attach.push_back(n.get<std::string>());
+      }
     } else if (key == "joint_map") {
       if (!value.is_object() || value.empty())
         fail("joint_map: expected a non-empty object (canonical joint -> character joint)");
@@ -46,7 +52,7 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
         out.joint_map.pairs.emplace_back(can, chr.get<std::string>());
       }
     } else {
-      fail("unknown field '" + key + "' (expected name, gltf, scale, joint_map)");
+      fail("unknown field '" + key + "' (expected name, gltf, scale, attach, joint_map)");
     }
   }
   if (out.gltf.empty()) fail("gltf: missing");
@@ -77,7 +83,12 @@ std::filesystem::path resolve_character(const std::string& spec, const std::file
 
 LoadedCharacter load_character_body(const std::filesystem::path& path, const Skeleton& canonical, float ankle_height) {
   const CharacterFile file = load_character_file(path);
-  GltfCharacter gltf = load_gltf_character(file.gltf);
+  GltfCharacter gltf;
+  try {
+    gltf = load_gltf_character(file.gltf, GltfLoadOptions{file.attach});
+  } catch (const InputError& e) {
+    throw InputError(file.source + ": " + e.what());
+  }
   if (file.scale != 1.0f) {
     for (glm::vec3& o : gltf.skeleton.offsets) o *= file.scale;
     for (glm::vec3& p : gltf.mesh.positions) p *= file.scale;

@@ -7,6 +7,7 @@
 // glTF (mesh, skeleton, base-colour texture) and retargets it (anim/retarget.h).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "anim/retarget.h"
 #include "anim/texture_image.h"
@@ -18,6 +19,7 @@ struct CharacterFile {
   std::string name;             // "name", or the file's stem
   std::filesystem::path gltf;   // resolved against the character file's folder
   float scale = 1.0f;           // metres per glTF unit, (0, 100]: applied to the rest pose and mesh
+  std::vector<std::string> attach;  // unskinned mesh nodes to attach rigidly (GltfLoadOptions)
   JointMap joint_map;
 };
 

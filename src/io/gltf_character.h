@@ -32,6 +32,14 @@ inline constexpr const char* kGltfEndSiteExtra = "crowdsynth_end_site";
 void save_gltf_character(const std::filesystem::path& path, const Skeleton& skeleton,
                          const SkinnedMesh& mesh);
 
+// Options of load_gltf_character. `attach`: names of mesh nodes without a skin to include, each
+// attached rigidly (weight 1) to its nearest ancestor that is a joint of the skin, in its rest
+// pose (props such as a helmet or a cape); an unknown name, a node without a mesh, a skinned node
+// or one below no joint of the skin is an InputError.
+struct GltfLoadOptions {
+  std::vector<std::string> attach;
+};
+
 // Reads a .glb or .gltf (detected from the content, not the extension; external buffers are
 // read relative to the file). The skin is the one used by the first node with a mesh and a skin;
 // every primitive of every node using that skin is merged into one SkinnedMesh.
@@ -61,12 +69,12 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
 // types, sparse accessors, non-triangle primitives, more than 4 influences (non-zero WEIGHTS_1),
 // negative or all-zero weights, non-finite values, node cycles or nodes with two parents,
 // textured and untextured or differently textured primitives, an image that does not decode.
-GltfCharacter load_gltf_character(const std::filesystem::path& path);
+GltfCharacter load_gltf_character(const std::filesystem::path& path, const GltfLoadOptions& options = {});
 
 // The same from bytes already in memory (what load_gltf_character does after reading the file):
 // `source` names the input in messages, external buffer URIs are resolved against `base_dir`.
 // Throws InputError as load_gltf_character does.
 GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, const std::string& source,
-                                   const std::filesystem::path& base_dir);
+                                   const std::filesystem::path& base_dir, const GltfLoadOptions& options = {});
 
 }  // namespace crowdsynth

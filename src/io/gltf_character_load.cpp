@@ -18,149 +18,14 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "io/gltf_accessor.h"
 #include "io/gltf_texture.h"
 #include "io/input_error.h"
 
 namespace crowdsynth {
 namespace {
 
-constexpr int kI8 = TINYGLTF_COMPONENT_TYPE_BYTE, kU8 = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-              kI16 = TINYGLTF_COMPONENT_TYPE_SHORT, kU16 = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-              kU32 = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, kF32 = TINYGLTF_COMPONENT_TYPE_FLOAT;
-
-template <typename... Args>
-std::string cat(const Args&... args) {
-  std::ostringstream s;
-  (s << ... << args);
-  return s.str();
-}
-
-// Everything the reader throws is an InputError naming the file.
-struct Reader {
-  std::string file;
-  const tinygltf::Model& model;
-
-  template <typename... Args>
-  [[noreturn]] void fail(const Args&... what) const {
-    throw InputError(cat(file, ": ", what...));
-  }
-};
-
-int component_size(int type) {
-  return type == kI8 || type == kU8     ? 1
-         : type == kI16 || type == kU16 ? 2
-         : type == kU32 || type == kF32 ? 4
-                                        : 0;
-}
-
-const char* type_name(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR:
-      return "SCALAR";
-    case TINYGLTF_TYPE_VEC2:
-      return "VEC2";
-    case TINYGLTF_TYPE_VEC3:
-      return "VEC3";
-    case TINYGLTF_TYPE_VEC4:
-      return "VEC4";
-    case TINYGLTF_TYPE_MAT2:
-      return "MAT2";
-    case TINYGLTF_TYPE_MAT3:
-      return "MAT3";
-    case TINYGLTF_TYPE_MAT4:
-      return "MAT4";
-    default:
-      return "unknown";
-  }
-}
-
-// A bounds-checked view of an accessor's elements, read as floats (normalized integers scaled).
-struct AccessorView {
-  const unsigned char* data = nullptr;
-  size_t stride = 0, count = 0;
-  int components = 0, component_type = 0;
-  bool normalized = false;
-
-  float get(size_t element, int component) const {
-    const unsigned char* p = data + element * stride + component * component_size(component_type);
-    auto load = [p](auto v) {
-      std::memcpy(&v, p, sizeof(v));
-      return v;
-    };
-    switch (component_type) {
-      case kF32:
-        return load(0.0f);
-      case kU8:
-        return normalized ? *p / 255.0f : *p;
-      case kI8:
-        return normalized ? std::max(static_cast<int8_t>(*p) / 127.0f, -1.0f)
-                          : static_cast<int8_t>(*p);
-      case kU16:
-        return normalized ? load(uint16_t{0}) / 65535.0f : load(uint16_t{0});
-      case kI16:
-        return normalized ? std::max(load(int16_t{0}) / 32767.0f, -1.0f) : load(int16_t{0});
-      default:
-        return static_cast<float>(load(uint32_t{0}));
-    }
-  }
-  uint32_t index(size_t element) const {
-    uint32_t v = 0;
-    std::memcpy(&v, data + element * stride, component_size(component_type));  // little endian
-    return v;
-  }
-};
-
-// `what` names the use (e.g. "mesh 2 primitive 0 POSITION"); `types` and `component_types` list
-// what is allowed; `normalized` 1 requires normalized integers, 0 forbids them, -1 accepts both.
-AccessorView view_accessor(const Reader& r, int index, const std::string& what,
-                           std::vector<int> types, std::vector<int> component_types,
-                           int normalized = -1) {
-  const auto& m = r.model;
-  if (index < 0 || static_cast<size_t>(index) >= m.accessors.size())
-    r.fail(what, ": accessor ", index, " is out of range (the file has ", m.accessors.size(),
-           " accessors)");
-  const tinygltf::Accessor& a = m.accessors[index];
-  const std::string name = cat(what, " (accessor ", index, ")");
-  if (a.sparse.isSparse) r.fail(name, ": sparse accessors are not supported");
-  if (std::find(types.begin(), types.end(), a.type) == types.end())
-    r.fail(name, ": unexpected accessor type ", type_name(a.type));
-  if (std::find(component_types.begin(), component_types.end(), a.componentType) ==
-      component_types.end())
-    r.fail(name, ": unexpected component type ", a.componentType);
-  if (normalized == 1 && !a.normalized && a.componentType != kF32)
-    r.fail(name, ": integer components must be normalized");
-  if (normalized == 0 && a.normalized) r.fail(name, ": components must not be normalized");
-  if (a.count == 0) r.fail(name, ": count is 0");
-  if (a.bufferView < 0 || static_cast<size_t>(a.bufferView) >= m.bufferViews.size())
-    r.fail(name, ": bufferView ", a.bufferView, " is out of range (the file has ",
-           m.bufferViews.size(), " buffer views)");
-  const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
-  if (v.buffer < 0 || static_cast<size_t>(v.buffer) >= m.buffers.size())
-    r.fail(name, ": bufferView ", a.bufferView, " refers to buffer ", v.buffer, " of ",
-           m.buffers.size());
-  const size_t buffer_size = m.buffers[v.buffer].data.size();
-  if (v.byteOffset > buffer_size || v.byteLength > buffer_size - v.byteOffset)
-    r.fail(name, ": bufferView ", a.bufferView, " (offset ", v.byteOffset, ", length ",
-           v.byteLength, ") exceeds its buffer of ", buffer_size, " bytes");
-  AccessorView out;
-  // SCALAR, VECn (n = 2..4) or MAT4: the only types any caller allows.
-  out.components = a.type == TINYGLTF_TYPE_SCALAR ? 1 : a.type == TINYGLTF_TYPE_MAT4 ? 16 : a.type;
-  const size_t element = static_cast<size_t>(out.components) * component_size(a.componentType);
-  out.stride = v.byteStride ? v.byteStride : element;
-  if (out.stride < element)
-    r.fail(name, ": byteStride ", out.stride, " is smaller than an element (", element, " bytes)");
-  // byteOffset + stride * (count - 1) + element <= byteLength, without overflow.
-  const size_t room = v.byteLength;
-  if (a.byteOffset > room || a.count - 1 > (room - a.byteOffset) / out.stride ||
-      (a.count - 1) * out.stride + element > room - a.byteOffset)
-    r.fail(name, ": ", a.count, " elements at offset ", a.byteOffset, " exceed bufferView ",
-           a.bufferView, " (", room, " bytes)");
-  out.data = m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset;
-  out.count = a.count;
-  out.component_type = a.componentType;
-  out.normalized = a.normalized;
-  return out;
-}
+using namespace gltf_read;
 
 bool finite(const glm::mat4& m) {
   for (int c = 0; c < 16; ++c)
@@ -378,9 +243,17 @@ struct Bind {
 };
 
 // Appends one primitive of `mesh_index` to `out`, in the rest pose.
+// A mesh node without a skin attached rigidly to a joint (GltfLoadOptions::attach).
+struct Rigid {
+  uint16_t skin_joint = 0;  // index into the skin's joints
+  glm::mat4 transform{1.0f};  // the node's rest-pose global transform
+  glm::mat3 normal{1.0f};
+};
+
 // `texture`: the base-colour texture of the primitives so far (-2: none seen yet, -1: untextured).
+// `rigid`: null for a skinned primitive; else the attachment (no JOINTS_0 / WEIGHTS_0 needed).
 void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bind,
-                      SkinnedMesh& out, int& texture) {
+                      SkinnedMesh& out, int& texture, const Rigid* rigid = nullptr) {
   const tinygltf::Primitive& prim = r.model.meshes[mesh_index].primitives[pi];
   const std::string where = cat("mesh ", mesh_index, " primitive ", pi);
   const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
@@ -392,7 +265,7 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
     return it == prim.attributes.end() ? -2 : it->second;
   };
   if (attribute("POSITION") == -2) r.fail(where, " has no POSITION");
-  if (attribute("JOINTS_0") == -2 || attribute("WEIGHTS_0") == -2)
+  if (!rigid && (attribute("JOINTS_0") == -2 || attribute("WEIGHTS_0") == -2))
     r.fail(where, " has no JOINTS_0 / WEIGHTS_0 (not skinned)");
   const AccessorView pos = view_accessor(r, attribute("POSITION"), where + " POSITION",
                                          {TINYGLTF_TYPE_VEC3}, {kF32, kI8, kU8, kI16, kU16});
@@ -404,9 +277,12 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
       r.fail(where, " ", key, " has ", v.count, " elements, POSITION has ", pos.count);
     return v;
   };
-  const AccessorView joints = view("JOINTS_0", {TINYGLTF_TYPE_VEC4}, {kU8, kU16}, 0);
-  const AccessorView weights = view("WEIGHTS_0", {TINYGLTF_TYPE_VEC4}, {kF32, kU8, kU16}, 1);
-  if (attribute("WEIGHTS_1") != -2) {
+  AccessorView joints, weights;
+  if (!rigid) {
+    joints = view("JOINTS_0", {TINYGLTF_TYPE_VEC4}, {kU8, kU16}, 0);
+    weights = view("WEIGHTS_0", {TINYGLTF_TYPE_VEC4}, {kF32, kU8, kU16}, 1);
+  }
+  if (!rigid && attribute("WEIGHTS_1") != -2) {
     const AccessorView w1 = view("WEIGHTS_1", {TINYGLTF_TYPE_VEC4}, {kF32, kU8, kU16}, 1);
     for (size_t v = 0; v < w1.count; ++v)
       for (int c = 0; c < 4; ++c)
@@ -447,9 +323,9 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
   const uint32_t base = static_cast<uint32_t>(out.positions.size());
   const size_t first_index = out.indices.size();
   for (size_t v = 0; v < count; ++v) {
-    glm::u16vec4 jv(0);
-    glm::vec4 wv(0.0f);
-    for (int c = 0; c < 4; ++c) {
+    glm::u16vec4 jv(rigid ? rigid->skin_joint : 0, 0, 0, 0);
+    glm::vec4 wv(1.0f, 0.0f, 0.0f, 0.0f);
+    for (int c = 0; c < 4 && !rigid; ++c) {
       wv[c] = weights.get(v, c);
       if (!(wv[c] >= 0.0f) || !std::isfinite(wv[c]))
         r.fail(where, " vertex ", v, ": weight ", wv[c], " is negative or not finite");
@@ -465,7 +341,10 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
     if (normals.data) n = glm::vec3(normals.get(v, 0), normals.get(v, 1), normals.get(v, 2));
     if (!std::isfinite(p.x + p.y + p.z + n.x + n.y + n.z))
       r.fail(where, " vertex ", v, " has a non-finite position or normal");
-    if (bind.baked) {  // linear-blend skin the bind pose into the rest pose
+    if (rigid) {  // the node's own rest transform
+      p = glm::vec3(rigid->transform * glm::vec4(p, 1.0f));
+      n = rigid->normal * n;
+    } else if (bind.baked) {  // linear-blend skin the bind pose into the rest pose
       glm::vec4 q(0.0f);
       glm::vec3 nn(0.0f);
       for (int c = 0; c < 4; ++c) {
@@ -522,12 +401,12 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
 
 }  // namespace
 
-GltfCharacter load_gltf_character(const std::filesystem::path& path) {
-  return parse_gltf_character(read_file(path), path.string(), path.parent_path());
+GltfCharacter load_gltf_character(const std::filesystem::path& path, const GltfLoadOptions& options) {
+  return parse_gltf_character(read_file(path), path.string(), path.parent_path(), options);
 }
 
 GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, const std::string& source,
-                                   const std::filesystem::path& base_dir) {
+                                   const std::filesystem::path& base_dir, const GltfLoadOptions& options) {
   const tinygltf::Model model = parse_bytes(bytes, source, base_dir);
   const Reader r{source, model};
   const int node_count = static_cast<int>(model.nodes.size());
@@ -585,6 +464,27 @@ GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, cons
       r.fail("node ", ni, " refers to mesh ", node.mesh, " of ", model.meshes.size());
     for (size_t pi = 0; pi < model.meshes[node.mesh].primitives.size(); ++pi)
       append_primitive(r, node.mesh, pi, bind, out.mesh, texture);
+  }
+  // Rigid attachments.
+  for (const std::string& name : options.attach) {
+    int ni = 0;
+    while (ni < node_count && model.nodes[ni].name != name) ++ni;
+    if (ni == node_count) r.fail("attach: no node is named '", name, "'");
+    const tinygltf::Node& node = model.nodes[ni];
+    if (node.mesh < 0 || static_cast<size_t>(node.mesh) >= model.meshes.size())
+      r.fail("attach: node '", name, "' has no mesh");
+    if (node.skin >= 0) r.fail("attach: node '", name, "' is skinned (its skin's meshes are loaded anyway)");
+    Rigid rigid;
+    int joint = -1;
+    for (int a = tree.parent[ni]; a >= 0 && joint < 0; a = tree.parent[a])
+      for (size_t k = 0; k < skin.joints.size() && joint < 0; ++k)
+        if (skin.joints[k] == a) joint = static_cast<int>(k);
+    if (joint < 0) r.fail("attach: node '", name, "' is not below a joint of ", skin_name);
+    rigid.skin_joint = static_cast<uint16_t>(joint);
+    rigid.transform = tree.global[ni];
+    rigid.normal = glm::transpose(glm::inverse(glm::mat3(rigid.transform)));
+    for (size_t pi = 0; pi < model.meshes[node.mesh].primitives.size(); ++pi)
+      append_primitive(r, node.mesh, pi, bind, out.mesh, texture, &rigid);
   }
   if (out.mesh.indices.empty()) r.fail("the skinned meshes have no triangles");
   if (texture >= 0) out.base_color = decode_gltf_texture(model, texture, source);

@@ -261,8 +261,9 @@ TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
   // Soles on the ground, within the tilt the canonical rest pose gives the foot (its ankle-to-toe
   // bone is horizontal there; the Knight's points down-forward).
   EXPECT_NEAR(lo.y, 0.0f, 0.04f);
-  // knight.json scales the file by 0.7: the Knight (2.32 units, a large head) is 1.62 m tall.
-  EXPECT_NEAR(hi.y, 1.62f, 0.02f);
+  // knight.json scales the file by 0.7 and attaches the helmet: the Knight (2.47 units with its
+  // helmet's crest, a large head) is 1.73 m tall.
+  EXPECT_NEAR(hi.y, 1.73f, 0.02f);
   for (const std::string side : {"l", "r"}) {
     const glm::vec3 hand(world[can.find(side + "hand")][3]), shoulder(world[can.find(side + "humerus")][3]);
     // The T-posed arms hang down: the wrist is the arm's length (0.7 x 0.502) below the shoulder.

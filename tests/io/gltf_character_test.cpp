@@ -349,6 +349,39 @@ TEST(GltfCharacter, LoadsTheKnight) {
   EXPECT_GT(colours.size(), 10u);
 }
 
+// Rigid props (GltfLoadOptions::attach): the helmet and the cape join the merged mesh in their
+// rest pose, every vertex fully on the joint above them (head, chest), with texture coordinates.
+TEST(GltfCharacter, AttachesRigidPropsToTheJointAboveThem) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  const std::filesystem::path knight = mocap / "kaykit-adventurers" / "Knight.glb";
+  const GltfCharacter plain = load_gltf_character(knight);
+  const GltfCharacter c = load_gltf_character(knight, GltfLoadOptions{{"Knight_Helmet", "Knight_Cape"}});
+  ASSERT_GT(c.mesh.vertex_count(), plain.mesh.vertex_count());
+  EXPECT_GT(c.mesh.triangle_count(), plain.mesh.triangle_count());
+  EXPECT_EQ(c.mesh.uvs.size(), c.mesh.vertex_count());
+  const int head = c.skeleton.find("head"), chest = c.skeleton.find("chest");
+  int on_head = 0, on_chest = 0;
+  float top = -1e9f;
+  for (size_t v = plain.mesh.vertex_count(); v < c.mesh.vertex_count(); ++v) {
+    EXPECT_EQ(c.mesh.weights[v], glm::vec4(1, 0, 0, 0));
+    on_head += c.mesh.joints[v][0] == head;
+    on_chest += c.mesh.joints[v][0] == chest;
+    top = std::max(top, c.mesh.positions[v].y);
+  }
+  EXPECT_EQ(on_head + on_chest, int(c.mesh.vertex_count() - plain.mesh.vertex_count()));
+  EXPECT_GT(on_head, 0);
+  EXPECT_GT(on_chest, 0);
+  EXPECT_GT(top, 2.0f);  // the helmet sits on the (2.3-unit-tall) figure's head, not at the origin
+  for (const char* bad : {"no_such_node", "hips", "Knight_Body"}) {
+    try {
+      load_gltf_character(knight, GltfLoadOptions{{bad}});
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("attach: ")), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Each bad file fails with an InputError naming the file and containing the expected text.
 TEST(GltfCharacter, MalformedFilesFailCleanly) {
   const std::filesystem::path dir = test::source_dir() / "tests" / "bad_inputs" / "gltf";

@@ -2,8 +2,9 @@
 // culling pass sorts every character into its own mesh type's lists, and two golden frames at
 // 320x240 (look at them when they change):
 //  - knights_walking.png: five textured KayKit Knights mid-stride on the gridded ground, seen
-//    from the front right: silver armour, blue-and-gold tabard, skin-coloured face from the
-//    texture; feet on the ground, arms swinging at the sides, no limb twisted or stretched.
+//    from the front right: grey-blue helmet with its visor open on a skin-coloured face, steel
+//    armour with a red belt and gem from the texture; feet on the ground, arms at the sides, no
+//    limb twisted or stretched, each with its shadow to the lower right.
 //  - mixed_crowd.png: Knights walking among procedural humanoids of different heights, widths
 //    and clothing tints; each figure with its own mesh, shadows and contact discs.
 #include <cmath>
