@@ -8,6 +8,8 @@
 #include "app/command.h"
 #include "app/scene_run.h"
 #include "crowd/scene_runner.h"
+#include "anim/humanoid_mesh.h"
+#include "crowd/scene_bodies.h"
 #include "gpu/gpu_crowd_animation.h"
 #include "io/atomic_file.h"
 #include "vk/context.h"
@@ -43,8 +45,10 @@ int run_simulate(const SimulateOptions& o) {
     std::fprintf(stderr, "device: %s\n", context->info().name.c_str());
     sim.feedback_lag = 1;
     const vk::Context* ctx = &*context;
-    factory = [ctx, &model](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
-      return std::make_unique<GpuCrowdAnimation>(*ctx, model, inverse_bind, setup.controls, setup.blends, setup.phase);
+    factory = [ctx, &model, &scene](const CrowdSetup& setup, std::span<const glm::mat4>) -> std::unique_ptr<CrowdAnimation> {
+      // The groups' characters and sizes, as the CPU animation and the renderer use them.
+      const CrowdBodies bodies = make_scene_bodies(scene, model, make_humanoid_mesh(model.skeleton)).bodies;
+      return std::make_unique<GpuCrowdAnimation>(*ctx, model, bodies, setup.controls, setup.blends, setup.phase);
     };
   }
   SceneRunner runner(scene, model, /*measure=*/true, sim, factory);

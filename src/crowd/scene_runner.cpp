@@ -1,6 +1,7 @@
 #include "crowd/scene_runner.h"
 
 #include "anim/humanoid_mesh.h"
+#include "crowd/scene_bodies.h"
 #include "io/input_error.h"
 
 namespace crowdsynth {
@@ -16,11 +17,14 @@ SceneRunner::SceneRunner(const Scene& scene, const SynergyModel& model, bool mea
   if (model.lut.resolution == 0)
     throw InputError(scene.source + ": the model has no baked source maps (LUT); scenes need the oscillator drive");
   setup_ = make_crowd_setup(scene, model);
-  inverse_bind_ = make_humanoid_mesh(model.skeleton).inverse_bind;
+  const SkinnedMesh humanoid = make_humanoid_mesh(model.skeleton);
+  inverse_bind_ = humanoid.inverse_bind;
   if (factory) {
     anim_ = factory(setup_, inverse_bind_);
   } else {
-    auto cpu = std::make_unique<CpuCrowdAnimation>(model, inverse_bind_, setup_.controls, setup_.blends, setup_.phase);
+    // The groups' characters and sizes (their leg lengths set their stride and contacts).
+    const CrowdBodies bodies = make_scene_bodies(scene, model, humanoid).bodies;
+    auto cpu = std::make_unique<CpuCrowdAnimation>(model, bodies, setup_.controls, setup_.blends, setup_.phase);
     cpu_ = cpu.get();
     anim_ = std::move(cpu);
   }

@@ -25,7 +25,8 @@ class SceneRunner {
  public:
   // Keeps references to scene and model (they must outlive the runner). measure = false skips
   // the metrics (rendering). Throws InputError for a scene the model cannot run (no LUT).
-  // Without a factory the scene runs on CpuCrowdAnimation; with one, on what it makes, with
+  // Without a factory the scene runs on CpuCrowdAnimation with the groups' bodies
+  // (make_scene_bodies: characters and sizes); with one, on what it makes, with
   // options.feedback_lag as the caller sets it (1 for the GPU animation). The joint-jerk metric
   // needs the CPU animation's DOFs and is not measured otherwise.
   SceneRunner(const Scene& scene, const SynergyModel& model, bool measure = true, SimulationOptions options = {},
