@@ -1,0 +1,19 @@
+// libFuzzer target: parse_character_file on arbitrary text (character JSON, docs/characters.md).
+// Bad input must end in InputError; anything else is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "io/character_file.h"
+#include "io/input_error.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace crowdsynth;
+  try {
+    const CharacterFile f =
+        parse_character_file(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json", "/nonexistent");
+    (void)f.joint_map.pairs.size();
+  } catch (const InputError&) {
+  }
+  return 0;
+}
