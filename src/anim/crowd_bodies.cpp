@@ -15,28 +15,35 @@ void CrowdBodies::validate(const Skeleton& canonical, size_t count) const {
   for (size_t t = 0; t < types.size(); ++t) {
     const BodyType& b = types[t];
     if (b.skeleton.parents != canonical.parents)
-      throw std::invalid_argument("crowd bodies: type " + std::to_string(t) + " is not on the canonical skeleton");
+      throw std::invalid_argument("crowd bodies: type " + std::to_string(t) +
+                                  " is not on the canonical skeleton");
     if (b.inverse_bind.size() != canonical.parents.size())
       throw std::invalid_argument("crowd bodies: type " + std::to_string(t) + " has " +
-                                  std::to_string(b.inverse_bind.size()) + " inverse bind matrices for " +
+                                  std::to_string(b.inverse_bind.size()) +
+                                  " inverse bind matrices for " +
                                   std::to_string(canonical.parents.size()) + " joints");
-    if (!std::isfinite(b.root_height_scale) || !std::isfinite(b.root_height_offset) || !(b.root_height_scale > 0.0f))
-      throw std::invalid_argument("crowd bodies: type " + std::to_string(t) + " has a bad root height map");
+    if (!std::isfinite(b.root_height_scale) || !std::isfinite(b.root_height_offset) ||
+        !(b.root_height_scale > 0.0f))
+      throw std::invalid_argument("crowd bodies: type " + std::to_string(t) +
+                                  " has a bad root height map");
   }
   if (characters.size() != count)
-    throw std::invalid_argument("crowd bodies: " + std::to_string(characters.size()) + " bodies for " +
-                                std::to_string(count) + " characters");
+    throw std::invalid_argument("crowd bodies: " + std::to_string(characters.size()) +
+                                " bodies for " + std::to_string(count) + " characters");
   for (size_t c = 0; c < characters.size(); ++c) {
     const CharacterBody& b = characters[c];
     if (b.type >= types.size() || !(b.height_scale > 0.0f) || !(b.width_scale > 0.0f) ||
         !std::isfinite(b.height_scale) || !std::isfinite(b.width_scale))
-      throw std::invalid_argument("crowd bodies: character " + std::to_string(c) + " has a bad type or scale");
+      throw std::invalid_argument("crowd bodies: character " + std::to_string(c) +
+                                  " has a bad type or scale");
   }
 }
 
-CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4> inverse_bind, size_t count) {
+CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4> inverse_bind,
+                           size_t count) {
   CrowdBodies out;
-  out.types.push_back({canonical, std::vector<glm::mat4>(inverse_bind.begin(), inverse_bind.end()), 1.0f, 0.0f});
+  out.types.push_back(
+      {canonical, std::vector<glm::mat4>(inverse_bind.begin(), inverse_bind.end()), 1.0f, 0.0f});
   out.characters.assign(count, CharacterBody{});
   return out;
 }

@@ -21,16 +21,16 @@ namespace crowdsynth {
 struct CharacterControl;
 
 struct BodyType {
-  Skeleton skeleton;                    // canonical names/parents; offsets = the type's bone lengths
+  Skeleton skeleton;  // canonical names/parents; offsets = the type's bone lengths
   std::vector<glm::mat4> inverse_bind;  // one per canonical joint (the type's mesh binding)
   float root_height_scale = 1.0f;       // animated root height h -> scale h + offset
   float root_height_offset = 0.0f;      // metres
 };
 
 struct CharacterBody {
-  uint32_t type = 0;         // index into CrowdBodies::types (and the renderer's meshes)
-  float height_scale = 1.0f; // uniform size factor (> 0)
-  float width_scale = 1.0f;  // extra lateral factor (> 0)
+  uint32_t type = 0;          // index into CrowdBodies::types (and the renderer's meshes)
+  float height_scale = 1.0f;  // uniform size factor (> 0)
+  float width_scale = 1.0f;   // extra lateral factor (> 0)
 };
 
 struct CrowdBodies {
@@ -44,7 +44,8 @@ struct CrowdBodies {
 };
 
 // One type (the canonical skeleton with `inverse_bind`) worn by `count` characters at scale 1.
-CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4> inverse_bind, size_t count);
+CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4> inverse_bind,
+                           size_t count);
 
 // The world-space size transform of a character standing at `control` (identity at scale 1):
 // translate(ground) * rotateY(heading) * diag(h w, h, h) * rotateY(-heading) * translate(-ground).

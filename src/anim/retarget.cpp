@@ -44,8 +44,8 @@ std::vector<glm::vec3> rest_positions(const Skeleton& s) {
 }  // namespace
 
 RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ankle_height,
-                                  const Skeleton& character, const SkinnedMesh& mesh, const JointMap& map,
-                                  const std::string& source) {
+                                  const Skeleton& character, const SkinnedMesh& mesh,
+                                  const JointMap& map, const std::string& source) {
   auto fail = [&](const std::string& what) -> void { throw InputError(source + ": " + what); };
   const int n = canonical.joint_count();
   std::vector<int> driven(n, -1), driver_of(character.joint_count(), -1);
@@ -58,10 +58,12 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
     driven[c] = k;
     driver_of[k] = c;
   }
-  if (driven[0] < 0) fail("joint_map: the canonical root '" + canonical.names[0] + "' must be mapped");
+  if (driven[0] < 0)
+    fail("joint_map: the canonical root '" + canonical.names[0] + "' must be mapped");
   for (const char* foot : {"lfoot", "rfoot"}) {
     const int f = canonical.find(foot);
-    if (f < 0 || driven[f] < 0) fail(std::string("joint_map: the canonical ankle '") + foot + "' must be mapped");
+    if (f < 0 || driven[f] < 0)
+      fail(std::string("joint_map: the canonical ankle '") + foot + "' must be mapped");
   }
   const std::vector<glm::vec3> rc = rest_positions(canonical), rk = rest_positions(character);
 
@@ -74,12 +76,12 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
     mapped_parent[d] = a;
     ++mapped_children[a];
     if (!is_ancestor(character, driven[a], driven[d]))
-      fail("mismatched rest pose topology: canonical '" + canonical.names[d] + "' is below '" + canonical.names[a] +
-           "' but character joint '" + character.names[driven[d]] + "' is not below '" +
-           character.names[driven[a]] + "'");
+      fail("mismatched rest pose topology: canonical '" + canonical.names[d] + "' is below '" +
+           canonical.names[a] + "' but character joint '" + character.names[driven[d]] +
+           "' is not below '" + character.names[driven[a]] + "'");
     if (glm::length(rk[driven[d]] - rk[driven[a]]) < 1e-6f)
-      fail("character joints '" + character.names[driven[a]] + "' and '" + character.names[driven[d]] +
-           "' are at the same rest position (zero-length bone)");
+      fail("character joints '" + character.names[driven[a]] + "' and '" +
+           character.names[driven[d]] + "' are at the same rest position (zero-length bone)");
   }
 
   RetargetedBody out;
@@ -105,13 +107,15 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
     const int a = mapped_parent[d];
     const glm::vec3 target = out.alignment[a] * (rk[driven[d]] - rk[driven[a]]);
     const glm::vec3 path = rc[d] - rc[a];
-    if (glm::length(path) < 1e-6f) fail("canonical joints '" + canonical.names[a] + "' and '" + canonical.names[d] + "' coincide");
+    if (glm::length(path) < 1e-6f)
+      fail("canonical joints '" + canonical.names[a] + "' and '" + canonical.names[d] +
+           "' coincide");
     const glm::mat3 turn = rotation_between(path, target);
     const float s = glm::length(target) / glm::length(path);
     for (int u = d; u != a; u = canonical.parents[u]) {
       if (scale[u] >= 0.0f)
-        fail("canonical joint '" + canonical.names[u] + "' is unmapped but lies between '" + canonical.names[a] +
-             "' and several mapped joints: map it");
+        fail("canonical joint '" + canonical.names[u] + "' is unmapped but lies between '" +
+             canonical.names[a] + "' and several mapped joints: map it");
       scale[u] = s;
       out.skeleton.offsets[u] = turn * canonical.offsets[u] * s;
     }

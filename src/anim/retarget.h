@@ -45,12 +45,12 @@ struct JointMap {
 
 // A character bound to the canonical skeleton.
 struct RetargetedBody {
-  Skeleton skeleton;             // canonical names and parents, offsets with the character's lengths
-  SkinnedMesh mesh;              // the character's mesh (its rest pose), joints = canonical joints
-  float root_height_scale = 1.0f;   // s: animated root height h -> s h + o
-  float root_height_offset = 0.0f;  // o, metres
-  std::vector<glm::mat3> alignment; // A(c) per canonical joint
-  std::vector<int> driven;       // per canonical joint: the character joint it drives, or -1
+  Skeleton skeleton;  // canonical names and parents, offsets with the character's lengths
+  SkinnedMesh mesh;   // the character's mesh (its rest pose), joints = canonical joints
+  float root_height_scale = 1.0f;    // s: animated root height h -> s h + o
+  float root_height_offset = 0.0f;   // o, metres
+  std::vector<glm::mat3> alignment;  // A(c) per canonical joint
+  std::vector<int> driven;           // per canonical joint: the character joint it drives, or -1
 };
 
 // Retargets `character` (skeleton + mesh in its rest pose, e.g. from load_gltf_character) onto
@@ -62,7 +62,7 @@ struct RetargetedBody {
 // a is above canonical d, the character joint of a is above that of d), an unmapped canonical
 // joint lies on at most one path between mapped joints, and mapped bones have non-zero length.
 RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ankle_height,
-                                  const Skeleton& character, const SkinnedMesh& mesh, const JointMap& map,
-                                  const std::string& source);
+                                  const Skeleton& character, const SkinnedMesh& mesh,
+                                  const JointMap& map, const std::string& source);
 
 }  // namespace crowdsynth

@@ -9,7 +9,8 @@
 
 namespace crowdsynth {
 
-SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model, const SkinnedMesh& humanoid) {
+SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model,
+                              const SkinnedMesh& humanoid) {
   SceneBodies out;
   out.bodies.types.push_back({model.skeleton, humanoid.inverse_bind, 1.0f, 0.0f});
   out.names.push_back("humanoid");
@@ -47,7 +48,8 @@ SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model, con
     for (int i = 0; i < g.count; ++i) {
       CharacterBody b;
       b.type = type;
-      const float hu = unit(rng), wu = unit(rng);  // both drawn always: sizes do not shift when a jitter is 0
+      const float hu = unit(rng),
+                  wu = unit(rng);  // both drawn always: sizes do not shift when a jitter is 0
       b.height_scale = g.height_scale * (1.0f + g.height_jitter * (2.0f * hu - 1.0f));
       b.width_scale = 1.0f + g.width_jitter * (2.0f * wu - 1.0f);
       out.bodies.characters.push_back(b);

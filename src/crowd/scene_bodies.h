@@ -18,15 +18,16 @@ namespace crowdsynth {
 
 struct SceneBodies {
   CrowdBodies bodies;
-  std::vector<std::string> names;       // per type: "humanoid", then the characters' names
-  std::vector<SkinnedMesh> meshes;      // per type, bound to the model's skeleton
-  std::vector<TextureImage> textures;   // per type (empty: vertex colours)
+  std::vector<std::string> names;      // per type: "humanoid", then the characters' names
+  std::vector<SkinnedMesh> meshes;     // per type, bound to the model's skeleton
+  std::vector<TextureImage> textures;  // per type (empty: vertex colours)
   bool only_humanoid() const { return meshes.size() == 1; }
 };
 
 // `humanoid`: the procedural mesh of the model's skeleton (make_humanoid_mesh). Throws
 // InputError naming the scene and group ("crossing.json: groups[1].character: ...") when a
 // character cannot be found, loaded or retargeted.
-SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model, const SkinnedMesh& humanoid);
+SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model,
+                              const SkinnedMesh& humanoid);
 
 }  // namespace crowdsynth

@@ -28,10 +28,12 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
   out.name = std::filesystem::path(source).stem().string();
   for (const auto& [key, value] : doc.items()) {
     if (key == "name") {
-      if (!value.is_string() || value.get<std::string>().empty()) fail("name: expected a non-empty string");
+      if (!value.is_string() || value.get<std::string>().empty())
+        fail("name: expected a non-empty string");
       out.name = value.get<std::string>();
     } else if (key == "gltf") {
-      if (!value.is_string() || value.get<std::string>().empty()) fail("gltf: expected a non-empty string (a path)");
+      if (!value.is_string() || value.get<std::string>().empty())
+        fail("gltf: expected a non-empty string (a path)");
       out.gltf = base_dir / value.get<std::string>();
     } else if (key == "scale") {
       if (!value.is_number() || !(value.get<double>() > 0.0 && value.get<double>() <= 100.0))
@@ -40,7 +42,8 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
     } else if (key == "attach") {
       if (!value.is_array()) fail("attach: expected an array of node names");
       for (const auto& n : value) {
-        if (!n.is_string() || n.get<std::string>().empty()) fail("attach: expected an array of node names");
+        if (!n.is_string() || n.get<std::string>().empty())
+          fail("attach: expected an array of node names");
         out.attach.push_back(n.get<std::string>());
       }
     } else if (key == "joint_map") {
@@ -68,20 +71,23 @@ CharacterFile load_character_file(const std::filesystem::path& path) {
   return parse_character_file(ss.str(), path.string(), path.parent_path());
 }
 
-std::filesystem::path resolve_character(const std::string& spec, const std::filesystem::path& scene_dir,
+std::filesystem::path resolve_character(const std::string& spec,
+                                        const std::filesystem::path& scene_dir,
                                         const std::string& where) {
   bool name = !spec.empty();
   for (char ch : spec)
     name = name && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_');
   if (!name) return scene_dir / spec;
-  const std::filesystem::path builtin = std::filesystem::path(CROWDSYNTH_ASSET_DIR) / "characters" / (spec + ".json");
+  const std::filesystem::path builtin =
+      std::filesystem::path(CROWDSYNTH_ASSET_DIR) / "characters" / (spec + ".json");
   if (!std::filesystem::exists(builtin))
     throw InputError(where + ": unknown built-in character '" + spec + "' (no " + builtin.string() +
                      "; give a path to a character .json instead)");
   return builtin;
 }
 
-LoadedCharacter load_character_body(const std::filesystem::path& path, const Skeleton& canonical, float ankle_height) {
+LoadedCharacter load_character_body(const std::filesystem::path& path, const Skeleton& canonical,
+                                    float ankle_height) {
   const CharacterFile file = load_character_file(path);
   GltfCharacter gltf;
   try {
@@ -92,11 +98,13 @@ LoadedCharacter load_character_body(const std::filesystem::path& path, const Ske
   if (file.scale != 1.0f) {
     for (glm::vec3& o : gltf.skeleton.offsets) o *= file.scale;
     for (glm::vec3& p : gltf.mesh.positions) p *= file.scale;
-    for (glm::mat4& m : gltf.mesh.inverse_bind) m[3] = glm::vec4(glm::vec3(m[3]) * file.scale, 1.0f);
+    for (glm::mat4& m : gltf.mesh.inverse_bind)
+      m[3] = glm::vec4(glm::vec3(m[3]) * file.scale, 1.0f);
   }
   LoadedCharacter out;
   out.name = file.name;
-  out.body = retarget_character(canonical, ankle_height, gltf.skeleton, gltf.mesh, file.joint_map, file.source);
+  out.body = retarget_character(canonical, ankle_height, gltf.skeleton, gltf.mesh, file.joint_map,
+                                file.source);
   out.texture = gltf.base_color;
   return out;
 }

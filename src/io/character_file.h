@@ -15,10 +15,10 @@
 namespace crowdsynth {
 
 struct CharacterFile {
-  std::string source;           // the file, for messages
-  std::string name;             // "name", or the file's stem
-  std::filesystem::path gltf;   // resolved against the character file's folder
-  float scale = 1.0f;           // metres per glTF unit, (0, 100]: applied to the rest pose and mesh
+  std::string source;          // the file, for messages
+  std::string name;            // "name", or the file's stem
+  std::filesystem::path gltf;  // resolved against the character file's folder
+  float scale = 1.0f;          // metres per glTF unit, (0, 100]: applied to the rest pose and mesh
   std::vector<std::string> attach;  // unskinned mesh nodes to attach rigidly (GltfLoadOptions)
   JointMap joint_map;
 };
@@ -33,17 +33,19 @@ CharacterFile load_character_file(const std::filesystem::path& path);
 // A scene's "character" value -> a character file: a built-in name (letters, digits, '-', '_':
 // assets/characters/<name>.json of the source tree) or a path relative to `scene_dir`.
 // Throws InputError naming `where` when a built-in name is unknown.
-std::filesystem::path resolve_character(const std::string& spec, const std::filesystem::path& scene_dir,
+std::filesystem::path resolve_character(const std::string& spec,
+                                        const std::filesystem::path& scene_dir,
                                         const std::string& where);
 
 struct LoadedCharacter {
   std::string name;
-  RetargetedBody body;    // mesh and skeleton on the canonical joints
-  TextureImage texture;   // base colour (empty: vertex colours)
+  RetargetedBody body;   // mesh and skeleton on the canonical joints
+  TextureImage texture;  // base colour (empty: vertex colours)
 };
 
 // load_character_file + load_gltf_character + retarget_character onto `canonical`
 // (`ankle_height`: ContactRule::ankle_height of the model). Throws InputError.
-LoadedCharacter load_character_body(const std::filesystem::path& path, const Skeleton& canonical, float ankle_height);
+LoadedCharacter load_character_body(const std::filesystem::path& path, const Skeleton& canonical,
+                                    float ankle_height);
 
 }  // namespace crowdsynth

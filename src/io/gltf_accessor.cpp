@@ -36,7 +36,7 @@ const char* type_name(int type) {
 // what is allowed; `normalized` 1 requires normalized integers, 0 forbids them, -1 accepts both.
 AccessorView view_accessor(const Reader& r, int index, const std::string& what,
                            std::vector<int> types, std::vector<int> component_types,
-                           int normalized){
+                           int normalized) {
   const auto& m = r.model;
   if (index < 0 || static_cast<size_t>(index) >= m.accessors.size())
     r.fail(what, ": accessor ", index, " is out of range (the file has ", m.accessors.size(),

@@ -9,8 +9,8 @@
 
 namespace crowdsynth {
 
-bool keep_encoded_gltf_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                         const unsigned char* bytes, int size, void*) {
+bool keep_encoded_gltf_image(tinygltf::Image* image, const int, std::string*, std::string*, int,
+                             int, const unsigned char* bytes, int size, void*) {
   image->image.assign(bytes, bytes + size);
   image->width = image->height = 0;
   return true;

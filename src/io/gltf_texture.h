@@ -11,8 +11,9 @@ namespace crowdsynth {
 
 // tinygltf image loader callback: stores the encoded bytes in image->image (width = height = 0
 // marks them encoded) instead of decoding. Never fails.
-bool keep_encoded_gltf_image(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
-                             int req_width, int req_height, const unsigned char* bytes, int size, void* user);
+bool keep_encoded_gltf_image(tinygltf::Image* image, const int index, std::string* err,
+                             std::string* warn, int req_width, int req_height,
+                             const unsigned char* bytes, int size, void* user);
 
 // Decodes texture `index` of `model` (its image: kept by keep_encoded_gltf_image, or in a buffer
 // view for GLB) to RGBA8. Throws InputError naming `file` when the texture, image or buffer view

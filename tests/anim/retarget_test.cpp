@@ -60,7 +60,9 @@ Skeleton canonical() {
 // weapon under the left hand (both unmapped).
 Skeleton character() {
   std::vector<std::tuple<std::string, std::string, glm::vec3>> j = {
-      {"root", "", {0, 0.06f, 0}}, {"hips", "root", {0, 0.39f, 0}}, {"ik_helper", "root", {0.3f, 0.2f, 0.5f}}};
+      {"root", "", {0, 0.06f, 0}},
+      {"hips", "root", {0, 0.39f, 0}},
+      {"ik_helper", "root", {0.3f, 0.2f, 0.5f}}};
   for (const std::string p : {"L", "R"}) {
     const float x = p == "L" ? 1.0f : -1.0f;
     j.push_back({"thigh" + p, "hips", {0.12f * x, 0.05f, 0}});
@@ -74,7 +76,7 @@ Skeleton character() {
   for (const std::string p : {"L", "R"}) {
     const float x = p == "L" ? 1.0f : -1.0f;
     j.push_back({"arm" + p, "chest", {0.2f * x, 0.12f, 0}});
-    j.push_back({"forearm" + p, "arm" + p, {0.2f * x, 0, 0}});   // T-pose: along +-x
+    j.push_back({"forearm" + p, "arm" + p, {0.2f * x, 0, 0}});  // T-pose: along +-x
     j.push_back({"wrist" + p, "forearm" + p, {0.19f * x, 0, 0}});
   }
   j.push_back({"sword", "wristL", {0.05f, 0, 0.3f}});
@@ -85,9 +87,13 @@ JointMap character_map() {
   JointMap m;
   m.pairs = {{"pelvis", "hips"}, {"thorax", "spine"}, {"head", "skull"}};
   for (const auto& [c, k] : {std::pair<std::string, std::string>{"l", "L"}, {"r", "R"}}) {
-    m.pairs.insert(m.pairs.end(), {{c + "femur", "thigh" + k}, {c + "tibia", "shin" + k}, {c + "foot", "ankle" + k},
-                                   {c + "toes", "toe" + k}, {c + "humerus", "arm" + k},
-                                   {c + "radius", "forearm" + k}, {c + "hand", "wrist" + k}});
+    m.pairs.insert(m.pairs.end(), {{c + "femur", "thigh" + k},
+                                   {c + "tibia", "shin" + k},
+                                   {c + "foot", "ankle" + k},
+                                   {c + "toes", "toe" + k},
+                                   {c + "humerus", "arm" + k},
+                                   {c + "radius", "forearm" + k},
+                                   {c + "hand", "wrist" + k}});
   }
   return m;
 }
@@ -106,7 +112,8 @@ SkinnedMesh joint_mesh(const Skeleton& s) {
     m.colors.push_back(glm::vec4(1.0f));
   };
   for (int j = 0; j < s.joint_count(); ++j) add(glm::vec3(world[j][3]), j);
-  for (const char* a : {"ankleL", "ankleR"}) add(glm::vec3(world[s.find(a)][3]) - glm::vec3(0, 0.04f, 0), s.find(a));
+  for (const char* a : {"ankleL", "ankleR"})
+    add(glm::vec3(world[s.find(a)][3]) - glm::vec3(0, 0.04f, 0), s.find(a));
   m.indices = {0, 1, 2};
   for (int j = 0; j < s.joint_count(); ++j) m.inverse_bind.push_back(glm::inverse(world[j]));
   return m;
@@ -117,7 +124,8 @@ glm::vec3 skin_point(const RetargetedBody& b, const std::vector<glm::mat4>& worl
   return glm::vec3(world[c] * b.mesh.inverse_bind[c] * glm::vec4(b.mesh.positions[vertex], 1.0f));
 }
 
-std::vector<glm::mat4> pose(const RetargetedBody& b, std::mt19937& rng, float root_height, bool rest) {
+std::vector<glm::mat4> pose(const RetargetedBody& b, std::mt19937& rng, float root_height,
+                            bool rest) {
   std::uniform_real_distribution<float> u(-0.8f, 0.8f);
   const int n = b.skeleton.joint_count();
   std::vector<glm::quat> rot(n, glm::quat(1, 0, 0, 0));
@@ -134,7 +142,8 @@ constexpr float kAnkleHeight = 0.08f;  // canonical planted ankle height used be
 
 TEST(Retarget, MeshStaysAttachedAtEveryJointInRandomPoses) {
   const Skeleton can = canonical(), chr = character();
-  const RetargetedBody b = retarget_character(can, kAnkleHeight, chr, joint_mesh(chr), character_map(), "test map");
+  const RetargetedBody b =
+      retarget_character(can, kAnkleHeight, chr, joint_mesh(chr), character_map(), "test map");
   std::mt19937 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
     const std::vector<glm::mat4> world = pose(b, rng, 0.9f, false);
@@ -146,12 +155,15 @@ TEST(Retarget, MeshStaysAttachedAtEveryJointInRandomPoses) {
       if (b.skeleton.parents[c] < 0) continue;
       int a = b.skeleton.parents[c];
       while (b.driven[a] < 0) a = b.skeleton.parents[a];
-      const glm::vec3 via_parent = glm::vec3(world[a] * b.mesh.inverse_bind[a] * glm::vec4(b.mesh.positions[k], 1.0f));
+      const glm::vec3 via_parent =
+          glm::vec3(world[a] * b.mesh.inverse_bind[a] * glm::vec4(b.mesh.positions[k], 1.0f));
       if (b.skeleton.parents[c] == a) {
-        EXPECT_LT(glm::distance(via_parent, glm::vec3(world[c][3])), 1e-4f) << cn << " from " << can.names[a];
+        EXPECT_LT(glm::distance(via_parent, glm::vec3(world[c][3])), 1e-4f)
+            << cn << " from " << can.names[a];
         // Bone lengths are the character's.
         const float len = glm::distance(glm::vec3(world[c][3]), glm::vec3(world[a][3]));
-        EXPECT_NEAR(len, glm::distance(b.mesh.positions[k], b.mesh.positions[b.driven[a]]), 1e-4f) << cn;
+        EXPECT_NEAR(len, glm::distance(b.mesh.positions[k], b.mesh.positions[b.driven[a]]), 1e-4f)
+            << cn;
       }
     }
     // The sword (unmapped, under the left wrist) and the helper (unmapped, under the root) move
@@ -165,7 +177,8 @@ TEST(Retarget, MeshStaysAttachedAtEveryJointInRandomPoses) {
 
 TEST(Retarget, RestPoseFollowsTheCanonicalDirectionsAndStandsOnTheGround) {
   const Skeleton can = canonical(), chr = character();
-  const RetargetedBody b = retarget_character(can, kAnkleHeight, chr, joint_mesh(chr), character_map(), "test map");
+  const RetargetedBody b =
+      retarget_character(can, kAnkleHeight, chr, joint_mesh(chr), character_map(), "test map");
   std::mt19937 rng(1);
   // The canonical standing root height: the leg drop plus the planted ankle height.
   const float standing = 0.4203f + 0.3993f + kAnkleHeight;
@@ -198,10 +211,12 @@ TEST(Retarget, SelfRetargetIsTheIdentity) {
   const RetargetedBody b = retarget_character(can, ankle, can, mesh, self, "self");
   EXPECT_NEAR(b.root_height_scale, 1.0f, 1e-6f);
   EXPECT_NEAR(b.root_height_offset, 0.0f, 1e-5f);
-  for (int j = 1; j < can.joint_count(); ++j) EXPECT_LT(glm::distance(b.skeleton.offsets[j], can.offsets[j]), 1e-5f);
+  for (int j = 1; j < can.joint_count(); ++j)
+    EXPECT_LT(glm::distance(b.skeleton.offsets[j], can.offsets[j]), 1e-5f);
   for (int j = 0; j < can.joint_count(); ++j)
     for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) EXPECT_NEAR(b.mesh.inverse_bind[j][c][r], mesh.inverse_bind[j][c][r], 1e-5f);
+      for (int r = 0; r < 4; ++r)
+        EXPECT_NEAR(b.mesh.inverse_bind[j][c][r], mesh.inverse_bind[j][c][r], 1e-5f);
   EXPECT_EQ(b.mesh.joints, mesh.joints);
 }
 
@@ -221,7 +236,8 @@ TEST(Retarget, BadJointMapsAreInputErrors) {
   EXPECT_EQ(error_of(m), "bad.json: joint_map: 'lknee' is not a canonical joint");
   m = character_map();
   m.pairs[0].second = "pelvis_bone";
-  EXPECT_EQ(error_of(m), "bad.json: joint_map: 'pelvis_bone' (for 'pelvis') is not a joint of the character");
+  EXPECT_EQ(error_of(m),
+            "bad.json: joint_map: 'pelvis_bone' (for 'pelvis') is not a joint of the character");
   m = character_map();
   m.pairs.push_back({"lclavicle", "chest"});
   m.pairs.push_back({"rclavicle", "chest"});
@@ -234,7 +250,8 @@ TEST(Retarget, BadJointMapsAreInputErrors) {
     if (p.first == "ltibia") p.second = "shinR";
     if (p.first == "rtibia") p.second = "shinL";
   }
-  EXPECT_NE(error_of(m).find("mismatched rest pose topology: canonical 'ltibia' is below 'lfemur'"), std::string::npos)
+  EXPECT_NE(error_of(m).find("mismatched rest pose topology: canonical 'ltibia' is below 'lfemur'"),
+            std::string::npos)
       << error_of(m);
 }
 
@@ -243,8 +260,8 @@ TEST(Retarget, BadJointMapsAreInputErrors) {
 TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
   CROWDSYNTH_REQUIRE_MOCAP(mocap);
   const Skeleton can = canonical();
-  const LoadedCharacter k =
-      load_character_body(test::source_dir() / "assets" / "characters" / "knight.json", can, kAnkleHeight);
+  const LoadedCharacter k = load_character_body(
+      test::source_dir() / "assets" / "characters" / "knight.json", can, kAnkleHeight);
   EXPECT_FALSE(k.texture.empty());
   EXPECT_EQ(k.body.mesh.uvs.size(), k.body.mesh.vertex_count());
   std::mt19937 rng(1);
@@ -254,7 +271,9 @@ TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
   glm::vec3 lo(1e9f), hi(-1e9f);
   for (size_t v = 0; v < k.body.mesh.vertex_count(); ++v) {
     glm::vec4 p(0.0f);
-    for (int i = 0; i < 4; ++i) p += k.body.mesh.weights[v][i] * (skin[k.body.mesh.joints[v][i]] * glm::vec4(k.body.mesh.positions[v], 1));
+    for (int i = 0; i < 4; ++i)
+      p += k.body.mesh.weights[v][i] *
+           (skin[k.body.mesh.joints[v][i]] * glm::vec4(k.body.mesh.positions[v], 1));
     lo = glm::min(lo, glm::vec3(p));
     hi = glm::max(hi, glm::vec3(p));
   }
@@ -265,7 +284,8 @@ TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
   // helmet's crest, a large head) is 1.73 m tall.
   EXPECT_NEAR(hi.y, 1.73f, 0.02f);
   for (const std::string side : {"l", "r"}) {
-    const glm::vec3 hand(world[can.find(side + "hand")][3]), shoulder(world[can.find(side + "humerus")][3]);
+    const glm::vec3 hand(world[can.find(side + "hand")][3]),
+        shoulder(world[can.find(side + "humerus")][3]);
     // The T-posed arms hang down: the wrist is the arm's length (0.7 x 0.502) below the shoulder.
     EXPECT_NEAR(shoulder.y - hand.y, 0.7f * 0.502f, 0.005f);
     EXPECT_NEAR(hand.x, shoulder.x, 1e-3f);

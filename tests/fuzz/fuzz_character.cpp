@@ -10,8 +10,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace crowdsynth;
   try {
-    const CharacterFile f =
-        parse_character_file(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json", "/nonexistent");
+    const CharacterFile f = parse_character_file(
+        std::string(reinterpret_cast<const char*>(data), size), "fuzz.json", "/nonexistent");
     (void)f.joint_map.pairs.size();
   } catch (const InputError&) {
   }

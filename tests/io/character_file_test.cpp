@@ -40,14 +40,17 @@ Skeleton canonical() {
   return s;
 }
 
-std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_inputs" / "character"; }
+std::filesystem::path corpus_dir() {
+  return test::source_dir() / "tests" / "bad_inputs" / "character";
+}
 
 TEST(CharacterFile, GoodFileLoadsAndRetargets) {
   const std::string text = R"({"name": "legs", "gltf": "tiny_legs.gltf", "scale": 2,
     "joint_map": {"pelvis": "hips", "lfemur": "legL", "lfoot": "footL", "rfemur": "legR", "rfoot": "footR",
                   "thorax": "chest"}})";
   const std::filesystem::path path = test::scratch_dir("character_file") / "legs.json";
-  std::filesystem::copy_file(corpus_dir() / "tiny_legs.gltf", path.parent_path() / "tiny_legs.gltf");
+  std::filesystem::copy_file(corpus_dir() / "tiny_legs.gltf",
+                             path.parent_path() / "tiny_legs.gltf");
   std::ofstream(path) << text;
   const CharacterFile f = load_character_file(path);
   EXPECT_EQ(f.name, "legs");
@@ -57,7 +60,8 @@ TEST(CharacterFile, GoodFileLoadsAndRetargets) {
   const LoadedCharacter c = load_character_body(path, canonical(), 0.08f);
   EXPECT_TRUE(c.texture.empty());
   // Scaled by 2: the thigh-to-ankle chain (0.8 units) is 1.6 m; canonical 0.82 m.
-  const float leg = glm::length(c.body.skeleton.offsets[2]) + glm::length(c.body.skeleton.offsets[3]);
+  const float leg =
+      glm::length(c.body.skeleton.offsets[2]) + glm::length(c.body.skeleton.offsets[3]);
   EXPECT_NEAR(leg, 1.6f, 1e-4f);
   EXPECT_EQ(c.body.driven[canonical().find("ltibia")], -1);
 }
@@ -65,12 +69,14 @@ TEST(CharacterFile, GoodFileLoadsAndRetargets) {
 TEST(CharacterFile, NamesAndPathsResolve) {
   EXPECT_EQ(resolve_character("knight", "/somewhere", "s.json: groups[0].character"),
             test::source_dir() / "assets" / "characters" / "knight.json");
-  EXPECT_EQ(resolve_character("chars/k.json", "/scenes", "x"), std::filesystem::path("/scenes/chars/k.json"));
+  EXPECT_EQ(resolve_character("chars/k.json", "/scenes", "x"),
+            std::filesystem::path("/scenes/chars/k.json"));
   try {
     resolve_character("dragon", "/scenes", "s.json: groups[2].character");
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("s.json: groups[2].character: unknown built-in character 'dragon'"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "s.json: groups[2].character: unknown built-in character 'dragon'"),
               std::string::npos)
         << e.what();
   }

@@ -43,23 +43,26 @@ class CharacterCrowdTest : public test::VkTest {
   // Loads the Knight (false when the shared folder is absent).
   bool load_knight() {
     if (!test::mocap_dir()) return false;
-    knight_ = load_character_body(test::source_dir() / "assets" / "characters" / "knight.json", model_.skeleton,
-                                  contact_rule(model_).ankle_height);
+    knight_ = load_character_body(test::source_dir() / "assets" / "characters" / "knight.json",
+                                  model_.skeleton, contact_rule(model_).ankle_height);
     return true;
   }
   // `n` characters in rows facing +Z; character i wears type types(i) with size jitter `jitter`.
-  Crowd crowd(int n, int columns, float spacing, float jitter, uint64_t seed, uint32_t (*types)(int)) const {
+  Crowd crowd(int n, int columns, float spacing, float jitter, uint64_t seed,
+              uint32_t (*types)(int)) const {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     Crowd c;
     c.bodies.types.push_back({model_.skeleton, humanoid_.inverse_bind, 1.0f, 0.0f});
-    c.bodies.types.push_back({knight_.body.skeleton, knight_.body.mesh.inverse_bind, knight_.body.root_height_scale,
-                              knight_.body.root_height_offset});
+    c.bodies.types.push_back({knight_.body.skeleton, knight_.body.mesh.inverse_bind,
+                              knight_.body.root_height_scale, knight_.body.root_height_offset});
     const int style = 0;
     for (int i = 0; i < n; ++i) {
-      c.controls.push_back({{(i % columns - 0.5f * (columns - 1)) * spacing + 0.2f * (unit(rng) - 0.5f),
-                             (i / columns) * -1.6f},
-                            0.0f, (0.95f + 0.1f * unit(rng)) / model_.styles[style].cycle_duration});
+      c.controls.push_back(
+          {{(i % columns - 0.5f * (columns - 1)) * spacing + 0.2f * (unit(rng) - 0.5f),
+            (i / columns) * -1.6f},
+           0.0f,
+           (0.95f + 0.1f * unit(rng)) / model_.styles[style].cycle_duration});
       c.phase.push_back(unit(rng));
       std::vector<float> row(model_.styles.size(), 0.0f);
       row[style] = 1.0f;
@@ -77,8 +80,9 @@ class CharacterCrowdTest : public test::VkTest {
   std::unique_ptr<GpuCrowdPipeline> pipeline(const Crowd& c, uint32_t w, uint32_t h) {
     const std::vector<SkinnedMesh> meshes = {humanoid_, knight_.body.mesh};
     const std::vector<TextureImage> textures = {TextureImage{}, knight_.texture};
-    return std::make_unique<GpuCrowdPipeline>(ctx(), model_, c.bodies, meshes, textures, c.controls, c.blends,
-                                              c.phase, c.tints, GpuCrowdPipelineDesc{w, h, 4});
+    return std::make_unique<GpuCrowdPipeline>(ctx(), model_, c.bodies, meshes, textures, c.controls,
+                                              c.blends, c.phase, c.tints,
+                                              GpuCrowdPipelineDesc{w, h, 4});
   }
   static std::vector<uint8_t> frame_after(GpuCrowdPipeline& p, const Camera& cam, int steps) {
     for (int i = 0; i < steps; ++i) p.animation().step(1.0 / 60.0);
@@ -93,8 +97,12 @@ class CharacterCrowdTest : public test::VkTest {
   LoadedCharacter knight_;
 };
 
-uint32_t all_knights(int) { return 1; }
-uint32_t every_third_knight(int i) { return i % 3 == 1 ? 1u : 0u; }
+uint32_t all_knights(int) {
+  return 1;
+}
+uint32_t every_third_knight(int i) {
+  return i % 3 == 1 ? 1u : 0u;
+}
 
 TEST_F(CharacterCrowdTest, EachCharacterIsDrawnWithItsOwnMesh) {
   if (!load_knight()) GTEST_SKIP() << "../shared/mocap not found: the Knight is needed";
