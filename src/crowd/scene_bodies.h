@@ -21,7 +21,6 @@ struct SceneBodies {
   std::vector<std::string> names;      // per type: "humanoid", then the characters' names
   std::vector<SkinnedMesh> meshes;     // per type, bound to the model's skeleton
   std::vector<TextureImage> textures;  // per type (empty: vertex colours)
-  bool only_humanoid() const { return meshes.size() == 1; }
 };
 
 // `humanoid`: the procedural mesh of the model's skeleton (make_humanoid_mesh). Throws

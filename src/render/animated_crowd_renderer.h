@@ -66,8 +66,8 @@ class AnimatedCrowdRenderer {
   void draw_shadow(VkCommandBuffer cmd, uint32_t slot) const;
   // Copies the instance counts to the slot's readback buffer (record after record_cull).
   void record_stats(VkCommandBuffer cmd, uint32_t slot);
+  // Instances per level in the slot's last frame, summed over the mesh types.
   std::array<uint32_t, gpu::kLodLevels> lod_counts(uint32_t slot) const;
-  // lod_counts: instances per level summed over the mesh types.
   // The visible list of level `lod` of mesh `mesh` in the slot's last frame (waits for the
   // device; tests).
   std::vector<uint32_t> visible(int lod, int mesh = 0) const;
@@ -75,6 +75,7 @@ class AnimatedCrowdRenderer {
   // Triangles per level of mesh 0, and of mesh `mesh`.
   std::array<uint32_t, gpu::kLodLevels> lod_triangles() const { return lod_triangles_.at(0); }
   std::array<uint32_t, gpu::kLodLevels> lod_triangles(int mesh) const { return lod_triangles_.at(mesh); }
+  // Mesh types drawn (one set of indirect draws each).
   int mesh_count() const { return static_cast<int>(textured_.size()); }
 
  private:
