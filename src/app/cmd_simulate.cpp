@@ -11,6 +11,8 @@
 #include "app/command.h"
 #include "app/scene_run.h"
 #include "crowd/scene_runner.h"
+#include "anim/humanoid_mesh.h"
+#include "crowd/scene_bodies.h"
 #include "gpu/gpu_crowd_animation.h"
 #include "app/interrupt.h"
 #include "app/progress.h"
@@ -56,7 +58,22 @@ int run_record(const SimulateOptions& o, bool animation_given) {
   // Bad model or scene files are reported before any Vulkan work.
   {
     const SynergyModel model = load_model_or_default(o.model);
-    (void)load_scene_or_default(o.scene, model, o.count);
+    const Scene scene = load_scene_or_default(o.scene, model, o.count);
+    // A state file (format version 1) carries no body types or sizes: render --state draws the
+    // procedural humanoid at scale 1, so a scene with glTF characters or size variety would render
+    // differently from the scene itself. Refused rather than recorded wrong.
+    for (size_t g = 0; g < scene.groups.size(); ++g) {
+      const SceneGroup& grp = scene.groups[g];
+      const char* field = !grp.character.empty() ? "character"
+                          : grp.height_scale != 1.0f ? "height_scale"
+                          : grp.height_jitter != 0.0f ? "height_jitter"
+                          : grp.width_jitter != 0.0f ? "width_jitter"
+                                                     : nullptr;
+      if (field)
+        throw InputError(scene.source + ": groups[" + std::to_string(g) + "]." + field +
+                         ": --out records the procedural humanoid at scale 1 only (state files carry no body "
+                         "types or sizes); render this scene with render --scene");
+    }
   }
   vk::ContextOptions copts;
   copts.device_name = o.device;
@@ -140,8 +157,10 @@ int run_simulate(const SimulateOptions& o) {
     std::fprintf(stderr, "device: %s\n", context->info().name.c_str());
     sim.feedback_lag = 1;
     const vk::Context* ctx = &*context;
-    factory = [ctx, &model](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
-      return std::make_unique<GpuCrowdAnimation>(*ctx, model, inverse_bind, setup.controls, setup.blends, setup.phase);
+    factory = [ctx, &model, &scene](const CrowdSetup& setup, std::span<const glm::mat4>) -> std::unique_ptr<CrowdAnimation> {
+      // The groups' characters and sizes, as the CPU animation and the renderer use them.
+      const CrowdBodies bodies = make_scene_bodies(scene, model, make_humanoid_mesh(model.skeleton)).bodies;
+      return std::make_unique<GpuCrowdAnimation>(*ctx, model, bodies, setup.controls, setup.blends, setup.phase);
     };
   }
   SceneRunner runner(scene, model, /*measure=*/true, sim, factory);

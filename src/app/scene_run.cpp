@@ -10,6 +10,7 @@
 #include "gpu/gpu_crowd_animation.h"
 #include "render/animated_crowd_renderer.h"
 #include "render/offscreen_renderer.h"
+#include "crowd/scene_bodies.h"
 #include "crowd/scene_runner.h"
 #include "io/crowd_state.h"
 #include "io/input_error.h"
@@ -137,13 +138,15 @@ std::unique_ptr<GpuSceneRun> make_gpu_scene_run(const vk::Context& ctx, const st
   auto run = std::make_unique<GpuSceneRun>();
   run->model = load_model_or_default(model_path);
   run->scene = load_scene_or_default(scene_path, run->model, count);
+  run->bodies = make_scene_bodies(run->scene, run->model, make_humanoid_mesh(run->model.skeleton));
   GpuSceneRun* d = run.get();
   SimulationOptions options;
   options.feedback_lag = 1;
   run->runner = std::make_unique<SceneRunner>(
       run->scene, run->model, /*measure=*/false, options,
       [&ctx, d](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
-        auto a = std::make_unique<GpuCrowdAnimation>(ctx, d->model, inverse_bind, setup.controls, setup.blends,
+        (void)inverse_bind;  // the humanoid's, also in d->bodies (type 0)
+        auto a = std::make_unique<GpuCrowdAnimation>(ctx, d->model, d->bodies.bodies, setup.controls, setup.blends,
                                                      setup.phase);
         d->animation = a.get();
         return a;
@@ -156,7 +159,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
                                   int count) {
   struct Data {
     std::unique_ptr<GpuSceneRun> run;
-    std::vector<MeshLod> lods;
+    std::vector<CrowdMesh> meshes;  // per body type; textures point into run->bodies.textures
     std::vector<gpu::InstanceData> tints;
     std::unique_ptr<AnimatedCrowdRenderer> renderer;
   };
@@ -166,7 +169,8 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
   GpuSceneRun& run = *data->run;
   RenderScene s;
   s.mesh = make_humanoid_mesh(run.model.skeleton);
-  data->lods = build_mesh_lods(s.mesh);
+  for (size_t t = 0; t < run.bodies.meshes.size(); ++t)
+    data->meshes.push_back({build_mesh_lods(run.bodies.meshes[t]), &run.bodies.textures[t]});
   s.joint_count = run.model.skeleton.joint_count();
   s.count = run.scene.count();
   const CrowdSetup& setup = run.runner->setup();
@@ -177,7 +181,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
   s.submit = [&ctx, d](OffscreenRenderer& r, double t) {
     d->run->run_until(t);
     if (!d->renderer)
-      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, *d->run->animation, d->tints,
+      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->meshes, *d->run->animation, d->tints,
                                                             r.crowd_desc());
     const Camera camera = d->run->camera(t);
     const SceneLook look;
@@ -199,6 +203,10 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
   auto data = std::make_shared<Data>();
   data->model = load_model_or_default(model_path);
   data->scene = load_scene_or_default(scene_path, data->model, count);
+  for (size_t g = 0; g < data->scene.groups.size(); ++g)
+    if (!data->scene.groups[g].character.empty())
+      throw InputError(data->scene.source + ": groups[" + std::to_string(g) +
+                       "].character: characters other than the procedural humanoid need --animation gpu");
   data->runner = std::make_unique<SceneRunner>(data->scene, data->model, /*measure=*/false);
   data->rig = std::make_unique<SceneCameraRig>(data->scene, data->runner->setup());
   RenderScene s;

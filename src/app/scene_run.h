@@ -13,6 +13,7 @@
 #include "app/render_scene.h"
 #include "crowd/camera_path.h"
 #include "crowd/scene.h"
+#include "crowd/scene_bodies.h"
 #include "crowd/scene_runner.h"
 
 namespace crowdsynth {
@@ -63,6 +64,7 @@ struct GpuSceneRun {
   Scene scene;
   std::unique_ptr<SceneRunner> runner;
   GpuCrowdAnimation* animation = nullptr;  // owned by the runner
+  SceneBodies bodies;                      // body types (meshes, textures) and per-character sizes
   std::unique_ptr<SceneCameraRig> rig;
 
   void run_until(double t) { run_scene_until(*runner, *rig, t); }

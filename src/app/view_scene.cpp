@@ -32,16 +32,19 @@ ViewScene::ViewScene(const vk::Context& ctx, const SynergyModel& model, const Sc
     : ctx_(ctx), model_(model), scene_(scene), width_(width), height_(height), samples_(samples) {
   SimulationOptions options;
   options.feedback_lag = 1;  // the GPU animation's feedback is one step late
+  mesh_ = make_humanoid_mesh(model.skeleton);
+  // The scene's body types (humanoid, glTF characters) and sizes, as `render --scene` draws them.
+  bodies_ = make_scene_bodies(scene, model, mesh_);
   runner_ = std::make_unique<SceneRunner>(
       scene, model, /*measure=*/false, options,
-      [this](const CrowdSetup& setup, std::span<const glm::mat4> inverse_bind) -> std::unique_ptr<CrowdAnimation> {
-        auto a = std::make_unique<GpuCrowdAnimation>(ctx_, model_, inverse_bind, setup.controls, setup.blends,
+      [this](const CrowdSetup& setup, std::span<const glm::mat4>) -> std::unique_ptr<CrowdAnimation> {
+        auto a = std::make_unique<GpuCrowdAnimation>(ctx_, model_, bodies_.bodies, setup.controls, setup.blends,
                                                      setup.phase);
         animation_ = a.get();
         return a;
       });
-  mesh_ = make_humanoid_mesh(model.skeleton);
-  lods_ = build_mesh_lods(mesh_);
+  for (size_t t = 0; t < bodies_.meshes.size(); ++t)
+    meshes_.push_back({build_mesh_lods(bodies_.meshes[t]), &bodies_.textures[t]});
   const CrowdSetup& setup = runner_->setup();
   for (size_t i = 0; i < setup.tint_upper.size(); ++i) tints_.push_back({setup.tint_upper[i], setup.tint_lower[i]});
   extent_ = extent_of(setup);
@@ -60,7 +63,7 @@ void ViewScene::build_target() {
   OffscreenRendererDesc desc{width_, height_, samples_, 1};
   desc.readback = false;
   offscreen_ = std::make_unique<OffscreenRenderer>(ctx_, mesh_, model_.skeleton.joint_count(), desc);
-  renderer_ = std::make_unique<AnimatedCrowdRenderer>(ctx_, offscreen_->crowd(), lods_, *animation_, tints_,
+  renderer_ = std::make_unique<AnimatedCrowdRenderer>(ctx_, offscreen_->crowd(), meshes_, *animation_, tints_,
                                                       offscreen_->crowd_desc());
   frame_ = 0;
 }

@@ -10,6 +10,8 @@
 #include <vulkan/vulkan.h>
 
 #include "anim/mesh_lod.h"
+#include "crowd/scene_bodies.h"
+#include "render/animated_crowd_renderer.h"
 #include "anim/synergy_model.h"
 #include "crowd/scene.h"
 #include "crowd/scene_runner.h"
@@ -60,7 +62,8 @@ class ViewScene {
   std::unique_ptr<SceneRunner> runner_;
   GpuCrowdAnimation* animation_ = nullptr;  // owned by runner_
   SkinnedMesh mesh_;
-  std::vector<MeshLod> lods_;
+  SceneBodies bodies_;             // body types and sizes (make_scene_bodies)
+  std::vector<CrowdMesh> meshes_;  // per body type; textures point into bodies_.textures
   std::vector<gpu::InstanceData> tints_;
   std::unique_ptr<OffscreenRenderer> offscreen_;
   std::unique_ptr<AnimatedCrowdRenderer> renderer_;

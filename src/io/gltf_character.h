@@ -7,12 +7,14 @@
 
 #include "anim/skeleton.h"
 #include "anim/skinned_mesh.h"
+#include "anim/texture_image.h"
 
 namespace crowdsynth {
 
 struct GltfCharacter {
   Skeleton skeleton;
   SkinnedMesh mesh;
+  TextureImage base_color;  // the materials' base-colour texture (empty when untextured)
 };
 
 // Node "extras" key that marks a joint as a BVH End Site ({"crowdsynth_end_site": true}), so
@@ -29,6 +31,14 @@ inline constexpr const char* kGltfEndSiteExtra = "crowdsynth_end_site";
 // when the file cannot be written.
 void save_gltf_character(const std::filesystem::path& path, const Skeleton& skeleton,
                          const SkinnedMesh& mesh);
+
+// Options of load_gltf_character. `attach`: names of mesh nodes without a skin to include, each
+// attached rigidly (weight 1) to its nearest ancestor that is a joint of the skin, in its rest
+// pose (props such as a helmet or a cape); an unknown name, a node without a mesh, a skinned node
+// or one below no joint of the skin is an InputError.
+struct GltfLoadOptions {
+  std::vector<std::string> attach;
+};
 
 // Reads a .glb or .gltf (detected from the content, not the extension; external buffers are
 // read relative to the file). The skin is the one used by the first node with a mesh and a skin;
@@ -47,19 +57,24 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
 //  - Mesh: triangles, strips and fans (as a triangle list); POSITION, JOINTS_0 and WEIGHTS_0
 //    required; float or normalized integer weights/colours/normals (KHR_mesh_quantization-style
 //    integer positions too); weights renormalized to sum 1; missing NORMAL computed (smooth,
-//    area-weighted); colour = COLOR_0 (or white) x material baseColorFactor; textures ignored.
+//    area-weighted); colour = COLOR_0 (or white) x material baseColorFactor.
+//  - Texture: when the primitives' material has a baseColorTexture, TEXCOORD_0 (float or
+//    normalized integers) goes to mesh.uvs and the image (PNG/JPEG, decoded with stb_image to
+//    RGBA8) to base_color. Every primitive must then use the same texture (one texture per
+//    character), with texCoord 0.
 //    inverse_bind[j] = translate(-rest position of joint j).
 // Throws InputError naming the file and the problem: not glTF / malformed JSON or GLB chunks,
 // no skin, indices (nodes, children, skins, meshes, accessors, buffer views, buffers, materials,
 // joints, vertex indices) out of range, accessor ranges outside their buffers, wrong accessor
 // types, sparse accessors, non-triangle primitives, more than 4 influences (non-zero WEIGHTS_1),
-// negative or all-zero weights, non-finite values, node cycles or nodes with two parents.
-GltfCharacter load_gltf_character(const std::filesystem::path& path);
+// negative or all-zero weights, non-finite values, node cycles or nodes with two parents,
+// textured and untextured or differently textured primitives, an image that does not decode.
+GltfCharacter load_gltf_character(const std::filesystem::path& path, const GltfLoadOptions& options = {});
 
 // The same from bytes already in memory (what load_gltf_character does after reading the file):
 // `source` names the input in messages, external buffer URIs are resolved against `base_dir`.
 // Throws InputError as load_gltf_character does.
 GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, const std::string& source,
-                                   const std::filesystem::path& base_dir);
+                                   const std::filesystem::path& base_dir, const GltfLoadOptions& options = {});
 
 }  // namespace crowdsynth

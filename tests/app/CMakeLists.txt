@@ -333,4 +333,35 @@ set_tests_properties(cli/farm_state_past_end cli/farm_state_other_model cli/farm
 add_test(NAME cli/farm_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/farm_bad && ! test -e ${SCRATCH}/farm_bad.bin && ! test -e ${SCRATCH}/farm_bad.bin.tmp")
 set_tests_properties(cli/farm_bad_left_nothing PROPERTIES DEPENDS
   "cli/farm_frames_reversed;cli/farm_frames_syntax;cli/farm_frames_zero;cli/farm_state_past_end;cli/farm_state_other_model;cli/farm_state_and_scene;cli/farm_state_fps;cli/farm_state_truncated;cli/farm_record_cpu;cli/farm_record_no_folder;cli/farm_record_bad_scene")
+# Characters (docs/characters.md): a scene whose group names a broken character file or an unknown
+# built-in exits 2 naming the scene, the group and the problem; characters need the GPU animation;
+# with the shared KayKit Knight present, the knights scene renders and is deterministic.
+cli_test(render_bad_character 2
+         "bad_character_scene\\.json: groups\\[0\\]\\.character: .*topology_mismatch\\.json: mismatched rest pose topology"
+         -- ${CLI} render --scene ${DATA}/bad_character_scene.json --frames 1 --width 64 --height 48 --out ${SCRATCH}/badchar)
+cli_test(render_unknown_character 2 "groups\\[0\\]\\.character: unknown built-in character 'dragon'"
+         -- ${CLI} render --scene ${DATA}/unknown_character_scene.json --frames 1 --width 64 --height 48
+         --out ${SCRATCH}/unknownchar)
+cli_test(render_character_cpu_animation 2 "characters other than the procedural humanoid need --animation gpu"
+         -- ${CLI} render --scene ${SCENES}/knights.json --animation cpu --frames 1 --width 64 --height 48
+         --out ${SCRATCH}/knights_cpu)
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/mocap/kaykit-adventurers/Knight.glb)
+  foreach(run a b)
+    add_test(NAME cli/render_knights_${run} COMMAND ${EXPECT} 0 "wrote 3 frames" ${LVP} -- ${CLI} render
+             --scene ${SCENES}/knights.json --frames 3 --width 160 --height 120 --samples 1 --out ${SCRATCH}/knights_${run})
+  endforeach()
+  add_test(NAME cli/render_knights_deterministic COMMAND sh -c
+           "for f in 00000 00001 00002; do cmp ${SCRATCH}/knights_a/frame_$f.png ${SCRATCH}/knights_b/frame_$f.png || exit 1; done")
+  set_tests_properties(cli/render_knights_deterministic PROPERTIES DEPENDS "cli/render_knights_a;cli/render_knights_b")
+endif()
+
 crowdsynth_sanitizer_env()
+
+
+# State files carry no body types or sizes: recording a scene with glTF characters or size variety
+# is refused (render --state would draw it differently from render --scene).
+cli_test(simulate_out_refuses_bodies 2
+         "groups\\[[0-9]+\\]\\.(character|height_scale|height_jitter|width_jitter): --out records the procedural humanoid"
+         -- ${CLI} simulate --scene ${SCENES}/knights.json --out ${SCRATCH}/knights.state)
+add_test(NAME cli/simulate_out_refuses_bodies_no_file COMMAND sh -c "! test -e ${SCRATCH}/knights.state")
+set_tests_properties(cli/simulate_out_refuses_bodies_no_file PROPERTIES DEPENDS cli/simulate_out_refuses_bodies)
