@@ -16,6 +16,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <malloc.h>
 #include <random>
 #include <string>
 #include <utility>
@@ -55,6 +56,11 @@ bool finite_all(const std::vector<float>& v) {
 }
 
 int soak(int argc, char** argv) {
+  // Each block's snapshot allocates ~15 MB of host vectors and frees them again. glibc raises its
+  // mmap threshold after the first such free, so later snapshots come from the heap and stay in
+  // VmRSS (2.6 MiB growth over the first 8,000 steps of a 10,000-character run, flat afterwards):
+  // a fixed threshold keeps them mmapped, so VmRSS measures the animation, not the allocator.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   const long steps = arg(argc, argv, "--steps", 20000);
   const int characters = static_cast<int>(arg(argc, argv, "--characters", 10000));
   const long every = std::max(1L, arg(argc, argv, "--report-every", std::max(1L, steps / 10)));

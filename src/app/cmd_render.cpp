@@ -19,6 +19,7 @@
 #include "io/png_writer.h"
 #include "io/video_writer.h"
 #include "render/offscreen_renderer.h"
+#include "vk/check.h"
 #include "vk/context.h"
 
 namespace crowdsynth {
@@ -266,7 +267,11 @@ int run_render(RenderOptions& o) {
     progress.update(++done);
   };
   const auto t0 = std::chrono::steady_clock::now();
-  for (int64_t f = first; f < o.frames && !interrupt_signal(); ++f) {
+  int64_t f = first;
+  // A lost device (VK_ERROR_DEVICE_LOST from a submission or a wait) ends the run: the frames
+  // already handed to the writers are completed, the ones in flight are gone.
+  try {
+  for (; f < o.frames && !interrupt_signal(); ++f) {
     if (auto finished = renderer.begin_frame(f)) hand_over(std::move(*finished));
     if (scene.submit) {
       scene.submit(renderer, f / o.fps);
@@ -277,7 +282,26 @@ int run_render(RenderOptions& o) {
     renderer.submit_frame(camera, look, uint32_t(count));
   }
   // The frames in flight are finished and written even when interrupted.
-  for (FinishedFrame& f : renderer.finish()) hand_over(std::move(f));
+  for (FinishedFrame& fin : renderer.finish()) hand_over(std::move(fin));
+  } catch (const vk::VulkanError& e) {
+    if (e.result() != VK_ERROR_DEVICE_LOST) throw;
+    if (pngs) pngs->finish();
+    if (movie) movie->abandon();
+    progress.finish();
+    if (movie)
+      std::fprintf(stderr, "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); no video written\n",
+                   static_cast<long long>(f), e.what());
+    else if (done == 0)
+      std::fprintf(stderr, "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); no frame was completed\n",
+                   static_cast<long long>(f), e.what());
+    else
+      std::fprintf(stderr,
+                   "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); frames %lld-%lld are complete "
+                   "in %s (continue with the same command and --resume)\n",
+                   static_cast<long long>(f), e.what(), static_cast<long long>(o.first),
+                   static_cast<long long>(first + done - 1), out.c_str());
+    return kExitFailure;
+  }
   const int sig = interrupt_signal();
   if (pngs) pngs->finish();
   if (movie && sig) movie->abandon();

@@ -138,7 +138,7 @@ void FrameSlot::submit(const Context& ctx) {
   const VkResult r = queue_submit(ctx.queue(), si, fence_.get());
   // The fence will signal unless vkQueueSubmit itself failed (an injected loss signals it too).
   submitted_ = r == VK_SUCCESS || injected_device_loss_submission() != 0;
-  VK_CHECK(r);
+  if (r != VK_SUCCESS) throw_vk_error(r, "vkQueueSubmit(frame slot)", __FILE__, __LINE__);
 }
 
 void FrameSlot::wait(const Context&) const { wait_fence(device_, fence_.get()); }

@@ -93,7 +93,8 @@ device-lost)
   CROWDSYNTH_INJECT_DEVICE_LOST=40 "$cli" "${args[@]}" --out "$dir" > "$dir.log" 2>&1; rc=$?
   cat "$dir.log"
   [ "$rc" -eq 1 ] || fail "exit code $rc, expected 1"
-  grep -q "VK_ERROR_DEVICE_LOST" "$dir.log" || fail "the message does not name the device loss"
+  grep -q "the Vulkan device was lost at frame [0-9]* (.*VK_ERROR_DEVICE_LOST.*); frames 0-[0-9]* are complete in .*--resume" \
+    "$dir.log" || fail "the message does not say the device was lost and which frames are complete"
   ! grep -qi "validation" "$dir.log" || fail "Vulkan validation messages while handling the loss"
   complete_pngs_only "$dir"
   resume
