@@ -112,10 +112,29 @@ CrowdSetup make_crowd_setup(const Scene& scene, const SynergyModel& model) {
     std::mt19937_64 rng(scene.seed * 0xD1B54A32D192ED03ull + gi);
     const std::vector<glm::vec2> pos = place(g, scene.body_radius, rng, where);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    std::vector<float> blend(styles);
-    emotion_blend(g, 0.0, blend);
-    const float cadence = blend_cadence(model, blend);
+    std::vector<float> group_blend(styles);
+    emotion_blend(g, 0.0, group_blend);
+    // Style jitter from its own stream, so scenes without it draw exactly what they drew before.
+    std::mt19937_64 style_rng(scene.seed * 0x9E3779B97F4A7C15ull + 0x5717u + gi);
+    std::vector<int> jitter_candidates;
+    for (int k = 0; k < int(styles); ++k)
+      if (k != scene.turn_left && k != scene.turn_right) jitter_candidates.push_back(k);
     for (int i = 0; i < g.count; ++i) {
+      int jitter_style = -1;
+      float jitter_amount = 0.0f;
+      if (g.style_jitter > 0.0f && !jitter_candidates.empty()) {
+        std::uniform_int_distribution<size_t> pick(0, jitter_candidates.size() - 1);
+        jitter_style = jitter_candidates[pick(style_rng)];
+        jitter_amount = g.style_jitter * unit(style_rng);
+      }
+      std::vector<float> blend = group_blend;
+      if (jitter_style >= 0) {
+        for (float& w : blend) w *= 1.0f - jitter_amount;
+        blend[size_t(jitter_style)] += jitter_amount;
+      }
+      const float cadence = blend_cadence(model, blend);
+      s.jitter_style.push_back(jitter_style);
+      s.jitter_amount.push_back(jitter_amount);
       CharacterControl c;
       c.position = pos[size_t(i)];
       switch (g.heading_mode) {

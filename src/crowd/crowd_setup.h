@@ -23,6 +23,10 @@ struct CrowdSetup {
   std::vector<int> leader;                 // -1: none
   std::vector<glm::vec2> formation;        // follow_leader: offset from the leader, leader's heading frame
   std::vector<glm::vec4> tint_upper, tint_lower;
+  // Style jitter (SceneGroup::style_jitter): the character's own blend is (1 - amount) x the
+  // group's + amount x style `jitter_style` (-1 and 0: none).
+  std::vector<int> jitter_style;
+  std::vector<float> jitter_amount;
   int count() const { return int(controls.size()); }
 };
 

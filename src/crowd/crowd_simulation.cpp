@@ -51,6 +51,13 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   const int n = setup.count();
   if (anim_.count() != n || anim_.style_count() != styles_)
     throw std::invalid_argument("simulation: the animation does not match the scene's characters or the model's styles");
+  // A set-up made by hand (not make_crowd_setup) may leave the style jitter out: none.
+  setup_.jitter_style.resize(size_t(n), -1);
+  setup_.jitter_amount.resize(size_t(n), 0.0f);
+  for (size_t i = 0; i < size_t(n); ++i)
+    if (setup_.jitter_style[i] < -1 || setup_.jitter_style[i] >= styles_ || !(setup_.jitter_amount[i] >= 0.0f) ||
+        !(setup_.jitter_amount[i] <= 1.0f))
+      throw std::invalid_argument("simulation: character " + std::to_string(i) + " has a bad style jitter");
   navigation_.set_obstacles(scene.circles, scene.segments);
   // The turn styles: "left" turns increase the heading (positive curvature in the model).
   turn_rate_left_ = style_turn_rate(model, scene.turn_left);
@@ -190,7 +197,10 @@ void CrowdSimulation::step() {
     const int turn_style = turn_mu_[i] > 0.0f ? scene_.turn_left : scene_.turn_right;
     std::span<float> row = blends.subspan(i * size_t(styles_), size_t(styles_));
     const float* base = group_blend_.data() + size_t(setup_.group_of[i]) * size_t(styles_);
-    for (int s = 0; s < styles_; ++s) row[size_t(s)] = (1.0f - mu) * base[s];
+    // The character's own style jitter applies to the group's part, not to the turn style.
+    const float keep = 1.0f - setup_.jitter_amount[i];
+    for (int s = 0; s < styles_; ++s) row[size_t(s)] = (1.0f - mu) * keep * base[s];
+    if (setup_.jitter_style[i] >= 0) row[size_t(setup_.jitter_style[i])] += (1.0f - mu) * setup_.jitter_amount[i];
     if (turn_style >= 0) row[size_t(turn_style)] += mu;
     speed_[i] += (speed_target_[i] - speed_[i]) * turn_alpha;  // same low-pass as the turn blend
     // Cadence: the blend's, times the character's jitter and the following factor.

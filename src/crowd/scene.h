@@ -78,6 +78,10 @@ struct SceneGroup {
   GroupCoupling coupling;
   float cadence_jitter = 0.0f;         // relative, uniform +-jitter around the style cadence
   float phase_spread = 1.0f;           // initial gait phases uniform in [0, spread)
+  // Style jitter (seeded): each character mixes up to this fraction of one other model style,
+  // drawn per character (turn styles excluded), into the group's blend: w = (1 - a) w_group + a e_k,
+  // a uniform in [0, style_jitter]. 0 = every member walks exactly the group's blend.
+  float style_jitter = 0.0f;
   // Look (docs/scenes.md "Characters"): the body the group wears, "" = the procedural humanoid;
   // otherwise a built-in name ("knight") or a character .json path relative to the scene file,
   // resolved by whoever builds the crowd (io/character_file.h resolve_character).

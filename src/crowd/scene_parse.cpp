@@ -208,7 +208,7 @@ ScenePlacement parse_placement(const Node& n, int count) {
 
 SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   n.require_object({"name", "count", "placement", "heading", "style", "emotions", "behaviour", "goal", "goals",
-                    "goals_relative", "loop", "follow", "circle", "coupling", "cadence_jitter", "phase_spread",
+                    "goals_relative", "loop", "follow", "circle", "coupling", "cadence_jitter", "phase_spread", "style_jitter",
                     "character", "height_scale", "height_jitter", "width_jitter"});
   SceneGroup g;
   if (n.has("name")) g.name = n["name"].string();
@@ -301,6 +301,7 @@ SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   }
   if (n.has("cadence_jitter")) g.cadence_jitter = float(n["cadence_jitter"].number(0.0, 0.5));
   if (n.has("phase_spread")) g.phase_spread = float(n["phase_spread"].number(0.0, 1.0));
+  if (n.has("style_jitter")) g.style_jitter = float(n["style_jitter"].number(0.0, 0.5));
   if (n.has("character")) {
     g.character = n["character"].string();
     if (g.character.empty()) n["character"].fail("expected a built-in character name or a character file path");
