@@ -46,9 +46,11 @@ enum class PlanKind { kForward, kInverse };
 
 // Plans by (kind, length, rows), made once with FFTW_ESTIMATE on aligned buffers and executed
 // with the new-array interface on other, equally aligned buffers, which FFTW documents as
-// thread-safe. At most a few dozen distinct sizes occur in a learning run.
+// thread-safe. At most a few dozen distinct sizes occur in a learning run. The cache lives for the
+// whole process and is never destroyed (a function-static map would be torn down before the
+// LeakSanitizer check at exit, leaving FFTW's plan memory unreachable, i.e. reported as leaked).
 fftw_plan cached_plan(PlanKind kind, int n, int rows) {
-  static std::map<std::tuple<int, int, int>, fftw_plan> cache;
+  static auto& cache = *new std::map<std::tuple<int, int, int>, fftw_plan>();
   std::lock_guard<std::mutex> lock(planner_mutex());
   const auto key = std::make_tuple(static_cast<int>(kind), n, rows);
   const auto it = cache.find(key);
