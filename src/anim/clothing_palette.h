@@ -22,7 +22,11 @@ template <size_t N>
 glm::vec3 clothing_color(std::mt19937_64& rng, const glm::vec3 (&palette)[N]) {
   std::uniform_int_distribution<size_t> pick(0, N - 1);
   std::uniform_real_distribution<float> shade(0.85f, 1.15f);
-  return palette[pick(rng)] * shade(rng);
+  // Two statements: the operands of one expression are evaluated in an unspecified order (GCC
+  // and clang differ), which would give the same seed different clothes in different builds.
+  const float brightness = shade(rng);
+  const size_t entry = pick(rng);
+  return palette[entry] * brightness;
 }
 
 }  // namespace crowdsynth

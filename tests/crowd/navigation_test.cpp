@@ -128,7 +128,8 @@ TEST(Navigation, OptimizedStepMatchesTheAllPairsDefinition) {
   std::vector<glm::vec2> p, v;
   std::vector<float> phi, goal;
   for (int i = 0; i < 1500; ++i) {  // ~0.4 per square metre, some much closer pairs
-    p.push_back(glm::vec2(60.0f * u(rng), 60.0f * u(rng)));
+    const float px = 60.0f * u(rng), pz = 60.0f * u(rng);  // sequenced: the same inputs with any compiler
+    p.push_back(glm::vec2(px, pz));
     phi.push_back(6.2831853f * u(rng) - 3.14159265f);
     v.push_back((0.5f + u(rng)) * glm::vec2(std::sin(phi.back()), std::cos(phi.back())));
     goal.push_back(6.2831853f * u(rng) - 3.14159265f);
@@ -233,7 +234,8 @@ TEST(Navigation, PredictiveTermEveryThirdStepReusesItsLastSum) {
   std::vector<glm::vec2> p, v;
   std::vector<float> phi, goal;
   for (int i = 0; i < n; ++i) {
-    p.push_back(glm::vec2(50.0f * u(rng), 50.0f * u(rng)));
+    const float px = 50.0f * u(rng), pz = 50.0f * u(rng);  // sequenced: the same inputs with any compiler
+    p.push_back(glm::vec2(px, pz));
     phi.push_back(6.2831853f * u(rng) - 3.14159265f);
     v.push_back((0.6f + u(rng)) * glm::vec2(std::sin(phi.back()), std::cos(phi.back())));
     goal.push_back(6.2831853f * u(rng) - 3.14159265f);
