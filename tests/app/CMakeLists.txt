@@ -289,7 +289,7 @@ target_link_libraries(compare_view_screenshot PRIVATE crowdsynth_core crowdsynth
 foreach(case compare script resize no_device)
   add_test(NAME cli/view_xvfb_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view_xvfb.sh ${case} ${CLI}
            $<TARGET_FILE:compare_view_screenshot> ${SCRATCH})
-  # One X server at a time: parallel `xvfb-run -a` can race for the same display number.
+  # One at a time: each keeps lavapipe busy on every core (Xvfb -displayfd picks free displays).
   set_tests_properties(cli/view_xvfb_${case} PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77
                        RESOURCE_LOCK xvfb TIMEOUT 600)
 endforeach()

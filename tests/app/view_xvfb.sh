@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # view_xvfb.sh CASE CLI CHECKER SCRATCH: `crowdsynth view` in a virtual X server (Xvfb, 24-bit
-# screen), with the environment of the CLI tests (lavapipe, validation incl. synchronization;
-# view exits 1 on any validation message). Exit 77 (skipped) without xvfb-run.
+# screen, started by this script), with the environment of the CLI tests (lavapipe, validation
+# incl. synchronization; view exits 1 on any validation message). Exit 77 (skipped) without Xvfb.
 #   compare: frame 0 of the default scene, 640x360, must match `render` of the same frame (same
 #            camera: the scene's first camera key) below the text band, which must hold text.
 #   script:  a scripted run (group selection, a click at the window centre, a style key, pause,
@@ -13,9 +13,31 @@
 #   no_device: a display but no Vulkan driver: one error line, exit 1, nothing written.
 set -u
 case=$1; cli=$2; checker=$3; out=$4/view_$1
-command -v xvfb-run >/dev/null || { echo "xvfb-run not installed: skipped"; exit 77; }
+command -v Xvfb >/dev/null || { echo "Xvfb not installed: skipped"; exit 77; }
 rm -rf "$out" && mkdir -p "$out"
-xvfb() { xvfb-run -a -s "-screen 0 1280x720x24" "$@"; }
+# Xvfb is started here, not through xvfb-run: xvfb-run's own clean-up (removing its auth folder)
+# can fail after the command ran and then replaces the command's exit status with 5. -displayfd
+# picks a free display and writes its number once the server accepts connections; with no -auth
+# the server admits local clients only.
+xvfb_pid=
+stop_xvfb() { [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null && wait "$xvfb_pid" 2>/dev/null; xvfb_pid=; }
+trap stop_xvfb EXIT
+xvfb() {
+  rm -f "$out/display"
+  Xvfb -displayfd 3 -screen 0 1280x720x24 -nolisten tcp 3>"$out/display" >"$out/xvfb.log" 2>&1 &
+  xvfb_pid=$!
+  local i
+  for i in $(seq 200); do
+    grep -q '^[0-9][0-9]*$' "$out/display" 2>/dev/null && break
+    kill -0 "$xvfb_pid" 2>/dev/null || { cat "$out/xvfb.log"; fail "Xvfb did not start"; }
+    sleep 0.05
+  done
+  grep -q '^[0-9][0-9]*$' "$out/display" || { cat "$out/xvfb.log"; fail "Xvfb gave no display in 10 s"; }
+  DISPLAY=":$(cat "$out/display")" XAUTHORITY=/dev/null "$@"
+  local rc=$?
+  stop_xvfb
+  return $rc
+}
 fail() { echo "FAIL: $*"; exit 1; }
 
 case $case in
