@@ -1,9 +1,13 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Pass d: frustum culling and LOD selection of every character into the per-LOD visible lists
-// (one set of lists per mesh type, the character's body type in bounds[c].w) and the instance counts of the indirect draws (CPU twin: classify_character in
-// src/anim/crowd_visibility.cpp). The order within a list depends on the atomics' order; the
-// image does not (opaque geometry, depth test).
+// (one set of lists per mesh type, the character's body type in bounds[c].w) and the instance
+// counts of the indirect draws (CPU twin: classify_character in src/anim/crowd_visibility.cpp).
+// A visible character first asks the skinned-vertex pool for room for its level's vertices: if
+// it gets it, it joins the list's pooled draw and compute-skinning dispatch; otherwise (pool full
+// or off) the list's vertex-skinned draw. The order within a list and which characters find
+// room depend on the atomics' order; the image does not (opaque geometry, depth test, and both
+// kinds of draw skin with the same function).
 #include "shared/cull_layout.h"
 
 layout(local_size_x = kCullWorkgroup) in;
@@ -11,6 +15,11 @@ layout(std140, set = 0, binding = kCullBindingParams) uniform ParamBlock { CullP
 layout(std430, set = 0, binding = kCullBindingBounds) readonly buffer Bounds { vec4 bounds[]; };
 layout(std430, set = 0, binding = kCullBindingDraws) buffer Draws { DrawIndexedCommand draws[]; };
 layout(std430, set = 0, binding = kCullBindingVisible) writeonly buffer Visible { uint visible[]; };
+layout(std430, set = 0, binding = kCullBindingSkinCounters) buffer Counters { SkinCounters counters; };
+layout(std430, set = 0, binding = kCullBindingPooledDraws) buffer PooledDraws { DrawIndexedCommand pooled_draws[]; };
+layout(std430, set = 0, binding = kCullBindingPooled) writeonly buffer Pooled { PooledInstance pooled[]; };
+layout(std430, set = 0, binding = kCullBindingSkinJobs) writeonly buffer Jobs { SkinJob jobs[]; };
+layout(std430, set = 0, binding = kCullBindingListInfo) readonly buffer Lists { ListInfo lists[]; };
 
 void main() {
   const uint c = gl_GlobalInvocationID.x;
@@ -22,6 +31,19 @@ void main() {
   const float height_px = P.lod.z * P.camera.w / max(distance(P.camera.xyz, centre), 1e-3);
   const uint lod = height_px >= P.lod.x ? 0u : (height_px >= P.lod.y ? 1u : 2u);
   const uint list = min(uint(bounds[c].w), P.meshes - 1u) * kLodLevels + lod;
+  if (P.pool_capacity > 0u) {
+    // The cursor only grows (a request that finds no room stays handed out); a frame's requests
+    // (two per character at most) sum to far below 2^32, so it cannot wrap. The capacity keeps
+    // the jobs within kMaxSkinJobs (AnimatedCrowdRenderer).
+    const uint n = lists[list].vertex_count;
+    const uint first = atomicAdd(counters.pool_cursor, n);
+    if (first + n <= P.pool_capacity) {
+      jobs[atomicAdd(counters.groups_x, 1u)] = SkinJob(c, first, list, 0u);
+      const uint k = atomicAdd(pooled_draws[list].instance_count, 1u);
+      pooled[list * P.characters + k] = PooledInstance(c, first);
+      return;
+    }
+  }
   const uint k = atomicAdd(draws[list].instance_count, 1u);
   visible[list * P.characters + k] = c;
 }

@@ -1,7 +1,10 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // A character animated on the GPU: instance k of a level-of-detail draw is character
-// visible[visible_base + k] (shaders/anim_cull.comp); its skin matrices come from the FK pass.
+// visible[visible_base + k] (shaders/anim_cull.comp), skinned here with the FK pass's skin
+// matrices; or, with kPooled, pooled[visible_base + k], whose vertices anim_skin.comp has
+// skinned into the pool (the draw's vertex offset is 0; vertex_offset finds the bind-pose vertex
+// for colour and texture coordinates).
 #include "shared/render_layout.h"
 #include "shared/cull_layout.h"
 
@@ -10,6 +13,8 @@ layout(std430, set = 0, binding = kBindingVertices) readonly buffer Vertices { P
 layout(std430, set = 0, binding = kBindingSkinMatrices) readonly buffer Skins { SkinMatrix skins[]; };
 layout(std430, set = 0, binding = kBindingInstances) readonly buffer Instances { InstanceData instances[]; };
 layout(std430, set = 0, binding = kDrawBindingVisible) readonly buffer Visible { uint visible[]; };
+layout(std430, set = 0, binding = kDrawBindingPooled) readonly buffer Pooled { PooledInstance pooled[]; };
+layout(std430, set = 0, binding = kDrawBindingSkinned) readonly buffer Pool { float skinned[]; };
 layout(push_constant) uniform Push { AnimatedDrawPush push; };
 
 layout(location = 0) out vec3 out_world_pos;
@@ -24,20 +29,31 @@ layout(constant_id = 1) const int kShadowPass = 0;  // 1: the sun's shadow pass 
 // 1: a textured mesh: position_color.w holds packHalf2x16(uv) instead of the colour, the albedo is
 // white (character_textured.frag multiplies the texture in) and tints do not apply.
 layout(constant_id = 2) const int kTextured = 0;
+layout(constant_id = 3) const int kPooled = 0;      // 1: the vertices come skinned from the pool
 
 void main() {
-  const uint character = visible[push.visible_base + uint(gl_InstanceIndex)];
-  SkinVertex v = unpack_vertex(vertices[gl_VertexIndex]);
+  uint character, source;
   vec3 world, n;
-  skin_vertex(v, character * push.joint_count, kInfluences, world, n);
+  if (kPooled != 0) {
+    const PooledInstance e = pooled[push.visible_base + uint(gl_InstanceIndex)];
+    character = e.character;
+    source = push.vertex_offset + uint(gl_VertexIndex);
+    const uint o = (e.first_vertex + uint(gl_VertexIndex)) * kSkinnedFloats;
+    world = vec3(skinned[o], skinned[o + 1], skinned[o + 2]);
+    n = vec3(skinned[o + 3], skinned[o + 4], skinned[o + 5]);
+  } else {
+    character = visible[push.visible_base + uint(gl_InstanceIndex)];
+    source = uint(gl_VertexIndex);
+    skin_vertex(unpack_vertex(vertices[source]), character * push.joint_count, kInfluences, world, n);
+  }
   out_world_pos = world;
   out_normal = n;
   if (kTextured != 0) {
-    out_uv = unpackHalf2x16(floatBitsToUint(vertices[gl_VertexIndex].position_color.w));
+    out_uv = unpackHalf2x16(floatBitsToUint(vertices[source].position_color.w));
     out_albedo = vec3(1.0);
   } else {
     out_uv = vec2(0.0);
-    out_albedo = tinted_albedo(v, instances[character]);
+    out_albedo = tinted_albedo(unpack_vertex(vertices[source]), instances[character]);
   }
   gl_Position = (kShadowPass != 0 ? frame.light_view_proj : frame.view_proj) * vec4(world, 1.0);
 }

@@ -1,8 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Contact shadow: a soft dark disc on the ground under character gl_InstanceIndex, centred below
-// its bounding centre (the FK pass's bounds), drawn blended over the ground before the
-// characters. Every character gets one; those outside the view are clipped.
+// Contact shadow: a soft dark disc on the ground under character gl_VertexIndex / 6 (six vertices,
+// two triangles each, in one non-instanced draw: lavapipe pays a fixed cost per instance),
+// centred below its bounding centre (the FK pass's bounds), drawn blended over the ground
+// before the characters. Every character gets one; those outside the view are clipped.
 #include "shared/render_layout.h"
 #include "shared/cull_layout.h"
 
@@ -20,8 +21,8 @@ const float kContactLift = 0.02;
 
 void main() {
   const vec2 corners[6] = vec2[](vec2(-1, -1), vec2(-1, 1), vec2(1, 1), vec2(-1, -1), vec2(1, 1), vec2(1, -1));
-  const vec2 c = corners[gl_VertexIndex];
-  const vec3 centre = bounds[gl_InstanceIndex].xyz;
+  const vec2 c = corners[gl_VertexIndex % 6];
+  const vec3 centre = bounds[gl_VertexIndex / 6].xyz;
   const vec3 world = vec3(centre.x + c.x * kContactRadius, kContactLift, centre.z + c.y * kContactRadius);
   out_local = c;
   out_world_pos = world;

@@ -1,6 +1,12 @@
-// Culling and level-of-detail selection (shaders/anim_cull.comp) and the draw of the animated
+// Culling and level-of-detail selection (shaders/anim_cull.comp), compute skinning of the visible
+// characters into the skinned-vertex pool (shaders/anim_skin.comp) and the draw of the animated
 // crowd (shaders/character_gpu.vert), shared with src/render/animated_crowd_renderer.cpp and
 // the CPU twin src/anim/crowd_visibility.cpp.
+//
+// A list is one level of one mesh type: list = mesh * kLodLevels + lod. Each list has two kinds
+// of draws: characters given room in the pool (their vertices skinned once per frame by
+// anim_skin.comp, the draw only fetches them) and, when the pool is full or off, characters
+// skinned in the vertex shader. Both use the same skin_vertex() (shaders/skinning.glsl).
 #ifndef CROWDSYNTH_CULL_LAYOUT_H
 #define CROWDSYNTH_CULL_LAYOUT_H
 #include "shared/glsl_cpp.h"
@@ -13,11 +19,31 @@ GPU_CONST(uint, kCullWorkgroup, 64);
 GPU_CONST(uint, kCullBindingParams, 0);    // CullParams (UBO)
 GPU_CONST(uint, kCullBindingBounds, 1);    // vec4 bounds[c] (GpuCrowdAnimation)
 GPU_CONST(uint, kCullBindingDraws, 2);     // DrawIndexedCommand draws[mesh * kLodLevels + lod]
-GPU_CONST(uint, kCullBindingVisible, 3);   // uint visible[(mesh * kLodLevels + lod) * characters + k] = character
+GPU_CONST(uint, kCullBindingVisible, 3);   // uint visible[list * characters + k] = character (vertex-shader skinning)
+GPU_CONST(uint, kCullBindingSkinCounters, 4);  // SkinCounters (skinning dispatch and pool cursor)
+GPU_CONST(uint, kCullBindingPooledDraws, 5);   // DrawIndexedCommand pooled_draws[list] (vertex offset 0)
+GPU_CONST(uint, kCullBindingPooled, 6);        // PooledInstance pooled[list * characters + k]
+GPU_CONST(uint, kCullBindingSkinJobs, 7);      // SkinJob jobs[j]: every pooled character of both culls
+GPU_CONST(uint, kCullBindingListInfo, 8);      // ListInfo lists[list]
+
+// The compute skinning pass (shaders/anim_skin.comp): one workgroup per skin job.
+GPU_CONST(uint, kSkinWorkgroup, 64);
+GPU_CONST(uint, kSkinBindingVertices, 0);  // PackedSkinVertex[] of every mesh level
+GPU_CONST(uint, kSkinBindingSkins, 1);     // SkinMatrix[character * joint_count + joint]
+GPU_CONST(uint, kSkinBindingJobs, 2);      // SkinJob jobs[]
+GPU_CONST(uint, kSkinBindingListInfo, 3);  // ListInfo lists[]
+GPU_CONST(uint, kSkinBindingPool, 4);      // float skinned[vertex * kSkinnedFloats]
+// A pooled vertex: world position xyz, then the skinned (unnormalised) normal xyz.
+GPU_CONST(uint, kSkinnedFloats, 6);
+// Skin jobs per frame at most: the guaranteed minimum of maxComputeWorkGroupCount[0] (the
+// pool's capacity is chosen so that the jobs cannot exceed it).
+GPU_CONST(uint, kMaxSkinJobs, 65535);
 
 // Draw-pass bindings (set 0 of character_gpu.vert, after the renderer's own 0..3).
 GPU_CONST(uint, kDrawBindingVisible, 4);   // the visible list above
 GPU_CONST(uint, kDrawBindingBounds, 6);    // vec4 bounds[c] for the contact shadows
+GPU_CONST(uint, kDrawBindingPooled, 7);    // the pooled lists above
+GPU_CONST(uint, kDrawBindingSkinned, 8);   // the skinned-vertex pool
 
 struct CullParams {
   vec4 planes[6];     // frustum planes (xyz unit normal pointing inside, w offset)
@@ -25,6 +51,41 @@ struct CullParams {
   vec4 lod;           // x = LOD 0 min height (px), y = LOD 1 min height (px), z = character height (m), w = bounding radius (m)
   uint characters;
   uint meshes;        // mesh types; a character's is bounds[c].w (its body type), clamped
+  uint pool_capacity; // vertices of the skinned-vertex pool (0: every character skinned in the vertex shader)
+  uint pad2;
+};
+
+// The skinning pass's indirect dispatch (groups_*: a VkDispatchIndirectCommand, groups_x = skin
+// jobs) and the pool's cursor (vertices handed out this frame), reset every frame.
+struct SkinCounters {
+  uint groups_x;
+  uint groups_y;
+  uint groups_z;
+  uint pool_cursor;
+};
+
+// A character given room in the pool: its list's vertices are skinned to first_vertex onwards.
+struct PooledInstance {
+  uint character;
+  uint first_vertex;
+};
+
+struct SkinJob {
+  uint character;
+  uint first_vertex;
+  uint list;
+  uint pad;
+};
+
+// The mesh level of a list: its vertices in the PackedSkinVertex buffer.
+struct ListInfo {
+  uint vertex_offset;
+  uint vertex_count;
+};
+
+struct SkinPush {
+  uint joint_count;
+  uint pad0;
   uint pad1;
   uint pad2;
 };
@@ -40,8 +101,8 @@ struct DrawIndexedCommand {
 
 struct AnimatedDrawPush {
   uint joint_count;
-  uint visible_base;   // (mesh * kLodLevels + lod) * characters
-  uint pad0;
+  uint visible_base;   // list * characters
+  uint vertex_offset;  // the list's first vertex in the PackedSkinVertex buffer (pooled draws)
   uint pad1;
 };
 

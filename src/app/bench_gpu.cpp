@@ -24,20 +24,24 @@ struct GpuRow {
   int count = 0;
   std::array<double, 3> visible{};
   double triangles = 0;
-  double osc = 0, mix = 0, fk = 0, cull = 0, shadow = 0, draw = 0, readback = 0, cpu_record = 0, wall = 0;
+  std::string skinning;
+  double pooled = 0;  // compute-skinned characters in the view
+  double osc = 0, mix = 0, fk = 0, cull = 0, skin = 0, shadow = 0, draw = 0, readback = 0, cpu_record = 0, wall = 0;
   double cpu_reference = 0;
 };
 
 GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const SkinnedMesh& mesh, const GpuBenchOptions& o,
-                 int count) {
+                 int count, const std::string& skinning) {
   std::vector<int> styles;
   for (size_t s = 0; s < model.styles.size(); ++s) styles.push_back(static_cast<int>(s));
   const CrowdStart start = crowd_start(model, synergy_grid(model, count, styles, 7));
-  GpuCrowdPipeline p(ctx, model, mesh, start.controls, start.blends, start.phase, start.tints,
-                     {uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples)});
+  GpuCrowdPipelineDesc desc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), {}};
+  desc.crowd.skinning = skinning == "vertex" ? CrowdSkinning::Vertex : CrowdSkinning::Compute;
+  GpuCrowdPipeline p(ctx, model, mesh, start.controls, start.blends, start.phase, start.tints, desc);
   const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, o.camera_distance, 145.0f, 20.0f);
   GpuRow row;
   row.count = count;
+  row.skinning = skinning;
 
   // Animation alone: each step submitted and waited for, so the passes' timestamps are not
   // shared with the previous frame's rasterization (lavapipe rasterizes on its worker threads
@@ -68,10 +72,13 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
   auto consume = [&](const FinishedFrame& f) {
     if (f.index < o.warmup) return;
     row.cull += f.gpu.cull_ms;
+    row.skin += f.gpu.skin_ms;
     row.shadow += f.gpu.shadow_ms;
     row.draw += f.gpu.draw_ms;
     row.readback += f.gpu.readback_ms + f.cpu_readback_ms;
     const auto c = p.last_lod_counts();
+    const auto pooled = p.last_pooled_counts();
+    row.pooled += pooled[0] + pooled[1] + pooled[2];
     const auto tris = p.renderer().lod_triangles();
     for (int k = 0; k < 3; ++k) {
       row.visible[k] += c[k];
@@ -90,7 +97,8 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
   for (const FinishedFrame& f : p.finish()) consume(f);
   row.wall = ms_since(t_start) / (o.frames - o.warmup);
   row.cpu_record /= (o.frames - o.warmup);
-  for (double* v : {&row.cull, &row.shadow, &row.draw, &row.readback, &row.triangles}) *v /= measured;
+  for (double* v : {&row.cull, &row.skin, &row.shadow, &row.draw, &row.readback, &row.triangles, &row.pooled})
+    *v /= measured;
   for (double& v : row.visible) v /= measured;
 
   // The CPU reference on the same crowd and step.
@@ -113,23 +121,31 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
               ctx.info().name.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
               double(o.camera_distance));
   std::printf("GPU state per character: %zu bytes of animation state (oscillators and RK4 stages, DOFs, skin\n"
-              "matrices, feedback, bounds, per-slot controls/blends/readback) + 12 bytes of visible lists + 32 bytes\n"
-              "of tints; shared: the model's maps and style data, the LOD meshes.\n\n",
-              GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2));
-  std::printf("| characters | visible LOD 0/1/2 | triangles | oscillators | mix | FK | animation (a+b+c) | cull+LOD | "
-              "sun shadow map | draw (VS skinning) | readback | CPU record | frame (wall) | CPU reference animation | CPU / GPU animation |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+              "matrices, feedback, bounds, per-slot controls/blends/readback) + %zu bytes of the renderer (visible and\n"
+              "pooled lists of the view and the sun, tints); shared: the model's maps and style data, the LOD meshes,\n"
+              "the skinned-vertex pool (compute skinning: room for every character's view and shadow levels, at most\n"
+              "%u vertices of %zu bytes).\n\n",
+              GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2), AnimatedCrowdRenderer::bytes_per_character(1),
+              AnimatedCrowdOptions::kDefaultPoolVertices, gpu::kSkinnedFloats * sizeof(float));
+  std::printf("| characters | skinning | visible LOD 0/1/2 (pooled) | triangles | oscillators | mix | FK | animation (a+b+c) | "
+              "cull+LOD | skin | sun shadow map | draw | readback | CPU record | frame (wall) | CPU reference animation | "
+              "CPU / GPU animation |\n");
+  std::printf("|---:|:--|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int count : o.counts) {
-    const GpuRow r = bench_one(ctx, model, mesh, o, count);
-    const double anim = r.osc + r.mix + r.fk;
-    std::printf("| %d | %.0f/%.0f/%.0f | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1fx |\n",
-                r.count, r.visible[0], r.visible[1], r.visible[2], r.triangles / 1e6, r.osc, r.mix, r.fk, anim, r.cull,
-                r.shadow, r.draw, r.readback, r.cpu_record, r.wall, r.cpu_reference, r.cpu_reference / anim);
-    std::fflush(stdout);
+    for (const std::string& skinning : o.skinning) {
+      const GpuRow r = bench_one(ctx, model, mesh, o, count, skinning);
+      const double anim = r.osc + r.mix + r.fk;
+      std::printf("| %d | %s | %.0f/%.0f/%.0f (%.0f) | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | "
+                  "%.2f | %.1f | %.1f | %.1fx |\n",
+                  r.count, r.skinning.c_str(), r.visible[0], r.visible[1], r.visible[2], r.pooled, r.triangles / 1e6,
+                  r.osc, r.mix, r.fk, anim, r.cull, r.skin, r.shadow, r.draw, r.readback, r.cpu_record, r.wall,
+                  r.cpu_reference, r.cpu_reference / anim);
+      std::fflush(stdout);
+    }
   }
   std::printf("\nAll times in ms per frame (one 1/60 s step: 2 oscillator substeps). Oscillators, mix and FK are\n"
-              "timestamps of the animation alone (each step submitted and waited for); cull, shadow and draw are\n"
-              "timestamps inside the pipelined frames (on lavapipe they overlap the previous frame's rasterization);\n"
+              "timestamps of the animation alone (each step submitted and waited for); cull, skin, shadow and draw\n"
+              "are timestamps inside the pipelined frames (on lavapipe they overlap the previous frame's rasterization);\n"
               "CPU record is the CPU time to wait for the slot, record and submit a frame; frame (wall) has two\n"
               "frames in flight. CPU reference: CpuCrowdAnimation::step on one thread (oscillators, mix, FK, skin\n"
               "matrices).\n");

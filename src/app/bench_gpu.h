@@ -1,7 +1,8 @@
 #pragma once
 // `crowdsynth bench` for the GPU crowd pipeline (the default): per-pass GPU timestamps
-// (oscillators, mix, FK, cull + LOD, draw with vertex-shader skinning, readback), CPU time per
-// frame, wall time per frame, and the CPU reference animation on the same crowd.
+// (oscillators, mix, FK, cull + LOD, compute skinning, shadow map, draw, readback) with compute
+// and with vertex-shader skinning, CPU time per frame, wall time per frame, and the CPU
+// reference animation on the same crowd.
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct GpuBenchOptions {
   int height = 720;
   int samples = 1;
   float camera_distance = 40.0f;  // street-level view into the crowd, the same for every size
+  std::vector<std::string> skinning{"compute", "vertex"};  // rows per size, in this order
 };
 
 void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& options);

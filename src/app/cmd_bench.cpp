@@ -158,6 +158,12 @@ Command add_bench_command(CLI::App& parent) {
   sub->add_option("--camera-distance", o->gpu.camera_distance, "GPU pipeline: camera distance from the crowd centre (m)")
       ->check(CLI::Range(1.0f, 10000.0f))
       ->capture_default_str();
+  sub->add_option("--skinning", o->gpu.skinning,
+                  "GPU pipeline: skinning paths to measure, each size with each (compute: once per frame into the "
+                  "vertex pool, the default; vertex: in the vertex shader of every draw)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"compute", "vertex"}))
+      ->capture_default_str();
   sub->add_option("--cpu-steps", o->gpu.cpu_steps, "GPU pipeline: CPU reference steps per size")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

@@ -111,8 +111,8 @@ void ViewScene::render(double t, const Camera& camera) {
   passes.compute = [this](VkCommandBuffer cmd, uint32_t s, vk::TimestampPool& ts) {
     // The animation ran in its own submissions (one per simulation step): no pass here.
     for (uint32_t k = kStampOscillators; k <= kStampPosed; ++k) ts.write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
-    renderer_->record_cull(cmd, s);
-    ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
+    renderer_->record_cull(cmd, s, &ts, kStampCulled);
+    ts.write(cmd, kStampSkinned, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   };
   passes.shadow = [this](VkCommandBuffer cmd, uint32_t s) { renderer_->draw_shadow(cmd, s); };
   passes.draw = [this](VkCommandBuffer cmd, uint32_t s) { renderer_->draw(cmd, s); };

@@ -1,9 +1,13 @@
 #pragma once
 // Draws a crowd animated on the GPU (GpuCrowdAnimation): per frame a culling pass sorts the
-// characters into per-LOD visible lists and writes the instance counts of three indirect draws
-// (shaders/anim_cull.comp, CPU twin classify_character); the draws skin the characters in the
-// vertex shader from the animation's skin matrices (shaders/character_gpu.vert). The ground,
-// frame uniforms and light come from the CrowdRenderer it is given.
+// characters into per-LOD visible lists and writes the instance counts of the indirect draws
+// (shaders/anim_cull.comp, CPU twin classify_character). With compute skinning (the default) a
+// visible character also gets room in a pool of skinned vertices, one compute dispatch skins
+// every such character's level once (shaders/anim_skin.comp) and the draws only fetch the
+// results; characters that find the pool full, and all of them with vertex skinning, are skinned
+// in the vertex shader of every draw (shaders/character_gpu.vert). Both skin with the same
+// function, so the image does not depend on which path a character took. The ground, frame
+// uniforms and light come from the CrowdRenderer it is given.
 //
 // The sun's shadow pass culls the characters a second time against the shadow map's box (so
 // characters outside the view still cast into it; levels of detail by the camera distance as in
@@ -11,8 +15,8 @@
 // character (shaders/contact_shadow.*) between the ground and the characters.
 //
 // Per frame: set_frame(), then record_cull() (and optionally record_stats()) before rendering
-// starts, draw_shadow() inside the shadow map's pass and draw() inside the main one; lod_counts(slot) reads the counts of the slot's last
-// frame once its fence has been waited for.
+// starts, draw_shadow() inside the shadow map's pass and draw() inside the main one;
+// lod_counts(slot) reads the counts of the slot's last frame once its fence has been waited for.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -32,7 +36,26 @@
 
 namespace crowdsynth {
 
+namespace vk {
+class TimestampPool;
+}  // namespace vk
 class GpuCrowdAnimation;
+
+// How the visible characters are skinned (both measured by `crowdsynth bench`, README).
+enum class CrowdSkinning {
+  Compute,  // once per frame and character into the skinned-vertex pool; the draws fetch them
+  Vertex,   // in the vertex shader of every draw (the view's and the shadow map's)
+};
+
+struct AnimatedCrowdOptions {
+  CrowdSkinning skinning = CrowdSkinning::Compute;
+  // Vertices of the pool; 0: room for every character at its view and shadow levels, at most
+  // kDefaultPoolVertices. Always capped so that a frame's skin jobs fit one dispatch
+  // (kMaxSkinJobs) and the pool one storage buffer. Characters that find no room are skinned in
+  // the vertex shader.
+  uint32_t pool_vertices = 0;
+  static constexpr uint32_t kDefaultPoolVertices = 4u << 20;  // 96 MiB of skinned vertices
+};
 
 // One mesh type of the crowd: what the characters of one body type (CrowdBodies) look like.
 struct CrowdMesh {
@@ -46,14 +69,14 @@ class AnimatedCrowdRenderer {
   // per character. Throws std::invalid_argument for a wrong number of levels or tints.
   AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base, const std::vector<MeshLod>& lods,
                         const GpuCrowdAnimation& animation, std::span<const gpu::InstanceData> tints,
-                        const CrowdRendererDesc& desc);
+                        const CrowdRendererDesc& desc, const AnimatedCrowdOptions& options = {});
   // Several mesh types: character c is drawn with meshes[its body type] (the FK pass writes the
   // type to bounds[c].w; types past the last mesh use the last), one set of indirect draws per
   // mesh. Textured meshes are shaded with character_textured.frag and are not tinted.
   // Throws std::invalid_argument as above, for no meshes, or a texture without uvs.
   AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRenderer& base, std::span<const CrowdMesh> meshes,
                         const GpuCrowdAnimation& animation, std::span<const gpu::InstanceData> tints,
-                        const CrowdRendererDesc& desc);
+                        const CrowdRendererDesc& desc, const AnimatedCrowdOptions& options = {});
 
   // Camera and light of `slot` (the base renderer's uniforms) and the culling rule; `rule`
   // overrides the LOD thresholds, radius and character height (its planes/camera are replaced).
@@ -61,16 +84,36 @@ class AnimatedCrowdRenderer {
   VisibilityRule& rule() { return rule_; }
   const VisibilityRule& rule() const { return rule_; }
 
-  void record_cull(VkCommandBuffer cmd, uint32_t slot);
+  // Culls (and, with the pool, skins the pooled characters). With `timestamps`, writes stamp
+  // `culled_stamp` between the cull and the skinning.
+  void record_cull(VkCommandBuffer cmd, uint32_t slot, vk::TimestampPool* timestamps = nullptr,
+                   uint32_t culled_stamp = 0);
   void draw(VkCommandBuffer cmd, uint32_t slot) const;
   void draw_shadow(VkCommandBuffer cmd, uint32_t slot) const;
   // Copies the instance counts to the slot's readback buffer (record after record_cull).
   void record_stats(VkCommandBuffer cmd, uint32_t slot);
-  // Instances per level in the slot's last frame, summed over the mesh types.
+  // Instances per level in the view in the slot's last frame, summed over the mesh types and
+  // both kinds of skinning.
   std::array<uint32_t, gpu::kLodLevels> lod_counts(uint32_t slot) const;
-  // The visible list of level `lod` of mesh `mesh` in the slot's last frame (waits for the
-  // device; tests).
+  // Of those, the compute-skinned (pooled) ones per level.
+  std::array<uint32_t, gpu::kLodLevels> pooled_counts(uint32_t slot) const;
+  // The characters drawn at level `lod` of mesh `mesh` in the view in the last frame, both
+  // kinds of skinning (waits for the device; tests).
   std::vector<uint32_t> visible(int lod, int mesh = 0) const;
+  // The pooled vertices of the last frame (waits for the device; tests): for each pooled
+  // character of the view, its character index, list and kSkinnedFloats floats per vertex.
+  struct PooledSnapshot {
+    std::vector<gpu::PooledInstance> instances;
+    std::vector<uint32_t> lists;  // per instance
+    std::vector<float> skinned;   // the whole pool
+  };
+  PooledSnapshot pooled_snapshot() const;
+
+  CrowdSkinning skinning() const { return pool_capacity_ > 0 ? CrowdSkinning::Compute : CrowdSkinning::Vertex; }
+  uint32_t pool_capacity() const { return pool_capacity_; }
+  // Device bytes per character of the renderer's own buffers (visible and pooled lists of the
+  // view and the sun, tints), for `meshes` mesh types.
+  static size_t bytes_per_character(int meshes);
 
   // Triangles per level of mesh 0, and of mesh `mesh`.
   std::array<uint32_t, gpu::kLodLevels> lod_triangles() const { return lod_triangles_.at(0); }
@@ -91,10 +134,18 @@ class AnimatedCrowdRenderer {
   vk::Handle<VkDescriptorSetLayout> texture_layout_;
   vk::Handle<VkDescriptorPool> texture_pool_;
   std::vector<VkDescriptorSet> texture_sets_;  // per mesh (VK_NULL_HANDLE when untextured)
-  void record_draws(VkCommandBuffer cmd, const vk::Buffer& draws, bool shadow) const;
-  std::vector<gpu::DrawIndexedCommand> draw_template_;
-  vk::Buffer vertices_, indices_, tints_, draws_, visible_;
-  vk::Buffer shadow_draws_, shadow_visible_;  // the sun's lists (second cull)
+  void record_draws(VkCommandBuffer cmd, bool shadow) const;
+  void record_skinning(VkCommandBuffer cmd) const;
+  std::vector<gpu::DrawIndexedCommand> draw_template_, pooled_template_;
+  uint32_t pool_capacity_ = 0;
+  vk::Buffer vertices_, indices_, tints_, draws_, visible_, pooled_draws_, pooled_;
+  vk::Buffer shadow_draws_, shadow_visible_, shadow_pooled_draws_, shadow_pooled_;  // the sun's lists (second cull)
+  vk::Buffer skin_counters_, skin_jobs_, list_info_, pool_;
+  vk::Handle<VkDescriptorSetLayout> skin_layout_;
+  vk::Handle<VkDescriptorPool> skin_pool_;
+  VkDescriptorSet skin_set_ = VK_NULL_HANDLE;
+  vk::Handle<VkPipelineLayout> skin_pipeline_layout_;
+  vk::Handle<VkPipeline> skin_pipeline_, pooled_pipeline_, pooled_textured_pipeline_, pooled_shadow_pipeline_;
   std::vector<vk::Buffer> cull_params_, shadow_cull_params_, stats_;
   vk::Handle<VkDescriptorSetLayout> cull_layout_, draw_layout_;
   vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;

@@ -27,21 +27,21 @@ GpuCrowdPipeline::GpuCrowdPipeline(const vk::Context& ctx, const SynergyModel& m
   animation_ = std::make_unique<GpuCrowdAnimation>(ctx, model, bodies, controls, blends, phase,
                                                    GpuCrowdAnimationDesc{OffscreenRenderer::kFramesInFlight});
   renderer_ = std::make_unique<AnimatedCrowdRenderer>(ctx, offscreen_->crowd(), meshes_, *animation_, tints,
-                                                      offscreen_->crowd_desc());
+                                                      offscreen_->crowd_desc(), desc.crowd);
 }
 
 std::optional<FinishedFrame> GpuCrowdPipeline::frame(int64_t index, double dt, const Camera& camera,
                                                      const SceneLook& look) {
   std::optional<FinishedFrame> done = offscreen_->begin_frame(index);
   const uint32_t slot = offscreen_->slot();
-  if (done) last_counts_ = renderer_->lod_counts(slot);
+  if (done) read_counts(slot);
   renderer_->set_frame(slot, camera, offscreen_->width(), offscreen_->height(), look);
   FramePasses passes;
   passes.compute = [&](VkCommandBuffer cmd, uint32_t s, vk::TimestampPool& ts) {
     animation_->record_step(cmd, s, dt, &ts, kStampOscillators);
-    renderer_->record_cull(cmd, s);
+    renderer_->record_cull(cmd, s, &ts, kStampCulled);
     renderer_->record_stats(cmd, s);
-    ts.write(cmd, kStampCulled, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
+    ts.write(cmd, kStampSkinned, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   };
   passes.shadow = [&](VkCommandBuffer cmd, uint32_t s) { renderer_->draw_shadow(cmd, s); };
   passes.draw = [&](VkCommandBuffer cmd, uint32_t s) { renderer_->draw(cmd, s); };
@@ -51,9 +51,13 @@ std::optional<FinishedFrame> GpuCrowdPipeline::frame(int64_t index, double dt, c
 
 std::vector<FinishedFrame> GpuCrowdPipeline::finish() {
   std::vector<FinishedFrame> frames = offscreen_->finish();
-  if (!frames.empty())
-    last_counts_ = renderer_->lod_counts(static_cast<uint32_t>(frames.back().index % OffscreenRenderer::kFramesInFlight));
+  if (!frames.empty()) read_counts(static_cast<uint32_t>(frames.back().index % OffscreenRenderer::kFramesInFlight));
   return frames;
+}
+
+void GpuCrowdPipeline::read_counts(uint32_t slot) {
+  last_counts_ = renderer_->lod_counts(slot);
+  last_pooled_ = renderer_->pooled_counts(slot);
 }
 
 }  // namespace crowdsynth

@@ -1,6 +1,6 @@
 #pragma once
 // The whole GPU crowd frame: GpuCrowdAnimation (oscillators, mix, FK) -> AnimatedCrowdRenderer
-// (cull + LOD, indirect draws skinned in the vertex shader) -> OffscreenRenderer (MSAA target,
+// (cull + LOD, compute skinning into the vertex pool, indirect draws) -> OffscreenRenderer (MSAA target,
 // readback, two frames in flight). One command buffer per frame; the CPU waits only for the
 // frame whose slot it reuses.
 #include <array>
@@ -19,6 +19,7 @@ namespace crowdsynth {
 
 struct GpuCrowdPipelineDesc {
   uint32_t width = 1280, height = 720, samples = 1;
+  AnimatedCrowdOptions crowd;  // compute or vertex skinning, the pool's size
 };
 
 class GpuCrowdPipeline {
@@ -50,6 +51,8 @@ class GpuCrowdPipeline {
   std::optional<FinishedFrame> frame(int64_t index, double dt, const Camera& camera, const SceneLook& look);
   std::vector<FinishedFrame> finish();
   std::array<uint32_t, gpu::kLodLevels> last_lod_counts() const { return last_counts_; }
+  // Of those, the compute-skinned ones.
+  std::array<uint32_t, gpu::kLodLevels> last_pooled_counts() const { return last_pooled_; }
 
  private:
   std::vector<TextureImage> textures_;
@@ -57,7 +60,8 @@ class GpuCrowdPipeline {
   std::unique_ptr<OffscreenRenderer> offscreen_;
   std::unique_ptr<GpuCrowdAnimation> animation_;
   std::unique_ptr<AnimatedCrowdRenderer> renderer_;
-  std::array<uint32_t, gpu::kLodLevels> last_counts_{};
+  std::array<uint32_t, gpu::kLodLevels> last_counts_{}, last_pooled_{};
+  void read_counts(uint32_t slot);
 };
 
 }  // namespace crowdsynth

@@ -42,7 +42,8 @@ FinishedFrame OffscreenRenderer::collect(uint32_t slot) {
   f.gpu.mix_ms = (ns[kStampMixed] - ns[kStampOscillators]) * 1e-6;
   f.gpu.fk_ms = (ns[kStampPosed] - ns[kStampMixed]) * 1e-6;
   f.gpu.cull_ms = (ns[kStampCulled] - ns[kStampPosed]) * 1e-6;
-  f.gpu.shadow_ms = (ns[kStampShadowed] - ns[kStampCulled]) * 1e-6;
+  f.gpu.skin_ms = (ns[kStampSkinned] - ns[kStampCulled]) * 1e-6;
+  f.gpu.shadow_ms = (ns[kStampShadowed] - ns[kStampSkinned]) * 1e-6;
   f.gpu.draw_ms = (ns[kStampDrawn] - ns[kStampShadowed]) * 1e-6;
   f.gpu.readback_ms = (ns[kStampCopied] - ns[kStampDrawn]) * 1e-6;
   if (!desc_.readback) {
@@ -83,7 +84,7 @@ void OffscreenRenderer::submit_frame(const SceneLook& look, const FramePasses& p
   if (passes.compute) {
     passes.compute(cmd, s, timestamps_[s]);
   } else {
-    for (uint32_t k = kStampOscillators; k <= kStampCulled; ++k)
+    for (uint32_t k = kStampOscillators; k <= kStampSkinned; ++k)
       timestamps_[s].write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
   }
   // The shadow map is cleared every frame (lit), so it is valid even without casters.

@@ -29,6 +29,7 @@ struct OffscreenRendererDesc {
 struct GpuFrameTimes {
   // Passes recorded by FramePasses::compute (0 when there are none): GPU animation and culling.
   double oscillators_ms = 0.0, mix_ms = 0.0, fk_ms = 0.0, cull_ms = 0.0;
+  double skin_ms = 0.0;      // compute skinning of the visible characters (0 with vertex skinning)
   double shadow_ms = 0.0;    // the sun's shadow map: clear + shadow casters
   double draw_ms = 0.0;      // ground + characters, including the MSAA resolve
   double readback_ms = 0.0;  // image -> buffer copy
@@ -43,13 +44,14 @@ struct FinishedFrame {
 };
 
 // Timestamp indices within a frame. FramePasses::compute writes kStampOscillators ..
-// kStampCulled (in that order) after kStampStart.
+// kStampSkinned (in that order) after kStampStart.
 enum : uint32_t {
   kStampStart,
   kStampOscillators,
   kStampMixed,
   kStampPosed,
   kStampCulled,
+  kStampSkinned,
   kStampShadowed,
   kStampDrawn,
   kStampCopied,
@@ -57,7 +59,7 @@ enum : uint32_t {
 };
 
 // What a frame records besides the readback: compute work before rendering (it writes the
-// stamps kStampOscillators .. kStampCulled of `timestamps`), the shadow casters (depth only,
+// stamps kStampOscillators .. kStampSkinned of `timestamps`), the shadow casters (depth only,
 // into the crowd renderer's shadow map; skipped when SceneLook::shadows is off) and the draws of
 // the main pass.
 struct FramePasses {

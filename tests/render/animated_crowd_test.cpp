@@ -11,11 +11,13 @@
 #include <random>
 #include <set>
 
+#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 #include "anim/clothing_palette.h"
 #include "anim/crowd_animation.h"
 #include "anim/humanoid_mesh.h"
+#include "anim/skinning.h"
 #include "io/model_file.h"
 #include "render/gpu_crowd_pipeline.h"
 #include "support/gpu/golden.h"
@@ -59,9 +61,10 @@ class AnimatedCrowdTest : public test::VkTest {
     model_ = load_model(test::source_dir() / "assets" / "default_model.csm");
     mesh_ = make_humanoid_mesh(model_.skeleton);
   }
-  std::unique_ptr<GpuCrowdPipeline> pipeline(const CrowdInput& c, uint32_t w, uint32_t h, uint32_t samples = 1) {
+  std::unique_ptr<GpuCrowdPipeline> pipeline(const CrowdInput& c, uint32_t w, uint32_t h, uint32_t samples = 1,
+                                             const AnimatedCrowdOptions& crowd = {}) {
     return std::make_unique<GpuCrowdPipeline>(ctx(), model_, mesh_, c.controls, c.blends, c.phase, c.tints,
-                                              GpuCrowdPipelineDesc{w, h, samples});
+                                              GpuCrowdPipelineDesc{w, h, samples, crowd});
   }
   static std::vector<uint8_t> one_frame(GpuCrowdPipeline& p, const Camera& cam, double dt = 0.0,
                                         const SceneLook& look = {}) {
@@ -229,6 +232,121 @@ TEST_F(AnimatedCrowdTest, ThousandCharactersGolden) {
   std::printf("LOD counts %u %u %u\n", counts[0], counts[1], counts[2]);
   EXPECT_GT(counts[1] + counts[2], 500u);
   EXPECT_TRUE(test::matches_golden("animated_crowd_1000", img, 640, 360));
+}
+
+// A crowd seen from close by and from afar: characters at every level, some outside the view.
+CrowdInput near_and_far_crowd(const SynergyModel& m, int n, const Camera& cam, uint64_t seed) {
+  CrowdInput c = grid_crowd(m, n, 1.0f, seed);
+  std::mt19937_64 rng(seed + 1);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  const glm::vec3 ahead = glm::normalize(cam.target - cam.position);
+  const glm::vec2 forward = glm::normalize(glm::vec2(ahead.x, ahead.z)), side(-forward.y, forward.x);
+  for (size_t i = 0; i < c.controls.size(); ++i) {
+    const float d = i < c.controls.size() / 10 ? 2.0f + 8.0f * unit(rng) : 10.0f + 90.0f * unit(rng);
+    c.controls[i].position = glm::vec2(cam.position.x, cam.position.z) + d * forward + (unit(rng) - 0.5f) * d * side;
+  }
+  return c;
+}
+
+// The compute skinning pass against the CPU twin (anim/skinning.h) on the pass's own inputs:
+// every pooled character of a 1,000-character crowd of all styles, random phases, after 20
+// steps, at every level; each of its vertices skinned on the CPU with the FK pass's matrices.
+// The twin skins the mesh as the GPU stores it (PackedSkinVertex: weights 16-bit, normals
+// 8-bit; the quantised weights no longer sum exactly to 1, which shifts a vertex 100 m from the
+// origin by up to ~3 mm in both implementations). Tolerance: float rounding, 0.1 mm at 100 m, and
+// 1e-3 in the unit normal.
+TEST_F(AnimatedCrowdTest, ComputeSkinningMatchesTheCpuTwin) {
+  const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
+  CrowdInput c = near_and_far_crowd(model_, 1000, cam, 26);
+  auto p = pipeline(c, 640, 360);
+  for (int i = 0; i < 20; ++i) p->animation().step(1.0 / 60.0);
+  p->animation().drain();
+  one_frame(*p, cam);
+  const auto pooled = p->renderer().pooled_counts(0);
+  EXPECT_EQ(pooled, p->last_lod_counts()) << "the default pool has room for every visible character";
+  for (int lod = 0; lod < 3; ++lod) EXPECT_GT(pooled[lod], 5u) << "level " << lod;
+  const AnimatedCrowdRenderer::PooledSnapshot snap = p->renderer().pooled_snapshot();
+  const GpuCrowdAnimation::Snapshot anim = p->animation().snapshot();
+  ASSERT_EQ(snap.instances.size(), size_t(pooled[0] + pooled[1] + pooled[2]));
+  const int joints = model_.skeleton.joint_count();
+  std::vector<SkinnedMesh> packed;
+  for (const MeshLod& lod : p->lods()) {
+    SkinnedMesh m = lod.mesh;
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+      const glm::vec4 w = m.weights[v];
+      m.weights[v] = glm::vec4(glm::unpackUnorm2x16(glm::packUnorm2x16(glm::vec2(w.x, w.y))),
+                               glm::unpackUnorm2x16(glm::packUnorm2x16(glm::vec2(w.z, w.w))));
+      m.normals[v] = glm::vec3(glm::unpackSnorm4x8(glm::packSnorm4x8(glm::vec4(m.normals[v], 0.0f))));
+    }
+    packed.push_back(std::move(m));
+  }
+  double worst_position = 0.0, worst_normal = 0.0;
+  size_t vertices = 0;
+  std::set<uint32_t> seen;
+  for (size_t i = 0; i < snap.instances.size(); ++i) {
+    const gpu::PooledInstance& e = snap.instances[i];
+    ASSERT_LT(e.character, c.controls.size());
+    EXPECT_TRUE(seen.insert(e.character).second) << "character " << e.character << " pooled twice";
+    const SkinnedMesh& mesh = packed.at(snap.lists[i] % gpu::kLodLevels);
+    std::vector<glm::mat4> skin(joints, glm::mat4(1.0f));
+    for (int j = 0; j < joints; ++j)
+      for (int r = 0; r < 3; ++r)
+        for (int col = 0; col < 4; ++col) skin[j][col][r] = anim.skins[size_t(e.character) * joints + j].rows[r][col];
+    std::vector<glm::vec3> pos(mesh.vertex_count()), nrm(mesh.vertex_count());
+    skin_vertices(mesh, skin, pos, nrm);
+    ASSERT_LE((size_t(e.first_vertex) + mesh.vertex_count()) * gpu::kSkinnedFloats, snap.skinned.size());
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+      const float* f = &snap.skinned[(e.first_vertex + v) * gpu::kSkinnedFloats];
+      worst_position = std::max(worst_position, double(glm::length(glm::vec3(f[0], f[1], f[2]) - pos[v])));
+      worst_normal = std::max(worst_normal, double(glm::length(glm::normalize(glm::vec3(f[3], f[4], f[5])) - nrm[v])));
+    }
+    vertices += mesh.vertex_count();
+  }
+  std::printf("%zu pooled characters (%u/%u/%u), %zu vertices: max position error %.2e m, max normal error %.2e\n",
+              snap.instances.size(), pooled[0], pooled[1], pooled[2], vertices, worst_position, worst_normal);
+  EXPECT_LT(worst_position, 1e-4);
+  EXPECT_LT(worst_normal, 1e-3);
+}
+
+// Compute skinning, vertex skinning, and a pool too small for the crowd (some characters from
+// the pool, the rest skinned in the vertex shader, which ones depending on the atomics' order)
+// draw the same image, byte for byte: both paths skin with the same function.
+TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
+  const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
+  CrowdInput c = near_and_far_crowd(model_, 400, cam, 27);
+  auto render = [&](CrowdSkinning skinning, uint32_t pool_vertices) {
+    AnimatedCrowdOptions o;
+    o.skinning = skinning;
+    o.pool_vertices = pool_vertices;
+    auto p = pipeline(c, 480, 270, 4, o);
+    for (int i = 0; i < 10; ++i) p->animation().step(1.0 / 60.0);
+    p->animation().drain();
+    std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
+    return std::make_tuple(img, p->last_lod_counts(), p->renderer().pooled_counts(0), p->renderer().pool_capacity());
+  };
+  const auto [pooled_img, all, pooled, capacity] = render(CrowdSkinning::Compute, 0);
+  const auto [vertex_img, all_v, pooled_v, capacity_v] = render(CrowdSkinning::Vertex, 0);
+  const auto [mixed_img, all_m, pooled_m, capacity_m] = render(CrowdSkinning::Compute, 20000);
+  const uint32_t visible = all[0] + all[1] + all[2];
+  std::printf("visible %u/%u/%u; pool of %u vertices: %u/%u/%u pooled; pool of %u: %u/%u/%u pooled\n", all[0], all[1],
+              all[2], capacity, pooled[0], pooled[1], pooled[2], capacity_m, pooled_m[0], pooled_m[1], pooled_m[2]);
+  EXPECT_GT(visible, 100u);
+  EXPECT_EQ(pooled, all);
+  EXPECT_EQ(capacity_v, 0u);
+  EXPECT_EQ(pooled_v, (std::array<uint32_t, 3>{0, 0, 0}));
+  EXPECT_EQ(capacity_m, 20000u);
+  const uint32_t some = pooled_m[0] + pooled_m[1] + pooled_m[2];
+  EXPECT_GT(some, 0u);
+  EXPECT_LT(some, visible);
+  EXPECT_EQ(all_v, all);
+  EXPECT_EQ(all_m, all);
+  size_t differ_v = 0, differ_m = 0;
+  for (size_t i = 0; i < pooled_img.size(); ++i) {
+    differ_v += pooled_img[i] != vertex_img[i];
+    differ_m += pooled_img[i] != mixed_img[i];
+  }
+  EXPECT_EQ(differ_v, 0u) << "bytes differ between compute and vertex skinning";
+  EXPECT_EQ(differ_m, 0u) << "bytes differ between compute skinning and a mixed frame";
 }
 
 // Shadows only take light away: the same frame with and without them differs by darker pixels
