@@ -3,11 +3,11 @@
 // Pass d: frustum culling and LOD selection of every character into the per-LOD visible lists
 // (one set of lists per mesh type, the character's body type in bounds[c].w) and the instance
 // counts of the indirect draws (CPU twin: classify_character in src/anim/crowd_visibility.cpp).
-// A visible character first asks the skinned-vertex pool for room for its level's vertices: if
-// it gets it, it joins the list's pooled draw and compute-skinning dispatch; otherwise (pool full
-// or off) the list's vertex-skinned draw. The order within a list and which characters find
-// room depend on the atomics' order; the image does not (opaque geometry, depth test, and both
-// kinds of draw skin with the same function).
+// A visible character joins its list's vertex-skinned draw and, with the pool on, asks the
+// skinned-vertex pool for room for its level's vertices: if it gets it, it also joins the list's
+// pooled draw and the compute-skinning dispatch (anim_skin_select.comp then keeps one kind of
+// draw for the whole frame: shaders/shared/cull_layout.h). The order within a list depends on
+// the atomics' order; the image does not (opaque geometry, depth test).
 #include "shared/cull_layout.h"
 
 layout(local_size_x = kCullWorkgroup) in;
@@ -41,7 +41,6 @@ void main() {
       jobs[atomicAdd(counters.groups_x, 1u)] = SkinJob(c, first, list, 0u);
       const uint k = atomicAdd(pooled_draws[list].instance_count, 1u);
       pooled[list * P.characters + k] = PooledInstance(c, first);
-      return;
     }
   }
   const uint k = atomicAdd(draws[list].instance_count, 1u);

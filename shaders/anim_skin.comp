@@ -14,6 +14,7 @@ layout(std430, set = 0, binding = kSkinBindingSkins) readonly buffer Skins { Ski
 layout(std430, set = 0, binding = kSkinBindingJobs) readonly buffer Jobs { SkinJob jobs[]; };
 layout(std430, set = 0, binding = kSkinBindingListInfo) readonly buffer Lists { ListInfo lists[]; };
 layout(std430, set = 0, binding = kSkinBindingPool) writeonly buffer Pool { float skinned[]; };
+layout(std430, set = 0, binding = kSkinBindingCounters) readonly buffer Counters { SkinCounters counters; };
 layout(push_constant) uniform Push { SkinPush push; };
 
 layout(constant_id = 0) const int kInfluences = 4;  // weight slots the meshes use
@@ -21,6 +22,7 @@ layout(constant_id = 0) const int kInfluences = 4;  // weight slots the meshes u
 #include "skinning.glsl"
 
 void main() {
+  if (counters.pool_cursor > push.pool_capacity) return;  // overflowed: the draws skin this frame
   const SkinJob job = jobs[gl_WorkGroupID.x];
   const ListInfo list = lists[job.list];
   const uint base = job.character * push.joint_count;

@@ -24,6 +24,9 @@ layout(location = 3) out vec2 out_uv;
 
 #include "skinning.glsl"
 
+// Both kinds of draw must give the same bits (see skinning.glsl).
+precise gl_Position;
+
 layout(constant_id = 0) const int kInfluences = 4;  // weight slots the meshes use
 layout(constant_id = 1) const int kShadowPass = 0;  // 1: the sun's shadow pass (depth only)
 // 1: a textured mesh: position_color.w holds packHalf2x16(uv) instead of the colour, the albedo is

@@ -3,10 +3,14 @@
 // crowd (shaders/character_gpu.vert), shared with src/render/animated_crowd_renderer.cpp and
 // the CPU twin src/anim/crowd_visibility.cpp.
 //
-// A list is one level of one mesh type: list = mesh * kLodLevels + lod. Each list has two kinds
-// of draws: characters given room in the pool (their vertices skinned once per frame by
-// anim_skin.comp, the draw only fetches them) and, when the pool is full or off, characters
-// skinned in the vertex shader. Both use the same skin_vertex() (shaders/skinning.glsl).
+// A list is one level of one mesh type: list = mesh * kLodLevels + lod. Each list has two draws:
+// every visible character is in the vertex-skinned one, and those that got room in the pool are
+// also in the pooled one (their vertices skinned once per frame by anim_skin.comp, the draw only
+// fetches them). anim_skin_select.comp then keeps one of the two per frame: the pooled draws if
+// every request of the frame (view and shadow) fitted, the vertex-skinned ones otherwise (and
+// anim_skin.comp does nothing). Which characters found room depends on the atomics' order, the
+// sum of the requests does not, so the whole frame takes one path whatever the order. Both paths
+// use skin_vertex() (shaders/skinning.glsl).
 #ifndef CROWDSYNTH_CULL_LAYOUT_H
 #define CROWDSYNTH_CULL_LAYOUT_H
 #include "shared/glsl_cpp.h"
@@ -33,6 +37,7 @@ GPU_CONST(uint, kSkinBindingSkins, 1);     // SkinMatrix[character * joint_count
 GPU_CONST(uint, kSkinBindingJobs, 2);      // SkinJob jobs[]
 GPU_CONST(uint, kSkinBindingListInfo, 3);  // ListInfo lists[]
 GPU_CONST(uint, kSkinBindingPool, 4);      // float skinned[vertex * kSkinnedFloats]
+GPU_CONST(uint, kSkinBindingCounters, 5);  // SkinCounters (the overflow test)
 // A pooled vertex: world position xyz, then the skinned (unnormalised) normal xyz.
 GPU_CONST(uint, kSkinnedFloats, 6);
 // Skin jobs per frame at most: the guaranteed minimum of maxComputeWorkGroupCount[0] (the
@@ -85,7 +90,7 @@ struct ListInfo {
 
 struct SkinPush {
   uint joint_count;
-  uint pad0;
+  uint pool_capacity;  // vertices; the frame overflowed when pool_cursor exceeds it
   uint pad1;
   uint pad2;
 };

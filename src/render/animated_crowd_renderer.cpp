@@ -225,6 +225,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   }
   cull_pipeline_layout_ = vk::create_pipeline_layout(ctx, {cull_layout_.get()}, 0, 0);
   cull_pipeline_ = vk::create_compute_pipeline(ctx, "anim_cull.comp", cull_pipeline_layout_);
+  if (pool_capacity_ > 0)
+    select_pipeline_ = vk::create_compute_pipeline(ctx, "anim_skin_select.comp", cull_pipeline_layout_);
 
   // Compute skinning pass: one set (the pool and the jobs of both culls).
   const std::vector<vk::DescriptorBinding> skin_bindings = {
@@ -232,7 +234,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       {gpu::kSkinBindingSkins, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
       {gpu::kSkinBindingJobs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
       {gpu::kSkinBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
-      {gpu::kSkinBindingPool, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
+      {gpu::kSkinBindingPool, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
+      {gpu::kSkinBindingCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
   skin_layout_ = vk::create_descriptor_set_layout(ctx, skin_bindings);
   skin_pool_ = vk::create_descriptor_pool(ctx, skin_bindings, 1);
   skin_set_ = vk::allocate_descriptor_set(ctx, skin_pool_, skin_layout_);
@@ -241,7 +244,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
                          {gpu::kSkinBindingSkins, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.skin_buffer()},
                          {gpu::kSkinBindingJobs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, skin_jobs_.get()},
                          {gpu::kSkinBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, list_info_.get()},
-                         {gpu::kSkinBindingPool, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pool_.get()}});
+                         {gpu::kSkinBindingPool, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pool_.get()},
+                         {gpu::kSkinBindingCounters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, skin_counters_.get()}});
   skin_pipeline_layout_ = vk::create_pipeline_layout(ctx, {skin_layout_.get()}, sizeof(gpu::SkinPush), cs);
 
   // Draw pass.
@@ -389,6 +393,16 @@ void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot, vk::
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_layout_, 0, 1, &set, 0, nullptr);
     vkCmdDispatch(cmd, (characters_ + gpu::kCullWorkgroup - 1) / gpu::kCullWorkgroup, 1, 1);
   }
+  if (pooling) {
+    // One kind of draw per frame, for the view's lists and the sun's.
+    vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
+                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, select_pipeline_);
+    for (VkDescriptorSet set : {cull_sets_.at(slot), shadow_cull_sets_.at(slot)}) {
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_layout_, 0, 1, &set, 0, nullptr);
+      vkCmdDispatch(cmd, 1, 1, 1);
+    }
+  }
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
                          VK_PIPELINE_STAGE_2_TRANSFER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -400,7 +414,7 @@ void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot, vk::
 void AnimatedCrowdRenderer::record_skinning(VkCommandBuffer cmd) const {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, skin_pipeline_);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, skin_pipeline_layout_, 0, 1, &skin_set_, 0, nullptr);
-  const gpu::SkinPush push{static_cast<uint32_t>(joint_count_), 0, 0, 0};
+  const gpu::SkinPush push{static_cast<uint32_t>(joint_count_), pool_capacity_, 0, 0};
   vkCmdPushConstants(cmd, skin_pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
   vkCmdDispatchIndirect(cmd, skin_counters_.get(), 0);
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT,
@@ -464,12 +478,15 @@ void AnimatedCrowdRenderer::record_stats(VkCommandBuffer cmd, uint32_t slot) {
 }
 
 std::array<uint32_t, gpu::kLodLevels> AnimatedCrowdRenderer::lod_counts(uint32_t slot) const {
-  const std::array<uint32_t, gpu::kLodLevels> pooled = pooled_counts(slot);
-  const auto* d = stats_.at(slot).mapped_as<const gpu::DrawIndexedCommand>();
+  const vk::Buffer& b = stats_.at(slot);
+  b.invalidate(ctx_);
+  const auto* d = b.mapped_as<const gpu::DrawIndexedCommand>();
+  const uint32_t lists = static_cast<uint32_t>(textured_.size()) * gpu::kLodLevels;
   std::array<uint32_t, gpu::kLodLevels> out{};
-  for (uint32_t list = 0; list < textured_.size() * gpu::kLodLevels; ++list)
+  for (uint32_t list = 0; list < lists; ++list) {
     out[list % gpu::kLodLevels] += d[list].instance_count;
-  for (uint32_t k = 0; k < gpu::kLodLevels; ++k) out[k] += pooled[k];
+    if (pool_capacity_ > 0) out[list % gpu::kLodLevels] += d[lists + list].instance_count;
+  }
   return out;
 }
 

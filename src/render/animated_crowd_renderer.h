@@ -4,9 +4,11 @@
 // (shaders/anim_cull.comp, CPU twin classify_character). With compute skinning (the default) a
 // visible character also gets room in a pool of skinned vertices, one compute dispatch skins
 // every such character's level once (shaders/anim_skin.comp) and the draws only fetch the
-// results; characters that find the pool full, and all of them with vertex skinning, are skinned
-// in the vertex shader of every draw (shaders/character_gpu.vert). Both skin with the same
-// function, so the image does not depend on which path a character took. The ground, frame
+// results. With vertex skinning, and in a frame whose characters do not all fit into the pool,
+// every character is skinned in the vertex shader of every draw (shaders/character_gpu.vert;
+// all or nothing, chosen on the GPU by anim_skin_select.comp, so that the path does not depend
+// on the order in which the culling threads found room: shaders/shared/cull_layout.h). Both
+// paths skin with the same function. The ground, frame
 // uniforms and light come from the CrowdRenderer it is given.
 //
 // The sun's shadow pass culls the characters a second time against the shadow map's box (so
@@ -51,8 +53,8 @@ struct AnimatedCrowdOptions {
   CrowdSkinning skinning = CrowdSkinning::Compute;
   // Vertices of the pool; 0: room for every character at its view and shadow levels, at most
   // kDefaultPoolVertices. Always capped so that a frame's skin jobs fit one dispatch
-  // (kMaxSkinJobs) and the pool one storage buffer. Characters that find no room are skinned in
-  // the vertex shader.
+  // (kMaxSkinJobs) and the pool one storage buffer. A frame whose visible characters (view and
+  // shadow) need more is skinned in the vertex shader.
   uint32_t pool_vertices = 0;
   static constexpr uint32_t kDefaultPoolVertices = 4u << 20;  // 96 MiB of skinned vertices
 };
@@ -95,7 +97,8 @@ class AnimatedCrowdRenderer {
   // Instances per level in the view in the slot's last frame, summed over the mesh types and
   // both kinds of skinning.
   std::array<uint32_t, gpu::kLodLevels> lod_counts(uint32_t slot) const;
-  // Of those, the compute-skinned (pooled) ones per level.
+  // Of those, the compute-skinned (pooled) ones per level; all 0 when the frame overflowed the
+  // pool (then all were skinned in the vertex shader).
   std::array<uint32_t, gpu::kLodLevels> pooled_counts(uint32_t slot) const;
   // The characters drawn at level `lod` of mesh `mesh` in the view in the last frame, both
   // kinds of skinning (waits for the device; tests).
@@ -145,7 +148,7 @@ class AnimatedCrowdRenderer {
   vk::Handle<VkDescriptorPool> skin_pool_;
   VkDescriptorSet skin_set_ = VK_NULL_HANDLE;
   vk::Handle<VkPipelineLayout> skin_pipeline_layout_;
-  vk::Handle<VkPipeline> skin_pipeline_, pooled_pipeline_, pooled_textured_pipeline_, pooled_shadow_pipeline_;
+  vk::Handle<VkPipeline> skin_pipeline_, select_pipeline_, pooled_pipeline_, pooled_textured_pipeline_, pooled_shadow_pipeline_;
   std::vector<vk::Buffer> cull_params_, shadow_cull_params_, stats_;
   vk::Handle<VkDescriptorSetLayout> cull_layout_, draw_layout_;
   vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;

@@ -308,9 +308,10 @@ TEST_F(AnimatedCrowdTest, ComputeSkinningMatchesTheCpuTwin) {
   EXPECT_LT(worst_normal, 1e-3);
 }
 
-// Compute skinning, vertex skinning, and a pool too small for the crowd (some characters from
-// the pool, the rest skinned in the vertex shader, which ones depending on the atomics' order)
-// draw the same image, byte for byte: both paths skin with the same function.
+// Compute skinning, vertex skinning, and a pool too small for the frame (some characters found
+// room, which ones depending on the atomics' order; the frame is then drawn vertex-skinned
+// throughout) draw the same image, byte for byte: both paths skin with the same function
+// (precise, so that the compute and the vertex stage round alike; on lavapipe they do).
 TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
   CrowdInput c = near_and_far_crowd(model_, 400, cam, 27);
@@ -335,18 +336,16 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   EXPECT_EQ(capacity_v, 0u);
   EXPECT_EQ(pooled_v, (std::array<uint32_t, 3>{0, 0, 0}));
   EXPECT_EQ(capacity_m, 20000u);
-  const uint32_t some = pooled_m[0] + pooled_m[1] + pooled_m[2];
-  EXPECT_GT(some, 0u);
-  EXPECT_LT(some, visible);
+  EXPECT_EQ(pooled_m, (std::array<uint32_t, 3>{0, 0, 0})) << "an overflowed frame is drawn vertex-skinned";
   EXPECT_EQ(all_v, all);
   EXPECT_EQ(all_m, all);
   size_t differ_v = 0, differ_m = 0;
   for (size_t i = 0; i < pooled_img.size(); ++i) {
     differ_v += pooled_img[i] != vertex_img[i];
-    differ_m += pooled_img[i] != mixed_img[i];
+    differ_m += vertex_img[i] != mixed_img[i];
   }
   EXPECT_EQ(differ_v, 0u) << "bytes differ between compute and vertex skinning";
-  EXPECT_EQ(differ_m, 0u) << "bytes differ between compute skinning and a mixed frame";
+  EXPECT_EQ(differ_m, 0u) << "bytes differ between vertex skinning and an overflowed frame";
 }
 
 // Shadows only take light away: the same frame with and without them differs by darker pixels
