@@ -137,17 +137,24 @@ LearnConfig parse_learn_config(const std::string& text, const std::filesystem::p
       const std::string file = non_empty_string(clips[k], "file", path, cat);
       clip.map_name = non_empty_string(clips[k], "map", path, cat);
       clip.file = mocap_dir / file;
-      if (!std::filesystem::exists(clip.file))
+      // The error_code overloads: a name the file system refuses (too long, a loop of links, no
+      // permission) is a bad config, not a std::filesystem_error.
+      std::error_code ec;
+      const auto status = std::filesystem::status(clip.file, ec);
+      if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+        fail(path, cat + "file", clip.file.string() + " cannot be read (" + ec.message() + ")");
+      if (!std::filesystem::exists(status))
         fail(path, cat + "file", clip.file.string() + " does not exist");
-      if (!std::filesystem::is_regular_file(clip.file))
+      if (!std::filesystem::is_regular_file(status))
         fail(path, cat + "file", clip.file.string() + " is not a file");
-      const auto [it, fresh] =
-          used.try_emplace(std::filesystem::weakly_canonical(clip.file), clip.field);
+      const std::filesystem::path canonical = std::filesystem::weakly_canonical(clip.file, ec);
+      if (ec) fail(path, cat + "file", clip.file.string() + " cannot be read (" + ec.message() + ")");
+      const auto [it, fresh] = used.try_emplace(canonical, clip.field);
       if (!fresh) fail(path, cat + "file", file + " is already listed in " + it->second);
       const bool is_path =
           clip.map_name.find('/') != std::string::npos || clip.map_name.ends_with(".json");
       clip.map_file = is_path ? folder / clip.map_name : maps / (clip.map_name + ".json");
-      if (!std::filesystem::is_regular_file(clip.map_file))
+      if (!std::filesystem::is_regular_file(clip.map_file, ec))
         fail(path, cat + "map", "joint map " + clip.map_file.string() + " does not exist");
       try {
         clip.map = load_joint_map(clip.map_file);
