@@ -94,17 +94,7 @@ std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_
 
 TEST(SceneParse, EveryCorpusFileIsRejectedWithFileFieldAndReason) {
   std::map<std::string, std::string> expected;
-  std::ifstream in(corpus_dir() / "EXPECTED.txt");
-  ASSERT_TRUE(in);
-  for (std::string row; std::getline(in, row);) {
-    if (row.empty() || row[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ss(row);
-    for (std::string x; std::getline(ss, x, '\t');) f.push_back(x);
-    ASSERT_EQ(f.size(), 3u) << row;
-    EXPECT_FALSE(expected.count(f[0])) << "listed twice: " << f[0];
-    expected[f[0]] = f[1];
-  }
+  for (const auto& [name, f] : test::read_corpus_manifest(corpus_dir(), 3)) expected[name] = f[1];
   const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".json");
   EXPECT_GE(files.size(), 30u);
   EXPECT_EQ(files.size(), expected.size()) << "every corpus file needs one EXPECTED.txt row";

@@ -385,15 +385,9 @@ TEST(GltfCharacter, AttachesRigidPropsToTheJointAboveThem) {
 // Each bad file fails with an InputError naming the file and containing the expected text.
 TEST(GltfCharacter, MalformedFilesFailCleanly) {
   const std::filesystem::path dir = test::source_dir() / "tests" / "bad_inputs" / "gltf";
-  std::ifstream manifest(dir / "EXPECTED.txt");
-  ASSERT_TRUE(manifest) << dir / "EXPECTED.txt";
-  std::string line;
   int count = 0;
-  while (std::getline(manifest, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t tab = line.find('\t');
-    ASSERT_NE(tab, std::string::npos) << line;
-    const std::string name = line.substr(0, tab), expected = line.substr(tab + 1);
+  for (const auto& [name, fields] : test::read_corpus_manifest(dir, 2)) {
+    const std::string& expected = fields[1];
     const std::string message = load_error(dir / name);
     EXPECT_NE(message.find(name), std::string::npos) << name << ": " << message;
     EXPECT_NE(message.find(expected), std::string::npos) << name << ": got \"" << message << "\"";

@@ -2,9 +2,7 @@
 // the committed fixture tests/data/model_v1.csm) must be rejected with one InputError line that
 // starts with the file's path and says what is wrong (tests/bad_inputs/model/EXPECTED.txt).
 #include <algorithm>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,19 +20,7 @@ std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_
 // file -> text the message must contain
 std::map<std::string, std::string> read_manifest() {
   std::map<std::string, std::string> out;
-  std::ifstream in(corpus_dir() / "EXPECTED.txt");
-  EXPECT_TRUE(in) << "cannot read " << (corpus_dir() / "EXPECTED.txt");
-  std::string row;
-  while (std::getline(in, row)) {
-    if (row.empty() || row[0] == '#') continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(row);
-    for (std::string f; std::getline(ss, f, '\t');) fields.push_back(f);
-    EXPECT_EQ(fields.size(), 3u) << "bad manifest row: " << row;
-    if (fields.size() != 3) continue;
-    EXPECT_FALSE(out.count(fields[0])) << "listed twice: " << fields[0];
-    out[fields[0]] = fields[1];
-  }
+  for (const auto& [name, fields] : test::read_corpus_manifest(corpus_dir(), 3)) out[name] = fields[1];
   return out;
 }
 

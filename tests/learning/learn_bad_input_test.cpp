@@ -34,19 +34,7 @@ std::filesystem::path corpus_dir() {
 
 std::map<std::string, Expectation> read_manifest() {
   std::map<std::string, Expectation> out;
-  std::ifstream in(corpus_dir() / "EXPECTED.txt");
-  EXPECT_TRUE(in) << "cannot read " << (corpus_dir() / "EXPECTED.txt");
-  std::string row;
-  while (std::getline(in, row)) {
-    if (row.empty() || row[0] == '#') continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(row);
-    for (std::string f; std::getline(ss, f, '\t');) fields.push_back(f);
-    EXPECT_EQ(fields.size(), 4u) << "bad manifest row: " << row;
-    if (fields.size() != 4) continue;
-    EXPECT_FALSE(out.count(fields[0])) << "listed twice: " << fields[0];
-    out[fields[0]] = {fields[1], fields[2], fields[3]};
-  }
+  for (const auto& [name, f] : test::read_corpus_manifest(corpus_dir(), 4)) out[name] = {f[1], f[2], f[3]};
   return out;
 }
 

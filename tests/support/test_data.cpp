@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
 
 namespace crowdsynth::test {
 
@@ -41,6 +45,24 @@ std::vector<std::filesystem::path> corpus_files(const std::filesystem::path& dir
     if (e.path().extension() == extension) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+CorpusManifest read_corpus_manifest(const std::filesystem::path& dir, size_t columns) {
+  CorpusManifest out;
+  const std::filesystem::path manifest = dir / "EXPECTED.txt";
+  std::ifstream in(manifest);
+  EXPECT_TRUE(in) << "cannot read " << manifest;
+  for (std::string row; std::getline(in, row);) {
+    if (row.empty() || row[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(row);
+    for (std::string f; std::getline(ss, f, '\t');) fields.push_back(f);
+    EXPECT_EQ(fields.size(), columns) << manifest << ": bad row: " << row;
+    if (fields.size() != columns) continue;
+    EXPECT_FALSE(out.count(fields[0])) << manifest << ": listed twice: " << fields[0];
+    out[fields[0]] = std::move(fields);
+  }
+  return out;
 }
 
 }  // namespace crowdsynth::test

@@ -2,6 +2,7 @@
 // Where tests find their data: the project's own files (tests/, assets/) and the shared motion
 // capture folder, which may be absent (tests that need it GTEST_SKIP with a clear message).
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,12 @@ std::optional<std::filesystem::path> mocap_dir();
 std::vector<std::filesystem::path> mocap_bvh_files();
 // The files of a bad-input corpus folder with `extension` (".bvh"), sorted by path.
 std::vector<std::filesystem::path> corpus_files(const std::filesystem::path& dir, const std::string& extension);
+// The manifest of a bad-input corpus folder, <dir>/EXPECTED.txt: blank lines and '#' lines are
+// skipped, every other row holds `columns` tab-separated fields, the first a file name of the
+// folder. Returns file name -> the row's fields (fields[0] is the file name). A missing manifest,
+// a row with another number of fields (left out) and a file listed twice are test failures.
+using CorpusManifest = std::map<std::string, std::vector<std::string>>;
+CorpusManifest read_corpus_manifest(const std::filesystem::path& dir, size_t columns);
 
 }  // namespace crowdsynth::test
 
