@@ -5,7 +5,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -13,6 +12,7 @@
 #include <unordered_set>
 
 #include "io/input_error.h"
+#include "io/text_token.h"
 
 namespace crowdsynth {
 namespace {
@@ -122,44 +122,9 @@ class Lexer {
   int last_line_ = 1;  // line of the last token returned (reported for errors at end of input)
 };
 
-// A token as it appears in a message: quoted, at most 40 characters, non-printables escaped.
-std::string quote(std::string_view s) {
-  if (s.empty()) return "end of file";
-  std::string out = "'";
-  for (size_t i = 0; i < s.size() && i < 40; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02X", c);
-      out += buf;
-    }
-  }
-  if (s.size() > 40) out += "...";
-  return out + "'";
-}
-
-enum class NumberStatus { Ok, Syntax, NotFinite, OutOfRange };
-
-// Parses the whole token as a decimal number (an optional leading '+' is accepted). Values that
-// underflow to zero are accepted as zero; NaN, infinities and overflow are rejected.
-NumberStatus to_double(std::string_view s, double& out) {
-  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
-  const char* end = s.data() + s.size();
-  auto [ptr, ec] = std::from_chars(s.data(), end, out, std::chars_format::general);
-  if (ec == std::errc::invalid_argument || ptr != end) return NumberStatus::Syntax;
-  if (ec == std::errc::result_out_of_range) {
-    const size_t e = s.find_first_of("eE");
-    if (e != std::string_view::npos && e + 1 < s.size() && s[e + 1] == '-') {
-      out = s[0] == '-' ? -0.0 : 0.0;
-      return NumberStatus::Ok;
-    }
-    return NumberStatus::OutOfRange;
-  }
-  if (!std::isfinite(out)) return NumberStatus::NotFinite;
-  return NumberStatus::Ok;
-}
+// A token as it appears in a message: quoted, at most 40 characters, non-printables escaped;
+// no token at all is the end of the file.
+std::string quote(std::string_view s) { return s.empty() ? "end of file" : quote_token(s); }
 
 std::optional<BvhChannel> channel_from_name(std::string_view s) {
   static constexpr std::string_view kNames[] = {"Xposition", "Yposition", "Zposition",
@@ -287,7 +252,7 @@ class Parser {
       if (t.text.empty() || t.line != keyword.line || is_keyword(t.text))
         fail(keyword.line, "OFFSET needs 3 numbers, got " + std::to_string(k) + " for joint " +
                                quote(name_of(open)));
-      const NumberStatus status = to_double(t.text, offset[k]);
+      const NumberStatus status = parse_decimal(t.text, offset[k]);
       if (status != NumberStatus::Ok)
         fail_number(t, status, "OFFSET of joint " + quote(name_of(open)));
     }
@@ -433,7 +398,7 @@ class Parser {
       fail(frame.line, "missing 'Frame Time:', got " + quote(frame.text));
     const Token time_token = read_labelled("Time:", "Frame Time:");
     double frame_time = 0.0;
-    const NumberStatus status = to_double(time_token.text, frame_time);
+    const NumberStatus status = parse_decimal(time_token.text, frame_time);
     if (status != NumberStatus::Ok) fail_number(time_token, status, "Frame Time");
     if (!(frame_time > 0.0))
       fail(time_token.line, "Frame Time must be positive, got " + quote(time_token.text));
@@ -453,7 +418,7 @@ class Parser {
                          std::to_string(total) + " values, got " + std::to_string(i) + " (frame " +
                          std::to_string(i / clip_.channel_count) + " is incomplete)");
       double v = 0.0;
-      NumberStatus s = to_double(t.text, v);
+      NumberStatus s = parse_decimal(t.text, v);
       if (s == NumberStatus::Ok && std::abs(v) > kFloatMax) s = NumberStatus::OutOfRange;
       if (s != NumberStatus::Ok)
         fail_number(t, s,
