@@ -63,7 +63,7 @@ int dominant_style(std::span<const float> blend) {
 
 int run_view(const ViewOptions& o) {
   // Inputs first: bad files and flags exit 2 before any window or Vulkan work.
-  const std::vector<ScriptedEvent> script = o.script.empty() ? std::vector<ScriptedEvent>{} : load_view_script(o.script);
+  const std::vector<ScriptedEvent> script = o.script.empty() ? std::vector<ScriptedEvent>{} : load_view_script(o.script, o.frames);
   check_output_folder(o.screenshot, "--screenshot");
   check_output_folder(o.state_out, "--state-out");
   const SynergyModel model = load_model_or_default(o.model);
@@ -206,8 +206,8 @@ Command add_view_command(CLI::App& parent) {
       ->check(CLI::Range(int64_t(0), int64_t(1000000000)))->capture_default_str();
   sub->add_option("--frame-dt", o->frame_dt, "Simulated seconds per frame (0: the wall-clock frame time)")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  sub->add_option("--script", o->script, "Timed input events (docs/viewer.md), e.g. 'at frame 5 click 640 360'")
-      ->check(CLI::ExistingFile);
+  // No ExistingFile check: load_view_script reports a missing file or a folder as it reports a bad line.
+  sub->add_option("--script", o->script, "Timed input events (docs/viewer.md), e.g. 'at frame 5 click 640 360'");
   sub->add_option("--screenshot", o->screenshot, "Write the last presented frame as PNG");
   sub->add_option("--state-out", o->state_out, "Write the final view and simulation state as JSON (goals, styles, camera)");
   sub->add_flag("--vsync", o->vsync, "Wait for vertical sync (FIFO presentation)");

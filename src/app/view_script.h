@@ -10,6 +10,12 @@
 //                                        right or middle button)
 //   at frame 9 scroll 2                  wheel notches (positive zooms in)
 //   at frame 10 resize 480 270           resize the window to width x height pixels (16..8192)
+// Words are separated by spaces or tabs; CRLF line endings and a UTF-8 byte order mark are
+// accepted (files saved on Windows). Lines may come in any frame order (they are sorted).
+// Frames are whole numbers in 0..1,000,000,000 (the largest --frames), pixel coordinates lie
+// in -16384..16384 (twice the largest window side: a drag may leave the window), wheel notches
+// in -100..100. A file without any command is an error, so that an empty or truncated file is
+// not silently run as no script at all.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -22,14 +28,19 @@ namespace crowdsynth {
 struct ScriptedEvent {
   int64_t frame = 0;
   ViewEvent event;
+  int64_t line = 0;  // 1-based line of the file the event comes from
 };
 
-// Parses script text; `source` names the file in messages. Throws InputError
+// Parses script text; `source` names the file in messages. `frames` > 0 is the run's --frames:
+// a command at a frame >= `frames` would never be applied and is an error. Throws InputError
 // "<source>:<line>: <problem>" for an unknown command or key, a missing or extra word, a
-// negative frame or a non-numeric value. The result is sorted by frame (stable: file order
+// frame, coordinate, size or wheel value that is not a number or out of range, a line over
+// 4096 bytes, and "<source>: <problem>" for a script without commands. Words are quoted in
+// messages with non-printable bytes escaped. The result is sorted by frame (stable: file order
 // within a frame).
-std::vector<ScriptedEvent> parse_view_script(const std::string& text, const std::string& source);
-// Reads and parses a script file (InputError when it cannot be read).
-std::vector<ScriptedEvent> load_view_script(const std::filesystem::path& path);
+std::vector<ScriptedEvent> parse_view_script(const std::string& text, const std::string& source, int64_t frames = 0);
+// Reads and parses a script file (as parse_view_script, the path naming it); InputError
+// "<path>: ..." when it is a folder or cannot be read.
+std::vector<ScriptedEvent> load_view_script(const std::filesystem::path& path, int64_t frames = 0);
 
 }  // namespace crowdsynth

@@ -278,12 +278,28 @@ endforeach()
 # Validation (incl. synchronization) is on in all of them.
 cli_test(view_help 0 "--screenshot" -- ${CLI} view --help)
 cli_test(view_no_display 1 "cannot open a window: .*display" DISPLAY= -- ${CLI} view --frames 1)
-cli_test(view_bad_script 2 "unknown_command\\.txt:2: unknown command 'wave'" DISPLAY= -- ${CLI} view --frames 1
-         --script ${PROJECT_SOURCE_DIR}/tests/bad_inputs/view_script/unknown_command.txt)
 cli_test(view_bad_scene 2 "truncated\\.json:1:[0-9]+: invalid JSON" DISPLAY= -- ${CLI} view --frames 1
          --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/truncated.json)
 cli_test(view_screenshot_no_folder 2 "--screenshot: cannot write .*no_such_folder/v\\.png: .* is not an existing folder"
          DISPLAY= -- ${CLI} view --frames 1 --screenshot ${SCRATCH}/no_such_folder/v.png)
+# Malformed scripts (tests/bad_inputs/view_script, EXPECTED.txt: file, line, text, defect): each
+# is one error line naming the file and line, exit 2 with DISPLAY empty (checked before any
+# window), and neither --screenshot nor --state-out is created.
+set(BAD_SCRIPTS ${PROJECT_SOURCE_DIR}/tests/bad_inputs/view_script)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BAD_SCRIPTS}/EXPECTED.txt)
+file(STRINGS ${BAD_SCRIPTS}/EXPECTED.txt bad_script_rows REGEX "^[^#]")
+foreach(row ${bad_script_rows})
+  string(REPLACE "\t" ";" fields "${row}")
+  list(GET fields 0 file)
+  list(GET fields 1 line)
+  list(GET fields 2 text)
+  get_filename_component(stem ${file} NAME_WE)
+  add_test(NAME cli/view_bad_script_${stem} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_view_script.sh ${CLI}
+           ${BAD_SCRIPTS}/${file} ${line} "${text}" ${SCRATCH}/view_bad_script_${stem})
+  set_tests_properties(cli/view_bad_script_${stem} PROPERTIES ENVIRONMENT "${LVP}")
+endforeach()
+cli_test(view_missing_script 2 "no_such_script\\.txt: cannot open the script \\(No such file or directory\\)" DISPLAY= --
+         ${CLI} view --frames 1 --script ${SCRATCH}/no_such_script.txt)
 add_executable(compare_view_screenshot compare_view_screenshot.cpp)
 target_link_libraries(compare_view_screenshot PRIVATE crowdsynth_core crowdsynth_warnings)
 foreach(case compare script resize no_device)
