@@ -13,37 +13,14 @@
 
 #include <tiny_gltf.h>
 
+#include "io/gltf_buffer.h"
+
 namespace crowdsynth {
-namespace {
 
-constexpr int kU16 = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-              kU32 = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, kF32 = TINYGLTF_COMPONENT_TYPE_FLOAT;
-
-// Appends `values` to buffer 0 (4-byte aligned) as a new buffer view and accessor.
-template <typename T>
-int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int component_type, int type,
-                 int target) {
-  std::vector<unsigned char>& data = model.buffers[0].data;
-  data.resize((data.size() + 3) / 4 * 4, 0);
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = data.size();
-  view.byteLength = values.size() * sizeof(T);
-  view.target = target;
-  const auto* p = reinterpret_cast<const unsigned char*>(values.data());
-  data.insert(data.end(), p, p + view.byteLength);
-  model.bufferViews.push_back(view);
-  tinygltf::Accessor a;
-  a.bufferView = static_cast<int>(model.bufferViews.size() - 1);
-  a.byteOffset = 0;
-  a.componentType = component_type;
-  a.type = type;
-  a.count = values.size();
-  model.accessors.push_back(a);
-  return static_cast<int>(model.accessors.size() - 1);
-}
-
-}  // namespace
+using gltf_write::add_accessor;
+using gltf_write::kF32;
+using gltf_write::kU16;
+using gltf_write::kU32;
 
 void save_gltf_character(const std::filesystem::path& path, const Skeleton& skeleton,
                          const SkinnedMesh& mesh) {
