@@ -13,9 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
-#include <fstream>
 #include <malloc.h>
 #include <random>
 #include <string>
@@ -27,35 +25,19 @@
 #include "anim/synergy_crowd.h"
 #include "app/scene_run.h"
 #include "gpu/gpu_crowd_animation.h"
+#include "soak_common.h"
 #include "vk/context.h"
 
 using namespace crowdsynth;
+using namespace crowdsynth::soak;
 
 namespace {
-
-long resident_kib() {
-  std::ifstream in("/proc/self/status");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
-  return -1;
-}
-
-const char* arg_text(int argc, char** argv, const char* name, const char* fallback) {
-  for (int i = 1; i + 1 < argc; ++i)
-    if (std::strcmp(argv[i], name) == 0) return argv[i + 1];
-  return fallback;
-}
-
-long arg(int argc, char** argv, const char* name, long fallback) {
-  const char* v = arg_text(argc, argv, name, nullptr);
-  return v ? std::strtol(v, nullptr, 10) : fallback;
-}
 
 bool finite_all(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
 }
 
-int soak(int argc, char** argv) {
+int run_soak(int argc, char** argv) {
   // Each block's snapshot allocates ~15 MB of host vectors and frees them again. glibc raises its
   // mmap threshold after the first such free, so later snapshots come from the heap and stay in
   // VmRSS (2.6 MiB growth over the first 8,000 steps of a 10,000-character run, flat afterwards):
@@ -82,22 +64,12 @@ int soak(int argc, char** argv) {
   const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
   GpuCrowdAnimation anim(ctx, model, mesh.inverse_bind, start.controls, start.blends, start.phase);
 
-  std::vector<std::pair<int, int>> edges;
-  for (int c = 0; c < characters; ++c) edges.push_back({c, (c + 1) % characters});
-  std::uniform_int_distribution<int> pick(0, characters - 1);
-  for (int c = 0; c < characters; ++c)
-    for (int e = 0; e < 3; ++e) {
-      int n = pick(rng);
-      while (n == c) n = pick(rng);
-      edges.push_back({c, n});
-    }
+  const std::vector<std::pair<int, int>> edges = ring_and_random_edges(characters, rng);
   const CouplingGraph graph = coupling_graph_from_edges(characters, edges);
   anim.set_coupling(&graph);
 
-  // Amplitude bound as tools/soak: 1.5 x the limit cycle's 2 sqrt(k) (the runtime's k).
-  const OscillatorParams& p = model.oscillator;
-  const double amplitude_bound = 3.0 * std::sqrt(p.k);
-  const long rss_slack_kib = 1024;  // as tools/soak: stdio and page-cache noise in VmRSS
+  // Amplitude and VmRSS bounds as tools/soak (soak_common.h), with the runtime's k.
+  const double bound = amplitude_bound(model.oscillator);
   const double dt = 1.0 / 60.0;
   const double w_factor = 2.0 * std::acos(-1.0) * model.lut.period_factor;
   const int sources = static_cast<int>(model.sources);
@@ -108,8 +80,7 @@ int soak(int argc, char** argv) {
   std::printf("| steps | RK4 substeps | simulated s | wall s | non-finite | max amplitude | order r (source 0) "
               "| VmRSS KiB |\n|---|---|---|---|---|---|---|---|\n");
   const auto t0 = std::chrono::steady_clock::now();
-  long rss_first = -1, rss_max = 0, bad_total = 0;
-  double amp_max_all = 0.0;
+  Tally tally;
   for (long done = 0; done < steps;) {
     const long block = std::min(every, steps - done);
     for (long i = 0; i < block; ++i) anim.step(dt);
@@ -133,32 +104,24 @@ int soak(int argc, char** argv) {
       im += std::sin(th);
     }
     const long rss = resident_kib();
-    if (rss_first < 0) rss_first = rss;
-    rss_max = std::max(rss_max, rss);
-    amp_max_all = std::max(amp_max_all, amp_max);
-    bad_total += bad;
+    tally.add_block(bad, amp_max, rss);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("| %ld | %lld | %.0f | %.1f | %ld | %.4f | %.4f | %ld |\n", done, static_cast<long long>(anim.substeps()),
                 done * dt, wall, bad, amp_max, std::hypot(re, im) / characters, rss);
     std::fflush(stdout);
   }
-  const bool finite_ok = bad_total == 0;
-  const bool amp_ok = amp_max_all <= amplitude_bound;
-  const bool rss_ok = rss_first >= 0 && rss_max - rss_first <= rss_slack_kib;
   const bool vk_ok = ctx.validation_message_count() == 0;
-  std::printf("\nnon-finite values: %ld (%s); max amplitude %.4f, bound %.2f (%s); VmRSS first block %ld KiB, max %ld "
-              "KiB, growth %ld KiB, slack %ld (%s); validation messages %llu (%s)\n",
-              bad_total, finite_ok ? "ok" : "FAIL", amp_max_all, amplitude_bound, amp_ok ? "ok" : "FAIL", rss_first,
-              rss_max, rss_max - rss_first, rss_slack_kib, rss_ok ? "ok" : "FAIL",
-              static_cast<unsigned long long>(ctx.validation_message_count()), vk_ok ? "ok" : "FAIL");
-  return finite_ok && amp_ok && rss_ok && vk_ok ? 0 : 1;
+  tally.print_verdict(bound);
+  std::printf("; validation messages %llu (%s)\n", static_cast<unsigned long long>(ctx.validation_message_count()),
+              vk_ok ? "ok" : "FAIL");
+  return tally.ok(bound) && vk_ok ? 0 : 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    return soak(argc, argv);
+    return run_soak(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gpu_soak: error: %s\n", e.what());
     return 1;
