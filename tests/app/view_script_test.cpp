@@ -154,24 +154,14 @@ TEST(ViewScript, WindowsEndingsAndUnorderedLinesParseAsThePlainTwin) {
 
 TEST(ViewScript, EveryCorpusFileIsRejectedWithFileLineAndReason) {
   const std::filesystem::path dir = test::source_dir() / "tests" / "bad_inputs" / "view_script";
-  const test::CorpusManifest manifest = test::read_corpus_manifest(dir, 4);
-  std::vector<std::filesystem::path> files = test::corpus_files(dir, ".txt");
-  std::erase(files, dir / "EXPECTED.txt");
-  EXPECT_GE(files.size(), 30u);
-  EXPECT_EQ(files.size(), manifest.size()) << "every corpus file needs one EXPECTED.txt row";
-  for (const std::filesystem::path& path : files) {
-    const std::string name = path.filename().string();
-    SCOPED_TRACE(name);
-    const auto it = manifest.find(name);
-    if (it == manifest.end()) {
-      ADD_FAILURE() << name << " is not in EXPECTED.txt";
-      continue;
-    }
-    const int line = std::stoi(it->second[1]);
-    const std::string& text = it->second[2];
+  for (const test::CorpusCase& c : test::corpus_cases(dir, ".txt", 4, 30)) {
+    SCOPED_TRACE(c.name);
+    const std::filesystem::path& path = c.path;
+    const int line = std::stoi(c.fields[1]);
+    const std::string& text = c.fields[2];
     try {
       load_view_script(path, 100);  // as the CLI tests run it (--frames 100)
-      ADD_FAILURE() << "accepted; defect: " << it->second[3];
+      ADD_FAILURE() << "accepted; defect: " << c.fields[3];
     } catch (const InputError& e) {
       const std::string message = e.what();
       const std::string prefix = path.string() + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": ";
@@ -182,7 +172,6 @@ TEST(ViewScript, EveryCorpusFileIsRejectedWithFileLineAndReason) {
       EXPECT_TRUE(std::all_of(message.begin(), message.end(), [](char c) { return c >= 0x20 && c < 0x7f; })) << message;
     }
   }
-  for (const auto& [name, fields] : manifest) EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
 }
 
 }  // namespace

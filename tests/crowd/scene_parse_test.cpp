@@ -3,7 +3,6 @@
 // (EXPECTED.txt); random truncations of a good scene never crash the parser.
 #include <algorithm>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -93,15 +92,11 @@ TEST(SceneParse, CameraKeysAndFollowArriveWhereTheyBelong) {
 std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_inputs" / "scene"; }
 
 TEST(SceneParse, EveryCorpusFileIsRejectedWithFileFieldAndReason) {
-  std::map<std::string, std::string> expected;
-  for (const auto& [name, f] : test::read_corpus_manifest(corpus_dir(), 3)) expected[name] = f[1];
-  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".json");
-  EXPECT_GE(files.size(), 30u);
-  EXPECT_EQ(files.size(), expected.size()) << "every corpus file needs one EXPECTED.txt row";
-  for (const auto& path : files) {
-    const std::string name = path.filename().string();
+  // EXPECTED.txt: file, text the message must contain, defect.
+  for (const test::CorpusCase& c : test::corpus_cases(corpus_dir(), ".json", 3, 30)) {
+    const std::filesystem::path& path = c.path;
+    const std::string& name = c.name;
     SCOPED_TRACE(name);
-    ASSERT_TRUE(expected.count(name));
     try {
       const Scene s = load_scene(path, style_names(test::default_model()));
       (void)make_crowd_setup(s, test::default_model());  // placement errors surface here
@@ -109,7 +104,7 @@ TEST(SceneParse, EveryCorpusFileIsRejectedWithFileFieldAndReason) {
     } catch (const InputError& e) {
       const std::string msg = e.what();
       EXPECT_EQ(msg.rfind(path.string() + ":", 0), 0u) << msg;
-      EXPECT_NE(msg.find(expected[name]), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.fields[1]), std::string::npos) << msg;
     }
   }
 }

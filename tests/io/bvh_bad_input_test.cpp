@@ -4,10 +4,7 @@
 // throw anything but InputError.
 #include <algorithm>
 #include <cstdint>
-#include <fstream>
-#include <map>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,54 +17,30 @@
 namespace crowdsynth {
 namespace {
 
-struct Expectation {
-  int line = 0;
-  std::string substring;
-  std::string defect;
-};
-
 std::filesystem::path corpus_dir() {
   return test::source_dir() / "tests" / "bad_inputs" / "bvh";
 }
 
-std::map<std::string, Expectation> read_manifest() {
-  std::map<std::string, Expectation> out;
-  for (const auto& [name, f] : test::read_corpus_manifest(corpus_dir(), 4)) out[name] = {std::stoi(f[1]), f[2], f[3]};
-  return out;
-}
-
+// EXPECTED.txt: file, line, text the message must contain, defect.
 TEST(BvhBadInput, EveryCorpusFileIsRejectedWithFileLineAndReason) {
-  const std::map<std::string, Expectation> manifest = read_manifest();
-  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".bvh");
-  EXPECT_GE(files.size(), 30u);
-  EXPECT_EQ(files.size(), manifest.size()) << "every corpus file needs one EXPECTED.txt row";
-
-  for (const std::filesystem::path& path : files) {
-    const std::string name = path.filename().string();
-    SCOPED_TRACE(name);
-    const auto it = manifest.find(name);
-    if (it == manifest.end()) {
-      ADD_FAILURE() << name << " is not in EXPECTED.txt";
-      continue;
-    }
-    const Expectation& want = it->second;
+  for (const test::CorpusCase& c : test::corpus_cases(corpus_dir(), ".bvh", 4, 30)) {
+    SCOPED_TRACE(c.name);
+    const int line = std::stoi(c.fields[1]);
+    const std::string& substring = c.fields[2];
     try {
-      load_bvh(path);
-      ADD_FAILURE() << "parsed without error; defect: " << want.defect;
+      load_bvh(c.path);
+      ADD_FAILURE() << "parsed without error; defect: " << c.fields[3];
     } catch (const InputError& e) {
       const std::string message = e.what();
-      const std::string prefix = path.string() + ":" + std::to_string(want.line) + ": ";
+      const std::string prefix = c.path.string() + ":" + std::to_string(line) + ": ";
       EXPECT_EQ(message.rfind(prefix, 0), 0u)
           << "message: " << message << "\nwanted prefix: " << prefix;
-      EXPECT_NE(message.find(want.substring), std::string::npos)
-          << "message: " << message << "\nwanted: " << want.substring;
+      EXPECT_NE(message.find(substring), std::string::npos)
+          << "message: " << message << "\nwanted: " << substring;
     } catch (const std::exception& e) {
       ADD_FAILURE() << "not an InputError: " << e.what();
     }
   }
-  for (const auto& [name, want] : manifest)
-    EXPECT_TRUE(std::filesystem::exists(corpus_dir() / name))
-        << "EXPECTED.txt lists a missing file: " << name;
 }
 
 // Parses `text`; returns false when it threw InputError. Anything else fails the test.

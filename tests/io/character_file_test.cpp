@@ -4,8 +4,6 @@
 #include "io/character_file.h"
 
 #include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -83,15 +81,11 @@ TEST(CharacterFile, NamesAndPathsResolve) {
 }
 
 TEST(CharacterFile, EveryCorpusFileIsRejectedWithFileAndReason) {
-  std::map<std::string, std::string> expected;
-  for (const auto& [name, f] : test::read_corpus_manifest(corpus_dir(), 3)) expected[name] = f[1];
-  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".json");
-  EXPECT_GE(files.size(), 16u);
-  EXPECT_EQ(files.size(), expected.size()) << "every corpus file needs one EXPECTED.txt row";
-  for (const auto& path : files) {
-    const std::string name = path.filename().string();
+  // EXPECTED.txt: file, text the message must contain, defect.
+  for (const test::CorpusCase& c : test::corpus_cases(corpus_dir(), ".json", 3, 16)) {
+    const std::filesystem::path& path = c.path;
+    const std::string& name = c.name;
     SCOPED_TRACE(name);
-    ASSERT_TRUE(expected.count(name));
     try {
       load_character_body(path, canonical(), 0.08f);
       ADD_FAILURE() << "accepted";
@@ -101,7 +95,7 @@ TEST(CharacterFile, EveryCorpusFileIsRejectedWithFileAndReason) {
       EXPECT_TRUE(msg.find(name) != std::string::npos || msg.find(".gltf") != std::string::npos ||
                   msg.find(".glb") != std::string::npos)
           << msg;
-      EXPECT_NE(msg.find(expected[name]), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.fields[1]), std::string::npos) << msg;
     }
   }
 }

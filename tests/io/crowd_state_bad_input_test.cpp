@@ -3,7 +3,6 @@
 // are read, with one InputError line that starts with the file's path and says what is wrong
 // (tests/bad_inputs/state/EXPECTED.txt).
 #include <algorithm>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -18,35 +17,21 @@ namespace {
 
 std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_inputs" / "state"; }
 
-// file -> text the message must contain
-std::map<std::string, std::string> read_manifest() {
-  std::map<std::string, std::string> out;
-  for (const auto& [name, fields] : test::read_corpus_manifest(corpus_dir(), 3)) out[name] = fields[1];
-  return out;
-}
-
+// EXPECTED.txt: file, text the message must contain, defect.
 TEST(StateBadInput, EveryCorpusFileIsRejectedWithFileAndReason) {
-  const std::map<std::string, std::string> manifest = read_manifest();
-  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".csst");
-  EXPECT_GE(files.size(), 30u);
-  EXPECT_EQ(files.size(), manifest.size()) << "every corpus file needs one EXPECTED.txt row";
-  for (const std::filesystem::path& path : files) {
-    const std::string name = path.filename().string();
-    SCOPED_TRACE(name);
-    const auto it = manifest.find(name);
-    if (it == manifest.end()) {
-      ADD_FAILURE() << name << " is not in EXPECTED.txt";
-      continue;
-    }
+  for (const test::CorpusCase& c : test::corpus_cases(corpus_dir(), ".csst", 3, 30)) {
+    SCOPED_TRACE(c.name);
+    const std::filesystem::path& path = c.path;
+    const std::string& text = c.fields[1];
     try {
       CrowdStateReader reader(path);
       CrowdStateFrame frame;
       for (uint64_t f = 0; f < reader.header().frames; ++f) reader.read_frame(f, frame);
-      ADD_FAILURE() << name << " was accepted";
+      ADD_FAILURE() << c.name << " was accepted";
     } catch (const InputError& e) {
       const std::string msg = e.what();
       EXPECT_EQ(msg.rfind(path.string() + ": ", 0), 0u) << "message does not start with the path: " << msg;
-      EXPECT_NE(msg.find(it->second), std::string::npos) << "expected '" << it->second << "' in: " << msg;
+      EXPECT_NE(msg.find(text), std::string::npos) << "expected '" << text << "' in: " << msg;
       EXPECT_EQ(msg.find('\n'), std::string::npos) << "not one line: " << msg;
     }
   }

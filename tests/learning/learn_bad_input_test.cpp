@@ -7,8 +7,6 @@
 #include <algorithm>
 #include <fstream>
 #include <limits>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,20 +20,8 @@
 namespace crowdsynth::learn {
 namespace {
 
-struct Expectation {
-  std::string prefix_file;
-  std::string substring;
-  std::string defect;
-};
-
 std::filesystem::path corpus_dir() {
   return test::source_dir() / "tests" / "bad_inputs" / "learn";
-}
-
-std::map<std::string, Expectation> read_manifest() {
-  std::map<std::string, Expectation> out;
-  for (const auto& [name, f] : test::read_corpus_manifest(corpus_dir(), 4)) out[name] = {f[1], f[2], f[3]};
-  return out;
 }
 
 // What `crowdsynth learn` does before fitting: load the config, build the training data set.
@@ -44,30 +30,21 @@ void load_and_build(const std::filesystem::path& config) {
   build_training_dataset(c, MocapDatasetOptions{});
 }
 
+// EXPECTED.txt: config, file the message must start with, text it must contain, defect.
 TEST(LearnBadInput, EveryCorpusConfigIsRejectedWithFileFieldAndReason) {
-  const std::map<std::string, Expectation> manifest = read_manifest();
-  const std::vector<std::filesystem::path> configs = test::corpus_files(corpus_dir(), ".json");
-  EXPECT_GE(configs.size(), 35u);
-  EXPECT_EQ(configs.size(), manifest.size()) << "every corpus config needs one EXPECTED.txt row";
-  for (const std::filesystem::path& path : configs) {
-    const std::string name = path.filename().string();
-    SCOPED_TRACE(name);
-    const auto it = manifest.find(name);
-    if (it == manifest.end()) {
-      ADD_FAILURE() << name << " is not in EXPECTED.txt";
-      continue;
-    }
-    const Expectation& want = it->second;
+  for (const test::CorpusCase& c : test::corpus_cases(corpus_dir(), ".json", 4, 35)) {
+    SCOPED_TRACE(c.name);
+    const std::string& substring = c.fields[2];
     try {
-      load_and_build(path);
-      ADD_FAILURE() << "accepted; defect: " << want.defect;
+      load_and_build(c.path);
+      ADD_FAILURE() << "accepted; defect: " << c.fields[3];
     } catch (const InputError& e) {
       const std::string message = e.what();
-      const std::string prefix = (corpus_dir() / want.prefix_file).string() + ":";
+      const std::string prefix = (corpus_dir() / c.fields[1]).string() + ":";
       EXPECT_EQ(message.rfind(prefix, 0), 0u)
           << "message: " << message << "\nwanted prefix: " << prefix;
-      EXPECT_NE(message.find(want.substring), std::string::npos)
-          << "message: " << message << "\nwanted: " << want.substring;
+      EXPECT_NE(message.find(substring), std::string::npos)
+          << "message: " << message << "\nwanted: " << substring;
       EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
     } catch (const std::exception& e) {
       ADD_FAILURE() << "not an InputError: " << e.what();

@@ -65,4 +65,26 @@ CorpusManifest read_corpus_manifest(const std::filesystem::path& dir, size_t col
   return out;
 }
 
+std::vector<CorpusCase> corpus_cases(const std::filesystem::path& dir, const std::string& extension, size_t columns,
+                                     size_t min_files) {
+  const CorpusManifest manifest = read_corpus_manifest(dir, columns);
+  std::vector<std::filesystem::path> files = corpus_files(dir, extension);
+  std::erase(files, dir / "EXPECTED.txt");
+  EXPECT_GE(files.size(), min_files) << dir;
+  std::vector<CorpusCase> out;
+  for (const std::filesystem::path& path : files) {
+    const std::string name = path.filename().string();
+    const auto it = manifest.find(name);
+    if (it == manifest.end()) {
+      ADD_FAILURE() << name << " is not in " << (dir / "EXPECTED.txt");
+      continue;
+    }
+    out.push_back({path, name, it->second});
+  }
+  for (const auto& [name, fields] : manifest)
+    EXPECT_TRUE(std::filesystem::exists(dir / name) && std::filesystem::path(name).extension() == extension)
+        << (dir / "EXPECTED.txt") << " lists a file that is missing or not " << extension << ": " << name;
+  return out;
+}
+
 }  // namespace crowdsynth::test

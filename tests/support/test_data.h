@@ -25,6 +25,17 @@ std::vector<std::filesystem::path> corpus_files(const std::filesystem::path& dir
 // a row with another number of fields (left out) and a file listed twice are test failures.
 using CorpusManifest = std::map<std::string, std::vector<std::string>>;
 CorpusManifest read_corpus_manifest(const std::filesystem::path& dir, size_t columns);
+// One malformed file of a corpus folder and its manifest row (fields[0] is the file name).
+struct CorpusCase {
+  std::filesystem::path path;
+  std::string name;
+  std::vector<std::string> fields;
+};
+// The files of `dir` with `extension` (EXPECTED.txt itself left out), sorted, each with its row
+// of read_corpus_manifest(dir, columns). Test failures: fewer than `min_files` files, a file
+// without a row (left out of the result), a row naming no file of `extension`.
+std::vector<CorpusCase> corpus_cases(const std::filesystem::path& dir, const std::string& extension, size_t columns,
+                                     size_t min_files);
 
 }  // namespace crowdsynth::test
 
