@@ -15,7 +15,7 @@
 #include <tiny_gltf.h>
 
 #include "io/atomic_file.h"
-#include "io/gltf_buffer.h"
+#include "io/gltf_write.h"
 #include "io/gltf_character.h"
 
 namespace crowdsynth {
@@ -137,12 +137,7 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
   model.accessors[input].minValues = {times.front()};  // required for animation inputs
   model.accessors[input].maxValues = {times.back()};
 
-  tinygltf::Material material;
-  material.name = "vertex_color";
-  material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
-  material.pbrMetallicRoughness.metallicFactor = 0.0;
-  material.pbrMetallicRoughness.roughnessFactor = 0.8;
-  model.materials.push_back(material);
+  model.materials.push_back(gltf_write::vertex_color_material());
 
   tinygltf::Scene scene;
   tinygltf::Animation animation;

@@ -13,7 +13,7 @@
 
 #include <tiny_gltf.h>
 
-#include "io/gltf_buffer.h"
+#include "io/gltf_write.h"
 
 namespace crowdsynth {
 
@@ -74,12 +74,7 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
   prim.attributes["WEIGHTS_0"] = add_accessor(model, mesh.weights, kF32, TINYGLTF_TYPE_VEC4, array);
   prim.indices = add_accessor(model, mesh.indices, kU32, TINYGLTF_TYPE_SCALAR,
                               TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  tinygltf::Material material;
-  material.name = "vertex_color";
-  material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
-  material.pbrMetallicRoughness.metallicFactor = 0.0;
-  material.pbrMetallicRoughness.roughnessFactor = 0.8;
-  model.materials.push_back(material);
+  model.materials.push_back(gltf_write::vertex_color_material());
   prim.material = 0;
   tinygltf::Mesh gmesh;
   gmesh.name = "character";

@@ -1,4 +1,4 @@
-#include "io/gltf_buffer.h"
+#include "io/gltf_write.h"
 
 namespace crowdsynth::gltf_write {
 
@@ -22,6 +22,15 @@ int add_accessor_bytes(tinygltf::Model& model, const void* data, size_t bytes, s
   a.count = count;
   model.accessors.push_back(a);
   return static_cast<int>(model.accessors.size() - 1);
+}
+
+tinygltf::Material vertex_color_material() {
+  tinygltf::Material material;
+  material.name = "vertex_color";
+  material.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 0.8;
+  return material;
 }
 
 }  // namespace crowdsynth::gltf_write

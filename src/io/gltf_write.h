@@ -1,7 +1,8 @@
 #pragma once
-// Writing glTF buffer data (tinygltf models): the accessor appender shared by the static
-// character writer (gltf_character.cpp) and the animated crowd writer (gltf_animation.cpp).
-// Internal to src/io; the reading side is io/gltf_accessor.h.
+// What the two glTF writers share (tinygltf models): the static character writer
+// (gltf_character.cpp) and the animated crowd writer (gltf_animation.cpp) append their buffer
+// data through add_accessor and colour their meshes with the same material. Internal to src/io;
+// the reading side is io/gltf_accessor.h.
 #include <cstddef>
 #include <vector>
 
@@ -27,5 +28,9 @@ int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int compo
   return add_accessor_bytes(model, values.data(), values.size() * sizeof(T), values.size(),
                             component_type, type, target);
 }
+
+// The material of every exported mesh, named "vertex_color": a white base colour (the colours
+// are the mesh's COLOR_0), metallic 0, roughness 0.8.
+tinygltf::Material vertex_color_material();
 
 }  // namespace crowdsynth::gltf_write
