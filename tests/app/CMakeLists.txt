@@ -255,20 +255,25 @@ add_test(NAME cli/render_lp_threads_identical COMMAND sh -c
 set_tests_properties(cli/render_lp_threads_identical PROPERTIES
   DEPENDS "cli/render_lp_threads_1;cli/render_lp_threads_2;cli/render_lp_threads_4")
 
+# One CLI test a row of a bad-input corpus manifest (tests/bad_inputs/<corpus>/EXPECTED.txt:
+# file<TAB>...<TAB>defect): cli/<prefix>_<stem> runs CHECKER CLI <folder>/<file> <the row's fields
+# between the file and the defect> SCRATCH/<prefix>_<stem>, pinned to lavapipe with validation.
+function(corpus_cli_tests corpus prefix checker)
+  set(dir ${PROJECT_SOURCE_DIR}/tests/bad_inputs/${corpus})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${dir}/EXPECTED.txt)
+  file(STRINGS ${dir}/EXPECTED.txt rows REGEX "^[^#]")
+  foreach(row ${rows})
+    string(REPLACE "\t" ";" fields "${row}")
+    list(POP_FRONT fields file)
+    list(POP_BACK fields)  # the defect, for the reader
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME cli/${prefix}_${stem} COMMAND ${checker} ${CLI} ${dir}/${file} ${fields} ${SCRATCH}/${prefix}_${stem})
+    set_tests_properties(cli/${prefix}_${stem} PROPERTIES ENVIRONMENT "${LVP}")
+  endforeach()
+endfunction()
 # Malformed model files (tests/bad_inputs/model, EXPECTED.txt: file, text, defect): each is one
 # error line naming the file, exit 2, and no output folder.
-set(BAD_MODELS ${PROJECT_SOURCE_DIR}/tests/bad_inputs/model)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BAD_MODELS}/EXPECTED.txt)
-file(STRINGS ${BAD_MODELS}/EXPECTED.txt bad_model_rows REGEX "^[^#]")
-foreach(row ${bad_model_rows})
-  string(REPLACE "\t" ";" fields "${row}")
-  list(GET fields 0 file)
-  list(GET fields 1 text)
-  get_filename_component(stem ${file} NAME_WE)
-  add_test(NAME cli/bad_model_${stem} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh ${CLI}
-           ${BAD_MODELS}/${file} "${text}" ${SCRATCH}/bad_model_${stem})
-  set_tests_properties(cli/bad_model_${stem} PROPERTIES ENVIRONMENT "${LVP}")
-endforeach()
+corpus_cli_tests(model bad_model ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh)
 # The interactive viewer (docs/viewer.md). Without a display it fails cleanly; bad input exits 2
 # before any window opens (DISPLAY empty shows that no window was needed for the check). Under
 # Xvfb (tests/app/view_xvfb.sh): frame 0 matches `render` of the same scene, camera and size,
@@ -285,19 +290,7 @@ cli_test(view_screenshot_no_folder 2 "--screenshot: cannot write .*no_such_folde
 # Malformed scripts (tests/bad_inputs/view_script, EXPECTED.txt: file, line, text, defect): each
 # is one error line naming the file and line, exit 2 with DISPLAY empty (checked before any
 # window), and neither --screenshot nor --state-out is created.
-set(BAD_SCRIPTS ${PROJECT_SOURCE_DIR}/tests/bad_inputs/view_script)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BAD_SCRIPTS}/EXPECTED.txt)
-file(STRINGS ${BAD_SCRIPTS}/EXPECTED.txt bad_script_rows REGEX "^[^#]")
-foreach(row ${bad_script_rows})
-  string(REPLACE "\t" ";" fields "${row}")
-  list(GET fields 0 file)
-  list(GET fields 1 line)
-  list(GET fields 2 text)
-  get_filename_component(stem ${file} NAME_WE)
-  add_test(NAME cli/view_bad_script_${stem} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_view_script.sh ${CLI}
-           ${BAD_SCRIPTS}/${file} ${line} "${text}" ${SCRATCH}/view_bad_script_${stem})
-  set_tests_properties(cli/view_bad_script_${stem} PROPERTIES ENVIRONMENT "${LVP}")
-endforeach()
+corpus_cli_tests(view_script view_bad_script ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_view_script.sh)
 cli_test(view_missing_script 2 "no_such_script\\.txt: cannot open the script \\(No such file or directory\\)" DISPLAY= --
          ${CLI} view --frames 1 --script ${SCRATCH}/no_such_script.txt)
 add_executable(compare_view_screenshot compare_view_screenshot.cpp)
