@@ -4,8 +4,6 @@
 #include "io/character_file.h"
 
 #include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -83,25 +81,11 @@ TEST(CharacterFile, NamesAndPathsResolve) {
 }
 
 TEST(CharacterFile, EveryCorpusFileIsRejectedWithFileAndReason) {
-  std::map<std::string, std::string> expected;
-  std::ifstream in(corpus_dir() / "EXPECTED.txt");
-  ASSERT_TRUE(in);
-  for (std::string row; std::getline(in, row);) {
-    if (row.empty() || row[0] == '#') continue;
-    std::vector<std::string> f;
-    std::stringstream ss(row);
-    for (std::string x; std::getline(ss, x, '\t');) f.push_back(x);
-    ASSERT_EQ(f.size(), 3u) << row;
-    EXPECT_FALSE(expected.count(f[0])) << "listed twice: " << f[0];
-    expected[f[0]] = f[1];
-  }
-  const std::vector<std::filesystem::path> files = test::corpus_files(corpus_dir(), ".json");
-  EXPECT_GE(files.size(), 16u);
-  EXPECT_EQ(files.size(), expected.size()) << "every corpus file needs one EXPECTED.txt row";
-  for (const auto& path : files) {
-    const std::string name = path.filename().string();
+  // EXPECTED.txt: file, text the message must contain, defect.
+  for (const test::CorpusCase& c : test::corpus_cases(corpus_dir(), ".json", 3, 16)) {
+    const std::filesystem::path& path = c.path;
+    const std::string& name = c.name;
     SCOPED_TRACE(name);
-    ASSERT_TRUE(expected.count(name));
     try {
       load_character_body(path, canonical(), 0.08f);
       ADD_FAILURE() << "accepted";
@@ -111,7 +95,7 @@ TEST(CharacterFile, EveryCorpusFileIsRejectedWithFileAndReason) {
       EXPECT_TRUE(msg.find(name) != std::string::npos || msg.find(".gltf") != std::string::npos ||
                   msg.find(".glb") != std::string::npos)
           << msg;
-      EXPECT_NE(msg.find(expected[name]), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.fields[1]), std::string::npos) << msg;
     }
   }
 }
