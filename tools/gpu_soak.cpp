@@ -43,6 +43,12 @@ int run_soak(int argc, char** argv) {
   // VmRSS (2.6 MiB growth over the first 8,000 steps of a 10,000-character run, flat afterwards):
   // a fixed threshold keeps them mmapped, so VmRSS measures the animation, not the allocator.
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  check_args(argc, argv, "gpu_soak",
+             "gpu_soak [--steps N] [--characters N] [--report-every N] [--model FILE] [--device NAME]: the GPU\n"
+             "crowd animation of N characters, ring + 3 random edges each, read back and checked every block\n"
+             "(docs/hardening.md)",
+             {"--steps", "--characters", "--report-every", "--model", "--device"},
+             {"--steps", "--characters", "--report-every"});
   const long steps = arg(argc, argv, "--steps", 20000);
   const int characters = static_cast<int>(arg(argc, argv, "--characters", 10000));
   const long every = std::max(1L, arg(argc, argv, "--report-every", std::max(1L, steps / 10)));

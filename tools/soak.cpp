@@ -23,6 +23,11 @@ using namespace crowdsynth;
 using namespace crowdsynth::soak;
 
 int main(int argc, char** argv) {
+  check_args(argc, argv, "soak",
+             "soak [--steps N] [--characters N] [--report-every N] [--beta G]: the CPU oscillator network of N\n"
+             "characters x 3 sources, ring + 3 random edges each, coupled with gain G (docs/hardening.md)",
+             {"--steps", "--characters", "--report-every", "--beta"},
+             {"--steps", "--characters", "--report-every", "--beta"});
   const long steps = arg(argc, argv, "--steps", 100000);
   const int characters = static_cast<int>(arg(argc, argv, "--characters", 10000));
   const long every = std::max(1L, arg(argc, argv, "--report-every", std::max(1L, steps / 10)));

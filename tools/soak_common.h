@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <random>
 #include <string>
 #include <utility>
@@ -23,6 +24,39 @@ inline long resident_kib() {
   for (std::string line; std::getline(in, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
   return -1;
+}
+
+// Checks the command line before anything runs: `--help` prints `usage` and exits 0; a flag
+// not in `flags`, a flag without its value, or a value that is not a number where `numeric`
+// names the flag prints one error line and exits 2.
+inline void check_args(int argc, char** argv, const char* tool, const char* usage,
+                       std::initializer_list<const char*> flags, std::initializer_list<const char*> numeric) {
+  auto listed = [](std::initializer_list<const char*> l, const char* a) {
+    return std::any_of(l.begin(), l.end(), [a](const char* f) { return std::strcmp(f, a) == 0; });
+  };
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::printf("%s\n", usage);
+      std::exit(0);
+    }
+    if (!listed(flags, argv[i])) {
+      std::fprintf(stderr, "%s: error: unknown argument '%s' (--help lists the flags)\n", tool, argv[i]);
+      std::exit(2);
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s: error: %s needs a value\n", tool, argv[i]);
+      std::exit(2);
+    }
+    if (listed(numeric, argv[i])) {
+      char* end = nullptr;
+      const double v = std::strtod(argv[i + 1], &end);
+      if (end == argv[i + 1] || *end != '\0' || !std::isfinite(v) || v < 0) {
+        std::fprintf(stderr, "%s: error: %s: '%s' is not a non-negative number\n", tool, argv[i], argv[i + 1]);
+        std::exit(2);
+      }
+    }
+    ++i;
+  }
 }
 
 // The word after `name` on the command line ("--steps 100"), or `fallback`.
