@@ -34,7 +34,7 @@ inline void check_args(int argc, char** argv, const char* tool, const char* usag
   auto listed = [](std::initializer_list<const char*> l, const char* a) {
     return std::any_of(l.begin(), l.end(), [a](const char* f) { return std::strcmp(f, a) == 0; });
   };
-  for (int i = 1; i < argc; ++i) {
+  for (int i = 1; i < argc; i += 2) {  // flag, value
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       std::printf("%s\n", usage);
       std::exit(0);
@@ -55,7 +55,6 @@ inline void check_args(int argc, char** argv, const char* tool, const char* usag
         std::exit(2);
       }
     }
-    ++i;
   }
 }
 
