@@ -160,7 +160,7 @@ Command add_bench_command(CLI::App& parent) {
       ->capture_default_str();
   sub->add_option("--skinning", o->gpu.skinning,
                   "GPU pipeline: skinning paths to measure, each size with each (compute: once per frame into the "
-                  "vertex pool, the default; vertex: in the vertex shader of every draw)")
+                  "vertex pool; vertex: in the vertex shader of every draw, the default)")
       ->delimiter(',')
       ->check(CLI::IsMember({"compute", "vertex"}))
       ->capture_default_str();

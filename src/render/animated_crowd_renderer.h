@@ -1,7 +1,8 @@
 #pragma once
 // Draws a crowd animated on the GPU (GpuCrowdAnimation): per frame a culling pass sorts the
 // characters into per-LOD visible lists and writes the instance counts of the indirect draws
-// (shaders/anim_cull.comp, CPU twin classify_character). With compute skinning (the default) a
+// (shaders/anim_cull.comp, CPU twin classify_character). With compute skinning (an option, see
+// CrowdSkinning) a
 // visible character also gets room in a pool of skinned vertices, one compute dispatch skins
 // every such character's level once (shaders/anim_skin.comp) and the draws only fetch the
 // results. With vertex skinning, and in a frame whose characters do not all fit into the pool,
@@ -44,13 +45,17 @@ class TimestampPool;
 class GpuCrowdAnimation;
 
 // How the visible characters are skinned (both measured by `crowdsynth bench`, README).
+// Vertex is the default: on lavapipe it is as fast as compute skinning at 10,000 and 100,000
+// characters and a few per cent faster at 1,000. Its frames are bound by triangle setup and
+// fragments; the vertex shader's skinning is a small part of that. The compute pass costs
+// 5-50 ms and the draws do not win it back.
 enum class CrowdSkinning {
   Compute,  // once per frame and character into the skinned-vertex pool; the draws fetch them
   Vertex,   // in the vertex shader of every draw (the view's and the shadow map's)
 };
 
 struct AnimatedCrowdOptions {
-  CrowdSkinning skinning = CrowdSkinning::Compute;
+  CrowdSkinning skinning = CrowdSkinning::Vertex;
   // Vertices of the pool; 0: room for every character at its view and shadow levels, at most
   // kDefaultPoolVertices. Always capped so that a frame's skin jobs fit one dispatch
   // (kMaxSkinJobs) and the pool one storage buffer. A frame whose visible characters (view and

@@ -1,6 +1,6 @@
 #pragma once
 // The whole GPU crowd frame: GpuCrowdAnimation (oscillators, mix, FK) -> AnimatedCrowdRenderer
-// (cull + LOD, compute skinning into the vertex pool, indirect draws) -> OffscreenRenderer (MSAA target,
+// (cull + LOD, indirect draws skinned in the vertex shader or from the compute-skinned pool) -> OffscreenRenderer (MSAA target,
 // readback, two frames in flight). One command buffer per frame; the CPU waits only for the
 // frame whose slot it reuses.
 #include <array>

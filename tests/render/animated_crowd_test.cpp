@@ -258,7 +258,9 @@ CrowdInput near_and_far_crowd(const SynergyModel& m, int n, const Camera& cam, u
 TEST_F(AnimatedCrowdTest, ComputeSkinningMatchesTheCpuTwin) {
   const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
   CrowdInput c = near_and_far_crowd(model_, 1000, cam, 26);
-  auto p = pipeline(c, 640, 360);
+  AnimatedCrowdOptions compute;
+  compute.skinning = CrowdSkinning::Compute;
+  auto p = pipeline(c, 640, 360, 1, compute);
   for (int i = 0; i < 20; ++i) p->animation().step(1.0 / 60.0);
   p->animation().drain();
   one_frame(*p, cam);
