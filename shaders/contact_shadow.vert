@@ -1,7 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Contact shadow: a soft dark disc on the ground under character gl_VertexIndex / 6 (six vertices,
-// two triangles each, in one non-instanced draw: lavapipe pays a fixed cost per instance),
+// two triangles each, all discs in one non-instanced draw; on lavapipe within the run noise of
+// one instance per disc),
 // centred below its bounding centre (the FK pass's bounds), drawn blended over the ground
 // before the characters. Every character gets one; those outside the view are clipped.
 #include "shared/render_layout.h"

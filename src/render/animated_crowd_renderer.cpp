@@ -477,16 +477,13 @@ void AnimatedCrowdRenderer::record_stats(VkCommandBuffer cmd, uint32_t slot) {
                      VK_ACCESS_2_HOST_READ_BIT);
 }
 
+// The stats hold the view's vertex-skinned draws, then its pooled ones (zero from the memset at
+// creation when the pool is off; anim_skin_select.comp empties one kind every frame).
 std::array<uint32_t, gpu::kLodLevels> AnimatedCrowdRenderer::lod_counts(uint32_t slot) const {
-  const vk::Buffer& b = stats_.at(slot);
-  b.invalidate(ctx_);
-  const auto* d = b.mapped_as<const gpu::DrawIndexedCommand>();
-  const uint32_t lists = static_cast<uint32_t>(textured_.size()) * gpu::kLodLevels;
-  std::array<uint32_t, gpu::kLodLevels> out{};
-  for (uint32_t list = 0; list < lists; ++list) {
+  std::array<uint32_t, gpu::kLodLevels> out = pooled_counts(slot);
+  const auto* d = stats_.at(slot).mapped_as<const gpu::DrawIndexedCommand>();
+  for (uint32_t list = 0; list < textured_.size() * gpu::kLodLevels; ++list)
     out[list % gpu::kLodLevels] += d[list].instance_count;
-    if (pool_capacity_ > 0) out[list % gpu::kLodLevels] += d[lists + list].instance_count;
-  }
   return out;
 }
 
@@ -496,7 +493,6 @@ std::array<uint32_t, gpu::kLodLevels> AnimatedCrowdRenderer::pooled_counts(uint3
   const uint32_t lists = static_cast<uint32_t>(textured_.size()) * gpu::kLodLevels;
   const auto* d = b.mapped_as<const gpu::DrawIndexedCommand>() + lists;
   std::array<uint32_t, gpu::kLodLevels> out{};
-  if (pool_capacity_ == 0) return out;  // the pooled half of the stats is never written
   for (uint32_t list = 0; list < lists; ++list) out[list % gpu::kLodLevels] += d[list].instance_count;
   return out;
 }
@@ -549,9 +545,9 @@ std::vector<uint32_t> AnimatedCrowdRenderer::visible(int lod, int mesh) const {
 }
 
 AnimatedCrowdRenderer::PooledSnapshot AnimatedCrowdRenderer::pooled_snapshot() const {
-  const auto b = read_back(ctx_, {&pooled_, &pooled_draws_, &pool_});
   PooledSnapshot s;
   if (pool_capacity_ == 0) return s;
+  const auto b = read_back(ctx_, {&pooled_, &pooled_draws_, &pool_});
   for (uint32_t list = 0; list < textured_.size() * gpu::kLodLevels; ++list) {
     const gpu::PooledInstance* p = as<gpu::PooledInstance>(b[0]) + size_t(list) * characters_;
     for (uint32_t k = 0; k < as<gpu::DrawIndexedCommand>(b[1])[list].instance_count; ++k) {
