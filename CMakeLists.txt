@@ -113,6 +113,14 @@ target_link_libraries(crowdsynth_core PUBLIC glm::glm Threads::Threads nlohmann_
   TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer ${STB_LIBRARY} PNG::PNG PRIVATE crowdsynth_warnings)
 target_compile_definitions(crowdsynth_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
   GLM_ENABLE_EXPERIMENTAL)
+# The navigation pair kernels (src/crowd/pair_kernel.h): no fused multiply-add in either, so the
+# four- and eight-lane back ends round alike; the eight-lane unit alone is built for AVX2 and is
+# only called where the CPU has it (checked at run time).
+set_property(SOURCE src/crowd/pair_kernel_lanes4.cpp src/crowd/pair_kernel_lanes8.cpp APPEND PROPERTY
+  COMPILE_OPTIONS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_property(SOURCE src/crowd/pair_kernel_lanes8.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx2 -mpopcnt)
+endif()
 # Built-in character names ("knight") resolve to assets/characters/<name>.json of the source tree.
 set_property(SOURCE src/io/character_file.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   CROWDSYNTH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

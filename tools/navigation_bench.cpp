@@ -5,8 +5,9 @@
 // random headings, all walking at 1.2 m/s. Prints a markdown table: mean and best step of
 // `steps` (on a shared machine the best is the one least disturbed by other load).
 // --predict-every K evaluates the predictive term every K steps per character (NavigationParams::
-// predict_every; 1, the default, every step).
-//   navigation_bench [--threads N] [--steps S] [--predict-every K]
+// predict_every; 1, the default, every step). --lanes 4|8 picks the pair kernel's back end
+// (crowd/pair_kernel.h; default: the best this CPU runs, 8 lanes where it has AVX2).
+//   navigation_bench [--threads N] [--steps S] [--predict-every K] [--lanes 4|8]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,18 +18,35 @@
 #include <vector>
 
 #include "crowd/navigation.h"
+#include "soak_common.h"
 
 using namespace crowdsynth;
+using crowdsynth::soak::arg;
+using crowdsynth::soak::check_args;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
-  int threads = 2, steps = 20, predict_every = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--threads")) threads = std::max(1, std::atoi(argv[i + 1]));
-    if (!std::strcmp(argv[i], "--steps")) steps = std::max(1, std::atoi(argv[i + 1]));
-    if (!std::strcmp(argv[i], "--predict-every")) predict_every = std::max(1, std::atoi(argv[i + 1]));
+  check_args(argc, argv, "navigation_bench",
+             "usage: navigation_bench [--threads N] [--steps S] [--predict-every K] [--lanes 4|8]",
+             {"--threads", "--steps", "--predict-every", "--lanes", "--cell"},
+             {"--threads", "--steps", "--predict-every", "--lanes", "--cell"});
+  const int threads = int(std::max(1L, arg(argc, argv, "--threads", 2)));
+  const int steps = int(std::max(1L, arg(argc, argv, "--steps", 20)));
+  const int predict_every = int(std::max(1L, arg(argc, argv, "--predict-every", 1)));
+  nav::PairBackEnd back_end = nav::best_pair_back_end();
+  if (const long lanes = arg(argc, argv, "--lanes", 0); lanes != 0) {
+    if (lanes != 4 && lanes != 8) {
+      std::fprintf(stderr, "navigation_bench: error: --lanes: %ld is not 4 or 8\n", lanes);
+      return 2;
+    }
+    back_end = lanes == 8 ? nav::PairBackEnd::Lanes8 : nav::PairBackEnd::Lanes4;
+    if (!nav::pair_back_end_supported(back_end)) {
+      std::fprintf(stderr, "navigation_bench: error: --lanes 8: this CPU has no AVX2\n");
+      return 2;
+    }
   }
-  std::printf("predictive term every %d step%s per character\n\n", predict_every, predict_every == 1 ? "" : "s");
+  std::printf("predictive term every %d step%s per character; pair kernel: %s\n\n", predict_every,
+              predict_every == 1 ? "" : "s", nav::pair_back_end_name(back_end));
   std::printf("| characters | threads | step ms (mean) | step ms (best) | grid ms | terms ms | neighbour search ms (share) | neighbours/char |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n : {1000, 10000, 100000}) {
@@ -46,7 +64,9 @@ int main(int argc, char** argv) {
     }
     NavigationParams params;
     params.predict_every = predict_every;
+    params.cell_size = float(soak::arg_double(argc, argv, "--cell", params.cell_size));
     NavigationSystem nav(params, threads);
+    nav.set_pair_back_end(back_end);
     double total = 0.0, best = 1e30, grid = 0.0, terms = 0.0, search = 0.0;
     int64_t neighbours = 0;
     for (int s = 0; s < steps + 2; ++s) {

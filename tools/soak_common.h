@@ -1,6 +1,6 @@
 #pragma once
 // What the two soak tools (tools/soak.cpp: the CPU oscillator network; tools/gpu_soak.cpp: the
-// GPU crowd animation) share: their flag reading, the crowd's coupling graph, the amplitude and
+// GPU crowd animation) share, navigation_bench too for its flags: their flag reading, the crowd's coupling graph, the amplitude and
 // memory bounds, and the running tally of the checks with its verdict line.
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,15 @@
 #pragma once
-// Four float lanes for the navigation pair kernel (navigation.cpp): SSE2 on x86-64 (always
-// available there), plain arrays elsewhere. Both back ends perform the same IEEE operations lane
-// by lane (no fused multiply-add, division and square root correctly rounded), so a kernel gives
-// bit-identical results on either. Masks are lanes with all bits set (true) or clear (false).
+// Float lanes for the navigation pair kernel (pair_kernel_impl.h): F4, four lanes, SSE2 on x86-64
+// (always available there) or plain arrays elsewhere; F8, eight lanes, where the including
+// translation unit is compiled for AVX2 (pair_kernel_avx2.cpp). Every back end performs the same
+// IEEE operations lane by lane (no fused multiply-add, division and square root correctly
+// rounded), so a kernel gives bit-identical results on any of them. Masks are lanes with all bits
+// set (true) or clear (false).
+//
+// The functions live in an inline namespace named by CROWDSYNTH_LANES_ABI (default sse2; the AVX2
+// unit defines avx2 before including this header), so the copies compiled for AVX2 have their own
+// symbols: the linker can never hand an AVX2-encoded copy of an inline function to code that runs
+// on a CPU without AVX2.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,8 +18,16 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
+#ifndef CROWDSYNTH_LANES_ABI
+#define CROWDSYNTH_LANES_ABI sse2
+#endif
 
 namespace crowdsynth::lanes {
+inline namespace CROWDSYNTH_LANES_ABI {
 
 inline constexpr int kWidth = 4;
 
@@ -112,38 +127,115 @@ inline int bits(F4 m) {
 inline F4 iota() { return {{0.0f, 1.0f, 2.0f, 3.0f}}; }
 #endif
 
+// splat for a lane type named by the caller: broadcast<F4>(x), broadcast<F8>(x).
+template <typename V>
+V broadcast(float x);
+template <>
+inline F4 broadcast<F4>(float x) {
+  return splat(x);
+}
+
+#if defined(__AVX2__)
+// Eight lanes (AVX2), the same operations as F4's SSE2 ones at twice the width.
+struct F8 {
+  __m256 v;
+};
+inline constexpr int kWidth8 = 8;
+inline F8 loadu8(const float* p) { return {_mm256_loadu_ps(p)}; }
+inline F8 operator+(F8 a, F8 b) { return {_mm256_add_ps(a.v, b.v)}; }
+inline F8 operator-(F8 a, F8 b) { return {_mm256_sub_ps(a.v, b.v)}; }
+inline F8 operator*(F8 a, F8 b) { return {_mm256_mul_ps(a.v, b.v)}; }
+inline F8 operator/(F8 a, F8 b) { return {_mm256_div_ps(a.v, b.v)}; }
+inline F8 operator-(F8 a) { return {_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))}; }
+inline F8 sqrt(F8 a) { return {_mm256_sqrt_ps(a.v)}; }
+inline F8 abs(F8 a) { return {_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)}; }
+inline F8 min(F8 a, F8 b) { return {_mm256_min_ps(a.v, b.v)}; }
+inline F8 max(F8 a, F8 b) { return {_mm256_max_ps(a.v, b.v)}; }
+inline F8 operator<(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; }
+inline F8 operator>(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
+inline F8 operator==(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ)}; }
+inline F8 operator&(F8 a, F8 b) { return {_mm256_and_ps(a.v, b.v)}; }
+inline F8 and_not(F8 m, F8 a) { return {_mm256_andnot_ps(m.v, a.v)}; }
+inline F8 select(F8 m, F8 a, F8 b) { return {_mm256_blendv_ps(b.v, a.v, m.v)}; }
+inline F8 exp2_int(F8 n) {
+  const __m256i e = _mm256_add_epi32(_mm256_cvtps_epi32(n.v), _mm256_set1_epi32(127));
+  return {_mm256_castsi256_ps(_mm256_slli_epi32(e, 23))};
+}
+inline F8 round(F8 a) { return {_mm256_cvtepi32_ps(_mm256_cvtps_epi32(a.v))}; }
+inline int bits(F8 m) { return _mm256_movemask_ps(m.v); }
+inline F8 iota8() { return {_mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f)}; }
+inline F4 low(F8 a) { return {_mm256_castps256_ps128(a.v)}; }
+inline F4 high(F8 a) { return {_mm256_extractf128_ps(a.v, 1)}; }
+
+// Writes the lanes of a whose mask bit is set, in lane order, to p[0 .. popcount(mask)) (p must
+// have room for 8 floats: the other lanes are written too, after them).
+namespace detail8 {
+// Per mask, the indices of its set bits, one byte each, lowest first.
+constexpr uint64_t compress_indices(int mask) {
+  uint64_t packed = 0;
+  int k = 0;
+  for (int b = 0; b < 8; ++b)
+    if ((mask >> b) & 1) packed |= uint64_t(b) << (8 * k++);
+  return packed;
+}
+struct CompressTable {
+  uint64_t entry[256];
+  constexpr CompressTable() : entry() {
+    for (int m = 0; m < 256; ++m) entry[m] = compress_indices(m);
+  }
+};
+inline constexpr CompressTable kCompress{};
+}  // namespace detail8
+inline __m256i compress_permutation(int mask) {
+  return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(&detail8::kCompress.entry[mask])));
+}
+inline void compress_store(float* p, F8 a, __m256i permutation) {
+  _mm256_storeu_ps(p, _mm256_permutevar8x32_ps(a.v, permutation));
+}
+inline void storeu(float* p, F8 a) { _mm256_storeu_ps(p, a.v); }
+template <>
+inline F8 broadcast<F8>(float x) {
+  return {_mm256_set1_ps(x)};
+}
+#endif
+
+
 // e^x for x in [-87, 0] (inputs below are clamped), max relative error ~2e-7 (Cephes expf:
 // x = n ln 2 + r, |r| <= ln 2 / 2, degree-6 polynomial for e^r; measured against std::exp in
 // tests/crowd/navigation_test.cpp).
-inline F4 exp_neg(F4 x) {
-  x = max(x, splat(-87.0f));
-  const F4 n = round(x * splat(1.44269504088896341f));
-  const F4 r = x - n * splat(0.693359375f) - n * splat(-2.12194440e-4f);
-  F4 p = splat(1.9875691500e-4f);
-  p = p * r + splat(1.3981999507e-3f);
-  p = p * r + splat(8.3334519073e-3f);
-  p = p * r + splat(4.1665795894e-2f);
-  p = p * r + splat(1.6666665459e-1f);
-  p = p * r + splat(5.0000001201e-1f);
-  p = p * r * r + r + splat(1.0f);
+template <typename V>
+inline V exp_neg(V x) {
+  auto c = [](float f) { return broadcast<V>(f); };
+  x = max(x, c(-87.0f));
+  const V n = round(x * c(1.44269504088896341f));
+  const V r = x - n * c(0.693359375f) - n * c(-2.12194440e-4f);
+  V p = c(1.9875691500e-4f);
+  p = p * r + c(1.3981999507e-3f);
+  p = p * r + c(8.3334519073e-3f);
+  p = p * r + c(4.1665795894e-2f);
+  p = p * r + c(1.6666665459e-1f);
+  p = p * r + c(5.0000001201e-1f);
+  p = p * r * r + r + c(1.0f);
   return p * exp2_int(n);
 }
 
 // fast_atan2 (navigation.h) lane by lane, with the same operations in the same order.
-inline F4 atan2(F4 y, F4 x) {
-  const F4 ax = abs(x), ay = abs(y);
-  const F4 mx = max(ax, ay), mn = min(ax, ay);
-  const F4 a = mn / mx, s = a * a;
-  F4 r = splat(-0.01172120f) * s + splat(0.05265332f);
-  r = r * s - splat(0.11643287f);
-  r = r * s + splat(0.19354346f);
-  r = r * s - splat(0.33262347f);
-  r = r * s + splat(0.99997726f);
+template <typename V>
+inline V atan2(V y, V x) {
+  auto c = [](float f) { return broadcast<V>(f); };
+  const V ax = abs(x), ay = abs(y);
+  const V mx = max(ax, ay), mn = min(ax, ay);
+  const V a = mn / mx, s = a * a;
+  V r = c(-0.01172120f) * s + c(0.05265332f);
+  r = r * s - c(0.11643287f);
+  r = r * s + c(0.19354346f);
+  r = r * s - c(0.33262347f);
+  r = r * s + c(0.99997726f);
   r = r * a;
-  r = select(ay > ax, splat(1.57079637f) - r, r);
-  r = select(x < splat(0.0f), splat(3.14159274f) - r, r);
-  r = select(y < splat(0.0f), -r, r);
-  return and_not(mx == splat(0.0f), r);
+  r = select(ay > ax, c(1.57079637f) - r, r);
+  r = select(x < c(0.0f), c(3.14159274f) - r, r);
+  r = select(y < c(0.0f), -r, r);
+  return and_not(mx == c(0.0f), r);
 }
 
 inline float sum(F4 a) {
@@ -154,7 +246,10 @@ inline float sum(F4 a) {
 inline float min_of(F4 a) {
   alignas(16) float v[4];
   store(v, a);
-  return std::min(std::min(v[0], v[1]), std::min(v[2], v[3]));
+  // No std::min: a std template instantiated here would be shared with the AVX2 unit's copy.
+  const float a01 = v[1] < v[0] ? v[1] : v[0], a23 = v[3] < v[2] ? v[3] : v[2];
+  return a23 < a01 ? a23 : a01;
 }
 
+}  // namespace CROWDSYNTH_LANES_ABI
 }  // namespace crowdsynth::lanes

@@ -21,10 +21,11 @@
 // heading terms), and the sum is clamped to +-max_turn_rate. Neighbours come from a uniform grid
 // with cells of cell_size metres.
 //
-// Evaluation (navigation.cpp): characters are visited in grid order; each one's candidates come
-// from the grid rows trimmed to its query disc, four at a time through a branch-free kernel
-// (float_lanes.h, SSE2) that first applies the cutoffs above and then evaluates atan2 and exp only
-// on the surviving pairs; exp is a polynomial (relative error ~2e-7), so a term differs from the
+// Evaluation (navigation.cpp, pair_kernel.h): characters are visited in grid order; each one's
+// candidates come from the grid rows trimmed to its query disc, a lane group at a time through a
+// branch-free kernel (four lanes, SSE2; eight lanes, AVX2, where the CPU has it; both give the
+// same bits) that first applies the cutoffs above and then evaluates atan2 and exp only on the
+// surviving pairs; exp is a polynomial (relative error ~2e-7), so a term differs from the
 // plain definition by float rounding (tests/crowd/navigation_test.cpp compares with an all-pairs
 // evaluation). The terms are not antisymmetric (each depends on its own character's heading), so
 // every pair is evaluated from both ends.
@@ -39,6 +40,7 @@
 
 #include <glm/glm.hpp>
 
+#include "crowd/pair_kernel.h"
 #include "crowd/spatial_grid.h"
 #include "crowd/worker_pool.h"
 
@@ -88,7 +90,9 @@ struct NavigationParams {
   int predict_every = 1;
   float tie_angle = 0.05f;      // rad, see above
   float max_turn_rate = 2.0f;   // rad/s, ~115 deg/s: a brisk turn on the spot
-  float cell_size = 2.0f;       // grid cell, metres (~2 sigma_d)
+  // Grid cell, metres (~2 sigma_d). Enlarged to a thirtieth of the query radius where it is
+  // smaller (a query then spans at most 64 rows of cells).
+  float cell_size = 2.0f;
   // Speed (ours, not in the seed; the seed modulates speed by w0 only for following): the
   // cadence is scaled by clamp((d_front - slow_stop) / slow_distance, slow_min, 1), d_front =
   // distance to the nearest character within +-slow_angle of the heading. Without it a walker
@@ -139,6 +143,11 @@ class NavigationSystem {
   // `radius` (for the benchmark's neighbour-search share and for tests). Returns the total.
   int64_t count_neighbours(std::span<const glm::vec2> position, float radius);
 
+  // The pair kernel's back end: nav::best_pair_back_end() unless set (std::invalid_argument
+  // for one this CPU cannot run). Every back end gives the same results.
+  void set_pair_back_end(nav::PairBackEnd b);
+  nav::PairBackEnd pair_back_end() const { return back_end_; }
+
   // Time split of the last heading_rates call (seconds): grid build + sorted copy, terms.
   double last_grid_seconds() const { return grid_s_; }
   double last_terms_seconds() const { return terms_s_; }
@@ -146,13 +155,17 @@ class NavigationSystem {
  private:
   void sort_inputs(const NavigationInput& in);
 
+  static constexpr size_t kMaxRows = 64;  // grid rows of one query (see cell_size)
+
   NavigationParams params_;
   SpatialGrid grid_;
+  nav::PairBackEnd back_end_;
+  nav::PairKernel kernel_;
   std::unique_ptr<WorkerPool> pool_;
   std::vector<CircleObstacle> circles_;
   std::vector<SegmentObstacle> segments_;
   // Inputs copied in grid order (structure of arrays), so the candidates of a row are contiguous.
-  std::vector<float> sx_, sz_, svx_, svz_;
+  std::vector<float> sx_, sz_, svx_, svz_, sphi_, sgoal_;
   std::vector<int32_t> sid_;
   // Predictive sums per character (original index) reused between refreshes, and the step count.
   std::vector<float> predict_held_;

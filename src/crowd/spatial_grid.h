@@ -34,10 +34,10 @@ class SpatialGrid {
   template <typename RowFn>
   void for_each_row(glm::vec2 p, float radius, RowFn&& row) const {
     if (points_ == 0) return;
-    const int x0 = clamp_x(static_cast<int>(std::floor((p.x - radius - origin_.x) * inv_cell_)));
-    const int x1 = clamp_x(static_cast<int>(std::floor((p.x + radius - origin_.x) * inv_cell_)));
-    const int z0 = clamp_z(static_cast<int>(std::floor((p.y - radius - origin_.y) * inv_cell_)));
-    const int z1 = clamp_z(static_cast<int>(std::floor((p.y + radius - origin_.y) * inv_cell_)));
+    const int x0 = clamp_x(floor_index((p.x - radius - origin_.x) * inv_cell_));
+    const int x1 = clamp_x(floor_index((p.x + radius - origin_.x) * inv_cell_));
+    const int z0 = clamp_z(floor_index((p.y - radius - origin_.y) * inv_cell_));
+    const int z1 = clamp_z(floor_index((p.y + radius - origin_.y) * inv_cell_));
     if (x0 > x1 || z0 > z1) return;
     for (int z = z0; z <= z1; ++z) {
       const int64_t first = int64_t(z) * columns_ + x0, last = int64_t(z) * columns_ + x1;
@@ -54,13 +54,13 @@ class SpatialGrid {
     if (points_ == 0) return;
     const float qx = (p.x - origin_.x) * inv_cell_, qz = (p.y - origin_.y) * inv_cell_;
     const float rc = radius * inv_cell_ + 1e-3f;
-    const int z0 = clamp_z(static_cast<int>(std::floor(qz - rc))), z1 = clamp_z(static_cast<int>(std::floor(qz + rc)));
-    if (static_cast<int>(std::floor(qz + rc)) < 0 || static_cast<int>(std::floor(qz - rc)) >= rows_) return;
+    const int z0 = clamp_z(floor_index(qz - rc)), z1 = clamp_z(floor_index(qz + rc));
+    if (floor_index(qz + rc) < 0 || floor_index(qz - rc) >= rows_) return;
     for (int z = z0; z <= z1; ++z) {
       const float dz = qz < float(z) ? float(z) - qz : (qz > float(z + 1) ? qz - float(z + 1) : 0.0f);
       if (dz > rc) continue;
       const float half = std::sqrt(rc * rc - dz * dz);
-      const int fx0 = static_cast<int>(std::floor(qx - half)), fx1 = static_cast<int>(std::floor(qx + half));
+      const int fx0 = floor_index(qx - half), fx1 = floor_index(qx + half);
       if (fx1 < 0 || fx0 >= columns_) continue;
       const int64_t first = int64_t(z) * columns_ + clamp_x(fx0), last = int64_t(z) * columns_ + clamp_x(fx1);
       const int32_t begin = cell_start_[size_t(first)], end = cell_start_[size_t(last) + 1];
@@ -76,6 +76,14 @@ class SpatialGrid {
   int rows() const { return rows_; }
 
  private:
+  // floor(x) as an int, x clamped to +-1e9 first (NaN to -1e9): std::floor is a library call on
+  // x86-64 without SSE4.1, and it ran four times per row of every query.
+  static int floor_index(float x) {
+    x = x > -1e9f ? x : -1e9f;
+    x = x < 1e9f ? x : 1e9f;
+    const int i = static_cast<int>(x);
+    return i - (static_cast<float>(i) > x);
+  }
   int clamp_x(int x) const { return std::clamp(x, 0, columns_ - 1); }
   int clamp_z(int z) const { return std::clamp(z, 0, rows_ - 1); }
 

@@ -12,6 +12,7 @@
 #include "crowd/float_lanes.h"
 #include "crowd/navigation.h"
 #include "crowd_test_util.h"
+#include "navigation_reference.h"
 
 namespace crowdsynth {
 namespace {
@@ -72,56 +73,6 @@ TEST(Navigation, PredictiveTermTurnsEarlierThanInstantaneousAvoidance) {
   EXPECT_LT(with + 1.0, without) << "predictive onset " << with << " s, instantaneous only " << without << " s";
 }
 
-// The scalar definition of navigation.h evaluated over all pairs (no grid, std::exp, pairs in
-// index order): the optimized step (grid rows trimmed to the query disc, four-lane pair kernel,
-// polynomial exp) must agree with it to float rounding.
-std::vector<float> reference_rates(const NavigationParams& p, const std::vector<glm::vec2>& pos,
-                                   const std::vector<float>& phi, const std::vector<glm::vec2>& vel,
-                                   const std::vector<float>& goal, std::vector<float>& speed) {
-  auto rep = [&](float s, float c, float d2, float sphi, float sd) {
-    float delta = std::atan2(s, c);
-    if (std::fabs(delta) > 3.0f * sphi) return 0.0f;
-    if (std::fabs(delta) < p.tie_angle) {
-      delta = p.tie_angle;
-      s = std::sin(p.tie_angle);
-    }
-    return s * std::exp(-delta * delta / (2 * sphi * sphi) - d2 / (2 * sd * sd));
-  };
-  const size_t n = pos.size();
-  std::vector<float> out(n);
-  speed.assign(n, 1.0f);
-  for (size_t i = 0; i < n; ++i) {
-    const float fx = std::sin(phi[i]), fz = std::cos(phi[i]);
-    float rate = p.goal_gain * std::sin(goal[i] - phi[i]), avoid = 0, predict = 0, front = 1e30f;
-    for (size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const glm::vec2 d = pos[j] - pos[i];
-      const float d2 = glm::dot(d, d), dist = std::sqrt(d2);
-      if (dist < 3.0f * p.sigma_d) {
-        const glm::vec2 u = d / dist;
-        if (fx * u.x + fz * u.y > std::cos(p.slow_angle)) front = std::min(front, dist);
-        avoid += rep(fx * u.y - fz * u.x, fz * u.y + fx * u.x, d2, p.sigma_phi, p.sigma_d);
-      }
-      const glm::vec2 v = vel[j] - vel[i];
-      const float vv = glm::dot(v, v);
-      if (dist >= p.predict_radius || vv < p.predict_min_speed * p.predict_min_speed) continue;
-      const float t = -glm::dot(d, v) / vv;
-      if (!(t > 0.0f) || t > p.horizon) continue;
-      const glm::vec2 r = d + v * t;
-      const float dpc2 = glm::dot(r, r);
-      if (dpc2 > 9.0f * p.predict_sigma_d * p.predict_sigma_d) continue;
-      const glm::vec2 u = glm::normalize(r);
-      const float w = std::min(1.0f, t / p.predict_ramp) *
-                      std::min(1.0f, (std::sqrt(vv) - p.predict_min_speed) / p.predict_min_speed);
-      predict += w * rep(fx * u.y - fz * u.x, fz * u.y + fx * u.x, dpc2, p.predict_sigma_phi, p.predict_sigma_d);
-    }
-    rate += p.avoid_gain * avoid + p.predict_gain * predict;
-    out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
-    speed[i] = std::clamp((std::min(front, 1e15f) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f);
-  }
-  return out;
-}
-
 TEST(Navigation, OptimizedStepMatchesTheAllPairsDefinition) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -135,7 +86,7 @@ TEST(Navigation, OptimizedStepMatchesTheAllPairsDefinition) {
     goal.push_back(6.2831853f * u(rng) - 3.14159265f);
   }
   std::vector<float> ref_speed, fast(p.size()), speed(p.size());
-  const std::vector<float> ref = reference_rates(NavigationParams{}, p, phi, v, goal, ref_speed);
+  const std::vector<float> ref = test::reference_rates(NavigationParams{}, p, phi, v, goal, ref_speed);
   NavigationSystem nav(NavigationParams{}, 2);
   nav.heading_rates({p, phi, v, goal, {}}, fast, {}, speed);
   float worst = 0.0f, worst_speed = 0.0f;
