@@ -119,6 +119,14 @@ void CrowdCoupling::rebuild(std::span<const glm::vec2> position) {
   }
 }
 
+const CouplingGraph& CrowdCoupling::scaled_graph(float strength) {
+  scaled_.offsets.assign(graph_.offsets.begin(), graph_.offsets.end());
+  scaled_.neighbours.assign(graph_.neighbours.begin(), graph_.neighbours.end());
+  scaled_.weights.resize(graph_.weights.size());
+  for (size_t e = 0; e < graph_.weights.size(); ++e) scaled_.weights[e] = graph_.weights[e] * strength;
+  return scaled_;
+}
+
 void CrowdCoupling::component_reports(int max_iterations, CouplingReport& r) const {
   const int n = graph_.nodes();
   std::vector<int32_t> component(size_t(n), -1), members, local(size_t(n), -1);

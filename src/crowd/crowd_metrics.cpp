@@ -45,8 +45,29 @@ CrowdMetrics::CrowdMetrics(const CrowdSimulation& sim, double order_every)
   r_.order.reserve(size_t(sim.scene().duration / order_every) + 4);
   r_.coupling_active = sim.coupling().active();
   if (r_.coupling_active) r_.coupling_start = sim.coupling().report(n > 3000 ? 60 : 300);
-  r_.order.push_back({0.0, gait_order_parameter(sim.feedback())});
+  for (const SceneGroup& g : sim.scene().groups)
+    r_.group_order.push_back({g.name, g.count, g.coupling.topology != GroupTopology::None, 0.0, -1.0});
+  group_feedback_.reserve(n);
+  r_.events_between.assign(r_.group_order.size() * r_.group_order.size(), 0);
+  sample_order(sim, 0.0);
   next_order_ = order_every_;
+}
+
+void CrowdMetrics::sample_order(const CrowdSimulation& sim, double t) {
+  const std::span<const CharacterFeedback> fb = sim.feedback();
+  const double rr = gait_order_parameter(fb);
+  r_.order.push_back({t, rr});
+  if (rr >= 0.99 && r_.time_to_order_099 < 0.0) r_.time_to_order_099 = t;
+  const std::vector<int>& group_of = sim.setup().group_of;
+  for (size_t g = 0; g < r_.group_order.size(); ++g) {
+    group_feedback_.clear();
+    for (size_t c = 0; c < fb.size() && c < group_of.size(); ++c)
+      if (group_of[c] == int(g)) group_feedback_.push_back(fb[c]);
+    GroupOrder& o = r_.group_order[g];
+    o.count = int(group_feedback_.size());
+    o.final_order = gait_order_parameter(group_feedback_);
+    if (o.final_order >= 0.99 && o.time_to_order_099 < 0.0) o.time_to_order_099 = t;
+  }
 }
 
 void CrowdMetrics::slip_sample(SlipStats& s, std::vector<int64_t>& hist, double d) {
@@ -78,7 +99,15 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
         if (d2 < radius2_) {
           ++r_.collision_pair_steps;
           const glm::vec2 dp = prev_pos_[j] - prev_pos_[i];
-          if (glm::dot(dp, dp) >= radius2_) ++r_.collision_events;
+          if (glm::dot(dp, dp) >= radius2_) {
+            ++r_.collision_events;
+            const size_t groups = r_.group_order.size();
+            const std::vector<int>& group_of = sim.setup().group_of;
+            if (i < group_of.size() && j < group_of.size()) {
+              const size_t a = size_t(std::min(group_of[i], group_of[j])), b = size_t(std::max(group_of[i], group_of[j]));
+              if (b < groups) ++r_.events_between[a * groups + b];
+            }
+          }
         }
       }
     });
@@ -115,9 +144,7 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
   have_prev_ = true;
   const double t = sim.time();
   if (t + 1e-9 >= next_order_) {
-    const double rr = gait_order_parameter(fb);
-    r_.order.push_back({t, rr});
-    if (rr >= 0.99 && r_.time_to_order_099 < 0.0) r_.time_to_order_099 = t;
+    sample_order(sim, t);
     next_order_ += order_every_;
   }
 }
@@ -212,6 +239,14 @@ std::string metrics_json(const MetricsReport& r, bool with_series) {
   j["steps"] = r.steps;
   j["dt"] = r.dt;
   j["collisions"] = {{"events", r.collision_events}, {"pair_steps", r.collision_pair_steps}};
+  nlohmann::json between = nlohmann::json::array();
+  const size_t groups = r.group_order.size();
+  for (size_t a = 0; a < groups; ++a)
+    for (size_t b = a; b < groups && r.events_between.size() == groups * groups; ++b)
+      if (r.events_between[a * groups + b] > 0)
+        between.push_back({{"groups", {r.group_order[a].name, r.group_order[b].name}},
+                           {"events", r.events_between[a * groups + b]}});
+  j["collisions"]["between_groups"] = between;
   j["min_separation_m"] = r.min_separation_found ? nlohmann::json(r.min_separation) : nlohmann::json(nullptr);
   j["separation_search_radius_m"] = r.search_radius;
   j["goals"] = {{"with_goal", r.with_goal},   {"arrivals", r.arrivals},
@@ -230,6 +265,11 @@ std::string metrics_json(const MetricsReport& r, bool with_series) {
     for (const auto& [t, v] : r.order) series.push_back({t, v});
     j["order_parameter"]["series"] = series;
   }
+  nlohmann::json group_order = nlohmann::json::array();
+  for (const GroupOrder& g : r.group_order)
+    group_order.push_back({{"group", g.name}, {"characters", g.count}, {"coupled", g.coupled}, {"final", g.final_order},
+                      {"time_to_0_99_s", g.time_to_order_099 < 0 ? nlohmann::json(nullptr) : nlohmann::json(g.time_to_order_099)}});
+  j["order_parameter"]["groups"] = group_order;
   j["foot_slip"] = {{"anchored", slip_json(r.anchored_slip)}, {"contact", slip_json(r.contact_slip)}};
   j["ground_penetration_m"] = r.max_penetration;
   j["min_ankle_height_m"] = r.min_ankle_height;
@@ -260,6 +300,33 @@ std::string metrics_summary(const MetricsReport& r) {
                 r.jerk_measured ? (std::to_string(r.max_jerk) + " rad/s^3").c_str()
                                 : "not measured (needs the CPU animation's DOFs)");
   std::string s = buf;
+  const size_t groups = r.group_order.size();
+  if (groups > 1 && r.collision_events > 0 && r.events_between.size() == groups * groups) {
+    s += "collision events by groups:";
+    bool first = true;
+    for (size_t a = 0; a < groups; ++a)
+      for (size_t b = a; b < groups; ++b)
+        if (const int64_t e = r.events_between[a * groups + b]; e > 0) {
+          s += (first ? " " : "; ") + r.group_order[a].name + (a == b ? "" : " x " + r.group_order[b].name) + " " +
+               std::to_string(e);
+          first = false;
+        }
+    s += "\n";
+  }
+  if (r.group_order.size() > 1) {
+    s += "order parameter per group:";
+    for (size_t g = 0; g < r.group_order.size(); ++g) {
+      const GroupOrder& o = r.group_order[g];
+      std::snprintf(buf, sizeof(buf), "%s %s %.3f%s%s", g ? ";" : "", o.name.c_str(), o.final_order,
+                    o.coupled ? " (coupled" : "", !o.coupled ? "" : o.time_to_order_099 < 0 ? ", never 0.99)" : "");
+      s += buf;
+      if (o.coupled && o.time_to_order_099 >= 0) {
+        std::snprintf(buf, sizeof(buf), ", 0.99 at %.1f s)", o.time_to_order_099);
+        s += buf;
+      }
+    }
+    s += "\n";
+  }
   if (r.coupling_active) {
     std::snprintf(buf, sizeof(buf),
                   "coupling: %d edges, lambda2 %.4g (%s), contraction margin %.3g (start %.3g), weight scale %.3g\n",

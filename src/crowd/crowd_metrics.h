@@ -5,7 +5,8 @@
 //   - goal arrivals: how many characters with goals reached their last one (on a looping route:
 //     completed the first lap), and when; every waypoint reached and laps completed;
 //   - synchrony: the Kuramoto order parameter of the gait phases over time, and the first time
-//     it reached 0.99;
+//     it reached 0.99, for the whole crowd and per scene group (a coupled group can be in step
+//     while the crowd as a whole is not);
 //   - foot skating: per step, the horizontal world displacement of the planted (anchored) foot
 //     and of every foot whose contact bit is set in both steps (includes the unanchored foot in
 //     double support); max, mean and 99th percentile, metres per step;
@@ -32,6 +33,15 @@ struct SlipStats {
   int64_t samples = 0;
 };
 
+// The order parameter of one scene group's members.
+struct GroupOrder {
+  std::string name;
+  int count = 0;
+  bool coupled = false;             // the group's own coupling topology is not "none"
+  double final_order = 0.0;
+  double time_to_order_099 = -1.0;  // -1: never
+};
+
 struct MetricsReport {
   std::string scene;
   int characters = 0;
@@ -40,6 +50,9 @@ struct MetricsReport {
   double dt = 0.0;
   int64_t collision_events = 0;
   int64_t collision_pair_steps = 0;
+  // Events per pair of scene groups: groups x groups, row-major, the lower index first (a < b
+  // in events_between[a * groups + b]; within a group at [a * groups + a]).
+  std::vector<int64_t> events_between;
   double min_separation = 0.0;   // metres (centre distance); search_radius when no pair came closer
   bool min_separation_found = false;
   double search_radius = 0.0;
@@ -53,6 +66,7 @@ struct MetricsReport {
   std::vector<std::pair<double, double>> order;  // (t, r)
   double final_order = 0.0;
   double time_to_order_099 = -1.0;               // -1: never
+  std::vector<GroupOrder> group_order;           // per scene group, at the same sample times
   SlipStats anchored_slip, contact_slip;
   double max_penetration = 0.0, min_ankle_height = 0.0;
   bool jerk_measured = false;
@@ -77,7 +91,10 @@ class CrowdMetrics {
  private:
   void slip_sample(SlipStats& s, std::vector<int64_t>& hist, double d);
 
+  void sample_order(const CrowdSimulation& sim, double t);
+
   double dt_, order_every_, next_order_ = 0.0;
+  std::vector<CharacterFeedback> group_feedback_;  // scratch: one group's members
   float radius2_;
   SpatialGrid grid_;
   std::vector<glm::vec2> prev_pos_, start_pos_;

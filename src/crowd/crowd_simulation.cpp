@@ -104,9 +104,16 @@ void CrowdSimulation::rebuild_coupling() {
     anim_.set_coupling(nullptr);
     return;
   }
-  coupling_.rebuild(position_);
-  anim_.set_coupling(&coupling_.graph());
-  last_rebuild_ = time();
+  const double t = time();
+  if (t - last_rebuild_ >= scene_.coupling.rebuild_every - 1e-9 || steps_ == 0) {
+    coupling_.rebuild(position_);
+    last_rebuild_ = t;
+  }
+  // The start-up ramp (SceneCoupling::ramp): smoothstep from 0 at t = 0 to 1 at t = ramp.
+  const double ramp = scene_.coupling.ramp;
+  const double u = ramp > 0.0 ? std::clamp(t / ramp, 0.0, 1.0) : 1.0;
+  coupling_strength_ = float(u * u * (3.0 - 2.0 * u));
+  anim_.set_coupling(coupling_strength_ < 1.0f ? &coupling_.scaled_graph(coupling_strength_) : &coupling_.graph());
 }
 
 void CrowdSimulation::behaviour() {
@@ -219,7 +226,9 @@ void CrowdSimulation::step() {
     controls[i] = CharacterControl{next, heading_[i], cadence};
   }
   ++steps_;
-  if (scene_.coupling.radius > 0.0f && time() - last_rebuild_ >= scene_.coupling.rebuild_every - 1e-9)
+  // Neighbour graphs are rebuilt as characters move; every graph while its coupling fades in.
+  if (coupling_.active() && (coupling_strength_ < 1.0f || (scene_.coupling.radius > 0.0f &&
+                                                            time() - last_rebuild_ >= scene_.coupling.rebuild_every - 1e-9)))
     rebuild_coupling();
   anim_.step(scene_.dt);
   // The feedback is of this step (lag 0) or of the previous one (lag 1, whose controls are in

@@ -107,6 +107,7 @@ class CrowdSimulation {
   CrowdCoupling coupling_;
   int64_t steps_ = 0;
   double last_rebuild_ = 0.0;
+  float coupling_strength_ = 1.0f;  // the start-up ramp's factor at the last rebuild_coupling
   int styles_;
   float turn_rate_left_ = 0.0f, turn_rate_right_ = 0.0f;  // rad/s of the turn styles
   // State (SoA).

@@ -48,19 +48,28 @@ namespace crowdsynth {
 
 struct NavigationParams {
   // Gains (1/s). Goal 1: the heading relaxes to the goal direction with a 1 s time constant (the
-  // "steering stiffness" of Fajen & Warren 2003 is of this order). Avoidance 3 and predictive 5
+  // "steering stiffness" of Fajen & Warren 2003 is of this order). Avoidance 4 and predictive 5
   // per neighbour: one neighbour can outvote the goal. Measured on the 200-character crossing
   // (assets/scenes/crossing.json, 45 s): avoid 2 / predict 2.5 give 206 collision events and
-  // 5815 pair-steps closer than 2 body radii, 3 / 5 give 92 and 2151. Obstacles 4: walls win.
+  // 5815 pair-steps closer than 2 body radii, 3 / 5 give 92 and 2151 (at sigma_phi 0.8 rad, with
+  // the model of that time). Obstacles 4: walls win.
   float goal_gain = 1.0f;
-  float avoid_gain = 3.0f;
+  float avoid_gain = 4.0f;
   float predict_gain = 5.0f;
   float obstacle_gain = 4.0f;
-  // Widths. Angular 0.8 rad (~45 deg): obstacles ahead matter, those beside little. Distance
-  // 0.9 m: avoidance starts ~2.5 m out (3 sigma), about one and a half strides. The predictive
-  // term's angular width is wider (1.6 rad): a near miss puts the other at ~90 deg at the closest
-  // approach, exactly the case the term exists for.
-  float sigma_phi = 0.8f;
+  // Widths. Angular 60 deg: obstacles ahead matter most, those beside still push. It was 0.8 rad
+  // (~46 deg) with avoid_gain 3: walkers side by side (D ~ 90 deg, where the term is
+  // exp(-D^2 / (2 s_phi^2)) = 0.15 of its peak at 0.8 rad, 0.32 at 60 deg) were squeezed together
+  // when their group crossed another and stayed 0.13-0.3 m apart for seconds. Measured with the
+  // shipped scenes (simulate, collision events / pair-steps closer than 2 body radii / arrivals),
+  // 0.8 rad and 3 -> 60 deg and 4: default 39 / 2481 / 25 -> 12 / 345 / 20; crossing 159 / 17500
+  // / 181 -> 124 / 10622 / 156; emotions 14 -> 0 events; following 5 -> 0; stadium 11009 /
+  // 707530 / 5794 -> 8880 / 347999 / 5283; min separation in the default scene 0.13 -> 0.29 m
+  // (both before the coupling ramp, SceneCoupling::ramp).
+  // Distance 0.9 m: avoidance starts ~2.5 m out (3 sigma), about one and a half strides. The
+  // predictive term's angular width is wider (1.6 rad): a near miss puts the other at ~90 deg at
+  // the closest approach, exactly the case the term exists for.
+  float sigma_phi = 1.04719755f;  // 60 deg
   float sigma_d = 0.9f;
   float predict_sigma_phi = 1.6f;
   float predict_sigma_d = 0.9f;

@@ -100,6 +100,12 @@ struct SceneCoupling {
   float radius = 0.0f;        // metres; 0 = no neighbour coupling
   float gain = 0.5f;          // 1/s per neighbour edge
   double rebuild_every = 0.5; // seconds between graph rebuilds
+  // Seconds over which every coupling weight fades in from 0 (smoothstep) at the start. Switched
+  // on at full strength, coupling yanks the phases of characters that start out of step, and the
+  // gait runs up to several times too fast or too slow for the first steps: planted feet slid by
+  // 120 mm (march) and 171 mm (folk-dance) in one step, against 16 and 7 mm uncoupled (measured).
+  // 0 = full strength from the start.
+  double ramp = 1.0;
   std::vector<CouplingPair> pairs;
 };
 

@@ -464,10 +464,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   }
   if (root.has("coupling")) {
     const Node c = root["coupling"];
-    c.require_object({"radius", "gain", "rebuild_every", "pairs"});
+    c.require_object({"radius", "gain", "rebuild_every", "ramp", "pairs"});
     if (c.has("radius")) s.coupling.radius = float(c["radius"].number(0.0, 100.0));
     if (c.has("gain")) s.coupling.gain = float(c["gain"].positive(1000.0));
     if (c.has("rebuild_every")) s.coupling.rebuild_every = c["rebuild_every"].positive(kMaxDuration);
+    if (c.has("ramp")) s.coupling.ramp = c["ramp"].number(0.0, kMaxDuration);
     if (c.has("pairs")) {
       const Node ps = c["pairs"];
       const size_t k = ps.array_size(0, 1000000);

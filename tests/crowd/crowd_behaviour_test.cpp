@@ -152,8 +152,9 @@ TEST(Following, FollowerDistanceConvergesToTheDesiredValue) {
 }
 
 // Measured: the 1,000-character march (random group graph, degree 6, gain 2 per edge; contraction
-// margin +7.3) reaches r >= 0.99 at 3.0 s from uniformly random phases. Bound 6 s. Uncoupled, r
-// stays near 1/sqrt(1000).
+// margin +7.3; coupling faded in over the default 1 s) reaches r >= 0.99 at 2.5 s from uniformly
+// random phases (3.0 s switched on at full strength). Bound 6 s. Uncoupled, r stays near
+// 1/sqrt(1000).
 TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
   Scene s = test::shipped_scene("march");
   SceneRunner run(s, test::default_model());
@@ -169,6 +170,24 @@ TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
   SceneRunner free(s, test::default_model());
   free.run_until(8.0);
   EXPECT_LT(free.report(10).final_order, 0.3);
+}
+
+// Coupling switched on at full strength yanks the phases of dancers who start out of step: the
+// gait runs far too fast or slow for the first steps and planted feet slide. Faded in over the
+// scene's coupling ramp (1 s by default) it does not. Measured on the folk-dance ring (gain 20),
+// first 2 s: max anchored slip 13.8 mm with the ramp, 171 mm without.
+TEST(Synchronization, CouplingFadesInWithoutStartUpSlips) {
+  Scene s = test::shipped_scene("folk-dance");
+  ASSERT_GT(s.coupling.ramp, 0.0);
+  SceneRunner ramped(s, test::default_model());
+  ramped.run_until(2.0);
+  const double with_ramp = ramped.report(10).anchored_slip.max;
+  s.coupling.ramp = 0.0;
+  SceneRunner switched(s, test::default_model());
+  switched.run_until(2.0);
+  const double without = switched.report(10).anchored_slip.max;
+  EXPECT_LT(with_ramp, 0.025) << "max anchored slip " << with_ramp * 1e3 << " mm";
+  EXPECT_GT(without, 3.0 * with_ramp) << "ramped " << with_ramp * 1e3 << " mm, switched " << without * 1e3 << " mm";
 }
 
 // A looping route counts every waypoint reached and every lap; its arrival is the end of the
