@@ -2,6 +2,8 @@
 
 #include <meshoptimizer.h>
 
+#include "anim/lod_uv_charts.h"
+
 #include <stdexcept>
 
 namespace crowdsynth {
@@ -47,6 +49,7 @@ std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh, std::span<const fl
     const size_t target = std::max<size_t>(3, size_t(double(mesh.indices.size()) * ratio) / 3 * 3);
     std::vector<uint32_t> out(mesh.indices.size());
     float error = 0.0f;
+    bool sloppy = false;
     size_t count = meshopt_simplify(out.data(), mesh.indices.data(), mesh.indices.size(), positions,
                                     mesh.vertex_count(), sizeof(glm::vec3), target, 1.0f, 0, &error);
     if (count > target + target / 4) {
@@ -54,10 +57,16 @@ std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh, std::span<const fl
       std::vector<uint32_t> first(out.begin(), out.begin() + count);
       count = meshopt_simplifySloppy(out.data(), first.data(), first.size(), positions, mesh.vertex_count(),
                                      sizeof(glm::vec3), target, 1.0f, &error);
+      sloppy = true;
     }
     out.resize(count);
     if (out.empty()) throw std::invalid_argument("the mesh simplified to nothing at ratio " + std::to_string(ratio));
-    lods.push_back({compact(mesh, out), ratio, error});
+    // The edge collapser keeps UV seams (duplicated vertices); the sloppy one does not, so its
+    // triangles across charts get one UV each (a textured mesh only; see lod_uv_charts.h).
+    if (sloppy && !mesh.uvs.empty())
+      lods.push_back({compact(assign_chart_uvs(mesh, out), out), ratio, error});
+    else
+      lods.push_back({compact(mesh, out), ratio, error});
   }
   return lods;
 }

@@ -1,9 +1,13 @@
 #pragma once
 // Levels of detail of a skinned character: reduced meshes made by meshoptimizer's
-// edge-collapse simplifier (meshopt_simplify, borders locked, then meshopt_simplifySloppy where
-// the first stalls), each compacted to the vertices it uses. All levels keep the source
-// vertices' skin weights and bind pose, so they follow the same joint matrices: switching level
-// changes the silhouette detail, never the pose.
+// edge-collapse simplifier (meshopt_simplify, which keeps UV and colour seams, i.e. duplicated
+// vertices, intact), then meshopt_simplifySloppy where the first stalls more than 25 % above the
+// target, each compacted to the vertices it uses. The sloppy simplifier welds by position only;
+// for a textured mesh its triangles that join different UV charts get one UV each
+// (anim/lod_uv_charts.h), so no level shows texture colours the model does not have (the Knight:
+// level 1 is edge collapse only, level 2 is sloppy). All levels keep the source vertices' skin
+// weights and bind pose, so they follow the same joint matrices: switching level changes the
+// silhouette detail, never the pose.
 #include <cstdint>
 #include <span>
 #include <vector>
