@@ -30,7 +30,8 @@ precise gl_Position;
 layout(constant_id = 0) const int kInfluences = 4;  // weight slots the meshes use
 layout(constant_id = 1) const int kShadowPass = 0;  // 1: the sun's shadow pass (depth only)
 // 1: a textured mesh: position_color.w holds packHalf2x16(uv) instead of the colour, the albedo is
-// white (character_textured.frag multiplies the texture in) and tints do not apply.
+// the mesh's base-colour factor (character_textured.frag multiplies the texture in) and tints do
+// not apply.
 layout(constant_id = 2) const int kTextured = 0;
 layout(constant_id = 3) const int kPooled = 0;      // 1: the vertices come skinned from the pool
 
@@ -53,7 +54,7 @@ void main() {
   out_normal = n;
   if (kTextured != 0) {
     out_uv = unpackHalf2x16(floatBitsToUint(vertices[source].position_color.w));
-    out_albedo = vec3(1.0);
+    out_albedo = push.base_color_factor.rgb;
   } else {
     out_uv = vec2(0.0);
     out_albedo = tinted_albedo(unpack_vertex(vertices[source]), instances[character]);

@@ -109,6 +109,7 @@ struct AnimatedDrawPush {
   uint visible_base;   // list * characters
   uint vertex_offset;  // the list's first vertex in the PackedSkinVertex buffer (pooled draws)
   uint pad1;
+  vec4 base_color_factor;  // textured meshes: rgb multiplies the texture (TextureImage::factor)
 };
 
 GPU_NAMESPACE_END

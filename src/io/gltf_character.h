@@ -57,18 +57,21 @@ struct GltfLoadOptions {
 //  - Mesh: triangles, strips and fans (as a triangle list); POSITION, JOINTS_0 and WEIGHTS_0
 //    required; float or normalized integer weights/colours/normals (KHR_mesh_quantization-style
 //    integer positions too); weights renormalized to sum 1; missing NORMAL computed (smooth,
-//    area-weighted); colour = COLOR_0 (or white) x material baseColorFactor.
+//    area-weighted); colour = COLOR_0 (or white) x material baseColorFactor for untextured
+//    primitives, COLOR_0 (or white) alone for textured ones (not drawn: see Texture).
 //  - Texture: when the primitives' material has a baseColorTexture, TEXCOORD_0 (float or
 //    normalized integers) goes to mesh.uvs and the image (PNG/JPEG, decoded with stb_image to
-//    RGBA8) to base_color. Every primitive must then use the same texture (one texture per
-//    character), with texCoord 0.
+//    RGBA8) to base_color, with the material's baseColorFactor as base_color.factor (drawn
+//    colour = factor x texel). Every primitive must then use the same texture and the same
+//    factor (one material colour per character), with texCoord 0.
 //    inverse_bind[j] = translate(-rest position of joint j).
 // Throws InputError naming the file and the problem: not glTF / malformed JSON or GLB chunks,
 // no skin, indices (nodes, children, skins, meshes, accessors, buffer views, buffers, materials,
 // joints, vertex indices) out of range, accessor ranges outside their buffers, wrong accessor
 // types, sparse accessors, non-triangle primitives, more than 4 influences (non-zero WEIGHTS_1),
 // negative or all-zero weights, non-finite values, node cycles or nodes with two parents,
-// textured and untextured or differently textured primitives, an image that does not decode.
+// textured and untextured or differently textured primitives, textured primitives with different
+// or negative baseColorFactors, an image that does not decode.
 GltfCharacter load_gltf_character(const std::filesystem::path& path, const GltfLoadOptions& options = {});
 
 // The same from bytes already in memory (what load_gltf_character does after reading the file):

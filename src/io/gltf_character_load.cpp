@@ -250,10 +250,18 @@ struct Rigid {
   glm::mat3 normal{1.0f};
 };
 
-// `texture`: the base-colour texture of the primitives so far (-2: none seen yet, -1: untextured).
+// The material of the primitives so far: one base-colour texture per character and, when it is
+// textured, one baseColorFactor (drawn as TextureImage::factor).
+struct Material {
+  int texture = -2;              // -2: no primitive seen yet, -1: untextured
+  glm::vec4 factor{1.0f};        // of the textured primitives
+};
+
 // `rigid`: null for a skinned primitive; else the attachment (no JOINTS_0 / WEIGHTS_0 needed).
+// Untextured primitives bake baseColorFactor into the vertex colours; textured ones keep COLOR_0
+// as it is (it is not drawn) and their factor goes to `material`.
 void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bind,
-                      SkinnedMesh& out, int& texture, const Rigid* rigid = nullptr) {
+                      SkinnedMesh& out, Material& material, const Rigid* rigid = nullptr) {
   const tinygltf::Primitive& prim = r.model.meshes[mesh_index].primitives[pi];
   const std::string where = cat("mesh ", mesh_index, " primitive ", pi);
   const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
@@ -308,10 +316,21 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
       r.fail(where, ": baseColorTexture uses TEXCOORD_", pbr.baseColorTexture.texCoord,
              " (only TEXCOORD_0 is supported)");
   }
-  if (texture != -2 && texture != prim_texture)
-    r.fail(where, ": uses base-colour texture ", prim_texture, " but an earlier primitive uses ", texture,
+  if (material.texture != -2 && material.texture != prim_texture)
+    r.fail(where, ": uses base-colour texture ", prim_texture, " but an earlier primitive uses ", material.texture,
            " (one texture per character)");
-  texture = prim_texture;
+  if (prim_texture >= 0) {
+    if (material.texture == prim_texture && material.factor != factor)
+      r.fail(where, ": baseColorFactor (", factor.r, ", ", factor.g, ", ", factor.b, ", ", factor.a,
+             ") differs from an earlier primitive's (", material.factor.r, ", ", material.factor.g, ", ",
+             material.factor.b, ", ", material.factor.a, "): one base colour per textured character");
+    if (!std::isfinite(factor.r + factor.g + factor.b + factor.a) || factor.r < 0.0f || factor.g < 0.0f ||
+        factor.b < 0.0f)
+      r.fail(where, ": baseColorFactor must be finite and non-negative");
+    material.factor = factor;
+    factor = glm::vec4(1.0f);  // applied to the texture when drawn, not to COLOR_0
+  }
+  material.texture = prim_texture;
   AccessorView uvs;
   if (prim_texture >= 0) {
     if (attribute("TEXCOORD_0") == -2) r.fail(where, " is textured but has no TEXCOORD_0");
@@ -456,14 +475,14 @@ GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, cons
                    std::abs(bind.to_rest[k][c / 4][c % 4] - (c % 5 == 0 ? 1.0f : 0.0f)) > 1e-5f;
   }
   // Every primitive of every node skinned by this skin, merged.
-  int texture = -2;
+  Material material;
   for (int ni = 0; ni < node_count; ++ni) {
     const tinygltf::Node& node = model.nodes[ni];
     if (node.skin != skin_index || node.mesh < 0) continue;
     if (static_cast<size_t>(node.mesh) >= model.meshes.size())
       r.fail("node ", ni, " refers to mesh ", node.mesh, " of ", model.meshes.size());
     for (size_t pi = 0; pi < model.meshes[node.mesh].primitives.size(); ++pi)
-      append_primitive(r, node.mesh, pi, bind, out.mesh, texture);
+      append_primitive(r, node.mesh, pi, bind, out.mesh, material);
   }
   // Rigid attachments.
   for (const std::string& name : options.attach) {
@@ -484,10 +503,13 @@ GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, cons
     rigid.transform = tree.global[ni];
     rigid.normal = glm::transpose(glm::inverse(glm::mat3(rigid.transform)));
     for (size_t pi = 0; pi < model.meshes[node.mesh].primitives.size(); ++pi)
-      append_primitive(r, node.mesh, pi, bind, out.mesh, texture, &rigid);
+      append_primitive(r, node.mesh, pi, bind, out.mesh, material, &rigid);
   }
   if (out.mesh.indices.empty()) r.fail("the skinned meshes have no triangles");
-  if (texture >= 0) out.base_color = decode_gltf_texture(model, texture, source);
+  if (material.texture >= 0) {
+    out.base_color = decode_gltf_texture(model, material.texture, source);
+    out.base_color.factor = material.factor;
+  }
   for (const glm::vec3& p : position)
     out.mesh.inverse_bind.push_back(glm::translate(glm::mat4(1.0f), -p));
   try {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -20,7 +21,8 @@ namespace crowdsynth {
 
 static_assert(sizeof(gpu::CullParams) == 6 * 16 + 2 * 16 + 16);
 static_assert(sizeof(gpu::DrawIndexedCommand) == sizeof(VkDrawIndexedIndirectCommand));
-static_assert(sizeof(gpu::AnimatedDrawPush) == 16);
+static_assert(sizeof(gpu::AnimatedDrawPush) == 32);
+static_assert(offsetof(gpu::AnimatedDrawPush, base_color_factor) == 16);
 static_assert(sizeof(gpu::PackedSkinVertex) == 32);
 static_assert(sizeof(gpu::SkinCounters) == 16 && sizeof(gpu::SkinJob) == 16);
 static_assert(sizeof(gpu::PooledInstance) == 8 && sizeof(gpu::ListInfo) == 8 && sizeof(gpu::SkinPush) == 16);
@@ -61,6 +63,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       throw std::invalid_argument("the animated crowd needs " + std::to_string(gpu::kLodLevels) + " levels of detail");
     const bool textured = mesh.texture && !mesh.texture->empty();
     textured_.push_back(textured ? 1 : 0);
+    base_color_factors_.push_back(textured ? mesh.texture->factor : glm::vec4(1.0f));
     lod_triangles_.emplace_back();
     for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
       const SkinnedMesh& m = mesh.lods[k].mesh;
@@ -444,7 +447,8 @@ void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, bool shadow) const
       for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
         const uint32_t list = m * gpu::kLodLevels + k;
         const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), list * characters_,
-                                         static_cast<uint32_t>(draw_template_[list].vertex_offset), 0};
+                                         static_cast<uint32_t>(draw_template_[list].vertex_offset), 0,
+                                         base_color_factors_[m]};
         vkCmdPushConstants(cmd, draw_pipeline_layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(push), &push);
         vkCmdDrawIndexedIndirect(cmd, (from_pool ? pooled : draws).get(), list * sizeof(gpu::DrawIndexedCommand), 1,
                                  sizeof(gpu::DrawIndexedCommand));

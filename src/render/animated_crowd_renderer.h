@@ -67,7 +67,7 @@ struct AnimatedCrowdOptions {
 // One mesh type of the crowd: what the characters of one body type (CrowdBodies) look like.
 struct CrowdMesh {
   std::vector<MeshLod> lods;             // kLodLevels levels bound to the canonical skeleton
-  const TextureImage* texture = nullptr; // base colour (needs lods' uvs); null or empty: vertex colours
+  const TextureImage* texture = nullptr; // base colour x texture->factor (needs lods' uvs); null or empty: vertex colours
 };
 
 class AnimatedCrowdRenderer {
@@ -137,6 +137,7 @@ class AnimatedCrowdRenderer {
   VisibilityRule rule_;
   std::vector<std::array<uint32_t, gpu::kLodLevels>> lod_triangles_;
   std::vector<uint8_t> textured_;  // per mesh
+  std::vector<glm::vec4> base_color_factors_;  // per mesh: TextureImage::factor (white if untextured)
   std::vector<vk::Image> textures_;
   vk::Handle<VkSampler> texture_sampler_;
   vk::Handle<VkDescriptorSetLayout> texture_layout_;

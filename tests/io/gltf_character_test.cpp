@@ -11,12 +11,14 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "anim/humanoid_mesh.h"
 #include "io/input_error.h"
+#include "io/png_writer.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {
@@ -396,6 +398,66 @@ TEST(GltfCharacter, MalformedFilesFailCleanly) {
   EXPECT_GE(count, 30);
   // The file the bad ones were derived from loads.
   EXPECT_EQ(load_error(dir / "valid_minimal.gltf"), "");
+}
+
+// The humanoid saved as .gltf, then textured by hand: a 2 x 2 PNG (tex.png), TEXCOORD_0 from
+// uv.bin (every vertex at (0.25, 0.25)), material 0 with the texture and `factor`; with
+// `second_factor`, the primitive is drawn a second time with material 1 (same texture, that factor).
+std::filesystem::path textured_humanoid(const std::filesystem::path& dir, const std::vector<double>& factor,
+                                        const std::vector<double>& second_factor = {}) {
+  const Skeleton s = cmu16_skeleton();
+  const SkinnedMesh mesh = make_humanoid_mesh(s);
+  save_gltf_character(dir / "plain.gltf", s, mesh);
+  nlohmann::json j = nlohmann::json::parse(read_text(dir / "plain.gltf"));
+  const std::vector<uint8_t> texels = {200, 180, 160, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 0, 255, 255};
+  write_png(dir / "tex.png", texels, 2, 2);
+  std::vector<float> uv(2 * mesh.vertex_count(), 0.25f);
+  write_bytes(dir / "uv.bin", std::string(reinterpret_cast<const char*>(uv.data()), uv.size() * sizeof(float)));
+  const int buffer = int(j["buffers"].size()), view = int(j["bufferViews"].size()), accessor = int(j["accessors"].size());
+  j["buffers"].push_back({{"uri", "uv.bin"}, {"byteLength", uv.size() * sizeof(float)}});
+  j["bufferViews"].push_back({{"buffer", buffer}, {"byteLength", uv.size() * sizeof(float)}});
+  j["accessors"].push_back({{"bufferView", view}, {"componentType", 5126}, {"count", mesh.vertex_count()}, {"type", "VEC2"}});
+  j["images"] = nlohmann::json::array({{{"uri", "tex.png"}}});
+  j["textures"] = nlohmann::json::array({{{"source", 0}}});
+  nlohmann::json& prim = j["meshes"][0]["primitives"][0];
+  prim["attributes"]["TEXCOORD_0"] = accessor;
+  prim["material"] = 0;
+  j["materials"] = nlohmann::json::array(
+      {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"baseColorFactor", factor}}}}});
+  if (!second_factor.empty()) {
+    j["materials"].push_back({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"baseColorFactor", second_factor}}}});
+    nlohmann::json again = prim;
+    again["material"] = 1;
+    j["meshes"][0]["primitives"].push_back(again);
+  }
+  write_bytes(dir / "textured.gltf", j.dump());
+  return dir / "textured.gltf";
+}
+
+// glTF 2.0: base colour = baseColorFactor x texture sample (x COLOR_0). The factor of a textured
+// character goes with its texture (drawn by character_textured.frag); COLOR_0 stays unscaled.
+TEST(GltfCharacter, TexturedMaterialKeepsItsBaseColorFactor) {
+  const std::filesystem::path dir = test::scratch_dir("gltf_factor");
+  const GltfCharacter c = load_gltf_character(textured_humanoid(dir, {0.9, 0.45, 0.2, 1.0}));
+  EXPECT_EQ(c.base_color.width, 2u);
+  EXPECT_EQ(c.base_color.height, 2u);
+  EXPECT_EQ(c.base_color.rgba,
+            (std::vector<uint8_t>{200, 180, 160, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 0, 255, 255}));
+  EXPECT_EQ(c.base_color.factor, glm::vec4(0.9f, 0.45f, 0.2f, 1.0f));
+  const SkinnedMesh plain = make_humanoid_mesh(cmu16_skeleton());
+  ASSERT_EQ(c.mesh.colors.size(), plain.colors.size());
+  for (size_t v = 0; v < plain.colors.size(); ++v) ASSERT_LE(glm::length(c.mesh.colors[v] - plain.colors[v]), 1e-6f);
+  for (const glm::vec2& uv : c.mesh.uvs) ASSERT_EQ(uv, glm::vec2(0.25f));
+  // The same factor on two primitives is one material colour; two factors are not supported.
+  const GltfCharacter twice = load_gltf_character(textured_humanoid(dir, {0.9, 0.45, 0.2, 1.0}, {0.9, 0.45, 0.2, 1.0}));
+  EXPECT_EQ(twice.base_color.factor, glm::vec4(0.9f, 0.45f, 0.2f, 1.0f));
+  const std::string two = load_error(textured_humanoid(dir, {0.9, 0.45, 0.2, 1.0}, {1.0, 1.0, 1.0, 1.0}));
+  EXPECT_NE(two.find("textured.gltf: mesh 0 primitive 1: baseColorFactor (1, 1, 1, 1) differs from an earlier "
+                     "primitive's (0.9, 0.45, 0.2, 1): one base colour per textured character"),
+            std::string::npos)
+      << two;
+  EXPECT_NE(load_error(textured_humanoid(dir, {0.9, -0.5, 0.2, 1.0})).find("baseColorFactor must be finite and non-negative"),
+            std::string::npos);
 }
 
 TEST(GltfCharacter, BadFilesMadeHere) {

@@ -6,7 +6,11 @@
 //    armour with a red belt and gem from the texture; feet on the ground, arms at the sides, no
 //    limb twisted or stretched, each with its shadow to the lower right.
 //  - mixed_crowd.png: Knights walking among procedural humanoids of different heights, widths
-//    and clothing tints; each figure with its own mesh, shadows and contact discs.
+//    and clothing tints; each figure with its own mesh, shadows and contact discs. The far
+//    Knights (level 2) are flat-shaded steel grey with skin-coloured visors, the colours of the
+//    near ones (no orange: anim/lod_uv_charts.h).
+// The base-colour factor of a textured mesh multiplies its texture (a twin: factor x texel drawn
+// the same as a texture holding the product).
 #include <cmath>
 #include <random>
 #include <set>
@@ -127,6 +131,67 @@ TEST_F(CharacterCrowdTest, KnightsWalkingGolden) {
   const Camera cam = orbit_camera({0.0f, 0.8f, 0.3f}, 6.5f, 150.0f, 12.0f);
   const std::vector<uint8_t> img = frame_after(*p, cam, 40);
   EXPECT_TRUE(test::matches_golden("knights_walking", img, 320, 240));
+}
+
+float srgb_decode(uint8_t c) {
+  const float s = c / 255.0f;
+  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
+uint8_t srgb_encode(float l) {
+  const float s = l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
+  return static_cast<uint8_t>(std::lround(std::clamp(s, 0.0f, 1.0f) * 255.0f));
+}
+
+// Three humanoids wearing a 2 x 2 texture (every vertex at texel (0, 0)'s centre): drawn with
+// baseColorFactor f, they look as with factor 1 and the texel replaced by f x texel (within
+// 8-bit rounding of the product, 2 levels), and unlike factor 1 on the original texel.
+TEST_F(CharacterCrowdTest, BaseColorFactorMultipliesTheTexture) {
+  SkinnedMesh mesh = humanoid_;
+  mesh.uvs.assign(mesh.vertex_count(), glm::vec2(0.25f));
+  TextureImage tex;
+  tex.width = tex.height = 2;
+  tex.rgba = {200, 180, 160, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 0, 255, 255};
+  const glm::vec4 factor(0.9f, 0.45f, 0.2f, 1.0f);
+  TextureImage product = tex;
+  for (int c = 0; c < 3; ++c) product.rgba[c] = srgb_encode(factor[c] * srgb_decode(tex.rgba[c]));
+  std::vector<CharacterControl> controls;
+  std::vector<float> blends, phase;
+  std::vector<gpu::InstanceData> tints;
+  for (int i = 0; i < 3; ++i) {
+    controls.push_back({{(i - 1) * 1.2f, 0.0f}, 0.0f, 1.0f / model_.styles[0].cycle_duration});
+    std::vector<float> row(model_.styles.size(), 0.0f);
+    row[0] = 1.0f;
+    blends.insert(blends.end(), row.begin(), row.end());
+    phase.push_back(0.3f * i);
+    tints.push_back({glm::vec4(1.0f), glm::vec4(1.0f)});
+  }
+  const CrowdBodies bodies = uniform_bodies(model_.skeleton, humanoid_.inverse_bind, 3);
+  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 5.0f, 160.0f, 10.0f);
+  auto render = [&](const TextureImage& t, glm::vec4 f) {
+    TextureImage tt = t;
+    tt.factor = f;
+    const std::vector<SkinnedMesh> meshes = {mesh};
+    const std::vector<TextureImage> textures = {tt};
+    GpuCrowdPipeline p(ctx(), model_, bodies, meshes, textures, controls, blends, phase, tints,
+                       GpuCrowdPipelineDesc{160, 120, 1});
+    return frame_after(p, cam, 10);
+  };
+  const std::vector<uint8_t> with_factor = render(tex, factor), baked = render(product, glm::vec4(1.0f)),
+                             white = render(tex, glm::vec4(1.0f));
+  int worst = 0, changed = 0;
+  for (size_t i = 0; i < with_factor.size(); i += 4) {
+    int d = 0, w = 0;
+    for (int c = 0; c < 3; ++c) {
+      d = std::max(d, std::abs(int(with_factor[i + c]) - int(baked[i + c])));
+      w = std::max(w, std::abs(int(with_factor[i + c]) - int(white[i + c])));
+    }
+    worst = std::max(worst, d);
+    changed += w > 30;
+  }
+  std::printf("factor vs baked product: max difference %d; pixels the factor changes by > 30: %d\n", worst,
+              changed);
+  EXPECT_LE(worst, 2);
+  EXPECT_GT(changed, 300);  // the figures cover well over 300 of the 19,200 pixels
 }
 
 TEST_F(CharacterCrowdTest, MixedCrowdGolden) {
