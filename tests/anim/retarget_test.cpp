@@ -2,10 +2,12 @@
 // T-pose and extra joints, checked against properties that hold only if the maths is right (the
 // skinned mesh stays attached at every joint in random poses, bone lengths are the character's,
 // the rest pose follows the canonical directions, feet stand on the ground, unmapped joints are
-// rigid), the self-retarget identity, the errors, and the KayKit Knight with the shipped map.
+// rigid), the self-retarget identity, the errors, and the KayKit Knight with the shipped map
+// (standing in the rest pose; bone lengths and attachment in random poses).
 #include "anim/retarget.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -16,6 +18,7 @@
 #include "anim/forward_kinematics.h"
 #include "anim/humanoid_mesh.h"
 #include "io/character_file.h"
+#include "io/gltf_character.h"
 #include "io/input_error.h"
 #include "support/test_data.h"
 
@@ -290,6 +293,45 @@ TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
     EXPECT_NEAR(shoulder.y - hand.y, 0.7f * 0.502f, 0.005f);
     EXPECT_NEAR(hand.x, shoulder.x, 1e-3f);
   }
+}
+
+// The same properties as MeshStaysAttachedAtEveryJointInRandomPoses on the real Knight with the
+// shipped map: in random poses of the canonical skeleton every mapped bone whose canonical parent
+// is mapped too keeps the Knight's own length (its glTF rest pose x knight.json's scale 0.7,
+// 1e-4 relative), and the Knight's joint positions, skinned with the joint's own transform or its
+// parent's, land on the canonical joint (no gap at any joint).
+TEST(Retarget, KnightKeepsItsBoneLengthsInRandomPoses) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  const Skeleton can = canonical();
+  const std::filesystem::path file = test::source_dir() / "assets" / "characters" / "knight.json";
+  const CharacterFile cf = load_character_file(file);
+  const GltfCharacter gltf = load_gltf_character(cf.gltf, GltfLoadOptions{cf.attach});
+  std::vector<glm::mat4> rest(gltf.skeleton.joint_count());
+  rest_pose(gltf.skeleton, rest);
+  const RetargetedBody b = load_character_body(file, can, kAnkleHeight).body;
+  auto knight_joint = [&](int c) { return cf.scale * glm::vec3(rest[b.driven[c]][3]); };
+  std::mt19937 rng(11);
+  int bones = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::vector<glm::mat4> world = pose(b, rng, 0.9f, false);
+    for (int c = 0; c < can.joint_count(); ++c) {
+      if (b.driven[c] < 0) continue;
+      const glm::vec3 at(world[c][3]), k = knight_joint(c);
+      EXPECT_LT(glm::distance(glm::vec3(world[c] * b.mesh.inverse_bind[c] * glm::vec4(k, 1.0f)), at), 1e-4f)
+          << can.names[c];
+      const int a = b.skeleton.parents[c];
+      if (a < 0 || b.driven[a] < 0) continue;
+      EXPECT_LT(glm::distance(glm::vec3(world[a] * b.mesh.inverse_bind[a] * glm::vec4(k, 1.0f)), at), 1e-4f)
+          << can.names[c] << " from " << can.names[a];
+      const float own = glm::distance(k, knight_joint(a));
+      EXPECT_NEAR(glm::distance(at, glm::vec3(world[a][3])), own, 1e-4f * own) << can.names[c];
+      bones += trial == 0;
+    }
+  }
+  std::printf("%d Knight bones checked; ltibia: Knight %.4f m, canonical %.4f m\n", bones,
+              glm::distance(knight_joint(can.find("lfoot")), knight_joint(can.find("ltibia"))),
+              glm::length(can.offsets[can.find("lfoot")]));
+  EXPECT_GE(bones, 12);  // legs (2 x 4), thorax, head, forearms and hands (2 x 2) at least
 }
 
 }  // namespace
