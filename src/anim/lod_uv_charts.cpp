@@ -88,7 +88,8 @@ SkinnedMesh assign_chart_uvs(const SkinnedMesh& source, std::vector<uint32_t>& c
   std::vector<std::unordered_map<uint32_t, Share>> shares(n_coarse);
   for (size_t s = 0; s < n_source; ++s) {
     const uint32_t* v = &source.indices[3 * s];
-    const glm::vec3 centroid = (source.positions[v[0]] + source.positions[v[1]] + source.positions[v[2]]) / 3.0f;
+    const glm::vec3 centroid =
+        (source.positions[v[0]] + source.positions[v[1]] + source.positions[v[2]]) / 3.0f;
     const glm::vec3 n = face_normal(source, v);
     const double area = 0.5 * glm::length(n);
     if (!(area > 0.0)) continue;
@@ -96,8 +97,8 @@ SkinnedMesh assign_chart_uvs(const SkinnedMesh& source, std::vector<uint32_t>& c
     float best_d = std::numeric_limits<float>::infinity(), best_any_d = best_d;
     for (size_t t = 0; t < n_coarse; ++t) {
       const uint32_t* c = &coarse[3 * t];
-      const float d = distance2_to_triangle(centroid, source.positions[c[0]], source.positions[c[1]],
-                                            source.positions[c[2]]);
+      const float d = distance2_to_triangle(centroid, source.positions[c[0]],
+                                            source.positions[c[1]], source.positions[c[2]]);
       if (d < best_any_d) best_any_d = d, best_any = t;
       if (d < best_d && glm::dot(n, coarse_normal[t]) > 0.0f) best_d = d, best = t;
     }
@@ -117,7 +118,8 @@ SkinnedMesh assign_chart_uvs(const SkinnedMesh& source, std::vector<uint32_t>& c
     double most = -1.0;
     uint32_t most_id = 0;
     for (const auto& [id, sh] : shares[t])  // ties: the lower chart id, for determinism
-      if (sh.area > most || (sh.area == most && id < most_id)) most = sh.area, most_id = id, uv = sh.uv;
+      if (sh.area > most || (sh.area == most && id < most_id))
+        most = sh.area, most_id = id, uv = sh.uv;
     for (int k = 0; k < 3; ++k) {
       const uint32_t from = c[k];
       c[k] = static_cast<uint32_t>(out.positions.size());

@@ -53,7 +53,7 @@ std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh, std::span<const fl
     size_t count = meshopt_simplify(out.data(), mesh.indices.data(), mesh.indices.size(), positions,
                                     mesh.vertex_count(), sizeof(glm::vec3), target, 1.0f, 0, &error);
     if (count > target + target / 4) {
-      // Locked borders and tint seams stop the edge collapser: finish with the sloppy simplifier.
+      // Seams (UV, tint) and open borders stop the edge collapser: finish with the sloppy simplifier.
       std::vector<uint32_t> first(out.begin(), out.begin() + count);
       count = meshopt_simplifySloppy(out.data(), first.data(), first.size(), positions, mesh.vertex_count(),
                                      sizeof(glm::vec3), target, 1.0f, &error);

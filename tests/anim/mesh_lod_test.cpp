@@ -35,27 +35,30 @@ glm::vec3 sample_texture(const TextureImage& t, glm::vec2 uv) {
     return glm::vec3(srgb_to_linear(p[0]), srgb_to_linear(p[1]), srgb_to_linear(p[2]));
   };
   const float ax = x - fx, ay = y - fy;
-  return glm::mix(glm::mix(texel(fx, fy), texel(fx + 1, fy), ax), glm::mix(texel(fx, fy + 1), texel(fx + 1, fy + 1), ax),
-                  ay);
+  return glm::mix(glm::mix(texel(fx, fy), texel(fx + 1, fy), ax),
+                  glm::mix(texel(fx, fy + 1), texel(fx + 1, fy + 1), ax), ay);
 }
 
 // Area-weighted colour distribution of a textured mesh's surface: each triangle cut into m^2
 // equal sub-triangles (edges of at most `spacing` metres), each sub-triangle's centre sampled at
 // its interpolated UV. Bins: 8 levels per channel of the linear colour's sRGB code.
 using ColourHistogram = std::map<int, double>;
-ColourHistogram colour_histogram(const SkinnedMesh& mesh, const TextureImage& tex, float spacing = 0.01f) {
+ColourHistogram colour_histogram(const SkinnedMesh& mesh, const TextureImage& tex,
+                                 float spacing = 0.01f) {
   ColourHistogram h;
   double total = 0.0;
   auto bin = [](glm::vec3 lin) {
     int key = 0;
     for (int c = 0; c < 3; ++c) {
-      const float s = lin[c] <= 0.0031308f ? 12.92f * lin[c] : 1.055f * std::pow(lin[c], 1.0f / 2.4f) - 0.055f;
+      const float s =
+          lin[c] <= 0.0031308f ? 12.92f * lin[c] : 1.055f * std::pow(lin[c], 1.0f / 2.4f) - 0.055f;
       key = key * 8 + std::clamp(int(s * 8.0f), 0, 7);
     }
     return key;
   };
   for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-    const uint32_t ia = mesh.indices[3 * t], ib = mesh.indices[3 * t + 1], ic = mesh.indices[3 * t + 2];
+    const uint32_t ia = mesh.indices[3 * t], ib = mesh.indices[3 * t + 1],
+                   ic = mesh.indices[3 * t + 2];
     const glm::vec3 a = mesh.positions[ia], b = mesh.positions[ib], c = mesh.positions[ic];
     const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
     if (area <= 0.0) continue;
@@ -101,16 +104,18 @@ double foreign_share(const ColourHistogram& p, const ColourHistogram& q) {
 TEST(MeshLod, KnightLevelsKeepTheTextureColours) {
   CROWDSYNTH_REQUIRE_MOCAP(mocap);
   const SynergyModel model = load_model(test::source_dir() / "assets" / "default_model.csm");
-  const LoadedCharacter knight = load_character_body(test::source_dir() / "assets" / "characters" / "knight.json",
-                                                     model.skeleton, contact_rule(model).ankle_height);
+  const LoadedCharacter knight =
+      load_character_body(test::source_dir() / "assets" / "characters" / "knight.json",
+                          model.skeleton, contact_rule(model).ankle_height);
   const std::vector<MeshLod> lods = build_mesh_lods(knight.body.mesh);
   ASSERT_EQ(lods.size(), 3u);
   const ColourHistogram base = colour_histogram(lods[0].mesh, knight.texture);
   for (size_t k = 1; k < lods.size(); ++k) {
     const ColourHistogram h = colour_histogram(lods[k].mesh, knight.texture);
     const double tv = total_variation(h, base), foreign = foreign_share(h, base);
-    std::printf("level %zu: %zu triangles, %zu vertices, total variation %.4f, foreign colours %.4f\n", k,
-                lods[k].mesh.triangle_count(), lods[k].mesh.vertex_count(), tv, foreign);
+    std::printf(
+        "level %zu: %zu triangles, %zu vertices, total variation %.4f, foreign colours %.4f\n", k,
+        lods[k].mesh.triangle_count(), lods[k].mesh.vertex_count(), tv, foreign);
     EXPECT_LT(tv, 0.3) << "level " << k;
     EXPECT_LT(foreign, 0.01) << "level " << k;
     EXPECT_LT(lods[k].mesh.triangle_count(), lods[k - 1].mesh.triangle_count());
@@ -146,8 +151,10 @@ SkinnedMesh two_charts() {
     m.uvs.push_back(uv);
   };
   const glm::vec2 a(0.05f), b(0.95f);
-  vertex(0, 0, a), vertex(1, 0, a + 0.01f), vertex(1, 1, a + 0.02f), vertex(0, 1, a + 0.03f);  // 0-3
-  vertex(1, 0, b), vertex(3, 0, b + 0.01f), vertex(3, 1, b + 0.02f), vertex(1, 1, b + 0.03f);  // 4-7
+  vertex(0, 0, a), vertex(1, 0, a + 0.01f), vertex(1, 1, a + 0.02f),
+      vertex(0, 1, a + 0.03f);  // 0-3
+  vertex(1, 0, b), vertex(3, 0, b + 0.01f), vertex(3, 1, b + 0.02f),
+      vertex(1, 1, b + 0.03f);  // 4-7
   m.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
   m.inverse_bind = {glm::mat4(1.0f)};
   return m;
@@ -165,7 +172,8 @@ TEST(LodUvCharts, AStraddlingTriangleTakesTheLargerChartsColourOnEveryCorner) {
   const SkinnedMesh out = assign_chart_uvs(src, coarse);
   out.validate(1);
   ASSERT_EQ(out.vertex_count(), src.vertex_count() + 3);
-  EXPECT_EQ(std::vector<uint32_t>(coarse.begin() + 3, coarse.end()), (std::vector<uint32_t>{0, 2, 3}));
+  EXPECT_EQ(std::vector<uint32_t>(coarse.begin() + 3, coarse.end()),
+            (std::vector<uint32_t>{0, 2, 3}));
   // Source triangles nearest triangle 0: both of chart 1 (area 2) and chart 0's lower one
   // (area 0.5): chart 1 wins, with the centroid UV of its first (largest, first-found) triangle.
   const glm::vec2 expect = (src.uvs[4] + src.uvs[5] + src.uvs[6]) / 3.0f;

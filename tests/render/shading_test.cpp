@@ -30,20 +30,22 @@ class ShadingTest : public test::VkTest {
     humanoid_ = make_humanoid_mesh(model_.skeleton);
   }
   // `n` walkers 1.5 m apart along x at z = 0, heading +Z, after one 1/60 s step.
-  std::vector<uint8_t> render(int n, const Camera& cam, const SceneLook& look, uint32_t w, uint32_t h,
-                              uint32_t samples) {
+  std::vector<uint8_t> render(int n, const Camera& cam, const SceneLook& look, uint32_t w,
+                              uint32_t h, uint32_t samples) {
     std::vector<CharacterControl> controls;
     std::vector<float> blends, phase;
     std::vector<gpu::InstanceData> tints;
     for (int i = 0; i < n; ++i) {
-      controls.push_back({{(i - 0.5f * (n - 1)) * 1.5f, 0.0f}, 0.0f, 1.0f / model_.styles[0].cycle_duration});
+      controls.push_back(
+          {{(i - 0.5f * (n - 1)) * 1.5f, 0.0f}, 0.0f, 1.0f / model_.styles[0].cycle_duration});
       std::vector<float> row(model_.styles.size(), 0.0f);
       row[0] = 1.0f;
       blends.insert(blends.end(), row.begin(), row.end());
       phase.push_back(0.25f + 0.3f * i);
       tints.push_back({glm::vec4(0.25f, 0.35f, 0.6f, 1.0f), glm::vec4(0.4f, 0.38f, 0.35f, 1.0f)});
     }
-    GpuCrowdPipeline p(ctx(), model_, humanoid_, controls, blends, phase, tints, GpuCrowdPipelineDesc{w, h, samples});
+    GpuCrowdPipeline p(ctx(), model_, humanoid_, controls, blends, phase, tints,
+                       GpuCrowdPipelineDesc{w, h, samples});
     p.animation().step(1.0 / 60.0);
     p.animation().drain();
     EXPECT_FALSE(p.frame(0, 1.0 / 60.0, cam, look).has_value());
@@ -73,7 +75,8 @@ TEST_F(ShadingTest, LowSunCastsALongShadowOnTheGround) {
   SceneLook look;
   const float elevation = glm::radians(20.0f);
   const glm::vec3 towards_sun_flat = glm::normalize(glm::vec3(-0.8f, 0.0f, -0.6f));
-  look.sun_direction = glm::normalize(towards_sun_flat * std::cos(elevation) + glm::vec3(0, std::sin(elevation), 0));
+  look.sun_direction =
+      glm::normalize(towards_sun_flat * std::cos(elevation) + glm::vec3(0, std::sin(elevation), 0));
   const Camera cam = orbit_camera({1.2f, 0.6f, 0.9f}, 7.5f, 200.0f, 30.0f);
   const std::vector<uint8_t> on = render(1, cam, look, w, h, 4);
   EXPECT_TRUE(test::matches_golden("sun_shadow", on, w, h));
@@ -97,8 +100,10 @@ TEST_F(ShadingTest, LowSunCastsALongShadowOnTheGround) {
     ++checked;
     along += luminance(dark, i) - luminance(on, i) > 25;
   }
-  std::printf("shadow: %d pixels darker by > 10, %d brighter; %d of %d points along the shadow darker by > 25\n",
-              darker, brighter, along, checked);
+  std::printf(
+      "shadow: %d pixels darker by > 10, %d brighter; %d of %d points along the shadow darker by > "
+      "25\n",
+      darker, brighter, along, checked);
   EXPECT_GT(darker, 800);
   EXPECT_EQ(brighter, 0);
   EXPECT_EQ(along, checked);
@@ -106,12 +111,14 @@ TEST_F(ShadingTest, LowSunCastsALongShadowOnTheGround) {
 
 // Mean absolute difference (0-255 per channel) between the pixels of rows [y0, y1), columns
 // [0, x1) and `ref`.
-double band_distance(const std::vector<uint8_t>& img, int w, int y0, int y1, int x1, const uint8_t* ref) {
+double band_distance(const std::vector<uint8_t>& img, int w, int y0, int y1, int x1,
+                     const uint8_t* ref) {
   double sum = 0.0;
   int n = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < x1; ++x, ++n)
-      for (int c = 0; c < 3; ++c) sum += std::abs(int(img[4 * (size_t(y) * w + x) + c]) - int(ref[c])) / 3.0;
+      for (int c = 0; c < 3; ++c)
+        sum += std::abs(int(img[4 * (size_t(y) * w + x) + c]) - int(ref[c])) / 3.0;
   return sum / n;
 }
 
@@ -120,7 +127,8 @@ TEST_F(ShadingTest, FogPullsFarGroundToTheFogColour) {
   const Camera cam = orbit_camera({0.0f, 0.5f, 30.0f}, 40.0f, 0.0f, 4.0f);  // low, looking +Z
   SceneLook look, clear = look;
   clear.fog_density = 0.0f;
-  const std::vector<uint8_t> fog = render(1, cam, look, w, h, 1), none = render(1, cam, clear, w, h, 1);
+  const std::vector<uint8_t> fog = render(1, cam, look, w, h, 1),
+                             none = render(1, cam, clear, w, h, 1);
   int hx, horizon;  // the ground 350 m ahead, just below the horizon
   ASSERT_TRUE(project(cam, {0.0f, 0.0f, 350.0f}, w, h, hx, horizon));
   ASSERT_GT(horizon, 20);
@@ -133,8 +141,10 @@ TEST_F(ShadingTest, FogPullsFarGroundToTheFogColour) {
   const double near_fog = band_distance(fog, w, h - 10, h, w / 4, sky);
   const double far_none = band_distance(none, w, horizon + 2, horizon + 8, w / 4, sky);
   const double near_none = band_distance(none, w, h - 10, h, w / 4, sky);
-  std::printf("fog: horizon row %d; distance to the fog colour: far %.1f near %.1f (no fog: far %.1f near %.1f)\n",
-              horizon, far_fog, near_fog, far_none, near_none);
+  std::printf(
+      "fog: horizon row %d; distance to the fog colour: far %.1f near %.1f (no fog: far %.1f near "
+      "%.1f)\n",
+      horizon, far_fog, near_fog, far_none, near_none);
   EXPECT_LT(far_fog, 0.5 * near_fog);
   EXPECT_LT(far_fog, 0.5 * far_none);
 }
@@ -142,7 +152,8 @@ TEST_F(ShadingTest, FogPullsFarGroundToTheFogColour) {
 // Pixels strictly between two neighbours across an edge: horizontal or vertical neighbours whose
 // luminance differs by more than 100 (a blue shirt or dark shoe on the light ground), the pixel
 // more than 30 from both. 1x has some too (limbs one or two pixels wide); the thresholds are the
-// ones of 9 tried (contrast 60/80/100, margin 10/20/30) that separate 1x and 4x best (82 and 275 pixels).
+// ones of 9 tried (contrast 60/80/100, margin 10/20/30) that separate 1x and 4x best (82 and 275
+// pixels).
 int intermediate_pixels(const std::vector<uint8_t>& img, int w, int h) {
   const int contrast = 100, margin = 30;
   int n = 0;
@@ -153,7 +164,8 @@ int intermediate_pixels(const std::vector<uint8_t>& img, int w, int h) {
       for (const auto& [a, b] : {std::pair{size_t(y) * w + x - 1, size_t(y) * w + x + 1},
                                  std::pair{size_t(y - 1) * w + x, size_t(y + 1) * w + x}}) {
         const int la = luminance(img, a), lb = luminance(img, b);
-        mid = mid || (std::abs(la - lb) > contrast && p > std::min(la, lb) + margin && p < std::max(la, lb) - margin);
+        mid = mid || (std::abs(la - lb) > contrast && p > std::min(la, lb) + margin &&
+                      p < std::max(la, lb) - margin);
       }
       n += mid;
     }
