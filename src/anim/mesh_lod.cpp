@@ -2,9 +2,9 @@
 
 #include <meshoptimizer.h>
 
-#include "anim/lod_uv_charts.h"
-
 #include <stdexcept>
+
+#include "anim/lod_uv_charts.h"
 
 namespace crowdsynth {
 namespace {
