@@ -200,6 +200,13 @@ foreach(case stream no_ffmpeg ffmpeg_fails)
   set_tests_properties(cli/render_video_${case} PROPERTIES ENVIRONMENT "${LVP}"
                        SKIP_RETURN_CODE 77)
 endforeach()
+# Frame-exact: the decoded video against the PNG sequence of the same render, frame by frame,
+# and both runs' progress lines (render_video.sh frames).
+add_executable(compare_video_frames compare_video_frames.cpp)
+target_link_libraries(compare_video_frames PRIVATE crowdsynth_core crowdsynth_warnings)
+add_test(NAME cli/render_video_frames COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_video.sh frames ${CLI} ${SCRATCH}
+         ${SCENES}/folk-dance.json $<TARGET_FILE:compare_video_frames>)
+set_tests_properties(cli/render_video_frames PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77)
 cli_test(render_video_odd_size 2 "even --width and --height" -- ${CLI} render --width 321 --height 180
          --frames 1 --video ${SCRATCH}/odd.mp4)
 cli_test(render_video_bad_extension 2 "unsupported extension '\\.avi'" -- ${CLI} render --frames 1
