@@ -1,7 +1,7 @@
 // `crowdsynth view`: a window showing a scene live, the same GPU crowd renderer as `render`
-// drawing offscreen, blitted to a swapchain image under a text line (fps, frame time, character
-// count). Mouse: orbit (left drag), pan (right/middle drag), zoom (wheel), click the ground to
-// send the selected group there. Keys: app/view_input.h. --frames, --script, --screenshot and
+// drawing offscreen, blitted to a swapchain image under two text lines (app/view_status.h: fps
+// and frame time, character count, time, selected group and style). Mouse: orbit (left drag),
+// pan (right/middle drag), zoom (wheel), click the ground to send the selected group there. Keys: app/view_input.h. --frames, --script, --screenshot and
 // --state-out make it scriptable (tests run it under Xvfb).
 #include <algorithm>
 #include <chrono>
@@ -21,6 +21,7 @@
 #include "app/view_scene.h"
 #include "app/view_script.h"
 #include "app/view_state.h"
+#include "app/view_status.h"
 #include "app/view_window.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
@@ -93,11 +94,12 @@ int run_view(const ViewOptions& o) {
   std::vector<float> onehot(styles.size(), 0.0f);
   size_t next_scripted = 0;
   double sim_t = 0.0, smoothed_ms = 0.0;
-  char text[256], title[160];
+  char title[160];
+  TextBand metrics(1, ViewPresenter::kTextScale);  // glyph widths for fitting the status lines
+  ViewStatusLines status;
   int64_t presented = 0;
   using Clock = std::chrono::steady_clock;
   Clock::time_point last = Clock::now(), first_presented{}, end{}, last_title{};
-  double last_frame_ms = 0.0;
   for (;;) {
     events.clear();
     window.poll(events);
@@ -141,18 +143,26 @@ int run_view(const ViewOptions& o) {
     view.render(sim_t, controls.camera().camera());
     const int g = controls.selected_group();
     const std::span<const float> blend = sim.group_blend(g);
-    std::snprintf(text, sizeof(text), "%.1f fps %.1f ms | %d characters | t %.2f s x%g%s | group %d/%zu %s: %s",
-                  smoothed_ms > 0.0 ? 1e3 / smoothed_ms : 0.0, last_frame_ms, view.count(), sim.time(),
-                  controls.time_scale(), controls.paused() ? " paused" : "", g + 1, scene.groups.size(),
-                  scene.groups[size_t(g)].name.c_str(), styles[size_t(dominant_style(blend))].c_str());
+    ViewStatus now;
+    now.frame_ms = smoothed_ms;  // fps and ms are one measurement
+    now.characters = view.count();
+    now.time = sim.time();
+    now.time_scale = controls.time_scale();
+    now.paused = controls.paused();
+    now.group = g;
+    now.groups = int(scene.groups.size());
+    now.group_name = scene.groups[size_t(g)].name;
+    now.style = styles[size_t(dominant_style(blend))];
+    format_view_status(now, metrics, frame->extent.width, status);
     const bool shot = last_frame && !o.screenshot.empty();
-    presenter.record(*frame, swapchain.bgra(), view.image(), view.width(), view.height(), text, shot);
+    presenter.record(*frame, swapchain.bgra(), view.image(), view.width(), view.height(), status.first_view(),
+                     status.second_view(), shot);
     swapchain.present(*frame);
     ++presented;
 
     // Frame time: from one present to the next (everything the loop does).
     const Clock::time_point done = Clock::now();
-    last_frame_ms = std::chrono::duration<double, std::milli>(done - last).count();
+    const double last_frame_ms = std::chrono::duration<double, std::milli>(done - last).count();
     const double wall_dt = std::min(kMaxFrameSeconds, last_frame_ms * 1e-3);
     last = end = done;
     if (!controls.paused()) sim_t += (o.frame_dt > 0.0 ? o.frame_dt : wall_dt) * controls.time_scale();

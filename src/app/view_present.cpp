@@ -15,15 +15,15 @@ void ViewPresenter::resize(VkExtent2D extent) {
   band_ = TextBand(extent.width, kTextScale);
   band_staging_.clear();
   for (uint32_t i = 0; i < vk::Swapchain::kFramesInFlight; ++i)
-    band_staging_.emplace_back(ctx_, band_.byte_size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload,
-                               "view text band");
+    band_staging_.emplace_back(ctx_, kTextLines * band_.byte_size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                               vk::MemoryUse::Upload, "view text band");
   shot_pitch_ = extent.width * 4;
   shot_ = vk::Buffer(ctx_, VkDeviceSize(shot_pitch_) * extent.height, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                      vk::MemoryUse::Readback, "view screenshot");
 }
 
 void ViewPresenter::record(const vk::SwapchainFrame& frame, bool bgra, VkImage source, uint32_t width,
-                           uint32_t height, std::string_view text, bool screenshot) {
+                           uint32_t height, std::string_view top, std::string_view bottom, bool screenshot) {
   if (frame.extent.width != extent_.width || frame.extent.height != extent_.height) {
     ctx_.wait_idle();  // the staging buffers may be in use by frames in flight
     resize(frame.extent);
@@ -41,11 +41,13 @@ void ViewPresenter::record(const vk::SwapchainFrame& frame, bool bgra, VkImage s
   vkCmdBlitImage(cmd, source, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, frame.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                  1, &blit, VK_FILTER_LINEAR);
 
-  // The text band: rasterized into this slot's staging buffer (its last reader, the slot's
-  // previous frame, has completed: the swapchain waited for the slot's fence).
+  // The text band: both lines rasterized into this slot's staging buffer, one band below the
+  // other (its last reader, the slot's previous frame, has completed: the swapchain waited for
+  // the slot's fence).
   const vk::Buffer& staging = band_staging_[frame.slot];
-  band_.draw(text, std::span<uint8_t>(staging.mapped_as<uint8_t>(), band_.byte_size()));
-  const uint32_t band_height = std::min(band_.height(), frame.extent.height);
+  band_.draw(top, std::span<uint8_t>(staging.mapped_as<uint8_t>(), band_.byte_size()));
+  band_.draw(bottom, std::span<uint8_t>(staging.mapped_as<uint8_t>() + band_.byte_size(), band_.byte_size()));
+  const uint32_t band_height = std::min(kTextLines * band_.height(), frame.extent.height);
   vk::image_barrier(cmd, frame.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);

@@ -22,7 +22,6 @@ namespace {
 // stb_easy_font's documented average is ~270 bytes of vertices per character; 512 leaves room
 // for the densest glyphs.
 constexpr size_t kQuadBytesPerChar = 512;
-constexpr uint32_t kMargin = 2;  // font pixels left of and above the text
 }  // namespace
 
 TextBand::TextBand(uint32_t width, uint32_t scale) : width_(width), scale_(scale) {

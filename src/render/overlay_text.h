@@ -29,6 +29,11 @@ class TextBand {
 
   // Width in pixels that `text` takes at this scale (without the margin).
   uint32_t text_width(std::string_view text);
+  // Pixels left of (and above) the text: kMargin font pixels at this scale. Text fits the band
+  // when margin() + text_width(text) <= width().
+  uint32_t margin() const { return kMargin * scale_; }
+
+  static constexpr uint32_t kMargin = 2;  // font pixels left of and above the text
 
   static constexpr size_t kMaxChars = 255;
   static constexpr uint8_t kBackground = 24;  // band grey level
