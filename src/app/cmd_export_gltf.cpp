@@ -102,12 +102,39 @@ void write(const ExportGltfOptions& o, const SynergyModel& model, std::span<cons
   }
 }
 
+// The file carries one body, the procedural humanoid at scale 1 (save_gltf_animation): a chosen
+// character whose group wears another body (a glTF character) or has sizes (height_scale,
+// height_jitter, width_jitter) would be exported as something the scene does not show. Refused,
+// naming the first such character, its group and the field, rather than written wrong.
+void check_bodies(const Scene& scene, const std::vector<int>& characters, const std::string& scene_name) {
+  for (int c : characters) {
+    size_t g = 0;
+    for (int first = 0; g < scene.groups.size() && c >= first + scene.groups[g].count; ++g)
+      first += scene.groups[g].count;
+    const SceneGroup& grp = scene.groups[g];
+    std::string what;
+    if (!grp.character.empty())
+      what = "wears the character '" + grp.character + "'";
+    else if (grp.height_scale != 1.0f)
+      what = "has height_scale " + format_number(grp.height_scale);
+    else if (grp.height_jitter != 0.0f)
+      what = "has height_jitter " + format_number(grp.height_jitter);
+    else if (grp.width_jitter != 0.0f)
+      what = "has width_jitter " + format_number(grp.width_jitter);
+    if (!what.empty())
+      throw InputError("--characters: character " + std::to_string(c) + " is in group " + std::to_string(g) +
+                       (grp.name.empty() ? "" : " '" + grp.name + "'") + " of " + scene_name + ", which " + what +
+                       ": export-gltf writes the procedural humanoid at scale 1 only (docs/export.md)");
+  }
+}
+
 int export_scene(const ExportGltfOptions& o, const SynergyModel& model) {
   const Scene scene = load_scene_or_default(o.scene, model);
   const std::string scene_name = o.scene.empty() ? "the embedded default scene" : o.scene;
   if (o.characters.empty())
     throw InputError("--characters: required with --scene (e.g. --characters 0,5,12)");
   const std::vector<int> characters = parse_characters(o.characters, scene.count(), scene_name);
+  check_bodies(scene, characters, scene_name);
   const double seconds = o.seconds_given ? o.seconds : scene.duration;
   if (o.fps * scene.dt > 1.0 + 1e-9)
     throw InputError("--fps: at most the scene's step rate, " + format_number(1.0 / scene.dt) +

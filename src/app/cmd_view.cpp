@@ -1,8 +1,9 @@
 // `crowdsynth view`: a window showing a scene live, the same GPU crowd renderer as `render`
 // drawing offscreen, blitted to a swapchain image under two text lines (app/view_status.h: fps
 // and frame time, character count, time, selected group and style). Mouse: orbit (left drag),
-// pan (right/middle drag), zoom (wheel), click the ground to send the selected group there. Keys: app/view_input.h. --frames, --script, --screenshot and
-// --state-out make it scriptable (tests run it under Xvfb).
+// pan (right/middle drag), zoom (wheel), click the ground to send the selected group there.
+// Keys: app/view_input.h. --frames, --script, --screenshot and --state-out make it scriptable
+// (tests run it under Xvfb).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
