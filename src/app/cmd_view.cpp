@@ -167,9 +167,11 @@ int run_view(const ViewOptions& o) {
     const double wall_dt = std::min(kMaxFrameSeconds, last_frame_ms * 1e-3);
     last = end = done;
     if (!controls.paused()) sim_t += (o.frame_dt > 0.0 ? o.frame_dt : wall_dt) * controls.time_scale();
-    smoothed_ms = smoothed_ms > 0.0 ? 0.9 * smoothed_ms + 0.1 * last_frame_ms : last_frame_ms;
+    // Smoothed over about 10 frames (the weight 0.1); the first frame (pipeline warm-up, often
+    // ten times a later one) is left out, as in the rate printed at exit.
+    if (presented > 1) smoothed_ms = smoothed_ms > 0.0 ? 0.9 * smoothed_ms + 0.1 * last_frame_ms : last_frame_ms;
     if (presented == 1) first_presented = done;
-    if (done - last_title > std::chrono::milliseconds(500)) {
+    if (smoothed_ms > 0.0 && done - last_title > std::chrono::milliseconds(500)) {
       std::snprintf(title, sizeof(title), "crowdsynth view - %.1f fps - %d characters", 1e3 / smoothed_ms, view.count());
       window.set_title(title);
       last_title = done;

@@ -30,9 +30,10 @@ void second_line(const ViewStatus& s, const char* group, const char* style, View
 }  // namespace
 
 void format_view_status(const ViewStatus& s, TextBand& band, uint32_t width, ViewStatusLines& out) {
-  const double ms = s.frame_ms > 0.0 ? s.frame_ms : 0.0;
-  const int n = std::snprintf(out.first.data(), out.first.size(), "%.1f fps %.1f ms | %d characters",
-                              ms > 0.0 ? 1e3 / ms : 0.0, ms, s.characters);
+  const double ms = s.frame_ms;
+  const int n = ms > 0.0 ? std::snprintf(out.first.data(), out.first.size(), "%.1f fps %.1f ms | %d characters",
+                                         1e3 / ms, ms, s.characters)
+                         : std::snprintf(out.first.data(), out.first.size(), "- fps - ms | %d characters", s.characters);
   if (n < 0) out.first[0] = '\0';
   const auto fits = [&] { return band.margin() + band.text_width(out.second_view()) <= width; };
   std::array<char, kMaxName + 4> group{}, style{};

@@ -2,7 +2,8 @@
 // The viewer's on-screen status: two text lines above the frame,
 //   "25.6 fps 39.1 ms | 150 characters"
 //   "t 0.27 s x1 paused | group 2/6 east-bound: angry"
-// Both numbers of the first line are one measurement, the smoothed frame time (fps = 1000 / ms).
+// Both numbers of the first line are one measurement, the smoothed frame time (fps = 1000 / ms),
+// shown as "- fps - ms" until there is one.
 // The second line is fitted to the window: the group name, then the style name, is shortened
 // with "..." until the line fits (measured with the text band's own glyph metrics). Formatting
 // allocates nothing (the viewer builds the lines every frame).

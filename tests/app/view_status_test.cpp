@@ -56,7 +56,7 @@ TEST(ViewStatus, FpsAndMillisecondsAreTheSameMeasurement) {
   ViewStatus unmeasured = typical();
   unmeasured.frame_ms = 0.0;
   format_view_status(unmeasured, band, 640, out);
-  EXPECT_EQ(out.first_view(), "0.0 fps 0.0 ms | 150 characters");
+  EXPECT_EQ(out.first_view(), "- fps - ms | 150 characters");
 }
 
 TEST(ViewStatus, WorstCaseLinesFitA640PixelWindow) {
