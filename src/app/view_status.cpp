@@ -22,8 +22,9 @@ void shorten(std::string_view name, size_t keep, std::array<char, kMaxName + 4>&
 
 // Longer text than the capacity is cut (it would not fit any window's line anyway).
 void second_line(const ViewStatus& s, const char* group, const char* style, ViewStatusLines& out) {
-  const int n = std::snprintf(out.second.data(), out.second.size(), "t %.2f s x%g%s | group %d/%d %s: %s", s.time,
-                              s.time_scale, s.paused ? " paused" : "", s.group + 1, s.groups, group, style);
+  const int n = std::snprintf(out.second.data(), out.second.size(),
+                              "t %.2f s x%g%s | group %d/%d %s: %s", s.time, s.time_scale,
+                              s.paused ? " paused" : "", s.group + 1, s.groups, group, style);
   if (n < 0) out.second[0] = '\0';
 }
 
@@ -31,9 +32,11 @@ void second_line(const ViewStatus& s, const char* group, const char* style, View
 
 void format_view_status(const ViewStatus& s, TextBand& band, uint32_t width, ViewStatusLines& out) {
   const double ms = s.frame_ms;
-  const int n = ms > 0.0 ? std::snprintf(out.first.data(), out.first.size(), "%.1f fps %.1f ms | %d characters",
-                                         1e3 / ms, ms, s.characters)
-                         : std::snprintf(out.first.data(), out.first.size(), "- fps - ms | %d characters", s.characters);
+  const int n = ms > 0.0
+                    ? std::snprintf(out.first.data(), out.first.size(),
+                                    "%.1f fps %.1f ms | %d characters", 1e3 / ms, ms, s.characters)
+                    : std::snprintf(out.first.data(), out.first.size(),
+                                    "- fps - ms | %d characters", s.characters);
   if (n < 0) out.first[0] = '\0';
   const auto fits = [&] { return band.margin() + band.text_width(out.second_view()) <= width; };
   std::array<char, kMaxName + 4> group{}, style{};

@@ -17,15 +17,15 @@ namespace crowdsynth {
 
 // What the status shows, for one frame.
 struct ViewStatus {
-  double frame_ms = 0.0;       // smoothed frame time in milliseconds; <= 0: not measured yet
+  double frame_ms = 0.0;  // smoothed frame time in milliseconds; <= 0: not measured yet
   int characters = 0;
-  double time = 0.0;           // simulated seconds
+  double time = 0.0;  // simulated seconds
   double time_scale = 1.0;
   bool paused = false;
-  int group = 0;               // selected group, 0-based
+  int group = 0;  // selected group, 0-based
   int groups = 1;
   std::string_view group_name;
-  std::string_view style;      // the selected group's dominant style
+  std::string_view style;  // the selected group's dominant style
 };
 
 // The two lines, NUL-terminated.

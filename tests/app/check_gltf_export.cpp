@@ -32,11 +32,13 @@ std::vector<float> floats(const tinygltf::Model& m, int index) {
   const tinygltf::Buffer& b = m.buffers.at(size_t(v.buffer));
   const size_t comps = size_t(tinygltf::GetNumComponentsInType(uint32_t(a.type)));
   const size_t stride = v.byteStride ? v.byteStride : comps * sizeof(float);
-  if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) throw std::runtime_error("accessor is not float");
+  if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+    throw std::runtime_error("accessor is not float");
   std::vector<float> out(a.count * comps);
   for (size_t i = 0; i < a.count; ++i) {
     const size_t at = v.byteOffset + a.byteOffset + i * stride;
-    if (at + comps * sizeof(float) > b.data.size()) throw std::runtime_error("accessor outside its buffer");
+    if (at + comps * sizeof(float) > b.data.size())
+      throw std::runtime_error("accessor outside its buffer");
     std::memcpy(out.data() + i * comps, b.data.data() + at, comps * sizeof(float));
   }
   return out;
@@ -61,13 +63,14 @@ int main(int argc, char** argv) {
     tinygltf::Model m;
     std::string err, warn;
     const bool binary = path.size() > 4 && path.substr(path.size() - 4) == ".glb";
-    const bool loaded = binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path) : loader.LoadASCIIFromFile(&m, &err, &warn, path);
+    const bool loaded = binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path)
+                               : loader.LoadASCIIFromFile(&m, &err, &warn, path);
     if (!loaded || !err.empty() || !warn.empty()) {
       std::printf("FAIL: tinygltf: %s%s\n", err.c_str(), warn.c_str());
       return 1;
     }
-    std::printf("%s: %zu skins, %zu nodes, %zu animations\n", path.c_str(), m.skins.size(), m.nodes.size(),
-                m.animations.size());
+    std::printf("%s: %zu skins, %zu nodes, %zu animations\n", path.c_str(), m.skins.size(),
+                m.nodes.size(), m.animations.size());
     bool ok = true;
     if (m.skins.size() != characters)
       ok = fail(std::to_string(m.skins.size()) + " skins, expected " + std::to_string(characters));
@@ -78,18 +81,21 @@ int main(int argc, char** argv) {
     for (const tinygltf::Skin& skin : m.skins) {
       std::printf("skin %s: %zu joints\n", skin.name.c_str(), skin.joints.size());
       if (skin.joints.size() != joints) {
-        ok = fail("skin " + skin.name + " has " + std::to_string(skin.joints.size()) + " joints, the model " +
-                  std::to_string(joints));
+        ok = fail("skin " + skin.name + " has " + std::to_string(skin.joints.size()) +
+                  " joints, the model " + std::to_string(joints));
         continue;
       }
       for (size_t j = 0; j < joints; ++j) {
         const std::string want = skin.name + "_" + skel.names[j];
         const std::string& got = m.nodes.at(size_t(skin.joints[j])).name;
-        if (got != want) ok = fail("skin " + skin.name + " joint " + std::to_string(j) + " is " + got + ", not " + want);
+        if (got != want)
+          ok = fail("skin " + skin.name + " joint " + std::to_string(j) + " is " + got + ", not " +
+                    want);
         const int p = skel.parents[j];
         const int want_parent = p < 0 ? -1 : skin.joints[size_t(p)];
         if (parent[size_t(skin.joints[j])] != want_parent)
-          ok = fail("skin " + skin.name + " joint " + want + " has another parent than in the skeleton");
+          ok = fail("skin " + skin.name + " joint " + want +
+                    " has another parent than in the skeleton");
       }
     }
     if (m.animations.size() != 1) {
@@ -106,26 +112,33 @@ int main(int argc, char** argv) {
     }
     std::sort(inputs.begin(), inputs.end());
     inputs.erase(std::unique(inputs.begin(), inputs.end()), inputs.end());
-    std::printf("animation %s: %zu channels (%zu translation, %zu rotation), %zu time accessor(s)\n",
-                anim.name.c_str(), anim.channels.size(), translations, rotations, inputs.size());
-    if (translations != characters || rotations != characters * joints || anim.channels.size() != characters * (joints + 1))
-      ok = fail("expected " + std::to_string(characters) + " translation and " + std::to_string(characters * joints) +
-                " rotation channels");
+    std::printf(
+        "animation %s: %zu channels (%zu translation, %zu rotation), %zu time accessor(s)\n",
+        anim.name.c_str(), anim.channels.size(), translations, rotations, inputs.size());
+    if (translations != characters || rotations != characters * joints ||
+        anim.channels.size() != characters * (joints + 1))
+      ok = fail("expected " + std::to_string(characters) + " translation and " +
+                std::to_string(characters * joints) + " rotation channels");
     if (inputs.size() != 1) {
       fail("the channels do not share one keyframe-time accessor");
       return 1;
     }
     const tinygltf::Accessor& times = m.accessors.at(size_t(inputs[0]));
     const std::vector<float> t = floats(m, inputs[0]);
-    std::printf("keyframes: %zu, min %g, max %g, data %g .. %g\n", t.size(), times.minValues.empty() ? -1.0 : times.minValues[0],
-                times.maxValues.empty() ? -1.0 : times.maxValues[0], t.empty() ? -1.0 : t.front(), t.empty() ? -1.0 : t.back());
-    if (t.size() != keyframes) ok = fail(std::to_string(t.size()) + " keyframes, expected " + std::to_string(keyframes));
+    std::printf("keyframes: %zu, min %g, max %g, data %g .. %g\n", t.size(),
+                times.minValues.empty() ? -1.0 : times.minValues[0],
+                times.maxValues.empty() ? -1.0 : times.maxValues[0], t.empty() ? -1.0 : t.front(),
+                t.empty() ? -1.0 : t.back());
+    if (t.size() != keyframes)
+      ok = fail(std::to_string(t.size()) + " keyframes, expected " + std::to_string(keyframes));
     if (times.minValues.size() != 1 || times.maxValues.size() != 1) {
       fail("the time accessor has no min/max");
       return 1;
     }
-    if (times.minValues[0] != 0.0 || t.empty() || t.front() != 0.0f) ok = fail("the first keyframe is not at 0");
-    if (std::abs(times.maxValues[0] - seconds) > 1e-6 || t.empty() || std::abs(double(t.back()) - seconds) > 1e-6)
+    if (times.minValues[0] != 0.0 || t.empty() || t.front() != 0.0f)
+      ok = fail("the first keyframe is not at 0");
+    if (std::abs(times.maxValues[0] - seconds) > 1e-6 || t.empty() ||
+        std::abs(double(t.back()) - seconds) > 1e-6)
       ok = fail("the duration is not " + std::string(argv[5]) + " s");
     for (size_t i = 1; i < t.size(); ++i)
       if (!(t[i] > t[i - 1])) ok = fail("keyframe times do not increase at " + std::to_string(i));

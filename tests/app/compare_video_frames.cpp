@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
       video[size_t(k)] = load(argv[2], k, vw, vh);
       if (k == 0) w0 = w, h0 = h;
       if (w != w0 || h != h0 || vw != w0 || vh != h0) {
-        std::printf("FAIL: frame %d is %dx%d (PNG) and %dx%d (video), frame 0 %dx%d\n", k, w, h, vw, vh, w0, h0);
+        std::printf("FAIL: frame %d is %dx%d (PNG) and %dx%d (video), frame 0 %dx%d\n", k, w, h, vw,
+                    vh, w0, h0);
         return 1;
       }
     }
@@ -67,15 +68,21 @@ int main(int argc, char** argv) {
         const double d = mean_abs_rgb(video[size_t(k)], png[size_t(j)]);
         if (d < nearest) nearest = d, nearest_j = j;
       }
-      std::printf("decoded frame %2d: mean abs diff %.3f to PNG %d, %.3f to the nearest other (PNG %d)\n", k, own, k,
-                  nearest, nearest_j);
+      std::printf(
+          "decoded frame %2d: mean abs diff %.3f to PNG %d, %.3f to the nearest other (PNG %d)\n",
+          k, own, k, nearest, nearest_j);
       worst_own = std::max(worst_own, own);
       best_margin = std::min(best_margin, nearest - own);
-      if (!(own < nearest)) ok = (std::printf("FAIL: decoded frame %d is closest to PNG %d\n", k, nearest_j), false);
-      if (own > max_mean) ok = (std::printf("FAIL: decoded frame %d differs by %.3f > %.3f\n", k, own, max_mean), false);
+      if (!(own < nearest))
+        ok = (std::printf("FAIL: decoded frame %d is closest to PNG %d\n", k, nearest_j), false);
+      if (own > max_mean)
+        ok = (std::printf("FAIL: decoded frame %d differs by %.3f > %.3f\n", k, own, max_mean),
+              false);
     }
-    std::printf("%d frames %dx%d: largest own difference %.3f (limit %.3f), smallest margin to another frame %.3f\n", n,
-                w0, h0, worst_own, max_mean, best_margin);
+    std::printf(
+        "%d frames %dx%d: largest own difference %.3f (limit %.3f), smallest margin to another "
+        "frame %.3f\n",
+        n, w0, h0, worst_own, max_mean, best_margin);
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::printf("FAIL: %s\n", e.what());

@@ -49,7 +49,8 @@ TEST(ViewStatus, FpsAndMillisecondsAreTheSameMeasurement) {
     s.frame_ms = ms;
     format_view_status(s, band, 640, out);
     double fps = 0.0, shown_ms = 0.0;
-    ASSERT_EQ(std::sscanf(out.first.data(), "%lf fps %lf ms", &fps, &shown_ms), 2) << out.first_view();
+    ASSERT_EQ(std::sscanf(out.first.data(), "%lf fps %lf ms", &fps, &shown_ms), 2)
+        << out.first_view();
     // Both are printed to 0.1: fps x ms = 1000 up to that rounding.
     EXPECT_NEAR(fps * shown_ms, 1000.0, 0.05 * (fps + shown_ms) + 1e-9) << out.first_view();
   }
@@ -63,7 +64,7 @@ TEST(ViewStatus, WorstCaseLinesFitA640PixelWindow) {
   TextBand band(640, ViewPresenter::kTextScale);
   ViewStatusLines out;
   ViewStatus s;
-  s.frame_ms = 0.0123;  // 81300.8 fps
+  s.frame_ms = 0.0123;     // 81300.8 fps
   s.characters = 1000000;  // the scene limit (crowd/scene.h)
   s.time = 3599.99;        // the longest scene (1 h)
   s.time_scale = 0.0625;   // the slowest time scale (app/view_input.h)
@@ -84,7 +85,8 @@ TEST(ViewStatus, WorstCaseLinesFitA640PixelWindow) {
   EXPECT_NE(second.find("...: straight"), std::string::npos) << second;
   // Shortened no more than needed: one more character of the name would not fit.
   const size_t kept = second.find("...: ") - second.find("a group");
-  const std::string longer = "t 3599.99 s x0.0625 paused | group 20/20 " + name.substr(0, kept + 1) + "...: " + style;
+  const std::string longer =
+      "t 3599.99 s x0.0625 paused | group 20/20 " + name.substr(0, kept + 1) + "...: " + style;
   if (kept + 1 < name.size()) {
     EXPECT_FALSE(fits(band, longer, 640)) << longer;
   }
@@ -97,12 +99,15 @@ TEST(ViewStatus, NamesAreKeptWhenTheWindowIsWideEnough) {
   const std::string name = "a group with a long descriptive name";
   s.group_name = name;
   format_view_status(s, band, 1280, out);
-  EXPECT_EQ(out.second_view(), "t 0.27 s x1 paused | group 2/6 a group with a long descriptive name: angry");
+  EXPECT_EQ(out.second_view(),
+            "t 0.27 s x1 paused | group 2/6 a group with a long descriptive name: angry");
   // The same status at 640 pixels shortens it, and the old one-line layout would not have fit.
   format_view_status(s, band, 640, out);
   EXPECT_TRUE(fits(band, out.second_view(), 640)) << out.second_view();
   EXPECT_NE(out.second_view().find("...: angry"), std::string_view::npos) << out.second_view();
-  EXPECT_FALSE(fits(band, "25.6 fps 39.1 ms | 150 characters | t 0.27 s x1 paused | group 2/6 east-bound: angry", 640));
+  EXPECT_FALSE(fits(
+      band, "25.6 fps 39.1 ms | 150 characters | t 0.27 s x1 paused | group 2/6 east-bound: angry",
+      640));
 }
 
 TEST(ViewStatus, StyleIsShortenedWhenTheGroupNameIsNotEnough) {
