@@ -111,6 +111,8 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   std::span<const CharacterFeedback> feedback() const override { return feedback_; }
 
   const SynergyModel& model() const { return model_; }
+  // The body types and per-character types and sizes it poses with (crowd_bodies.h).
+  const CrowdBodies& bodies() const { return bodies_; }
   const OscillatorDrive& drive() const { return drive_; }
   OscillatorDrive& drive() { return drive_; }
   // Results of the last step: count() x joints skin matrices (world * inverse bind), the full

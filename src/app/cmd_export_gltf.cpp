@@ -1,7 +1,7 @@
 // `crowdsynth export-gltf`: characters of a crowd scene (or one synthesized walk) as an animated
-// skinned glTF 2.0 file (io/gltf_animation.h): the procedural humanoid, one skeleton per
-// character, rotation keyframes per joint and the root's world motion, for Blender, three.js or
-// any glTF viewer.
+// skinned glTF 2.0 file (io/gltf_animation.h): the procedural humanoid (at each character's
+// height scale), one skeleton per character, rotation keyframes per joint and the root's world
+// motion, for Blender, three.js or any glTF viewer.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -102,29 +102,25 @@ void write(const ExportGltfOptions& o, const SynergyModel& model, std::span<cons
   }
 }
 
-// The file carries one body, the procedural humanoid at scale 1 (save_gltf_animation): a chosen
-// character whose group wears another body (a glTF character) or has sizes (height_scale,
-// height_jitter, width_jitter) would be exported as something the scene does not show. Refused,
-// naming the first such character, its group and the field, rather than written wrong.
+// The file carries one body, the procedural humanoid, at a uniform size per character (its
+// height scale, save_gltf_animation's track scale): a chosen character whose group wears another
+// body (a glTF character) or has a width scale (width_jitter) would be exported as something the
+// scene does not show. Refused, naming the first such character, its group and the field, rather
+// than written wrong.
 void check_bodies(const Scene& scene, const std::vector<int>& characters, const std::string& scene_name) {
   for (int c : characters) {
     size_t g = 0;
     for (int first = 0; g < scene.groups.size() && c >= first + scene.groups[g].count; ++g)
       first += scene.groups[g].count;
     const SceneGroup& grp = scene.groups[g];
-    std::string what;
+    const std::string where = "--characters: character " + std::to_string(c) + " is in group " + std::to_string(g) +
+                              (grp.name.empty() ? "" : " '" + grp.name + "'") + " of " + scene_name + ", which ";
     if (!grp.character.empty())
-      what = "wears the character '" + grp.character + "'";
-    else if (grp.height_scale != 1.0f)
-      what = "has height_scale " + format_number(grp.height_scale);
-    else if (grp.height_jitter != 0.0f)
-      what = "has height_jitter " + format_number(grp.height_jitter);
-    else if (grp.width_jitter != 0.0f)
-      what = "has width_jitter " + format_number(grp.width_jitter);
-    if (!what.empty())
-      throw InputError("--characters: character " + std::to_string(c) + " is in group " + std::to_string(g) +
-                       (grp.name.empty() ? "" : " '" + grp.name + "'") + " of " + scene_name + ", which " + what +
-                       ": export-gltf writes the procedural humanoid at scale 1 only (docs/export.md)");
+      throw InputError(where + "wears the character '" + grp.character +
+                       "': export-gltf writes the procedural humanoid only (docs/export.md)");
+    if (grp.width_jitter != 0.0f)
+      throw InputError(where + "has width_jitter " + format_number(grp.width_jitter) +
+                       ": export-gltf writes uniform sizes only (height_scale, height_jitter; docs/export.md)");
   }
 }
 

@@ -49,6 +49,11 @@ std::vector<GltfCharacterTrack> record_scene(SceneRunner& runner, std::span<cons
     tracks[i].name = "c" + std::to_string(c);
     tracks[i].tint_upper = setup.tint_upper[size_t(c)];
     tracks[i].tint_lower = setup.tint_lower[size_t(c)];
+    const CharacterBody& body = cpu->bodies().characters[size_t(c)];
+    if (body.width_scale != 1.0f)
+      throw std::invalid_argument("record_scene: character " + std::to_string(c) +
+                                  " has a width scale (a non-uniform size): not recordable");
+    tracks[i].scale = body.height_scale;
     tracks[i].local_rotations.reserve(keys.steps.size() * size_t(joints));
     tracks[i].root_translations.reserve(keys.steps.size());
   }
@@ -57,10 +62,12 @@ std::vector<GltfCharacterTrack> record_scene(SceneRunner& runner, std::span<cons
     const std::span<const glm::mat4> world = cpu->world_joints();
     for (size_t i = 0; i < characters.size(); ++i) {
       const glm::mat4* w = world.data() + size_t(characters[i]) * size_t(joints);
+      // The world joints carry the body's size transform (anim/crowd_bodies.h): h R_j.
+      const float inv = 1.0f / tracks[i].scale;
       for (int j = 0; j < joints; ++j) {
         const int p = skeleton.parents[size_t(j)];
-        const glm::mat3 r =
-            p < 0 ? glm::mat3(w[j]) : glm::transpose(glm::mat3(w[p])) * glm::mat3(w[j]);
+        const glm::mat3 r = p < 0 ? inv * glm::mat3(w[j])
+                                  : glm::transpose(inv * glm::mat3(w[p])) * (inv * glm::mat3(w[j]));
         tracks[i].local_rotations.push_back(glm::normalize(glm::quat_cast(r)));
       }
       tracks[i].root_translations.push_back(glm::vec3(w[0][3]));

@@ -30,8 +30,11 @@ SceneKeyframes scene_keyframes(double dt, double seconds, double fps);
 // with the character's clothing tints. Local rotations are recovered from the CPU animation's
 // world joint matrices (CpuCrowdAnimation::world_joints: rotation R_j and translation only, so
 // local_j = R_parent^T R_j exactly up to float rounding); the root position is the root joint's
-// world translation. Throws std::invalid_argument when the runner has no CPU animation, a
-// character index is out of range, or the runner is already past the first keyframe.
+// world translation. A character of height scale h (anim/crowd_bodies.h) gets scale h, its
+// rotations with the scale divided out (so FK with offsets x h about the root reproduces its
+// world joints). Throws std::invalid_argument when the runner has no CPU
+// animation, a character index is out of range, the runner is already past the first keyframe,
+// or a chosen character has a width scale other than 1 (non-uniform).
 std::vector<GltfCharacterTrack> record_scene(SceneRunner& runner, std::span<const int> characters,
                                              const SceneKeyframes& keys);
 

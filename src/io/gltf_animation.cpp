@@ -63,6 +63,9 @@ void check_inputs(const Skeleton& skeleton, const SkinnedMesh& mesh, std::span<c
       if (!finite(p))
         throw std::invalid_argument("glTF animation: character '" + c.name +
                                     "' has a non-finite root position");
+    if (!(c.scale > 0.0f) || !std::isfinite(c.scale))
+      throw std::invalid_argument("glTF animation: character '" + c.name +
+                                  "' has a scale that is not a positive finite number");
   }
 }
 
@@ -157,6 +160,7 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
       node.translation = {t.x, t.y, t.z};
       const glm::quat q = glm::normalize(track.local_rotations[size_t(j)]);
       node.rotation = {q.x, q.y, q.z, q.w};
+      if (j == 0 && track.scale != 1.0f) node.scale = {track.scale, track.scale, track.scale};
       if (skeleton.is_end_site[j]) {
         tinygltf::Value::Object extras;
         extras[kGltfEndSiteExtra] = tinygltf::Value(true);

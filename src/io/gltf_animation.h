@@ -26,10 +26,14 @@ namespace crowdsynth {
 //  - tint_upper / tint_lower: linear RGB multipliers of the mesh's upper / lower clothing (vertex
 //    colour alpha 1 / 0.5, shaders/shared/render_layout.h), baked into this character's COLOR_0
 //    so a viewer shows the same clothes as our renderer.
+//  - scale: the character's uniform size (> 0, finite; a scene character's height scale), the
+//    root joint node's scale: its skeleton and mesh are scaled by it about the root joint, whose
+//    world position root_translations still gives. 1 writes no scale.
 struct GltfCharacterTrack {
   std::string name;  // node name prefix ("c12" -> nodes "c12_pelvis", ..., "c12_mesh")
   std::vector<glm::quat> local_rotations;
   std::vector<glm::vec3> root_translations;
+  float scale = 1.0f;
   glm::vec4 tint_upper{1.0f};
   glm::vec4 tint_lower{1.0f};
 };
@@ -40,7 +44,8 @@ struct GltfCharacterTrack {
 // Layout, for character c with J joints (node base b = c (J + 1)); the scene's roots are, per
 // character, its root joint and its mesh node:
 //   node b+j     "<name>_<joint>": translation = skeleton.offsets[j] (the root's = its first
-//                root translation), rotation = its first keyframe, children = its child joints
+//                root translation), rotation = its first keyframe, children = its child joints;
+//                the root's scale = the track's scale when it is not 1
 //   node b+J     "<name>_mesh": mesh c, skin c, no transform (ignored for skinned meshes)
 //   skin c       joints = nodes b .. b+J-1 in skeleton order, skeleton = b, the shared
 //                inverseBindMatrices accessor (mesh.inverse_bind)
@@ -57,7 +62,7 @@ struct GltfCharacterTrack {
 // The file is written to "<path>.tmp" and renamed, so a failed write leaves no file.
 // Throws std::invalid_argument when skeleton or mesh do not validate, there are no characters,
 // times are not finite, start at a negative value or are not strictly increasing, a track's
-// sizes disagree with times x joints, or a value is not finite; std::runtime_error naming the
+// sizes disagree with times x joints, a value is not finite, or a scale is not positive; std::runtime_error naming the
 // path when the file cannot be written.
 void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skeleton,
                          const SkinnedMesh& mesh, std::span<const float> times,

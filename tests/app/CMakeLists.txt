@@ -139,6 +139,13 @@ cli_test(export_gltf_walk 0 "wrote .*walk\\.glb \\(1 character, 25 keyframes at 
          -- ${CLI} export-gltf --style angry --seconds 1 --fps 24 --out ${SCRATCH}/walk.glb)
 cli_test(export_gltf_walk_blend 0 "blend straight=0.5,rushed=1.5, phase drive" -- ${CLI} export-gltf
          --blend straight=0.5,rushed=1.5 --drive phase --seconds 0.5 --out ${SCRATCH}/walk_blend.gltf)
+# Uniform sizes (height_scale, height_jitter) are exported as the root joint's scale: character 1
+# of tests/data/sizes_scene.json is sized, character 5 is not (exactly one node scale in the file;
+# the values against the CPU animation are tests/io/gltf_animation_test).
+cli_test(export_gltf_sizes 0 "wrote .*sizes\\.gltf \\(2 characters, 31 keyframes at 30 fps over 1 s, scene sizes\\)" --
+         ${CLI} export-gltf --scene ${DATA}/sizes_scene.json --characters 1,5 --seconds 1 --out ${SCRATCH}/sizes.gltf)
+add_test(NAME cli/export_gltf_sizes_file COMMAND sh -c "test $(grep -o '\"scale\"' ${SCRATCH}/sizes.gltf | wc -l) -eq 1")
+set_tests_properties(cli/export_gltf_sizes_file PROPERTIES DEPENDS cli/export_gltf_sizes)
 # The exports re-read with tinygltf by a small program (check_gltf_export.cpp): per character a
 # skin with the model skeleton's joints (names, order, parents), the root translation and joint
 # rotation channels, and the keyframe count and duration the command reported.
@@ -146,7 +153,7 @@ add_executable(check_gltf_export check_gltf_export.cpp)
 target_link_libraries(check_gltf_export PRIVATE crowdsynth_core crowdsynth_warnings)
 set(GLTF_MODEL ${PROJECT_SOURCE_DIR}/assets/default_model.csm)
 foreach(check "scene_a;crowd_a.glb;3;61;2" "text;crowd.gltf;1;13;0.5" "default_scene;default_scene.glb;2;4;0.3"
-              "walk;walk.glb;1;25;1")
+              "walk;walk.glb;1;25;1" "sizes;sizes.gltf;2;31;1")
   list(GET check 0 run)
   list(GET check 1 file)
   list(SUBLIST check 2 3 expected)
@@ -191,13 +198,13 @@ cli_test(export_gltf_unknown_style 2 "unknown style 'sad' \\(the model has: stra
          --style sad --out ${GLTF_BAD})
 cli_test(export_gltf_too_long 2 "more than 20,000,000 joint keyframes" -- ${CLI} export-gltf
          --characters 0,1,2,3,4,5,6,7,8,9 --seconds 36000 --fps 60 --out ${GLTF_BAD})
-# The file holds the procedural humanoid at scale 1 only: characters of a group wearing a glTF
-# character, or with sizes, are refused naming the character, its group and the field.
+# The file holds the procedural humanoid at uniform sizes only: characters of a group wearing a
+# glTF character, or with a width scale, are refused naming the character, its group and the field.
 cli_test(export_gltf_refuses_character 2
-         "^crowdsynth: error: --characters: character 0 is in group 0 'knights' of .*knights\\.json, which wears the character 'knight': export-gltf writes the procedural humanoid at scale 1 only \\(docs/export\\.md\\)$"
+         "^crowdsynth: error: --characters: character 0 is in group 0 'knights' of .*knights\\.json, which wears the character 'knight': export-gltf writes the procedural humanoid only \\(docs/export\\.md\\)$"
          -- ${CLI} export-gltf --scene ${SCENES}/knights.json --characters 0 --out ${GLTF_BAD})
-cli_test(export_gltf_refuses_sizes 2
-         "^crowdsynth: error: --characters: character 9 is in group 1 'walkers' of .*knights\\.json, which has height_jitter 0\\.1: export-gltf writes"
+cli_test(export_gltf_refuses_width 2
+         "^crowdsynth: error: --characters: character 9 is in group 1 'walkers' of .*knights\\.json, which has width_jitter 0\\.1: export-gltf writes uniform sizes only"
          -- ${CLI} export-gltf --scene ${SCENES}/knights.json --characters 9,2 --out ${GLTF_BAD})
 cli_test(export_gltf_missing_folder 2 "--out: cannot write .*/no_such_folder/x\\.glb: .* is not an existing folder"
          -- ${CLI} export-gltf --style angry --out ${SCRATCH}/no_such_folder/x.glb)
@@ -205,7 +212,7 @@ cli_test(export_gltf_unwritable 2 "--out: cannot write /proc/" -- ${CLI} export-
 add_test(NAME cli/export_gltf_bad_left_nothing COMMAND sh -c
          "! test -e ${GLTF_BAD} && ! test -e ${GLTF_BAD}.tmp && ! test -e ${SCRATCH}/crowd.fbx")
 set_tests_properties(cli/export_gltf_bad_left_nothing PROPERTIES DEPENDS
-  "cli/export_gltf_unknown_character;cli/export_gltf_character_syntax;cli/export_gltf_character_negative;cli/export_gltf_character_twice;cli/export_gltf_scene_without_characters;cli/export_gltf_seconds_negative;cli/export_gltf_seconds_zero_walk;cli/export_gltf_fps_above_step_rate;cli/export_gltf_bad_extension;cli/export_gltf_bad_scene;cli/export_gltf_missing_scene;cli/export_gltf_style_with_scene;cli/export_gltf_unknown_style;cli/export_gltf_too_long;cli/export_gltf_refuses_character;cli/export_gltf_refuses_sizes")
+  "cli/export_gltf_unknown_character;cli/export_gltf_character_syntax;cli/export_gltf_character_negative;cli/export_gltf_character_twice;cli/export_gltf_scene_without_characters;cli/export_gltf_seconds_negative;cli/export_gltf_seconds_zero_walk;cli/export_gltf_fps_above_step_rate;cli/export_gltf_bad_extension;cli/export_gltf_bad_scene;cli/export_gltf_missing_scene;cli/export_gltf_style_with_scene;cli/export_gltf_unknown_style;cli/export_gltf_too_long;cli/export_gltf_refuses_character;cli/export_gltf_refuses_width")
 
 # The learner end to end on a tiny synthetic clip, then export-bvh from the model it wrote.
 cli_test(learn_smoke 0 "wrote .*learn_smoke\\.csm \\([0-9]+ bytes, 1 styles, 2 sources, 7 learned DOFs\\)" -- ${CLI}

@@ -21,6 +21,7 @@
 #include "anim/humanoid_mesh.h"
 #include "anim/synthesized_walk.h"
 #include "crowd/crowd_test_util.h"
+#include "crowd/scene_bodies.h"
 #include "crowd/scene_recording.h"
 #include "io/gltf_character.h"
 #include "support/test_data.h"
@@ -183,11 +184,12 @@ void check_structure(const tinygltf::Model& m) {
 // An independent evaluator of the file: node local transforms with the animation's channels
 // sampled at keyframe k (exact keyframe, no interpolation), composed from the scene roots.
 std::vector<glm::mat4> evaluate_nodes(const tinygltf::Model& m, size_t k) {
-  std::vector<glm::vec3> t(m.nodes.size(), glm::vec3(0.0f));
+  std::vector<glm::vec3> t(m.nodes.size(), glm::vec3(0.0f)), s(m.nodes.size(), glm::vec3(1.0f));
   std::vector<glm::quat> r(m.nodes.size(), glm::quat(1, 0, 0, 0));
   for (size_t i = 0; i < m.nodes.size(); ++i) {
     const tinygltf::Node& n = m.nodes[i];
-    EXPECT_TRUE(n.matrix.empty() && n.scale.empty());
+    EXPECT_TRUE(n.matrix.empty());
+    if (n.scale.size() == 3) s[i] = glm::vec3(n.scale[0], n.scale[1], n.scale[2]);
     if (n.translation.size() == 3)
       t[i] = glm::vec3(n.translation[0], n.translation[1], n.translation[2]);
     if (n.rotation.size() == 4)
@@ -210,7 +212,8 @@ std::vector<glm::mat4> evaluate_nodes(const tinygltf::Model& m, size_t k) {
     const auto [node, parent] = stack.back();
     stack.pop_back();
     global[size_t(node)] =
-        parent * glm::translate(glm::mat4(1.0f), t[size_t(node)]) * glm::mat4_cast(r[size_t(node)]);
+        parent * glm::translate(glm::mat4(1.0f), t[size_t(node)]) * glm::mat4_cast(r[size_t(node)]) *
+        glm::scale(glm::mat4(1.0f), s[size_t(node)]);
     for (int c : m.nodes[size_t(node)].children) stack.push_back({c, global[size_t(node)]});
   }
   return global;
@@ -251,6 +254,7 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
   EXPECT_EQ(input.count, 61u);
   EXPECT_EQ(input.minValues[0], 0.0);
   EXPECT_NEAR(input.maxValues[0], 2.0, 1e-6);
+  for (const tinygltf::Node& n : m.nodes) EXPECT_TRUE(n.scale.empty()) << n.name;  // all at size 1
   // Each skin lists its character's joints in skeleton order; their parents mirror the skeleton.
   std::vector<int> parent_node(m.nodes.size(), -1);
   for (size_t n = 0; n < m.nodes.size(); ++n)
@@ -312,6 +316,81 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, GltfAnimationExport, ::testing::ValuesIn(kAnimationSuffix));
+
+// Characters of uniform size (height_scale, height_jitter): the root joint node carries the
+// size, and the file's joints (translations and scaled axes) equal the CPU animation's world
+// joints, which include the size transform (anim/crowd_bodies.h).
+TEST(GltfAnimation, SizedCharactersMatchTheCpuWorldJoints) {
+  const SynergyModel& model = test::default_model();
+  const Scene scene = test::scene_from(R"({"name": "sizes", "duration": 2, "seed": 3, "groups": [
+    {"name": "tall", "count": 4, "style": "straight", "heading": 0.4,
+     "placement": {"pattern": "line", "from": [-2, 0], "to": [2, 0]}, "goals": [[0, 20]],
+     "goals_relative": true, "height_scale": 1.2, "height_jitter": 0.1},
+    {"name": "plain", "count": 2, "style": "brisk", "placement": {"pattern": "line", "from": [-1, -3], "to": [1, -3]}}]})");
+  const std::vector<int> characters = {1, 3, 5};
+  const SceneKeyframes keys = scene_keyframes(scene.dt, 1.0, 30.0);
+  std::vector<GltfCharacterTrack> tracks;
+  {
+    SceneRunner runner(scene, model, false);
+    tracks = record_scene(runner, characters, keys);
+  }
+  // The sizes are the scene's (scene_bodies.h): 1.2 (1 +- 0.1) for the first group, 1 for the other.
+  const CrowdBodies bodies = make_scene_bodies(scene, model, make_humanoid_mesh(model.skeleton)).bodies;
+  for (size_t c = 0; c < characters.size(); ++c) {
+    const float h = bodies.characters[size_t(characters[c])].height_scale;
+    EXPECT_EQ(tracks[c].scale, h) << c;
+  }
+  EXPECT_GT(std::abs(tracks[0].scale - 1.0f), 0.05f);
+  EXPECT_NE(tracks[0].scale, tracks[1].scale);
+  EXPECT_EQ(tracks[2].scale, 1.0f);
+  const std::filesystem::path path = test::scratch_dir("gltf_animation_sizes") / "sizes.glb";
+  save_gltf_animation(path, model.skeleton, make_humanoid_mesh(model.skeleton), keys.times, tracks);
+  const tinygltf::Model m = reimport(path);
+  check_structure(m);
+  const int joints = model.skeleton.joint_count();
+  for (size_t c = 0; c < characters.size(); ++c) {
+    const tinygltf::Node& root = m.nodes[size_t(m.skins[c].joints[0])];
+    if (c < 2) {
+      ASSERT_EQ(root.scale.size(), 3u);
+      for (double v : root.scale) EXPECT_EQ(float(v), tracks[c].scale);
+    } else {
+      EXPECT_TRUE(root.scale.empty());
+    }
+    for (int j = 1; j < joints; ++j) EXPECT_TRUE(m.nodes[size_t(m.skins[c].joints[size_t(j)])].scale.empty());
+  }
+  // Twin, as in SceneRoundTripMatchesCpuForwardKinematics: positions within 10 um, axes (of
+  // length h) within 1e-5 h.
+  SceneRunner twin(scene, model, false);
+  float max_error = 0.0f, max_axis_error = 0.0f;
+  for (size_t k = 0; k < keys.steps.size(); ++k) {
+    while (twin.simulation().steps() < keys.steps[k]) twin.step();
+    const std::vector<glm::mat4> global = evaluate_nodes(m, k);
+    for (size_t c = 0; c < characters.size(); ++c)
+      for (int j = 0; j < joints; ++j) {
+        const glm::mat4& cpu = twin.cpu_animation()->world_joints()[size_t(characters[c]) * size_t(joints) + size_t(j)];
+        const glm::mat4& file = global[size_t(m.skins[c].joints[size_t(j)])];
+        max_error = std::max(max_error, glm::length(glm::vec3(cpu[3]) - glm::vec3(file[3])));
+        for (int a = 0; a < 3; ++a)
+          max_axis_error =
+              std::max(max_axis_error, glm::length(glm::vec3(cpu[a]) - glm::vec3(file[a])) / tracks[c].scale);
+      }
+  }
+  std::printf("sized characters: max joint position error %.3g m, max joint axis error %.3g\n", double(max_error),
+              double(max_axis_error));
+  EXPECT_LT(max_error, 1e-5f);
+  EXPECT_LT(max_axis_error, 1e-5f);
+}
+
+// A width scale (non-uniform) cannot be a node scale of the root: record_scene refuses it.
+TEST(GltfAnimation, WidthScaledCharactersAreNotRecorded) {
+  const SynergyModel& model = test::default_model();
+  const Scene scene = test::scene_from(R"({"name": "wide", "duration": 1, "groups": [
+    {"name": "wide", "count": 2, "style": "straight", "placement": {"pattern": "line", "from": [-1, 0], "to": [1, 0]},
+     "width_jitter": 0.1}]})");
+  SceneRunner runner(scene, model, false);
+  const std::vector<int> characters = {0};
+  EXPECT_THROW(record_scene(runner, characters, scene_keyframes(scene.dt, 0.5, 30.0)), std::invalid_argument);
+}
 
 // The single synthesized walk: the file's joints at keyframe f equal forward kinematics of the
 // walk's frame f (root at its world position), and the clothing tints reach COLOR_0.
@@ -433,6 +512,11 @@ TEST(GltfAnimation, BadInputsThrowAndWriteNothing) {
   GltfCharacterTrack inf = good;
   inf.root_translations[1].x = INFINITY;
   expect_throw("h.glb", times, {inf});
+  for (float bad : {0.0f, -1.0f, std::nanf(""), INFINITY}) {
+    GltfCharacterTrack scaled = good;
+    scaled.scale = bad;
+    expect_throw("i.glb", times, {scaled});
+  }
 }
 
 }  // namespace
