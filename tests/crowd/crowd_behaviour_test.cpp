@@ -92,7 +92,8 @@ TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
 // Large single-step slips came from heading chatter: the predictive term switched on and off as a
 // neighbour's relative velocity flickered between approaching and receding (NavigationParams::
 // predict_ramp). Measured on the emotions scene (24 walkers shuttling around a pillar, 30 s):
-// max anchored slip 66.5 mm per step with the switched term, 50.4 mm with the ramp. Bound 56 mm;
+// max anchored slip 59.6 mm per step with the switched term, 32.1 mm with the ramp (first 20 s;
+// 66.5 and 50.4 with sigma_phi 0.8 rad and avoid_gain 3). Bound 56 mm;
 // the switched term must stay above it (the bound means something).
 TEST(FootLocomotion, NoChatterSlipsInTheEmotionsScene) {
   Scene s = test::shipped_scene("emotions");

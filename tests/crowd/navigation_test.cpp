@@ -156,7 +156,8 @@ TEST(Navigation, TwoWalkersHeadOnPassAndArrive) {
 }
 
 // Measured (assets/scenes/crossing.json, 200 characters, two blocks of 10 x 10 head-on, 45 s):
-// 230 collision events (pairs coming closer than 2 body radii), 148 of 200 arrived. Bound 300.
+// 124 collision events (pairs coming closer than 2 body radii), 156 of 200 arrived (159 and 181
+// with sigma_phi 0.8 rad and avoid_gain 3). Bound 300.
 TEST(Navigation, CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound) {
   const Scene s = test::shipped_scene("crossing");
   SceneRunner run(s, test::default_model());
