@@ -47,7 +47,9 @@ int main(int argc, char** argv) {
   }
   std::printf("predictive term every %d step%s per character; pair kernel: %s\n\n", predict_every,
               predict_every == 1 ? "" : "s", nav::pair_back_end_name(back_end));
-  std::printf("| characters | threads | step ms (mean) | step ms (best) | grid ms | terms ms | neighbour search ms (share) | neighbours/char |\n");
+  std::printf(
+      "| characters | threads | step ms (mean) | step ms (best) | grid ms | terms ms | neighbour "
+      "search ms (share) | neighbours/char |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n : {1000, 10000, 100000}) {
     std::mt19937_64 rng(42);
@@ -70,7 +72,8 @@ int main(int argc, char** argv) {
     double total = 0.0, best = 1e30, grid = 0.0, terms = 0.0, search = 0.0;
     int64_t neighbours = 0;
     for (int s = 0; s < steps + 2; ++s) {
-      for (int i = 0; i < n; ++i) v[size_t(i)] = 1.2f * glm::vec2(std::sin(phi[size_t(i)]), std::cos(phi[size_t(i)]));
+      for (int i = 0; i < n; ++i)
+        v[size_t(i)] = 1.2f * glm::vec2(std::sin(phi[size_t(i)]), std::cos(phi[size_t(i)]));
       const auto t0 = Clock::now();
       nav.heading_rates({p, phi, v, goal, {}}, rate);
       const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -94,8 +97,9 @@ int main(int argc, char** argv) {
     terms /= steps;
     search /= steps;
     // count_neighbours runs on one thread; its share is of the single-thread equivalent.
-    std::printf("| %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f (%.0f %%) | %.1f |\n", n, threads, total, best, grid, terms, search,
-                100.0 * search / (total * threads), double(neighbours) / n);
+    std::printf("| %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f (%.0f %%) | %.1f |\n", n, threads,
+                total, best, grid, terms, search, 100.0 * search / (total * threads),
+                double(neighbours) / n);
   }
   return 0;
 }

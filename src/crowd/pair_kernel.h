@@ -18,7 +18,8 @@ namespace crowdsynth::nav {
 // Cutoffs and widths of a step, shared by every character (squared radii in m^2, inverse widths
 // as 1 / (2 sigma^2)); see NavigationSystem::heading_rates for how they follow from the params.
 struct PairScalars {
-  float r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos, min_speed, inv_min_speed, inv_ramp;
+  float r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos, min_speed, inv_min_speed,
+      inv_ramp;
   bool ramp;  // the predictive term's ramp weight is on
   float i_sphi, i_sd, i_psphi, i_psd, cut_phi, cut_pphi, tie, sin_tie;
   bool avoid;  // evaluate the instantaneous avoidance sum
@@ -64,7 +65,9 @@ const char* pair_back_end_name(PairBackEnd b);
 
 // The two kernels (pair_kernel_lanes4.cpp, pair_kernel_lanes8.cpp; the second exists on x86-64
 // only and must only be called where pair_back_end_supported(Lanes8)).
-PairSums pair_terms_lanes4(const PairScalars&, const PairCharacter&, const SortedCrowd&, std::span<const RowRange>);
-PairSums pair_terms_lanes8(const PairScalars&, const PairCharacter&, const SortedCrowd&, std::span<const RowRange>);
+PairSums pair_terms_lanes4(const PairScalars&, const PairCharacter&, const SortedCrowd&,
+                           std::span<const RowRange>);
+PairSums pair_terms_lanes8(const PairScalars&, const PairCharacter&, const SortedCrowd&,
+                           std::span<const RowRange>);
 
 }  // namespace crowdsynth::nav

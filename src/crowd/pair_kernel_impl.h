@@ -10,9 +10,10 @@
 // buffers; stage 2 (flush_avoid(), flush_predict()) evaluates the angular terms (atan2, exp) on
 // the survivors only: in a 0.25 / m^2 crowd ~6 and ~8 of the ~27 characters within the query
 // radius. The predictive survivors keep their offset and relative velocity; t* (a division) and
-// the closest approach are computed in stage 2, for them only. A full buffer is flushed up to a multiple of four survivors and the rest moved to its
-// front, so survivor g of a character always lands in lane g mod 4 of the four-lane sums whatever
-// the back end's width (pair_kernel.h: bit-identical back ends).
+// the closest approach are computed in stage 2, for them only. A full buffer is flushed up to a
+// multiple of four survivors and the rest moved to its front, so survivor g of a character always
+// lands in lane g mod 4 of the four-lane sums whatever the back end's width (pair_kernel.h:
+// bit-identical back ends).
 #include <cstring>
 #include <limits>
 
@@ -29,7 +30,7 @@ struct Lanes4 {
   using V = F4;
   static constexpr int kWidth = 4;
   static constexpr bool kBranchFree = false;  // appends cost a loop: skip groups with no survivor
-  static constexpr int kGather = 0;          // rows are processed where they lie
+  static constexpr int kGather = 0;           // rows are processed where they lie
   static V loadu(const float* p) { return lanes::loadu(p); }
   static V iota() { return lanes::iota(); }
   // Appends lane q of every src[k] to dst[k][n] for each set bit q of mask; n += the count.
@@ -55,9 +56,20 @@ class PairTerms {
 
  public:
   PairTerms(const PairScalars& s, const PairCharacter& ch)
-      : s_(s), predict_on_(ch.predict), fx_(c(ch.fx)), fz_(c(ch.fz)), xi_(c(ch.x)), zi_(c(ch.z)), vx_(c(ch.vx)),
-        vz_(c(ch.vz)), r_avoid2_(c(s.r_avoid2)), r_pred2_(c(s.r_pred2)), min_vv_(c(s.min_vv)),
-        horizon_(c(s.horizon)), pc_cut2_(c(s.pc_cut2)), tiny_(c(s.tiny)) {}
+      : s_(s),
+        predict_on_(ch.predict),
+        fx_(c(ch.fx)),
+        fz_(c(ch.fz)),
+        xi_(c(ch.x)),
+        zi_(c(ch.z)),
+        vx_(c(ch.vx)),
+        vz_(c(ch.vz)),
+        r_avoid2_(c(s.r_avoid2)),
+        r_pred2_(c(s.r_pred2)),
+        min_vv_(c(s.min_vv)),
+        horizon_(c(s.horizon)),
+        pc_cut2_(c(s.pc_cut2)),
+        tiny_(c(s.tiny)) {}
 
   // Candidates [b, e) of the sorted arrays (readable up to e + kMaxLanes - 1: they are padded).
   void candidates(const SortedCrowd& crowd, int32_t b, int32_t e) {
@@ -102,7 +114,9 @@ class PairTerms {
       const V sin_d = fx_ * uz - fz_ * ux, cos_d = fz_ * uz + fx_ * ux;
       L::min_into(front2_, lanes::select(valid & (cos_d > c(s_.slow_cos)), d2, none));
       if (s_.avoid)
-        L::accumulate(avoid_, valid & repulsion(sin_d, cos_d, d2, c(s_.i_sphi), c(s_.i_sd), c(s_.cut_phi)), m - l);
+        L::accumulate(avoid_,
+                      valid & repulsion(sin_d, cos_d, d2, c(s_.i_sphi), c(s_.i_sd), c(s_.cut_phi)),
+                      m - l);
     }
     keep_rest(m, na_, ax_, az_, ad2_);
   }
@@ -111,7 +125,8 @@ class PairTerms {
     clear_after(np_, px_, pz_, pvx_, pvz_);
     const V zero = c(0.0f), one = c(1.0f);
     for (int l = 0; l < m; l += kW) {
-      const V dx = L::loadu(px_ + l), dz = L::loadu(pz_ + l), vx = L::loadu(pvx_ + l), vz = L::loadu(pvz_ + l);
+      const V dx = L::loadu(px_ + l), dz = L::loadu(pz_ + l), vx = L::loadu(pvx_ + l),
+              vz = L::loadu(pvz_ + l);
       const V vv = vx * vx + vz * vz;
       const V t = -(dx * vx + dz * vz) / vv;
       V rx = dx + vx * t, rz = dz + vz * t;
@@ -123,16 +138,20 @@ class PairTerms {
       // No direction at all (both on the very same spot): no term.
       const V valid = lanes::and_not(rl == zero, L::iota() < c(float(m - l)));
       const V ux = rx / rl, uz = rz / rl;
-      const V w = s_.ramp ? lanes::min(one, t * c(s_.inv_ramp)) *
-                                lanes::min(one, (lanes::sqrt(vv) - c(s_.min_speed)) * c(s_.inv_min_speed))
-                          : one;
-      const V term = repulsion(fx_ * uz - fz_ * ux, fz_ * uz + fx_ * ux, dpc2, c(s_.i_psphi), c(s_.i_psd), c(s_.cut_pphi));
+      const V w =
+          s_.ramp ? lanes::min(one, t * c(s_.inv_ramp)) *
+                        lanes::min(one, (lanes::sqrt(vv) - c(s_.min_speed)) * c(s_.inv_min_speed))
+                  : one;
+      const V term = repulsion(fx_ * uz - fz_ * ux, fz_ * uz + fx_ * ux, dpc2, c(s_.i_psphi),
+                               c(s_.i_psd), c(s_.cut_pphi));
       L::accumulate(predict_, valid & (w * term), m - l);
     }
     keep_rest(m, np_, px_, pz_, pvx_, pvz_);
   }
 
-  PairSums sums() const { return {lanes::sum(avoid_), lanes::sum(predict_), lanes::min_of(front2_)}; }
+  PairSums sums() const {
+    return {lanes::sum(avoid_), lanes::sum(predict_), lanes::min_of(front2_)};
+  }
 
  private:
   // sin(D) exp(-D^2 / (2 s_phi^2) - d^2 / (2 s_d^2)) with the tie rule (zero where the angular
@@ -144,7 +163,8 @@ class PairTerms {
     const V tied = ad < c(s_.tie);
     delta = lanes::select(tied, c(s_.tie), delta);
     sin_d = lanes::select(tied, c(s_.sin_tie), sin_d);
-    return lanes::and_not(ad > cut_angle, sin_d * lanes::exp_neg(-delta * delta * inv2_sphi2 - d2 * inv2_sd2));
+    return lanes::and_not(ad > cut_angle,
+                          sin_d * lanes::exp_neg(-delta * delta * inv2_sphi2 - d2 * inv2_sd2));
   }
   // Zeroes the lane group after the buffers' n entries: stage 2 reads whole lane groups (and
   // masks the lanes past the last entry), so those lanes hold finite values, not whatever the
@@ -160,7 +180,8 @@ class PairTerms {
     n -= m;
   }
 
-  static constexpr int kSurvivors = 64;  // buffer entries; flushed when fewer than a lane group are left
+  static constexpr int kSurvivors =
+      64;  // buffer entries; flushed when fewer than a lane group are left
   const PairScalars& s_;
   bool predict_on_;
   V fx_, fz_, xi_, zi_, vx_, vz_;  // forward, position and velocity of i
@@ -184,8 +205,8 @@ PairSums pair_terms(const PairScalars& s, const PairCharacter& ch, const SortedC
   if constexpr (L::kGather > 0) {
     // Wide lanes: a row holds ~5 candidates, so row by row most lanes of a group would be
     // masked; the rows are first copied into one contiguous run (in the same order).
-    alignas(32) float x[L::kGather + kMaxLanes], z[L::kGather + kMaxLanes], vx[L::kGather + kMaxLanes],
-        vz[L::kGather + kMaxLanes];
+    alignas(32) float x[L::kGather + kMaxLanes], z[L::kGather + kMaxLanes],
+        vx[L::kGather + kMaxLanes], vz[L::kGather + kMaxLanes];
     int32_t n = 0;
     for (const RowRange& r : rows) {
       const int32_t len = r.end - r.begin;

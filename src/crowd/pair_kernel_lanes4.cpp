@@ -26,8 +26,8 @@ PairBackEnd best_pair_back_end() {
 
 PairKernel pair_kernel(PairBackEnd b) {
   if (!pair_back_end_supported(b))
-    throw std::invalid_argument(std::string("navigation: this CPU cannot run the ") + pair_back_end_name(b) +
-                                " pair kernel");
+    throw std::invalid_argument(std::string("navigation: this CPU cannot run the ") +
+                                pair_back_end_name(b) + " pair kernel");
 #if defined(__x86_64__)
   if (b == PairBackEnd::Lanes8) return &pair_terms_lanes8;
 #endif

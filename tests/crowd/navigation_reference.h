@@ -14,9 +14,9 @@ namespace crowdsynth::test {
 // The scalar definition of navigation.h evaluated over all pairs (no grid, std::exp, pairs in
 // index order): the optimized step (grid rows trimmed to the query disc, lane pair kernels,
 // polynomial exp) must agree with it to float rounding.
-inline std::vector<float> reference_rates(const NavigationParams& p, const std::vector<glm::vec2>& pos,
-                                   const std::vector<float>& phi, const std::vector<glm::vec2>& vel,
-                                   const std::vector<float>& goal, std::vector<float>& speed) {
+inline std::vector<float> reference_rates(
+    const NavigationParams& p, const std::vector<glm::vec2>& pos, const std::vector<float>& phi,
+    const std::vector<glm::vec2>& vel, const std::vector<float>& goal, std::vector<float>& speed) {
   auto rep = [&](float s, float c, float d2, float sphi, float sd) {
     float delta = std::atan2(s, c);
     if (std::fabs(delta) > 3.0f * sphi) return 0.0f;
@@ -53,11 +53,13 @@ inline std::vector<float> reference_rates(const NavigationParams& p, const std::
       const glm::vec2 u = glm::normalize(dpc2 < 1e-8f ? d : r);
       const float w = std::min(1.0f, t / p.predict_ramp) *
                       std::min(1.0f, (std::sqrt(vv) - p.predict_min_speed) / p.predict_min_speed);
-      predict += w * rep(fx * u.y - fz * u.x, fz * u.y + fx * u.x, dpc2, p.predict_sigma_phi, p.predict_sigma_d);
+      predict += w * rep(fx * u.y - fz * u.x, fz * u.y + fx * u.x, dpc2, p.predict_sigma_phi,
+                         p.predict_sigma_d);
     }
     rate += p.avoid_gain * avoid + p.predict_gain * predict;
     out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
-    speed[i] = std::clamp((std::min(front, 1e15f) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f);
+    speed[i] =
+        std::clamp((std::min(front, 1e15f) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f);
   }
   return out;
 }

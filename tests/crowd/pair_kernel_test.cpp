@@ -25,7 +25,8 @@ Crowd random_crowd(int n, float side, unsigned seed) {
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   Crowd c;
   for (int i = 0; i < n; ++i) {
-    const float px = side * u(rng), pz = side * u(rng);  // sequenced: the same inputs with any compiler
+    const float px = side * u(rng),
+                pz = side * u(rng);  // sequenced: the same inputs with any compiler
     c.p.push_back(glm::vec2(px, pz));
     c.phi.push_back(6.2831853f * u(rng) - 3.14159265f);
     const float speed = 0.5f + u(rng);
@@ -66,9 +67,12 @@ TEST(PairKernel, BackEndsGiveTheSameBits) {
   // The packed crowd overflows the avoidance survivors (64) of nearly every character.
   ASSERT_GT(neighbours_within(packed, 2.7f), 150.0);
   const std::vector<Case> cases = {
-      {"street", street, NavigationParams{}, {}},       {"street, no ramp", street, no_ramp, {}},
-      {"street, staggered", street, staggered, {}},     {"packed", packed, NavigationParams{}, {}},
-      {"packed, no ramp", packed, no_ramp, {}},         {"packed, no avoidance term", packed, no_avoid_slow, no_avoid},
+      {"street", street, NavigationParams{}, {}},
+      {"street, no ramp", street, no_ramp, {}},
+      {"street, staggered", street, staggered, {}},
+      {"packed", packed, NavigationParams{}, {}},
+      {"packed, no ramp", packed, no_ramp, {}},
+      {"packed, no avoidance term", packed, no_avoid_slow, no_avoid},
   };
   for (const Case& c : cases) {
     NavigationSystem four(c.params, 2), eight(c.params, 2);
