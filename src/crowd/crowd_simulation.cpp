@@ -78,6 +78,7 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   goal_heading_.assign(size_t(n), kNoGoal);
   turn_mu_.assign(size_t(n), 0.0f);
   follow_.assign(size_t(n), 1.0f);
+  follow_target_.assign(size_t(n), 1.0f);
   speed_.assign(size_t(n), 1.0f);
   speed_target_.assign(size_t(n), 1.0f);
   waypoint_.assign(size_t(n), 0);
@@ -123,7 +124,7 @@ void CrowdSimulation::behaviour() {
     const size_t i = size_t(c);
     const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];
     const glm::vec2 p = position_[i];
-    follow_[i] = 1.0f;
+    follow_target_[i] = 1.0f;
     const int leader = setup_.leader[i];
     if (leader >= 0) {
       const size_t l = size_t(leader);
@@ -133,7 +134,7 @@ void CrowdSimulation::behaviour() {
       const glm::vec2 d = aim - p;
       const float dist = std::sqrt(glm::dot(d, d));
       const FollowSpec& f = g.follow;
-      follow_[i] = std::clamp(1.0f + f.kappa * (dist - f.distance) / f.distance, f.min_factor, f.max_factor);
+      follow_target_[i] = std::clamp(1.0f + f.kappa * (dist - f.distance) / f.distance, f.min_factor, f.max_factor);
       goal_heading_[i] = dist > 1e-6f ? direction_angle(d) : kNoGoal;
       continue;
     }
@@ -210,6 +211,11 @@ void CrowdSimulation::step() {
     if (setup_.jitter_style[i] >= 0) row[size_t(setup_.jitter_style[i])] += (1.0f - mu) * setup_.jitter_amount[i];
     if (turn_style >= 0) row[size_t(turn_style)] += mu;
     speed_[i] += (speed_target_[i] - speed_[i]) * turn_alpha;  // same low-pass as the turn blend
+    // The follow factor too: unfiltered, a squad follower's cadence followed the distance to its
+    // aim point step by step, the planted-foot extrapolation (locomotion) amplifies a
+    // step-to-step alternation of the feet 7x into the root, and the loop through the distance
+    // rang up to root jumps of +-0.14 m and 182 mm foot slips per step (following scene, 30.8 s).
+    follow_[i] += (follow_target_[i] - follow_[i]) * turn_alpha;
     // Cadence: the blend's, times the character's jitter and the following factor.
     const float cadence = blend_cadence(model_, row) * setup_.cadence_factor[i] * follow_[i] * speed_[i];
     // Root from the planted foot.

@@ -64,7 +64,8 @@ class CrowdSimulation {
   std::span<const int> waypoints_reached() const { return reached_; }
   std::span<const int> laps() const { return laps_; }
   std::span<const int> leaders() const { return setup_.leader; }
-  // Per character: the follow cadence factor of the last step (1 for non-followers).
+  // Per character: the follow cadence factor of the last step (1 for non-followers), low-passed
+  // like the turn blend (0.3 s) from the distance rule of the scene's follow spec.
   std::span<const float> follow_factors() const { return follow_; }
   const CrowdCoupling& coupling() const { return coupling_; }
   const FootLocomotion& locomotion() const { return locomotion_; }
@@ -112,7 +113,7 @@ class CrowdSimulation {
   float turn_rate_left_ = 0.0f, turn_rate_right_ = 0.0f;  // rad/s of the turn styles
   // State (SoA).
   std::vector<glm::vec2> position_, velocity_;
-  std::vector<float> heading_, rate_, goal_heading_, turn_mu_, follow_, speed_, speed_target_;
+  std::vector<float> heading_, rate_, goal_heading_, turn_mu_, follow_, follow_target_, speed_, speed_target_;
   std::vector<int> waypoint_, reached_, laps_;
   std::vector<double> arrival_;
   std::vector<CharacterControl> posed_, last_written_;

@@ -191,6 +191,19 @@ TEST(Synchronization, CouplingFadesInWithoutStartUpSlips) {
   EXPECT_GT(without, 3.0 * with_ramp) << "ramped " << with_ramp * 1e3 << " mm, switched " << without * 1e3 << " mm";
 }
 
+// A squad follower's cadence used to follow the distance to its aim point step by step; the
+// planted-foot extrapolation amplifies a step-to-step alternation of the feet into the root, and
+// the loop through the distance rang up (following scene, a squad member at 30.8 s: root jumps of
+// +-0.14 m, 182 mm anchored slip in one step). The follow factor is now low-passed like the
+// speed factor. Measured over the whole 40 s: max 63.9 mm (p99 13.0). Bound 100 mm.
+TEST(Following, FollowersDoNotRingUpTheirCadence) {
+  const Scene s = test::shipped_scene("following");
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  const MetricsReport r = run.report(10);
+  EXPECT_LT(r.anchored_slip.max, 0.1) << "max anchored slip " << r.anchored_slip.max * 1e3 << " mm";
+}
+
 // A looping route counts every waypoint reached and every lap; its arrival is the end of the
 // first lap. One walker shuttling between two points 8 m apart at ~1.3 m/s: a leg takes ~6-7 s
 // (plus the turn), so 40 s give at least 4 waypoints and 2 laps.
