@@ -58,22 +58,7 @@ int run_record(const SimulateOptions& o, bool animation_given) {
   // Bad model or scene files are reported before any Vulkan work.
   {
     const SynergyModel model = load_model_or_default(o.model);
-    const Scene scene = load_scene_or_default(o.scene, model, o.count);
-    // A state file (format version 1) carries no body types or sizes: render --state draws the
-    // procedural humanoid at scale 1, so a scene with glTF characters or size variety would render
-    // differently from the scene itself. Refused rather than recorded wrong.
-    for (size_t g = 0; g < scene.groups.size(); ++g) {
-      const SceneGroup& grp = scene.groups[g];
-      const char* field = !grp.character.empty() ? "character"
-                          : grp.height_scale != 1.0f ? "height_scale"
-                          : grp.height_jitter != 0.0f ? "height_jitter"
-                          : grp.width_jitter != 0.0f ? "width_jitter"
-                                                     : nullptr;
-      if (field)
-        throw InputError(scene.source + ": groups[" + std::to_string(g) + "]." + field +
-                         ": --out records the procedural humanoid at scale 1 only (state files carry no body "
-                         "types or sizes); render this scene with render --scene");
-    }
+    (void)load_scene_or_default(o.scene, model, o.count);
   }
   vk::ContextOptions copts;
   copts.device_name = o.device;
@@ -96,7 +81,8 @@ int run_record(const SimulateOptions& o, bool animation_given) {
   const CrowdSetup& setup = run->runner->setup();
   std::vector<CrowdStateTint> tints(static_cast<size_t>(n));
   for (size_t c = 0; c < tints.size(); ++c) tints[c] = {setup.tint_upper[c], setup.tint_lower[c]};
-  CrowdStateWriter writer(o.out, h, tints);
+  // Body types and sizes (version 2): render --state rebuilds the bodies from these.
+  CrowdStateWriter writer(o.out, h, tints, record_bodies(run->bodies));
   CrowdStateFrame frame;
   frame.controls.resize(size_t(n));
   InterruptScope interrupts;

@@ -242,7 +242,8 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
     std::unique_ptr<CrowdStateReader> reader;
     CrowdStateFrame frame;
     std::unique_ptr<GpuCrowdAnimation> animation;
-    std::vector<MeshLod> lods;
+    SceneBodies bodies;             // the recorded body types (meshes, textures) and sizes
+    std::vector<CrowdMesh> meshes;  // per body type; textures point into bodies.textures
     std::vector<gpu::InstanceData> tints;
     std::unique_ptr<AnimatedCrowdRenderer> renderer;
     double fps = 30.0;
@@ -269,7 +270,10 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
   out.fps = h.fps;
   out.frames = h.frames;
   s.mesh = make_humanoid_mesh(model.skeleton);
-  data->lods = build_mesh_lods(s.mesh);
+  // The bodies as the scene run built them: its character files, checked by fingerprint.
+  data->bodies = make_recorded_bodies(data->reader->bodies(), model, s.mesh, state_path);
+  for (size_t t = 0; t < data->bodies.meshes.size(); ++t)
+    data->meshes.push_back({build_mesh_lods(data->bodies.meshes[t]), &data->bodies.textures[t]});
   s.joint_count = model.skeleton.joint_count();
   s.count = int(h.characters);
   s.description = "recorded state " + state_path + " (" + std::to_string(h.frames) + " frames at " +
@@ -282,7 +286,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
     controls[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w};
   }
   const std::vector<float> phase(h.characters, 0.0f);
-  data->animation = std::make_unique<GpuCrowdAnimation>(ctx, data->model, s.mesh.inverse_bind, controls,
+  data->animation = std::make_unique<GpuCrowdAnimation>(ctx, data->model, data->bodies.bodies, controls,
                                                         data->frame.blends, phase);
   Data* d = data.get();
   s.submit = [&ctx, d](OffscreenRenderer& r, double t) {
@@ -298,7 +302,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
     std::copy(d->frame.blends.begin(), d->frame.blends.end(), a.blends().begin());
     a.replay_step(d->frame.y, d->frame.ydot);  // mix + FK of the recorded state, as the recorded step posed it
     if (!d->renderer)
-      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->lods, a, d->tints, r.crowd_desc());
+      d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->meshes, a, d->tints, r.crowd_desc());
     Camera camera;
     camera.position = d->frame.camera_position;
     camera.target = d->frame.camera_target;

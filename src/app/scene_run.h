@@ -88,8 +88,10 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
 // A recorded scene (`simulate --out`, io/crowd_state.h) on the GPU animation's mix and FK passes:
 // frame f of the recording is drawn at time f / fps (the RenderScene's submit() picks the frame
 // nearest t * fps), with its recorded camera, controls, blends and oscillator state, and without
-// simulating anything. InputError when the state file is bad or was recorded with another model
-// (its fingerprint or sizes differ from `model_path`'s).
+// simulating anything, each character wearing its recorded body (type and sizes; the character
+// files are loaded from the paths the state file records, crowd/scene_bodies.h). InputError when
+// the state file is bad, was recorded with another model (its fingerprint or sizes differ from
+// `model_path`'s), or a character file is missing or builds another body than it recorded.
 struct StateRender {
   RenderScene scene;
   double fps = 30.0;

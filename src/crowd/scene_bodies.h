@@ -5,6 +5,8 @@
 // and per character its type and seeded size. Deterministic: one generator per group, seeded
 // from the scene seed and the group index (separate from make_crowd_setup's, so adding sizes
 // does not move anyone).
+#include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -13,14 +15,16 @@
 #include "anim/synergy_model.h"
 #include "anim/texture_image.h"
 #include "crowd/scene.h"
+#include "io/crowd_state.h"
 
 namespace crowdsynth {
 
 struct SceneBodies {
   CrowdBodies bodies;
-  std::vector<std::string> names;      // per type: "humanoid", then the characters' names
-  std::vector<SkinnedMesh> meshes;     // per type, bound to the model's skeleton
-  std::vector<TextureImage> textures;  // per type (empty: vertex colours)
+  std::vector<std::string> names;            // per type: "humanoid", then the characters' names
+  std::vector<SkinnedMesh> meshes;           // per type, bound to the model's skeleton
+  std::vector<TextureImage> textures;        // per type (empty: vertex colours)
+  std::vector<std::filesystem::path> files;  // per type: the character file (absolute), or empty
 };
 
 // `humanoid`: the procedural mesh of the model's skeleton (make_humanoid_mesh). Throws
@@ -28,5 +32,21 @@ struct SceneBodies {
 // character cannot be found, loaded or retargeted.
 SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model,
                               const SkinnedMesh& humanoid);
+
+// FNV-1a 64 of everything type t's body is drawn and posed with: the bone lengths, the inverse
+// bind matrices, the root height mapping, every mesh array and the texture (pixels and factor).
+// Equal for equal bodies built by the same code, whatever the files' other bytes.
+uint64_t body_type_fingerprint(const SceneBodies& bodies, size_t t);
+
+// What a state file records of `bodies` (io/crowd_state.h): per type after 0 its character file
+// and body fingerprint, per character its type and sizes.
+CrowdStateBodies record_bodies(const SceneBodies& bodies);
+
+// The bodies of a recording: type 0 `humanoid`, then each recorded character file loaded as
+// make_scene_bodies loads it, and the recorded bodies. Throws InputError "<source>: character
+// files: body type t (<path>): ..." when a file is missing or cannot be loaded, or when the body
+// it builds differs from the recorded one (its fingerprint: the file or what it names changed).
+SceneBodies make_recorded_bodies(const CrowdStateBodies& recorded, const SynergyModel& model,
+                                 const SkinnedMesh& humanoid, const std::string& source);
 
 }  // namespace crowdsynth

@@ -20,6 +20,11 @@ constexpr char kMagic[8] = {'C', 'S', 'S', 'T', 'A', 'T', 'E', '1'};
 // sizes and the frame count (10,000,000 frames: 92 hours at 30 fps).
 constexpr uint32_t kMaxCharacters = 1000000, kMaxStyles = 64, kMaxSources = 64, kMaxJoints = 1024;
 constexpr uint64_t kMaxFrames = 10000000;
+// Body types: far more than a scene names (one per distinct character file); paths: PATH_MAX.
+// Sizes: the scene parser allows heights 0.25 .. 4 with +-50 % jitter and widths 1 +- 50 %; the
+// file's bound (0, 100] only keeps the renderer's matrices finite.
+constexpr uint32_t kMaxBodyTypes = 256, kMaxPathBytes = 4096;
+constexpr float kMaxBodyScale = 100.0f;
 constexpr float kMinCameraDistance =
     1e-3f;  // metres, as the scene parser's "position and target coincide"
 
@@ -46,6 +51,37 @@ void check_header(const CrowdStateHeader& h, const std::string& source) {
   range("frames", h.frames, 1, kMaxFrames);
   if (!(h.fps >= 1.0 && h.fps <= 1000.0))
     throw InputError(source + ": fps " + fmt(h.fps) + " is not in [1, 1000]");
+}
+
+void check_files(const CrowdStateBodies& b, const std::string& source) {
+  if (b.files.size() + 1 > kMaxBodyTypes)
+    throw InputError(source + ": body types " + std::to_string(b.files.size() + 1) +
+                     " is out of range [1, " + std::to_string(kMaxBodyTypes) + "]");
+  for (size_t t = 0; t < b.files.size(); ++t) {
+    const std::string& p = b.files[t].path;
+    const std::string who = source + ": character files: body type " + std::to_string(t + 1) + ": ";
+    if (p.empty() || p.size() > kMaxPathBytes)
+      throw InputError(who + "path bytes " + std::to_string(p.size()) + " is out of range [1, " +
+                       std::to_string(kMaxPathBytes) + "]");
+    if (p.find('\0') != std::string::npos) throw InputError(who + "path contains a NUL byte");
+  }
+}
+
+void check_body(const CrowdStateBody& b, size_t types, size_t c, const std::string& source) {
+  const std::string who = source + ": bodies: character " + std::to_string(c) + ": ";
+  if (b.type >= types)
+    throw InputError(who + "type " + std::to_string(b.type) + " is not a body type (" +
+                     std::to_string(types) + " types)");
+  if (!(b.height_scale > 0.0f && b.height_scale <= kMaxBodyScale))
+    throw InputError(who + "height scale " + fmt(b.height_scale) + " is not in (0, 100]");
+  if (!(b.width_scale > 0.0f && b.width_scale <= kMaxBodyScale))
+    throw InputError(who + "width scale " + fmt(b.width_scale) + " is not in (0, 100]");
+}
+
+uint64_t file_table_bytes(const CrowdStateBodies& b) {
+  uint64_t n = 0;
+  for (const CrowdStateCharacterFile& f : b.files) n += 12 + f.path.size();
+  return n;
 }
 
 void check_tint(const CrowdStateTint& t, size_t c, const std::string& source) {
@@ -118,20 +154,40 @@ uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed) {
 // --- writer ----------------------------------------------------------------------------------
 
 CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateHeader& header,
-                                   std::span<const CrowdStateTint> tints)
+                                   std::span<const CrowdStateTint> tints,
+                                   const CrowdStateBodies& bodies_in)
     : path_(std::move(path)), header_(header) {
-  check_header(header, path_.string());
+  const std::string source = path_.string();
+  check_header(header, source);
+  if (header.version != 1 && header.version != 2)
+    throw InputError(source + ": version " + std::to_string(header.version) +
+                     " cannot be written (1 or 2)");
   if (tints.size() != header.characters)
-    throw InputError(path_.string() + ": " + std::to_string(tints.size()) + " tints for " +
+    throw InputError(source + ": " + std::to_string(tints.size()) + " tints for " +
                      std::to_string(header.characters) + " characters");
-  for (size_t c = 0; c < tints.size(); ++c) check_tint(tints[c], c, path_.string());
+  for (size_t c = 0; c < tints.size(); ++c) check_tint(tints[c], c, source);
+  CrowdStateBodies bodies = bodies_in;
+  if (bodies.characters.empty()) bodies.characters.resize(header.characters);
+  if (bodies.characters.size() != header.characters)
+    throw InputError(source + ": " + std::to_string(bodies.characters.size()) + " bodies for " +
+                     std::to_string(header.characters) + " characters");
+  check_files(bodies, source);
+  for (size_t c = 0; c < bodies.characters.size(); ++c)
+    check_body(bodies.characters[c], bodies.files.size() + 1, c, source);
+  if (header.version == 1) {
+    bool plain = bodies.files.empty();
+    for (const CrowdStateBody& b : bodies.characters)
+      plain = plain && b.type == 0 && b.height_scale == 1.0f && b.width_scale == 1.0f;
+    if (!plain)
+      throw InputError(source + ": version 1 carries no body types or sizes (write version 2)");
+  }
   tmp_ = path_;
   tmp_ += ".tmp";
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error("cannot write " + tmp_.string());
   std::vector<uint8_t> head(kMagic, kMagic + 8);
-  put(head, kCrowdStateVersion);
-  put(head, kCrowdStateHeaderBytes);
+  put(head, header.version);
+  put(head, header.version == 1 ? kCrowdStateHeaderBytesV1 : kCrowdStateHeaderBytes);
   put(head, header.characters);
   put(head, header.styles);
   put(head, header.sources);
@@ -140,9 +196,25 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
   put(head, header.fps);
   put(head, header.model_fingerprint);
   put(head, header.scene_fingerprint);
+  if (header.version >= 2) {
+    put(head, uint32_t(bodies.files.size() + 1));
+    put(head, uint32_t(file_table_bytes(bodies)));
+  }
   for (const CrowdStateTint& t : tints) {
     for (int k = 0; k < 4; ++k) put(head, t.upper[k]);
     for (int k = 0; k < 4; ++k) put(head, t.lower[k]);
+  }
+  if (header.version >= 2) {
+    for (const CrowdStateCharacterFile& f : bodies.files) {
+      put(head, f.body_fingerprint);
+      put(head, uint32_t(f.path.size()));
+      head.insert(head.end(), f.path.begin(), f.path.end());
+    }
+    for (const CrowdStateBody& b : bodies.characters) {
+      put(head, b.type);
+      put(head, b.height_scale);
+      put(head, b.width_scale);
+    }
   }
   out_.write(reinterpret_cast<const char*>(head.data()), std::streamsize(head.size()));
   scratch_.resize(floats_per_frame(header));
@@ -262,24 +334,25 @@ void CrowdStateReader::open() {
   if (size < 16)
     throw InputError(source_ + ": truncated: " + std::to_string(size) +
                      " bytes, a state file starts with a " +
-                     std::to_string(kCrowdStateHeaderBytes) + "-byte header");
+                     std::to_string(kCrowdStateHeaderBytesV1) + "-byte header");
   uint8_t head[kCrowdStateHeaderBytes];
   bytes_->read(0, 16, head);
   if (std::memcmp(head, kMagic, 8) != 0)
     throw InputError(source_ + ": not a crowd state file (bad magic)");
   const uint32_t version = get<uint32_t>(head + 8), header_bytes = get<uint32_t>(head + 12);
-  if (version != kCrowdStateVersion)
+  if (version != 1 && version != 2)
     throw InputError(source_ + ": version " + std::to_string(version) +
-                     " is not supported (this build reads version " +
-                     std::to_string(kCrowdStateVersion) + ")");
-  if (header_bytes != kCrowdStateHeaderBytes)
-    throw InputError(source_ + ": header bytes " + std::to_string(header_bytes) +
-                     " (version 1 has " + std::to_string(kCrowdStateHeaderBytes) + ")");
-  if (size < kCrowdStateHeaderBytes)
+                     " is not supported (this build reads versions 1 and 2)");
+  const uint32_t want = version == 1 ? kCrowdStateHeaderBytesV1 : kCrowdStateHeaderBytes;
+  if (header_bytes != want)
+    throw InputError(source_ + ": header bytes " + std::to_string(header_bytes) + " (version " +
+                     std::to_string(version) + " has " + std::to_string(want) + ")");
+  if (size < want)
     throw InputError(source_ + ": truncated: " + std::to_string(size) +
-                     " bytes, the header alone has " + std::to_string(kCrowdStateHeaderBytes));
-  bytes_->read(0, kCrowdStateHeaderBytes, head);
+                     " bytes, the header alone has " + std::to_string(want));
+  bytes_->read(0, want, head);
   CrowdStateHeader h;
+  h.version = version;
   h.characters = get<uint32_t>(head + 16);
   h.styles = get<uint32_t>(head + 20);
   h.sources = get<uint32_t>(head + 24);
@@ -289,10 +362,25 @@ void CrowdStateReader::open() {
   h.model_fingerprint = get<uint64_t>(head + 48);
   h.scene_fingerprint = get<uint64_t>(head + 56);
   check_header(h, source_);
+  uint64_t types = 1, table_bytes = 0;
+  if (version >= 2) {
+    types = get<uint32_t>(head + 64);
+    table_bytes = get<uint32_t>(head + 68);
+    if (types < 1 || types > kMaxBodyTypes)
+      throw InputError(source_ + ": body types " + std::to_string(types) + " is out of range [1, " +
+                       std::to_string(kMaxBodyTypes) + "]");
+    // Each file entry has 12 bytes and a path of 1 .. kMaxPathBytes bytes.
+    const uint64_t lo = 13 * (types - 1), hi = (12 + kMaxPathBytes) * (types - 1);
+    if (table_bytes < lo || table_bytes > hi)
+      throw InputError(source_ + ": character file table bytes " + std::to_string(table_bytes) +
+                       " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "] for " + std::to_string(types) + " body types");
+  }
   // Sizes are bounded by the limits above: no overflow (at most ~8e15 bytes).
   const uint64_t tint_bytes = uint64_t(h.characters) * 32;
-  const uint64_t expected =
-      kCrowdStateHeaderBytes + tint_bytes + h.frames * crowd_state_frame_bytes(h);
+  const uint64_t body_bytes = version >= 2 ? uint64_t(h.characters) * 12 : 0;
+  frames_offset_ = want + tint_bytes + table_bytes + body_bytes;
+  const uint64_t expected = frames_offset_ + h.frames * crowd_state_frame_bytes(h);
   if (size != expected)
     throw InputError(source_ + ": size " + std::to_string(size) + " bytes, expected " +
                      std::to_string(expected) + " for " + std::to_string(h.frames) + " frames of " +
@@ -300,12 +388,51 @@ void CrowdStateReader::open() {
                      (size < expected ? "truncated" : "trailing bytes") + ")");
   header_ = h;
   std::vector<float> t(size_t(h.characters) * 8);
-  bytes_->read(kCrowdStateHeaderBytes, t.size() * sizeof(float), t.data());
+  bytes_->read(want, t.size() * sizeof(float), t.data());
   tints_.resize(h.characters);
   for (size_t c = 0; c < tints_.size(); ++c) {
     tints_[c].upper = glm::vec4(t[8 * c], t[8 * c + 1], t[8 * c + 2], t[8 * c + 3]);
     tints_[c].lower = glm::vec4(t[8 * c + 4], t[8 * c + 5], t[8 * c + 6], t[8 * c + 7]);
     check_tint(tints_[c], c, source_);
+  }
+  bodies_ = CrowdStateBodies{};
+  bodies_.characters.resize(h.characters);
+  if (version >= 2) {
+    std::vector<uint8_t> table(table_bytes);
+    bytes_->read(want + tint_bytes, table.size(), table.data());
+    size_t at = 0;
+    for (uint64_t ty = 1; ty < types; ++ty) {
+      const std::string who = source_ + ": character files: body type " + std::to_string(ty) + ": ";
+      if (at + 12 > table.size())
+        throw InputError(who + "past the end of the table (" + std::to_string(table_bytes) +
+                         " bytes)");
+      CrowdStateCharacterFile f;
+      f.body_fingerprint = get<uint64_t>(table.data() + at);
+      const uint32_t len = get<uint32_t>(table.data() + at + 8);
+      at += 12;
+      if (len < 1 || len > kMaxPathBytes)
+        throw InputError(who + "path bytes " + std::to_string(len) + " is out of range [1, " +
+                         std::to_string(kMaxPathBytes) + "]");
+      if (len > table.size() - at)
+        throw InputError(who + "path of " + std::to_string(len) + " bytes runs past the table (" +
+                         std::to_string(table_bytes) + " bytes)");
+      f.path.assign(reinterpret_cast<const char*>(table.data() + at), len);
+      at += len;
+      bodies_.files.push_back(std::move(f));
+    }
+    if (at != table.size())
+      throw InputError(source_ + ": character file table bytes " + std::to_string(table_bytes) +
+                       ", the " + std::to_string(types - 1) + " files take " + std::to_string(at));
+    check_files(bodies_, source_);
+    std::vector<uint8_t> b(body_bytes);
+    bytes_->read(want + tint_bytes + table_bytes, b.size(), b.data());
+    for (size_t c = 0; c < bodies_.characters.size(); ++c) {
+      CrowdStateBody& body = bodies_.characters[c];
+      body.type = get<uint32_t>(b.data() + 12 * c);
+      body.height_scale = get<float>(b.data() + 12 * c + 4);
+      body.width_scale = get<float>(b.data() + 12 * c + 8);
+      check_body(body, types, c, source_);
+    }
   }
   scratch_.resize(floats_per_frame(h));
 }
@@ -314,8 +441,7 @@ void CrowdStateReader::read_frame(uint64_t f, CrowdStateFrame& frame) {
   if (f >= header_.frames)
     throw InputError(source_ + ": frame " + std::to_string(f) + " is past the last frame (" +
                      std::to_string(header_.frames) + " frames)");
-  const uint64_t offset = kCrowdStateHeaderBytes + uint64_t(header_.characters) * 32 +
-                          f * crowd_state_frame_bytes(header_);
+  const uint64_t offset = frames_offset_ + f * crowd_state_frame_bytes(header_);
   bytes_->read(offset, scratch_.size() * sizeof(float), scratch_.data());
   check_frame(header_, scratch_.data(), f, source_);
   const size_t n = header_.characters;

@@ -365,6 +365,8 @@ cli_test(farm_state_fps 2 "--fps 24: .*recorded at 30 fps" -- ${CLI} render --st
          --out ${SCRATCH}/farm_bad)
 cli_test(farm_state_truncated 2 "truncated_frame\\.csst: size [0-9]+ bytes, expected [0-9]+ .*\\(truncated\\)" -- ${CLI}
          render --state ${PROJECT_SOURCE_DIR}/tests/bad_inputs/state/truncated_frame.csst --out ${SCRATCH}/farm_bad)
+cli_test(farm_state_bad_body 2 "v2_body_type_out_of_range\\.csst: bodies: character 1: type 2 is not a body type" -- ${CLI}
+         render --state ${PROJECT_SOURCE_DIR}/tests/bad_inputs/state/v2_body_type_out_of_range.csst --out ${SCRATCH}/farm_bad)
 cli_test(farm_record_cpu 2 "--out records the GPU animation" -- ${CLI} simulate --scene ${DATA}/farm_follow.json
          --animation cpu --out ${SCRATCH}/farm_bad.bin)
 cli_test(farm_record_no_folder 2 "--out: cannot write .*no_such_folder/s\\.bin" -- ${CLI} simulate
@@ -377,7 +379,7 @@ set_tests_properties(cli/farm_state_past_end cli/farm_state_other_model cli/farm
                      PROPERTIES DEPENDS cli/farm_ranges)
 add_test(NAME cli/farm_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/farm_bad && ! test -e ${SCRATCH}/farm_bad.bin && ! test -e ${SCRATCH}/farm_bad.bin.tmp")
 set_tests_properties(cli/farm_bad_left_nothing PROPERTIES DEPENDS
-  "cli/farm_frames_reversed;cli/farm_frames_syntax;cli/farm_frames_zero;cli/farm_state_past_end;cli/farm_state_other_model;cli/farm_state_and_scene;cli/farm_state_fps;cli/farm_state_truncated;cli/farm_record_cpu;cli/farm_record_no_folder;cli/farm_record_bad_scene")
+  "cli/farm_frames_reversed;cli/farm_frames_syntax;cli/farm_frames_zero;cli/farm_state_past_end;cli/farm_state_other_model;cli/farm_state_and_scene;cli/farm_state_fps;cli/farm_state_truncated;cli/farm_state_bad_body;cli/farm_record_cpu;cli/farm_record_no_folder;cli/farm_record_bad_scene")
 # Characters (docs/characters.md): a scene whose group names a broken character file or an unknown
 # built-in exits 2 naming the scene, the group and the problem; characters need the GPU animation;
 # with the shared KayKit Knight present, the knights scene renders and is deterministic.
@@ -403,10 +405,16 @@ endif()
 crowdsynth_sanitizer_env()
 
 
-# State files carry no body types or sizes: recording a scene with glTF characters or size variety
-# is refused (render --state would draw it differently from render --scene).
-cli_test(simulate_out_refuses_bodies 2
-         "groups\\[[0-9]+\\]\\.(character|height_scale|height_jitter|width_jitter): --out records the procedural humanoid"
-         -- ${CLI} simulate --scene ${SCENES}/knights.json --out ${SCRATCH}/knights.state)
-add_test(NAME cli/simulate_out_refuses_bodies_no_file COMMAND sh -c "! test -e ${SCRATCH}/knights.state")
-set_tests_properties(cli/simulate_out_refuses_bodies_no_file PROPERTIES DEPENDS cli/simulate_out_refuses_bodies)
+# Recorded bodies (state format version 2, docs/farm.md): scenes with sizes (humanoids with height
+# and width jitter, no ../shared needed) and with the Knight (skipped without ../shared) record,
+# and render from the recording (one run, 4 parallel ranges) byte-identical to render --scene; a
+# small valid character (tiny_legs.gltf) renders from its recording, and a changed or missing
+# character file is refused with one line.
+add_test(NAME cli/farm_bodies_sizes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_bodies.sh ${CLI} ${DATA}/farm_sizes.json
+         ${SCRATCH}/farm_sizes 8)
+add_test(NAME cli/farm_bodies_knights COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_bodies.sh ${CLI} ${DATA}/farm_knights.json
+         ${SCRATCH}/farm_knights 8 ${PROJECT_SOURCE_DIR}/../shared/mocap/kaykit-adventurers/Knight.glb)
+add_test(NAME cli/farm_character_changed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_character_changed.sh ${CLI}
+         ${SCRATCH}/farm_character_changed ${PROJECT_SOURCE_DIR}/tests/bad_inputs/character/tiny_legs.gltf)
+set_tests_properties(cli/farm_bodies_sizes cli/farm_bodies_knights cli/farm_character_changed PROPERTIES
+                     ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77)

@@ -1,6 +1,7 @@
 // libFuzzer target: the crowd state reader (io/crowd_state.h) on arbitrary bytes. Bad input must
-// end in InputError; whatever the reader accepts must hold only finite values, in-range sizes, and
-// write back (CrowdStateWriter) to the same bytes. Anything else is a finding.
+// end in InputError; whatever the reader accepts (version 1 or 2) must hold only finite values,
+// in-range sizes and body types, and write back (CrowdStateWriter, same version) to the same bytes.
+// Anything else is a finding.
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -22,10 +23,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<CrowdStateFrame> frames;
   CrowdStateHeader header;
   std::vector<CrowdStateTint> tints;
+  CrowdStateBodies bodies;
   try {
     CrowdStateReader reader(bytes, "fuzz.csst");
     header = reader.header();
     tints = reader.tints();
+    bodies = reader.bodies();
     frames.resize(reader.header().frames);
     for (uint64_t f = 0; f < reader.header().frames; ++f) reader.read_frame(f, frames[f]);
   } catch (const InputError&) {
@@ -37,11 +40,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const glm::vec4& c : fr.controls)
       if (!(c.w > 0.0f)) std::abort();
   }
+  if (bodies.characters.size() != header.characters) std::abort();
+  for (const CrowdStateBody& b : bodies.characters)
+    if (b.type > bodies.files.size() || !(b.height_scale > 0.0f) || !(b.width_scale > 0.0f))
+      std::abort();
   // Write it back and compare the bytes.
   const std::filesystem::path path = std::filesystem::temp_directory_path() /
                                      ("fuzz_state_" + std::to_string(::getpid()) + ".csst");
   {
-    CrowdStateWriter writer(path, header, tints);
+    CrowdStateWriter writer(path, header, tints, bodies);
     for (const CrowdStateFrame& fr : frames) writer.add(fr);
     writer.finish();
   }

@@ -37,13 +37,17 @@ TEST(StateBadInput, EveryCorpusFileIsRejectedWithFileAndReason) {
   }
 }
 
-// The fixture the corpus is made from must itself load, or every case above would pass trivially.
-TEST(StateBadInput, TheFixtureTheCorpusIsMadeFromLoads) {
-  CrowdStateReader reader(test::source_dir() / "tests" / "data" / "state_v1.csst");
-  EXPECT_EQ(reader.header().characters, 2u);
-  EXPECT_EQ(reader.header().frames, 3u);
-  CrowdStateFrame frame;
-  for (uint64_t f = 0; f < 3; ++f) reader.read_frame(f, frame);
+// The fixtures the corpus is made from must themselves load, or every case above would pass
+// trivially.
+TEST(StateBadInput, TheFixturesTheCorpusIsMadeFromLoad) {
+  for (const char* name : {"state_v1.csst", "state_v2.csst"}) {
+    SCOPED_TRACE(name);
+    CrowdStateReader reader(test::source_dir() / "tests" / "data" / name);
+    EXPECT_EQ(reader.header().characters, 2u);
+    EXPECT_EQ(reader.header().frames, 3u);
+    CrowdStateFrame frame;
+    for (uint64_t f = 0; f < 3; ++f) reader.read_frame(f, frame);
+  }
 }
 
 }  // namespace

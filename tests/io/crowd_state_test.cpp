@@ -1,6 +1,8 @@
-// The recorded crowd state file (io/crowd_state.h): the committed version-1 fixture reads back the
-// values make_bad_states.py wrote; writer -> reader round-trips every float bit for bit (the
-// property range rendering relies on); the writer leaves nothing behind unless finished.
+// The recorded crowd state file (io/crowd_state.h): the committed version-1 and version-2 fixtures
+// read back the values make_bad_states.py wrote (version 1: every character the humanoid at scale
+// 1) and the version-1 one writes back to its own bytes; writer -> reader round-trips every float
+// bit for bit (the property range rendering relies on), the bodies included; the writer leaves
+// nothing behind unless finished and writes no bodies into a version-1 file.
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -41,6 +43,63 @@ TEST(CrowdState, VersionOneFixtureReadsTheValuesItWasWrittenWith) {
   EXPECT_EQ(f.ydot, (std::vector<float>{-0.125f, -0.25f, -0.375f, 0.125f, 0.0f, -0.125f}));
   EXPECT_THROW(r.read_frame(3, f), InputError);
   EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 2u * (4u + 2u + 6u)));
+  EXPECT_EQ(h.version, 1u);
+  EXPECT_TRUE(r.bodies().files.empty());
+  ASSERT_EQ(r.bodies().characters.size(), 2u);
+  for (const CrowdStateBody& b : r.bodies().characters) {
+    EXPECT_EQ(b.type, 0u);
+    EXPECT_EQ(b.height_scale, 1.0f);
+    EXPECT_EQ(b.width_scale, 1.0f);
+  }
+}
+
+std::vector<uint8_t> read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+}
+
+// Read, then written with the header (version 1) and bodies the reader returned: the same bytes.
+TEST(CrowdState, VersionOneFixtureWritesBackToItsOwnBytes) {
+  const std::filesystem::path fixture = test::source_dir() / "tests" / "data" / "state_v1.csst";
+  CrowdStateReader r(fixture);
+  const std::filesystem::path path = test::scratch_dir("crowd_state_v1_back") / "s.csst";
+  {
+    CrowdStateWriter w(path, r.header(), r.tints(), r.bodies());
+    CrowdStateFrame f;
+    for (uint64_t i = 0; i < r.header().frames; ++i) {
+      r.read_frame(i, f);
+      w.add(f);
+    }
+    w.finish();
+  }
+  EXPECT_EQ(read_bytes(path), read_bytes(fixture));
+}
+
+TEST(CrowdState, VersionTwoFixtureReadsItsBodies) {
+  CrowdStateReader r(test::source_dir() / "tests" / "data" / "state_v2.csst");
+  EXPECT_EQ(r.header().version, 2u);
+  EXPECT_EQ(r.header().characters, 2u);
+  EXPECT_EQ(r.header().model_fingerprint, 0x0123456789ABCDEFull);
+  ASSERT_EQ(r.bodies().files.size(), 1u);
+  EXPECT_EQ(r.bodies().files[0].path, "/crowd/assets/characters/knight.json");
+  EXPECT_EQ(r.bodies().files[0].body_fingerprint, 0x1122334455667788ull);
+  ASSERT_EQ(r.bodies().characters.size(), 2u);
+  EXPECT_EQ(r.bodies().characters[0].type, 0u);
+  EXPECT_EQ(r.bodies().characters[1].type, 1u);
+  EXPECT_EQ(r.bodies().characters[1].height_scale, 1.25f);
+  EXPECT_EQ(r.bodies().characters[1].width_scale, 0.875f);
+  EXPECT_FLOAT_EQ(r.tints()[1].upper.y, 0.3f);
+  // The frames follow the bodies: the same values as the version-1 fixture's.
+  CrowdStateReader v1(test::source_dir() / "tests" / "data" / "state_v1.csst");
+  CrowdStateFrame a, b;
+  for (uint64_t f = 0; f < 3; ++f) {
+    r.read_frame(f, a);
+    v1.read_frame(f, b);
+    EXPECT_EQ(a.controls, b.controls);
+    EXPECT_EQ(a.y, b.y);
+    EXPECT_EQ(a.ydot, b.ydot);
+  }
 }
 
 CrowdStateFrame test_frame(const CrowdStateHeader& h, uint64_t f) {
@@ -75,17 +134,40 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
   h.scene_fingerprint = 7;
   std::vector<CrowdStateTint> tints(5);
   for (size_t c = 0; c < 5; ++c) tints[c] = {glm::vec4(0.1f * float(c)), glm::vec4(0.3f)};
+  // Two character files (paths of different lengths, one not ASCII) and sizes with full mantissas.
+  CrowdStateBodies bodies;
+  bodies.files = {{"/farm/characters/knight.json", 0x9E3779B97F4A7C15ull},
+                  {"rel/\xc3\xa9quipe/rogue.json", 3}};
+  for (uint32_t c = 0; c < 5; ++c)
+    bodies.characters.push_back({c % 3, std::bit_cast<float>(0x3f8ccccdu + 977u * c),
+                                 std::bit_cast<float>(0x3f666666u + 31u * c)});
   const std::filesystem::path path = dir / "s.bin";
   {
-    CrowdStateWriter w(path, h, tints);
+    CrowdStateWriter w(path, h, tints, bodies);
     for (uint64_t f = 0; f < h.frames; ++f) w.add(test_frame(h, f));
     EXPECT_FALSE(std::filesystem::exists(path)) << "visible before finish()";
     w.finish();
   }
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
-  EXPECT_EQ(std::filesystem::file_size(path), 64u + 5u * 32u + 4u * crowd_state_frame_bytes(h));
+  const uint64_t table = (12u + 28u) + (12u + 22u);
+  EXPECT_EQ(std::filesystem::file_size(path),
+            72u + 5u * 32u + table + 5u * 12u + 4u * crowd_state_frame_bytes(h));
   CrowdStateReader r(path);
+  EXPECT_EQ(r.header().version, 2u);
   EXPECT_EQ(r.header().joints, 19u);
+  ASSERT_EQ(r.bodies().files.size(), 2u);
+  for (size_t t = 0; t < 2; ++t) {
+    EXPECT_EQ(r.bodies().files[t].path, bodies.files[t].path);
+    EXPECT_EQ(r.bodies().files[t].body_fingerprint, bodies.files[t].body_fingerprint);
+  }
+  ASSERT_EQ(r.bodies().characters.size(), 5u);
+  for (size_t c = 0; c < 5; ++c) {
+    EXPECT_EQ(r.bodies().characters[c].type, bodies.characters[c].type);
+    EXPECT_EQ(std::bit_cast<uint32_t>(r.bodies().characters[c].height_scale),
+              std::bit_cast<uint32_t>(bodies.characters[c].height_scale));
+    EXPECT_EQ(std::bit_cast<uint32_t>(r.bodies().characters[c].width_scale),
+              std::bit_cast<uint32_t>(bodies.characters[c].width_scale));
+  }
   EXPECT_EQ(r.header().fps, 24.0);
   EXPECT_EQ(r.tints()[3].upper, glm::vec4(0.1f * 3.0f));
   // Read out of order, as a range render seeks.
@@ -137,6 +219,20 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
   CrowdStateHeader absurd = h;
   absurd.characters = 0;
   EXPECT_THROW(CrowdStateWriter(path, absurd, {}), InputError);
+  // Bodies the reader would refuse, or bodies in a version-1 file (which cannot hold them).
+  CrowdStateBodies bad;
+  bad.characters = {{1, 1.0f, 1.0f}, {0, 1.0f, 1.0f}};  // type 1 without a character file
+  EXPECT_THROW(CrowdStateWriter(path, h, tints, bad), InputError);
+  bad.characters = {{0, 1.0f, 1.0f}, {0, 0.0f, 1.0f}};  // height scale 0
+  EXPECT_THROW(CrowdStateWriter(path, h, tints, bad), InputError);
+  bad.characters = {{0, 1.0f, 1.0f}};  // one body for two characters
+  EXPECT_THROW(CrowdStateWriter(path, h, tints, bad), InputError);
+  CrowdStateHeader v1 = h;
+  v1.version = 1;
+  CrowdStateBodies sized;
+  sized.characters = {{0, 1.0f, 1.0f}, {0, 1.1f, 1.0f}};
+  EXPECT_THROW(CrowdStateWriter(path, v1, tints, sized), InputError);
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
 }
 
 TEST(CrowdState, Fnv1aMatchesTheReferenceValues) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Writes the committed state fixture tests/data/state_v1.csst and the malformed state files of
-this folder (with EXPECTED.txt) from it. Layout: src/io/crowd_state.h. Run from anywhere:
+"""Writes the committed state fixtures tests/data/state_v1.csst and state_v2.csst (version 2: body
+types and sizes) and the malformed state files of this folder (with EXPECTED.txt) from them.
+Layout: src/io/crowd_state.h. Run from anywhere:
     python3 tests/bad_inputs/state/make_bad_states.py
 """
 import math
@@ -9,6 +10,7 @@ import struct
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURE = os.path.join(HERE, "..", "..", "data", "state_v1.csst")
+FIXTURE_V2 = os.path.join(HERE, "..", "..", "data", "state_v2.csst")
 
 CHARACTERS, STYLES, SOURCES, JOINTS, FRAMES, FPS = 2, 2, 3, 3, 3, 30.0
 MODEL_FP, SCENE_FP = 0x0123456789ABCDEF, 0xFEDCBA9876543210
@@ -68,7 +70,38 @@ BLENDS = CONTROLS + 4 * CHARACTERS
 Y = BLENDS + STYLES * CHARACTERS
 YDOT = Y + SOURCES * CHARACTERS
 
+# Version 2: a 72-byte header (body types, character file table bytes), the tints, one character
+# file (body type 1) and one body per character; the frames as in version 1.
+HEADER_V2 = 72
+KNIGHT = b"/crowd/assets/characters/knight.json"
+BODY_FP = 0x1122334455667788
+BODIES = [(0, 1.0, 1.0), (1, 1.25, 0.875)]
+
+
+def file_entry(path=KNIGHT, length=None, fingerprint=BODY_FP):
+    return struct.pack("<QI", fingerprint, len(path) if length is None else length) + path
+
+
+def bodies(rows=BODIES):
+    return b"".join(struct.pack("<Iff", *r) for r in rows)
+
+
+def header_v2(types=2, table=None, header_bytes=HEADER_V2, version=2, frames=FRAMES):
+    table = len(file_entry()) if table is None else table
+    return header(version=version, header_bytes=header_bytes, frames=frames) + struct.pack("<II", types, table)
+
+
+def good_v2(types=2, table=None, entries=None, rows=BODIES):
+    entries = file_entry() if entries is None else entries
+    return header_v2(types, table) + tints() + entries + bodies(rows) + frames()
+
+
+TABLE_V2 = len(file_entry())
+BODIES_AT = HEADER_V2 + TINTS + TABLE_V2
+FRAMES_V2 = BODIES_AT + 12 * CHARACTERS
+
 g = good()
+g2 = good_v2()
 cases = [
     ("empty.csst", b"", "truncated", "zero bytes"),
     ("magic_only.csst", b"CSSTATE1", "truncated", "the magic and nothing else"),
@@ -77,7 +110,7 @@ cases = [
     ("model_file.csst", b"CSYNMODL" + g[8:], "bad magic", "a model file's kind of magic"),
     ("text_file.csst", b"this is not a state file at all, it is text\n" * 3, "bad magic", "text"),
     ("version_0.csst", header(version=0) + g[HEADER:], "version 0 is not supported", "version 0"),
-    ("version_2.csst", header(version=2) + g[HEADER:], "version 2 is not supported", "a future version"),
+    ("version_3.csst", header(version=3) + g[HEADER:], "version 3 is not supported", "a future version"),
     ("version_huge.csst", header(version=0xFFFFFFFF) + g[HEADER:], "is not supported", "version 2^32-1"),
     ("header_bytes_wrong.csst", header(header_bytes=72) + g[HEADER:], "header bytes 72", "header size field"),
     ("characters_zero.csst", header(characters=0) + g[HEADER:], "characters 0 is out of range", "no characters"),
@@ -124,20 +157,60 @@ cases = [
      "NaN oscillator y"),
     ("ydot_inf.csst", patch_float(g, frame_offset(1, YDOT), float("-inf")),
      "frame 1: character 0: oscillator y' not finite", "infinite oscillator y'"),
+    # Version 2: the header's new fields, the character file table and the bodies.
+    ("v2_header_bytes_64.csst", header(version=2) + g[HEADER:], "header bytes 64 (version 2 has 72)",
+     "a version-1 header labelled version 2"),
+    ("v2_header_cut.csst", g2[:68], "the header alone has 72", "the version-2 header cut at 68 bytes"),
+    ("v2_body_types_zero.csst", good_v2(types=0), "body types 0 is out of range [1, 256]", "no body types"),
+    ("v2_body_types_huge.csst", good_v2(types=1000), "body types 1000 is out of range [1, 256]",
+     "absurd body types"),
+    ("v2_table_bytes_low.csst", good_v2(table=5), "character file table bytes 5 is out of range [13, 4108]",
+     "a table too short for one file"),
+    ("v2_table_bytes_slack.csst", good_v2(table=TABLE_V2 + 4, entries=file_entry() + b"\0" * 4),
+     "character file table bytes %d, the 1 files take %d" % (TABLE_V2 + 4, TABLE_V2),
+     "four unused bytes after the last file"),
+    ("v2_table_cut.csst", g2[:HEADER_V2 + TINTS + 20], "(truncated)", "cut inside the character file table"),
+    ("v2_path_zero.csst", good_v2(entries=file_entry(length=0)),
+     "character files: body type 1: path bytes 0 is out of range [1, 4096]", "an empty path"),
+    ("v2_path_huge.csst", good_v2(entries=file_entry(length=5000)),
+     "character files: body type 1: path bytes 5000 is out of range [1, 4096]", "a path length past the limit"),
+    ("v2_path_past_table.csst", good_v2(entries=file_entry(length=len(KNIGHT) + 1)),
+     "character files: body type 1: path of %d bytes runs past the table" % (len(KNIGHT) + 1),
+     "a path length one past the table"),
+    ("v2_path_nul.csst", good_v2(entries=file_entry(path=KNIGHT[:5] + b"\0" + KNIGHT[6:])),
+     "character files: body type 1: path contains a NUL byte", "a NUL byte in the path"),
+    ("v2_body_type_out_of_range.csst", good_v2(rows=[(0, 1.0, 1.0), (2, 1.0, 1.0)]),
+     "bodies: character 1: type 2 is not a body type (2 types)", "a body type past the table"),
+    ("v2_height_zero.csst", good_v2(rows=[(0, 0.0, 1.0), (1, 1.0, 1.0)]),
+     "bodies: character 0: height scale 0 is not in (0, 100]", "height scale 0"),
+    ("v2_height_nan.csst", good_v2(rows=[(0, 1.0, 1.0), (1, float("nan"), 1.0)]),
+     "bodies: character 1: height scale nan is not in (0, 100]", "NaN height scale"),
+    ("v2_width_negative.csst", good_v2(rows=[(0, 1.0, -0.5), (1, 1.0, 1.0)]),
+     "bodies: character 0: width scale -0.5 is not in (0, 100]", "negative width scale"),
+    ("v2_width_huge.csst", good_v2(rows=[(0, 1.0, 1.0), (1, 1.0, 1000.0)]),
+     "bodies: character 1: width scale 1000 is not in (0, 100]", "absurd width scale"),
+    ("v2_bodies_cut.csst", g2[:BODIES_AT + 8], "(truncated)", "cut inside the bodies"),
+    ("v2_missing_frame.csst", g2[:-FRAME], "(truncated)", "a version-2 file one frame short"),
+    ("v2_trailing_bytes.csst", g2 + b"\0\0\0\0", "(trailing bytes)", "four bytes after the last version-2 frame"),
+    ("v2_cadence_zero.csst", patch_float(g2, FRAMES_V2 + FRAME + 4 * (CONTROLS + 3), 0.0),
+     "frame 1: character 0: cadence 0 is not > 0", "cadence 0 in a version-2 frame (frame offsets)"),
 ]
 
 if __name__ == "__main__":
     with open(FIXTURE, "wb") as f:
         f.write(g)
+    with open(FIXTURE_V2, "wb") as f:
+        f.write(g2)
     for name in os.listdir(HERE):
         if name.endswith(".csst"):
             os.remove(os.path.join(HERE, name))
     rows = ["# One line per malformed state file in this folder (written by make_bad_states.py from",
-            "# tests/data/state_v1.csst): file<TAB>text the message must contain<TAB>defect."]
+            "# tests/data/state_v1.csst and state_v2.csst): file<TAB>text the message must contain<TAB>defect."]
     for name, data, expect, what in cases:
         with open(os.path.join(HERE, name), "wb") as f:
             f.write(data)
         rows.append("\t".join([name, expect, what]))
     with open(os.path.join(HERE, "EXPECTED.txt"), "w") as f:
         f.write("\n".join(rows) + "\n")
-    print("wrote %d bad state files and %s (%d bytes)" % (len(cases), FIXTURE, len(g)))
+    print("wrote %d bad state files, %s (%d bytes) and %s (%d bytes)" % (len(cases), FIXTURE, len(g), FIXTURE_V2,
+                                                                         len(g2)))
