@@ -60,6 +60,17 @@ foreach(src ${TEST_SOURCES})
     SKIP_RETURN_CODE 77 TIMEOUT 900)
 endforeach()
 
+# The two longest scene-scale behaviour tests (the 200-character crossing, 45 s simulated twice,
+# and 1,000 characters falling into step, 8 s simulated twice) run in the Release pass only: under
+# ASan + UBSan they take 80-90 s each (4 s in Release) and run the same code as the shorter scene
+# tests, which stay in the sanitizer pass. This keeps CI under 30 minutes on 2 cores.
+if(CROWDSYNTH_SANITIZE)
+  set_property(TEST crowd/navigation_test APPEND PROPERTY ENVIRONMENT
+    "GTEST_FILTER=-Navigation.CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound")
+  set_property(TEST crowd/crowd_behaviour_test APPEND PROPERTY ENVIRONMENT
+    "GTEST_FILTER=-Synchronization.ThousandCoupledCharactersFallIntoStep")
+endif()
+
 # Under CROWDSYNTH_SANITIZE (build-asan/, build-fuzz/) every test gets the sanitizer options:
 # abort on the first report, leak checking on, and the suppressions of tools/sanitizers/lsan.supp
 # (Vulkan validation layer and driver only, see there; src/vk/context.cpp keeps both mapped in

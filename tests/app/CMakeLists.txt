@@ -402,9 +402,6 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/mocap/kaykit-adventurers/Knight.glb)
   set_tests_properties(cli/render_knights_deterministic PROPERTIES DEPENDS "cli/render_knights_a;cli/render_knights_b")
 endif()
 
-crowdsynth_sanitizer_env()
-
-
 # Recorded bodies (state format version 2, docs/farm.md): scenes with sizes (humanoids with height
 # and width jitter, no ../shared needed) and with the Knight (skipped without ../shared) record,
 # and render from the recording (one run, 4 parallel ranges) byte-identical to render --scene; a
@@ -418,3 +415,6 @@ add_test(NAME cli/farm_character_changed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/far
          ${SCRATCH}/farm_character_changed ${PROJECT_SOURCE_DIR}/tests/bad_inputs/character/tiny_legs.gltf)
 set_tests_properties(cli/farm_bodies_sizes cli/farm_bodies_knights cli/farm_character_changed PROPERTIES
                      ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77)
+
+# Last: the sanitizer options for every test of this folder (tests/CMakeLists.txt).
+crowdsynth_sanitizer_env()
