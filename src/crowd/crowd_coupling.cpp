@@ -82,6 +82,7 @@ void CrowdCoupling::rebuild(std::span<const glm::vec2> position) {
       std::sort(edges_.begin() + long(first), edges_.end(), [](const Edge& x, const Edge& y) { return x.b < y.b; });
     }
   }
+  scaled_stale_ = true;
   // CSR, both directions; rows in edge-list order.
   std::fill(degree_.begin(), degree_.end(), 0);
   for (const Edge& e : edges_) {
@@ -120,9 +121,12 @@ void CrowdCoupling::rebuild(std::span<const glm::vec2> position) {
 }
 
 const CouplingGraph& CrowdCoupling::scaled_graph(float strength) {
-  scaled_.offsets.assign(graph_.offsets.begin(), graph_.offsets.end());
-  scaled_.neighbours.assign(graph_.neighbours.begin(), graph_.neighbours.end());
-  scaled_.weights.resize(graph_.weights.size());
+  if (scaled_stale_) {  // the structure changes only in rebuild()
+    scaled_.offsets.assign(graph_.offsets.begin(), graph_.offsets.end());
+    scaled_.neighbours.assign(graph_.neighbours.begin(), graph_.neighbours.end());
+    scaled_.weights.resize(graph_.weights.size());
+    scaled_stale_ = false;
+  }
   for (size_t e = 0; e < graph_.weights.size(); ++e) scaled_.weights[e] = graph_.weights[e] * strength;
   return scaled_;
 }

@@ -64,7 +64,7 @@ class CrowdCoupling {
   const CouplingGraph& graph() const { return graph_; }
   // The graph with every weight times `strength` in [0, 1] (the scene's start-up ramp), for the
   // animation while the coupling fades in; graph() (full strength) stays what report() checks.
-  // Rewritten by each call; allocates nothing once it has grown to graph().
+  // Its weights are rewritten by each call (offsets and neighbours after a rebuild only).
   const CouplingGraph& scaled_graph(float strength);
   double weight_scale() const { return scale_; }
   // Spectral check of the current graph (Lanczos, up to max_iterations; expensive for large
@@ -87,6 +87,7 @@ class CrowdCoupling {
   std::vector<int32_t> degree_;
   SpatialGrid grid_;
   CouplingGraph graph_, scaled_;
+  bool scaled_stale_ = true;  // scaled_'s offsets and neighbours predate the last rebuild()
   double scale_ = 1.0;
 };
 

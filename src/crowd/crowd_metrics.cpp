@@ -1,6 +1,7 @@
 #include "crowd/crowd_metrics.h"
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <limits>
 
@@ -47,7 +48,7 @@ CrowdMetrics::CrowdMetrics(const CrowdSimulation& sim, double order_every)
   if (r_.coupling_active) r_.coupling_start = sim.coupling().report(n > 3000 ? 60 : 300);
   for (const SceneGroup& g : sim.scene().groups)
     r_.group_order.push_back({g.name, g.count, g.coupling.topology != GroupTopology::None, 0.0, -1.0});
-  group_feedback_.reserve(n);
+  group_sums_.assign(3 * r_.group_order.size(), 0.0);
   r_.events_between.assign(r_.group_order.size() * r_.group_order.size(), 0);
   sample_order(sim, 0.0);
   next_order_ = order_every_;
@@ -58,14 +59,21 @@ void CrowdMetrics::sample_order(const CrowdSimulation& sim, double t) {
   const double rr = gait_order_parameter(fb);
   r_.order.push_back({t, rr});
   if (rr >= 0.99 && r_.time_to_order_099 < 0.0) r_.time_to_order_099 = t;
+  // Per group in one pass over the crowd: sums of exp(i 2 pi phase), as gait_order_parameter.
   const std::vector<int>& group_of = sim.setup().group_of;
+  std::fill(group_sums_.begin(), group_sums_.end(), 0.0);
+  for (size_t c = 0; c < fb.size() && c < group_of.size(); ++c) {
+    const size_t g = size_t(group_of[c]);
+    if (g >= r_.group_order.size()) continue;
+    group_sums_[3 * g] += std::cos(2.0 * std::numbers::pi * fb[c].phase);
+    group_sums_[3 * g + 1] += std::sin(2.0 * std::numbers::pi * fb[c].phase);
+    group_sums_[3 * g + 2] += 1.0;
+  }
   for (size_t g = 0; g < r_.group_order.size(); ++g) {
-    group_feedback_.clear();
-    for (size_t c = 0; c < fb.size() && c < group_of.size(); ++c)
-      if (group_of[c] == int(g)) group_feedback_.push_back(fb[c]);
     GroupOrder& o = r_.group_order[g];
-    o.count = int(group_feedback_.size());
-    o.final_order = gait_order_parameter(group_feedback_);
+    const double members = group_sums_[3 * g + 2];
+    o.count = int(members);
+    o.final_order = members > 0.0 ? std::hypot(group_sums_[3 * g], group_sums_[3 * g + 1]) / members : 0.0;
     if (o.final_order >= 0.99 && o.time_to_order_099 < 0.0) o.time_to_order_099 = t;
   }
 }

@@ -94,7 +94,7 @@ class CrowdMetrics {
   void sample_order(const CrowdSimulation& sim, double t);
 
   double dt_, order_every_, next_order_ = 0.0;
-  std::vector<CharacterFeedback> group_feedback_;  // scratch: one group's members
+  std::vector<double> group_sums_;  // per group: sum cos, sum sin (2 pi phase), members
   float radius2_;
   SpatialGrid grid_;
   std::vector<glm::vec2> prev_pos_, start_pos_;

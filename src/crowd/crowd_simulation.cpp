@@ -105,12 +105,18 @@ void CrowdSimulation::rebuild_coupling() {
     anim_.set_coupling(nullptr);
     return;
   }
+  // Group and pair graphs are built once; neighbour graphs again every rebuild_every seconds as
+  // characters move.
   const double t = time();
-  if (t - last_rebuild_ >= scene_.coupling.rebuild_every - 1e-9 || steps_ == 0) {
+  const bool due = steps_ == 0 ||
+                   (scene_.coupling.radius > 0.0f && t - last_rebuild_ >= scene_.coupling.rebuild_every - 1e-9);
+  if (due) {
     coupling_.rebuild(position_);
     last_rebuild_ = t;
   }
-  // The start-up ramp (SceneCoupling::ramp): smoothstep from 0 at t = 0 to 1 at t = ramp.
+  // The start-up ramp (SceneCoupling::ramp): smoothstep from 0 at t = 0 to 1 at t = ramp; the
+  // animation gets new weights every step until it has reached 1.
+  if (!due && coupling_strength_ >= 1.0f) return;
   const double ramp = scene_.coupling.ramp;
   const double u = ramp > 0.0 ? std::clamp(t / ramp, 0.0, 1.0) : 1.0;
   coupling_strength_ = float(u * u * (3.0 - 2.0 * u));
@@ -232,10 +238,7 @@ void CrowdSimulation::step() {
     controls[i] = CharacterControl{next, heading_[i], cadence};
   }
   ++steps_;
-  // Neighbour graphs are rebuilt as characters move; every graph while its coupling fades in.
-  if (coupling_.active() && (coupling_strength_ < 1.0f || (scene_.coupling.radius > 0.0f &&
-                                                            time() - last_rebuild_ >= scene_.coupling.rebuild_every - 1e-9)))
-    rebuild_coupling();
+  if (coupling_.active()) rebuild_coupling();
   anim_.step(scene_.dt);
   // The feedback is of this step (lag 0) or of the previous one (lag 1, whose controls are in
   // last_written_).

@@ -79,8 +79,6 @@ void NavigationSystem::sort_inputs(const NavigationInput& in) {
     v->resize(n + nav::kMaxLanes);
     std::fill(v->begin() + std::ptrdiff_t(n), v->end(), 0.0f);
   }
-  sphi_.resize(n);
-  sgoal_.resize(n);
   sid_.resize(n);
   for (size_t k = 0; k < n; ++k) {
     const int32_t i = order[k];
@@ -88,8 +86,6 @@ void NavigationSystem::sort_inputs(const NavigationInput& in) {
     sz_[k] = in.position[size_t(i)].y;
     svx_[k] = in.velocity[size_t(i)].x;
     svz_[k] = in.velocity[size_t(i)].y;
-    sphi_[k] = in.heading[size_t(i)];
-    sgoal_[k] = in.goal_heading[size_t(i)];
     sid_[k] = i;
   }
 }
@@ -168,7 +164,7 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
     for (int64_t kk = begin; kk < end; ++kk) {
       const size_t i = size_t(sid_[size_t(kk)]);
       const glm::vec2 pi(sx_[size_t(kk)], sz_[size_t(kk)]);
-      const float phi = sphi_[size_t(kk)];
+      const float phi = in.heading[i];
       if (!std::isfinite(phi)) {
         out[i] = 0.0f;
         continue;
@@ -176,9 +172,9 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
       const float fx = std::sin(phi), fz = std::cos(phi);
       const glm::vec2 vi(svx_[size_t(kk)], svz_[size_t(kk)]);
       float rate = 0.0f;
-      if (terms.goal && std::isfinite(sgoal_[size_t(kk)])) {
+      if (terms.goal && std::isfinite(in.goal_heading[i])) {
         const float g = in.goal_gain.empty() ? p.goal_gain : in.goal_gain[i];
-        rate += g * std::sin(sgoal_[size_t(kk)] - phi);
+        rate += g * std::sin(in.goal_heading[i] - phi);
       }
       const bool refresh = terms.predict && (refresh_all || (step + int64_t(i)) % every == 0);
       nav::PairSums pairs;

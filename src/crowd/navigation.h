@@ -174,7 +174,7 @@ class NavigationSystem {
   std::vector<CircleObstacle> circles_;
   std::vector<SegmentObstacle> segments_;
   // Inputs copied in grid order (structure of arrays), so the candidates of a row are contiguous.
-  std::vector<float> sx_, sz_, svx_, svz_, sphi_, sgoal_;
+  std::vector<float> sx_, sz_, svx_, svz_;
   std::vector<int32_t> sid_;
   // Predictive sums per character (original index) reused between refreshes, and the step count.
   std::vector<float> predict_held_;

@@ -103,7 +103,8 @@ struct SceneCoupling {
   // Seconds over which every coupling weight fades in from 0 (smoothstep) at the start. Switched
   // on at full strength, coupling yanks the phases of characters that start out of step, and the
   // gait runs up to several times too fast or too slow for the first steps: planted feet slid by
-  // 120 mm (march) and 171 mm (folk-dance) in one step, against 16 and 7 mm uncoupled (measured).
+  // 120 mm (march) and 171 mm (folk-dance) in one step, against 16 and 7 mm
+  // uncoupled (first 0.2 s) and 16 and 14 mm with the 1 s ramp (first 2 s).
   // 0 = full strength from the start.
   double ramp = 1.0;
   std::vector<CouplingPair> pairs;

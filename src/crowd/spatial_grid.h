@@ -76,8 +76,8 @@ class SpatialGrid {
   int rows() const { return rows_; }
 
  private:
-  // floor(x) as an int, x clamped to +-1e9 first (NaN to -1e9): std::floor is a library call on
-  // x86-64 without SSE4.1, and it ran four times per row of every query.
+  // floor(x) as an int, x clamped to +-1e9 first (NaN to -1e9): casting a NaN or out-of-range
+  // float to int, as static_cast<int>(std::floor(x)) did, is undefined.
   static int floor_index(float x) {
     x = x > -1e9f ? x : -1e9f;
     x = x < 1e9f ? x : 1e9f;
