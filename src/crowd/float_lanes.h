@@ -61,7 +61,8 @@ inline F4 exp2_int(F4 n) {
 }
 // Round to nearest (ties to even), as an integral float.
 inline F4 round(F4 a) { return {_mm_cvtepi32_ps(_mm_cvtps_epi32(a.v))}; }
-inline void store(float* p, F4 a) { _mm_store_ps(p, a.v); }
+inline void store(float* p, F4 a) { _mm_store_ps(p, a.v); }   // p 16-byte aligned
+inline void storeu(float* p, F4 a) { _mm_storeu_ps(p, a.v); }
 // Bit l set when lane l of mask m is true.
 inline int bits(F4 m) { return _mm_movemask_ps(m.v); }
 inline F4 iota() { return {_mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f)}; }  // lane indices
@@ -119,6 +120,7 @@ inline F4 exp2_int(F4 n) {
 }
 inline F4 round(F4 a) { return detail::map(a, a, [](float x, float) { return std::nearbyint(x); }); }
 inline void store(float* p, F4 a) { std::memcpy(p, a.v, sizeof(a.v)); }
+inline void storeu(float* p, F4 a) { store(p, a); }
 inline int bits(F4 m) {
   int b = 0;
   for (int l = 0; l < 4; ++l) b |= int(detail::bits(m.v[l]) >> 31) << l;

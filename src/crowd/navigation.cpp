@@ -159,68 +159,80 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   const int64_t step = predict_step_++;
 
   // Characters in grid order (sid_): the candidates of neighbouring characters are neighbouring
-  // memory. Each writes only its own outputs, so the order does not change any result.
+  // memory. Each writes only its own outputs, so the order does not change any result. The pair
+  // kernel takes blocks of nav::kPairBlock characters (pair_kernel.h).
   auto body = [&](int64_t begin, int64_t end) {
-    for (int64_t kk = begin; kk < end; ++kk) {
-      const size_t i = size_t(sid_[size_t(kk)]);
-      const glm::vec2 pi(sx_[size_t(kk)], sz_[size_t(kk)]);
-      const float phi = in.heading[i];
-      if (!std::isfinite(phi)) {
-        out[i] = 0.0f;
-        continue;
+    std::array<nav::PairCharacter, nav::kPairBlock> chars;
+    std::array<nav::PairSums, nav::kPairBlock> sums;
+    std::array<nav::RowRange, nav::kPairBlock * kMaxRows> rows;
+    for (int64_t block = begin; block < end; block += nav::kPairBlock) {
+      const size_t count = size_t(std::min<int64_t>(nav::kPairBlock, end - block));
+      size_t row_count = 0;
+      for (size_t q = 0; q < count; ++q) {
+        const size_t kk = size_t(block) + q, i = size_t(sid_[kk]);
+        nav::PairCharacter& ch = chars[q];
+        const float phi = in.heading[i];
+        const bool finite = std::isfinite(phi);  // not: no turn, no pair terms
+        ch = {finite ? std::sin(phi) : 0.0f, finite ? std::cos(phi) : 1.0f, sx_[kk], sz_[kk], svx_[kk], svz_[kk],
+              false, int32_t(row_count), int32_t(row_count)};
+        if (!finite || !neighbours) continue;
+        ch.predict = terms.predict && (refresh_all || (step + int64_t(i)) % every == 0);
+        grid_.for_each_row_in_disc(glm::vec2(ch.x, ch.z), ch.predict ? r_query : r_avoid,
+                                   [&](int32_t b, int32_t e) { rows[row_count++] = {b, e}; });
+        ch.row_end = int32_t(row_count);
       }
-      const float fx = std::sin(phi), fz = std::cos(phi);
-      const glm::vec2 vi(svx_[size_t(kk)], svz_[size_t(kk)]);
-      float rate = 0.0f;
-      if (terms.goal && std::isfinite(in.goal_heading[i])) {
-        const float g = in.goal_gain.empty() ? p.goal_gain : in.goal_gain[i];
-        rate += g * std::sin(in.goal_heading[i] - phi);
-      }
-      const bool refresh = terms.predict && (refresh_all || (step + int64_t(i)) % every == 0);
-      nav::PairSums pairs;
-      if (neighbours) {
-        std::array<nav::RowRange, kMaxRows> rows;
-        size_t count = 0;
-        grid_.for_each_row_in_disc(pi, refresh ? r_query : r_avoid, [&](int32_t b, int32_t e) {
-          rows[count++] = {b, e};
-        });
-        pairs = kernel_(k, {fx, fz, pi.x, pi.y, vi.x, vi.y, refresh}, crowd, std::span(rows.data(), count));
-      } else {
-        pairs.front2 = std::numeric_limits<float>::max();
-      }
-      float predicted = 0.0f;
-      if (terms.predict) {
-        if (refresh) predict_held_[i] = pairs.predict;  // only this character's entry: two-phase
-        predicted = predict_held_[i];
-      }
-      rate += p.avoid_gain * pairs.avoid + p.predict_gain * predicted;
-      if (terms.obstacles) {
-        float obst = 0.0f;
-        auto obstacle = [&](glm::vec2 toward, float surface_d) {
-          const float l2 = toward.x * toward.x + toward.y * toward.y;
-          if (l2 == 0.0f || surface_d > r_obst) return;
-          const float inv = 1.0f / std::sqrt(l2);
-          const float ux = toward.x * inv, uz = toward.y * inv;
-          const float d = std::max(surface_d, 0.0f);
-          obst += repulsion(fx * uz - fz * ux, fz * uz + fx * ux, d * d, i_sphi, i_osd, p.tie_angle, cut_phi);
-        };
-        for (const CircleObstacle& c : circles_) {
-          const glm::vec2 r = c.center - pi;
-          obstacle(r, std::sqrt(r.x * r.x + r.y * r.y) - c.radius);
+      kernel_(k, crowd, std::span(chars.data(), count), std::span(rows.data(), row_count),
+              std::span(sums.data(), count));
+      for (size_t q = 0; q < count; ++q) {
+        const size_t i = size_t(sid_[size_t(block) + q]);
+        const nav::PairCharacter& ch = chars[q];
+        const float phi = in.heading[i];
+        if (!std::isfinite(phi)) {
+          out[i] = 0.0f;
+          continue;
         }
-        for (const SegmentObstacle& s : segments_) {
-          const glm::vec2 ab = s.b - s.a;
-          const float l2 = glm::dot(ab, ab);
-          const float t = l2 > 0.0f ? std::clamp(glm::dot(pi - s.a, ab) / l2, 0.0f, 1.0f) : 0.0f;
-          const glm::vec2 r = s.a + t * ab - pi;
-          obstacle(r, std::sqrt(glm::dot(r, r)));
+        const float fx = ch.fx, fz = ch.fz;
+        const glm::vec2 pi(ch.x, ch.z);
+        const nav::PairSums& pairs = sums[q];
+        float rate = 0.0f;
+        if (terms.goal && std::isfinite(in.goal_heading[i])) {
+          const float g = in.goal_gain.empty() ? p.goal_gain : in.goal_gain[i];
+          rate += g * std::sin(in.goal_heading[i] - phi);
         }
-        rate += p.obstacle_gain * obst;
-      }
-      out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
-      if (!speed_factor.empty()) {
-        const float front2 = pairs.front2;
-        speed_factor[i] = slow ? std::clamp((std::sqrt(front2) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f) : 1.0f;
+        float predicted = 0.0f;
+        if (terms.predict) {
+          if (ch.predict) predict_held_[i] = pairs.predict;  // only this character's entry: two-phase
+          predicted = predict_held_[i];
+        }
+        rate += p.avoid_gain * pairs.avoid + p.predict_gain * predicted;
+        if (terms.obstacles) {
+          float obst = 0.0f;
+          auto obstacle = [&](glm::vec2 toward, float surface_d) {
+            const float l2 = toward.x * toward.x + toward.y * toward.y;
+            if (l2 == 0.0f || surface_d > r_obst) return;
+            const float inv = 1.0f / std::sqrt(l2);
+            const float ux = toward.x * inv, uz = toward.y * inv;
+            const float d = std::max(surface_d, 0.0f);
+            obst += repulsion(fx * uz - fz * ux, fz * uz + fx * ux, d * d, i_sphi, i_osd, p.tie_angle, cut_phi);
+          };
+          for (const CircleObstacle& c : circles_) {
+            const glm::vec2 r = c.center - pi;
+            obstacle(r, std::sqrt(r.x * r.x + r.y * r.y) - c.radius);
+          }
+          for (const SegmentObstacle& s : segments_) {
+            const glm::vec2 ab = s.b - s.a;
+            const float l2 = glm::dot(ab, ab);
+            const float t = l2 > 0.0f ? std::clamp(glm::dot(pi - s.a, ab) / l2, 0.0f, 1.0f) : 0.0f;
+            const glm::vec2 r = s.a + t * ab - pi;
+            obstacle(r, std::sqrt(glm::dot(r, r)));
+          }
+          rate += p.obstacle_gain * obst;
+        }
+        out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
+        if (!speed_factor.empty()) {
+          const float front2 = pairs.front2;
+          speed_factor[i] = slow ? std::clamp((std::sqrt(front2) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f) : 1.0f;
+        }
       }
     }
   };

@@ -5,14 +5,17 @@
 // stands in for the other.
 //
 // Two stages, both branch-free over lanes. Stage 1 (candidates()) runs the cheap cutoff tests of
-// navigation.h (distance, approaching within the horizon, closest approach) on a lane group of
-// grid candidates at a time, straight from the sorted arrays, and appends the survivors to stack
-// buffers; stage 2 (flush_avoid(), flush_predict()) evaluates the angular terms (atan2, exp) on
-// the survivors only: in a 0.25 / m^2 crowd ~6 and ~8 of the ~27 characters within the query
-// radius. The predictive survivors keep their offset and relative velocity; t* (a division) and
-// the closest approach are computed in stage 2, for them only. A full buffer is flushed up to a
-// multiple of four survivors and the rest moved to its front, so survivor g of a character always
-// lands in lane g mod 4 of the four-lane sums whatever the back end's width (pair_kernel.h:
+// navigation.h (distance, approaching within the horizon, closest approach) for one character of
+// the block at a time, on a lane group of grid candidates at a time, straight from the sorted
+// arrays, and appends the survivors (with the character's forward) to the block's buffers; stage 2
+// (flush_avoid(), flush_predict()) evaluates the angular terms (atan2, exp) on the survivors of
+// the whole block: in a 0.25 / m^2 crowd ~6 and ~8 of the ~27 characters within the query radius,
+// ~190 and ~260 for a block of 32, so full lane groups of independent work. The predictive
+// survivors keep their offset and relative velocity; t* (a division) and the closest approach are
+// computed in stage 2, for them only. Each character's terms are then summed in survivor order,
+// four lanes at a time. A buffer that fills mid-block is flushed up to a multiple of four of the
+// current character's survivors and the rest moved to its front, so survivor g of a character
+// always lands in lane g mod 4 of its four-lane sums whatever the back end's width (pair_kernel.h:
 // bit-identical back ends).
 #include <cstring>
 #include <limits>
@@ -32,6 +35,7 @@ struct Lanes4 {
   static constexpr bool kBranchFree = false;  // appends cost a loop: skip groups with no survivor
   static constexpr int kGather = 0;           // rows are processed where they lie
   static V loadu(const float* p) { return lanes::loadu(p); }
+  static void storeu(float* p, V v) { lanes::storeu(p, v); }
   static V iota() { return lanes::iota(); }
   // Appends lane q of every src[k] to dst[k][n] for each set bit q of mask; n += the count.
   template <int K>
@@ -43,35 +47,84 @@ struct Lanes4 {
       n += (mask >> q) & 1;
     }
   }
-  // acc += t on a four-lane sum; `remaining` (>= 1) lanes of t are valid.
-  static void accumulate(F4& acc, V t, int /*remaining*/) { acc = acc + t; }
-  static void min_into(F4& m, V t) { m = lanes::min(m, t); }
 };
 
 template <typename L>
-class PairTerms {
+class PairBlock {
   using V = typename L::V;
   static constexpr int kW = L::kWidth;
   static V c(float x) { return lanes::broadcast<V>(x); }
 
  public:
-  PairTerms(const PairScalars& s, const PairCharacter& ch)
+  explicit PairBlock(const PairScalars& s)
       : s_(s),
-        predict_on_(ch.predict),
-        fx_(c(ch.fx)),
-        fz_(c(ch.fz)),
-        xi_(c(ch.x)),
-        zi_(c(ch.z)),
-        vx_(c(ch.vx)),
-        vz_(c(ch.vz)),
         r_avoid2_(c(s.r_avoid2)),
         r_pred2_(c(s.r_pred2)),
         min_vv_(c(s.min_vv)),
         horizon_(c(s.horizon)),
-        pc_cut2_(c(s.pc_cut2)),
-        tiny_(c(s.tiny)) {}
+        pc_cut2_(c(s.pc_cut2)) {}
 
-  // Candidates [b, e) of the sorted arrays (readable up to e + kMaxLanes - 1: they are padded).
+  void run(const SortedCrowd& crowd, std::span<const PairCharacter> chars,
+           std::span<const RowRange> rows, std::span<PairSums> out) {
+    for (size_t q = 0; q < chars.size(); ++q) {
+      begin_character(int(q), chars[q]);
+      // Raw pointers, no std templates: see pad_after().
+      const RowRange *first = rows.data() + chars[q].row_begin, *last = rows.data() + chars[q].row_end;
+      if constexpr (L::kGather > 0)
+        gathered_candidates(crowd, first, last);
+      else
+        for (const RowRange* r = first; r != last; ++r) candidates(crowd, r->begin, r->end);
+    }
+    flush_avoid(true);
+    flush_predict(true);
+    for (size_t q = 0; q < chars.size(); ++q)
+      out[q] = {lanes::sum(avoid_[q]), lanes::sum(predict_[q]), lanes::min_of(front2_[q])};
+  }
+
+ private:
+  void begin_character(int q, const PairCharacter& ch) {
+    cur_ = q;
+    predict_on_ = ch.predict;
+    fx_ = c(ch.fx);
+    fz_ = c(ch.fz);
+    xi_ = c(ch.x);
+    zi_ = c(ch.z);
+    vx_ = c(ch.vx);
+    vz_ = c(ch.vz);
+    a_begin_[q] = na_;
+    p_begin_[q] = np_;
+    avoid_[q] = predict_[q] = lanes::splat(0.0f);
+    front2_[q] = lanes::splat(std::numeric_limits<float>::max());
+  }
+
+  // Wide lanes: a row holds ~5 candidates, so row by row most lanes of a group would be masked;
+  // the rows are first copied into one contiguous run (in the same order).
+  void gathered_candidates(const SortedCrowd& crowd, const RowRange* first, const RowRange* last) {
+    int32_t n = 0;
+    for (const RowRange* row = first; row != last; ++row) {
+      const RowRange& r = *row;
+      const int32_t len = r.end - r.begin;
+      if (n + len > L::kGather) {  // a dense crowd: evaluate the run, then go on
+        candidates({gx_, gz_, gvx_, gvz_}, 0, n);
+        n = 0;
+        if (len > L::kGather) {
+          candidates(crowd, r.begin, r.end);
+          continue;
+        }
+      }
+      for (int32_t l = 0; l < len; l += kW) {
+        L::copy(gx_ + n + l, crowd.x + r.begin + l);
+        L::copy(gz_ + n + l, crowd.z + r.begin + l);
+        L::copy(gvx_ + n + l, crowd.vx + r.begin + l);
+        L::copy(gvz_ + n + l, crowd.vz + r.begin + l);
+      }
+      n += len;
+    }
+    candidates({gx_, gz_, gvx_, gvz_}, 0, n);
+  }
+
+  // Stage 1 for the current character on candidates [b, e) of the sorted arrays (readable up to
+  // e + kMaxLanes - 1: they are padded).
   void candidates(const SortedCrowd& crowd, int32_t b, int32_t e) {
     const V zero = c(0.0f);
     for (int32_t l = b; l < e; l += kW) {
@@ -81,6 +134,8 @@ class PairTerms {
       // d2 = 0: itself (or someone on the very same spot): no term is defined.
       const int near = lanes::bits(valid & (d2 > zero) & (d2 < r_avoid2_));
       if (L::kBranchFree || near != 0) {
+        L::storeu(afx_ + na_, fx_);
+        L::storeu(afz_ + na_, fz_);
         L::template append<3>(near, na_, {ax_, az_, ad2_}, {dx, dz, d2});
         if (na_ > kSurvivors - kW) flush_avoid(false);
       }
@@ -95,65 +150,86 @@ class PairTerms {
       ok = lanes::and_not(d2 * vv - dv * dv > pc_cut2_ * vv, ok);
       const int keep = lanes::bits(ok);
       if (!L::kBranchFree && keep == 0) continue;
+      L::storeu(pfx_ + np_, fx_);
+      L::storeu(pfz_ + np_, fz_);
       L::template append<4>(keep, np_, {px_, pz_, pvx_, pvz_}, {dx, dz, vx, vz});
       if (np_ > kSurvivors - kW) flush_predict(false);
     }
   }
 
-  // Stage 2 on the buffered survivors: all of them when `last`, else the largest multiple of
-  // four (the rest moves to the front). After the last candidates flush both, then read the sums.
+  // Stage 2 on the buffered survivors of the block, in full lane groups, then each character's
+  // terms summed in survivor order. Before the block's last candidates (`last` false: a buffer
+  // is full), the current character's survivors past the largest multiple of four are kept, moved
+  // to the front, so its survivor g still lands in lane g mod 4 of its sums.
   void flush_avoid(bool last) {
-    const int m = last ? na_ : (na_ & ~3);
-    clear_after(na_, ax_, az_, ad2_);
+    const int n = na_, keep = last ? 0 : (n - a_begin_[cur_]) & 3, m = n - keep;
+    pad_after(n, ax_, az_, ad2_, afx_, afz_);
     const V one = c(1.0f), none = c(std::numeric_limits<float>::max());
     for (int l = 0; l < m; l += kW) {
-      const V valid = L::iota() < c(float(m - l));
       const V dx = L::loadu(ax_ + l), dz = L::loadu(az_ + l), d2 = L::loadu(ad2_ + l);
+      const V fx = L::loadu(afx_ + l), fz = L::loadu(afz_ + l);
       const V inv_d = one / lanes::sqrt(d2);
       const V ux = dx * inv_d, uz = dz * inv_d;
-      const V sin_d = fx_ * uz - fz_ * ux, cos_d = fz_ * uz + fx_ * ux;
-      L::min_into(front2_, lanes::select(valid & (cos_d > c(s_.slow_cos)), d2, none));
+      const V sin_d = fx * uz - fz * ux, cos_d = fz * uz + fx * ux;
+      L::storeu(front_term_ + l, lanes::select(cos_d > c(s_.slow_cos), d2, none));
       if (s_.avoid)
-        L::accumulate(avoid_,
-                      valid & repulsion(sin_d, cos_d, d2, c(s_.i_sphi), c(s_.i_sd), c(s_.cut_phi)),
-                      m - l);
+        L::storeu(avoid_term_ + l,
+                  repulsion(sin_d, cos_d, d2, c(s_.i_sphi), c(s_.i_sd), c(s_.cut_phi)));
     }
-    keep_rest(m, na_, ax_, az_, ad2_);
+    for (int q = a_first_; q <= cur_; ++q) {
+      const int b = a_begin_[q], e = q < cur_ ? a_begin_[q + 1] : m;
+      if (s_.avoid) add_terms(avoid_[q], avoid_term_, b, e);
+      min_terms(front2_[q], front_term_, b, e);
+    }
+    move_to_front(m, na_, ax_, az_, ad2_, afx_, afz_);
+    a_first_ = cur_;
+    a_begin_[cur_] = 0;
   }
   void flush_predict(bool last) {
-    const int m = last ? np_ : (np_ & ~3);
-    clear_after(np_, px_, pz_, pvx_, pvz_);
-    const V zero = c(0.0f), one = c(1.0f);
+    const int n = np_, keep = last ? 0 : (n - p_begin_[cur_]) & 3, m = n - keep;
+    pad_after(n, px_, pz_, pvx_, pvz_, pfx_, pfz_);
+    const V zero = c(0.0f), one = c(1.0f), tiny = c(s_.tiny);
     for (int l = 0; l < m; l += kW) {
       const V dx = L::loadu(px_ + l), dz = L::loadu(pz_ + l), vx = L::loadu(pvx_ + l),
-              vz = L::loadu(pvz_ + l);
+              vz = L::loadu(pvz_ + l), fx = L::loadu(pfx_ + l), fz = L::loadu(pfz_ + l);
       const V vv = vx * vx + vz * vz;
       const V t = -(dx * vx + dz * vz) / vv;
       V rx = dx + vx * t, rz = dz + vz * t;
       const V dpc2 = rx * rx + rz * rz;
-      const V exact = dpc2 < tiny_;  // an exact collision: the direction is the current one
+      const V exact = dpc2 < tiny;  // an exact collision: the direction is the current one
       rx = lanes::select(exact, dx, rx);
       rz = lanes::select(exact, dz, rz);
       const V rl = lanes::sqrt(rx * rx + rz * rz);
-      // No direction at all (both on the very same spot): no term.
-      const V valid = lanes::and_not(rl == zero, L::iota() < c(float(m - l)));
       const V ux = rx / rl, uz = rz / rl;
       const V w =
           s_.ramp ? lanes::min(one, t * c(s_.inv_ramp)) *
                         lanes::min(one, (lanes::sqrt(vv) - c(s_.min_speed)) * c(s_.inv_min_speed))
                   : one;
-      const V term = repulsion(fx_ * uz - fz_ * ux, fz_ * uz + fx_ * ux, dpc2, c(s_.i_psphi),
+      const V term = repulsion(fx * uz - fz * ux, fz * uz + fx * ux, dpc2, c(s_.i_psphi),
                                c(s_.i_psd), c(s_.cut_pphi));
-      L::accumulate(predict_, valid & (w * term), m - l);
+      // No direction at all (both on the very same spot): no term.
+      L::storeu(predict_term_ + l, lanes::and_not(rl == zero, w * term));
     }
-    keep_rest(m, np_, px_, pz_, pvx_, pvz_);
+    for (int q = p_first_; q <= cur_; ++q)
+      add_terms(predict_[q], predict_term_, p_begin_[q], q < cur_ ? p_begin_[q + 1] : m);
+    move_to_front(m, np_, px_, pz_, pvx_, pvz_, pfx_, pfz_);
+    p_first_ = cur_;
+    p_begin_[cur_] = 0;
   }
 
-  PairSums sums() const {
-    return {lanes::sum(avoid_), lanes::sum(predict_), lanes::min_of(front2_)};
+  // acc += terms [b, e) four at a time: term b + g into lane g mod 4 (the lanes past e add +0).
+  static void add_terms(F4& acc, const float* terms, int b, int e) {
+    for (int l = b; l < e; l += 4)
+      acc = acc + ((lanes::iota() < lanes::splat(float(e - l))) & lanes::loadu(terms + l));
+  }
+  // m = min(m, terms [b, e)) lane by lane.
+  static void min_terms(F4& m, const float* terms, int b, int e) {
+    const F4 none = lanes::splat(std::numeric_limits<float>::max());
+    for (int l = b; l < e; l += 4)
+      m = lanes::min(m, lanes::select(lanes::iota() < lanes::splat(float(e - l)),
+                                      lanes::loadu(terms + l), none));
   }
 
- private:
   // sin(D) exp(-D^2 / (2 s_phi^2) - d^2 / (2 s_d^2)) with the tie rule (zero where the angular
   // cutoff drops it); exp by lanes::exp_neg, so a term differs from the scalar definition by
   // float rounding only (~2e-7 relative).
@@ -166,73 +242,54 @@ class PairTerms {
     return lanes::and_not(ad > cut_angle,
                           sin_d * lanes::exp_neg(-delta * delta * inv2_sphi2 - d2 * inv2_sd2));
   }
-  // Zeroes the lane group after the buffers' n entries: stage 2 reads whole lane groups (and
-  // masks the lanes past the last entry), so those lanes hold finite values, not whatever the
-  // stack held before.
+  // Sets the lane group after the buffers' n entries to 1: stage 2 reads whole lane groups (and
+  // never uses the lanes past the last entry), so those lanes hold finite values, not whatever
+  // the stack held before. A plain loop, no std::fill: a std template instantiated in the AVX2
+  // unit could be shared with the other unit's copy by the linker (float_lanes.h).
   template <typename... Buffers>
-  static void clear_after(int n, Buffers*... buffers) {
-    ((std::memset(buffers + n, 0, sizeof(float) * size_t(kW))), ...);
+  static void pad_after(int n, Buffers*... buffers) {
+    for (int l = n; l < n + kW; ++l) ((buffers[l] = 1.0f), ...);
   }
   // Moves entries [m, n) of the buffers to their front; n becomes n - m.
   template <typename... Buffers>
-  static void keep_rest(int m, int& n, Buffers*... buffers) {
+  static void move_to_front(int m, int& n, Buffers*... buffers) {
     for (int q = m; q < n; ++q) ((buffers[q - m] = buffers[q]), ...);
     n -= m;
   }
 
-  static constexpr int kSurvivors =
-      64;  // buffer entries; flushed when fewer than a lane group are left
-  const PairScalars& s_;
-  bool predict_on_;
-  V fx_, fz_, xi_, zi_, vx_, vz_;  // forward, position and velocity of i
-  V r_avoid2_, r_pred2_, min_vv_, horizon_, pc_cut2_, tiny_;
-  F4 avoid_ = lanes::splat(0.0f), predict_ = lanes::splat(0.0f);
-  F4 front2_ = lanes::splat(std::numeric_limits<float>::max());
-  int na_ = 0, np_ = 0;
-  // Survivors: inside the avoidance radius (offset, squared distance); predictive term not cut
-  // off (offset and relative velocity). Room for a lane group past kSurvivors: clear_after()
-  // writes one after the last entry.
+  // Buffer entries of a block; flushed when fewer than a lane group are left (in a busy street a
+  // block of 32 has ~190 and ~260).
+  static constexpr int kSurvivors = 512;
   static constexpr int kRoom = kSurvivors + kMaxLanes;
-  alignas(32) float ax_[kRoom], az_[kRoom], ad2_[kRoom];
-  alignas(32) float px_[kRoom], pz_[kRoom], pvx_[kRoom], pvz_[kRoom];
+  const PairScalars& s_;
+  V r_avoid2_, r_pred2_, min_vv_, horizon_, pc_cut2_;
+  // The current character: forward, position and velocity, whether it has a predictive term.
+  int cur_ = 0;
+  bool predict_on_ = false;
+  V fx_, fz_, xi_, zi_, vx_, vz_;
+  // Per character of the block: its sums, and where its survivors begin in the buffers. The
+  // buffers hold the survivors of characters a_first_ / p_first_ .. cur_.
+  F4 avoid_[kPairBlock], predict_[kPairBlock], front2_[kPairBlock];
+  int a_begin_[kPairBlock] = {}, p_begin_[kPairBlock] = {};
+  int a_first_ = 0, p_first_ = 0;
+  int na_ = 0, np_ = 0;
+  // Survivors: inside the avoidance radius (offset, squared distance, the character's forward);
+  // predictive term not cut off (offset, relative velocity, forward). Room for a lane group past
+  // kSurvivors: stage 1 writes whole lane groups.
+  alignas(32) float ax_[kRoom], az_[kRoom], ad2_[kRoom], afx_[kRoom], afz_[kRoom];
+  alignas(32) float px_[kRoom], pz_[kRoom], pvx_[kRoom], pvz_[kRoom], pfx_[kRoom], pfz_[kRoom];
+  // Stage 2's terms, and the squared distances of survivors within the slow-down angle.
+  alignas(32) float avoid_term_[kRoom], front_term_[kRoom], predict_term_[kRoom];
+  // The gathered rows of the current character (wide lanes).
+  static constexpr int kGatherRoom = (L::kGather > 0 ? L::kGather : 0) + kMaxLanes;
+  alignas(32) float gx_[kGatherRoom], gz_[kGatherRoom], gvx_[kGatherRoom], gvz_[kGatherRoom];
 };
 
-// One character's pair sums over its rows.
+// One block of characters' pair sums.
 template <typename L>
-PairSums pair_terms(const PairScalars& s, const PairCharacter& ch, const SortedCrowd& crowd,
-                    std::span<const RowRange> rows) {
-  PairTerms<L> pairs(s, ch);
-  if constexpr (L::kGather > 0) {
-    // Wide lanes: a row holds ~5 candidates, so row by row most lanes of a group would be
-    // masked; the rows are first copied into one contiguous run (in the same order).
-    alignas(32) float x[L::kGather + kMaxLanes], z[L::kGather + kMaxLanes],
-        vx[L::kGather + kMaxLanes], vz[L::kGather + kMaxLanes];
-    int32_t n = 0;
-    for (const RowRange& r : rows) {
-      const int32_t len = r.end - r.begin;
-      if (n + len > L::kGather) {  // a dense crowd: flush the run, then go on
-        pairs.candidates({x, z, vx, vz}, 0, n);
-        n = 0;
-        if (len > L::kGather) {
-          pairs.candidates(crowd, r.begin, r.end);
-          continue;
-        }
-      }
-      for (int32_t l = 0; l < len; l += L::kWidth) {
-        L::copy(x + n + l, crowd.x + r.begin + l);
-        L::copy(z + n + l, crowd.z + r.begin + l);
-        L::copy(vx + n + l, crowd.vx + r.begin + l);
-        L::copy(vz + n + l, crowd.vz + r.begin + l);
-      }
-      n += len;
-    }
-    pairs.candidates({x, z, vx, vz}, 0, n);
-  } else {
-    for (const RowRange& r : rows) pairs.candidates(crowd, r.begin, r.end);
-  }
-  pairs.flush_avoid(true);
-  pairs.flush_predict(true);
-  return pairs.sums();
+void pair_terms(const PairScalars& s, const SortedCrowd& crowd, std::span<const PairCharacter> chars,
+                std::span<const RowRange> rows, std::span<PairSums> out) {
+  PairBlock<L>(s).run(crowd, chars, rows, out);
 }
 
 }  // namespace CROWDSYNTH_LANES_ABI

@@ -6,9 +6,10 @@
 
 namespace crowdsynth::nav {
 
-PairSums pair_terms_lanes4(const PairScalars& s, const PairCharacter& ch, const SortedCrowd& crowd,
-                           std::span<const RowRange> rows) {
-  return pair_terms<Lanes4>(s, ch, crowd, rows);
+void pair_terms_lanes4(const PairScalars& s, const SortedCrowd& crowd,
+                       std::span<const PairCharacter> chars, std::span<const RowRange> rows,
+                       std::span<PairSums> out) {
+  pair_terms<Lanes4>(s, crowd, chars, rows, out);
 }
 
 bool pair_back_end_supported(PairBackEnd b) {

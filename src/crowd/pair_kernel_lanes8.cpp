@@ -11,8 +11,7 @@
 namespace crowdsynth::nav {
 inline namespace avx2 {
 
-// Eight lanes: survivors compacted by one lane permutation per mask (no per-lane branch or loop),
-// summed into the four-lane sums low half first, so lane g mod 4 gets survivor g as with Lanes4.
+// Eight lanes: survivors compacted by one lane permutation per mask (no per-lane branch or loop).
 struct Lanes8 {
   using V = lanes::F8;
   static constexpr int kWidth = 8;
@@ -20,6 +19,7 @@ struct Lanes8 {
   static constexpr int kGather = 256;  // candidates copied into one run (pair_terms)
   static void copy(float* dst, const float* src) { _mm256_storeu_ps(dst, _mm256_loadu_ps(src)); }
   static V loadu(const float* p) { return lanes::loadu8(p); }
+  static void storeu(float* p, V v) { lanes::storeu(p, v); }
   static V iota() { return lanes::iota8(); }
   template <int K>
   static void append(int mask, int& n, float* const (&dst)[K], const V (&src)[K]) {
@@ -27,18 +27,14 @@ struct Lanes8 {
     for (int k = 0; k < K; ++k) lanes::compress_store(dst[k] + n, src[k], permutation);
     n += __builtin_popcount(unsigned(mask));
   }
-  static void accumulate(F4& acc, V t, int remaining) {
-    acc = acc + lanes::low(t);
-    if (remaining > 4) acc = acc + lanes::high(t);
-  }
-  static void min_into(F4& m, V t) { m = lanes::min(lanes::min(m, lanes::low(t)), lanes::high(t)); }
 };
 
 }  // namespace avx2
 
-PairSums pair_terms_lanes8(const PairScalars& s, const PairCharacter& ch, const SortedCrowd& crowd,
-                           std::span<const RowRange> rows) {
-  return pair_terms<Lanes8>(s, ch, crowd, rows);
+void pair_terms_lanes8(const PairScalars& s, const SortedCrowd& crowd,
+                       std::span<const PairCharacter> chars, std::span<const RowRange> rows,
+                       std::span<PairSums> out) {
+  pair_terms<Lanes8>(s, crowd, chars, rows, out);
 }
 
 }  // namespace crowdsynth::nav
