@@ -52,6 +52,7 @@ inline F4 operator<(F4 a, F4 b) { return {_mm_cmplt_ps(a.v, b.v)}; }
 inline F4 operator>(F4 a, F4 b) { return {_mm_cmpgt_ps(a.v, b.v)}; }
 inline F4 operator==(F4 a, F4 b) { return {_mm_cmpeq_ps(a.v, b.v)}; }
 inline F4 operator&(F4 a, F4 b) { return {_mm_and_ps(a.v, b.v)}; }
+inline F4 operator|(F4 a, F4 b) { return {_mm_or_ps(a.v, b.v)}; }
 inline F4 and_not(F4 m, F4 a) { return {_mm_andnot_ps(m.v, a.v)}; }  // a where m is false
 inline F4 select(F4 m, F4 a, F4 b) { return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm_andnot_ps(m.v, b.v))}; }
 // 2^n for integral-valued n in [-126, 127].
@@ -61,6 +62,11 @@ inline F4 exp2_int(F4 n) {
 }
 // Round to nearest (ties to even), as an integral float.
 inline F4 round(F4 a) { return {_mm_cvtepi32_ps(_mm_cvtps_epi32(a.v))}; }
+// Toward zero, as an integral float; and as int32 stored to p. |a| < 2^31.
+inline F4 trunc(F4 a) { return {_mm_cvtepi32_ps(_mm_cvttps_epi32(a.v))}; }
+inline void store_int(int32_t* p, F4 a) {
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(p), _mm_cvttps_epi32(a.v));
+}
 inline void store(float* p, F4 a) { _mm_store_ps(p, a.v); }   // p 16-byte aligned
 inline void storeu(float* p, F4 a) { _mm_storeu_ps(p, a.v); }
 // Bit l set when lane l of mask m is true.
@@ -107,6 +113,9 @@ inline F4 operator==(F4 a, F4 b) { return detail::map(a, b, [](float x, float y)
 inline F4 operator&(F4 a, F4 b) {
   return detail::map(a, b, [](float x, float y) { return detail::from_bits(detail::bits(x) & detail::bits(y)); });
 }
+inline F4 operator|(F4 a, F4 b) {
+  return detail::map(a, b, [](float x, float y) { return detail::from_bits(detail::bits(x) | detail::bits(y)); });
+}
 inline F4 and_not(F4 m, F4 a) {
   return detail::map(m, a, [](float x, float y) { return detail::from_bits(~detail::bits(x) & detail::bits(y)); });
 }
@@ -119,6 +128,10 @@ inline F4 exp2_int(F4 n) {
   return detail::map(n, n, [](float x, float) { return detail::from_bits(uint32_t(int32_t(x) + 127) << 23); });
 }
 inline F4 round(F4 a) { return detail::map(a, a, [](float x, float) { return std::nearbyint(x); }); }
+inline F4 trunc(F4 a) { return detail::map(a, a, [](float x, float) { return float(int32_t(x)); }); }
+inline void store_int(int32_t* p, F4 a) {
+  for (int l = 0; l < 4; ++l) p[l] = int32_t(a.v[l]);
+}
 inline void store(float* p, F4 a) { std::memcpy(p, a.v, sizeof(a.v)); }
 inline void storeu(float* p, F4 a) { store(p, a); }
 inline int bits(F4 m) {
@@ -157,6 +170,7 @@ inline F8 operator<(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ)}; 
 inline F8 operator>(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ)}; }
 inline F8 operator==(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_EQ_OQ)}; }
 inline F8 operator&(F8 a, F8 b) { return {_mm256_and_ps(a.v, b.v)}; }
+inline F8 operator|(F8 a, F8 b) { return {_mm256_or_ps(a.v, b.v)}; }
 inline F8 and_not(F8 m, F8 a) { return {_mm256_andnot_ps(m.v, a.v)}; }
 inline F8 select(F8 m, F8 a, F8 b) { return {_mm256_blendv_ps(b.v, a.v, m.v)}; }
 inline F8 exp2_int(F8 n) {
@@ -164,6 +178,10 @@ inline F8 exp2_int(F8 n) {
   return {_mm256_castsi256_ps(_mm256_slli_epi32(e, 23))};
 }
 inline F8 round(F8 a) { return {_mm256_cvtepi32_ps(_mm256_cvtps_epi32(a.v))}; }
+inline F8 trunc(F8 a) { return {_mm256_cvtepi32_ps(_mm256_cvttps_epi32(a.v))}; }
+inline void store_int(int32_t* p, F8 a) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_cvttps_epi32(a.v));
+}
 inline int bits(F8 m) { return _mm256_movemask_ps(m.v); }
 inline F8 iota8() { return {_mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f)}; }
 inline F4 low(F8 a) { return {_mm256_castps256_ps128(a.v)}; }
@@ -238,6 +256,41 @@ inline V atan2(V y, V x) {
   r = select(x < c(0.0f), c(3.14159274f) - r, r);
   r = select(y < c(0.0f), -r, r);
   return and_not(mx == c(0.0f), r);
+}
+
+// floor(x) as an integral float, |x| < 2^31.
+template <typename V>
+inline V floor(V x) {
+  const V t = trunc(x);
+  return t - ((t > x) & broadcast<V>(1.0f));
+}
+
+// sin x and cos x for |x| <= 8192 (Cephes sinf and cosf: x = n pi/2 + r with |r| <= pi/4 by a
+// three-part reduction, exact in float for |n| < 2^13, and their polynomials for sin r and cos r;
+// max error ~1e-7 against std::sin and std::cos, measured in tests/crowd/navigation_test.cpp).
+// Larger |x| and NaN give meaningless lanes: lanes_sin_cos() redoes those with std::sin/cos.
+template <typename V>
+inline void sin_cos(V x, V& sin_x, V& cos_x) {
+  auto c = [](float f) { return broadcast<V>(f); };
+  x = min(max(x, c(-8192.0f)), c(8192.0f));
+  const V n = round(x * c(0.636619772367581343f));  // 2 / pi
+  const V r = x - n * c(1.5703125f) - n * c(4.837512969970703125e-4f) - n * c(7.54978995489188216e-8f);
+  const V z = r * r;
+  V ps = c(-1.9515295891e-4f);
+  ps = ps * z + c(8.3321608736e-3f);
+  ps = ps * z + c(-1.6666654611e-1f);
+  ps = ps * z * r + r;
+  V pc = c(2.443315711809948e-5f);
+  pc = pc * z + c(-1.388731625493765e-3f);
+  pc = pc * z + c(4.166664568298827e-2f);
+  pc = pc * z * z - c(0.5f) * z + c(1.0f);
+  // Quadrant n mod 4: sin x = (sin r, cos r, -sin r, -cos r), cos x = (cos r, -sin r, -cos r, sin r).
+  const V q = n - c(4.0f) * floor(n * c(0.25f));
+  const V q1 = q == c(1.0f), q2 = q == c(2.0f), q3 = q == c(3.0f);
+  const V swap = q1 | q3;
+  const V s = select(swap, pc, ps), co = select(swap, ps, pc);
+  sin_x = select(q2 | q3, -s, s);
+  cos_x = select(q1 | q2, -co, co);
 }
 
 inline float sum(F4 a) {

@@ -35,7 +35,7 @@ float fast_atan2(float y, float x) {
 
 namespace {
 // The grid cell of NavigationParams::cell_size: at least a thirtieth of the largest query radius,
-// so that a query disc spans at most 2 * (30 + 1e-3) + 2 < 64 rows (NavigationSystem::kMaxRows).
+// so that a query disc spans at most 2 * (30 + 1e-3) + 2 < 64 rows (nav::kMaxQueryRows).
 float grid_cell(const NavigationParams& p) {
   return std::max(p.cell_size, std::max(3.0f * p.sigma_d, p.predict_radius) / 30.0f);
 }
@@ -43,6 +43,7 @@ float grid_cell(const NavigationParams& p) {
 
 NavigationSystem::NavigationSystem(const NavigationParams& p, int threads)
     : params_(p), grid_(grid_cell(p)), back_end_(nav::best_pair_back_end()), kernel_(nav::pair_kernel(back_end_)),
+      sin_cos_(nav::sin_cos(back_end_)),
       pool_(std::make_unique<WorkerPool>(threads)) {
   auto positive = [](float v, const char* name) {
     if (!(v > 0.0f) || !std::isfinite(v)) throw std::invalid_argument(std::string("navigation: ") + name + " must be > 0");
@@ -62,6 +63,7 @@ NavigationSystem::NavigationSystem(const NavigationParams& p, int threads)
 
 void NavigationSystem::set_pair_back_end(nav::PairBackEnd b) {
   kernel_ = nav::pair_kernel(b);
+  sin_cos_ = nav::sin_cos(b);
   back_end_ = b;
 }
 
@@ -129,6 +131,8 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   const bool slow = !speed_factor.empty() && p.slow_distance > 0.0f;
   const bool neighbours = terms.avoid || terms.predict || slow;
   nav::PairScalars k;
+  k.r_avoid = r_avoid;
+  k.r_query = r_query;
   k.r_avoid2 = r_avoid * r_avoid;
   k.r_pred2 = p.predict_radius * p.predict_radius;
   k.min_vv = std::max(1e-8f, p.predict_min_speed * p.predict_min_speed);
@@ -150,6 +154,8 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   k.sin_tie = std::sin(p.tie_angle);
   k.avoid = terms.avoid;
   const nav::SortedCrowd crowd{sx_.data(), sz_.data(), svx_.data(), svz_.data()};
+  const nav::GridLayout layout{grid_.cell_starts().data(), grid_.columns(), grid_.rows(), grid_.origin().x,
+                               grid_.origin().y, grid_.inverse_cell_size()};
   // Predictive term every `predict_every` steps per character, staggered by index (navigation.h):
   // a character refreshes its sum when (step + i) % every == 0 and reuses it in between. A new
   // crowd size (or the first step) refreshes everybody.
@@ -164,40 +170,40 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   auto body = [&](int64_t begin, int64_t end) {
     std::array<nav::PairCharacter, nav::kPairBlock> chars;
     std::array<nav::PairSums, nav::kPairBlock> sums;
-    std::array<nav::RowRange, nav::kPairBlock * kMaxRows> rows;
+    // Per character of a block: heading, its sine and cosine; goal direction relative to the
+    // heading (NaN: no goal) and its sine.
+    alignas(32) std::array<float, nav::kPairBlock> phi, phi_sin, phi_cos, to_goal, goal_sin, goal_cos;
     for (int64_t block = begin; block < end; block += nav::kPairBlock) {
-      const size_t count = size_t(std::min<int64_t>(nav::kPairBlock, end - block));
-      size_t row_count = 0;
-      for (size_t q = 0; q < count; ++q) {
-        const size_t kk = size_t(block) + q, i = size_t(sid_[kk]);
-        nav::PairCharacter& ch = chars[q];
-        const float phi = in.heading[i];
-        const bool finite = std::isfinite(phi);  // not: no turn, no pair terms
-        ch = {finite ? std::sin(phi) : 0.0f, finite ? std::cos(phi) : 1.0f, sx_[kk], sz_[kk], svx_[kk], svz_[kk],
-              false, int32_t(row_count), int32_t(row_count)};
-        if (!finite || !neighbours) continue;
-        ch.predict = terms.predict && (refresh_all || (step + int64_t(i)) % every == 0);
-        grid_.for_each_row_in_disc(glm::vec2(ch.x, ch.z), ch.predict ? r_query : r_avoid,
-                                   [&](int32_t b, int32_t e) { rows[row_count++] = {b, e}; });
-        ch.row_end = int32_t(row_count);
+      const int count = int(std::min<int64_t>(nav::kPairBlock, end - block));
+      for (int q = 0; q < count; ++q) {
+        const size_t i = size_t(sid_[size_t(block + q)]);
+        phi[size_t(q)] = in.heading[i];
+        const float d = in.goal_heading[i] - in.heading[i];
+        to_goal[size_t(q)] = std::isfinite(d) ? d : 0.0f;  // else unused
       }
-      kernel_(k, crowd, std::span(chars.data(), count), std::span(rows.data(), row_count),
-              std::span(sums.data(), count));
-      for (size_t q = 0; q < count; ++q) {
-        const size_t i = size_t(sid_[size_t(block) + q]);
-        const nav::PairCharacter& ch = chars[q];
-        const float phi = in.heading[i];
-        if (!std::isfinite(phi)) {
+      sin_cos_(phi.data(), phi_sin.data(), phi_cos.data(), count);
+      if (terms.goal) sin_cos_(to_goal.data(), goal_sin.data(), goal_cos.data(), count);
+      for (int q = 0; q < count; ++q) {
+        const size_t kk = size_t(block + q), i = size_t(sid_[kk]);
+        const bool finite = std::isfinite(phi[size_t(q)]);  // not: no turn, no pair terms
+        chars[size_t(q)] = {phi_sin[size_t(q)], phi_cos[size_t(q)], sx_[kk], sz_[kk], svx_[kk], svz_[kk], finite && neighbours,
+                            finite && terms.predict && (refresh_all || (step + int64_t(i)) % every == 0)};
+      }
+      kernel_(k, layout, crowd, std::span(chars.data(), size_t(count)), std::span(sums.data(), size_t(count)));
+      for (int q = 0; q < count; ++q) {
+        const size_t i = size_t(sid_[size_t(block + q)]);
+        const nav::PairCharacter& ch = chars[size_t(q)];
+        if (!std::isfinite(phi[size_t(q)])) {
           out[i] = 0.0f;
           continue;
         }
         const float fx = ch.fx, fz = ch.fz;
         const glm::vec2 pi(ch.x, ch.z);
-        const nav::PairSums& pairs = sums[q];
+        const nav::PairSums& pairs = sums[size_t(q)];
         float rate = 0.0f;
         if (terms.goal && std::isfinite(in.goal_heading[i])) {
           const float g = in.goal_gain.empty() ? p.goal_gain : in.goal_gain[i];
-          rate += g * std::sin(in.goal_heading[i] - phi);
+          rate += g * goal_sin[size_t(q)];
         }
         float predicted = 0.0f;
         if (terms.predict) {

@@ -164,12 +164,11 @@ class NavigationSystem {
  private:
   void sort_inputs(const NavigationInput& in);
 
-  static constexpr size_t kMaxRows = 64;  // grid rows of one query (see cell_size)
-
   NavigationParams params_;
   SpatialGrid grid_;
   nav::PairBackEnd back_end_;
   nav::PairKernel kernel_;
+  nav::SinCos sin_cos_;
   std::unique_ptr<WorkerPool> pool_;
   std::vector<CircleObstacle> circles_;
   std::vector<SegmentObstacle> segments_;

@@ -1,9 +1,9 @@
 #pragma once
 // The pair terms of the navigation dynamics (navigation.h) for a block of characters against
 // their grid candidates: per character the instantaneous avoidance sum, the predictive sum and the
-// nearest squared distance ahead (for the slow-down rule). NavigationSystem gathers the grid rows
-// of each character's query disc and hands blocks of up to kPairBlock characters to one of two
-// back ends:
+// nearest squared distance ahead (for the slow-down rule). NavigationSystem hands blocks of up to
+// kPairBlock characters in grid order, with the grid, to one of two back ends, which find the grid
+// rows of each character's query disc themselves:
 //   - Lanes4: four lanes (SSE2 on x86-64, plain arrays elsewhere), runs everywhere;
 //   - Lanes8: eight lanes (AVX2), chosen at run time when the CPU has AVX2; its survivor lists are
 //     compacted by a permutation instead of lane-by-lane appends, so stage 1 has no branches.
@@ -23,6 +23,7 @@ namespace crowdsynth::nav {
 // Cutoffs and widths of a step, shared by every character (squared radii in m^2, inverse widths
 // as 1 / (2 sigma^2)); see NavigationSystem::heading_rates for how they follow from the params.
 struct PairScalars {
+  float r_avoid, r_query;  // query radii (m): without and with the predictive term
   float r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos, min_speed, inv_min_speed,
       inv_ramp;
   bool ramp;  // the predictive term's ramp weight is on
@@ -31,12 +32,11 @@ struct PairScalars {
 };
 
 // A character whose terms are evaluated: forward (sin phi, cos phi), position, velocity, whether
-// this step evaluates its predictive term, and its grid rows: [row_begin, row_end) of the rows
-// handed to the kernel with its block.
+// it has pair terms at all (false: no candidates, zero sums) and whether this step evaluates its
+// predictive term (its query disc is then r_query, else r_avoid).
 struct PairCharacter {
   float fx, fz, x, z, vx, vz;
-  bool predict;
-  int32_t row_begin, row_end;
+  bool pairs, predict;
 };
 
 // The most characters in one kernel call.
@@ -49,10 +49,22 @@ struct SortedCrowd {
   const float *x, *z, *vx, *vz;
 };
 
+// The uniform grid the sorted arrays are ordered by (SpatialGrid): cell (x, z) is cell
+// z * columns + x, its candidates [cell_start[c], cell_start[c + 1]) of the sorted arrays.
+struct GridLayout {
+  const int32_t* cell_start;
+  int columns, rows;
+  float origin_x, origin_z, inv_cell;
+};
+
 // Candidates [begin, end) of the sorted arrays (one grid row of the query disc).
 struct RowRange {
   int32_t begin, end;
 };
+
+// The most grid rows of one query disc: the caller keeps radius / cell <= 30 (NavigationSystem
+// enlarges its cell), so a disc spans at most 2 * (30 + 1e-3) + 2 rows.
+inline constexpr int kMaxQueryRows = 64;
 
 struct PairSums {
   float avoid = 0.0f, predict = 0.0f;
@@ -62,8 +74,15 @@ struct PairSums {
 enum class PairBackEnd { Lanes4, Lanes8 };
 
 // out[c] receives the sums of chars[c] (chars.size() <= kPairBlock, out.size() == chars.size()).
-using PairKernel = void (*)(const PairScalars&, const SortedCrowd&, std::span<const PairCharacter> chars,
-                            std::span<const RowRange> rows, std::span<PairSums> out);
+// Each character's candidates are the grid rows of its query disc, found by the kernel itself,
+// lanes at a time: the same rows as SpatialGrid::for_each_row_in_disc.
+using PairKernel = void (*)(const PairScalars&, const GridLayout&, const SortedCrowd&,
+                            std::span<const PairCharacter> chars, std::span<PairSums> out);
+
+// The kernels' own search for the rows of the disc of `radius` metres around (x, z): writes them
+// to out (room for kMaxQueryRows) and returns their count. Exposed for tests, which compare it
+// with SpatialGrid::for_each_row_in_disc.
+using DiscRows = int (*)(const GridLayout&, float x, float z, float radius, RowRange* out);
 
 // Lanes8 when this CPU has AVX2 (and the build is for x86-64), otherwise Lanes4.
 PairBackEnd best_pair_back_end();
@@ -71,14 +90,26 @@ PairBackEnd best_pair_back_end();
 bool pair_back_end_supported(PairBackEnd b);
 // The back end's kernel; std::invalid_argument when this CPU cannot run it.
 PairKernel pair_kernel(PairBackEnd b);
+// sin and cos of x[0, n), lanes at a time with one polynomial (lanes::sin_cos, ~1e-7 from
+// std::sin), so every back end and every machine gives the same bits (the C library's sinf may
+// differ between its variants). For the headings of a block of characters.
+using SinCos = void (*)(const float* x, float* sin_x, float* cos_x, int n);
+
+// The back end's row search and sin/cos; std::invalid_argument when this CPU cannot run it.
+DiscRows disc_rows(PairBackEnd b);
+SinCos sin_cos(PairBackEnd b);
 // "4 lanes (SSE2)", "8 lanes (AVX2)", ... for benchmark tables.
 const char* pair_back_end_name(PairBackEnd b);
 
 // The two kernels (pair_kernel_lanes4.cpp, pair_kernel_lanes8.cpp; the second exists on x86-64
 // only and must only be called where pair_back_end_supported(Lanes8)).
-void pair_terms_lanes4(const PairScalars&, const SortedCrowd&, std::span<const PairCharacter>,
-                       std::span<const RowRange>, std::span<PairSums>);
-void pair_terms_lanes8(const PairScalars&, const SortedCrowd&, std::span<const PairCharacter>,
-                       std::span<const RowRange>, std::span<PairSums>);
+void pair_terms_lanes4(const PairScalars&, const GridLayout&, const SortedCrowd&,
+                       std::span<const PairCharacter>, std::span<PairSums>);
+void pair_terms_lanes8(const PairScalars&, const GridLayout&, const SortedCrowd&,
+                       std::span<const PairCharacter>, std::span<PairSums>);
+int disc_rows_lanes4(const GridLayout&, float x, float z, float radius, RowRange* out);
+int disc_rows_lanes8(const GridLayout&, float x, float z, float radius, RowRange* out);
+void sin_cos_lanes4(const float* x, float* sin_x, float* cos_x, int n);
+void sin_cos_lanes8(const float* x, float* sin_x, float* cos_x, int n);
 
 }  // namespace crowdsynth::nav

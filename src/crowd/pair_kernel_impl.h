@@ -17,6 +17,8 @@
 // current character's survivors and the rest moved to its front, so survivor g of a character
 // always lands in lane g mod 4 of its four-lane sums whatever the back end's width (pair_kernel.h:
 // bit-identical back ends).
+#include <math.h>
+
 #include <cstring>
 #include <limits>
 
@@ -49,6 +51,87 @@ struct Lanes4 {
   }
 };
 
+// floor(x) as an int, x clamped to +-1e9 first (NaN to -1e9): SpatialGrid::floor_index, and
+// the same lane by lane as an integral float.
+inline int floor_index(float x) {
+  x = x > -1e9f ? x : -1e9f;
+  x = x < 1e9f ? x : 1e9f;
+  const int i = static_cast<int>(x);
+  return i - (static_cast<float>(i) > x);
+}
+template <typename V>
+V floor_index(V x) {
+  return lanes::floor(lanes::min(lanes::max(x, lanes::broadcast<V>(-1e9f)), lanes::broadcast<V>(1e9f)));
+}
+
+// sin and cos of x[0, n) (pair_kernel.h, SinCos): lanes::sin_cos, and sinf / cosf for the
+// entries outside its range (|x| > 8192, NaN). The C functions, not std::sin: an inline std
+// overload compiled in the AVX2 unit could be shared with the other unit by the linker.
+template <typename L>
+void sin_cos_of(const float* x, float* sin_x, float* cos_x, int n) {
+  using V = typename L::V;
+  constexpr int kW = L::kWidth;
+  alignas(32) float xs[kMaxLanes], ss[kMaxLanes], cs[kMaxLanes];
+  for (int l = 0; l < n; l += kW) {
+    const int m = n - l < kW ? n - l : kW;
+    for (int q = 0; q < kW; ++q) xs[q] = q < m ? x[l + q] : 0.0f;
+    const V xv = L::loadu(xs);
+    V sv, cv;
+    lanes::sin_cos(xv, sv, cv);
+    L::storeu(ss, sv);
+    L::storeu(cs, cv);
+    const int in_range = lanes::bits(lanes::abs(xv) < lanes::broadcast<V>(8192.0f));
+    for (int q = 0; q < m; ++q) {
+      const bool lane = (in_range >> q) & 1;
+      sin_x[l + q] = lane ? ss[q] : ::sinf(xs[q]);
+      cos_x[l + q] = lane ? cs[q] : ::cosf(xs[q]);
+    }
+  }
+}
+
+// The rows of the disc of `radius` metres around (x, z), a lane group of rows at a time, with
+// the operations of SpatialGrid::for_each_row_in_disc (so the same rows: pair_kernel_test checks
+// it): the disc widened by 1/1000 of a cell, each row's cells trimmed to those it overlaps. Cell
+// indices are computed in floats, exact below 2^24 (the grid has at most 2^22 cells). At most
+// kMaxQueryRows rows are written (the caller keeps the radius within 30 cells).
+template <typename L>
+int disc_rows(const GridLayout& g, float x, float z, float radius, RowRange* out) {
+  using V = typename L::V;
+  constexpr int kW = L::kWidth;
+  auto c = [](float f) { return lanes::broadcast<V>(f); };
+  const float qx = (x - g.origin_x) * g.inv_cell, qz = (z - g.origin_z) * g.inv_cell;
+  const float rc = radius * g.inv_cell + 1e-3f;
+  const int z_lo = floor_index(qz - rc), z_hi = floor_index(qz + rc);
+  if (z_hi < 0 || z_lo >= g.rows) return 0;
+  const int z0 = z_lo < 0 ? 0 : z_lo, z1 = z_hi >= g.rows ? g.rows - 1 : z_hi;
+  const V vqx = c(qx), vqz = c(qz), vrc = c(rc), zero = c(0.0f), one = c(1.0f);
+  const V columns = c(float(g.columns)), last_column = c(float(g.columns - 1)),
+          rows_end = c(float(z1 + 1));
+  alignas(32) int32_t first[kMaxLanes], last[kMaxLanes];
+  int n = 0;
+  for (int zr = z0; zr <= z1; zr += kW) {
+    const V zf = c(float(zr)) + L::iota(), zf1 = zf + one;
+    // Distance from qz to the row's cells [zf, zf + 1), in cells; the row's half-chord.
+    const V dz = lanes::select(vqz < zf, zf - vqz, lanes::select(vqz > zf1, vqz - zf1, zero));
+    const V half = lanes::sqrt(lanes::max(vrc * vrc - dz * dz, zero));
+    const V fx0 = floor_index(vqx - half), fx1 = floor_index(vqx + half);
+    V ok = zf < rows_end;
+    ok = lanes::and_not(dz > vrc, ok);
+    ok = lanes::and_not(fx1 < zero, ok);
+    ok = lanes::and_not(fx0 > columns - one, ok);
+    const V row = zf * columns;
+    lanes::store_int(first, row + lanes::min(lanes::max(fx0, zero), last_column));
+    lanes::store_int(last, row + lanes::min(lanes::max(fx1, zero), last_column));
+    const int mask = lanes::bits(ok);
+    for (int l = 0; l < kW; ++l) {
+      if (!((mask >> l) & 1)) continue;
+      const int32_t b = g.cell_start[first[l]], e = g.cell_start[last[l] + 1];
+      if (b < e && n < kMaxQueryRows) out[n++] = {b, e};
+    }
+  }
+  return n;
+}
+
 template <typename L>
 class PairBlock {
   using V = typename L::V;
@@ -64,16 +147,22 @@ class PairBlock {
         horizon_(c(s.horizon)),
         pc_cut2_(c(s.pc_cut2)) {}
 
-  void run(const SortedCrowd& crowd, std::span<const PairCharacter> chars,
-           std::span<const RowRange> rows, std::span<PairSums> out) {
+  void run(const GridLayout& grid, const SortedCrowd& crowd, std::span<const PairCharacter> chars,
+           std::span<PairSums> out) {
+    // Every character's rows first: the searches are independent, so the core overlaps them
+    // (one at a time, each waited on its square roots and cell loads before its candidates).
+    int count[kPairBlock];
+    for (size_t q = 0; q < chars.size(); ++q) {
+      const PairCharacter& ch = chars[q];
+      count[q] = ch.pairs ? disc_rows<L>(grid, ch.x, ch.z, ch.predict ? s_.r_query : s_.r_avoid, rows_[q]) : 0;
+    }
     for (size_t q = 0; q < chars.size(); ++q) {
       begin_character(int(q), chars[q]);
-      // Raw pointers, no std templates: see pad_after().
-      const RowRange *first = rows.data() + chars[q].row_begin, *last = rows.data() + chars[q].row_end;
+      const RowRange* rows = rows_[q];
       if constexpr (L::kGather > 0)
-        gathered_candidates(crowd, first, last);
+        gathered_candidates(crowd, rows, rows + count[q]);
       else
-        for (const RowRange* r = first; r != last; ++r) candidates(crowd, r->begin, r->end);
+        for (int r = 0; r < count[q]; ++r) candidates(crowd, rows[r].begin, rows[r].end);
     }
     flush_avoid(true);
     flush_predict(true);
@@ -280,6 +369,7 @@ class PairBlock {
   alignas(32) float px_[kRoom], pz_[kRoom], pvx_[kRoom], pvz_[kRoom], pfx_[kRoom], pfz_[kRoom];
   // Stage 2's terms, and the squared distances of survivors within the slow-down angle.
   alignas(32) float avoid_term_[kRoom], front_term_[kRoom], predict_term_[kRoom];
+  RowRange rows_[kPairBlock][kMaxQueryRows];  // each character's grid rows
   // The gathered rows of the current character (wide lanes).
   static constexpr int kGatherRoom = (L::kGather > 0 ? L::kGather : 0) + kMaxLanes;
   alignas(32) float gx_[kGatherRoom], gz_[kGatherRoom], gvx_[kGatherRoom], gvz_[kGatherRoom];
@@ -287,9 +377,9 @@ class PairBlock {
 
 // One block of characters' pair sums.
 template <typename L>
-void pair_terms(const PairScalars& s, const SortedCrowd& crowd, std::span<const PairCharacter> chars,
-                std::span<const RowRange> rows, std::span<PairSums> out) {
-  PairBlock<L>(s).run(crowd, chars, rows, out);
+void pair_terms(const PairScalars& s, const GridLayout& grid, const SortedCrowd& crowd,
+                std::span<const PairCharacter> chars, std::span<PairSums> out) {
+  PairBlock<L>(s).run(grid, crowd, chars, out);
 }
 
 }  // namespace CROWDSYNTH_LANES_ABI

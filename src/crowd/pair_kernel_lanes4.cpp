@@ -6,10 +6,17 @@
 
 namespace crowdsynth::nav {
 
-void pair_terms_lanes4(const PairScalars& s, const SortedCrowd& crowd,
-                       std::span<const PairCharacter> chars, std::span<const RowRange> rows,
-                       std::span<PairSums> out) {
-  pair_terms<Lanes4>(s, crowd, chars, rows, out);
+void pair_terms_lanes4(const PairScalars& s, const GridLayout& grid, const SortedCrowd& crowd,
+                       std::span<const PairCharacter> chars, std::span<PairSums> out) {
+  pair_terms<Lanes4>(s, grid, crowd, chars, out);
+}
+
+int disc_rows_lanes4(const GridLayout& grid, float x, float z, float radius, RowRange* out) {
+  return disc_rows<Lanes4>(grid, x, z, radius, out);
+}
+
+void sin_cos_lanes4(const float* x, float* sin_x, float* cos_x, int n) {
+  sin_cos_of<Lanes4>(x, sin_x, cos_x, n);
 }
 
 bool pair_back_end_supported(PairBackEnd b) {
@@ -33,6 +40,22 @@ PairKernel pair_kernel(PairBackEnd b) {
   if (b == PairBackEnd::Lanes8) return &pair_terms_lanes8;
 #endif
   return &pair_terms_lanes4;
+}
+
+DiscRows disc_rows(PairBackEnd b) {
+  pair_kernel(b);  // throws where this CPU cannot run it
+#if defined(__x86_64__)
+  if (b == PairBackEnd::Lanes8) return &disc_rows_lanes8;
+#endif
+  return &disc_rows_lanes4;
+}
+
+SinCos sin_cos(PairBackEnd b) {
+  pair_kernel(b);  // throws where this CPU cannot run it
+#if defined(__x86_64__)
+  if (b == PairBackEnd::Lanes8) return &sin_cos_lanes8;
+#endif
+  return &sin_cos_lanes4;
 }
 
 const char* pair_back_end_name(PairBackEnd b) {

@@ -71,6 +71,11 @@ class SpatialGrid {
   int32_t cell_of(size_t i) const { return cell_of_[i]; }
 
   std::span<const int32_t> order() const { return order_; }
+  // Cell (x, z) is cell z * columns() + x, its points order()[cell_starts()[c], cell_starts()[c + 1]);
+  // a point p lies in cell floor((p - origin()) / cell_size()).
+  std::span<const int32_t> cell_starts() const { return cell_start_; }
+  glm::vec2 origin() const { return origin_; }
+  float inverse_cell_size() const { return inv_cell_; }
   float cell_size() const { return cell_; }
   int columns() const { return columns_; }
   int rows() const { return rows_; }
