@@ -42,8 +42,7 @@ float grid_cell(const NavigationParams& p) {
 }  // namespace
 
 NavigationSystem::NavigationSystem(const NavigationParams& p, int threads)
-    : params_(p), grid_(grid_cell(p)), back_end_(nav::best_pair_back_end()), kernel_(nav::pair_kernel(back_end_)),
-      sin_cos_(nav::sin_cos(back_end_)),
+    : params_(p), grid_(grid_cell(p)), back_end_(nav::best_pair_back_end()), lanes_(&nav::pair_lanes(back_end_)),
       pool_(std::make_unique<WorkerPool>(threads)) {
   auto positive = [](float v, const char* name) {
     if (!(v > 0.0f) || !std::isfinite(v)) throw std::invalid_argument(std::string("navigation: ") + name + " must be > 0");
@@ -62,8 +61,7 @@ NavigationSystem::NavigationSystem(const NavigationParams& p, int threads)
 }
 
 void NavigationSystem::set_pair_back_end(nav::PairBackEnd b) {
-  kernel_ = nav::pair_kernel(b);
-  sin_cos_ = nav::sin_cos(b);
+  lanes_ = &nav::pair_lanes(b);
   back_end_ = b;
 }
 
@@ -181,15 +179,15 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
         const float d = in.goal_heading[i] - in.heading[i];
         to_goal[size_t(q)] = std::isfinite(d) ? d : 0.0f;  // else unused
       }
-      sin_cos_(phi.data(), phi_sin.data(), phi_cos.data(), count);
-      if (terms.goal) sin_cos_(to_goal.data(), goal_sin.data(), goal_cos.data(), count);
+      lanes_->sin_cos(phi.data(), phi_sin.data(), phi_cos.data(), count);
+      if (terms.goal) lanes_->sin_cos(to_goal.data(), goal_sin.data(), goal_cos.data(), count);
       for (int q = 0; q < count; ++q) {
         const size_t kk = size_t(block + q), i = size_t(sid_[kk]);
         const bool finite = std::isfinite(phi[size_t(q)]);  // not: no turn, no pair terms
         chars[size_t(q)] = {phi_sin[size_t(q)], phi_cos[size_t(q)], sx_[kk], sz_[kk], svx_[kk], svz_[kk], finite && neighbours,
                             finite && terms.predict && (refresh_all || (step + int64_t(i)) % every == 0)};
       }
-      kernel_(k, layout, crowd, std::span(chars.data(), size_t(count)), std::span(sums.data(), size_t(count)));
+      lanes_->terms(k, layout, crowd, std::span(chars.data(), size_t(count)), std::span(sums.data(), size_t(count)));
       for (int q = 0; q < count; ++q) {
         const size_t i = size_t(sid_[size_t(block + q)]);
         const nav::PairCharacter& ch = chars[size_t(q)];

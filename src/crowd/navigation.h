@@ -21,14 +21,15 @@
 // heading terms), and the sum is clamped to +-max_turn_rate. Neighbours come from a uniform grid
 // with cells of cell_size metres.
 //
-// Evaluation (navigation.cpp, pair_kernel.h): characters are visited in grid order; each one's
-// candidates come from the grid rows trimmed to its query disc, a lane group at a time through a
-// branch-free kernel (four lanes, SSE2; eight lanes, AVX2, where the CPU has it; both give the
-// same bits) that first applies the cutoffs above and then evaluates atan2 and exp only on the
-// surviving pairs; exp is a polynomial (relative error ~2e-7), so a term differs from the
-// plain definition by float rounding (tests/crowd/navigation_test.cpp compares with an all-pairs
-// evaluation). The terms are not antisymmetric (each depends on its own character's heading), so
-// every pair is evaluated from both ends.
+// Evaluation (navigation.cpp, pair_kernel.h): characters are visited in grid order, in blocks of
+// 32; for each, the kernel finds the grid rows trimmed to its query disc and runs its candidates,
+// a lane group at a time, through the cutoffs above; then atan2 and exp are evaluated on the
+// surviving pairs of the whole block at once (four lanes, SSE2; eight lanes, AVX2, where the CPU
+// has it; both give the same bits). exp is a polynomial (relative error ~2e-7) and the headings'
+// sin/cos another (~1e-7), so a term differs from the plain definition by float rounding
+// (tests/crowd/navigation_test.cpp compares with an all-pairs evaluation). The terms are not
+// antisymmetric (each depends on its own character's heading), so every pair is evaluated from
+// both ends.
 //
 // Two-phase: heading_rate[i] is computed from the read-only inputs only, so the result does not
 // depend on character order or thread count. A step allocates nothing once the grid has grown to
@@ -167,8 +168,7 @@ class NavigationSystem {
   NavigationParams params_;
   SpatialGrid grid_;
   nav::PairBackEnd back_end_;
-  nav::PairKernel kernel_;
-  nav::SinCos sin_cos_;
+  const nav::PairLanes* lanes_;
   std::unique_ptr<WorkerPool> pool_;
   std::vector<CircleObstacle> circles_;
   std::vector<SegmentObstacle> segments_;

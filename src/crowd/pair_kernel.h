@@ -88,28 +88,24 @@ using DiscRows = int (*)(const GridLayout&, float x, float z, float radius, RowR
 PairBackEnd best_pair_back_end();
 // Whether this CPU can run the back end.
 bool pair_back_end_supported(PairBackEnd b);
-// The back end's kernel; std::invalid_argument when this CPU cannot run it.
-PairKernel pair_kernel(PairBackEnd b);
 // sin and cos of x[0, n), lanes at a time with one polynomial (lanes::sin_cos, ~1e-7 from
 // std::sin), so every back end and every machine gives the same bits (the C library's sinf may
 // differ between its variants). For the headings of a block of characters.
 using SinCos = void (*)(const float* x, float* sin_x, float* cos_x, int n);
 
-// The back end's row search and sin/cos; std::invalid_argument when this CPU cannot run it.
-DiscRows disc_rows(PairBackEnd b);
-SinCos sin_cos(PairBackEnd b);
+// A back end's functions.
+struct PairLanes {
+  PairKernel terms;
+  DiscRows rows;
+  SinCos sin_cos;
+};
+// The back end's functions; std::invalid_argument when this CPU cannot run it.
+const PairLanes& pair_lanes(PairBackEnd b);
 // "4 lanes (SSE2)", "8 lanes (AVX2)", ... for benchmark tables.
 const char* pair_back_end_name(PairBackEnd b);
 
-// The two kernels (pair_kernel_lanes4.cpp, pair_kernel_lanes8.cpp; the second exists on x86-64
+// The two back ends (pair_kernel_lanes4.cpp, pair_kernel_lanes8.cpp; the second exists on x86-64
 // only and must only be called where pair_back_end_supported(Lanes8)).
-void pair_terms_lanes4(const PairScalars&, const GridLayout&, const SortedCrowd&,
-                       std::span<const PairCharacter>, std::span<PairSums>);
-void pair_terms_lanes8(const PairScalars&, const GridLayout&, const SortedCrowd&,
-                       std::span<const PairCharacter>, std::span<PairSums>);
-int disc_rows_lanes4(const GridLayout&, float x, float z, float radius, RowRange* out);
-int disc_rows_lanes8(const GridLayout&, float x, float z, float radius, RowRange* out);
-void sin_cos_lanes4(const float* x, float* sin_x, float* cos_x, int n);
-void sin_cos_lanes8(const float* x, float* sin_x, float* cos_x, int n);
+extern const PairLanes kPairLanes4, kPairLanes8;
 
 }  // namespace crowdsynth::nav

@@ -215,35 +215,52 @@ class PairBlock {
   // Stage 1 for the current character on candidates [b, e) of the sorted arrays (readable up to
   // e + kMaxLanes - 1: they are padded).
   void candidates(const SortedCrowd& crowd, int32_t b, int32_t e) {
-    const V zero = c(0.0f);
+    // Locals, not the members: the survivor stores may alias anything (the intrinsics' vector
+    // types do), so the members would be reloaded after every store, the counts through a
+    // store-to-load chain.
+    const V zero = c(0.0f), xi = xi_, zi = zi_, vxi = vx_, vzi = vz_, fx = fx_, fz = fz_;
+    const V r_avoid2 = r_avoid2_, r_pred2 = r_pred2_, min_vv = min_vv_, horizon = horizon_,
+            pc_cut2 = pc_cut2_;
+    const bool predict_on = predict_on_;
+    int na = na_, np = np_;
     for (int32_t l = b; l < e; l += kW) {
       const V valid = L::iota() < c(float(e - l));
-      const V dx = L::loadu(crowd.x + l) - xi_, dz = L::loadu(crowd.z + l) - zi_;
+      const V dx = L::loadu(crowd.x + l) - xi, dz = L::loadu(crowd.z + l) - zi;
       const V d2 = dx * dx + dz * dz;
       // d2 = 0: itself (or someone on the very same spot): no term is defined.
-      const int near = lanes::bits(valid & (d2 > zero) & (d2 < r_avoid2_));
+      const int near = lanes::bits(valid & (d2 > zero) & (d2 < r_avoid2));
       if (L::kBranchFree || near != 0) {
-        L::storeu(afx_ + na_, fx_);
-        L::storeu(afz_ + na_, fz_);
-        L::template append<3>(near, na_, {ax_, az_, ad2_}, {dx, dz, d2});
-        if (na_ > kSurvivors - kW) flush_avoid(false);
+        L::storeu(afx_ + na, fx);
+        L::storeu(afz_ + na, fz);
+        L::template append<3>(near, na, {ax_, az_, ad2_}, {dx, dz, d2});
+        if (na > kSurvivors - kW) {
+          na_ = na;
+          flush_avoid(false);
+          na = na_;
+        }
       }
-      if (!predict_on_) continue;
-      const V vx = L::loadu(crowd.vx + l) - vx_, vz = L::loadu(crowd.vz + l) - vz_;
+      if (!predict_on) continue;
+      const V vx = L::loadu(crowd.vx + l) - vxi, vz = L::loadu(crowd.vz + l) - vzi;
       const V vv = vx * vx + vz * vz, dv = dx * vx + dz * vz;
       // Approaching (t* = -d.v / |v|^2 > 0) within the horizon, the closest approach inside the
       // cutoff (|d|^2 - (d.v)^2 / |v|^2 <= 9 s_d^2): tested times |v|^2, without a division;
       // stage 2 computes t* and the closest approach of the survivors.
-      V ok = lanes::and_not(vv < min_vv_, valid & (d2 < r_pred2_) & (dv < zero));
-      ok = lanes::and_not(-dv > horizon_ * vv, ok);
-      ok = lanes::and_not(d2 * vv - dv * dv > pc_cut2_ * vv, ok);
+      V ok = lanes::and_not(vv < min_vv, valid & (d2 < r_pred2) & (dv < zero));
+      ok = lanes::and_not(-dv > horizon * vv, ok);
+      ok = lanes::and_not(d2 * vv - dv * dv > pc_cut2 * vv, ok);
       const int keep = lanes::bits(ok);
       if (!L::kBranchFree && keep == 0) continue;
-      L::storeu(pfx_ + np_, fx_);
-      L::storeu(pfz_ + np_, fz_);
-      L::template append<4>(keep, np_, {px_, pz_, pvx_, pvz_}, {dx, dz, vx, vz});
-      if (np_ > kSurvivors - kW) flush_predict(false);
+      L::storeu(pfx_ + np, fx);
+      L::storeu(pfz_ + np, fz);
+      L::template append<4>(keep, np, {px_, pz_, pvx_, pvz_}, {dx, dz, vx, vz});
+      if (np > kSurvivors - kW) {
+        np_ = np;
+        flush_predict(false);
+        np = np_;
+      }
     }
+    na_ = na;
+    np_ = np;
   }
 
   // Stage 2 on the buffered survivors of the block, in full lane groups, then each character's

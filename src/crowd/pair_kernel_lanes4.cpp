@@ -6,18 +6,7 @@
 
 namespace crowdsynth::nav {
 
-void pair_terms_lanes4(const PairScalars& s, const GridLayout& grid, const SortedCrowd& crowd,
-                       std::span<const PairCharacter> chars, std::span<PairSums> out) {
-  pair_terms<Lanes4>(s, grid, crowd, chars, out);
-}
-
-int disc_rows_lanes4(const GridLayout& grid, float x, float z, float radius, RowRange* out) {
-  return disc_rows<Lanes4>(grid, x, z, radius, out);
-}
-
-void sin_cos_lanes4(const float* x, float* sin_x, float* cos_x, int n) {
-  sin_cos_of<Lanes4>(x, sin_x, cos_x, n);
-}
+extern const PairLanes kPairLanes4 = {&pair_terms<Lanes4>, &disc_rows<Lanes4>, &sin_cos_of<Lanes4>};
 
 bool pair_back_end_supported(PairBackEnd b) {
   if (b == PairBackEnd::Lanes4) return true;
@@ -32,30 +21,14 @@ PairBackEnd best_pair_back_end() {
   return pair_back_end_supported(PairBackEnd::Lanes8) ? PairBackEnd::Lanes8 : PairBackEnd::Lanes4;
 }
 
-PairKernel pair_kernel(PairBackEnd b) {
+const PairLanes& pair_lanes(PairBackEnd b) {
   if (!pair_back_end_supported(b))
     throw std::invalid_argument(std::string("navigation: this CPU cannot run the ") +
                                 pair_back_end_name(b) + " pair kernel");
 #if defined(__x86_64__)
-  if (b == PairBackEnd::Lanes8) return &pair_terms_lanes8;
+  if (b == PairBackEnd::Lanes8) return kPairLanes8;
 #endif
-  return &pair_terms_lanes4;
-}
-
-DiscRows disc_rows(PairBackEnd b) {
-  pair_kernel(b);  // throws where this CPU cannot run it
-#if defined(__x86_64__)
-  if (b == PairBackEnd::Lanes8) return &disc_rows_lanes8;
-#endif
-  return &disc_rows_lanes4;
-}
-
-SinCos sin_cos(PairBackEnd b) {
-  pair_kernel(b);  // throws where this CPU cannot run it
-#if defined(__x86_64__)
-  if (b == PairBackEnd::Lanes8) return &sin_cos_lanes8;
-#endif
-  return &sin_cos_lanes4;
+  return kPairLanes4;
 }
 
 const char* pair_back_end_name(PairBackEnd b) {

@@ -31,18 +31,7 @@ struct Lanes8 {
 
 }  // namespace avx2
 
-void pair_terms_lanes8(const PairScalars& s, const GridLayout& grid, const SortedCrowd& crowd,
-                       std::span<const PairCharacter> chars, std::span<PairSums> out) {
-  pair_terms<Lanes8>(s, grid, crowd, chars, out);
-}
-
-int disc_rows_lanes8(const GridLayout& grid, float x, float z, float radius, RowRange* out) {
-  return disc_rows<Lanes8>(grid, x, z, radius, out);
-}
-
-void sin_cos_lanes8(const float* x, float* sin_x, float* cos_x, int n) {
-  sin_cos_of<Lanes8>(x, sin_x, cos_x, n);
-}
+extern const PairLanes kPairLanes8 = {&pair_terms<Lanes8>, &disc_rows<Lanes8>, &sin_cos_of<Lanes8>};
 
 }  // namespace crowdsynth::nav
 #endif

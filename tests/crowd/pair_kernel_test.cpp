@@ -174,7 +174,7 @@ TEST(PairKernel, RowSearchGivesTheGridsRows) {
   int queries = 0, rows_seen = 0, empty = 0;
   for (nav::PairBackEnd b : {nav::PairBackEnd::Lanes4, nav::PairBackEnd::Lanes8}) {
     if (!nav::pair_back_end_supported(b)) continue;
-    const nav::DiscRows search = nav::disc_rows(b);
+    const nav::DiscRows search = nav::pair_lanes(b).rows;
     for (int k = 0; k < 4000; ++k) {
       glm::vec2 p(-40.0f + 115.0f * u(rng), -15.0f + 88.0f * u(rng));
       if (k % 4 == 0) p = grid.origin() + 2.0f * glm::floor((p - grid.origin()) / 2.0f);  // a corner
@@ -213,7 +213,7 @@ TEST(PairKernel, SinCosMatchesTheCLibraryOnEveryBackEnd) {
     // In odd-sized pieces, as NavigationSystem's partial blocks.
     for (size_t at = 0; at < x.size(); at += 29) {
       const int n = int(std::min<size_t>(29, x.size() - at));
-      nav::sin_cos(b)(x.data() + at, s.data() + at, c.data() + at, n);
+      nav::pair_lanes(b).sin_cos(x.data() + at, s.data() + at, c.data() + at, n);
     }
     float worst = 0.0f;
     for (size_t i = 0; i < x.size(); ++i) {
