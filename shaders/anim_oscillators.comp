@@ -94,7 +94,8 @@ void staged(uint c) {
     float dv = slope(sy, sv, sum_v, w2, fs);
     for (int e = e0; e < e1; ++e) {
       const uint nb = uint(graph[nodes + uint(e)]) * S + j;
-      const float gain = P.weighted != 0 ? P.beta * edge_weights[e] : P.beta;
+      // As the CPU twin (CpuCrowdAnimation::apply_coupling): the weight times the strength.
+      const float gain = P.beta * ((P.weighted != 0 ? edge_weights[e] : 1.0) * push.coupling_strength);
       dv += gain * (load_stage(src, n + nb) - sv);
     }
     const float y = state[i], v = state[n + i];

@@ -88,7 +88,7 @@ struct FeedbackGpu {
 struct OscillatorPush {
   uint substeps;   // fused path: substeps to run
   uint stage;      // staged path: RK4 stage 0..3
-  uint pad0;
+  float coupling_strength;  // staged path: every edge weight (1 where unweighted) times this
   uint pad1;
 };
 

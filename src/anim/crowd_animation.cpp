@@ -124,11 +124,40 @@ CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, const CrowdBodie
   for (int c = 0; c < count(); ++c) pose_character(c);
 }
 
+float checked_coupling_strength(float strength) {
+  if (!(strength >= 0.0f && strength <= 1.0f))
+    throw std::invalid_argument("coupling strength " + std::to_string(strength) + " is not in [0, 1]");
+  return strength;
+}
+
 void CpuCrowdAnimation::set_coupling(const CouplingGraph* graph) {
   if (graph && graph->nodes() != count())
     throw std::invalid_argument("coupling graph has " + std::to_string(graph->nodes()) + " nodes for " +
                                 std::to_string(count()) + " characters");
-  drive_.set_coupling(graph);
+  coupling_ = graph;
+  scaled_stale_ = true;
+  apply_coupling();
+}
+
+void CpuCrowdAnimation::set_coupling_strength(float strength) {
+  coupling_strength_ = checked_coupling_strength(strength);
+  apply_coupling();
+}
+
+void CpuCrowdAnimation::apply_coupling() {
+  if (coupling_ == nullptr || coupling_strength_ == 1.0f) {
+    drive_.set_coupling(coupling_);
+    return;
+  }
+  if (scaled_stale_) {  // the strength alone changes every step of a ramp: weights only
+    scaled_.offsets.assign(coupling_->offsets.begin(), coupling_->offsets.end());
+    scaled_.neighbours.assign(coupling_->neighbours.begin(), coupling_->neighbours.end());
+    scaled_.weights.resize(coupling_->neighbours.size());
+    scaled_stale_ = false;
+  }
+  for (size_t e = 0; e < scaled_.weights.size(); ++e)
+    scaled_.weights[e] = (coupling_->weights.empty() ? 1.0f : coupling_->weights[e]) * coupling_strength_;
+  drive_.set_coupling(&scaled_);
 }
 
 void CpuCrowdAnimation::step(double dt) {

@@ -69,6 +69,9 @@ struct CrowdStart {
 };
 CrowdStart crowd_start(const SynergyModel& model, std::span<const SynergyWalker> walkers);
 
+// `strength` if it is a finite number in [0, 1], else std::invalid_argument naming it.
+float checked_coupling_strength(float strength);
+
 class CrowdAnimation {
  public:
   virtual ~CrowdAnimation() = default;
@@ -82,6 +85,10 @@ class CrowdAnimation {
   // Between-character coupling of the oscillators (null = none). The graph must outlive its use
   // and have count() nodes; call again after changing it.
   virtual void set_coupling(const CouplingGraph* graph) = 0;
+  // Multiplies every coupling weight (1 where the graph has none) by `strength`, a finite
+  // number in [0, 1] (std::invalid_argument otherwise), from the next step on; 1 until set. For
+  // a coupling that fades in: cheap, no graph upload, no wait for the GPU.
+  virtual void set_coupling_strength(float strength) = 0;
   // Advances the oscillators by dt seconds (whole substeps of the model's dt, see
   // oscillator_advance) and poses every character at its control.
   virtual void step(double dt) = 0;
@@ -107,6 +114,7 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   std::span<CharacterControl> controls() override { return controls_; }
   std::span<float> blends() override { return blends_; }
   void set_coupling(const CouplingGraph* graph) override;
+  void set_coupling_strength(float strength) override;
   void step(double dt) override;
   std::span<const CharacterFeedback> feedback() const override { return feedback_; }
 
@@ -125,6 +133,8 @@ class CpuCrowdAnimation final : public CrowdAnimation {
 
  private:
   void pose_character(int c);
+  // Hands the drive the graph, or its copy with scaled weights while the strength is below 1.
+  void apply_coupling();
 
   const SynergyModel& model_;
   CrowdBodies bodies_;
@@ -141,6 +151,10 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   std::vector<float> weights_, means_;
   std::vector<glm::quat> rotations_;
   std::vector<glm::vec3> translations_;
+  const CouplingGraph* coupling_ = nullptr;
+  CouplingGraph scaled_;  // coupling_ with every weight times coupling_strength_
+  bool scaled_stale_ = true;  // scaled_'s offsets and neighbours predate the last set_coupling
+  float coupling_strength_ = 1.0f;
 };
 
 }  // namespace crowdsynth

@@ -82,7 +82,6 @@ void CrowdCoupling::rebuild(std::span<const glm::vec2> position) {
       std::sort(edges_.begin() + long(first), edges_.end(), [](const Edge& x, const Edge& y) { return x.b < y.b; });
     }
   }
-  scaled_stale_ = true;
   // CSR, both directions; rows in edge-list order.
   std::fill(degree_.begin(), degree_.end(), 0);
   for (const Edge& e : edges_) {
@@ -118,17 +117,6 @@ void CrowdCoupling::rebuild(std::span<const glm::vec2> position) {
     scale_ = std::clamp(allowed / (osc_.beta * lmax), 0.0, 1.0) * 0.999;
     for (float& w : graph_.weights) w = float(w * scale_);
   }
-}
-
-const CouplingGraph& CrowdCoupling::scaled_graph(float strength) {
-  if (scaled_stale_) {  // the structure changes only in rebuild()
-    scaled_.offsets.assign(graph_.offsets.begin(), graph_.offsets.end());
-    scaled_.neighbours.assign(graph_.neighbours.begin(), graph_.neighbours.end());
-    scaled_.weights.resize(graph_.weights.size());
-    scaled_stale_ = false;
-  }
-  for (size_t e = 0; e < graph_.weights.size(); ++e) scaled_.weights[e] = graph_.weights[e] * strength;
-  return scaled_;
 }
 
 void CrowdCoupling::component_reports(int max_iterations, CouplingReport& r) const {

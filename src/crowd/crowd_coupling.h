@@ -62,10 +62,6 @@ class CrowdCoupling {
   // Rebuilds the graph for the given positions. Allocates nothing once the edge buffers have grown.
   void rebuild(std::span<const glm::vec2> position);
   const CouplingGraph& graph() const { return graph_; }
-  // The graph with every weight times `strength` in [0, 1] (the scene's start-up ramp), for the
-  // animation while the coupling fades in; graph() (full strength) stays what report() checks.
-  // Its weights are rewritten by each call (offsets and neighbours after a rebuild only).
-  const CouplingGraph& scaled_graph(float strength);
   double weight_scale() const { return scale_; }
   // Spectral check of the current graph (Lanczos, up to max_iterations; expensive for large
   // crowds: call at setup and at the end, not per step).
@@ -86,8 +82,7 @@ class CrowdCoupling {
   std::vector<Edge> edges_;   // fixed + neighbours of the last rebuild
   std::vector<int32_t> degree_;
   SpatialGrid grid_;
-  CouplingGraph graph_, scaled_;
-  bool scaled_stale_ = true;  // scaled_'s offsets and neighbours predate the last rebuild()
+  CouplingGraph graph_;
   double scale_ = 1.0;
 };
 

@@ -113,14 +113,15 @@ void CrowdSimulation::rebuild_coupling() {
   if (due) {
     coupling_.rebuild(position_);
     last_rebuild_ = t;
+    anim_.set_coupling(&coupling_.graph());
   }
   // The start-up ramp (SceneCoupling::ramp): smoothstep from 0 at t = 0 to 1 at t = ramp; the
-  // animation gets new weights every step until it has reached 1.
-  if (!due && coupling_strength_ >= 1.0f) return;
+  // animation gets the new strength every step until it has reached 1.
+  if (coupling_strength_ >= 1.0f && steps_ > 0) return;
   const double ramp = scene_.coupling.ramp;
   const double u = ramp > 0.0 ? std::clamp(t / ramp, 0.0, 1.0) : 1.0;
   coupling_strength_ = float(u * u * (3.0 - 2.0 * u));
-  anim_.set_coupling(coupling_strength_ < 1.0f ? &coupling_.scaled_graph(coupling_strength_) : &coupling_.graph());
+  anim_.set_coupling_strength(coupling_strength_);
 }
 
 void CrowdSimulation::behaviour() {

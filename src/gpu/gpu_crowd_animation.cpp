@@ -404,6 +404,10 @@ void GpuCrowdAnimation::set_coupling(const CouplingGraph* graph) {
   write_params(coupled, coupled && !graph->weights.empty());
 }
 
+void GpuCrowdAnimation::set_coupling_strength(float strength) {
+  coupling_strength_ = checked_coupling_strength(strength);
+}
+
 void GpuCrowdAnimation::barrier(VkCommandBuffer cmd) const {
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_WRITE_BIT | VK_ACCESS_2_SHADER_READ_BIT,
                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
@@ -458,7 +462,7 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, oscillators_);
   if (!coupled_) {
     if (substeps > 0) {
-      gpu::OscillatorPush push{static_cast<uint32_t>(substeps), 0, 0, 0};
+      gpu::OscillatorPush push{static_cast<uint32_t>(substeps), 0, 1.0f, 0};
       vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
       vkCmdDispatch(cmd, groups, 1, 1);
       barrier(cmd);
@@ -466,7 +470,7 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt
   } else {
     for (int s = 0; s < substeps; ++s) {
       for (uint32_t stage = 0; stage < 4; ++stage) {
-        gpu::OscillatorPush push{1, stage, 0, 0};
+        gpu::OscillatorPush push{1, stage, coupling_strength_, 0};
         vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
         vkCmdDispatch(cmd, groups, 1, 1);
         barrier(cmd);

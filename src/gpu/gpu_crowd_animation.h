@@ -62,6 +62,8 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   std::span<CharacterControl> controls() override { return controls_; }
   std::span<float> blends() override { return blends_; }
   void set_coupling(const CouplingGraph* graph) override;
+  // Recorded as a push constant of the coupled oscillator passes: no upload, no wait.
+  void set_coupling_strength(float strength) override;
   // Standalone step: records and submits the passes on the animation's own frame slots; the
   // feedback is that of the previous step (the CPU waits for it, never for the current step).
   void step(double dt) override;
@@ -123,6 +125,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   double pending_s_ = 0.0;
   int64_t substeps_ = 0;
   size_t shared_bytes_ = 0;
+  float coupling_strength_ = 1.0f;
   bool coupled_ = false;
 
   vk::Buffer params_;

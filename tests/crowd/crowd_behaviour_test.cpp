@@ -19,6 +19,7 @@ class DelayedFeedback final : public CrowdAnimation {
   std::span<CharacterControl> controls() override { return inner_.controls(); }
   std::span<float> blends() override { return inner_.blends(); }
   void set_coupling(const CouplingGraph* g) override { inner_.set_coupling(g); }
+  void set_coupling_strength(float s) override { inner_.set_coupling_strength(s); }
   void step(double dt) override {
     delayed_.assign(inner_.feedback().begin(), inner_.feedback().end());
     inner_.step(dt);

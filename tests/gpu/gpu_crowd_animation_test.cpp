@@ -14,6 +14,8 @@
 #include <cmath>
 #include <random>
 
+#include <limits>
+
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -212,6 +214,45 @@ TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
   for (size_t i = 0; i < free_cpu.drive().state().y.size(); ++i)
     moved = std::max(moved, double(std::abs(free_cpu.drive().state().y[i] - cpu.drive().state().y[i])));
   EXPECT_GT(moved, 100.0 * e.y) << "coupling made no measurable difference";
+}
+
+TEST_F(GpuCrowdAnimationTest, CouplingStrengthMatchesTheCpuTwin) {
+  // A coupling fading in (as a scene's start-up ramp): the strength changes every step, the
+  // graph is set once; the GPU records it as a push constant.
+  const int n = 400;
+  const Crowd crowd = random_crowd(model_, n, 14);
+  std::vector<std::pair<int, int>> edges;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      if (glm::distance(crowd.controls[a].position, crowd.controls[b].position) < 3.0f) edges.emplace_back(a, b);
+  ASSERT_GT(edges.size(), size_t(n) / 2);
+  const CouplingGraph graph = coupling_graph_from_edges(n, edges);  // unweighted: weight 1
+  CpuCrowdAnimation cpu(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase),
+      full(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
+  cpu.set_coupling(&graph);
+  gpu.set_coupling(&graph);
+  full.set_coupling(&graph);
+  for (int i = 0; i < 30; ++i) {
+    const float strength = float(i) / 30.0f;
+    cpu.set_coupling_strength(strength);
+    gpu.set_coupling_strength(strength);
+    cpu.step(1.0 / 60.0);
+    gpu.step(1.0 / 60.0);
+    full.step(1.0 / 60.0);
+  }
+  gpu.drain();
+  const Errors e = compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback());
+  expect_within(e, 1.0, n);
+  // The strength must have acted: at full strength throughout the crowd ends elsewhere.
+  double moved = 0.0;
+  for (size_t i = 0; i < full.drive().state().y.size(); ++i)
+    moved = std::max(moved, double(std::abs(full.drive().state().y[i] - cpu.drive().state().y[i])));
+  EXPECT_GT(moved, 100.0 * e.y) << "the coupling strength made no measurable difference";
+  for (float bad : {-0.1f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
+    EXPECT_THROW(gpu.set_coupling_strength(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(cpu.set_coupling_strength(bad), std::invalid_argument) << bad;
+  }
 }
 
 TEST_F(GpuCrowdAnimationTest, WholePipelineDoesNotDriftOver300Steps) {
