@@ -169,7 +169,7 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
     std::array<nav::PairCharacter, nav::kPairBlock> chars;
     std::array<nav::PairSums, nav::kPairBlock> sums;
     // Per character of a block: heading, its sine and cosine; goal direction relative to the
-    // heading (NaN: no goal) and its sine.
+    // heading (0 where there is no goal: unused) and its sine.
     alignas(32) std::array<float, nav::kPairBlock> phi, phi_sin, phi_cos, to_goal, goal_sin, goal_cos;
     for (int64_t block = begin; block < end; block += nav::kPairBlock) {
       const int count = int(std::min<int64_t>(nav::kPairBlock, end - block));
