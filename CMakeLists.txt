@@ -122,7 +122,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_property(SOURCE src/crowd/pair_kernel_lanes8.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx2 -mpopcnt)
 endif()
 # GCC turns the kernel's copies of grid rows (a lane group at a time, ~5 candidates a row) into
-# calls to memcpy, which cost 13 % of a 100,000-character step (perf, navigation_bench).
+# calls to memcpy: 13 % of the samples of navigation_bench's profile at 100,000 characters (perf).
 set_property(SOURCE src/crowd/pair_kernel_lanes8.cpp APPEND PROPERTY COMPILE_OPTIONS
   $<$<CXX_COMPILER_ID:GNU>:-fno-tree-loop-distribute-patterns>)
 # Built-in character names ("knight") resolve to assets/characters/<name>.json of the source tree.

@@ -19,7 +19,6 @@
 // bit-identical back ends).
 #include <math.h>
 
-#include <cstring>
 #include <limits>
 
 #include "crowd/float_lanes.h"
@@ -52,7 +51,8 @@ struct Lanes4 {
 };
 
 // floor(x) as an int, x clamped to +-1e9 first (NaN to -1e9): SpatialGrid::floor_index, and
-// the same lane by lane as an integral float.
+// the same lane by lane as an integral float. A copy, not a call: SpatialGrid's inline function
+// compiled in the AVX2 unit could be shared with the other units by the linker (float_lanes.h).
 inline int floor_index(float x) {
   x = x > -1e9f ? x : -1e9f;
   x = x < 1e9f ? x : 1e9f;
@@ -150,7 +150,8 @@ class PairBlock {
   void run(const GridLayout& grid, const SortedCrowd& crowd, std::span<const PairCharacter> chars,
            std::span<PairSums> out) {
     // Every character's rows first: the searches are independent, so the core overlaps them
-    // (one at a time, each waited on its square roots and cell loads before its candidates).
+    // (measured at 100,000 characters, 2 threads: 7.7-8.1 ms against 8.1-8.5 ms with each
+    // character's search just before its candidates).
     int count[kPairBlock];
     for (size_t q = 0; q < chars.size(); ++q) {
       const PairCharacter& ch = chars[q];

@@ -219,6 +219,34 @@ std::vector<glm::mat4> evaluate_nodes(const tinygltf::Model& m, size_t k) {
   return global;
 }
 
+// The largest differences between the file's joints (evaluate_nodes) and the CPU animation's
+// world joints of the same characters at every keyframe's simulation step: joint positions
+// (metres) and joint axes, each axis divided by its character's track scale.
+struct JointTwinErrors {
+  float position = 0.0f, axis = 0.0f;
+};
+JointTwinErrors joint_twin_errors(const Scene& scene, const SynergyModel& model, const tinygltf::Model& m,
+                                  const SceneKeyframes& keys, const std::vector<int>& characters,
+                                  const std::vector<GltfCharacterTrack>& tracks) {
+  const int joints = model.skeleton.joint_count();
+  SceneRunner twin(scene, model, false);
+  JointTwinErrors e;
+  for (size_t k = 0; k < keys.steps.size(); ++k) {
+    while (twin.simulation().steps() < keys.steps[k]) twin.step();
+    const std::vector<glm::mat4> global = evaluate_nodes(m, k);
+    for (size_t c = 0; c < characters.size(); ++c)
+      for (int j = 0; j < joints; ++j) {
+        const glm::mat4& cpu =
+            twin.cpu_animation()->world_joints()[size_t(characters[c]) * size_t(joints) + size_t(j)];
+        const glm::mat4& file = global[size_t(m.skins[c].joints[size_t(j)])];
+        e.position = std::max(e.position, glm::length(glm::vec3(cpu[3]) - glm::vec3(file[3])));
+        for (int a = 0; a < 3; ++a)
+          e.axis = std::max(e.axis, glm::length(glm::vec3(cpu[a]) - glm::vec3(file[a])) / tracks[c].scale);
+      }
+  }
+  return e;
+}
+
 const char* kAnimationSuffix[] = {".glb", ".gltf"};
 
 class GltfAnimationExport : public ::testing::TestWithParam<const char*> {};
@@ -285,26 +313,11 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
 
   // Twin: the file's joint world positions at every keyframe vs the CPU animation's world joints
   // at the same simulation step. Float rounding only (local-rotation recovery, quaternion round
-  // trip, composing the chain again): measured max 0.96 um and 7.2e-7 on the unit axes (printed
+  // trip, composing the chain again): measured max 1.01 um and 7.3e-7 on the unit axes (printed
   // below); bounds 10 um and 1e-5, far below any visible error (a wrong axis order, sign or
   // channel would be centimetres).
-  SceneRunner twin(scene, model, false);
-  float max_error = 0.0f, max_axis_error = 0.0f;
-  for (size_t k = 0; k < keys.steps.size(); ++k) {
-    while (twin.simulation().steps() < keys.steps[k]) twin.step();
-    const std::vector<glm::mat4> global = evaluate_nodes(m, k);
-    for (size_t c = 0; c < characters.size(); ++c)
-      for (int j = 0; j < joints; ++j) {
-        const glm::mat4& cpu =
-            twin.cpu_animation()
-                ->world_joints()[size_t(characters[c]) * size_t(joints) + size_t(j)];
-        const glm::mat4& file = global[size_t(m.skins[c].joints[size_t(j)])];
-        max_error = std::max(max_error, glm::length(glm::vec3(cpu[3]) - glm::vec3(file[3])));
-        for (int a = 0; a < 3; ++a)
-          max_axis_error =
-              std::max(max_axis_error, glm::length(glm::vec3(cpu[a]) - glm::vec3(file[a])));
-      }
-  }
+  const JointTwinErrors twin = joint_twin_errors(scene, model, m, keys, characters, tracks);
+  const float max_error = twin.position, max_axis_error = twin.axis;
   std::printf("max joint position error %.3g m, max joint axis error %.3g\n", double(max_error),
               double(max_axis_error));
   EXPECT_LT(max_error, 1e-5f);
@@ -360,21 +373,8 @@ TEST(GltfAnimation, SizedCharactersMatchTheCpuWorldJoints) {
   }
   // Twin, as in SceneRoundTripMatchesCpuForwardKinematics: positions within 10 um, axes (of
   // length h) within 1e-5 h.
-  SceneRunner twin(scene, model, false);
-  float max_error = 0.0f, max_axis_error = 0.0f;
-  for (size_t k = 0; k < keys.steps.size(); ++k) {
-    while (twin.simulation().steps() < keys.steps[k]) twin.step();
-    const std::vector<glm::mat4> global = evaluate_nodes(m, k);
-    for (size_t c = 0; c < characters.size(); ++c)
-      for (int j = 0; j < joints; ++j) {
-        const glm::mat4& cpu = twin.cpu_animation()->world_joints()[size_t(characters[c]) * size_t(joints) + size_t(j)];
-        const glm::mat4& file = global[size_t(m.skins[c].joints[size_t(j)])];
-        max_error = std::max(max_error, glm::length(glm::vec3(cpu[3]) - glm::vec3(file[3])));
-        for (int a = 0; a < 3; ++a)
-          max_axis_error =
-              std::max(max_axis_error, glm::length(glm::vec3(cpu[a]) - glm::vec3(file[a])) / tracks[c].scale);
-      }
-  }
+  const JointTwinErrors twin = joint_twin_errors(scene, model, m, keys, characters, tracks);
+  const float max_error = twin.position, max_axis_error = twin.axis;
   std::printf("sized characters: max joint position error %.3g m, max joint axis error %.3g\n", double(max_error),
               double(max_axis_error));
   EXPECT_LT(max_error, 1e-5f);
