@@ -4,9 +4,10 @@ layout(set = 0, binding = kBindingShadowMap) uniform sampler2DShadow sun_shadow_
 
 // How much sun reaches world_pos (0..1): the shadow map looked up with a normal offset (about
 // one texel, up to three at grazing angles, against acne on curved characters), filtered over
-// 3x3 texels with bilinear weights at the edges (16 nearest-texel comparisons: smooth on any
-// driver, whether or not it filters depth formats linearly), faded out towards shadow_params.y
-// so the map's edge never shows.
+// 3x3 texels with bilinear weights at the edges (the 16 nearest texels' comparisons, fetched as
+// four 2x2 gathers: smooth on any driver, whether or not it filters depth formats linearly, and a
+// quarter of the texture operations of 16 single taps), faded out towards shadow_params.y so the
+// map's edge never shows.
 float sun_visibility(vec3 world_pos, vec3 n) {
   if (frame.shadow_params.z <= 0.0) return 1.0;
   const vec3 l = normalize(frame.sun_direction.xyz);
@@ -18,15 +19,20 @@ float sun_visibility(vec3 world_pos, vec3 n) {
   const vec2 t = (s.xy * 0.5 + 0.5) * size - 0.5;
   const vec2 base = floor(t), f = t - base;
   const float z = min(s.z, 1.0);
-  float lit = 0.0;
-  for (int j = 0; j < 4; ++j) {
-    const float wy = j == 0 ? 1.0 - f.y : (j == 3 ? f.y : 1.0);
-    for (int i = 0; i < 4; ++i) {
-      const float wx = i == 0 ? 1.0 - f.x : (i == 3 ? f.x : 1.0);
-      lit += wx * wy * texture(sun_shadow_map, vec3((base + vec2(i - 1, j - 1) + 0.5) / size, z));
-    }
-  }
-  lit /= 9.0;
+  // Texels base-1 .. base+2 per axis with weights (1 - f, 1, 1, f). A gather at the texel corner
+  // base + 2k returns the comparisons of texels base-1+2k (x: .w/.x, y: .w/.z) and base+2k
+  // (.z/.y, .x/.y): components x = (i0, j1), y = (i1, j1), z = (i1, j0), w = (i0, j0).
+  const vec4 g00 = textureGather(sun_shadow_map, base / size, z);
+  const vec4 g10 = textureGather(sun_shadow_map, (base + vec2(2.0, 0.0)) / size, z);
+  const vec4 g01 = textureGather(sun_shadow_map, (base + vec2(0.0, 2.0)) / size, z);
+  const vec4 g11 = textureGather(sun_shadow_map, (base + vec2(2.0, 2.0)) / size, z);
+  const float wx0 = 1.0 - f.x, wx3 = f.x, wy0 = 1.0 - f.y, wy3 = f.y;
+  // Rows j = 0 (weight wy0), 1 and 2 (weight 1), 3 (wy3); columns likewise.
+  const float row0 = wx0 * g00.w + g00.z + g10.w + wx3 * g10.z;
+  const float row1 = wx0 * g00.x + g00.y + g10.x + wx3 * g10.y;
+  const float row2 = wx0 * g01.w + g01.z + g11.w + wx3 * g11.z;
+  const float row3 = wx0 * g01.x + g01.y + g11.x + wx3 * g11.y;
+  const float lit = (wy0 * row0 + row1 + row2 + wy3 * row3) / 9.0;
   const float d = length(world_pos - frame.camera_position.xyz);
   const float fade = smoothstep(0.8 * frame.shadow_params.y, frame.shadow_params.y, d);
   return mix(1.0 - frame.shadow_params.z * (1.0 - lit), 1.0, fade);

@@ -1,7 +1,7 @@
 #pragma once
 // The sun's shadow map: a depth image the shadow pass renders the characters into (from
 // SunShadow::view_proj) and the lit passes sample with a nearest-texel comparison sampler
-// (shaders/lighting.glsl filters 16 taps). One image serves every frame in flight:
+// (shaders/lighting.glsl filters the 16 nearest texels, four 2x2 gathers). One image serves every frame in flight:
 // begin() waits for the previous frame's reads before clearing it.
 #include <cstdint>
 
