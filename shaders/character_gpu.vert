@@ -50,6 +50,10 @@ void main() {
     source = uint(gl_VertexIndex);
     skin_vertex(unpack_vertex(vertices[source]), character * push.joint_count, kInfluences, world, n);
   }
+  gl_Position = (kShadowPass != 0 ? frame.light_view_proj : frame.view_proj) * vec4(world, 1.0);
+  // The depth-only shadow pass has no fragment shader: nothing else to compute (the colour
+  // unpacking and tint lookups are a third of this shader's loads).
+  if (kShadowPass != 0) return;
   out_world_pos = world;
   out_normal = n;
   if (kTextured != 0) {
@@ -59,5 +63,4 @@ void main() {
     out_uv = vec2(0.0);
     out_albedo = tinted_albedo(unpack_vertex(vertices[source]), instances[character]);
   }
-  gl_Position = (kShadowPass != 0 ? frame.light_view_proj : frame.view_proj) * vec4(world, 1.0);
 }

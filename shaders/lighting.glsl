@@ -10,6 +10,9 @@ layout(set = 0, binding = kBindingShadowMap) uniform sampler2DShadow sun_shadow_
 // map's edge never shows.
 float sun_visibility(vec3 world_pos, vec3 n) {
   if (frame.shadow_params.z <= 0.0) return 1.0;
+  // Past shadow_params.y the fade below gives exactly 1: no lookups there (the far ground).
+  const float d = length(world_pos - frame.camera_position.xyz);
+  if (d >= frame.shadow_params.y) return 1.0;
   const vec3 l = normalize(frame.sun_direction.xyz);
   const float ndl = clamp(dot(n, l), 0.0, 1.0);
   const vec3 p = world_pos + n * frame.shadow_params.x * (1.0 + 2.0 * (1.0 - ndl));
@@ -33,7 +36,6 @@ float sun_visibility(vec3 world_pos, vec3 n) {
   const float row2 = wx0 * g01.w + g01.z + g11.w + wx3 * g11.z;
   const float row3 = wx0 * g01.x + g01.y + g11.x + wx3 * g11.y;
   const float lit = (wy0 * row0 + row1 + row2 + wy3 * row3) / 9.0;
-  const float d = length(world_pos - frame.camera_position.xyz);
   const float fade = smoothstep(0.8 * frame.shadow_params.y, frame.shadow_params.y, d);
   return mix(1.0 - frame.shadow_params.z * (1.0 - lit), 1.0, fade);
 }
