@@ -7,9 +7,11 @@
 #include "anim/crowd_animation.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/synergy_crowd.h"
+#include "app/drawn_triangles.h"
 #include "app/render_scene.h"
 #include "io/model_file.h"
 #include "render/gpu_crowd_pipeline.h"
+#include "shared/anim_layout.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/timestamps.h"
@@ -24,6 +26,8 @@ struct GpuRow {
   int count = 0;
   std::array<double, 3> visible{};
   double triangles = 0;
+  double shadow_triangles = 0;  // the last frame's, by the CPU twin of the sun's cull
+  double fk_bytes = 0;          // FK's output per step: skin matrices, foot feedback, bounds
   std::string skinning;
   double pooled = 0;  // compute-skinned characters in the view
   double osc = 0, mix = 0, fk = 0, cull = 0, skin = 0, shadow = 0, draw = 0, readback = 0, cpu_record = 0, wall = 0;
@@ -100,6 +104,9 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
   for (double* v : {&row.cull, &row.skin, &row.shadow, &row.draw, &row.readback, &row.triangles, &row.pooled})
     *v /= measured;
   for (double& v : row.visible) v /= measured;
+  row.shadow_triangles = drawn_triangles(ctx, p, cam, SceneLook{}).shadow;
+  row.fk_bytes = double(count) * (double(model.skeleton.joint_count()) * sizeof(gpu::SkinMatrix) +
+                                  sizeof(gpu::FeedbackGpu) + sizeof(glm::vec4));
 
   // The CPU reference on the same crowd and step.
   CpuCrowdAnimation cpu(model, mesh.inverse_bind, start.controls, start.blends, start.phase);
@@ -113,7 +120,7 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
 
 }  // namespace
 
-void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
+void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o, const DeviceCeilings* ceilings) {
   const SynergyModel model = decode_model(default_model_bytes(), "embedded default model");
   const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
   std::printf("crowdsynth bench (GPU pipeline): %s, default synergy model, %dx%d, %dx MSAA, %d measured frames "
@@ -131,9 +138,12 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
               "cull+LOD | skin | sun shadow map | draw | readback | CPU record | frame (wall) | CPU reference animation | "
               "CPU / GPU animation |\n");
   std::printf("|---:|:--|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::vector<PassWork> work;
   for (int count : o.counts) {
     for (const std::string& skinning : o.skinning) {
       const GpuRow r = bench_one(ctx, model, mesh, o, count, skinning);
+      work.push_back({r.count, r.skinning, r.osc + r.mix, r.fk, r.shadow, r.draw, r.fk_bytes, r.shadow_triangles,
+                      r.triangles, double(o.width) * o.height});
       const double anim = r.osc + r.mix + r.fk;
       std::printf("| %d | %s | %.0f/%.0f/%.0f (%.0f) | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | "
                   "%.2f | %.1f | %.1f | %.1fx |\n",
@@ -149,6 +159,7 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o) {
               "CPU record is the CPU time to wait for the slot, record and submit a frame; frame (wall) has two\n"
               "frames in flight. CPU reference: CpuCrowdAnimation::step on one thread (oscillators, mix, FK, skin\n"
               "matrices).\n");
+  if (ceilings) std::printf("\nPass / ceiling:\n\n%s", format_pass_ceiling_table(*ceilings, work).c_str());
 }
 
 }  // namespace crowdsynth

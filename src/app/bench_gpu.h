@@ -2,9 +2,11 @@
 // `crowdsynth bench` for the GPU crowd pipeline (the default): per-pass GPU timestamps
 // (oscillators, mix, FK, cull + LOD, compute skinning, shadow map, draw, readback) with compute
 // and with vertex-shader skinning, CPU time per frame, wall time per frame, and the CPU
-// reference animation on the same crowd.
+// reference animation on the same crowd; optionally each pass against the device's ceilings.
 #include <string>
 #include <vector>
+
+#include "app/ceiling_table.h"
 
 namespace crowdsynth {
 namespace vk {
@@ -23,6 +25,8 @@ struct GpuBenchOptions {
   std::vector<std::string> skinning{"compute", "vertex"};  // rows per size, in this order
 };
 
-void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& options);
+// Prints the per-size table; with `ceilings` (measure_ceilings on the same device and resolution)
+// also each pass as a multiple of the ceiling that bounds it (format_pass_ceiling_table).
+void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& options, const DeviceCeilings* ceilings = nullptr);
 
 }  // namespace crowdsynth

@@ -1,6 +1,8 @@
 // `crowdsynth bench`: frame-time breakdown of the offscreen pipeline for several crowd sizes:
 // CPU FK, upload of skin matrices, GPU draw and readback (timestamps), CPU unpadding, PNG
-// encoding (worker time), and wall time per frame with and without PNG export.
+// encoding (worker time), and wall time per frame with and without PNG export. The GPU pipeline's
+// bench first measures the device's ceilings (src/app/bench_ceilings.h) and ends with each pass
+// as a multiple of its ceiling; --ceilings measures the ceilings alone.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -9,10 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "anim/synergy_model.h"
+#include "app/bench_ceilings.h"
 #include "app/bench_gpu.h"
 #include "app/command.h"
 #include "app/render_scene.h"
 #include "io/input_error.h"
+#include "io/model_file.h"
 #include "io/png_writer.h"
 #include "render/offscreen_renderer.h"
 #include "vk/context.h"
@@ -35,7 +40,24 @@ struct BenchOptions {
   std::string device;
   std::string out = "out/bench";
   bool counts_given = false;
+  bool ceilings_only = false;  // --ceilings: the device's ceilings and nothing else
+  bool no_ceilings = false;    // --no-ceilings: the GPU bench without ceilings
+  double ceiling_ms = CeilingOptions{}.target_ms;
 };
+
+// The ceilings at the bench's resolution, with the default model's work per character.
+DeviceCeilings bench_ceilings(const vk::Context& ctx, const BenchOptions& o) {
+  CeilingOptions c;
+  c.width = uint32_t(o.width);
+  c.height = uint32_t(o.height);
+  c.samples = uint32_t(o.samples);
+  c.target_ms = o.ceiling_ms;
+  c = ceiling_work_of(decode_model(default_model_bytes(), "embedded default model"), c);
+  const DeviceCeilings ceilings = measure_ceilings(ctx, c);
+  std::printf("%s\n", format_ceiling_table(ceilings).c_str());
+  std::fflush(stdout);
+  return ceilings;
+}
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
@@ -110,12 +132,26 @@ Row bench_count(const vk::Context& ctx, const BenchOptions& o, int count) {
   return row;
 }
 
+// 0, or 1 after printing how many validation messages the run gave (tests run with validation on).
+int validated_exit(const vk::Context& ctx) {
+  if (ctx.validation_message_count() == 0) return kExitOk;
+  std::fprintf(stderr, "crowdsynth: error: %llu Vulkan validation messages\n",
+               static_cast<unsigned long long>(ctx.validation_message_count()));
+  return kExitFailure;
+}
+
 int run_bench(const BenchOptions& o) {
   if (o.frames <= o.warmup) throw InputError("bench: --frames must exceed --warmup");
-  std::filesystem::create_directories(o.out);
+  if (o.ceilings_only && o.pipeline != "gpu")
+    throw InputError("bench: --ceilings measures the device alone and takes no --pipeline cpu");
+  if (!o.ceilings_only) std::filesystem::create_directories(o.out);
   vk::ContextOptions copts;
   copts.device_name = o.device;
   vk::Context ctx(vk::options_from_environment(copts));
+  if (o.ceilings_only) {
+    bench_ceilings(ctx, o);
+    return validated_exit(ctx);
+  }
   if (o.pipeline == "gpu") {
     if (!o.bvh.empty()) throw InputError("bench: --bvh needs --pipeline cpu (BVH playback is animated on the CPU)");
     GpuBenchOptions g = o.gpu;
@@ -125,8 +161,13 @@ int run_bench(const BenchOptions& o) {
     g.height = o.height;
     g.samples = o.samples;
     if (!o.counts_given) g.counts = GpuBenchOptions{}.counts; else g.counts = o.counts;
-    run_gpu_bench(ctx, g);
-    return kExitOk;
+    if (o.no_ceilings) {
+      run_gpu_bench(ctx, g);
+    } else {
+      const DeviceCeilings ceilings = bench_ceilings(ctx, o);
+      run_gpu_bench(ctx, g, &ceilings);
+    }
+    return validated_exit(ctx);
   }
   std::printf("crowdsynth bench: %s, %s, %dx%d, %dx MSAA, %d measured frames (+%d warm-up), PNG level %d on %d threads\n\n",
               ctx.info().name.c_str(), o.bvh.empty() ? "default synergy model" : o.bvh.c_str(), o.width, o.height, o.samples, o.frames - o.warmup, o.warmup,
@@ -149,7 +190,8 @@ int run_bench(const BenchOptions& o) {
 
 Command add_bench_command(CLI::App& parent) {
   auto o = std::make_shared<BenchOptions>();
-  CLI::App* sub = parent.add_subcommand("bench", "Frame-time breakdown of the offscreen renderer");
+  CLI::App* sub = parent.add_subcommand(
+      "bench", "Frame-time breakdown of the offscreen renderer, and each GPU pass against the device's ceilings");
   sub->add_option("--pipeline", o->pipeline,
                   "gpu: animation, culling and LOD on the GPU (default); cpu: CPU animation, all characters drawn "
                   "at full detail, with PNG export")
@@ -167,11 +209,25 @@ Command add_bench_command(CLI::App& parent) {
   sub->add_option("--cpu-steps", o->gpu.cpu_steps, "GPU pipeline: CPU reference steps per size")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  sub->add_option("--bvh", o->bvh, "Play back a BVH clip instead of the default model")->check(CLI::ExistingFile);
+  CLI::Option* ceilings = sub->add_flag(
+      "--ceilings", o->ceilings_only,
+      "Measure only the device's ceilings (GPU timestamps, a few seconds): triangles/s of a depth-only and of an "
+      "empty-fragment draw, fill rate, a D32 2048x2048 clear, store-only compute bytes/s, RK4 + LUT characters/s. "
+      "Without it the GPU bench measures them first and ends with a pass / ceiling table");
+  CLI::Option* no_ceilings = sub->add_flag("--no-ceilings", o->no_ceilings,
+                                           "GPU pipeline: skip the ceilings and the pass / ceiling table");
+  ceilings->excludes(no_ceilings);
+  sub->add_option("--ceiling-ms", o->ceiling_ms, "GPU time each ceiling's runs are sized to (ms)")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  sub->add_option("--bvh", o->bvh, "Play back a BVH clip instead of the default model")
+      ->check(CLI::ExistingFile)
+      ->excludes(ceilings);
   sub->add_option("--counts", o->counts, "Crowd sizes to measure (default: 1000,10000,100000 for gpu, 100,1000,5000 for cpu)")
       ->delimiter(',')
       ->check(CLI::Range(1, 1000000))
-      ->each([o](const std::string&) { o->counts_given = true; });
+      ->each([o](const std::string&) { o->counts_given = true; })
+      ->excludes(ceilings);
   sub->add_option("--frames", o->frames, "Frames per size, including warm-up")->check(CLI::Range(2, 100000))->capture_default_str();
   sub->add_option("--warmup", o->warmup, "Warm-up frames not measured")->check(CLI::Range(0, 1000))->capture_default_str();
   sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();

@@ -416,5 +416,20 @@ add_test(NAME cli/farm_character_changed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/far
 set_tests_properties(cli/farm_bodies_sizes cli/farm_bodies_knights cli/farm_character_changed PROPERTIES
                      ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77)
 
+# bench --ceilings: the device's ceilings alone (tiny resolution, runs sized to 1 ms); the GPU
+# bench ends with the pass / ceiling table (its row matched); bad ceiling flags exit 2. No assertion
+# on any time.
+cli_test(bench_help_ceilings 0 "--no-ceilings" -- ${CLI} bench --help)
+cli_test(bench_ceilings 0 "^\\| RK4 \\+ LUT compute \\| [0-9]+ characters" -- ${CLI} bench --ceilings
+         --width 64 --height 48 --ceiling-ms 1)
+cli_test(bench_pass_ceilings 0 "^\\| 50 \\| vertex \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+x \\|"
+         -- ${CLI} bench --counts 50 --skinning vertex --frames 3 --warmup 1 --cpu-steps 1 --width 64 --height 48
+         --ceiling-ms 1 --out ${SCRATCH}/bench_pass_ceilings)
+cli_test(bench_bad_ceiling_ms 2 "--ceiling-ms" -- ${CLI} bench --ceilings --ceiling-ms 0)
+cli_test(bench_ceilings_and_counts 2 "--ceilings.*excludes.*--counts|--counts.*excludes.*--ceilings" -- ${CLI} bench
+         --ceilings --counts 10)
+cli_test(bench_ceilings_and_no_ceilings 2 "excludes" -- ${CLI} bench --ceilings --no-ceilings)
+cli_test(bench_ceilings_cpu_pipeline 2 "--ceilings measures the device alone" -- ${CLI} bench --ceilings --pipeline cpu)
+
 # Last: the sanitizer options for every test of this folder (tests/CMakeLists.txt).
 crowdsynth_sanitizer_env()
