@@ -29,7 +29,7 @@ void main() {
   for (int i = 0; i < 6; ++i)
     if (dot(P.planes[i].xyz, centre) + P.planes[i].w < -radius) return;
   const float height_px = P.lod.z * P.camera.w / max(distance(P.camera.xyz, centre), 1e-3);
-  const uint lod = height_px >= P.lod.x ? 0u : (height_px >= P.lod.y ? 1u : 2u);
+  const uint lod = height_px >= P.lod.x ? 0u : (height_px >= P.lod.y ? 1u : (height_px >= P.lod2_px ? 2u : 3u));
   const uint list = min(uint(bounds[c].w), P.meshes - 1u) * kLodLevels + lod;
   if (P.pool_capacity > 0u) {
     // The cursor only grows (a request that finds no room stays handed out); a frame's requests

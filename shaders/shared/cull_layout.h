@@ -17,7 +17,7 @@
 
 GPU_NAMESPACE_BEGIN
 
-GPU_CONST(uint, kLodLevels, 3);
+GPU_CONST(uint, kLodLevels, 4);
 GPU_CONST(uint, kCullWorkgroup, 64);
 
 GPU_CONST(uint, kCullBindingParams, 0);    // CullParams (UBO)
@@ -57,7 +57,7 @@ struct CullParams {
   uint characters;
   uint meshes;        // mesh types; a character's is bounds[c].w (its body type), clamped
   uint pool_capacity; // vertices of the skinned-vertex pool (0: every character skinned in the vertex shader)
-  uint pad2;
+  float lod2_px;      // LOD 2 min height (px); below it LOD 3
 };
 
 // The skinning pass's indirect dispatch (groups_*: a VkDispatchIndirectCommand, groups_x = skin

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace crowdsynth {
 
@@ -34,9 +35,19 @@ Visibility classify_character(const VisibilityRule& rule, const glm::vec3& centr
     inside = std::min(inside, d);
   }
   const float height_px = rule.character_height * rule.pixels_per_metre / std::max(glm::distance(rule.camera, centre), 1e-3f);
-  v.lod = height_px >= rule.lod0_px ? 0 : (height_px >= rule.lod1_px ? 1 : 2);
-  v.margin = std::min({inside, std::abs(height_px - rule.lod0_px), std::abs(height_px - rule.lod1_px)});
+  v.lod = height_px >= rule.lod0_px ? 0 : (height_px >= rule.lod1_px ? 1 : (height_px >= rule.lod2_px ? 2 : 3));
+  v.margin = std::min({inside, std::abs(height_px - rule.lod0_px), std::abs(height_px - rule.lod1_px),
+                       std::abs(height_px - rule.lod2_px)});
   return v;
+}
+
+VisibilityRule shadow_caster_rule(const VisibilityRule& rule, const std::array<glm::vec4, 6>& planes) {
+  VisibilityRule sun = rule;
+  sun.planes = planes;
+  sun.lod0_px = std::numeric_limits<float>::infinity();
+  sun.lod1_px = rule.lod0_px;
+  sun.lod2_px = rule.lod1_px;
+  return sun;
 }
 
 }  // namespace crowdsynth

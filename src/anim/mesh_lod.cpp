@@ -72,7 +72,7 @@ std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh, std::span<const fl
 }
 
 std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh) {
-  const float ratios[] = {0.30f, 0.035f};
+  const float ratios[] = {0.30f, 0.035f, 0.015f};
   return build_mesh_lods(mesh, ratios);
 }
 

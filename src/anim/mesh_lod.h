@@ -26,7 +26,9 @@ struct MeshLod {
 // triangles. Throws std::invalid_argument for an empty mesh or ratios outside (0, 1].
 std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh, std::span<const float> ratios);
 
-// The default chain: level 1 at 30 %, level 2 at 3.5 % of the triangles (84 of 2448 for the humanoid: enough for a figure under 60 px).
+// The default chain: level 1 at 30 %, level 2 at 3.5 % (84 of 2448 triangles for the humanoid:
+// enough for a figure under 60 px), level 3 at 1.5 % (36: a figure under 24 px; triangles are what
+// bounds a frame on a CPU rasteriser, see the README's ceiling table).
 std::vector<MeshLod> build_mesh_lods(const SkinnedMesh& mesh);
 
 }  // namespace crowdsynth

@@ -24,7 +24,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 
 struct GpuRow {
   int count = 0;
-  std::array<double, 3> visible{};
+  std::array<double, gpu::kLodLevels> visible{};
   double triangles = 0;
   double shadow_triangles = 0;  // the last frame's, by the CPU twin of the sun's cull
   double fk_bytes = 0;          // FK's output per step: skin matrices, foot feedback, bounds
@@ -82,9 +82,9 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
     row.readback += f.gpu.readback_ms + f.cpu_readback_ms;
     const auto c = p.last_lod_counts();
     const auto pooled = p.last_pooled_counts();
-    row.pooled += pooled[0] + pooled[1] + pooled[2];
+    for (uint32_t k = 0; k < gpu::kLodLevels; ++k) row.pooled += pooled[k];
     const auto tris = p.renderer().lod_triangles();
-    for (int k = 0; k < 3; ++k) {
+    for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
       row.visible[k] += c[k];
       row.triangles += double(c[k]) * tris[k];
     }
@@ -134,7 +134,7 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o, const Devic
               "%u vertices of %zu bytes).\n\n",
               GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2), AnimatedCrowdRenderer::bytes_per_character(1),
               AnimatedCrowdOptions::kDefaultPoolVertices, gpu::kSkinnedFloats * sizeof(float));
-  std::printf("| characters | skinning | visible LOD 0/1/2 (pooled) | triangles | oscillators | mix | FK | animation (a+b+c) | "
+  std::printf("| characters | skinning | visible LOD 0/1/2/3 (pooled) | triangles | oscillators | mix | FK | animation (a+b+c) | "
               "cull+LOD | skin | sun shadow map | draw | readback | CPU record | frame (wall) | CPU reference animation | "
               "CPU / GPU animation |\n");
   std::printf("|---:|:--|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -145,9 +145,9 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o, const Devic
       work.push_back({r.count, r.skinning, r.osc + r.mix, r.fk, r.shadow, r.draw, r.fk_bytes, r.shadow_triangles,
                       r.triangles, double(o.width) * o.height});
       const double anim = r.osc + r.mix + r.fk;
-      std::printf("| %d | %s | %.0f/%.0f/%.0f (%.0f) | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | "
+      std::printf("| %d | %s | %.0f/%.0f/%.0f/%.0f (%.0f) | %.2fM | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | "
                   "%.2f | %.1f | %.1f | %.1fx |\n",
-                  r.count, r.skinning.c_str(), r.visible[0], r.visible[1], r.visible[2], r.pooled, r.triangles / 1e6,
+                  r.count, r.skinning.c_str(), r.visible[0], r.visible[1], r.visible[2], r.visible[3], r.pooled, r.triangles / 1e6,
                   r.osc, r.mix, r.fk, anim, r.cull, r.skin, r.shadow, r.draw, r.readback, r.cpu_record, r.wall,
                   r.cpu_reference, r.cpu_reference / anim);
       std::fflush(stdout);

@@ -1,7 +1,6 @@
 #include "app/drawn_triangles.h"
 
 #include <algorithm>
-#include <limits>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -19,15 +18,12 @@ DrawnTriangles drawn_triangles(const vk::Context& ctx, GpuCrowdPipeline& p, cons
   const std::vector<glm::vec4> bounds = vk::download_as<glm::vec4>(
       ctx, p.animation().bounds_buffer(), 0, size_t(p.animation().count()));
   const VisibilityRule view = renderer.rule();
-  // The sun's cull as AnimatedCrowdRenderer::set_frame sets it up: the shadow map's box, levels
-  // by the camera distance one coarser than the view's (no level 0).
-  VisibilityRule sun = view;
+  // The sun's cull as AnimatedCrowdRenderer::set_frame sets it up.
   const float aspect = float(p.offscreen().width()) / float(p.offscreen().height());
-  sun.planes = fit_sun_shadow(camera, aspect, look.sun_direction, look.shadow_distance,
-                              p.offscreen().crowd().shadow_map().size())
-                   .planes;
-  sun.lod0_px = std::numeric_limits<float>::infinity();
-  sun.lod1_px = view.lod0_px;
+  const VisibilityRule sun = shadow_caster_rule(
+      view, fit_sun_shadow(camera, aspect, look.sun_direction, look.shadow_distance,
+                           p.offscreen().crowd().shadow_map().size())
+                .planes);
   DrawnTriangles d;
   for (const glm::vec4& b : bounds) {
     // Body types past the last mesh are drawn with the last (the renderer's rule).

@@ -352,16 +352,16 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
   for (int i = 0; i < 6; ++i) p.planes[i] = rule_.planes[i];
   p.camera = glm::vec4(rule_.camera, rule_.pixels_per_metre);
   p.lod = glm::vec4(rule_.lod0_px, rule_.lod1_px, rule_.character_height, rule_.radius);
+  p.lod2_px = rule_.lod2_px;
   p.characters = characters_;
   p.meshes = static_cast<uint32_t>(textured_.size());
   p.pool_capacity = pool_capacity_;
   *cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
-  // The sun's casters: inside the shadow map's box, one level coarser than the camera gives them
-  // (a shadow is a blurred silhouette on the ground; the shadow pass costs as much as the main
-  // one per triangle): figures that are drawn at level 0 cast with level 1, all others with 2.
-  for (int i = 0; i < 6; ++i) p.planes[i] = sun.planes[i];
-  p.lod.x = std::numeric_limits<float>::infinity();
-  p.lod.y = rule_.lod0_px;
+  // The sun's casters (shadow_caster_rule): inside the shadow map's box, one level coarser.
+  const VisibilityRule casters = shadow_caster_rule(rule_, sun.planes);
+  for (int i = 0; i < 6; ++i) p.planes[i] = casters.planes[i];
+  p.lod = glm::vec4(casters.lod0_px, casters.lod1_px, casters.character_height, casters.radius);
+  p.lod2_px = casters.lod2_px;
   p.characters = look.shadows ? characters_ : 0;
   *shadow_cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
 }

@@ -22,6 +22,12 @@ glm::vec3 tonemap(glm::vec3 c) {
   return glm::clamp((c * (2.51f * c + 0.03f)) / (c * (2.43f * c + 0.59f) + 0.14f), 0.0f, 1.0f);
 }
 
+float fog_density(const SceneLook& look, const Camera& camera) {
+  const float distance = glm::length(camera.target - camera.position);
+  if (!(distance > look.fog_reference_distance)) return look.fog_density;
+  return look.fog_density * look.fog_reference_distance / distance;
+}
+
 CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, int joint_count,
                              const CrowdRendererDesc& desc)
     : desc_(desc), joint_count_(joint_count), shadow_map_(ctx) {
@@ -122,7 +128,7 @@ SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float as
   u.sun_color = glm::vec4(look.sun_color, 0.0f);
   u.sky_color = glm::vec4(look.sky_color, 0.0f);
   u.ground_bounce = glm::vec4(look.ground_bounce, 0.0f);
-  u.fog_color = glm::vec4(look.fog_color, look.fog_density);
+  u.fog_color = glm::vec4(look.fog_color, fog_density(look, camera));
   u.ground_params = glm::vec4(look.grid_spacing, look.grid_line_width, look.ground_half_extent, 0.0f);
   u.ground_color = glm::vec4(look.ground_color, 1.0f);
   u.light_view_proj = sun.view_proj;

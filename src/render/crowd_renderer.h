@@ -29,7 +29,12 @@ struct SceneLook {
   glm::vec3 sky_color{0.42f, 0.50f, 0.62f};
   glm::vec3 ground_bounce{0.20f, 0.18f, 0.16f};
   glm::vec3 fog_color{0.70f, 0.76f, 0.84f};   // also the clear colour (horizon)
-  float fog_density = 0.012f;                 // per metre, exponential-squared
+  // Exponential-squared fog, per metre, for a camera up to fog_reference_distance from what it
+  // looks at (Camera::target); a camera further away gets density x reference / distance, so
+  // its target always keeps exp(-(0.012 x 32)^2) = 86 % of its colour and the crowd it frames
+  // stays visible (a stadium shot from 230 m was fog-grey at the fixed density). See fog_density.
+  float fog_density = 0.012f;
+  float fog_reference_distance = 32.0f;       // metres: the shipped scenes' street-level cameras
   glm::vec3 ground_color{0.34f, 0.33f, 0.30f};
   float grid_spacing = 1.0f;                  // metres
   float grid_line_width = 0.03f;              // metres
@@ -40,6 +45,9 @@ struct SceneLook {
   float shadow_strength = 0.8f;               // 1: shadowed points get no direct sun (ambient only)
   float contact_shadow_strength = 0.45f;      // darkening at the centre of a character's contact disc
 };
+
+// The fog density for `camera` under `look` (see SceneLook::fog_density).
+float fog_density(const SceneLook& look, const Camera& camera);
 
 // C++ twin of tonemap() in shaders/lighting.glsl: the clear colour goes through the same curve
 // as fogged geometry, so the horizon has no seam.

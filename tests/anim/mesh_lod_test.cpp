@@ -98,7 +98,7 @@ double foreign_share(const ColourHistogram& p, const ColourHistogram& q) {
   return s;
 }
 
-// Measured on the Knight (4712 triangles; levels 1412 and 139): before the chart fix level 2
+// Measured on the Knight (4712 triangles; levels 1412, 139 and 45): before the chart fix level 2
 // had total variation 0.438 from level 0 and 4.5 % of its area in colours level 0 has (almost)
 // nowhere; with it 0.221 and 0.0 %. Level 1 (edge collapse, seams kept): 0.066 and 0.24 %.
 TEST(MeshLod, KnightLevelsKeepTheTextureColours) {
@@ -108,7 +108,7 @@ TEST(MeshLod, KnightLevelsKeepTheTextureColours) {
       load_character_body(test::source_dir() / "assets" / "characters" / "knight.json",
                           model.skeleton, contact_rule(model).ankle_height);
   const std::vector<MeshLod> lods = build_mesh_lods(knight.body.mesh);
-  ASSERT_EQ(lods.size(), 3u);
+  ASSERT_EQ(lods.size(), 4u);
   const ColourHistogram base = colour_histogram(lods[0].mesh, knight.texture);
   for (size_t k = 1; k < lods.size(); ++k) {
     const ColourHistogram h = colour_histogram(lods[k].mesh, knight.texture);
@@ -116,22 +116,23 @@ TEST(MeshLod, KnightLevelsKeepTheTextureColours) {
     std::printf(
         "level %zu: %zu triangles, %zu vertices, total variation %.4f, foreign colours %.4f\n", k,
         lods[k].mesh.triangle_count(), lods[k].mesh.vertex_count(), tv, foreign);
-    EXPECT_LT(tv, 0.3) << "level " << k;
+    EXPECT_LT(tv, k < 3 ? 0.3 : 0.4) << "level " << k;  // level 3 (45 triangles): 0.346
     EXPECT_LT(foreign, 0.01) << "level " << k;
     EXPECT_LT(lods[k].mesh.triangle_count(), lods[k - 1].mesh.triangle_count());
   }
 }
 
-// The untextured humanoid is simplified as before: 2448 / 734 / 84 triangles, vertex colours
-// copied from its own vertices.
+// The untextured humanoid: 2448 / 734 / 84 / 24 triangles, vertex colours copied from its own
+// vertices.
 TEST(MeshLod, HumanoidKeepsItsLevels) {
   const SynergyModel model = load_model(test::source_dir() / "assets" / "default_model.csm");
   const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
   const std::vector<MeshLod> lods = build_mesh_lods(mesh);
-  ASSERT_EQ(lods.size(), 3u);
+  ASSERT_EQ(lods.size(), 4u);
   EXPECT_EQ(lods[0].mesh.triangle_count(), 2448u);
   EXPECT_EQ(lods[1].mesh.triangle_count(), 734u);
   EXPECT_EQ(lods[2].mesh.triangle_count(), 84u);
+  EXPECT_EQ(lods[3].mesh.triangle_count(), 36u);
   for (const MeshLod& l : lods) {
     EXPECT_TRUE(l.mesh.uvs.empty());
     EXPECT_LE(l.mesh.vertex_count(), mesh.vertex_count());

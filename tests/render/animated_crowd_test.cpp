@@ -102,7 +102,7 @@ TEST_F(AnimatedCrowdTest, CullingAndLodMatchTheCpuRule) {
   const int joints = model_.skeleton.joint_count();
   std::vector<int> expect(c.controls.size());
   std::vector<bool> clear(c.controls.size());
-  int counted[4] = {0, 0, 0, 0};
+  int counted[gpu::kLodLevels + 1] = {};
   for (size_t i = 0; i < c.controls.size(); ++i) {
     const Visibility v = classify_character(rule, glm::vec3(cpu.world_joints()[i * joints][3]));
     expect[i] = v.lod;
@@ -110,10 +110,10 @@ TEST_F(AnimatedCrowdTest, CullingAndLodMatchTheCpuRule) {
     ++counted[v.lod + 1];
   }
   EXPECT_GT(counted[0], 300) << "culled";
-  for (int lod = 0; lod < 3; ++lod) EXPECT_GT(counted[lod + 1], 5) << "level " << lod;
+  for (int lod = 0; lod < int(gpu::kLodLevels); ++lod) EXPECT_GT(counted[lod + 1], 5) << "level " << lod;
   std::vector<int> got(c.controls.size(), -1);
   const auto counts = p->last_lod_counts();
-  for (int lod = 0; lod < 3; ++lod) {
+  for (int lod = 0; lod < int(gpu::kLodLevels); ++lod) {
     const std::vector<uint32_t> list = p->renderer().visible(lod);
     EXPECT_EQ(list.size(), counts[lod]);
     for (uint32_t ch : list) {
@@ -135,7 +135,7 @@ TEST_F(AnimatedCrowdTest, CharactersOutsideTheFrustumAreNotDrawn) {
   auto p = pipeline(behind, 320, 180);
   const std::vector<uint8_t> a = one_frame(*p, cam);
   const auto counts = p->last_lod_counts();
-  EXPECT_EQ(counts[0] + counts[1] + counts[2], 0u);
+  EXPECT_EQ(counts[0] + counts[1] + counts[2] + counts[3], 0u);
   // Moved further away (still behind): the same picture, pixel for pixel (only the ground).
   for (CharacterControl& k : behind.controls) k.position.y -= 25.0f;
   auto q = pipeline(behind, 320, 180);
@@ -145,11 +145,11 @@ TEST_F(AnimatedCrowdTest, CharactersOutsideTheFrustumAreNotDrawn) {
   auto r = pipeline(behind, 320, 180);
   EXPECT_NE(a, one_frame(*r, cam));
   const auto front = r->last_lod_counts();
-  EXPECT_GT(front[0] + front[1] + front[2], 100u);
+  EXPECT_GT(front[0] + front[1] + front[2] + front[3], 100u);
 }
 
-// Every level of detail follows the same joint matrices: one character drawn at levels 0, 1 and
-// 2 (forced by the thresholds) covers nearly the same pixels.
+// Every level of detail follows the same joint matrices: one character drawn at levels 0 to 3
+// (forced by the thresholds) covers nearly the same pixels.
 TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   CrowdInput one = grid_crowd(model_, 1, 1.0f, 23);
   const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 3.2f, 150.0f, 5.0f);
@@ -157,10 +157,11 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   // AnimatedCrowdRenderer::set_frame) and would enter the silhouettes compared here.
   SceneLook no_shadow;
   no_shadow.shadows = false;
-  auto render_at = [&](float lod0_px, float lod1_px, double t = 0.3) {
+  auto render_at = [&](float lod0_px, float lod1_px, float lod2_px, double t = 0.3) {
     auto p = pipeline(one, 320, 320);
     p->renderer().rule().lod0_px = lod0_px;
     p->renderer().rule().lod1_px = lod1_px;
+    p->renderer().rule().lod2_px = lod2_px;
     std::vector<uint8_t> img = one_frame(*p, cam, t, no_shadow);
     return std::make_pair(img, p->last_lod_counts());
   };
@@ -174,15 +175,20 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
       for (int ch = 0; ch < 3; ++ch) m[i] = m[i] || img[4 * i + ch] != background[4 * i + ch];
     return m;
   };
-  const auto [lod0, c0] = render_at(0.0f, 0.0f);
-  const auto [lod1, c1] = render_at(1e9f, 0.0f);
-  const auto [lod2, c2] = render_at(1e9f, 1e9f);
+  const auto [lod0, c0] = render_at(0.0f, 0.0f, 0.0f);
+  const auto [lod1, c1] = render_at(1e9f, 0.0f, 0.0f);
+  const auto [lod2, c2] = render_at(1e9f, 1e9f, 0.0f);
+  const auto [lod3, c3] = render_at(1e9f, 1e9f, 1e9f);
   EXPECT_EQ(c0[0], 1u);
   EXPECT_EQ(c1[1], 1u);
   EXPECT_EQ(c2[2], 1u);
+  EXPECT_EQ(c3[3], 1u);
   // The reference for "a different pose": level 0 a quarter cycle later.
-  const auto [later, cl] = render_at(0.0f, 0.0f, 0.3 + 0.25 * model_.styles[0].cycle_duration);
-  const std::vector<bool> m0 = mask(lod0), m1 = mask(lod1), m2 = mask(lod2), ml = mask(later);
+  const double quarter = 0.3 + 0.25 * model_.styles[0].cycle_duration;
+  const auto [later, cl] = render_at(0.0f, 0.0f, 0.0f, quarter);
+  const auto [later3, cl3] = render_at(1e9f, 1e9f, 1e9f, quarter);
+  const std::vector<bool> m0 = mask(lod0), m1 = mask(lod1), m2 = mask(lod2), m3 = mask(lod3), ml = mask(later),
+                          ml3 = mask(later3);
   auto iou = [](const std::vector<bool>& a, const std::vector<bool>& b) {
     size_t i = 0, u = 0;
     for (size_t k = 0; k < a.size(); ++k) {
@@ -207,10 +213,13 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
     for (int k = 0; k < 4; ++k) d = std::max(d, std::abs(p[k] - q[k]));
     return d;
   };
-  const double iou1 = iou(m0, m1), iou2 = iou(m0, m2), iou_later = iou(m0, ml);
-  const int box1 = box_difference(m0, m1), box2 = box_difference(m0, m2), box_later = box_difference(m0, ml);
-  std::printf("vs level 0: level 1 IoU %.3f box %d px, level 2 IoU %.3f box %d px; level 0 a quarter cycle later "
-              "IoU %.3f box %d px (%zu px)\n", iou1, box1, iou2, box2, iou_later, box_later, area);
+  const double iou1 = iou(m0, m1), iou2 = iou(m0, m2), iou3 = iou(m0, m3), iou_later = iou(m0, ml),
+               iou3_later = iou(m0, ml3);
+  const int box1 = box_difference(m0, m1), box2 = box_difference(m0, m2), box3 = box_difference(m0, m3),
+            box_later = box_difference(m0, ml);
+  std::printf("vs level 0: level 1 IoU %.3f box %d px, level 2 IoU %.3f box %d px, level 3 IoU %.3f box %d px; "
+              "level 0 a quarter cycle later IoU %.3f box %d px, level 3 then IoU %.3f (%zu px)\n",
+              iou1, box1, iou2, box2, iou3, box3, iou_later, box_later, iou3_later, area);
   // Level 2 (84 triangles, meant for figures under 60 px) is coarse seen this close, but in the
   // same pose.
   EXPECT_GT(iou1, 0.93);
@@ -218,6 +227,12 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   EXPECT_LE(box1, 3);
   EXPECT_LE(box2, 3);
   EXPECT_GT(box_later, 2 * box2) << "the reference pose is not different enough to tell";
+  // Level 3 (36 triangles, for figures under 24 px) keeps head, feet and the torso (one arm
+  // thins out): measured IoU 0.554 and a 6 px box here, closer to level 0 in its own pose than
+  // level 3 a quarter cycle later is (IoU 0.504).
+  EXPECT_GT(iou3, 0.5);
+  EXPECT_LE(box3, 7);
+  EXPECT_GT(iou3, iou3_later + 0.03) << "level 3 does not follow the pose";
 }
 
 TEST_F(AnimatedCrowdTest, ThousandCharactersGolden) {
@@ -229,8 +244,8 @@ TEST_F(AnimatedCrowdTest, ThousandCharactersGolden) {
   const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 48.0f, 150.0f, 24.0f);
   const std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
   const auto counts = p->last_lod_counts();
-  std::printf("LOD counts %u %u %u\n", counts[0], counts[1], counts[2]);
-  EXPECT_GT(counts[1] + counts[2], 500u);
+  std::printf("LOD counts %u %u %u %u\n", counts[0], counts[1], counts[2], counts[3]);
+  EXPECT_GT(counts[1] + counts[2] + counts[3], 500u);
   EXPECT_TRUE(test::matches_golden("animated_crowd_1000", img, 640, 360));
 }
 
@@ -266,10 +281,10 @@ TEST_F(AnimatedCrowdTest, ComputeSkinningMatchesTheCpuTwin) {
   one_frame(*p, cam);
   const auto pooled = p->renderer().pooled_counts(0);
   EXPECT_EQ(pooled, p->last_lod_counts()) << "the default pool has room for every visible character";
-  for (int lod = 0; lod < 3; ++lod) EXPECT_GT(pooled[lod], 5u) << "level " << lod;
+  for (uint32_t lod = 0; lod < gpu::kLodLevels; ++lod) EXPECT_GT(pooled[lod], 5u) << "level " << lod;
   const AnimatedCrowdRenderer::PooledSnapshot snap = p->renderer().pooled_snapshot();
   const GpuCrowdAnimation::Snapshot anim = p->animation().snapshot();
-  ASSERT_EQ(snap.instances.size(), size_t(pooled[0] + pooled[1] + pooled[2]));
+  ASSERT_EQ(snap.instances.size(), size_t(pooled[0] + pooled[1] + pooled[2] + pooled[3]));
   const int joints = model_.skeleton.joint_count();
   std::vector<SkinnedMesh> packed;
   for (const MeshLod& lod : p->lods()) {
@@ -330,15 +345,16 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   const auto [pooled_img, all, pooled, capacity] = render(CrowdSkinning::Compute, 0);
   const auto [vertex_img, all_v, pooled_v, capacity_v] = render(CrowdSkinning::Vertex, 0);
   const auto [mixed_img, all_m, pooled_m, capacity_m] = render(CrowdSkinning::Compute, 20000);
-  const uint32_t visible = all[0] + all[1] + all[2];
-  std::printf("visible %u/%u/%u; pool of %u vertices: %u/%u/%u pooled; pool of %u: %u/%u/%u pooled\n", all[0], all[1],
-              all[2], capacity, pooled[0], pooled[1], pooled[2], capacity_m, pooled_m[0], pooled_m[1], pooled_m[2]);
+  const uint32_t visible = all[0] + all[1] + all[2] + all[3];
+  std::printf("visible %u/%u/%u/%u; pool of %u vertices: %u/%u/%u/%u pooled; pool of %u: %u/%u/%u/%u pooled\n", all[0],
+              all[1], all[2], all[3], capacity, pooled[0], pooled[1], pooled[2], pooled[3], capacity_m, pooled_m[0],
+              pooled_m[1], pooled_m[2], pooled_m[3]);
   EXPECT_GT(visible, 100u);
   EXPECT_EQ(pooled, all);
   EXPECT_EQ(capacity_v, 0u);
-  EXPECT_EQ(pooled_v, (std::array<uint32_t, 3>{0, 0, 0}));
+  EXPECT_EQ(pooled_v, (std::array<uint32_t, gpu::kLodLevels>{}));
   EXPECT_EQ(capacity_m, 20000u);
-  EXPECT_EQ(pooled_m, (std::array<uint32_t, 3>{0, 0, 0})) << "an overflowed frame is drawn vertex-skinned";
+  EXPECT_EQ(pooled_m, (std::array<uint32_t, gpu::kLodLevels>{})) << "an overflowed frame is drawn vertex-skinned";
   EXPECT_EQ(all_v, all);
   EXPECT_EQ(all_m, all);
   size_t differ_v = 0, differ_m = 0;
