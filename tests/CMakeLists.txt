@@ -69,6 +69,10 @@ if(CROWDSYNTH_SANITIZE)
     "GTEST_FILTER=-Navigation.CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound")
   set_property(TEST crowd/crowd_behaviour_test APPEND PROPERTY ENVIRONMENT
     "GTEST_FILTER=-Synchronization.ThousandCoupledCharactersFallIntoStep")
+  # The stadium (480 steps of 10,000 characters) and march (600 steps of 1,000) goldens likewise;
+  # the five smaller shipped scenes keep the sanitizer pass's render path covered.
+  set_property(TEST app/shipped_scenes_golden_test APPEND PROPERTY ENVIRONMENT
+    "GTEST_FILTER=-Scenes/ShippedScenesGolden.FrameMatchesItsGolden/stadium:Scenes/ShippedScenesGolden.FrameMatchesItsGolden/march")
 endif()
 
 # Under CROWDSYNTH_SANITIZE (build-asan/, build-fuzz/) every test gets the sanitizer options:

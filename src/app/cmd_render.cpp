@@ -11,6 +11,7 @@
 
 #include "app/command.h"
 #include "app/frame_folder.h"
+#include "app/frame_stats.h"
 #include "app/interrupt.h"
 #include "app/render_scene.h"
 #include "app/scene_run.h"
@@ -259,7 +260,9 @@ int run_render(RenderOptions& o) {
   Progress progress(video ? "render (video)" : "render", o.frames - first);
   SceneLook look;
   int64_t done = 0;
+  FrameStats stats(size_t(o.frames - first));
   auto hand_over = [&](FinishedFrame&& f) {
+    stats.add_gpu(f.gpu);
     if (movie)
       movie->submit(std::move(f.rgba));
     else
@@ -273,13 +276,15 @@ int run_render(RenderOptions& o) {
   try {
   for (; f < o.frames && !interrupt_signal(); ++f) {
     if (auto finished = renderer.begin_frame(f)) hand_over(std::move(*finished));
+    const auto t_frame = std::chrono::steady_clock::now();
     if (scene.submit) {
       scene.submit(renderer, f / o.fps);
-      continue;
+    } else {
+      glm::vec3 centroid = scene.evaluate(f / o.fps, renderer.crowd().skin_matrices(renderer.slot()));
+      const Camera camera = scene.camera_path ? scene.camera_path(f / o.fps) : scene.camera(centroid);
+      renderer.submit_frame(camera, look, uint32_t(count));
     }
-    glm::vec3 centroid = scene.evaluate(f / o.fps, renderer.crowd().skin_matrices(renderer.slot()));
-    const Camera camera = scene.camera_path ? scene.camera_path(f / o.fps) : scene.camera(centroid);
-    renderer.submit_frame(camera, look, uint32_t(count));
+    stats.add_cpu(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_frame).count());
   }
   // The frames in flight are finished and written even when interrupted.
   for (FinishedFrame& fin : renderer.finish()) hand_over(std::move(fin));
@@ -328,6 +333,7 @@ int run_render(RenderOptions& o) {
   std::printf("wrote %lld frames to %s (%.1f ms per frame)\n", static_cast<long long>(done),
               std::filesystem::absolute(video ? std::filesystem::path(o.video) : out).c_str(),
               done ? 1e3 * seconds / double(done) : 0.0);
+  if (const std::string s = stats.summary(); !s.empty()) std::printf("%s\n", s.c_str());
   return kExitOk;
 }
 
