@@ -47,6 +47,13 @@ std::string FrameStats::summary() const {
   const double shadow = median_of(gpu_, [](const GpuFrameTimes& t) { return t.shadow_ms; });
   const double draw = median_of(gpu_, [](const GpuFrameTimes& t) { return t.draw_ms; });
   char line[320];
+  if (anim == 0.0) {  // scenes: the animation runs in its own submissions, one per simulation step
+    std::snprintf(line, sizeof line,
+                  "median of %zu frames: CPU simulation + GPU animation + recording %.1f ms; GPU cull %.1f, shadow "
+                  "map %.1f, draw %.1f ms",
+                  gpu_.size(), median(cpu_), cull, shadow, draw);
+    return line;
+  }
   std::snprintf(line, sizeof line,
                 "median of %zu frames: CPU simulation + recording %.1f ms; GPU animation %.1f (oscillators %.1f, "
                 "mix %.1f, FK %.1f), cull %.1f, shadow map %.1f, draw %.1f ms",

@@ -17,7 +17,8 @@ class FrameStats {
   void add_gpu(const GpuFrameTimes& t);
   void add_cpu(double simulate_and_record_ms);
   // One line: "median of N frames: CPU simulation + recording X ms; GPU animation A (oscillators
-  // a, mix b, FK c), cull C, shadow map S, draw D ms"; empty when no frame was added.
+  // a, mix b, FK c), cull C, shadow map S, draw D ms" (scenes step their GPU animation in their own
+  // submissions: then its time is inside the CPU figure); empty when no frame was added.
   std::string summary() const;
 
  private:
