@@ -47,7 +47,7 @@ std::string FrameStats::summary() const {
   const double shadow = median_of(gpu_, [](const GpuFrameTimes& t) { return t.shadow_ms; });
   const double draw = median_of(gpu_, [](const GpuFrameTimes& t) { return t.draw_ms; });
   char line[320];
-  if (anim == 0.0) {  // scenes: the animation runs in its own submissions, one per simulation step
+  if (anim < 0.05) {  // scenes: the animation runs in its own submissions, one per simulation step
     std::snprintf(line, sizeof line,
                   "median of %zu frames: CPU simulation + GPU animation + recording %.1f ms; GPU cull %.1f, shadow "
                   "map %.1f, draw %.1f ms",
