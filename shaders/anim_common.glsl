@@ -11,11 +11,11 @@ layout(std430, set = 0, binding = kAnimBindingStageB) buffer StageB { float stag
 layout(std430, set = 0, binding = kAnimBindingSums) buffer Sums { float sums[]; };
 layout(std430, set = 0, binding = kAnimBindingGraph) readonly buffer Graph { int graph[]; };
 layout(std430, set = 0, binding = kAnimBindingEdgeWeights) readonly buffer EdgeWeights { float edge_weights[]; };
-layout(std430, set = 0, binding = kAnimBindingStyleData) readonly buffer StyleData { vec4 style_data[]; };
+layout(std140, set = 0, binding = kAnimBindingStyleData) uniform StyleData { vec4 style_data[kAnimMaxStyleData]; };
 layout(set = 0, binding = kAnimBindingLut) uniform sampler2DArray lut;
 layout(std430, set = 0, binding = kAnimBindingBodies) readonly buffer Bodies { CharacterBodyGpu bodies[]; };
 layout(std430, set = 0, binding = kAnimBindingDofs) buffer Dofs { vec4 dofs[]; };
-layout(std430, set = 0, binding = kAnimBindingJoints) readonly buffer Joints { JointInfo joints[]; };
+layout(std140, set = 0, binding = kAnimBindingJoints) uniform Joints { JointInfo joints[kAnimMaxJointInfos]; };
 layout(std430, set = 0, binding = kAnimBindingSkins) writeonly buffer Skins { SkinMatrix skins[]; };
 layout(std430, set = 0, binding = kAnimBindingFeedback) writeonly buffer Feedback { FeedbackGpu feedback[]; };
 layout(std430, set = 0, binding = kAnimBindingBounds) writeonly buffer Bounds { vec4 bounds[]; };

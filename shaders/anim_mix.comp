@@ -7,18 +7,26 @@
 // hardware's bilinear filter and clamp-to-edge: texel coordinate (u + e) / 2e * res - 0.5 as
 // sample_lut (src/anim/lut_sampling.cpp). One sample gives four DOFs, so a character costs
 // sources x groups samples (3 x 15 for the default model) instead of 4 x 174 scalar reads.
+//
+// Only the styles a character uses are blended: their bits are gathered first and each group
+// loops over them in style order (as blend_styles, which skips zero weights, so the sums are
+// the same). A crowd's characters mostly use one style, a morph two: 4 x 15 weight and mean reads
+// per used style instead of 4 x 15 x 7 (58 -> 31 ms at 100,000 one-style characters,
+// tools/anim_pass_bench). The reads are per-lane (gathers) where the loop over all styles read
+// at constant offsets; the gathers of the used styles are still cheaper.
 #include "shared/render_layout.h"
 #include "shared/anim_layout.h"
 #include "anim_common.glsl"
 
 layout(constant_id = 0) const uint kSources = 3;
 layout(constant_id = 1) const uint kStyles = 7;
+// DOF groups: a constant, so that every group below is its own block with constant offsets.
+layout(constant_id = 2) const uint kGroups = 1;
 
 void main() {
   const uint c = gl_GlobalInvocationID.x;
   if (c >= P.characters) return;
   const uint n = P.characters * kSources;
-  const uint G = P.groups;
   const float A = P.lut_amplitude;
   const float w0 = character_w0(c);
 
@@ -28,7 +36,11 @@ void main() {
     b[s] = max(0.0, blends[c * kStyles + s]);
     total += b[s];
   }
-  for (uint s = 0; s < kStyles; ++s) b[s] = total > 0.0 ? b[s] / total : (s == 0 ? 1.0 : 0.0);
+  uint used = 0u;  // bit s: style s has a non-zero weight
+  for (uint s = 0; s < kStyles; ++s) {
+    b[s] = total > 0.0 ? b[s] / total : (s == 0 ? 1.0 : 0.0);
+    if (b[s] != 0.0) used |= 1u << s;
+  }
 
   vec2 coord[kSources];
   for (uint j = 0; j < kSources; ++j) {
@@ -36,15 +48,27 @@ void main() {
     const float v = state[n + c * kSources + j] / (A * w0);
     coord[j] = (vec2(u, v) + P.lut_extent) / (2.0 * P.lut_extent);
   }
-  const uint means_base = kStyles * G * kSources;
-  for (uint g = 0; g < G; ++g) {
-    vec4 x = vec4(0.0);
-    for (uint s = 0; s < kStyles; ++s) x += b[s] * style_data[means_base + s * G + g];
-    for (uint j = 0; j < kSources; ++j) {
-      vec4 w = vec4(0.0);
-      for (uint s = 0; s < kStyles; ++s) w += b[s] * style_data[(s * G + g) * kSources + j];
-      x += w * textureLod(lut, vec3(coord[j], float(j * G + g)), 0.0);
-    }
-    dofs[c * G + g] = x;
+  const uint means_base = kStyles * kGroups * kSources;
+  // b[s] of a per-lane style index by selects: an indexed read would put b[] in scratch memory.
+#define STYLE_WEIGHT(s, out_weight)                                                              \
+  float out_weight = b[0];                                                                       \
+  for (uint t = 1; t < kStyles; ++t) out_weight = s == t ? b[t] : out_weight;
+#define MIX_GROUP(g)                                                                             \
+  if (g < kGroups) {                                                                             \
+    vec4 x = vec4(0.0), w[kSources];                                                             \
+    for (uint j = 0; j < kSources; ++j) w[j] = vec4(0.0);                                        \
+    for (uint rest = used; rest != 0u; rest &= rest - 1u) {                                      \
+      const uint s = uint(findLSB(rest));                                                        \
+      STYLE_WEIGHT(s, bs)                                                                        \
+      x += bs * style_data[means_base + s * kGroups + g];                                        \
+      for (uint j = 0; j < kSources; ++j) w[j] += bs * style_data[(s * kGroups + g) * kSources + j]; \
+    }                                                                                            \
+    for (uint j = 0; j < kSources; ++j)                                                          \
+      x += w[j] * textureLod(lut, vec3(coord[j], float(j * kGroups + g)), 0.0);                  \
+    dofs[c * kGroups + g] = x;                                                                   \
   }
+  MIX_GROUP(0) MIX_GROUP(1) MIX_GROUP(2) MIX_GROUP(3) MIX_GROUP(4) MIX_GROUP(5) MIX_GROUP(6) MIX_GROUP(7)
+  MIX_GROUP(8) MIX_GROUP(9) MIX_GROUP(10) MIX_GROUP(11) MIX_GROUP(12) MIX_GROUP(13) MIX_GROUP(14) MIX_GROUP(15)
+  MIX_GROUP(16) MIX_GROUP(17) MIX_GROUP(18) MIX_GROUP(19) MIX_GROUP(20) MIX_GROUP(21) MIX_GROUP(22) MIX_GROUP(23)
+  MIX_GROUP(24) MIX_GROUP(25) MIX_GROUP(26) MIX_GROUP(27) MIX_GROUP(28) MIX_GROUP(29) MIX_GROUP(30) MIX_GROUP(31)
 }

@@ -11,6 +11,14 @@ GPU_CONST(uint, kAnimWorkgroup, 64);     // local_size_x of every animation pass
 GPU_CONST(uint, kAnimMaxSources, 8);     // oscillators per character
 GPU_CONST(uint, kAnimMaxStyles, 8);      // style blend weights per character
 GPU_CONST(uint, kAnimMaxJoints, 32);     // skeleton joints (FK keeps them in registers)
+// The style data and the joint tables are uniform buffers: lavapipe (Mesa 22.3) reads a storage
+// buffer one lane at a time with a bounds check per component, a uniform buffer with one gather
+// per component (8 lanes) or one scalar load at a constant offset. Moving them there took the mix
+// pass from 68 to 58 ms and FK from 63 to 47 ms at 100,000 characters (tools/anim_pass_bench).
+// Declared sizes: 64 KiB each; the device's maxUniformBufferRange (checked at creation) may be
+// smaller.
+GPU_CONST(uint, kAnimMaxStyleData, 4096);  // vec4s of style data
+GPU_CONST(uint, kAnimMaxJointInfos, 819);  // JointInfo entries (all body types' joint tables)
 
 // Set 0 bindings (one set for all passes).
 GPU_CONST(uint, kAnimBindingParams, 0);     // AnimParams (UBO)
@@ -24,11 +32,11 @@ GPU_CONST(uint, kAnimBindingGraph, 7);      // int offsets[characters + 1], then
 GPU_CONST(uint, kAnimBindingEdgeWeights, 8);  // float weights[] (one per neighbour entry)
 // DOF groups: one vec4 per joint with DOFs, xyz = its rotation vector, w of the root's group = the
 // root height (see GpuCrowdAnimation). Fixed DOFs are means with zero weights.
-GPU_CONST(uint, kAnimBindingStyleData, 9);  // vec4 weights[(s * groups + g) * S + j], then means[s * groups + g]
+GPU_CONST(uint, kAnimBindingStyleData, 9);  // UBO: vec4 weights[(s * groups + g) * S + j], then means[s * groups + g]
 GPU_CONST(uint, kAnimBindingLut, 10);       // sampler2DArray, RGBA32F, layer j * groups + g: the maps of group g
 GPU_CONST(uint, kAnimBindingBodies, 11);    // CharacterBodyGpu bodies[c] (anim/crowd_bodies.h)
 GPU_CONST(uint, kAnimBindingDofs, 12);      // vec4 dofs[c * groups + g]
-GPU_CONST(uint, kAnimBindingJoints, 13);    // JointInfo joints[type * joint_count + k]: one table per body type
+GPU_CONST(uint, kAnimBindingJoints, 13);    // UBO: JointInfo joints[type * joint_count + k]: one table per body type
 GPU_CONST(uint, kAnimBindingSkins, 14);     // SkinMatrix skins[c * joint_count + k]
 GPU_CONST(uint, kAnimBindingFeedback, 15);  // FeedbackGpu feedback[c]
 GPU_CONST(uint, kAnimBindingBounds, 16);    // vec4 bounds[c] = (pelvis world xyz, body type as float)

@@ -189,6 +189,19 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     }
   }
   // One joint table per body type (offsets = the type's bone lengths, its inverse binds).
+  // Both are uniform buffers (shaders/shared/anim_layout.h): their sizes against the shaders'
+  // arrays and the device's uniform-buffer range.
+  const VkDeviceSize uniform_range = ctx.properties().limits.maxUniformBufferRange;
+  if (style_data.size() > gpu::kAnimMaxStyleData || style_data.size() * sizeof(glm::vec4) > uniform_range)
+    throw std::invalid_argument("the model's style data (" + std::to_string(styles) + " styles x " +
+                                std::to_string(G) + " DOF groups) exceeds the GPU animation's uniform buffer");
+  if (bodies.types.size() * joints_ > gpu::kAnimMaxJointInfos ||
+      bodies.types.size() * joints_ * sizeof(gpu::JointInfo) > uniform_range)
+    throw InputError(std::to_string(bodies.types.size()) + " body types of " + std::to_string(joints_) +
+                     " joints exceed the GPU animation's joint table (at most " +
+                     std::to_string(std::min<VkDeviceSize>(gpu::kAnimMaxJointInfos * sizeof(gpu::JointInfo), uniform_range) /
+                                    (joints_ * sizeof(gpu::JointInfo))) +
+                     " types)");
   std::vector<gpu::JointInfo> joint_info(bodies.types.size() * joints_);
   for (size_t t = 0; t < bodies.types.size(); ++t) {
     const BodyType& type = bodies.types[t];
@@ -236,14 +249,17 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     shared_bytes_ += lut.size() * sizeof(glm::vec4);
   }
 
-  auto device_buffer = [&](const void* data, VkDeviceSize bytes, const char* name) {
-    vk::Buffer b(ctx, std::max<VkDeviceSize>(bytes, 16), kStorageCopy, vk::MemoryUse::DeviceLocal, name);
+  auto device_buffer = [&](const void* data, VkDeviceSize bytes, const char* name,
+                           VkBufferUsageFlags usage = kStorageCopy) {
+    vk::Buffer b(ctx, std::max<VkDeviceSize>(bytes, 16), usage, vk::MemoryUse::DeviceLocal, name);
     if (data) b.upload(ctx, data, bytes);
     shared_bytes_ += bytes;
     return b;
   };
-  style_data_ = device_buffer(style_data.data(), style_data.size() * sizeof(glm::vec4), "style weights and means");
-  joint_info_ = device_buffer(joint_info.data(), joint_info.size() * sizeof(gpu::JointInfo), "joint info");
+  style_data_ = device_buffer(style_data.data(), style_data.size() * sizeof(glm::vec4), "style weights and means",
+                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  joint_info_ = device_buffer(joint_info.data(), joint_info.size() * sizeof(gpu::JointInfo), "joint info",
+                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   bodies_ = device_buffer(body_data.data(), body_data.size() * sizeof(gpu::CharacterBodyGpu), "character bodies");
   shared_bytes_ -= body_data.size() * sizeof(gpu::CharacterBodyGpu);  // per character, not shared
   const int32_t empty_graph[2] = {0, 0};
@@ -316,6 +332,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   std::vector<vk::DescriptorBinding> bindings = {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs}};
   for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingBounds; ++b) {
     bindings.push_back({b, b == gpu::kAnimBindingLut ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
+                           : (b == gpu::kAnimBindingStyleData || b == gpu::kAnimBindingJoints) ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs});
   }
   set_layout_ = vk::create_descriptor_set_layout(ctx, bindings);
@@ -325,7 +342,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   write_params(false, false);
   layout_ = vk::create_pipeline_layout(ctx, {set_layout_.get()}, sizeof(gpu::OscillatorPush), cs);
   oscillators_ = vk::create_compute_pipeline(ctx, "anim_oscillators.comp", layout_, {{0, S}});
-  mix_ = vk::create_compute_pipeline(ctx, "anim_mix.comp", layout_, {{0, S}, {1, static_cast<uint32_t>(styles)}});
+  mix_ = vk::create_compute_pipeline(ctx, "anim_mix.comp", layout_, {{0, S}, {1, static_cast<uint32_t>(styles)}, {2, G}});
   std::vector<vk::SpecializationValue> fk_constants = {{1, joints_}};
   for (uint32_t k = 0; k < joints_; ++k)
     fk_constants.push_back({2 + k, static_cast<uint32_t>(model.skeleton.parents[k])});
@@ -362,10 +379,10 @@ void GpuCrowdAnimation::write_params(bool coupled, bool weighted) {
                            {gpu::kAnimBindingSums, sb, sums_.get()},
                            {gpu::kAnimBindingGraph, sb, graph_.get()},
                            {gpu::kAnimBindingEdgeWeights, sb, edge_weights_.get()},
-                           {gpu::kAnimBindingStyleData, sb, style_data_.get()},
+                           {gpu::kAnimBindingStyleData, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, style_data_.get()},
                            {gpu::kAnimBindingBodies, sb, bodies_.get()},
                            {gpu::kAnimBindingDofs, sb, dofs_.get()},
-                           {gpu::kAnimBindingJoints, sb, joint_info_.get()},
+                           {gpu::kAnimBindingJoints, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, joint_info_.get()},
                            {gpu::kAnimBindingSkins, sb, skins_.get()},
                            {gpu::kAnimBindingFeedback, sb, feedback_gpu_.get()},
                            {gpu::kAnimBindingBounds, sb, bounds_.get()}});

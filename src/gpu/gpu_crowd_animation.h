@@ -45,7 +45,8 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   // Throws std::invalid_argument as CpuCrowdAnimation does, and when the model exceeds the
   // shader limits (kAnimMax* in shaders/shared/anim_layout.h) or joints are not stored parents
   // first; InputError (before allocating anything) when the crowd's buffers exceed the device's
-  // storage-buffer range or memory; VulkanError when an allocation fails.
+  // storage-buffer range or memory, or its body types' joint tables the uniform buffer that
+  // holds them (kAnimMaxJointInfos and the device's range); VulkanError when an allocation fails.
   GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
                     std::span<const CharacterControl> controls, std::span<const float> blends,
                     std::span<const float> phase, const GpuCrowdAnimationDesc& desc = {});
