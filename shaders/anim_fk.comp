@@ -1,5 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_scalar_block_layout : require
 // Pass c (per character with its body type's joint table and size, anim/crowd_bodies.h): joint rotation vectors (one vec4 group per joint from the mix pass; the root's w is
 // the root height) -> local rotations (exp map; the root gets yaw(heading) * exp(root rotation
 // vector)) -> forward kinematics at the control's ground position -> skin matrices (world *
@@ -9,6 +11,18 @@
 #include "shared/render_layout.h"
 #include "shared/anim_layout.h"
 #include "anim_common.glsl"
+
+// The skin matrices (SkinMatrix, 12 floats) are written as six 64-bit words in two stores: lavapipe
+// stores a buffer one lane and one component at a time (with a bounds check each), so half as
+// many components halve that work (FK 49.6 -> 42.0 ms at 100,000 characters; three 16-byte
+// stores of two words each: 46.0 ms; tools/anim_pass_bench). Same bytes as SkinMatrix (little
+// endian: the low word is the first float).
+struct SkinWords {
+  u64vec4 rows01;  // rows[0].xy, rows[0].zw, rows[1].xy, rows[1].zw
+  u64vec2 row2;    // rows[2].xy, rows[2].zw
+};
+layout(scalar, set = 0, binding = kAnimBindingSkins) writeonly buffer Skins64 { SkinWords skin_words[]; };
+uint64_t pack_pair(float x, float y) { return packUint2x32(uvec2(floatBitsToUint(x), floatBitsToUint(y))); }
 
 const float kTwoPi = 6.28318530717958647692;
 
@@ -41,11 +55,12 @@ void write_skin(uint index, vec4 q, vec3 p, JointInfo info, bool scaled, mat3 si
     row1 = m[1];
     row2 = m[2];
   }
-  SkinMatrix m;
-  m.rows[0] = row0.x * info.inverse_bind[0] + row0.y * info.inverse_bind[1] + row0.z * info.inverse_bind[2] + vec4(0, 0, 0, p.x);
-  m.rows[1] = row1.x * info.inverse_bind[0] + row1.y * info.inverse_bind[1] + row1.z * info.inverse_bind[2] + vec4(0, 0, 0, p.y);
-  m.rows[2] = row2.x * info.inverse_bind[0] + row2.y * info.inverse_bind[1] + row2.z * info.inverse_bind[2] + vec4(0, 0, 0, p.z);
-  skins[index] = m;
+  const vec4 m0 = row0.x * info.inverse_bind[0] + row0.y * info.inverse_bind[1] + row0.z * info.inverse_bind[2] + vec4(0, 0, 0, p.x);
+  const vec4 m1 = row1.x * info.inverse_bind[0] + row1.y * info.inverse_bind[1] + row1.z * info.inverse_bind[2] + vec4(0, 0, 0, p.y);
+  const vec4 m2 = row2.x * info.inverse_bind[0] + row2.y * info.inverse_bind[1] + row2.z * info.inverse_bind[2] + vec4(0, 0, 0, p.z);
+  skin_words[index].rows01 =
+      u64vec4(pack_pair(m0.x, m0.y), pack_pair(m0.z, m0.w), pack_pair(m1.x, m1.y), pack_pair(m1.z, m1.w));
+  skin_words[index].row2 = u64vec2(pack_pair(m2.x, m2.y), pack_pair(m2.z, m2.w));
 }
 
 // The skeleton is fixed per pipeline: joint count and parents are specialization constants, and

@@ -116,6 +116,14 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     if (!(c.cadence_hz > 0.0f)) throw std::invalid_argument("cadence must be > 0");
   rule_ = contact_rule(model);
 
+  // The FK pass stores the skin matrices as 64-bit words in a scalar-layout block (anim_fk.comp).
+  {
+    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
+    vkGetPhysicalDeviceFeatures2(ctx.physical_device(), &f);
+    if (!f.features.shaderInt64 || !f12.scalarBlockLayout)
+      throw InputError("the Vulkan device lacks shaderInt64 or scalarBlockLayout (needed by the FK pass)");
+  }
   // Capacity check before any allocation: the largest buffer against the storage-buffer range,
   // the total against the device-local heap.
   const Sizes sz = per_character_sizes(model);

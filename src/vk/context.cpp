@@ -295,6 +295,7 @@ Context::Context(const ContextOptions& options) : print_validation_(options.prin
     f.features.multiDrawIndirect = have.features.multiDrawIndirect;
     f.features.drawIndirectFirstInstance = have.features.drawIndirectFirstInstance;
     f.features.fillModeNonSolid = have.features.fillModeNonSolid;
+    f.features.shaderInt64 = have.features.shaderInt64;
 
     float priority = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
