@@ -73,17 +73,59 @@ PARENT(0) PARENT(1) PARENT(2) PARENT(3) PARENT(4) PARENT(5) PARENT(6) PARENT(7)
 PARENT(8) PARENT(9) PARENT(10) PARENT(11) PARENT(12) PARENT(13) PARENT(14) PARENT(15)
 PARENT(16) PARENT(17) PARENT(18) PARENT(19) PARENT(20) PARENT(21) PARENT(22) PARENT(23)
 PARENT(24) PARENT(25) PARENT(26) PARENT(27) PARENT(28) PARENT(29) PARENT(30) PARENT(31)
+// The model's layout as constants too, so that the selects on it fold away: a joint without DOFs
+// gets no exp map and no DOF read, only the named joints feed the feedback and bounds.
+layout(constant_id = 34) const uint kGroups = 1;     // DOF groups per character
+layout(constant_id = 35) const int kRootJoint = 0;   // its rotation is yaw(heading) * exp(...)
+layout(constant_id = 36) const int kLeftFoot = 0;
+layout(constant_id = 37) const int kRightFoot = 0;
+layout(constant_id = 38) const uint kRootHeightGroup = 0;  // group + 1 whose w is the root height, 0 = fixed
+#define GROUP(i) layout(constant_id = 64 + i) const int kGroup##i = 0;  // DOF group + 1, 0 = none
+GROUP(0) GROUP(1) GROUP(2) GROUP(3) GROUP(4) GROUP(5) GROUP(6) GROUP(7)
+GROUP(8) GROUP(9) GROUP(10) GROUP(11) GROUP(12) GROUP(13) GROUP(14) GROUP(15)
+GROUP(16) GROUP(17) GROUP(18) GROUP(19) GROUP(20) GROUP(21) GROUP(22) GROUP(23)
+GROUP(24) GROUP(25) GROUP(26) GROUP(27) GROUP(28) GROUP(29) GROUP(30) GROUP(31)
+// One body type (most crowds): its joint table as constants instead of 15 gathers per joint from
+// the uniform buffer; with the constants above FK went from 41.7 to 31.5 ms at 100,000 characters
+// (tools/anim_pass_bench). Joint k's offset xyz, then its inverse bind rows, at constant_id
+// 128 + 16 k + 0..14.
+layout(constant_id = 96) const bool kOneBodyType = false;
+#define TABLE(k)                                                                                   \
+  layout(constant_id = 128 + 16 * k) const float kTable##k##_0 = 0.0;                              \
+  layout(constant_id = 129 + 16 * k) const float kTable##k##_1 = 0.0;                              \
+  layout(constant_id = 130 + 16 * k) const float kTable##k##_2 = 0.0;                              \
+  layout(constant_id = 131 + 16 * k) const float kTable##k##_3 = 0.0;                              \
+  layout(constant_id = 132 + 16 * k) const float kTable##k##_4 = 0.0;                              \
+  layout(constant_id = 133 + 16 * k) const float kTable##k##_5 = 0.0;                              \
+  layout(constant_id = 134 + 16 * k) const float kTable##k##_6 = 0.0;                              \
+  layout(constant_id = 135 + 16 * k) const float kTable##k##_7 = 0.0;                              \
+  layout(constant_id = 136 + 16 * k) const float kTable##k##_8 = 0.0;                              \
+  layout(constant_id = 137 + 16 * k) const float kTable##k##_9 = 0.0;                              \
+  layout(constant_id = 138 + 16 * k) const float kTable##k##_10 = 0.0;                             \
+  layout(constant_id = 139 + 16 * k) const float kTable##k##_11 = 0.0;                             \
+  layout(constant_id = 140 + 16 * k) const float kTable##k##_12 = 0.0;                             \
+  layout(constant_id = 141 + 16 * k) const float kTable##k##_13 = 0.0;                             \
+  layout(constant_id = 142 + 16 * k) const float kTable##k##_14 = 0.0;
+TABLE(0) TABLE(1) TABLE(2) TABLE(3) TABLE(4) TABLE(5) TABLE(6) TABLE(7)
+TABLE(8) TABLE(9) TABLE(10) TABLE(11) TABLE(12) TABLE(13) TABLE(14) TABLE(15)
+TABLE(16) TABLE(17) TABLE(18) TABLE(19) TABLE(20) TABLE(21) TABLE(22) TABLE(23)
+TABLE(24) TABLE(25) TABLE(26) TABLE(27) TABLE(28) TABLE(29) TABLE(30) TABLE(31)
+#define TABLE_ENTRY(k, info)                                                                       \
+  info.offset = vec4(kTable##k##_0, kTable##k##_1, kTable##k##_2, 0.0);                            \
+  info.inverse_bind[0] = vec4(kTable##k##_3, kTable##k##_4, kTable##k##_5, kTable##k##_6);         \
+  info.inverse_bind[1] = vec4(kTable##k##_7, kTable##k##_8, kTable##k##_9, kTable##k##_10);        \
+  info.inverse_bind[2] = vec4(kTable##k##_11, kTable##k##_12, kTable##k##_13, kTable##k##_14);
 
 void main() {
   const uint c = gl_GlobalInvocationID.x;
   if (c >= P.characters) return;
   const uint J = uint(kJoints);
-  const uint base = c * P.groups;
+  const uint base = c * kGroups;
   const vec4 control = controls[c];
   const float heading = control.z;
   const vec4 root_yaw = vec4(0.0, sin(0.5 * heading), 0.0, cos(0.5 * heading));
   const CharacterBodyGpu body = bodies[c];
-  const float animated = P.root_height_dof > 0 ? dofs[base + P.root_height_dof - 1].w : P.root_height_fill;
+  const float animated = kRootHeightGroup > 0 ? dofs[base + kRootHeightGroup - 1].w : P.root_height_fill;
   const float height = body.root_scale * animated + body.root_offset;
   // Size (crowd_bodies.h): h I + h (w - 1) lateral lateral^T on x/z, about the ground point.
   const bool scaled = body.scaled != 0u;
@@ -97,11 +139,16 @@ void main() {
   vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
 #define FK_JOINT(k)                                                                              \
   if (k < kJoints) {                                                                             \
-    const JointInfo info = joints[body.joint_base + uint(k)];                                    \
-    const int group = info.rotation.x;                                                           \
-    vec4 local = group > 0 ? exp_map(dofs[base + uint(group - 1)].xyz) : vec4(0.0, 0.0, 0.0, 1.0); \
+    JointInfo info;                                                                              \
+    if (kOneBodyType) {                                                                          \
+      TABLE_ENTRY(k, info)                                                                       \
+    } else {                                                                                     \
+      info = joints[body.joint_base + uint(k)];                                                  \
+    }                                                                                            \
+    vec4 local = vec4(0.0, 0.0, 0.0, 1.0);                                                       \
+    if (kGroup##k > 0) local = exp_map(dofs[base + uint(max(kGroup##k - 1, 0))].xyz);            \
     if (kParent##k < 0) {                                                                        \
-      if (k == int(P.root_joint)) local = quat_mul(root_yaw, local);                             \
+      if (k == kRootJoint) local = quat_mul(root_yaw, local);                                    \
       rot[k] = local;                                                                            \
       pos[k] = vec3(control.x, height, control.y);                                               \
     } else {                                                                                     \
@@ -110,9 +157,9 @@ void main() {
     }                                                                                            \
     const vec3 placed = scaled ? ground + size * (pos[k] - ground) : pos[k];                     \
     write_skin(c * J + uint(k), rot[k], placed, info, scaled, size);                             \
-    if (uint(k) == P.left_foot) lfoot = placed;                                                  \
-    if (uint(k) == P.right_foot) rfoot = placed;                                                 \
-    if (uint(k) == P.root_joint) centre = placed;                                                \
+    if (k == kLeftFoot) lfoot = placed;                                                          \
+    if (k == kRightFoot) rfoot = placed;                                                         \
+    if (k == kRootJoint) centre = placed;                                                        \
   }
   FK_JOINT(0) FK_JOINT(1) FK_JOINT(2) FK_JOINT(3) FK_JOINT(4) FK_JOINT(5) FK_JOINT(6) FK_JOINT(7)
   FK_JOINT(8) FK_JOINT(9) FK_JOINT(10) FK_JOINT(11) FK_JOINT(12) FK_JOINT(13) FK_JOINT(14) FK_JOINT(15)

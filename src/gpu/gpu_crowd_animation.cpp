@@ -1,6 +1,7 @@
 #include "gpu/gpu_crowd_animation.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cmath>
 #include <cstring>
@@ -354,6 +355,24 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   std::vector<vk::SpecializationValue> fk_constants = {{1, joints_}};
   for (uint32_t k = 0; k < joints_; ++k)
     fk_constants.push_back({2 + k, static_cast<uint32_t>(model.skeleton.parents[k])});
+  fk_constants.push_back({34, G});
+  fk_constants.push_back({35, root_joint});
+  fk_constants.push_back({36, static_cast<uint32_t>(find_joint(model.skeleton, "lfoot"))});
+  fk_constants.push_back({37, static_cast<uint32_t>(find_joint(model.skeleton, "rfoot"))});
+  fk_constants.push_back({38, root_height_dof});
+  for (uint32_t k = 0; k < joints_; ++k) fk_constants.push_back({64 + k, static_cast<uint32_t>(group_of_joint[k] + 1)});
+  if (bodies.types.size() == 1) {  // the joint table as constants (anim_fk.comp)
+    fk_constants.push_back({96, VK_TRUE});
+    for (uint32_t k = 0; k < joints_; ++k) {
+      const gpu::JointInfo& info = joint_info[k];
+      const float table[15] = {info.offset.x,           info.offset.y,           info.offset.z,
+                               info.inverse_bind[0][0], info.inverse_bind[0][1], info.inverse_bind[0][2],
+                               info.inverse_bind[0][3], info.inverse_bind[1][0], info.inverse_bind[1][1],
+                               info.inverse_bind[1][2], info.inverse_bind[1][3], info.inverse_bind[2][0],
+                               info.inverse_bind[2][1], info.inverse_bind[2][2], info.inverse_bind[2][3]};
+      for (uint32_t i = 0; i < 15; ++i) fk_constants.push_back({128 + 16 * k + i, std::bit_cast<uint32_t>(table[i])});
+    }
+  }
   fk_ = vk::create_compute_pipeline(ctx, "anim_fk.comp", layout_, fk_constants);
 
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) own_slots_.emplace_back(ctx);
