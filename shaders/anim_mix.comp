@@ -6,12 +6,12 @@
 // four DOFs per texel (layer j * groups + g holds DOFs 4g..4g+3 of source j), sampled with the
 // hardware's bilinear filter and clamp-to-edge: texel coordinate (u + e) / 2e * res - 0.5 as
 // sample_lut (src/anim/lut_sampling.cpp). One sample gives four DOFs, so a character costs
-// sources x groups samples (3 x 15 for the default model) instead of 4 x 174 scalar reads.
+// sources x groups samples (3 x 19 for the default model) instead of 4 x 174 scalar reads.
 //
 // Only the styles a character uses are blended: their bits are gathered first and each group
 // loops over them in style order (as blend_styles, which skips zero weights, so the sums are
-// the same). A crowd's characters mostly use one style, a morph two: 4 x 15 weight and mean reads
-// per used style instead of 4 x 15 x 7 (58 -> 31 ms at 100,000 one-style characters,
+// the same). A crowd's characters mostly use one style, a morph two: 4 x 19 weight and mean reads
+// per used style instead of 4 x 19 x 7 (58 -> 31 ms at 100,000 one-style characters,
 // tools/anim_pass_bench). The reads are per-lane (gathers) where the loop over all styles read
 // at constant offsets; the gathers of the used styles are still cheaper.
 #include "shared/render_layout.h"

@@ -326,5 +326,23 @@ TEST_F(GpuCrowdAnimationTest, StateIsSmallAndOversizedCrowdsAreRefusedBeforeAllo
   }
 }
 
+// The joint tables are one uniform buffer (kAnimMaxJointInfos entries): more body types than fit
+// are refused with an InputError that names the count, before anything is allocated.
+TEST_F(GpuCrowdAnimationTest, TooManyBodyTypesForTheJointTableAreRefused) {
+  const Crowd crowd = random_crowd(model_, 4, 15);
+  CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
+  const size_t fit = gpu::kAnimMaxJointInfos / size_t(model_.skeleton.joint_count());
+  while (bodies.types.size() <= fit) bodies.types.push_back(bodies.types[0]);
+  try {
+    GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(bodies.types.size()) + " body types"), std::string::npos)
+        << e.what();
+  }
+  bodies.types.resize(2);  // two types fit (the table stays a uniform buffer)
+  EXPECT_NO_THROW(GpuCrowdAnimation(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase));
+}
+
 }  // namespace
 }  // namespace crowdsynth
