@@ -162,10 +162,7 @@ void CeilingDraw::begin(VkCommandBuffer cmd) const {
     ri.pDepthAttachment = &depth;
   }
   vkCmdBeginRendering(cmd, &ri);
-  const VkViewport viewport{0.0f, 0.0f, float(width_), float(height_), 0.0f, 1.0f};
-  const VkRect2D scissor{{0, 0}, {width_, height_}};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  vk::set_full_viewport(cmd, width_, height_);
 }
 
 void CeilingDraw::record(VkCommandBuffer cmd, uint32_t repetitions) const {

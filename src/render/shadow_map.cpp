@@ -54,10 +54,7 @@ void ShadowMap::begin(VkCommandBuffer cmd) const {
   ri.layerCount = 1;
   ri.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &ri);
-  const VkViewport viewport{0.0f, 0.0f, float(size_), float(size_), 0.0f, 1.0f};
-  const VkRect2D scissor{{0, 0}, {size_, size_}};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  vk::set_full_viewport(cmd, size_, size_);
 }
 
 void ShadowMap::end(VkCommandBuffer cmd) const {

@@ -45,6 +45,10 @@ class FrameSlot {
 };
 
 // A full pipeline barrier between two stage/access sets for global memory (synchronization2).
+// Sets viewport (depth 0..1) and scissor to the whole width x height target (the pipelines'
+// dynamic state).
+void set_full_viewport(VkCommandBuffer cmd, uint32_t width, uint32_t height);
+
 void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 

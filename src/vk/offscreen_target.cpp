@@ -96,10 +96,7 @@ void OffscreenTarget::begin_rendering(VkCommandBuffer cmd, const float clear_rgb
   ri.pDepthAttachment = &depth;
   vkCmdBeginRendering(cmd, &ri);
 
-  VkViewport viewport{0.0f, 0.0f, float(desc_.width), float(desc_.height), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, {desc_.width, desc_.height}};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  set_full_viewport(cmd, desc_.width, desc_.height);
 }
 
 void OffscreenTarget::end_rendering(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }

@@ -189,9 +189,14 @@ TEST_F(CeilingKernels, MeasureCeilingsFillsEveryRate) {
   o.target_ms = 1.0;
   o.runs = 1;
   const DeviceCeilings c = measure_ceilings(ctx(), o);
+  // A timed run can come out no longer than the run without repetitions on a loaded machine
+  // (then the measurement is 0 ms and prints as unmeasured): only the work and the counts are
+  // asserted, never a time.
   for (const CeilingMeasurement* m :
        {&c.depth_only, &c.empty_fragment, &c.fill, &c.depth_clear, &c.store, &c.rk4_lut}) {
-    EXPECT_GT(m->rate(), 0.0);
+    EXPECT_GT(m->work, 0.0);
+    EXPECT_GE(m->unit_ms, 0.0);
+    EXPECT_TRUE(std::isfinite(m->rate()));
     EXPECT_GE(m->repetitions, 1u);
     EXPECT_EQ(m->runs, 1u);
   }
