@@ -40,18 +40,23 @@ double median(std::vector<double> v) {
 }
 
 int run(int argc, char** argv) {
-  check_args(argc, argv, "anim_pass_bench",
-             "anim_pass_bench [--characters N] [--steps N] [--warmup N] [--styles 1|2] [--types 1|2] [--device NAME]:\n"
-             "per-pass GPU times of the crowd animation (oscillators, mix, FK), medians over the steps",
-             {"--characters", "--steps", "--warmup", "--styles", "--types", "--device"},
-             {"--characters", "--steps", "--warmup", "--styles", "--types"});
+  check_args(
+      argc, argv, "anim_pass_bench",
+      "anim_pass_bench [--characters N] [--steps N] [--warmup N] [--styles 1|2] [--types 1|2] "
+      "[--device NAME]:\n"
+      "per-pass GPU times of the crowd animation (oscillators, mix, FK), medians over the steps",
+      {"--characters", "--steps", "--warmup", "--styles", "--types", "--device"},
+      {"--characters", "--steps", "--warmup", "--styles", "--types"});
   const int characters = static_cast<int>(arg(argc, argv, "--characters", 100000));
   const int steps = static_cast<int>(arg(argc, argv, "--steps", 30));
   const int warmup = static_cast<int>(arg(argc, argv, "--warmup", 3));
   const long blend_styles = arg(argc, argv, "--styles", 1);
   const long types = arg(argc, argv, "--types", 1);
-  if (characters < 1 || steps < 1 || (blend_styles != 1 && blend_styles != 2) || (types != 1 && types != 2)) {
-    std::fprintf(stderr, "anim_pass_bench: --characters and --steps must be >= 1, --styles and --types 1 or 2\n");
+  if (characters < 1 || steps < 1 || (blend_styles != 1 && blend_styles != 2) ||
+      (types != 1 && types != 2)) {
+    std::fprintf(
+        stderr,
+        "anim_pass_bench: --characters and --steps must be >= 1, --styles and --types 1 or 2\n");
     return 2;
   }
   const SynergyModel model = load_model_or_default("");
@@ -94,21 +99,26 @@ int run(int argc, char** argv) {
     cpu_ms.push_back(cpu);
     for (int p = 0; p < 3; ++p) ms[p].push_back((ns[p + 1] - ns[p]) * 1e-6);
   }
-  std::printf("anim_pass_bench: %d characters, %ld style(s) per character, %ld body type(s), %d steps of 1/60 s on %s\n",
-              characters, blend_styles, types, steps, ctx.info().name.c_str());
+  std::printf(
+      "anim_pass_bench: %d characters, %ld style(s) per character, %ld body type(s), %d steps of "
+      "1/60 s on %s\n",
+      characters, blend_styles, types, steps, ctx.info().name.c_str());
   std::printf("| pass | median ms | min ms | max ms |\n|---|---:|---:|---:|\n");
   const char* names[3] = {"oscillators", "mix", "FK"};
   double total = 0.0;
   for (int p = 0; p < 3; ++p) {
     total += median(ms[p]);
-    std::printf("| %s | %.2f | %.2f | %.2f |\n", names[p], median(ms[p]), *std::min_element(ms[p].begin(), ms[p].end()),
+    std::printf("| %s | %.2f | %.2f | %.2f |\n", names[p], median(ms[p]),
+                *std::min_element(ms[p].begin(), ms[p].end()),
                 *std::max_element(ms[p].begin(), ms[p].end()));
   }
   std::printf("| sum of medians | %.2f | | |\n", total);
   // Contention-proof: CPU time does not count the time the workers wait for a core.
   std::printf("| process CPU time per step (all threads) | %.2f | %.2f | %.2f |\n", median(cpu_ms),
-              *std::min_element(cpu_ms.begin(), cpu_ms.end()), *std::max_element(cpu_ms.begin(), cpu_ms.end()));
-  std::printf("GPU state per character: %zu bytes\n", GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2));
+              *std::min_element(cpu_ms.begin(), cpu_ms.end()),
+              *std::max_element(cpu_ms.begin(), cpu_ms.end()));
+  std::printf("GPU state per character: %zu bytes\n",
+              GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2));
   return 0;
 }
 

@@ -42,20 +42,23 @@ std::string FrameStats::summary() const {
   const double osc = median_of(gpu_, [](const GpuFrameTimes& t) { return t.oscillators_ms; });
   const double mix = median_of(gpu_, [](const GpuFrameTimes& t) { return t.mix_ms; });
   const double fk = median_of(gpu_, [](const GpuFrameTimes& t) { return t.fk_ms; });
-  const double anim = median_of(gpu_, [](const GpuFrameTimes& t) { return t.oscillators_ms + t.mix_ms + t.fk_ms; });
+  const double anim =
+      median_of(gpu_, [](const GpuFrameTimes& t) { return t.oscillators_ms + t.mix_ms + t.fk_ms; });
   const double cull = median_of(gpu_, [](const GpuFrameTimes& t) { return t.cull_ms + t.skin_ms; });
   const double shadow = median_of(gpu_, [](const GpuFrameTimes& t) { return t.shadow_ms; });
   const double draw = median_of(gpu_, [](const GpuFrameTimes& t) { return t.draw_ms; });
   char line[320];
   if (anim < 0.05) {  // scenes: the animation runs in its own submissions, one per simulation step
     std::snprintf(line, sizeof line,
-                  "median of %zu frames: CPU simulation + GPU animation + recording %.1f ms; GPU cull %.1f, shadow "
+                  "median of %zu frames: CPU simulation + GPU animation + recording %.1f ms; GPU "
+                  "cull %.1f, shadow "
                   "map %.1f, draw %.1f ms",
                   gpu_.size(), median(cpu_), cull, shadow, draw);
     return line;
   }
   std::snprintf(line, sizeof line,
-                "median of %zu frames: CPU simulation + recording %.1f ms; GPU animation %.1f (oscillators %.1f, "
+                "median of %zu frames: CPU simulation + recording %.1f ms; GPU animation %.1f "
+                "(oscillators %.1f, "
                 "mix %.1f, FK %.1f), cull %.1f, shadow map %.1f, draw %.1f ms",
                 gpu_.size(), median(cpu_), anim, osc, mix, fk, cull, shadow, draw);
   return line;

@@ -12,7 +12,8 @@
 //   stadium (8 s): all 10,000 walkers, four exit streams and two groups of late fans around the
 //     empty centre, readable to the far side (the fog follows the camera's distance).
 // The knights scene has its own golden (scene_characters_golden_test). The stadium frame takes
-// 480 simulation steps of 10,000 characters: it runs in the Release pass only (tests/CMakeLists.txt).
+// 480 simulation steps of 10,000 characters: it runs in the Release pass only
+// (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -31,11 +32,13 @@ struct ShippedScene {
   double t;
 };
 
-class ShippedScenesGolden : public test::VkTest, public ::testing::WithParamInterface<ShippedScene> {};
+class ShippedScenesGolden : public test::VkTest,
+                            public ::testing::WithParamInterface<ShippedScene> {};
 
 TEST_P(ShippedScenesGolden, FrameMatchesItsGolden) {
   const ShippedScene scene = GetParam();
-  const std::string path = (test::source_dir() / "assets" / "scenes" / (std::string(scene.name) + ".json")).string();
+  const std::string path =
+      (test::source_dir() / "assets" / "scenes" / (std::string(scene.name) + ".json")).string();
   RenderScene s = make_gpu_scene_render(ctx(), path, "", 0);
   const uint32_t width = 384, height = 216;
   OffscreenRenderer r(ctx(), s.mesh, s.joint_count, {width, height, 4, 1});
@@ -44,7 +47,8 @@ TEST_P(ShippedScenesGolden, FrameMatchesItsGolden) {
   s.submit(r, scene.t);
   std::vector<FinishedFrame> frames = r.finish();
   ASSERT_EQ(frames.size(), 1u);
-  EXPECT_TRUE(test::matches_golden(std::string("shipped_") + scene.name, frames[0].rgba, int(width), int(height)));
+  EXPECT_TRUE(test::matches_golden(std::string("shipped_") + scene.name, frames[0].rgba, int(width),
+                                   int(height)));
 }
 
 std::string scene_name(const ::testing::TestParamInfo<ShippedScene>& info) {
@@ -54,12 +58,13 @@ std::string scene_name(const ::testing::TestParamInfo<ShippedScene>& info) {
   return n;
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScenesGolden,
-                         ::testing::Values(ShippedScene{"default", 10.0}, ShippedScene{"crossing", 12.0},
-                                           ShippedScene{"emotions", 15.0}, ShippedScene{"folk-dance", 10.0},
-                                           ShippedScene{"following", 6.0}, ShippedScene{"march", 10.0},
-                                           ShippedScene{"stadium", 8.0}),
-                         scene_name);
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, ShippedScenesGolden,
+    ::testing::Values(ShippedScene{"default", 10.0}, ShippedScene{"crossing", 12.0},
+                      ShippedScene{"emotions", 15.0}, ShippedScene{"folk-dance", 10.0},
+                      ShippedScene{"following", 6.0}, ShippedScene{"march", 10.0},
+                      ShippedScene{"stadium", 8.0}),
+    scene_name);
 
 }  // namespace
 }  // namespace crowdsynth
