@@ -10,7 +10,9 @@ layout(set = 0, binding = kBindingShadowMap) uniform sampler2DShadow sun_shadow_
 // map's edge never shows.
 float sun_visibility(vec3 world_pos, vec3 n) {
   if (frame.shadow_params.z <= 0.0) return 1.0;
-  // Past shadow_params.y the fade below gives exactly 1: no lookups there (the far ground).
+  // Past shadow_params.y the fade below gives exactly 1: no lookups there (the far ground). A GPU
+  // skips a branch its pixels agree on; lavapipe runs both sides under a mask, so there this
+  // saves nothing (measured: a never-taken branch around the lookups cost what the lookups cost).
   const float d = length(world_pos - frame.camera_position.xyz);
   if (d >= frame.shadow_params.y) return 1.0;
   const vec3 l = normalize(frame.sun_direction.xyz);
