@@ -198,7 +198,7 @@ Command add_bench_command(CLI::App& parent) {
       ->check(CLI::IsMember({"gpu", "cpu"}))
       ->capture_default_str();
   sub->add_option("--camera-distance", o->gpu.camera_distance, "GPU pipeline: camera distance from the crowd centre (m)")
-      ->check(CLI::Range(1.0f, 10000.0f))
+      ->check(finite_range(1.0, 10000.0))
       ->capture_default_str();
   sub->add_option("--skinning", o->gpu.skinning,
                   "GPU pipeline: skinning paths to measure, each size with each (compute: once per frame into the "
@@ -218,7 +218,7 @@ Command add_bench_command(CLI::App& parent) {
                                            "GPU pipeline: skip the ceilings and the pass / ceiling table");
   ceilings->excludes(no_ceilings);
   sub->add_option("--ceiling-ms", o->ceiling_ms, "GPU time each ceiling's runs are sized to (ms)")
-      ->check(CLI::Range(1.0, 1000.0))
+      ->check(finite_range(1.0, 1000.0))
       ->capture_default_str();
   sub->add_option("--bvh", o->bvh, "Play back a BVH clip instead of the default model")
       ->check(CLI::ExistingFile)

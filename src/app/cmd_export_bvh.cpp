@@ -80,7 +80,7 @@ Command add_export_bvh_command(CLI::App& parent) {
   sub->add_option("--seconds", o->seconds, "Length of the walk in seconds (> 0)")
       ->capture_default_str();
   sub->add_option("--fps", o->fps, "Frames per second")
-      ->check(CLI::Range(1.0, 1000.0))
+      ->check(finite_range(1.0, 1000.0))
       ->capture_default_str();
   sub->add_option("--drive", o->drive,
                   "oscillators (dynamic primitives through the LUT) or phase (the sources sampled "

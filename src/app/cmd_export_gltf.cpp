@@ -205,7 +205,7 @@ Command add_export_gltf_command(CLI::App& parent) {
       ->each([o](const std::string&) { o->seconds_given = true; });
   sub->add_option("--fps", o->fps,
                   "Keyframes per second (scene mode: at most the scene's step rate)")
-      ->check(CLI::Range(1.0, 1000.0))
+      ->check(finite_range(1.0, 1000.0))
       ->capture_default_str();
   CLI::Option* style = sub->add_option(
       "--style", o->style, "Without a scene: model style to walk in (default: the first)");

@@ -364,7 +364,7 @@ Command add_render_command(CLI::App& parent) {
                 "Continue an interrupted PNG sequence in --out (same settings) at its first missing frame");
   sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
   sub->add_option("--height", o->height, "Image height")->check(CLI::Range(16, 8192))->capture_default_str();
-  sub->add_option("--fps", o->fps, "Frames per second of animation time")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  sub->add_option("--fps", o->fps, "Frames per second of animation time")->check(finite_range(1.0, 1000.0))->capture_default_str();
   sub->add_option("--samples", o->samples, "MSAA samples (1, 2, 4, 8)")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
   sub->add_option("--device", o->device, "Vulkan device name (substring), e.g. llvmpipe");
   sub->add_option("--seed", o->seed, "Seed for placement, time offsets and tints")->capture_default_str();

@@ -179,7 +179,7 @@ Command add_simulate_command(CLI::App& parent) {
       ->check(CLI::ExistingFile);
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
   sub->add_option("--metrics", o->metrics, "Write the metrics as JSON to this file");
-  sub->add_option("--seconds", o->seconds, "Simulated seconds (default: the scene's duration)")->check(CLI::Range(1e-3, 36000.0));
+  sub->add_option("--seconds", o->seconds, "Simulated seconds (default: the scene's duration)")->check(finite_range(1e-3, 36000.0));
   sub->add_option("--count", o->count, "Rescale the scene's groups to about this many characters")->check(CLI::Range(1, 1000000));
   sub->add_option("--threads", o->threads, "Navigation threads (results do not depend on it)")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--animation", o->animation,
@@ -193,7 +193,7 @@ Command add_simulate_command(CLI::App& parent) {
                   "Record the state of every output frame to this file for `render --state` (docs/farm.md); runs the "
                   "GPU animation as render does and writes no metrics");
   sub->add_option("--fps", o->fps, "With --out: output frames per second of scene time")
-      ->check(CLI::Range(1.0, 1000.0))
+      ->check(finite_range(1.0, 1000.0))
       ->capture_default_str();
   sub->add_option("--frames", o->frames, "With --out: number of frames (default: --seconds or the duration x --fps)")
       ->check(CLI::Range(int64_t(1), int64_t(10000000)));

@@ -218,7 +218,7 @@ Command add_view_command(CLI::App& parent) {
   sub->add_option("--frames", o->frames, "Quit after this many frames (0: when the window is closed or on Escape/Q)")
       ->check(CLI::Range(int64_t(0), int64_t(1000000000)))->capture_default_str();
   sub->add_option("--frame-dt", o->frame_dt, "Simulated seconds per frame (0: the wall-clock frame time)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(finite_range(0.0, 1.0))->capture_default_str();
   // No ExistingFile check: load_view_script reports a missing file or a folder as it reports a bad line.
   sub->add_option("--script", o->script, "Timed input events (docs/viewer.md), e.g. 'at frame 5 click 640 360'");
   sub->add_option("--screenshot", o->screenshot, "Write the last presented frame as PNG");

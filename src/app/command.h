@@ -1,7 +1,9 @@
 #pragma once
 // A subcommand of the crowdsynth CLI: its CLI11 sub-app and the function that runs it once the
 // arguments are parsed. Exit codes: 0 success, 1 runtime failure (Vulkan, I/O), 2 bad input.
+#include <cmath>
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +17,21 @@ struct Command {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+
+// A floating-point flag's range check: the value must be a finite number in [lo, hi]. CLI11's
+// Range lets NaN through (every comparison with NaN is false): `--fps nan` rendered blank frames.
+inline CLI::Validator finite_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v)) return "not a number: " + text;
+        if (!std::isfinite(v) || v < lo || v > hi)
+          return "Value " + text + " not a finite number in [" + CLI::detail::to_string(lo) + ", " +
+                 CLI::detail::to_string(hi) + "]";
+        return std::string();
+      },
+      "FLOAT in [" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]");
+}
 
 Command add_render_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);

@@ -26,6 +26,9 @@ constexpr size_t kMaxJoints = 100'000;
 constexpr int64_t kMaxMotionValues = 10'000'000;
 // Files above this cannot hold a valid clip (10M values at ~12 bytes each is ~120 MB).
 constexpr uintmax_t kMaxFileBytes = uintmax_t{1} << 30;
+// Frame Time, seconds: the mocap here is at 30-120 Hz.
+constexpr double kMinFrameTime = 1e-4;
+constexpr double kMaxFrameTime = 10.0;
 
 // Unit detection from the rest-pose height (max - min Y of all joint positions, End Sites
 // included, in file units). Measured on every BVH in /work/shared/mocap:
@@ -402,6 +405,10 @@ class Parser {
     if (status != NumberStatus::Ok) fail_number(time_token, status, "Frame Time");
     if (!(frame_time > 0.0))
       fail(time_token.line, "Frame Time must be positive, got " + quote(time_token.text));
+    // 1e-4 s (10 kHz, ten times the fastest capture rates) to 10 s: a tiny frame time made
+    // sampling overflow its frame index (1e-310 crashed, 1e-10 took 11 s for 5 frames).
+    if (frame_time < kMinFrameTime || frame_time > kMaxFrameTime)
+      fail(time_token.line, "Frame Time must be in [0.0001, 10] seconds, got " + quote(time_token.text));
 
     clip_.frame_count = static_cast<int32_t>(frames);
     clip_.frame_time = frame_time;

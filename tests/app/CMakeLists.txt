@@ -24,6 +24,18 @@ cli_test(bad_samples 2 "--samples" -- ${CLI} render --bvh ${DATA}/synthetic_walk
 cli_test(missing_bvh 2 "does not exist" -- ${CLI} render --bvh ${SCRATCH}/no_such_file.bvh)
 cli_test(malformed_bvh 2 "truncated_motion\\.bvh:[0-9]+:" -- ${CLI} render --bvh
          ${PROJECT_SOURCE_DIR}/tests/bad_inputs/bvh/truncated_motion.bvh --out ${SCRATCH}/malformed)
+# Floating-point flags refuse NaN and infinities (CLI11's Range lets NaN through), and a BVH
+# frame time outside [0.0001, 10] s is refused at its line (a denormal one crashed the sampler).
+cli_test(render_fps_nan 2 "--fps: Value nan not a finite number in \\[1, 1000\\]" -- ${CLI} render
+         --bvh ${DATA}/synthetic_walk.bvh --fps nan --frames 1 --out ${SCRATCH}/fps_nan)
+cli_test(export_bvh_fps_nan 2 "--fps: Value nan not a finite number" -- ${CLI} export-bvh --style angry
+         --fps nan --out ${SCRATCH}/fps_nan.bvh)
+cli_test(export_gltf_fps_inf 2 "--fps: Value inf not a finite number" -- ${CLI} export-gltf --style angry
+         --fps inf --out ${SCRATCH}/fps_inf.glb)
+cli_test(simulate_seconds_nan 2 "--seconds: Value nan not a finite number" -- ${CLI} simulate --seconds nan)
+cli_test(render_denormal_frame_time 2 "denormal_frame_time\\.bvh:27: Frame Time must be in \\[0\\.0001, 10\\] seconds"
+         -- ${CLI} render --bvh ${PROJECT_SOURCE_DIR}/tests/bad_inputs/bvh/denormal_frame_time.bvh --frames 2
+         --out ${SCRATCH}/denormal_frame_time)
 cli_test(unwritable_out 1 "cannot create output folder" -- ${CLI} render --bvh ${DATA}/synthetic_walk.bvh
          --out /proc/crowdsynth_cannot_write_here --frames 1)
 cli_test(info 0 "llvmpipe" -- ${CLI} info)
