@@ -166,7 +166,23 @@ int run_render(RenderOptions& o) {
     state.check_frames(o.first, o.frames);  // every frame of the range is valid before anything is written
     built = std::move(state.scene);
   } else if (gpu_scene) {
-    built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+    try {
+      built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+    } catch (const InputError& e) {
+      // A rescaled scene's limits (buffer sizes, placement) are --count's doing: say so.
+      if (o.count_given) throw InputError("--count " + std::to_string(o.count) + ": " + e.what());
+      throw;
+    }
+  }
+  // The CPU-animated paths (--bvh, --styles/--model grids, --animation cpu) upload every
+  // character's skin matrices into one storage buffer: refused here, before anything is written.
+  if (!built->submit) {
+    const uint64_t limit = CrowdRenderer::max_instances(ctx, built->joint_count);
+    if (uint64_t(built->count) > limit)
+      throw InputError("--count " + std::to_string(built->count) + ": at most " + std::to_string(limit) +
+                       " characters fit this device's " + std::to_string(ctx.info().max_storage_buffer_range >> 20) +
+                       " MiB storage-buffer range with " + std::to_string(built->joint_count) +
+                       " joints each (the skin matrices of a CPU-animated crowd)");
   }
   // The output folder only once every input has loaded: bad input leaves nothing behind.
   {

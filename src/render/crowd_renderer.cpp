@@ -1,8 +1,10 @@
 #include "render/crowd_renderer.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 
+#include "io/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
 #include "vk/pipeline.h"
@@ -22,6 +24,10 @@ glm::vec3 tonemap(glm::vec3 c) {
   return glm::clamp((c * (2.51f * c + 0.03f)) / (c * (2.43f * c + 0.59f) + 0.14f), 0.0f, 1.0f);
 }
 
+uint64_t CrowdRenderer::max_instances(const vk::Context& ctx, int joint_count) {
+  return ctx.info().max_storage_buffer_range / (uint64_t(std::max(joint_count, 1)) * sizeof(gpu::SkinMatrix));
+}
+
 float fog_density(const SceneLook& look, const Camera& camera) {
   const float distance = glm::length(camera.target - camera.position);
   if (!(distance > look.fog_reference_distance)) return look.fog_density;
@@ -35,6 +41,10 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
     throw std::invalid_argument("character mesh is empty");
   if (desc.max_instances == 0) throw std::invalid_argument("max_instances must be > 0");
   if (joint_count <= 0) throw std::invalid_argument("joint_count must be > 0");
+  if (desc.max_instances > max_instances(ctx, joint_count))
+    throw InputError(std::to_string(desc.max_instances) + " characters of " + std::to_string(joint_count) +
+                     " joints exceed the device's storage-buffer range (at most " +
+                     std::to_string(max_instances(ctx, joint_count)) + ")");
 
   std::vector<gpu::SkinVertex> verts(mesh.vertex_count());
   for (size_t i = 0; i < verts.size(); ++i) {

@@ -69,10 +69,14 @@ struct CrowdRendererDesc {
 class CrowdRenderer {
  public:
   // Uploads the mesh; allocates max_instances x joint_count skin matrices per frame slot.
-  // Throws std::invalid_argument for an empty mesh or zero instances; VulkanError on allocation
-  // failure.
+  // Throws std::invalid_argument for an empty mesh or zero instances, InputError (before
+  // allocating) when the skin matrices exceed the storage-buffer range (max_instances);
+  // VulkanError on allocation failure.
   CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, int joint_count,
                 const CrowdRendererDesc& desc);
+
+  // The most instances of `joint_count` joints whose skin matrices fit one storage buffer.
+  static uint64_t max_instances(const vk::Context& ctx, int joint_count);
 
   int joint_count() const { return joint_count_; }
   uint32_t max_instances() const { return desc_.max_instances; }

@@ -36,6 +36,14 @@ cli_test(simulate_seconds_nan 2 "--seconds: Value nan not a finite number" -- ${
 cli_test(render_denormal_frame_time 2 "denormal_frame_time\\.bvh:27: Frame Time must be in \\[0\\.0001, 10\\] seconds"
          -- ${CLI} render --bvh ${PROJECT_SOURCE_DIR}/tests/bad_inputs/bvh/denormal_frame_time.bvh --frames 2
          --out ${SCRATCH}/denormal_frame_time)
+# Crowds over the device's storage-buffer range are refused on every path before anything is
+# written, the message naming --count (lavapipe: 128 MiB, 116,508 characters of 24 joints).
+cli_test(render_styles_count_over_limit 2 "--count 116509: at most 116508 characters fit" -- ${CLI} render
+         --styles angry --count 116509 --frames 1 --out ${SCRATCH}/count_over_limit)
+cli_test(render_bvh_count_over_limit 2 "--count 200000: at most [0-9]+ characters fit" -- ${CLI} render
+         --bvh ${DATA}/synthetic_walk.bvh --count 200000 --frames 1 --out ${SCRATCH}/count_over_limit)
+cli_test(render_scene_count_names_the_flag 2 "--count 200000: embedded default scene: " -- ${CLI} render
+         --count 200000 --frames 1 --out ${SCRATCH}/count_over_limit)
 cli_test(unwritable_out 1 "cannot create output folder" -- ${CLI} render --bvh ${DATA}/synthetic_walk.bvh
          --out /proc/crowdsynth_cannot_write_here --frames 1)
 cli_test(info 0 "llvmpipe" -- ${CLI} info)
