@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/input_file.h"
 #include "io/input_error.h"
 
 namespace crowdsynth::learn {
@@ -136,12 +137,8 @@ JointMap parse_joint_map(std::string_view json_text, std::string_view source) {
 }
 
 JointMap load_joint_map(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open joint map");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path.string() + ": read error");
-  return parse_joint_map(text.str(), path.string());
+  // 1 MiB: a joint map lists a few dozen joints.
+  return parse_joint_map(read_input_text(path, "joint map", uintmax_t{1} << 20), path.string());
 }
 
 }  // namespace crowdsynth::learn

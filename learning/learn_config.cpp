@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/input_file.h"
 #include "io/input_error.h"
 
 namespace crowdsynth::learn {
@@ -81,12 +82,8 @@ std::vector<MocapClipEntry> LearnConfig::entries(bool held_out) const {
 
 LearnConfig load_learn_config(const std::filesystem::path& path,
                               const std::filesystem::path& mocap_dir) {
-  std::ifstream in(path);
-  if (!in || std::filesystem::is_directory(path))
-    throw InputError(path.string() + ": cannot read the learner config");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_learn_config(text.str(), path, mocap_dir);
+  // 16 MiB: the shipped config is 2 KB.
+  return parse_learn_config(read_input_text(path, "learner config", uintmax_t{16} << 20), path, mocap_dir);
 }
 
 LearnConfig parse_learn_config(const std::string& text, const std::filesystem::path& path,

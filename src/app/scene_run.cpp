@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "io/input_file.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/mesh_lod.h"
 #include "gpu/gpu_crowd_animation.h"
@@ -45,11 +46,7 @@ Camera to_camera(const CameraPose& p) {
 }
 
 std::vector<uint8_t> file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path + ": cannot read");
-  return bytes;
+  return read_input_bytes(path, "file", uintmax_t{1} << 30);  // a model or scene (their loaders' limits are lower)
 }
 
 }  // namespace

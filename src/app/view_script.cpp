@@ -9,6 +9,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "io/input_file.h"
 #include "io/input_error.h"
 #include "io/text_token.h"
 
@@ -179,14 +180,8 @@ std::vector<ScriptedEvent> parse_view_script(const std::string& text, const std:
 }
 
 std::vector<ScriptedEvent> load_view_script(const std::filesystem::path& path, int64_t frames) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path.string() + ": is a folder, not a script file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the script (" + std::strerror(errno) + ")");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path.string() + ": cannot read the script");
-  return parse_view_script(text.str(), path.string(), frames);
+  // 4 MiB: a script line is under 100 bytes; 40,000 commands are far beyond a test's needs.
+  return parse_view_script(read_input_text(path, "script", uintmax_t{4} << 20), path.string(), frames);
 }
 
 }  // namespace crowdsynth

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crowd/scene.h"
+#include "io/input_file.h"
 #include "io/input_error.h"
 
 namespace crowdsynth {
@@ -509,12 +510,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 }
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& styles) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path.string() + ": cannot read scene file");
-  Scene scene = parse_scene(text.str(), path.string(), styles);
+  // 64 MiB: the stadium's 10,000 characters take 3 KB (groups, not characters, are listed).
+  Scene scene = parse_scene(read_input_text(path, "scene file", uintmax_t{64} << 20), path.string(), styles);
   scene.directory = path.parent_path();
   return scene;
 }

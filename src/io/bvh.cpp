@@ -12,6 +12,7 @@
 #include <unordered_set>
 
 #include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/text_token.h"
 
 namespace crowdsynth {
@@ -485,24 +486,7 @@ BvhClip parse_bvh(std::string_view text, std::string_view source, LengthUnit uni
 }
 
 BvhClip load_bvh(const std::filesystem::path& path, LengthUnit unit) {
-  const std::string source = path.string();
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw InputError(source + ": cannot open file (not found)");
-  if (!std::filesystem::is_regular_file(status))
-    throw InputError(source + ": cannot open file (not a regular file)");
-  const uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(source + ": cannot read file size (" + ec.message() + ")");
-  if (size > kMaxFileBytes)
-    throw InputError(source + ": file too large (" + std::to_string(size) + " bytes)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(source + ": cannot open file");
-  std::string text(static_cast<size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size))
-    throw InputError(source + ": cannot read file");
-  return parse_bvh(text, source, unit);
+  return parse_bvh(read_input_text(path, "BVH file", kMaxFileBytes), path.string(), unit);
 }
 
 Skeleton skeleton_from_bvh(const BvhClip& clip) {

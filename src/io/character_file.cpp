@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/input_file.h"
 #include "io/gltf_character.h"
 #include "io/input_error.h"
 
@@ -64,11 +65,9 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
 }
 
 CharacterFile load_character_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_character_file(ss.str(), path.string(), path.parent_path());
+  // 1 MiB: a character file is a joint map of a few dozen lines.
+  return parse_character_file(read_input_text(path, "character file", uintmax_t{1} << 20), path.string(),
+                              path.parent_path());
 }
 
 std::filesystem::path resolve_character(const std::string& spec,

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "io/input_error.h"
+#include "io/input_file.h"
 
 namespace crowdsynth {
 
@@ -294,8 +296,11 @@ class MemoryBytes final : public CrowdStateReader::Bytes {
 
 class FileBytes final : public CrowdStateReader::Bytes {
  public:
+  // A state file is read in pieces (frames on demand), so only its kind is checked here: a FIFO
+  // would block the seek and a device has no end; the format's own sizes bound what is read.
   explicit FileBytes(const std::filesystem::path& path)
-      : path_(path.string()), in_(path, std::ios::binary) {
+      : path_(path.string()),
+        in_((check_input_file(path, "state file", std::numeric_limits<uintmax_t>::max()), path), std::ios::binary) {
     if (!in_) throw InputError(path_ + ": cannot open state file");
     in_.seekg(0, std::ios::end);
     const std::streamoff end = in_.tellg();

@@ -18,6 +18,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "io/input_file.h"
 #include "io/gltf_accessor.h"
 #include "io/gltf_texture.h"
 #include "io/input_error.h"
@@ -85,13 +86,8 @@ void check_glb(const std::string& file, const std::vector<unsigned char>& bytes)
 }
 
 std::vector<unsigned char> read_file(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(file + ": read error");
-  return bytes;
+  // 512 MiB: the KayKit Knight is 1.2 MB; tinygltf takes at most 2 GiB.
+  return read_input_bytes(path, "glTF file", uintmax_t{512} << 20);
 }
 
 tinygltf::Model parse_bytes(const std::vector<unsigned char>& bytes, const std::string& file,

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "io/input_file.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 
@@ -291,15 +292,7 @@ void save_model(const std::filesystem::path& path, const SynergyModel& model) {
 }
 
 SynergyModel load_model(const std::filesystem::path& path) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(path.string() + ": cannot read model file: " + ec.message());
-  if (size > kMaxFileBytes) throw InputError(path.string() + ": model file larger than 1 GiB");
-  std::ifstream in(path, std::ios::binary);
-  std::vector<uint8_t> bytes(size);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
-    throw InputError(path.string() + ": cannot read model file");
-  return decode_model(bytes, path.string());
+  return decode_model(read_input_bytes(path, "model file", kMaxFileBytes), path.string());
 }
 
 }  // namespace crowdsynth

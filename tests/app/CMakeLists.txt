@@ -44,6 +44,22 @@ cli_test(render_bvh_count_over_limit 2 "--count 200000: at most [0-9]+ character
          --bvh ${DATA}/synthetic_walk.bvh --count 200000 --frames 1 --out ${SCRATCH}/count_over_limit)
 cli_test(render_scene_count_names_the_flag 2 "--count 200000: embedded default scene: " -- ${CLI} render
          --count 200000 --frames 1 --out ${SCRATCH}/count_over_limit)
+# Inputs that are not regular files are refused before any read, one line each (a FIFO blocked
+# forever, /dev/zero was read until memory ran out).
+cli_test(simulate_scene_is_a_device 2 "/dev/zero: the scene file is a character device, not a regular file" --
+         ${CLI} simulate --scene /dev/zero)
+cli_test(learn_config_is_a_device 2 "/dev/zero: the learner config is a character device" -- ${CLI} learn
+         --config /dev/zero --mocap ${PROJECT_SOURCE_DIR}/tests/bad_inputs/learn)
+cli_test(render_model_is_a_device 2 "/dev/zero: the model file is a character device" -- ${CLI} render
+         --model /dev/zero --frames 1 --out ${SCRATCH}/model_device)
+cli_test(view_script_is_a_device 2 "/dev/zero: the script is a character device" DISPLAY= -- ${CLI} view
+         --frames 1 --script /dev/zero)
+cli_test(scene_character_is_a_device 2 "groups\\[0\\]\\.character: /dev/zero: the character file is a character device"
+         -- ${CLI} simulate --scene ${DATA}/character_device_scene.json)
+cli_test(simulate_scene_is_a_fifo 2 "scene\\.fifo: the scene file is a FIFO" -- sh -c
+         "mkdir -p ${SCRATCH} && rm -f ${SCRATCH}/scene.fifo && mkfifo ${SCRATCH}/scene.fifo && exec $<TARGET_FILE:crowdsynth> simulate --scene ${SCRATCH}/scene.fifo")
+cli_test(render_state_is_a_fifo 2 "state\\.fifo: the state file is a FIFO" -- sh -c
+         "mkdir -p ${SCRATCH} && rm -f ${SCRATCH}/state.fifo && mkfifo ${SCRATCH}/state.fifo && exec $<TARGET_FILE:crowdsynth> render --state ${SCRATCH}/state.fifo --out ${SCRATCH}/state_fifo")
 cli_test(unwritable_out 1 "cannot create output folder" -- ${CLI} render --bvh ${DATA}/synthetic_walk.bvh
          --out /proc/crowdsynth_cannot_write_here --frames 1)
 cli_test(info 0 "llvmpipe" -- ${CLI} info)
@@ -347,7 +363,7 @@ cli_test(view_screenshot_no_folder 2 "--screenshot: cannot write .*no_such_folde
 # is one error line naming the file and line, exit 2 with DISPLAY empty (checked before any
 # window), and neither --screenshot nor --state-out is created.
 corpus_cli_tests(view_script view_bad_script ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_view_script.sh)
-cli_test(view_missing_script 2 "no_such_script\\.txt: cannot open the script \\(No such file or directory\\)" DISPLAY= --
+cli_test(view_missing_script 2 "no_such_script\\.txt: the script does not exist" DISPLAY= --
          ${CLI} view --frames 1 --script ${SCRATCH}/no_such_script.txt)
 add_executable(compare_view_screenshot compare_view_screenshot.cpp)
 target_link_libraries(compare_view_screenshot PRIVATE crowdsynth_core crowdsynth_warnings)

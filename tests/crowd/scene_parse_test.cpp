@@ -130,7 +130,7 @@ TEST(SceneParse, MissingFileNamesThePath) {
     (void)load_scene("/nonexistent/scene.json", {"straight"});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json: cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json: the scene file does not exist"), std::string::npos);
   }
 }
 

@@ -482,7 +482,7 @@ TEST(GltfCharacter, BadFilesMadeHere) {
   EXPECT_NE(load_error(dir / "bad_accessor.gltf").find("accessor 1234 is out of range"),
             std::string::npos)
       << load_error(dir / "bad_accessor.gltf");
-  EXPECT_NE(load_error(dir / "missing.glb").find("cannot open"), std::string::npos);
+  EXPECT_NE(load_error(dir / "missing.glb").find("does not exist"), std::string::npos);
 }
 
 }  // namespace
