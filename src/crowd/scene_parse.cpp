@@ -1,6 +1,7 @@
 // Scene JSON -> Scene, validating every field (see scene.h and docs/scenes.md).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -69,6 +70,10 @@ class Node {
     const double v = j_.get<double>();
     if (!std::isfinite(v)) fail("must be finite");
     if (v < lo || v > hi) fail("must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
+    // Scene values are used as 32-bit floats: one that underflows there (sigma_d 1e-46 became 0
+    // and failed later, naming no field) is refused here.
+    if (v != 0.0 && std::abs(v) < double(std::numeric_limits<float>::min()))
+      fail("is too small for a 32-bit float (it underflows to 0), got " + fmt(v));
     return v;
   }
   double positive(double hi) const {
