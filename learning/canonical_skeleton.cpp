@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/strict_json.h"
 #include "io/input_file.h"
 #include "io/input_error.h"
 
@@ -98,7 +99,9 @@ JointMap identity_joint_map() {
 JointMap parse_joint_map(std::string_view json_text, std::string_view source) {
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(json_text.begin(), json_text.end());
+    doc = parse_json_strict(json_text);
+  } catch (const DuplicateJsonKey& e) {
+    fail(source, e.what());
   } catch (const nlohmann::json::parse_error& e) {
     fail(source, std::string("invalid JSON: ") + e.what());
   }

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/strict_json.h"
 #include "io/input_file.h"
 #include "io/input_error.h"
 
@@ -90,7 +91,9 @@ LearnConfig parse_learn_config(const std::string& text, const std::filesystem::p
                                const std::filesystem::path& mocap_dir) {
   json j;
   try {
-    j = json::parse(text);
+    j = parse_json_strict(text);
+  } catch (const DuplicateJsonKey& e) {
+    throw InputError(path.string() + ": " + e.what());
   } catch (const json::exception& e) {  // parse_error, or out_of_range.406 for "1e999"
     throw InputError(path.string() + ": not valid JSON: " + e.what());
   }

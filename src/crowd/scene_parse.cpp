@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crowd/scene.h"
+#include "io/strict_json.h"
 #include "io/input_file.h"
 #include "io/input_error.h"
 
@@ -403,7 +404,9 @@ void parse_camera(const Node& c, int64_t characters, SceneCamera& out) {
 Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& styles) {
   json doc;
   try {
-    doc = json::parse(text);
+    doc = parse_json_strict(text);
+  } catch (const DuplicateJsonKey& e) {
+    throw InputError(source + ": " + e.what());
   } catch (const json::parse_error& e) {
     // Byte offset -> line and column.
     const size_t at = std::min<size_t>(e.byte, text.size());

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/input_file.h"
+#include "io/strict_json.h"
 #include "io/gltf_character.h"
 #include "io/input_error.h"
 
@@ -19,7 +20,9 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
   auto fail = [&](const std::string& what) -> void { throw InputError(source + ": " + what); };
   json doc;
   try {
-    doc = json::parse(text);
+    doc = parse_json_strict(text);
+  } catch (const DuplicateJsonKey& e) {
+    throw InputError(source + ": " + e.what());
   } catch (const json::exception& e) {
     throw InputError(source + ": invalid JSON (" + std::string(e.what()) + ")");
   }

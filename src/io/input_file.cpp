@@ -10,12 +10,18 @@ namespace {
 
 std::string kind_of(const std::filesystem::file_status& s) {
   switch (s.type()) {
-    case std::filesystem::file_type::directory: return "a folder";
-    case std::filesystem::file_type::fifo: return "a FIFO (named pipe)";
-    case std::filesystem::file_type::character: return "a character device";
-    case std::filesystem::file_type::block: return "a block device";
-    case std::filesystem::file_type::socket: return "a socket";
-    default: return "not a regular file";
+    case std::filesystem::file_type::directory:
+      return "a folder";
+    case std::filesystem::file_type::fifo:
+      return "a FIFO (named pipe)";
+    case std::filesystem::file_type::character:
+      return "a character device";
+    case std::filesystem::file_type::block:
+      return "a block device";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    default:
+      return "not a regular file";
   }
 }
 
@@ -27,28 +33,34 @@ Buffer read_whole(const std::filesystem::path& path, const std::string& what, ui
   Buffer out(static_cast<size_t>(size), 0);
   in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size));
   if (in.gcount() != static_cast<std::streamsize>(size))
-    throw InputError(path.string() + ": cannot read the " + what + " (it changed while being read)");
+    throw InputError(path.string() + ": cannot read the " + what +
+                     " (it changed while being read)");
   return out;
 }
 
 }  // namespace
 
-uintmax_t check_input_file(const std::filesystem::path& path, const std::string& what, uintmax_t max_bytes) {
+uintmax_t check_input_file(const std::filesystem::path& path, const std::string& what,
+                           uintmax_t max_bytes) {
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status))
     throw InputError(path.string() + ": the " + what + " does not exist");
   if (!std::filesystem::is_regular_file(status))
-    throw InputError(path.string() + ": the " + what + " is " + kind_of(status) + ", not a regular file");
+    throw InputError(path.string() + ": the " + what + " is " + kind_of(status) +
+                     ", not a regular file");
   const uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw InputError(path.string() + ": cannot read the " + what + "'s size (" + ec.message() + ")");
+  if (ec)
+    throw InputError(path.string() + ": cannot read the " + what + "'s size (" + ec.message() +
+                     ")");
   if (size > max_bytes)
-    throw InputError(path.string() + ": the " + what + " has " + std::to_string(size) + " bytes, more than the " +
-                     std::to_string(max_bytes) + " allowed");
+    throw InputError(path.string() + ": the " + what + " has " + std::to_string(size) +
+                     " bytes, more than the " + std::to_string(max_bytes) + " allowed");
   return size;
 }
 
-std::string read_input_text(const std::filesystem::path& path, const std::string& what, uintmax_t max_bytes) {
+std::string read_input_text(const std::filesystem::path& path, const std::string& what,
+                            uintmax_t max_bytes) {
   return read_whole<std::string>(path, what, max_bytes);
 }
 

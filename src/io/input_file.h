@@ -13,10 +13,12 @@ namespace crowdsynth {
 // Checks that `path` is a regular file of at most `max_bytes` (InputError "<path>: ..." naming
 // what it is otherwise: not found, a folder, a FIFO, a device, too large). `what` names the kind of
 // file in the messages ("scene file", "model file").
-uintmax_t check_input_file(const std::filesystem::path& path, const std::string& what, uintmax_t max_bytes);
+uintmax_t check_input_file(const std::filesystem::path& path, const std::string& what,
+                           uintmax_t max_bytes);
 
 // check_input_file, then the whole file (InputError when reading fails or it changed size).
-std::string read_input_text(const std::filesystem::path& path, const std::string& what, uintmax_t max_bytes);
+std::string read_input_text(const std::filesystem::path& path, const std::string& what,
+                            uintmax_t max_bytes);
 std::vector<uint8_t> read_input_bytes(const std::filesystem::path& path, const std::string& what,
                                       uintmax_t max_bytes);
 
