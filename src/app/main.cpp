@@ -3,6 +3,7 @@
 // flags) and 1 for everything else.
 #include <malloc.h>
 
+#include <csignal>
 #include <iostream>
 
 #include "app/cli.h"
@@ -24,6 +25,10 @@ void keep_freed_memory() {
 
 int main(int argc, char** argv) {
   keep_freed_memory();
+  // A closed stdout or stderr (`render ... 2>&1 | head -1`) makes writes fail with EPIPE instead
+  // of killing the render with SIGPIPE: its frames still complete (ffmpeg, spawned by the video
+  // writer, gets the default action back).
+  std::signal(SIGPIPE, SIG_IGN);
   crowdsynth::Cli cli;
   if (const auto code = cli.parse(argc, argv, std::cout, std::cerr)) return *code;
   return cli.run(std::cerr);
