@@ -236,7 +236,7 @@ Command add_bench_command(CLI::App& parent) {
   sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(CLI::Range(0, 9))->capture_default_str();
   sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--device", o->device, "Vulkan device name (substring)");
-  sub->add_option("--out", o->out, "Scratch folder for the PNG export pass")->capture_default_str();
+  sub->add_option("--out", o->out, "Scratch folder for the PNG export pass")->check(non_empty_path())->capture_default_str();
   return {sub, [o] { return run_bench(*o); }};
 }
 

@@ -69,7 +69,7 @@ Command add_export_bvh_command(CLI::App& parent) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* sub =
       parent.add_subcommand("export-bvh", "Write a walk synthesized by the synergy model as BVH");
-  sub->add_option("--out", o->out, "BVH file to write")->required();
+  sub->add_option("--out", o->out, "BVH file to write")->check(non_empty_path())->required();
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")
       ->check(CLI::ExistingFile);
   CLI::Option* style =

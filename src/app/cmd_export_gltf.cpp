@@ -188,7 +188,7 @@ Command add_export_gltf_command(CLI::App& parent) {
       "export-gltf",
       "Write characters of a scene (or one synthesized walk) as an animated skinned glTF");
   sub->add_option("--out", o->out,
-                  "glTF file to write: .glb (binary) or .gltf (text, embedded buffers)")
+                  "glTF file to write: .glb (binary) or .gltf (text, embedded buffers)")->check(non_empty_path())
       ->required();
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")
       ->check(CLI::ExistingFile);

@@ -359,7 +359,7 @@ Command add_render_command(CLI::App& parent) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* sub = parent.add_subcommand("render", "Render a crowd offscreen to a PNG sequence or a video");
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
-  sub->add_option("--styles", o->styles, "Comma-separated model styles, assigned in turn (default: all)");
+  sub->add_option("--styles", o->styles, "Comma-separated model styles, assigned in turn (default: all)")->check(name_list());
   sub->add_option("--animation", o->animation,
                   "Scenes: gpu (compute passes, culling and LOD; the default) or cpu (the CPU reference animation, "
                   "every character drawn at full detail)")
@@ -373,9 +373,9 @@ Command add_render_command(CLI::App& parent) {
                   "named as in the full sequence (a render farm's share; docs/farm.md)");
   sub->add_option("--state", o->state, "Render a recording of `simulate --out` (no simulation; docs/farm.md)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png (and render.json, the settings --resume checks)")->capture_default_str();
+  sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png (and render.json, the settings --resume checks)")->check(non_empty_path())->capture_default_str();
   sub->add_option("--video", o->video,
-                  "Write an H.264 video (.mp4, .mov or .mkv; yuv420p at --fps) through ffmpeg instead of PNG frames");
+                  "Write an H.264 video (.mp4, .mov or .mkv; yuv420p at --fps) through ffmpeg instead of PNG frames")->check(non_empty_path());
   sub->add_flag("--resume", o->resume,
                 "Continue an interrupted PNG sequence in --out (same settings) at its first missing frame");
   sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();

@@ -178,7 +178,7 @@ Command add_simulate_command(CLI::App& parent) {
   sub->add_option("--scene", o->scene, "Scene file (JSON, docs/scenes.md; default: the embedded default scene)")
       ->check(CLI::ExistingFile);
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
-  sub->add_option("--metrics", o->metrics, "Write the metrics as JSON to this file");
+  sub->add_option("--metrics", o->metrics, "Write the metrics as JSON to this file")->check(non_empty_path());
   sub->add_option("--seconds", o->seconds, "Simulated seconds (default: the scene's duration)")->check(finite_range(1e-3, 36000.0));
   sub->add_option("--count", o->count, "Rescale the scene's groups to about this many characters")->check(CLI::Range(1, 1000000));
   sub->add_option("--threads", o->threads, "Navigation threads (results do not depend on it)")->check(CLI::Range(1, 64))->capture_default_str();
@@ -191,7 +191,7 @@ Command add_simulate_command(CLI::App& parent) {
   sub->add_flag("--series", o->series, "Include the order-parameter series and per-character arrival times in the JSON");
   sub->add_option("--out", o->out,
                   "Record the state of every output frame to this file for `render --state` (docs/farm.md); runs the "
-                  "GPU animation as render does and writes no metrics");
+                  "GPU animation as render does and writes no metrics")->check(non_empty_path());
   sub->add_option("--fps", o->fps, "With --out: output frames per second of scene time")
       ->check(finite_range(1.0, 1000.0))
       ->capture_default_str();

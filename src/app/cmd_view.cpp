@@ -221,8 +221,8 @@ Command add_view_command(CLI::App& parent) {
       ->check(finite_range(0.0, 1.0))->capture_default_str();
   // No ExistingFile check: load_view_script reports a missing file or a folder as it reports a bad line.
   sub->add_option("--script", o->script, "Timed input events (docs/viewer.md), e.g. 'at frame 5 click 640 360'");
-  sub->add_option("--screenshot", o->screenshot, "Write the last presented frame as PNG");
-  sub->add_option("--state-out", o->state_out, "Write the final view and simulation state as JSON (goals, styles, camera)");
+  sub->add_option("--screenshot", o->screenshot, "Write the last presented frame as PNG")->check(non_empty_path());
+  sub->add_option("--state-out", o->state_out, "Write the final view and simulation state as JSON (goals, styles, camera)")->check(non_empty_path());
   sub->add_flag("--vsync", o->vsync, "Wait for vertical sync (FIFO presentation)");
   sub->add_option("--device", o->device, "Vulkan device name (substring), e.g. llvmpipe");
   sub->add_flag("--validation", o->validation, "Enable Vulkan validation layers (fail on any message)");

@@ -33,6 +33,31 @@ inline CLI::Validator finite_range(double lo, double hi) {
       "FLOAT in [" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]");
 }
 
+// A path flag's check: an empty path is refused (`--out ''` ended in a raw filesystem error, and
+// `--video ''` was ignored).
+inline CLI::Validator non_empty_path() {
+  return CLI::Validator([](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); },
+                        "PATH");
+}
+
+// A comma-separated list's check: no empty entries (`--styles ''` and `--styles ',,,'` silently
+// meant every style).
+inline CLI::Validator name_list() {
+  return CLI::Validator(
+      [](std::string& text) {
+        if (text.empty()) return std::string("must name at least one entry");
+        size_t start = 0;
+        for (;;) {
+          const size_t comma = text.find(',', start);
+          if (comma == start || (comma == std::string::npos && start == text.size()))
+            return std::string("has an empty entry: '" + text + "'");
+          if (comma == std::string::npos) return std::string();
+          start = comma + 1;
+        }
+      },
+      "NAMES");
+}
+
 Command add_render_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);
 Command add_bench_command(CLI::App& parent);

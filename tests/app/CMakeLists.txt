@@ -63,6 +63,12 @@ cli_test(render_state_is_a_fifo 2 "state\\.fifo: the state file is a FIFO" -- sh
 # A closed stderr (its reader exited) does not kill a render: SIGPIPE is ignored, the frames complete.
 cli_test(render_stderr_closed 0 "render exit 0, 3 frames" -- bash -c
          "rm -rf ${SCRATCH}/stderr_closed && $<TARGET_FILE:crowdsynth> render --bvh ${DATA}/synthetic_walk.bvh --frames 3 --out ${SCRATCH}/stderr_closed 2>&1 | head -n 1 >/dev/null$<SEMICOLON> echo render exit \${PIPESTATUS[0]}, $(ls ${SCRATCH}/stderr_closed/frame_*.png | wc -l) frames")
+# Empty paths and empty list entries are refused at the flag (--out '' ended in a raw filesystem
+# error, --video '' was ignored, --styles ',,,' meant every style).
+cli_test(render_out_empty 2 "--out: must not be empty" -- bash -c "$<TARGET_FILE:crowdsynth> render --out '' --frames 1")
+cli_test(render_video_empty 2 "--video: must not be empty" -- bash -c "$<TARGET_FILE:crowdsynth> render --video '' --frames 1")
+cli_test(render_styles_empty_entry 2 "--styles: has an empty entry: ',,,'" -- ${CLI} render --styles ,,, --frames 1
+         --out ${SCRATCH}/styles_empty)
 cli_test(unwritable_out 1 "cannot create output folder" -- ${CLI} render --bvh ${DATA}/synthetic_walk.bvh
          --out /proc/crowdsynth_cannot_write_here --frames 1)
 cli_test(info 0 "llvmpipe" -- ${CLI} info)
