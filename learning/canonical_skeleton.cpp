@@ -1,9 +1,7 @@
 #include "canonical_skeleton.h"
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "io/strict_json.h"
 #include "io/input_file.h"

@@ -1,9 +1,7 @@
 #include "learn_config.h"
 
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 
 #include "io/input_file.h"
 #include "anim/humanoid_mesh.h"

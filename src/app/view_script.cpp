@@ -1,11 +1,7 @@
 #include "app/view_script.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 #include <system_error>
 

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <fstream>
 #include <numbers>
 #include <set>
 #include <sstream>

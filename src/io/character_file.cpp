@@ -1,8 +1,6 @@
 #include "io/character_file.h"
 
 #include <cctype>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,6 @@
 #include "io/model_file.h"
 
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <optional>
 
