@@ -60,6 +60,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # crc32_z: the model and state files' section checksums
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
 find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
@@ -110,7 +111,7 @@ file(GLOB CROWDSYNTH_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(crowdsynth_core STATIC ${CROWDSYNTH_CORE_SOURCES})
 target_include_directories(crowdsynth_core PUBLIC src shaders ${STB_INCLUDE_DIR})
 target_link_libraries(crowdsynth_core PUBLIC glm::glm Threads::Threads nlohmann_json::nlohmann_json
-  TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer ${STB_LIBRARY} PNG::PNG PRIVATE crowdsynth_warnings)
+  TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer ${STB_LIBRARY} PNG::PNG ZLIB::ZLIB PRIVATE crowdsynth_warnings)
 target_compile_definitions(crowdsynth_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
   GLM_ENABLE_EXPERIMENTAL)
 # The navigation pair kernels (src/crowd/pair_kernel.h): no fused multiply-add in either, so the

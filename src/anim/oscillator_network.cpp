@@ -255,14 +255,23 @@ void oscillator_step(OscillatorState<T>& s, const OscillatorParams& p, const Cou
   ++s.substeps;
 }
 
+int take_substeps(double& pending_s, double dt, double frame_s) {
+  if (frame_s > 0.0) pending_s += frame_s;
+  const double whole = std::floor(pending_s / dt + kSubstepSlack);
+  if (!(whole < double(kMaxSubstepsPerAdvance))) {  // also NaN or infinite time
+    pending_s = 0.0;
+    return std::isfinite(whole) ? kMaxSubstepsPerAdvance : 0;
+  }
+  const int count = whole > 0.0 ? static_cast<int>(whole) : 0;
+  pending_s = std::max(0.0, pending_s - count * dt);
+  return count;
+}
+
 template <typename T>
 int oscillator_advance(OscillatorState<T>& s, const OscillatorParams& p, const CouplingGraph* graph,
                        OscillatorWorkspace<T>& ws, double frame_s) {
   assert(p.dt > 0.0);
-  if (frame_s > 0.0) s.pending_s += frame_s;
-  const double whole = std::floor(s.pending_s / p.dt + kSubstepSlack);
-  const int count = whole > 0.0 ? static_cast<int>(whole) : 0;
-  s.pending_s = std::max(0.0, s.pending_s - count * p.dt);
+  const int count = take_substeps(s.pending_s, p.dt, frame_s);
   for (int i = 0; i < count; ++i) oscillator_step(s, p, graph, ws);
   return count;
 }

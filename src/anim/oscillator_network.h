@@ -127,12 +127,21 @@ template <typename T>
 void oscillator_step(OscillatorState<T>& state, const OscillatorParams& params,
                      const CouplingGraph* graph, OscillatorWorkspace<T>& workspace);
 
+// The substeps a frame of frame_s seconds covers, the rule oscillator_advance and the GPU twin
+// share: frame_s (if > 0) is added to pending_s, floor(pending_s / dt) substeps are taken (a
+// remainder within 1e-6 of a substep counts as whole) and pending_s keeps the rest. At most
+// kMaxSubstepsPerAdvance are taken (2^20: 2.4 h of the default 1/120 s substeps, 105 s of the
+// smallest a model may hold, 1e-4 s); the time past the cap is dropped (pending_s = 0), so an
+// absurd frame time neither overflows the count nor runs for hours. dt must be > 0.
+inline constexpr int kMaxSubstepsPerAdvance = 1 << 20;
+int take_substeps(double& pending_s, double dt, double frame_s);
+
 // Advances by a frame of frame_s seconds in whole substeps of the fixed params.dt: the frame time
 // is added to state.pending_s and floor(pending_s / dt) substeps are run (a remainder within 1e-6
 // of a substep counts as whole, so 60 frames of 1/60 s give 120 substeps of 1/120 s). The state
 // therefore depends only on the number of substeps, not on how the time was cut into frames, and
-// lags the frame time by pending_s < dt. Cost is proportional to frame_s (no cap: a long hitch
-// runs all its substeps). Returns the number of substeps run. frame_s < 0 counts as 0.
+// lags the frame time by pending_s < dt. Cost is proportional to frame_s up to take_substeps's
+// cap. Returns the number of substeps run. frame_s < 0 counts as 0.
 template <typename T>
 int oscillator_advance(OscillatorState<T>& state, const OscillatorParams& params,
                        const CouplingGraph* graph, OscillatorWorkspace<T>& workspace,

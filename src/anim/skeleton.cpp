@@ -21,6 +21,13 @@ void Skeleton::validate() const {
                                   std::to_string(parents[i]) + " (must be -1 or < own index)");
     if (i > 0 && parents[i] < 0)
       throw std::invalid_argument("skeleton: joint '" + names[i] + "' is a second root");
+    if (is_end_site[i] > 1)
+      throw std::invalid_argument("skeleton: joint '" + names[i] + "' has end-site flag " +
+                                  std::to_string(int(is_end_site[i])) + " (must be 0 or 1)");
+    // An End Site is a leaf (it has no channels; FK and the BVH writer rely on it).
+    if (parents[i] >= 0 && is_end_site[size_t(parents[i])])
+      throw std::invalid_argument("skeleton: joint '" + names[size_t(parents[i])] +
+                                  "' is an End Site but has children ('" + names[i] + "')");
   }
 }
 

@@ -1,6 +1,7 @@
 #include "anim/synergy_model.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "io/input_error.h"
 
@@ -9,6 +10,12 @@ namespace {
 
 void require(bool ok, const std::string& source, const std::string& what) {
   if (!ok) throw InputError(source + ": " + what);
+}
+
+std::string fmt_double(double v) {
+  char s[32];
+  std::snprintf(s, sizeof(s), "%.9g", v);
+  return s;
 }
 
 bool all_finite(const std::vector<float>& v) {
@@ -79,8 +86,13 @@ void SynergyModel::validate(const std::string& source) const {
   const OscillatorParams& o = oscillator;
   for (double v : {o.lambda, o.k, o.w0, o.alpha, o.beta, o.dt})
     require(std::isfinite(v), source, "oscillator parameters are not finite");
-  require(o.lambda > 0 && o.k > 0 && o.w0 > 0 && o.dt > 0 && o.dt < 0.1 && o.alpha >= 0 && o.beta >= 0, source,
+  require(o.lambda > 0 && o.k > 0 && o.w0 > 0 && o.alpha >= 0 && o.beta >= 0, source,
           "oscillator parameters out of range");
+  // dt: below 1e-4 s (10 kHz, 83x the default's 120 Hz) a frame costs hundreds of substeps per
+  // character for no visible gain (1e-9 made a 0.3 s export take 28 s); 0.1 s is ~RK4's accuracy
+  // limit at the default w0.
+  require(o.dt >= kMinOscillatorDt && o.dt < kMaxOscillatorDt, source,
+          "oscillator dt " + fmt_double(o.dt) + " s is outside [0.0001, 0.1)");
   if (lut.resolution > 0) {
     require(lut.resolution >= 2 && lut.resolution <= 1024, source, "LUT resolution outside 2..1024");
     require(std::isfinite(lut.extent) && lut.extent > 0, source, "LUT extent must be > 0");

@@ -50,6 +50,10 @@ struct SynergyLut {
   std::vector<float> data;
 };
 
+// The oscillator substep a model may hold, seconds: [kMinOscillatorDt, kMaxOscillatorDt) (reasons
+// in synergy_model.cpp's validate).
+inline constexpr double kMinOscillatorDt = 1e-4, kMaxOscillatorDt = 0.1;
+
 struct SynergyModel {
   Skeleton skeleton;                 // canonical skeleton, metres
   std::vector<DofChannel> dofs;      // every DOF, learned or fixed

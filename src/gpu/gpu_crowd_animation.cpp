@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "anim/oscillator_network.h"
 #include "io/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
@@ -26,7 +27,6 @@ static_assert(offsetof(gpu::CharacterBodyGpu, stance_height) == 24);
 
 namespace {
 
-constexpr double kSubstepSlack = 1e-6;  // as oscillator_advance
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 constexpr VkBufferUsageFlags kStorageCopy =
@@ -485,11 +485,7 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt
   std::memcpy(blend_slots_[slot].mapped(), blends_.data(), blends_.size() * sizeof(float));
 
   // Substeps: as oscillator_advance (the state depends on the number of substeps only).
-  const double h = model_.oscillator.dt;
-  if (dt > 0.0) pending_s_ += dt;
-  const double whole = std::floor(pending_s_ / h + kSubstepSlack);
-  const int substeps = whole > 0.0 ? static_cast<int>(whole) : 0;
-  pending_s_ = std::max(0.0, pending_s_ - substeps * h);
+  const int substeps = take_substeps(pending_s_, model_.oscillator.dt, dt);
   substeps_ += substeps;
 
   // Earlier work of the queue (the previous step's passes, the draws reading the skin matrices,

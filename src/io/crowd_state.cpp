@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "io/checksum.h"
 #include "io/input_error.h"
 #include "io/input_file.h"
 
@@ -131,6 +132,23 @@ void put(std::vector<uint8_t>& out, T v) {
   out.insert(out.end(), p, p + sizeof(T));
 }
 
+std::string hex32(uint32_t v) {
+  char s[11];
+  std::snprintf(s, sizeof(s), "0x%08x", v);
+  return s;
+}
+
+void check_crc(uint32_t stored, uint32_t computed, const std::string& where) {
+  if (stored != computed)
+    throw InputError(where + ": checksum mismatch (stored " + hex32(stored) + ", computed " +
+                     hex32(computed) + "): the file is damaged");
+}
+
+uint32_t header_bytes_of(uint32_t version) {
+  return version == 1 ? kCrowdStateHeaderBytesV1
+                      : version == 2 ? kCrowdStateHeaderBytesV2 : kCrowdStateHeaderBytes;
+}
+
 template <typename T>
 T get(const uint8_t* p) {
   T v;
@@ -141,7 +159,7 @@ T get(const uint8_t* p) {
 }  // namespace
 
 uint64_t crowd_state_frame_bytes(const CrowdStateHeader& h) {
-  return 4 * floats_per_frame(h);
+  return 4 * floats_per_frame(h) + (h.version >= 3 ? 4 : 0);
 }
 
 uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed) {
@@ -161,9 +179,9 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
     : path_(std::move(path)), header_(header) {
   const std::string source = path_.string();
   check_header(header, source);
-  if (header.version != 1 && header.version != 2)
+  if (header.version < 1 || header.version > kCrowdStateVersion)
     throw InputError(source + ": version " + std::to_string(header.version) +
-                     " cannot be written (1 or 2)");
+                     " cannot be written (1 .. " + std::to_string(kCrowdStateVersion) + ")");
   if (tints.size() != header.characters)
     throw InputError(source + ": " + std::to_string(tints.size()) + " tints for " +
                      std::to_string(header.characters) + " characters");
@@ -189,7 +207,7 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
   if (!out_) throw std::runtime_error("cannot write " + tmp_.string());
   std::vector<uint8_t> head(kMagic, kMagic + 8);
   put(head, header.version);
-  put(head, header.version == 1 ? kCrowdStateHeaderBytesV1 : kCrowdStateHeaderBytes);
+  put(head, header_bytes_of(header.version));
   put(head, header.characters);
   put(head, header.styles);
   put(head, header.sources);
@@ -202,23 +220,29 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
     put(head, uint32_t(bodies.files.size() + 1));
     put(head, uint32_t(file_table_bytes(bodies)));
   }
+  std::vector<uint8_t> preamble;  // tints, character files, bodies
   for (const CrowdStateTint& t : tints) {
-    for (int k = 0; k < 4; ++k) put(head, t.upper[k]);
-    for (int k = 0; k < 4; ++k) put(head, t.lower[k]);
+    for (int k = 0; k < 4; ++k) put(preamble, t.upper[k]);
+    for (int k = 0; k < 4; ++k) put(preamble, t.lower[k]);
   }
   if (header.version >= 2) {
     for (const CrowdStateCharacterFile& f : bodies.files) {
-      put(head, f.body_fingerprint);
-      put(head, uint32_t(f.path.size()));
-      head.insert(head.end(), f.path.begin(), f.path.end());
+      put(preamble, f.body_fingerprint);
+      put(preamble, uint32_t(f.path.size()));
+      preamble.insert(preamble.end(), f.path.begin(), f.path.end());
     }
     for (const CrowdStateBody& b : bodies.characters) {
-      put(head, b.type);
-      put(head, b.height_scale);
-      put(head, b.width_scale);
+      put(preamble, b.type);
+      put(preamble, b.height_scale);
+      put(preamble, b.width_scale);
     }
   }
+  if (header.version >= 3) {
+    put(head, crc32_of(preamble));
+    put(head, crc32_of(head));
+  }
   out_.write(reinterpret_cast<const char*>(head.data()), std::streamsize(head.size()));
+  out_.write(reinterpret_cast<const char*>(preamble.data()), std::streamsize(preamble.size()));
   scratch_.resize(floats_per_frame(header));
 }
 
@@ -252,6 +276,11 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
   check_frame(header_, scratch_.data(), added_, path_.string());
   out_.write(reinterpret_cast<const char*>(scratch_.data()),
              std::streamsize(scratch_.size() * sizeof(float)));
+  if (header_.version >= 3) {
+    const uint32_t crc = crc32_of(
+        {reinterpret_cast<const uint8_t*>(scratch_.data()), scratch_.size() * sizeof(float)});
+    out_.write(reinterpret_cast<const char*>(&crc), 4);
+  }
   if (!out_) throw std::runtime_error("cannot write " + tmp_.string() + " (disk full?)");
   ++added_;
 }
@@ -345,10 +374,11 @@ void CrowdStateReader::open() {
   if (std::memcmp(head, kMagic, 8) != 0)
     throw InputError(source_ + ": not a crowd state file (bad magic)");
   const uint32_t version = get<uint32_t>(head + 8), header_bytes = get<uint32_t>(head + 12);
-  if (version != 1 && version != 2)
+  if (version < 1 || version > kCrowdStateVersion)
     throw InputError(source_ + ": version " + std::to_string(version) +
-                     " is not supported (this build reads versions 1 and 2)");
-  const uint32_t want = version == 1 ? kCrowdStateHeaderBytesV1 : kCrowdStateHeaderBytes;
+                     " is not supported (this build reads versions 1 .. " +
+                     std::to_string(kCrowdStateVersion) + ")");
+  const uint32_t want = header_bytes_of(version);
   if (header_bytes != want)
     throw InputError(source_ + ": header bytes " + std::to_string(header_bytes) + " (version " +
                      std::to_string(version) + " has " + std::to_string(want) + ")");
@@ -356,6 +386,8 @@ void CrowdStateReader::open() {
     throw InputError(source_ + ": truncated: " + std::to_string(size) +
                      " bytes, the header alone has " + std::to_string(want));
   bytes_->read(0, want, head);
+  if (version >= 3)
+    check_crc(get<uint32_t>(head + 76), crc32_of({head, 76}), source_ + ": header");
   CrowdStateHeader h;
   h.version = version;
   h.characters = get<uint32_t>(head + 16);
@@ -392,6 +424,12 @@ void CrowdStateReader::open() {
                      std::to_string(h.characters) + " characters (" +
                      (size < expected ? "truncated" : "trailing bytes") + ")");
   header_ = h;
+  if (version >= 3) {
+    std::vector<uint8_t> preamble(tint_bytes + table_bytes + body_bytes);
+    bytes_->read(want, preamble.size(), preamble.data());
+    check_crc(get<uint32_t>(head + 72), crc32_of(preamble),
+              source_ + ": tints, character files and bodies");
+  }
   std::vector<float> t(size_t(h.characters) * 8);
   bytes_->read(want, t.size() * sizeof(float), t.data());
   tints_.resize(h.characters);
@@ -447,7 +485,14 @@ void CrowdStateReader::read_frame(uint64_t f, CrowdStateFrame& frame) {
     throw InputError(source_ + ": frame " + std::to_string(f) + " is past the last frame (" +
                      std::to_string(header_.frames) + " frames)");
   const uint64_t offset = frames_offset_ + f * crowd_state_frame_bytes(header_);
-  bytes_->read(offset, scratch_.size() * sizeof(float), scratch_.data());
+  const size_t record = scratch_.size() * sizeof(float);
+  bytes_->read(offset, record, scratch_.data());
+  if (header_.version >= 3) {
+    uint32_t stored;
+    bytes_->read(offset + record, 4, &stored);
+    check_crc(stored, crc32_of({reinterpret_cast<const uint8_t*>(scratch_.data()), record}),
+              source_ + ": frame " + std::to_string(f));
+  }
   check_frame(header_, scratch_.data(), f, source_);
   const size_t n = header_.characters;
   const float* r = scratch_.data();

@@ -3,12 +3,12 @@
 // output frame, everything the GPU animation's mix + FK passes and the renderer need to draw that
 // frame without re-simulating it.
 //
-// File layout, version 2 (little-endian, no padding; every float is IEEE-754 binary32, the exact
+// File layout, version 3 (little-endian, no padding; every float is IEEE-754 binary32, the exact
 // value the GPU consumes, so nothing narrower would reproduce the frames bit for bit):
 //   offset  size  field
 //        0     8  magic "CSSTATE1" (the format family; the version field tells the layout)
-//        8     4  u32 version (2; version 1 is still read, see below)
-//       12     4  u32 header bytes (72)
+//        8     4  u32 version (3; versions 1 and 2 are still read, see below)
+//       12     4  u32 header bytes (80)
 //       16     4  u32 characters        (1 .. 1,000,000)
 //       20     4  u32 styles            (1 .. 64, the model's styles)
 //       24     4  u32 sources           (1 .. 64, oscillators per character)
@@ -19,7 +19,9 @@
 //       56     8  u64 scene fingerprint (FNV-1a 64 of the scene file's bytes and --count)
 //       64     4  u32 body types T      (1 .. 256; type 0 is the model's procedural humanoid)
 //       68     4  u32 character file table bytes (the sum over types 1 .. T-1 of 12 + path bytes)
-//       72        tints: characters x 8 f32 (upper RGBA, lower RGBA; finite)
+//       72     4  u32 CRC-32 (io/checksum.h) of the tints, character files and bodies
+//       76     4  u32 CRC-32 of bytes 0 .. 75
+//       80        tints: characters x 8 f32 (upper RGBA, lower RGBA; finite)
 //        then     character files, one per body type 1 .. T-1: u64 body fingerprint
 //                   (crowd/scene_bodies.h), u32 path bytes L (1 .. 4096), L bytes of path (UTF-8,
 //                   no NUL): the character file as the recording resolved it (absolute)
@@ -31,8 +33,11 @@
 //                   characters x 4 f32 control: root x, root z, heading (rad), cadence (Hz, > 0)
 //                   characters x styles f32 blend weights (finite, >= 0)
 //                   characters x sources f32 oscillator y, then the same for y' (finite)
+//                   u32 CRC-32 of the frame's floats
 // The file size must be exactly the sum of the parts. Frames have a fixed size, so a range render
-// seeks straight to its first frame. Version 1 is the same without offsets 64 .. 71 (header
+// seeks straight to its first frame; a damaged byte is refused naming the header, the preamble
+// (tints, character files, bodies) or the frame. Version 2 is the same without the checksums
+// (header bytes 72, no CRC after a frame). Version 1 is version 2 without offsets 64 .. 71 (header
 // bytes 64), the character files and the bodies: every character wears the humanoid at scale 1.
 #include <cstdint>
 #include <filesystem>
@@ -46,12 +51,13 @@
 
 namespace crowdsynth {
 
-inline constexpr uint32_t kCrowdStateVersion = 2;
+inline constexpr uint32_t kCrowdStateVersion = 3;
 inline constexpr uint32_t kCrowdStateHeaderBytesV1 = 64;
-inline constexpr uint32_t kCrowdStateHeaderBytes = 72;
+inline constexpr uint32_t kCrowdStateHeaderBytesV2 = 72;
+inline constexpr uint32_t kCrowdStateHeaderBytes = 80;
 
-// The fixed header. `version` is the layout a reader found or a writer writes (1 or 2; a writer
-// writes version 1 only for files without bodies, so a version-1 file reads back to its bytes).
+// The fixed header. `version` is the layout a reader found or a writer writes (1 .. 3; a writer
+// writes version 1 only for files without bodies, so old files read back to their bytes).
 struct CrowdStateHeader {
   uint32_t version = kCrowdStateVersion;
   uint32_t characters = 0, styles = 0, sources = 0, joints = 0;
@@ -96,7 +102,7 @@ struct CrowdStateFrame {
   std::vector<float> y, ydot;       // characters x sources each
 };
 
-// Bytes of one frame record.
+// Bytes of one frame record (h.version's layout: version 3 adds the record's checksum).
 uint64_t crowd_state_frame_bytes(const CrowdStateHeader& h);
 
 // FNV-1a, 64 bit (the fingerprints above).
@@ -127,7 +133,7 @@ class CrowdStateWriter {
   bool finished_ = false;
 };
 
-// Reads a state file (version 1 or 2): the constructor validates the header, the tints, the
+// Reads a state file (version 1, 2 or 3): the constructor validates the header, the tints, the
 // character files' paths, the bodies and the file size; a frame
 // is validated when it is read. Every problem is an InputError "<file>: <what>" in one line.
 class CrowdStateReader {

@@ -1,11 +1,13 @@
 #include "io/model_file.h"
 
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <optional>
 
 #include "io/input_file.h"
 #include "io/atomic_file.h"
+#include "io/checksum.h"
 #include "io/input_error.h"
 
 namespace crowdsynth {
@@ -80,6 +82,33 @@ class Reader {
   size_t pos_ = 0;
   std::string where_;
 };
+
+// A section's checksum: CRC-32 of its bytes from the tag to the end of the padding, the checksum
+// field itself (bytes 4 .. 7) left out.
+uint32_t section_crc(std::span<const uint8_t> section) {
+  return crc32_of(section.subspan(8), crc32_of(section.first(4)));
+}
+
+std::string hex32(uint32_t v) {
+  char s[11];
+  std::snprintf(s, sizeof(s), "0x%08x", v);
+  return s;
+}
+
+std::string mismatch(uint32_t stored, uint32_t computed) {
+  return "checksum mismatch (stored " + hex32(stored) + ", computed " + hex32(computed) + "): the file is damaged";
+}
+
+// A tag as text when it is printable ASCII ("SKEL"), else in hex (a damaged tag).
+std::string tag_text(uint32_t t) {
+  std::string s;
+  for (int i = 0; i < 4; ++i) {
+    const char c = static_cast<char>((t >> (8 * i)) & 0xff);
+    if (c < 0x20 || c > 0x7e) return "tag " + hex32(t);
+    s += c;
+  }
+  return s;
+}
 
 uint32_t checked_count(Reader& r, uint32_t max, const char* what) {
   uint32_t n = r.get<uint32_t>();
@@ -161,12 +190,16 @@ std::vector<uint8_t> encode_model(const SynergyModel& m) {
   out.bytes.insert(out.bytes.end(), kMagic, kMagic + 8);
   out.put<uint32_t>(kModelFileVersion);
   out.put<uint32_t>(static_cast<uint32_t>(sections.size()));
+  out.put<uint32_t>(crc32_of(out.bytes));
   for (auto& [t, payload] : sections) {
+    const size_t at = out.bytes.size();
     out.put<uint32_t>(t);
-    out.put<uint32_t>(0);
+    out.put<uint32_t>(0);  // the checksum, filled in below
     out.put<uint64_t>(payload.size());
     out.bytes.insert(out.bytes.end(), payload.begin(), payload.end());
     while (out.bytes.size() % 4) out.bytes.push_back(0);
+    const uint32_t crc = section_crc(std::span(out.bytes).subspan(at));
+    std::memcpy(out.bytes.data() + at + 4, &crc, 4);
   }
   return out.bytes;
 }
@@ -177,24 +210,39 @@ SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& sou
   for (char& c : magic) c = static_cast<char>(header.get<uint8_t>());
   if (std::memcmp(magic, kMagic, 8) != 0) header.fail("not a crowdsynth model file (bad magic)");
   const uint32_t version = header.get<uint32_t>();
-  if (version != kModelFileVersion)
-    header.fail("model file version " + std::to_string(version) + " is not supported (this build reads version " +
+  if (version != 1 && version != kModelFileVersion)
+    header.fail("model file version " + std::to_string(version) + " is not supported (this build reads versions 1 and " +
                 std::to_string(kModelFileVersion) + ")");
-  const uint32_t count = checked_count(header, 64, "section count");
+  const bool checked = version >= 2;
+  const uint32_t count = header.get<uint32_t>();
+  if (checked) {
+    const uint32_t stored = header.get<uint32_t>();
+    const uint32_t computed = crc32_of(bytes.first(16));
+    if (stored != computed) header.fail("header: " + mismatch(stored, computed));
+  }
+  if (count > 64) header.fail("section count " + std::to_string(count) + " exceeds the limit 64");
   std::map<uint32_t, std::span<const uint8_t>> sections;
-  size_t pos = 16;
+  size_t pos = checked ? 20 : 16;
   for (uint32_t s = 0; s < count; ++s) {
     Reader h(bytes.subspan(std::min(pos, bytes.size())), source + ": section " + std::to_string(s));
     const uint32_t t = h.get<uint32_t>();
-    const uint32_t flags = h.get<uint32_t>();
+    Reader named(bytes.subspan(std::min(pos, bytes.size())),
+                 source + ": section " + std::to_string(s) + " (" + tag_text(t) + ")");
+    const uint32_t word = h.get<uint32_t>();  // version 1: flags (0); version 2: the checksum
     const uint64_t size = h.get<uint64_t>();
-    if (flags != 0) h.fail("unsupported flags");
-    if (size > bytes.size() - pos - 16) h.fail("payload of " + std::to_string(size) + " bytes runs past the end of the file");
-    if (sections.count(t)) h.fail("duplicate section");
+    Reader& at = checked ? named : h;  // version 1's messages name the section by its index only
+    if (!checked && word != 0) at.fail("unsupported flags");
+    if (size > bytes.size() - pos - 16)
+      at.fail("payload of " + std::to_string(size) + " bytes runs past the end of the file");
+    const size_t end = (pos + 16 + size + 3) / 4 * 4;
+    if (end > bytes.size()) at.fail("padding after the payload is missing (truncated file)");
+    if (checked) {
+      const uint32_t computed = section_crc(bytes.subspan(pos, end - pos));
+      if (word != computed) named.fail(mismatch(word, computed));
+    }
+    if (sections.count(t)) at.fail("duplicate section");
     sections[t] = bytes.subspan(pos + 16, size);
-    pos += 16 + size;
-    pos = (pos + 3) / 4 * 4;
-    if (pos > bytes.size()) h.fail("padding after the payload is missing (truncated file)");
+    pos = end;
   }
   if (pos < bytes.size()) header.fail(std::to_string(bytes.size() - pos) + " bytes after the last section");
 

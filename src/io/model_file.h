@@ -1,12 +1,16 @@
 #pragma once
 // The versioned model file (*.csm): the only thing the offline learner and the runtime share.
 //
-// Layout, all little-endian:
-//   header   8 bytes magic "CSYNMODL", u32 version (kModelFileVersion), u32 section count
-//   section  u32 tag (4 ASCII chars), u32 flags (0), u64 payload bytes, payload, zero padding to
-//            a multiple of 4 bytes
+// Layout, all little-endian (version 2; version 1 is still read, see below):
+//   header   8 bytes magic "CSYNMODL", u32 version (kModelFileVersion), u32 section count,
+//            u32 CRC-32 of the 16 bytes before it
+//   section  u32 tag (4 ASCII chars), u32 CRC-32 (io/checksum.h) of the section's other bytes (tag,
+//            size, payload, padding), u64 payload bytes, payload, zero padding to a multiple of 4
+//            bytes
+// Version 1 is the same without the header's checksum and with a u32 flags word (0) in the place
+// of each section's checksum: nothing in it is checked against damage beyond its values' ranges.
 // Sections (each once; unknown tags are skipped so a newer writer's extras do not break an older
-// reader of the same version; a reader rejects any other version):
+// reader of the same version; a reader rejects versions it does not know):
 //   SKEL  u32 joints; per joint: i32 parent, f32 offset xyz (m), u8 end site, u16 name length, name
 //   DOFS  u32 count; per DOF: u8 kind, i32 joint, u8 axis, u8 learned, f32 fill
 //   SRCS  u32 sources n, u32 samples T, f32 samples[n*T], f32 delays[learned*n] (samples)
@@ -16,7 +20,8 @@
 //   LUTS  u32 resolution, f32 extent, amplitude, period factor, f32 data[learned*n*res^2]
 //         (optional: a model without it has no baked maps)
 //   PROV  u32 length, UTF-8 JSON                                                    (provenance)
-// The loader checks magic, version, section bounds, sizes, counts (limits in model_file.cpp)
+// The loader checks magic, version, checksums (a damaged byte is refused naming the header or the
+// section), section bounds, sizes, counts (limits in model_file.cpp)
 // and every value (SynergyModel::validate), and names the file and the section in its errors.
 #include <cstdint>
 #include <filesystem>
@@ -28,7 +33,7 @@
 
 namespace crowdsynth {
 
-inline constexpr uint32_t kModelFileVersion = 1;
+inline constexpr uint32_t kModelFileVersion = 2;
 
 // Serializes a validated model (InputError if it is not valid).
 std::vector<uint8_t> encode_model(const SynergyModel& model);

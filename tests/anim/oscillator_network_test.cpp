@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -487,6 +488,30 @@ TEST(OscillatorNetwork, ValidationRejectsBadInputs) {
   EXPECT_THROW(coupling_graph_from_edges(3, loop), std::invalid_argument);
   const std::vector<std::pair<int, int>> out_of_range = {{0, 3}};
   EXPECT_THROW(coupling_graph_from_edges(3, out_of_range), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace crowdsynth
+
+namespace crowdsynth {
+namespace {
+
+// Issue 18, item 7: the substep count of a frame is capped, so a frame time that is huge next to
+// dt (1e6 s at 1e-4 s: 1e10 substeps, past an int) neither overflows nor runs for hours; the
+// time past the cap is dropped. NaN and infinite frame times take no substeps.
+TEST(OscillatorNetwork, SubstepCountIsCappedAndNeverOverflows) {
+  double pending = 0.0;
+  EXPECT_EQ(take_substeps(pending, 1.0 / 120.0, 1.0 / 60.0), 2);
+  EXPECT_NEAR(pending, 0.0, 1e-12);
+  EXPECT_EQ(take_substeps(pending, 1e-4, 1e6), kMaxSubstepsPerAdvance);
+  EXPECT_EQ(pending, 0.0);
+  EXPECT_EQ(take_substeps(pending, 1e-300, 1.0), kMaxSubstepsPerAdvance);
+  EXPECT_EQ(pending, 0.0);
+  EXPECT_EQ(take_substeps(pending, 1e-4, std::numeric_limits<double>::infinity()), 0);
+  EXPECT_EQ(pending, 0.0);
+  EXPECT_EQ(take_substeps(pending, 1e-4, std::nan("")), 0);
+  EXPECT_EQ(pending, 0.0);
+  EXPECT_EQ(take_substeps(pending, 1e-4, -5.0), 0);
 }
 
 }  // namespace

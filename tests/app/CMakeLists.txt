@@ -355,6 +355,20 @@ endfunction()
 # Malformed model files (tests/bad_inputs/model, EXPECTED.txt: file, text, defect): each is one
 # error line naming the file, exit 2, and no output folder.
 corpus_cli_tests(model bad_model ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh)
+# The same refusals on the other commands that read a model (issue 18, items 7, 8, 11): a joint
+# with children flagged End Site (export-bvh ended exit 1 naming no file), a dt of 1e-9 s (a 0.3 s
+# export took 28 s), a damaged LUT byte of a version-2 file (version 1 took such flips silently).
+set(BAD_MODELS ${PROJECT_SOURCE_DIR}/tests/bad_inputs/model)
+cli_test(export_bvh_end_site_parent 2 "joint_end_site_with_child\\.csm: skeleton: .*'femur' is an End Site but has children" -- ${CLI}
+         export-bvh --model ${BAD_MODELS}/joint_end_site_with_child.csm --out ${SCRATCH}/end_site.bvh)
+cli_test(export_gltf_end_site_parent 2 "joint_end_site_with_child\\.csm: skeleton: .*End Site" -- ${CLI}
+         export-gltf --model ${BAD_MODELS}/joint_end_site_with_child.csm --out ${SCRATCH}/end_site.glb)
+cli_test(simulate_end_site_parent 2 "joint_end_site_with_child\\.csm: skeleton: .*End Site" -- ${CLI}
+         simulate --model ${BAD_MODELS}/joint_end_site_with_child.csm --out ${SCRATCH}/end_site.bin)
+cli_test(export_bvh_dt_tiny 2 "oscillator_dt_tiny\\.csm: oscillator dt 1e-09 s is outside \\[0\\.0001, 0\\.1\\)" -- ${CLI}
+         export-bvh --model ${BAD_MODELS}/oscillator_dt_tiny.csm --seconds 0.3 --out ${SCRATCH}/dt_tiny.bvh)
+cli_test(export_bvh_damaged_lut 2 "v2_lut_value_flipped\\.csm: section 5 \\(LUTS\\): checksum mismatch" -- ${CLI}
+         export-bvh --model ${BAD_MODELS}/v2_lut_value_flipped.csm --out ${SCRATCH}/lut.bvh)
 # The interactive viewer (docs/viewer.md). Without a display it fails cleanly; bad input exits 2
 # before any window opens (DISPLAY empty shows that no window was needed for the check). Under
 # Xvfb (tests/app/view_xvfb.sh): frame 0 matches `render` of the same scene, camera and size,

@@ -1,4 +1,4 @@
-// The recorded crowd state file (io/crowd_state.h): the committed version-1 and version-2 fixtures
+// The recorded crowd state file (io/crowd_state.h): the committed version-1, -2 and -3 fixtures
 // read back the values make_bad_states.py wrote (version 1: every character the humanoid at scale
 // 1) and the version-1 one writes back to its own bytes; writer -> reader round-trips every float
 // bit for bit (the property range rendering relies on), the bodies included; the writer leaves
@@ -102,6 +102,55 @@ TEST(CrowdState, VersionTwoFixtureReadsItsBodies) {
   }
 }
 
+// Version 3 (checksums): the same values as the version-2 fixture, and written back to its bytes.
+TEST(CrowdState, VersionThreeFixtureReadsAndWritesBackToItsOwnBytes) {
+  const std::filesystem::path fixture = test::source_dir() / "tests" / "data" / "state_v3.csst";
+  CrowdStateReader r(fixture);
+  CrowdStateReader v2(test::source_dir() / "tests" / "data" / "state_v2.csst");
+  EXPECT_EQ(r.header().version, 3u);
+  EXPECT_EQ(kCrowdStateVersion, 3u);
+  ASSERT_EQ(r.bodies().files.size(), 1u);
+  EXPECT_EQ(r.bodies().files[0].path, v2.bodies().files[0].path);
+  EXPECT_EQ(r.bodies().characters[1].width_scale, 0.875f);
+  const std::filesystem::path path = test::scratch_dir("crowd_state_v3_back") / "s.csst";
+  {
+    CrowdStateWriter w(path, r.header(), r.tints(), r.bodies());
+    CrowdStateFrame a, b;
+    for (uint64_t i = 0; i < r.header().frames; ++i) {
+      r.read_frame(i, a);
+      v2.read_frame(i, b);
+      EXPECT_EQ(a.y, b.y);
+      EXPECT_EQ(a.controls, b.controls);
+      w.add(a);
+    }
+    w.finish();
+  }
+  EXPECT_EQ(read_bytes(path), read_bytes(fixture));
+}
+
+// Issue 18, item 11: any single damaged byte of a version-3 file is refused, when it is opened or
+// when its frame is read, naming the part it sits in. Every byte, two damages each.
+TEST(CrowdState, EveryDamagedByteOfVersionThreeIsRefused) {
+  const std::vector<uint8_t> good = read_bytes(test::source_dir() / "tests" / "data" / "state_v3.csst");
+  ASSERT_GT(good.size(), 80u);
+  for (size_t i = 0; i < good.size(); ++i) {
+    for (uint8_t x : {uint8_t(0x01), uint8_t(0xff)}) {
+      std::vector<uint8_t> b = good;
+      b[i] ^= x;
+      std::string error;
+      try {
+        CrowdStateReader r(b, "damaged.csst");
+        CrowdStateFrame f;
+        for (uint64_t k = 0; k < r.header().frames; ++k) r.read_frame(k, f);
+      } catch (const InputError& e) {
+        error = e.what();
+      }
+      ASSERT_FALSE(error.empty()) << "byte " << i << " ^ " << int(x) << " was accepted";
+      ASSERT_EQ(error.rfind("damaged.csst: ", 0), 0u) << error;
+    }
+  }
+}
+
 CrowdStateFrame test_frame(const CrowdStateHeader& h, uint64_t f) {
   CrowdStateFrame fr;
   const size_t n = h.characters;
@@ -151,9 +200,10 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
   const uint64_t table = (12u + 28u) + (12u + 22u);
   EXPECT_EQ(std::filesystem::file_size(path),
-            72u + 5u * 32u + table + 5u * 12u + 4u * crowd_state_frame_bytes(h));
+            80u + 5u * 32u + table + 5u * 12u + 4u * crowd_state_frame_bytes(h));
+  EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u)) + 4u);  // + the CRC
   CrowdStateReader r(path);
-  EXPECT_EQ(r.header().version, 2u);
+  EXPECT_EQ(r.header().version, 3u);
   EXPECT_EQ(r.header().joints, 19u);
   ASSERT_EQ(r.bodies().files.size(), 2u);
   for (size_t t = 0; t < 2; ++t) {

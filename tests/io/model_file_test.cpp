@@ -1,13 +1,16 @@
-// The model file: exact round trip, a committed version-1 fixture that must keep loading, and
+// The model file: exact round trip, committed version-1 and version-2 fixtures that must keep
+// loading, checksums that catch any damaged byte, and
 // every kind of damage (truncation, bad magic/version/sizes, non-finite values) answered by a
 // clear InputError.
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
+#include "io/checksum.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "support/test_data.h"
@@ -116,15 +119,58 @@ TEST(ModelFile, RoundTripIsExact) {
   expect_equal(m, load_model(dir / "m.csm"));
 }
 
+std::vector<uint8_t> file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 // tests/data/model_v1.csm was written by this build's encoder from small_model() when version 1
-// was defined. A reader of version 1 must keep reading it; if the format changes, bump
+// was defined (no checksums). A reader must keep reading it; if the format changes, bump
 // kModelFileVersion and add a new fixture instead of replacing this one.
 TEST(ModelFile, ReadsTheCommittedVersion1Fixture) {
   const auto fixture = test::source_dir() / "tests" / "data" / "model_v1.csm";
+  ASSERT_TRUE(std::filesystem::exists(fixture)) << fixture;
+  const std::vector<uint8_t> bytes = file_bytes(fixture);
+  ASSERT_GE(bytes.size(), 16u);
+  uint32_t version;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  EXPECT_EQ(version, 1u);
+  expect_equal(small_model(), load_model(fixture));
+}
+
+// tests/data/model_v2.csm: small_model() in version 2 (checksums), written by this encoder
+// (CROWDSYNTH_WRITE_FIXTURES=1 rewrites it). It must load, and this build must write it to the
+// same bytes.
+TEST(ModelFile, ReadsTheCommittedVersion2Fixture) {
+  const auto fixture = test::source_dir() / "tests" / "data" / "model_v2.csm";
   if (std::getenv("CROWDSYNTH_WRITE_FIXTURES")) save_model(fixture, small_model());
   ASSERT_TRUE(std::filesystem::exists(fixture)) << fixture;
-  EXPECT_EQ(kModelFileVersion, 1u);
+  EXPECT_EQ(kModelFileVersion, 2u);
   expect_equal(small_model(), load_model(fixture));
+  EXPECT_EQ(file_bytes(fixture), encode_model(small_model()));
+}
+
+// Issue 18, item 11: a single damaged byte anywhere in a version-2 file (a LUT value that stays
+// finite and in range included, which version 1 took silently) is refused, naming the header or
+// the section it sits in. Every byte, two damages each (one bit, all bits).
+TEST(ModelFile, EveryDamagedByteOfVersion2IsRefusedNamingTheSection) {
+  const std::vector<uint8_t> good = encode_model(small_model());
+  for (size_t i = 0; i < good.size(); ++i) {
+    for (uint8_t x : {uint8_t(0x01), uint8_t(0xff)}) {
+      std::vector<uint8_t> b = good;
+      b[i] ^= x;
+      const std::string e = error_of(b);
+      ASSERT_FALSE(e.empty()) << "byte " << i << " ^ " << int(x) << " was accepted";
+      ASSERT_EQ(e.rfind("damaged.csm: ", 0), 0u) << e;
+      const bool named = e.find("section ") != std::string::npos || e.find("header") != std::string::npos ||
+                         e.find("magic") != std::string::npos || e.find("version") != std::string::npos;
+      ASSERT_TRUE(named) << "byte " << i << ": " << e;
+    }
+  }
+  // A LUT data byte: the section is named with its tag.
+  std::vector<uint8_t> b = good;
+  b[b.size() - 60] ^= 0x01;  // inside LUTS or PROV: both are named
+  EXPECT_NE(error_of(b).find("checksum mismatch"), std::string::npos) << error_of(b);
 }
 
 TEST(ModelFile, EveryTruncationIsRejected) {
@@ -136,8 +182,9 @@ TEST(ModelFile, EveryTruncationIsRejected) {
   }
 }
 
+// Version 1's framing checks (offsets of the version-1 layout; version 2 adds checksums in front).
 TEST(ModelFile, DamageGivesClearErrors) {
-  const std::vector<uint8_t> good = encode_model(small_model());
+  const std::vector<uint8_t> good = file_bytes(test::source_dir() / "tests" / "data" / "model_v1.csm");
   auto mutate = [&](size_t offset, std::vector<uint8_t> patch) {
     std::vector<uint8_t> b = good;
     std::copy(patch.begin(), patch.end(), b.begin() + offset);
@@ -149,7 +196,7 @@ TEST(ModelFile, DamageGivesClearErrors) {
     return b;
   };
   EXPECT_NE(error_of(mutate(0, {'X'})).find("bad magic"), std::string::npos);
-  EXPECT_NE(error_of(mutate(8, u32(2))).find("version 2 is not supported"), std::string::npos);
+  EXPECT_NE(error_of(mutate(8, u32(3))).find("version 3 is not supported"), std::string::npos);
   EXPECT_NE(error_of(mutate(12, u32(1000))).find("section count"), std::string::npos);
   // First section (SKEL) header at byte 16: payload size beyond the file.
   std::vector<uint8_t> huge = good;
@@ -198,8 +245,9 @@ TEST(ModelFile, NonFiniteAndInconsistentValuesAreRejected) {
     EXPECT_THROW(encode_model(m), InputError);
   }
   // A NaN smuggled into the bytes is caught by the loader, naming the file: find style 1's
-  // weights (0.25, 0.5, 0.75, ...: consecutive floats, at any byte offset) and poison one.
-  std::vector<uint8_t> b = encode_model(small_model());
+  // weights (0.25, 0.5, 0.75, ...: consecutive floats, at any byte offset) and poison one (in the
+  // version-1 fixture: version 2's checksum would refuse the damage before the value is seen).
+  std::vector<uint8_t> b = file_bytes(test::source_dir() / "tests" / "data" / "model_v1.csm");
   const float pattern[3] = {0.25f, 0.5f, 0.75f};
   size_t at = b.size();
   for (size_t i = 0; i + sizeof(pattern) <= b.size(); ++i)
@@ -225,18 +273,24 @@ TEST(ModelFile, LutSectionOfResolutionZeroDecodesWithoutALut) {
     std::memcpy(&v, &f, 4);
     put32(v);
   };
+  const size_t at = bytes.size();
   put32(uint32_t('L') | uint32_t('U') << 8 | uint32_t('T') << 16 | uint32_t('S') << 24);
-  put32(0);  // flags
+  put32(0);  // the checksum, below
   put32(16);  // payload size, 64-bit little endian
   put32(0);
   put32(0);  // resolution 0
   put_float(1.5f);  // extent, amplitude, period factor: SynergyLut's defaults
   put_float(2.0f);
   put_float(1.0f);
+  const std::span<const uint8_t> section = std::span(bytes).subspan(at);
+  const uint32_t crc = crc32_of(section.subspan(8), crc32_of(section.first(4)));
+  std::memcpy(bytes.data() + at + 4, &crc, 4);
   uint32_t count;
   std::memcpy(&count, bytes.data() + 12, 4);
   ++count;
   std::memcpy(bytes.data() + 12, &count, 4);
+  const uint32_t header_crc = crc32_of(std::span(bytes).first(16));
+  std::memcpy(bytes.data() + 16, &header_crc, 4);
   const SynergyModel decoded = decode_model(bytes, "lut0.csm");
   EXPECT_EQ(decoded.lut.resolution, 0u);
   EXPECT_TRUE(decoded.lut.data.empty());
@@ -248,8 +302,12 @@ TEST(ModelFile, MissingFileIsAnInputError) {
 }
 
 // The committed default model loads and is what the runtime expects of a learned model.
+// It is stored in this build's version, exactly as the writer writes it (it was re-framed from
+// version 1 to 2, its contents unchanged: this holds the bytes to that).
 TEST(ModelFile, DefaultAssetLoads) {
-  const SynergyModel m = load_model(test::source_dir() / "assets" / "default_model.csm");
+  const auto path = test::source_dir() / "assets" / "default_model.csm";
+  const SynergyModel m = load_model(path);
+  EXPECT_EQ(encode_model(m), file_bytes(path));
   EXPECT_GE(m.styles.size(), 3u);
   EXPECT_GE(m.find_style("straight"), 0);
   EXPECT_EQ(m.skeleton.find("pelvis"), 0);

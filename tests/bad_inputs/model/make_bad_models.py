@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the malformed model files in this folder from the committed fixture tests/data/model_v1.csm
+"""Writes tests/data/model_v2.csm (the version-2 framing of model_v1.csm, as the encoder writes it)
+and the malformed model files in this folder from the committed fixture tests/data/model_v1.csm
 (3 joints, 5 DOFs of which 4 learned, 2 sources x 8 samples, 2 styles, a 4x4 LUT) and EXPECTED.txt,
 one line per file: name<TAB>text the error must contain<TAB>defect.
 tests/io/model_bad_input_test.cpp loads each (load_model must throw InputError starting with the
@@ -8,6 +9,7 @@ naming the file, no output folder). Run it again after changing the fixture or t
 import math
 import os
 import struct
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURE = os.path.join(HERE, '..', '..', 'data', 'model_v1.csm')
@@ -49,6 +51,30 @@ def header_field(section, offset, fmt, value):  # in a section's 16-byte header
     return bytes(b)
 
 
+def to_v2(b):
+    """The version-2 framing of a version-1 file (src/io/model_file.h): a CRC-32 of the header's 16
+    bytes after them, each section's flags word replaced by the CRC-32 of its other bytes."""
+    head = b[:8] + struct.pack('<I', 2) + b[12:16]
+    out, pos = bytearray(head + struct.pack('<I', zlib.crc32(head))), 16
+    for _ in range(struct.unpack_from('<I', b, 12)[0]):
+        size = struct.unpack_from('<Q', b, pos + 8)[0]
+        end = (pos + 16 + size + 3) // 4 * 4
+        section = b[pos:end]
+        crc = zlib.crc32(section[8:], zlib.crc32(section[:4]))
+        out += section[:4] + struct.pack('<I', crc) + section[8:]
+        pos = end
+    return bytes(out)
+
+
+FIXTURE_V2 = os.path.join(HERE, '..', '..', 'data', 'model_v2.csm')
+v2 = to_v2(base)
+S2 = {tag: (h + 4, p + 4, n) for tag, (h, p, n) in S.items()}  # the header is 4 bytes longer
+
+
+def flip(b, offset, mask=0x01):
+    return b[:offset] + bytes([b[offset] ^ mask]) + b[offset + 1:]
+
+
 nan, inf = float('nan'), float('inf')
 cases = [
     # (file, bytes, expected text, defect)
@@ -58,7 +84,8 @@ cases = [
     ('bad_magic.csm', b'CSYNMODX' + base[8:], 'bad magic', 'last magic byte changed'),
     ('text_file.csm', b'HIERARCHY\nROOT Hips\n{\n}\n', 'bad magic', 'a BVH text, not a model'),
     ('version_0.csm', put(base, None, 8, '<I', 0), 'model file version 0 is not supported', 'version 0'),
-    ('version_2.csm', put(base, None, 8, '<I', 2), 'model file version 2 is not supported', 'a future version'),
+    ('version_3.csm', put(base, None, 8, '<I', 3), 'model file version 3 is not supported', 'a future version'),
+    ('version_2_unchecked.csm', put(base, None, 8, '<I', 2), 'header: checksum mismatch', 'a version-1 file labelled version 2'),
     ('version_huge.csm', put(base, None, 8, '<I', 0xFFFFFFFF), 'model file version 4294967295', 'version 2^32-1'),
     ('section_count_huge.csm', put(base, None, 12, '<I', 0xFFFFFFFF), 'section count 4294967295 exceeds the limit 64', 'absurd section count'),
     ('section_count_zero.csm', put(base, None, 12, '<I', 0), 'bytes after the last section', 'no sections declared, all present'),
@@ -78,6 +105,8 @@ cases = [
     ('joint_count_plus_one.csm', put(base, 'SKEL', 0, '<I', 4), 'section SKEL: truncated', 'one joint more than stored'),
     ('joint_name_huge.csm', put(base, 'SKEL', JOINT0 + 17, '<H', 60000), 'joint: name longer than 256', 'name length 60000'),
     ('joint_parent_out_of_range.csm', put(base, 'SKEL', JOINT0, '<i', 7), 'skeleton:', 'root joint parent 7 of 3'),
+    ('joint_end_site_with_child.csm', put(base, 'SKEL', JOINT0 + 25 + 16, '<B', 1), "joint 'femur' is an End Site but has children ('femur_end')", 'a joint with a child flagged End Site (export-bvh ended exit 1 naming no file; issue 18, item 8)'),
+    ('joint_end_site_flag_two.csm', put(base, 'SKEL', JOINT0 + 25 + 16, '<B', 2), "joint 'femur' has end-site flag 2 (must be 0 or 1)", 'end-site flag 2'),
     ('joint_offset_nan.csm', put(base, 'SKEL', JOINT0 + 4, '<f', nan), 'offset is not finite', 'NaN offset'),
     ('joint_offset_inf.csm', put(base, 'SKEL', JOINT0 + 8, '<f', inf), 'offset is not finite', 'infinite offset'),
     ('dof_count_huge.csm', put(base, 'DOFS', 0, '<I', 0x7FFFFFFF), 'DOF count 2147483647 exceeds the limit 4096', 'absurd DOF count'),
@@ -102,6 +131,9 @@ cases = [
     ('style_weight_inf.csm', put(base, 'STYL', STYLE0_WEIGHTS, '<f', inf), 'values are not finite', 'infinite style weight'),
     ('style_mean_nan.csm', put(base, 'STYL', STYLE0_MEANS, '<f', nan), 'values are not finite', 'NaN style mean'),
     ('oscillator_dt_nan.csm', put(base, 'OSCI', 40, '<d', nan), 'oscillator parameters are not finite', 'NaN dt'),
+    ('oscillator_dt_tiny.csm', put(base, 'OSCI', 40, '<d', 1e-9), 'oscillator dt 1e-09 s is outside', 'dt 1e-9 s (a 0.3 s export took 28 s; issue 18, item 7)'),
+    ('oscillator_dt_denormal.csm', put(base, 'OSCI', 40, '<d', 1e-310), 'oscillator dt 1e-310 s is outside', 'a denormal dt (the substep count overflowed an int)'),
+    ('oscillator_dt_huge.csm', put(base, 'OSCI', 40, '<d', 0.5), 'oscillator dt 0.5 s is outside', 'dt 0.5 s'),
     ('oscillator_lambda_negative.csm', put(base, 'OSCI', 0, '<d', -1.0), 'oscillator parameters out of range', 'negative lambda'),
     ('lut_resolution_huge.csm', put(base, 'LUTS', 0, '<I', 5000), 'LUT resolution 5000 exceeds the limit 1024', 'absurd LUT resolution'),
     ('lut_resolution_large.csm', put(base, 'LUTS', 0, '<I', 1000), 'LUT data: truncated', 'LUT larger than stored'),
@@ -109,14 +141,31 @@ cases = [
     ('lut_value_nan.csm', put(base, 'LUTS', 16 + 8, '<f', nan), 'LUT values are not finite', 'NaN LUT value'),
     ('provenance_length_huge.csm', put(base, 'PROV', 0, '<I', 0xFFFFFFFF), 'provenance length 4294967295 exceeds the limit', 'absurd provenance length'),
     ('provenance_length_long.csm', put(base, 'PROV', 0, '<I', 1000), 'section PROV: truncated', 'provenance longer than stored'),
+    # Version 2 (issue 18, item 11): one damaged byte whose value stays valid, which only the
+    # checksum sees, in the header and in each section, and the version field changed.
+    ('v2_section_count_flipped.csm', flip(v2, 12), 'header: checksum mismatch', 'section count 7 -> 6'),
+    ('v2_header_crc_flipped.csm', flip(v2, 19, 0x80), 'header: checksum mismatch', "the header's own checksum damaged"),
+    ('v2_skel_offset_flipped.csm', flip(v2, S2['SKEL'][1] + JOINT0 + 4), 'section 0 (SKEL): checksum mismatch', 'the lowest bit of a joint offset'),
+    ('v2_skel_tag_flipped.csm', flip(v2, S2['SKEL'][0], 0x80), 'section 0 (tag 0x4c454bd3): checksum mismatch', 'a damaged tag, not printable'),
+    ('v2_dof_fill_flipped.csm', flip(v2, S2['DOFS'][1] + DOF0 + 2 * 11 + 7), 'section 1 (DOFS): checksum mismatch', "the lowest bit of DOF 2's fill"),
+    ('v2_source_sample_flipped.csm', flip(v2, S2['SRCS'][1] + SRC_SAMPLES + 8), 'section 2 (SRCS): checksum mismatch', 'the lowest bit of a source sample'),
+    ('v2_style_weight_flipped.csm', flip(v2, S2['STYL'][1] + STYLE0_WEIGHTS + 1), 'section 3 (STYL): checksum mismatch', 'a style weight changed a little'),
+    ('v2_oscillator_dt_flipped.csm', flip(v2, S2['OSCI'][1] + 40), 'section 4 (OSCI): checksum mismatch', 'the lowest bit of dt'),
+    ('v2_lut_value_flipped.csm', flip(v2, S2['LUTS'][1] + 16 + 40 + 2), 'section 5 (LUTS): checksum mismatch', 'a LUT value changed, finite and in range (the 200 flips of the issue)'),
+    ('v2_provenance_flipped.csm', flip(v2, S2['PROV'][1] + 6, 0x20), 'section 6 (PROV): checksum mismatch', 'a provenance letter in another case'),
+    ('v2_padding_flipped.csm', flip(v2, len(v2) - 1), 'section 6 (PROV): checksum mismatch', 'the final padding byte not zero'),
+    ('v2_size_plus_four.csm', v2[:S2['SKEL'][0] + 8] + struct.pack('<Q', S2['SKEL'][2] + 4) + v2[S2['SKEL'][0] + 16:], 'section 0 (SKEL): checksum mismatch', 'SKEL size 4 bytes too long'),
+    ('v2_labelled_v1.csm', v2[:8] + struct.pack('<I', 1) + v2[12:], 'section 0: unsupported flags', 'a version-2 file whose version field says 1'),
 ]
 
+with open(FIXTURE_V2, 'wb') as out:
+    out.write(v2)
 for old in os.listdir(HERE):
     if old.endswith('.csm'):
         os.remove(os.path.join(HERE, old))
 with open(os.path.join(HERE, 'EXPECTED.txt'), 'w') as f:
     f.write('# One line per malformed model file in this folder (written by make_bad_models.py from\n'
-            '# tests/data/model_v1.csm): file<TAB>text the message must contain<TAB>defect.\n')
+            '# tests/data/model_v1.csm and its version-2 framing, tests/data/model_v2.csm): file<TAB>text the message must contain<TAB>defect.\n')
     for name, data, text, defect in cases:
         assert data != base, name
         with open(os.path.join(HERE, name), 'wb') as out:

@@ -1,16 +1,19 @@
 #!/usr/bin/env python3
-"""Writes the committed state fixtures tests/data/state_v1.csst and state_v2.csst (version 2: body
-types and sizes) and the malformed state files of this folder (with EXPECTED.txt) from them.
+"""Writes the committed state fixtures tests/data/state_v1.csst, state_v2.csst (version 2: body
+types and sizes) and state_v3.csst (version 3: checksums) and the malformed state files of this
+folder (with EXPECTED.txt) from them.
 Layout: src/io/crowd_state.h. Run from anywhere:
     python3 tests/bad_inputs/state/make_bad_states.py
 """
 import math
 import os
 import struct
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURE = os.path.join(HERE, "..", "..", "data", "state_v1.csst")
 FIXTURE_V2 = os.path.join(HERE, "..", "..", "data", "state_v2.csst")
+FIXTURE_V3 = os.path.join(HERE, "..", "..", "data", "state_v3.csst")
 
 CHARACTERS, STYLES, SOURCES, JOINTS, FRAMES, FPS = 2, 2, 3, 3, 3, 30.0
 MODEL_FP, SCENE_FP = 0x0123456789ABCDEF, 0xFEDCBA9876543210
@@ -100,8 +103,34 @@ TABLE_V2 = len(file_entry())
 BODIES_AT = HEADER_V2 + TINTS + TABLE_V2
 FRAMES_V2 = BODIES_AT + 12 * CHARACTERS
 
+# Version 3: version 2 with checksums (zlib's CRC-32, as src/io/checksum.h): the header grows to
+# 80 bytes (CRC of the tints, table and bodies at 72, CRC of bytes 0 .. 75 at 76) and every frame
+# record ends with the CRC of its floats.
+HEADER_V3 = 80
+FRAME_V3 = FRAME + 4
+
+
+def good_v3():
+    preamble = tints() + file_entry() + bodies()
+    head = header_v2(header_bytes=HEADER_V3, version=3) + struct.pack("<I", zlib.crc32(preamble))
+    head += struct.pack("<I", zlib.crc32(head))
+    out = head + preamble
+    for f in range(FRAMES):
+        record = struct.pack("<%df" % FRAME_FLOATS, *frame_floats(f))
+        out += record + struct.pack("<I", zlib.crc32(record))
+    return out
+
+
+def flip(data, offset, mask=0x01):
+    return data[:offset] + bytes([data[offset] ^ mask]) + data[offset + 1:]
+
+
+PREAMBLE_V3 = TINTS + TABLE_V2 + 12 * CHARACTERS
+FRAMES_V3 = HEADER_V3 + PREAMBLE_V3
+
 g = good()
 g2 = good_v2()
+g3 = good_v3()
 cases = [
     ("empty.csst", b"", "truncated", "zero bytes"),
     ("magic_only.csst", b"CSSTATE1", "truncated", "the magic and nothing else"),
@@ -110,7 +139,7 @@ cases = [
     ("model_file.csst", b"CSYNMODL" + g[8:], "bad magic", "a model file's kind of magic"),
     ("text_file.csst", b"this is not a state file at all, it is text\n" * 3, "bad magic", "text"),
     ("version_0.csst", header(version=0) + g[HEADER:], "version 0 is not supported", "version 0"),
-    ("version_3.csst", header(version=3) + g[HEADER:], "version 3 is not supported", "a future version"),
+    ("version_4.csst", header(version=4) + g[HEADER:], "version 4 is not supported", "a future version"),
     ("version_huge.csst", header(version=0xFFFFFFFF) + g[HEADER:], "is not supported", "version 2^32-1"),
     ("header_bytes_wrong.csst", header(header_bytes=72) + g[HEADER:], "header bytes 72", "header size field"),
     ("characters_zero.csst", header(characters=0) + g[HEADER:], "characters 0 is out of range", "no characters"),
@@ -194,6 +223,23 @@ cases = [
     ("v2_trailing_bytes.csst", g2 + b"\0\0\0\0", "(trailing bytes)", "four bytes after the last version-2 frame"),
     ("v2_cadence_zero.csst", patch_float(g2, FRAMES_V2 + FRAME + 4 * (CONTROLS + 3), 0.0),
      "frame 1: character 0: cadence 0 is not > 0", "cadence 0 in a version-2 frame (frame offsets)"),
+    # Version 3: a damaged byte in each checked part (values that stay valid: only the checksum
+    # sees them), and the version field changed.
+    ("v3_header_fps_flipped.csst", flip(g3, 40), "header: checksum mismatch", "one bit of fps (30 -> 30.000000000000004)"),
+    ("v3_header_crc_flipped.csst", flip(g3, 77), "header: checksum mismatch", "the header's own checksum damaged"),
+    ("v3_tint_flipped.csst", flip(g3, HEADER_V3 + 4), "tints, character files and bodies: checksum mismatch",
+     "the lowest bit of a tint"),
+    ("v3_path_flipped.csst", flip(g3, HEADER_V3 + TINTS + 14, 0x20),
+     "tints, character files and bodies: checksum mismatch", "a character file path's letter in another case"),
+    ("v3_body_flipped.csst", flip(g3, FRAMES_V3 - 2), "tints, character files and bodies: checksum mismatch",
+     "a body's width scale, still in range"),
+    ("v3_frame_flipped.csst", flip(g3, FRAMES_V3 + FRAME_V3 + 4 * Y), "frame 1: checksum mismatch",
+     "the lowest bit of an oscillator y in frame 1"),
+    ("v3_frame_crc_flipped.csst", flip(g3, len(g3) - 1, 0x80), "frame 2: checksum mismatch",
+     "the last frame's checksum damaged"),
+    ("v3_labelled_v2.csst", g3[:8] + struct.pack("<I", 2) + g3[12:], "header bytes 80 (version 2 has 72)",
+     "a version-3 file whose version field says 2"),
+    ("v3_missing_crc.csst", g3[:-4], "(truncated)", "the last frame's checksum cut"),
 ]
 
 if __name__ == "__main__":
@@ -201,11 +247,13 @@ if __name__ == "__main__":
         f.write(g)
     with open(FIXTURE_V2, "wb") as f:
         f.write(g2)
+    with open(FIXTURE_V3, "wb") as f:
+        f.write(g3)
     for name in os.listdir(HERE):
         if name.endswith(".csst"):
             os.remove(os.path.join(HERE, name))
     rows = ["# One line per malformed state file in this folder (written by make_bad_states.py from",
-            "# tests/data/state_v1.csst and state_v2.csst): file<TAB>text the message must contain<TAB>defect."]
+            "# tests/data/state_v1.csst, state_v2.csst and state_v3.csst): file<TAB>text the message must contain<TAB>defect."]
     for name, data, expect, what in cases:
         with open(os.path.join(HERE, name), "wb") as f:
             f.write(data)
