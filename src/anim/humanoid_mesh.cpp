@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/humanoid_rig.h"
+#include "io/input_error.h"
 #include "anim/humanoid_sweep.h"
 
 namespace crowdsynth {
@@ -37,6 +38,7 @@ struct Builder {
   float S;      // stature
   float girth;  // S * girth_scale: the unit of every radius
   int r;        // ring segments
+  const Skeleton& skeleton;
 
   float height(glm::vec3 p) const { return glm::dot(p - rig.hip_centre, rig.up); }
 };
@@ -47,6 +49,19 @@ glm::vec3 limb_point(const HumanoidLimb& limb, float s) {
   while (k + 2 < limb.points.size() && s > limb.arc[k + 1]) ++k;
   const float len = limb.arc[k + 1] - limb.arc[k];
   return limb.points[k] + (limb.points[k + 1] - limb.points[k]) * ((s - limb.arc[k]) / len);
+}
+
+// The mean direction of two unit segment directions at a joint (the ring's axis there). Throws
+// InputError naming the joint when the second folds back onto the first (their sum vanishes: the
+// ring had no axis and every vertex around it came out NaN, e.g. a hand End Site pointing back
+// along the forearm).
+glm::vec3 bisector(const Builder& b, glm::vec3 a, glm::vec3 c, int joint, const char* what) {
+  const glm::vec3 sum = a + c;
+  if (!(glm::length(sum) > 1e-3f))
+    throw InputError("humanoid mesh: the " + std::string(what) + " at joint '" +
+                     b.skeleton.names[size_t(joint)] + "' folds back onto itself (the next bone points " +
+                     "back along the previous one)");
+  return glm::normalize(sum);
 }
 
 glm::vec3 direction(glm::vec3 from, glm::vec3 to, glm::vec3 fallback) {
@@ -192,7 +207,7 @@ void add_leg(const Builder& b, const HumanoidLimb& leg) {
       {s_hip, top, 1.0f, t_thigh},
       {glm::mix(s_hip, s_knee, 0.3f), 0.94f * top, 0.7f, t_thigh},
       {glm::mix(s_hip, s_knee, 0.65f), 0.82f * top, 0.3f, t_thigh},
-      {s_knee, kKneeRadius * g, 0.0f, glm::normalize(t_thigh + t_shin)},
+      {s_knee, kKneeRadius * g, 0.0f, bisector(b, t_thigh, t_shin, leg.owners[size_t(leg.middle)], "leg")},
       {glm::mix(s_knee, s_ankle, 0.22f), kCalfRadius * g, 0.0f, t_shin},
       {glm::mix(s_knee, s_ankle, 0.5f), 0.031f * g, 0.0f, t_shin},
       {glm::mix(s_knee, s_ankle, 0.8f), 0.024f * g, 0.0f, t_shin},
@@ -297,12 +312,12 @@ void add_arm(const Builder& b, const HumanoidLimb& arm) {
       {s_sh, r_sh, r_sh, t_up, false},
       {glm::mix(s_sh, s_el, 0.35f), 0.030f * g, 0.030f * g, t_up, false},
       {glm::mix(s_sh, s_el, 0.7f), 0.027f * g, 0.027f * g, t_up, false},
-      {s_el, kElbowRadius * g, kElbowRadius * g, glm::normalize(t_up + t_fore), false},
+      {s_el, kElbowRadius * g, kElbowRadius * g, bisector(b, t_up, t_fore, arm.owners[size_t(arm.middle)], "arm"), false},
       {glm::mix(s_el, s_wr, 0.3f), 0.0245f * g, 0.0245f * g, t_fore, false},
       {glm::mix(s_el, s_wr, 0.7f), 0.020f * g, 0.020f * g, t_fore, false},
       {glm::mix(s_el, s_wr, 0.96f), 0.0175f * g, 0.0175f * g, t_fore, false},  // cuff
-      {s_wr, 1.1f * kWristRadius * g, 0.8f * kWristRadius * g, glm::normalize(t_fore + t_hand),
-       true},
+      {s_wr, 1.1f * kWristRadius * g, 0.8f * kWristRadius * g,
+       bisector(b, t_fore, t_hand, arm.owners[size_t(arm.lower)], "arm"), true},
       {glm::mix(s_wr, s_tip, 0.30f), 0.96f * hw, ht, t_hand, true},
       {glm::mix(s_wr, s_tip, 0.62f), hw, 0.92f * ht, t_hand, true},
       {glm::mix(s_wr, s_tip, 0.84f), 0.80f * hw, 0.78f * ht, t_hand, true},
@@ -329,8 +344,8 @@ SkinnedMesh make_humanoid_mesh(const Skeleton& skeleton, const HumanoidMeshParam
                                 " is outside 0.25..4");
   const HumanoidRig rig = analyse_humanoid(skeleton);
   SkinnedMesh mesh;
-  const Builder b{
-      rig, params, mesh, rig.stature, rig.stature * params.girth_scale, params.ring_segments};
+  const Builder b{rig,         params, mesh, rig.stature, rig.stature * params.girth_scale,
+                  params.ring_segments, skeleton};
   add_torso(b);
   add_neck_and_head(b);
   for (const HumanoidLimb& leg : rig.legs) {
@@ -354,8 +369,21 @@ SkinnedMesh make_humanoid_mesh(const Skeleton& skeleton, const HumanoidMeshParam
                skeleton.offsets[j];
     mesh.inverse_bind[j] = glm::translate(glm::mat4(1.0f), -world[j]);
   }
-  mesh.validate(n);
+  try {
+    mesh.validate(n);
+  } catch (const std::invalid_argument& e) {  // a skeleton shape the builder does not handle
+    throw InputError(std::string("humanoid mesh: ") + e.what());
+  }
   return mesh;
+}
+
+SkinnedMesh make_humanoid_mesh(const Skeleton& skeleton, const std::string& source,
+                               const HumanoidMeshParams& params) {
+  try {
+    return make_humanoid_mesh(skeleton, params);
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
 }
 
 }  // namespace crowdsynth

@@ -1,6 +1,8 @@
 #pragma once
 // Procedural humanoid: a smooth, skinned body (torso, limbs, head, hands, feet) generated from
 // any walking-capable skeleton, so the default character needs no third-party asset.
+#include <string>
+
 #include "anim/skeleton.h"
 #include "anim/skinned_mesh.h"
 
@@ -35,8 +37,13 @@ struct HumanoidMeshParams {
 // Weights: linear blend along each chain (arc length for limbs, height for the spine) with a
 // smoothstep across every joint, at most two influences per vertex; the head is rigid.
 // inverse_bind[j] = translate(-rest position of j).
-// Throws InputError when the skeleton has no recognisable legs and spine with a head, and
+// Throws InputError when the skeleton has no recognisable legs and spine with a head or a limb
+// that folds back onto itself (a hand pointing back along the forearm), and
 // std::invalid_argument for parameters outside the ranges above or an invalid skeleton.
 SkinnedMesh make_humanoid_mesh(const Skeleton& skeleton, const HumanoidMeshParams& params = {});
+// The same with `source` (the BVH or model file the skeleton came from) in front of every
+// InputError: "<source>: humanoid mesh: ...".
+SkinnedMesh make_humanoid_mesh(const Skeleton& skeleton, const std::string& source,
+                               const HumanoidMeshParams& params = {});
 
 }  // namespace crowdsynth

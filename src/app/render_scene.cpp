@@ -26,7 +26,7 @@ RenderScene make_bvh_scene(const std::filesystem::path& bvh, int count, uint64_t
   auto data = std::make_shared<Data>();
   data->clip = clip_poses_from_bvh(load_bvh(bvh));
   RenderScene s;
-  s.mesh = make_humanoid_mesh(data->clip.skeleton);
+  s.mesh = make_humanoid_mesh(data->clip.skeleton, bvh.string());
   PlaybackCrowdDesc desc;
   desc.count = count;
   desc.seed = seed;
@@ -67,7 +67,7 @@ RenderScene make_model_scene(const std::filesystem::path& model_path, int count,
   if (styles.empty())
     for (size_t s = 0; s < m.styles.size(); ++s) styles.push_back(static_cast<int>(s));
   RenderScene s;
-  s.mesh = make_humanoid_mesh(m.skeleton);
+  s.mesh = make_humanoid_mesh(m.skeleton, model_path.empty() ? "embedded default model" : model_path.string());
   const auto drive = m.lut.resolution > 0 ? SynergyCrowd::Drive::Oscillators : SynergyCrowd::Drive::Phase;
   data->crowd = std::make_unique<SynergyCrowd>(m, s.mesh, synergy_grid(m, count, styles, seed), drive);
   s.joint_count = m.skeleton.joint_count();

@@ -18,7 +18,12 @@
 namespace crowdsynth {
 
 SynergyModel load_model_or_default(const std::string& path) {
-  return path.empty() ? decode_model(default_model_bytes(), "embedded default model") : load_model(path);
+  if (path.empty()) return decode_model(default_model_bytes(), "embedded default model");
+  SynergyModel model = load_model(path);
+  // Every command that loads a model this way draws or exports its humanoid body: a skeleton the
+  // body cannot be built for is refused here, naming the file, not later by a mesh builder.
+  (void)make_humanoid_mesh(model.skeleton, path);
+  return model;
 }
 
 Scene load_scene_or_default(const std::string& path, const SynergyModel& model, int count) {

@@ -26,6 +26,10 @@ constexpr size_t kMaxJoints = 100'000;
 constexpr int64_t kMaxMotionValues = 10'000'000;
 // Files above this cannot hold a valid clip (10M values at ~12 bytes each is ~120 MB).
 constexpr uintmax_t kMaxFileBytes = uintmax_t{1} << 30;
+// MOTION values: |v| above this is refused (degrees or file units; the mocap here stays under
+// 1e4: 360-degree turns, translations in cm of a few rooms). 1e6 keeps every value and the
+// matrices built from it far from float overflow (3.4e38 rendered blank frames).
+constexpr double kMaxMotionMagnitude = 1e6;
 // Frame Time, seconds: the mocap here is at 30-120 Hz.
 constexpr double kMinFrameTime = 1e-4;
 constexpr double kMaxFrameTime = 10.0;
@@ -416,24 +420,41 @@ class Parser {
     // Each value needs at least two bytes (a digit and a separator), so a short file cannot make
     // the parser reserve much memory.
     clip_.motion.reserve(static_cast<size_t>(std::min<int64_t>(total, lex_.remaining() / 2 + 1)));
-    constexpr double kFloatMax = std::numeric_limits<float>::max();
+    // One frame per line, exactly channel_count values on it: a short row followed by a long one
+    // of the same total would otherwise shift every later value by a channel.
+    const int64_t channels = clip_.channel_count;
+    int row_line = time_token.line;  // the line of the current frame's row
     for (int64_t i = 0; i < total; ++i) {
       const Token t = lex_.next();
+      const int64_t f = i / channels, c = i % channels;
       if (t.text.empty())
         fail(t.line, "MOTION truncated: expected " + std::to_string(frames) + " frames x " +
-                         std::to_string(clip_.channel_count) + " channels = " +
-                         std::to_string(total) + " values, got " + std::to_string(i) + " (frame " +
-                         std::to_string(i / clip_.channel_count) + " is incomplete)");
+                         std::to_string(channels) + " channels = " + std::to_string(total) +
+                         " values, got " + std::to_string(i) + " (frame " + std::to_string(f) +
+                         " is incomplete)");
+      if (c == 0) {
+        if (t.line == row_line)
+          fail(t.line, f == 0 ? std::string("MOTION frame 0 starts on the Frame Time line")
+                              : "MOTION frame " + std::to_string(f - 1) + " has more than " +
+                                    std::to_string(channels) + " values on its line");
+        row_line = t.line;
+      } else if (t.line != row_line) {
+        fail(row_line, "MOTION frame " + std::to_string(f) + " has " + std::to_string(c) +
+                           " values on its line, expected " + std::to_string(channels) +
+                           " (one frame per line)");
+      }
       double v = 0.0;
       NumberStatus s = parse_decimal(t.text, v);
-      if (s == NumberStatus::Ok && std::abs(v) > kFloatMax) s = NumberStatus::OutOfRange;
-      if (s != NumberStatus::Ok)
-        fail_number(t, s,
-                    "MOTION frame " + std::to_string(i / clip_.channel_count) + ", channel " +
-                        std::to_string(i % clip_.channel_count));
+      const std::string where = "MOTION frame " + std::to_string(f) + ", channel " + std::to_string(c);
+      if (s != NumberStatus::Ok) fail_number(t, s, where);
+      if (std::abs(v) > kMaxMotionMagnitude)
+        fail(t.line, "value " + quote(t.text) + " in " + where + " is out of range (|value| <= 1e6)");
       clip_.motion.push_back(static_cast<float>(v));
     }
     const Token extra = lex_.next();
+    if (!extra.text.empty() && extra.line == row_line)
+      fail(extra.line, "MOTION frame " + std::to_string(frames - 1) + " has more than " +
+                           std::to_string(channels) + " values on its line");
     if (!extra.text.empty())
       fail(extra.line, "extra values after the declared " + std::to_string(frames) +
                            " frames: " + quote(extra.text));

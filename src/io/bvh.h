@@ -1,8 +1,8 @@
 #pragma once
 // BVH motion-capture files: hierarchy (ROOT/JOINT/End Site, OFFSET, CHANNELS in any order) and
-// MOTION (Frames, Frame Time, then Frames x channels values, usually one line per frame; line
-// breaks among the values are not significant). Whitespace-agnostic (CRLF, LF, lone CR, mixed,
-// tabs); joint names may contain spaces.
+// MOTION (Frames, Frame Time, then one line per frame holding exactly the channel count's values,
+// each of magnitude <= 1e6). Whitespace-agnostic otherwise (CRLF, LF, lone CR, mixed, tabs);
+// joint names may contain spaces.
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -57,7 +57,8 @@ struct BvhClip {
 // distinct names, any order) before its children. Throws InputError "<source>:<line>: <problem>"
 // (1-based line) for: missing/unbalanced braces, unknown keywords or channel names, channel
 // counts that do not match their names, non-numeric, NaN, infinite or out-of-range numbers,
-// MOTION with fewer or more values than Frames x channels, Frames <= 0, Frames x channels over
+// MOTION with fewer or more values than Frames x channels or a row (line) with another count
+// than the channels, a value of magnitude over 1e6, Frames <= 0, Frames x channels over
 // 10,000,000, Frame Time <= 0 or missing, no ROOT or a second ROOT, duplicate joint names,
 // nesting deeper than 256 levels. Time and memory are linear in the input.
 BvhClip parse_bvh(std::string_view text, std::string_view source, LengthUnit unit = LengthUnit::Auto);

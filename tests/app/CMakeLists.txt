@@ -355,6 +355,11 @@ endfunction()
 # Malformed model files (tests/bad_inputs/model, EXPECTED.txt: file, text, defect): each is one
 # error line naming the file, exit 2, and no output folder.
 corpus_cli_tests(model bad_model ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh)
+# A BVH whose left hand End Site points back up along the forearm parses, but no body can be
+# built for it: the refusal names the BVH and the joint (it was exit 1, "skinned mesh: vertex 1180
+# has a non-finite attribute", naming nothing; issue 18, item 6).
+cli_test(render_bvh_hand_folds_back 2 "hand_folds_back\\.bvh: humanoid mesh: the arm at joint 'lhand' folds back onto itself" --
+         ${CLI} render --bvh ${DATA}/hand_folds_back.bvh --frames 1 --width 64 --height 64 --out ${SCRATCH}/hand_folds_back)
 # The same refusals on the other commands that read a model (issue 18, items 7, 8, 11): a joint
 # with children flagged End Site (export-bvh ended exit 1 naming no file), a dt of 1e-9 s (a 0.3 s
 # export took 28 s), a damaged LUT byte of a version-2 file (version 1 took such flips silently).

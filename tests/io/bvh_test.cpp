@@ -216,7 +216,7 @@ TEST(Bvh, GoodEdgeCasesParse) {
       {"values glued to labels",
        replace_all(replace_all(base, "Frames: 1", "Frames:1"), "Time: 0.1", "Time:0.1"), 1.5f},
       {"leading dot, plus sign, exponent", one_joint("Xposition Yrotation", "+.5 -2.5e+1"), 0.5f},
-      {"values split over lines", one_joint("Xposition Yrotation", "\n\n7\n\n  8\t\n"), 7.0f},
+      {"blank lines and tabs around a row", one_joint("Xposition Yrotation", "\n\n\t7  8\t\n\n"), 7.0f},
       {"underflow reads as zero", one_joint("Xposition Yrotation", "1e-400 0"), 0.0f},
       {"lower-case keywords",
        replace_all(replace_all(base, "OFFSET", "offset"), "Xposition", "xPOSITION"), 1.5f},
