@@ -207,7 +207,7 @@ Command add_bench_command(CLI::App& parent) {
       ->check(CLI::IsMember({"compute", "vertex"}))
       ->capture_default_str();
   sub->add_option("--cpu-steps", o->gpu.cpu_steps, "GPU pipeline: CPU reference steps per size")
-      ->check(CLI::Range(1, 1000))
+      ->check(integer_range(1, 1000))
       ->capture_default_str();
   CLI::Option* ceilings = sub->add_flag(
       "--ceilings", o->ceilings_only,
@@ -225,16 +225,16 @@ Command add_bench_command(CLI::App& parent) {
       ->excludes(ceilings);
   sub->add_option("--counts", o->counts, "Crowd sizes to measure (default: 1000,10000,100000 for gpu, 100,1000,5000 for cpu)")
       ->delimiter(',')
-      ->check(CLI::Range(1, 1000000))
+      ->check(integer_range(1, 1000000))
       ->each([o](const std::string&) { o->counts_given = true; })
       ->excludes(ceilings);
-  sub->add_option("--frames", o->frames, "Frames per size, including warm-up")->check(CLI::Range(2, 100000))->capture_default_str();
-  sub->add_option("--warmup", o->warmup, "Warm-up frames not measured")->check(CLI::Range(0, 1000))->capture_default_str();
-  sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
-  sub->add_option("--height", o->height, "Image height")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--frames", o->frames, "Frames per size, including warm-up")->check(integer_range(2, 100000))->capture_default_str();
+  sub->add_option("--warmup", o->warmup, "Warm-up frames not measured")->check(integer_range(0, 1000))->capture_default_str();
+  sub->add_option("--width", o->width, "Image width")->check(integer_range(16, 8192))->capture_default_str();
+  sub->add_option("--height", o->height, "Image height")->check(integer_range(16, 8192))->capture_default_str();
   sub->add_option("--samples", o->samples, "MSAA samples")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
-  sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(CLI::Range(0, 9))->capture_default_str();
-  sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(CLI::Range(1, 64))->capture_default_str();
+  sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(integer_range(0, 9))->capture_default_str();
+  sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(integer_range(1, 64))->capture_default_str();
   sub->add_option("--device", o->device, "Vulkan device name (substring)");
   sub->add_option("--out", o->out, "Scratch folder for the PNG export pass")->check(non_empty_path())->capture_default_str();
   return {sub, [o] { return run_bench(*o); }};

@@ -54,8 +54,10 @@ int run_export(const ExportOptions& o) {
               {walk.frame_count, walk.frame_time, walk.local_rotations, walk.root_positions});
   } catch (const std::runtime_error& e) {
     // The folder passed the checks above but the file still cannot be made (a read-only or
-    // special file system, a full disk): the destination the user chose is unusable.
-    throw InputError(std::string("--out: ") + e.what());
+    // special file system, a full disk): a runtime failure, exit 1, as the README's table says
+    // for a full or unwritable disk (nothing is left behind: the writer removes its temporary).
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw std::runtime_error(std::string("--out: ") + e.what());
   }
   std::printf("wrote %s (%d frames at %g fps, %s, %s drive)\n", o.out.c_str(), frames, o.fps,
               choice.description.c_str(),

@@ -95,10 +95,11 @@ void write(const ExportGltfOptions& o, const SynergyModel& model, std::span<cons
   try {
     save_gltf_animation(o.out, model.skeleton, make_humanoid_mesh(model.skeleton), times, tracks);
   } catch (const std::runtime_error& e) {
-    // The folder passed check_output_file but the file still cannot be made (a read-only or
-    // special file system, a full disk): the destination the user chose is unusable.
+    // The folder passed the checks above but the file still cannot be made (a read-only or
+    // special file system, a full disk): a runtime failure, exit 1, as the README's table says
+    // for a full or unwritable disk (nothing is left behind: the writer removes its temporary).
     if (dynamic_cast<const InputError*>(&e)) throw;
-    throw InputError(std::string("--out: ") + e.what());
+    throw std::runtime_error(std::string("--out: ") + e.what());
   }
 }
 

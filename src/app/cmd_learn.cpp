@@ -170,8 +170,8 @@ Command add_learn_command(CLI::App& parent) {
   sub->add_option("--config", o->config, "Learner configuration (JSON)")->check(CLI::ExistingFile)->capture_default_str();
   sub->add_option("--out", o->out, "Model file to write")->check(non_empty_path())->capture_default_str();
   sub->add_option("--mocap", o->mocap, "Motion-capture folder (default $CROWDSYNTH_MOCAP_DIR or ../shared/mocap)");
-  sub->add_option("--sources", o->sources, "Number of sources (overrides the config)")->check(CLI::Range(1, 16));
-  sub->add_option("--seed", o->seed, "Seed of the demixing restarts")->capture_default_str();
+  sub->add_option("--sources", o->sources, "Number of sources (overrides the config)")->check(integer_range(1, 16));
+  sub->add_option("--seed", o->seed, "Seed of the demixing restarts")->check(seed_value())->capture_default_str();
   sub->add_option("--report", o->report,
                   "Also write a learning report (anechoic vs PCA vs FastICA VAF tables, JSON, plots) to this folder")->check(non_empty_path());
   return {sub, [o] { return run_learn(*o); }};

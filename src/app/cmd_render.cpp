@@ -219,6 +219,14 @@ int run_render(RenderOptions& o) {
   int64_t first = o.first;
   if (!video) {
     const RenderSettings settings = render_settings(o, ctx.info().name);
+    {
+      // A run killed while it wrote its manifest leaves <manifest>.tmp (write_file_atomic's
+      // temporary): a stale temporary of every kind goes, on --resume as on a fresh run.
+      std::error_code ec;
+      const std::filesystem::path stale = out / (manifest + ".tmp");
+      if (std::filesystem::is_regular_file(stale, ec) && std::filesystem::remove(stale, ec))
+        std::fprintf(stderr, "removed the stale %s\n", stale.c_str());
+    }
     if (o.resume) {
       check_render_manifest(out, settings, manifest);
       if (o.range) {
@@ -367,7 +375,7 @@ Command add_render_command(CLI::App& parent) {
       ->capture_default_str();
   sub->add_option("--scene", o->scene, "Crowd scene (JSON, docs/scenes.md); the default without --bvh/--model/--styles is the embedded default scene")->check(CLI::ExistingFile);
   sub->add_option("--bvh", o->bvh, "Play back a BVH clip (looping) instead of the model")->check(CLI::ExistingFile);
-  sub->add_option("--count", o->count, "Number of characters (with a scene: rescales its groups to about this many)")->check(CLI::Range(1, 1000000))->capture_default_str();
+  sub->add_option("--count", o->count, "Number of characters (with a scene: rescales its groups to about this many)")->check(integer_range(1, 1000000))->capture_default_str();
   sub->add_option("--frames", o->frames_text,
                   "N: frames 0 .. N-1 (default 90; with --state: all recorded frames); A:B: frames A .. B-1 only, "
                   "named as in the full sequence (a render farm's share; docs/farm.md)");
@@ -378,14 +386,14 @@ Command add_render_command(CLI::App& parent) {
                   "Write an H.264 video (.mp4, .mov or .mkv; yuv420p at --fps) through ffmpeg instead of PNG frames")->check(non_empty_path());
   sub->add_flag("--resume", o->resume,
                 "Continue an interrupted PNG sequence in --out (same settings) at its first missing frame");
-  sub->add_option("--width", o->width, "Image width")->check(CLI::Range(16, 8192))->capture_default_str();
-  sub->add_option("--height", o->height, "Image height")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--width", o->width, "Image width")->check(integer_range(16, 8192))->capture_default_str();
+  sub->add_option("--height", o->height, "Image height")->check(integer_range(16, 8192))->capture_default_str();
   sub->add_option("--fps", o->fps, "Frames per second of animation time")->check(finite_range(1.0, 1000.0))->capture_default_str();
   sub->add_option("--samples", o->samples, "MSAA samples (1, 2, 4, 8)")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
   sub->add_option("--device", o->device, "Vulkan device name (substring), e.g. llvmpipe");
-  sub->add_option("--seed", o->seed, "Seed for placement, time offsets and tints")->capture_default_str();
-  sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(CLI::Range(0, 9))->capture_default_str();
-  sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(CLI::Range(1, 64))->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed for placement, time offsets and tints")->check(seed_value())->capture_default_str();
+  sub->add_option("--png-level", o->png_level, "PNG zlib level")->check(integer_range(0, 9))->capture_default_str();
+  sub->add_option("--png-threads", o->png_threads, "PNG encoder threads")->check(integer_range(1, 64))->capture_default_str();
   sub->add_flag("--validation", o->validation, "Enable Vulkan validation layers (fail on any message)");
   return {sub, [o, sub] {
             o->count_given = sub->count("--count") > 0;

@@ -180,8 +180,8 @@ Command add_simulate_command(CLI::App& parent) {
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
   sub->add_option("--metrics", o->metrics, "Write the metrics as JSON to this file")->check(non_empty_path());
   sub->add_option("--seconds", o->seconds, "Simulated seconds (default: the scene's duration)")->check(finite_range(1e-3, 36000.0));
-  sub->add_option("--count", o->count, "Rescale the scene's groups to about this many characters")->check(CLI::Range(1, 1000000));
-  sub->add_option("--threads", o->threads, "Navigation threads (results do not depend on it)")->check(CLI::Range(1, 64))->capture_default_str();
+  sub->add_option("--count", o->count, "Rescale the scene's groups to about this many characters")->check(integer_range(1, 1000000));
+  sub->add_option("--threads", o->threads, "Navigation threads (results do not depend on it)")->check(integer_range(1, 64))->capture_default_str();
   sub->add_option("--animation", o->animation,
                   "cpu (the CPU reference animation; measures the joint-angle jerk) or gpu (Vulkan compute, feedback "
                   "one step late; the jerk is not measured)")
@@ -196,7 +196,7 @@ Command add_simulate_command(CLI::App& parent) {
       ->check(finite_range(1.0, 1000.0))
       ->capture_default_str();
   sub->add_option("--frames", o->frames, "With --out: number of frames (default: --seconds or the duration x --fps)")
-      ->check(CLI::Range(int64_t(1), int64_t(10000000)));
+      ->check(integer_range(1, 10000000));
   sub->add_flag("--validation", o->validation, "With --out: enable Vulkan validation layers (fail on any message)");
   return {sub, [o, sub] {
             o->fps_given = sub->count("--fps") > 0;

@@ -211,12 +211,12 @@ Command add_view_command(CLI::App& parent) {
   sub->add_option("--scene", o->scene, "Crowd scene (JSON, docs/scenes.md; default: the embedded default scene)")
       ->check(CLI::ExistingFile);
   sub->add_option("--model", o->model, "Synergy model file (default: the embedded default model)")->check(CLI::ExistingFile);
-  sub->add_option("--count", o->count, "Rescale the scene's groups to about this many characters")->check(CLI::Range(1, 1000000));
-  sub->add_option("--width", o->width, "Window width")->check(CLI::Range(16, 8192))->capture_default_str();
-  sub->add_option("--height", o->height, "Window height")->check(CLI::Range(16, 8192))->capture_default_str();
+  sub->add_option("--count", o->count, "Rescale the scene's groups to about this many characters")->check(integer_range(1, 1000000));
+  sub->add_option("--width", o->width, "Window width")->check(integer_range(16, 8192))->capture_default_str();
+  sub->add_option("--height", o->height, "Window height")->check(integer_range(16, 8192))->capture_default_str();
   sub->add_option("--samples", o->samples, "MSAA samples (1, 2, 4, 8)")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
   sub->add_option("--frames", o->frames, "Quit after this many frames (0: when the window is closed or on Escape/Q)")
-      ->check(CLI::Range(int64_t(0), int64_t(1000000000)))->capture_default_str();
+      ->check(integer_range(0, 1000000000))->capture_default_str();
   sub->add_option("--frame-dt", o->frame_dt, "Simulated seconds per frame (0: the wall-clock frame time)")
       ->check(finite_range(0.0, 1.0))->capture_default_str();
   // No ExistingFile check: load_view_script reports a missing file or a folder as it reports a bad line.

@@ -1,6 +1,7 @@
 #include "io/crowd_state.h"
 
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -204,7 +205,7 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
   tmp_ = path_;
   tmp_ += ".tmp";
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + tmp_.string());
+  if (!out_) throw std::runtime_error("cannot write " + tmp_.string() + ": " + std::strerror(errno));
   std::vector<uint8_t> head(kMagic, kMagic + 8);
   put(head, header.version);
   put(head, header_bytes_of(header.version));
@@ -281,7 +282,8 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
         {reinterpret_cast<const uint8_t*>(scratch_.data()), scratch_.size() * sizeof(float)});
     out_.write(reinterpret_cast<const char*>(&crc), 4);
   }
-  if (!out_) throw std::runtime_error("cannot write " + tmp_.string() + " (disk full?)");
+  if (!out_)
+    throw std::runtime_error("cannot write " + tmp_.string() + ": " + std::strerror(errno ? errno : EIO));
   ++added_;
 }
 
@@ -289,8 +291,10 @@ void CrowdStateWriter::finish() {
   if (added_ != header_.frames)
     throw std::logic_error("state writer: " + std::to_string(added_) +
                            " frames added, the header says " + std::to_string(header_.frames));
+  errno = 0;
   out_.close();
-  if (!out_) throw std::runtime_error("cannot write " + tmp_.string());
+  if (!out_)
+    throw std::runtime_error("cannot write " + tmp_.string() + ": " + std::strerror(errno ? errno : EIO));
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
   if (ec)

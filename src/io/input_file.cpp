@@ -25,16 +25,24 @@ std::string kind_of(const std::filesystem::file_status& s) {
   }
 }
 
+// Reads by reading, up to max_bytes, not by the size stat reports: /proc files report 0 bytes
+// (/proc/self/status was "empty file") and a file may grow while it is read.
 template <class Buffer>
 Buffer read_whole(const std::filesystem::path& path, const std::string& what, uintmax_t max_bytes) {
   const uintmax_t size = check_input_file(path, what, max_bytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the " + what);
-  Buffer out(static_cast<size_t>(size), 0);
-  in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size))
-    throw InputError(path.string() + ": cannot read the " + what +
-                     " (it changed while being read)");
+  Buffer out;
+  out.reserve(static_cast<size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0) {
+    const auto got = static_cast<size_t>(in.gcount());
+    if (out.size() + got > max_bytes)
+      throw InputError(path.string() + ": the " + what + " has more than the " +
+                       std::to_string(max_bytes) + " bytes allowed");
+    out.insert(out.end(), chunk, chunk + got);
+  }
+  if (in.bad()) throw InputError(path.string() + ": cannot read the " + what);
   return out;
 }
 

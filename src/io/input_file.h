@@ -16,7 +16,8 @@ namespace crowdsynth {
 uintmax_t check_input_file(const std::filesystem::path& path, const std::string& what,
                            uintmax_t max_bytes);
 
-// check_input_file, then the whole file (InputError when reading fails or it changed size).
+// check_input_file, then the whole file, read until its end (not to the size stat reports, which
+// is 0 for /proc files), at most max_bytes (InputError when reading fails or there is more).
 std::string read_input_text(const std::filesystem::path& path, const std::string& what,
                             uintmax_t max_bytes);
 std::vector<uint8_t> read_input_bytes(const std::filesystem::path& path, const std::string& what,

@@ -84,6 +84,12 @@ VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int
   frame_bytes_ = size_t(s.width) * size_t(s.height) * 4;
   tmp_ = path_;
   tmp_ += ".tmp";
+  {
+    // A run killed outright (SIGKILL) leaves its temporary: the next run removes it first (ffmpeg
+    // would overwrite it, but a run that fails before ffmpeg finishes would otherwise keep it).
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(tmp_, ec)) std::filesystem::remove(tmp_, ec);
+  }
 
   char size[32], rate[32], crf[16];
   std::snprintf(size, sizeof(size), "%dx%d", s.width, s.height);

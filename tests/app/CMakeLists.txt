@@ -156,7 +156,19 @@ cli_test(export_bvh_bad_drive 2 "--drive" -- ${CLI} export-bvh --out ${SCRATCH}/
 cli_test(export_bvh_no_out 2 "--out is required" -- ${CLI} export-bvh)
 cli_test(export_bvh_missing_folder 2 "--out: cannot write .*/no_such_folder/x\\.bvh: .* is not an existing folder"
          -- ${CLI} export-bvh --out ${SCRATCH}/no_such_folder/x.bvh)
-cli_test(export_bvh_unwritable 2 "--out: cannot write /proc/" -- ${CLI} export-bvh --out /proc/crowdsynth_walk.bvh)
+cli_test(export_bvh_unwritable 1 "--out: cannot write /proc/" -- ${CLI} export-bvh --out /proc/crowdsynth_walk.bvh)
+# A full disk and a read-only mount (tests/app/small_disk.sh, a tmpfs in a private mount
+# namespace): exit 1 with the system's reason, as the README's exit-code table says for a full or
+# unwritable disk (export-bvh and export-gltf exited 2; simulate gave no reason), nothing left.
+set(SMALL_DISK ${CMAKE_CURRENT_SOURCE_DIR}/small_disk.sh)
+add_test(NAME cli/export_bvh_full_disk COMMAND ${SMALL_DISK} full 1 "--out: cannot write .*walk\\.bvh.*No space left on device"
+         walk.bvh -- ${CLI} export-bvh --seconds 4)
+add_test(NAME cli/export_gltf_full_disk COMMAND ${SMALL_DISK} full 1 "--out: cannot write .*walk\\.glb.*No space left on device"
+         walk.glb -- ${CLI} export-gltf --seconds 2)
+add_test(NAME cli/simulate_read_only COMMAND ${SMALL_DISK} ro 1 "cannot write .*state\\.bin\\.tmp: Read-only file system"
+         state.bin -- ${CLI} simulate --seconds 0.2)
+set_tests_properties(cli/export_bvh_full_disk cli/export_gltf_full_disk cli/simulate_read_only PROPERTIES
+                     ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77)
 add_test(NAME cli/export_bvh_bad_left_nothing COMMAND sh -c "! test -e ${SCRATCH}/bad.bvh")
 set_tests_properties(cli/export_bvh_bad_left_nothing PROPERTIES DEPENDS
   "cli/export_bvh_unknown_style;cli/export_bvh_blend_unknown_style;cli/export_bvh_blend_syntax;cli/export_bvh_blend_negative;cli/export_bvh_blend_zero;cli/export_bvh_blend_twice;cli/export_bvh_style_and_blend;cli/export_bvh_seconds_zero;cli/export_bvh_seconds_negative;cli/export_bvh_bad_drive")
@@ -253,7 +265,7 @@ cli_test(export_gltf_refuses_width 2
          -- ${CLI} export-gltf --scene ${SCENES}/knights.json --characters 9,2 --out ${GLTF_BAD})
 cli_test(export_gltf_missing_folder 2 "--out: cannot write .*/no_such_folder/x\\.glb: .* is not an existing folder"
          -- ${CLI} export-gltf --style angry --out ${SCRATCH}/no_such_folder/x.glb)
-cli_test(export_gltf_unwritable 2 "--out: cannot write /proc/" -- ${CLI} export-gltf --out /proc/crowdsynth.glb)
+cli_test(export_gltf_unwritable 1 "--out: cannot write /proc/" -- ${CLI} export-gltf --out /proc/crowdsynth.glb)
 add_test(NAME cli/export_gltf_bad_left_nothing COMMAND sh -c
          "! test -e ${GLTF_BAD} && ! test -e ${GLTF_BAD}.tmp && ! test -e ${SCRATCH}/crowd.fbx")
 set_tests_properties(cli/export_gltf_bad_left_nothing PROPERTIES DEPENDS
@@ -355,6 +367,28 @@ endfunction()
 # Malformed model files (tests/bad_inputs/model, EXPECTED.txt: file, text, defect): each is one
 # error line naming the file, exit 2, and no output folder.
 corpus_cli_tests(model bad_model ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh)
+# Smaller refusals of issue 18, item 12: an integer flag given a fraction says so, a seed outside
+# 0 .. 2^64-1 is refused (both were taken as 2^64-1), a /proc file is read by reading (it was an
+# "empty file"), a folder as a joint map or a character file is called a folder.
+cli_test(render_width_fraction 2 "--width: Value 320\\.5 is not an integer" -- ${CLI} render --width 320.5 --out ${SCRATCH}/w)
+cli_test(render_count_overflow 2 "--count: Value 99999999999999999999 not in range 1 to 1000000" -- ${CLI} render
+         --count 99999999999999999999 --out ${SCRATCH}/w)
+cli_test(render_seed_negative 2 "--seed: Value -1 is not an unsigned integer" -- ${CLI} render --seed -1 --out ${SCRATCH}/w)
+cli_test(render_seed_2_64 2 "--seed: Value 18446744073709551616 not in range 0 to 18446744073709551615" -- ${CLI}
+         render --seed 18446744073709551616 --out ${SCRATCH}/w)
+cli_test(learn_seed_negative 2 "--seed: Value -1 is not an unsigned integer" -- ${CLI} learn --seed -1
+         --config ${DATA}/learn_smoke.json --out ${SCRATCH}/w.csm)
+cli_test(render_bvh_proc_file 2 "/proc/self/status:1: expected HIERARCHY, got 'Name:'" -- ${CLI} render
+         --bvh /proc/self/status --frames 1 --out ${SCRATCH}/w)
+cli_test(learn_joint_map_folder 2 "learn_map_folder\\.json: styles\\[0\\]\\.clips\\[0\\]\\.map: .*joint_maps/: the joint map is a folder, not a regular file"
+         -- ${CLI} learn --config ${DATA}/learn_map_folder.json --mocap ${DATA} --out ${SCRATCH}/w.csm)
+add_test(NAME cli/render_character_folder COMMAND sh -c "mkdir -p ${SCRATCH}/char_folder.json && sed 's|\\.\\./bad_inputs/character/topology_mismatch\\.json|${SCRATCH}/char_folder.json|' ${DATA}/bad_character_scene.json > ${SCRATCH}/char_folder_scene.json && ${EXPECT} 2 'groups\\[0\\]\\.character: .*char_folder\\.json: the character file is a folder, not a regular file' -- ${CLI} render --scene ${SCRATCH}/char_folder_scene.json --frames 1 --out ${SCRATCH}/char_folder_out")
+set_tests_properties(cli/render_character_folder PROPERTIES ENVIRONMENT "${LVP}")
+# Stale temporaries (item 12): a run killed while writing its manifest left render.json.tmp,
+# which --resume now removes; a SIGKILLed --video left OUT.mp4.tmp, which the next run removes.
+add_test(NAME cli/render_resume_stale_manifest_tmp COMMAND sh -c "rm -rf ${SCRATCH}/stale && ${CLI} render --frames 2 --width 32 --height 32 --out ${SCRATCH}/stale >/dev/null 2>&1 && echo half > ${SCRATCH}/stale/render.json.tmp && ${CLI} render --frames 3 --width 32 --height 32 --resume --out ${SCRATCH}/stale 2>&1 | grep -q 'removed the stale .*render\\.json\\.tmp' && test ! -e ${SCRATCH}/stale/render.json.tmp && test -e ${SCRATCH}/stale/frame_00002.png")
+add_test(NAME cli/render_video_stale_tmp COMMAND sh -c "rm -rf ${SCRATCH}/stale_video && mkdir -p ${SCRATCH}/stale_video && echo half > ${SCRATCH}/stale_video/v.mp4.tmp && ${CLI} render --frames 2 --width 32 --height 32 --video ${SCRATCH}/stale_video/v.mp4 >/dev/null 2>&1 && test -s ${SCRATCH}/stale_video/v.mp4 && test ! -e ${SCRATCH}/stale_video/v.mp4.tmp")
+set_tests_properties(cli/render_resume_stale_manifest_tmp cli/render_video_stale_tmp PROPERTIES ENVIRONMENT "${LVP}")
 # A BVH whose left hand End Site points back up along the forearm parses, but no body can be
 # built for it: the refusal names the BVH and the joint (it was exit 1, "skinned mesh: vertex 1180
 # has a non-finite attribute", naming nothing; issue 18, item 6).
