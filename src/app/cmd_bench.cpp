@@ -15,7 +15,11 @@
 #include "app/bench_ceilings.h"
 #include "app/bench_gpu.h"
 #include "app/command.h"
+#include "anim/clip_playback.h"
 #include "app/render_scene.h"
+#include "app/scene_run.h"
+#include "io/bvh.h"
+#include "render/crowd_renderer.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "io/png_writer.h"
@@ -161,6 +165,10 @@ int run_bench(const BenchOptions& o) {
     g.height = o.height;
     g.samples = o.samples;
     if (!o.counts_given) g.counts = GpuBenchOptions{}.counts; else g.counts = o.counts;
+    {
+      const SynergyModel model = decode_model(default_model_bytes(), "embedded default model");
+      for (int count : g.counts) check_gpu_crowd_fits(ctx, model, uint64_t(count), "--counts " + std::to_string(count));
+    }
     if (o.no_ceilings) {
       run_gpu_bench(ctx, g);
     } else {
@@ -174,6 +182,18 @@ int run_bench(const BenchOptions& o) {
               o.png_level, o.png_threads);
   std::printf("| characters | triangles | CPU FK ms | upload ms | GPU draw ms | readback ms (GPU+CPU) | PNG encode ms (worker) | frame ms (render) | frame ms (render + PNG) |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  {
+    // Every size against the storage-buffer range before any crowd is built (the CPU path
+    // uploads all skin matrices into one buffer).
+    const int joints = o.bvh.empty() ? decode_model(default_model_bytes(), "embedded default model").skeleton.joint_count()
+                                     : clip_poses_from_bvh(load_bvh(o.bvh)).skeleton.joint_count();
+    const uint64_t limit = CrowdRenderer::max_instances(ctx, joints);
+    for (int count : o.counts)
+      if (uint64_t(count) > limit)
+        throw InputError("--counts " + std::to_string(count) + ": at most " + std::to_string(limit) +
+                         " characters fit this device's " + std::to_string(ctx.info().max_storage_buffer_range >> 20) +
+                         " MiB storage-buffer range with " + std::to_string(joints) + " joints each");
+  }
   for (int count : o.counts) {
     Row r = bench_count(ctx, o, count);
     std::printf("| %d | %.2fM | %.2f | %.2f | %.1f | %.1f + %.1f | %.1f | %.1f | %.1f |\n", r.count,

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <string_view>
 #include <string>
 
 #include "app/command.h"
@@ -170,7 +171,8 @@ int run_render(RenderOptions& o) {
       built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
     } catch (const InputError& e) {
       // A rescaled scene's limits (buffer sizes, placement) are --count's doing: say so.
-      if (o.count_given) throw InputError("--count " + std::to_string(o.count) + ": " + e.what());
+      if (o.count_given && std::string_view(e.what()).rfind("--count", 0) != 0)
+        throw InputError("--count " + std::to_string(o.count) + ": " + e.what());
       throw;
     }
   }

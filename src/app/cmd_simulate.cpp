@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <string>
 
 #include "app/command.h"
@@ -65,6 +66,12 @@ int run_record(const SimulateOptions& o, bool animation_given) {
   copts.validation = o.validation;
   vk::Context ctx(vk::options_from_environment(copts));
   std::fprintf(stderr, "device: %s\n", ctx.info().name.c_str());
+  {
+    const SynergyModel model = load_model_or_default(o.model);
+    const Scene scene = load_scene_or_default(o.scene, model, o.count);
+    check_gpu_crowd_fits(ctx, model, uint64_t(scene.count()),
+                         o.count > 0 ? "--count " + std::to_string(o.count) : scene.source);
+  }
   std::unique_ptr<GpuSceneRun> run = make_gpu_scene_run(ctx, o.scene, o.model, o.count);
   const double seconds = o.seconds > 0.0 ? o.seconds : run->scene.duration;
   const int64_t frames = o.frames > 0 ? o.frames : std::max<int64_t>(1, int64_t(std::floor(seconds * o.fps + 1e-6)));
@@ -141,6 +148,8 @@ int run_simulate(const SimulateOptions& o) {
     copts.device_name = o.device;
     context.emplace(vk::options_from_environment(copts));
     std::fprintf(stderr, "device: %s\n", context->info().name.c_str());
+    check_gpu_crowd_fits(*context, model, uint64_t(scene.count()),
+                         o.count > 0 ? "--count " + std::to_string(o.count) : scene.source);
     sim.feedback_lag = 1;
     const vk::Context* ctx = &*context;
     factory = [ctx, &model, &scene](const CrowdSetup& setup, std::span<const glm::mat4>) -> std::unique_ptr<CrowdAnimation> {
@@ -149,7 +158,16 @@ int run_simulate(const SimulateOptions& o) {
       return std::make_unique<GpuCrowdAnimation>(*ctx, model, bodies, setup.controls, setup.blends, setup.phase);
     };
   }
-  SceneRunner runner(scene, model, /*measure=*/true, sim, factory);
+  std::optional<SceneRunner> built;
+  try {
+    built.emplace(scene, model, /*measure=*/true, sim, factory);
+  } catch (const InputError& e) {
+    // A rescaled scene's limits (placement, buffer sizes) are --count's doing: say so.
+    if (o.count > 0 && std::string_view(e.what()).rfind("--count", 0) != 0)
+      throw InputError("--count " + std::to_string(o.count) + ": " + e.what());
+    throw;
+  }
+  SceneRunner& runner = *built;
   const double seconds = o.seconds > 0.0 ? o.seconds : scene.duration;
   const auto t0 = std::chrono::steady_clock::now();
   runner.run_until(seconds);

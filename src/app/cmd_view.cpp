@@ -79,6 +79,9 @@ int run_view(const ViewOptions& o) {
   copts.instance_extensions = window.required_instance_extensions();
   copts.swapchain = true;
   vk::Context ctx(vk::options_from_environment(copts));
+  // The crowd against the device's limits before it is built (the GPU animation's buffers).
+  check_gpu_crowd_fits(ctx, model, uint64_t(scene.count()),
+                       o.count > 0 ? "--count " + std::to_string(o.count) : scene.source);
   VkExtent2D size = window.framebuffer_size();
   ViewScene view(ctx, model, scene, std::max(1u, size.width), std::max(1u, size.height), uint32_t(o.samples));
   vk::Swapchain swapchain(ctx, window.create_surface(ctx.instance()), size, vk::SwapchainDesc{o.vsync});

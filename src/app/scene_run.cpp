@@ -8,6 +8,7 @@
 #include "anim/mesh_lod.h"
 #include "gpu/gpu_crowd_animation.h"
 #include "render/animated_crowd_renderer.h"
+#include "vk/context.h"
 #include "render/offscreen_renderer.h"
 #include "crowd/scene_bodies.h"
 #include "crowd/scene_runner.h"
@@ -26,6 +27,15 @@ SynergyModel load_model_or_default(const std::string& path) {
   return model;
 }
 
+void check_gpu_crowd_fits(const vk::Context& ctx, const SynergyModel& model, uint64_t characters,
+                          const std::string& flag) {
+  const uint64_t limit = GpuCrowdAnimation::max_characters(ctx, model);
+  if (characters > limit)
+    throw InputError(flag + ": " + std::to_string(characters) + " characters, at most " + std::to_string(limit) +
+                     " fit this device (" + std::to_string(ctx.info().max_storage_buffer_range >> 20) +
+                     " MiB storage-buffer range; the GPU animation's per-character buffers)");
+}
+
 Scene load_scene_or_default(const std::string& path, const SynergyModel& model, int count) {
   Scene scene;
   if (path.empty()) {
@@ -34,7 +44,13 @@ Scene load_scene_or_default(const std::string& path, const SynergyModel& model, 
   } else {
     scene = load_scene(path, style_names(model));
   }
-  if (count > 0) scale_scene(scene, count);
+  if (count > 0) {
+    try {
+      scale_scene(scene, count);
+    } catch (const InputError& e) {  // a rescaled scene's limits are --count's doing: say so
+      throw InputError("--count " + std::to_string(count) + ": " + e.what());
+    }
+  }
   return scene;
 }
 

@@ -24,6 +24,11 @@ class GpuCrowdAnimation;
 
 // The model file, or the embedded default model when `path` is empty (InputError when bad).
 SynergyModel load_model_or_default(const std::string& path);
+// Refuses `characters` GPU-animated characters of `model` beyond what the device holds
+// (GpuCrowdAnimation::max_characters), before any crowd is built: InputError "<flag>: at most N
+// characters fit this device (...)". `flag` names what set the count ("--count 200000").
+void check_gpu_crowd_fits(const vk::Context& ctx, const SynergyModel& model, uint64_t characters,
+                          const std::string& flag);
 // The scene file, or the embedded default scene when `path` is empty; resolved against the model's
 // styles. count > 0 rescales the groups (scale_scene). InputError naming the file and field.
 Scene load_scene_or_default(const std::string& path, const SynergyModel& model, int count = 0);

@@ -66,6 +66,17 @@ Sizes per_character_sizes(const SynergyModel& m) {
 
 }  // namespace
 
+uint64_t GpuCrowdAnimation::max_characters(const vk::Context& ctx, const SynergyModel& m,
+                                           uint32_t frames_in_flight) {
+  const Sizes sz = per_character_sizes(m);
+  const auto& info = ctx.info();
+  uint64_t n = info.max_storage_buffer_range / std::max<uint64_t>({sz.skins, sz.dofs, sz.state, 1});
+  if (info.device_local_bytes > 0)
+    n = std::min<uint64_t>(n, info.device_local_bytes * 3 / 4 /
+                                  std::max<uint64_t>(gpu_state_bytes_per_character(m, frames_in_flight), 1));
+  return n;
+}
+
 size_t GpuCrowdAnimation::gpu_state_bytes_per_character(const SynergyModel& m, uint32_t frames_in_flight) {
   const Sizes s = per_character_sizes(m);
   // state + stage A + stage B + sums (same size each), per-slot controls/blends/readback.

@@ -105,6 +105,10 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   int64_t substeps() const { return substeps_; }
   // Device bytes per character of the per-character buffers (excludes the shared model data).
   static size_t gpu_state_bytes_per_character(const SynergyModel& model, uint32_t frames_in_flight);
+  // The most characters of `model` this device holds: the largest per-character buffer within the
+  // storage-buffer range and the total within 3/4 of the device-local heap (the constructor's
+  // checks, for callers that refuse a count, naming its flag, before building a crowd).
+  static uint64_t max_characters(const vk::Context& ctx, const SynergyModel& model, uint32_t frames_in_flight = 2);
   size_t shared_bytes() const { return shared_bytes_; }
 
  private:

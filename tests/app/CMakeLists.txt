@@ -384,6 +384,23 @@ cli_test(learn_joint_map_folder 2 "learn_map_folder\\.json: styles\\[0\\]\\.clip
          -- ${CLI} learn --config ${DATA}/learn_map_folder.json --mocap ${DATA} --out ${SCRATCH}/w.csm)
 add_test(NAME cli/render_character_folder COMMAND sh -c "mkdir -p ${SCRATCH}/char_folder.json && sed 's|\\.\\./bad_inputs/character/topology_mismatch\\.json|${SCRATCH}/char_folder.json|' ${DATA}/bad_character_scene.json > ${SCRATCH}/char_folder_scene.json && ${EXPECT} 2 'groups\\[0\\]\\.character: .*char_folder\\.json: the character file is a folder, not a regular file' -- ${CLI} render --scene ${SCRATCH}/char_folder_scene.json --frames 1 --out ${SCRATCH}/char_folder_out")
 set_tests_properties(cli/render_character_folder PROPERTIES ENVIRONMENT "${LVP}")
+# Every path that builds a crowd refuses one over the device's limits before building it, naming
+# the flag that set the count (issue 18; render's paths have their own tests): bench's CPU and GPU
+# pipelines (--counts), simulate --out and --animation gpu, view (under Xvfb), and the CPU
+# simulation's placement limit of a rescaled scene.
+set(STADIUM ${PROJECT_SOURCE_DIR}/assets/scenes/stadium.json)
+cli_test(bench_cpu_counts_too_many 2 "--counts 200000: at most [0-9]+ characters fit this device's [0-9]+ MiB storage-buffer range"
+         -- ${CLI} bench --pipeline cpu --counts 200000 --frames 5)
+cli_test(bench_gpu_counts_too_many 2 "--counts 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
+         bench --counts 1000,200000 --frames 5 --no-ceilings)
+cli_test(simulate_out_count_too_many 2 "--count 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
+         simulate --scene ${STADIUM} --count 200000 --out ${SCRATCH}/too_many.bin --seconds 0.1)
+cli_test(simulate_gpu_count_too_many 2 "--count 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
+         simulate --scene ${STADIUM} --count 200000 --animation gpu --seconds 0.1)
+cli_test(simulate_count_placement 2 "--count 200000: embedded default scene: groups\\[5\\]\\.placement\\.size" -- ${CLI}
+         simulate --count 200000 --seconds 0.1)
+add_test(NAME cli/view_count_too_many COMMAND sh -c "command -v xvfb-run >/dev/null || exit 77; xvfb-run -a ${EXPECT} 2 '--count 200000: 200000 characters, at most [0-9]+ fit this device' -- ${CLI} view --scene ${STADIUM} --count 200000 --frames 1")
+set_tests_properties(cli/view_count_too_many PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
 # Stale temporaries (item 12): a run killed while writing its manifest left render.json.tmp,
 # which --resume now removes; a SIGKILLed --video left OUT.mp4.tmp, which the next run removes.
 add_test(NAME cli/render_resume_stale_manifest_tmp COMMAND sh -c "rm -rf ${SCRATCH}/stale && ${CLI} render --frames 2 --width 32 --height 32 --out ${SCRATCH}/stale >/dev/null 2>&1 && echo half > ${SCRATCH}/stale/render.json.tmp && ${CLI} render --frames 3 --width 32 --height 32 --resume --out ${SCRATCH}/stale 2>&1 | grep -q 'removed the stale .*render\\.json\\.tmp' && test ! -e ${SCRATCH}/stale/render.json.tmp && test -e ${SCRATCH}/stale/frame_00002.png")
