@@ -401,6 +401,35 @@ cli_test(simulate_count_placement 2 "--count 200000: embedded default scene: gro
          simulate --count 200000 --seconds 0.1)
 add_test(NAME cli/view_count_too_many COMMAND sh -c "command -v xvfb-run >/dev/null || exit 77; xvfb-run -a ${EXPECT} 2 '--count 200000: 200000 characters, at most [0-9]+ fit this device' -- ${CLI} view --scene ${STADIUM} --count 200000 --frames 1")
 set_tests_properties(cli/view_count_too_many PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
+# The README's exit codes (0 success, 1 runtime failure: no Vulkan device, an unwritable or full
+# disk; 2 bad input), one test per code and command (issue 18). 130/143 are render's interrupt
+# tests (cli/render_interrupt_*); view's 0 is cli/view_xvfb_*, its 1 cli/view_no_display.
+set(NO_VK VK_DRIVER_FILES=${SCRATCH}/no_such_icd.json)
+set(NO_VK_TEXT "no Vulkan driver found")
+cli_test(exit_info_0 0 "Vulkan devices \\([0-9]+\\)" -- ${CLI} info)
+cli_test(exit_info_1 1 "${NO_VK_TEXT}" ${NO_VK} -- ${CLI} info)
+cli_test(exit_info_2 2 "--bogus" -- ${CLI} info --bogus)
+cli_test(exit_render_0 0 "wrote 1 frames" -- ${CLI} render --frames 1 --width 32 --height 32 --out ${SCRATCH}/exit_render)
+cli_test(exit_render_1 1 "${NO_VK_TEXT}" ${NO_VK} -- ${CLI} render --frames 1 --out ${SCRATCH}/exit_render_1)
+cli_test(exit_render_2 2 "--frames" -- ${CLI} render --frames 0 --out ${SCRATCH}/exit_render_2)
+cli_test(exit_view_2 2 "--width: Value 1\\.5 is not an integer" DISPLAY= -- ${CLI} view --width 1.5)
+cli_test(exit_bench_0 0 "\\| 10 \\|" -- ${CLI} bench --pipeline cpu --counts 10 --frames 3 --warmup 1 --width 32 --height 32
+         --out ${SCRATCH}/exit_bench)
+cli_test(exit_bench_1 1 "${NO_VK_TEXT}" ${NO_VK} -- ${CLI} bench --pipeline cpu --counts 10 --frames 3 --warmup 1)
+cli_test(exit_bench_2 2 "--counts: Value 0 not in range" -- ${CLI} bench --counts 0)
+cli_test(exit_simulate_0 0 "simulated" -- ${CLI} simulate --seconds 0.2)
+cli_test(exit_simulate_1 1 "${NO_VK_TEXT}" ${NO_VK} -- ${CLI} simulate --seconds 0.2 --out ${SCRATCH}/exit_simulate.bin)
+cli_test(exit_simulate_2 2 "--seconds" -- ${CLI} simulate --seconds -1)
+cli_test(exit_export_bvh_0 0 "wrote .*exit\\.bvh" -- ${CLI} export-bvh --seconds 0.5 --out ${SCRATCH}/exit.bvh)
+cli_test(exit_export_bvh_1 1 "--out: cannot write /proc/" -- ${CLI} export-bvh --out /proc/exit.bvh)
+cli_test(exit_export_bvh_2 2 "--fps" -- ${CLI} export-bvh --fps 0 --out ${SCRATCH}/exit_2.bvh)
+cli_test(exit_export_gltf_0 0 "wrote .*exit\\.glb" -- ${CLI} export-gltf --seconds 0.5 --out ${SCRATCH}/exit.glb)
+cli_test(exit_export_gltf_1 1 "--out: cannot write /proc/" -- ${CLI} export-gltf --out /proc/exit.glb)
+cli_test(exit_export_gltf_2 2 "--fps" -- ${CLI} export-gltf --fps 0 --out ${SCRATCH}/exit_2.glb)
+cli_test(exit_learn_1 1 "cannot write /proc/exit\\.csm\\.tmp" -- ${CLI} learn --config ${DATA}/learn_smoke.json
+         --mocap ${DATA} --out /proc/exit.csm)
+cli_test(exit_learn_2 2 "learn_map_folder\\.json" -- ${CLI} learn --config ${DATA}/learn_map_folder.json --mocap ${DATA}
+         --out ${SCRATCH}/exit_learn.csm)
 # Stale temporaries (item 12): a run killed while writing its manifest left render.json.tmp,
 # which --resume now removes; a SIGKILLed --video left OUT.mp4.tmp, which the next run removes.
 add_test(NAME cli/render_resume_stale_manifest_tmp COMMAND sh -c "rm -rf ${SCRATCH}/stale && ${CLI} render --frames 2 --width 32 --height 32 --out ${SCRATCH}/stale >/dev/null 2>&1 && echo half > ${SCRATCH}/stale/render.json.tmp && ${CLI} render --frames 3 --width 32 --height 32 --resume --out ${SCRATCH}/stale 2>&1 | grep -q 'removed the stale .*render\\.json\\.tmp' && test ! -e ${SCRATCH}/stale/render.json.tmp && test -e ${SCRATCH}/stale/frame_00002.png")
