@@ -42,7 +42,7 @@ void SynergyModel::validate(const std::string& source) const {
   try {
     skeleton.validate();
   } catch (const std::invalid_argument& e) {
-    throw InputError(source + ": skeleton: " + e.what());
+    throw InputError(source + ": " + e.what());  // the message starts "skeleton: "
   }
   const int joints = skeleton.joint_count();
   for (int j = 0; j < joints; ++j) {

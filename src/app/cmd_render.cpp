@@ -15,7 +15,10 @@
 #include "app/frame_stats.h"
 #include "app/interrupt.h"
 #include "app/render_scene.h"
+#include "anim/clip_playback.h"
 #include "app/scene_run.h"
+#include "io/bvh.h"
+#include "render/crowd_renderer.h"
 #include "app/progress.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
@@ -144,15 +147,30 @@ int run_render(RenderOptions& o) {
   // that a bad input file is reported before any Vulkan work.
   std::optional<vk::Context> context;  // declared first: destroyed after the scene's GPU objects
   std::optional<RenderScene> built;
-  if (!gpu_scene)
-    built = !o.bvh.empty() ? make_bvh_scene(o.bvh, o.count, o.seed)
-            : scene_run    ? make_scene_render(o.scene, o.model, o.count_given ? o.count : 0)
-                           : make_model_scene(o.model, o.count, o.seed, o.styles);
+  // The --bvh and --model/--styles grids: their file is read first (a bad one is reported before
+  // any Vulkan work), the crowd is built only once the device has accepted its size (below).
+  const bool cpu_grid = !gpu_scene && !scene_run;
+  const int grid_joints = !cpu_grid ? 0
+                          : !o.bvh.empty() ? clip_poses_from_bvh(load_bvh(o.bvh)).skeleton.joint_count()
+                                           : load_model_or_default(o.model).skeleton.joint_count();
+  if (!gpu_scene && scene_run) built = make_scene_render(o.scene, o.model, o.count_given ? o.count : 0);
   vk::ContextOptions copts;
   copts.device_name = o.device;
   copts.validation = o.validation;
   context.emplace(vk::options_from_environment(copts));
   vk::Context& ctx = *context;
+  auto refuse_cpu_crowd = [&](int count, int joints) {
+    const uint64_t limit = CrowdRenderer::max_instances(ctx, joints);
+    if (uint64_t(count) > limit)
+      throw InputError("--count " + std::to_string(count) + ": at most " + std::to_string(limit) +
+                       " characters fit this device's " + std::to_string(ctx.info().max_storage_buffer_range >> 20) +
+                       " MiB storage-buffer range with " + std::to_string(joints) +
+                       " joints each (the skin matrices of a CPU-animated crowd)");
+  };
+  if (cpu_grid) {
+    refuse_cpu_crowd(o.count, grid_joints);  // before building 200,000 walkers (3 s, 300 MB)
+    built = !o.bvh.empty() ? make_bvh_scene(o.bvh, o.count, o.seed) : make_model_scene(o.model, o.count, o.seed, o.styles);
+  }
 
   if (from_state) {
     StateRender state = make_state_render(ctx, o.state, o.model);
@@ -178,14 +196,7 @@ int run_render(RenderOptions& o) {
   }
   // The CPU-animated paths (--bvh, --styles/--model grids, --animation cpu) upload every
   // character's skin matrices into one storage buffer: refused here, before anything is written.
-  if (!built->submit) {
-    const uint64_t limit = CrowdRenderer::max_instances(ctx, built->joint_count);
-    if (uint64_t(built->count) > limit)
-      throw InputError("--count " + std::to_string(built->count) + ": at most " + std::to_string(limit) +
-                       " characters fit this device's " + std::to_string(ctx.info().max_storage_buffer_range >> 20) +
-                       " MiB storage-buffer range with " + std::to_string(built->joint_count) +
-                       " joints each (the skin matrices of a CPU-animated crowd)");
-  }
+  if (!built->submit) refuse_cpu_crowd(built->count, built->joint_count);
   // The output folder only once every input has loaded: bad input leaves nothing behind.
   {
     std::error_code ec;

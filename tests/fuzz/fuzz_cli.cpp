@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/cli.h"
+#include "value_mutator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<std::string> args = {"crowdsynth"};
@@ -28,4 +29,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   crowdsynth::Cli cli;
   (void)cli.parse(static_cast<int>(argv.size()), argv.data(), out, err);
   return 0;
+}
+
+// Value-level mutations (tests/fuzz/value_mutator.h): extreme numbers and reversed ranges in
+// otherwise well-formed text, half of the time.
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned seed) {
+  return crowdsynth::fuzz::mutate_text_values(data, size, max_size, seed);
 }

@@ -7,6 +7,7 @@
 
 #include "crowd/scene.h"
 #include "io/input_error.h"
+#include "value_mutator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace crowdsynth;
@@ -19,4 +20,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const InputError&) {
   }
   return 0;
+}
+
+// Value-level mutations (tests/fuzz/value_mutator.h): extreme numbers and reversed ranges in
+// otherwise well-formed text, half of the time.
+extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned seed) {
+  return crowdsynth::fuzz::mutate_text_values(data, size, max_size, seed);
 }
