@@ -152,8 +152,10 @@ LearnConfig parse_learn_config(const std::string& text, const std::filesystem::p
       const bool is_path =
           clip.map_name.find('/') != std::string::npos || clip.map_name.ends_with(".json");
       clip.map_file = is_path ? folder / clip.map_name : maps / (clip.map_name + ".json");
-      // load_joint_map names what the map is when it is not a regular file (a folder was
-      // reported as "does not exist").
+      // A map that is there but not a regular file (a folder was reported as "does not exist")
+      // is named as what it is by load_joint_map.
+      if (!std::filesystem::exists(clip.map_file, ec))
+        fail(path, cat + "map", "joint map " + clip.map_file.string() + " does not exist");
       try {
         clip.map = load_joint_map(clip.map_file);
       } catch (const InputError& e) {

@@ -1,11 +1,16 @@
 // `crowdsynth simulate`: runs a scene without rendering and reports its metrics, or (--out)
 // records the state every output frame needs for `render --state` (io/crowd_state.h).
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <cstring>
+#include <cerrno>
 #include <string_view>
 #include <string>
 
@@ -55,6 +60,10 @@ int run_record(const SimulateOptions& o, bool animation_given) {
     const std::filesystem::path parent = std::filesystem::absolute(o.out).parent_path();
     if (!std::filesystem::is_directory(parent))
       throw InputError("--out: cannot write " + o.out + ": " + parent.string() + " is not an existing folder");
+    // An unwritable folder (a read-only mount, no permission) is a runtime failure (exit 1, as
+    // the README's table says), reported with its reason before any Vulkan work.
+    if (::access(parent.c_str(), W_OK) != 0)
+      throw std::runtime_error("--out: cannot write " + o.out + ": " + parent.string() + ": " + std::strerror(errno));
   }
   // Bad model or scene files are reported before any Vulkan work.
   {

@@ -265,7 +265,9 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
     double fps = 30.0;
   };
   auto data = std::make_shared<Data>();
-  data->model = load_model_or_default(model_path);
+  // The model without load_model_or_default's body check: a recording made with another model is
+  // reported as that first (its body is built, naming the file, below).
+  data->model = model_path.empty() ? decode_model(default_model_bytes(), "embedded default model") : load_model(model_path);
   data->reader = std::make_unique<CrowdStateReader>(state_path);
   const CrowdStateHeader& h = data->reader->header();
   const SynergyModel& model = data->model;
@@ -285,7 +287,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
   RenderScene& s = out.scene;
   out.fps = h.fps;
   out.frames = h.frames;
-  s.mesh = make_humanoid_mesh(model.skeleton);
+  s.mesh = make_humanoid_mesh(model.skeleton, model_name);
   // The bodies as the scene run built them: its character files, checked by fingerprint.
   data->bodies = make_recorded_bodies(data->reader->bodies(), model, s.mesh, state_path);
   for (size_t t = 0; t < data->bodies.meshes.size(); ++t)

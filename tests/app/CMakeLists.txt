@@ -165,7 +165,7 @@ add_test(NAME cli/export_bvh_full_disk COMMAND ${SMALL_DISK} full 1 "--out: cann
          walk.bvh -- ${CLI} export-bvh --seconds 4)
 add_test(NAME cli/export_gltf_full_disk COMMAND ${SMALL_DISK} full 1 "--out: cannot write .*walk\\.glb.*No space left on device"
          walk.glb -- ${CLI} export-gltf --seconds 2)
-add_test(NAME cli/simulate_read_only COMMAND ${SMALL_DISK} ro 1 "cannot write .*state\\.bin\\.tmp: Read-only file system"
+add_test(NAME cli/simulate_read_only COMMAND ${SMALL_DISK} ro 1 "--out: cannot write .*state\\.bin: .*: Read-only file system"
          state.bin -- ${CLI} simulate --seconds 0.2)
 set_tests_properties(cli/export_bvh_full_disk cli/export_gltf_full_disk cli/simulate_read_only PROPERTIES
                      ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77)

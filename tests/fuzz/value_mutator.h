@@ -25,11 +25,34 @@ extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
 namespace crowdsynth::fuzz {
 
 inline const std::vector<std::string>& extreme_tokens() {
-  static const std::vector<std::string> t = {
-      "1e-310", "4.9e-324", "1e-46", "1e-300", "1e-9", "3.4028235e38", "-3.4028235e38", "3.5e38",
-      "1.7976931348623157e308", "-1.7976931348623157e308", "1e999", "-1e999", "0", "-0", "-1",
-      "2147483647", "2147483648", "4294967295", "4294967296", "18446744073709551615",
-      "18446744073709551616", "1000000", "1e6", "1e7", "100000000", "-2147483649", "0.5", "1e-4"};
+  static const std::vector<std::string> t = {"1e-310",
+                                             "4.9e-324",
+                                             "1e-46",
+                                             "1e-300",
+                                             "1e-9",
+                                             "3.4028235e38",
+                                             "-3.4028235e38",
+                                             "3.5e38",
+                                             "1.7976931348623157e308",
+                                             "-1.7976931348623157e308",
+                                             "1e999",
+                                             "-1e999",
+                                             "0",
+                                             "-0",
+                                             "-1",
+                                             "2147483647",
+                                             "2147483648",
+                                             "4294967295",
+                                             "4294967296",
+                                             "18446744073709551615",
+                                             "18446744073709551616",
+                                             "1000000",
+                                             "1e6",
+                                             "1e7",
+                                             "100000000",
+                                             "-2147483649",
+                                             "0.5",
+                                             "1e-4"};
   return t;
 }
 
@@ -38,7 +61,8 @@ inline std::vector<std::pair<size_t, size_t>> number_spans(const uint8_t* d, siz
   std::vector<std::pair<size_t, size_t>> out;
   auto digit = [&](size_t i) { return i < n && d[i] >= '0' && d[i] <= '9'; };
   for (size_t i = 0; i < n;) {
-    const bool sign = (d[i] == '-' || d[i] == '+') && (digit(i + 1) || (i + 2 < n && d[i + 1] == '.' && digit(i + 2)));
+    const bool sign = (d[i] == '-' || d[i] == '+') &&
+                      (digit(i + 1) || (i + 2 < n && d[i + 1] == '.' && digit(i + 2)));
     if (!digit(i) && !sign && !(d[i] == '.' && digit(i + 1))) {
       ++i;
       continue;
@@ -59,7 +83,8 @@ inline std::vector<std::pair<size_t, size_t>> number_spans(const uint8_t* d, siz
   return out;
 }
 
-inline size_t replace_span(uint8_t* data, size_t size, size_t max_size, size_t b, size_t e, const std::string& with) {
+inline size_t replace_span(uint8_t* data, size_t size, size_t max_size, size_t b, size_t e,
+                           const std::string& with) {
   const size_t new_size = size - (e - b) + with.size();
   if (new_size > max_size) return 0;
   std::memmove(data + b + with.size(), data + e, size - e);
@@ -102,10 +127,19 @@ inline size_t mutate_binary_values(uint8_t* data, size_t size, size_t max_size, 
     n = LLVMFuzzerMutate(data, size, max_size);
   } else {
     const size_t at = (rng() % (size / 4)) * 4;
-    const float floats[] = {1e-45f, 1e-38f, 3.4028235e38f, -3.4028235e38f, 0.0f, -0.0f, 1e-9f, 1e9f,
-                            std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()};
+    const float floats[] = {1e-45f,
+                            1e-38f,
+                            3.4028235e38f,
+                            -3.4028235e38f,
+                            0.0f,
+                            -0.0f,
+                            1e-9f,
+                            1e9f,
+                            std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::infinity()};
     const double doubles[] = {4.9e-324, 1e-300, 1e-9, 1.7976931348623157e308, -1.0, 0.0, 1e300};
-    const uint32_t counts[] = {0u, 1u, 0x7fffffffu, 0x80000000u, 0xffffffffu, 1000000u, 65536u, 4097u};
+    const uint32_t counts[] = {0u,          1u,       0x7fffffffu, 0x80000000u,
+                               0xffffffffu, 1000000u, 65536u,      4097u};
     switch (rng() % 3) {
       case 0: {
         const float v = floats[rng() % std::size(floats)];
