@@ -113,6 +113,9 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   int style_count() const override { return static_cast<int>(model_.styles.size()); }
   std::span<CharacterControl> controls() override { return controls_; }
   std::span<float> blends() override { return blends_; }
+  // The controls and blend rows of the last step, read-only (metrics).
+  std::span<const CharacterControl> controls() const { return controls_; }
+  std::span<const float> blends() const { return blends_; }
   void set_coupling(const CouplingGraph* graph) override;
   void set_coupling_strength(float strength) override;
   void step(double dt) override;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "anim/synthesized_walk.h"
+#include "anim/walk_ground.h"
 #include "app/command.h"
 #include "app/output_check.h"
 #include "app/render_scene.h"
@@ -60,6 +61,7 @@ int run_export(const ExportOptions& o) {
   std::printf("wrote %s (%d frames at %g fps, %s, %s drive)\n", o.out.c_str(), frames, o.fps,
               choice.description.c_str(),
               choice.drive == SynergyCrowd::Drive::Oscillators ? "oscillator" : "phase");
+  print_walk_ground(model, walk, choice.description);
   return kExitOk;
 }
 

@@ -13,6 +13,7 @@
 
 #include "anim/humanoid_mesh.h"
 #include "anim/synthesized_walk.h"
+#include "anim/walk_ground.h"
 #include "app/command.h"
 #include "app/output_check.h"
 #include "app/scene_run.h"
@@ -166,6 +167,7 @@ int export_walk(const ExportGltfOptions& o, const SynergyModel& model) {
               o.out.c_str(), walk.frame_count, o.fps, double(times.back()),
               choice.description.c_str(),
               choice.drive == SynergyCrowd::Drive::Oscillators ? "oscillator" : "phase");
+  print_walk_ground(model, walk, choice.description);
   return kExitOk;
 }
 

@@ -4,6 +4,10 @@
 #include <exception>
 #include <sstream>
 
+#include <cstdio>
+
+#include "anim/humanoid_mesh.h"
+#include "anim/walk_ground.h"
 #include "io/input_error.h"
 
 namespace crowdsynth {
@@ -80,6 +84,15 @@ WalkChoice choose_walk(const SynergyModel& model, const std::string& style,
     w.drive = SynergyCrowd::Drive::Oscillators;
   }
   return w;
+}
+
+void print_walk_ground(const SynergyModel& model, const SynthesizedWalk& walk, const std::string& label) {
+  try {
+    const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
+    std::printf("%s", walk_ground_summary(measure_walk_ground(model, mesh, walk, label)).c_str());
+  } catch (const std::exception& e) {
+    std::printf("feet (skinned mesh): not measured (%s)\n", e.what());
+  }
 }
 
 }  // namespace crowdsynth

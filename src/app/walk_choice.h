@@ -6,6 +6,7 @@
 
 #include "anim/synergy_crowd.h"
 #include "anim/synergy_model.h"
+#include "anim/synthesized_walk.h"
 
 namespace crowdsynth {
 
@@ -22,5 +23,9 @@ struct WalkChoice {
 // bad or repeated weight, all-zero weights, the oscillator drive without a LUT.
 WalkChoice choose_walk(const SynergyModel& model, const std::string& style,
                        const std::string& blend, const std::string& drive);
+
+// Prints the skinned-feet metrics of `walk` on the procedural humanoid (anim/walk_ground.h) as
+// one line on stdout, or why they could not be taken (a skeleton the humanoid cannot dress).
+void print_walk_ground(const SynergyModel& model, const SynthesizedWalk& walk, const std::string& label);
 
 }  // namespace crowdsynth

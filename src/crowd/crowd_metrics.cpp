@@ -234,6 +234,29 @@ nlohmann::json coupling_json(const CouplingReport& c) {
                      {"largest", list}};
   return j;
 }
+nlohmann::json ground_json(const StyleGroundReport& g) {
+  return {{"style", g.style},
+          {"stance_sole_p5_m", g.stance_sole_p5},
+          {"stance_sole_min_m", g.stance_sole_min},
+          {"lowest_sole_m", g.lowest_sole},
+          {"stance_samples", g.stance_samples},
+          {"swing_clearance_p50_m", g.swing_clearance_p50},
+          {"swing_clearance_min_m", g.swing_clearance_min},
+          {"swings_clearing", g.swings_clearing},
+          {"swings", g.swings},
+          {"toe_slide_per_stance_mean_m", g.slide_mean},
+          {"toe_slide_per_stance_p95_m", g.slide_p95},
+          {"stances", g.stances},
+          {"pelvis_ripple", g.pelvis_ripple},
+          {"pelvis_windows", g.windows},
+          {"heel_strike_deg", g.heel_strike_deg},
+          {"strikes", g.strikes},
+          {"sole_asymmetry_m", g.sole_asymmetry},
+          {"toe_asymmetry_m", g.toe_asymmetry},
+          {"jerk", {{"samples", g.jerk_samples}, {"p95", g.jerk_p95}, {"p99", g.jerk_p99}, {"max", g.jerk_max},
+                    {"p99_straight", g.jerk_p99_straight}, {"p99_turning", g.jerk_p99_turning},
+                    {"turning_samples", g.jerk_turning_samples}}}};
+}
 nlohmann::json slip_json(const SlipStats& s) {
   return {{"max_m", s.max}, {"mean_m", s.mean}, {"p99_m", s.p99}, {"samples", s.samples}};
 }
@@ -285,6 +308,9 @@ std::string metrics_json(const MetricsReport& r, bool with_series) {
   j["mean_speed_mps"] = r.mean_speed;
   j["max_joint_jerk"] = r.jerk_measured ? nlohmann::json(r.max_jerk) : nlohmann::json(nullptr);
   j["mean_joint_jerk"] = r.jerk_measured ? nlohmann::json(r.mean_jerk) : nlohmann::json(nullptr);
+  nlohmann::json feet = nlohmann::json::array();
+  for (const StyleGroundReport& g : r.ground) feet.push_back(ground_json(g));
+  j["skinned_feet"] = feet;
   if (r.coupling_active) j["coupling"] = {{"start", coupling_json(r.coupling_start)}, {"end", coupling_json(r.coupling_end)}};
   return j.dump(2) + "\n";
 }
@@ -334,6 +360,19 @@ std::string metrics_summary(const MetricsReport& r) {
       }
     }
     s += "\n";
+  }
+  if (!r.ground.empty())
+    s += "skinned feet per style (cm; slide per stance; ripple (max-min)/mean per 1 s; jerk rad/s^3):\n";
+  for (const StyleGroundReport& g : r.ground) {
+    std::snprintf(buf, sizeof(buf),
+                  "  %s: stance sole p5 %.1f min %.1f; swing clearance p50 %.1f min %.1f (%.0f%% clear); "
+                  "L-R sole %.2f toe %.2f; toe slide %.1f; pelvis ripple %.2f; heel strike %+.1f deg; "
+                  "jerk p95 %.0f p99 %.0f max %.0f, p99 turning/straight %.0f/%.0f\n",
+                  g.style.c_str(), g.stance_sole_p5 * 100, g.stance_sole_min * 100, g.swing_clearance_p50 * 100,
+                  g.swing_clearance_min * 100, g.swings_clearing * 100, g.sole_asymmetry * 100, g.toe_asymmetry * 100,
+                  g.slide_mean * 100, g.pelvis_ripple, g.heel_strike_deg, g.jerk_p95, g.jerk_p99, g.jerk_max,
+                  g.jerk_p99_turning, g.jerk_p99_straight);
+    s += buf;
   }
   if (r.coupling_active) {
     std::snprintf(buf, sizeof(buf),

@@ -10,7 +10,9 @@
 //   - foot skating: per step, the horizontal world displacement of the planted (anchored) foot
 //     and of every foot whose contact bit is set in both steps (includes the unanchored foot in
 //     double support); max, mean and 99th percentile, metres per step;
-//   - ground penetration: how far an ankle goes below the ground (metres);
+//   - ground penetration: how far an ankle goes below the ground (metres); the skinned soles'
+//     penetration, clearance, slide, pelvis ripple, heel strike, asymmetry and jerk per style are
+//     in `ground` (crowd_ground_metrics.h);
 //   - style-blend smoothness: the largest third time difference of the joint-angle DOFs (rad/s^3),
 //     when the animation gives its DOFs (observe_dofs; the CPU animation does).
 // Memory is allocated at construction; observing allocates nothing (the order-parameter series
@@ -22,6 +24,7 @@
 
 #include <glm/glm.hpp>
 
+#include "anim/foot_ground_stats.h"
 #include "crowd/crowd_coupling.h"
 #include "crowd/crowd_simulation.h"
 #include "crowd/spatial_grid.h"
@@ -73,6 +76,8 @@ struct MetricsReport {
   double max_jerk = 0.0, mean_jerk = 0.0;        // rad/s^3
   int64_t contact_events = 0;
   double mean_speed = 0.0;                       // m/s, root path length / time
+  // The skinned feet per style (crowd_ground_metrics.h), when the scene ran on the CPU animation.
+  std::vector<StyleGroundReport> ground;
   CouplingReport coupling_start, coupling_end;
   bool coupling_active = false;
 };

@@ -23,10 +23,11 @@ SceneRunner::SceneRunner(const Scene& scene, const SynergyModel& model, bool mea
     anim_ = factory(setup_, inverse_bind_);
   } else {
     // The groups' characters and sizes (their leg lengths set their stride and contacts).
-    const CrowdBodies bodies = make_scene_bodies(scene, model, humanoid).bodies;
-    auto cpu = std::make_unique<CpuCrowdAnimation>(model, bodies, setup_.controls, setup_.blends, setup_.phase);
+    const SceneBodies bodies = make_scene_bodies(scene, model, humanoid);
+    auto cpu = std::make_unique<CpuCrowdAnimation>(model, bodies.bodies, setup_.controls, setup_.blends, setup_.phase);
     cpu_ = cpu.get();
     anim_ = std::move(cpu);
+    if (measure) ground_ = std::make_unique<CrowdGroundMetrics>(*cpu_, bodies.meshes, scene.dt);
   }
   sim_ = std::make_unique<CrowdSimulation>(scene, model, setup_, *anim_, options);
   if (measure) {
@@ -41,6 +42,7 @@ void SceneRunner::step() {
   if (metrics_) {
     metrics_->observe(*sim_);
     if (cpu_) metrics_->observe_dofs(cpu_->dofs(), angle_dofs_);
+    if (ground_) ground_->observe(*cpu_);
   }
 }
 
@@ -50,7 +52,9 @@ void SceneRunner::run_until(double seconds) {
 
 MetricsReport SceneRunner::report(int lambda2_iterations) const {
   if (!metrics_) throw std::logic_error("scene runner was created without metrics");
-  return metrics_->report(*sim_, lambda2_iterations);
+  MetricsReport r = metrics_->report(*sim_, lambda2_iterations);
+  if (ground_) r.ground = ground_->report();
+  return r;
 }
 
 }  // namespace crowdsynth

@@ -8,6 +8,7 @@
 
 #include "anim/crowd_animation.h"
 #include "anim/synergy_model.h"
+#include "crowd/crowd_ground_metrics.h"
 #include "crowd/crowd_metrics.h"
 #include "crowd/crowd_setup.h"
 #include "crowd/crowd_simulation.h"
@@ -54,6 +55,7 @@ class SceneRunner {
   const CpuCrowdAnimation* cpu_ = nullptr;
   std::unique_ptr<CrowdSimulation> sim_;
   std::unique_ptr<CrowdMetrics> metrics_;
+  std::unique_ptr<CrowdGroundMetrics> ground_;  // CPU animation only
   std::vector<uint8_t> angle_dofs_;
 };
 

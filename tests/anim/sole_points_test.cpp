@@ -1,0 +1,123 @@
+// Sole points of a skinned mesh (the vertex subset the ground metrics skin) and the per-style
+// ground statistics built on them: known poses give known heights, pitches, clearances, slides,
+// ripples and asymmetries.
+#include "anim/sole_points.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "anim/foot_ground_stats.h"
+#include "anim/humanoid_mesh.h"
+#include "anim/skinning.h"
+#include "io/model_file.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+const SynergyModel& model() {
+  static const SynergyModel m = load_model(test::source_dir() / "assets" / "default_model.csm");
+  return m;
+}
+
+int joint(const Skeleton& s, const char* name) {
+  for (int j = 0; j < s.joint_count(); ++j)
+    if (s.names[j] == name) return j;
+  return -1;
+}
+
+// Skin matrices of the bind pose moved by `m`, with joint `j` (and below: here only the foot and
+// toe) additionally rotated by `foot` about its own bind position.
+std::vector<gpu::SkinMatrix> skins(const SkinnedMesh& mesh, const glm::mat4& m, int j = -1, int toe = -1,
+                                   const glm::mat4& foot = glm::mat4(1.0f)) {
+  std::vector<gpu::SkinMatrix> out;
+  const glm::vec3 pivot = j >= 0 ? glm::vec3(glm::inverse(mesh.inverse_bind[size_t(j)])[3]) : glm::vec3(0.0f);
+  const glm::mat4 about = glm::translate(glm::mat4(1.0f), pivot) * foot * glm::translate(glm::mat4(1.0f), -pivot);
+  for (size_t k = 0; k < mesh.inverse_bind.size(); ++k)
+    out.push_back(to_skin_matrix(int(k) == j || int(k) == toe ? m * about : m));
+  return out;
+}
+
+TEST(SolePoints, BindPoseLowestVertexIsTheShoeBottom) {
+  const SkinnedMesh mesh = make_humanoid_mesh(model().skeleton);
+  const SolePoints soles = make_sole_points(mesh, model().skeleton);
+  const int lfoot = joint(model().skeleton, "lfoot");
+  float expected = INFINITY;
+  for (size_t v = 0; v < mesh.vertex_count(); ++v)
+    for (int k = 0; k < 4; ++k)
+      if (mesh.joints[v][k] == lfoot && mesh.weights[v][k] > 0.5f) expected = std::min(expected, mesh.positions[v].y);
+  ASSERT_FALSE(soles.position[0].empty());
+  ASSERT_FALSE(soles.position[1].empty());
+  // A small subset: the ground metrics skin it for every character and step.
+  EXPECT_LT(soles.position[0].size(), mesh.vertex_count() / 5);
+  SoleSample s;
+  skin_sole_points(soles, skins(mesh, glm::mat4(1.0f)), s);
+  EXPECT_FLOAT_EQ(s.lowest[0], expected);
+  EXPECT_NEAR(s.lowest[0], s.lowest[1], 1e-5f);  // the mesh is mirror-symmetric
+  EXPECT_NEAR(s.pitch_deg[0], 0.0f, 1e-3f);
+  // Raised by 10 cm: 10 cm higher, pitch unchanged.
+  SoleSample up;
+  skin_sole_points(soles, skins(mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0.1f, -0.2f))), up);
+  EXPECT_NEAR(up.lowest[0] - s.lowest[0], 0.1f, 1e-5f);
+  EXPECT_NEAR(up.toe[1].x - s.toe[1].x, 0.3f, 1e-5f);
+}
+
+TEST(SolePoints, PitchAndToeFollowTheFoot) {
+  const Skeleton& sk = model().skeleton;
+  const SkinnedMesh mesh = make_humanoid_mesh(sk);
+  const SolePoints soles = make_sole_points(mesh, sk);
+  const int lfoot = joint(sk, "lfoot"), ltoes = joint(sk, "ltoes");
+  SoleSample flat, raised;
+  skin_sole_points(soles, skins(mesh, glm::mat4(1.0f)), flat);
+  // Toe up by 15 degrees about the lateral axis (+X: toe up is a negative angle about +X for a
+  // +Z foot).
+  const glm::mat4 toe_up = glm::rotate(glm::mat4(1.0f), glm::radians(-15.0f), glm::vec3(1, 0, 0));
+  skin_sole_points(soles, skins(mesh, glm::mat4(1.0f), lfoot, ltoes, toe_up), raised);
+  EXPECT_NEAR(raised.pitch_deg[0], 15.0f, 0.5f);
+  EXPECT_NEAR(raised.pitch_deg[1], 0.0f, 1e-3f);
+  EXPECT_GT(raised.toe[0].y, flat.toe[0].y + 0.02f);  // the toe point lies ~10 cm ahead of the ankle
+  EXPECT_LT(raised.lowest[0], flat.lowest[0]);         // the heel goes down
+}
+
+// One walker, 60 Hz: the left foot planted for 30 steps at sole height -2 cm then swinging for 30
+// up to +4 cm, the right foot always planted at +1 cm; the toe slides 5 cm over each stance; the
+// pelvis speed alternates 1 and 2 m/s.
+TEST(FootGroundStats, KnownSeriesGiveKnownFigures) {
+  const double dt = 1.0 / 60.0;
+  FootGroundStats stats({"a", "b"}, 1, dt);
+  glm::vec2 pelvis(0.0f);
+  for (int i = 0; i < 600; ++i) {
+    const int k = i % 60;
+    const bool left_stance = k < 30;
+    SoleSample s;
+    s.lowest[0] = left_stance ? -0.02f : float(0.04 * std::sin(3.14159265 * (k - 30) / 30.0));
+    s.lowest[1] = 0.01f;
+    s.toe[0] = glm::vec3(left_stance ? 0.05f * k / 29.0f : 0.05f, 0.0f, 0.0f);
+    s.toe[1] = glm::vec3(1.0f, 0.0f, 0.0f);
+    s.pitch_deg[0] = 12.0f;  // at every frame, so at every touch-down
+    pelvis.x += float((i % 2 ? 2.0 : 1.0) * dt);
+    stats.observe(0, 1, s, (left_stance ? 1u : 0u) | 2u, pelvis);
+    stats.observe_jerk(1, i % 10 == 0, i % 10 == 0 ? 1000.0 : 10.0);
+  }
+  const std::vector<StyleGroundReport> r = stats.report();
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].style, "b");
+  EXPECT_NEAR(r[0].stance_sole_p5, -0.02, 0.001);
+  EXPECT_NEAR(r[0].stance_sole_min, -0.02, 1e-6);
+  EXPECT_NEAR(r[0].swing_clearance_p50, 0.04, 0.002);
+  EXPECT_EQ(r[0].swings, 9);  // the first swing's lift-off and the last's touch-down are seen
+  EXPECT_DOUBLE_EQ(r[0].swings_clearing, 1.0);
+  EXPECT_NEAR(r[0].slide_mean, 0.05, 0.002);
+  EXPECT_NEAR(r[0].pelvis_ripple, (2.0 - 1.0) / 1.5, 0.02);
+  EXPECT_NEAR(r[0].heel_strike_deg, 12.0, 1e-6);
+  EXPECT_NEAR(r[0].sole_asymmetry, 0.03, 1e-5);
+  EXPECT_NEAR(r[0].jerk_p99_turning, 1000.0, 30.0);
+  EXPECT_NEAR(r[0].jerk_p99_straight, 10.0, 0.3);
+  EXPECT_DOUBLE_EQ(r[0].jerk_max, 1000.0);
+}
+
+}  // namespace
+}  // namespace crowdsynth
