@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "io/input_error.h"
 
 namespace crowdsynth::learn {
+
+const std::array<int, 4> kFootJoints = {kLFoot, kLToes, kRFoot, kRToes};
 
 // Measured with the identity map on the 26 CMU-16 retargeted clips (the stance ankle height
 // g_s of each clip, see retarget_clip): median 0.0645 m, range 0.059..0.070 m. The canonical rest
@@ -22,6 +25,11 @@ namespace {
 // few frames in which the source's foot penetrates the floor. (On CMU-16 the 5th/10th/20th
 // percentiles differ by < 6 mm.)
 constexpr double kStanceAnklePercentile = 0.10;
+// Stance frames of a foot, for its stance pitch: the frames in which its ankle is among the
+// lowest quarter of its own ankle heights over the clip. A walking foot is in stance for about
+// 60 % of the cycle; its lowest quarter is the flat-foot part of it (after the heel strike, before
+// the heel rises), which the median then takes.
+constexpr double kStanceFootShare = 0.25;
 // Bones shorter than this (metres) cannot define a direction (zero offsets chain joints in cgspeed
 // files); real bones used for alignment are >= 4 cm in every family here.
 constexpr double kMinBoneLength = 1e-4;
@@ -74,6 +82,50 @@ double percentile(std::vector<double> v, double q) {
 
 std::string map_label(const JointMap& map) {
   return "joint map '" + map.name + "' (" + map.source + ")";
+}
+
+// The canonical direction of joint j's bone in its own frame: to its single child, or to its End
+// Site for the toes.
+glm::dvec3 canonical_bone(int j) {
+  const Skeleton& cs = canonical_skeleton();
+  const int i = canonical_skeleton_index(j);
+  return glm::normalize(glm::dvec3(cs.offsets[i + 1]));  // children and End Sites follow their joint
+}
+
+double pitch_of(const glm::dvec3& d) {
+  return std::atan2(d.y, std::hypot(d.x, d.z));
+}
+
+// Per foot joint (kFootJoints order): the median pitch of its canonical bone (rest alignment
+// only) over its side's stance frames (kStanceFootShare), less its canonical rest pitch.
+// source_pose(f) fills sp / sw with frame f's source world pose.
+std::array<double, 4> stance_pitches(int frame_count, const std::function<void(int)>& source_pose,
+                                     const std::vector<glm::dvec3>& sp, const std::vector<glm::dquat>& sw,
+                                     const RetargetRig& rig) {
+  std::array<std::vector<double>, 2> ankle;
+  std::array<std::vector<double>, 4> pitch;
+  for (int f = 0; f < frame_count; ++f) {
+    source_pose(f);
+    for (int k = 0; k < 4; ++k) {
+      const int j = kFootJoints[k];
+      const glm::dvec3 d = rig.facing * sw[rig.source_index[j]] * rig.alignment[j] * canonical_bone(j);
+      pitch[k].push_back(pitch_of(d));
+    }
+    ankle[0].push_back(sp[rig.source_index[kLFoot]].y);
+    ankle[1].push_back(sp[rig.source_index[kRFoot]].y);
+  }
+  std::array<double, 4> out{};
+  for (int side = 0; side < 2; ++side) {
+    const double cut = percentile(ankle[side], kStanceFootShare);
+    for (int k = 2 * side; k < 2 * side + 2; ++k) {
+      std::vector<double> stance;
+      for (int f = 0; f < frame_count; ++f)
+        if (ankle[side][f] <= cut) stance.push_back(pitch[k][f]);
+      // The canonical rest direction of every foot and toe bone is horizontal (+Z).
+      out[k] = percentile(stance, 0.5) - pitch_of(canonical_bone(kFootJoints[k]));
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -240,7 +292,7 @@ CanonicalMotion retarget_clip(const BvhClip& clip, const JointMap& map) {
   std::vector<glm::dvec3> sp(ns);
   std::vector<double> ankle_min(clip.frame_count);
   std::vector<glm::dvec3> source_root(clip.frame_count);
-  for (int f = 0; f < clip.frame_count; ++f) {
+  auto source_pose = [&](int f) {
     bvh_frame_pose(clip, f, lq, lt);
     for (int i = 0; i < ns; ++i) sl[i] = glm::dquat(lq[i]);
     // Non-root translation channels are rare; honour them by offsetting through lt.
@@ -255,6 +307,19 @@ CanonicalMotion retarget_clip(const BvhClip& clip, const JointMap& map) {
         sw[i] = sw[p] * sl[i];
       }
     }
+  };
+  // Flat stance feet: the rest alignment maps the canonical foot onto the source's rest foot,
+  // which carries the source's own rest direction (100STYLE's ankle -> ball points 26.9 deg down,
+  // the CMU canonical one is horizontal) into every stance. A mesh is built with its sole flat
+  // in its rest pose (the procedural humanoid, glTF characters), so each foot and toe segment is
+  // turned, once per clip, by the pitch that brings its median stance direction onto its
+  // canonical rest direction: the stance sole is flat, the motion about it is the source's.
+  rig.stance_pitch = stance_pitches(clip.frame_count, source_pose, sp, sw, rig);
+  for (int k = 0; k < 4; ++k)
+    rig.alignment[kFootJoints[k]] =
+        rig.alignment[kFootJoints[k]] * glm::angleAxis(rig.stance_pitch[k], glm::dvec3(1, 0, 0));
+  for (int f = 0; f < clip.frame_count; ++f) {
+    source_pose(f);
     for (int j = 0; j < kCanonicalJointCount; ++j)
       cw[canonical_skeleton_index(j)] = rig.facing * sw[rig.source_index[j]] * rig.alignment[j];
     glm::dquat* local = out.local_rotations.data() + static_cast<size_t>(f) * nc;
@@ -271,6 +336,7 @@ CanonicalMotion retarget_clip(const BvhClip& clip, const JointMap& map) {
   }
   rig.source_stance_ankle_height = percentile(ankle_min, kStanceAnklePercentile);
   out.source_stance_ankle_height = rig.source_stance_ankle_height;
+  out.stance_pitch = rig.stance_pitch;
   for (int f = 0; f < clip.frame_count; ++f) {
     glm::dvec3 p = rig.facing * source_root[f];
     p.x *= rig.scale;

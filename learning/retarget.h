@@ -49,7 +49,14 @@ struct RetargetRig {
   glm::dquat facing{1, 0, 0, 0};                             // F (a yaw about +Y)
   double scale = 1.0;                                        // canonical / source leg length
   double source_stance_ankle_height = 0.0;                   // g_s, metres in the source
+  // Per foot joint (kFootJoints order): the median pitch (radians, toe up > 0) its canonical bone
+  // had at stance with the rest alignment alone; retarget_clip turns the alignment by it so the
+  // stance foot lies along its canonical rest direction (flat). Zero from make_retarget_rig.
+  std::array<double, 4> stance_pitch{};
 };
+
+// lfoot, ltoes, rfoot, rtoes: the joints whose stance pitch retarget_clip flattens.
+extern const std::array<int, 4> kFootJoints;
 
 // A clip on the canonical skeleton. Y up, the floor near y = 0.
 struct CanonicalMotion {
@@ -58,6 +65,7 @@ struct CanonicalMotion {
   double frame_time = 0.0;  // seconds
   double scale = 1.0;       // RetargetRig::scale (canonical metres per source metre)
   double source_stance_ankle_height = 0.0;  // g_s of the clip, metres in the source (see above)
+  std::array<double, 4> stance_pitch{};     // RetargetRig::stance_pitch of the clip, radians
   // frame_count x canonical_skeleton().joint_count(), frame-major; identity for End Sites.
   std::vector<glm::dquat> local_rotations;
   // frame_count world positions of the pelvis, metres on the canonical body.

@@ -14,6 +14,8 @@
 #include "learn_config.h"
 #include "learning_report.h"
 #include "lut_bake.h"
+#include "retarget.h"
+#include "stance_floor.h"
 #include "svr_maps.h"
 #include "learning_report_write.h"
 #include "model_builder.h"
@@ -146,6 +148,12 @@ int run_learn(const LearnOptions& o) {
   }
   for (const learn::DroppedDof& d : data.report.dropped) prov["dropped_dofs"].push_back(d.name);
   SynergyModel model = learn::build_synergy_model(data, fit, prov);
+  // Each style's synthesized stance back on the canonical floor (stance_floor.h).
+  const std::vector<double> shifts = learn::level_stance_floor(model, learn::kCanonicalStanceAnkleHeight);
+  std::fprintf(stderr, "learn: stance floor, root height moved by");
+  for (size_t s = 0; s < shifts.size(); ++s)
+    std::fprintf(stderr, "%s %s %+.1f cm", s ? "," : "", model.styles[s].name.c_str(), shifts[s] * 100.0);
+  std::fprintf(stderr, "\n");
   // Dynamic primitives: one epsilon-SVR per (DOF, source) from the oscillator state to the
   // delayed source, baked into the lookup table the runtime samples.
   learn::SvrMapSet maps = learn::train_svr_maps(model);

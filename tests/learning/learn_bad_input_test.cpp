@@ -125,7 +125,10 @@ TEST(LearnBadInputRealData, Cgspeed131InPlaceCyclesAreRejectedWithTheReason) {
   }
   EXPECT_EQ(in_place, 1);  // measured: frames 787-932, -0.02 m/s
   EXPECT_EQ(b.cycles_accepted, 0);
-  EXPECT_EQ(b.no_cycle_reason.rfind("all 2 cycles rejected: #0 duration", 0), 0u)
+  // Measured: "all 1 cycles rejected: #0 mean forward speed 0.18 m/s ..." since the retargeting
+  // flattens stance feet (its toes now meet the contact rule differently; before: 2 cycles, the
+  // first one too long).
+  EXPECT_EQ(b.no_cycle_reason.rfind("all 1 cycles rejected: #0 mean forward speed", 0), 0u)
       << b.no_cycle_reason;
   ASSERT_EQ(d.report.styles.size(), 1u);
   EXPECT_EQ(d.report.styles[0].cycles, 1);

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "anim/forward_kinematics.h"
 #include "canonical_skeleton.h"
@@ -161,7 +164,8 @@ TEST(Retarget, HierarchyViolationIsAnInputError) {
 }
 
 // 100STYLE (T-pose rest, 23 joints, cm, 60 fps) onto the canonical body: at stance (the lower
-// foot, slow frames) the lowest canonical foot point (ankle or toe) is within 5 cm of y = 0.
+// foot, slow frames) the lowest canonical foot point (ankle or toe) is within 2 cm of the
+// canonical stance ankle height (a flat canonical foot has its ankle and toe joints there).
 TEST(RetargetRealData, Style100FeetStayNearTheFloorAtStance) {
   CROWDSYNTH_REQUIRE_MOCAP(dir);
   const JointMap map =
@@ -185,15 +189,91 @@ TEST(RetargetRealData, Style100FeetStayNearTheFloorAtStance) {
         if (wp[ankle].y > wp[other].y || speed > 0.2) continue;  // not the slow lower foot
         const double h = std::min(wp[ankle].y, wp[toe].y);
         ++stance;
-        high += h > 0.05 ? 1 : 0;
-        worst = std::max(worst, h);
+        const double off = std::fabs(h - kCanonicalStanceAnkleHeight);
+        high += off > 0.02 ? 1 : 0;
+        worst = std::max(worst, off);
       }
     }
     prev = wp;
   }
   ASSERT_GT(stance, 1000);
-  // Measured: 0.2 % of stance frames above 5 cm (heel-rocker frames), so allow 2 %.
-  EXPECT_LT(static_cast<double>(high) / stance, 0.02) << "worst " << worst;
+  // Measured: no stance frame farther than 2 cm (worst 1.2 cm); allow 2 % (heel-rocker frames).
+  EXPECT_LT(static_cast<double>(high) / stance, 0.02) << "worst " << worst << " share " << double(high) / stance;
+}
+
+// Median pitch (degrees, toe up > 0) of canonical joint `j`'s bone over the frames in which its
+// side's ankle is in the lowest quarter of its heights (the retargeting's stance frames).
+double stance_pitch_deg(const CanonicalMotion& m, int j) {
+  const Skeleton& sk = canonical_skeleton();
+  std::vector<glm::dquat> wr(sk.joint_count());
+  std::vector<glm::dvec3> wp(sk.joint_count());
+  const int ankle = canonical_skeleton_index(j == kLFoot || j == kLToes ? kLFoot : kRFoot);
+  const int i = canonical_skeleton_index(j);
+  std::vector<std::pair<double, double>> samples;  // (ankle height, pitch)
+  for (int f = 0; f < m.frame_count; ++f) {
+    canonical_world_pose(m, f, wr, wp);
+    const glm::dvec3 d = wp[i + 1] - wp[i];
+    samples.push_back({wp[ankle].y, glm::degrees(std::atan2(d.y, std::hypot(d.x, d.z)))});
+  }
+  std::sort(samples.begin(), samples.end());
+  std::vector<double> low;
+  for (size_t k = 0; k < samples.size() / 4; ++k) low.push_back(samples[k].second);
+  std::sort(low.begin(), low.end());
+  return low[low.size() / 2];
+}
+
+// A family whose feet stand pitched 27 deg toe-down at stance (as 100STYLE's rest direction does)
+// retargets to flat stance feet; the legs above and the swing motion about the stance pose are
+// the same as the unpitched walk's.
+TEST(Retarget, StanceFeetOfAPitchedFamilyComeOutFlat) {
+  SyntheticWalk level;
+  SyntheticWalk pitched = level;
+  pitched.foot_pitch_rad = glm::radians(27.0);
+  const CanonicalMotion a = retarget_clip(synthetic_clip(level, "level.bvh"), identity_joint_map());
+  const CanonicalMotion b = retarget_clip(synthetic_clip(pitched, "pitched.bvh"), identity_joint_map());
+  for (int j : {kLFoot, kRFoot}) {
+    EXPECT_NEAR(stance_pitch_deg(a, j), 0.0, 0.1);
+    EXPECT_NEAR(stance_pitch_deg(b, j), 0.0, 0.5);
+  }
+  EXPECT_NEAR(glm::degrees(b.stance_pitch[0]), -27.0, 0.5);  // lfoot (kFootJoints order)
+  EXPECT_NEAR(glm::degrees(b.stance_pitch[2]), -27.0, 0.5);  // rfoot
+  const Skeleton& sk = canonical_skeleton();
+  std::vector<glm::dquat> ra(sk.joint_count()), rb(sk.joint_count());
+  std::vector<glm::dvec3> pa(sk.joint_count()), pb(sk.joint_count());
+  for (int f = 0; f < a.frame_count; f += 5) {
+    canonical_world_pose(a, f, ra, pa);
+    canonical_world_pose(b, f, rb, pb);
+    for (int j : {kLFoot, kRFoot, kLToes, kRToes}) {
+      const int i = canonical_skeleton_index(j);
+      EXPECT_LT(glm::length(pa[i] - pb[i]), 1e-3) << "frame " << f << " joint " << j;  // legs unchanged
+      EXPECT_LT(angle_deg(pa[i + 1] - pa[i], pb[i + 1] - pb[i]), 0.5) << "frame " << f << " joint " << j;
+    }
+  }
+}
+
+// The real 100STYLE feet: their rest direction from ankle to ball points 26.9 deg down, and the
+// retargeting used to carry it into every stance (-24..-28 deg). Now every stance foot and toe of
+// 100STYLE and CMU clips lies within 2 deg of flat (measured: -0.4..-1.2 deg for the feet).
+TEST(RetargetRealData, StanceFeetAreFlatInEveryFamily) {
+  CROWDSYNTH_REQUIRE_MOCAP(dir);
+  const JointMap s100 = load_joint_map(test::source_dir() / "learning/configs/joint_maps/style100.json");
+  struct Clip {
+    const char* file;
+    bool style100;
+  };
+  for (const Clip c : {Clip{"buttercutter-RSMT_100STYLE/angry_reference.bvh", true},
+                       Clip{"buttercutter-RSMT_100STYLE/rushed_reference.bvh", true},
+                       Clip{"lasagnaphil-gengine_cmu16-retargeted-30fps/16_15_walk.bvh", false}}) {
+    const BvhClip clip = load_bvh(dir / c.file);
+    const CanonicalMotion m = retarget_clip(clip, c.style100 ? s100 : identity_joint_map());
+    for (int j : {kLFoot, kRFoot, kLToes, kRToes}) EXPECT_NEAR(stance_pitch_deg(m, j), 0.0, 2.0) << c.file << " joint " << j;
+    if (c.style100) {
+      // The rest alignment alone left the 100STYLE stance feet pitched toe-down by about the rest
+      // direction (-26.9 deg).
+      EXPECT_LT(glm::degrees(m.stance_pitch[0]), -20.0) << c.file;
+      EXPECT_LT(glm::degrees(m.stance_pitch[2]), -20.0) << c.file;
+    }
+  }
 }
 
 }  // namespace

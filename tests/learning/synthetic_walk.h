@@ -33,6 +33,9 @@ struct SyntheticWalk {
   std::string prefix;
   std::function<glm::dquat(int skeleton_joint)> rest_rotation;
   double length_scale = 1.0;
+  // Added to both ankles' flexion at every frame (radians about +X, > 0 toe down): a family whose
+  // feet stand pitched as 100STYLE's do (26.9 deg ankle -> ball).
+  double foot_pitch_rad = 0.0;
 };
 
 inline double swing_profile(double phase) {  // phase in [0, 1)
@@ -58,13 +61,13 @@ inline glm::dquat synthetic_local_rotation(const SyntheticWalk& w, int i, double
     case kLTibia:
       return glm::angleAxis(2.0 * A * swing_profile(ph), X);
     case kLFoot:
-      return glm::angleAxis(-A * swing_profile(ph), X);  // keeps the foot level
+      return glm::angleAxis(w.foot_pitch_rad - A * swing_profile(ph), X);  // keeps the foot level
     case kRFemur:
       return glm::angleAxis(-A * swing_profile(pr), X);
     case kRTibia:
       return glm::angleAxis(2.0 * A * swing_profile(pr), X);
     case kRFoot:
-      return glm::angleAxis(-A * swing_profile(pr), X);
+      return glm::angleAxis(w.foot_pitch_rad - A * swing_profile(pr), X);
     case kThorax:
       return glm::angleAxis(-0.08 * s, Y);
     case kHead:
