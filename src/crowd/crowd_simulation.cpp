@@ -15,6 +15,13 @@ constexpr float kNoGoal = std::numeric_limits<float>::quiet_NaN();
 // Low-pass time constant of the turn blend, 0.3 s: about a third of a gait cycle, so the veer style
 // fades in over a step rather than flickering with the heading rate's step-to-step noise.
 constexpr double kTurnBlendTau = 0.3;
+// The turn weights (one per side) pass kTurnBlendStages first-order stages of kTurnBlendTau /
+// stages each (the same mean delay as one stage of kTurnBlendTau). With one stage a step in the
+// heading rate made the weight's slope jump, so the joint angles' third difference spiked by
+// (turn style - own style) / (tau dt^2): harmless between the CMU styles, whose DOFs differ
+// little, but a 100STYLE walker blended with veer_left/right reached a p99 jerk 2.4-3.4x its
+// straight-line walk (emotions scene). Three stages keep the weight's third derivative finite.
+constexpr int kTurnBlendStages = 3;
 
 float direction_angle(glm::vec2 v) { return std::atan2(v.x, v.y); }
 glm::vec2 forward(float heading) { return glm::vec2(std::sin(heading), std::cos(heading)); }
@@ -76,7 +83,7 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   }
   rate_.assign(size_t(n), 0.0f);
   goal_heading_.assign(size_t(n), kNoGoal);
-  turn_mu_.assign(size_t(n), 0.0f);
+  turn_stage_.assign(size_t(n) * 2 * kTurnBlendStages, 0.0f);
   follow_.assign(size_t(n), 1.0f);
   follow_target_.assign(size_t(n), 1.0f);
   speed_.assign(size_t(n), 1.0f);
@@ -197,6 +204,7 @@ void CrowdSimulation::step() {
   for (size_t g = 0; g < scene_.groups.size(); ++g)
     group_base_blend(g, t + scene_.dt, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
   const float turn_alpha = float(1.0 - std::exp(-scene_.dt / kTurnBlendTau));
+  const float stage_alpha = float(1.0 - std::exp(-scene_.dt * kTurnBlendStages / kTurnBlendTau));
   std::span<CharacterControl> controls = anim_.controls();
   std::span<float> blends = anim_.blends();
   for (int c = 0; c < n; ++c) {
@@ -204,19 +212,28 @@ void CrowdSimulation::step() {
     const float rate = rate_[i];
     heading_[i] = wrap_angle(heading_[i] + dt * rate);
     // Style: the group's emotion blend with the turn style mixed in.
-    float target = 0.0f;
-    if (rate > 0.0f && turn_rate_left_ > 0.0f) target = std::min(1.0f, rate / turn_rate_left_);
-    if (rate < 0.0f && turn_rate_right_ > 0.0f) target = -std::min(1.0f, -rate / turn_rate_right_);
-    turn_mu_[i] += (target - turn_mu_[i]) * turn_alpha;
-    const float mu = std::fabs(turn_mu_[i]);
-    const int turn_style = turn_mu_[i] > 0.0f ? scene_.turn_left : scene_.turn_right;
+    float target[2] = {0.0f, 0.0f};  // left, right
+    if (rate > 0.0f && turn_rate_left_ > 0.0f) target[0] = std::min(1.0f, rate / turn_rate_left_);
+    if (rate < 0.0f && turn_rate_right_ > 0.0f) target[1] = std::min(1.0f, -rate / turn_rate_right_);
+    float side_mu[2];
+    for (int side = 0; side < 2; ++side) {
+      float* stage = turn_stage_.data() + (i * 2 + size_t(side)) * kTurnBlendStages;
+      float in = target[side];
+      for (int k = 0; k < kTurnBlendStages; ++k) {
+        stage[k] += (in - stage[k]) * stage_alpha;
+        in = stage[k];
+      }
+      side_mu[side] = in;
+    }
+    const float mu = std::min(1.0f, side_mu[0] + side_mu[1]);  // the stages are linear: <= 1
     std::span<float> row = blends.subspan(i * size_t(styles_), size_t(styles_));
     const float* base = group_blend_.data() + size_t(setup_.group_of[i]) * size_t(styles_);
     // The character's own style jitter applies to the group's part, not to the turn style.
     const float keep = 1.0f - setup_.jitter_amount[i];
     for (int s = 0; s < styles_; ++s) row[size_t(s)] = (1.0f - mu) * keep * base[s];
     if (setup_.jitter_style[i] >= 0) row[size_t(setup_.jitter_style[i])] += (1.0f - mu) * setup_.jitter_amount[i];
-    if (turn_style >= 0) row[size_t(turn_style)] += mu;
+    if (scene_.turn_left >= 0) row[size_t(scene_.turn_left)] += side_mu[0];
+    if (scene_.turn_right >= 0) row[size_t(scene_.turn_right)] += side_mu[1];
     speed_[i] += (speed_target_[i] - speed_[i]) * turn_alpha;  // same low-pass as the turn blend
     // The follow factor too: unfiltered, a squad follower's cadence followed the distance to its
     // aim point step by step, the planted-foot extrapolation (locomotion) amplifies a

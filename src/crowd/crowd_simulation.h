@@ -113,7 +113,9 @@ class CrowdSimulation {
   float turn_rate_left_ = 0.0f, turn_rate_right_ = 0.0f;  // rad/s of the turn styles
   // State (SoA).
   std::vector<glm::vec2> position_, velocity_;
-  std::vector<float> heading_, rate_, goal_heading_, turn_mu_, follow_, follow_target_, speed_, speed_target_;
+  // Turn-blend filter stages: per character, left then right, kTurnBlendStages each.
+  std::vector<float> turn_stage_;
+  std::vector<float> heading_, rate_, goal_heading_, follow_, follow_target_, speed_, speed_target_;
   std::vector<int> waypoint_, reached_, laps_;
   std::vector<double> arrival_;
   std::vector<CharacterControl> posed_, last_written_;

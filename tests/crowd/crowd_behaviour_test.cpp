@@ -92,20 +92,20 @@ TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
 
 // Large single-step slips came from heading chatter: the predictive term switched on and off as a
 // neighbour's relative velocity flickered between approaching and receding (NavigationParams::
-// predict_ramp). Measured on the emotions scene (24 walkers shuttling around a pillar, 30 s):
-// max anchored slip 59.6 mm per step with the switched term, 32.1 mm with the ramp (first 20 s;
-// 66.5 and 50.4 with sigma_phi 0.8 rad and avoid_gain 3). Bound 56 mm;
-// the switched term must stay above it (the bound means something).
+// predict_ramp), and the one-stage turn blend passed the flicker on to the stride. Measured on the
+// emotions scene (24 walkers shuttling around a pillar, first 20 s): max anchored slip 59.6 mm per
+// step with the switched term, 32.1 mm with the ramp (one-stage turn blend); with the three-stage
+// turn blend (crowd_simulation.cpp) 29.9 mm with the ramp and 33.8 mm even with the switched term.
+// Bound 40 mm for both.
 TEST(FootLocomotion, NoChatterSlipsInTheEmotionsScene) {
   Scene s = test::shipped_scene("emotions");
   SceneRunner run(s, test::default_model());
   run.run_until(20.0);
-  const MetricsReport r = run.report(10);
-  EXPECT_LT(r.anchored_slip.max, 0.056);
+  EXPECT_LT(run.report(10).anchored_slip.max, 0.040);
   s.navigation.predict_ramp = 0.0f;
   SceneRunner switched(s, test::default_model());
   switched.run_until(20.0);
-  EXPECT_GT(switched.report(10).anchored_slip.max, 0.056);
+  EXPECT_LT(switched.report(10).anchored_slip.max, 0.040);
 }
 
 // Style-blend smoothness: one walker changes emotion (straight -> angry, linear over `over`

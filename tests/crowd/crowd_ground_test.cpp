@@ -29,6 +29,23 @@ void expect_feet_on_the_ground(const char* name, double seconds) {
 TEST(SkinnedFeet, EmotionsSceneStandsOnTheGround) { expect_feet_on_the_ground("emotions", 30.0); }
 TEST(SkinnedFeet, DefaultSceneStandsOnTheGround) { expect_feet_on_the_ground("default", 20.0); }
 
+// No pops in turns: in the emotions scene the 100STYLE walkers' p99 joint jerk while turning stays
+// within 1.5x of theirs while not turning. Measured: angry 1,567 / 1,799, elated 1,303 / 1,429
+// rad/s^3 with the three-stage turn blend; 6,531 / 2,786 and 6,839 / 2,018 with one stage.
+TEST(SkinnedFeet, TurningWalkersDoNotPop) {
+  const Scene s = test::shipped_scene("emotions");
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  int checked = 0;
+  for (const StyleGroundReport& g : run.report(10).ground) {
+    if (g.style != "angry" && g.style != "elated") continue;
+    ASSERT_GT(g.jerk_turning_samples, 10000) << g.style;
+    EXPECT_LE(g.jerk_p99_turning, 1.5 * g.jerk_p99_straight) << g.style;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+}
+
 // Deterministic: the same scene twice gives the same figures.
 TEST(SkinnedFeet, MetricsAreDeterministic) {
   const Scene s = test::shipped_scene("emotions");
