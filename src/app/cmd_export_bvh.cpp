@@ -8,6 +8,7 @@
 
 #include "anim/synthesized_walk.h"
 #include "anim/walk_ground.h"
+#include "anim/walk_root_motion.h"
 #include "app/command.h"
 #include "app/output_check.h"
 #include "app/render_scene.h"
@@ -27,6 +28,7 @@ struct ExportOptions {
   double seconds = 5.0;
   double fps = 30.0;
   std::string drive;  // empty: oscillators when the model has a LUT, else phase
+  std::string root = "feet";
 };
 
 std::string format_number(double v) {
@@ -48,8 +50,8 @@ int run_export(const ExportOptions& o) {
                                  ? decode_model(default_model_bytes(), "embedded default model")
                                  : load_model(o.model);
   const WalkChoice choice = choose_walk(model, o.style, o.blend, o.drive);
-  const SynthesizedWalk walk =
-      synthesize_walk(model, choice.blend, frames, 1.0 / o.fps, choice.drive);
+  SynthesizedWalk walk = synthesize_walk(model, choice.blend, frames, 1.0 / o.fps, choice.drive);
+  if (o.root == "feet") plant_walk_feet(model, walk);
   try {
     write_bvh(o.out, model.skeleton,
               {walk.frame_count, walk.frame_time, walk.local_rotations, walk.root_positions});
@@ -89,6 +91,11 @@ Command add_export_bvh_command(CLI::App& parent) {
                   "at the gait "
                   "phase); default: oscillators when the model has a LUT")
       ->check(CLI::IsMember({"oscillators", "phase"}));
+  sub->add_option("--root", o->root,
+                  "Root motion: feet (the planted foot stays put, as in the scenes) or constant (the "
+                  "style's constant speed)")
+      ->check(CLI::IsMember({"feet", "constant"}))
+      ->capture_default_str();
   return {sub, [o] { return run_export(*o); }};
 }
 

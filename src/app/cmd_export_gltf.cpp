@@ -14,6 +14,7 @@
 #include "anim/humanoid_mesh.h"
 #include "anim/synthesized_walk.h"
 #include "anim/walk_ground.h"
+#include "anim/walk_root_motion.h"
 #include "app/command.h"
 #include "app/output_check.h"
 #include "app/scene_run.h"
@@ -33,6 +34,7 @@ struct ExportGltfOptions {
   std::string style;
   std::string blend;
   std::string drive;
+  std::string root = "feet";
   double seconds = 0.0;  // used only when given (--seconds)
   double fps = 30.0;
   bool seconds_given = false;
@@ -154,8 +156,8 @@ int export_walk(const ExportGltfOptions& o, const SynergyModel& model) {
   const double keyframes = std::round(seconds * o.fps) + 1.0;
   check_size(1.0, keyframes, model.skeleton.joint_count());
   const WalkChoice choice = choose_walk(model, o.style, o.blend, o.drive);
-  const SynthesizedWalk walk =
-      synthesize_walk(model, choice.blend, int(keyframes), 1.0 / o.fps, choice.drive);
+  SynthesizedWalk walk = synthesize_walk(model, choice.blend, int(keyframes), 1.0 / o.fps, choice.drive);
+  if (o.root == "feet") plant_walk_feet(model, walk);
   std::vector<float> times(size_t(walk.frame_count));
   for (int f = 0; f < walk.frame_count; ++f) times[size_t(f)] = float(f * walk.frame_time);
   GltfCharacterTrack track;
@@ -219,8 +221,13 @@ Command add_export_gltf_command(CLI::App& parent) {
                       "Without a scene: oscillators or phase (default: oscillators when the model "
                       "has a LUT)")
           ->check(CLI::IsMember({"oscillators", "phase"}));
+  CLI::Option* root = sub->add_option("--root", o->root,
+                  "Without a scene: root motion, feet (the planted foot stays put, as in the scenes) or "
+                  "constant (the style's constant speed)")
+      ->check(CLI::IsMember({"feet", "constant"}))
+      ->capture_default_str();
   style->excludes(blend);
-  for (CLI::Option* walk_only : {style, blend, drive}) {
+  for (CLI::Option* walk_only : {style, blend, drive, root}) {
     walk_only->excludes(scene);
     walk_only->excludes(characters);
   }

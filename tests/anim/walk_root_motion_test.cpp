@@ -1,0 +1,82 @@
+// Foot-contact root motion of a synthesized walk: the planted ankle stays put between switches,
+// the walk still covers about the style's distance, and the planted toe slides less than with
+// the constant-speed root (export-bvh / export-gltf --root).
+#include "anim/walk_root_motion.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "anim/forward_kinematics.h"
+#include "anim/humanoid_mesh.h"
+#include "anim/walk_ground.h"
+#include "io/model_file.h"
+#include "support/test_data.h"
+
+namespace crowdsynth {
+namespace {
+
+const SynergyModel& model() {
+  static const SynergyModel m = load_model(test::source_dir() / "assets" / "default_model.csm");
+  return m;
+}
+
+std::vector<float> one_hot(const char* style) {
+  std::vector<float> b(model().styles.size(), 0.0f);
+  for (size_t s = 0; s < b.size(); ++s) b[s] = model().styles[s].name == style ? 1.0f : 0.0f;
+  return b;
+}
+
+TEST(WalkRootMotion, PlantedAnkleStaysAndTheWalkCoversItsDistance) {
+  const SynergyModel& m = model();
+  for (const char* style : {"straight", "angry"}) {
+    SynthesizedWalk walk = synthesize_walk(m, one_hot(style), 600, 1.0 / 60.0, SynergyCrowd::Drive::Oscillators);
+    const SynthesizedWalk constant = walk;
+    plant_walk_feet(m, walk);
+    const Skeleton& sk = m.skeleton;
+    const int joints = sk.joint_count();
+    int lfoot = -1, rfoot = -1;
+    for (int j = 0; j < joints; ++j) {
+      if (sk.names[j] == "lfoot") lfoot = j;
+      if (sk.names[j] == "rfoot") rfoot = j;
+    }
+    std::vector<glm::vec3> translations = sk.offsets;
+    std::vector<glm::mat4> world(static_cast<size_t>(joints));
+    std::vector<glm::vec2> left, right;
+    std::vector<float> lh, rh;
+    for (int f = 0; f < walk.frame_count; ++f) {
+      translations[0] = walk.root_positions[size_t(f)];
+      forward_kinematics(sk, std::span<const glm::quat>(walk.local_rotations).subspan(size_t(f) * joints, joints),
+                         translations, glm::mat4(1.0f), world);
+      left.push_back({world[size_t(lfoot)][3].x, world[size_t(lfoot)][3].z});
+      right.push_back({world[size_t(rfoot)][3].x, world[size_t(rfoot)][3].z});
+      lh.push_back(world[size_t(lfoot)][3].y);
+      rh.push_back(world[size_t(rfoot)][3].y);
+    }
+    // The lower ankle of two consecutive frames (both below the other by the switch margin) is
+    // the planted one: it does not move.
+    int checked = 0;
+    for (int f = 1; f < walk.frame_count; ++f) {
+      const bool l = lh[f] < rh[f] - 0.01f && lh[f - 1] < rh[f - 1] - 0.01f;
+      const bool r = rh[f] < lh[f] - 0.01f && rh[f - 1] < lh[f - 1] - 0.01f;
+      if (!l && !r) continue;
+      const glm::vec2 d = l ? left[f] - left[f - 1] : right[f] - right[f - 1];
+      EXPECT_LT(glm::length(d), 1e-4f) << style << " frame " << f;
+      ++checked;
+    }
+    EXPECT_GT(checked, 300) << style;
+    const glm::vec3 a = walk.root_positions.back() - walk.root_positions.front();
+    const glm::vec3 b = constant.root_positions.back() - constant.root_positions.front();
+    EXPECT_NEAR(glm::length(glm::vec2(a.x, a.z)), glm::length(glm::vec2(b.x, b.z)),
+                0.25 * glm::length(glm::vec2(b.x, b.z)))
+        << style;
+    const SkinnedMesh mesh = make_humanoid_mesh(sk);
+    const double planted = measure_walk_ground(m, mesh, walk, style).slide_mean;
+    const double gliding = measure_walk_ground(m, mesh, constant, style).slide_mean;
+    EXPECT_LT(planted, 0.7 * gliding) << style;
+  }
+}
+
+}  // namespace
+}  // namespace crowdsynth
