@@ -16,6 +16,9 @@
 //     the canonical End Site offset to the direction from the source joint to its first
 //     descendant at a distinct rest position (End Site, or fingers behind a zero-length hand
 //     joint); the parent's alignment when there is none.
+//   - then the foot and toe joints (kFootJoints) are turned about their lateral axis by the
+//     clip's median stance pitch of their bone (RetargetRig::stance_pitch), so a stance foot lies
+//     along the canonical rest direction whatever the source's rest foot direction is.
 // Because this works on world rotations, skipped source joints (spine chains, neck, hip joints)
 // are accounted for. Canonical local rotations are L_c = Q_c(parent)^-1 Q_c.
 //
