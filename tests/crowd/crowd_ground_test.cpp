@@ -1,0 +1,65 @@
+// The skinned feet of shipped scenes on the CPU animation (issue 16 targets): per style the stance
+// sole's 5th percentile stays within 1 cm of the ground, the swing foot clears it, and left and
+// right soles stand within 6 mm of each other. Measured (learner 0.3 model): emotions p5 -0.4 ..
+// 0.0 cm, every swing clears, asymmetry <= 4 mm; default p5 -0.4 .. +0.2 cm, >= 99 % of swings,
+// <= 4.3 mm. (Before the retargeting flattened stance feet: p5 -7.5 cm for angry, 7 % of its
+// swings clearing.)
+#include <gtest/gtest.h>
+
+#include "crowd_test_util.h"
+
+namespace crowdsynth {
+namespace {
+
+void expect_feet_on_the_ground(const char* name, double seconds) {
+  const Scene s = test::shipped_scene(name);
+  SceneRunner run(s, test::default_model());
+  run.run_until(seconds);
+  const MetricsReport r = run.report(10);
+  ASSERT_GE(r.ground.size(), 4u) << name;
+  for (const StyleGroundReport& g : r.ground) {
+    if (g.stance_samples < 1000) continue;  // a style only passed through in a morph
+    EXPECT_GE(g.stance_sole_p5, -0.010) << name << " " << g.style;
+    EXPECT_GE(g.swings_clearing, 0.95) << name << " " << g.style;
+    EXPECT_GT(g.swing_clearance_p50, 0.01) << name << " " << g.style;
+    EXPECT_LE(g.sole_asymmetry, 0.006) << name << " " << g.style;
+  }
+}
+
+TEST(SkinnedFeet, EmotionsSceneStandsOnTheGround) { expect_feet_on_the_ground("emotions", 30.0); }
+TEST(SkinnedFeet, DefaultSceneStandsOnTheGround) { expect_feet_on_the_ground("default", 20.0); }
+
+// No pops in turns: in the emotions scene the 100STYLE walkers' p99 joint jerk while turning stays
+// within 1.5x of theirs while not turning. Measured: angry 1,567 / 1,799, elated 1,303 / 1,429
+// rad/s^3 with the three-stage turn blend; 6,531 / 2,786 and 6,839 / 2,018 with one stage.
+TEST(SkinnedFeet, TurningWalkersDoNotPop) {
+  const Scene s = test::shipped_scene("emotions");
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  int checked = 0;
+  for (const StyleGroundReport& g : run.report(10).ground) {
+    if (g.style != "angry" && g.style != "elated") continue;
+    ASSERT_GT(g.jerk_turning_samples, 10000) << g.style;
+    EXPECT_LE(g.jerk_p99_turning, 1.5 * g.jerk_p99_straight) << g.style;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+}
+
+// Deterministic: the same scene twice gives the same figures.
+TEST(SkinnedFeet, MetricsAreDeterministic) {
+  const Scene s = test::shipped_scene("emotions");
+  SceneRunner a(s, test::default_model()), b(s, test::default_model());
+  a.run_until(5.0);
+  b.run_until(5.0);
+  const MetricsReport ra = a.report(10), rb = b.report(10);
+  ASSERT_EQ(ra.ground.size(), rb.ground.size());
+  for (size_t k = 0; k < ra.ground.size(); ++k) {
+    EXPECT_EQ(ra.ground[k].stance_sole_p5, rb.ground[k].stance_sole_p5);
+    EXPECT_EQ(ra.ground[k].jerk_p99, rb.ground[k].jerk_p99);
+    EXPECT_EQ(ra.ground[k].pelvis_ripple, rb.ground[k].pelvis_ripple);
+  }
+}
+
+}  // namespace
+}  // namespace crowdsynth
