@@ -19,6 +19,7 @@ layout(std140, set = 0, binding = kAnimBindingJoints) uniform Joints { JointInfo
 layout(std430, set = 0, binding = kAnimBindingSkins) writeonly buffer Skins { SkinMatrix skins[]; };
 layout(std430, set = 0, binding = kAnimBindingFeedback) writeonly buffer Feedback { FeedbackGpu feedback[]; };
 layout(std430, set = 0, binding = kAnimBindingBounds) writeonly buffer Bounds { vec4 bounds[]; };
+layout(std430, set = 0, binding = kAnimBindingGaits) readonly buffer Gaits { float gaits[]; };
 
 // The oscillator's w0 from the control's cadence (the CPU: CpuCrowdAnimation::step).
 float character_w0(uint c) { return P.w0_per_hz * controls[c].w; }

@@ -1,8 +1,10 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Pass b: joint angles from the baked maps (CPU twin: OscillatorDrive::mix with blend_styles):
-//     x_i = sum_s b_s m_si + sum_j (sum_s b_s w_sij) f_ij(u_j, v_j),  (u, v) = (y / A, y' / (A w0))
-// with the blend b normalized (all zero -> style 0). The maps are an RGBA32F texture array with
+//     x_i = sum_s b_s m_si + g sum_j (sum_s b_s w_sij) f_ij(u_j, v_j),  (u, v) = (y / A, y' / (A w0))
+// with the blend b normalized (all zero -> style 0) and g the character's stride amplitude
+// (gaits[c], CharacterControl::gait); the root height also gets (1 - g) sum_s b_s r_s, the
+// styles' standing rises (standing_root_offsets). The maps are an RGBA32F texture array with
 // four DOFs per texel (layer j * groups + g holds DOFs 4g..4g+3 of source j), sampled with the
 // hardware's bilinear filter and clamp-to-edge: texel coordinate (u + e) / 2e * res - 0.5 as
 // sample_lut (src/anim/lut_sampling.cpp). One sample gives four DOFs, so a character costs
@@ -29,6 +31,7 @@ void main() {
   const uint n = P.characters * kSources;
   const float A = P.lut_amplitude;
   const float w0 = character_w0(c);
+  const float gait = gaits[c];
 
   float b[kStyles];
   float total = 0.0;
@@ -49,6 +52,7 @@ void main() {
     coord[j] = (vec2(u, v) + P.lut_extent) / (2.0 * P.lut_extent);
   }
   const uint means_base = kStyles * kGroups * kSources;
+  const uint standing_base = means_base + kStyles * kGroups;
   // b[s] of a per-lane style index by selects: an indexed read would put b[] in scratch memory.
 #define STYLE_WEIGHT(s, out_weight)                                                              \
   float out_weight = b[0];                                                                       \
@@ -56,15 +60,18 @@ void main() {
 #define MIX_GROUP(g)                                                                             \
   if (g < kGroups) {                                                                             \
     vec4 x = vec4(0.0), w[kSources];                                                             \
+    float rise = 0.0;                                                                            \
     for (uint j = 0; j < kSources; ++j) w[j] = vec4(0.0);                                        \
     for (uint rest = used; rest != 0u; rest &= rest - 1u) {                                      \
       const uint s = uint(findLSB(rest));                                                        \
       STYLE_WEIGHT(s, bs)                                                                        \
       x += bs * style_data[means_base + s * kGroups + g];                                        \
+      rise += bs * style_data[standing_base + s].x;                                              \
       for (uint j = 0; j < kSources; ++j) w[j] += bs * style_data[(s * kGroups + g) * kSources + j]; \
     }                                                                                            \
     for (uint j = 0; j < kSources; ++j)                                                          \
-      x += w[j] * textureLod(lut, vec3(coord[j], float(j * kGroups + g)), 0.0);                  \
+      x += (gait * w[j]) * textureLod(lut, vec3(coord[j], float(j * kGroups + g)), 0.0);                  \
+    if (g + 1u == P.root_height_dof) x.w += (1.0 - gait) * rise;                                 \
     dofs[c * kGroups + g] = x;                                                                   \
   }
   MIX_GROUP(0) MIX_GROUP(1) MIX_GROUP(2) MIX_GROUP(3) MIX_GROUP(4) MIX_GROUP(5) MIX_GROUP(6) MIX_GROUP(7)

@@ -40,6 +40,7 @@ GPU_CONST(uint, kAnimBindingJoints, 13);    // UBO: JointInfo joints[type * join
 GPU_CONST(uint, kAnimBindingSkins, 14);     // SkinMatrix skins[c * joint_count + k]
 GPU_CONST(uint, kAnimBindingFeedback, 15);  // FeedbackGpu feedback[c]
 GPU_CONST(uint, kAnimBindingBounds, 16);    // vec4 bounds[c] = (pelvis world xyz, body type as float)
+GPU_CONST(uint, kAnimBindingGaits, 17);     // float gaits[c]: stride amplitude in [0, 1] (CharacterControl::gait)
 
 struct AnimParams {
   uint characters;

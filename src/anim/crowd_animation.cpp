@@ -62,6 +62,43 @@ ContactRule contact_rule(const SynergyModel& model) {
   return rule;
 }
 
+std::vector<float> standing_root_offsets(const SynergyModel& model, const ContactRule& rule) {
+  std::vector<float> out(model.styles.size(), 0.0f);
+  bool has_height = false;
+  for (const DofChannel& c : model.dofs) has_height |= c.kind == DofKind::RootHeight && c.learned;
+  if (!has_height) return out;
+  const Skeleton& skeleton = model.skeleton;
+  const int joints = skeleton.joint_count();
+  const int feet[2] = {require_joint(skeleton, "lfoot"), require_joint(skeleton, "rfoot")};
+  // The toes, where the skeleton has them: a planted foot lies flat along its rest direction, so
+  // a planted toe joint is at the ankle's height plus its rest offset.
+  int toes[2] = {-1, -1};
+  for (int j = 0; j < joints; ++j) {
+    if (skeleton.names[j] == "ltoes" && skeleton.parents[j] == feet[0]) toes[0] = j;
+    if (skeleton.names[j] == "rtoes" && skeleton.parents[j] == feet[1]) toes[1] = j;
+  }
+  std::vector<float> dofs(model.dofs.size());
+  std::vector<glm::quat> rotations(joints);
+  std::vector<glm::vec3> translations = skeleton.offsets;
+  std::vector<glm::mat4> world(joints);
+  for (size_t s = 0; s < model.styles.size(); ++s) {
+    size_t learned = 0;
+    for (size_t d = 0; d < model.dofs.size(); ++d)
+      dofs[d] = model.dofs[d].learned ? model.styles[s].means[learned++] : model.dofs[d].fill;
+    translations[0] = glm::vec3(0.0f, pose_from_dofs(model, dofs, 0.0f, rotations), 0.0f);
+    forward_kinematics(skeleton, rotations, translations, glm::mat4(1.0f), world);
+    // The rise that lifts the most sunken of ankles and toes to its planted height.
+    float rise = -1e30f;
+    for (int f = 0; f < 2; ++f) {
+      rise = std::max(rise, rule.ankle_height - world[feet[f]][3][1]);
+      if (toes[f] >= 0)
+        rise = std::max(rise, rule.ankle_height + skeleton.offsets[toes[f]].y - world[toes[f]][3][1]);
+    }
+    out[s] = rise;
+  }
+  return out;
+}
+
 CrowdStart crowd_start(const SynergyModel& model, std::span<const SynergyWalker> walkers) {
   CrowdStart out;
   for (const SynergyWalker& w : walkers) {
@@ -105,7 +142,10 @@ CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, const CrowdBodie
                return cadence;
              }(),
              phase),
-      rule_(contact_rule(model)) {
+      rule_(contact_rule(model)),
+      standing_(standing_root_offsets(model, rule_)) {
+  for (size_t d = 0; d < model.dofs.size(); ++d)
+    if (model.dofs[d].kind == DofKind::RootHeight && model.dofs[d].learned) root_height_dof_ = int(d);
   const int joints = model.skeleton.joint_count();
   bodies_.validate(model.skeleton, controls_.size());
   if (blends_.size() != controls_.size() * model.styles.size())
@@ -166,6 +206,8 @@ void CpuCrowdAnimation::step(double dt) {
   for (int c = 0; c < count(); ++c) {
     if (!(controls_[c].cadence_hz > 0.0f))
       throw std::invalid_argument("character " + std::to_string(c) + ": cadence must be > 0");
+    if (!(controls_[c].gait >= 0.0f && controls_[c].gait <= 1.0f))
+      throw std::invalid_argument("character " + std::to_string(c) + ": gait amplitude must be in [0, 1]");
     state.w0[c] = static_cast<float>(factor * controls_[c].cadence_hz);
   }
   drive_.advance(dt);
@@ -178,7 +220,19 @@ void CpuCrowdAnimation::pose_character(int c) {
   const CharacterControl& control = controls_[c];
   std::span<float> dofs(dofs_.data() + size_t(c) * model_.dofs.size(), model_.dofs.size());
   blend_styles(model_, std::span<const float>(blends_.data() + size_t(c) * styles, styles), weights_, means_);
+  // The stride amplitude scales the blended source weights (the GPU mix pass: the same product).
+  if (control.gait != 1.0f)
+    for (float& w : weights_) w *= control.gait;
   drive_.mix(c, weights_, means_, dofs);
+  if (control.gait != 1.0f && root_height_dof_ >= 0) {
+    // The standing pose's root rise (standing_root_offsets), blended as the means are.
+    const std::span<const float> blend(blends_.data() + size_t(c) * styles, styles);
+    float total = 0.0f, rise = 0.0f;
+    for (float b : blend) total += std::max(0.0f, b);
+    for (size_t s = 0; s < styles; ++s)
+      rise += (total > 0.0f ? std::max(0.0f, blend[s]) / total : (s == 0 ? 1.0f : 0.0f)) * standing_[s];
+    dofs[size_t(root_height_dof_)] += (1.0f - control.gait) * rise;
+  }
   const float height = pose_from_dofs(model_, dofs, control.heading, rotations_);
   const CharacterBody& body = bodies_.characters[c];
   const BodyType& type = bodies_.types[body.type];

@@ -33,6 +33,9 @@ struct CharacterControl {
   glm::vec2 position{0.0f};  // ground point (x, z) under the root, metres
   float heading = 0.0f;      // radians, 0 = +Z, counter-clockwise seen from above
   float cadence_hz = 1.0f;   // gait cycles per second (> 0): sets the oscillators' w0
+  // Stride amplitude in [0, 1]: the sources' share of the joint angles, x = means + gait x
+  // (sum w f); 1 = the style's walk, 0 = standing in the style's mean pose (a walker that stops).
+  float gait = 1.0f;
 };
 
 enum : uint32_t {
@@ -58,6 +61,16 @@ struct ContactRule {
   float ankle_height = 0.08f;   // metres
 };
 ContactRule contact_rule(const SynergyModel& model);
+
+// Per style: how far (metres, canonical root-height units) the root must rise so that the most
+// sunken ankle or toe joint of the style's mean pose (stride amplitude 0, CharacterControl::gait)
+// is at its planted height when walking (ankle: rule.ankle_height; toe: that plus its rest offset
+// from the ankle, a planted foot lying flat along its rest direction). The mean of a gait cycle bends the
+// knees more than a stance leg: its ankles sit 5.5 to 8.8 cm up where a planted ankle is at
+// 8.3 cm (default model), so a walker that stopped stood up to 2.8 cm in the floor. A character
+// at gait g gets (1 - g) x the blend of these added to its root height (CPU and GPU alike). Zero
+// for a model without a root-height DOF.
+std::vector<float> standing_root_offsets(const SynergyModel& model, const ContactRule& rule);
 
 // The starting inputs of a crowd animation: controls (cadence from each walker's blended style),
 // blend rows, phases and clothing tints, from a list of walkers (e.g. synergy_grid).
@@ -145,6 +158,8 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   std::vector<float> blends_;
   OscillatorDrive drive_;
   ContactRule rule_;
+  std::vector<float> standing_;  // standing_root_offsets, per style
+  int root_height_dof_ = -1;     // index into the DOFs, -1: none
   int left_foot_ = -1, right_foot_ = -1;
   std::vector<CharacterFeedback> feedback_;
   std::vector<gpu::SkinMatrix> skins_;

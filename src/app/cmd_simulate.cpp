@@ -115,8 +115,11 @@ int run_record(const SimulateOptions& o, bool animation_given) {
     a.drain();
     GpuCrowdAnimation::Snapshot snap = a.snapshot();
     std::span<CharacterControl> controls = a.controls();
-    for (size_t c = 0; c < controls.size(); ++c)
+    frame.gait.resize(controls.size());
+    for (size_t c = 0; c < controls.size(); ++c) {
       frame.controls[c] = glm::vec4(controls[c].position, controls[c].heading, controls[c].cadence_hz);
+      frame.gait[c] = controls[c].gait;
+    }
     frame.blends.assign(a.blends().begin(), a.blends().end());
     frame.y = std::move(snap.y);
     frame.ydot = std::move(snap.ydot);

@@ -301,7 +301,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
   std::vector<CharacterControl> controls(h.characters);
   for (size_t c = 0; c < controls.size(); ++c) {
     const glm::vec4 k = data->frame.controls[c];
-    controls[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w};
+    controls[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w, data->frame.gait[c]};
   }
   const std::vector<float> phase(h.characters, 0.0f);
   data->animation = std::make_unique<GpuCrowdAnimation>(ctx, data->model, data->bodies.bodies, controls,
@@ -315,7 +315,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
     std::span<CharacterControl> ctl = a.controls();
     for (size_t c = 0; c < ctl.size(); ++c) {
       const glm::vec4 k = d->frame.controls[c];
-      ctl[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w};
+      ctl[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w, d->frame.gait[c]};
     }
     std::copy(d->frame.blends.begin(), d->frame.blends.end(), a.blends().begin());
     a.replay_step(d->frame.y, d->frame.ydot);  // mix + FK of the recorded state, as the recorded step posed it

@@ -1,5 +1,6 @@
 #include "crowd/crowd_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <cstdio>
@@ -28,8 +29,6 @@ double percentile(const std::vector<int64_t>& hist, int64_t total, double q) {
 CrowdMetrics::CrowdMetrics(const CrowdSimulation& sim, double order_every)
     : dt_(sim.scene().dt), order_every_(order_every), grid_(kSeparationSearch) {
   const size_t n = size_t(sim.count());
-  const float r = 2.0f * sim.scene().body_radius;
-  radius2_ = r * r;
   prev_pos_.assign(sim.positions().begin(), sim.positions().end());
   start_pos_ = prev_pos_;
   for (auto& f : prev_foot_) f.assign(n, glm::vec2(0.0f));
@@ -43,6 +42,23 @@ CrowdMetrics::CrowdMetrics(const CrowdSimulation& sim, double order_every)
   r_.search_radius = kSeparationSearch;
   r_.min_separation = kSeparationSearch;
   r_.min_ankle_height = std::numeric_limits<double>::infinity();
+  r_.min_gap = kSeparationSearch;
+  // Ideal times: the route from the start through every waypoint at the starting speed.
+  ideal_.assign(n, std::numeric_limits<double>::quiet_NaN());
+  for (size_t c = 0; c < n; ++c) {
+    const SceneGroup& g = sim.scene().groups[size_t(sim.setup().group_of[c])];
+    if (g.goals.empty() || g.loop || sim.leaders()[c] >= 0 || g.behaviour == Behaviour::Circle) continue;
+    const double speed = glm::length(sim.velocities()[c]);
+    if (!(speed > 0.0)) continue;
+    glm::vec2 at = start_pos_[c];
+    double length = 0.0;
+    for (const glm::vec2& w : g.goals) {
+      const glm::vec2 goal = g.goals_relative ? start_pos_[c] + w : w;
+      length += double(glm::length(goal - at));
+      at = goal;
+    }
+    ideal_[c] = length / speed;
+  }
   r_.order.reserve(size_t(sim.scene().duration / order_every) + 4);
   r_.coupling_active = sim.coupling().active();
   if (r_.coupling_active) r_.coupling_start = sim.coupling().report(n > 3000 ? 60 : 300);
@@ -90,7 +106,10 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
   // Collisions and separation (grid over the current positions).
   grid_.build(pos);
   const std::span<const int32_t> order = grid_.order();
+  const std::span<const float> radius = sim.body_radii();
   const float search2 = kSeparationSearch * kSeparationSearch;
+  const double t = sim.time();
+  const bool lanes = t + 1e-9 >= next_order_;
   for (size_t i = 0; i < n; ++i) {
     grid_.for_each_row(pos[i], kSeparationSearch, [&](int32_t b, int32_t e) {
       for (int32_t k = b; k < e; ++k) {
@@ -104,10 +123,16 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
           r_.min_separation = std::min(r_.min_separation_found ? r_.min_separation : dist, dist);
           r_.min_separation_found = true;
         }
-        if (d2 < radius2_) {
+        const float contact = radius[i] + radius[j];
+        r_.min_gap = std::min(r_.min_gap, dist - double(contact));
+        if (d2 < contact * contact) {
+          const uint64_t key = uint64_t(i) << 32 | uint64_t(j);
+          pairs_[0].insert(key);
+          if (dist < double(contact) - 0.01) pairs_[1].insert(key);
+          if (dist < 0.5 * double(contact)) pairs_[2].insert(key);
           ++r_.collision_pair_steps;
           const glm::vec2 dp = prev_pos_[j] - prev_pos_[i];
-          if (glm::dot(dp, dp) >= radius2_) {
+          if (glm::dot(dp, dp) >= contact * contact) {
             ++r_.collision_events;
             const size_t groups = r_.group_order.size();
             const std::vector<int>& group_of = sim.setup().group_of;
@@ -120,6 +145,7 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
       }
     });
   }
+  if (lanes) lane_sample(sim);
   for (size_t i = 0; i < n; ++i) path_ += double(glm::length(pos[i] - prev_pos_[i]));
   std::copy(pos.begin(), pos.end(), prev_pos_.begin());
 
@@ -150,10 +176,31 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
     prev_stance_[c] = int8_t(stance);
   }
   have_prev_ = true;
-  const double t = sim.time();
-  if (t + 1e-9 >= next_order_) {
+  if (lanes) {
     sample_order(sim, t);
     next_order_ += order_every_;
+  }
+}
+
+void CrowdMetrics::lane_sample(const CrowdSimulation& sim) {
+  // The grid of this step's positions (observe built it); neighbours within kLaneRadius.
+  constexpr float kLaneRadius = 2.0f;
+  const std::span<const glm::vec2> pos = sim.positions();
+  const std::span<const float> heading = sim.headings();
+  const std::span<const int32_t> order = grid_.order();
+  for (size_t i = 0; i < pos.size(); ++i) {
+    int same = 0, other = 0;
+    grid_.for_each_row(pos[i], kLaneRadius, [&](int32_t b, int32_t e) {
+      for (int32_t k = b; k < e; ++k) {
+        const size_t j = size_t(order[size_t(k)]);
+        const glm::vec2 d = pos[j] - pos[i];
+        if (j == i || glm::dot(d, d) >= kLaneRadius * kLaneRadius) continue;
+        (std::cos(heading[j] - heading[i]) >= 0.0f ? same : other) += 1;
+      }
+    });
+    if (other == 0) continue;
+    lane_sum_ += double(same) / double(same + other);
+    ++r_.lane_samples;
   }
 }
 
@@ -202,6 +249,31 @@ MetricsReport CrowdMetrics::report(const CrowdSimulation& sim, int lambda2_itera
     }
   }
   r.mean_arrival = r.arrivals ? sum / r.arrivals : 0.0;
+  // When 95 % of the characters with goals had arrived; the ideal times of those who arrived;
+  // who stands within 0.3 m of the last goal now.
+  std::vector<double> times;
+  double ideal = 0.0;
+  int ideal_n = 0;
+  for (int c = 0; c < sim.count(); ++c) {
+    const double a = r.arrival_times[size_t(c)];
+    if (!std::isnan(a)) times.push_back(a);
+    if (!std::isnan(a) && !std::isnan(ideal_[size_t(c)])) {
+      ideal += ideal_[size_t(c)];
+      ++ideal_n;
+    }
+    if (std::isnan(ideal_[size_t(c)])) continue;
+    const SceneGroup& g = sim.scene().groups[size_t(sim.setup().group_of[size_t(c)])];
+    const glm::vec2 goal = g.goals_relative ? start_pos_[size_t(c)] + g.goals.back() : g.goals.back();
+    r.near_goal += glm::length(sim.positions()[size_t(c)] - goal) <= 0.3f;
+  }
+  std::sort(times.begin(), times.end());
+  const size_t need = size_t(std::ceil(0.95 * double(r.with_goal)));
+  if (r.with_goal > 0 && times.size() >= need) r.arrival_95 = times[need - 1];
+  r.mean_ideal = ideal_n ? ideal / ideal_n : 0.0;
+  r.pairs_within_contact = int64_t(pairs_[0].size());
+  r.pairs_within_target = int64_t(pairs_[1].size());
+  r.pairs_within_radius = int64_t(pairs_[2].size());
+  r.lane_fraction = r.lane_samples ? lane_sum_ / double(r.lane_samples) : -1.0;
   r.final_order = r.order.empty() ? 0.0 : r.order.back().second;
   r.anchored_slip.mean = r.anchored_slip.samples ? sum_anchor_ / double(r.anchored_slip.samples) : 0.0;
   r.contact_slip.mean = r.contact_slip.samples ? sum_contact_ / double(r.contact_slip.samples) : 0.0;
@@ -278,10 +350,18 @@ std::string metrics_json(const MetricsReport& r, bool with_series) {
         between.push_back({{"groups", {r.group_order[a].name, r.group_order[b].name}},
                            {"events", r.events_between[a * groups + b]}});
   j["collisions"]["between_groups"] = between;
+  j["collisions"]["distinct_pairs"] = {{"closer_than_contact", r.pairs_within_contact},
+                                       {"closer_than_contact_minus_1cm", r.pairs_within_target},
+                                       {"closer_than_half_contact", r.pairs_within_radius}};
   j["min_separation_m"] = r.min_separation_found ? nlohmann::json(r.min_separation) : nlohmann::json(nullptr);
+  j["min_gap_m"] = r.min_separation_found ? nlohmann::json(r.min_gap) : nlohmann::json(nullptr);
+  j["lanes"] = {{"same_way_fraction", r.lane_fraction < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.lane_fraction)},
+                {"samples", r.lane_samples}};
   j["separation_search_radius_m"] = r.search_radius;
   j["goals"] = {{"with_goal", r.with_goal},   {"arrivals", r.arrivals},
                 {"mean_time_s", r.mean_arrival}, {"max_time_s", r.max_arrival},
+                {"time_to_95_percent_s", r.arrival_95 < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.arrival_95)},
+                {"mean_ideal_time_s", r.mean_ideal}, {"within_0_3_m_at_end", r.near_goal},
                 {"looping", r.looping},       {"waypoints_reached", r.waypoints_reached},
                 {"reached_a_waypoint", r.reached_any}, {"laps", r.laps}};
   if (with_series) {
@@ -319,14 +399,19 @@ std::string metrics_summary(const MetricsReport& r) {
   char buf[4096];
   std::snprintf(buf, sizeof(buf),
                 "scene %s: %d characters, %.1f s (%lld steps)\n"
-                "collisions: %lld events, %lld pair-steps; min separation %s%.3f m\n"
-                "goals: %d/%d arrived, mean %.1f s, max %.1f s; %lld waypoints reached by %d, %lld laps (%d looping)\n"
+                "collisions: %lld events, %lld pair-steps; min separation %s%.3f m (gap %+.3f m); distinct pairs "
+                "closer than r_i + r_j %lld, than r_i + r_j - 1 cm %lld, than (r_i + r_j) / 2 %lld\n"
+                "goals: %d/%d arrived, mean %.1f s (ideal %.1f s), 95 %% by %s, max %.1f s; %d within 0.3 m at the end; "
+                "%lld waypoints reached by %d, %lld laps (%d looping)\n"
                 "order parameter: final %.3f, r >= 0.99 at %s\n"
                 "foot slip (anchored): max %.2f mm, mean %.3f mm, p99 %.2f mm per step; contact feet max %.2f mm\n"
                 "ground penetration %.1f mm; mean speed %.2f m/s; max joint jerk %s\n",
                 r.scene.c_str(), r.characters, r.seconds, (long long)r.steps, (long long)r.collision_events,
-                (long long)r.collision_pair_steps, r.min_separation_found ? "" : ">= ", r.min_separation, r.arrivals,
-                r.with_goal, r.mean_arrival, r.max_arrival, (long long)r.waypoints_reached, r.reached_any,
+                (long long)r.collision_pair_steps, r.min_separation_found ? "" : ">= ", r.min_separation, r.min_gap,
+                (long long)r.pairs_within_contact, (long long)r.pairs_within_target, (long long)r.pairs_within_radius,
+                r.arrivals, r.with_goal, r.mean_arrival, r.mean_ideal,
+                r.arrival_95 < 0 ? "never" : (std::to_string(int(std::lround(r.arrival_95))) + " s").c_str(), r.max_arrival,
+                r.near_goal, (long long)r.waypoints_reached, r.reached_any,
                 (long long)r.laps, r.looping, r.final_order,
                 r.time_to_order_099 < 0 ? "never" : (std::to_string(r.time_to_order_099) + " s").c_str(),
                 r.anchored_slip.max * 1e3, r.anchored_slip.mean * 1e3, r.anchored_slip.p99 * 1e3, r.contact_slip.max * 1e3,
@@ -346,6 +431,11 @@ std::string metrics_summary(const MetricsReport& r) {
           first = false;
         }
     s += "\n";
+  }
+  if (r.lane_fraction >= 0) {
+    std::snprintf(buf, sizeof(buf), "lanes: %.3f of the neighbours within 2 m walk the same way (%lld samples)\n",
+                  r.lane_fraction, (long long)r.lane_samples);
+    s += buf;
   }
   if (r.group_order.size() > 1) {
     s += "order parameter per group:";

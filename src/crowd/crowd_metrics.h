@@ -1,9 +1,16 @@
 #pragma once
 // What `crowdsynth simulate` measures while a scene runs (observe() after every step):
-//   - collisions: events = a pair coming closer than 2 body radii (centre distance) having been
-//     farther the step before; pair-steps = steps x pairs spent that close; minimum separation;
+//   - collisions: events = a pair coming closer than its contact distance r_i + r_j (centre
+//     distance; CrowdSimulation::body_radii, "2 body radii") having been farther the step before;
+//     pair-steps = steps x pairs spent that close; the distinct pairs that ever came closer than
+//     r_i + r_j, than r_i + r_j - 1 cm and than (r_i + r_j) / 2 ("r"); minimum separation;
+//   - lanes: at every order sample, over the characters that have someone walking the other way
+//     (headings more than 90 deg apart) within 2 m, the share of their neighbours within 2 m that
+//     walk their way (1: clean lanes; a random mix of two opposing groups gives ~0.5);
 //   - goal arrivals: how many characters with goals reached their last one (on a looping route:
-//     completed the first lap), and when; every waypoint reached and laps completed;
+//     completed the first lap), and when (mean, and when 95 % of them had), against the ideal
+//     straight-line time (route length / the speed the character started with); how many stand
+//     within 0.3 m of their last goal at the end; every waypoint reached and laps completed;
 //   - synchrony: the Kuramoto order parameter of the gait phases over time, and the first time
 //     it reached 0.99, for the whole crowd and per scene group (a coupled group can be in step
 //     while the crowd as a whole is not);
@@ -15,11 +22,13 @@
 //     in `ground` (crowd_ground_metrics.h);
 //   - style-blend smoothness: the largest third time difference of the joint-angle DOFs (rad/s^3),
 //     when the animation gives its DOFs (observe_dofs; the CPU animation does).
-// Memory is allocated at construction; observing allocates nothing (the order-parameter series
-// grows by one sample per sample interval).
+// Memory is allocated at construction; observing allocates nothing but when a new pair comes
+// closer than its contact distance (the distinct-pair sets) and the order-parameter series grows
+// by one sample per sample interval.
 #include <cstdint>
 #include <span>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -56,6 +65,11 @@ struct MetricsReport {
   // Events per pair of scene groups: groups x groups, row-major, the lower index first (a < b
   // in events_between[a * groups + b]; within a group at [a * groups + a]).
   std::vector<int64_t> events_between;
+  // Distinct pairs that ever came closer than r_i + r_j, r_i + r_j - 1 cm, (r_i + r_j) / 2.
+  int64_t pairs_within_contact = 0, pairs_within_target = 0, pairs_within_radius = 0;
+  double min_gap = 0.0;          // metres: the smallest centre distance - (r_i + r_j) (negative: overlap)
+  double lane_fraction = -1.0;   // see above; -1 when no one ever met someone walking the other way
+  int64_t lane_samples = 0;      // (character, sample) entries averaged
   double min_separation = 0.0;   // metres (centre distance); search_radius when no pair came closer
   bool min_separation_found = false;
   double search_radius = 0.0;
@@ -65,6 +79,9 @@ struct MetricsReport {
   int reached_any = 0;                           // characters that reached at least one waypoint
   int64_t laps = 0;                              // completed laps of looping routes
   double mean_arrival = 0.0, max_arrival = 0.0;  // seconds
+  double arrival_95 = -1.0;                      // seconds by which 95 % of with_goal arrived; -1: never
+  double mean_ideal = 0.0;                       // seconds: mean ideal time of those who arrived
+  int near_goal = 0;                             // non-looping with_goal within 0.3 m of the last goal at the end
   std::vector<double> arrival_times;             // per character, NaN = none
   std::vector<std::pair<double, double>> order;  // (t, r)
   double final_order = 0.0;
@@ -97,11 +114,14 @@ class CrowdMetrics {
   void slip_sample(SlipStats& s, std::vector<int64_t>& hist, double d);
 
   void sample_order(const CrowdSimulation& sim, double t);
+  void lane_sample(const CrowdSimulation& sim);
 
   double dt_, order_every_, next_order_ = 0.0;
   std::vector<double> group_sums_;  // per group: sum cos, sum sin (2 pi phase), members
-  float radius2_;
   SpatialGrid grid_;
+  std::unordered_set<uint64_t> pairs_[3];  // pair keys (i << 32 | j) within contact, target, radius
+  double lane_sum_ = 0.0;
+  std::vector<double> ideal_;               // per character: ideal time to its last goal (NaN: none)
   std::vector<glm::vec2> prev_pos_, start_pos_;
   std::vector<glm::vec2> prev_foot_[2];
   std::vector<uint32_t> prev_contacts_;

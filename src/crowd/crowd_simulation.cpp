@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "crowd/scene_bodies.h"
+
 namespace crowdsynth {
 namespace {
 
@@ -22,6 +24,16 @@ constexpr double kTurnBlendTau = 0.3;
 // little, but a 100STYLE walker blended with veer_left/right reached a p99 jerk 2.4-3.4x its
 // straight-line walk (emotions scene). Three stages keep the weight's third derivative finite.
 constexpr int kTurnBlendStages = 3;
+// Stopping at a goal (SceneGroup::on_arrival "stop"): the pace falls as (d - kStopAim) /
+// kStopDistance within kStopDistance of the goal, so the walker's speed (pace x the style's)
+// decays over about one stride (1 m, the default styles' stride is 1.1-1.4 m) and it comes to rest
+// kStopAim short of it, well inside a 0.3 m arrival radius. A standing walker pushed out of the
+// arrival radius walks back until it is within half of it (so a jostle does not start it at every
+// step). Near the goal the pace is also scaled by the cosine of the angle between heading and goal
+// (0 beyond 90 deg): a walker pushed past its goal turns about its planted foot before it steps
+// back, instead of walking on while it turns.
+constexpr float kStopDistance = 1.0f;  // metres
+constexpr float kStopAim = 0.05f;      // metres
 
 float direction_angle(glm::vec2 v) { return std::atan2(v.x, v.y); }
 glm::vec2 forward(float heading) { return glm::vec2(std::sin(heading), std::cos(heading)); }
@@ -31,6 +43,9 @@ float style_turn_rate(const SynergyModel& model, int style) {
   const SynergyStyle& s = model.styles[size_t(style)];
   return std::fabs(s.curvature) * std::numbers::pi_v<float> / 180.0f / s.cycle_duration;
 }
+
+// The pace of a walker `dist` metres from the goal it stops at.
+float stop_pace(float dist) { return std::clamp((dist - kStopAim) / kStopDistance, 0.0f, 1.0f); }
 
 }  // namespace
 
@@ -66,12 +81,16 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
         !(setup_.jitter_amount[i] <= 1.0f))
       throw std::invalid_argument("simulation: character " + std::to_string(i) + " has a bad style jitter");
   navigation_.set_obstacles(scene.circles, scene.segments);
+  separation_.set_obstacles(scene.circles, scene.segments);
+  radius_ = scene_body_radii(scene);
+  if (radius_.size() != size_t(n)) radius_.assign(size_t(n), scene.body_radius);  // a set-up made by hand
   // The turn styles: "left" turns increase the heading (positive curvature in the model).
   turn_rate_left_ = style_turn_rate(model, scene.turn_left);
   turn_rate_right_ = style_turn_rate(model, scene.turn_right);
   position_.resize(size_t(n));
   heading_.resize(size_t(n));
   velocity_.resize(size_t(n));
+  next_.resize(size_t(n));
   for (int c = 0; c < n; ++c) {
     const CharacterControl& ctl = setup.controls[size_t(c)];
     position_[size_t(c)] = ctl.position;
@@ -88,6 +107,8 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   follow_target_.assign(size_t(n), 1.0f);
   speed_.assign(size_t(n), 1.0f);
   speed_target_.assign(size_t(n), 1.0f);
+  goal_pace_.assign(size_t(n), 1.0f);
+  standing_.assign(size_t(n), 0);
   waypoint_.assign(size_t(n), 0);
   reached_.assign(size_t(n), 0);
   laps_.assign(size_t(n), 0);
@@ -139,6 +160,8 @@ void CrowdSimulation::behaviour() {
     const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];
     const glm::vec2 p = position_[i];
     follow_target_[i] = 1.0f;
+    goal_pace_[i] = 1.0f;
+    const bool stops = g.on_arrival == ArrivalMode::Stop;
     const int leader = setup_.leader[i];
     if (leader >= 0) {
       const size_t l = size_t(leader);
@@ -156,6 +179,7 @@ void CrowdSimulation::behaviour() {
       const glm::vec2 d = *sent - p;
       const bool arrived = glm::dot(d, d) < scene_.arrival_radius * scene_.arrival_radius;
       goal_heading_[i] = arrived ? kNoGoal : direction_angle(d);
+      if (stops) goal_pace_[i] = arrived ? 0.0f : stop_pace(std::sqrt(glm::dot(d, d)));
       continue;
     }
     if (g.behaviour == Behaviour::Circle) {
@@ -180,8 +204,33 @@ void CrowdSimulation::behaviour() {
     }
     const glm::vec2 goal = g.goals_relative ? setup_.controls[i].position + g.goals[size_t(w)] : g.goals[size_t(w)];
     const glm::vec2 d = goal - p;
+    const bool last = w + 1 == int(g.goals.size());
+    if (last && stops && !g.loop) {
+      // The last goal of a walker that stops there: slow down on the way in, stand on it, walk
+      // back when pushed well off it.
+      const float dist = std::sqrt(glm::dot(d, d));
+      uint8_t& st = standing_[i];  // 0 on the way, 1 standing, 2 walking back
+      if (st == 0 && dist < scene_.arrival_radius) {
+        st = 1;
+        ++reached_[i];
+        if (std::isnan(arrival_[i])) arrival_[i] = t;
+      } else if (st == 1 && dist > scene_.arrival_radius) {
+        st = 2;
+      } else if (st == 2 && dist < 0.5f * scene_.arrival_radius) {
+        st = 1;
+      }
+      if (st == 1) {
+        goal_heading_[i] = kNoGoal;
+        goal_pace_[i] = 0.0f;
+        continue;
+      }
+      goal_heading_[i] = direction_angle(d);
+      float pace = stop_pace(dist);
+      if (dist < kStopDistance) pace *= std::max(0.0f, std::cos(wrap_angle(goal_heading_[i] - heading_[i])));
+      goal_pace_[i] = pace;
+      continue;
+    }
     if (glm::dot(d, d) < scene_.arrival_radius * scene_.arrival_radius) {
-      const bool last = w + 1 == int(g.goals.size());
       ++reached_[i];
       if (last && g.loop) ++laps_[i];
       if (last && std::isnan(arrival_[i])) arrival_[i] = t;
@@ -234,14 +283,19 @@ void CrowdSimulation::step() {
     if (setup_.jitter_style[i] >= 0) row[size_t(setup_.jitter_style[i])] += (1.0f - mu) * setup_.jitter_amount[i];
     if (scene_.turn_left >= 0) row[size_t(scene_.turn_left)] += side_mu[0];
     if (scene_.turn_right >= 0) row[size_t(scene_.turn_right)] += side_mu[1];
-    speed_[i] += (speed_target_[i] - speed_[i]) * turn_alpha;  // same low-pass as the turn blend
+    // Pace: the slow-down rule's and the goal's, low-passed as the turn blend; the cadence falls
+    // to slow_min of the style's, then the stride shortens (gait), so the speed is pace x the
+    // style's and a pace of 0 stands (NavigationParams::slow_*).
+    speed_[i] += (speed_target_[i] * goal_pace_[i] - speed_[i]) * turn_alpha;
+    const float cadence_pace = std::max(speed_[i], scene_.navigation.slow_min);
+    const float gait = std::clamp(speed_[i] / cadence_pace, 0.0f, 1.0f);
     // The follow factor too: unfiltered, a squad follower's cadence followed the distance to its
     // aim point step by step, the planted-foot extrapolation (locomotion) amplifies a
     // step-to-step alternation of the feet 7x into the root, and the loop through the distance
     // rang up to root jumps of +-0.14 m and 182 mm foot slips per step (following scene, 30.8 s).
     follow_[i] += (follow_target_[i] - follow_[i]) * turn_alpha;
     // Cadence: the blend's, times the character's jitter and the following factor.
-    const float cadence = blend_cadence(model_, row) * setup_.cadence_factor[i] * follow_[i] * speed_[i];
+    const float cadence = blend_cadence(model_, row) * setup_.cadence_factor[i] * follow_[i] * cadence_pace;
     // Root from the planted foot.
     const glm::vec2 next = locomotion_.next_position(c, heading_[i], position_[i]);
     // Velocity for the predictive term: the planned one, cadence x the blend's stride (style speed
@@ -251,9 +305,18 @@ void CrowdSimulation::step() {
     float stride = 0.0f;
     for (int s = 0; s < styles_; ++s)
       stride += row[size_t(s)] * model_.styles[size_t(s)].speed * model_.styles[size_t(s)].cycle_duration;
-    velocity_[i] = stride * cadence * forward(heading_[i]);
-    position_[i] = next;
-    controls[i] = CharacterControl{next, heading_[i], cadence};
+    velocity_[i] = stride * cadence * gait * forward(heading_[i]);
+    next_[i] = next;
+    controls[i] = CharacterControl{next, heading_[i], cadence, gait};
+  }
+  // Bodies apart: the separation's move of a root moves its anchor with it.
+  if (options_.separate) separation_stats_ = separation_.separate(next_, radius_);
+  for (int c = 0; c < n; ++c) {
+    const size_t i = size_t(c);
+    const glm::vec2 moved = next_[i] - controls[i].position;
+    if (moved.x != 0.0f || moved.y != 0.0f) locomotion_.shift_anchor(c, moved);
+    position_[i] = next_[i];
+    controls[i].position = next_[i];
   }
   ++steps_;
   if (coupling_.active()) rebuild_coupling();

@@ -7,8 +7,11 @@
 //      (NavigationSystem), heading integrated by one explicit Euler step;
 //   3. style morphing: the group's emotion blend at time t, mixed with the model's veer_left or
 //      veer_right style by mu = |d phi / dt| / (that style's turn rate), low-passed (tau 0.3 s);
-//      and the cadence slowed when someone is close ahead (NavigationParams::slow_*);
-//   4. locomotion: the root placed from the planted foot (FootLocomotion);
+//      and the pace (cadence, then stride) slowed when someone is close ahead
+//      (NavigationParams::slow_*) and on the way into a goal the walker stops at
+//      (SceneGroup::on_arrival);
+//   4. locomotion: the root placed from the planted foot (FootLocomotion), then the bodies kept
+//      apart (BodySeparation: no two closer than the sum of their radii, none in an obstacle);
 //   5. the coupling graph rebuilt every scene.coupling.rebuild_every seconds;
 //   6. animation.step(dt), then its feedback taken in.
 // Every phase reads the previous step's state and writes the next (two-phase), so results do not
@@ -21,6 +24,7 @@
 
 #include "anim/crowd_animation.h"
 #include "anim/synergy_model.h"
+#include "crowd/body_separation.h"
 #include "crowd/crowd_coupling.h"
 #include "crowd/crowd_setup.h"
 #include "crowd/foot_locomotion.h"
@@ -33,6 +37,7 @@ struct SimulationOptions {
   int feedback_lag = 0;  // 0: the animation's feedback is of the step just taken (CPU); 1: GPU
   int threads = 1;       // navigation worker threads (results are identical for any count)
   NavigationTerms terms; // for tests: switch navigation terms off
+  bool separate = true;  // for tests: false leaves the bodies' separation out (step 4)
 };
 
 class CrowdSimulation {
@@ -56,6 +61,11 @@ class CrowdSimulation {
   std::span<const float> headings() const { return heading_; }
   std::span<const float> heading_rates() const { return rate_; }
   std::span<const glm::vec2> velocities() const { return velocity_; }
+  // Per character: its body radius on the ground (scene_body_radii: the scene's body_radius times
+  // the character's size), metres.
+  std::span<const float> body_radii() const { return radius_; }
+  // What the body separation did in the last step.
+  const SeparationStats& last_separation() const { return separation_stats_; }
   // Seconds at which character c reached its last goal, on a looping route the end of its first
   // lap (NaN: not yet / no goal).
   std::span<const double> arrival_times() const { return arrival_; }
@@ -105,6 +115,8 @@ class CrowdSimulation {
   SimulationOptions options_;
   NavigationSystem navigation_;
   FootLocomotion locomotion_;
+  BodySeparation separation_;
+  SeparationStats separation_stats_;
   CrowdCoupling coupling_;
   int64_t steps_ = 0;
   double last_rebuild_ = 0.0;
@@ -112,10 +124,13 @@ class CrowdSimulation {
   int styles_;
   float turn_rate_left_ = 0.0f, turn_rate_right_ = 0.0f;  // rad/s of the turn styles
   // State (SoA).
-  std::vector<glm::vec2> position_, velocity_;
+  std::vector<glm::vec2> position_, velocity_, next_;
+  std::vector<float> radius_;
   // Turn-blend filter stages: per character, left then right, kTurnBlendStages each.
   std::vector<float> turn_stage_;
   std::vector<float> heading_, rate_, goal_heading_, follow_, follow_target_, speed_, speed_target_;
+  std::vector<float> goal_pace_;   // per character: the pace its goal allows (stopping), [0, 1]
+  std::vector<uint8_t> standing_;  // per character: 0 on the way to its last goal, 1 standing on it, 2 walking back
   std::vector<int> waypoint_, reached_, laps_;
   std::vector<double> arrival_;
   std::vector<CharacterControl> posed_, last_written_;

@@ -58,6 +58,10 @@ class FootLocomotion {
   // character's stance foot is known (its second feedback sample).
   glm::vec2 next_position(int c, float heading, glm::vec2 fallback) const;
 
+  // Moves character c's anchor by `d` (world metres): the body separation moved its root by d,
+  // and the planted foot goes with it (a slip of |d|, counted by the metrics).
+  void shift_anchor(int c, glm::vec2 d) { anchor_[size_t(c)] += d; }
+
   int feedback_lag() const { return lag_; }
   int stance(int c) const { return stance_[size_t(c)]; }          // 0 left, 1 right, -1 none yet
   glm::vec2 anchor(int c) const { return anchor_[size_t(c)]; }

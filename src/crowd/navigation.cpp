@@ -142,6 +142,9 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
   k.min_speed = p.predict_min_speed;
   k.inv_min_speed = p.predict_min_speed > 0.0f ? 1.0f / p.predict_min_speed : 1e30f;
   k.slow_cos = std::cos(p.slow_angle);
+  k.slow_stop = p.slow_stop;
+  k.slow_d0 = p.slow_distance;
+  k.slow_time = p.slow_time;
   k.i_sphi = i_sphi;
   k.i_sd = 0.5f / (p.sigma_d * p.sigma_d);
   k.i_psphi = 0.5f / (p.predict_sigma_phi * p.predict_sigma_phi);
@@ -234,8 +237,7 @@ void NavigationSystem::heading_rates(const NavigationInput& in, std::span<float>
         }
         out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
         if (!speed_factor.empty()) {
-          const float front2 = pairs.front2;
-          speed_factor[i] = slow ? std::clamp((std::sqrt(front2) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f) : 1.0f;
+          speed_factor[i] = slow ? std::clamp(pairs.front, 0.0f, 1.0f) : 1.0f;
         }
       }
     }

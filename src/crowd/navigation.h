@@ -49,14 +49,19 @@ namespace crowdsynth {
 
 struct NavigationParams {
   // Gains (1/s). Goal 1: the heading relaxes to the goal direction with a 1 s time constant (the
-  // "steering stiffness" of Fajen & Warren 2003 is of this order). Avoidance 4 and predictive 5
-  // per neighbour: one neighbour can outvote the goal. Measured on the 200-character crossing
-  // (assets/scenes/crossing.json, 45 s): avoid 2 / predict 2.5 give 206 collision events and
-  // 5815 pair-steps closer than 2 body radii, 3 / 5 give 92 and 2151 (at sigma_phi 0.8 rad, with
-  // the model of that time). Obstacles 4: walls win.
+  // "steering stiffness" of Fajen & Warren 2003 is of this order). Avoidance 2 and predictive 2.5
+  // per neighbour: a close neighbour ahead still outvotes the goal. Since the bodies are kept apart
+  // by the separation (body_separation.h), the heading terms only have to steer, not to prevent
+  // every contact; the 4 and 5 of before scattered a dense crossing. Measured on the
+  // 1,000-character head-on crossing (tests/data/crossing/crossing-1k.json, 150 s, walkers
+  // stopping at their goals), walkers at their goals for goal / avoid / predict: 1 / 4 / 5: 335
+  // (the blocks spread into a disc ~50 m across); 1 / 2 / 2.5: 636; 2 / 2 / 2.5: 904; 3 / 2 / 2.5:
+  // 942. A stiffer goal also turns walkers harder at waypoints, and the planted-foot extrapolation
+  // slips more: max anchored slip in the emotions scene (first 20 s) 26 / 33 / 58 / 58 mm. So the
+  // default stays at 1, and the crossing benchmark scenes set 3. Obstacles 4: walls win.
   float goal_gain = 1.0f;
-  float avoid_gain = 4.0f;
-  float predict_gain = 5.0f;
+  float avoid_gain = 2.0f;
+  float predict_gain = 2.5f;
   float obstacle_gain = 4.0f;
   // Widths. Angular 60 deg: obstacles ahead matter most, those beside still push. It was 0.8 rad
   // (~46 deg) with avoid_gain 3: walkers side by side (D ~ 90 deg, where the term is
@@ -103,15 +108,25 @@ struct NavigationParams {
   // Grid cell, metres (~2 sigma_d). Enlarged to a thirtieth of the query radius where it is
   // smaller (a query then spans at most 64 rows of cells).
   float cell_size = 2.0f;
-  // Speed (ours, not in the seed; the seed modulates speed by w0 only for following): the
-  // cadence is scaled by clamp((d_front - slow_stop) / slow_distance, slow_min, 1), d_front =
-  // distance to the nearest character within +-slow_angle of the heading. Without it a walker
-  // can only turn, and a dense head-on crossing jams (200 characters: 283 collision events in
-  // 30 s without, see the crossing test). slow_distance = 0 turns it off.
-  float slow_distance = 1.2f;   // metres
+  // Speed (ours, not in the seed; the seed modulates speed by w0 only for following): a walker's
+  // pace is f = clamp(min_j (d_j - slow_stop) / (slow_distance + slow_time u_j), 0, 1) over the
+  // neighbours j within +-slow_angle of its heading (d_j: distance, u_j: closing speed, >= 0),
+  // the rule of a car-following model with a time headway (the "intelligent driver model" of
+  // Treiber et al. 2000 in its simplest form): someone ahead who walks as fast (u = 0) slows
+  // a walker only within slow_distance of slow_stop, someone coming closer from farther away in
+  // proportion to how fast. The simulation scales the cadence by max(f, slow_min) and the stride
+  // by f / max(f, slow_min), so the walking speed is f times the style's and a walker blocked at
+  // slow_stop stands (CrowdSimulation). The rule before this one slowed on distance alone (f =
+  // (d - 0.6) / 1.2, cadence only, never below 0.35): on a 1 m lattice every row behind the front
+  // walked at a third of its speed, and a blocked walker still pushed on at 0.35.
+  // Without any slow-down a dense head-on crossing jams (200 characters: 283 collision events in
+  // 30 s, see the crossing test). slow_distance = 0 turns it off.
+  float slow_distance = 0.2f;   // metres: a co-walker's gap where slowing starts (1 m lattice: 0.4 m free)
+  float slow_time = 0.5f;       // seconds: half a gait cycle of reaction (two walkers closing head-on
+                                // at 2.6 m/s start slowing 2.1 m apart)
   float slow_stop = 0.6f;       // metres: ~2 body radii plus a margin
   float slow_angle = 0.5f;      // rad (~30 deg)
-  float slow_min = 0.35f;       // the slowest cadence factor
+  float slow_min = 0.35f;       // the slowest cadence factor (below it the stride shortens)
 };
 
 struct CircleObstacle {
@@ -145,7 +160,7 @@ class NavigationSystem {
   const NavigationParams& params() const { return params_; }
 
   // Writes d phi/dt (rad/s) for every character. Sizes must match (std::invalid_argument).
-  // speed_factor (empty, or one per character) receives the cadence factor of the slow-down rule.
+  // speed_factor (empty, or one per character) receives the pace f of the slow-down rule, [0, 1].
   void heading_rates(const NavigationInput& in, std::span<float> heading_rate,
                      NavigationTerms terms = {}, std::span<float> speed_factor = {});
 

@@ -1,7 +1,7 @@
 #pragma once
 // The pair terms of the navigation dynamics (navigation.h) for a block of characters against
 // their grid candidates: per character the instantaneous avoidance sum, the predictive sum and the
-// nearest squared distance ahead (for the slow-down rule). NavigationSystem hands blocks of up to
+// slow-down factor of the neighbours ahead. NavigationSystem hands blocks of up to
 // kPairBlock characters in grid order, with the grid, to one of two back ends, which find the grid
 // rows of each character's query disc themselves:
 //   - Lanes4: four lanes (SSE2 on x86-64, plain arrays elsewhere), runs everywhere;
@@ -26,6 +26,7 @@ struct PairScalars {
   float r_avoid, r_query;  // query radii (m): without and with the predictive term
   float r_avoid2, r_pred2, min_vv, horizon, pc_cut2, tiny, slow_cos, min_speed, inv_min_speed,
       inv_ramp;
+  float slow_stop, slow_d0, slow_time;  // the slow-down rule (NavigationParams slow_*)
   bool ramp;  // the predictive term's ramp weight is on
   float i_sphi, i_sd, i_psphi, i_psd, cut_phi, cut_pphi, tie, sin_tie;
   bool avoid;  // evaluate the instantaneous avoidance sum
@@ -68,7 +69,9 @@ inline constexpr int kMaxQueryRows = 64;
 
 struct PairSums {
   float avoid = 0.0f, predict = 0.0f;
-  float front2 = 0.0f;  // nearest squared distance within the slow-down angle; FLT_MAX if none
+  // The smallest slow-down factor (d - slow_stop) / (slow_distance + slow_time x closing speed)
+  // of the neighbours within the slow-down angle (navigation.h); FLT_MAX if none.
+  float front = 0.0f;
 };
 
 enum class PairBackEnd { Lanes4, Lanes8 };

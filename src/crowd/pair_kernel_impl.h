@@ -168,7 +168,7 @@ class PairBlock {
     flush_avoid(true);
     flush_predict(true);
     for (size_t q = 0; q < chars.size(); ++q)
-      out[q] = {lanes::sum(avoid_[q]), lanes::sum(predict_[q]), lanes::min_of(front2_[q])};
+      out[q] = {lanes::sum(avoid_[q]), lanes::sum(predict_[q]), lanes::min_of(front_[q])};
   }
 
  private:
@@ -184,7 +184,7 @@ class PairBlock {
     a_begin_[q] = na_;
     p_begin_[q] = np_;
     avoid_[q] = predict_[q] = lanes::splat(0.0f);
-    front2_[q] = lanes::splat(std::numeric_limits<float>::max());
+    front_[q] = lanes::splat(std::numeric_limits<float>::max());
   }
 
   // Wide lanes: a row holds ~5 candidates, so row by row most lanes of a group would be masked;
@@ -228,12 +228,14 @@ class PairBlock {
       const V valid = L::iota() < c(float(e - l));
       const V dx = L::loadu(crowd.x + l) - xi, dz = L::loadu(crowd.z + l) - zi;
       const V d2 = dx * dx + dz * dz;
+      const V vx = L::loadu(crowd.vx + l) - vxi, vz = L::loadu(crowd.vz + l) - vzi;
+      const V dv = dx * vx + dz * vz;  // < 0: approaching
       // d2 = 0: itself (or someone on the very same spot): no term is defined.
       const int near = lanes::bits(valid & (d2 > zero) & (d2 < r_avoid2));
       if (L::kBranchFree || near != 0) {
         L::storeu(afx_ + na, fx);
         L::storeu(afz_ + na, fz);
-        L::template append<3>(near, na, {ax_, az_, ad2_}, {dx, dz, d2});
+        L::template append<4>(near, na, {ax_, az_, ad2_, adv_}, {dx, dz, d2, dv});
         if (na > kSurvivors - kW) {
           na_ = na;
           flush_avoid(false);
@@ -241,8 +243,7 @@ class PairBlock {
         }
       }
       if (!predict_on) continue;
-      const V vx = L::loadu(crowd.vx + l) - vxi, vz = L::loadu(crowd.vz + l) - vzi;
-      const V vv = vx * vx + vz * vz, dv = dx * vx + dz * vz;
+      const V vv = vx * vx + vz * vz;
       // Approaching (t* = -d.v / |v|^2 > 0) within the horizon, the closest approach inside the
       // cutoff (|d|^2 - (d.v)^2 / |v|^2 <= 9 s_d^2): tested times |v|^2, without a division;
       // stage 2 computes t* and the closest approach of the survivors.
@@ -270,15 +271,18 @@ class PairBlock {
   // to the front, so its survivor g still lands in lane g mod 4 of its sums.
   void flush_avoid(bool last) {
     const int n = na_, keep = last ? 0 : (n - a_begin_[cur_]) & 3, m = n - keep;
-    pad_after(n, ax_, az_, ad2_, afx_, afz_);
-    const V one = c(1.0f), none = c(std::numeric_limits<float>::max());
+    pad_after(n, ax_, az_, ad2_, adv_, afx_, afz_);
+    const V zero = c(0.0f), one = c(1.0f), none = c(std::numeric_limits<float>::max());
     for (int l = 0; l < m; l += kW) {
       const V dx = L::loadu(ax_ + l), dz = L::loadu(az_ + l), d2 = L::loadu(ad2_ + l);
       const V fx = L::loadu(afx_ + l), fz = L::loadu(afz_ + l);
       const V inv_d = one / lanes::sqrt(d2);
       const V ux = dx * inv_d, uz = dz * inv_d;
       const V sin_d = fx * uz - fz * ux, cos_d = fz * uz + fx * ux;
-      L::storeu(front_term_ + l, lanes::select(cos_d > c(s_.slow_cos), d2, none));
+      // The slow-down factor of this neighbour (navigation.h): (d - stop) / (d0 + T closing).
+      const V closing = lanes::max(zero, -L::loadu(adv_ + l) * inv_d);
+      const V factor = (d2 * inv_d - c(s_.slow_stop)) / (c(s_.slow_d0) + c(s_.slow_time) * closing);
+      L::storeu(front_term_ + l, lanes::select(cos_d > c(s_.slow_cos), factor, none));
       if (s_.avoid)
         L::storeu(avoid_term_ + l,
                   repulsion(sin_d, cos_d, d2, c(s_.i_sphi), c(s_.i_sd), c(s_.cut_phi)));
@@ -286,9 +290,9 @@ class PairBlock {
     for (int q = a_first_; q <= cur_; ++q) {
       const int b = a_begin_[q], e = q < cur_ ? a_begin_[q + 1] : m;
       if (s_.avoid) add_terms(avoid_[q], avoid_term_, b, e);
-      min_terms(front2_[q], front_term_, b, e);
+      min_terms(front_[q], front_term_, b, e);
     }
-    move_to_front(m, na_, ax_, az_, ad2_, afx_, afz_);
+    move_to_front(m, na_, ax_, az_, ad2_, adv_, afx_, afz_);
     a_first_ = cur_;
     a_begin_[cur_] = 0;
   }
@@ -376,16 +380,17 @@ class PairBlock {
   V fx_, fz_, xi_, zi_, vx_, vz_;
   // Per character of the block: its sums, and where its survivors begin in the buffers. The
   // buffers hold the survivors of characters a_first_ / p_first_ .. cur_.
-  F4 avoid_[kPairBlock], predict_[kPairBlock], front2_[kPairBlock];
+  F4 avoid_[kPairBlock], predict_[kPairBlock], front_[kPairBlock];
   int a_begin_[kPairBlock] = {}, p_begin_[kPairBlock] = {};
   int a_first_ = 0, p_first_ = 0;
   int na_ = 0, np_ = 0;
-  // Survivors: inside the avoidance radius (offset, squared distance, the character's forward);
+  // Survivors: inside the avoidance radius (offset, squared distance, offset . relative velocity,
+  // the character's forward);
   // predictive term not cut off (offset, relative velocity, forward). Room for a lane group past
   // kSurvivors: stage 1 writes whole lane groups.
-  alignas(32) float ax_[kRoom], az_[kRoom], ad2_[kRoom], afx_[kRoom], afz_[kRoom];
+  alignas(32) float ax_[kRoom], az_[kRoom], ad2_[kRoom], adv_[kRoom], afx_[kRoom], afz_[kRoom];
   alignas(32) float px_[kRoom], pz_[kRoom], pvx_[kRoom], pvz_[kRoom], pfx_[kRoom], pfz_[kRoom];
-  // Stage 2's terms, and the squared distances of survivors within the slow-down angle.
+  // Stage 2's terms, and the slow-down factors of survivors within the slow-down angle.
   alignas(32) float avoid_term_[kRoom], front_term_[kRoom], predict_term_[kRoom];
   RowRange rows_[kPairBlock][kMaxQueryRows];  // each character's grid rows
   // The gathered rows of the current character (wide lanes).

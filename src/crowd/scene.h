@@ -33,6 +33,10 @@ enum class HeadingMode { Fixed, ToGoal, Tangent };  // tangent: along the ring/c
 
 enum class Behaviour { Walk, FollowChain, FollowLeader, Circle };
 
+// What a walker does at its last goal (not on a looping route): stop and stand on it, or walk on
+// in its last direction.
+enum class ArrivalMode { Stop, Continue };
+
 struct FollowSpec {
   float distance = 1.5f;  // d*, metres
   float kappa = 1.0f;     // gain of w0 = w_nom clamp(1 + kappa (d - d*) / d*, g_min, g_max)
@@ -73,6 +77,7 @@ struct SceneGroup {
   std::vector<glm::vec2> goals;        // waypoints; empty: walk on
   bool goals_relative = false;         // goals are offsets from each character's start
   bool loop = false;                   // cycle through the waypoints
+  ArrivalMode on_arrival = ArrivalMode::Stop;
   FollowSpec follow;
   CircleSpec circle;
   GroupCoupling coupling;

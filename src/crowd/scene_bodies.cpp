@@ -47,6 +47,8 @@ uint64_t hash_array(uint64_t h, const std::vector<T>& v) {
 SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model,
                               const SkinnedMesh& humanoid) {
   SceneBodies out = humanoid_only(model, humanoid);
+  const std::vector<CharacterBody> sizes = scene_body_sizes(scene);
+  int first = 0;
   for (size_t gi = 0; gi < scene.groups.size(); ++gi) {
     const SceneGroup& g = scene.groups[gi];
     const std::string where = scene.source + ": groups[" + std::to_string(gi) + "].character";
@@ -65,19 +67,39 @@ SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model,
       }
       type = static_cast<uint32_t>(t);
     }
+    for (int i = 0; i < g.count; ++i) {
+      CharacterBody b = sizes[size_t(first + i)];
+      b.type = type;
+      out.bodies.characters.push_back(b);
+    }
+    first += g.count;
+  }
+  return out;
+}
+
+std::vector<CharacterBody> scene_body_sizes(const Scene& scene) {
+  std::vector<CharacterBody> out;
+  out.reserve(size_t(scene.count()));
+  for (size_t gi = 0; gi < scene.groups.size(); ++gi) {
+    const SceneGroup& g = scene.groups[gi];
     std::mt19937_64 rng(scene.seed * 0x9E3779B97F4A7C15ull + 0xB0D1E5ull + gi);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     for (int i = 0; i < g.count; ++i) {
       CharacterBody b;
-      b.type = type;
       const float hu = unit(rng),
                   wu = unit(rng);  // both drawn always: sizes do not shift when a jitter is 0
       b.height_scale = g.height_scale * (1.0f + g.height_jitter * (2.0f * hu - 1.0f));
       b.width_scale = 1.0f + g.width_jitter * (2.0f * wu - 1.0f);
-      out.bodies.characters.push_back(b);
+      out.push_back(b);
     }
   }
   return out;
+}
+
+std::vector<float> scene_body_radii(const Scene& scene) {
+  std::vector<float> r;
+  for (const CharacterBody& b : scene_body_sizes(scene)) r.push_back(scene.body_radius * b.height_scale * b.width_scale);
+  return r;
 }
 
 uint64_t body_type_fingerprint(const SceneBodies& bodies, size_t t) {

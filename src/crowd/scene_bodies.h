@@ -33,6 +33,13 @@ struct SceneBodies {
 SceneBodies make_scene_bodies(const Scene& scene, const SynergyModel& model,
                               const SkinnedMesh& humanoid);
 
+// Per character (scene order): its seeded height and width scale (type 0), as make_scene_bodies
+// draws them; no character file is read.
+std::vector<CharacterBody> scene_body_sizes(const Scene& scene);
+// Per character: its body radius on the ground, scene.body_radius x height scale x width scale
+// (what the separation and the collision metrics use).
+std::vector<float> scene_body_radii(const Scene& scene);
+
 // FNV-1a 64 of everything type t's body is drawn and posed with: the bone lengths, the inverse
 // bind matrices, the root height mapping, every mesh array and the texture (pixels and factor).
 // Equal for equal bodies built by the same code, whatever the files' other bytes.

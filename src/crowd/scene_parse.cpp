@@ -214,8 +214,8 @@ ScenePlacement parse_placement(const Node& n, int count) {
 
 SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   n.require_object({"name", "count", "placement", "heading", "style", "emotions", "behaviour", "goal", "goals",
-                    "goals_relative", "loop", "follow", "circle", "coupling", "cadence_jitter", "phase_spread", "style_jitter",
-                    "character", "height_scale", "height_jitter", "width_jitter"});
+                    "goals_relative", "loop", "on_arrival", "follow", "circle", "coupling", "cadence_jitter", "phase_spread",
+                    "style_jitter", "character", "height_scale", "height_jitter", "width_jitter"});
   SceneGroup g;
   if (n.has("name")) g.name = n["name"].string();
   if (!n.has("count")) n.fail("missing field 'count'");
@@ -247,6 +247,8 @@ SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   if (n.has("goals_relative")) g.goals_relative = n["goals_relative"].boolean();
   if (n.has("loop")) g.loop = n["loop"].boolean();
   if (g.loop && g.goals.size() < 2) n["loop"].fail("looping needs at least two goals");
+  if (n.has("on_arrival"))
+    g.on_arrival = n["on_arrival"].choice<ArrivalMode>({{"stop", ArrivalMode::Stop}, {"continue", ArrivalMode::Continue}});
   if (g.heading_mode == HeadingMode::ToGoal && g.goals.empty()) n["heading"].fail("'goal' heading needs a goal");
   if (n.has("follow")) {
     const Node f = n["follow"];
@@ -321,7 +323,7 @@ SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
 void parse_navigation(const Node& n, NavigationParams& p) {
   n.require_object({"goal_gain", "avoid_gain", "predict_gain", "obstacle_gain", "sigma_phi_deg", "sigma_d",
                     "predict_sigma_phi_deg", "predict_sigma_d", "obstacle_sigma_d", "predict_radius", "horizon",
-                    "max_turn_rate_deg", "cell_size", "slow_distance", "slow_stop", "slow_angle_deg", "slow_min", "predict_min_speed",
+                    "max_turn_rate_deg", "cell_size", "slow_distance", "slow_time", "slow_stop", "slow_angle_deg", "slow_min", "predict_min_speed",
                     "predict_ramp", "predict_every"});
   auto gain = [&](const char* k, float& v) { if (n.has(k)) v = float(n[k].number(0.0, 1000.0)); };
   auto width = [&](const char* k, float& v, double hi) { if (n.has(k)) v = float(n[k].positive(hi)); };
@@ -340,6 +342,7 @@ void parse_navigation(const Node& n, NavigationParams& p) {
   angle("max_turn_rate_deg", p.max_turn_rate);
   width("cell_size", p.cell_size, 1000.0);
   if (n.has("slow_distance")) p.slow_distance = float(n["slow_distance"].number(0.0, 100.0));
+  if (n.has("slow_time")) p.slow_time = float(n["slow_time"].number(0.0, 10.0));
   width("slow_stop", p.slow_stop, 100.0);
   angle("slow_angle_deg", p.slow_angle);
   if (n.has("predict_min_speed")) p.predict_min_speed = float(n["predict_min_speed"].number(0.0, 10.0));

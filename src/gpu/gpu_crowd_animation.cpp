@@ -39,7 +39,7 @@ int find_joint(const Skeleton& s, const char* name) {
 }
 
 struct Sizes {
-  VkDeviceSize controls, blends, state, dofs, skins, feedback, bounds, bodies;
+  VkDeviceSize controls, blends, state, dofs, skins, feedback, bounds, bodies, gaits;
 };
 
 // Joints with DOFs (one vec4 group each in the GPU layout).
@@ -61,7 +61,8 @@ Sizes per_character_sizes(const SynergyModel& m) {
           J * sizeof(gpu::SkinMatrix),
           sizeof(gpu::FeedbackGpu),
           sizeof(glm::vec4),
-          sizeof(gpu::CharacterBodyGpu)};
+          sizeof(gpu::CharacterBodyGpu),
+          sizeof(float)};
 }
 
 }  // namespace
@@ -81,7 +82,7 @@ size_t GpuCrowdAnimation::gpu_state_bytes_per_character(const SynergyModel& m, u
   const Sizes s = per_character_sizes(m);
   // state + stage A + stage B + sums (same size each), per-slot controls/blends/readback.
   return size_t(4 * s.state + s.dofs + s.skins + s.feedback + s.bounds + s.bodies +
-                frames_in_flight * (s.controls + s.blends + s.feedback));
+                frames_in_flight * (s.controls + s.blends + s.gaits + s.feedback));
 }
 
 GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model,
@@ -187,7 +188,12 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   const uint32_t G = groups_;
   gpu_slot_.resize(dof_count_);
   for (uint32_t d = 0; d < dof_count_; ++d) gpu_slot_[d] = static_cast<uint32_t>(slot_of_dof[d].group * 4 + slot_of_dof[d].channel);
-  std::vector<glm::vec4> style_data(styles * G * (S + 1), glm::vec4(0.0f));
+  // Weights, means, then per style its standing root rise (standing_root_offsets) in x.
+  std::vector<glm::vec4> style_data(styles * G * (S + 1) + styles, glm::vec4(0.0f));
+  {
+    const std::vector<float> rise = standing_root_offsets(model, contact_rule(model));
+    for (size_t s = 0; s < styles; ++s) style_data[styles * G * (S + 1) + s].x = rise[s];
+  }
   std::vector<glm::vec4> lut(size_t(S) * G * res * res, glm::vec4(0.0f));
   {
     uint32_t i = 0;  // learned index
@@ -300,6 +306,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
     control_slots_.emplace_back(ctx, n * sz.controls, kStorage, vk::MemoryUse::Upload, "controls");
     blend_slots_.emplace_back(ctx, n * sz.blends, kStorage, vk::MemoryUse::Upload, "blends");
+    gait_slots_.emplace_back(ctx, n * sz.gaits, kStorage, vk::MemoryUse::Upload, "stride amplitudes");
     feedback_readback_.emplace_back(ctx, n * sz.feedback, VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::Readback,
                                     "feedback readback");
   }
@@ -350,7 +357,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   // --- pipelines ---------------------------------------------------------------------------
   const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
   std::vector<vk::DescriptorBinding> bindings = {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs}};
-  for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingBounds; ++b) {
+  for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingGaits; ++b) {
     bindings.push_back({b, b == gpu::kAnimBindingLut ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
                            : (b == gpu::kAnimBindingStyleData || b == gpu::kAnimBindingJoints) ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs});
@@ -423,7 +430,8 @@ void GpuCrowdAnimation::write_params(bool coupled, bool weighted) {
                            {gpu::kAnimBindingJoints, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, joint_info_.get()},
                            {gpu::kAnimBindingSkins, sb, skins_.get()},
                            {gpu::kAnimBindingFeedback, sb, feedback_gpu_.get()},
-                           {gpu::kAnimBindingBounds, sb, bounds_.get()}});
+                           {gpu::kAnimBindingBounds, sb, bounds_.get()},
+                           {gpu::kAnimBindingGaits, sb, gait_slots_[s].get()}});
     vk::write_image_descriptor(ctx_, sets_[s], gpu::kAnimBindingLut, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                                lut_image_.view(), lut_sampler_.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   }
@@ -487,11 +495,15 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt
   if (slot_has_feedback_[slot]) read_feedback(slot);
   // Controls and blends of this step.
   glm::vec4* controls = control_slots_[slot].mapped_as<glm::vec4>();
+  float* gaits = gait_slots_[slot].mapped_as<float>();
   for (int c = 0; c < characters_; ++c) {
     const CharacterControl& k = controls_[c];
     if (!(k.cadence_hz > 0.0f))
       throw std::invalid_argument("character " + std::to_string(c) + ": cadence must be > 0");
+    if (!(k.gait >= 0.0f && k.gait <= 1.0f))
+      throw std::invalid_argument("character " + std::to_string(c) + ": gait amplitude must be in [0, 1]");
     controls[c] = glm::vec4(k.position, k.heading, k.cadence_hz);
+    gaits[c] = k.gait;
   }
   std::memcpy(blend_slots_[slot].mapped(), blends_.data(), blends_.size() * sizeof(float));
 

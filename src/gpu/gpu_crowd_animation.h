@@ -134,7 +134,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   bool coupled_ = false;
 
   vk::Buffer params_;
-  std::vector<vk::Buffer> control_slots_, blend_slots_, feedback_readback_;
+  std::vector<vk::Buffer> control_slots_, blend_slots_, gait_slots_, feedback_readback_;
   std::vector<bool> slot_has_feedback_;
   vk::Buffer state_, stage_a_, stage_b_, sums_, graph_, edge_weights_;
   vk::Buffer style_data_, dofs_, joint_info_, bodies_, skins_, feedback_gpu_, bounds_;

@@ -39,7 +39,7 @@ std::string fmt(double v) {
 }
 
 uint64_t floats_per_frame(const CrowdStateHeader& h) {
-  return 7 + uint64_t(h.characters) * (4 + uint64_t(h.styles) + 2 * uint64_t(h.sources));
+  return 7 + uint64_t(h.characters) * (4 + uint64_t(h.styles) + 2 * uint64_t(h.sources) + (h.version >= 4 ? 1 : 0));
 }
 
 void check_header(const CrowdStateHeader& h, const std::string& source) {
@@ -125,6 +125,13 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
     if (!std::isfinite(osc[i]))
       throw InputError(where + "character " + std::to_string((i % (n * h.sources)) / h.sources) +
                        ": oscillator " + (i < n * h.sources ? "y" : "y'") + " not finite");
+  if (h.version >= 4) {
+    const float* gait = osc + 2 * n * h.sources;
+    for (size_t c = 0; c < n; ++c)
+      if (!(gait[c] >= 0.0f && gait[c] <= 1.0f))
+        throw InputError(where + "character " + std::to_string(c) + ": stride amplitude " + fmt(gait[c]) +
+                         " is not in [0, 1]");
+  }
 }
 
 template <typename T>
@@ -260,8 +267,14 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
     throw std::logic_error("state writer: more frames than the header's " +
                            std::to_string(header_.frames));
   if (frame.controls.size() != n || frame.blends.size() != n * header_.styles ||
-      frame.y.size() != n * header_.sources || frame.ydot.size() != n * header_.sources)
+      frame.y.size() != n * header_.sources || frame.ydot.size() != n * header_.sources ||
+      (!frame.gait.empty() && frame.gait.size() != n))
     throw std::logic_error("state writer: frame sizes do not match the header");
+  if (header_.version < 4)
+    for (float g : frame.gait)
+      if (g != 1.0f)
+        throw std::logic_error("state writer: version " + std::to_string(header_.version) +
+                               " cannot record a stride amplitude other than 1");
   float* r = scratch_.data();
   for (int k = 0; k < 3; ++k) r[k] = frame.camera_position[k];
   for (int k = 0; k < 3; ++k) r[3 + k] = frame.camera_target[k];
@@ -274,6 +287,13 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
   std::memcpy(r, frame.y.data(), frame.y.size() * sizeof(float));
   r += frame.y.size();
   std::memcpy(r, frame.ydot.data(), frame.ydot.size() * sizeof(float));
+  r += frame.ydot.size();
+  if (header_.version >= 4) {
+    if (frame.gait.empty())
+      std::fill(r, r + n, 1.0f);
+    else
+      std::memcpy(r, frame.gait.data(), n * sizeof(float));
+  }
   check_frame(header_, scratch_.data(), added_, path_.string());
   out_.write(reinterpret_cast<const char*>(scratch_.data()),
              std::streamsize(scratch_.size() * sizeof(float)));
@@ -512,6 +532,11 @@ void CrowdStateReader::read_frame(uint64_t f, CrowdStateFrame& frame) {
   frame.y.assign(r, r + n * header_.sources);
   r += n * header_.sources;
   frame.ydot.assign(r, r + n * header_.sources);
+  r += n * header_.sources;
+  if (header_.version >= 4)
+    frame.gait.assign(r, r + n);
+  else
+    frame.gait.assign(n, 1.0f);
 }
 
 }  // namespace crowdsynth

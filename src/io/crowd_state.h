@@ -3,11 +3,11 @@
 // output frame, everything the GPU animation's mix + FK passes and the renderer need to draw that
 // frame without re-simulating it.
 //
-// File layout, version 3 (little-endian, no padding; every float is IEEE-754 binary32, the exact
+// File layout, version 4 (little-endian, no padding; every float is IEEE-754 binary32, the exact
 // value the GPU consumes, so nothing narrower would reproduce the frames bit for bit):
 //   offset  size  field
 //        0     8  magic "CSSTATE1" (the format family; the version field tells the layout)
-//        8     4  u32 version (3; versions 1 and 2 are still read, see below)
+//        8     4  u32 version (4; versions 1 .. 3 are still read, see below)
 //       12     4  u32 header bytes (80)
 //       16     4  u32 characters        (1 .. 1,000,000)
 //       20     4  u32 styles            (1 .. 64, the model's styles)
@@ -33,10 +33,12 @@
 //                   characters x 4 f32 control: root x, root z, heading (rad), cadence (Hz, > 0)
 //                   characters x styles f32 blend weights (finite, >= 0)
 //                   characters x sources f32 oscillator y, then the same for y' (finite)
+//                   characters x f32 stride amplitude (CharacterControl::gait, in [0, 1])
 //                   u32 CRC-32 of the frame's floats
 // The file size must be exactly the sum of the parts. Frames have a fixed size, so a range render
 // seeks straight to its first frame; a damaged byte is refused naming the header, the preamble
-// (tints, character files, bodies) or the frame. Version 2 is the same without the checksums
+// (tints, character files, bodies) or the frame. Version 3 is the same without the stride
+// amplitudes (every character walks at amplitude 1). Version 2 is the same without the checksums
 // (header bytes 72, no CRC after a frame). Version 1 is version 2 without offsets 64 .. 71 (header
 // bytes 64), the character files and the bodies: every character wears the humanoid at scale 1.
 #include <cstdint>
@@ -51,12 +53,12 @@
 
 namespace crowdsynth {
 
-inline constexpr uint32_t kCrowdStateVersion = 3;
+inline constexpr uint32_t kCrowdStateVersion = 4;
 inline constexpr uint32_t kCrowdStateHeaderBytesV1 = 64;
 inline constexpr uint32_t kCrowdStateHeaderBytesV2 = 72;
 inline constexpr uint32_t kCrowdStateHeaderBytes = 80;
 
-// The fixed header. `version` is the layout a reader found or a writer writes (1 .. 3; a writer
+// The fixed header. `version` is the layout a reader found or a writer writes (1 .. 4; a writer
 // writes version 1 only for files without bodies, so old files read back to their bytes).
 struct CrowdStateHeader {
   uint32_t version = kCrowdStateVersion;
@@ -100,6 +102,9 @@ struct CrowdStateFrame {
   std::vector<glm::vec4> controls;  // characters: x, z, heading, cadence
   std::vector<float> blends;        // characters x styles
   std::vector<float> y, ydot;       // characters x sources each
+  // characters: stride amplitudes (CharacterControl::gait); a writer takes empty as all 1, and a
+  // version below 4 can only record 1; a reader of those versions gives all 1.
+  std::vector<float> gait;
 };
 
 // Bytes of one frame record (h.version's layout: version 3 adds the record's checksum).
@@ -133,7 +138,7 @@ class CrowdStateWriter {
   bool finished_ = false;
 };
 
-// Reads a state file (version 1, 2 or 3): the constructor validates the header, the tints, the
+// Reads a state file (version 1 .. 4): the constructor validates the header, the tints, the
 // character files' paths, the bodies and the file size; a frame
 // is validated when it is read. Every problem is an InputError "<file>: <what>" in one line.
 class CrowdStateReader {

@@ -117,6 +117,42 @@ TEST(CrowdAnimation, CadenceFollowsTheControl) {
   EXPECT_NEAR(cycles_in(5.0), 1.3 * cadence, 0.02 * 1.3 * cadence);
 }
 
+// The stride amplitude (CharacterControl::gait) scales the sources' part of every learned DOF:
+// three characters at the same phase with gait 1, 0.5 and 0: the last stands in the style's mean
+// pose (its root raised by the standing offset), the middle one is halfway between the two, and
+// the fixed DOFs do not move. A gait outside [0, 1] is refused. The mean pose's lower ankle then
+// stands at the planted-ankle height (standing_root_offsets).
+TEST(CrowdAnimation, GaitScalesTheSourcesAndZeroStandsInTheMeanPose) {
+  const SynergyModel m = default_model();
+  const float cadence = 1.0f / m.styles[0].cycle_duration;
+  std::vector<CharacterControl> controls(3, CharacterControl{{0.0f, 0.0f}, 0.0f, cadence});
+  controls[1].gait = 0.5f;
+  controls[2].gait = 0.0f;
+  CpuCrowdAnimation anim(m, rest_inverse_bind(m), controls, one_style(m, 3, 0), std::vector<float>{0.2f, 0.2f, 0.2f});
+  for (int step = 0; step < 20; ++step) anim.step(1.0 / 60.0);
+  const size_t d = m.dofs.size();
+  const auto dofs = anim.dofs();
+  size_t learned = 0, moving = 0;
+  for (size_t k = 0; k < d; ++k) {
+    if (!m.dofs[k].learned) {
+      EXPECT_EQ(dofs[k], dofs[2 * d + k]);
+      continue;
+    }
+    // The root height of a standing pose rises by the style's standing offset, halfway at 0.5.
+    const bool height = m.dofs[k].kind == DofKind::RootHeight;
+    const float rise = height ? standing_root_offsets(m, contact_rule(m))[0] : 0.0f;
+    EXPECT_NEAR(dofs[2 * d + k], m.styles[0].means[learned] + rise, 1e-6f) << "DOF " << k;
+    EXPECT_NEAR(dofs[d + k], 0.5f * (dofs[k] + dofs[2 * d + k]), 2e-6f) << "DOF " << k;
+    moving += std::fabs(dofs[k] - dofs[2 * d + k]) > 1e-3f;
+    ++learned;
+  }
+  EXPECT_GT(moving, learned / 2) << "the walking pose differs from the mean pose";
+  const CharacterFeedback& standing = anim.feedback()[2];
+  EXPECT_GE(std::min(standing.left_foot.y, standing.right_foot.y), anim.rule().ankle_height - 1e-4f);
+  anim.controls()[0].gait = 1.5f;
+  EXPECT_THROW(anim.step(1.0 / 60.0), std::invalid_argument);
+}
+
 TEST(CrowdAnimation, RejectsBadSizesAndCoupling) {
   const SynergyModel m = default_model();
   const std::vector<glm::mat4> ib = rest_inverse_bind(m);

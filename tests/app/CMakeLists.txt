@@ -546,7 +546,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/mocap/kaykit-adventurers/Knight.glb)
   set_tests_properties(cli/render_knights_deterministic PROPERTIES DEPENDS "cli/render_knights_a;cli/render_knights_b")
 endif()
 
-# Recorded bodies (state format version 2, docs/farm.md): scenes with sizes (humanoids with height
+# Recorded bodies (state format version 2 and later, docs/farm.md): scenes with sizes (humanoids with height
 # and width jitter, no ../shared needed) and with the Knight (skipped without ../shared) record,
 # and render from the recording (one run, 4 parallel ranges) byte-identical to render --scene; a
 # small valid character (tiny_legs.gltf) renders from its recording, and a changed or missing

@@ -38,7 +38,10 @@ inline std::vector<float> reference_rates(
       const float d2 = glm::dot(d, d), dist = std::sqrt(d2);
       if (dist < 3.0f * p.sigma_d) {
         const glm::vec2 u = d / dist;
-        if (fx * u.x + fz * u.y > std::cos(p.slow_angle)) front = std::min(front, dist);
+        // The slow-down rule: (d - stop) / (d0 + T closing speed), closing >= 0.
+        const float closing = std::max(0.0f, -glm::dot(u, vel[j] - vel[i]));
+        if (fx * u.x + fz * u.y > std::cos(p.slow_angle))
+          front = std::min(front, (dist - p.slow_stop) / (p.slow_distance + p.slow_time * closing));
         avoid += rep(fx * u.y - fz * u.x, fz * u.y + fx * u.x, d2, p.sigma_phi, p.sigma_d);
       }
       const glm::vec2 v = vel[j] - vel[i];
@@ -58,8 +61,7 @@ inline std::vector<float> reference_rates(
     }
     rate += p.avoid_gain * avoid + p.predict_gain * predict;
     out[i] = std::clamp(rate, -p.max_turn_rate, p.max_turn_rate);
-    speed[i] =
-        std::clamp((std::min(front, 1e15f) - p.slow_stop) / p.slow_distance, p.slow_min, 1.0f);
+    speed[i] = std::clamp(front, 0.0f, 1.0f);
   }
   return out;
 }

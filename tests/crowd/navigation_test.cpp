@@ -3,6 +3,7 @@
 // 200-character crossing stays under a measured collision bound, and results do not depend on
 // the thread count.
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -155,19 +156,23 @@ TEST(Navigation, TwoWalkersHeadOnPassAndArrive) {
   EXPECT_LT(r.max_arrival, 22.0);
 }
 
-// Measured (assets/scenes/crossing.json, 200 characters, two blocks of 10 x 10 head-on, 45 s):
-// 124 collision events (pairs coming closer than 2 body radii), 156 of 200 arrived (159 and 181
-// with sigma_phi 0.8 rad and avoid_gain 3). Bound 300.
+// The steering alone (no body separation, SimulationOptions::separate false) on
+// assets/scenes/crossing.json (200 characters, two blocks of 10 x 10 head-on, 45 s). Measured:
+// 132 collision events (pairs coming closer than 2 body radii), 159 of 200 arrived (124 and 156
+// with the gains before the separation, avoid 4 and predict 5). Bound 300.
 TEST(Navigation, CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound) {
   const Scene s = test::shipped_scene("crossing");
-  SceneRunner run(s, test::default_model());
+  SimulationOptions steering;
+  steering.separate = false;
+  SceneRunner run(s, test::default_model(), true, steering);
   run.run_until(s.duration);
   const MetricsReport r = run.report();
+  std::printf("steering alone: %lld collision events, %d of 200 arrived\n", (long long)r.collision_events, r.arrivals);
   EXPECT_EQ(r.characters, 200);
   EXPECT_LE(r.collision_events, 300);
   EXPECT_GE(r.arrivals, 120);
   // Without the avoidance terms the same scene is far worse (the bound means something).
-  SimulationOptions off;
+  SimulationOptions off = steering;
   off.terms.avoid = off.terms.predict = false;
   SceneRunner blind(s, test::default_model(), true, off);
   blind.run_until(s.duration);

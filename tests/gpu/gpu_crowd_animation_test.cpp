@@ -271,6 +271,8 @@ TEST_F(GpuCrowdAnimationTest, WholePipelineDoesNotDriftOver300Steps) {
         k.position += glm::vec2(unit(rng) - 0.5f, unit(rng) - 0.5f);
         k.heading += unit(rng) - 0.5f;
         k.cadence_hz *= 0.9f + 0.2f * unit(rng);
+        // Every third character changes its stride amplitude (walkers slowing or standing).
+        if (c % 3 == 0) k.gait = step == 225 ? 0.0f : unit(rng);
         cpu.controls()[c] = k;
         gpu.controls()[c] = k;
       }

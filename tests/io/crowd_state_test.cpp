@@ -108,7 +108,6 @@ TEST(CrowdState, VersionThreeFixtureReadsAndWritesBackToItsOwnBytes) {
   CrowdStateReader r(fixture);
   CrowdStateReader v2(test::source_dir() / "tests" / "data" / "state_v2.csst");
   EXPECT_EQ(r.header().version, 3u);
-  EXPECT_EQ(kCrowdStateVersion, 3u);
   ASSERT_EQ(r.bodies().files.size(), 1u);
   EXPECT_EQ(r.bodies().files[0].path, v2.bodies().files[0].path);
   EXPECT_EQ(r.bodies().characters[1].width_scale, 0.875f);
@@ -121,6 +120,7 @@ TEST(CrowdState, VersionThreeFixtureReadsAndWritesBackToItsOwnBytes) {
       v2.read_frame(i, b);
       EXPECT_EQ(a.y, b.y);
       EXPECT_EQ(a.controls, b.controls);
+      EXPECT_EQ(a.gait, std::vector<float>(r.header().characters, 1.0f)) << "version 3 walks at amplitude 1";
       w.add(a);
     }
     w.finish();
@@ -167,6 +167,8 @@ CrowdStateFrame test_frame(const CrowdStateHeader& h, uint64_t f) {
   for (size_t i = 0; i < n * h.styles; ++i) fr.blends.push_back(v(100 + i));
   for (size_t i = 0; i < n * h.sources; ++i) fr.y.push_back(-v(200 + i));
   for (size_t i = 0; i < n * h.sources; ++i) fr.ydot.push_back(v(300 + i));
+  // Stride amplitudes in [0.5, 1) with full mantissas, and one standing character.
+  for (size_t c = 0; c < n; ++c) fr.gait.push_back(c == 2 ? 0.0f : std::bit_cast<float>(0x3f000000u + 977u * uint32_t(c + f)));
   return fr;
 }
 
@@ -201,9 +203,10 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
   const uint64_t table = (12u + 28u) + (12u + 22u);
   EXPECT_EQ(std::filesystem::file_size(path),
             80u + 5u * 32u + table + 5u * 12u + 4u * crowd_state_frame_bytes(h));
-  EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u)) + 4u);  // + the CRC
+  EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u + 1u)) + 4u);  // + the CRC
   CrowdStateReader r(path);
-  EXPECT_EQ(r.header().version, 3u);
+  EXPECT_EQ(r.header().version, 4u);
+  EXPECT_EQ(kCrowdStateVersion, 4u);
   EXPECT_EQ(r.header().joints, 19u);
   ASSERT_EQ(r.bodies().files.size(), 2u);
   for (size_t t = 0; t < 2; ++t) {
@@ -234,6 +237,7 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
     EXPECT_EQ(got.blends, want.blends);
     EXPECT_EQ(got.y, want.y);
     EXPECT_EQ(got.ydot, want.ydot);
+    EXPECT_EQ(got.gait, want.gait);
   }
   // The same bytes in memory read the same.
   std::ifstream in(path, std::ios::binary);
@@ -262,6 +266,11 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
     CrowdStateFrame bad = test_frame(h, 1);
     bad.controls[1].w = 0.0f;  // cadence 0: the reader would refuse it, so the writer does
     EXPECT_THROW(w.add(bad), InputError);
+    bad = test_frame(h, 1);
+    bad.gait[0] = 1.25f;  // a stride amplitude outside [0, 1]
+    EXPECT_THROW(w.add(bad), InputError);
+    bad.gait.resize(1);  // one amplitude for two characters
+    EXPECT_THROW(w.add(bad), std::logic_error);
     EXPECT_THROW(w.finish(), std::logic_error);  // one frame of three
   }
   EXPECT_FALSE(std::filesystem::exists(path));
@@ -282,6 +291,14 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
   CrowdStateBodies sized;
   sized.characters = {{0, 1.0f, 1.0f}, {0, 1.1f, 1.0f}};
   EXPECT_THROW(CrowdStateWriter(path, v1, tints, sized), InputError);
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  // A version-3 file cannot record a walker that slows or stands (stride amplitude below 1).
+  CrowdStateHeader v3 = h;
+  v3.version = 3;
+  {
+    CrowdStateWriter w(path, v3, tints);
+    EXPECT_THROW(w.add(test_frame(h, 0)), std::logic_error);
+  }
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
 }
 

@@ -1,0 +1,208 @@
+#include "crowd/body_separation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace crowdsynth {
+namespace {
+
+bool finite(glm::vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+// Closest point of segment ab to p.
+glm::vec2 closest_on_segment(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
+  const glm::vec2 ab = b - a;
+  const float len2 = glm::dot(ab, ab);
+  const float t = len2 > 0.0f ? std::clamp(glm::dot(p - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
+  return a + t * ab;
+}
+
+// Unit vector from `from` to `to`; for coincident points a fixed direction chosen by the pair's
+// indices (lower index pushed to -x), so the result is deterministic.
+glm::vec2 direction(glm::vec2 from, glm::vec2 to, float dist) {
+  if (dist > 1e-7f) return (to - from) / dist;
+  return glm::vec2(1.0f, 0.0f);
+}
+
+// Relaxation of the averaged Jacobi step: a character with one contact moves by exactly its share
+// (so a lone overlapping pair lands at touching plus the tolerance: pushing it farther apart would
+// be foot slip, the anchor moves with the root); one with several by kRelax x their mean. The mean
+// alone is stable but slow in a pile (its pushes from opposite sides cancel); Macklin et al. 2014
+// over-relax the averaged step by 1 to 2. Measured on random piles of mixed sizes
+// (tests/crowd/body_separation_test.cpp): with 1.0 a pile covering 45 % of the ground still
+// overlapped after 100 iterations; with 1.8 piles covering 30, 45 and 55 % separate in 49, 94 and
+// 190 iterations. A walking crowd's step needs a few.
+constexpr float kRelax = 1.8f;
+// Candidate rounds of one step (see separate()).
+constexpr int kMaxRounds = 4;
+
+}  // namespace
+
+BodySeparation::BodySeparation(SeparationParams params) : params_(params), grid_(1.0f) {
+  if (!(params.tolerance > 0.0f) || !std::isfinite(params.tolerance))
+    throw std::invalid_argument("separation: tolerance must be > 0");
+  if (!(params.margin > 0.0f) || !std::isfinite(params.margin)) throw std::invalid_argument("separation: margin must be > 0");
+  if (params.max_iterations < 1) throw std::invalid_argument("separation: max_iterations must be >= 1");
+}
+
+void BodySeparation::set_obstacles(std::vector<CircleObstacle> circles, std::vector<SegmentObstacle> segments) {
+  circles_ = std::move(circles);
+  segments_ = std::move(segments);
+}
+
+SeparationStats BodySeparation::separate(std::span<glm::vec2> position, std::span<const float> radius) {
+  SeparationStats st;
+  const size_t n = position.size();
+  if (radius.size() != n) throw std::invalid_argument("separation: one radius per character");
+  if (n == 0) return st;
+  float r_max = 0.0f;
+  for (float r : radius) r_max = std::max(r_max, r);
+  delta_.assign(n, glm::vec2(0.0f));
+  contacts_.assign(n, 0);
+  moved_.assign(n, glm::vec2(0.0f));
+  // Rounds: candidates, then iterations until no candidate overlaps. A pair that was no
+  // candidate started the round more than `margin` beyond touching, so if nobody moved more than
+  // margin / 2 in the round it cannot touch now: done. Otherwise the candidates are found again.
+  int budget = params_.max_iterations;
+  for (int round = 0; round < kMaxRounds && budget > 0; ++round) {
+    find_candidates(position, radius, r_max);
+    if (round == 0) st.pairs = int64_t(pair_a_.size());
+    if (pair_a_.empty() && near_c_.empty()) break;
+    const float far = iterate(position, radius, st, budget);
+    if (st.residual <= 0.0f && far <= 0.5f * params_.margin) break;
+  }
+  for (size_t c = 0; c < n; ++c) st.moved += moved_[c].x != 0.0f || moved_[c].y != 0.0f;
+  return st;
+}
+
+void BodySeparation::find_candidates(std::span<const glm::vec2> position, std::span<const float> radius, float r_max) {
+  // Cells of the largest contact distance plus the margin: a pair's partner is in the 3 x 3 cells
+  // around it.
+  const float reach = 2.0f * r_max + params_.margin;
+  if (grid_.cell_size() != reach) grid_ = SpatialGrid(reach);
+  grid_.build(position);
+  const std::span<const int32_t> order = grid_.order();
+  // Candidate pairs, in grid order of their first character.
+  pair_a_.clear();
+  pair_b_.clear();
+  for (const int32_t ia : order) {
+    const size_t i = size_t(ia);
+    const glm::vec2 p = position[i];
+    grid_.for_each_row(p, reach, [&](int32_t b, int32_t e) {
+      for (int32_t k = b; k < e; ++k) {
+        const int32_t j = order[size_t(k)];
+        if (j <= ia) continue;
+        const glm::vec2 d = position[size_t(j)] - p;
+        const float cut = radius[i] + radius[size_t(j)] + params_.margin;
+        if (glm::dot(d, d) < cut * cut) {
+          pair_a_.push_back(ia);
+          pair_b_.push_back(j);
+        }
+      }
+    });
+  }
+  // Candidate (character, obstacle) pairs: characters in the box around each obstacle.
+  near_c_.clear();
+  near_o_.clear();
+  const auto near_box = [&](glm::vec2 center, float half, int32_t o, auto&& close) {
+    grid_.for_each_row(center, half, [&](int32_t b, int32_t e) {
+      for (int32_t k = b; k < e; ++k) {
+        const int32_t c = order[size_t(k)];
+        if (close(position[size_t(c)], radius[size_t(c)])) {
+          near_c_.push_back(c);
+          near_o_.push_back(o);
+        }
+      }
+    });
+  };
+  for (size_t o = 0; o < circles_.size(); ++o) {
+    const CircleObstacle& ob = circles_[o];
+    near_box(ob.center, ob.radius + r_max + params_.margin, int32_t(o), [&](glm::vec2 p, float r) {
+      const glm::vec2 d = p - ob.center;
+      const float cut = ob.radius + r + params_.margin;
+      return glm::dot(d, d) < cut * cut;
+    });
+  }
+  for (size_t s = 0; s < segments_.size(); ++s) {
+    const SegmentObstacle& sg = segments_[s];
+    const glm::vec2 mid = 0.5f * (sg.a + sg.b);
+    near_box(mid, 0.5f * glm::length(sg.b - sg.a) + r_max + params_.margin, int32_t(circles_.size() + s),
+             [&](glm::vec2 p, float r) {
+               const glm::vec2 d = p - closest_on_segment(p, sg.a, sg.b);
+               const float cut = r + params_.margin;
+               return glm::dot(d, d) < cut * cut;
+             });
+  }
+}
+
+float BodySeparation::iterate(std::span<glm::vec2> position, std::span<const float> radius, SeparationStats& st,
+                              int& budget) {
+  // Every contact is pushed to tolerance beyond touching, and the iterations stop when no pair
+  // (and no character and obstacle) overlaps at all.
+  const float tol = params_.tolerance;
+  const size_t n = position.size();
+  float far2 = 0.0f;  // the largest squared displacement of a character in this round
+  round_moved_.assign(n, glm::vec2(0.0f));
+  for (;;) {
+    float worst = 0.0f;
+    for (size_t k = 0; k < pair_a_.size(); ++k) {
+      const size_t a = size_t(pair_a_[k]), b = size_t(pair_b_[k]);
+      if (!finite(position[a]) || !finite(position[b])) continue;
+      const glm::vec2 d = position[b] - position[a];
+      const float want = radius[a] + radius[b] + tol;
+      const float d2 = glm::dot(d, d);
+      if (d2 >= want * want) continue;
+      const float dist = std::sqrt(d2), overlap = want - dist;
+      worst = std::max(worst, overlap - tol);
+      const glm::vec2 u = direction(position[a], position[b], dist);
+      delta_[a] -= 0.5f * overlap * u;
+      delta_[b] += 0.5f * overlap * u;
+      ++contacts_[a];
+      ++contacts_[b];
+    }
+    for (size_t k = 0; k < near_c_.size(); ++k) {
+      const size_t c = size_t(near_c_[k]), o = size_t(near_o_[k]);
+      if (!finite(position[c])) continue;
+      glm::vec2 from;
+      float want;
+      if (o < circles_.size()) {
+        from = circles_[o].center;
+        want = circles_[o].radius + radius[c] + tol;
+      } else {
+        const SegmentObstacle& sg = segments_[o - circles_.size()];
+        from = closest_on_segment(position[c], sg.a, sg.b);
+        want = radius[c] + tol;
+      }
+      const glm::vec2 d = position[c] - from;
+      const float d2 = glm::dot(d, d);
+      if (d2 >= want * want) continue;
+      const float dist = std::sqrt(d2), overlap = want - dist;
+      worst = std::max(worst, overlap - tol);
+      delta_[c] += overlap * direction(from, position[c], dist);
+      ++contacts_[c];
+    }
+    if (st.iterations == 0) st.max_overlap = std::max(0.0f, worst);
+    st.residual = std::max(0.0f, worst);
+    if (worst <= 0.0f || budget == 0) break;
+    ++st.iterations;
+    --budget;
+    // Each character moves by the mean of its contributions (a character pressed from both sides
+    // is not thrown by their sum), over-relaxed where it has several.
+    for (size_t c = 0; c < n; ++c) {
+      if (contacts_[c] == 0) continue;
+      const glm::vec2 step = (contacts_[c] > 1 ? kRelax : 1.0f) * delta_[c] / float(contacts_[c]);
+      position[c] += step;
+      moved_[c] += step;
+      round_moved_[c] += step;
+      far2 = std::max(far2, glm::dot(round_moved_[c], round_moved_[c]));
+      delta_[c] = glm::vec2(0.0f);
+      contacts_[c] = 0;
+    }
+  }
+  // Contributions gathered by the last (measuring) pass are not applied.
+  std::fill(delta_.begin(), delta_.end(), glm::vec2(0.0f));
+  std::fill(contacts_.begin(), contacts_.end(), 0);
+  return std::sqrt(far2);
+}
+
+}  // namespace crowdsynth
