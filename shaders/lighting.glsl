@@ -2,6 +2,8 @@
 // hemispheric ambient + fog. Included by fragment shaders after FrameBlock.
 layout(set = 0, binding = kBindingShadowMap) uniform sampler2DShadow sun_shadow_map;
 
+#include "tonemap.glsl"
+
 // How much sun reaches world_pos (0..1): the shadow map looked up with a normal offset (about
 // one texel, up to three at grazing angles, against acne on curved characters), filtered over
 // 3x3 texels with bilinear weights at the edges (the 16 nearest texels' comparisons, fetched as
@@ -50,15 +52,28 @@ vec3 shade(vec3 albedo, vec3 n, vec3 world_pos, float sun_visibility) {
   return albedo * (ambient + frame.sun_color.rgb * ndl * sun_visibility);
 }
 
-vec3 apply_fog(vec3 color, vec3 world_pos) {
+// How much of a surface's colour is left at world_pos through the fog (1 at the camera).
+float fog_factor(vec3 world_pos) {
   float d = length(world_pos - frame.camera_position.xyz);
-  float f = exp(-frame.fog_color.a * frame.fog_color.a * d * d);
-  return mix(frame.fog_color.rgb, color, clamp(f, 0.0, 1.0));
+  return clamp(exp(-frame.fog_color.a * frame.fog_color.a * d * d), 0.0, 1.0);
 }
 
-// Filmic tone curve (Narkowicz's ACES fit) so bright sunlit surfaces roll off instead of
-// clipping to white; the sRGB render target applies the display gamma afterwards.
-vec3 tonemap(vec3 c) {
-  c *= 0.8;  // exposure
-  return clamp((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
+vec3 apply_fog(vec3 color, vec3 world_pos) {
+  return mix(frame.fog_color.rgb, color, fog_factor(world_pos));
+}
+
+// A character's colour at world_pos with unit normal n, split as albedo * light + add so that the
+// albedo (a texture) can come in after interpolation: light is the sun (through its shadow) and
+// the hemispheric sky, add a faint rim that separates figures from the ground at grazing view
+// angles; both through the fog. The per-pixel shading (character_shading.glsl) and the
+// vertex-lit levels of detail (character_gpu.vert, kVertexLit) use it alike.
+void character_light(vec3 n, vec3 world_pos, out vec3 light, out vec3 add) {
+  const vec3 l = normalize(frame.sun_direction.xyz);
+  const float ndl = max(dot(n, l), 0.0);
+  const vec3 ambient = mix(frame.ground_bounce.rgb, frame.sky_color.rgb, 0.5 + 0.5 * n.y);
+  const vec3 v = normalize(frame.camera_position.xyz - world_pos);
+  const vec3 rim = 0.08 * pow(1.0 - max(dot(n, v), 0.0), 3.0) * frame.sky_color.rgb;
+  const float f = fog_factor(world_pos);
+  light = f * (ambient + frame.sun_color.rgb * ndl * sun_visibility(world_pos, n));
+  add = f * rim + (1.0 - f) * frame.fog_color.rgb;
 }

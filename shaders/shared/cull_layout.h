@@ -18,6 +18,11 @@
 GPU_NAMESPACE_BEGIN
 
 GPU_CONST(uint, kLodLevels, 4);
+// Levels from this one on (figures under VisibilityRule::lod1_px, 60 px tall) are lit per vertex
+// (character_gpu.vert, kVertexLit): their triangles cover a few pixels each, and on a software
+// rasterizer the per-pixel shading of such triangles, at 4x MSAA, cost more than all the rest of
+// the frame's character work.
+GPU_CONST(uint, kVertexLitLevel, 2);
 GPU_CONST(uint, kCullWorkgroup, 64);
 
 GPU_CONST(uint, kCullBindingParams, 0);    // CullParams (UBO)

@@ -47,7 +47,11 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
                                              std::span<const CrowdMesh> meshes, const GpuCrowdAnimation& animation,
                                              std::span<const gpu::InstanceData> tints, const CrowdRendererDesc& desc,
                                              const AnimatedCrowdOptions& options)
-    : ctx_(ctx), base_(base), characters_(static_cast<uint32_t>(animation.count())), joint_count_(base.joint_count()) {
+    : ctx_(ctx),
+      base_(base),
+      characters_(static_cast<uint32_t>(animation.count())),
+      joint_count_(base.joint_count()),
+      vertex_lit_level_(options.vertex_lit_level) {
   if (meshes.empty()) throw std::invalid_argument("the animated crowd needs at least one mesh");
   if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
   const uint32_t lists = static_cast<uint32_t>(meshes.size()) * gpu::kLodLevels;
@@ -260,7 +264,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
       {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
       {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
-      {gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+      {gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, vf},  // vertex: the vertex-lit levels
       {gpu::kDrawBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
       {gpu::kDrawBindingPooled, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
       {gpu::kDrawBindingSkinned, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs}};
@@ -308,6 +312,16 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
     if (pooling) {
       pd.vertex_specialization = {{0, influences}, {2, 1}, {3, 1}};
       pooled_textured_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+    }
+  }
+
+  // The vertex-lit levels of detail (kVertexLitLevel and coarser): [textured][pooled].
+  for (uint32_t textured = 0; textured < (texture_pool_ ? 2u : 1u); ++textured) {
+    for (uint32_t pooled = 0; pooled < (pooling ? 2u : 1u); ++pooled) {
+      pd.fragment_shader = textured ? "character_textured_vertex_lit.frag" : "character_vertex_lit.frag";
+      pd.vertex_shader = "character_gpu_lit.vert";
+      pd.vertex_specialization = {{0, influences}, {2, textured}, {3, pooled}};
+      vertex_lit_pipelines_[textured][pooled] = vk::create_graphics_pipeline(ctx, pd);
     }
   }
 
@@ -434,17 +448,21 @@ void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, bool shadow) const
     // across the pipeline change (same layout).
     for (const bool from_pool : {false, true}) {
       if (from_pool && pool_capacity_ == 0) break;
+      VkPipeline per_pixel = VK_NULL_HANDLE, per_vertex = VK_NULL_HANDLE;
       if (shadow) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, from_pool ? pooled_shadow_pipeline_ : shadow_pipeline_);
+        per_pixel = per_vertex = from_pool ? pooled_shadow_pipeline_ : shadow_pipeline_;
       } else {
-        VkPipeline p = textured_[m] ? (from_pool ? pooled_textured_pipeline_ : textured_pipeline_)
-                                    : (from_pool ? pooled_pipeline_ : draw_pipeline_);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
-        if (textured_[m] && !from_pool)
-          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 1, 1,
-                                  &texture_sets_[m], 0, nullptr);
+        per_pixel = textured_[m] ? (from_pool ? pooled_textured_pipeline_ : textured_pipeline_)
+                                 : (from_pool ? pooled_pipeline_ : draw_pipeline_);
+        per_vertex = vertex_lit_pipelines_[textured_[m]][from_pool ? 1 : 0];
       }
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, per_pixel);
+      if (!shadow && textured_[m] && !from_pool)
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 1, 1, &texture_sets_[m],
+                                0, nullptr);
       for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
+        if (k == vertex_lit_level_ && per_vertex != per_pixel)
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, per_vertex);
         const uint32_t list = m * gpu::kLodLevels + k;
         const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), list * characters_,
                                          static_cast<uint32_t>(draw_template_[list].vertex_offset), 0,

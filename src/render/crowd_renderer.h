@@ -49,7 +49,7 @@ struct SceneLook {
 // The fog density for `camera` under `look` (see SceneLook::fog_density).
 float fog_density(const SceneLook& look, const Camera& camera);
 
-// C++ twin of tonemap() in shaders/lighting.glsl: the clear colour goes through the same curve
+// C++ twin of tonemap() in shaders/tonemap.glsl: the clear colour goes through the same curve
 // as fogged geometry, so the horizon has no seam.
 glm::vec3 tonemap(glm::vec3 c);
 

@@ -370,6 +370,48 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   EXPECT_EQ(differ_m, 0u) << "bytes differ between vertex skinning and an overflowed frame";
 }
 
+// The small levels of detail lit per vertex (kVertexLitLevel on) against the same frame lit per
+// pixel throughout: the same figures in the same places (identical where no level-2/3 figure is),
+// and where they are, the colours agree to within the interpolation of the lighting across their
+// few-pixel triangles: a mean difference under 1 level and under 1.5 % of the pixels off by more
+// than 24. The near figures (levels 0 and 1) are drawn alike in both.
+TEST_F(AnimatedCrowdTest, VertexLitLevelsLookLikePerPixelLighting) {
+  const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
+  CrowdInput c = near_and_far_crowd(model_, 400, cam, 28);
+  auto render = [&](uint32_t vertex_lit_level) {
+    AnimatedCrowdOptions o;
+    o.vertex_lit_level = vertex_lit_level;
+    auto p = pipeline(c, 480, 270, 4, o);
+    for (int i = 0; i < 10; ++i) p->animation().step(1.0 / 60.0);
+    p->animation().drain();
+    std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
+    return std::make_pair(img, p->last_lod_counts());
+  };
+  const auto [per_vertex, counts] = render(gpu::kVertexLitLevel);
+  const auto [per_pixel, counts_p] = render(gpu::kLodLevels);
+  EXPECT_EQ(counts, counts_p);
+  EXPECT_GT(counts[2] + counts[3], 150u) << "too few small figures to compare";
+  double sum = 0.0;
+  size_t off = 0, changed = 0;
+  for (size_t i = 0; i < per_pixel.size(); i += 4) {
+    int worst = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int d = std::abs(int(per_vertex[i + k]) - int(per_pixel[i + k]));
+      worst = std::max(worst, d);
+      sum += d;
+    }
+    off += worst > 24;
+    changed += worst > 0;
+  }
+  const size_t pixels = per_pixel.size() / 4;
+  const double mean = sum / (3.0 * double(pixels));
+  std::printf("vertex-lit levels: %zu pixels changed, %zu by > 24 of %zu, mean difference %.3f levels\n", changed, off,
+              pixels, mean);
+  EXPECT_GT(changed, 500u) << "the option did not change the small figures' shading";
+  EXPECT_LT(mean, 1.0);  // measured 0.53
+  EXPECT_LT(double(off), 0.015 * double(pixels));  // measured 0.5 %
+}
+
 // Shadows only take light away: the same frame with and without them differs by darker pixels
 // (the sun's shadows of nine characters on the ground and on each other, their contact discs),
 // never by brighter ones; the characters cast enough to see.
