@@ -3,7 +3,7 @@
 // matrices; or, with kPooled, pooled[visible_base + k], whose vertices anim_skin.comp has
 // skinned into the pool (the draw's vertex offset is 0; vertex_offset finds the bind-pose vertex
 // for colour and texture coordinates). character_gpu.vert is this shader; character_gpu_lit.vert
-// (CHARACTER_VERTEX_LIT) also lights the vertices, for the levels from kVertexLitLevel on, whose
+// (CHARACTER_VERTEX_LIT) also lights the vertices, for the levels of kVertexLitLevels, whose
 // fragments then only multiply in the albedo (character_vertex_lit.frag). Two files rather than
 // a specialization constant: the shadow pass, drawn with the first, must not refer to the shadow
 // map it renders, not even in dead code.

@@ -18,11 +18,12 @@
 GPU_NAMESPACE_BEGIN
 
 GPU_CONST(uint, kLodLevels, 4);
-// Levels from this one on (figures under VisibilityRule::lod1_px, 60 px tall) are lit per vertex
-// (character_gpu.vert, kVertexLit): their triangles cover a few pixels each, and on a software
-// rasterizer the per-pixel shading of such triangles, at 4x MSAA, cost more than all the rest of
-// the frame's character work.
-GPU_CONST(uint, kVertexLitLevel, 2);
+// The levels lit per vertex, bit k for level k (character_gpu_lit.vert): level 2 (figures 24 to
+// 60 px tall, VisibilityRule). Its 84 triangles cover a few pixels each, and on a software
+// rasterizer at 4x MSAA their per-pixel shading cost more than the rest of the frame's character
+// work; level 3 (36 triangles under 24 px) has so few pixels that lighting its vertices, on
+// lavapipe's one vertex thread, costs more than it saves (README "Benchmark").
+GPU_CONST(uint, kVertexLitLevels, 1u << 2);
 GPU_CONST(uint, kCullWorkgroup, 64);
 
 GPU_CONST(uint, kCullBindingParams, 0);    // CullParams (UBO)

@@ -51,7 +51,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       base_(base),
       characters_(static_cast<uint32_t>(animation.count())),
       joint_count_(base.joint_count()),
-      vertex_lit_level_(options.vertex_lit_level) {
+      vertex_lit_levels_(options.vertex_lit_levels) {
   if (meshes.empty()) throw std::invalid_argument("the animated crowd needs at least one mesh");
   if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
   const uint32_t lists = static_cast<uint32_t>(meshes.size()) * gpu::kLodLevels;
@@ -315,7 +315,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
     }
   }
 
-  // The vertex-lit levels of detail (kVertexLitLevel and coarser): [textured][pooled].
+  // The vertex-lit levels of detail (kVertexLitLevels): [textured][pooled].
   for (uint32_t textured = 0; textured < (texture_pool_ ? 2u : 1u); ++textured) {
     for (uint32_t pooled = 0; pooled < (pooling ? 2u : 1u); ++pooled) {
       pd.fragment_shader = textured ? "character_textured_vertex_lit.frag" : "character_vertex_lit.frag";
@@ -460,9 +460,10 @@ void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, bool shadow) const
       if (!shadow && textured_[m] && !from_pool)
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 1, 1, &texture_sets_[m],
                                 0, nullptr);
+      VkPipeline bound = per_pixel;
       for (uint32_t k = 0; k < gpu::kLodLevels; ++k) {
-        if (k == vertex_lit_level_ && per_vertex != per_pixel)
-          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, per_vertex);
+        const VkPipeline p = (vertex_lit_levels_ >> k) & 1u ? per_vertex : per_pixel;
+        if (p != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bound = p);
         const uint32_t list = m * gpu::kLodLevels + k;
         const gpu::AnimatedDrawPush push{static_cast<uint32_t>(joint_count_), list * characters_,
                                          static_cast<uint32_t>(draw_template_[list].vertex_offset), 0,

@@ -62,9 +62,9 @@ struct AnimatedCrowdOptions {
   // shadow) need more is skinned in the vertex shader.
   uint32_t pool_vertices = 0;
   static constexpr uint32_t kDefaultPoolVertices = 4u << 20;  // 96 MiB of skinned vertices
-  // Levels from this one on are lit per vertex (gpu::kVertexLitLevel, README "Benchmark");
-  // gpu::kLodLevels: every level per pixel.
-  uint32_t vertex_lit_level = gpu::kVertexLitLevel;
+  // The levels lit per vertex, bit k for level k (gpu::kVertexLitLevels, README "Benchmark");
+  // 0: every level per pixel.
+  uint32_t vertex_lit_levels = gpu::kVertexLitLevels;
 };
 
 // One mesh type of the crowd: what the characters of one body type (CrowdBodies) look like.
@@ -150,7 +150,7 @@ class AnimatedCrowdRenderer {
   void record_skinning(VkCommandBuffer cmd) const;
   std::vector<gpu::DrawIndexedCommand> draw_template_, pooled_template_;
   uint32_t pool_capacity_ = 0;
-  uint32_t vertex_lit_level_ = gpu::kVertexLitLevel;
+  uint32_t vertex_lit_levels_ = gpu::kVertexLitLevels;
   vk::Buffer vertices_, indices_, tints_, draws_, visible_, pooled_draws_, pooled_;
   vk::Buffer shadow_draws_, shadow_visible_, shadow_pooled_draws_, shadow_pooled_;  // the sun's lists (second cull)
   vk::Buffer skin_counters_, skin_jobs_, list_info_, pool_;
@@ -165,7 +165,7 @@ class AnimatedCrowdRenderer {
   std::vector<VkDescriptorSet> cull_sets_, draw_sets_, shadow_cull_sets_, shadow_draw_sets_;
   vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
   vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_, textured_pipeline_, shadow_pipeline_, contact_pipeline_;
-  vk::Handle<VkPipeline> vertex_lit_pipelines_[2][2];  // [textured][pooled]: levels kVertexLitLevel and coarser
+  vk::Handle<VkPipeline> vertex_lit_pipelines_[2][2];  // [textured][pooled]: the levels of vertex_lit_levels_
 };
 
 }  // namespace crowdsynth

@@ -370,27 +370,27 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   EXPECT_EQ(differ_m, 0u) << "bytes differ between vertex skinning and an overflowed frame";
 }
 
-// The small levels of detail lit per vertex (kVertexLitLevel on) against the same frame lit per
-// pixel throughout: the same figures in the same places (identical where no level-2/3 figure is),
+// The small levels of detail lit per vertex (kVertexLitLevels) against the same frame lit per
+// pixel throughout: the same figures in the same places (identical where no such figure is),
 // and where they are, the colours agree to within the interpolation of the lighting across their
 // few-pixel triangles: a mean difference under 1 level and under 1.5 % of the pixels off by more
 // than 24. The near figures (levels 0 and 1) are drawn alike in both.
 TEST_F(AnimatedCrowdTest, VertexLitLevelsLookLikePerPixelLighting) {
   const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
   CrowdInput c = near_and_far_crowd(model_, 400, cam, 28);
-  auto render = [&](uint32_t vertex_lit_level) {
+  auto render = [&](uint32_t vertex_lit_levels) {
     AnimatedCrowdOptions o;
-    o.vertex_lit_level = vertex_lit_level;
+    o.vertex_lit_levels = vertex_lit_levels;
     auto p = pipeline(c, 480, 270, 4, o);
     for (int i = 0; i < 10; ++i) p->animation().step(1.0 / 60.0);
     p->animation().drain();
     std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
     return std::make_pair(img, p->last_lod_counts());
   };
-  const auto [per_vertex, counts] = render(gpu::kVertexLitLevel);
-  const auto [per_pixel, counts_p] = render(gpu::kLodLevels);
+  const auto [per_vertex, counts] = render(gpu::kVertexLitLevels);
+  const auto [per_pixel, counts_p] = render(0u);
   EXPECT_EQ(counts, counts_p);
-  EXPECT_GT(counts[2] + counts[3], 150u) << "too few small figures to compare";
+  EXPECT_GT(counts[2], 50u) << "too few small figures to compare";
   double sum = 0.0;
   size_t off = 0, changed = 0;
   for (size_t i = 0; i < per_pixel.size(); i += 4) {
