@@ -3,16 +3,30 @@
 // rebuilt so that the planted foot stays where it landed, as the scenes' foot locomotion moves
 // their walkers (crowd/foot_locomotion.h), instead of gliding at the style's constant speed
 // (which slides a planted toe by the whole speed ripple of the foot, 0.2-0.7 m per stance).
+//
+// Anchoring the root to the planted ankle alone makes the pelvis surge: the synthesized stance
+// foot does not move back under the hip at a steady speed (it nearly stops at mid-stance), so
+// the root's speed swings through (max - min) / mean = 1.0-1.6 per second where the mocap swings
+// 0.19-0.65 (docs/feet.md). So the root follows that anchored path's mean over one gait cycle,
+// and each leg takes up the difference by two-bone IK (leg_ik.h): the planted ankle is held
+// where the anchored path put it, and a swinging foot's correction passes smoothly from its
+// lift-off value to its landing value.
 #include "anim/synergy_model.h"
 #include "anim/synthesized_walk.h"
 
 namespace crowdsynth {
 
-// The planted foot is the one with the lower ankle ("lfoot"/"rfoot"), kept until the other ankle
-// is lower by kPlantSwitchMargin; from frame to frame the root moves by the planted ankle's
-// horizontal displacement relative to the root, reversed. The first frame's root and every
-// root height are kept. Throws std::invalid_argument when the skeleton has no lfoot/rfoot or the
-// walk does not match it.
+// 1. The planted foot is the one with the lower ankle ("lfoot"/"rfoot"), kept until the other
+//    ankle is lower by kPlantSwitchMargin; the anchored path moves the root from frame to frame
+//    by the planted ankle's horizontal displacement relative to the root, reversed.
+// 2. The root's horizontal path becomes the anchored path's centred mean over one gait cycle
+//    (twice the mean frames between plant switches; the window shrinks to the frames that
+//    exist at the walk's ends, so the first frame's root is kept); the hip and knee of each leg
+//    ("l/rfemur", "l/rtibia") are turned so the planted ankle is at its anchored position (a
+//    stretched leg lifts the ankle a little instead), the foot keeping its world orientation.
+//    A walk with fewer than three plant switches keeps the anchored path and its pose.
+// Root heights are kept. Throws std::invalid_argument when the skeleton has no legs of those
+// names or the walk does not match it.
 void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk);
 
 }  // namespace crowdsynth

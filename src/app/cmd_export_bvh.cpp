@@ -94,7 +94,8 @@ Command add_export_bvh_command(CLI::App& parent) {
                   "phase); default: oscillators when the model has a LUT")
       ->check(CLI::IsMember({"oscillators", "phase"}));
   sub->add_option("--root", o->root,
-                  "Root motion: feet (the planted foot stays put, as in the scenes) or constant (the "
+                  "Root motion: feet (the planted foot stays put, as in the scenes; the root moves at "
+                  "the gait cycle's mean pace and leg IK holds the planted foot) or constant (the "
                   "style's constant speed)")
       ->check(CLI::IsMember({"feet", "constant"}))
       ->capture_default_str();

@@ -223,7 +223,8 @@ Command add_export_gltf_command(CLI::App& parent) {
                       "has a LUT)")
           ->check(CLI::IsMember({"oscillators", "phase"}));
   CLI::Option* root = sub->add_option("--root", o->root,
-                  "Without a scene: root motion, feet (the planted foot stays put, as in the scenes) or "
+                  "Without a scene: root motion, feet (the planted foot stays put, as in the scenes; the "
+                  "root moves at the gait cycle's mean pace and leg IK holds the planted foot) or "
                   "constant (the style's constant speed)")
       ->check(CLI::IsMember({"feet", "constant"}))
       ->capture_default_str();

@@ -1,6 +1,7 @@
 // Foot-contact root motion of a synthesized walk: the planted ankle stays put between switches,
-// the walk still covers about the style's distance, and the planted toe slides less than with
-// the constant-speed root (export-bvh / export-gltf --root).
+// the walk still covers about the style's distance, the planted toe slides less than with the
+// constant-speed root (export-bvh / export-gltf --root), and the pelvis moves on steadily (the
+// legs, not the root, take up the stance foot's uneven motion).
 #include "anim/walk_root_motion.h"
 
 #include <cmath>
@@ -72,9 +73,13 @@ TEST(WalkRootMotion, PlantedAnkleStaysAndTheWalkCoversItsDistance) {
                 0.25 * glm::length(glm::vec2(b.x, b.z)))
         << style;
     const SkinnedMesh mesh = make_humanoid_mesh(sk);
-    const double planted = measure_walk_ground(m, mesh, walk, style).slide_mean;
-    const double gliding = measure_walk_ground(m, mesh, constant, style).slide_mean;
-    EXPECT_LT(planted, 0.7 * gliding) << style;
+    const StyleGroundReport planted = measure_walk_ground(m, mesh, walk, style);
+    const StyleGroundReport gliding = measure_walk_ground(m, mesh, constant, style);
+    EXPECT_LT(planted.slide_mean, 0.7 * gliding.slide_mean) << style;
+    // The mocap's steady walks ripple 0.19-0.30 (CMU 16) and 0.39-0.65 (100STYLE) at 30-60 fps
+    // (docs/feet.md); the ankle-anchored root alone rippled 1.0-1.6.
+    EXPECT_LT(planted.pelvis_ripple, 0.3) << style;
+    EXPECT_GT(planted.windows, 5) << style;
   }
 }
 

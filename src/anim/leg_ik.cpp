@@ -1,0 +1,78 @@
+#include "anim/leg_ik.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace crowdsynth {
+namespace {
+
+glm::quat rotation_of(const glm::mat4& m) { return glm::normalize(glm::quat_cast(glm::mat3(m))); }
+
+int require(const Skeleton& s, const std::string& name) {
+  const int j = s.find(name);
+  if (j < 0) throw std::invalid_argument("leg IK: the skeleton has no joint \"" + name + "\"");
+  return j;
+}
+
+// The shortest turn taking direction `from` to direction `to`: the half-way quaternion
+// (1 + cos, sin axis) normalized. glm::rotation returns the identity below 5e-4 rad, which
+// missed small targets by 0.3 mm at a leg's length. Identity for a zero vector; the hip's
+// swing never reverses the leg (targets lie within centimetres of the posed ankle).
+glm::quat turn_between(glm::vec3 from, glm::vec3 to) {
+  const float lf = glm::length(from), lt = glm::length(to);
+  if (!(lf > 1e-6f) || !(lt > 1e-6f)) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  const glm::vec3 a = from / lf, b = to / lt;
+  const glm::vec3 c = glm::cross(a, b);
+  const float w = 1.0f + glm::dot(a, b);
+  if (w < 1e-6f) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  return glm::normalize(glm::quat(w, c.x, c.y, c.z));
+}
+
+}  // namespace
+
+LegJoints find_leg(const Skeleton& skeleton, int side) {
+  const std::string p = side == 0 ? "l" : "r";
+  LegJoints leg{require(skeleton, p + "femur"), require(skeleton, p + "tibia"), require(skeleton, p + "foot")};
+  if (skeleton.parents[size_t(leg.knee)] != leg.hip || skeleton.parents[size_t(leg.ankle)] != leg.knee)
+    throw std::invalid_argument("leg IK: " + p + "femur, " + p + "tibia and " + p + "foot are not a chain");
+  return leg;
+}
+
+glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg, std::span<const glm::mat4> world,
+                   glm::vec3 target, std::span<glm::quat> local_rotations) {
+  const glm::vec3 h = glm::vec3(world[size_t(leg.hip)][3]);
+  const glm::vec3 k = glm::vec3(world[size_t(leg.knee)][3]);
+  const glm::vec3 a = glm::vec3(world[size_t(leg.ankle)][3]);
+  const glm::vec3 thigh = h - k, shin = a - k;
+  const float l1 = glm::length(thigh), l2 = glm::length(shin);
+  if (!(l1 > 1e-6f) || !(l2 > 1e-6f)) return a;
+  // Knee: open or close the interior angle so that the hip-ankle distance is the target's.
+  // The reach is kept 1e-4 inside its ends so the bend plane stays defined.
+  const float lo = std::abs(l1 - l2) + 1e-4f, hi = (l1 + l2) * (1.0f - 1e-4f);
+  const float d = std::clamp(glm::length(target - h), lo, hi);
+  glm::vec3 axis = glm::cross(shin, thigh);
+  if (glm::length(axis) < 1e-8f * l1 * l2)  // straight leg: bend about the femur's own x axis
+    axis = glm::mat3(world[size_t(leg.hip)]) * glm::vec3(1.0f, 0.0f, 0.0f);
+  axis = glm::normalize(axis);
+  const float now = std::acos(std::clamp(glm::dot(thigh, shin) / (l1 * l2), -1.0f, 1.0f));
+  const float want = std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0f * l1 * l2), -1.0f, 1.0f));
+  // Turning the shin about shin x thigh by a positive angle moves it towards the thigh.
+  const glm::quat bend = glm::angleAxis(now - want, axis);
+  const glm::vec3 ankle_bent = k + bend * shin;
+  // Hip: swing the whole leg so that the ankle lies on the line from the hip to the target.
+  const glm::vec3 from = ankle_bent - h, to = target - h;
+  const glm::quat swing = turn_between(from, to);
+  const int parent = skeleton.parents[size_t(leg.hip)];
+  const glm::quat parent_w = parent >= 0 ? rotation_of(world[size_t(parent)]) : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  const glm::quat hip_w = glm::normalize(swing * rotation_of(world[size_t(leg.hip)]));
+  const glm::quat knee_w = glm::normalize(swing * bend * rotation_of(world[size_t(leg.knee)]));
+  const glm::quat ankle_w = rotation_of(world[size_t(leg.ankle)]);
+  local_rotations[size_t(leg.hip)] = glm::normalize(glm::inverse(parent_w) * hip_w);
+  local_rotations[size_t(leg.knee)] = glm::normalize(glm::inverse(hip_w) * knee_w);
+  local_rotations[size_t(leg.ankle)] = glm::normalize(glm::inverse(knee_w) * ankle_w);
+  return h + swing * from;
+}
+
+}  // namespace crowdsynth
