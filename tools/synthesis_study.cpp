@@ -8,10 +8,19 @@
 //       rotation vectors (the 3 DOFs of the joint; dropped components at their fill), RMS over the
 //       T samples and over every joint with at least one learned DOF (the pelvis in its heading
 //       frame included); root height separately (cm).
+//   (c) per style: the left foot's landing and ankle motion in each of those cycles, in the
+//       anechoic fits with 4 and 6 sources, and in anechoic fits of 3 and 4 sources on the
+//       style-balanced training set (each style's cycles repeated to about the count of the style
+//       with most; the CMU styles have 2-6 cycles, the 100STYLE ones 57-67), with their joint-angle
+//       RMS errors as in (a) (forward kinematics of the canonical skeleton): the
+//       landing pitch, the foot's (ankle -> toe joint) largest toe-up pitch within [-1/8, +1/16]
+//       of the cycle around the left heel strike (sample 0), taken from its flat-foot pitch (the
+//       median over 10-40 % of the cycle, mid-stance), degrees, toe up > 0; and the ankle range,
+//       max - min over the cycle of the angle between shank (knee -> ankle) and foot, degrees.
 //   (b) CPU reference cost per character-step for 1,000 characters (one thread, wall time): the
 //       oscillator substeps of a 30 fps frame, LUT mixing, pose + forward kinematics, skinning
 //       matrices, and SynergyCrowd::evaluate (all of it) per frame.
-// Usage: synthesis_study [mocap_dir] [--model FILE] [--config FILE]
+// Usage: synthesis_study [mocap_dir] [--model FILE] [--config FILE] [--no-cost] (--no-cost: skip (b))
 //   (defaults: $CROWDSYNTH_MOCAP_DIR or ../shared/mocap, assets/default_model.csm,
 //    learning/configs/default.json)
 #include <algorithm>
@@ -155,6 +164,37 @@ std::pair<CycleError, double> best_alignment(const Cycle& fine, const Cycle& ref
   return {best, best_shift};
 }
 
+// (c): landing pitch and ankle range of the left foot in a cycle (columns = samples).
+struct FootMotion {
+  double landing_deg = 0.0, ankle_range_deg = 0.0;
+};
+FootMotion foot_motion(const SynergyModel& m, const Cycle& x) {
+  const Skeleton& sk = m.skeleton;
+  const int knee = sk.find("ltibia"), ankle = sk.find("lfoot"), toe = sk.find("ltoes");
+  const int T = static_cast<int>(x.cols());
+  std::vector<float> dofs(static_cast<size_t>(x.rows()));
+  std::vector<glm::quat> rotations(static_cast<size_t>(sk.joint_count()));
+  std::vector<glm::vec3> translations = sk.offsets;
+  std::vector<glm::mat4> world(static_cast<size_t>(sk.joint_count()));
+  std::vector<double> pitch(T), bend(T);
+  for (int k = 0; k < T; ++k) {
+    for (Eigen::Index d = 0; d < x.rows(); ++d) dofs[static_cast<size_t>(d)] = static_cast<float>(x(d, k));
+    translations[0] = glm::vec3(0.0f, pose_from_dofs(m, dofs, 0.0f, rotations), 0.0f);
+    forward_kinematics(sk, rotations, translations, glm::mat4(1.0f), world);
+    const glm::dvec3 a(world[ankle][3]), kn(world[knee][3]), t(world[toe][3]);
+    const glm::dvec3 foot = t - a, shank = a - kn;
+    pitch[k] = glm::degrees(std::atan2(foot.y, glm::length(glm::dvec2(foot.x, foot.z))));
+    bend[k] = glm::degrees(std::acos(std::clamp(glm::dot(glm::normalize(foot), glm::normalize(shank)), -1.0, 1.0)));
+  }
+  std::vector<double> stance(pitch.begin() + T / 10, pitch.begin() + (4 * T) / 10);
+  std::nth_element(stance.begin(), stance.begin() + long(stance.size() / 2), stance.end());
+  const double flat = stance[stance.size() / 2];
+  double landing = -1e30;
+  for (int k = -T / 8; k <= T / 16; ++k) landing = std::max(landing, pitch[(k + T) % T] - flat);
+  const auto [lo, hi] = std::minmax_element(bend.begin(), bend.end());
+  return {landing, *hi - *lo};
+}
+
 // (b): ns per character for each stage, 1,000 characters, `frames` frames at 30 fps.
 void cpu_cost(const SynergyModel& m) {
   constexpr int kCharacters = 1000, kFrames = 300;
@@ -249,9 +289,12 @@ void cpu_cost(const SynergyModel& m) {
 int main(int argc, char** argv) {
   std::string model_path = "assets/default_model.csm",
               config_path = "learning/configs/default.json", mocap;
+  bool no_cost = false;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--model") && a + 1 < argc) {
       model_path = argv[++a];
+    } else if (!std::strcmp(argv[a], "--no-cost")) {
+      no_cost = true;
     } else if (!std::strcmp(argv[a], "--config") && a + 1 < argc) {
       config_path = argv[++a];
     } else {
@@ -309,6 +352,23 @@ int main(int argc, char** argv) {
     std::printf(
         "| style | cycles | oscillators + LUT | shift | phase drive | anechoic-3 | PCA-6 |\n"
         "|---|---:|---:|---:|---:|---:|---:|\n");
+    std::vector<std::vector<FootMotion>> feet(model.styles.size());
+    // Anechoic fits with 4 and 6 sources, then 3 and 4 on the style-balanced set.
+    std::vector<int> count(model.styles.size(), 0);
+    int most = 0;
+    for (const Trial& t : data.trials) most = std::max(most, ++count[static_cast<size_t>(t.group)]);
+    TrialSet balanced;
+    for (const Trial& t : data.trials)
+      for (long r = std::max(1L, std::lround(double(most) / count[static_cast<size_t>(t.group)])); r > 0; --r)
+        balanced.push_back(t);
+    const char* variant[] = {"anechoic-4", "anechoic-6", "balanced anechoic-3", "balanced anechoic-4"};
+    std::vector<AnechoicFit> more;
+    for (int v = 0; v < 4; ++v) {
+      AnechoicOptions o = aopt;
+      o.sources = v == 0 || v == 3 ? 4 : v == 1 ? 6 : 3;
+      more.push_back(fit_anechoic(v < 2 ? data.trials : balanced, o));
+    }
+    std::vector<std::vector<double>> more_error(model.styles.size());
     for (size_t s = 0; s < model.styles.size(); ++s) {
       const int g = static_cast<int>(s);
       Eigen::MatrixXd mean_kept =
@@ -318,7 +378,19 @@ int main(int argc, char** argv) {
         if (t.group == g) mean_kept += t.x, ++count;
       mean_kept /= count;
       const Cycle ref = expand_dofs(mean_kept, data.report);
-      const auto [osc, shift] = best_alignment(oscillator_cycle(model, g, 10.0).x, ref, joints);
+      const Cycle fine = oscillator_cycle(model, g, 10.0).x;
+      const auto [osc, shift] = best_alignment(fine, ref, joints);
+      Cycle aligned(fine.rows(), ref.cols());
+      const int T = static_cast<int>(ref.cols()), s4 = static_cast<int>(std::lround(4.0 * shift));
+      for (int k = 0; k < T; ++k) aligned.col(k) = fine.col((s4 + 4 * k) % (4 * T));
+      feet[s] = {foot_motion(model, ref), foot_motion(model, aligned), foot_motion(model, phase_cycle(model, g)),
+                 foot_motion(model, expand_dofs(reconstruct(anechoic.model, g), data.report)),
+                 foot_motion(model, expand_dofs(reconstruct(pca, g), data.report))};
+      for (const AnechoicFit& f : more) {
+        const Cycle x = expand_dofs(reconstruct(f.model, g), data.report);
+        feet[s].push_back(foot_motion(model, x));
+        more_error[s].push_back(cycle_error(x, ref, joints).angle_deg);
+      }
       const CycleError ph = cycle_error(phase_cycle(model, g), ref, joints);
       const CycleError an =
           cycle_error(expand_dofs(reconstruct(anechoic.model, g), data.report), ref, joints);
@@ -328,8 +400,32 @@ int main(int argc, char** argv) {
                   ph.angle_deg, ph.height_cm, an.angle_deg, an.height_cm, pc.angle_deg,
                   pc.height_cm);
     }
-    std::printf("\n");
-    cpu_cost(model);
+    std::printf(
+        "\n## (c) Left foot: landing pitch and ankle range\n\n"
+        "Landing: largest toe-up foot pitch (ankle -> toe joint) within [-1/8, +1/16] of the cycle "
+        "around the left heel strike, from the mid-stance (10-40 %%) median pitch; ankle: range of "
+        "the shank-foot angle over the cycle; degrees, landing / ankle range. Balanced: each "
+        "style's cycles repeated %d / (its cycles) times, rounded.\n\n"
+        "| style | mean cycle | oscillators + LUT | phase drive | anechoic-3 | PCA-6 |",
+        most);
+    for (const char* v : variant) std::printf(" %s |", v);
+    std::printf("\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (size_t s = 0; s < model.styles.size(); ++s) {
+      std::printf("| %s |", model.styles[s].name.c_str());
+      for (const FootMotion& f : feet[s]) std::printf(" %+.1f / %.1f |", f.landing_deg, f.ankle_range_deg);
+      std::printf("\n");
+    }
+    std::printf("\nJoint-angle RMS error (degrees, as in (a)) of those fits:\n\n| style |");
+    for (const char* v : variant) std::printf(" %s |", v);
+    std::printf("\n|---|---:|---:|---:|---:|\n");
+    for (size_t s = 0; s < model.styles.size(); ++s) {
+      std::printf("| %s |", model.styles[s].name.c_str());
+      for (double e : more_error[s]) std::printf(" %.2f |", e);
+      std::printf("\n");
+    }
+    std::printf("\npooled training VAF:");
+    for (size_t v = 0; v < more.size(); ++v) std::printf(" %s %.4f%s", variant[v], more[v].training_vaf, v + 1 < more.size() ? "," : "\n\n");
+    if (!no_cost) cpu_cost(model);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "synthesis_study: %s\n", e.what());
     return 1;
