@@ -1,5 +1,6 @@
 // Golden images of the foundation's renderer: grid crowds of procedural humanoids playing back
-// real mocap (skipped without ../shared/mocap), and a synthetic clip that needs no data.
+// real mocap (skipped without ../shared/mocap), a synthetic clip that needs no data, the default
+// model's crowd and foot-level close-ups of its walkers.
 // Look at tests/golden/*.png when they change: figures must be recognisably human, lit, standing
 // on the gridded ground, mid-stride, each casting one soft sun shadow to the lower right (no
 // contact discs on this CPU-animated path, no speckled acne).
@@ -129,6 +130,36 @@ TEST_F(VkTest, ModelCrowdGolden) {
   std::vector<FinishedFrame> frames = r.finish();
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_TRUE(test::matches_golden("crowd_default_model", frames[0].rgba, 640, 360));
+}
+
+// Foot-level close-ups of one synthesized walker (the default model, the CPU crowd): one CMU and
+// one 100STYLE style, side on, the camera 12 cm above the ground, at a moment with one foot
+// planted and the other swinging. Look for: the planted shoe's sole flat on the ground, neither
+// cut by it nor floating (its shadow touching the sole), the swinging shoe clear of the ground.
+std::vector<uint8_t> foot_closeup(vk::Context& ctx, const char* style, double time) {
+  const SynergyModel model = load_model(test::source_dir() / "assets" / "default_model.csm");
+  SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
+  int index = -1;
+  for (size_t s = 0; s < model.styles.size(); ++s)
+    if (model.styles[s].name == style) index = int(s);
+  EXPECT_GE(index, 0) << style;
+  SynergyCrowd crowd(model, mesh, synergy_grid(model, 1, {index}, 5));
+  OffscreenRenderer r(ctx, mesh, model.skeleton.joint_count(), {480, 270, 4, 1u});
+  crowd.write_instances(r.crowd().instances(0));
+  r.begin_frame(0);
+  const glm::vec3 c = crowd.evaluate(time, r.crowd().skin_matrices(0));
+  r.submit_frame(orbit_camera({c.x, 0.12f, c.z}, 1.9f, 90.0f, 2.0f), SceneLook{}, 1u);
+  std::vector<FinishedFrame> frames = r.finish();
+  EXPECT_EQ(frames.size(), 1u);
+  return std::move(frames.at(0).rgba);
+}
+
+TEST_F(VkTest, FootCloseupCmuStyleGolden) {
+  EXPECT_TRUE(test::matches_golden("feet_closeup_straight", foot_closeup(ctx(), "straight", 1.7), 480, 270));
+}
+
+TEST_F(VkTest, FootCloseupStyle100Golden) {
+  EXPECT_TRUE(test::matches_golden("feet_closeup_angry", foot_closeup(ctx(), "angry", 1.7), 480, 270));
 }
 
 }  // namespace
