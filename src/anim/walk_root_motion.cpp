@@ -16,6 +16,10 @@ namespace {
 // synthesized styles), far below a swing foot's lift (> 5 cm), so the planted foot changes once
 // per step, when the landing foot has settled.
 constexpr float kPlantSwitchMargin = 0.005f;
+// A planted leg that falls short of its target by more than 0.01 mm horizontally moves the root
+// by the shortfall, up to three times (a pass leaves about a fifth of the last shortfall).
+constexpr int kReachPasses = 3;
+constexpr float kReachTolerance = 1e-5f;
 // Share of the leg's length a planted leg may stretch to: 0.999 keeps the knee's bend plane
 // defined (solve_leg_ik stops 1e-4 short of the full length).
 constexpr float kReachShare = 0.999f;
@@ -60,8 +64,8 @@ std::vector<glm::vec2> cycle_mean(const std::vector<glm::vec2>& path, double wid
 
 // Per foot, the horizontal correction that holds it planted: `error` on the frames where it is
 // the planted foot, and between two such spans a smoothstep from the value where it lifted to
-// the value where it lands (the swing carries it, so no frame jumps); held before the first and
-// after the last span.
+// the value of the frame before it is planted again (there the anchored path puts it where it
+// will stay, so it does not jump on touch-down); held before the first and after the last span.
 std::vector<glm::vec2> foot_correction(const std::vector<int8_t>& planted, int foot,
                                        const std::vector<glm::vec2>& error) {
   const int n = int(planted.size());
@@ -77,12 +81,12 @@ std::vector<glm::vec2> foot_correction(const std::vector<int8_t>& planted, int f
     while (next < n && planted[size_t(next)] != foot) ++next;
     if (prev < 0 && next >= n) return out;  // never planted: no correction
     for (int g = f; g < next; ++g) {
-      if (prev < 0) out[size_t(g)] = error[size_t(next)];
+      if (prev < 0) out[size_t(g)] = error[size_t(next - 1)];
       else if (next >= n) out[size_t(g)] = error[size_t(prev)];
       else {
-        const float t = float(g - prev) / float(next - prev);
+        const float t = float(g - prev) / float(next - 1 - prev);
         const float s = t * t * (3.0f - 2.0f * t);
-        out[size_t(g)] = (1.0f - s) * error[size_t(prev)] + s * error[size_t(next)];
+        out[size_t(g)] = (1.0f - s) * error[size_t(prev)] + s * error[size_t(next - 1)];
       }
     }
     f = next - 1;
@@ -92,8 +96,7 @@ std::vector<glm::vec2> foot_correction(const std::vector<int8_t>& planted, int f
 
 // `target` raised, if need be, to where the leg (posed in `world`) reaches it from the hip within
 // kReachShare of its full length: a stretched planted leg lifts its ankle a little (heel off)
-// rather than sliding. Unchanged when the horizontal distance alone is out of reach (then
-// solve_leg_ik falls short; no frame of the default model's styles does, at 30 or 60 fps).
+// rather than sliding. Unchanged when the horizontal distance alone is out of reach.
 glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const glm::mat4> world, glm::vec3 target) {
   const glm::vec3 hip = glm::vec3(world[size_t(leg.hip)][3]);
   const float reach = kReachShare * (glm::length(sk.offsets[size_t(leg.knee)]) + glm::length(sk.offsets[size_t(leg.ankle)]));
@@ -135,8 +138,21 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
       rel[k] = glm::vec2(world[size_t(legs[k].ankle)][3].x, world[size_t(legs[k].ankle)][3].z);
       height[k] = world[size_t(legs[k].ankle)][3].y;
     }
-    if (plant < 0) plant = height[0] <= height[1] ? 0 : 1;
-    else if (height[1 - plant] < height[plant] - kPlantSwitchMargin) plant = 1 - plant;
+    // A landing ankle is the lower one while it still swings forwards for a few frames; the
+    // planted ankle travels backwards under the pelvis. So the plant changes to a lower ankle
+    // that also travels backwards (along the pelvis's forward direction) at least as fast, as
+    // the scenes' locomotion decides (crowd/foot_locomotion.h); the lower-ankle rule alone
+    // anchored the root to the swinging foot and the walk fell 13-36 % short of the style's speed.
+    const glm::vec3 ahead = glm::mat3(world[0]) * glm::vec3(0.0f, 0.0f, 1.0f);
+    const glm::vec2 flat(ahead.x, ahead.z);
+    const glm::vec2 forward = glm::length(flat) > 1e-6f ? glm::normalize(flat) : glm::vec2(0.0f, 1.0f);
+    if (plant < 0) {
+      plant = height[0] <= height[1] ? 0 : 1;
+    } else {
+      const int other = 1 - plant;
+      const bool back = glm::dot(rel[other] - prev_rel[other], forward) <= glm::dot(rel[plant] - prev_rel[plant], forward);
+      if (height[other] < height[plant] - kPlantSwitchMargin && back) plant = other;
+    }
     if (f > 0) {
       const glm::vec2 xz = anchored[f - 1] + prev_rel[plant] - rel[plant];
       root.x = xz.x;
@@ -155,6 +171,7 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
   std::vector<glm::vec2> error(frames);
   for (size_t f = 0; f < frames; ++f) error[f] = anchored[f] - smooth[f];
   const std::vector<glm::vec2> correction[2] = {foot_correction(planted, 0, error), foot_correction(planted, 1, error)};
+  std::vector<glm::quat> posed(static_cast<size_t>(joints));
   for (size_t f = 0; f < frames; ++f) {
     const std::span<glm::quat> rotations(walk.local_rotations.data() + f * size_t(joints), size_t(joints));
     glm::vec3& root = walk.root_positions[f];
@@ -164,7 +181,20 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
     glm::vec3 target[2];
     for (int k = 0; k < 2; ++k)
       target[k] = glm::vec3(world[size_t(legs[k].ankle)][3]) + glm::vec3(correction[k][f].x, 0.0f, correction[k][f].y);
-    target[planted[f]] = within_reach(sk, legs[planted[f]], world, target[planted[f]]);
+    const int p = planted[f];
+    target[p] = within_reach(sk, legs[p], world, target[p]);
+    // A planted leg too short for its target even straight (trailing far behind at push-off)
+    // moves the root by what it misses, so the planted ankle still stays put.
+    for (int pass = 0; pass < kReachPasses; ++pass) {
+      std::copy(rotations.begin(), rotations.end(), posed.begin());
+      const glm::vec3 reached = solve_leg_ik(sk, legs[p], world, target[p], posed);
+      const glm::vec2 miss(target[p].x - reached.x, target[p].z - reached.z);
+      if (glm::length(miss) < kReachTolerance) break;
+      root.x += miss.x;
+      root.z += miss.y;
+      pose(f, root);
+      target[p] = within_reach(sk, legs[p], world, target[p]);
+    }
     for (int k = 0; k < 2; ++k) solve_leg_ik(sk, legs[k], world, target[k], rotations);
   }
 }

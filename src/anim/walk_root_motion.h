@@ -16,9 +16,11 @@
 
 namespace crowdsynth {
 
-// 1. The planted foot is the one with the lower ankle ("lfoot"/"rfoot"), kept until the other
-//    ankle is lower by kPlantSwitchMargin; the anchored path moves the root from frame to frame
-//    by the planted ankle's horizontal displacement relative to the root, reversed.
+// 1. The planted foot starts as the one with the lower ankle ("lfoot"/"rfoot") and is kept until
+//    the other ankle is lower by kPlantSwitchMargin and travels backwards relative to the root
+//    (along the pelvis's forward direction) at least as fast, as the scenes' locomotion decides
+//    (crowd/foot_locomotion.h). The anchored path moves the root from frame to frame by the
+//    planted ankle's horizontal displacement relative to the root, reversed.
 // 2. The root's horizontal path becomes the anchored path's centred mean over one gait cycle
 //    (twice the mean frames between plant switches; the window shrinks to the frames that
 //    exist at the walk's ends, so the first frame's root is kept); the hip and knee of each leg

@@ -1,9 +1,10 @@
 // Foot-contact root motion of a synthesized walk: the planted ankle stays put between switches,
-// the walk still covers about the style's distance, the planted toe slides less than with the
+// the walk covers the style's distance, the planted toe slides less than with the
 // constant-speed root (export-bvh / export-gltf --root), and the pelvis moves on steadily (the
 // legs, not the root, take up the stance foot's uneven motion).
 #include "anim/walk_root_motion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -45,33 +46,28 @@ TEST(WalkRootMotion, PlantedAnkleStaysAndTheWalkCoversItsDistance) {
     std::vector<glm::vec3> translations = sk.offsets;
     std::vector<glm::mat4> world(static_cast<size_t>(joints));
     std::vector<glm::vec2> left, right;
-    std::vector<float> lh, rh;
     for (int f = 0; f < walk.frame_count; ++f) {
       translations[0] = walk.root_positions[size_t(f)];
       forward_kinematics(sk, std::span<const glm::quat>(walk.local_rotations).subspan(size_t(f) * joints, joints),
                          translations, glm::mat4(1.0f), world);
       left.push_back({world[size_t(lfoot)][3].x, world[size_t(lfoot)][3].z});
       right.push_back({world[size_t(rfoot)][3].x, world[size_t(rfoot)][3].z});
-      lh.push_back(world[size_t(lfoot)][3].y);
-      rh.push_back(world[size_t(rfoot)][3].y);
     }
-    // The lower ankle of two consecutive frames (both below the other by the switch margin) is
-    // the planted one: it does not move.
-    int checked = 0;
+    // In every frame one ankle, the planted one, stays where it was the frame before.
     for (int f = 1; f < walk.frame_count; ++f) {
-      const bool l = lh[f] < rh[f] - 0.01f && lh[f - 1] < rh[f - 1] - 0.01f;
-      const bool r = rh[f] < lh[f] - 0.01f && rh[f - 1] < lh[f - 1] - 0.01f;
-      if (!l && !r) continue;
-      const glm::vec2 d = l ? left[f] - left[f - 1] : right[f] - right[f - 1];
-      EXPECT_LT(glm::length(d), 1e-4f) << style << " frame " << f;
-      ++checked;
+      const float still = std::min(glm::length(left[f] - left[f - 1]), glm::length(right[f] - right[f - 1]));
+      EXPECT_LT(still, 1e-4f) << style << " frame " << f;
     }
-    EXPECT_GT(checked, 300) << style;
-    const glm::vec3 a = walk.root_positions.back() - walk.root_positions.front();
-    const glm::vec3 b = constant.root_positions.back() - constant.root_positions.front();
-    EXPECT_NEAR(glm::length(glm::vec2(a.x, a.z)), glm::length(glm::vec2(b.x, b.z)),
-                0.25 * glm::length(glm::vec2(b.x, b.z)))
-        << style;
+    // The walk covers the style's distance: its path is as long as the constant-speed root's
+    // (which moves at the style's speed) within 5 %.
+    double path = 0.0, style_path = 0.0;
+    for (int f = 1; f < walk.frame_count; ++f) {
+      const glm::vec3 a = walk.root_positions[size_t(f)] - walk.root_positions[size_t(f - 1)];
+      const glm::vec3 b = constant.root_positions[size_t(f)] - constant.root_positions[size_t(f - 1)];
+      path += glm::length(glm::vec2(a.x, a.z));
+      style_path += glm::length(glm::vec2(b.x, b.z));
+    }
+    EXPECT_NEAR(path, style_path, 0.05 * style_path) << style;
     const SkinnedMesh mesh = make_humanoid_mesh(sk);
     const StyleGroundReport planted = measure_walk_ground(m, mesh, walk, style);
     const StyleGroundReport gliding = measure_walk_ground(m, mesh, constant, style);
