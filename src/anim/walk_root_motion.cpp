@@ -16,10 +16,6 @@ namespace {
 // synthesized styles), far below a swing foot's lift (> 5 cm), so the planted foot changes once
 // per step, when the landing foot has settled.
 constexpr float kPlantSwitchMargin = 0.005f;
-// A planted leg that falls short of its target by more than 0.01 mm horizontally moves the root
-// by the shortfall, up to three times (a pass leaves about a fifth of the last shortfall).
-constexpr int kReachPasses = 3;
-constexpr float kReachTolerance = 1e-5f;
 // Share of the leg's length a planted leg may stretch to: 0.999 keeps the knee's bend plane
 // defined (solve_leg_ik stops 1e-4 short of the full length).
 constexpr float kReachShare = 0.999f;
@@ -96,7 +92,9 @@ std::vector<glm::vec2> foot_correction(const std::vector<int8_t>& planted, int f
 
 // `target` raised, if need be, to where the leg (posed in `world`) reaches it from the hip within
 // kReachShare of its full length: a stretched planted leg lifts its ankle a little (heel off)
-// rather than sliding. Unchanged when the horizontal distance alone is out of reach.
+// rather than sliding. Unchanged when the horizontal distance alone is out of reach (then
+// solve_leg_ik falls short; no frame of the shipped model's styles, nor of a 4-source model's,
+// does at 30 or 60 fps).
 glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const glm::mat4> world, glm::vec3 target) {
   const glm::vec3 hip = glm::vec3(world[size_t(leg.hip)][3]);
   const float reach = kReachShare * (glm::length(sk.offsets[size_t(leg.knee)]) + glm::length(sk.offsets[size_t(leg.ankle)]));
@@ -171,7 +169,6 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
   std::vector<glm::vec2> error(frames);
   for (size_t f = 0; f < frames; ++f) error[f] = anchored[f] - smooth[f];
   const std::vector<glm::vec2> correction[2] = {foot_correction(planted, 0, error), foot_correction(planted, 1, error)};
-  std::vector<glm::quat> posed(static_cast<size_t>(joints));
   for (size_t f = 0; f < frames; ++f) {
     const std::span<glm::quat> rotations(walk.local_rotations.data() + f * size_t(joints), size_t(joints));
     glm::vec3& root = walk.root_positions[f];
@@ -183,18 +180,6 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
       target[k] = glm::vec3(world[size_t(legs[k].ankle)][3]) + glm::vec3(correction[k][f].x, 0.0f, correction[k][f].y);
     const int p = planted[f];
     target[p] = within_reach(sk, legs[p], world, target[p]);
-    // A planted leg too short for its target even straight (trailing far behind at push-off)
-    // moves the root by what it misses, so the planted ankle still stays put.
-    for (int pass = 0; pass < kReachPasses; ++pass) {
-      std::copy(rotations.begin(), rotations.end(), posed.begin());
-      const glm::vec3 reached = solve_leg_ik(sk, legs[p], world, target[p], posed);
-      const glm::vec2 miss(target[p].x - reached.x, target[p].z - reached.z);
-      if (glm::length(miss) < kReachTolerance) break;
-      root.x += miss.x;
-      root.z += miss.y;
-      pose(f, root);
-      target[p] = within_reach(sk, legs[p], world, target[p]);
-    }
     for (int k = 0; k < 2; ++k) solve_leg_ik(sk, legs[k], world, target[k], rotations);
   }
 }
