@@ -8,7 +8,9 @@
 namespace crowdsynth {
 namespace {
 
-glm::quat rotation_of(const glm::mat4& m) { return glm::normalize(glm::quat_cast(glm::mat3(m))); }
+glm::quat rotation_of(const glm::mat4& m) {
+  return glm::normalize(glm::quat_cast(glm::mat3(m)));
+}
 
 int require(const Skeleton& s, const std::string& name) {
   const int j = s.find(name);
@@ -34,14 +36,18 @@ glm::quat turn_between(glm::vec3 from, glm::vec3 to) {
 
 LegJoints find_leg(const Skeleton& skeleton, int side) {
   const std::string p = side == 0 ? "l" : "r";
-  LegJoints leg{require(skeleton, p + "femur"), require(skeleton, p + "tibia"), require(skeleton, p + "foot")};
-  if (skeleton.parents[size_t(leg.knee)] != leg.hip || skeleton.parents[size_t(leg.ankle)] != leg.knee)
-    throw std::invalid_argument("leg IK: " + p + "femur, " + p + "tibia and " + p + "foot are not a chain");
+  LegJoints leg{require(skeleton, p + "femur"), require(skeleton, p + "tibia"),
+                require(skeleton, p + "foot")};
+  if (skeleton.parents[size_t(leg.knee)] != leg.hip ||
+      skeleton.parents[size_t(leg.ankle)] != leg.knee)
+    throw std::invalid_argument("leg IK: " + p + "femur, " + p + "tibia and " + p +
+                                "foot are not a chain");
   return leg;
 }
 
-glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg, std::span<const glm::mat4> world,
-                   glm::vec3 target, std::span<glm::quat> local_rotations) {
+glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg,
+                       std::span<const glm::mat4> world, glm::vec3 target,
+                       std::span<glm::quat> local_rotations) {
   const glm::vec3 h = glm::vec3(world[size_t(leg.hip)][3]);
   const glm::vec3 k = glm::vec3(world[size_t(leg.knee)][3]);
   const glm::vec3 a = glm::vec3(world[size_t(leg.ankle)][3]);
@@ -57,7 +63,8 @@ glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg, std::span
     axis = glm::mat3(world[size_t(leg.hip)]) * glm::vec3(1.0f, 0.0f, 0.0f);
   axis = glm::normalize(axis);
   const float now = std::acos(std::clamp(glm::dot(thigh, shin) / (l1 * l2), -1.0f, 1.0f));
-  const float want = std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0f * l1 * l2), -1.0f, 1.0f));
+  const float want =
+      std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0f * l1 * l2), -1.0f, 1.0f));
   // Turning the shin about shin x thigh by a positive angle moves it towards the thigh.
   const glm::quat bend = glm::angleAxis(now - want, axis);
   const glm::vec3 ankle_bent = k + bend * shin;
@@ -65,7 +72,8 @@ glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg, std::span
   const glm::vec3 from = ankle_bent - h, to = target - h;
   const glm::quat swing = turn_between(from, to);
   const int parent = skeleton.parents[size_t(leg.hip)];
-  const glm::quat parent_w = parent >= 0 ? rotation_of(world[size_t(parent)]) : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  const glm::quat parent_w =
+      parent >= 0 ? rotation_of(world[size_t(parent)]) : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
   const glm::quat hip_w = glm::normalize(swing * rotation_of(world[size_t(leg.hip)]));
   const glm::quat knee_w = glm::normalize(swing * bend * rotation_of(world[size_t(leg.knee)]));
   const glm::quat ankle_w = rotation_of(world[size_t(leg.ankle)]);

@@ -28,7 +28,8 @@ LegJoints find_leg(const Skeleton& skeleton, int side);
 // leg's reach (or nearer the hip than |femur - tibia|) is reached as far as the leg goes along
 // the line from the hip. `world` is not updated. Returns where the ankle is now (world metres):
 // the target up to rounding when it is within reach. Allocates nothing.
-glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg, std::span<const glm::mat4> world,
-                   glm::vec3 target, std::span<glm::quat> local_rotations);
+glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg,
+                       std::span<const glm::mat4> world, glm::vec3 target,
+                       std::span<glm::quat> local_rotations);
 
 }  // namespace crowdsynth

@@ -77,9 +77,11 @@ std::vector<glm::vec2> foot_correction(const std::vector<int8_t>& planted, int f
     while (next < n && planted[size_t(next)] != foot) ++next;
     if (prev < 0 && next >= n) return out;  // never planted: no correction
     for (int g = f; g < next; ++g) {
-      if (prev < 0) out[size_t(g)] = error[size_t(next - 1)];
-      else if (next >= n) out[size_t(g)] = error[size_t(prev)];
-      else {
+      if (prev < 0) {
+        out[size_t(g)] = error[size_t(next - 1)];
+      } else if (next >= n) {
+        out[size_t(g)] = error[size_t(prev)];
+      } else {
         const float t = float(g - prev) / float(next - 1 - prev);
         const float s = t * t * (3.0f - 2.0f * t);
         out[size_t(g)] = (1.0f - s) * error[size_t(prev)] + s * error[size_t(next - 1)];
@@ -95,9 +97,11 @@ std::vector<glm::vec2> foot_correction(const std::vector<int8_t>& planted, int f
 // rather than sliding. Unchanged when the horizontal distance alone is out of reach (then
 // solve_leg_ik falls short; no frame of the shipped model's styles, nor of a 4-source model's,
 // does at 30 or 60 fps).
-glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const glm::mat4> world, glm::vec3 target) {
+glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const glm::mat4> world,
+                       glm::vec3 target) {
   const glm::vec3 hip = glm::vec3(world[size_t(leg.hip)][3]);
-  const float reach = kReachShare * (glm::length(sk.offsets[size_t(leg.knee)]) + glm::length(sk.offsets[size_t(leg.ankle)]));
+  const float reach = kReachShare * (glm::length(sk.offsets[size_t(leg.knee)]) +
+                                     glm::length(sk.offsets[size_t(leg.ankle)]));
   const glm::vec3 d = target - hip;
   const float across = glm::length(glm::vec2(d.x, d.z));
   if (glm::length(d) <= reach || across >= reach) return target;
@@ -119,7 +123,9 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
   std::vector<glm::mat4> world(static_cast<size_t>(joints));
   auto pose = [&](size_t f, glm::vec3 root) {
     translations[0] = root;
-    forward_kinematics(sk, std::span<const glm::quat>(walk.local_rotations.data() + f * size_t(joints), size_t(joints)),
+    forward_kinematics(sk,
+                       std::span<const glm::quat>(walk.local_rotations.data() + f * size_t(joints),
+                                                  size_t(joints)),
                        translations, glm::mat4(1.0f), world);
   };
   // 1. The path that keeps the planted ankle still.
@@ -143,12 +149,14 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
     // anchored the root to the swinging foot and the walk fell 13-36 % short of the style's speed.
     const glm::vec3 ahead = glm::mat3(world[0]) * glm::vec3(0.0f, 0.0f, 1.0f);
     const glm::vec2 flat(ahead.x, ahead.z);
-    const glm::vec2 forward = glm::length(flat) > 1e-6f ? glm::normalize(flat) : glm::vec2(0.0f, 1.0f);
+    const glm::vec2 forward =
+        glm::length(flat) > 1e-6f ? glm::normalize(flat) : glm::vec2(0.0f, 1.0f);
     if (plant < 0) {
       plant = height[0] <= height[1] ? 0 : 1;
     } else {
       const int other = 1 - plant;
-      const bool back = glm::dot(rel[other] - prev_rel[other], forward) <= glm::dot(rel[plant] - prev_rel[plant], forward);
+      const bool back = glm::dot(rel[other] - prev_rel[other], forward) <=
+                        glm::dot(rel[plant] - prev_rel[plant], forward);
       if (height[other] < height[plant] - kPlantSwitchMargin && back) plant = other;
     }
     if (f > 0) {
@@ -168,16 +176,19 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
   const std::vector<glm::vec2> smooth = cycle_mean(anchored, cycle);
   std::vector<glm::vec2> error(frames);
   for (size_t f = 0; f < frames; ++f) error[f] = anchored[f] - smooth[f];
-  const std::vector<glm::vec2> correction[2] = {foot_correction(planted, 0, error), foot_correction(planted, 1, error)};
+  const std::vector<glm::vec2> correction[2] = {foot_correction(planted, 0, error),
+                                                foot_correction(planted, 1, error)};
   for (size_t f = 0; f < frames; ++f) {
-    const std::span<glm::quat> rotations(walk.local_rotations.data() + f * size_t(joints), size_t(joints));
+    const std::span<glm::quat> rotations(walk.local_rotations.data() + f * size_t(joints),
+                                         size_t(joints));
     glm::vec3& root = walk.root_positions[f];
     root.x = smooth[f].x;
     root.z = smooth[f].y;
     pose(f, root);
     glm::vec3 target[2];
     for (int k = 0; k < 2; ++k)
-      target[k] = glm::vec3(world[size_t(legs[k].ankle)][3]) + glm::vec3(correction[k][f].x, 0.0f, correction[k][f].y);
+      target[k] = glm::vec3(world[size_t(legs[k].ankle)][3]) +
+                  glm::vec3(correction[k][f].x, 0.0f, correction[k][f].y);
     const int p = planted[f];
     target[p] = within_reach(sk, legs[p], world, target[p]);
     for (int k = 0; k < 2; ++k) solve_leg_ik(sk, legs[k], world, target[k], rotations);

@@ -21,17 +21,21 @@ const Skeleton& skeleton() {
   return m.skeleton;
 }
 
-glm::quat rotation_of(const glm::mat4& m) { return glm::normalize(glm::quat_cast(glm::mat3(m))); }
+glm::quat rotation_of(const glm::mat4& m) {
+  return glm::normalize(glm::quat_cast(glm::mat3(m)));
+}
 
 // A walking-like pose: hips flexed, knees bent, a random pelvis turn.
 std::vector<glm::quat> bent_pose(std::mt19937& rng) {
   const Skeleton& sk = skeleton();
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   std::vector<glm::quat> q(size_t(sk.joint_count()), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
-  q[0] = glm::angleAxis(0.3f * u(rng), glm::vec3(0, 1, 0)) * glm::angleAxis(0.1f * u(rng), glm::vec3(1, 0, 0));
+  q[0] = glm::angleAxis(0.3f * u(rng), glm::vec3(0, 1, 0)) *
+         glm::angleAxis(0.1f * u(rng), glm::vec3(1, 0, 0));
   for (int side = 0; side < 2; ++side) {
     const LegJoints leg = find_leg(sk, side);
-    q[size_t(leg.hip)] = glm::angleAxis(-0.4f * u(rng), glm::vec3(1, 0, 0)) * glm::angleAxis(0.1f * u(rng), glm::vec3(0, 0, 1));
+    q[size_t(leg.hip)] = glm::angleAxis(-0.4f * u(rng), glm::vec3(1, 0, 0)) *
+                         glm::angleAxis(0.1f * u(rng), glm::vec3(0, 0, 1));
     q[size_t(leg.knee)] = glm::angleAxis(0.3f + 0.3f * u(rng), glm::vec3(1, 0, 0));
     q[size_t(leg.ankle)] = glm::angleAxis(0.2f * u(rng), glm::vec3(1, 0, 0));
   }
@@ -58,9 +62,11 @@ TEST(LegIk, ReachableTargetsAreMetKeepingTheFootAndTheKneePlane) {
     const int side = trial % 2;
     const LegJoints leg = find_leg(sk, side);
     const glm::vec3 a = glm::vec3(before[size_t(leg.ankle)][3]);
-    const glm::vec3 target = a + 0.06f * glm::vec3(u(rng), 0.3f * u(rng), u(rng));  // planted-foot sized moves
+    const glm::vec3 target =
+        a + 0.06f * glm::vec3(u(rng), 0.3f * u(rng), u(rng));  // planted-foot sized moves
     const glm::vec3 h0 = glm::vec3(before[size_t(leg.hip)][3]);
-    const float l1 = glm::length(sk.offsets[size_t(leg.knee)]), l2 = glm::length(sk.offsets[size_t(leg.ankle)]);
+    const float l1 = glm::length(sk.offsets[size_t(leg.knee)]),
+                l2 = glm::length(sk.offsets[size_t(leg.ankle)]);
     if (glm::length(target - h0) > 0.99f * (l1 + l2)) continue;  // out of reach: the next test
     ++reachable;
     const glm::vec3 reached = solve_leg_ik(sk, leg, before, target, q);
@@ -68,21 +74,26 @@ TEST(LegIk, ReachableTargetsAreMetKeepingTheFootAndTheKneePlane) {
     EXPECT_LT(glm::length(reached - target), 1e-5f) << trial;
     EXPECT_LT(glm::length(glm::vec3(after[size_t(leg.ankle)][3]) - target), 2e-5f) << trial;
     // The foot keeps its world orientation; the hip does not move.
-    const float turn = glm::angle(glm::inverse(rotation_of(before[size_t(leg.ankle)])) * rotation_of(after[size_t(leg.ankle)]));
+    const float turn = glm::angle(glm::inverse(rotation_of(before[size_t(leg.ankle)])) *
+                                  rotation_of(after[size_t(leg.ankle)]));
     EXPECT_LT(std::min(turn, 2.0f * glm::pi<float>() - turn), 1e-3f) << trial;
-    EXPECT_LT(glm::length(glm::vec3(after[size_t(leg.hip)][3]) - glm::vec3(before[size_t(leg.hip)][3])), 1e-6f);
+    EXPECT_LT(
+        glm::length(glm::vec3(after[size_t(leg.hip)][3]) - glm::vec3(before[size_t(leg.hip)][3])),
+        1e-6f);
     // The knee stays in the plane through hip, knee and the new ankle it bent in before: the
     // plane's normal is turned only by the hip's swing, and the knee points the same way.
     const glm::vec3 h = glm::vec3(after[size_t(leg.hip)][3]);
-    const glm::vec3 n0 = glm::normalize(glm::cross(glm::vec3(before[size_t(leg.ankle)][3]) - glm::vec3(before[size_t(leg.knee)][3]),
-                                                   h - glm::vec3(before[size_t(leg.knee)][3])));
+    const glm::vec3 n0 = glm::normalize(
+        glm::cross(glm::vec3(before[size_t(leg.ankle)][3]) - glm::vec3(before[size_t(leg.knee)][3]),
+                   h - glm::vec3(before[size_t(leg.knee)][3])));
     const glm::vec3 n1 = glm::normalize(glm::cross(target - glm::vec3(after[size_t(leg.knee)][3]),
                                                    h - glm::vec3(after[size_t(leg.knee)][3])));
     EXPECT_GT(glm::dot(n0, n1), 0.9f) << trial;  // small target moves turn the plane little
     // The other leg and the upper body are untouched.
     const LegJoints other = find_leg(sk, 1 - side);
     for (int j : {other.hip, other.knee, other.ankle, 0})
-      EXPECT_LT(glm::length(glm::vec3(after[size_t(j)][3]) - glm::vec3(before[size_t(j)][3])), 1e-6f);
+      EXPECT_LT(glm::length(glm::vec3(after[size_t(j)][3]) - glm::vec3(before[size_t(j)][3])),
+                1e-6f);
   }
   EXPECT_GT(reachable, 100);
 }
@@ -94,7 +105,8 @@ TEST(LegIk, TargetsOutOfReachAreMetAsFarAsTheLegGoes) {
   const std::vector<glm::mat4> before = pose_world(q);
   const LegJoints leg = find_leg(sk, 0);
   const glm::vec3 h = glm::vec3(before[size_t(leg.hip)][3]);
-  const float reach = glm::length(sk.offsets[size_t(leg.knee)]) + glm::length(sk.offsets[size_t(leg.ankle)]);
+  const float reach =
+      glm::length(sk.offsets[size_t(leg.knee)]) + glm::length(sk.offsets[size_t(leg.ankle)]);
   const glm::vec3 dir = glm::normalize(glm::vec3(0.2f, -1.0f, 0.3f));
   const glm::vec3 target = h + 1.5f * reach * dir;
   const glm::vec3 reached = solve_leg_ik(sk, leg, before, target, q);

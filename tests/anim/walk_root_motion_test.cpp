@@ -33,7 +33,8 @@ std::vector<float> one_hot(const char* style) {
 TEST(WalkRootMotion, PlantedAnkleStaysAndTheWalkCoversItsDistance) {
   const SynergyModel& m = model();
   for (const char* style : {"straight", "angry"}) {
-    SynthesizedWalk walk = synthesize_walk(m, one_hot(style), 600, 1.0 / 60.0, SynergyCrowd::Drive::Oscillators);
+    SynthesizedWalk walk =
+        synthesize_walk(m, one_hot(style), 600, 1.0 / 60.0, SynergyCrowd::Drive::Oscillators);
     const SynthesizedWalk constant = walk;
     plant_walk_feet(m, walk);
     const Skeleton& sk = m.skeleton;
@@ -48,14 +49,16 @@ TEST(WalkRootMotion, PlantedAnkleStaysAndTheWalkCoversItsDistance) {
     std::vector<glm::vec2> left, right;
     for (int f = 0; f < walk.frame_count; ++f) {
       translations[0] = walk.root_positions[size_t(f)];
-      forward_kinematics(sk, std::span<const glm::quat>(walk.local_rotations).subspan(size_t(f) * joints, joints),
-                         translations, glm::mat4(1.0f), world);
+      forward_kinematics(
+          sk, std::span<const glm::quat>(walk.local_rotations).subspan(size_t(f) * joints, joints),
+          translations, glm::mat4(1.0f), world);
       left.push_back({world[size_t(lfoot)][3].x, world[size_t(lfoot)][3].z});
       right.push_back({world[size_t(rfoot)][3].x, world[size_t(rfoot)][3].z});
     }
     // In every frame one ankle, the planted one, stays where it was the frame before.
     for (int f = 1; f < walk.frame_count; ++f) {
-      const float still = std::min(glm::length(left[f] - left[f - 1]), glm::length(right[f] - right[f - 1]));
+      const float still =
+          std::min(glm::length(left[f] - left[f - 1]), glm::length(right[f] - right[f - 1]));
       EXPECT_LT(still, 1e-4f) << style << " frame " << f;
     }
     // The walk covers the style's distance: its path is as long as the constant-speed root's
@@ -63,7 +66,8 @@ TEST(WalkRootMotion, PlantedAnkleStaysAndTheWalkCoversItsDistance) {
     double path = 0.0, style_path = 0.0;
     for (int f = 1; f < walk.frame_count; ++f) {
       const glm::vec3 a = walk.root_positions[size_t(f)] - walk.root_positions[size_t(f - 1)];
-      const glm::vec3 b = constant.root_positions[size_t(f)] - constant.root_positions[size_t(f - 1)];
+      const glm::vec3 b =
+          constant.root_positions[size_t(f)] - constant.root_positions[size_t(f - 1)];
       path += glm::length(glm::vec2(a.x, a.z));
       style_path += glm::length(glm::vec2(b.x, b.z));
     }
