@@ -7,7 +7,8 @@
 // skinned-vertex pool for room for its level's vertices: if it gets it, it also joins the list's
 // pooled draw and the compute-skinning dispatch (anim_skin_select.comp then keeps one kind of
 // draw for the whole frame: shaders/shared/cull_layout.h). The order within a list depends on
-// the atomics' order; the image does not (opaque geometry, depth test).
+// the atomics' order; the image does not (opaque geometry, depth test; the contact discs blend
+// with MIN, which does not depend on the order either).
 #include "shared/cull_layout.h"
 
 layout(local_size_x = kCullWorkgroup) in;
@@ -20,12 +21,20 @@ layout(std430, set = 0, binding = kCullBindingPooledDraws) buffer PooledDraws { 
 layout(std430, set = 0, binding = kCullBindingPooled) writeonly buffer Pooled { PooledInstance pooled[]; };
 layout(std430, set = 0, binding = kCullBindingSkinJobs) writeonly buffer Jobs { SkinJob jobs[]; };
 layout(std430, set = 0, binding = kCullBindingListInfo) readonly buffer Lists { ListInfo lists[]; };
+layout(std430, set = 0, binding = kCullBindingDiscs) buffer Discs { DrawCommand disc_draw; uint disc_characters[]; };
 
 void main() {
   const uint c = gl_GlobalInvocationID.x;
   if (c >= P.characters) return;
   const vec3 centre = bounds[c].xyz;
   const float radius = P.lod.w;
+  if (P.discs.x != 0u) {
+    // The contact disc, culled on its own (it can show while the character's sphere is out).
+    const vec3 disc = vec3(centre.x, kContactLift, centre.z);
+    bool inside = true;
+    for (int i = 0; i < 6; ++i) inside = inside && dot(P.planes[i].xyz, disc) + P.planes[i].w >= -kContactRadius;
+    if (inside) disc_characters[atomicAdd(disc_draw.instance_count, 1u)] = c;
+  }
   for (int i = 0; i < 6; ++i)
     if (dot(P.planes[i].xyz, centre) + P.planes[i].w < -radius) return;
   const float height_px = P.lod.z * P.camera.w / max(distance(P.camera.xyz, centre), 1e-3);

@@ -1,7 +1,9 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// The contact disc's darkening: alpha falls off smoothly from the centre (an ambient-occlusion
-// blob), scaled by frame.shadow_params.w and faded with the fog like the ground beneath it.
+// The contact disc's darkening, as the share of the ground's colour that is left (written to the
+// colour target's alpha, see contact_shadow.vert): the darkening falls off smoothly from the
+// centre (an ambient-occlusion blob), scaled by frame.shadow_params.w and faded with the fog like
+// the ground beneath it.
 #include "shared/render_layout.h"
 
 layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUniforms frame; };
@@ -16,5 +18,5 @@ void main() {
   const float falloff = (1.0 - r2) * (1.0 - r2);
   const float d = length(in_world_pos - frame.camera_position.xyz);
   const float fog = exp(-frame.fog_color.a * frame.fog_color.a * d * d);
-  out_color = vec4(0.0, 0.0, 0.0, frame.shadow_params.w * falloff * fog);
+  out_color = vec4(0.0, 0.0, 0.0, 1.0 - frame.shadow_params.w * falloff * fog);
 }

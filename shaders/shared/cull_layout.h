@@ -35,6 +35,7 @@ GPU_CONST(uint, kCullBindingPooledDraws, 5);   // DrawIndexedCommand pooled_draw
 GPU_CONST(uint, kCullBindingPooled, 6);        // PooledInstance pooled[list * characters + k]
 GPU_CONST(uint, kCullBindingSkinJobs, 7);      // SkinJob jobs[j]: every pooled character of both culls
 GPU_CONST(uint, kCullBindingListInfo, 8);      // ListInfo lists[list]
+GPU_CONST(uint, kCullBindingDiscs, 9);         // DrawCommand, then uint characters[k]: the view's contact discs
 
 // The compute skinning pass (shaders/anim_skin.comp): one workgroup per skin job.
 GPU_CONST(uint, kSkinWorkgroup, 64);
@@ -55,6 +56,15 @@ GPU_CONST(uint, kDrawBindingVisible, 4);   // the visible list above
 GPU_CONST(uint, kDrawBindingBounds, 6);    // vec4 bounds[c] for the contact shadows
 GPU_CONST(uint, kDrawBindingPooled, 7);    // the pooled lists above
 GPU_CONST(uint, kDrawBindingSkinned, 8);   // the skinned-vertex pool
+GPU_CONST(uint, kDrawBindingDiscs, 9);     // the contact discs above (shaders/contact_shadow.vert)
+
+// The contact disc under a character (shaders/contact_shadow.*): a circle of kContactRadius
+// metres (about the stance width plus a stride, so both feet sit inside it), centred below the
+// character's bounding centre, kContactLift metres above the ground (above the depth precision of
+// a 0.1 m near plane at 100 m, about 6 mm with D32F; below the shoe soles' visible sides). The
+// view's cull lists a character's disc when that circle's bounding sphere is in the frustum.
+GPU_CONST(float, kContactRadius, 0.6);
+GPU_CONST(float, kContactLift, 0.02);
 
 struct CullParams {
   vec4 planes[6];     // frustum planes (xyz unit normal pointing inside, w offset)
@@ -64,6 +74,15 @@ struct CullParams {
   uint meshes;        // mesh types; a character's is bounds[c].w (its body type), clamped
   uint pool_capacity; // vertices of the skinned-vertex pool (0: every character skinned in the vertex shader)
   float lod2_px;      // LOD 2 min height (px); below it LOD 3
+  uvec4 discs;        // x = 1: this cull also lists the contact discs (the view's), yzw unused
+};
+
+// VkDrawIndirectCommand.
+struct DrawCommand {
+  uint vertex_count;
+  uint instance_count;
+  uint first_vertex;
+  uint first_instance;
 };
 
 // The skinning pass's indirect dispatch (groups_*: a VkDispatchIndirectCommand, groups_x = skin

@@ -19,7 +19,8 @@
 
 namespace crowdsynth {
 
-static_assert(sizeof(gpu::CullParams) == 6 * 16 + 2 * 16 + 16);
+static_assert(sizeof(gpu::CullParams) == 6 * 16 + 2 * 16 + 16 + 16);
+static_assert(sizeof(gpu::DrawCommand) == sizeof(VkDrawIndirectCommand));
 static_assert(sizeof(gpu::DrawIndexedCommand) == sizeof(VkDrawIndexedIndirectCommand));
 static_assert(sizeof(gpu::AnimatedDrawPush) == 32);
 static_assert(offsetof(gpu::AnimatedDrawPush, base_color_factor) == 16);
@@ -188,6 +189,10 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
                              vk::MemoryUse::DeviceLocal, "shadow indirect draws");
   shadow_visible_ = vk::Buffer(ctx, visible_.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal,
                                "shadow caster lists");
+  discs_ = vk::Buffer(ctx, sizeof(gpu::DrawCommand) + VkDeviceSize(characters_) * sizeof(uint32_t),
+                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                          VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      vk::MemoryUse::DeviceLocal, "contact discs");
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
     cull_params_.emplace_back(ctx, sizeof(gpu::CullParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload,
                               "cull parameters");
@@ -209,7 +214,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       {gpu::kCullBindingPooledDraws, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
       {gpu::kCullBindingPooled, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
       {gpu::kCullBindingSkinJobs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
-      {gpu::kCullBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
+      {gpu::kCullBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
+      {gpu::kCullBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
   cull_layout_ = vk::create_descriptor_set_layout(ctx, cull_bindings);
   cull_pool_ = vk::create_descriptor_pool(ctx, cull_bindings, 2 * desc.frames_in_flight);
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
@@ -226,7 +232,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
             (sun ? shadow_pooled_draws_ : pooled_draws_).get()},
            {gpu::kCullBindingPooled, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (sun ? shadow_pooled_ : pooled_).get()},
            {gpu::kCullBindingSkinJobs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, skin_jobs_.get()},
-           {gpu::kCullBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, list_info_.get()}});
+           {gpu::kCullBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, list_info_.get()},
+           {gpu::kCullBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, discs_.get()}});
       (sun ? shadow_cull_sets_ : cull_sets_).push_back(set);
     }
   }
@@ -267,7 +274,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       {gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, vf},  // vertex: the vertex-lit levels
       {gpu::kDrawBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
       {gpu::kDrawBindingPooled, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
-      {gpu::kDrawBindingSkinned, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs}};
+      {gpu::kDrawBindingSkinned, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs},
+      {gpu::kDrawBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vs}};
   draw_layout_ = vk::create_descriptor_set_layout(ctx, draw_bindings);
   draw_pool_ = vk::create_descriptor_pool(ctx, draw_bindings, 2 * desc.frames_in_flight);
   const ShadowMap& shadow = base.shadow_map();
@@ -283,7 +291,8 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
            {gpu::kDrawBindingVisible, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (sun ? shadow_visible_ : visible_).get()},
            {gpu::kDrawBindingBounds, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, animation.bounds_buffer()},
            {gpu::kDrawBindingPooled, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (sun ? shadow_pooled_ : pooled_).get()},
-           {gpu::kDrawBindingSkinned, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pool_.get()}});
+           {gpu::kDrawBindingSkinned, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pool_.get()},
+           {gpu::kDrawBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, discs_.get()}});
       vk::write_image_descriptor(ctx, set, gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                                  shadow.view(), shadow.sampler(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
       (sun ? shadow_draw_sets_ : draw_sets_).push_back(set);
@@ -340,7 +349,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
     pooled_shadow_pipeline_ = vk::create_graphics_pipeline(ctx, sd);
   }
 
-  vk::GraphicsPipelineDesc cd;  // contact discs: blended over the ground, depth tested, not written
+  vk::GraphicsPipelineDesc cd;  // contact discs: into the alpha the ground multiplies by, depth not written
   cd.layout = draw_pipeline_layout_;
   cd.color_format = desc.color_format;
   cd.depth_format = desc.depth_format;
@@ -349,8 +358,14 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   cd.fragment_shader = "contact_shadow.frag";
   cd.cull_mode = VK_CULL_MODE_NONE;
   cd.depth_write = false;
-  cd.alpha_blend = true;
+  cd.blend = vk::GraphicsPipelineDesc::Blend::DarkenAlpha;
   contact_pipeline_ = vk::create_graphics_pipeline(ctx, cd);
+  vk::GraphicsPipelineDesc gd = cd;  // the ground (CrowdRenderer's shaders), times the discs' alpha
+  gd.vertex_shader = "ground.vert";
+  gd.fragment_shader = "ground.frag";
+  gd.depth_write = true;
+  gd.blend = vk::GraphicsPipelineDesc::Blend::TimesDestAlpha;
+  ground_pipeline_ = vk::create_graphics_pipeline(ctx, gd);
 }
 
 void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
@@ -370,7 +385,9 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
   p.characters = characters_;
   p.meshes = static_cast<uint32_t>(textured_.size());
   p.pool_capacity = pool_capacity_;
+  p.discs = glm::uvec4(1u, 0u, 0u, 0u);
   *cull_params_.at(slot).mapped_as<gpu::CullParams>() = p;
+  p.discs = glm::uvec4(0u);
   // The sun's casters (shadow_caster_rule): inside the shadow map's box, one level coarser.
   const VisibilityRule casters = shadow_caster_rule(rule_, sun.planes);
   for (int i = 0; i < 6; ++i) p.planes[i] = casters.planes[i];
@@ -390,6 +407,8 @@ void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot, vk::
   const VkDeviceSize template_bytes = draw_template_.size() * sizeof(gpu::DrawIndexedCommand);
   vkCmdUpdateBuffer(cmd, draws_.get(), 0, template_bytes, draw_template_.data());
   vkCmdUpdateBuffer(cmd, shadow_draws_.get(), 0, template_bytes, draw_template_.data());
+  const gpu::DrawCommand no_discs{6, 0, 0, 0};  // six vertices per disc
+  vkCmdUpdateBuffer(cmd, discs_.get(), 0, sizeof(no_discs), &no_discs);
   const bool pooling = pool_capacity_ > 0;
   if (pooling) {
     vkCmdUpdateBuffer(cmd, pooled_draws_.get(), 0, template_bytes, pooled_template_.data());
@@ -477,11 +496,14 @@ void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, bool shadow) const
 }
 
 void AnimatedCrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot) const {
-  base_.draw(cmd, slot, 0);  // ground
   VkDescriptorSet set = draw_sets_.at(slot);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw_pipeline_layout_, 0, 1, &set, 0, nullptr);
+  // The view's contact discs (its cull listed them) into the cleared alpha (1), then the ground
+  // times that alpha, then the characters.
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, contact_pipeline_);
-  vkCmdDraw(cmd, 6 * characters_, 1, 0, 0);  // six vertices per disc; off-screen ones are clipped, all are 0 when shadows are off
+  vkCmdDrawIndirect(cmd, discs_.get(), 0, 1, sizeof(gpu::DrawCommand));
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ground_pipeline_);
+  vkCmdDraw(cmd, 6, 1, 0, 0);
   record_draws(cmd, false);
 }
 
@@ -585,7 +607,8 @@ AnimatedCrowdRenderer::PooledSnapshot AnimatedCrowdRenderer::pooled_snapshot() c
 
 size_t AnimatedCrowdRenderer::bytes_per_character(int meshes) {
   const size_t lists = size_t(meshes) * gpu::kLodLevels;
-  return 2 * lists * (sizeof(uint32_t) + sizeof(gpu::PooledInstance)) + sizeof(gpu::InstanceData);
+  return 2 * lists * (sizeof(uint32_t) + sizeof(gpu::PooledInstance)) + sizeof(gpu::InstanceData) +
+         sizeof(uint32_t);  // the contact disc list
 }
 
 }  // namespace crowdsynth

@@ -15,7 +15,7 @@
 // The sun's shadow pass culls the characters a second time against the shadow map's box (so
 // characters outside the view still cast into it; levels of detail by the camera distance as in
 // the view) and draws those lists depth-only; draw() adds a soft contact disc under every
-// character (shaders/contact_shadow.*) between the ground and the characters.
+// character whose disc is in view (shaders/contact_shadow.*), which darkens the ground.
 //
 // Per frame: set_frame(), then record_cull() (and optionally record_stats()) before rendering
 // starts, draw_shadow() inside the shadow map's pass and draw() inside the main one;
@@ -154,6 +154,7 @@ class AnimatedCrowdRenderer {
   vk::Buffer vertices_, indices_, tints_, draws_, visible_, pooled_draws_, pooled_;
   vk::Buffer shadow_draws_, shadow_visible_, shadow_pooled_draws_, shadow_pooled_;  // the sun's lists (second cull)
   vk::Buffer skin_counters_, skin_jobs_, list_info_, pool_;
+  vk::Buffer discs_;  // the view's contact discs: a DrawCommand, then the characters (the view's cull)
   vk::Handle<VkDescriptorSetLayout> skin_layout_;
   vk::Handle<VkDescriptorPool> skin_pool_;
   VkDescriptorSet skin_set_ = VK_NULL_HANDLE;
@@ -165,6 +166,7 @@ class AnimatedCrowdRenderer {
   std::vector<VkDescriptorSet> cull_sets_, draw_sets_, shadow_cull_sets_, shadow_draw_sets_;
   vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
   vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_, textured_pipeline_, shadow_pipeline_, contact_pipeline_;
+  vk::Handle<VkPipeline> ground_pipeline_;  // ground.vert/.frag times the contact discs' alpha
   vk::Handle<VkPipeline> vertex_lit_pipelines_[2][2];  // [textured][pooled]: the levels of vertex_lit_levels_
 };
 

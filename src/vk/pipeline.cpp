@@ -163,14 +163,33 @@ Handle<VkPipeline> create_graphics_pipeline(const Context& ctx, const GraphicsPi
   VkPipelineColorBlendAttachmentState blend_attachment{};
   blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                     VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-  if (desc.alpha_blend) {
+  using Blend = GraphicsPipelineDesc::Blend;
+  if (desc.blend != Blend::Opaque) {
     blend_attachment.blendEnable = VK_TRUE;
-    blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-    blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
     blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
-    blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
-    blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
     blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
+  }
+  switch (desc.blend) {
+    case Blend::Opaque:
+      break;
+    case Blend::Alpha:
+      blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+      blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+      blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      break;
+    case Blend::DarkenAlpha:  // the factors do not apply to MIN
+      blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_A_BIT;
+      blend_attachment.alphaBlendOp = VK_BLEND_OP_MIN;
+      blend_attachment.srcAlphaBlendFactor = blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      blend_attachment.srcColorBlendFactor = blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+      break;
+    case Blend::TimesDestAlpha:
+      blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_DST_ALPHA;
+      blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ZERO;
+      blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+      break;
   }
   const bool has_color = desc.color_format != VK_FORMAT_UNDEFINED;
   VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};

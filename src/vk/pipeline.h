@@ -67,7 +67,10 @@ struct GraphicsPipelineDesc {
   VkCullModeFlags cull_mode = VK_CULL_MODE_BACK_BIT;
   bool depth_test = true;
   bool depth_write = true;
-  bool alpha_blend = false;
+  // Colour blending. Alpha: src over dst (alpha kept). DarkenAlpha: writes only alpha, the
+  // smaller of src and dst (order-independent). TimesDestAlpha: rgb = src x dst alpha, alpha = src.
+  enum class Blend { Opaque, Alpha, DarkenAlpha, TimesDestAlpha };
+  Blend blend = Blend::Opaque;
   float depth_bias_slope = 0.0f;     // non-zero enables depth bias (shadow maps)
   float depth_bias_constant = 0.0f;
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
