@@ -116,8 +116,21 @@ VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int
                                    "libx264",
                                    "-crf",
                                    crf,
+                                   // BT.709 (what players assume for HD video), limited range,
+                                   // converted and tagged as such (ffmpeg's default conversion is
+                                   // BT.601 and leaves the stream untagged).
+                                   "-vf",
+                                   "scale=out_color_matrix=bt709:out_range=tv",
                                    "-pix_fmt",
-                                   "yuv420p"};
+                                   "yuv420p",
+                                   "-colorspace",
+                                   "bt709",
+                                   "-color_primaries",
+                                   "bt709",
+                                   "-color_trc",
+                                   "bt709",
+                                   "-color_range",
+                                   "tv"};
   if (container != "matroska") args.insert(args.end(), {"-movflags", "+faststart"});
   args.insert(args.end(), {"-f", container, tmp_.string()});
   std::vector<char*> argv;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # render_video.sh CASE CLI SCRATCH SCENE [COMPARE]: `crowdsynth render --video` end to end (run
 # with VK_DRIVER_FILES pinned to lavapipe by CTest).
-#   stream:     12 frames at 24 fps, 320x180 -> ffprobe: h264, yuv420p, 320x180, 24/1, 12 frames;
+#   stream:     12 frames at 24 fps, 320x180 -> ffprobe: h264, yuv420p, 320x180, 24/1, 12 frames,
+#               BT.709 colour space, transfer and primaries, limited (tv) range;
 #               no PNG, no temporary file next to it. Exit 77 (skip) without ffmpeg/ffprobe.
 #   frames:     the same 12 frames (8 fps, so that neighbouring frames differ clearly; 160x96)
 #               rendered as PNGs and with --video; ffmpeg decodes the video to 12 frames, and
@@ -29,10 +30,12 @@ stream)
   echo "$out"
   echo "$out" | grep -q "wrote 12 frames" || fail "no 'wrote 12 frames' line"
   probe=$(ffprobe -v error -select_streams v:0 -count_frames -of default=noprint_wrappers=1 \
-    -show_entries stream=codec_name,pix_fmt,width,height,r_frame_rate,nb_read_frames "$dir/crowd.mp4") \
+    -show_entries stream=codec_name,pix_fmt,width,height,r_frame_rate,nb_read_frames,color_space,color_transfer,color_primaries,color_range \
+    "$dir/crowd.mp4") \
     || fail "ffprobe cannot read the video"
   echo "$probe"
-  for want in codec_name=h264 pix_fmt=yuv420p width=320 height=180 r_frame_rate=24/1 nb_read_frames=12; do
+  for want in codec_name=h264 pix_fmt=yuv420p width=320 height=180 r_frame_rate=24/1 nb_read_frames=12 \
+              color_space=bt709 color_transfer=bt709 color_primaries=bt709 color_range=tv; do
     echo "$probe" | grep -qx "$want" || fail "ffprobe does not report $want"
   done
   [ "$(ls "$dir")" = "crowd.mp4" ] || fail "unexpected files: $(ls "$dir")"
