@@ -28,8 +28,14 @@ class Cli {
   // kExitFailure, each reported as one "crowdsynth: error: ..." line on `err`.
   int run(std::ostream& err);
 
+  // --quiet (-q, before or after the subcommand): print errors only. run() then sends the
+  // subcommand's standard output and error to /dev/null (progress, reports, notes, warnings) and
+  // writes its one error line, if any, to the original standard error instead of `err`.
+  bool quiet() const { return quiet_; }
+
  private:
   CLI::App app_;
+  bool quiet_ = false;
   std::vector<Command> commands_;
 };
 

@@ -16,6 +16,7 @@
 #include "io/bvh_write.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
+#include "io/readable_number.h"
 
 namespace crowdsynth {
 namespace {
@@ -31,16 +32,10 @@ struct ExportOptions {
   std::string root = "feet";
 };
 
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 int run_export(const ExportOptions& o) {
   if (!(o.seconds > 0.0) || !std::isfinite(o.seconds))
     throw InputError("--seconds: must be a positive number of seconds, got " +
-                     format_number(o.seconds));
+                     readable_number(o.seconds));
   const double frames_exact = o.seconds * o.fps;
   if (frames_exact > 10'000'000.0)
     throw InputError("--seconds x --fps: more than 10,000,000 frames");

@@ -22,6 +22,7 @@
 #include "crowd/scene_recording.h"
 #include "io/gltf_animation.h"
 #include "io/input_error.h"
+#include "io/readable_number.h"
 
 namespace crowdsynth {
 namespace {
@@ -43,12 +44,6 @@ struct ExportGltfOptions {
 // Joint keyframes (characters x keyframes x joints) above which the export is refused: 20 M
 // quaternions are 320 MB in memory and in the file.
 constexpr double kMaxJointKeyframes = 20'000'000.0;
-
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 // "--characters 0,5,12": scene indices, each once, all in range.
 std::vector<int> parse_characters(const std::string& text, int count, const std::string& scene) {
@@ -89,7 +84,7 @@ void check_extension(const std::filesystem::path& out) {
 void check_size(double characters, double keyframes, int joints) {
   if (characters * keyframes * joints > kMaxJointKeyframes)
     throw InputError("--characters x --seconds x --fps: more than 20,000,000 joint keyframes (" +
-                     format_number(characters) + " characters x " + format_number(keyframes) +
+                     readable_number(characters) + " characters x " + readable_number(keyframes) +
                      " keyframes x " + std::to_string(joints) + " joints)");
 }
 
@@ -123,7 +118,7 @@ void check_bodies(const Scene& scene, const std::vector<int>& characters, const 
       throw InputError(where + "wears the character '" + grp.character +
                        "': export-gltf writes the procedural humanoid only (docs/export.md)");
     if (grp.width_jitter != 0.0f)
-      throw InputError(where + "has width_jitter " + format_number(grp.width_jitter) +
+      throw InputError(where + "has width_jitter " + readable_number(grp.width_jitter) +
                        ": export-gltf writes uniform sizes only (height_scale, height_jitter; docs/export.md)");
   }
 }
@@ -137,8 +132,8 @@ int export_scene(const ExportGltfOptions& o, const SynergyModel& model) {
   check_bodies(scene, characters, scene_name);
   const double seconds = o.seconds_given ? o.seconds : scene.duration;
   if (o.fps * scene.dt > 1.0 + 1e-9)
-    throw InputError("--fps: at most the scene's step rate, " + format_number(1.0 / scene.dt) +
-                     " (its dt is " + format_number(scene.dt) + " s)");
+    throw InputError("--fps: at most the scene's step rate, " + readable_number(1.0 / scene.dt) +
+                     " (its dt is " + readable_number(scene.dt) + " s)");
   check_size(double(characters.size()), std::round(seconds * o.fps) + 1.0,
              model.skeleton.joint_count());
   const SceneKeyframes keys = scene_keyframes(scene.dt, seconds, o.fps);
@@ -177,7 +172,7 @@ int export_walk(const ExportGltfOptions& o, const SynergyModel& model) {
 int run_export_gltf(const ExportGltfOptions& o) {
   if (o.seconds_given && (!(o.seconds > 0.0) || !std::isfinite(o.seconds)))
     throw InputError("--seconds: must be a positive number of seconds, got " +
-                     format_number(o.seconds));
+                     readable_number(o.seconds));
   check_extension(o.out);
   check_output_file(o.out);
   const SynergyModel model = load_model_or_default(o.model);

@@ -7,11 +7,18 @@
 
 namespace crowdsynth {
 
+namespace {
+bool g_quiet = false;
+}  // namespace
+
+void Progress::set_quiet(bool quiet) { g_quiet = quiet; }
+
 Progress::Progress(std::string label, int64_t total, std::string unit)
     : label_(std::move(label)), unit_(std::move(unit)), total_(std::max<int64_t>(1, total)),
       tty_(isatty(fileno(stderr))), start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
 
 void Progress::update(int64_t done) {
+  if (g_quiet) return;
   auto now = std::chrono::steady_clock::now();
   double elapsed = std::chrono::duration<double>(now - start_).count();
   double rate = elapsed > 0 ? done / elapsed : 0.0;
@@ -40,7 +47,7 @@ void Progress::update(int64_t done) {
 void Progress::finish() {
   if (finished_) return;
   finished_ = true;
-  if (tty_) std::fprintf(stderr, "\n");
+  if (tty_ && !g_quiet) std::fprintf(stderr, "\n");
 }
 
 }  // namespace crowdsynth

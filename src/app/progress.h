@@ -9,6 +9,9 @@ namespace crowdsynth {
 
 class Progress {
  public:
+  // Off for the whole process (`crowdsynth --quiet`): update() and finish() print nothing.
+  static void set_quiet(bool quiet);
+
   Progress(std::string label, int64_t total, std::string unit = "frames");
   void update(int64_t done);
   void finish();

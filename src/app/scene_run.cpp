@@ -15,6 +15,7 @@
 #include "io/crowd_state.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
+#include "io/readable_number.h"
 
 namespace crowdsynth {
 
@@ -193,7 +194,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
   for (size_t i = 0; i < setup.tint_upper.size(); ++i) data->tints.push_back({setup.tint_upper[i], setup.tint_lower[i]});
   s.crowd_extent = extent_of(setup);
   s.description = "scene " + (run.scene.name.empty() ? run.scene.source : run.scene.name) + " (" +
-                  std::to_string(run.scene.duration) + " s, GPU animation, culling and LOD)";
+                  readable_number(run.scene.duration) + " s, GPU animation, culling and LOD)";
   s.submit = [&ctx, d](OffscreenRenderer& r, double t) {
     d->run->run_until(t);
     if (!d->renderer)
@@ -231,7 +232,7 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
   s.count = data->scene.count();
   s.crowd_extent = extent_of(data->runner->setup());
   s.description = "scene " + (data->scene.name.empty() ? data->scene.source : data->scene.name) + " (" +
-                  std::to_string(data->scene.duration) + " s, CPU animation)";
+                  readable_number(data->scene.duration) + " s, CPU animation)";
   Data* d = data.get();
   s.evaluate = [d](double t, std::span<gpu::SkinMatrix> out) {
     run_scene_until(*d->runner, *d->rig, t);
@@ -295,7 +296,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
   s.joint_count = model.skeleton.joint_count();
   s.count = int(h.characters);
   s.description = "recorded state " + state_path + " (" + std::to_string(h.frames) + " frames at " +
-                  std::to_string(h.fps) + " fps, GPU mix + FK, culling and LOD)";
+                  readable_number(h.fps) + " fps, GPU mix + FK, culling and LOD)";
   // The animation starts from frame 0's controls; every frame then overwrites its inputs.
   data->reader->read_frame(0, data->frame);
   std::vector<CharacterControl> controls(h.characters);

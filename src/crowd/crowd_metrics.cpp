@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/readable_number.h"
+
 namespace crowdsynth {
 namespace {
 constexpr int kSlipBins = 1000;       // 0.1 mm each
@@ -413,10 +415,10 @@ std::string metrics_summary(const MetricsReport& r) {
                 r.arrival_95 < 0 ? "never" : (std::to_string(int(std::lround(r.arrival_95))) + " s").c_str(), r.max_arrival,
                 r.near_goal, (long long)r.waypoints_reached, r.reached_any,
                 (long long)r.laps, r.looping, r.final_order,
-                r.time_to_order_099 < 0 ? "never" : (std::to_string(r.time_to_order_099) + " s").c_str(),
+                r.time_to_order_099 < 0 ? "never" : (readable_number(r.time_to_order_099) + " s").c_str(),
                 r.anchored_slip.max * 1e3, r.anchored_slip.mean * 1e3, r.anchored_slip.p99 * 1e3, r.contact_slip.max * 1e3,
                 r.max_penetration * 1e3, r.mean_speed,
-                r.jerk_measured ? (std::to_string(r.max_jerk) + " rad/s^3").c_str()
+                r.jerk_measured ? (readable_number(r.max_jerk) + " rad/s^3").c_str()
                                 : "not measured (needs the CPU animation's DOFs)");
   std::string s = buf;
   const size_t groups = r.group_order.size();

@@ -7,6 +7,7 @@
 #include "anim/clothing_palette.h"
 #include "crowd/foot_locomotion.h"
 #include "io/input_error.h"
+#include "io/readable_number.h"
 
 namespace crowdsynth {
 
@@ -71,7 +72,7 @@ std::vector<glm::vec2> place(const SceneGroup& g, float body_radius, std::mt1993
       const float min_d = 2.2f * body_radius;
       if (double(n) * min_d * min_d * 1.6 > double(p.size.x) * p.size.y)
         throw InputError(where + ".placement.size: " + std::to_string(n) + " characters do not fit a " +
-                         std::to_string(p.size.x) + " x " + std::to_string(p.size.y) + " m rectangle");
+                         readable_number(p.size.x) + " x " + readable_number(p.size.y) + " m rectangle");
       for (int i = 0; i < n; ++i) {
         glm::vec2 q;
         for (int attempt = 0;; ++attempt) {

@@ -12,6 +12,7 @@
 #include "io/strict_json.h"
 #include "io/input_file.h"
 #include "io/input_error.h"
+#include "io/readable_number.h"
 
 namespace crowdsynth {
 namespace {
@@ -127,11 +128,7 @@ class Node {
   [[noreturn]] void child_path_fail(const std::string& key, const std::string& what) const {
     throw InputError(source_ + ": " + (path_.empty() ? key : path_ + "." + key) + ": " + what);
   }
-  static std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
+  static std::string fmt(double v) { return readable_number(v); }
 
   const json& j_;
   std::string path_;

@@ -26,13 +26,13 @@ cli_test(malformed_bvh 2 "truncated_motion\\.bvh:[0-9]+:" -- ${CLI} render --bvh
          ${PROJECT_SOURCE_DIR}/tests/bad_inputs/bvh/truncated_motion.bvh --out ${SCRATCH}/malformed)
 # Floating-point flags refuse NaN and infinities (CLI11's Range lets NaN through), and a BVH
 # frame time outside [0.0001, 10] s is refused at its line (a denormal one crashed the sampler).
-cli_test(render_fps_nan 2 "--fps: Value nan not a finite number in \\[1, 1000\\]" -- ${CLI} render
+cli_test(render_fps_nan 2 "--fps: value nan not a finite number in \\[1, 1000\\]" -- ${CLI} render
          --bvh ${DATA}/synthetic_walk.bvh --fps nan --frames 1 --out ${SCRATCH}/fps_nan)
-cli_test(export_bvh_fps_nan 2 "--fps: Value nan not a finite number" -- ${CLI} export-bvh --style angry
+cli_test(export_bvh_fps_nan 2 "--fps: value nan not a finite number" -- ${CLI} export-bvh --style angry
          --fps nan --out ${SCRATCH}/fps_nan.bvh)
-cli_test(export_gltf_fps_inf 2 "--fps: Value inf not a finite number" -- ${CLI} export-gltf --style angry
+cli_test(export_gltf_fps_inf 2 "--fps: value inf not a finite number" -- ${CLI} export-gltf --style angry
          --fps inf --out ${SCRATCH}/fps_inf.glb)
-cli_test(simulate_seconds_nan 2 "--seconds: Value nan not a finite number" -- ${CLI} simulate --seconds nan)
+cli_test(simulate_seconds_nan 2 "--seconds: value nan not a finite number" -- ${CLI} simulate --seconds nan)
 cli_test(render_denormal_frame_time 2 "denormal_frame_time\\.bvh:27: Frame Time must be in \\[0\\.0001, 10\\] seconds"
          -- ${CLI} render --bvh ${PROJECT_SOURCE_DIR}/tests/bad_inputs/bvh/denormal_frame_time.bvh --frames 2
          --out ${SCRATCH}/denormal_frame_time)
@@ -247,7 +247,7 @@ cli_test(export_gltf_bad_extension 2 "--out: .*crowd\\.fbx: the extension must b
 cli_test(export_gltf_bad_scene 2 "unknown_style\\.json: groups\\[0\\]\\.style: unknown style 'happy'" -- ${CLI}
          export-gltf --scene ${PROJECT_SOURCE_DIR}/tests/bad_inputs/scene/unknown_style.json --characters 0
          --out ${GLTF_BAD})
-cli_test(export_gltf_missing_scene 2 "--scene: File does not exist" -- ${CLI} export-gltf
+cli_test(export_gltf_missing_scene 2 "--scene: file does not exist" -- ${CLI} export-gltf
          --scene ${SCRATCH}/no_such_scene.json --characters 0 --out ${GLTF_BAD})
 cli_test(export_gltf_style_with_scene 2 "excludes" -- ${CLI} export-gltf --scene ${GLTF_SCENE} --characters 0
          --style angry --out ${GLTF_BAD})
@@ -370,13 +370,13 @@ corpus_cli_tests(model bad_model ${CMAKE_CURRENT_SOURCE_DIR}/expect_bad_model.sh
 # Smaller refusals of issue 18, item 12: an integer flag given a fraction says so, a seed outside
 # 0 .. 2^64-1 is refused (both were taken as 2^64-1), a /proc file is read by reading (it was an
 # "empty file"), a folder as a joint map or a character file is called a folder.
-cli_test(render_width_fraction 2 "--width: Value 320\\.5 is not an integer" -- ${CLI} render --width 320.5 --out ${SCRATCH}/w)
-cli_test(render_count_overflow 2 "--count: Value 99999999999999999999 not in range 1 to 1000000" -- ${CLI} render
+cli_test(render_width_fraction 2 "--width: value 320\\.5 is not an integer" -- ${CLI} render --width 320.5 --out ${SCRATCH}/w)
+cli_test(render_count_overflow 2 "--count: value 99999999999999999999 not in range 1 to 1000000" -- ${CLI} render
          --count 99999999999999999999 --out ${SCRATCH}/w)
-cli_test(render_seed_negative 2 "--seed: Value -1 is not an unsigned integer" -- ${CLI} render --seed -1 --out ${SCRATCH}/w)
-cli_test(render_seed_2_64 2 "--seed: Value 18446744073709551616 not in range 0 to 18446744073709551615" -- ${CLI}
+cli_test(render_seed_negative 2 "--seed: value -1 is not an unsigned integer" -- ${CLI} render --seed -1 --out ${SCRATCH}/w)
+cli_test(render_seed_2_64 2 "--seed: value 18446744073709551616 not in range 0 to 18446744073709551615" -- ${CLI}
          render --seed 18446744073709551616 --out ${SCRATCH}/w)
-cli_test(learn_seed_negative 2 "--seed: Value -1 is not an unsigned integer" -- ${CLI} learn --seed -1
+cli_test(learn_seed_negative 2 "--seed: value -1 is not an unsigned integer" -- ${CLI} learn --seed -1
          --config ${DATA}/learn_smoke.json --out ${SCRATCH}/w.csm)
 cli_test(render_bvh_proc_file 2 "/proc/self/status:1: expected HIERARCHY, got 'Name:'" -- ${CLI} render
          --bvh /proc/self/status --frames 1 --out ${SCRATCH}/w)
@@ -412,11 +412,11 @@ cli_test(exit_info_2 2 "--bogus" -- ${CLI} info --bogus)
 cli_test(exit_render_0 0 "wrote 1 frames" -- ${CLI} render --frames 1 --width 32 --height 32 --out ${SCRATCH}/exit_render)
 cli_test(exit_render_1 1 "${NO_VK_TEXT}" ${NO_VK} -- ${CLI} render --frames 1 --out ${SCRATCH}/exit_render_1)
 cli_test(exit_render_2 2 "--frames" -- ${CLI} render --frames 0 --out ${SCRATCH}/exit_render_2)
-cli_test(exit_view_2 2 "--width: Value 1\\.5 is not an integer" DISPLAY= -- ${CLI} view --width 1.5)
+cli_test(exit_view_2 2 "--width: value 1\\.5 is not an integer" DISPLAY= -- ${CLI} view --width 1.5)
 cli_test(exit_bench_0 0 "\\| 10 \\|" -- ${CLI} bench --pipeline cpu --counts 10 --frames 3 --warmup 1 --width 32 --height 32
          --out ${SCRATCH}/exit_bench)
 cli_test(exit_bench_1 1 "${NO_VK_TEXT}" ${NO_VK} -- ${CLI} bench --pipeline cpu --counts 10 --frames 3 --warmup 1)
-cli_test(exit_bench_2 2 "--counts: Value 0 not in range" -- ${CLI} bench --counts 0)
+cli_test(exit_bench_2 2 "--counts: value 0 not in range" -- ${CLI} bench --counts 0)
 cli_test(exit_simulate_0 0 "simulated" -- ${CLI} simulate --seconds 0.2)
 cli_test(exit_simulate_1 1 "${NO_VK_TEXT}" ${NO_VK} -- ${CLI} simulate --seconds 0.2 --out ${SCRATCH}/exit_simulate.bin)
 cli_test(exit_simulate_2 2 "--seconds" -- ${CLI} simulate --seconds -1)
@@ -577,3 +577,17 @@ cli_test(bench_ceilings_cpu_pipeline 2 "--ceilings measures the device alone" --
 
 # Last: the sanitizer options for every test of this folder (tests/CMakeLists.txt).
 crowdsynth_sanitizer_env()
+
+# Command-line habits: usage lines name the program, an unknown option before the subcommand is
+# named, CLI11's messages read in the project's lower case, --quiet (before or after the
+# subcommand) prints nothing but an error.
+cli_test(usage_names_crowdsynth 0 "Usage: crowdsynth render \\[OPTIONS\\]" -- ${CLI} render --help)
+cli_test(unknown_top_option 2 "error: unknown option --frobnicate \\(the options before a subcommand" -- ${CLI} --frobnicate)
+cli_test(unknown_option_after_quiet 2 "error: unknown option --frob " -- ${CLI} -q --frob=1 render)
+cli_test(parse_error_case 2 "error: the following argument was not expected: --bogus" -- ${CLI} render --bogus)
+cli_test(no_subcommand_case 2 "error: a subcommand is required" -- ${CLI})
+cli_test(quiet_error_still_shown 2 "error: --bvh: file does not exist" -- ${CLI} -q render --bvh ${SCRATCH}/none.bvh)
+add_test(NAME cli/quiet_prints_nothing COMMAND sh -c
+         "rm -rf \"$1\" && out=$(\"$0\" render --quiet --width 64 --height 36 --frames 2 --out \"$1\" 2>&1) && [ -z \"$out\" ] && [ -f \"$1/frame_00001.png\" ] || { echo \"output: $out\"; exit 1; }"
+         ${CLI} ${SCRATCH}/quiet)
+set_tests_properties(cli/quiet_prints_nothing PROPERTIES ENVIRONMENT "${LVP}")
