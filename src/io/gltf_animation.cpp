@@ -147,11 +147,14 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
   animation.name = "crowd";
   for (size_t c = 0; c < characters.size(); ++c) {
     const GltfCharacterTrack& track = characters[c];
-    // Joint j is node base + j; the mesh node base + joints. Both the root joint and the mesh
-    // node are scene roots (a skinned mesh node's own transform is ignored, so it has none and
-    // no parent: the validator's NODE_SKINNED_MESH_NON_ROOT).
+    // Joint j is node base + j, the mesh node base + joints, and the character's own node
+    // (track.name, identity) base + joints + 1, whose one child is the root joint: so that every
+    // character is its own skeleton tree (Blender imports one armature, with its own action,
+    // per such tree; with the root joints as scene roots it merged all of them into one). The
+    // character node and the mesh node are the scene roots (a skinned mesh node's own transform
+    // is ignored, so it has none and no parent: the validator's NODE_SKINNED_MESH_NON_ROOT).
     const int base = static_cast<int>(model.nodes.size());
-    scene.nodes.push_back(base);
+    scene.nodes.push_back(base + joints + 1);
     scene.nodes.push_back(base + joints);
     for (int j = 0; j < joints; ++j) {
       tinygltf::Node node;
@@ -175,6 +178,10 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
     mesh_node.mesh = static_cast<int>(c);
     mesh_node.skin = static_cast<int>(c);
     model.nodes.push_back(mesh_node);
+    tinygltf::Node character_node;
+    character_node.name = track.name;
+    character_node.children = {base};
+    model.nodes.push_back(character_node);
 
     tinygltf::Skin skin;
     skin.name = track.name;

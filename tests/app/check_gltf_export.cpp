@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
     std::vector<int> parent(m.nodes.size(), -1);
     for (size_t n = 0; n < m.nodes.size(); ++n)
       for (int c : m.nodes[n].children) parent.at(size_t(c)) = int(n);
+    std::set<int> holders;  // the characters' own nodes
     for (const tinygltf::Skin& skin : m.skins) {
       std::printf("skin %s: %zu joints\n", skin.name.c_str(), skin.joints.size());
       if (skin.joints.size() != joints) {
@@ -92,11 +94,25 @@ int main(int argc, char** argv) {
           ok = fail("skin " + skin.name + " joint " + std::to_string(j) + " is " + got + ", not " +
                     want);
         const int p = skel.parents[j];
-        const int want_parent = p < 0 ? -1 : skin.joints[size_t(p)];
-        if (parent[size_t(skin.joints[j])] != want_parent)
+        if (p < 0) continue;  // the root joint: below the character's own node (next)
+        if (parent[size_t(skin.joints[j])] != skin.joints[size_t(p)])
           ok = fail("skin " + skin.name + " joint " + want +
                     " has another parent than in the skeleton");
       }
+      // One skeleton tree per character (Blender: one armature each): the root joint's parent
+      // is a node of the skin's name, a scene root without mesh or transform whose only child
+      // is that joint, and no other skin's root joint has it.
+      const int root = skin.joints[0], holder = parent[size_t(root)];
+      if (holder < 0) {
+        ok = fail("skin " + skin.name + ": its root joint is a scene root, not under its own node");
+        continue;
+      }
+      const tinygltf::Node& h = m.nodes[size_t(holder)];
+      const bool identity = h.translation.empty() && h.rotation.empty() && h.scale.empty() && h.matrix.empty();
+      if (h.name != skin.name || parent[size_t(holder)] >= 0 || h.mesh >= 0 || !identity || h.children.size() != 1)
+        ok = fail("skin " + skin.name + ": the root joint's parent " + h.name +
+                  " is not the character's own identity scene root with that one child");
+      if (!holders.insert(holder).second) ok = fail("skin " + skin.name + " shares its skeleton's node");
     }
     if (m.animations.size() != 1) {
       fail(std::to_string(m.animations.size()) + " animations, expected 1");

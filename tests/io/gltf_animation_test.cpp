@@ -5,6 +5,7 @@
 // the CPU animation's forward kinematics (world joints) of the same characters at the same steps.
 #include "io/gltf_animation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -275,7 +276,7 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
   const int joints = model.skeleton.joint_count();
   ASSERT_EQ(m.skins.size(), characters.size());
   ASSERT_EQ(m.meshes.size(), characters.size());
-  ASSERT_EQ(m.nodes.size(), characters.size() * size_t(joints + 1));
+  ASSERT_EQ(m.nodes.size(), characters.size() * size_t(joints + 2));  // joints, mesh, the character's own node
   ASSERT_EQ(m.animations.size(), 1u);
   EXPECT_EQ(m.animations[0].channels.size(), characters.size() * size_t(joints + 1));
   const tinygltf::Accessor& input = m.accessors[size_t(m.animations[0].samplers[0].input)];
@@ -300,6 +301,18 @@ TEST_P(GltfAnimationExport, SceneRoundTripMatchesCpuForwardKinematics) {
         EXPECT_EQ(parent_node[size_t(skin.joints[size_t(j)])], skin.joints[size_t(p)]);
       }
     }
+    // One skeleton tree per character (an importer such as Blender makes one armature of each):
+    // the root joint hangs from the character's own identity node "c<i>", a scene root that
+    // holds nothing else and that no other character shares.
+    const int holder = parent_node[size_t(skin.joints[0])];
+    ASSERT_GE(holder, 0) << "the root joint is a scene root";
+    const tinygltf::Node& h = m.nodes[size_t(holder)];
+    EXPECT_EQ(h.name, "c" + std::to_string(characters[c]));
+    EXPECT_EQ(h.children, std::vector<int>{skin.joints[0]});
+    EXPECT_TRUE(h.translation.empty() && h.rotation.empty() && h.matrix.empty() && h.mesh < 0);
+    EXPECT_EQ(parent_node[size_t(holder)], -1);
+    EXPECT_NE(std::find(m.scenes[0].nodes.begin(), m.scenes[0].nodes.end(), holder), m.scenes[0].nodes.end());
+    for (size_t o = 0; o < c; ++o) EXPECT_NE(parent_node[size_t(m.skins[o].joints[0])], holder);
     // Inverse bind matrices invert the rest pose the mesh was built in.
     std::vector<glm::mat4> rest(static_cast<size_t>(joints));
     rest_pose(model.skeleton, rest);
