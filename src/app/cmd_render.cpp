@@ -20,6 +20,7 @@
 #include "io/bvh.h"
 #include "render/crowd_renderer.h"
 #include "app/progress.h"
+#include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
 #include "io/video_writer.h"
@@ -129,6 +130,11 @@ int run_render(RenderOptions& o) {
   const std::filesystem::path out(video ? std::filesystem::path(o.video).parent_path() : std::filesystem::path(o.out));
   if (video) {
     video_container(o.video);  // bad extension: InputError before any work
+    try {
+      check_replaceable_output(o.video);  // a link, FIFO or device: refused before any work too
+    } catch (const InputError& e) {
+      throw InputError(std::string("--video: ") + e.what());
+    }
     if (o.width % 2 || o.height % 2)
       throw InputError("--video needs an even --width and --height (H.264 yuv420p), not " + std::to_string(o.width) +
                        "x" + std::to_string(o.height));

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "app/command.h"
+#include "app/output_check.h"
 #include "app/scene_run.h"
 #include "crowd/scene_runner.h"
 #include "anim/humanoid_mesh.h"
@@ -64,6 +65,11 @@ int run_record(const SimulateOptions& o, bool animation_given) {
     // the README's table says), reported with its reason before any Vulkan work.
     if (::access(parent.c_str(), W_OK) != 0)
       throw std::runtime_error("--out: cannot write " + o.out + ": " + parent.string() + ": " + std::strerror(errno));
+    try {
+      check_replaceable_output(o.out);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--out: ") + e.what());
+    }
   }
   // Bad model or scene files are reported before any Vulkan work.
   {
@@ -147,6 +153,7 @@ int run_record(const SimulateOptions& o, bool animation_given) {
 int run_simulate(const SimulateOptions& o) {
   if (o.out.empty() && o.frames > 0) throw InputError("--frames needs --out (the number of recorded frames)");
   if (o.out.empty() && o.fps_given) throw InputError("--fps needs --out (the recording's frame rate)");
+  if (!o.metrics.empty()) check_output_file(o.metrics, "--metrics");  // before the simulation, not after
   const SynergyModel model = load_model_or_default(o.model);
   const Scene scene = load_scene_or_default(o.scene, model, o.count);
   SimulationOptions sim;

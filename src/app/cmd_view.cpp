@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "app/command.h"
+#include "app/output_check.h"
 #include "app/scene_run.h"
 #include "app/view_input.h"
 #include "app/view_present.h"
@@ -47,14 +48,6 @@ constexpr double kStyleChangeSeconds = 1.0;
 // the crowd jump ahead.
 constexpr double kMaxFrameSeconds = 0.25;
 
-void check_output_folder(const std::string& path, const char* flag) {
-  if (path.empty()) return;
-  const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
-  if (!std::filesystem::is_directory(parent))
-    throw InputError(std::string(flag) + ": cannot write " + path + ": " + parent.string() + " is not an existing folder");
-  if (std::filesystem::is_directory(path)) throw InputError(std::string(flag) + ": " + path + " is a folder");
-}
-
 // The style of the group's blend with the largest weight.
 int dominant_style(std::span<const float> blend) {
   int best = 0;
@@ -66,8 +59,8 @@ int dominant_style(std::span<const float> blend) {
 int run_view(const ViewOptions& o) {
   // Inputs first: bad files and flags exit 2 before any window or Vulkan work.
   const std::vector<ScriptedEvent> script = o.script.empty() ? std::vector<ScriptedEvent>{} : load_view_script(o.script, o.frames);
-  check_output_folder(o.screenshot, "--screenshot");
-  check_output_folder(o.state_out, "--state-out");
+  if (!o.screenshot.empty()) check_output_file(o.screenshot, "--screenshot");
+  if (!o.state_out.empty()) check_output_file(o.state_out, "--state-out");
   const SynergyModel model = load_model_or_default(o.model);
   const Scene scene = load_scene_or_default(o.scene, model, o.count);
   const std::vector<std::string> styles = style_names(model);

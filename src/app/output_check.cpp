@@ -2,21 +2,28 @@
 
 #include <unistd.h>
 
+#include "io/atomic_file.h"
 #include "io/input_error.h"
 
 namespace crowdsynth {
 
-void check_output_file(const std::filesystem::path& out) {
+void check_output_file(const std::filesystem::path& out, std::string_view flag) {
+  const std::string f(flag);
   const std::filesystem::path dir =
       out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(dir))
-    throw InputError("--out: cannot write " + out.string() + ": " + dir.string() +
+    throw InputError(f + ": cannot write " + out.string() + ": " + dir.string() +
                      " is not an existing folder");
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError("--out: cannot write " + out.string() + ": " + dir.string() +
+    throw InputError(f + ": cannot write " + out.string() + ": " + dir.string() +
                      " is not writable");
   if (std::filesystem::is_directory(out))
-    throw InputError("--out: " + out.string() + " is a folder");
+    throw InputError(f + ": " + out.string() + " is a folder");
+  try {
+    check_replaceable_output(out);
+  } catch (const InputError& e) {
+    throw InputError(f + ": " + e.what());
+  }
 }
 
 }  // namespace crowdsynth

@@ -6,9 +6,29 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/input_error.h"
+
 namespace crowdsynth {
 
+void check_replaceable_output(const std::filesystem::path& path) {
+  if (path == "-")
+    throw InputError("-: writing to standard output is not supported; give a file name (./- for a file named -)");
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::symlink_status(path, ec);
+  if (ec || !std::filesystem::exists(st) || std::filesystem::is_regular_file(st)) return;
+  const char* what = std::filesystem::is_symlink(st)          ? "a symbolic link"
+                     : std::filesystem::is_fifo(st)           ? "a FIFO (named pipe)"
+                     : std::filesystem::is_character_file(st) ? "a character device"
+                     : std::filesystem::is_block_file(st)     ? "a block device"
+                     : std::filesystem::is_socket(st)         ? "a socket"
+                     : std::filesystem::is_directory(st)      ? "a folder"
+                                                              : "not a regular file";
+  throw InputError(path.string() + ": is " + std::string(what) +
+                   ": outputs are replaced through a temporary file, so it is not replaced; give the path of a plain file");
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes) {
+  check_replaceable_output(path);
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   FILE* f = std::fopen(tmp.c_str(), "wb");

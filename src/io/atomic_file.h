@@ -8,7 +8,14 @@
 namespace crowdsynth {
 
 // Throws std::runtime_error naming the path when the folder is missing, unwritable or full; the
-// temporary file is removed on failure.
+// temporary file is removed on failure; InputError as check_replaceable_output.
 void write_file_atomic(const std::filesystem::path& path, std::span<const uint8_t> bytes);
+
+// Every output is replaced through a temporary file, which would put a plain file in place of a
+// symbolic link, a FIFO or a device (and a reader of a FIFO would get nothing). So an output path
+// that exists and is not a regular file is refused (InputError "<path>: is a symbolic link ...:
+// not replaced; give the path of a plain file"), and so is "-" (standard output is not written
+// to; without this it would become a file named "-").
+void check_replaceable_output(const std::filesystem::path& path);
 
 }  // namespace crowdsynth

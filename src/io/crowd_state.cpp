@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "io/atomic_file.h"
 #include "io/checksum.h"
 #include "io/input_error.h"
 #include "io/input_file.h"
@@ -209,6 +210,7 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
     if (!plain)
       throw InputError(source + ": version 1 carries no body types or sizes (write version 2)");
   }
+  check_replaceable_output(path_);
   tmp_ = path_;
   tmp_ += ".tmp";
   out_.open(tmp_, std::ios::binary | std::ios::trunc);

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "io/atomic_file.h"
 #include "io/input_error.h"
 
 extern char** environ;
@@ -75,6 +76,7 @@ VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int
                      std::to_string(s.width) + "x" + std::to_string(s.height));
   if (!(s.fps > 0.0)) throw InputError("video frame rate must be positive");
   const std::string container = video_container(path_);
+  check_replaceable_output(path_);
   const std::filesystem::path ffmpeg = find_program(s.ffmpeg);
   if (ffmpeg.empty())
     throw std::runtime_error(

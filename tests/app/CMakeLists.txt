@@ -591,3 +591,7 @@ add_test(NAME cli/quiet_prints_nothing COMMAND sh -c
          "rm -rf \"$1\" && out=$(\"$0\" render --quiet --width 64 --height 36 --frames 2 --out \"$1\" 2>&1) && [ -z \"$out\" ] && [ -f \"$1/frame_00001.png\" ] || { echo \"output: $out\"; exit 1; }"
          ${CLI} ${SCRATCH}/quiet)
 set_tests_properties(cli/quiet_prints_nothing PROPERTIES ENVIRONMENT "${LVP}")
+
+# Outputs never replace a symbolic link, a FIFO or a device, and "-" is not a file name.
+add_test(NAME cli/special_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/special_outputs.sh ${CLI} ${SCRATCH})
+set_tests_properties(cli/special_outputs PROPERTIES ENVIRONMENT "${LVP}")
