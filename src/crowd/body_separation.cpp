@@ -48,6 +48,21 @@ BodySeparation::BodySeparation(SeparationParams params) : params_(params), grid_
 void BodySeparation::set_obstacles(std::vector<CircleObstacle> circles, std::vector<SegmentObstacle> segments) {
   circles_ = std::move(circles);
   segments_ = std::move(segments);
+  built_ = false;
+}
+
+bool BodySeparation::stale(std::span<const glm::vec2> position, std::span<const float> radius) const {
+  if (!built_ || built_at_.size() != position.size() || !std::equal(radius.begin(), radius.end(), built_radius_.begin()))
+    return true;
+  const float limit2 = 0.25f * params_.margin * params_.margin;
+  for (size_t c = 0; c < position.size(); ++c) {
+    const bool now = finite(position[c]), then = finite(built_at_[c]);
+    if (now != then) return true;
+    if (!now) continue;
+    const glm::vec2 d = position[c] - built_at_[c];
+    if (glm::dot(d, d) > limit2) return true;
+  }
+  return false;
 }
 
 SeparationStats BodySeparation::separate(std::span<glm::vec2> position, std::span<const float> radius) {
@@ -60,16 +75,24 @@ SeparationStats BodySeparation::separate(std::span<glm::vec2> position, std::spa
   delta_.assign(n, glm::vec2(0.0f));
   contacts_.assign(n, 0);
   moved_.assign(n, glm::vec2(0.0f));
-  // Rounds: candidates, then iterations until no candidate overlaps. A pair that was no
-  // candidate started the round more than `margin` beyond touching, so if nobody moved more than
-  // margin / 2 in the round it cannot touch now: done. Otherwise the candidates are found again.
+  // Rounds: iterations on the candidates until none overlaps. A pair that is no candidate was
+  // more than `margin` beyond touching when the list was built, so while nobody has moved more
+  // than margin / 2 since it cannot touch: done. Otherwise the candidates are found again.
   int budget = params_.max_iterations;
+  bool rebuild = stale(position, radius);
   for (int round = 0; round < kMaxRounds && budget > 0; ++round) {
-    find_candidates(position, radius, r_max);
+    if (rebuild) {
+      find_candidates(position, radius, r_max);
+      built_at_.assign(position.begin(), position.end());
+      built_radius_.assign(radius.begin(), radius.end());
+      built_ = true;
+      ++st.rebuilds;
+    }
     if (round == 0) st.pairs = int64_t(pair_a_.size());
     if (pair_a_.empty() && near_c_.empty()) break;
-    const float far = iterate(position, radius, st, budget);
-    if (st.residual <= 0.0f && far <= 0.5f * params_.margin) break;
+    iterate(position, radius, st, budget);
+    rebuild = stale(position, radius);
+    if (st.residual <= 0.0f && !rebuild) break;
   }
   for (size_t c = 0; c < n; ++c) st.moved += moved_[c].x != 0.0f || moved_[c].y != 0.0f;
   return st;
@@ -135,14 +158,12 @@ void BodySeparation::find_candidates(std::span<const glm::vec2> position, std::s
   }
 }
 
-float BodySeparation::iterate(std::span<glm::vec2> position, std::span<const float> radius, SeparationStats& st,
+void BodySeparation::iterate(std::span<glm::vec2> position, std::span<const float> radius, SeparationStats& st,
                               int& budget) {
   // Every contact is pushed to tolerance beyond touching, and the iterations stop when no pair
   // (and no character and obstacle) overlaps at all.
   const float tol = params_.tolerance;
   const size_t n = position.size();
-  float far2 = 0.0f;  // the largest squared displacement of a character in this round
-  round_moved_.assign(n, glm::vec2(0.0f));
   for (;;) {
     float worst = 0.0f;
     for (size_t k = 0; k < pair_a_.size(); ++k) {
@@ -193,8 +214,6 @@ float BodySeparation::iterate(std::span<glm::vec2> position, std::span<const flo
       const glm::vec2 step = (contacts_[c] > 1 ? kRelax : 1.0f) * delta_[c] / float(contacts_[c]);
       position[c] += step;
       moved_[c] += step;
-      round_moved_[c] += step;
-      far2 = std::max(far2, glm::dot(round_moved_[c], round_moved_[c]));
       delta_[c] = glm::vec2(0.0f);
       contacts_[c] = 0;
     }
@@ -202,7 +221,6 @@ float BodySeparation::iterate(std::span<glm::vec2> position, std::span<const flo
   // Contributions gathered by the last (measuring) pass are not applied.
   std::fill(delta_.begin(), delta_.end(), glm::vec2(0.0f));
   std::fill(contacts_.begin(), contacts_.end(), 0);
-  return std::sqrt(far2);
 }
 
 }  // namespace crowdsynth

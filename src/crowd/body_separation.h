@@ -11,8 +11,10 @@
 // based dynamics" constraint projection of Mueller et al. 2007 for non-penetration), so the
 // steering keeps its lanes and only the residual overlap of a step is removed.
 //
-// Method: candidate pairs are those closer than r_i + r_j + margin at the start (uniform grid);
-// then Jacobi iterations: every pair closer than its contact distance plus `tolerance`
+// Method: candidate pairs are those closer than r_i + r_j + margin when the list is built
+// (uniform grid), kept over the following calls while no character has moved more than margin / 2
+// since (a Verlet list: a pair left out was more than r_i + r_j + margin apart, so it cannot have
+// come closer than r_i + r_j), built again otherwise; then Jacobi iterations: every pair closer than its contact distance plus `tolerance`
 // contributes half its shortfall to each end along the line between them (an obstacle the whole
 // shortfall), each character moves by the mean of its contributions, until no pair is closer
 // than its contact distance or after max_iterations. Two-phase: each iteration reads the positions of the last one, so the result
@@ -33,10 +35,12 @@ struct SeparationParams {
   // How far beyond touching (metres) an overlapping pair is pushed: 1 mm, so the iterations end
   // with every pair at least touching distance apart (the crowd targets allow 1 cm less).
   float tolerance = 0.001f;
-  // Candidate margin (metres): pairs farther apart than r_i + r_j + margin at the start of the
-  // step are not looked at. A character moves by at most its residual overlap in the iterations
-  // (~5 mm per step in a dense crossing, measured), so 5 cm is ten times that.
-  float margin = 0.05f;
+  // Candidate margin (metres): pairs farther apart than r_i + r_j + margin when the candidate
+  // list is built are not looked at, and the list is built again once a character has moved
+  // margin / 2 since (walking, or pushed by the iterations). A walker at 1.3 m/s moves 2.2 cm per
+  // 60 Hz step, so 0.05 m rebuilt the list at nearly every step; the default and its measurement
+  // (navigation_bench, rebuilds and cost per step) are in docs/scenes.md.
+  float margin = 0.25f;
   // Iteration cap of a step (all rounds): the crossing scenes need up to ~10 (measured); the cap
   // only bounds the cost of a pathological pile-up, which then keeps an overlap (residual).
   int max_iterations = 200;
@@ -46,6 +50,7 @@ struct SeparationParams {
 struct SeparationStats {
   int iterations = 0;
   int64_t pairs = 0;           // candidate pairs
+  int rebuilds = 0;            // candidate lists built in this call
   int64_t moved = 0;           // characters moved
   float max_overlap = 0.0f;    // largest overlap before the projection, metres
   float residual = 0.0f;       // largest overlap left after it, metres
@@ -61,14 +66,17 @@ class BodySeparation {
   const SeparationParams& params() const { return params_; }
 
   // Moves `position` (metres, x z) apart as above; radius[i] > 0 is character i's body radius.
-  // Non-finite positions are left alone. Sizes must match (std::invalid_argument).
+  // Non-finite positions are left alone. Sizes must match (std::invalid_argument). The candidate
+  // list of the last call is reused where it is still valid (any positions and radii may be
+  // passed: a change of count or radii, or a move beyond margin / 2, builds it again).
   SeparationStats separate(std::span<glm::vec2> position, std::span<const float> radius);
 
  private:
   void find_candidates(std::span<const glm::vec2> position, std::span<const float> radius, float r_max);
-  // Iterations on the candidates until none overlaps or `budget` (decremented) is spent; returns
-  // the largest displacement of a character.
-  float iterate(std::span<glm::vec2> position, std::span<const float> radius, SeparationStats& st, int& budget);
+  // Whether the candidate list no longer covers `position` and `radius` (see above).
+  bool stale(std::span<const glm::vec2> position, std::span<const float> radius) const;
+  // Iterations on the candidates until none overlaps or `budget` (decremented) is spent.
+  void iterate(std::span<glm::vec2> position, std::span<const float> radius, SeparationStats& st, int& budget);
 
   SeparationParams params_;
   SpatialGrid grid_;
@@ -76,7 +84,10 @@ class BodySeparation {
   std::vector<SegmentObstacle> segments_;
   std::vector<int32_t> pair_a_, pair_b_;        // candidate pairs, a < b
   std::vector<int32_t> near_c_, near_o_;        // candidate (character, obstacle): o < circles = circle, else segment
-  std::vector<glm::vec2> delta_, moved_, round_moved_;
+  std::vector<glm::vec2> delta_, moved_;
+  std::vector<glm::vec2> built_at_;   // positions the candidate list was built for
+  std::vector<float> built_radius_;   // and the radii
+  bool built_ = false;
   std::vector<int32_t> contacts_;
 };
 

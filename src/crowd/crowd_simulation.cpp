@@ -34,9 +34,36 @@ constexpr int kTurnBlendStages = 3;
 // back, instead of walking on while it turns.
 constexpr float kStopDistance = 1.0f;  // metres
 constexpr float kStopAim = 0.05f;      // metres
+// Urgency of a late walker: once a walker on a route has walked kLateAfter times its ideal time
+// (the route's length at its starting speed) without arriving, its urgency u grows linearly from
+// 0 to 1 over kUrgencyTime seconds; its goal gain is then (1 + (kUrgencyMax - 1) u) times the
+// base, so the goal outvotes the avoidance of the walkers around it, and its pace does not fall
+// below kLatePace u, so it pushes on through walkers standing at their goals (the body
+// separation moves them aside; pushed out of their arrival radius, they walk back). Without it,
+// a walker whose goal lay inside a block of walkers standing on a 1 m lattice (0.41 m gaps for
+// 0.59 m bodies) was stopped by the slow-down rule or turned away along the block's edge: in the
+// 1,000-character head-on crossing 57 of 1,000 were not within 0.3 m of their goals at 150 s,
+// all of them around or inside the block of arrived walkers. Measured there (steering at 20 Hz):
+// the goal gain alone 95 not within 0.3 m, gain and pace 0 (docs/scenes.md has the runs).
+// 1.5 x the ideal time: the crossings' mean arrival is 1.4 x (passing the other block costs
+// time), so only the tail is urged.
+constexpr float kLateAfter = 1.5f;
+constexpr float kUrgencyTime = 20.0f;  // seconds
+constexpr float kUrgencyMax = 3.0f;
+constexpr float kLatePace = 0.5f;
 
 float direction_angle(glm::vec2 v) { return std::atan2(v.x, v.y); }
 glm::vec2 forward(float heading) { return glm::vec2(std::sin(heading), std::cos(heading)); }
+
+}  // namespace
+
+int steer_interval(float steer_hz, double dt) {
+  if (!(steer_hz > 0.0f) || !(dt > 0.0)) throw std::invalid_argument("simulation: steer_hz and dt must be > 0");
+  const double steps = std::round(1.0 / (double(steer_hz) * dt));
+  return int(std::clamp(steps, 1.0, 1e6));
+}
+
+namespace {
 
 float style_turn_rate(const SynergyModel& model, int style) {
   if (style < 0) return 0.0f;
@@ -69,7 +96,8 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
       navigation_(scene.navigation, options.threads),
       locomotion_(setup.count(), options.feedback_lag),
       coupling_(scene, setup.group_of, model.oscillator, int(model.sources)),
-      styles_(int(model.styles.size())) {
+      styles_(int(model.styles.size())),
+      steer_every_(steer_interval(scene.navigation.steer_hz, scene.dt)) {
   const int n = setup.count();
   if (anim_.count() != n || anim_.style_count() != styles_)
     throw std::invalid_argument("simulation: the animation does not match the scene's characters or the model's styles");
@@ -100,6 +128,24 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
     for (int s = 0; s < styles_; ++s) speed += setup.blends[size_t(c) * size_t(styles_) + size_t(s)] * model.styles[size_t(s)].speed;
     velocity_[size_t(c)] = speed * setup.cadence_factor[size_t(c)] * forward(ctl.heading);
   }
+  // The ideal time of each walker's route (walkers with waypoints of their own, not looping).
+  schedule_.assign(size_t(n), kNoGoal);
+  for (int c = 0; c < n; ++c) {
+    const size_t i = size_t(c);
+    const SceneGroup& g = scene.groups[size_t(setup.group_of[i])];
+    const float speed = glm::length(velocity_[i]);
+    if (g.goals.empty() || g.loop || setup.leader[i] >= 0 || g.behaviour == Behaviour::Circle || !(speed > 0.0f)) continue;
+    glm::vec2 at = position_[i];
+    float length = 0.0f;
+    for (const glm::vec2& w : g.goals) {
+      const glm::vec2 goal = g.goals_relative ? position_[i] + w : w;
+      length += glm::length(goal - at);
+      at = goal;
+    }
+    schedule_[i] = length / speed;
+  }
+  goal_gain_.assign(size_t(n), scene.navigation.goal_gain);
+  urgency_.assign(size_t(n), 0.0f);
   rate_.assign(size_t(n), 0.0f);
   goal_heading_.assign(size_t(n), kNoGoal);
   turn_stage_.assign(size_t(n) * 2 * kTurnBlendStages, 0.0f);
@@ -247,8 +293,21 @@ void CrowdSimulation::step() {
   const float dt = float(scene_.dt);
   const double t = time();
   behaviour();
-  NavigationInput in{position_, heading_, velocity_, goal_heading_, {}};
-  navigation_.heading_rates(in, rate_, options_.terms, speed_target_);
+  // Steering at its own rate (NavigationParams::steer_hz): the heading rates and paces of the last
+  // evaluation are held in between.
+  if (steps_ % steer_every_ == 0) {
+    // Late walkers' urgency (kLateAfter).
+    for (int c = 0; c < n; ++c) {
+      const size_t i = size_t(c);
+      const bool on_route = !std::isnan(schedule_[i]) && standing_[i] != 1 && !goal_override_[size_t(setup_.group_of[i])];
+      urgency_[i] = on_route ? std::clamp((float(t) - kLateAfter * schedule_[i]) / kUrgencyTime, 0.0f, 1.0f) : 0.0f;
+      goal_gain_[i] = scene_.navigation.goal_gain * (1.0f + (kUrgencyMax - 1.0f) * urgency_[i]);
+    }
+    NavigationInput in{position_, heading_, velocity_, goal_heading_, goal_gain_};
+    navigation_.heading_rates(in, rate_, options_.terms, speed_target_);
+    for (size_t i = 0; i < size_t(n); ++i)
+      if (urgency_[i] > 0.0f) speed_target_[i] = std::max(speed_target_[i], kLatePace * urgency_[i]);
+  }
 
   for (size_t g = 0; g < scene_.groups.size(); ++g)
     group_base_blend(g, t + scene_.dt, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));

@@ -4,12 +4,14 @@
 //   1. behaviour: goal direction (waypoints, leader, circle) and the following cadence factor
 //      w0 = w_nom clamp(1 + kappa (d - d*) / d*, g_min, g_max) (ALGORITHMS.md section 4);
 //   2. navigation dynamics: d phi / dt from the goal, avoidance and predictive terms
-//      (NavigationSystem), heading integrated by one explicit Euler step;
+//      (NavigationSystem), evaluated every steer_interval() steps and held in between (with the
+//      slow-down rule's pace), the heading integrated every step by one explicit Euler step;
 //   3. style morphing: the group's emotion blend at time t, mixed with the model's veer_left or
 //      veer_right style by mu = |d phi / dt| / (that style's turn rate), low-passed (tau 0.3 s);
 //      and the pace (cadence, then stride) slowed when someone is close ahead
 //      (NavigationParams::slow_*) and on the way into a goal the walker stops at
-//      (SceneGroup::on_arrival);
+//      (SceneGroup::on_arrival); a walker late on its route steers harder for its goal and
+//      pushes on (urgency, crowd_simulation.cpp);
 //   4. locomotion: the root placed from the planted foot (FootLocomotion), then the bodies kept
 //      apart (BodySeparation: no two closer than the sum of their radii, none in an obstacle);
 //   5. the coupling graph rebuilt every scene.coupling.rebuild_every seconds;
@@ -40,6 +42,10 @@ struct SimulationOptions {
   bool separate = true;  // for tests: false leaves the bodies' separation out (step 4)
 };
 
+// The steps between two evaluations of the navigation dynamics at steer_hz (Hz) with steps of
+// dt (s): max(1, round(1 / (steer_hz dt))); std::invalid_argument for a rate or dt <= 0.
+int steer_interval(float steer_hz, double dt);
+
 class CrowdSimulation {
  public:
   // The animation must have setup.count() characters and the model's styles, and have been
@@ -60,6 +66,8 @@ class CrowdSimulation {
   std::span<const glm::vec2> positions() const { return position_; }
   std::span<const float> headings() const { return heading_; }
   std::span<const float> heading_rates() const { return rate_; }
+  // Steps between two evaluations of the navigation dynamics (steer_interval).
+  int steer_every() const { return steer_every_; }
   std::span<const glm::vec2> velocities() const { return velocity_; }
   // Per character: its body radius on the ground (scene_body_radii: the scene's body_radius times
   // the character's size), metres.
@@ -122,6 +130,7 @@ class CrowdSimulation {
   double last_rebuild_ = 0.0;
   float coupling_strength_ = 1.0f;  // the start-up ramp's factor at the last rebuild_coupling
   int styles_;
+  int steer_every_;  // steer_interval(scene.navigation.steer_hz, scene.dt)
   float turn_rate_left_ = 0.0f, turn_rate_right_ = 0.0f;  // rad/s of the turn styles
   // State (SoA).
   std::vector<glm::vec2> position_, velocity_, next_;
@@ -129,6 +138,9 @@ class CrowdSimulation {
   // Turn-blend filter stages: per character, left then right, kTurnBlendStages each.
   std::vector<float> turn_stage_;
   std::vector<float> heading_, rate_, goal_heading_, follow_, follow_target_, speed_, speed_target_;
+  std::vector<float> schedule_;    // per character: the ideal time of its route, s (NaN: none)
+  std::vector<float> goal_gain_;   // per character: the goal gain of the last steering, 1/s
+  std::vector<float> urgency_;     // per character: how late it is, [0, 1] (kLateAfter)
   std::vector<float> goal_pace_;   // per character: the pace its goal allows (stopping), [0, 1]
   std::vector<uint8_t> standing_;  // per character: 0 on the way to its last goal, 1 standing on it, 2 walking back
   std::vector<int> waypoint_, reached_, laps_;

@@ -58,6 +58,7 @@ NavigationSystem::NavigationSystem(const NavigationParams& p, int threads)
   positive(p.cell_size, "cell_size");
   if (!(p.tie_angle >= 0.0f)) throw std::invalid_argument("navigation: tie_angle must be >= 0");
   if (p.predict_every < 1) throw std::invalid_argument("navigation: predict_every must be >= 1");
+  positive(p.steer_hz, "steer_hz");
 }
 
 void NavigationSystem::set_pair_back_end(nav::PairBackEnd b) {

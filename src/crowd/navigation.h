@@ -103,6 +103,13 @@ struct NavigationParams {
   // (33 ms at 60 Hz for 3) is far inside a walker's reaction time (~200 ms); the crowd metrics of
   // the shipped scenes with 1 and 3 are in docs/scenes.md.
   int predict_every = 1;
+  // Steering rate (Hz): the simulation (crowd_simulation.h) evaluates these dynamics every
+  // max(1, round(1 / (steer_hz dt))) of its steps, all characters at once, and holds each
+  // character's heading rate and pace in between; the heading is still integrated every step, so
+  // it moves continuously (its rate is piecewise constant) and the turn blend and pace filters
+  // smooth the held steps. ORCA is commonly run at 10 Hz. The default and its measurement
+  // (crossing scenes, shipped scenes, cost) are in docs/scenes.md; >= 1 / dt steers every step.
+  float steer_hz = 10.0f;
   float tie_angle = 0.05f;      // rad, see above
   float max_turn_rate = 2.0f;   // rad/s, ~115 deg/s: a brisk turn on the spot
   // Grid cell, metres (~2 sigma_d). Enlarged to a thirtieth of the query radius where it is

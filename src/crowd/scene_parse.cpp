@@ -324,7 +324,7 @@ void parse_navigation(const Node& n, NavigationParams& p) {
   n.require_object({"goal_gain", "avoid_gain", "predict_gain", "obstacle_gain", "sigma_phi_deg", "sigma_d",
                     "predict_sigma_phi_deg", "predict_sigma_d", "obstacle_sigma_d", "predict_radius", "horizon",
                     "max_turn_rate_deg", "cell_size", "slow_distance", "slow_time", "slow_stop", "slow_angle_deg", "slow_min", "predict_min_speed",
-                    "predict_ramp", "predict_every"});
+                    "predict_ramp", "predict_every", "steer_hz"});
   auto gain = [&](const char* k, float& v) { if (n.has(k)) v = float(n[k].number(0.0, 1000.0)); };
   auto width = [&](const char* k, float& v, double hi) { if (n.has(k)) v = float(n[k].positive(hi)); };
   auto angle = [&](const char* k, float& v) { if (n.has(k)) v = float(n[k].positive(360.0) * std::numbers::pi / 180.0); };
@@ -349,6 +349,7 @@ void parse_navigation(const Node& n, NavigationParams& p) {
   if (n.has("predict_ramp")) p.predict_ramp = float(n["predict_ramp"].number(0.0, 10.0));
   if (n.has("slow_min")) p.slow_min = float(n["slow_min"].number(0.05, 1.0));
   if (n.has("predict_every")) p.predict_every = int(n["predict_every"].integer(1, 60));
+  if (n.has("steer_hz")) p.steer_hz = float(n["steer_hz"].number(1.0, 1000.0));
 }
 
 }  // namespace

@@ -111,6 +111,39 @@ TEST(BodySeparation, DeterministicAndNonFiniteSafe) {
   EXPECT_LE(worst_overlap(a, r), 0.0f);
 }
 
+// The candidate list is kept over calls while nobody has moved half the margin: a dense lattice
+// walking in random directions (2 cm a call, the step of a 1.2 m/s walker at 60 Hz) never
+// overlaps after a call, by the all-pairs check, although the list is built at only some of the
+// calls; a crowd put down elsewhere builds it again.
+TEST(BodySeparation, KeptCandidateListsStillSeparateAWalkingCrowd) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int side = 20;
+  std::vector<glm::vec2> p, v;
+  for (int i = 0; i < side * side; ++i) {
+    p.emplace_back(float(i % side) + 0.3f * u(rng), float(i / side) + 0.3f * u(rng));
+    const float h = 6.2831853f * u(rng);
+    v.emplace_back(0.02f * std::sin(h), 0.02f * std::cos(h));
+  }
+  const std::vector<float> r(p.size(), 0.295f);
+  BodySeparation sep;
+  int rebuilds = 0;
+  const int calls = 120;
+  for (int k = 0; k < calls; ++k) {
+    for (size_t i = 0; i < p.size(); ++i) p[i] += v[i];
+    const SeparationStats st = sep.separate(p, r);
+    rebuilds += st.rebuilds;
+    ASSERT_LE(worst_overlap(p, r), 1e-5f) << "call " << k;
+  }
+  std::printf("%d candidate lists in %d calls\n", rebuilds, calls);
+  EXPECT_LT(rebuilds, calls / 2);
+  EXPECT_GT(rebuilds, 1);
+  for (glm::vec2& q : p) q = glm::vec2(q.y, q.x) * 0.8f;  // elsewhere, and squeezed together
+  const SeparationStats moved = sep.separate(p, r);
+  EXPECT_GE(moved.rebuilds, 1);
+  EXPECT_LE(worst_overlap(p, r), 1e-5f);
+}
+
 TEST(BodySeparation, RefusesBadParametersAndSizes) {
   EXPECT_THROW(BodySeparation(SeparationParams{0.0f, 0.05f, 10}), std::invalid_argument);
   EXPECT_THROW(BodySeparation(SeparationParams{0.001f, -1.0f, 10}), std::invalid_argument);

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <vector>
 
 #include "crowd/scene_runner.h"
 #include "crowd_test_util.h"
@@ -12,12 +14,13 @@ namespace crowdsynth {
 namespace {
 
 // Two blocks of 7 x 7 on a 1 m lattice, fronts 10 m apart, walking head-on to goals 16 m ahead.
-Scene small_crossing(const char* on_arrival) {
+Scene small_crossing(const char* on_arrival, double steer_hz = 0.0) {
   const std::string arrival = on_arrival ? std::string(R"(, "on_arrival": ")") + on_arrival + "\"" : "";
+  const std::string steer = steer_hz > 0.0 ? ", \"steer_hz\": " + std::to_string(steer_hz) : "";
   // The goal gain of the crossing benchmark scenes (tests/data/crossing): with the default 1 the
   // blocks spread as they pass, and half of the walkers are still on the way after 40 s.
   return test::scene_from(R"({"duration": 40, "body_radius": 0.295, "arrival_radius": 0.3,
-    "navigation": {"goal_gain": 3}, "groups": [
+    "navigation": {"goal_gain": 3)" + steer + R"(}, "groups": [
     {"count": 49, "style": "straight", "heading": "goal", "goals_relative": true, "goals": [[16, 0]])" + arrival + R"(,
      "placement": {"pattern": "grid", "center": [-8, 0], "spacing": [1, 1], "columns": 7}},
     {"count": 49, "style": "straight", "heading": "goal", "goals_relative": true, "goals": [[-16, 0]])" + arrival + R"(,
@@ -71,6 +74,48 @@ TEST(CrowdArrival, WalkersStopOnTheirGoalsAndStand) {
   const MetricsReport rc = on.report();
   EXPECT_GE(rc.arrivals, 80);   // they pass their goals ...
   EXPECT_LE(rc.near_goal, 5);   // ... and walk on
+}
+
+TEST(SteeringRate, IntervalsInSteps) {
+  EXPECT_EQ(steer_interval(60.0f, 1.0 / 60.0), 1);
+  EXPECT_EQ(steer_interval(20.0f, 1.0 / 60.0), 3);
+  EXPECT_EQ(steer_interval(10.0f, 1.0 / 60.0), 6);
+  EXPECT_EQ(steer_interval(1000.0f, 1.0 / 60.0), 1);  // faster than the steps: every step
+  EXPECT_EQ(steer_interval(10.0f, 0.02), 5);
+  EXPECT_THROW(steer_interval(0.0f, 1.0 / 60.0), std::invalid_argument);
+}
+
+// Steering at 10 Hz with 60 Hz steps: the heading rates change only at every sixth step, the
+// heading moves every step by at most the turn-rate limit (no pops), the bodies stay apart and the
+// walkers still stop on their goals.
+TEST(SteeringRate, HeldRatesTurnTheHeadingSmoothly) {
+  const Scene s = small_crossing("stop", 10.0);
+  SceneRunner run(s, test::default_model());
+  const CrowdSimulation& sim = run.simulation();
+  ASSERT_EQ(sim.steer_every(), 6);
+  const size_t n = size_t(sim.count());
+  std::vector<float> rate(n), heading(sim.headings().begin(), sim.headings().end());
+  int changed_between = 0, changed_at = 0;
+  float max_turn = 0.0f;
+  for (int64_t k = 0; run.simulation().time() < s.duration - 1e-9; ++k) {
+    run.step();
+    for (size_t c = 0; c < n; ++c) {
+      const bool changed = sim.heading_rates()[c] != rate[c];
+      (k % 6 == 0 ? changed_at : changed_between) += changed;
+      rate[c] = sim.heading_rates()[c];
+      max_turn = std::max(max_turn, std::fabs(wrap_angle(sim.headings()[c] - heading[c])));
+      heading[c] = sim.headings()[c];
+    }
+  }
+  const MetricsReport r = run.report();
+  std::printf("10 Hz: rates changed at %d steering steps, %d between; largest heading step %.4f rad; %lld pairs "
+              "closer than r_i + r_j - 1 cm; %d of %d within 0.3 m at the end\n",
+              changed_at, changed_between, max_turn, (long long)r.pairs_within_target, r.near_goal, r.with_goal);
+  EXPECT_GT(changed_at, 1000);
+  EXPECT_EQ(changed_between, 0);
+  EXPECT_LE(max_turn, s.navigation.max_turn_rate * float(s.dt) * 1.001f);
+  EXPECT_EQ(r.pairs_within_target, 0);
+  EXPECT_GE(r.near_goal, 90);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ TEST(SceneParse, EveryShippedSceneLoadsAndSetsUp) {
 
 TEST(SceneParse, ValuesArriveWhereTheyBelong) {
   const Scene s = test::scene_from(R"({"duration": 12.5, "seed": 9, "dt": 0.02,
-    "navigation": {"goal_gain": 0.7, "sigma_phi_deg": 30},
+    "navigation": {"goal_gain": 0.7, "sigma_phi_deg": 30, "steer_hz": 15},
     "groups": [{"count": 3, "style": {"straight": 1, "angry": 3}, "heading": 90,
                 "placement": {"pattern": "grid", "spacing": [2, 3], "columns": 3},
                 "goals": [[1, 2], [3, 4]], "loop": true,
@@ -48,6 +48,7 @@ TEST(SceneParse, ValuesArriveWhereTheyBelong) {
   EXPECT_DOUBLE_EQ(s.dt, 0.02);
   EXPECT_FLOAT_EQ(s.navigation.goal_gain, 0.7f);
   EXPECT_NEAR(s.navigation.sigma_phi, 30.0 * M_PI / 180.0, 1e-6);
+  EXPECT_FLOAT_EQ(s.navigation.steer_hz, 15.0f);
   const SceneGroup& g = s.groups[0];
   const int straight = test::default_model().find_style("straight"), angry = test::default_model().find_style("angry");
   EXPECT_FLOAT_EQ(g.blend[size_t(straight)], 0.25f);
