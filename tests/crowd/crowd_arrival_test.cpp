@@ -49,7 +49,9 @@ TEST(CrowdArrival, BodiesNeverOverlapInADenseCrossing) {
 }
 
 // Walkers slow down, stop on their goals and stand: the stride amplitude goes to 0 and the root
-// stays put. With "continue" they walk on past the goal.
+// stays put. With "continue" they walk on past the goal. Measured (steering at 10 Hz): 98 of 98
+// within 0.3 m at the end, 95 still over the last second, 98 at gait < 0.05; with "continue" 98
+// arrived and 0 within 0.3 m at the end. Bounds two or three below (above) that.
 TEST(CrowdArrival, WalkersStopOnTheirGoalsAndStand) {
   const Scene s = small_crossing("stop");
   SceneRunner run(s, test::default_model());
@@ -64,16 +66,17 @@ TEST(CrowdArrival, WalkersStopOnTheirGoalsAndStand) {
   }
   std::printf("stop: %d of %d arrived, %d within 0.3 m at the end, %d still over the last second, %d at gait < 0.05\n",
               r.arrivals, r.with_goal, r.near_goal, still, standing);
-  EXPECT_GE(r.near_goal, 90);
-  EXPECT_GE(still, 90);
-  EXPECT_GE(standing, 90);
+  EXPECT_GE(r.near_goal, 96);
+  EXPECT_GE(still, 93);
+  EXPECT_GE(standing, 96);
 
   const Scene c = small_crossing("continue");
   SceneRunner on(c, test::default_model());
   on.run_until(c.duration);
   const MetricsReport rc = on.report();
-  EXPECT_GE(rc.arrivals, 80);   // they pass their goals ...
-  EXPECT_LE(rc.near_goal, 5);   // ... and walk on
+  std::printf("continue: %d arrived, %d within 0.3 m at the end\n", rc.arrivals, rc.near_goal);
+  EXPECT_GE(rc.arrivals, 95);   // they pass their goals ...
+  EXPECT_LE(rc.near_goal, 2);   // ... and walk on
 }
 
 TEST(SteeringRate, IntervalsInSteps) {
@@ -87,7 +90,7 @@ TEST(SteeringRate, IntervalsInSteps) {
 
 // Steering at 10 Hz with 60 Hz steps: the heading rates change only at every sixth step, the
 // heading moves every step by at most the turn-rate limit (no pops), the bodies stay apart and the
-// walkers still stop on their goals.
+// walkers still stop on their goals (measured: 98 of 98 within 0.3 m).
 TEST(SteeringRate, HeldRatesTurnTheHeadingSmoothly) {
   const Scene s = small_crossing("stop", 10.0);
   SceneRunner run(s, test::default_model());
@@ -115,7 +118,7 @@ TEST(SteeringRate, HeldRatesTurnTheHeadingSmoothly) {
   EXPECT_EQ(changed_between, 0);
   EXPECT_LE(max_turn, s.navigation.max_turn_rate * float(s.dt) * 1.001f);
   EXPECT_EQ(r.pairs_within_target, 0);
-  EXPECT_GE(r.near_goal, 90);
+  EXPECT_GE(r.near_goal, 96);
 }
 
 }  // namespace
