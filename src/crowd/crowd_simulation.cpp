@@ -44,7 +44,8 @@ constexpr float kStopAim = 0.05f;      // metres
 // 0.59 m bodies) was stopped by the slow-down rule or turned away along the block's edge: in the
 // 1,000-character head-on crossing 57 of 1,000 were not within 0.3 m of their goals at 150 s,
 // all of them around or inside the block of arrived walkers. Measured there (steering at 20 Hz):
-// the goal gain alone 95 not within 0.3 m, gain and pace 0 (docs/scenes.md has the runs).
+// the goal gain alone (then ramped up over 10 s) 95 not within 0.3 m, gain and pace 0
+// (docs/scenes.md has the runs).
 // 1.5 x the ideal time: the crossings' mean arrival is 1.4 x (passing the other block costs
 // time), so only the tail is urged.
 constexpr float kLateAfter = 1.5f;
