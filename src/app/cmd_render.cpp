@@ -402,7 +402,7 @@ Command add_render_command(CLI::App& parent) {
       ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Output folder for frame_NNNNN.png (and render.json, the settings --resume checks)")->check(non_empty_path())->capture_default_str();
   sub->add_option("--video", o->video,
-                  "Write an H.264 video (.mp4, .mov or .mkv; yuv420p at --fps) through ffmpeg instead of PNG frames")->check(non_empty_path());
+                  "Write a video through ffmpeg instead of PNG frames: H.264 (.mp4, .mov or .mkv) or VP9 (.webm), yuv420p BT.709 at --fps")->check(non_empty_path());
   sub->add_flag("--resume", o->resume,
                 "Continue an interrupted PNG sequence in --out (same settings) at its first missing frame");
   sub->add_option("--width", o->width, "Image width")->check(integer_range(16, 8192))->capture_default_str();

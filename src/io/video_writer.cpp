@@ -65,8 +65,9 @@ std::string video_container(const std::filesystem::path& path) {
   if (ext == ".mp4") return "mp4";
   if (ext == ".mov") return "mov";
   if (ext == ".mkv") return "matroska";
+  if (ext == ".webm") return "webm";
   throw InputError("video file " + path.string() + ": unsupported extension '" +
-                   path.extension().string() + "' (use .mp4, .mov or .mkv)");
+                   path.extension().string() + "' (use .mp4, .mov, .mkv or .webm)");
 }
 
 VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int max_queued)
@@ -113,27 +114,21 @@ VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int
                                    rate,
                                    "-i",
                                    "pipe:0",
-                                   "-an",
-                                   "-c:v",
-                                   "libx264",
-                                   "-crf",
-                                   crf,
-                                   // BT.709 (what players assume for HD video), limited range,
-                                   // converted and tagged as such (ffmpeg's default conversion is
-                                   // BT.601 and leaves the stream untagged).
-                                   "-vf",
-                                   "scale=out_color_matrix=bt709:out_range=tv",
-                                   "-pix_fmt",
-                                   "yuv420p",
-                                   "-colorspace",
-                                   "bt709",
-                                   "-color_primaries",
-                                   "bt709",
-                                   "-color_trc",
-                                   "bt709",
-                                   "-color_range",
-                                   "tv"};
-  if (container != "matroska") args.insert(args.end(), {"-movflags", "+faststart"});
+                                   "-an"};
+  if (container == "webm") {
+    // VP9 for the web, constant quality (its crf scale is not x264's: 32 looks like x264's 20).
+    char vp9_crf[16];
+    std::snprintf(vp9_crf, sizeof(vp9_crf), "%d", s.crf + 12);
+    args.insert(args.end(), {"-c:v", "libvpx-vp9", "-crf", vp9_crf, "-b:v", "0", "-row-mt", "1", "-deadline",
+                             "good", "-cpu-used", "4"});
+  } else {
+    args.insert(args.end(), {"-c:v", "libx264", "-crf", crf});
+  }
+  // BT.709 (what players assume for HD video), limited range, converted and tagged as such
+  // (ffmpeg's default conversion is BT.601 and leaves the stream untagged).
+  args.insert(args.end(), {"-vf", "scale=out_color_matrix=bt709:out_range=tv", "-pix_fmt", "yuv420p", "-colorspace",
+                           "bt709", "-color_primaries", "bt709", "-color_trc", "bt709", "-color_range", "tv"});
+  if (container == "mp4" || container == "mov") args.insert(args.end(), {"-movflags", "+faststart"});
   args.insert(args.end(), {"-f", container, tmp_.string()});
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

@@ -31,7 +31,7 @@ struct VideoSettings {
   std::string ffmpeg = "ffmpeg";  // program name (looked up on $PATH) or path
 };
 
-// The ffmpeg container name (-f) for an output path: .mp4, .mov or .mkv; throws InputError for
+// The ffmpeg container name (-f) for an output path: .mp4, .mov, .mkv (H.264) or .webm (VP9); throws InputError for
 // any other extension.
 std::string video_container(const std::filesystem::path& path);
 

@@ -278,9 +278,9 @@ cli_test(learn_smoke_export 0 "wrote .*learn_smoke\\.bvh \\(10 frames at 20 fps,
          ${CLI} export-bvh --model ${SCRATCH}/learn_smoke.csm --out ${SCRATCH}/learn_smoke.bvh --seconds 0.5 --fps 20)
 set_tests_properties(cli/learn_smoke_export PROPERTIES DEPENDS cli/learn_smoke)
 
-# Video output (--video): the stream ffprobe reads back, and clear failures without ffmpeg or
+# Video output (--video): the stream ffprobe reads back (H.264 and VP9), and clear failures without ffmpeg or
 # when it fails; each leaves nothing half-written. Bad combinations exit 2 before any work.
-foreach(case stream no_ffmpeg ffmpeg_fails)
+foreach(case stream webm no_ffmpeg ffmpeg_fails)
   add_test(NAME cli/render_video_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_video.sh ${case} ${CLI}
            ${SCRATCH} ${SCENES}/folk-dance.json)
   set_tests_properties(cli/render_video_${case} PROPERTIES ENVIRONMENT "${LVP}"

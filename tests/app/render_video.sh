@@ -40,6 +40,23 @@ stream)
   done
   [ "$(ls "$dir")" = "crowd.mp4" ] || fail "unexpected files: $(ls "$dir")"
   ;;
+webm)
+  # The same stream as VP9 in WebM, for the web (where ffmpeg has libvpx-vp9).
+  if ! command -v ffmpeg >/dev/null || ! command -v ffprobe >/dev/null; then
+    echo "SKIP: ffmpeg/ffprobe not installed (tools/setup installs them)"; exit 77
+  fi
+  ffmpeg -hide_banner -encoders 2>/dev/null | grep -q libvpx-vp9 || { echo "SKIP: this ffmpeg has no libvpx-vp9"; exit 77; }
+  out=$(render --frames 12 --fps 24 --video "$dir/crowd.webm" 2>&1) || fail "render failed: $out"
+  probe=$(ffprobe -v error -select_streams v:0 -count_frames -of default=noprint_wrappers=1 \
+    -show_entries stream=codec_name,pix_fmt,width,height,nb_read_frames,color_space,color_transfer,color_primaries,color_range \
+    "$dir/crowd.webm") || fail "ffprobe cannot read the video"
+  echo "$probe"
+  for want in codec_name=vp9 pix_fmt=yuv420p width=320 height=180 nb_read_frames=12 \
+              color_space=bt709 color_transfer=bt709 color_primaries=bt709 color_range=tv; do
+    echo "$probe" | grep -qx "$want" || fail "ffprobe does not report $want"
+  done
+  [ "$(ls "$dir")" = "crowd.webm" ] || fail "unexpected files: $(ls "$dir")"
+  ;;
 frames)
   command -v ffmpeg >/dev/null || { echo "SKIP: ffmpeg not installed (tools/setup installs it)"; exit 77; }
   compare=$5
