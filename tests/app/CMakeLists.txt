@@ -575,8 +575,6 @@ cli_test(bench_ceilings_and_counts 2 "--ceilings.*excludes.*--counts|--counts.*e
 cli_test(bench_ceilings_and_no_ceilings 2 "excludes" -- ${CLI} bench --ceilings --no-ceilings)
 cli_test(bench_ceilings_cpu_pipeline 2 "--ceilings measures the device alone" -- ${CLI} bench --ceilings --pipeline cpu)
 
-# Last: the sanitizer options for every test of this folder (tests/CMakeLists.txt).
-crowdsynth_sanitizer_env()
 
 # Command-line habits: usage lines name the program, an unknown option before the subcommand is
 # named, CLI11's messages read in the project's lower case, --quiet (before or after the
@@ -595,3 +593,6 @@ set_tests_properties(cli/quiet_prints_nothing PROPERTIES ENVIRONMENT "${LVP}")
 # Outputs never replace a symbolic link, a FIFO or a device, and "-" is not a file name.
 add_test(NAME cli/special_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/special_outputs.sh ${CLI} ${SCRATCH})
 set_tests_properties(cli/special_outputs PROPERTIES ENVIRONMENT "${LVP}")
+
+# Last: the sanitizer options for every test of this folder (tests/CMakeLists.txt).
+crowdsynth_sanitizer_env()
