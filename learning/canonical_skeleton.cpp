@@ -95,14 +95,7 @@ JointMap identity_joint_map() {
 }
 
 JointMap parse_joint_map(std::string_view json_text, std::string_view source) {
-  nlohmann::json doc;
-  try {
-    doc = parse_json_strict(json_text);
-  } catch (const DuplicateJsonKey& e) {
-    fail(source, e.what());
-  } catch (const nlohmann::json::parse_error& e) {
-    fail(source, std::string("invalid JSON: ") + e.what());
-  }
+  nlohmann::json doc = parse_json_input(json_text, std::string(source));
   if (!doc.is_object()) fail(source, "top level must be a JSON object");
   if (!doc.contains("format") || doc["format"] != "crowdsynth-joint-map")
     fail(source, "field 'format' must be \"crowdsynth-joint-map\"");

@@ -87,14 +87,7 @@ LearnConfig load_learn_config(const std::filesystem::path& path,
 
 LearnConfig parse_learn_config(const std::string& text, const std::filesystem::path& path,
                                const std::filesystem::path& mocap_dir) {
-  json j;
-  try {
-    j = parse_json_strict(text);
-  } catch (const DuplicateJsonKey& e) {
-    throw InputError(path.string() + ": " + e.what());
-  } catch (const json::exception& e) {  // parse_error, or out_of_range.406 for "1e999"
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+  const json j = parse_json_input(text, path.string());
   if (!j.is_object()) fail(path, "(top level)", "must be an object");
   check_fields(j, {"samples_per_cycle", "sources", "styles", "comment"}, path, "");
 

@@ -144,8 +144,10 @@ struct Scene {
 };
 
 // Parses scene JSON text. `source` names the file in messages; `styles` are the model's style
-// names (in model order). Throws InputError for malformed JSON (with line/column), unknown or
-// misspelled fields, wrong types, out-of-range values and unknown style names.
+// names (in model order). Throws InputError for malformed JSON ("file:line:column: invalid
+// JSON (...)"), unknown or misspelled fields, wrong types, out-of-range values and unknown style
+// names. A top-level "$schema" string (the JSON Schema editors check the file against,
+// docs/scene.schema.json) is accepted and ignored.
 Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& styles);
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& styles);
 

@@ -401,37 +401,14 @@ void parse_camera(const Node& c, int64_t characters, SceneCamera& out) {
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& styles) {
-  json doc;
-  try {
-    doc = parse_json_strict(text);
-  } catch (const DuplicateJsonKey& e) {
-    throw InputError(source + ": " + e.what());
-  } catch (const json::parse_error& e) {
-    // Byte offset -> line and column.
-    const size_t at = std::min<size_t>(e.byte, text.size());
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i + 1 < at; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-    std::string what = e.what();
-    const size_t colon = what.find("parse error");
-    if (colon != std::string::npos) what = what.substr(colon);
-    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON (" + what + ")");
-  } catch (const json::exception& e) {
-    // Not a syntax error but a value the parser cannot hold (e.g. out_of_range.406, a number
-    // literal beyond double: "1e999"); the message quotes the literal.
-    throw InputError(source + ": invalid JSON (" + e.what() + ")");
-  }
+  const json doc = parse_json_input(text, source);
   const Node root(doc, "", source);
-  root.require_object({"name", "duration", "seed", "dt", "body_radius", "arrival_radius", "navigation", "groups",
-                       "obstacles", "coupling", "turn_styles", "camera"});
+  root.require_object({"$schema", "name", "duration", "seed", "dt", "body_radius", "arrival_radius", "navigation",
+                       "groups", "obstacles", "coupling", "turn_styles", "camera"});
   Scene s;
   s.source = source;
+  // The JSON Schema an editor validates the file with (docs/scene.schema.json); not used here.
+  if (root.has("$schema")) (void)root["$schema"].string();
   if (root.has("name")) s.name = root["name"].string();
   if (!root.has("duration")) root.fail("missing field 'duration'");
   s.duration = root["duration"].positive(kMaxDuration);

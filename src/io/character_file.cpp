@@ -16,14 +16,7 @@ using nlohmann::json;
 CharacterFile parse_character_file(const std::string& text, const std::string& source,
                                    const std::filesystem::path& base_dir) {
   auto fail = [&](const std::string& what) -> void { throw InputError(source + ": " + what); };
-  json doc;
-  try {
-    doc = parse_json_strict(text);
-  } catch (const DuplicateJsonKey& e) {
-    throw InputError(source + ": " + e.what());
-  } catch (const json::exception& e) {
-    throw InputError(source + ": invalid JSON (" + std::string(e.what()) + ")");
-  }
+  const json doc = parse_json_input(text, source);
   if (!doc.is_object()) fail("expected a JSON object");
   CharacterFile out;
   out.source = source;

@@ -89,6 +89,30 @@ TEST(SceneParse, CameraKeysAndFollowArriveWhereTheyBelong) {
   EXPECT_FLOAT_EQ(follow.camera.follow_spec.fov_y_degrees, 55.0f);
 }
 
+// "$schema" (the JSON Schema an editor checks the file against, docs/scene.schema.json) is
+// accepted at the top level when it is a string, ignored, and refused anywhere else.
+TEST(SceneParse, SchemaReferenceIsAcceptedAndIgnored) {
+  const std::string group = R"("groups": [{"count": 2, "style": "straight", "placement": {"pattern": "grid"}}])";
+  const Scene with = test::scene_from(R"({"$schema": "../../docs/scene.schema.json", "duration": 5, )" + group + "}");
+  const Scene without = test::scene_from(R"({"duration": 5, )" + group + "}");
+  EXPECT_EQ(with.count(), without.count());
+  EXPECT_EQ(with.duration, without.duration);
+  auto error_of = [](const std::string& json) -> std::string {
+    try {
+      (void)test::scene_from(json);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_EQ(error_of(R"({"$schema": null, "duration": 5, )" + group + "}"),
+            "test.json: $schema: expected a string, got null");
+  EXPECT_EQ(error_of(R"({"duration": 5, "groups": [{"$schema": "x", "count": 2, "style": "straight",
+                        "placement": {"pattern": "grid"}}]})")
+                .rfind("test.json: groups[0].$schema: unknown field", 0),
+            0u);
+}
+
 std::filesystem::path corpus_dir() { return test::source_dir() / "tests" / "bad_inputs" / "scene"; }
 
 TEST(SceneParse, EveryCorpusFileIsRejectedWithFileFieldAndReason) {

@@ -54,7 +54,10 @@ void expect_error(const std::string& json, const std::string& fragment) {
 }
 
 TEST(JointMaps, BadMapsNameTheField) {
-  expect_error("{", "invalid JSON");
+  expect_error("{", "bad.json:1:2: invalid JSON");
+  expect_error("{\n  \"format\": \"crowdsynth-joint-map\"\n  \"version\": 1}", "bad.json:3:11: invalid JSON");
+  // A number beyond double (out_of_range.406, not a parse_error) escaped as a non-InputError.
+  expect_error(R"({"format":"crowdsynth-joint-map","version":1e999})", "bad.json: invalid JSON (number overflow");
   expect_error("[]", "object");
   expect_error(R"({"format":"x","version":1,"name":"a","joints":{}})", "format");
   expect_error(R"({"format":"crowdsynth-joint-map","version":2,"name":"a","joints":{}})",

@@ -55,12 +55,12 @@ TEST(LearnConfig, ResolvesClipsAndMaps) {
 // out_of_range.406, which is not a parse_error and escaped the reader as a non-InputError.
 TEST(LearnConfig, NumberOverflowIsAnInputError) {
   const std::string e = error_of(R"({"sources": 1e999, "styles": []})");
-  EXPECT_NE(e.find("config.json: not valid JSON"), std::string::npos) << e;
+  EXPECT_NE(e.find("config.json: invalid JSON"), std::string::npos) << e;
   EXPECT_NE(e.find("number overflow"), std::string::npos) << e;
 }
 
 TEST(LearnConfig, BadConfigsNameTheFileAndField) {
-  EXPECT_NE(error_of("{").find("config.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(error_of("{").find("config.json:1:2: invalid JSON"), std::string::npos) << error_of("{");
   EXPECT_NE(error_of("[]").find("(top level): must be an object"), std::string::npos);
   EXPECT_NE(error_of(R"({"styles": [], "bogus": 1})").find("bogus: unknown field"), std::string::npos);
   EXPECT_NE(error_of(R"({"styles": []})").find("styles: must be a non-empty array"), std::string::npos);
