@@ -224,6 +224,16 @@ add_test(NAME cli/export_gltf_khronos_validator COMMAND ${CMAKE_CURRENT_SOURCE_D
          ${SCRATCH}/walk_blend.gltf)
 set_tests_properties(cli/export_gltf_khronos_validator PROPERTIES SKIP_RETURN_CODE 77 DEPENDS
   "cli/export_gltf_scene_a;cli/export_gltf_text;cli/export_gltf_default_scene;cli/export_gltf_walk;cli/export_gltf_walk_blend")
+# docs/scene.schema.json against the scene parser (scene_schema.sh): every shipped and test scene
+# valid (ajv, draft 2020-12) and accepted, every bad scene input refused by both but those whose
+# rule JSON Schema cannot state (listed there with the reason). The parser's verdict comes from
+# scene_verdict (load_scene and the placement, no characters, no Vulkan). Skipped (exit 77) when
+# node or ajv-cli (tools/setup, .npm-tools/) is not installed.
+add_executable(scene_verdict scene_verdict.cpp)
+target_link_libraries(scene_verdict PRIVATE crowdsynth_core crowdsynth_warnings)
+add_test(NAME schema/scene_schema COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_schema.sh $<TARGET_FILE:scene_verdict>
+         ${PROJECT_SOURCE_DIR}/assets/default_model.csm)
+set_tests_properties(schema/scene_schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 set(GLTF_BAD ${SCRATCH}/bad_export.glb)
 cli_test(export_gltf_unknown_character 2
          "--characters: character 20 is not in the scene \\(.*folk-dance\\.json has 20 characters, 0 \\.\\. 19\\)"
