@@ -93,7 +93,8 @@ std::string line_and_column(std::string_view text, size_t byte) {
 std::string reason_of(const nlohmann::json::exception& e) {
   std::string what = e.what();
   const size_t id_end = what.find("] ");
-  if (what.rfind("[json.exception.", 0) == 0 && id_end != std::string::npos) what = what.substr(id_end + 2);
+  if (what.rfind("[json.exception.", 0) == 0 && id_end != std::string::npos)
+    what = what.substr(id_end + 2);
   if (what.rfind("parse error", 0) == 0) {
     const size_t colon = what.find(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
@@ -109,7 +110,8 @@ nlohmann::json parse_json_input(std::string_view text, const std::string& source
   } catch (const DuplicateJsonKey& e) {
     throw InputError(source + ": " + e.what());
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source + ":" + line_and_column(text, e.byte) + ": invalid JSON (" + reason_of(e) + ")");
+    throw InputError(source + ":" + line_and_column(text, e.byte) + ": invalid JSON (" +
+                     reason_of(e) + ")");
   } catch (const nlohmann::json::exception& e) {
     // Not a syntax error but a value the library cannot hold (out_of_range.406, a number literal
     // beyond double: "1e999"); the reason quotes the literal.

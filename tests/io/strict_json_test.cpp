@@ -32,7 +32,8 @@ TEST(StrictJson, ParsesWhatTheLibraryParses) {
 TEST(StrictJson, SyntaxErrorsNameLineAndColumn) {
   // A missing comma: the library stops at the end of the next key, line 3, column 5.
   EXPECT_EQ(error_of("{\n  \"a\": 1\n  \"b\": 2\n}\n"),
-            "in.json:3:5: invalid JSON (syntax error while parsing object - unexpected string literal; expected '}')");
+            "in.json:3:5: invalid JSON (syntax error while parsing object - unexpected string "
+            "literal; expected '}')");
   // "\r\n" ends a line once; the '\r' is not a column of the next line.
   EXPECT_EQ(error_of("{\r\n  \"a\": 1\r\n  \"b\": 2\r\n}").substr(0, 13), "in.json:3:5: ");
   // Columns count characters: "é" is two bytes and one column.
@@ -42,12 +43,14 @@ TEST(StrictJson, SyntaxErrorsNameLineAndColumn) {
   EXPECT_EQ(error_of("{\"a\": [1").substr(0, 13), "in.json:1:9: ");
   EXPECT_EQ(error_of("{\"a\": 1\n").substr(0, 13), "in.json:2:1: ");
   EXPECT_EQ(error_of(""),
-            "in.json:1:1: invalid JSON (syntax error while parsing value - unexpected end of input; expected '[', '{', or a literal)");
+            "in.json:1:1: invalid JSON (syntax error while parsing value - unexpected end of "
+            "input; expected '[', '{', or a literal)");
   EXPECT_EQ(error_of("{\"a\": NaN}").substr(0, 28), "in.json:1:7: invalid JSON (s");
 }
 
 TEST(StrictJson, RepeatedKeysAndOverflowingNumbersAreInputErrors) {
-  EXPECT_EQ(error_of(R"({"g": [{"n": 1}, {"n": 4, "n": 5}]})"), "in.json: duplicate key 'n' in g[1]");
+  EXPECT_EQ(error_of(R"({"g": [{"n": 1}, {"n": 4, "n": 5}]})"),
+            "in.json: duplicate key 'n' in g[1]");
   EXPECT_EQ(error_of(R"({"n": 1, "n": 1})"), "in.json: duplicate key 'n' in the top level");
   EXPECT_EQ(error_of(R"({"n": 1e999})"), "in.json: invalid JSON (number overflow parsing '1e999')");
 }
