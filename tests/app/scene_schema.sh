@@ -88,7 +88,8 @@ for name in "${not_json[@]}"; do
 done
 
 for f in "${good[@]}"; do
-  [ "${parser[$f]:-none}" = accepted ] || fail "$f: the parser does not accept it (${parser[$f]:-no verdict})"
+  [ "${parser[$f]:-none}" = accepted ] ||
+    fail "$f: the parser does not accept it (${parser[$f]:-no verdict}; not a scene? list it in not_scenes)"
   [ "${schema_says[$f]:-none}" = valid ] || fail "$f: not valid against the schema (${schema_says[$f]:-no verdict})"
 done
 for f in "${bad[@]}"; do
