@@ -130,11 +130,7 @@ int run_render(RenderOptions& o) {
   const std::filesystem::path out(video ? std::filesystem::path(o.video).parent_path() : std::filesystem::path(o.out));
   if (video) {
     video_container(o.video);  // bad extension: InputError before any work
-    try {
-      check_replaceable_output(o.video);  // a link, FIFO or device: refused before any work too
-    } catch (const InputError& e) {
-      throw InputError(std::string("--video: ") + e.what());
-    }
+    check_replaceable_output(o.video, "--video");  // a link, FIFO or device: refused before any work too
     if (o.width % 2 || o.height % 2)
       throw InputError("--video needs an even --width and --height (H.264 yuv420p), not " + std::to_string(o.width) +
                        "x" + std::to_string(o.height));

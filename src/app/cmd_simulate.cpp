@@ -65,11 +65,7 @@ int run_record(const SimulateOptions& o, bool animation_given) {
     // the README's table says), reported with its reason before any Vulkan work.
     if (::access(parent.c_str(), W_OK) != 0)
       throw std::runtime_error("--out: cannot write " + o.out + ": " + parent.string() + ": " + std::strerror(errno));
-    try {
-      check_replaceable_output(o.out);
-    } catch (const InputError& e) {
-      throw InputError(std::string("--out: ") + e.what());
-    }
+    check_replaceable_output(o.out, "--out");
   }
   // Bad model or scene files are reported before any Vulkan work.
   {

@@ -19,11 +19,7 @@ void check_output_file(const std::filesystem::path& out, std::string_view flag) 
                      " is not writable");
   if (std::filesystem::is_directory(out))
     throw InputError(f + ": " + out.string() + " is a folder");
-  try {
-    check_replaceable_output(out);
-  } catch (const InputError& e) {
-    throw InputError(f + ": " + e.what());
-  }
+  check_replaceable_output(out, flag);
 }
 
 }  // namespace crowdsynth

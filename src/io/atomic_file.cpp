@@ -10,9 +10,10 @@
 
 namespace crowdsynth {
 
-void check_replaceable_output(const std::filesystem::path& path) {
+void check_replaceable_output(const std::filesystem::path& path, std::string_view flag) {
+  const std::string prefix = flag.empty() ? std::string() : std::string(flag) + ": ";
   if (path == "-")
-    throw InputError("-: writing to standard output is not supported; give a file name (./- for a file named -)");
+    throw InputError(prefix + "-: writing to standard output is not supported; give a file name (./- for a file named -)");
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::symlink_status(path, ec);
   if (ec || !std::filesystem::exists(st) || std::filesystem::is_regular_file(st)) return;
@@ -23,7 +24,7 @@ void check_replaceable_output(const std::filesystem::path& path) {
                      : std::filesystem::is_socket(st)         ? "a socket"
                      : std::filesystem::is_directory(st)      ? "a folder"
                                                               : "not a regular file";
-  throw InputError(path.string() + ": is " + std::string(what) +
+  throw InputError(prefix + path.string() + ": is " + std::string(what) +
                    ": outputs are replaced through a temporary file, so it is not replaced; give the path of a plain file");
 }
 

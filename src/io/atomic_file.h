@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string_view>
 
 namespace crowdsynth {
 
@@ -15,7 +16,8 @@ void write_file_atomic(const std::filesystem::path& path, std::span<const uint8_
 // symbolic link, a FIFO or a device (and a reader of a FIFO would get nothing). So an output path
 // that exists and is not a regular file is refused (InputError "<path>: is a symbolic link ...:
 // not replaced; give the path of a plain file"), and so is "-" (standard output is not written
-// to; without this it would become a file named "-").
-void check_replaceable_output(const std::filesystem::path& path);
+// to; without this it would become a file named "-"). A non-empty `flag` ("--out") starts the
+// message.
+void check_replaceable_output(const std::filesystem::path& path, std::string_view flag = {});
 
 }  // namespace crowdsynth
