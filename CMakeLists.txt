@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(crowdsynth VERSION 0.1.0 LANGUAGES CXX C)
 
-# Layers (see README "Architecture"): core (no Vulkan) <- gpu (Vulkan) <- app; learn is offline
+# Layers (see docs/architecture.md): core (no Vulkan) <- gpu (Vulkan) <- app; learn is offline
 # and only the app links it. Each directory's sources are listed by a glob so that adding a
 # .cpp file needs no CMake edit; CONFIGURE_DEPENDS re-globs on every build.
 set(CMAKE_CXX_STANDARD 20)

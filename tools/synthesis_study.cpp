@@ -1,5 +1,5 @@
 // Measurements of the runtime synthesis on a model file (issue 4); prints markdown tables to
-// stdout. Not a test: the numbers go into the README and the issue.
+// stdout. Not a test: the numbers go into docs/learner.md.
 //   (a) per style: joint-angle RMS error (degrees) over one gait cycle of the synthesized cycle
 //       against the style's mean training cycle, for the oscillator drive through the LUT (after
 //       the oscillators settle) and the phase drive, and for the PCA-6 and anechoic-3

@@ -1,6 +1,6 @@
 #pragma once
 // The runtime's network of Van der Pol oscillators on the CPU: the dynamic primitives of
-// ALGORITHMS.md section 3 and the reference the GPU oscillator pass is tested against.
+// docs/algorithms.md section 3 and the reference the GPU oscillator pass is tested against.
 //
 // For character c and source j (j = 0..S-1), with v = y':
 //   y_cj'' + lambda (y_cj^2 - k) y_cj' + w0_c^2 y_cj
@@ -34,11 +34,11 @@ namespace crowdsynth {
 struct OscillatorParams {
   // Damping gain lambda (1/s, for k = 1). The amplitude relaxes to the limit cycle at rate about
   // lambda k (time constant 0.5 s = half a gait cycle at 2), while eps = lambda k / w0 = 0.33
-  // keeps the cycle close to a sinusoid (period +0.7 %, eps^2/16). Ours, not the seed's (the
-  // slides give no values); the transients are measured by tools/oscillator_study.
+  // keeps the cycle close to a sinusoid (period +0.7 %, eps^2/16). Ours (the paper gives no
+  // values); the transients are measured by tools/oscillator_study.
   double lambda = 2.0;
   // Amplitude parameter k: the limit-cycle amplitude is ~2 sqrt(k). 1 because the source maps
-  // normalize y by the amplitude (ALGORITHMS.md section 3), so only the ratio matters.
+  // normalize y by the amplitude (docs/algorithms.md section 3), so only the ratio matters.
   double k = 1.0;
   // Eigenfrequency (rad/s) a new character starts with: 2 pi / T_cycle, T_cycle = 1.05 s, the
   // middle of the CMU-16 straight-walk clip medians (0.9-1.2 s, learning/gait_cycles.cpp). The

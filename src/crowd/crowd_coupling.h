@@ -1,5 +1,5 @@
 #pragma once
-// The between-character coupling graph of a scene (ALGORITHMS.md section 3, "the same velocity
+// The between-character coupling graph of a scene (docs/algorithms.md section 3, "the same velocity
 // coupling between characters ... makes crowds synchronize"): the union of
 //   - group membership: per group, complete (<= 64 members), a ring (i, i+1 mod n) or a random
 //     graph (each member draws `degree` partners in its group; seeded). A random graph is an

@@ -2,7 +2,7 @@
 // A scene run: steering (src/crowd) driving walking (a CrowdAnimation, CPU or GPU) in fixed
 // steps of scene.dt. One step:
 //   1. behaviour: goal direction (waypoints, leader, circle) and the following cadence factor
-//      w0 = w_nom clamp(1 + kappa (d - d*) / d*, g_min, g_max) (ALGORITHMS.md section 4);
+//      w0 = w_nom clamp(1 + kappa (d - d*) / d*, g_min, g_max) (docs/algorithms.md section 4);
 //   2. navigation dynamics: d phi / dt from the goal, avoidance and predictive terms
 //      (NavigationSystem), evaluated every steer_interval() steps and held in between (with the
 //      slow-down rule's pace), the heading integrated every step by one explicit Euler step;

@@ -1,5 +1,5 @@
 #pragma once
-// Locomotion from foot contacts (ALGORITHMS.md section 5): the root is moved so that the stance
+// Locomotion from foot contacts (docs/algorithms.md section 5): the root is moved so that the stance
 // foot stays where it was planted,
 //     position = anchor - R(heading) * stance_foot_in_heading_frame (x, z),
 // with the anchor (the planted foot's world position) fixed between contact events. Turning the
@@ -7,7 +7,7 @@
 // planted foot travels backwards in the heading frame: the speed follows from the cadence and the
 // stride of the style being animated, not from a separate speed parameter.
 //
-// Stance foot ("the lower foot with small speed", ALGORITHMS.md section 5): a planted foot moves
+// Stance foot ("the lower foot with small speed", docs/algorithms.md section 5): a planted foot moves
 // backwards in the heading frame at the walking speed, a swinging one forwards. The current
 // stance foot is kept until the other one moves backwards faster and is down (its contact bit
 // is set or it is the lower foot); then the anchor moves to where that foot was drawn (a contact

@@ -1,6 +1,6 @@
 #pragma once
-// Navigation dynamics of the heading (Schoener & Dose 1995; Fajen & Warren 2003; the seed's
-// "Navigation Dynamics" slide; ALGORITHMS.md section 4). For character i with heading phi_i:
+// Navigation dynamics of the heading (Schoener & Dose 1995; Fajen & Warren 2003;
+// docs/algorithms.md section 4). For character i with heading phi_i:
 //     d phi_i/dt = g_goal sin(phi_goal_i - phi_i)
 //                + sum_j g_avoid  sin(D_ij) exp(-D_ij^2 / (2 s_phi^2))    exp(-d_ij^2 / (2 s_d^2))
 //                + sum_j g_pcoll  sin(P_ij) exp(-P_ij^2 / (2 s_phi_pc^2)) exp(-(d_ij^pc)^2 / (2 s_d_pc^2))
@@ -10,11 +10,10 @@
 // towards the closest point of static obstacle o (d_io: distance to its surface). Angles wrapped
 // to (-pi, pi]. Headings: 0 = +Z, forward = (sin phi, cos phi) in (x, z).
 //
-// Details the seed leaves out (ours): terms are cut off where their Gaussians fall below
+// Details the paper leaves out (ours): terms are cut off where their Gaussians fall below
 // exp(-4.5) (3 sigma in distance, 3 sigma in angle), the predictive term only looks at pairs
 // closer than predict_radius that approach (t* > 0: for the others the term would repeat the
-// instantaneous one with a wider angle; measured on a 1,000-character marching block, counting
-// them gives 667 collision events in 20 s, skipping them 114, no predictive term 0) within
+// instantaneous one with a wider angle and throw co-walkers at each other) within
 // `horizon` seconds, a repulsion at |D| below
 // `tie_angle` (dead ahead: sin D = 0 is an unstable balance, e.g. two characters exactly head-on)
 // is taken at +tie_angle, so both sides of a tie pass each other the same way (to their right in
@@ -48,33 +47,19 @@
 namespace crowdsynth {
 
 struct NavigationParams {
-  // Gains (1/s). Goal 1: the heading relaxes to the goal direction with a 1 s time constant (the
-  // "steering stiffness" of Fajen & Warren 2003 is of this order). Avoidance 2 and predictive 2.5
-  // per neighbour: a close neighbour ahead still outvotes the goal. Since the bodies are kept apart
-  // by the separation (body_separation.h), the heading terms only have to steer, not to prevent
-  // every contact; the 4 and 5 of before scattered a dense crossing. Measured on the
-  // 1,000-character head-on crossing (tests/data/crossing/crossing-1k.json, 150 s, walkers
-  // stopping at their goals), walkers at their goals for goal / avoid / predict: 1 / 4 / 5: 335
-  // (the blocks spread into a disc ~50 m across); 1 / 2 / 2.5: 636; 2 / 2 / 2.5: 904; 3 / 2 / 2.5:
-  // 942. A stiffer goal also turns walkers harder at waypoints, and the planted-foot extrapolation
-  // slips more: max anchored slip in the emotions scene (first 20 s) 26 / 33 / 58 / 58 mm. So the
-  // default stays at 1, and the crossing benchmark scenes set 3. Obstacles 4: walls win.
+  // Gains (1/s). Goal 1: the heading relaxes to the goal direction with a 1 s time constant; a
+  // stiffer goal turns walkers harder at waypoints and their planted feet slip more (the crossing
+  // benchmark scenes set 3). Avoidance 2 and predictive 2.5 per neighbour: a close neighbour ahead
+  // still outvotes the goal, while the body separation (body_separation.h) keeps the bodies apart.
+  // Obstacles 4: walls win. Values and measurements: docs/tuning.md.
   float goal_gain = 1.0f;
   float avoid_gain = 2.0f;
   float predict_gain = 2.5f;
   float obstacle_gain = 4.0f;
-  // Widths. Angular 60 deg: obstacles ahead matter most, those beside still push. It was 0.8 rad
-  // (~46 deg) with avoid_gain 3: walkers side by side (D ~ 90 deg, where the term is
-  // exp(-D^2 / (2 s_phi^2)) = 0.15 of its peak at 0.8 rad, 0.32 at 60 deg) were squeezed together
-  // when their group crossed another and stayed 0.13-0.3 m apart for seconds. Measured with the
-  // shipped scenes (simulate, collision events / pair-steps closer than 2 body radii / arrivals),
-  // 0.8 rad and 3 -> 60 deg and 4: default 39 / 2481 / 25 -> 12 / 345 / 20; crossing 159 / 17500
-  // / 181 -> 124 / 10622 / 156; emotions 14 -> 0 events; following 5 -> 0; stadium 11009 /
-  // 707530 / 5794 -> 8880 / 347999 / 5283; min separation in the default scene 0.13 -> 0.29 m
-  // (both before the coupling ramp, SceneCoupling::ramp).
-  // Distance 0.9 m: avoidance starts ~2.5 m out (3 sigma), about one and a half strides. The
-  // predictive term's angular width is wider (1.6 rad): a near miss puts the other at ~90 deg at
-  // the closest approach, exactly the case the term exists for.
+  // Widths. Angular 60 deg: obstacles ahead matter most, those beside still push (so walkers side
+  // by side are not squeezed together). Distance 0.9 m: avoidance starts ~2.5 m out (3 sigma),
+  // about one and a half strides. The predictive term's angular width is wider (1.6 rad): a near
+  // miss puts the other at ~90 deg at the closest approach, exactly the case the term exists for.
   float sigma_phi = 1.04719755f;  // 60 deg
   float sigma_d = 0.9f;
   float predict_sigma_phi = 1.6f;
@@ -89,45 +74,36 @@ struct NavigationParams {
   // marching block at each other.
   float predict_min_speed = 0.3f;
   // The predictive term fades in over predict_ramp seconds of t* (weight min(1, t* / ramp)) and
-  // over one predict_min_speed of closing speed (min(1, (|v| - min_speed) / min_speed)) instead of
-  // switching on at t* = 0 and |v| = min_speed: switched, a walker beside another whose relative
-  // velocity flickers between approaching and receding had the whole term (up to 5 rad/s) turn on
-  // and off from one step to the next, so its heading chattered (rate alternating +-0.7 rad/s
-  // every step) and the foot extrapolation turned the chatter into 60-110 mm slips (measured on
-  // the default scene's "angry" group and the emotions scene). 0 = the switched term.
+  // over one predict_min_speed of closing speed (min(1, (|v| - min_speed) / min_speed)), so a
+  // neighbour whose relative velocity flickers between approaching and receding does not switch
+  // the whole term on and off from one step to the next (heading chatter, foot slips).
+  // 0 = the switched term.
   float predict_ramp = 0.5f;  // seconds
   // The predictive term is evaluated for each character every predict_every steps (staggered:
   // character i on the steps where (step + i) % predict_every == 0) and its last sum reused in
-  // between; 1 = every step. It dominates a step's cost (its 6 m query disc holds ~5x the
-  // candidates of the 2.7 m instantaneous one), and a sum at most predict_every - 1 steps old
-  // (33 ms at 60 Hz for 3) is far inside a walker's reaction time (~200 ms); the crowd metrics of
-  // the shipped scenes with 1 and 3 are in docs/scenes.md.
+  // between; 1 = every step, the default, because skipping steps let more pairs collide in the
+  // crossing scene (docs/tuning.md).
   int predict_every = 1;
   // Steering rate (Hz): the simulation (crowd_simulation.h) evaluates these dynamics every
   // max(1, round(1 / (steer_hz dt))) of its steps, all characters at once, and holds each
   // character's heading rate and pace in between; the heading is still integrated every step, so
-  // it moves continuously (its rate is piecewise constant) and the turn blend and pace filters
-  // smooth the held steps. ORCA is commonly run at 10 Hz. The default and its measurement
-  // (crossing scenes, shipped scenes, cost) are in docs/scenes.md; >= 1 / dt steers every step.
+  // it moves continuously (its rate is piecewise constant). 10 Hz, the rate ORCA is commonly run
+  // at; >= 1 / dt steers every step.
   float steer_hz = 10.0f;
   float tie_angle = 0.05f;      // rad, see above
   float max_turn_rate = 2.0f;   // rad/s, ~115 deg/s: a brisk turn on the spot
   // Grid cell, metres (~2 sigma_d). Enlarged to a thirtieth of the query radius where it is
   // smaller (a query then spans at most 64 rows of cells).
   float cell_size = 2.0f;
-  // Speed (ours, not in the seed; the seed modulates speed by w0 only for following): a walker's
-  // pace is f = clamp(min_j (d_j - slow_stop) / (slow_distance + slow_time u_j), 0, 1) over the
-  // neighbours j within +-slow_angle of its heading (d_j: distance, u_j: closing speed, >= 0),
-  // the rule of a car-following model with a time headway (the "intelligent driver model" of
-  // Treiber et al. 2000 in its simplest form): someone ahead who walks as fast (u = 0) slows
-  // a walker only within slow_distance of slow_stop, someone coming closer from farther away in
-  // proportion to how fast. The simulation scales the cadence by max(f, slow_min) and the stride
-  // by f / max(f, slow_min), so the walking speed is f times the style's and a walker blocked at
-  // slow_stop stands (CrowdSimulation). The rule before this one slowed on distance alone (f =
-  // (d - 0.6) / 1.2, cadence only, never below 0.35): on a 1 m lattice every row behind the front
-  // walked at a third of its speed, and a blocked walker still pushed on at 0.35.
-  // Without any slow-down a dense head-on crossing jams (200 characters: 283 collision events in
-  // 30 s, see the crossing test). slow_distance = 0 turns it off.
+  // Speed (ours): a walker's pace is
+  //     f = clamp(min_j (d_j - slow_stop) / (slow_distance + slow_time u_j), 0, 1)
+  // over the neighbours j within +-slow_angle of its heading (d_j: distance, u_j: closing speed,
+  // >= 0): a car-following rule with a time headway (the "intelligent driver model" of Treiber et
+  // al. 2000 in its simplest form). Someone ahead who walks as fast (u = 0) slows a walker only
+  // within slow_distance of slow_stop, someone coming closer from farther away in proportion to
+  // how fast. The simulation scales the cadence by max(f, slow_min) and the stride by
+  // f / max(f, slow_min), so the walking speed is f times the style's and a walker blocked at
+  // slow_stop stands (CrowdSimulation). slow_distance = 0 turns it off.
   float slow_distance = 0.2f;   // metres: a co-walker's gap where slowing starts (1 m lattice: 0.4 m free)
   float slow_time = 0.5f;       // seconds: half a gait cycle of reaction (two walkers closing head-on
                                 // at 2.6 m/s start slowing 2.1 m apart)

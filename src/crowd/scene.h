@@ -51,7 +51,7 @@ struct CircleSpec {
 };
 
 // A change of the group's base style: from the blend in force at `at` to `blend`, linearly over
-// `over` seconds (the seed's w = mu w^a + (1 - mu) w^b with mu linear in time).
+// `over` seconds (the paper's w = mu w^a + (1 - mu) w^b with mu linear in time).
 struct EmotionKey {
   double at = 0.0, over = 1.0;
   std::vector<float> blend;  // one weight per model style

@@ -1,5 +1,5 @@
 #pragma once
-// Uniform grid over the ground plane for neighbour queries (ALGORITHMS.md section 4: "neighbours
+// Uniform grid over the ground plane for neighbour queries (docs/algorithms.md section 4: "neighbours
 // from a uniform grid, so a step costs O(N), not O(N^2)").
 //
 // build() bins N points into square cells by a counting sort (O(N + cells)): `order` lists the

@@ -125,7 +125,7 @@ TEST(OscillatorNetwork, LimitCycleMatchesTheoryForSmallLambda) {
     const Cycle c = measure_cycle(s, p, 10);
     const double eps = p.lambda * k / p.w0;
     EXPECT_NEAR(c.peak / (2 * std::sqrt(k)), 1.0, 1e-3) << "k = " << k;
-    EXPECT_NEAR(c.period / (2 * kPi / p.w0), 1.0, 5e-3) << "k = " << k;  // the brief's 0.5 %
+    EXPECT_NEAR(c.period / (2 * kPi / p.w0), 1.0, 5e-3) << "k = " << k;  // period ~ 2 pi / w0 within 0.5 %
     EXPECT_NEAR(c.period / (2 * kPi / p.w0), 1 + eps * eps / 16, 1e-6) << "k = " << k;
     // Along the near-sinusoidal cycle the amplitude estimate stays within O(eps) of 2 sqrt(k).
     EXPECT_NEAR(oscillator_amplitude(s.y[0], s.ydot[0], p.w0) / (2 * std::sqrt(k)), 1.0, 0.02);
