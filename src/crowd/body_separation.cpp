@@ -30,11 +30,9 @@ glm::vec2 direction(glm::vec2 from, glm::vec2 to, float dist) {
 // alone is stable but slow in a pile (its pushes from opposite sides cancel); Macklin et al. 2014
 // over-relax the averaged step by 1 to 2. Measured on random piles of mixed sizes
 // (tests/crowd/body_separation_test.cpp): with 1.0 a pile covering 45 % of the ground still
-// overlapped after 100 iterations; with 1.8 piles covering 30, 45 and 55 % separate in 49, 94 and
-// 190 iterations. A walking crowd's step needs a few.
+// overlapped after 100 iterations; with 1.8 piles covering 30, 45 and 55 % separate in 50, 90 and
+// 125 iterations. A walking crowd's step needs a few.
 constexpr float kRelax = 1.8f;
-// Candidate rounds of one step (see separate()).
-constexpr int kMaxRounds = 4;
 
 }  // namespace
 
@@ -78,9 +76,12 @@ SeparationStats BodySeparation::separate(std::span<glm::vec2> position, std::spa
   // Rounds: iterations on the candidates until none overlaps. A pair that is no candidate was
   // more than `margin` beyond touching when the list was built, so while nobody has moved more
   // than margin / 2 since it cannot touch: done. Otherwise the candidates are found again.
+  // A round that goes on has moved someone, so it spent at least one iteration: the rounds end
+  // within the iteration budget. When the budget runs out with the list stale, the list is found
+  // once more and the overlaps measured (no iteration), so `residual` is true of every pair.
   int budget = params_.max_iterations;
   bool rebuild = stale(position, radius);
-  for (int round = 0; round < kMaxRounds && budget > 0; ++round) {
+  for (int round = 0;; ++round) {
     if (rebuild) {
       find_candidates(position, radius, r_max);
       built_at_.assign(position.begin(), position.end());
@@ -92,7 +93,7 @@ SeparationStats BodySeparation::separate(std::span<glm::vec2> position, std::spa
     if (pair_a_.empty() && near_c_.empty()) break;
     iterate(position, radius, st, budget);
     rebuild = stale(position, radius);
-    if (st.residual <= 0.0f && !rebuild) break;
+    if (!rebuild && (st.residual <= 0.0f || budget == 0)) break;
   }
   for (size_t c = 0; c < n; ++c) st.moved += moved_[c].x != 0.0f || moved_[c].y != 0.0f;
   return st;

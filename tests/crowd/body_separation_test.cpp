@@ -71,6 +71,32 @@ TEST(BodySeparation, DenseRandomPilesEndWithNoOverlap) {
   }
 }
 
+// A candidate margin far smaller than the pushes: the characters of a dense pile move more than
+// half the margin in the first iterations, so the candidate pairs must be found again and again
+// within one call (rounds). The call ends only with no overlap left among all pairs, however many
+// rounds that takes, within the iteration budget.
+TEST(BodySeparation, ManyCandidateRoundsStillEndWithNoOverlap) {
+  SeparationParams params;
+  params.margin = 0.01f;
+  BodySeparation sep(params);
+  int most_rounds = 0;
+  for (const float cover : {0.3f, 0.45f}) {
+    std::mt19937_64 rng(uint64_t(cover * 1000.0f));
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    const int n = 300;
+    const float side = std::sqrt(float(n) * 3.14159265f * 0.25f * 0.25f / cover);
+    std::vector<glm::vec2> p;
+    std::vector<float> r(size_t(n), 0.25f);
+    for (int i = 0; i < n; ++i) p.push_back(side * glm::vec2(unit(rng), unit(rng)));
+    const SeparationStats st = sep.separate(p, r);
+    std::printf("margin 0.01 m, cover %.2f: %d candidate rounds, %d iterations\n", cover, st.rebuilds, st.iterations);
+    most_rounds = std::max(most_rounds, st.rebuilds);
+    EXPECT_LE(worst_overlap(p, r), 0.0f) << "cover " << cover << ", " << st.rebuilds << " rounds";
+    EXPECT_EQ(st.residual, 0.0f);
+  }
+  EXPECT_GT(most_rounds, 4);  // more rounds than one call once allowed (4), which left overlaps
+}
+
 TEST(BodySeparation, ObstaclesPushCharactersOutAndAreNotMoved) {
   BodySeparation sep;
   sep.set_obstacles({CircleObstacle{{0.0f, 0.0f}, 1.0f}}, {SegmentObstacle{{5.0f, -2.0f}, {5.0f, 2.0f}}});
