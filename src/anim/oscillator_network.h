@@ -50,8 +50,8 @@ struct OscillatorParams {
   double alpha = 1.5;
   // Between-character velocity coupling (1/s). The bound depends on the graph: beta > lambda k /
   // lambda_2(G) (e.g. a 100-character ring needs beta > 507, which also needs dt < 1.4 ms, see
-  // stable_substep_bound). 1.0 is a placeholder until the crowd's neighbour graph is fixed: on a
-  // random geometric graph of 100 (mean degree ~11, lambda_2 = 0.23) it is 0.11 x the bound and
+  // stable_substep_bound). 1.0 is the default of a network built without a scene (a scene sets its
+  // own gain per coupling graph, SceneCoupling): on a random geometric graph of 100 (mean degree ~11, lambda_2 = 0.23) it is 0.11 x the bound and
   // locks identical characters in ~13 s; 4.4 (0.5 x) locks them in 4 s, +-5 % detuned ones too.
   // Check between_character_margin for the graph in use.
   double beta = 1.0;
