@@ -502,6 +502,13 @@ set_tests_properties(cli/farm_job_syntax PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli/farm_ranges COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_ranges.sh ${CLI} ${DATA}/farm_follow.json
          ${SCRATCH}/farm 8)
 set_tests_properties(cli/farm_ranges PROPERTIES ENVIRONMENT "${LVP}")
+# The Slurm job array on a real single-node cluster started by the test (farm_slurm.sh: munged,
+# slurmctld, slurmd in a temporary folder, free ports): 4 tasks of tools/farm/render-array.sbatch,
+# frames byte-identical to render --scene. Skipped (exit 77) where it cannot start the daemons:
+# not root, or slurm-wlm and munge (tools/setup) not installed.
+add_test(NAME cli/farm_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_slurm.sh ${CLI} ${DATA}/farm_follow.json
+         ${SCRATCH}/farm_slurm 8)
+set_tests_properties(cli/farm_slurm PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77 TIMEOUT 240)
 # Bad farm input: one line, exit 2, nothing written (the state file is the one farm_ranges records).
 set(FARM_STATE ${SCRATCH}/farm/state.bin)
 cli_test(farm_frames_reversed 2 "--frames 5:3: the range A:B renders frames A \\.\\. B-1 and needs A < B" -- ${CLI}
