@@ -499,6 +499,10 @@ set(FARM ${PROJECT_SOURCE_DIR}/tools/farm)
 add_test(NAME cli/farm_frame_range COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_frame_range.sh ${FARM}/frame-range)
 add_test(NAME cli/farm_job_syntax COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_job_syntax.sh ${FARM})
 set_tests_properties(cli/farm_job_syntax PROPERTIES SKIP_RETURN_CODE 77)
+# The Indexed Job against the Kubernetes API's batch/v1 Job schema, offline (k8s_job_schema.sh:
+# npm kubernetes-models, tools/setup; skipped, exit 77, where it is not installed).
+add_test(NAME cli/farm_job_schema COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/k8s_job_schema.sh ${FARM}/render-indexed-job.yaml)
+set_tests_properties(cli/farm_job_schema PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli/farm_ranges COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_ranges.sh ${CLI} ${DATA}/farm_follow.json
          ${SCRATCH}/farm 8)
 set_tests_properties(cli/farm_ranges PROPERTIES ENVIRONMENT "${LVP}")
