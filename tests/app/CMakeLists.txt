@@ -224,6 +224,12 @@ add_test(NAME cli/export_gltf_khronos_validator COMMAND ${CMAKE_CURRENT_SOURCE_D
          ${SCRATCH}/walk_blend.gltf)
 set_tests_properties(cli/export_gltf_khronos_validator PROPERTIES SKIP_RETURN_CODE 77 DEPENDS
   "cli/export_gltf_scene_a;cli/export_gltf_text;cli/export_gltf_default_scene;cli/export_gltf_walk;cli/export_gltf_walk_blend")
+# Blender's own importers (blender_import.sh, blender -b): a 3-character glTF of folk-dance as 3
+# armatures of 24 bones, each with its own action, and a BVH walk, bone positions equal to the
+# files' joints. Skipped (exit 77) where blender is not on PATH (tools/setup leaves it out).
+add_test(NAME cli/export_blender_import COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_import.sh ${CLI} ${GLTF_SCENE}
+         0,5,12 ${SCRATCH}/blender_import)
+set_tests_properties(cli/export_blender_import PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77 TIMEOUT 120)
 # docs/scene.schema.json against the scene parser (scene_schema.sh): every shipped and test scene
 # valid (ajv, draft 2020-12) and accepted, every bad scene input refused by both but those whose
 # rule JSON Schema cannot state (listed there with the reason). The parser's verdict comes from
