@@ -88,12 +88,34 @@ float torso_hip_half_width(const Builder& b) {
          b.params.girth_scale;
 }
 
+// The top of a thigh tube at the hip joint. Wide-set hip joints (over 5.2 % S from the midline)
+// get upper thighs moved towards the midline by `inset` so they meet at the crotch; the thigh's
+// radius there (`radius`) makes it reach 1.5-2 % S beyond torso_hip_half_width (the greater
+// trochanter), which `side` (its outermost point from the midline) measures.
+struct ThighTop {
+  float inset, radius, side;
+};
+ThighTop thigh_top(const Builder& b) {
+  const float S = b.S;
+  const float inset = std::clamp(b.rig.hip_half_width - 0.052f * S, 0.0f, 0.03f * S);
+  const float radius = std::clamp(torso_hip_half_width(b) / b.params.girth_scale -
+                                      b.rig.hip_half_width + inset + 0.02f * S,
+                                  0.047f * S, 0.056f * S) *
+                       b.params.girth_scale;
+  return {inset, radius, b.rig.hip_half_width - inset + radius};
+}
+
 // Torso: an elliptical tube along the spine from the crotch to above the shoulders (heights as
 // fractions tau of the hip-to-shoulder height; the belt at tau = 0.22 splits trousers/shirt).
+// At the hip joints it is wider than the thighs' tops (their side plus 0.2 % S, 3 mm), so the
+// thighs leave it below, where it narrows (0.92 of the hips' width at tau = -0.10, then the
+// crotch) and the two surfaces cross steeply: two faceted surfaces that cross nearly tangent
+// (as the thighs did, reaching out of the hips by millimetres) meet along a jagged edge.
 void add_torso(const Builder& b) {
   const HumanoidRig& rig = b.rig;
   const float S = b.S, g = b.girth;
   const float hip_w = torso_hip_half_width(b);
+  const float trochanter_w = std::max(hip_w, thigh_top(b).side + 0.002f * S * b.params.girth_scale);
   const float chest_w =
       std::clamp(0.9f * rig.shoulder_half_width, 0.085f * S, 0.105f * S) * b.params.girth_scale;
   const float waist_w = 0.84f * std::min(hip_w, chest_w);
@@ -105,8 +127,8 @@ void add_torso(const Builder& b) {
   };
   const Key keys[] = {
       {-0.17f, 0.50f * hip_w, 0.55f * kHipDepth * g, false},  // crotch, between the thighs
-      {-0.10f, 0.86f * hip_w, 0.88f * kHipDepth * g, false},
-      {0.00f, hip_w, kHipDepth * g, false},                  // hip joints
+      {-0.10f, 0.92f * hip_w, 0.88f * kHipDepth * g, false},
+      {0.00f, trochanter_w, kHipDepth * g, false},           // hip joints
       {0.16f, 0.95f * hip_w, 0.95f * kHipDepth * g, false},  // iliac crest
       {0.21f, 0.0f, 0.0f, false},                            // belt (interpolated)
       {0.23f, 0.0f, 0.0f, true},
@@ -178,17 +200,14 @@ void add_neck_and_head(const Builder& b) {
   append_tube(b.mesh, rings, b.r, p0 - t * (0.01f * S), p3 + t * (0.01f * S));
 }
 
-// Leg tube from just above the hip joint to the ankle (the shoe covers the ankle end).
+// Leg tube from just above the hip joint to the ankle (the shoe covers the ankle end). The part
+// above the hip joint (0.70 of the top radius) stays inside the torso, and down to 30 % of the
+// thigh the tube is flattened front to back (0.75, then 0.92, of its width), so that its front
+// and back stay inside the torso's hips too (see add_torso).
 void add_leg(const Builder& b, const HumanoidLimb& leg) {
   const float S = b.S, g = b.girth;
-  // Wide-set hip joints (over 5.2 % S from the midline) get upper thighs moved towards the
-  // midline so they meet at the crotch; the upper thigh then reaches 1.5-2 % S beyond the hips'
-  // side (the greater trochanter).
-  const float inset = std::clamp(b.rig.hip_half_width - 0.052f * S, 0.0f, 0.03f * S);
-  const float top = std::clamp(torso_hip_half_width(b) / b.params.girth_scale -
-                                   b.rig.hip_half_width + inset + 0.02f * S,
-                               0.047f * S, 0.056f * S) *
-                    b.params.girth_scale;
+  const ThighTop thigh = thigh_top(b);
+  const float inset = thigh.inset, top = thigh.radius;
   const glm::vec3 hip = leg.points[leg.upper], knee = leg.points[leg.middle],
                   ankle = leg.points[leg.lower];
   const glm::vec3 t_thigh = direction(hip, knee, -b.rig.up),
@@ -201,11 +220,12 @@ void add_leg(const Builder& b, const HumanoidLimb& leg) {
   struct Key {
     float s, radius, inset;
     glm::vec3 t;
+    float depth = 1.0f;  // front-to-back half-axis / radius
   };
   const Key keys[] = {
-      {s_hip - 0.03f * S, 0.92f * top, 1.0f, t_thigh},
-      {s_hip, top, 1.0f, t_thigh},
-      {glm::mix(s_hip, s_knee, 0.3f), 0.94f * top, 0.7f, t_thigh},
+      {s_hip - 0.03f * S, 0.70f * top, 1.0f, t_thigh, 0.75f},
+      {s_hip, top, 1.0f, t_thigh, 0.75f},
+      {glm::mix(s_hip, s_knee, 0.3f), 0.94f * top, 0.7f, t_thigh, 0.92f},
       {glm::mix(s_hip, s_knee, 0.65f), 0.82f * top, 0.3f, t_thigh},
       {s_knee, kKneeRadius * g, 0.0f, bisector(b, t_thigh, t_shin, leg.owners[size_t(leg.middle)], "leg")},
       {glm::mix(s_knee, s_ankle, 0.22f), kCalfRadius * g, 0.0f, t_shin},
@@ -217,8 +237,8 @@ void add_leg(const Builder& b, const HumanoidLimb& leg) {
   for (const Key& key : keys) {
     glm::vec3 c = key.s < s_hip ? hip - t_thigh * (s_hip - key.s) : limb_point(leg, key.s);
     c += medial * (inset * key.inset);
-    rings.push_back(ring(b, c, key.t, b.rig.forward, key.radius, key.radius, leg.weights.at(key.s),
-                         b.params.trouser_color));
+    rings.push_back(ring(b, c, key.t, b.rig.forward, key.depth * key.radius, key.radius,
+                         leg.weights.at(key.s), b.params.trouser_color));
   }
   append_tube(b.mesh, rings, b.r, rings.front().centre - t_thigh * (0.015f * S),
               rings.back().centre + t_shin * (0.01f * S));

@@ -226,14 +226,15 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   EXPECT_GT(iou2, 0.65);
   EXPECT_LE(box1, 3);
   EXPECT_LE(box2, 3);
-  // Measured with the learner 0.3 model (flat stance feet): box 6 px a quarter cycle later, 3 px
-  // at level 2.
+  // Measured with the learner 0.3 model (flat stance feet): box 6 px a quarter cycle later, 2 px
+  // at level 2 (IoU 0.710).
   EXPECT_GE(box_later, 2 * box2) << "the reference pose is not different enough to tell";
   EXPECT_LT(iou_later, iou1 - 0.1) << "the reference pose is not different enough to tell";
   // Level 3 (36 triangles, for figures under 24 px) keeps head, feet and the torso (one arm
-  // thins out): measured IoU 0.555 and a 10 px box here (the thinned arm swings forward in this
+  // thins out): measured IoU 0.636 and a 10 px box here (the thinned arm swings forward in this
   // pose of the learner 0.3 model), closer to level 0 in its own pose than level 3 a quarter
-  // cycle later is (IoU 0.521).
+  // cycle later is (IoU 0.590). Levels 2 and 3 change with any edit of the humanoid's shape
+  // (docs/characters.md, "The procedural humanoid's hips").
   EXPECT_GT(iou3, 0.5);
   EXPECT_LE(box3, 12);
   EXPECT_GT(iou3, iou3_later + 0.03) << "level 3 does not follow the pose";
