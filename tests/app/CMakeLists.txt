@@ -224,6 +224,12 @@ add_test(NAME cli/export_gltf_khronos_validator COMMAND ${CMAKE_CURRENT_SOURCE_D
          ${SCRATCH}/walk_blend.gltf)
 set_tests_properties(cli/export_gltf_khronos_validator PROPERTIES SKIP_RETURN_CODE 77 DEPENDS
   "cli/export_gltf_scene_a;cli/export_gltf_text;cli/export_gltf_default_scene;cli/export_gltf_walk;cli/export_gltf_walk_blend")
+# Blender's own importers (blender_import.sh, blender -b): a 3-character glTF of folk-dance as 3
+# armatures of 24 bones, each with its own action, and a BVH walk, bone positions equal to the
+# files' joints. Skipped (exit 77) where blender is not on PATH (tools/setup leaves it out).
+add_test(NAME cli/export_blender_import COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_import.sh ${CLI} ${GLTF_SCENE}
+         0,5,12 ${SCRATCH}/blender_import)
+set_tests_properties(cli/export_blender_import PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77 TIMEOUT 120)
 # docs/scene.schema.json against the scene parser (scene_schema.sh): every shipped and test scene
 # valid (ajv, draft 2020-12) and accepted, every bad scene input refused by both but those whose
 # rule JSON Schema cannot state (listed there with the reason). The parser's verdict comes from
@@ -499,9 +505,20 @@ set(FARM ${PROJECT_SOURCE_DIR}/tools/farm)
 add_test(NAME cli/farm_frame_range COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_frame_range.sh ${FARM}/frame-range)
 add_test(NAME cli/farm_job_syntax COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_job_syntax.sh ${FARM})
 set_tests_properties(cli/farm_job_syntax PROPERTIES SKIP_RETURN_CODE 77)
+# The Indexed Job against the Kubernetes API's batch/v1 Job schema, offline (k8s_job_schema.sh:
+# npm kubernetes-models, tools/setup; skipped, exit 77, where it is not installed).
+add_test(NAME cli/farm_job_schema COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/k8s_job_schema.sh ${FARM}/render-indexed-job.yaml)
+set_tests_properties(cli/farm_job_schema PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli/farm_ranges COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_ranges.sh ${CLI} ${DATA}/farm_follow.json
          ${SCRATCH}/farm 8)
 set_tests_properties(cli/farm_ranges PROPERTIES ENVIRONMENT "${LVP}")
+# The Slurm job array on a real single-node cluster started by the test (farm_slurm.sh: munged,
+# slurmctld, slurmd in a temporary folder, free ports): 4 tasks of tools/farm/render-array.sbatch,
+# frames byte-identical to render --scene. Skipped (exit 77) where it cannot start the daemons:
+# not root, or slurm-wlm and munge (tools/setup) not installed.
+add_test(NAME cli/farm_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm_slurm.sh ${CLI} ${DATA}/farm_follow.json
+         ${SCRATCH}/farm_slurm 8)
+set_tests_properties(cli/farm_slurm PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77 TIMEOUT 240)
 # Bad farm input: one line, exit 2, nothing written (the state file is the one farm_ranges records).
 set(FARM_STATE ${SCRATCH}/farm/state.bin)
 cli_test(farm_frames_reversed 2 "--frames 5:3: the range A:B renders frames A \\.\\. B-1 and needs A < B" -- ${CLI}
