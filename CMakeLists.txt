@@ -1,8 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
 project(crowdsynth VERSION 0.1.0 LANGUAGES CXX C)
 
-# Layers (see README "Architecture"): core (no Vulkan) <- gpu (Vulkan) <- app; learn is offline
-# and only the app links it. Each directory's sources are listed by a glob so that adding a
+# Layers (see README "Architecture"): core (no Vulkan) <- gpu (Vulkan) <- viewer <- app; learn
+# is offline and only the app links it. Each folder of src/ is its own library, which sees only
+# the folders of the layers below it (cmake/layers.cmake; tests/layers/ checks it). Each directory's sources are listed by a glob so that adding a
 # .cpp file needs no CMake edit; CONFIGURE_DEPENDS re-globs on every build.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -105,15 +106,41 @@ add_custom_command(
   COMMENT "embedding SPIR-V modules"
   VERBATIM)
 
-# --- core: io, anim, crowd (no Vulkan, no learner) -------------------------------------------
-file(GLOB CROWDSYNTH_CORE_SOURCES CONFIGURE_DEPENDS
-  src/io/*.cpp src/anim/*.cpp src/crowd/*.cpp)
-add_library(crowdsynth_core STATIC ${CROWDSYNTH_CORE_SOURCES})
-target_include_directories(crowdsynth_core PUBLIC src shaders ${STB_INCLUDE_DIR})
-target_link_libraries(crowdsynth_core PUBLIC glm::glm Threads::Threads nlohmann_json::nlohmann_json
-  TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer ${STB_LIBRARY} PNG::PNG ZLIB::ZLIB PRIVATE crowdsynth_warnings)
-target_compile_definitions(crowdsynth_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
+# --- core: base, anim, io, crowd (no Vulkan, no learner) ------------------------------------
+# One library a folder, each linking only the layers below it (cmake/layers.cmake):
+#   base   InputError; the shared GPU/host layouts (shaders/shared/, plain structs)
+#   anim   skeletons, meshes, the synergy model and its CPU evaluation: the runtime data types
+#   io     loaders and writers: files <-> anim types (so io sits above anim, not below it)
+#   crowd  scenes, navigation, coupling: characters in a scene, animated by anim, read by io
+include(cmake/layers.cmake)
+add_library(crowdsynth_base INTERFACE)
+crowdsynth_layer_root(crowdsynth_base base)
+target_include_directories(crowdsynth_base INTERFACE shaders)
+target_link_libraries(crowdsynth_base INTERFACE glm::glm)
+target_compile_definitions(crowdsynth_base INTERFACE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
   GLM_ENABLE_EXPERIMENTAL)
+
+file(GLOB CROWDSYNTH_ANIM_SOURCES CONFIGURE_DEPENDS src/anim/*.cpp)
+add_library(crowdsynth_anim STATIC ${CROWDSYNTH_ANIM_SOURCES})
+crowdsynth_layer_root(crowdsynth_anim anim)
+target_link_libraries(crowdsynth_anim PUBLIC crowdsynth_base meshoptimizer::meshoptimizer
+  PRIVATE crowdsynth_warnings)
+
+file(GLOB CROWDSYNTH_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+add_library(crowdsynth_io STATIC ${CROWDSYNTH_IO_SOURCES})
+crowdsynth_layer_root(crowdsynth_io io)
+target_include_directories(crowdsynth_io PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(crowdsynth_io PUBLIC crowdsynth_anim Threads::Threads nlohmann_json::nlohmann_json
+  TinyGLTF::TinyGLTF ${STB_LIBRARY} PNG::PNG ZLIB::ZLIB PRIVATE crowdsynth_warnings)
+
+file(GLOB CROWDSYNTH_CROWD_SOURCES CONFIGURE_DEPENDS src/crowd/*.cpp)
+add_library(crowdsynth_crowd STATIC ${CROWDSYNTH_CROWD_SOURCES})
+crowdsynth_layer_root(crowdsynth_crowd crowd)
+target_link_libraries(crowdsynth_crowd PUBLIC crowdsynth_io Threads::Threads PRIVATE crowdsynth_warnings)
+
+# The whole core, for the learner, tests and tools that use any of it.
+add_library(crowdsynth_core INTERFACE)
+target_link_libraries(crowdsynth_core INTERFACE crowdsynth_crowd)
 # The navigation pair kernels (src/crowd/pair_kernel.h): no fused multiply-add in either, so the
 # four- and eight-lane back ends round alike; the eight-lane unit alone is built for AVX2 and is
 # only called where the CPU has it (checked at run time).
@@ -131,10 +158,30 @@ set_property(SOURCE src/io/character_file.cpp APPEND PROPERTY COMPILE_DEFINITION
   CROWDSYNTH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # --- gpu: Vulkan core, GPU passes, renderer ---------------------------------------------------
-file(GLOB CROWDSYNTH_GPU_SOURCES CONFIGURE_DEPENDS src/vk/*.cpp src/gpu/*.cpp src/render/*.cpp)
-add_library(crowdsynth_gpu STATIC ${CROWDSYNTH_GPU_SOURCES} ${CROWDSYNTH_SPIRV_CPP})
-add_dependencies(crowdsynth_gpu crowdsynth_shaders)
-target_link_libraries(crowdsynth_gpu PUBLIC crowdsynth_core Vulkan::Vulkan PRIVATE crowdsynth_warnings)
+#   vk      Vulkan wrappers (RAII handles, context, buffers, pipelines): nothing of the crowd
+#   gpu     the compute passes that animate characters: anim data in GPU buffers
+#   render  cameras, culling, shadows, drawing: above gpu, whose skin matrices it draws
+# None of them sees io/ or crowd/: files and scenes reach the GPU through the app's scene runner.
+file(GLOB CROWDSYNTH_VK_SOURCES CONFIGURE_DEPENDS src/vk/*.cpp)
+add_library(crowdsynth_vk STATIC ${CROWDSYNTH_VK_SOURCES} ${CROWDSYNTH_SPIRV_CPP})
+add_dependencies(crowdsynth_vk crowdsynth_shaders)
+crowdsynth_layer_root(crowdsynth_vk vk)
+target_link_libraries(crowdsynth_vk PUBLIC crowdsynth_base Vulkan::Vulkan PRIVATE crowdsynth_warnings)
+
+file(GLOB CROWDSYNTH_GPU_PASS_SOURCES CONFIGURE_DEPENDS src/gpu/*.cpp)
+add_library(crowdsynth_gpu_passes STATIC ${CROWDSYNTH_GPU_PASS_SOURCES})
+crowdsynth_layer_root(crowdsynth_gpu_passes gpu)
+target_link_libraries(crowdsynth_gpu_passes PUBLIC crowdsynth_vk crowdsynth_anim PRIVATE crowdsynth_warnings)
+
+file(GLOB CROWDSYNTH_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+add_library(crowdsynth_render STATIC ${CROWDSYNTH_RENDER_SOURCES})
+crowdsynth_layer_root(crowdsynth_render render)
+target_include_directories(crowdsynth_render PRIVATE ${STB_INCLUDE_DIR})
+target_link_libraries(crowdsynth_render PUBLIC crowdsynth_gpu_passes PRIVATE crowdsynth_warnings)
+
+# The GPU layers with the core, for the app, tests and tools.
+add_library(crowdsynth_gpu INTERFACE)
+target_link_libraries(crowdsynth_gpu INTERFACE crowdsynth_render crowdsynth_core)
 
 # --- learn: offline learner (Eigen, FFTW, libsvm) ---------------------------------------------
 file(GLOB CROWDSYNTH_LEARN_SOURCES CONFIGURE_DEPENDS learning/*.cpp)
@@ -170,10 +217,18 @@ add_custom_command(
 # Everything but main() is a library, so the fuzz targets (tests/fuzz) can parse a command line
 # without running it.
 list(REMOVE_ITEM CROWDSYNTH_APP_SOURCES ${PROJECT_SOURCE_DIR}/src/app/main.cpp)
+# The interactive viewer (src/app/viewer/): the GPU layers and a scene runner in a window; the
+# only target that links GLFW. It sits under the commands (cmd_view.cpp runs it), not over them.
+file(GLOB CROWDSYNTH_VIEWER_SOURCES CONFIGURE_DEPENDS src/app/viewer/*.cpp)
+add_library(crowdsynth_viewer STATIC ${CROWDSYNTH_VIEWER_SOURCES})
+crowdsynth_layer_root(crowdsynth_viewer app/viewer)
+target_link_libraries(crowdsynth_viewer PUBLIC crowdsynth_gpu PRIVATE PkgConfig::GLFW3 crowdsynth_warnings)
+
 add_library(crowdsynth_app STATIC ${CROWDSYNTH_APP_SOURCES} ${CROWDSYNTH_DEFAULT_MODEL_CPP}
   ${CROWDSYNTH_DEFAULT_SCENE_CPP})
-target_link_libraries(crowdsynth_app PUBLIC crowdsynth_gpu crowdsynth_learn CLI11::CLI11
-  PkgConfig::GLFW3 PRIVATE crowdsynth_warnings)
+crowdsynth_layer_root(crowdsynth_app app)
+target_link_libraries(crowdsynth_app PUBLIC crowdsynth_viewer crowdsynth_gpu crowdsynth_learn CLI11::CLI11
+  PRIVATE crowdsynth_warnings)
 target_compile_definitions(crowdsynth_app PRIVATE CROWDSYNTH_VERSION="${PROJECT_VERSION}")
 add_executable(crowdsynth src/app/main.cpp)
 target_link_libraries(crowdsynth PRIVATE crowdsynth_app crowdsynth_warnings)

@@ -94,4 +94,5 @@ function(crowdsynth_sanitizer_env)
 endfunction()
 
 add_subdirectory(app)
+add_subdirectory(layers)
 crowdsynth_sanitizer_env()

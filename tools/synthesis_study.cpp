@@ -39,7 +39,7 @@
 #include "anim/skinning.h"
 #include "anim/synergy_crowd.h"
 #include "anim/synergy_mixing.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "io/model_file.h"
 #include "joint_angles.h"
 #include "learn_config.h"

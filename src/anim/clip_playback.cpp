@@ -1,10 +1,9 @@
 #include "anim/clip_playback.h"
 
+#include <cassert>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
-
-#include "io/input_error.h"
 
 namespace crowdsynth {
 namespace {
@@ -19,21 +18,9 @@ float heading_of(const glm::vec3& d) { return std::atan2(d.x, d.z); }
 
 }  // namespace
 
-ClipPoses clip_poses_from_bvh(const BvhClip& clip) {
-  if (clip.frame_count < 2) throw InputError(clip.source + ": playback needs at least 2 frames");
-  ClipPoses out;
-  out.skeleton = skeleton_from_bvh(clip);
-  out.frame_count = clip.frame_count;
-  out.frame_time = clip.frame_time;
+void normalize_clip(ClipPoses& out) {
+  assert(out.frame_count >= 2);
   const int joints = out.skeleton.joint_count();
-  out.rotations.resize(size_t(clip.frame_count) * joints);
-  out.root_positions.resize(clip.frame_count);
-  std::vector<glm::vec3> translations(joints);
-  for (int f = 0; f < clip.frame_count; ++f) {
-    bvh_frame_pose(clip, f, std::span(out.rotations).subspan(size_t(f) * joints, joints), translations);
-    out.root_positions[f] = translations[0];
-  }
-
   // Walking direction: horizontal root displacement; the root's local axis that points there at
   // frame 0 is its "forward", which gives a heading for every frame.
   glm::vec3 d = out.root_positions.back() - out.root_positions.front();
@@ -48,14 +35,13 @@ ClipPoses clip_poses_from_bvh(const BvhClip& clip) {
   const float yaw0 = heading_at(0);
   const glm::vec3 p0 = out.root_positions[0];
   const glm::quat to_normalized = glm::angleAxis(-yaw0, glm::vec3(0, 1, 0));
-  for (int f = 0; f < clip.frame_count; ++f) {
+  for (int f = 0; f < out.frame_count; ++f) {
     glm::vec3 p = out.root_positions[f] - glm::vec3(p0.x, 0.0f, p0.z);
     out.root_positions[f] = to_normalized * p;
     out.rotations[size_t(f) * joints] = glm::normalize(to_normalized * out.rotations[size_t(f) * joints]);
   }
-  const int last = clip.frame_count - 1;
+  const int last = out.frame_count - 1;
   out.loop_transform = yaw_translation(heading_at(last) - heading_at(0), out.root_positions[last]);
-  return out;
 }
 
 void sample_clip(const ClipPoses& clip, double t, std::span<glm::quat> rotations,

@@ -10,7 +10,6 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "anim/skeleton.h"
-#include "io/bvh.h"
 
 namespace crowdsynth {
 
@@ -25,9 +24,11 @@ struct ClipPoses {
   double duration() const { return frame_count * frame_time; }
 };
 
-// Converts a BVH clip (needs >= 2 frames; throws InputError otherwise). The walking direction
-// is the root's horizontal displacement over the clip (or its facing if it stands still).
-ClipPoses clip_poses_from_bvh(const BvhClip& clip);
+// Re-expresses a clip whose skeleton, frame_count (>= 2, asserted), frame_time, rotations and
+// root_positions hold the file's frames in the normalized clip frame, and sets loop_transform.
+// The walking direction is the root's horizontal displacement over the clip (or its facing if
+// it stands still). A file format's loader fills the frames (io/bvh_playback.h for BVH).
+void normalize_clip(ClipPoses& clip);
 
 // Pose at time `t` seconds (any t >= 0; wraps with root-motion continuation): local rotations
 // (slerp between frames) into `rotations`, root translation (metres) and the loop transform

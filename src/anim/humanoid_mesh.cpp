@@ -8,8 +8,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/humanoid_rig.h"
-#include "io/input_error.h"
 #include "anim/humanoid_sweep.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 namespace {

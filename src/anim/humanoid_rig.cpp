@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 namespace {

@@ -9,7 +9,7 @@
 #include <glm/gtx/quaternion.hpp>
 
 #include "anim/forward_kinematics.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 namespace {

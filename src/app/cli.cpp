@@ -11,7 +11,7 @@
 #include <string>
 
 #include "app/progress.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 

@@ -11,18 +11,19 @@
 #include <string>
 #include <vector>
 
+#include "anim/clip_playback.h"
 #include "anim/synergy_model.h"
 #include "app/bench_ceilings.h"
 #include "app/bench_gpu.h"
 #include "app/command.h"
-#include "anim/clip_playback.h"
 #include "app/render_scene.h"
 #include "app/scene_run.h"
+#include "base/input_error.h"
 #include "io/bvh.h"
-#include "render/crowd_renderer.h"
-#include "io/input_error.h"
+#include "io/bvh_playback.h"
 #include "io/model_file.h"
 #include "io/png_writer.h"
+#include "render/crowd_renderer.h"
 #include "render/offscreen_renderer.h"
 #include "vk/context.h"
 

@@ -13,8 +13,8 @@
 #include "app/output_check.h"
 #include "app/render_scene.h"
 #include "app/walk_choice.h"
+#include "base/input_error.h"
 #include "io/bvh_write.h"
-#include "io/input_error.h"
 #include "io/model_file.h"
 #include "io/readable_number.h"
 

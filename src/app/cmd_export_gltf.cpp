@@ -19,9 +19,9 @@
 #include "app/output_check.h"
 #include "app/scene_run.h"
 #include "app/walk_choice.h"
+#include "base/input_error.h"
 #include "crowd/scene_recording.h"
 #include "io/gltf_animation.h"
-#include "io/input_error.h"
 #include "io/readable_number.h"
 
 namespace crowdsynth {

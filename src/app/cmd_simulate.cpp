@@ -14,18 +14,18 @@
 #include <string_view>
 #include <string>
 
-#include "app/command.h"
-#include "app/output_check.h"
-#include "app/scene_run.h"
-#include "crowd/scene_runner.h"
 #include "anim/humanoid_mesh.h"
-#include "crowd/scene_bodies.h"
-#include "gpu/gpu_crowd_animation.h"
+#include "app/command.h"
 #include "app/interrupt.h"
+#include "app/output_check.h"
 #include "app/progress.h"
+#include "app/scene_run.h"
+#include "base/input_error.h"
+#include "crowd/scene_bodies.h"
+#include "crowd/scene_runner.h"
+#include "gpu/gpu_crowd_animation.h"
 #include "io/atomic_file.h"
 #include "io/crowd_state.h"
-#include "io/input_error.h"
 #include "vk/context.h"
 
 namespace crowdsynth {

@@ -1,8 +1,8 @@
 // `crowdsynth view`: a window showing a scene live, the same GPU crowd renderer as `render`
-// drawing offscreen, blitted to a swapchain image under two text lines (app/view_status.h: fps
+// drawing offscreen, blitted to a swapchain image under two text lines (app/viewer/view_status.h: fps
 // and frame time, character count, time, selected group and style). Mouse: orbit (left drag),
 // pan (right/middle drag), zoom (wheel), click the ground to send the selected group there.
-// Keys: app/view_input.h. --frames, --script, --screenshot and --state-out make it scriptable
+// Keys: app/viewer/view_input.h. --frames, --script, --screenshot and --state-out make it scriptable
 // (tests run it under Xvfb).
 #include <algorithm>
 #include <chrono>
@@ -18,14 +18,14 @@
 #include "app/command.h"
 #include "app/output_check.h"
 #include "app/scene_run.h"
-#include "app/view_input.h"
-#include "app/view_present.h"
-#include "app/view_scene.h"
-#include "app/view_script.h"
-#include "app/view_state.h"
-#include "app/view_status.h"
-#include "app/view_window.h"
-#include "io/input_error.h"
+#include "app/viewer/view_input.h"
+#include "app/viewer/view_present.h"
+#include "app/viewer/view_scene.h"
+#include "app/viewer/view_script.h"
+#include "app/viewer/view_state.h"
+#include "app/viewer/view_status.h"
+#include "app/viewer/view_window.h"
+#include "base/input_error.h"
 #include "io/png_writer.h"
 #include "vk/context.h"
 #include "vk/swapchain.h"

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/input_error.h"
 #include "io/atomic_file.h"
-#include "io/input_error.h"
 
 namespace crowdsynth {
 namespace {

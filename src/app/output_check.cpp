@@ -2,8 +2,8 @@
 
 #include <unistd.h>
 
+#include "base/input_error.h"
 #include "io/atomic_file.h"
-#include "io/input_error.h"
 
 namespace crowdsynth {
 

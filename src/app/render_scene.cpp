@@ -7,15 +7,15 @@
 #include "anim/humanoid_mesh.h"
 #include "anim/playback_crowd.h"
 #include "anim/synergy_crowd.h"
+#include "base/input_error.h"
 #include "io/bvh.h"
-#include "io/input_error.h"
+#include "io/bvh_playback.h"
 #include "io/model_file.h"
 
 namespace crowdsynth {
 
 Camera RenderScene::camera(const glm::vec3& centroid) const {
-  const float distance = std::max(6.0f, 1.6f * crowd_extent + 4.0f);
-  return orbit_camera(glm::vec3(centroid.x, 0.9f, centroid.z), distance, 145.0f, 20.0f, 40.0f);
+  return crowd_overview_camera(centroid, crowd_extent);
 }
 
 RenderScene make_bvh_scene(const std::filesystem::path& bvh, int count, uint64_t seed) {

@@ -37,7 +37,7 @@ struct RenderScene {
   // frames already on disk with it). When empty, evaluate() into a scratch buffer does the same.
   std::function<void(double)> advance;
 
-  // Front-left, slightly above the centroid, distance scaled to the crowd.
+  // crowd_overview_camera (render/camera.h) on the centroid and crowd_extent.
   Camera camera(const glm::vec3& centroid) const;
 };
 

@@ -3,19 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/input_file.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/mesh_lod.h"
-#include "gpu/gpu_crowd_animation.h"
-#include "render/animated_crowd_renderer.h"
-#include "vk/context.h"
-#include "render/offscreen_renderer.h"
+#include "base/input_error.h"
 #include "crowd/scene_bodies.h"
 #include "crowd/scene_runner.h"
+#include "gpu/gpu_crowd_animation.h"
 #include "io/crowd_state.h"
-#include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/model_file.h"
 #include "io/readable_number.h"
+#include "render/animated_crowd_renderer.h"
+#include "render/offscreen_renderer.h"
+#include "vk/context.h"
 
 namespace crowdsynth {
 

@@ -8,7 +8,7 @@
 
 #include "anim/humanoid_mesh.h"
 #include "anim/walk_ground.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 namespace {

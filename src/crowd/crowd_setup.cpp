@@ -5,8 +5,8 @@
 #include <random>
 
 #include "anim/clothing_palette.h"
+#include "base/input_error.h"
 #include "crowd/foot_locomotion.h"
-#include "io/input_error.h"
 #include "io/readable_number.h"
 
 namespace crowdsynth {

@@ -4,8 +4,8 @@
 #include <random>
 
 #include "anim/crowd_animation.h"
+#include "base/input_error.h"
 #include "io/character_file.h"
-#include "io/input_error.h"
 
 namespace crowdsynth {
 namespace {

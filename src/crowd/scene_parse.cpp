@@ -8,11 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/input_error.h"
 #include "crowd/scene.h"
-#include "io/strict_json.h"
 #include "io/input_file.h"
-#include "io/input_error.h"
 #include "io/readable_number.h"
+#include "io/strict_json.h"
 
 namespace crowdsynth {
 namespace {

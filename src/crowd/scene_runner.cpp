@@ -1,8 +1,8 @@
 #include "crowd/scene_runner.h"
 
 #include "anim/humanoid_mesh.h"
+#include "base/input_error.h"
 #include "crowd/scene_bodies.h"
-#include "io/input_error.h"
 
 namespace crowdsynth {
 

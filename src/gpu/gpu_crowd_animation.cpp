@@ -10,7 +10,7 @@
 #include <string>
 
 #include "anim/oscillator_network.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
 #include "vk/image.h"

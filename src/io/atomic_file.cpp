@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 

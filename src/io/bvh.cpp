@@ -10,7 +10,7 @@
 #include <system_error>
 #include <unordered_set>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "io/input_file.h"
 #include "io/text_token.h"
 

@@ -4,10 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/input_error.h"
+#include "io/gltf_character.h"
 #include "io/input_file.h"
 #include "io/strict_json.h"
-#include "io/gltf_character.h"
-#include "io/input_error.h"
 
 namespace crowdsynth {
 

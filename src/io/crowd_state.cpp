@@ -8,9 +8,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "io/atomic_file.h"
 #include "io/checksum.h"
-#include "io/input_error.h"
 #include "io/input_file.h"
 
 namespace crowdsynth {

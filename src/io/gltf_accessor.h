@@ -10,7 +10,7 @@
 
 #include <tiny_gltf.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth::gltf_read {
 

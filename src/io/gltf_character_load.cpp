@@ -16,10 +16,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "io/input_file.h"
+#include "base/input_error.h"
 #include "io/gltf_accessor.h"
 #include "io/gltf_texture.h"
-#include "io/input_error.h"
+#include "io/input_file.h"
 
 namespace crowdsynth {
 namespace {

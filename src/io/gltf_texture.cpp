@@ -5,7 +5,7 @@
 
 #include <stb_image.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 

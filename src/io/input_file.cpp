@@ -3,7 +3,7 @@
 #include <fstream>
 #include <system_error>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 namespace {

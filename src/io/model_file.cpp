@@ -5,10 +5,10 @@
 #include <map>
 #include <optional>
 
-#include "io/input_file.h"
+#include "base/input_error.h"
 #include "io/atomic_file.h"
 #include "io/checksum.h"
-#include "io/input_error.h"
+#include "io/input_file.h"
 
 namespace crowdsynth {
 namespace {

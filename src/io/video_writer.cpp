@@ -15,8 +15,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "base/input_error.h"
 #include "io/atomic_file.h"
-#include "io/input_error.h"
 
 extern char** environ;
 

@@ -26,4 +26,9 @@ Camera orbit_camera(const glm::vec3& center, float distance, float azimuth_deg, 
   return c;
 }
 
+Camera crowd_overview_camera(const glm::vec3& centroid, float crowd_extent) {
+  const float distance = std::max(6.0f, 1.6f * crowd_extent + 4.0f);
+  return orbit_camera(glm::vec3(centroid.x, 0.9f, centroid.z), distance, 145.0f, 20.0f, 40.0f);
+}
+
 }  // namespace crowdsynth

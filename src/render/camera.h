@@ -22,4 +22,8 @@ struct Camera {
 Camera orbit_camera(const glm::vec3& center, float distance, float azimuth_deg, float elevation_deg,
                     float fov_y_degrees = 40.0f);
 
+// The overview of a crowd `crowd_extent` metres across around `centroid`: front-left, slightly
+// above it, at a distance that grows with the extent (at least 6 m).
+Camera crowd_overview_camera(const glm::vec3& centroid, float crowd_extent);
+
 }  // namespace crowdsynth

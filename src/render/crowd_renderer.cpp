@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <stdexcept>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
 #include "vk/pipeline.h"

@@ -6,8 +6,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/clip_playback.h"
+#include "base/input_error.h"
 #include "io/bvh.h"
-#include "io/input_error.h"
+#include "io/bvh_playback.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

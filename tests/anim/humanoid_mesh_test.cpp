@@ -20,8 +20,8 @@
 #include "anim/forward_kinematics.h"
 #include "anim/humanoid_rig.h"
 #include "anim/skinning.h"
+#include "base/input_error.h"
 #include "io/bvh.h"
-#include "io/input_error.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

@@ -17,9 +17,9 @@
 
 #include "anim/forward_kinematics.h"
 #include "anim/humanoid_mesh.h"
+#include "base/input_error.h"
 #include "io/character_file.h"
 #include "io/gltf_character.h"
-#include "io/input_error.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

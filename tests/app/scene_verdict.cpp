@@ -8,10 +8,10 @@
 #include <exception>
 #include <string>
 
+#include "base/input_error.h"
 #include "crowd/crowd_setup.h"
 #include "crowd/scene.h"
 #include "crowd/scene_runner.h"
-#include "io/input_error.h"
 #include "io/model_file.h"
 
 int main(int argc, char** argv) {

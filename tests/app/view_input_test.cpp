@@ -2,7 +2,7 @@
 // picks (the screen centre picks the orbit target), time control and group/style selection.
 #include <gtest/gtest.h>
 
-#include "app/view_input.h"
+#include "app/viewer/view_input.h"
 
 namespace crowdsynth {
 namespace {

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "app/view_script.h"
-#include "io/input_error.h"
+#include "app/viewer/view_script.h"
+#include "base/input_error.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

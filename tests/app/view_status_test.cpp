@@ -1,6 +1,6 @@
-// The viewer's status lines (app/view_status.h): the exact text, fps and ms from one measurement,
+// The viewer's status lines (app/viewer/view_status.h): the exact text, fps and ms from one measurement,
 // and the second line fitted to the window with the band's own glyph metrics.
-#include "app/view_status.h"
+#include "app/viewer/view_status.h"
 
 #include <cmath>
 #include <cstdio>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/view_present.h"
+#include "app/viewer/view_present.h"
 
 namespace crowdsynth {
 namespace {
@@ -67,7 +67,7 @@ TEST(ViewStatus, WorstCaseLinesFitA640PixelWindow) {
   s.frame_ms = 0.0123;     // 81300.8 fps
   s.characters = 1000000;  // the scene limit (crowd/scene.h)
   s.time = 3599.99;        // the longest scene (1 h)
-  s.time_scale = 0.0625;   // the slowest time scale (app/view_input.h)
+  s.time_scale = 0.0625;   // the slowest time scale (app/viewer/view_input.h)
   s.paused = true;
   s.group = 19;
   s.groups = 20;

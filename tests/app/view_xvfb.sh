@@ -47,7 +47,7 @@ case $case in
     cat "$out/view.log"
     "$cli" render --frames 1 --width 640 --height 360 --samples 1 --out "$out/render" >"$out/render.log" 2>&1 \
       || { cat "$out/render.log"; fail "render failed"; }
-    # Text band: two lines of 14 font pixels x scale 2 (render/overlay_text.h, app/view_present.h).
+    # Text band: two lines of 14 font pixels x scale 2 (render/overlay_text.h, app/viewer/view_present.h).
     "$checker" "$out/view.png" "$out/render/frame_00000.png" 56 || exit 1
     ;;
   script)

@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "anim/humanoid_mesh.h"
+#include "base/input_error.h"
 #include "crowd/scene_bodies.h"
 #include "crowd_test_util.h"
-#include "io/input_error.h"
 
 namespace crowdsynth {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "base/input_error.h"
 #include "crowd/crowd_setup.h"
 #include "crowd_test_util.h"
-#include "io/input_error.h"
 
 namespace crowdsynth {
 namespace {

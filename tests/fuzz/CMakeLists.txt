@@ -19,7 +19,6 @@ crowdsynth_fuzz_target(fuzz_state crowdsynth_core)
 crowdsynth_fuzz_target(fuzz_character crowdsynth_core)
 crowdsynth_fuzz_target(fuzz_learn_config crowdsynth_learn)
 crowdsynth_fuzz_target(fuzz_cli crowdsynth_app)
-# The script reader alone (src/app/view_script.cpp needs only core types), not the whole app.
-crowdsynth_fuzz_target(fuzz_view_script crowdsynth_core)
-target_sources(fuzz_view_script PRIVATE ${PROJECT_SOURCE_DIR}/src/app/view_script.cpp)
+# The script reader (src/app/viewer/view_script.cpp) from the viewer's library, not the whole app.
+crowdsynth_fuzz_target(fuzz_view_script crowdsynth_viewer)
 add_custom_target(fuzz_all DEPENDS ${CROWDSYNTH_FUZZ_TARGETS})

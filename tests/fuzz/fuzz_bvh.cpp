@@ -6,8 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "base/input_error.h"
 #include "io/bvh.h"
-#include "io/input_error.h"
 #include "value_mutator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

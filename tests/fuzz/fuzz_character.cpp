@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "base/input_error.h"
 #include "io/character_file.h"
-#include "io/input_error.h"
 #include "value_mutator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -9,8 +9,8 @@
 
 #include <unistd.h>
 
+#include "base/input_error.h"
 #include "io/gltf_character.h"
-#include "io/input_error.h"
 #include "value_mutator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -9,7 +9,7 @@
 
 #include <unistd.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "learn_config.h"
 #include "value_mutator.h"
 

@@ -8,8 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "base/input_error.h"
 #include "io/checksum.h"
-#include "io/input_error.h"
 #include "io/model_file.h"
 #include "value_mutator.h"
 

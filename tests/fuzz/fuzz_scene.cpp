@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "crowd/scene.h"
-#include "io/input_error.h"
 #include "value_mutator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "io/crowd_state.h"
+#include "base/input_error.h"
 #include "io/checksum.h"
-#include "io/input_error.h"
+#include "io/crowd_state.h"
 #include "value_mutator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

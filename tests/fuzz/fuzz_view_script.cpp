@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "app/view_script.h"
-#include "io/input_error.h"
+#include "app/viewer/view_script.h"
+#include "base/input_error.h"
 #include "value_mutator.h"
 
 namespace {

@@ -21,8 +21,8 @@
 
 #include "anim/crowd_animation.h"
 #include "anim/humanoid_mesh.h"
+#include "base/input_error.h"
 #include "gpu/gpu_crowd_animation.h"
-#include "io/input_error.h"
 #include "io/model_file.h"
 #include "support/gpu/vk_test_context.h"
 #include "support/test_data.h"

@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "base/input_error.h"
 #include "io/bvh.h"
-#include "io/input_error.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

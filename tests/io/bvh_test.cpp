@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "anim/forward_kinematics.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

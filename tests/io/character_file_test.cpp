@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

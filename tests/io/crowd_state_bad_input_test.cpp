@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "io/crowd_state.h"
 #include "support/test_data.h"
 

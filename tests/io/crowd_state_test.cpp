@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "base/input_error.h"
 #include "io/crowd_state.h"
-#include "io/input_error.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {

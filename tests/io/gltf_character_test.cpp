@@ -17,7 +17,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "anim/humanoid_mesh.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "io/png_writer.h"
 #include "support/test_data.h"
 

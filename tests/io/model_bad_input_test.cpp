@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "io/model_file.h"
 #include "support/test_data.h"
 

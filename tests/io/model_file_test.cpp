@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "base/input_error.h"
 #include "io/checksum.h"
-#include "io/input_error.h"
 #include "io/model_file.h"
 #include "support/test_data.h"
 

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth {
 namespace {

@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "io/video_writer.h"
 #include "support/test_data.h"
 

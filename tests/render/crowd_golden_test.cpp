@@ -15,6 +15,7 @@
 #include "anim/synergy_crowd.h"
 #include "io/model_file.h"
 #include "io/bvh.h"
+#include "io/bvh_playback.h"
 #include "render/offscreen_renderer.h"
 #include "support/gpu/golden.h"
 #include "support/gpu/vk_test_context.h"

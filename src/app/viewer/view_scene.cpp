@@ -1,21 +1,21 @@
-#include "app/view_scene.h"
+#include "app/viewer/view_scene.h"
 
 #include <algorithm>
 #include <optional>
 #include <span>
 
 #include "anim/humanoid_mesh.h"
-#include "app/render_scene.h"
 #include "crowd/camera_path.h"
 #include "gpu/gpu_crowd_animation.h"
 #include "render/animated_crowd_renderer.h"
+#include "render/camera.h"
 #include "render/offscreen_renderer.h"
 #include "vk/context.h"
 
 namespace crowdsynth {
 namespace {
 
-// Metres across the starting formation (the framing of RenderScene::camera).
+// Metres across the starting formation (the framing of crowd_overview_camera).
 float extent_of(const CrowdSetup& setup) {
   glm::vec2 lo(1e30f), hi(-1e30f);
   for (const CharacterControl& c : setup.controls) {
@@ -96,9 +96,7 @@ Camera ViewScene::start_camera() const {
   glm::vec2 sum(0.0f);
   for (const glm::vec2& p : runner_->simulation().positions()) sum += p;
   sum /= float(std::max(1, runner_->simulation().count()));
-  RenderScene framing;
-  framing.crowd_extent = extent_;
-  return framing.camera(glm::vec3(sum.x, 0.0f, sum.y));
+  return crowd_overview_camera(glm::vec3(sum.x, 0.0f, sum.y), extent_);
 }
 
 void ViewScene::render(double t, const Camera& camera) {

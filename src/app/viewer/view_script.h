@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "app/view_input.h"
+#include "app/viewer/view_input.h"
 
 namespace crowdsynth {
 

@@ -1,12 +1,12 @@
-#include "app/view_script.h"
+#include "app/viewer/view_script.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string_view>
 #include <system_error>
 
+#include "base/input_error.h"
 #include "io/input_file.h"
-#include "io/input_error.h"
 #include "io/text_token.h"
 
 namespace crowdsynth {

@@ -1,4 +1,4 @@
-#include "app/view_status.h"
+#include "app/viewer/view_status.h"
 
 #include <algorithm>
 #include <cstdio>

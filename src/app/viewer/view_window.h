@@ -7,7 +7,7 @@
 
 #include <vulkan/vulkan.h>
 
-#include "app/view_input.h"
+#include "app/viewer/view_input.h"
 
 struct GLFWwindow;
 

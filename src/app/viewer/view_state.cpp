@@ -1,4 +1,4 @@
-#include "app/view_state.h"
+#include "app/viewer/view_state.h"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "app/view_present.h"
+#include "app/viewer/view_present.h"
 
 #include <algorithm>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "app/view_input.h"
+#include "app/viewer/view_input.h"
 
 #include <algorithm>
 #include <utility>

@@ -1,4 +1,4 @@
-#include "app/view_window.h"
+#include "app/viewer/view_window.h"
 
 #include <algorithm>
 #include <stdexcept>

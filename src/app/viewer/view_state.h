@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/view_input.h"
+#include "app/viewer/view_input.h"
 #include "crowd/crowd_simulation.h"
 
 namespace crowdsynth {
