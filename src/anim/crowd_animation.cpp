@@ -1,6 +1,7 @@
 #include "anim/crowd_animation.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -204,10 +205,7 @@ void CpuCrowdAnimation::step(double dt) {
   OscillatorState<float>& state = drive_.state();
   const double factor = 2.0 * std::numbers::pi * model_.lut.period_factor;
   for (int c = 0; c < count(); ++c) {
-    if (!(controls_[c].cadence_hz > 0.0f))
-      throw std::invalid_argument("character " + std::to_string(c) + ": cadence must be > 0");
-    if (!(controls_[c].gait >= 0.0f && controls_[c].gait <= 1.0f))
-      throw std::invalid_argument("character " + std::to_string(c) + ": gait amplitude must be in [0, 1]");
+    assert(valid_control(controls_[c]));
     state.w0[c] = static_cast<float>(factor * controls_[c].cadence_hz);
   }
   drive_.advance(dt);

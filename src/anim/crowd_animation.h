@@ -38,6 +38,13 @@ struct CharacterControl {
   float gait = 1.0f;
 };
 
+// The contract of a control written into CrowdAnimation::controls(): cadence_hz > 0 and gait in
+// [0, 1]. Its writers keep it (the simulation computes valid values, a recording's reader refuses
+// others with an InputError naming the file), so the per-frame steps only assert it.
+inline bool valid_control(const CharacterControl& c) {
+  return c.cadence_hz > 0.0f && c.gait >= 0.0f && c.gait <= 1.0f;
+}
+
 enum : uint32_t {
   kLeftStance = 1u,   // CharacterFeedback::contacts: the left foot is planted
   kRightStance = 2u,  // the right foot is planted
@@ -90,7 +97,8 @@ class CrowdAnimation {
   virtual ~CrowdAnimation() = default;
   virtual int count() const = 0;
   virtual int style_count() const = 0;
-  // Inputs of the next step, written by the simulation before step().
+  // Inputs of the next step, written by the simulation before step(); each must be a
+  // valid_control (asserted: step() neither checks nor throws).
   virtual std::span<CharacterControl> controls() = 0;
   // count() x style_count() blend weights, row per character (>= 0; normalized by the animation,
   // all zero = style 0).
@@ -103,7 +111,8 @@ class CrowdAnimation {
   // a coupling that fades in: cheap, no graph upload, no wait for the GPU.
   virtual void set_coupling_strength(float strength) = 0;
   // Advances the oscillators by dt seconds (whole substeps of the model's dt, see
-  // oscillator_advance) and poses every character at its control.
+  // oscillator_advance) and poses every character at its control. Allocates nothing and throws
+  // nothing (tests/anim/per_frame_allocation_test.cpp).
   virtual void step(double dt) = 0;
   virtual std::span<const CharacterFeedback> feedback() const = 0;
 };

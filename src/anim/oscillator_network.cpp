@@ -16,8 +16,10 @@ constexpr double kRk4RealStability = 2.78;
 // times such as 1/60 s, which are not exact in binary, still cover 2 substeps of 1/120 s.
 constexpr double kSubstepSlack = 1e-6;
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("oscillator network: " + what);
+// `what` is a literal: the message is built only on failure, so that a check that passes (every
+// step of a coupling ramp validates the graph) allocates nothing.
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("oscillator network: ") + what);
 }
 
 void validate_graph(const CouplingGraph& g) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cstddef>
 #include <cmath>
 #include <cstring>
@@ -491,17 +492,14 @@ void GpuCrowdAnimation::read_feedback(uint32_t slot) {
 
 int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt, vk::TimestampPool* timestamps,
                                    uint32_t first_stamp) {
-  if (slot >= desc_.frames_in_flight) throw std::out_of_range("animation slot out of range");
+  assert(slot < desc_.frames_in_flight);
   if (slot_has_feedback_[slot]) read_feedback(slot);
   // Controls and blends of this step.
   glm::vec4* controls = control_slots_[slot].mapped_as<glm::vec4>();
   float* gaits = gait_slots_[slot].mapped_as<float>();
   for (int c = 0; c < characters_; ++c) {
     const CharacterControl& k = controls_[c];
-    if (!(k.cadence_hz > 0.0f))
-      throw std::invalid_argument("character " + std::to_string(c) + ": cadence must be > 0");
-    if (!(k.gait >= 0.0f && k.gait <= 1.0f))
-      throw std::invalid_argument("character " + std::to_string(c) + ": gait amplitude must be in [0, 1]");
+    assert(valid_control(k));
     controls[c] = glm::vec4(k.position, k.heading, k.cadence_hz);
     gaits[c] = k.gait;
   }

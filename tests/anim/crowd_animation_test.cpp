@@ -149,8 +149,11 @@ TEST(CrowdAnimation, GaitScalesTheSourcesAndZeroStandsInTheMeanPose) {
   EXPECT_GT(moving, learned / 2) << "the walking pose differs from the mean pose";
   const CharacterFeedback& standing = anim.feedback()[2];
   EXPECT_GE(std::min(standing.left_foot.y, standing.right_foot.y), anim.rule().ankle_height - 1e-4f);
+  // A stride amplitude outside [0, 1] breaks the controls' contract (step() only asserts it).
   anim.controls()[0].gait = 1.5f;
-  EXPECT_THROW(anim.step(1.0 / 60.0), std::invalid_argument);
+  EXPECT_FALSE(valid_control(anim.controls()[0]));
+  anim.controls()[0].gait = 1.0f;
+  EXPECT_TRUE(valid_control(anim.controls()[0]));
 }
 
 TEST(CrowdAnimation, RejectsBadSizesAndCoupling) {
@@ -167,8 +170,12 @@ TEST(CrowdAnimation, RejectsBadSizesAndCoupling) {
   EXPECT_THROW(anim.set_coupling(&two), std::invalid_argument);
   const CouplingGraph three = coupling_graph_from_edges(3, edges);
   anim.set_coupling(&three);
+  // A cadence of 0 (or NaN) breaks the controls' contract (step() only asserts it).
+  EXPECT_TRUE(valid_control(anim.controls()[1]));
   anim.controls()[1].cadence_hz = 0.0f;
-  EXPECT_THROW(anim.step(0.01), std::invalid_argument);
+  EXPECT_FALSE(valid_control(anim.controls()[1]));
+  anim.controls()[1].cadence_hz = std::nanf("");
+  EXPECT_FALSE(valid_control(anim.controls()[1]));
 }
 
 }  // namespace
