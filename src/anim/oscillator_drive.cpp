@@ -1,5 +1,6 @@
 #include "anim/oscillator_drive.h"
 
+#include <cassert>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -17,20 +18,27 @@ OscillatorDrive::OscillatorDrive(const SynergyModel& model, std::span<const floa
       workspace_(static_cast<int>(cadence_hz.size()), static_cast<int>(model.sources)) {
   if (model.lut.resolution == 0) throw std::invalid_argument("the model has no baked lookup table (LUTS section)");
   if (phase.size() != cadence_hz.size()) throw std::invalid_argument("one phase per character is needed");
-  const float A = model.lut.amplitude;
-  for (int c = 0; c < state_.characters; ++c) {
-    if (!(cadence_hz[c] > 0.0f)) throw std::invalid_argument("cadence must be > 0");
-    const double w0 = 2.0 * std::numbers::pi * cadence_hz[c] * model.lut.period_factor;
-    state_.w0[c] = static_cast<float>(w0);
-    // On the limit cycle at gait phase phi: near-sinusoidal start y = A cos, y' = -A w0 sin; the
-    // amplitude settles within ~1 s (tools/oscillator_study: median 3 s from arbitrary states).
+  for (float cadence : cadence_hz)
+    if (!(cadence > 0.0f)) throw std::invalid_argument("cadence must be > 0");
+  limit_cycle_start(model, cadence_hz, phase, state_.sources, state_.w0, state_.y, state_.ydot);
+  validate_oscillator_network(state_, params_, graph_, workspace_);
+}
+
+void limit_cycle_start(const SynergyModel& model, std::span<const float> cadence_hz, std::span<const float> phase,
+                       int sources, std::span<float> w0, std::span<float> y, std::span<float> ydot) {
+  const size_t characters = cadence_hz.size();
+  assert(phase.size() == characters && w0.size() == characters);
+  assert(y.size() == characters * size_t(sources) && ydot.size() == y.size());
+  const double A = model.lut.amplitude;
+  for (size_t c = 0; c < characters; ++c) {
+    const double w = 2.0 * std::numbers::pi * cadence_hz[c] * model.lut.period_factor;
+    w0[c] = static_cast<float>(w);
     const double theta = 2.0 * std::numbers::pi * phase[c];
-    for (int j = 0; j < state_.sources; ++j) {
-      state_.y[size_t(c) * state_.sources + j] = static_cast<float>(A * std::cos(theta));
-      state_.ydot[size_t(c) * state_.sources + j] = static_cast<float>(-A * w0 * std::sin(theta));
+    for (size_t j = 0; j < size_t(sources); ++j) {
+      y[c * size_t(sources) + j] = static_cast<float>(A * std::cos(theta));
+      ydot[c * size_t(sources) + j] = static_cast<float>(-A * w * std::sin(theta));
     }
   }
-  validate_oscillator_network(state_, params_, graph_, workspace_);
 }
 
 void OscillatorDrive::set_coupling(const CouplingGraph* graph) {

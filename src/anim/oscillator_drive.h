@@ -12,6 +12,15 @@
 
 namespace crowdsynth {
 
+// The oscillators' start, shared by the CPU drive and the GPU animation's setup: for character c
+// at gait phase phase[c] (cycles) and cadence cadence_hz[c] (> 0), its w0 = 2 pi cadence x the
+// LUT's period factor, and every source on the limit cycle's near-sinusoid, y = A cos(2 pi phase),
+// y' = -A w0 sin(2 pi phase) (A: the LUT's amplitude; the amplitude settles within ~1 s,
+// tools/oscillator_study: median 3 s from arbitrary states). y and ydot hold characters x
+// `sources` values (index c * sources + j), w0 one per character; sizes are asserted.
+void limit_cycle_start(const SynergyModel& model, std::span<const float> cadence_hz, std::span<const float> phase,
+                       int sources, std::span<float> w0, std::span<float> y, std::span<float> ydot);
+
 class OscillatorDrive {
  public:
   // `cadence_hz[c]`: gait cycles per second of character c (its eigenfrequency is

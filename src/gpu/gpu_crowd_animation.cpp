@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "anim/oscillator_drive.h"
 #include "anim/oscillator_network.h"
 #include "base/input_error.h"
 #include "vk/check.h"
@@ -340,18 +341,13 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     *params_.mapped_as<gpu::AnimParams>() = p;
   }
 
-  // Initial oscillator state: on the limit cycle at the character's phase (as OscillatorDrive).
+  // Initial oscillator state: y then y', on the limit cycle at the character's phase (the CPU
+  // drive's limit_cycle_start; the GPU computes w0 from the controls every step).
   {
-    std::vector<float> init(size_t(2) * n * S);
-    const double A = model.lut.amplitude;
-    for (int c = 0; c < characters_; ++c) {
-      const double w0 = 2.0 * std::numbers::pi * controls_[c].cadence_hz * model.lut.period_factor;
-      const double theta = 2.0 * std::numbers::pi * phase[c];
-      for (uint32_t j = 0; j < S; ++j) {
-        init[size_t(c) * S + j] = static_cast<float>(A * std::cos(theta));
-        init[size_t(n) * S + size_t(c) * S + j] = static_cast<float>(-A * w0 * std::sin(theta));
-      }
-    }
+    std::vector<float> init(size_t(2) * n * S), cadence(n), w0(n);
+    for (size_t c = 0; c < n; ++c) cadence[c] = controls_[c].cadence_hz;
+    const std::span<float> all(init);
+    limit_cycle_start(model, cadence, phase, int(S), w0, all.first(size_t(n) * S), all.subspan(size_t(n) * S));
     state_.upload(ctx, init.data(), init.size() * sizeof(float));
   }
 
