@@ -14,6 +14,7 @@
 #include "io/model_file.h"
 #include "io/readable_number.h"
 #include "render/animated_crowd_renderer.h"
+#include "render/animated_passes.h"
 #include "render/offscreen_renderer.h"
 #include "vk/context.h"
 
@@ -99,21 +100,6 @@ float extent_of(const CrowdSetup& setup) {
   return std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
 }
 
-// The frame passes of a crowd posed by the GPU animation in its own submissions (one per
-// simulation step, or one per recorded frame): culling, shadow and draw; the animation stamps are
-// written where the passes would be, so the GPU timings keep their layout.
-FramePasses animated_passes(AnimatedCrowdRenderer& renderer) {
-  FramePasses passes;
-  AnimatedCrowdRenderer* a = &renderer;
-  passes.compute = [a](VkCommandBuffer cmd, uint32_t slot, vk::TimestampPool& ts) {
-    for (uint32_t k = kStampOscillators; k <= kStampPosed; ++k) ts.write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
-    a->record_cull(cmd, slot, &ts, kStampCulled);
-    ts.write(cmd, kStampSkinned, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
-  };
-  passes.shadow = [a](VkCommandBuffer cmd, uint32_t slot) { a->draw_shadow(cmd, slot); };
-  passes.draw = [a](VkCommandBuffer cmd, uint32_t slot) { a->draw(cmd, slot); };
-  return passes;
-}
 
 }  // namespace
 
@@ -203,7 +189,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
     const Camera camera = d->run->camera(t);
     const SceneLook look;
     d->renderer->set_frame(r.slot(), camera, r.width(), r.height(), look);
-    r.submit_frame(look, animated_passes(*d->renderer));
+    r.submit_frame(look, animated_crowd_passes(*d->renderer));
   };
   s.advance = [d](double t) { d->run->run_until(t); };
   s.owner = data;
@@ -328,7 +314,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
     camera.fov_y_degrees = d->frame.camera_fov_degrees;
     const SceneLook look;
     d->renderer->set_frame(r.slot(), camera, r.width(), r.height(), look);
-    r.submit_frame(look, animated_passes(*d->renderer));
+    r.submit_frame(look, animated_crowd_passes(*d->renderer));
   };
   s.advance = [](double) {};  // nothing to re-simulate: every frame is recorded
   out.check_frames = [d](int64_t first, int64_t end) {

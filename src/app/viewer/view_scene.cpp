@@ -8,6 +8,7 @@
 #include "crowd/camera_path.h"
 #include "gpu/gpu_crowd_animation.h"
 #include "render/animated_crowd_renderer.h"
+#include "render/animated_passes.h"
 #include "render/camera.h"
 #include "render/offscreen_renderer.h"
 #include "vk/context.h"
@@ -105,16 +106,8 @@ void ViewScene::render(double t, const Camera& camera) {
   const uint32_t slot = offscreen_->slot();
   const SceneLook look;
   renderer_->set_frame(slot, camera, width_, height_, look);
-  FramePasses passes;
-  passes.compute = [this](VkCommandBuffer cmd, uint32_t s, vk::TimestampPool& ts) {
-    // The animation ran in its own submissions (one per simulation step): no pass here.
-    for (uint32_t k = kStampOscillators; k <= kStampPosed; ++k) ts.write(cmd, k, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
-    renderer_->record_cull(cmd, s, &ts, kStampCulled);
-    ts.write(cmd, kStampSkinned, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
-  };
-  passes.shadow = [this](VkCommandBuffer cmd, uint32_t s) { renderer_->draw_shadow(cmd, s); };
-  passes.draw = [this](VkCommandBuffer cmd, uint32_t s) { renderer_->draw(cmd, s); };
-  offscreen_->submit_frame(look, passes);
+  // The animation ran in its own submissions (one per simulation step): no pass of its own here.
+  offscreen_->submit_frame(look, animated_crowd_passes(*renderer_));
 }
 
 VkImage ViewScene::image() const { return offscreen_->resolved_image(); }
