@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cstddef>
 #include <cmath>
 #include <cstring>
@@ -9,8 +10,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "anim/oscillator_drive.h"
 #include "anim/oscillator_network.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "vk/check.h"
 #include "vk/context.h"
 #include "vk/image.h"
@@ -339,18 +341,13 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
     *params_.mapped_as<gpu::AnimParams>() = p;
   }
 
-  // Initial oscillator state: on the limit cycle at the character's phase (as OscillatorDrive).
+  // Initial oscillator state: y then y', on the limit cycle at the character's phase (the CPU
+  // drive's limit_cycle_start; the GPU computes w0 from the controls every step).
   {
-    std::vector<float> init(size_t(2) * n * S);
-    const double A = model.lut.amplitude;
-    for (int c = 0; c < characters_; ++c) {
-      const double w0 = 2.0 * std::numbers::pi * controls_[c].cadence_hz * model.lut.period_factor;
-      const double theta = 2.0 * std::numbers::pi * phase[c];
-      for (uint32_t j = 0; j < S; ++j) {
-        init[size_t(c) * S + j] = static_cast<float>(A * std::cos(theta));
-        init[size_t(n) * S + size_t(c) * S + j] = static_cast<float>(-A * w0 * std::sin(theta));
-      }
-    }
+    std::vector<float> init(size_t(2) * n * S), cadence(n), w0(n);
+    for (size_t c = 0; c < n; ++c) cadence[c] = controls_[c].cadence_hz;
+    const std::span<float> all(init);
+    limit_cycle_start(model, cadence, phase, int(S), w0, all.first(size_t(n) * S), all.subspan(size_t(n) * S));
     state_.upload(ctx, init.data(), init.size() * sizeof(float));
   }
 
@@ -491,17 +488,14 @@ void GpuCrowdAnimation::read_feedback(uint32_t slot) {
 
 int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot, double dt, vk::TimestampPool* timestamps,
                                    uint32_t first_stamp) {
-  if (slot >= desc_.frames_in_flight) throw std::out_of_range("animation slot out of range");
+  assert(slot < desc_.frames_in_flight);
   if (slot_has_feedback_[slot]) read_feedback(slot);
   // Controls and blends of this step.
   glm::vec4* controls = control_slots_[slot].mapped_as<glm::vec4>();
   float* gaits = gait_slots_[slot].mapped_as<float>();
   for (int c = 0; c < characters_; ++c) {
     const CharacterControl& k = controls_[c];
-    if (!(k.cadence_hz > 0.0f))
-      throw std::invalid_argument("character " + std::to_string(c) + ": cadence must be > 0");
-    if (!(k.gait >= 0.0f && k.gait <= 1.0f))
-      throw std::invalid_argument("character " + std::to_string(c) + ": gait amplitude must be in [0, 1]");
+    assert(valid_control(k));
     controls[c] = glm::vec4(k.position, k.heading, k.cadence_hz);
     gaits[c] = k.gait;
   }
