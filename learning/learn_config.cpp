@@ -54,6 +54,9 @@ int get_int(const json& j, const char* key, int fallback, int lo, int hi,
   const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
   if (!v.is_number_integer())
     fail(src, key, "must be an integer in " + range + ", got " + v.dump());
+  // Beyond int64 (an unsigned 2^64 - 1 read as long long was -1): named as written.
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+    fail(src, key, v.dump() + " is outside " + range);
   const auto x = v.get<long long>();
   if (x < lo || x > hi) fail(src, key, std::to_string(x) + " is outside " + range);
   return static_cast<int>(x);

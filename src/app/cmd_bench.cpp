@@ -11,18 +11,19 @@
 #include <string>
 #include <vector>
 
+#include "anim/clip_playback.h"
 #include "anim/synergy_model.h"
 #include "app/bench_ceilings.h"
 #include "app/bench_gpu.h"
 #include "app/command.h"
-#include "anim/clip_playback.h"
+#include "app/output_check.h"
 #include "app/render_scene.h"
 #include "app/scene_run.h"
 #include "io/bvh.h"
-#include "render/crowd_renderer.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "io/png_writer.h"
+#include "render/crowd_renderer.h"
 #include "render/offscreen_renderer.h"
 #include "vk/context.h"
 
@@ -148,7 +149,17 @@ int run_bench(const BenchOptions& o) {
   if (o.frames <= o.warmup) throw InputError("bench: --frames must exceed --warmup");
   if (o.ceilings_only && o.pipeline != "gpu")
     throw InputError("bench: --ceilings measures the device alone and takes no --pipeline cpu");
-  if (!o.ceilings_only) std::filesystem::create_directories(o.out);
+  if (!o.ceilings_only) {
+    // An unwritable scratch folder (a read-only mount, /proc) is a runtime failure, exit 1,
+    // reported with its reason before any Vulkan work.
+    const std::string failure = "--out: cannot create " + o.out;
+    check_folder_writable(o.out, failure);
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec || !std::filesystem::is_directory(o.out))
+      throw std::runtime_error(failure +
+                               (ec ? ": " + ec.message() : std::string(": it is not a folder")));
+  }
   vk::ContextOptions copts;
   copts.device_name = o.device;
   vk::Context ctx(vk::options_from_environment(copts));

@@ -9,16 +9,17 @@
 
 #include "anechoic.h"
 #include "app/command.h"
+#include "app/output_check.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
 #include "learn_config.h"
 #include "learning_report.h"
+#include "learning_report_write.h"
 #include "lut_bake.h"
+#include "model_builder.h"
 #include "retarget.h"
 #include "stance_floor.h"
 #include "svr_maps.h"
-#include "learning_report_write.h"
-#include "model_builder.h"
 
 namespace crowdsynth {
 namespace {
@@ -40,15 +41,13 @@ std::filesystem::path default_mocap_dir() {
   return "../shared/mocap";
 }
 
-// Checks, without creating anything, that `folder` (empty: the current folder) is a writable
-// folder or can be created: its nearest existing ancestor must be a writable folder. InputError
-// naming the flag otherwise.
+// Checks that `folder` (empty: the current folder) is a writable folder or can be created
+// (check_folder_writable), before the minutes of learning: InputError naming the flag where the
+// nearest existing ancestor is no folder, std::runtime_error with the system's reason where no
+// file can be made there.
 void check_writable_folder(const std::filesystem::path& folder, const char* flag) {
-  std::filesystem::path dir = std::filesystem::absolute(folder.empty() ? std::filesystem::path(".") : folder);
-  while (!std::filesystem::exists(dir) && dir.has_parent_path() && dir.parent_path() != dir) dir = dir.parent_path();
-  if (!std::filesystem::is_directory(dir) || ::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError(std::string(flag) + ": cannot write to " + folder.string() + " (" + dir.string() +
-                     (std::filesystem::is_directory(dir) ? " is not writable)" : " is not a folder)"));
+  check_folder_writable(
+      folder, std::string(flag) + ": cannot write to " + (folder.empty() ? "." : folder.string()));
 }
 
 // The learning report (learning_report.h): sweep of anechoic / PCA / FastICA, markdown, JSON, plots.

@@ -10,20 +10,21 @@
 #include <string_view>
 #include <string>
 
+#include "anim/clip_playback.h"
 #include "app/command.h"
 #include "app/frame_folder.h"
 #include "app/frame_stats.h"
 #include "app/interrupt.h"
-#include "app/render_scene.h"
-#include "anim/clip_playback.h"
-#include "app/scene_run.h"
-#include "io/bvh.h"
-#include "render/crowd_renderer.h"
+#include "app/output_check.h"
 #include "app/progress.h"
+#include "app/render_scene.h"
+#include "app/scene_run.h"
 #include "io/atomic_file.h"
+#include "io/bvh.h"
 #include "io/input_error.h"
 #include "io/png_writer.h"
 #include "io/video_writer.h"
+#include "render/crowd_renderer.h"
 #include "render/offscreen_renderer.h"
 #include "vk/check.h"
 #include "vk/context.h"
@@ -155,23 +156,44 @@ int run_render(RenderOptions& o) {
   const int grid_joints = !cpu_grid ? 0
                           : !o.bvh.empty() ? clip_poses_from_bvh(load_bvh(o.bvh)).skeleton.joint_count()
                                            : load_model_or_default(o.model).skeleton.joint_count();
-  if (!gpu_scene && scene_run) built = make_scene_render(o.scene, o.model, o.count_given ? o.count : 0);
+  // Both scene paths: the scene loads and its characters are placed before the device is opened,
+  // and the CPU-animated scene is built only once the device has accepted its size (below).
+  const ScenePrecheck scene_check =
+      scene_run ? precheck_scene(o.scene, o.model, o.count_given ? o.count : 0) : ScenePrecheck{};
+  // An output folder no file can be made in (a read-only mount, /proc) is refused before any
+  // Vulkan work (the folder itself is made only once every input has loaded, below).
+  check_folder_writable(out, video ? "--video: cannot write " + o.video
+                                   : "cannot create output folder " + out.string());
   vk::ContextOptions copts;
   copts.device_name = o.device;
   copts.validation = o.validation;
   context.emplace(vk::options_from_environment(copts));
   vk::Context& ctx = *context;
-  auto refuse_cpu_crowd = [&](int count, int joints) {
+  // `what` names what set the count: "--count N" by default.
+  auto refuse_cpu_crowd = [&](int count, int joints, std::string what = {}) {
     const uint64_t limit = CrowdRenderer::max_instances(ctx, joints);
+    if (what.empty()) what = "--count " + std::to_string(count);
     if (uint64_t(count) > limit)
-      throw InputError("--count " + std::to_string(count) + ": at most " + std::to_string(limit) +
-                       " characters fit this device's " + std::to_string(ctx.info().max_storage_buffer_range >> 20) +
+      throw InputError(what + ": at most " + std::to_string(limit) +
+                       " characters fit this device's " +
+                       std::to_string(ctx.info().max_storage_buffer_range >> 20) +
                        " MiB storage-buffer range with " + std::to_string(joints) +
                        " joints each (the skin matrices of a CPU-animated crowd)");
   };
   if (cpu_grid) {
     refuse_cpu_crowd(o.count, grid_joints);  // before building 200,000 walkers (3 s, 300 MB)
     built = !o.bvh.empty() ? make_bvh_scene(o.bvh, o.count, o.seed) : make_model_scene(o.model, o.count, o.seed, o.styles);
+  }
+  // The CPU-animated paths (--bvh, --styles/--model grids, --animation cpu) upload every
+  // character's skin matrices into one storage buffer: refused before the crowd is built.
+  if (scene_run && !gpu_scene) {
+    // A rescaled scene's refusal names --count; a scene's own count names the scene.
+    refuse_cpu_crowd(scene_check.characters, scene_check.joints,
+                     o.count_given
+                         ? std::string()
+                         : (o.scene.empty() ? std::string("embedded default scene") : o.scene) +
+                               ": " + std::to_string(scene_check.characters) + " characters");
+    built = make_scene_render(o.scene, o.model, o.count_given ? o.count : 0);
   }
 
   if (from_state) {
@@ -196,9 +218,6 @@ int run_render(RenderOptions& o) {
       throw;
     }
   }
-  // The CPU-animated paths (--bvh, --styles/--model grids, --animation cpu) upload every
-  // character's skin matrices into one storage buffer: refused here, before anything is written.
-  if (!built->submit) refuse_cpu_crowd(built->count, built->joint_count);
   // The output folder only once every input has loaded: bad input leaves nothing behind.
   {
     std::error_code ec;

@@ -57,16 +57,8 @@ int run_record(const SimulateOptions& o, bool animation_given) {
   if (!o.metrics.empty()) throw InputError("--out and --metrics cannot be combined (record first, measure separately)");
   if (o.series) throw InputError("--series needs --metrics, not --out");
   if (o.threads != 1) throw InputError("--threads does not apply to --out (the recording runs on one thread)");
-  {
-    const std::filesystem::path parent = std::filesystem::absolute(o.out).parent_path();
-    if (!std::filesystem::is_directory(parent))
-      throw InputError("--out: cannot write " + o.out + ": " + parent.string() + " is not an existing folder");
-    // An unwritable folder (a read-only mount, no permission) is a runtime failure (exit 1, as
-    // the README's table says), reported with its reason before any Vulkan work.
-    if (::access(parent.c_str(), W_OK) != 0)
-      throw std::runtime_error("--out: cannot write " + o.out + ": " + parent.string() + ": " + std::strerror(errno));
-    check_replaceable_output(o.out, "--out");
-  }
+  // A missing or unwritable folder (a read-only mount, /proc) is reported before any Vulkan work.
+  check_output_file(o.out, "--out");
   // Bad model or scene files are reported before any Vulkan work.
   {
     const SynergyModel model = load_model_or_default(o.model);

@@ -3,19 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/input_file.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/mesh_lod.h"
-#include "gpu/gpu_crowd_animation.h"
-#include "render/animated_crowd_renderer.h"
-#include "vk/context.h"
-#include "render/offscreen_renderer.h"
+#include "crowd/crowd_setup.h"
 #include "crowd/scene_bodies.h"
 #include "crowd/scene_runner.h"
+#include "gpu/gpu_crowd_animation.h"
 #include "io/crowd_state.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/model_file.h"
 #include "io/readable_number.h"
+#include "render/animated_crowd_renderer.h"
+#include "render/offscreen_renderer.h"
+#include "vk/context.h"
 
 namespace crowdsynth {
 
@@ -53,6 +54,19 @@ Scene load_scene_or_default(const std::string& path, const SynergyModel& model, 
     }
   }
   return scene;
+}
+
+ScenePrecheck precheck_scene(const std::string& scene_path, const std::string& model_path,
+                             int count) {
+  const SynergyModel model = load_model_or_default(model_path);
+  const Scene scene = load_scene_or_default(scene_path, model, count);
+  try {
+    (void)make_crowd_setup(scene, model);
+  } catch (const InputError& e) {
+    if (count > 0) throw InputError("--count " + std::to_string(count) + ": " + e.what());
+    throw;
+  }
+  return {scene.count(), model.skeleton.joint_count()};
 }
 
 namespace {

@@ -33,6 +33,18 @@ void check_gpu_crowd_fits(const vk::Context& ctx, const SynergyModel& model, uin
 // styles. count > 0 rescales the groups (scale_scene). InputError naming the file and field.
 Scene load_scene_or_default(const std::string& path, const SynergyModel& model, int count = 0);
 
+// What a scene run will hold, found before any Vulkan work and without building the crowd: the
+// model and scene load (InputError for bad files) and the characters are placed
+// (make_crowd_setup: a placement that cannot hold its group). count > 0 rescales the scene, and
+// its refusals then start "--count N: ". So a crowd over the device's limits is refused before
+// it is built, and a bad scene before the device is opened.
+struct ScenePrecheck {
+  int characters = 0;
+  int joints = 0;  // the model skeleton's
+};
+ScenePrecheck precheck_scene(const std::string& scene_path, const std::string& model_path,
+                             int count);
+
 // FNV-1a 64 of the model file's bytes (the embedded default model's when `path` is empty): what a
 // state file records and `render --state` checks its --model against.
 uint64_t model_fingerprint(const std::string& path);

@@ -26,8 +26,8 @@ constexpr size_t kMaxJoints = 100'000;
 constexpr int64_t kMaxMotionValues = 10'000'000;
 // Files above this cannot hold a valid clip (10M values at ~12 bytes each is ~120 MB).
 constexpr uintmax_t kMaxFileBytes = uintmax_t{1} << 30;
-// MOTION values: |v| above this is refused (degrees or file units; the mocap here stays under
-// 1e4: 360-degree turns, translations in cm of a few rooms). 1e6 keeps every value and the
+// MOTION and OFFSET values: |v| above this is refused (degrees or file units; the mocap here stays
+// under 1e4: 360-degree turns, translations in cm of a few rooms). 1e6 keeps every value and the
 // matrices built from it far from float overflow (3.4e38 rendered blank frames).
 constexpr double kMaxMotionMagnitude = 1e6;
 // Frame Time, seconds: the mocap here is at 30-120 Hz.
@@ -262,6 +262,9 @@ class Parser {
       const NumberStatus status = parse_decimal(t.text, offset[k]);
       if (status != NumberStatus::Ok)
         fail_number(t, status, "OFFSET of joint " + quote(name_of(open)));
+      if (std::abs(offset[k]) > kMaxMotionMagnitude)
+        fail(t.line, "value " + quote(t.text) + " in OFFSET of joint " + quote(name_of(open)) +
+                         " is out of range (|value| <= 1e6)");
     }
     const Token extra = lex_.peek();
     if (!extra.text.empty() && extra.line == keyword.line && !is_keyword(extra.text))

@@ -4,14 +4,20 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/input_file.h"
-#include "io/strict_json.h"
 #include "io/gltf_character.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
+#include "io/readable_number.h"
+#include "io/strict_json.h"
 
 namespace crowdsynth {
 
 using nlohmann::json;
+
+namespace {
+constexpr double kMinCharacterScale = 1e-4;
+constexpr double kMaxCharacterScale = 100.0;
+}  // namespace
 
 CharacterFile parse_character_file(const std::string& text, const std::string& source,
                                    const std::filesystem::path& base_dir) {
@@ -31,9 +37,13 @@ CharacterFile parse_character_file(const std::string& text, const std::string& s
         fail("gltf: expected a non-empty string (a path)");
       out.gltf = base_dir / value.get<std::string>();
     } else if (key == "scale") {
-      if (!value.is_number() || !(value.get<double>() > 0.0 && value.get<double>() <= 100.0))
-        fail("scale: expected a number in (0, 100] (metres per glTF unit)");
-      out.scale = value.get<float>();
+      // 0.1 mm to 100 m per unit (a glTF in millimetres is 0.001), checked as a double: every
+      // value in the range is a normal 32-bit float, so none underflows to 0 where it is used.
+      const double scale = value.is_number() ? value.get<double>() : 0.0;
+      if (!value.is_number() || !(scale >= kMinCharacterScale && scale <= kMaxCharacterScale))
+        fail("scale: expected a number in [0.0001, 100] (metres per glTF unit), got " +
+             (value.is_number() ? readable_number(scale) : value.dump()));
+      out.scale = float(scale);
     } else if (key == "attach") {
       if (!value.is_array()) fail("attach: expected an array of node names");
       for (const auto& n : value) {

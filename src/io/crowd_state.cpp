@@ -32,6 +32,13 @@ constexpr uint32_t kMaxBodyTypes = 256, kMaxPathBytes = 4096;
 constexpr float kMaxBodyScale = 100.0f;
 constexpr float kMinCameraDistance =
     1e-3f;  // metres, as the scene parser's "position and target coincide"
+// Frame values: positions within 1e6 m (the scene parser's coordinates stay within 1e5 and a
+// walker covers < 1e4 m in its hour), headings within 1e6 rad (integrated, so they grow),
+// cadences in [1e-3, 100] Hz (the model's cycles are 0.2-5 s, following scales them by <= 10),
+// blend weights and oscillator states within 1e6 (they are O(1)): every product the renderer
+// and the animation form from them stays far from float overflow.
+constexpr float kMaxStateCoordinate = 1e6f, kMaxStateHeading = 1e6f, kMaxStateValue = 1e6f;
+constexpr float kMinCadenceHz = 1e-3f, kMaxCadenceHz = 100.0f;
 
 std::string fmt(double v) {
   char s[40];
@@ -100,6 +107,9 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
   const std::string where = source + ": frame " + std::to_string(f) + ": ";
   for (int k = 0; k < 7; ++k)
     if (!std::isfinite(r[k])) throw InputError(where + "camera: not finite");
+  for (int k = 0; k < 6; ++k)
+    if (std::abs(r[k]) > kMaxStateCoordinate)
+      throw InputError(where + "camera: coordinate " + fmt(r[k]) + " is beyond +-1e6 m");
   const glm::vec3 pos(r[0], r[1], r[2]), target(r[3], r[4], r[5]);
   if (!(glm::length(pos - target) >= kMinCameraDistance))
     throw InputError(where + "camera: position and target coincide");
@@ -114,18 +124,27 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
     for (int k = 0; k < 4; ++k)
       if (!std::isfinite(controls[4 * c + size_t(k)]))
         throw InputError(who + "control: not finite");
+    for (int k = 0; k < 2; ++k)  // x and z
+      if (std::abs(controls[4 * c + size_t(k)]) > kMaxStateCoordinate)
+        throw InputError(who + "position " + fmt(controls[4 * c + size_t(k)]) +
+                         " is beyond +-1e6 m");
+    if (std::abs(controls[4 * c + 2]) > kMaxStateHeading)
+      throw InputError(who + "heading " + fmt(controls[4 * c + 2]) + " is beyond +-1e6 rad");
     if (!(controls[4 * c + 3] > 0.0f))
       throw InputError(who + "cadence " + fmt(controls[4 * c + 3]) + " is not > 0");
+    if (!(controls[4 * c + 3] >= kMinCadenceHz && controls[4 * c + 3] <= kMaxCadenceHz))
+      throw InputError(who + "cadence " + fmt(controls[4 * c + 3]) + " Hz is not in [0.001, 100]");
     for (size_t s = 0; s < h.styles; ++s) {
       const float b = blends[c * h.styles + s];
-      if (!std::isfinite(b) || b < 0.0f)
-        throw InputError(who + "blend " + fmt(b) + " is not a finite weight >= 0");
+      if (!std::isfinite(b) || b < 0.0f || b > kMaxStateValue)
+        throw InputError(who + "blend " + fmt(b) + " is not a finite weight in [0, 1e6]");
     }
   }
   for (size_t i = 0; i < 2 * n * h.sources; ++i)
-    if (!std::isfinite(osc[i]))
+    if (!std::isfinite(osc[i]) || std::abs(osc[i]) > kMaxStateValue)
       throw InputError(where + "character " + std::to_string((i % (n * h.sources)) / h.sources) +
-                       ": oscillator " + (i < n * h.sources ? "y" : "y'") + " not finite");
+                       ": oscillator " + (i < n * h.sources ? "y" : "y'") +
+                       " not finite or beyond +-1e6");
   if (h.version >= 4) {
     const float* gait = osc + 2 * n * h.sources;
     for (size_t c = 0; c < n; ++c)

@@ -403,6 +403,8 @@ cli_test(bench_cpu_counts_too_many 2 "--counts 200000: at most [0-9]+ characters
          -- ${CLI} bench --pipeline cpu --counts 200000 --frames 5)
 cli_test(bench_gpu_counts_too_many 2 "--counts 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
          bench --counts 1000,200000 --frames 5 --no-ceilings)
+cli_test(render_cpu_scene_count_too_many 2 "--count 200000: at most [0-9]+ characters fit this device's [0-9]+ MiB storage-buffer range"
+         -- ${CLI} render --scene ${STADIUM} --count 200000 --animation cpu --frames 1 --out ${SCRATCH}/cpu_scene_too_many)
 cli_test(simulate_out_count_too_many 2 "--count 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
          simulate --scene ${STADIUM} --count 200000 --out ${SCRATCH}/too_many.bin --seconds 0.1)
 cli_test(simulate_gpu_count_too_many 2 "--count 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
@@ -436,7 +438,7 @@ cli_test(exit_export_bvh_2 2 "--fps" -- ${CLI} export-bvh --fps 0 --out ${SCRATC
 cli_test(exit_export_gltf_0 0 "wrote .*exit\\.glb" -- ${CLI} export-gltf --seconds 0.5 --out ${SCRATCH}/exit.glb)
 cli_test(exit_export_gltf_1 1 "--out: cannot write /proc/" -- ${CLI} export-gltf --out /proc/exit.glb)
 cli_test(exit_export_gltf_2 2 "--fps" -- ${CLI} export-gltf --fps 0 --out ${SCRATCH}/exit_2.glb)
-cli_test(exit_learn_1 1 "cannot write /proc/exit\\.csm\\.tmp" -- ${CLI} learn --config ${DATA}/learn_smoke.json
+cli_test(exit_learn_1 1 "--out: cannot write to /proc: /proc: No such file or directory" -- ${CLI} learn --config ${DATA}/learn_smoke.json
          --mocap ${DATA} --out /proc/exit.csm)
 cli_test(exit_learn_2 2 "learn_map_folder\\.json" -- ${CLI} learn --config ${DATA}/learn_map_folder.json --mocap ${DATA}
          --out ${SCRATCH}/exit_learn.csm)

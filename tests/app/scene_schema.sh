@@ -41,6 +41,7 @@ camera_not_increasing.json	key times increasing from element to element (no comp
 camera_coincident.json	a distance between two points (position and target)
 camera_follow_offset_on_target.json	a distance between two points (offset and the look-at point)
 random_too_small.json	whether the crowd fits its rectangle, computed from count, size and spacing
+range_seed_beyond_uint64.json	a seed of 2^64: the validator reads numbers as doubles, where 2^64 equals the maximum 2^64 - 1
 LIST
 )
 
