@@ -7,8 +7,8 @@ Each case runs under /usr/bin/time -v with a 60 s limit and is a clean refusal w
 the expected code (2 bad input, 1 runtime failure such as an unwritable folder; 0 for the cases
 that must complete), its output matches the case's pattern (which names the file, field or flag),
 it wrote nothing at its output path, and it ended within --bound seconds. A signal is a crash, the
-60 s limit a hang. The viewer's case runs under xvfb-run, whose X server takes up to a second
-more (allowed for). Prints one row per category (cases, clean refusals, crashes, hangs, slow, max
+60 s limit a hang. The viewer's case runs on an Xvfb server started once beforehand (skipped
+without Xvfb), so its time is the viewer's own. Prints one row per category (cases, clean refusals, crashes, hangs, slow, max
 time and RSS) and every case that was not clean; exits 1 if there was one.
 
 Usage: tools/adversarial_inputs.py [--cli build/crowdsynth] [--scratch DIR] [--bound 1.0]
@@ -24,6 +24,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DATA = os.path.join(ROOT, "tests", "data")
@@ -32,10 +33,9 @@ HANG_S = 60
 
 
 class Case:
-    # extra_s: seconds the case's own wrapper takes before crowdsynth starts (xvfb-run's server).
-    def __init__(self, category, name, args, code, pattern, out=None, shell=False, env=None, extra_s=0.0):
+    def __init__(self, category, name, args, code, pattern, out=None, shell=False, env=None):
         self.category, self.name, self.args, self.code = category, name, args, code
-        self.pattern, self.out, self.shell, self.env, self.extra_s = pattern, out, shell, env, extra_s
+        self.pattern, self.out, self.shell, self.env = pattern, out, shell, env
 
 
 def write(path, text, mode="w"):
@@ -76,7 +76,7 @@ def lut_flips(scratch, count, seed=18):
     return files
 
 
-def cases(cli, s):
+def cases(cli, s, display):
     c = []
     add = c.append
     fifo = os.path.join(s, "input.fifo")
@@ -115,9 +115,9 @@ def cases(cli, s):
         o = out("crowd_" + re.sub(r"\W", "_", name))
         extra = ["--frames", "1", "--out", o] if args[0] == "render" else []
         add(Case("2 crowd limits", name, [cli] + args + extra, 2, re.escape(pattern), o if extra else None))
-    if shutil.which("xvfb-run"):
-        add(Case("2 crowd limits", "view", ["xvfb-run", "-a", cli, "view", "--scene", stadium, "--count", "200000",
-                                            "--frames", "2"], 2, re.escape("--count 200000: "), extra_s=1.0))
+    if display:
+        add(Case("2 crowd limits", "view", [cli, "view", "--scene", stadium, "--count", "200000", "--frames", "2"], 2,
+                 re.escape("--count 200000: "), env={"DISPLAY": display}))
 
     # 3. Unbounded or blocking reads: devices, FIFOs, folders, /proc.
     reads = [
@@ -320,7 +320,7 @@ def run(case, bound):
             problems.append("output does not match /%s/" % case.pattern)
         if case.out and case.code != 0 and os.path.exists(case.out):
             problems.append("left %s behind" % case.out)
-        if seconds > bound + case.extra_s and case.code != 0:
+        if seconds > bound and case.code != 0:
             problems.append("slow (%.2f s)" % seconds)
     if case.out and case.code != 0 and os.path.isdir(case.out):
         shutil.rmtree(case.out, ignore_errors=True)
@@ -340,7 +340,25 @@ def main():
     scratch = a.scratch or tempfile.mkdtemp(prefix="crowdsynth_adversarial_")
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
-    all_cases = cases(cli, scratch) + corpus_cases(cli, scratch)
+    xvfb, display = None, None
+    if shutil.which("Xvfb"):
+        display = ":%d" % (40 + os.getpid() % 50)
+        xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(1.0)
+        if xvfb.poll() is not None:
+            xvfb, display = None, None
+    try:
+        return run_all(a, cli, scratch, display)
+    finally:
+        if xvfb:
+            xvfb.terminate()
+            xvfb.wait()
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+def run_all(a, cli, scratch, display):
+    all_cases = cases(cli, scratch, display) + corpus_cases(cli, scratch)
     if a.only:
         all_cases = [k for k in all_cases if any(k.category.startswith(o) for o in a.only)]
     rows, bad = {}, []
@@ -374,7 +392,6 @@ def main():
     for k, r in bad:
         print("NOT CLEAN: %s / %s: %s; last line: %s" % (k.category, k.name, "; ".join(r["problems"]),
                                                          " ".join(r["output"])[:300]))
-    shutil.rmtree(scratch, ignore_errors=True)
     return 1 if bad else 0
 
 
