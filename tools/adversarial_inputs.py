@@ -16,6 +16,7 @@ Usage: tools/adversarial_inputs.py [--cli build/crowdsynth] [--scratch DIR] [--b
 Run from anywhere; the mocap under ../shared is not needed.
 """
 import argparse
+import json
 import os
 import random
 import re
@@ -139,6 +140,18 @@ def cases(cli, s, display):
         ("learn joint map folder", ["learn", "--config", os.path.join(DATA, "learn_map_folder.json"), "--mocap", DATA,
                                     "--out", out("mapdir.csm")], "the joint map is a folder"),
     ]
+    # A glTF character whose external buffer is the FIFO (the loader's own reader blocked on it).
+    gltf = json.load(open(os.path.join(BAD, "character", "tiny_legs.gltf")))
+    gltf["buffers"][0]["uri"] = "input.fifo"
+    write(os.path.join(s, "fifo_buffer.gltf"), json.dumps(gltf))
+    character = json.load(open(os.path.join(BAD, "character", "scale_zero.json")))
+    character.update(scale=1, gltf="fifo_buffer.gltf")
+    write(os.path.join(s, "fifo_buffer_character.json"), json.dumps(character))
+    reads.append(("glTF buffer FIFO", ["simulate", "--scene", write(
+        os.path.join(s, "fifo_buffer_scene.json"),
+        '{"duration": 2, "groups": [{"count": 2, "style": "straight", "character": "%s", '
+        '"placement": {"pattern": "line", "from": [0, 0], "to": [2, 0]}}]}' % os.path.join(s, "fifo_buffer_character.json"))],
+        "input.fifo: the file the glTF names is a FIFO"))
     for name, args, pattern in reads:
         o = next((a for a in args if a.startswith(os.path.join(s, "out"))), None)
         add(Case("3 special files", name, [cli] + args, 2, pattern, o, env={"DISPLAY": ""}))

@@ -88,6 +88,24 @@ std::vector<unsigned char> read_file(const std::filesystem::path& path) {
   return read_input_bytes(path, "glTF file", uintmax_t{512} << 20);
 }
 
+// The files a glTF names by URI (external buffers, images) are read like every input: regular
+// files only, at most 512 MiB (tinygltf's own callbacks fopen()ed them, which blocks on a FIFO).
+bool referenced_file_exists(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+bool read_referenced_file(std::vector<unsigned char>* out, std::string* err,
+                          const std::string& path, void*) {
+  try {
+    *out = read_input_bytes(path, "file the glTF names", uintmax_t{512} << 20);
+    return true;
+  } catch (const InputError& e) {
+    if (err) *err += e.what();
+    return false;
+  }
+}
+
 tinygltf::Model parse_bytes(const std::vector<unsigned char>& bytes, const std::string& file,
                             const std::filesystem::path& base_dir) {
   if (bytes.empty()) throw InputError(file + ": empty file");
@@ -98,6 +116,8 @@ tinygltf::Model parse_bytes(const std::vector<unsigned char>& bytes, const std::
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_encoded_gltf_image, nullptr);
+  loader.SetFsCallbacks({&referenced_file_exists, &tinygltf::ExpandFilePath, &read_referenced_file,
+                         &tinygltf::WriteWholeFile, nullptr});
   std::string err, warn;
   const std::string base = base_dir.string();
   const unsigned size = static_cast<unsigned>(bytes.size());

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
@@ -317,6 +319,30 @@ TEST(GltfCharacter, ReordersJointsAndAddsARootForSeveralRoots) {
   EXPECT_NEAR(c.mesh.colors[0].g, 128.0f / 255.0f, 1e-6f);
   // No NORMAL: computed, unit length.
   EXPECT_NEAR(glm::length(c.mesh.normals[0]), 1.0f, 1e-5f);
+}
+
+// The files a glTF names by URI are inputs too: a FIFO (which blocked the loader forever) or a
+// device is refused with one line naming it, before anything is read from it.
+TEST(GltfCharacter, ReferencedFilesMustBeRegularFiles) {
+  const std::filesystem::path dir = test::scratch_dir("gltf_referenced_files");
+  const std::filesystem::path fifo = dir / "buffer.fifo";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  nlohmann::json doc = nlohmann::json::parse(
+      read_text(test::source_dir() / "tests" / "bad_inputs" / "character" / "tiny_legs.gltf"));
+  ASSERT_TRUE(doc["buffers"][0]["uri"].get<std::string>().rfind("data:", 0) == 0);
+  for (const auto& [uri, what] :
+       {std::pair<std::string, std::string>{"buffer.fifo", "a FIFO (named pipe)"},
+        {std::filesystem::relative("/dev/zero", dir).string(), "a character device"}}) {
+    doc["buffers"][0]["uri"] = uri;
+    const std::filesystem::path path = dir / "external.gltf";
+    std::ofstream(path) << doc.dump();
+    const std::string error = load_error(path);
+    EXPECT_NE(error.find(uri + ": the file the glTF names is " + what + ", not a regular file"),
+              std::string::npos)
+        << error;
+    EXPECT_EQ(error.rfind(path.string() + ": ", 0), 0u) << error;
+  }
 }
 
 TEST(GltfCharacter, LoadsTheKnight) {
