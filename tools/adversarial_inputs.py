@@ -152,6 +152,11 @@ def cases(cli, s, display):
         '{"duration": 2, "groups": [{"count": 2, "style": "straight", "character": "%s", '
         '"placement": {"pattern": "line", "from": [0, 0], "to": [2, 0]}}]}' % os.path.join(s, "fifo_buffer_character.json"))],
         "input.fifo: the file the glTF names is a FIFO"))
+    manifest = os.path.join(s, "resume_fifo")
+    os.mkdir(manifest)
+    os.mkfifo(os.path.join(manifest, "render.json"))
+    reads.append(("--resume manifest FIFO", ["render", "--bvh", walk, "--frames", "2", "--out", manifest, "--resume"],
+                  "cannot resume: .*render.json: the render manifest is a FIFO"))
     for name, args, pattern in reads:
         o = next((a for a in args if a.startswith(os.path.join(s, "out"))), None)
         add(Case("3 special files", name, [cli] + args, 2, pattern, o, env={"DISPLAY": ""}))

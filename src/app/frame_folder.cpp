@@ -10,6 +10,7 @@
 
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
 
 namespace crowdsynth {
 namespace {
@@ -81,12 +82,19 @@ void write_render_manifest(const std::filesystem::path& dir, const RenderSetting
 
 void check_render_manifest(const std::filesystem::path& dir, const RenderSettings& settings, const std::string& name) {
   const std::filesystem::path file = dir / name;
-  std::ifstream in(file);
-  if (!in)
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(file, ec)))
     throw InputError(
         "cannot resume: " + file.string() +
         " not found (the folder holds no render started by this version of crowdsynth)");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Read like every input: a FIFO or a device in its place is refused, not read (1 MiB: a
+  // manifest is a few hundred bytes).
+  std::string text;
+  try {
+    text = read_input_text(file, "render manifest", uintmax_t{1} << 20);
+  } catch (const InputError& e) {
+    throw InputError(std::string("cannot resume: ") + e.what());
+  }
   nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object() || !j.contains("settings") || !j["settings"].is_object())
     throw InputError("cannot resume: " + file.string() + " is not a render manifest");

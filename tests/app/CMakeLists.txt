@@ -60,6 +60,8 @@ cli_test(simulate_scene_is_a_fifo 2 "scene\\.fifo: the scene file is a FIFO" -- 
          "mkdir -p ${SCRATCH} && rm -f ${SCRATCH}/scene.fifo && mkfifo ${SCRATCH}/scene.fifo && exec $<TARGET_FILE:crowdsynth> simulate --scene ${SCRATCH}/scene.fifo")
 cli_test(render_state_is_a_fifo 2 "state\\.fifo: the state file is a FIFO" -- sh -c
          "mkdir -p ${SCRATCH} && rm -f ${SCRATCH}/state.fifo && mkfifo ${SCRATCH}/state.fifo && exec $<TARGET_FILE:crowdsynth> render --state ${SCRATCH}/state.fifo --out ${SCRATCH}/state_fifo")
+cli_test(render_resume_manifest_fifo 2 "cannot resume: .*resume_fifo/render\\.json: the render manifest is a FIFO" -- sh -c
+         "rm -rf ${SCRATCH}/resume_fifo && mkdir -p ${SCRATCH}/resume_fifo && mkfifo ${SCRATCH}/resume_fifo/render.json && exec $<TARGET_FILE:crowdsynth> render --bvh ${DATA}/synthetic_walk.bvh --frames 2 --width 32 --height 32 --out ${SCRATCH}/resume_fifo --resume")
 # A closed stderr (its reader exited) does not kill a render: SIGPIPE is ignored, the frames complete.
 cli_test(render_stderr_closed 0 "render exit 0, 3 frames" -- bash -c
          "rm -rf ${SCRATCH}/stderr_closed && $<TARGET_FILE:crowdsynth> render --bvh ${DATA}/synthetic_walk.bvh --frames 3 --out ${SCRATCH}/stderr_closed 2>&1 | head -n 1 >/dev/null$<SEMICOLON> echo render exit \${PIPESTATUS[0]}, $(ls ${SCRATCH}/stderr_closed/frame_*.png | wc -l) frames")
