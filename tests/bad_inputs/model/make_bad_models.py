@@ -146,6 +146,7 @@ cases = [
     ('style_curvature_huge.csm', put(base, 'STYL', STYLE0_FLOATS + 8, '<f', 1e30), 'curvature outside -360..360 degrees per cycle', 'a curvature of 1e30 degrees per cycle'),
     ('lut_extent_denormal.csm', put(base, 'LUTS', 4, '<f', 1e-45), 'LUT extent must be > 0 and in [0.001, 1000]', 'a denormal LUT extent'),
     ('lut_amplitude_huge.csm', put(base, 'LUTS', 8, '<f', 3.4e38), 'LUT amplitude must be > 0 and in [0.001, 1000]', 'a LUT amplitude of 3.4e38'),
+    ('lut_period_factor_low.csm', put(base, 'LUTS', 12, '<f', 0.4), 'LUT period factor outside 0.5..2', 'a period factor of 0.4'),
     ('lut_value_huge.csm', put(base, 'LUTS', 16 + 8, '<f', 3.4e38), 'LUT values are not finite or beyond +-1e6', 'a LUT value of 3.4e38'),
     ('lut_resolution_huge.csm', put(base, 'LUTS', 0, '<I', 5000), 'LUT resolution 5000 exceeds the limit 1024', 'absurd LUT resolution'),
     ('lut_resolution_large.csm', put(base, 'LUTS', 0, '<I', 1000), 'LUT data: truncated', 'LUT larger than stored'),
