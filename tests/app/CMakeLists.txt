@@ -60,6 +60,8 @@ cli_test(simulate_scene_is_a_fifo 2 "scene\\.fifo: the scene file is a FIFO" -- 
          "mkdir -p ${SCRATCH} && rm -f ${SCRATCH}/scene.fifo && mkfifo ${SCRATCH}/scene.fifo && exec $<TARGET_FILE:crowdsynth> simulate --scene ${SCRATCH}/scene.fifo")
 cli_test(render_state_is_a_fifo 2 "state\\.fifo: the state file is a FIFO" -- sh -c
          "mkdir -p ${SCRATCH} && rm -f ${SCRATCH}/state.fifo && mkfifo ${SCRATCH}/state.fifo && exec $<TARGET_FILE:crowdsynth> render --state ${SCRATCH}/state.fifo --out ${SCRATCH}/state_fifo")
+cli_test(render_resume_manifest_fifo 2 "cannot resume: .*resume_fifo/render\\.json: the render manifest is a FIFO" -- sh -c
+         "rm -rf ${SCRATCH}/resume_fifo && mkdir -p ${SCRATCH}/resume_fifo && mkfifo ${SCRATCH}/resume_fifo/render.json && exec $<TARGET_FILE:crowdsynth> render --bvh ${DATA}/synthetic_walk.bvh --frames 2 --width 32 --height 32 --out ${SCRATCH}/resume_fifo --resume")
 # A closed stderr (its reader exited) does not kill a render: SIGPIPE is ignored, the frames complete.
 cli_test(render_stderr_closed 0 "render exit 0, 3 frames" -- bash -c
          "rm -rf ${SCRATCH}/stderr_closed && $<TARGET_FILE:crowdsynth> render --bvh ${DATA}/synthetic_walk.bvh --frames 3 --out ${SCRATCH}/stderr_closed 2>&1 | head -n 1 >/dev/null$<SEMICOLON> echo render exit \${PIPESTATUS[0]}, $(ls ${SCRATCH}/stderr_closed/frame_*.png | wc -l) frames")
@@ -409,6 +411,8 @@ cli_test(bench_cpu_counts_too_many 2 "--counts 200000: at most [0-9]+ characters
          -- ${CLI} bench --pipeline cpu --counts 200000 --frames 5)
 cli_test(bench_gpu_counts_too_many 2 "--counts 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
          bench --counts 1000,200000 --frames 5 --no-ceilings)
+cli_test(render_cpu_scene_count_too_many 2 "--count 200000: at most [0-9]+ characters fit this device's [0-9]+ MiB storage-buffer range"
+         -- ${CLI} render --scene ${STADIUM} --count 200000 --animation cpu --frames 1 --out ${SCRATCH}/cpu_scene_too_many)
 cli_test(simulate_out_count_too_many 2 "--count 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
          simulate --scene ${STADIUM} --count 200000 --out ${SCRATCH}/too_many.bin --seconds 0.1)
 cli_test(simulate_gpu_count_too_many 2 "--count 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
@@ -442,7 +446,7 @@ cli_test(exit_export_bvh_2 2 "--fps" -- ${CLI} export-bvh --fps 0 --out ${SCRATC
 cli_test(exit_export_gltf_0 0 "wrote .*exit\\.glb" -- ${CLI} export-gltf --seconds 0.5 --out ${SCRATCH}/exit.glb)
 cli_test(exit_export_gltf_1 1 "--out: cannot write /proc/" -- ${CLI} export-gltf --out /proc/exit.glb)
 cli_test(exit_export_gltf_2 2 "--fps" -- ${CLI} export-gltf --fps 0 --out ${SCRATCH}/exit_2.glb)
-cli_test(exit_learn_1 1 "cannot write /proc/exit\\.csm\\.tmp" -- ${CLI} learn --config ${DATA}/learn_smoke.json
+cli_test(exit_learn_1 1 "--out: cannot write to /proc: /proc: No such file or directory" -- ${CLI} learn --config ${DATA}/learn_smoke.json
          --mocap ${DATA} --out /proc/exit.csm)
 cli_test(exit_learn_2 2 "learn_map_folder\\.json" -- ${CLI} learn --config ${DATA}/learn_map_folder.json --mocap ${DATA}
          --out ${SCRATCH}/exit_learn.csm)
