@@ -137,7 +137,9 @@ add_dependencies(crowdsynth_gpu crowdsynth_shaders)
 target_link_libraries(crowdsynth_gpu PUBLIC crowdsynth_core Vulkan::Vulkan PRIVATE crowdsynth_warnings)
 
 # --- learn: offline learner (Eigen, FFTW, libsvm) ---------------------------------------------
-file(GLOB CROWDSYNTH_LEARN_SOURCES CONFIGURE_DEPENDS learning/*.cpp)
+# One folder per stage (docs/learner.md): data/ (mocap -> trials),
+# demixing/ (anechoic, PCA, FastICA), primitives/ (source maps, LUT, model), report/, pipeline/.
+file(GLOB CROWDSYNTH_LEARN_SOURCES CONFIGURE_DEPENDS learning/*/*.cpp)
 add_library(crowdsynth_learn STATIC ${CROWDSYNTH_LEARN_SOURCES})
 target_include_directories(crowdsynth_learn PUBLIC learning ${LIBSVM_INCLUDE_DIR})
 target_link_libraries(crowdsynth_learn PUBLIC crowdsynth_core Eigen3::Eigen PkgConfig::FFTW3

@@ -32,11 +32,18 @@ endif()
 set(GPU_TEST_ENV "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=sync"
   "VK_LOADER_LAYERS_DISABLE=" "LP_NUM_THREADS=2")
 
-file(GLOB TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)
+# tests/learning mirrors learning/'s stage folders (tests/learning/<stage>/<unit>_test.cpp); its
+# tests keep the names learning/<unit>.
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp learning/*/*_test.cpp)
 foreach(src ${TEST_SOURCES})
   get_filename_component(unit ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(module ${dir} NAME)
+  get_filename_component(parent ${dir} DIRECTORY)
+  get_filename_component(parent ${parent} NAME)
+  if(parent STREQUAL "learning")
+    set(module learning)
+  endif()
   set(target ${module}_${unit})
   add_executable(${target} ${src})
   target_link_libraries(${target} PRIVATE GTest::gtest_main crowdsynth_warnings)

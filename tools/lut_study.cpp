@@ -15,9 +15,9 @@
 
 #include "anim/lut_sampling.h"
 #include "io/model_file.h"
-#include "lut_bake.h"
-#include "seeded_random.h"
-#include "svr_maps.h"
+#include "primitives/lut_bake.h"
+#include "demixing/seeded_random.h"
+#include "primitives/svr_maps.h"
 
 using namespace crowdsynth;
 using namespace crowdsynth::learn;

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "anechoic.h"
+#include "demixing/anechoic.h"
 #include "anim/forward_kinematics.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/oscillator_drive.h"
@@ -41,10 +41,10 @@
 #include "anim/synergy_mixing.h"
 #include "io/input_error.h"
 #include "io/model_file.h"
-#include "joint_angles.h"
-#include "learn_config.h"
-#include "mocap_dataset.h"
-#include "pca.h"
+#include "data/joint_angles.h"
+#include "pipeline/learn_config.h"
+#include "data/mocap_dataset.h"
+#include "demixing/pca.h"
 
 using namespace crowdsynth;
 using namespace crowdsynth::learn;

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "io/input_error.h"
-#include "learn_config.h"
+#include "pipeline/learn_config.h"
 #include "value_mutator.h"
 
 namespace {

@@ -1,0 +1,101 @@
+#pragma once
+// Anechoic demixing after Omlor & Giese (NIPS 2006; JMLR 12:1111-1148, 2011), ALGORITHMS.md 2:
+//     x^g_i(t) = m^g_i + sum_j w^g_ij s_j(t - tau_ij)
+// sources s_j and delays tau_ij shared by all trials and groups, weights W^g and mean m^g per
+// group (trial_set.h), circular delays in samples (spectrum.h: tau > 0 delays the source),
+// sources band-limited to harmonics 1..K.
+// Pipeline: starts from PCA (zero delays), stagewise (anechoic_starts.h) and the Wigner-Ville
+// marginals (anechoic_marginals.h, eq. 1-2 on the harmonics holding energy_fraction of the
+// energy), each refined by alternating least squares (anechoic_als.h) on a coarse band until two
+// runs agree on the best fit (or max_runs ran); the best is refined on the full band.
+// The ALS has local minima: on synthetic mixtures with 3 groups (styles) the planted solution
+// was found in ~90% of problems, with 6 groups in all, with one group (shared weights) and 3-4
+// sources of few harmonics rarely (tests/learning/anechoic_test.cpp and the learner's report).
+// The result is normalised: unit-RMS sources, delays with (weighted circular) mean zero per
+// source, wrapped into (-T/2, T/2], signs with a positive sum of cubed weights, sources ordered
+// by the variance they carry (mixture_model.h: canonicalize_sources).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "demixing/mixture_model.h"
+#include "demixing/nmf.h"
+#include "data/trial_set.h"
+
+namespace crowdsynth::learn {
+
+struct AnechoicOptions {
+  int sources = 3;
+  // Starts: one stagewise (anechoic_starts.h), `restarts` from the Wigner-Ville marginals with
+  // NMF seeded by (seed, 0), (seed, 1), ..., one from PCA with all delays zero, run in the order
+  // stagewise, marginal 0, marginal 1, PCA, marginal 2, ... Each is refined to convergence; the
+  // runs stop once two agree on the best VAF (see agreement) or after max_runs runs. If the
+  // result fits worse than PCA, the PCA start is refined too (so it never is, up to PCA's Nyquist
+  // bin). Single runs found the planted solution of our harder synthetic problems (30 DOFs x 3
+  // groups) in 37-70% of the cases, depending on the start; 4 runs missed it in 1 of 10.
+  bool pca_start = true;
+  bool stagewise_start = true;
+  int restarts = 4;
+  std::uint64_t seed = 1;
+  // Stop starting new runs when two runs' VAFs are within this of the best: distinct local
+  // minima of the synthetic tests differed by > 1e-3; on the real data (default config) all runs
+  // ended within ~1e-4 of each other, where more runs are wasted time.
+  double agreement = 1e-4;
+  // Joint ALS iterations after each source the stagewise start adds.
+  int stagewise_iterations = 20;
+  // Harmonics for eq. (1)-(2): those holding this fraction of the energy (ALGORITHMS.md 2a).
+  double energy_fraction = 0.995;
+  // Band limit of the sources (largest harmonic); 0: every harmonic below Nyquist, the same band
+  // PCA and FastICA can use, so VAFs are comparable.
+  int max_harmonic = 0;
+  // Rounds of eq. (1)-(2) with cross-term correction (anechoic_marginals.h).
+  int marginal_rounds = 3;
+  // ALS iterations per start (on the coarse band, see fine_iterations), at most max_runs starts
+  // run.
+  int max_iterations = 300;
+  int max_runs = 4;
+  // The starts are refined on the coarse band (harmonics 1..max(energy band, 4)), which is
+  // several times cheaper per iteration; the best is then refined for at most this many ALS
+  // iterations on the full band (1..max_harmonic), without delay reseats.
+  int fine_iterations = 100;
+  // ALS stops when an iteration raises the VAF by less than this (1e-6: further iterations
+  // change sources by < 1e-3 correlation on our synthetic mixtures, and real data are noisier).
+  double tolerance = 1e-6;
+  // Re-place every outlying DOF's delays from scratch (anechoic_als.h: reseat_delays) after
+  // every reseat_every-th ALS iteration (0: only when the ALS stalls).
+  int reseat_every = 5;
+  // Threads for the per-DOF delay searches (0: all cores); results do not depend on it.
+  int threads = 0;
+  NmfOptions nmf;
+};
+
+struct AnechoicFit {
+  MixtureModel model;
+  double training_vaf = 0.0;  // pooled VAF on the training trials (vaf.h)
+  // Per start run, in order: its kind ("pca", "stagewise", "marginal"), VAF before the ALS
+  // and after it.
+  std::vector<std::string> start_kind;
+  std::vector<double> start_vaf;
+  std::vector<double> final_vaf;
+  std::vector<std::vector<double>> marginal_round_vaf;  // per marginal start run, per round
+  int best_start = 0;                                   // index into the runs above
+  // VAF of the best run on the coarse band (energy above the band counts as error).
+  double coarse_vaf = 0.0;
+  // The final ALS SSE history (anechoic_als.h; the full-band refinement when the band is wider
+  // than the coarse one, else the best run's): non-increasing.
+  std::vector<double> sse_history;
+  int iterations = 0;
+  int rejected_steps = 0;
+  bool converged = false;
+  int marginal_harmonics = 0;  // K0 of eq. (1)-(2)
+  int harmonics = 0;           // K, the band of the sources
+};
+
+// Fits the model. Throws std::invalid_argument for an invalid trial set (trial_set.h), or
+// unless 1 <= sources <= DOF x groups, restarts >= 0 with at least one start,
+// 0 < energy_fraction <= 1, 0 <= max_harmonic (values above floor((T-1)/2) are clamped).
+// Deterministic: the same data, options and seed give a bitwise identical result, whatever the
+// number of threads.
+AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& options = {});
+
+}  // namespace crowdsynth::learn

@@ -1,0 +1,75 @@
+#pragma once
+// The learner's configuration file (JSON), e.g. learning/configs/default.json:
+//   {
+//     "comment": "...",                 // optional, ignored
+//     "samples_per_cycle": 64,          // T, integer 16..1024 (default 64)
+//     "sources": 3,                     // n of the model file, integer 1..16 (default 3)
+//     "styles": [                       // non-empty
+//       { "name": "straight",           // [A-Za-z0-9_.-], 1..64 characters, unique
+//         "comment": "...",             // optional
+//         "clips": [ { "file": "lasagnaphil-gengine_cmu16-retargeted-30fps/16_15_walk.bvh",
+//                      "map": "cmu16_retargeted", "held_out": false }, ... ] }, ... ]
+//   }
+// "file" is relative to the mocap folder (--mocap, $CROWDSYNTH_MOCAP_DIR or ../shared/mocap) and
+// names an existing file; no file may be listed twice. "map" is either a name, meaning
+// <config folder>/joint_maps/<map>.json, or a path to a map file (it contains a '/' or ends in
+// ".json"), relative to the config file's folder unless absolute. "held_out" (default false)
+// clips are kept out of the fit and used for held-out VAF; every style needs a training clip.
+// Style names are restricted so that the CLI can name them in lists (`render --styles a,b`,
+// `export-bvh --blend a=0.5,b=0.5`). Unknown fields are errors (a misspelt "held_out" would
+// otherwise silently train on a held-out clip).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "data/canonical_skeleton.h"
+#include "data/mocap_dataset.h"
+
+namespace crowdsynth::learn {
+
+struct LearnClip {
+  std::filesystem::path file;  // resolved
+  std::string map_name;
+  std::filesystem::path map_file;  // resolved
+  JointMap map;                    // loaded from map_file
+  bool held_out = false;
+  std::string field;  // "styles[s].clips[k]", for messages
+};
+
+struct LearnStyle {
+  std::string name;
+  std::vector<LearnClip> clips;
+  std::string field;  // "styles[s]"
+};
+
+struct LearnConfig {
+  std::filesystem::path source;  // the config file
+  int samples_per_cycle = 64;
+  int sources = 3;
+  std::vector<LearnStyle> styles;
+
+  // Training (held_out == false) or held-out clips as data-set entries.
+  std::vector<MocapClipEntry> entries(bool held_out) const;
+};
+
+// Parses and validates, and loads every joint map. Every error is an InputError of one line that
+// names the config file and the field, e.g.
+//   "default.json: styles[2].clips[0].file: /m/16_99.bvh does not exist"
+//   "default.json: sources: 0 is outside 1..16"
+//   "default.json: styles[0].clips[1].map: <the joint map's own error>"
+LearnConfig load_learn_config(const std::filesystem::path& path,
+                              const std::filesystem::path& mocap_dir);
+
+// build_mocap_dataset over the config's training clips; a style left without an accepted cycle
+// is rethrown as an InputError naming the config file and the style's field:
+//   "default.json: styles[1] 'mj': no accepted gait cycle: <clip>: <reason>; <clip>: <reason>"
+// and more sources than the fit can have (config.sources > learned DOFs x styles) is an
+// InputError naming "sources".
+MocapDataset build_training_dataset(const LearnConfig& config, const MocapDatasetOptions& options);
+
+// The same from the config's text (what load_learn_config does after reading `path`): `path`
+// names the config in messages and locates its joint_maps/ folder. Throws InputError likewise.
+LearnConfig parse_learn_config(const std::string& text, const std::filesystem::path& path,
+                               const std::filesystem::path& mocap_dir);
+
+}  // namespace crowdsynth::learn

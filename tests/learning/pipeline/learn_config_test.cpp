@@ -1,0 +1,77 @@
+// The learner configuration reader: a valid config resolves its clips and maps; bad configs are
+// one InputError naming the config file and the field (found by tests/fuzz/fuzz_learn_config).
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "io/input_error.h"
+#include "pipeline/learn_config.h"
+#include "support/test_data.h"
+
+namespace crowdsynth::learn {
+namespace {
+
+// A scratch folder with mocap/walk.bvh and walk2.bvh (not read here) and joint_maps/map.json (a real joint map:
+// the reader loads maps while it reads the config).
+std::filesystem::path config_folder() {
+  const std::filesystem::path dir = test::scratch_dir("learn_config");
+  std::filesystem::create_directories(dir / "mocap");
+  std::filesystem::create_directories(dir / "joint_maps");
+  std::ofstream(dir / "mocap" / "walk.bvh") << "HIERARCHY\n";
+  std::ofstream(dir / "mocap" / "walk2.bvh") << "HIERARCHY\n";
+  std::filesystem::copy_file(test::source_dir() / "learning" / "configs" / "joint_maps" / "cmu16_retargeted.json",
+                             dir / "joint_maps" / "map.json", std::filesystem::copy_options::overwrite_existing);
+  return dir;
+}
+
+std::string error_of(const std::string& text) {
+  const std::filesystem::path dir = config_folder();
+  try {
+    (void)parse_learn_config(text, dir / "config.json", dir / "mocap");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LearnConfig, ResolvesClipsAndMaps) {
+  const std::filesystem::path dir = config_folder();
+  const LearnConfig c = parse_learn_config(
+      R"({"sources": 4, "styles": [{"name": "straight", "clips": [
+           {"file": "walk.bvh", "map": "map"}, {"file": "walk2.bvh", "map": "map", "held_out": true}]}]})",
+      dir / "config.json", dir / "mocap");
+  EXPECT_EQ(c.sources, 4);
+  EXPECT_EQ(c.samples_per_cycle, 64);
+  ASSERT_EQ(c.styles.size(), 1u);
+  ASSERT_EQ(c.styles[0].clips.size(), 2u);
+  EXPECT_EQ(c.styles[0].clips[0].file, dir / "mocap" / "walk.bvh");
+  EXPECT_EQ(c.styles[0].clips[0].map_file, dir / "joint_maps" / "map.json");
+  EXPECT_TRUE(c.styles[0].clips[1].held_out);
+}
+
+// Regression (fuzz_learn_config): a number literal beyond double made nlohmann::json throw
+// out_of_range.406, which is not a parse_error and escaped the reader as a non-InputError.
+TEST(LearnConfig, NumberOverflowIsAnInputError) {
+  const std::string e = error_of(R"({"sources": 1e999, "styles": []})");
+  EXPECT_NE(e.find("config.json: invalid JSON"), std::string::npos) << e;
+  EXPECT_NE(e.find("number overflow"), std::string::npos) << e;
+}
+
+TEST(LearnConfig, BadConfigsNameTheFileAndField) {
+  EXPECT_NE(error_of("{").find("config.json:1:2: invalid JSON"), std::string::npos) << error_of("{");
+  EXPECT_NE(error_of("[]").find("(top level): must be an object"), std::string::npos);
+  EXPECT_NE(error_of(R"({"styles": [], "bogus": 1})").find("bogus: unknown field"), std::string::npos);
+  EXPECT_NE(error_of(R"({"styles": []})").find("styles: must be a non-empty array"), std::string::npos);
+  EXPECT_NE(error_of(R"({"sources": 99, "styles": []})").find("sources: 99 is outside 1..16"), std::string::npos);
+  EXPECT_NE(error_of(R"({"styles": [{"name": "a", "clips": [{"file": "none.bvh", "map": "map"}]}]})")
+                .find("styles[0].clips[0].file:"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"styles": [{"name": "a", "clips": [{"file": "walk.bvh", "map": "map", "held_out": true}]}]})")
+                .find("every clip of style 'a' is held out"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace crowdsynth::learn
