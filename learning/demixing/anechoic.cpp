@@ -6,20 +6,19 @@
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "demixing/anechoic_als.h"
 #include "demixing/anechoic_marginals.h"
 #include "demixing/anechoic_starts.h"
 #include "demixing/pca.h"
+#include "demixing/seeded_random.h"
 #include "demixing/spectral_problem.h"
 
 namespace crowdsynth::learn {
 
 namespace {
-
-// Smallest coarse band for the starts: below 4 harmonics the delays of smooth sources are poorly
-// determined (a single harmonic fixes a delay only modulo T/k and in sign with the weight).
-constexpr int kMinCoarseHarmonics = 4;
 
 double to_vaf(const SpectralProblem& p, double sse) {
   return p.sst > 0.0 ? 1.0 - sse / p.sst : (sse == 0.0 ? 1.0 : 0.0);
@@ -60,6 +59,157 @@ void normalise(const SpectralProblem& p, SpectralState& x) {
 
 }  // namespace
 
+namespace {
+
+// The best coarse-band run for one source count, and what the runs did.
+struct CoarseSearch {
+  SpectralState x;
+  AlsReport report;
+  std::vector<std::string> start_kind;
+  std::vector<double> start_vaf;
+  std::vector<double> final_vaf;
+  std::vector<std::vector<double>> marginal_round_vaf;
+  int best_start = 0;
+};
+
+// Rounds of per-DOF delay multistarts (anechoic_als.h: multistart_delays) each followed by ALS,
+// on x in place, while a round lowers the SSE by more than the ALS tolerance. Returns the rounds
+// run.
+int multistart_rounds(const SpectralProblem& p, SpectralState& x, AlsReport& report,
+                      const AnechoicOptions& o, const AlsSettings& als, std::uint64_t stream) {
+  int rounds = 0;
+  for (int round = 0; round < o.multistart_rounds && o.delay_multistarts > 0; ++round) {
+    SpectralState y = x;
+    multistart_delays(p, y, o.delay_multistarts,
+                      o.seed ^ (0x9e3779b97f4a7c15ULL * (stream * 64 + round + 1)), o.threads);
+    AlsReport r;
+    refine(p, y, als, r);
+    ++rounds;
+    if (r.sse() >= report.sse() - o.tolerance * p.sst) break;
+    x = std::move(y);
+    report = std::move(r);
+  }
+  return rounds;
+}
+
+// Screened random starts: `count` states with random source spectra (complex normal / k, the
+// 1/k fall-off of gait spectra), random delays and least-squares weights, each refined by
+// `screen_iterations` ALS iterations; the best `keep` of them, in order of SSE.
+std::vector<SpectralState> screened_random_starts(const SpectralProblem& p, int sources, int count,
+                                                  int keep, int screen_iterations,
+                                                  std::uint64_t seed, const AlsSettings& als) {
+  std::vector<std::pair<double, SpectralState>> runs;
+  for (int c = 0; c < count; ++c) {
+    SeededRandom rng(seed, 1000 + static_cast<std::uint64_t>(sources) * 100 + c);
+    SpectralState x;
+    x.s.resize(sources, p.harmonics);
+    for (int j = 0; j < sources; ++j)
+      for (int k = 0; k < p.harmonics; ++k)
+        x.s(j, k) = std::complex<double>(rng.normal(), rng.normal()) / static_cast<double>(k + 1);
+    x.tau.resize(p.dofs, sources);
+    for (int i = 0; i < p.dofs; ++i)
+      for (int j = 0; j < sources; ++j) x.tau(i, j) = p.samples * rng.uniform();
+    x.w = Eigen::MatrixXd::Zero(p.rows(), sources);
+    solve_weights(p, x);
+    AlsSettings screen = als;
+    screen.max_iterations = screen_iterations;
+    AlsReport r;
+    refine(p, x, screen, r);
+    runs.emplace_back(r.sse(), std::move(x));
+  }
+  std::stable_sort(runs.begin(), runs.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<SpectralState> out;
+  for (int c = 0; c < keep && c < static_cast<int>(runs.size()); ++c) out.push_back(std::move(runs[c].second));
+  return out;
+}
+
+constexpr int kRandomKind = -2;
+constexpr int kGrowKind = -1;
+constexpr int kPcaKind = 0;
+constexpr int kStagewiseKind = 1;  // 2 + r: marginal start r
+
+// Starts for `sources` on the coarse problem p, each refined by ALS, until the best is confirmed
+// (o.confirmations runs within o.agreement of it) or o.max_runs ran. With grow starts the search
+// for sources - 1 runs first (recursively) and its best, plus one source, is the first start.
+CoarseSearch search_coarse(const TrialSet& trials, const SpectralProblem& p, int k0, int sources,
+                           const AnechoicOptions& o, const AlsSettings& als) {
+  CoarseSearch out;
+  const int rows = p.rows();
+  const bool use_pca = o.pca_start && sources <= std::min(rows, p.samples - 1);
+  std::vector<int> kinds;
+  SpectralState fewer;
+  if (o.grow_start && sources > 1) {
+    fewer = search_coarse(trials, p, k0, sources - 1, o, als).x;
+    kinds.push_back(kGrowKind);
+  }
+  std::vector<SpectralState> randoms;
+  if (o.random_starts > 0) {
+    randoms = screened_random_starts(p, sources, o.random_starts, o.screened_keep,
+                                     o.screen_iterations, o.seed, als);
+    for (std::size_t r = 0; r < randoms.size(); ++r) kinds.push_back(kRandomKind);
+  }
+  if (o.stagewise_start) kinds.push_back(kStagewiseKind);
+  for (int r = 0; r < o.restarts; ++r) {
+    if (r == 2 && use_pca) kinds.push_back(kPcaKind);
+    kinds.push_back(2 + r);
+  }
+  if (use_pca && o.restarts < 3) kinds.push_back(kPcaKind);
+  if (kinds.empty()) throw std::invalid_argument("anechoic: need at least one start");
+  std::size_t next_random = 0;
+  const auto make_start = [&](int kind) {
+    if (kind == kRandomKind) return randoms[next_random++];
+    if (kind == kGrowKind) {
+      AlsSettings joint = als;
+      joint.max_iterations = o.stagewise_iterations;
+      return start_grow(p, fewer, joint);
+    }
+    if (kind == kPcaKind) return start_from_model(p, pca_model(stacked_svd(trials), sources));
+    if (kind == kStagewiseKind) {
+      AlsSettings joint = als;
+      joint.max_iterations = o.stagewise_iterations;
+      return start_stagewise(p, sources, joint);
+    }
+    MarginalSettings ms;
+    ms.sources = sources;
+    ms.harmonics = k0;
+    ms.rounds = o.marginal_rounds;
+    ms.nmf = o.nmf;
+    MarginalStart m = start_from_marginals(p, ms, o.seed, static_cast<std::uint64_t>(kind - 2));
+    std::vector<double> round_vaf;
+    for (double e : m.sse_per_round) round_vaf.push_back(to_vaf(p, e));
+    out.marginal_round_vaf.push_back(round_vaf);
+    return m.state;
+  };
+  std::vector<double> finals;
+  const double agree = o.agreement * p.sst;
+  for (std::size_t c = 0; c < kinds.size(); ++c) {
+    SpectralState start = make_start(kinds[c]);
+    out.start_kind.push_back(kinds[c] == kRandomKind      ? "random"
+                             : kinds[c] == kGrowKind      ? "grow"
+                             : kinds[c] == kPcaKind       ? "pca"
+                             : kinds[c] == kStagewiseKind ? "stagewise"
+                                                          : "marginal");
+    out.start_vaf.push_back(to_vaf(p, spectral_sse(p, start)));
+    AlsReport r;
+    refine(p, start, als, r);
+    finals.push_back(r.sse());
+    out.final_vaf.push_back(to_vaf(p, r.sse()));
+    if (c == 0 || r.sse() < out.report.sse()) {
+      out.x = std::move(start);
+      out.report = std::move(r);
+      out.best_start = static_cast<int>(c);
+    }
+    const double best = out.report.sse();
+    const auto agreeing =
+        std::count_if(finals.begin(), finals.end(), [&](double e) { return e <= best + agree; });
+    if (agreeing >= o.confirmations || static_cast<int>(finals.size()) >= o.max_runs) break;
+  }
+  return out;
+}
+
+}  // namespace
+
 AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   const GroupMeans data = group_means(trials);
   const int rows = data.groups * data.dofs;
@@ -69,18 +219,23 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   if (o.restarts < 0) throw std::invalid_argument("anechoic: restarts < 0");
   if (o.max_harmonic < 0) throw std::invalid_argument("anechoic: max_harmonic < 0");
   if (o.max_iterations < 0) throw std::invalid_argument("anechoic: negative iteration count");
+  if (o.coarse_harmonics < 1) throw std::invalid_argument("anechoic: coarse_harmonics < 1");
+  if (o.confirmations < 1) throw std::invalid_argument("anechoic: confirmations < 1");
+  if (o.delay_multistarts < 0 || o.multistart_rounds < 0)
+    throw std::invalid_argument("anechoic: negative multistart count");
   const int k_all = max_harmonic(data.samples);
   const int k = o.max_harmonic == 0 ? k_all : std::min(o.max_harmonic, k_all);
   const int k0 = std::min(energy_band(data, o.energy_fraction), k);
-  // The starts run on the coarse band 1..kc (the energy band, at least kMinCoarseHarmonics),
-  // where an ALS iteration is several times cheaper; the winner is then refined on 1..k.
-  const int kc = std::min(k, std::max(k0, kMinCoarseHarmonics));
+  // The starts run on the coarse band 1..kc (the energy band, at least coarse_harmonics), where
+  // an ALS iteration is several times cheaper; the winner is then refined on 1..k.
+  const int kc = std::min(k, std::max(k0, o.coarse_harmonics));
   const SpectralProblem p = spectral_problem(data, kc);
   const SpectralProblem full = spectral_problem(data, k);
 
   AnechoicFit fit;
   fit.harmonics = k;
   fit.marginal_harmonics = k0;
+  fit.coarse_harmonics = kc;
 
   AlsSettings als;
   als.max_iterations = o.max_iterations;
@@ -88,74 +243,26 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   als.reseat_every = o.reseat_every;
   als.threads = o.threads;
 
-  // Starts in order, each made when needed: stagewise, marginal 0 and 1, PCA, marginal 2...
-  // (measured on the synthetic problems: stagewise found the planted solution most often with
-  // 3 groups, the marginal starts with 6 groups; PCA less often in both).
-  const bool use_pca = o.pca_start && o.sources <= std::min(rows, data.samples - 1);
-  std::vector<int> kinds;  // 0 PCA, 1 stagewise, 2 + r marginal r
-  if (o.stagewise_start) kinds.push_back(1);
-  for (int r = 0; r < o.restarts; ++r) {
-    if (r == 2 && use_pca) kinds.push_back(0);
-    kinds.push_back(2 + r);
-  }
-  if (use_pca && o.restarts < 3) kinds.push_back(0);
-  if (kinds.empty()) throw std::invalid_argument("anechoic: need at least one start");
-  const auto make_start = [&](int kind) {
-    if (kind == 0) return start_from_model(p, pca_model(stacked_svd(trials), o.sources));
-    if (kind == 1) {
-      AlsSettings joint = als;
-      joint.max_iterations = o.stagewise_iterations;
-      return start_stagewise(p, o.sources, joint);
-    }
-    MarginalSettings ms;
-    ms.sources = o.sources;
-    ms.harmonics = k0;
-    ms.rounds = o.marginal_rounds;
-    ms.nmf = o.nmf;
-    MarginalStart m = start_from_marginals(p, ms, o.seed, static_cast<std::uint64_t>(kind - 2));
-    std::vector<double> round_vaf;
-    for (double e : m.sse_per_round) round_vaf.push_back(to_vaf(p, e));
-    fit.marginal_round_vaf.push_back(round_vaf);
-    return m.state;
-  };
-  // Each start is refined to convergence; the runs stop early once two of them agree on the
-  // best VAF (within `agreement`): with local minima scattered far below the global one (as on
-  // every synthetic problem we measured), two runs landing on the same lowest value have almost
-  // surely found it.
-  SpectralState x;
-  AlsReport report;
-  std::vector<double> finals;
-  const double agree = o.agreement * p.sst;
-  for (std::size_t c = 0; c < kinds.size(); ++c) {
-    SpectralState start = make_start(kinds[c]);
-    fit.start_kind.push_back(kinds[c] == 0 ? "pca" : kinds[c] == 1 ? "stagewise" : "marginal");
-    fit.start_vaf.push_back(to_vaf(p, spectral_sse(p, start)));
-    AlsReport r;
-    refine(p, start, als, r);
-    finals.push_back(r.sse());
-    fit.final_vaf.push_back(to_vaf(p, r.sse()));
-    if (c == 0 || r.sse() < report.sse()) {
-      x = std::move(start);
-      report = std::move(r);
-      fit.best_start = static_cast<int>(c);
-    }
-    const double best = report.sse();
-    const auto agreeing =
-        std::count_if(finals.begin(), finals.end(), [&](double e) { return e <= best + agree; });
-    if (agreeing >= 2 || static_cast<int>(finals.size()) >= o.max_runs) break;
-  }
-  fit.coarse_vaf = to_vaf(p, report.sse());
+  CoarseSearch coarse = search_coarse(trials, p, k0, o.sources, o, als);
+  fit.start_kind = std::move(coarse.start_kind);
+  fit.start_vaf = std::move(coarse.start_vaf);
+  fit.final_vaf = std::move(coarse.final_vaf);
+  fit.marginal_round_vaf = std::move(coarse.marginal_round_vaf);
+  fit.best_start = coarse.best_start;
+  fit.coarse_vaf = to_vaf(p, coarse.report.sse());
+  SpectralState x = std::move(coarse.x);
+  AlsReport report = std::move(coarse.report);
   // Full band: the sources' higher harmonics from least squares given the weights and delays,
   // then ALS on all harmonics (history restarts: a different SSE, the full band's).
-  const auto lift = [&](const SpectralState& coarse) {
-    SpectralState y = coarse;
+  const auto lift = [&](const SpectralState& c) {
+    SpectralState y = c;
     y.s = Eigen::MatrixXcd::Zero(o.sources, k);
-    y.s.leftCols(kc) = coarse.s;
+    y.s.leftCols(kc) = c.s;
     if (k > kc) solve_sources(full, y);
     return y;
   };
-  // The delays were placed on the coarse band: the full band only polishes (no reseats, whose
-  // exhaustive form is costly with many harmonics and gained < 1e-4 VAF on the real data).
+  // The full band polishes without the periodic and stalled reseats (their exhaustive form is
+  // costly with many harmonics); the per-DOF delay multistarts below re-place the delays.
   AlsSettings fine = als;
   fine.max_iterations = o.fine_iterations;
   fine.reseat_every = 0;
@@ -165,9 +272,13 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
     report = AlsReport{};
     refine(full, x, fine, report);
   }
+  // Delay re-placement on the full band: every DOF's delays from delay_multistarts random
+  // starts, then ALS; repeated while a round lowers the SSE by more than the ALS tolerance.
+  fit.multistart_rounds_run = multistart_rounds(full, x, report, o, fine, 0);
   // Never worse than PCA: if the result fits worse than PCA with as many components (the PCA
   // start was not run, or PCA's components use harmonics above the coarse band), the PCA start
   // refined on the full band is tried and taken if better.
+  const bool use_pca = o.pca_start && o.sources <= std::min(rows, data.samples - 1);
   if (use_pca) {
     const double pca_vaf = pca_training_vaf(trials, o.sources).back();
     if (to_vaf(full, report.sse()) < pca_vaf) {

@@ -4,13 +4,14 @@
 // sources s_j and delays tau_ij shared by all trials and groups, weights W^g and mean m^g per
 // group (trial_set.h), circular delays in samples (spectrum.h: tau > 0 delays the source),
 // sources band-limited to harmonics 1..K.
-// Pipeline: starts from PCA (zero delays), stagewise (anechoic_starts.h) and the Wigner-Ville
-// marginals (anechoic_marginals.h, eq. 1-2 on the harmonics holding energy_fraction of the
-// energy), each refined by alternating least squares (anechoic_als.h) on a coarse band until two
-// runs agree on the best fit (or max_runs ran); the best is refined on the full band.
-// The ALS has local minima: on synthetic mixtures with 3 groups (styles) the planted solution
-// was found in ~90% of problems, with 6 groups in all, with one group (shared weights) and 3-4
-// sources of few harmonics rarely (tests/learning/anechoic_test.cpp and the learner's report).
+// Pipeline (docs/learner.md, "Global search"): on a coarse band (the energy band, at least
+// coarse_harmonics), a grow start (the best fit with one source fewer plus one), screened random
+// starts, stagewise (anechoic_starts.h), Wigner-Ville marginal (anechoic_marginals.h, eq. 1-2) and
+// PCA starts, each refined by alternating least squares (anechoic_als.h), until the best is
+// confirmed by a second run or max_runs ran; the best is refined on the full band, with rounds of
+// per-DOF delay multistarts. The ALS has local minima: on planted walks of the real size with one
+// style the planted sources are not found (VAF 0.996-0.998), with four styles in half the seeds
+// (tests/learning/demixing/anechoic_planted_test.cpp).
 // The result is normalised: unit-RMS sources, delays with (weighted circular) mean zero per
 // source, wrapped into (-T/2, T/2], signs with a positive sum of cubed weights, sources ordered
 // by the variance they carry (mixture_model.h: canonicalize_sources).
@@ -54,10 +55,27 @@ struct AnechoicOptions {
   // run.
   int max_iterations = 300;
   int max_runs = 4;
-  // The starts are refined on the coarse band (harmonics 1..max(energy band, 4)), which is
-  // several times cheaper per iteration; the best is then refined for at most this many ALS
-  // iterations on the full band (1..max_harmonic), without delay reseats.
+  // The starts are refined on the coarse band (harmonics 1..max(energy band, coarse_harmonics)),
+  // which is several times cheaper per iteration; the best is then refined for at most
+  // fine_iterations ALS iterations on the full band (1..max_harmonic), without delay reseats.
+  // Below 6 harmonics the coarse band's delays of walking-like sources fall into a wrong basin
+  // (docs/learner.md, "Global search").
+  int coarse_harmonics = 6;
   int fine_iterations = 100;
+  // Grow start: the best fit with sources - 1 (searched first, recursively) plus one source fitted
+  // to its residual, run before the other starts.
+  bool grow_start = true;
+  // Screened random starts: random_starts random states, each refined by screen_iterations ALS
+  // iterations; the best screened_keep of them run as starts (after the grow start).
+  int random_starts = 12;
+  int screened_keep = 2;
+  int screen_iterations = 15;
+  // The best run is confirmed when this many runs (itself included) end within `agreement`.
+  int confirmations = 2;
+  // Full-band delay re-placement: per round, every DOF's delays from this many random starts
+  // (anechoic_als.h: multistart_delays), then ALS; rounds stop when one gains < tolerance.
+  int delay_multistarts = 16;
+  int multistart_rounds = 3;
   // ALS stops when an iteration raises the VAF by less than this (1e-6: further iterations
   // change sources by < 1e-3 correlation on our synthetic mixtures, and real data are noisier).
   double tolerance = 1e-6;
@@ -88,6 +106,8 @@ struct AnechoicFit {
   int rejected_steps = 0;
   bool converged = false;
   int marginal_harmonics = 0;  // K0 of eq. (1)-(2)
+  int coarse_harmonics = 0;    // Kc, the band of the starts
+  int multistart_rounds_run = 0;
   int harmonics = 0;           // K, the band of the sources
 };
 

@@ -7,6 +7,7 @@
 
 #include "demixing/delay_search.h"
 #include "demixing/parallel_for.h"
+#include "demixing/seeded_random.h"
 
 namespace crowdsynth::learn {
 
@@ -45,6 +46,9 @@ constexpr double kExtrapolationMax = 8.0;
 // Coordinate passes of solve_delays' per-DOF search: one pass per ALS iteration (the ALS loop
 // repeats it).
 constexpr int kDelayPasses = 1;
+// Coordinate passes per multistart (multistart_delays): each pass moves every delay to its best
+// place given the others, so a random start settles within a few; 8 is a bound, not tuned.
+constexpr int kMultistartPasses = 8;
 
 void store_dof(const SpectralProblem& p, const DofSpectra& d, const Eigen::VectorXd& tau, int i,
                SpectralState& x) {
@@ -133,6 +137,29 @@ void reseat_delays(const SpectralProblem& p, SpectralState& x, double factor, bo
     double e = 0.0;
     const Eigen::VectorXd tau = reseat_dof(d, branches, &e);
     if (e < now[static_cast<std::size_t>(i)]) store_dof(p, d, tau, i, x);
+  });
+}
+
+void multistart_delays(const SpectralProblem& p, SpectralState& x, int starts, std::uint64_t seed,
+                       int threads) {
+  const int n = x.sources();
+  parallel_for(p.dofs, threads, [&](int i) {
+    const DofSpectra d = dof_spectra(p, x, i);
+    Eigen::VectorXd best = x.tau.row(i).transpose();
+    double best_e = dof_residual(d, best);
+    const double start_e = best_e;
+    SeededRandom rng(seed, static_cast<std::uint64_t>(i));
+    for (int s = 0; s < starts; ++s) {
+      Eigen::VectorXd tau(n);
+      for (int j = 0; j < n; ++j) tau[j] = p.samples * rng.uniform();
+      polish_delays(d, tau, true, kMultistartPasses);
+      const double e = dof_residual(d, tau);
+      if (e < best_e) {
+        best_e = e;
+        best = tau;
+      }
+    }
+    if (best_e < start_e) store_dof(p, d, best, i, x);
   });
 }
 

@@ -8,6 +8,7 @@
 // so the recorded SSE history never increases. An extrapolation step along the last
 // iteration's change speeds up the slow "swamps" of ALS; delay re-placement steps escape
 // local minima of single DOFs.
+#include <cstdint>
 #include <vector>
 
 #include "demixing/spectral_problem.h"
@@ -34,6 +35,15 @@ void solve_delays(const SpectralProblem& p, SpectralState& x, int threads = 1);
 // error drops. Unchecked.
 void reseat_delays(const SpectralProblem& p, SpectralState& x, double factor, bool exhaustive,
                    int max_dofs, int threads = 1);
+
+// Per-DOF delay multistart: for every DOF, `starts` delay vectors drawn uniformly over the cycle
+// (stream (seed, DOF index) of seeded_random.h), each polished by coordinate passes
+// (delay_search.h: polish_delays); the best replaces the DOF's delays and weights if it lowers
+// the DOF's residual. Unlike reseat_delays it tries every DOF, not only outliers: a DOF whose
+// delays are all off by a similar amount fits no worse than the median. Unchecked (with the
+// sources fixed no DOF's residual increases, so the SSE does not).
+void multistart_delays(const SpectralProblem& p, SpectralState& x, int starts, std::uint64_t seed,
+                       int threads = 1);
 
 // Source spectra given weights and delays: an n x n complex least-squares problem per harmonic
 // (X_r(k) = sum_j w_rj exp(-i 2 pi k tau_ij / T) S_j(k) is linear in S_j(k)). Unchecked.

@@ -37,6 +37,16 @@ SpectralState rank_one_start(const SpectralProblem& q) {
   return x;
 }
 
+AlsSettings one_source_settings(const AlsSettings& joint) {
+  AlsSettings one;
+  one.max_iterations = kOneSourceIterations;
+  one.tolerance = joint.tolerance;
+  one.reseat_every = 0;  // one source: every delay search is already global
+  one.reseat_when_stalled = false;
+  one.threads = joint.threads;
+  return one;
+}
+
 void append_source(SpectralState& x, const SpectralState& one) {
   const Eigen::Index n = x.s.rows();
   SpectralState y;
@@ -68,6 +78,24 @@ SpectralState start_from_model(const SpectralProblem& p, const MixtureModel& mod
   return x;
 }
 
+SpectralState start_grow(const SpectralProblem& p, const SpectralState& fewer,
+                         const AlsSettings& joint) {
+  if (fewer.s.cols() != p.harmonics || fewer.w.rows() != p.rows() || fewer.tau.rows() != p.dofs ||
+      fewer.sources() >= p.rows()) {
+    throw std::invalid_argument("grow: the smaller model does not match the problem");
+  }
+  SpectralProblem residual = p;
+  residual.y = p.y - model_spectra(p, fewer);
+  SpectralState s = rank_one_start(residual);
+  AlsReport r1;
+  refine(residual, s, one_source_settings(joint), r1);
+  SpectralState x = fewer;
+  append_source(x, s);
+  AlsReport rj;
+  refine(p, x, joint, rj);
+  return x;
+}
+
 SpectralState start_stagewise(const SpectralProblem& p, int sources, const AlsSettings& joint) {
   if (sources < 1 || sources > p.rows()) {
     throw std::invalid_argument("stagewise: sources must be 1..rows");
@@ -77,12 +105,7 @@ SpectralState start_stagewise(const SpectralProblem& p, int sources, const AlsSe
   x.w.resize(p.rows(), 0);
   x.tau.resize(p.dofs, 0);
   SpectralProblem residual = p;
-  AlsSettings one;
-  one.max_iterations = kOneSourceIterations;
-  one.tolerance = joint.tolerance;
-  one.reseat_every = 0;  // one source: every delay search is already global
-  one.reseat_when_stalled = false;
-  one.threads = joint.threads;
+  const AlsSettings one = one_source_settings(joint);
   for (int m = 0; m < sources; ++m) {
     if (m > 0) residual.y = p.y - model_spectra(p, x);
     SpectralState s = rank_one_start(residual);

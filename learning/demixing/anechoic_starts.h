@@ -19,4 +19,11 @@ SpectralState start_from_model(const SpectralProblem& p, const MixtureModel& mod
 // 1 <= sources <= problem rows.
 SpectralState start_stagewise(const SpectralProblem& p, int sources, const AlsSettings& joint);
 
+// Grow start: a fitted model with one source fewer plus one new source, fitted to its residual as
+// in the stagewise start, then all sources refined jointly by `joint`. Throws
+// std::invalid_argument when `fewer` does not match the problem or already has as many sources
+// as the problem has rows.
+SpectralState start_grow(const SpectralProblem& p, const SpectralState& fewer,
+                         const AlsSettings& joint);
+
 }  // namespace crowdsynth::learn

@@ -1,5 +1,6 @@
 #include "pipeline/learn_config.h"
 
+#include <cstdint>
 #include <map>
 #include <set>
 
@@ -48,15 +49,51 @@ std::string non_empty_string(const json& j, const char* key, const std::filesyst
 }
 
 int get_int(const json& j, const char* key, int fallback, int lo, int hi,
-            const std::filesystem::path& src) {
+            const std::filesystem::path& src, const std::string& at = "") {
   if (!j.contains(key)) return fallback;
   const json& v = j.at(key);
   const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
   if (!v.is_number_integer())
-    fail(src, key, "must be an integer in " + range + ", got " + v.dump());
+    fail(src, at + key, "must be an integer in " + range + ", got " + v.dump());
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+    fail(src, at + key, v.dump() + " is outside " + range);
   const auto x = v.get<long long>();
-  if (x < lo || x > hi) fail(src, key, std::to_string(x) + " is outside " + range);
+  if (x < lo || x > hi) fail(src, at + key, std::to_string(x) + " is outside " + range);
   return static_cast<int>(x);
+}
+
+// "search": the anechoic global search's settings (demixing/anechoic.h: AnechoicOptions), each
+// optional, defaulting to AnechoicOptions'. Ranges: wide enough for any study, narrow enough
+// that a typo (a delay multistart count of 16000) cannot make a run take hours.
+AnechoicSearch parse_search(const json& j, const std::filesystem::path& src) {
+  const std::string at = "search.";
+  if (!j.is_object()) fail(src, "search", "must be an object");
+  check_fields(j,
+               {"comment", "coarse_harmonics", "grow", "restarts", "max_runs", "confirmations",
+                "delay_multistarts", "multistart_rounds", "seed"},
+               src, at);
+  AnechoicSearch s;
+  AnechoicOptions& o = s.options;
+  o.coarse_harmonics = get_int(j, "coarse_harmonics", o.coarse_harmonics, 1, 64, src, at);
+  o.restarts = get_int(j, "restarts", o.restarts, 0, 32, src, at);
+  o.max_runs = get_int(j, "max_runs", o.max_runs, 1, 64, src, at);
+  o.confirmations = get_int(j, "confirmations", o.confirmations, 1, 64, src, at);
+  o.delay_multistarts = get_int(j, "delay_multistarts", o.delay_multistarts, 0, 256, src, at);
+  o.multistart_rounds = get_int(j, "multistart_rounds", o.multistart_rounds, 0, 32, src, at);
+  if (j.contains("grow")) {
+    if (!j["grow"].is_boolean()) fail(src, at + "grow", "must be true or false");
+    o.grow_start = j["grow"].get<bool>();
+  }
+  if (!o.grow_start && !o.stagewise_start && !o.pca_start && o.restarts == 0)
+    fail(src, at + "restarts", "0 with grow false leaves no start (stagewise and PCA are on)");
+  if (j.contains("seed")) {
+    const json& v = j["seed"];
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
+      fail(src, at + "seed", "must be a non-negative integer, got " + v.dump());
+    o.seed = v.get<std::uint64_t>();
+    s.seed_given = true;
+  }
+  return s;
 }
 
 bool valid_style_name(const std::string& name) {
@@ -89,12 +126,13 @@ LearnConfig parse_learn_config(const std::string& text, const std::filesystem::p
                                const std::filesystem::path& mocap_dir) {
   const json j = parse_json_input(text, path.string());
   if (!j.is_object()) fail(path, "(top level)", "must be an object");
-  check_fields(j, {"samples_per_cycle", "sources", "styles", "comment"}, path, "");
+  check_fields(j, {"samples_per_cycle", "sources", "styles", "search", "comment"}, path, "");
 
   LearnConfig c;
   c.source = path;
   c.samples_per_cycle = get_int(j, "samples_per_cycle", 64, 16, 1024, path);
   c.sources = get_int(j, "sources", 3, 1, 16, path);
+  if (j.contains("search")) c.search = parse_search(j["search"], path);
   const json& styles = member(j, "styles", path, "");
   if (!styles.is_array() || styles.empty()) fail(path, "styles", "must be a non-empty array");
   std::set<std::string> names;

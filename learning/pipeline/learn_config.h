@@ -9,7 +9,13 @@
 //         "comment": "...",             // optional
 //         "clips": [ { "file": "lasagnaphil-gengine_cmu16-retargeted-30fps/16_15_walk.bvh",
 //                      "map": "cmu16_retargeted", "held_out": false }, ... ] }, ... ]
+//     "search": { "coarse_harmonics": 6, "grow": true, "restarts": 4, "max_runs": 4,
+//                 "confirmations": 2, "delay_multistarts": 16, "multistart_rounds": 3,
+//                 "seed": 1 }       // optional, each field too: the anechoic global search
 //   }
+// "search" sets the demixing's global search (demixing/anechoic.h: AnechoicOptions, and
+// docs/learner.md); its defaults are the measured good ones. `crowdsynth learn --seed` overrides
+// "seed".
 // "file" is relative to the mocap folder (--mocap, $CROWDSYNTH_MOCAP_DIR or ../shared/mocap) and
 // names an existing file; no file may be listed twice. "map" is either a name, meaning
 // <config folder>/joint_maps/<map>.json, or a path to a map file (it contains a '/' or ends in
@@ -24,6 +30,7 @@
 
 #include "data/canonical_skeleton.h"
 #include "data/mocap_dataset.h"
+#include "demixing/anechoic.h"
 
 namespace crowdsynth::learn {
 
@@ -42,11 +49,17 @@ struct LearnStyle {
   std::string field;  // "styles[s]"
 };
 
+struct AnechoicSearch {
+  AnechoicOptions options;  // sources and threads are set by the pipeline
+  bool seed_given = false;  // "seed" was in the file
+};
+
 struct LearnConfig {
   std::filesystem::path source;  // the config file
   int samples_per_cycle = 64;
   int sources = 3;
   std::vector<LearnStyle> styles;
+  AnechoicSearch search;
 
   // Training (held_out == false) or held-out clips as data-set entries.
   std::vector<MocapClipEntry> entries(bool held_out) const;

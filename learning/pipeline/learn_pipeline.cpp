@@ -41,10 +41,11 @@ void write_report(const LearnRun& o, const LearnConfig& config, const MocapDatas
                   const AnechoicFit& fit, double data_seconds,
                   double fit_seconds, const Stopwatch& elapsed) {
   LearningReport report;
+  const std::uint64_t seed = fit_options.seed;
   report.run.config = o.config.string();
   report.run.samples_per_cycle = config.samples_per_cycle;
   report.run.sources = config.sources;
-  report.run.seed = o.seed;
+  report.run.seed = seed;
   report.run.fit = fit;
   report.run.fit_options = fit_options;
   report.run.data_seconds = data_seconds;
@@ -54,8 +55,8 @@ void write_report(const LearnRun& o, const LearnConfig& config, const MocapDatas
   report.held_out_skipped = held.skipped;
   report.straight_style = kStraightStyle;
   report.options = default_sweep_options();
-  report.options.anechoic.seed = o.seed;
-  report.options.fastica.seed = o.seed;
+  report.options.anechoic.seed = seed;
+  report.options.fastica.seed = seed;
   const double t0 = elapsed();
   std::fprintf(stderr, "learn: report sweep (n = 1..%d, 3 methods, raw and unit variance, %s and all styles)\n",
                report.options.max_sources, kStraightStyle);
@@ -79,6 +80,7 @@ void run_learn_pipeline(const LearnRun& o) {
   const Stopwatch elapsed;
   LearnConfig config = load_learn_config(o.config, o.mocap);
   if (o.sources > 0) config.sources = o.sources;
+  if (o.seed) config.search.options.seed = *o.seed;
 
   std::fprintf(stderr, "learn: %zu styles from %s\n", config.styles.size(), o.config.c_str());
   MocapDatasetOptions dopt;
@@ -103,9 +105,8 @@ void run_learn_pipeline(const LearnRun& o) {
   }
   const double data_seconds = elapsed();
 
-  AnechoicOptions aopt;
+  AnechoicOptions aopt = config.search.options;
   aopt.sources = config.sources;
-  aopt.seed = o.seed;
   AnechoicFit fit = fit_anechoic(data.trials, aopt);
   std::fprintf(stderr, "learn: anechoic n=%d: training VAF %.4f after %d iterations (%.1f s)\n", config.sources,
                fit.training_vaf, fit.iterations, elapsed());

@@ -5,6 +5,7 @@
 // Progress goes to stderr, the one-line summaries ("wrote ...") to stdout.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace crowdsynth::learn {
@@ -14,7 +15,8 @@ struct LearnRun {
   std::filesystem::path mocap;   // the mocap folder the config's paths are relative to
   std::filesystem::path out;     // the model file to write (temporary name, then renamed)
   int sources = 0;               // 0: the config's
-  std::uint64_t seed = 1;        // seed of the demixing starts
+  // Seed of the demixing starts; empty: the config's "search.seed" (default 1).
+  std::optional<std::uint64_t> seed;
   std::filesystem::path report;  // empty: no learning report; else its folder
 };
 

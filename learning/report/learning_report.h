@@ -116,7 +116,8 @@ struct SweepOptions {
 // then PCA (zero delays), both run (max_runs 2); at most 100 coarse-band ALS iterations each, no
 // periodic delay reseating (reseat_every 0; the ALS still reseats when it stalls); the better one
 // refined by at most 50 full-band iterations; one thread per fit (the cases run in parallel,
-// SweepOptions::threads). Held-out delay refits run at most 30 alternations (RefitOptions: 200).
+// SweepOptions::threads); none of the model fit's grow or random starts or delay multistarts,
+// and the 4-harmonic coarse band minimum of learner 0.3 (docs/learner.md). Held-out delay refits run at most 30 alternations (RefitOptions: 200).
 // FastICA keeps its defaults. Measured on the default config, 2 shared cores: learner 0.2 (the
 // final start selection), the sweep's n = 8 anechoic fits + refits take 1.8-2.6 s (straight) and
 // 7-9 s (all styles), the whole sweep 30 s; all-styles n = 3 training VAF 0.2906 with these options

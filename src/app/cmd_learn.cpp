@@ -19,6 +19,7 @@ struct LearnOptions {
   std::string mocap;
   int sources = 0;  // 0: the config's
   uint64_t seed = 1;
+  bool seed_given = false;  // --seed was on the command line (else the config's "search.seed")
   std::string report;  // empty: no learning report
 };
 
@@ -50,7 +51,7 @@ int run_learn(const LearnOptions& o) {
   run.mocap = mocap;
   run.out = o.out;
   run.sources = o.sources;
-  run.seed = o.seed;
+  if (o.seed_given) run.seed = o.seed;
   run.report = o.report;
   learn::run_learn_pipeline(run);
   return kExitOk;
@@ -65,10 +66,14 @@ Command add_learn_command(CLI::App& parent) {
   sub->add_option("--out", o->out, "Model file to write")->check(non_empty_path())->capture_default_str();
   sub->add_option("--mocap", o->mocap, "Motion-capture folder (default $CROWDSYNTH_MOCAP_DIR or ../shared/mocap)");
   sub->add_option("--sources", o->sources, "Number of sources (overrides the config)")->check(integer_range(1, 16));
-  sub->add_option("--seed", o->seed, "Seed of the demixing restarts")->check(seed_value())->capture_default_str();
+  sub->add_option("--seed", o->seed, "Seed of the demixing restarts (default: the config's search.seed, else 1)")
+      ->check(seed_value());
   sub->add_option("--report", o->report,
                   "Also write a learning report (anechoic vs PCA vs FastICA VAF tables, JSON, plots) to this folder")->check(non_empty_path());
-  return {sub, [o] { return run_learn(*o); }};
+  return {sub, [o, sub] {
+            o->seed_given = sub->count("--seed") > 0;
+            return run_learn(*o);
+          }};
 }
 
 }  // namespace crowdsynth

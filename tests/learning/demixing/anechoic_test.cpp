@@ -328,6 +328,8 @@ TEST(Anechoic, BadOptionsThrow) {
   o.restarts = 0;
   o.pca_start = false;
   o.stagewise_start = false;
+  o.grow_start = false;
+  o.random_starts = 0;
   EXPECT_THROW(fit_anechoic(s.trials, o), std::invalid_argument);
   o = AnechoicOptions{};
   o.energy_fraction = 0.0;

@@ -73,5 +73,50 @@ TEST(LearnConfig, BadConfigsNameTheFileAndField) {
             std::string::npos);
 }
 
+constexpr const char* kStyles = R"("styles": [{"name": "a", "clips": [{"file": "walk.bvh", "map": "map"}]}])";
+
+std::string with_search(const std::string& search) {
+  return std::string("{") + kStyles + R"(, "search": )" + search + "}";
+}
+
+TEST(LearnConfig, SearchSettingsDefaultToTheFittersAndAreRead) {
+  const std::filesystem::path dir = config_folder();
+  const AnechoicOptions defaults;
+  const LearnConfig d = parse_learn_config(std::string("{") + kStyles + "}", dir / "config.json", dir / "mocap");
+  EXPECT_EQ(d.search.options.coarse_harmonics, defaults.coarse_harmonics);
+  EXPECT_EQ(d.search.options.delay_multistarts, defaults.delay_multistarts);
+  EXPECT_FALSE(d.search.seed_given);
+  const LearnConfig c = parse_learn_config(
+      with_search(R"({"coarse_harmonics": 8, "grow": false, "restarts": 2, "max_runs": 6, "confirmations": 3,
+                      "delay_multistarts": 4, "multistart_rounds": 1, "seed": 18446744073709551615})"),
+      dir / "config.json", dir / "mocap");
+  const AnechoicOptions& o = c.search.options;
+  EXPECT_EQ(o.coarse_harmonics, 8);
+  EXPECT_FALSE(o.grow_start);
+  EXPECT_EQ(o.restarts, 2);
+  EXPECT_EQ(o.max_runs, 6);
+  EXPECT_EQ(o.confirmations, 3);
+  EXPECT_EQ(o.delay_multistarts, 4);
+  EXPECT_EQ(o.multistart_rounds, 1);
+  EXPECT_EQ(o.seed, 18446744073709551615ull);
+  EXPECT_TRUE(c.search.seed_given);
+}
+
+TEST(LearnConfig, BadSearchSettingsNameTheirField) {
+  const auto expect = [](const std::string& search, const std::string& what) {
+    const std::string e = error_of(with_search(search));
+    EXPECT_NE(e.find("config.json: " + what), std::string::npos) << search << " -> " << e;
+  };
+  expect("3", "search: must be an object");
+  expect(R"({"coarse": 6})", "search.coarse: unknown field");
+  expect(R"({"coarse_harmonics": 0})", "search.coarse_harmonics: 0 is outside 1..64");
+  expect(R"({"coarse_harmonics": 6.5})", "search.coarse_harmonics: must be an integer");
+  expect(R"({"delay_multistarts": 16000})", "search.delay_multistarts: 16000 is outside 0..256");
+  expect(R"({"max_runs": 18446744073709551615})", "search.max_runs: 18446744073709551615 is outside 1..64");
+  expect(R"({"grow": 1})", "search.grow: must be true or false");
+  expect(R"({"seed": -1})", "search.seed: must be a non-negative integer");
+  expect(R"({"seed": 1.5})", "search.seed: must be a non-negative integer");
+}
+
 }  // namespace
 }  // namespace crowdsynth::learn

@@ -1,0 +1,73 @@
+// The anechoic global search on planted mixtures of the real problem's size
+// (tests/learning/demixing/planted_walk.h: 58 DOFs, 32 moving, walking-like spectra, integer and
+// fractional delays). What the search reaches today (docs/learner.md, "Planted solutions"):
+// VAF >= 0.995 on every seed; with four styles sharing the sources the planted solution (VAF >=
+// 0.9995, every source correlating >= 0.99 with its true one up to order, sign, scale and shift)
+// in half the seeds; with one style in none (local minima of the sources).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+#include "demixing/anechoic.h"
+#include "learning/demixing/planted_walk.h"
+#include "learning/demixing/synthetic_mixture.h"
+
+namespace crowdsynth::learn {
+namespace {
+
+struct PlantedCase {
+  int sources;
+  int styles;
+  int seeds;
+};
+
+// The sanitizer build runs 2 seeds a case (tests/CMakeLists.txt sets CROWDSYNTH_PLANTED_SEEDS:
+// a fit takes ~10x longer there).
+int seed_count(int release_seeds) {
+  if (const char* env = std::getenv("CROWDSYNTH_PLANTED_SEEDS"); env && *env)
+    return std::min(release_seeds, std::atoi(env));
+  return release_seeds;
+}
+
+// Fits every seed; returns how many found the planted solution. Every fit must reach `min_vaf`.
+int planted_found(const PlantedCase& c, double min_vaf) {
+  const int seeds = seed_count(c.seeds);
+  int found = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    test::PlantedWalkSpec spec;
+    spec.sources = c.sources;
+    spec.styles = c.styles;
+    spec.seed = static_cast<std::uint64_t>(seed);
+    const test::PlantedWalk w = test::make_planted_walk(spec);
+    AnechoicOptions o;
+    o.sources = c.sources;
+    const AnechoicFit fit = fit_anechoic(w.trials, o);
+    const test::SourceMatch match = test::match_sources(fit.model.sources, w.truth.sources);
+    const bool ok = fit.training_vaf >= 0.9995 && match.min_correlation >= 0.99;
+    found += ok ? 1 : 0;
+    std::printf("  n=%d styles=%d seed %d: VAF %.6f (coarse band %.6f), min source correlation %.4f, "
+                "best start %s%s\n",
+                c.sources, c.styles, seed, fit.training_vaf, fit.coarse_vaf, match.min_correlation,
+                fit.start_kind[static_cast<std::size_t>(fit.best_start)].c_str(), ok ? ", planted" : "");
+    EXPECT_GE(fit.training_vaf, min_vaf) << "seed " << seed;
+  }
+  return found;
+}
+
+TEST(AnechoicPlanted, OneStyleFitsWell) {
+  // Measured 0.9955-0.9984 over 10 seeds.
+  planted_found({3, 1, 4}, 0.995);
+}
+
+TEST(AnechoicPlanted, FourStylesSharingSourcesFindThePlantedSolutionInHalfTheSeeds) {
+  // Measured: seeds 2 and 3 of 1-4 planted (VAF 0.999998, 1.000000), 1 and 4 at 0.9954, 0.9960.
+  const int found = planted_found({3, 4, 4}, 0.995);
+  if (seed_count(4) >= 4) {
+    EXPECT_GE(found, 2);
+  }
+}
+
+}  // namespace
+}  // namespace crowdsynth::learn
