@@ -27,6 +27,9 @@
 // - rms_outlier_factor = 2.5: among duration-accepted cycles of CMU-16 + 100STYLE the distance to
 //   the clip's mean cycle / the clip median is 1.54 at the 90th, 2.0 at the 95th percentile and
 //   2.32 at most, so 2.5 keeps all genuine walking and catches gross mis-segmentations.
+// - rms_outlier_floor = 0.005: the clip median distances of the default config's clips with two or
+//   more cycles are 0.017-0.051 (CMU-16) and 0.12-0.15 (100STYLE), so the floor (0.3 degrees) never
+//   keeps a cycle of real data the factor would reject as more than 2.5 x such a median.
 namespace crowdsynth::learn {
 namespace {
 
@@ -141,6 +144,20 @@ FootContacts foot_contacts(const CanonicalMotion& motion, const GaitCycleOptions
       if (g == 0) continue;  // contact since the clip start: the strike time is unknown
       if (s - g <= min_run && (t.strikes.empty() || g > t.strikes.back())) t.strikes.push_back(g);
     }
+    // Contact margin of frame f: < 0 in contact (either point below both thresholds).
+    const auto margin = [&](int f) {
+      const auto point = [&](double h, double v) {
+        return std::max(h / options.contact_height_m, v / options.contact_speed_mps) - 1.0;
+      };
+      return std::min(point(t.ankle_height[f], t.ankle_speed[f]),
+                      point(t.toe_height[f], t.toe_speed[f]));
+    };
+    for (int g : t.strikes) {
+      const double before = margin(g - 1), at = margin(g);
+      // Run cleaning can start a run on a frame outside the raw test: then the frame itself.
+      const double u = before > 0.0 && at < 0.0 ? before / (before - at) : 1.0;
+      t.strike_times.push_back(g - 1 + u);
+    }
     return t;
   };
   fc.left = track(la, lt);
@@ -177,7 +194,8 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
     throw std::invalid_argument(motion.source + ": motion and joint-angle track differ in length");
   if (options.samples < 4) throw std::invalid_argument("gait cycles: samples must be >= 4");
   if (!(options.min_duration_ratio < options.max_duration_ratio) ||
-      !(options.rms_outlier_factor > 0) || std::isnan(options.min_speed_mps))
+      !(options.rms_outlier_factor > 0) || !(options.rms_outlier_floor >= 0) ||
+      std::isnan(options.min_speed_mps))
     throw std::invalid_argument("gait cycles: invalid outlier thresholds");
   ClipCycles out;
   out.source = motion.source;
@@ -185,6 +203,7 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
   out.contacts = foot_contacts(motion, options);
   const FootContacts& fc = out.contacts;
   const std::vector<int>& ls = fc.left.strikes;
+  const std::vector<double>& lt = fc.left.strike_times;
   const double dt = motion.frame_time;
   const double rad2deg = 180.0 / std::numbers::pi;
 
@@ -192,8 +211,10 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
     GaitCycle c;
     c.start_frame = ls[i];
     c.end_frame = ls[i + 1];
+    c.start_time = lt[i];
+    c.end_time = lt[i + 1];
     const int a = c.start_frame, b = c.end_frame, len = b - a;
-    c.duration_s = len * dt;
+    c.duration_s = (c.end_time - c.start_time) * dt;
     c.curvature_deg = (track.heading[b] - track.heading[a]) * rad2deg;
     c.yaw_rate_dps = c.curvature_deg / c.duration_s;
     double speed = 0.0, lst = 0.0, rst = 0.0;
@@ -221,7 +242,7 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
       }
     c.closure_rms = std::sqrt((track.dofs.col(b) - track.dofs.col(a)).squaredNorm() /
                               static_cast<double>(track.dofs.rows()));
-    c.x = resample_cycle(track.dofs, a, b, options.samples, options.close_cycles);
+    c.x = resample_cycle(track.dofs, c.start_time, c.end_time, options.samples, options.close_cycles);
     out.cycles.push_back(std::move(c));
   }
   if (out.cycles.empty()) return out;
@@ -261,7 +282,8 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
   out.median_distance = median(dist);
   if (kept >= 3) {
     for (GaitCycle& c : out.cycles)
-      if (c.accepted && c.distance_to_mean > options.rms_outlier_factor * out.median_distance) {
+      if (c.accepted && c.distance_to_mean > options.rms_outlier_factor * out.median_distance &&
+          c.distance_to_mean > options.rms_outlier_floor) {
         c.accepted = false;
         c.rejection = "RMS distance to the clip's mean cycle " +
                       std::to_string(c.distance_to_mean) + " is " +

@@ -31,6 +31,9 @@ struct GaitCycleOptions {
   // Cycles whose RMS distance (over all DOFs and samples, DOF units) to the clip's mean cycle is
   // above this factor x the clip's median distance are rejected (needs >= 3 cycles in the clip).
   double rms_outlier_factor = 2.5;
+  // ... and above this absolute floor (DOF units: rad, m), so that cycles which repeat almost
+  // exactly (a clean synthetic walk: distances ~1e-13) are not rejected for their rounding.
+  double rms_outlier_floor = 0.005;
   // Subtract the linear drift end - start over each cycle so the resampled cycle is exactly
   // periodic (sample T would equal sample 0); the drift is reported per cycle.
   bool close_cycles = true;
@@ -44,6 +47,10 @@ struct FootContactTrack {
   std::vector<double> toe_speed;     // m/s (3-D)
   std::vector<uint8_t> contact;      // ankle or toe in contact (after run cleaning)
   std::vector<int> strikes;          // frames where a contact run starts (heel strikes)
+  // The same strikes in fractional frames: where the contact test's margin (the larger of height
+  // / contact_height_m and speed / contact_speed_mps, minus 1, of the better foot point) crosses
+  // zero between the frame before the strike and the strike frame, linearly interpolated.
+  std::vector<double> strike_times;
 };
 
 struct FootContacts {
@@ -58,6 +65,10 @@ FootContacts foot_contacts(const CanonicalMotion& motion, const GaitCycleOptions
 struct GaitCycle {
   int start_frame = 0;  // left heel strike
   int end_frame = 0;    // next left heel strike (= next cycle's start_frame)
+  // The strikes in fractional frames (FootContactTrack::strike_times): the cycle is resampled
+  // from start_time to end_time, and duration_s is their difference.
+  double start_time = 0.0;
+  double end_time = 0.0;
   double duration_s = 0.0;
   double speed_mps = 0.0;         // mean forward speed, canonical body
   double source_speed_mps = 0.0;  // the same in the source performer's metres (speed / scale)

@@ -120,7 +120,8 @@ std::vector<SpectralState> screened_random_starts(const SpectralProblem& p, int 
   std::stable_sort(runs.begin(), runs.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<SpectralState> out;
-  for (int c = 0; c < keep && c < static_cast<int>(runs.size()); ++c) out.push_back(std::move(runs[c].second));
+  for (int c = 0; c < keep && c < static_cast<int>(runs.size()); ++c)
+    out.push_back(std::move(runs[c].second));
   return out;
 }
 

@@ -35,11 +35,12 @@ class Stopwatch {
   Clock::time_point start_ = Clock::now();
 };
 
-// The learning report (learning_report.h): sweep of anechoic / PCA / FastICA, markdown, JSON, plots.
+// The learning report (learning_report.h): sweep of anechoic / PCA / FastICA, markdown, JSON,
+// plots.
 void write_report(const LearnRun& o, const LearnConfig& config, const MocapDataset& data,
                   const HeldOutDataset& held, const AnechoicOptions& fit_options,
-                  const AnechoicFit& fit, double data_seconds,
-                  double fit_seconds, const Stopwatch& elapsed) {
+                  const AnechoicFit& fit, double data_seconds, double fit_seconds,
+                  const Stopwatch& elapsed) {
   LearningReport report;
   const std::uint64_t seed = fit_options.seed;
   report.run.config = o.config.string();
@@ -58,20 +59,24 @@ void write_report(const LearnRun& o, const LearnConfig& config, const MocapDatas
   report.options.anechoic.seed = seed;
   report.options.fastica.seed = seed;
   const double t0 = elapsed();
-  std::fprintf(stderr, "learn: report sweep (n = 1..%d, 3 methods, raw and unit variance, %s and all styles)\n",
-               report.options.max_sources, kStraightStyle);
+  std::fprintf(
+      stderr,
+      "learn: report sweep (n = 1..%d, 3 methods, raw and unit variance, %s and all styles)\n",
+      report.options.max_sources, kStraightStyle);
   report.cases = sweep_cases(data, held.data, kStraightStyle, report.options);
   report.sweep_seconds = elapsed() - t0;
   for (const SweepCase& c : report.cases)
     for (const ClaimCheck& k : c.claims)
-      if (k.measure == "training, pooled cycles" || k.measure == "held-out, pooled, weights + delays refit")
-        std::fprintf(stderr, "  %-10s %-13s %-40s anechoic n=3 %.4f vs PCA n=6 %.4f: %s\n", c.data.c_str(),
-                     c.unit_variance ? "unit variance" : "raw", k.measure.c_str(), k.anechoic_3, k.pca_6,
-                     k.reached ? "reached" : "not reached");
+      if (k.measure == "training, pooled cycles" ||
+          k.measure == "held-out, pooled, weights + delays refit")
+        std::fprintf(stderr, "  %-10s %-13s %-40s anechoic n=3 %.4f vs PCA n=6 %.4f: %s\n",
+                     c.data.c_str(), c.unit_variance ? "unit variance" : "raw", k.measure.c_str(),
+                     k.anechoic_3, k.pca_6, k.reached ? "reached" : "not reached");
   const WrittenReport written = write_learning_report(report, o.report);
-  for (const std::string& w : written.warnings) std::fprintf(stderr, "learn: warning: %s\n", w.c_str());
-  std::printf("wrote the learning report to %s (%zu files; sweep %.1f s, total %.1f s)\n", o.report.c_str(),
-              written.files.size(), report.sweep_seconds, elapsed());
+  for (const std::string& w : written.warnings)
+    std::fprintf(stderr, "learn: warning: %s\n", w.c_str());
+  std::printf("wrote the learning report to %s (%zu files; sweep %.1f s, total %.1f s)\n",
+              o.report.c_str(), written.files.size(), report.sweep_seconds, elapsed());
 }
 
 }  // namespace
@@ -88,28 +93,32 @@ void run_learn_pipeline(const LearnRun& o) {
   MocapDataset data = build_training_dataset(config, dopt);
   for (const ClipReport& c : data.report.clips)
     if (!c.no_cycle_reason.empty())
-      std::fprintf(stderr, "learn: warning: %s (style '%s') gives no training cycle: %s\n", c.path.c_str(),
-                   c.style.c_str(), c.no_cycle_reason.c_str());
+      std::fprintf(stderr, "learn: warning: %s (style '%s') gives no training cycle: %s\n",
+                   c.path.c_str(), c.style.c_str(), c.no_cycle_reason.c_str());
   for (const StyleReport& s : data.report.styles)
-    std::fprintf(stderr, "  %-12s %3d cycles from %zu clips, %.2f s/cycle, %.2f m/s, %+.1f deg/cycle\n",
-                 s.name.c_str(), s.cycles, s.clips.size(), s.mean_duration_s, s.mean_speed_mps, s.mean_curvature_deg);
-  std::fprintf(stderr, "learn: %zu trials, %zu DOFs kept, %zu dropped, %zu cycles rejected (%.1f s)\n",
+    std::fprintf(stderr,
+                 "  %-12s %3d cycles from %zu clips, %.2f s/cycle, %.2f m/s, %+.1f deg/cycle\n",
+                 s.name.c_str(), s.cycles, s.clips.size(), s.mean_duration_s, s.mean_speed_mps,
+                 s.mean_curvature_deg);
+  std::fprintf(stderr,
+               "learn: %zu trials, %zu DOFs kept, %zu dropped, %zu cycles rejected (%.1f s)\n",
                data.trials.size(), data.report.kept_dofs.size(), data.report.dropped.size(),
                data.report.rejected.size(), elapsed());
   HeldOutDataset held;
   if (!o.report.empty()) {
     held = build_held_out_dataset(config.entries(true), dopt, data.report);
-    std::fprintf(stderr, "learn: %zu held-out cycles from %zu clips (%.1f s)\n", held.data.trials.size(),
-                 held.data.report.clips.size(), elapsed());
-    for (const std::string& s : held.skipped) std::fprintf(stderr, "learn: warning: held-out %s\n", s.c_str());
+    std::fprintf(stderr, "learn: %zu held-out cycles from %zu clips (%.1f s)\n",
+                 held.data.trials.size(), held.data.report.clips.size(), elapsed());
+    for (const std::string& s : held.skipped)
+      std::fprintf(stderr, "learn: warning: held-out %s\n", s.c_str());
   }
   const double data_seconds = elapsed();
 
   AnechoicOptions aopt = config.search.options;
   aopt.sources = config.sources;
   AnechoicFit fit = fit_anechoic(data.trials, aopt);
-  std::fprintf(stderr, "learn: anechoic n=%d: training VAF %.4f after %d iterations (%.1f s)\n", config.sources,
-               fit.training_vaf, fit.iterations, elapsed());
+  std::fprintf(stderr, "learn: anechoic n=%d: training VAF %.4f after %d iterations (%.1f s)\n",
+               config.sources, fit.training_vaf, fit.iterations, elapsed());
   const double fit_seconds = elapsed() - data_seconds;
 
   nlohmann::json prov;
@@ -130,22 +139,24 @@ void run_learn_pipeline(const LearnRun& o) {
   const std::vector<double> shifts = level_stance_floor(model, kCanonicalStanceAnkleHeight);
   std::fprintf(stderr, "learn: stance floor, root height moved by");
   for (size_t s = 0; s < shifts.size(); ++s)
-    std::fprintf(stderr, "%s %s %+.1f cm", s ? "," : "", model.styles[s].name.c_str(), shifts[s] * 100.0);
+    std::fprintf(stderr, "%s %s %+.1f cm", s ? "," : "", model.styles[s].name.c_str(),
+                 shifts[s] * 100.0);
   std::fprintf(stderr, "\n");
   // Dynamic primitives: one epsilon-SVR per (DOF, source) from the oscillator state to the
   // delayed source, baked into the lookup table the runtime samples.
   SvrMapSet maps = train_svr_maps(model);
   model.lut = bake_synergy_lut(maps, kDefaultLutResolution);
-  std::fprintf(stderr, "learn: %zu SVR maps trained (%.1f s) and baked at %ux%u (%.1f s)\n", maps.maps.size(),
-               maps.train_seconds, model.lut.resolution, model.lut.resolution, elapsed());
+  std::fprintf(stderr, "learn: %zu SVR maps trained (%.1f s) and baked at %ux%u (%.1f s)\n",
+               maps.maps.size(), maps.train_seconds, model.lut.resolution, model.lut.resolution,
+               elapsed());
   const std::filesystem::path& out = o.out;
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   save_model(out, model);
-  std::printf("wrote %s (%ju bytes, %zu styles, %u sources, %zu learned DOFs) in %.1f s\n", out.c_str(),
-              static_cast<uintmax_t>(std::filesystem::file_size(out)), model.styles.size(), model.sources,
-              model.learned_count(), elapsed());
-  if (!o.report.empty()) write_report(o, config, data, held, aopt, fit, data_seconds, fit_seconds, elapsed);
+  std::printf("wrote %s (%ju bytes, %zu styles, %u sources, %zu learned DOFs) in %.1f s\n",
+              out.c_str(), static_cast<uintmax_t>(std::filesystem::file_size(out)),
+              model.styles.size(), model.sources, model.learned_count(), elapsed());
+  if (!o.report.empty())
+    write_report(o, config, data, held, aopt, fit, data_seconds, fit_seconds, elapsed);
 }
-
 
 }  // namespace crowdsynth::learn

@@ -66,7 +66,7 @@ TEST(GaitCycles, SyntheticWalkSegmentsAtTheKnownPeriod) {
     ASSERT_EQ(c.x.cols(), T);
     double worst = 0.0;
     for (int k = 0; k < T; ++k) {
-      const double t = (c.start_frame + 60.0 * k / T) / w.fps;
+      const double t = (c.start_time + (c.end_time - c.start_time) * k / T) / w.fps;
       const double ph = std::fmod(t / w.period_s, 1.0);
       worst = std::max(worst, std::abs(c.x(joint_dof(kLFemur), k) +
                                        w.hip_amplitude_rad * testing::swing_profile(ph)));
@@ -77,6 +77,42 @@ TEST(GaitCycles, SyntheticWalkSegmentsAtTheKnownPeriod) {
     }
     EXPECT_LT(worst, 2e-3) << "resampled cycle vs analytic";
   }
+}
+
+// Cycles that repeat exactly but for rounding differ from the mean cycle by ~1e-13: the outlier
+// rule's absolute floor keeps them even when the factor alone (here 0.5, so that every cycle at
+// or above the median would go) rejects them.
+TEST(GaitCycles, ExactlyRepeatingCyclesAreNoOutliers) {
+  testing::SyntheticWalk w;
+  const BvhClip clip =
+      parse_bvh(testing::synthetic_walk_bvh(w), "synthetic.bvh", LengthUnit::Centimetres);
+  GaitCycleOptions o = in_place_options();
+  o.rms_outlier_factor = 0.5;
+  const Prepared kept = prepare(clip, identity_joint_map(), o);
+  ASSERT_EQ(kept.cycles.cycles.size(), 5u);
+  EXPECT_EQ(kept.cycles.accepted(), 5);
+  EXPECT_LT(kept.cycles.median_distance, 1e-6);
+  EXPECT_GT(kept.cycles.median_distance, 0.0);
+  o.rms_outlier_floor = 0.0;
+  const Prepared strict = prepare(clip, identity_joint_map(), o);
+  EXPECT_LT(strict.cycles.accepted(), 5) << "without the floor, rounding decides";
+}
+
+// A clean walk of 12 cycles whose period is no whole number of frames (1.07 s at 30 fps): the
+// strikes fall between frames, so whole-frame cycles jitter by a frame and one was rejected as an
+// outlier (3.1 x the median distance); cut at the interpolated strike times all 12 are kept, and
+// every cycle lasts the period.
+TEST(GaitCycles, TwelveCyclesBetweenFramesGiveTwelveCycles) {
+  testing::SyntheticWalk w;
+  w.fps = 30.0;
+  w.period_s = 1.07;
+  w.duration_s = 0.2 + 13 * w.period_s;
+  const BvhClip clip =
+      parse_bvh(testing::synthetic_walk_bvh(w), "synthetic.bvh", LengthUnit::Centimetres);
+  const Prepared p = prepare(clip, identity_joint_map(), in_place_options());
+  ASSERT_EQ(p.cycles.cycles.size(), 12u);
+  EXPECT_EQ(p.cycles.accepted(), 12);
+  for (const GaitCycle& c : p.cycles.cycles) EXPECT_NEAR(c.duration_s, w.period_s, 0.01);
 }
 
 // With the default options the same cycles are found but every one is rejected: a walk in place

@@ -47,10 +47,11 @@ int planted_found(const PlantedCase& c, double min_vaf) {
     const test::SourceMatch match = test::match_sources(fit.model.sources, w.truth.sources);
     const bool ok = fit.training_vaf >= 0.9995 && match.min_correlation >= 0.99;
     found += ok ? 1 : 0;
-    std::printf("  n=%d styles=%d seed %d: VAF %.6f (coarse band %.6f), min source correlation %.4f, "
-                "best start %s%s\n",
-                c.sources, c.styles, seed, fit.training_vaf, fit.coarse_vaf, match.min_correlation,
-                fit.start_kind[static_cast<std::size_t>(fit.best_start)].c_str(), ok ? ", planted" : "");
+    std::printf(
+        "  n=%d styles=%d seed %d: VAF %.6f (coarse band %.6f), min source correlation %.4f, "
+        "best start %s%s\n",
+        c.sources, c.styles, seed, fit.training_vaf, fit.coarse_vaf, match.min_correlation,
+        fit.start_kind[static_cast<std::size_t>(fit.best_start)].c_str(), ok ? ", planted" : "");
     EXPECT_GE(fit.training_vaf, min_vaf) << "seed " << seed;
   }
   return found;

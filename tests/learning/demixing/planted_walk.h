@@ -21,7 +21,7 @@ struct PlantedWalkSpec {
   int moving = 32;   // DOFs 0..moving-1 move; the rest hold a constant posture
   int samples = 64;  // T
   int sources = 3;
-  int styles = 1;    // groups, sharing sources and delays
+  int styles = 1;  // groups, sharing sources and delays
   int trials_per_style = 2;
   std::uint64_t seed = 1;
 };
