@@ -185,7 +185,9 @@ add_library(crowdsynth_gpu INTERFACE)
 target_link_libraries(crowdsynth_gpu INTERFACE crowdsynth_render crowdsynth_core)
 
 # --- learn: offline learner (Eigen, FFTW, libsvm) ---------------------------------------------
-file(GLOB CROWDSYNTH_LEARN_SOURCES CONFIGURE_DEPENDS learning/*.cpp)
+# One folder per stage (docs/learner.md): data/ (mocap -> trials),
+# demixing/ (anechoic, PCA, FastICA), primitives/ (source maps, LUT, model), report/, pipeline/.
+file(GLOB CROWDSYNTH_LEARN_SOURCES CONFIGURE_DEPENDS learning/*/*.cpp)
 add_library(crowdsynth_learn STATIC ${CROWDSYNTH_LEARN_SOURCES})
 target_include_directories(crowdsynth_learn PUBLIC learning ${LIBSVM_INCLUDE_DIR})
 target_link_libraries(crowdsynth_learn PUBLIC crowdsynth_core Eigen3::Eigen PkgConfig::FFTW3

@@ -32,11 +32,18 @@ endif()
 set(GPU_TEST_ENV "VK_DRIVER_FILES=${CROWDSYNTH_LAVAPIPE_ICD}" "CROWDSYNTH_VALIDATION=sync"
   "VK_LOADER_LAYERS_DISABLE=" "LP_NUM_THREADS=2")
 
-file(GLOB TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)
+# tests/learning mirrors learning/'s stage folders (tests/learning/<stage>/<unit>_test.cpp); its
+# tests keep the names learning/<unit>.
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp learning/*/*_test.cpp)
 foreach(src ${TEST_SOURCES})
   get_filename_component(unit ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(module ${dir} NAME)
+  get_filename_component(parent ${dir} DIRECTORY)
+  get_filename_component(parent ${parent} NAME)
+  if(parent STREQUAL "learning")
+    set(module learning)
+  endif()
   set(target ${module}_${unit})
   add_executable(${target} ${src})
   target_link_libraries(${target} PRIVATE GTest::gtest_main crowdsynth_warnings)
@@ -69,6 +76,9 @@ if(CROWDSYNTH_SANITIZE)
     "GTEST_FILTER=-Navigation.CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound")
   set_property(TEST crowd/crowd_behaviour_test APPEND PROPERTY ENVIRONMENT
     "GTEST_FILTER=-Synchronization.ThousandCoupledCharactersFallIntoStep")
+  # The planted-mixture searches: 2 seeds a case instead of 4 (each fit ~10x slower there).
+  set_property(TEST learning/anechoic_planted_test APPEND PROPERTY ENVIRONMENT
+    "CROWDSYNTH_PLANTED_SEEDS=2")
   # The stadium (480 steps of 10,000 characters) and march (600 steps of 1,000) goldens likewise;
   # the five smaller shipped scenes keep the sanitizer pass's render path covered.
   set_property(TEST app/shipped_scenes_golden_test APPEND PROPERTY ENVIRONMENT
