@@ -1,5 +1,5 @@
-// Measurements of the source maps f_ij (learning/svr_maps.h) and their baked LUT
-// (learning/lut_bake.h, src/anim/lut_sampling.h) on a model file; prints markdown tables to
+// Measurements of the source maps f_ij (learning/primitives/svr_maps.h) and their baked LUT
+// (learning/primitives/lut_bake.h, src/anim/lut_sampling.h) on a model file; prints markdown tables to
 // stdout. Not a test: the numbers feed kDefaultLutResolution and the SVR settings' comments.
 //   (a) training time, chosen hyper-parameters per source, held-out SVR error
 //   (b) LUT-vs-SVR error (max / RMS, degrees of joint angle) per resolution, and the chosen one

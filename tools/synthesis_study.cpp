@@ -32,7 +32,6 @@
 #include <string>
 #include <vector>
 
-#include "demixing/anechoic.h"
 #include "anim/forward_kinematics.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/oscillator_drive.h"
@@ -40,11 +39,12 @@
 #include "anim/synergy_crowd.h"
 #include "anim/synergy_mixing.h"
 #include "base/input_error.h"
-#include "io/model_file.h"
 #include "data/joint_angles.h"
-#include "pipeline/learn_config.h"
 #include "data/mocap_dataset.h"
+#include "demixing/anechoic.h"
 #include "demixing/pca.h"
+#include "io/model_file.h"
+#include "pipeline/learn_config.h"
 
 using namespace crowdsynth;
 using namespace crowdsynth::learn;

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "base/input_error.h"
 #include "data/canonical_skeleton.h"
 #include "data/gait_cycles.h"
-#include "io/input_error.h"
 #include "data/joint_angles.h"
 #include "data/trial_set.h"
 

@@ -5,7 +5,7 @@
 #include <functional>
 #include <numbers>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 
 namespace crowdsynth::learn {
 

@@ -24,7 +24,7 @@ double to_vaf(const SpectralProblem& p, double sse) {
   return p.sst > 0.0 ? 1.0 - sse / p.sst : (sse == 0.0 ? 1.0 : 0.0);
 }
 
-// Unit-RMS sources and mean-zero delays (section f of the brief; see anechoic.h).
+// Unit-RMS sources and mean-zero delays (see anechoic.h).
 void normalise(const SpectralProblem& p, SpectralState& x) {
   const int n = x.sources();
   for (int j = 0; j < n; ++j) {

@@ -1,5 +1,5 @@
 #pragma once
-// Anechoic demixing after Omlor & Giese (NIPS 2006; JMLR 12:1111-1148, 2011), ALGORITHMS.md 2:
+// Anechoic demixing after Omlor & Giese (NIPS 2006; JMLR 12:1111-1148, 2011), docs/algorithms.md section 2:
 //     x^g_i(t) = m^g_i + sum_j w^g_ij s_j(t - tau_ij)
 // sources s_j and delays tau_ij shared by all trials and groups, weights W^g and mean m^g per
 // group (trial_set.h), circular delays in samples (spectrum.h: tau > 0 delays the source),
@@ -44,7 +44,7 @@ struct AnechoicOptions {
   double agreement = 1e-4;
   // Joint ALS iterations after each source the stagewise start adds.
   int stagewise_iterations = 20;
-  // Harmonics for eq. (1)-(2): those holding this fraction of the energy (ALGORITHMS.md 2a).
+  // Harmonics for eq. (1)-(2): those holding this fraction of the energy (docs/algorithms.md section 2).
   double energy_fraction = 0.995;
   // Band limit of the sources (largest harmonic); 0: every harmonic below Nyquist, the same band
   // PCA and FastICA can use, so VAFs are comparable.

@@ -1,6 +1,6 @@
 #pragma once
-// Refinement of the anechoic model by alternating least squares on the residual (ALGORITHMS.md
-// 2c; close to FADA, Chiovetto, d'Avella & Giese): (i) signed weights given sources and delays,
+// Refinement of the anechoic model by alternating least squares on the residual (docs/algorithms.md section
+// 2; close to FADA, Chiovetto, d'Avella & Giese): (i) signed weights given sources and delays,
 // (ii) delays by circular cross-correlation, (iii) source spectra by linear least squares per
 // harmonic. All in the Fourier domain (spectral_problem.h), where fractional delays are exact
 // for band-limited sources and the residual equals the time-domain SSE of all trials.

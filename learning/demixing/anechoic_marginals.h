@@ -1,12 +1,12 @@
 #pragma once
 // The start of the anechoic demixer from the Wigner-Ville marginals (Omlor & Giese, NIPS 2006;
-// JMLR 12:1111-1148, 2011; ALGORITHMS.md 2a-b), on the harmonics 1..K0 that hold most of the
+// JMLR 12:1111-1148, 2011; docs/algorithms.md section 2), on the harmonics 1..K0 that hold most of the
 // energy (anechoic.h: energy_fraction):
 //   (1) |X_r(k)|^2 = sum_j w_rj^2 |S_j(k)|^2        -> NMF (nmf.h): |w_rj|, |S_j(k)|
 //   (2) |X_r|^2 d/dw arg X_r = sum_j w_rj^2 |S_j|^2 [d/dw arg S_j - tau_ij]
 //       -> linear least squares in the phase derivatives of the sources and the delays.
 // Sign of tau in (2): with our DFT (spectrum.h) a delay multiplies S_j(k) by exp(-i w_k tau),
-// so arg X = arg S - w tau and d/dw arg X = d/dw arg S - tau (the slides' "+ tau" belongs to
+// so arg X = arg S - w tau and d/dw arg X = d/dw arg S - tau (a "+ tau" in the literature belongs to
 // the opposite transform sign).
 // On the discrete harmonic grid, d/dw arg at k + 1/2 is the phase of the cross-spectrum
 // X(k+1) conj X(k) over 2 pi / T, weighted by |X(k+1) X(k)| in place of |X|^2 (both identities

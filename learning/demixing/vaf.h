@@ -1,6 +1,6 @@
 #pragma once
 // Variance accounted for: VAF = 1 - SSE / SST, SST taken about each row's own mean (so a model
-// that reproduces only each row's mean has VAF 0; ALGORITHMS.md section 2). Over a trial set the
+// that reproduces only each row's mean has VAF 0; docs/algorithms.md section 2). Over a trial set the
 // sums are pooled: SSE and SST add over trials, each trial's row about its own time mean.
 #include <Eigen/Dense>
 #include <vector>

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/strict_json.h"
+#include "base/input_error.h"
 #include "io/input_file.h"
-#include "io/input_error.h"
+#include "io/strict_json.h"
 
 namespace crowdsynth::learn {
 namespace {

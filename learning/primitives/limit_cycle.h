@@ -1,5 +1,5 @@
 #pragma once
-// One period of an uncoupled Van der Pol oscillator on its limit cycle (ALGORITHMS.md section 3,
+// One period of an uncoupled Van der Pol oscillator on its limit cycle (docs/algorithms.md section 3,
 // "Mapping"): the states the source maps f_ij are trained on, in the normalized coordinates the
 // runtime feeds them, (u, v) = (y / A, y' / (A w0)).
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Baking the source maps f_ij (svr_maps.h) into the model's SynergyLut (ALGORITHMS.md section 3)
+// Baking the source maps f_ij (svr_maps.h) into the model's SynergyLut (docs/algorithms.md section 3)
 // and measuring what the bake costs in accuracy: bilinear LUT lookup (src/anim/lut_sampling.h,
 // the GPU sampler's twin) against direct svm_predict.
 #include <cstdint>

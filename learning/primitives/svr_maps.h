@@ -1,5 +1,5 @@
 #pragma once
-// The source maps of ALGORITHMS.md section 3, "Mapping": for every learned DOF i and source j an
+// The source maps of docs/algorithms.md section 3, "Mapping": for every learned DOF i and source j an
 // epsilon-SVR with RBF kernel (libsvm) f_ij(u, v) ~ s_j(phi T - tau_ij), where (u, v) =
 // (y / A, y' / (A w0)) is the normalized state of source j's oscillator and phi its cycle fraction
 // (limit_cycle.h). Offline only: the runtime samples the baked LUT (lut_bake.h,

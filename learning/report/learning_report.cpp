@@ -9,7 +9,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "demixing/pca.h"
 #include "demixing/vaf.h"
 

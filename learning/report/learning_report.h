@@ -1,5 +1,5 @@
 #pragma once
-// The learning report (ALGORITHMS.md 2, "Quality"): anechoic demixing vs PCA vs FastICA, VAF for
+// The learning report (docs/algorithms.md section 2, "Quality"): anechoic demixing vs PCA vs FastICA, VAF for
 // n = 1..max_sources on training and held-out gait cycles, raw and unit-variance DOFs, straight
 // walking alone and the multi-style stack; plus what went into the data set and how the learner
 // ran. Computation here; markdown/JSON in learning_report_write.h, plots in

@@ -153,7 +153,7 @@ std::string report_markdown(const LearningReport& r, const std::vector<std::stri
   std::ostringstream md;
   const LearnerRun& run = r.run;
   md << "# Learning report\n\n";
-  md << "Anechoic demixing vs PCA vs FastICA (ALGORITHMS.md 2). VAF = 1 - SSE/SST, SST about each "
+  md << "Anechoic demixing vs PCA vs FastICA (docs/algorithms.md section 2). VAF = 1 - SSE/SST, SST about each "
         "cycle's row mean. *Pooled*: over every gait cycle (capped by the cycle-to-cycle scatter: the "
         "*ceiling* 1 - within-style scatter / SST). *Mean cycles*: the per-style mean cycles the paper "
         "fits. *Held-out*: the method's sources frozen (anechoic: and its delays, (W); or delays "

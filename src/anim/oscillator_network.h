@@ -41,7 +41,7 @@ struct OscillatorParams {
   // normalize y by the amplitude (docs/algorithms.md section 3), so only the ratio matters.
   double k = 1.0;
   // Eigenfrequency (rad/s) a new character starts with: 2 pi / T_cycle, T_cycle = 1.05 s, the
-  // middle of the CMU-16 straight-walk clip medians (0.9-1.2 s, learning/gait_cycles.cpp). The
+  // middle of the CMU-16 straight-walk clip medians (0.9-1.2 s, learning/data/gait_cycles.cpp). The
   // learner measures the cycle of each model; this default stands in until a model says otherwise.
   // Per-character values live in OscillatorState::w0 (following changes cadence).
   double w0 = 2.0 * std::numbers::pi / 1.05;

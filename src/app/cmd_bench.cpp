@@ -21,7 +21,6 @@
 #include "app/scene_run.h"
 #include "base/input_error.h"
 #include "io/bvh.h"
-#include "base/input_error.h"
 #include "io/bvh_playback.h"
 #include "io/model_file.h"
 #include "io/png_writer.h"

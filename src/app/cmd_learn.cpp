@@ -8,7 +8,7 @@
 
 #include "app/command.h"
 #include "app/output_check.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "pipeline/learn_pipeline.h"
 
 namespace crowdsynth {

@@ -10,7 +10,6 @@
 
 #include "base/input_error.h"
 #include "io/atomic_file.h"
-#include "base/input_error.h"
 #include "io/input_file.h"
 
 namespace crowdsynth {

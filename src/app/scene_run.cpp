@@ -11,7 +11,6 @@
 #include "crowd/scene_runner.h"
 #include "gpu/gpu_crowd_animation.h"
 #include "io/crowd_state.h"
-#include "base/input_error.h"
 #include "io/input_file.h"
 #include "io/model_file.h"
 #include "io/readable_number.h"

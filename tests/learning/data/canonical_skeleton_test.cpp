@@ -5,9 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "io/bvh.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "data/retarget_to_canonical.h"
+#include "io/bvh.h"
 #include "support/test_data.h"
 
 namespace crowdsynth::learn {

@@ -7,11 +7,11 @@
 #include <fstream>
 #include <limits>
 
-#include "io/bvh.h"
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "data/retarget_to_canonical.h"
-#include "support/test_data.h"
+#include "io/bvh.h"
 #include "learning/data/synthetic_walk.h"
+#include "support/test_data.h"
 
 namespace crowdsynth::learn {
 namespace {

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "anim/forward_kinematics.h"
+#include "base/input_error.h"
 #include "data/canonical_skeleton.h"
 #include "io/bvh.h"
-#include "io/input_error.h"
-#include "support/test_data.h"
 #include "learning/data/synthetic_walk.h"
+#include "support/test_data.h"
 
 namespace crowdsynth::learn {
 namespace {

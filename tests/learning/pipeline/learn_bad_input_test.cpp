@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
-#include "pipeline/learn_config.h"
+#include "base/input_error.h"
 #include "data/mocap_dataset.h"
+#include "pipeline/learn_config.h"
 #include "support/test_data.h"
 
 namespace crowdsynth::learn {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/input_error.h"
+#include "base/input_error.h"
 #include "pipeline/learn_config.h"
 #include "support/test_data.h"
 
