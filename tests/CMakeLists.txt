@@ -76,9 +76,10 @@ if(CROWDSYNTH_SANITIZE)
     "GTEST_FILTER=-Navigation.CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound")
   set_property(TEST crowd/crowd_behaviour_test APPEND PROPERTY ENVIRONMENT
     "GTEST_FILTER=-Synchronization.ThousandCoupledCharactersFallIntoStep")
-  # The planted-mixture searches: 2 seeds a case instead of 4 (each fit ~10x slower there).
+  # The planted-mixture searches: 2 seeds a case instead of 4 (each fit ~10x slower there), and
+  # a VAF floor of 0.99 (clang's rounding lands in other local minima; see the test).
   set_property(TEST learning/anechoic_planted_test APPEND PROPERTY ENVIRONMENT
-    "CROWDSYNTH_PLANTED_SEEDS=2")
+    "CROWDSYNTH_PLANTED_SEEDS=2" "CROWDSYNTH_PLANTED_MIN_VAF=0.99")
   # The stadium (480 steps of 10,000 characters) and march (600 steps of 1,000) goldens likewise;
   # the five smaller shipped scenes keep the sanitizer pass's render path covered.
   set_property(TEST app/shipped_scenes_golden_test APPEND PROPERTY ENVIRONMENT

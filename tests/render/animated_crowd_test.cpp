@@ -332,8 +332,9 @@ TEST_F(AnimatedCrowdTest, ComputeSkinningMatchesTheCpuTwin) {
 
 // Compute skinning, vertex skinning, and a pool too small for the frame (some characters found
 // room, which ones depending on the atomics' order; the frame is then drawn vertex-skinned
-// throughout) draw the same image, byte for byte: both paths skin with the same function
-// (precise, so that the compute and the vertex stage round alike; on lavapipe they do).
+// throughout) draw the same image, byte for byte but for exact depth ties between figures (see
+// below): both paths skin with the same function (precise, so that the compute and the vertex
+// stage round alike; on lavapipe they do).
 TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
   CrowdInput c = near_and_far_crowd(model_, 400, cam, 27);
@@ -362,13 +363,20 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   EXPECT_EQ(pooled_m, (std::array<uint32_t, gpu::kLodLevels>{})) << "an overflowed frame is drawn vertex-skinned";
   EXPECT_EQ(all_v, all);
   EXPECT_EQ(all_m, all);
+  // Pixels that differ. The order of the characters within a list follows the cull pass's
+  // atomics, so where two figures' fragments tie exactly in depth either may win: seen as one
+  // pixel (3 bytes) in 2 of about 25 runs of this test. More than that is a skinning difference.
+  const size_t pixels = pooled_img.size() / 4;
   size_t differ_v = 0, differ_m = 0;
-  for (size_t i = 0; i < pooled_img.size(); ++i) {
-    differ_v += pooled_img[i] != vertex_img[i];
-    differ_m += vertex_img[i] != mixed_img[i];
+  for (size_t i = 0; i < pixels; ++i) {
+    const uint8_t* a = &pooled_img[4 * i];
+    const uint8_t* b = &vertex_img[4 * i];
+    const uint8_t* m = &mixed_img[4 * i];
+    differ_v += !std::equal(a, a + 4, b);
+    differ_m += !std::equal(b, b + 4, m);
   }
-  EXPECT_EQ(differ_v, 0u) << "bytes differ between compute and vertex skinning";
-  EXPECT_EQ(differ_m, 0u) << "bytes differ between vertex skinning and an overflowed frame";
+  EXPECT_LE(differ_v, 2u) << "pixels differ between compute and vertex skinning";
+  EXPECT_LE(differ_m, 2u) << "pixels differ between vertex skinning and an overflowed frame";
 }
 
 // The small levels of detail lit per vertex (kVertexLitLevels) against the same frame lit per
