@@ -105,20 +105,10 @@ glm::vec3 centroid_of(const CrowdSimulation& sim) {
   return glm::vec3(sum.x, 0.0f, sum.y);
 }
 
-float extent_of(const CrowdSetup& setup) {
-  glm::vec2 lo(1e30f), hi(-1e30f);
-  for (const CharacterControl& c : setup.controls) {
-    lo = glm::min(lo, c.position);
-    hi = glm::max(hi, c.position);
-  }
-  return std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
-}
-
-
 }  // namespace
 
 SceneCameraRig::SceneCameraRig(const Scene& scene, const CrowdSetup& setup)
-    : spec_(scene.camera), crowd_extent_(extent_of(setup)) {
+    : spec_(scene.camera), crowd_extent_(formation_extent(setup)) {
   if (!spec_.follow) return;
   const int c = spec_.follow_spec.character;
   if (c >= setup.count())
@@ -192,7 +182,7 @@ RenderScene make_gpu_scene_render(const vk::Context& ctx, const std::string& sce
   s.count = run.scene.count();
   const CrowdSetup& setup = run.runner->setup();
   for (size_t i = 0; i < setup.tint_upper.size(); ++i) data->tints.push_back({setup.tint_upper[i], setup.tint_lower[i]});
-  s.crowd_extent = extent_of(setup);
+  s.crowd_extent = formation_extent(setup);
   s.description = "scene " + (run.scene.name.empty() ? run.scene.source : run.scene.name) + " (" +
                   readable_number(run.scene.duration) + " s, GPU animation, culling and LOD)";
   s.submit = [&ctx, d](OffscreenRenderer& r, double t) {
@@ -230,7 +220,7 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
   s.mesh = make_humanoid_mesh(data->model.skeleton);
   s.joint_count = data->model.skeleton.joint_count();
   s.count = data->scene.count();
-  s.crowd_extent = extent_of(data->runner->setup());
+  s.crowd_extent = formation_extent(data->runner->setup());
   s.description = "scene " + (data->scene.name.empty() ? data->scene.source : data->scene.name) + " (" +
                   readable_number(data->scene.duration) + " s, CPU animation)";
   Data* d = data.get();

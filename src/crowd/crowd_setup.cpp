@@ -1,5 +1,6 @@
 #include "crowd/crowd_setup.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -102,6 +103,15 @@ std::vector<glm::vec2> place(const SceneGroup& g, float body_radius, std::mt1993
 }
 
 }  // namespace
+
+float formation_extent(const CrowdSetup& setup) {
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (const CharacterControl& c : setup.controls) {
+    lo = glm::min(lo, c.position);
+    hi = glm::max(hi, c.position);
+  }
+  return std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
+}
 
 CrowdSetup make_crowd_setup(const Scene& scene, const SynergyModel& model) {
   CrowdSetup s;

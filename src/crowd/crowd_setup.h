@@ -34,6 +34,10 @@ struct CrowdSetup {
 // characters (e.g. a random rectangle too small for the count at 2 body radii).
 CrowdSetup make_crowd_setup(const Scene& scene, const SynergyModel& model);
 
+// Metres across the starting formation: the larger side of the box around the characters'
+// starting positions, at least 2 (the framing of crowd_overview_camera and the scene cameras).
+float formation_extent(const CrowdSetup& setup);
+
 // Cadence (Hz) of a style blend: 1 / the blend-weighted cycle duration.
 float blend_cadence(const SynergyModel& model, std::span<const float> blend);
 

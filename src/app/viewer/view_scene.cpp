@@ -14,19 +14,6 @@
 #include "vk/context.h"
 
 namespace crowdsynth {
-namespace {
-
-// Metres across the starting formation (the framing of crowd_overview_camera).
-float extent_of(const CrowdSetup& setup) {
-  glm::vec2 lo(1e30f), hi(-1e30f);
-  for (const CharacterControl& c : setup.controls) {
-    lo = glm::min(lo, c.position);
-    hi = glm::max(hi, c.position);
-  }
-  return std::max(2.0f, std::max(hi.x - lo.x, hi.y - lo.y));
-}
-
-}  // namespace
 
 ViewScene::ViewScene(const vk::Context& ctx, const SynergyModel& model, const Scene& scene, uint32_t width,
                      uint32_t height, uint32_t samples)
@@ -48,7 +35,7 @@ ViewScene::ViewScene(const vk::Context& ctx, const SynergyModel& model, const Sc
     meshes_.push_back({build_mesh_lods(bodies_.meshes[t]), &bodies_.textures[t]});
   const CrowdSetup& setup = runner_->setup();
   for (size_t i = 0; i < setup.tint_upper.size(); ++i) tints_.push_back({setup.tint_upper[i], setup.tint_lower[i]});
-  extent_ = extent_of(setup);
+  extent_ = formation_extent(setup);
   build_target();
 }
 
