@@ -34,6 +34,14 @@ glm::vec2 direction(glm::vec2 from, glm::vec2 to, float dist) {
 // 125 iterations. A walking crowd's step needs a few.
 constexpr float kRelax = 1.8f;
 
+// Over-relaxation of the Gauss-Seidel sweeps (SeparationParams::jacobi_iterations). A compressed
+// 40 x 40 lattice of 0.295 m bodies, spacing 0.57 / 0.55 / 0.50 m, on a fixed candidate list:
+// 602 / 1150 / 1001 sweeps at 1.0, 323 / 803 / 482 at 1.3, 199 / 313 / 20 at 1.6. The averaged
+// Jacobi step still overlaps by 0.5 / 1.2 / 58 cm after 2,000 iterations. Through this class
+// (after 50 Jacobi steps, candidate rounds included) spacings 0.56 / 0.55 / 0.54 m take 300 /
+// 770 / 1442 iterations (tests/crowd/body_separation_test.cpp).
+constexpr float kSweepRelax = 1.6f;
+
 }  // namespace
 
 BodySeparation::BodySeparation(SeparationParams params) : params_(params), grid_(1.0f) {
@@ -41,6 +49,7 @@ BodySeparation::BodySeparation(SeparationParams params) : params_(params), grid_
     throw std::invalid_argument("separation: tolerance must be > 0");
   if (!(params.margin > 0.0f) || !std::isfinite(params.margin)) throw std::invalid_argument("separation: margin must be > 0");
   if (params.max_iterations < 1) throw std::invalid_argument("separation: max_iterations must be >= 1");
+  if (params.jacobi_iterations < 1) throw std::invalid_argument("separation: jacobi_iterations must be >= 1");
 }
 
 void BodySeparation::set_obstacles(std::vector<CircleObstacle> circles, std::vector<SegmentObstacle> segments) {
@@ -159,49 +168,110 @@ void BodySeparation::find_candidates(std::span<const glm::vec2> position, std::s
   }
 }
 
+float BodySeparation::gather(std::span<const glm::vec2> position, std::span<const float> radius) {
+  const float tol = params_.tolerance;
+  float worst = 0.0f;
+  for (size_t k = 0; k < pair_a_.size(); ++k) {
+    const size_t a = size_t(pair_a_[k]), b = size_t(pair_b_[k]);
+    if (!finite(position[a]) || !finite(position[b])) continue;
+    const glm::vec2 d = position[b] - position[a];
+    const float want = radius[a] + radius[b] + tol;
+    const float d2 = glm::dot(d, d);
+    if (d2 >= want * want) continue;
+    const float dist = std::sqrt(d2), overlap = want - dist;
+    worst = std::max(worst, overlap - tol);
+    const glm::vec2 u = direction(position[a], position[b], dist);
+    delta_[a] -= 0.5f * overlap * u;
+    delta_[b] += 0.5f * overlap * u;
+    ++contacts_[a];
+    ++contacts_[b];
+  }
+  for (size_t k = 0; k < near_c_.size(); ++k) {
+    const size_t c = size_t(near_c_[k]);
+    if (!finite(position[c])) continue;
+    const ObstacleContact oc = obstacle_contact(position[c], radius[c], size_t(near_o_[k]));
+    if (oc.overlap <= 0.0f) continue;
+    worst = std::max(worst, oc.overlap - tol);
+    delta_[c] += oc.overlap * oc.push;
+    ++contacts_[c];
+  }
+  return worst;
+}
+
+float BodySeparation::sweep(std::span<glm::vec2> position, std::span<const float> radius) {
+  const float tol = params_.tolerance;
+  float worst = 0.0f;
+  const auto move = [&](size_t c, glm::vec2 step) {
+    position[c] += step;
+    moved_[c] += step;
+  };
+  for (size_t k = 0; k < pair_a_.size(); ++k) {
+    const size_t a = size_t(pair_a_[k]), b = size_t(pair_b_[k]);
+    if (!finite(position[a]) || !finite(position[b])) continue;
+    const glm::vec2 d = position[b] - position[a];
+    const float want = radius[a] + radius[b] + tol;
+    const float d2 = glm::dot(d, d);
+    if (d2 >= want * want) continue;
+    const float dist = std::sqrt(d2), overlap = want - dist;
+    worst = std::max(worst, overlap - tol);
+    const glm::vec2 u = direction(position[a], position[b], dist);
+    move(a, -0.5f * kSweepRelax * overlap * u);
+    move(b, 0.5f * kSweepRelax * overlap * u);
+  }
+  // Obstacles last and unrelaxed: a character ends the sweep out of every obstacle it touched.
+  for (size_t k = 0; k < near_c_.size(); ++k) {
+    const size_t c = size_t(near_c_[k]);
+    if (!finite(position[c])) continue;
+    const ObstacleContact oc = obstacle_contact(position[c], radius[c], size_t(near_o_[k]));
+    if (oc.overlap <= 0.0f) continue;
+    worst = std::max(worst, oc.overlap - tol);
+    move(c, oc.overlap * oc.push);
+  }
+  return worst;
+}
+
+BodySeparation::ObstacleContact BodySeparation::obstacle_contact(glm::vec2 p, float r, size_t o) const {
+  glm::vec2 from;
+  float want;
+  if (o < circles_.size()) {
+    from = circles_[o].center;
+    want = circles_[o].radius + r + params_.tolerance;
+  } else {
+    const SegmentObstacle& sg = segments_[o - circles_.size()];
+    from = closest_on_segment(p, sg.a, sg.b);
+    want = r + params_.tolerance;
+  }
+  const glm::vec2 d = p - from;
+  const float d2 = glm::dot(d, d);
+  if (d2 >= want * want) return {};
+  const float dist = std::sqrt(d2);
+  return {want - dist, direction(from, p, dist)};
+}
+
 void BodySeparation::iterate(std::span<glm::vec2> position, std::span<const float> radius, SeparationStats& st,
                               int& budget) {
   // Every contact is pushed to tolerance beyond touching, and the iterations stop when no pair
-  // (and no character and obstacle) overlaps at all.
-  const float tol = params_.tolerance;
+  // (and no character and obstacle) overlaps at all. The first jacobi_iterations of the call are
+  // averaged Jacobi steps, the rest Gauss-Seidel sweeps (SeparationParams).
   const size_t n = position.size();
   for (;;) {
-    float worst = 0.0f;
-    for (size_t k = 0; k < pair_a_.size(); ++k) {
-      const size_t a = size_t(pair_a_[k]), b = size_t(pair_b_[k]);
-      if (!finite(position[a]) || !finite(position[b])) continue;
-      const glm::vec2 d = position[b] - position[a];
-      const float want = radius[a] + radius[b] + tol;
-      const float d2 = glm::dot(d, d);
-      if (d2 >= want * want) continue;
-      const float dist = std::sqrt(d2), overlap = want - dist;
-      worst = std::max(worst, overlap - tol);
-      const glm::vec2 u = direction(position[a], position[b], dist);
-      delta_[a] -= 0.5f * overlap * u;
-      delta_[b] += 0.5f * overlap * u;
-      ++contacts_[a];
-      ++contacts_[b];
-    }
-    for (size_t k = 0; k < near_c_.size(); ++k) {
-      const size_t c = size_t(near_c_[k]), o = size_t(near_o_[k]);
-      if (!finite(position[c])) continue;
-      glm::vec2 from;
-      float want;
-      if (o < circles_.size()) {
-        from = circles_[o].center;
-        want = circles_[o].radius + radius[c] + tol;
+    float worst;
+    if (st.iterations < params_.jacobi_iterations) {
+      worst = gather(position, radius);
+    } else {
+      if (budget == 0) {
+        worst = gather(position, radius);  // measure only
       } else {
-        const SegmentObstacle& sg = segments_[o - circles_.size()];
-        from = closest_on_segment(position[c], sg.a, sg.b);
-        want = radius[c] + tol;
+        worst = sweep(position, radius);
+        if (st.iterations == 0) st.max_overlap = std::max(0.0f, worst);
+        if (worst <= 0.0f) {  // the sweep found nothing to move
+          st.residual = 0.0f;
+          break;
+        }
+        ++st.iterations;
+        --budget;
+        continue;
       }
-      const glm::vec2 d = position[c] - from;
-      const float d2 = glm::dot(d, d);
-      if (d2 >= want * want) continue;
-      const float dist = std::sqrt(d2), overlap = want - dist;
-      worst = std::max(worst, overlap - tol);
-      delta_[c] += overlap * direction(from, position[c], dist);
-      ++contacts_[c];
     }
     if (st.iterations == 0) st.max_overlap = std::max(0.0f, worst);
     st.residual = std::max(0.0f, worst);

@@ -16,10 +16,10 @@
 // since (a Verlet list: a pair left out was more than r_i + r_j + margin apart, so it cannot have
 // come closer than r_i + r_j), built again otherwise; then Jacobi iterations: every pair closer than its contact distance plus `tolerance`
 // contributes half its shortfall to each end along the line between them (an obstacle the whole
-// shortfall), each character moves by the mean of its contributions, until no pair is closer
-// than its contact distance or after max_iterations. Two-phase: each iteration reads the positions of the last one, so the result
-// does not depend on the thread count; contributions are summed in pair order (grid order), so it
-// is deterministic. A step allocates nothing once the buffers have grown to the crowd.
+// shortfall), each character moves by the mean of its contributions; after jacobi_iterations,
+// Gauss-Seidel sweeps project each overlapping pair in turn. Until no pair is closer than its
+// contact distance or after max_iterations. Both run in candidate order (grid order) on one
+// thread, so the result is deterministic. A step allocates nothing once the buffers have grown to the crowd.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -41,9 +41,14 @@ struct SeparationParams {
   // 60 Hz step, so 0.05 m rebuilt the list at nearly every step; the default and its measurement
   // (navigation_bench, rebuilds and cost per step) are in docs/scenes.md.
   float margin = 0.25f;
-  // Iteration cap of a step (all rounds): the crossing scenes need up to ~10 (measured); the cap
-  // only bounds the cost of a pathological pile-up, which then keeps an overlap (residual).
-  int max_iterations = 200;
+  // Iteration cap of a step (all rounds): walking scenes need up to ~10 (measured); the cap only
+  // bounds the cost of a pathological pile-up, which then keeps an overlap (residual).
+  int max_iterations = 2000;
+  // The first jacobi_iterations of a step are averaged Jacobi steps (order-free, and a lone
+  // overlapping pair lands exactly at touching), the rest Gauss-Seidel sweeps in candidate order:
+  // the Jacobi step stalls in a compressed pile (its pushes from opposite sides cancel), where
+  // the sweeps converge (kSweepRelax in body_separation.cpp has the measurement).
+  int jacobi_iterations = 50;
 };
 
 // What one separate() call did.
@@ -58,8 +63,8 @@ struct SeparationStats {
 
 class BodySeparation {
  public:
-  // Throws std::invalid_argument for a non-positive or non-finite tolerance or margin, or
-  // max_iterations < 1.
+  // Throws std::invalid_argument for a non-positive or non-finite tolerance or margin,
+  // max_iterations < 1 or jacobi_iterations < 1 (the first pass measures max_overlap).
   explicit BodySeparation(SeparationParams params = {});
 
   void set_obstacles(std::vector<CircleObstacle> circles, std::vector<SegmentObstacle> segments);
@@ -77,6 +82,18 @@ class BodySeparation {
   bool stale(std::span<const glm::vec2> position, std::span<const float> radius) const;
   // Iterations on the candidates until none overlaps or `budget` (decremented) is spent.
   void iterate(std::span<glm::vec2> position, std::span<const float> radius, SeparationStats& st, int& budget);
+
+  // One Jacobi pass: every overlap's contributions gathered into delta_ / contacts_, nothing
+  // moved; one Gauss-Seidel sweep: every overlap projected in candidate order. Both return the
+  // largest overlap they met.
+  float gather(std::span<const glm::vec2> position, std::span<const float> radius);
+  float sweep(std::span<glm::vec2> position, std::span<const float> radius);
+  struct ObstacleContact {
+    float overlap = 0.0f;  // beyond the tolerance
+    glm::vec2 push{0.0f};  // unit, out of the obstacle
+  };
+  // Obstacle o (< circles: a circle, else a segment) against a body of radius r at p.
+  ObstacleContact obstacle_contact(glm::vec2 p, float r, size_t o) const;
 
   SeparationParams params_;
   SpatialGrid grid_;

@@ -97,6 +97,40 @@ TEST(BodySeparation, ManyCandidateRoundsStillEndWithNoOverlap) {
   EXPECT_GT(most_rounds, 4);  // more rounds than one call once allowed (4), which left overlaps
 }
 
+// A block pressed together: a 40 x 40 lattice of 0.295 m bodies at 0.56, 0.55 and 0.54 m spacing
+// (every neighbour overlapping by 3 to 5 cm, the pile too wide for pushes from its edge to reach
+// its middle). The averaged Jacobi step stalls there (pushes from opposite sides cancel): alone it still
+// overlaps after 2,000 iterations. The Gauss-Seidel sweeps that follow jacobi_iterations separate it
+// within the default budget, by an all-pairs check.
+TEST(BodySeparation, ACompressedBlockSeparatesWhereJacobiStalls) {
+  const auto block = [](float spacing) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<float> jitter(-0.01f, 0.01f);
+    std::vector<glm::vec2> p;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 40; ++j) p.push_back({float(i) * spacing + jitter(rng), float(j) * spacing + jitter(rng)});
+    return p;
+  };
+  const std::vector<float> r(1600, 0.295f);
+  for (const float spacing : {0.56f, 0.55f, 0.54f}) {
+    SeparationParams jacobi_only;
+    jacobi_only.jacobi_iterations = jacobi_only.max_iterations;
+    std::vector<glm::vec2> stalled = block(spacing);
+    const SeparationStats js = BodySeparation(jacobi_only).separate(stalled, r);
+    EXPECT_GT(worst_overlap(stalled, r), 0.0003f) << "spacing " << spacing;
+    EXPECT_GT(js.residual, 0.0f);
+
+    std::vector<glm::vec2> p = block(spacing);
+    BodySeparation sep;
+    const SeparationStats st = sep.separate(p, r);
+    std::printf("spacing %.2f: Jacobi alone %d iterations, overlap left %.4f m; with sweeps %d iterations, %d rounds\n",
+                spacing, js.iterations, js.residual, st.iterations, st.rebuilds);
+    EXPECT_LE(worst_overlap(p, r), 0.0f) << "spacing " << spacing << ", " << st.iterations << " iterations";
+    EXPECT_EQ(st.residual, 0.0f);
+    EXPECT_GT(st.iterations, sep.params().jacobi_iterations);  // the sweeps were needed
+  }
+}
+
 TEST(BodySeparation, ObstaclesPushCharactersOutAndAreNotMoved) {
   BodySeparation sep;
   sep.set_obstacles({CircleObstacle{{0.0f, 0.0f}, 1.0f}}, {SegmentObstacle{{5.0f, -2.0f}, {5.0f, 2.0f}}});
@@ -174,6 +208,7 @@ TEST(BodySeparation, RefusesBadParametersAndSizes) {
   EXPECT_THROW(BodySeparation(SeparationParams{0.0f, 0.05f, 10}), std::invalid_argument);
   EXPECT_THROW(BodySeparation(SeparationParams{0.001f, -1.0f, 10}), std::invalid_argument);
   EXPECT_THROW(BodySeparation(SeparationParams{0.001f, 0.05f, 0}), std::invalid_argument);
+  EXPECT_THROW(BodySeparation(SeparationParams{0.001f, 0.05f, 10, 0}), std::invalid_argument);
   BodySeparation sep;
   std::vector<glm::vec2> p(3);
   std::vector<float> r(2, 0.3f);
