@@ -1,4 +1,4 @@
-// Culling and level-of-detail selection (shaders/anim_cull.comp), compute skinning of the visible
+// Culling and level-of-detail selection (shaders/anim_cull*.comp), compute skinning of the visible
 // characters into the skinned-vertex pool (shaders/anim_skin.comp) and the draw of the animated
 // crowd (shaders/character_gpu.vert), shared with src/render/animated_crowd_renderer.cpp and
 // the CPU twin src/anim/crowd_visibility.cpp.
@@ -8,9 +8,13 @@
 // also in the pooled one (their vertices skinned once per frame by anim_skin.comp, the draw only
 // fetches them). anim_skin_select.comp then keeps one of the two per frame: the pooled draws if
 // every request of the frame (view and shadow) fitted, the vertex-skinned ones otherwise (and
-// anim_skin.comp does nothing). Which characters found room depends on the atomics' order, the
-// sum of the requests does not, so the whole frame takes one path whatever the order. Both paths
-// use skin_vertex() (shaders/skinning.glsl).
+// anim_skin.comp does nothing). Both paths use skin_vertex() (shaders/skinning.glsl).
+//
+// The cull is three passes (shaders/anim_cull.glsl): pass 1 classifies every character and
+// counts, per workgroup, what it adds to each column below; pass 2 turns the counts into offsets
+// (a prefix sum over the workgroups); pass 3 ranks each character within its workgroup and
+// writes it at its offset. Every list, the contact discs, the pool's vertices and the skin jobs
+// are thus in ascending character order, whatever the order the threads ran in.
 #ifndef CROWDSYNTH_CULL_LAYOUT_H
 #define CROWDSYNTH_CULL_LAYOUT_H
 #include "shared/glsl_cpp.h"
@@ -36,6 +40,19 @@ GPU_CONST(uint, kCullBindingPooled, 6);        // PooledInstance pooled[list * c
 GPU_CONST(uint, kCullBindingSkinJobs, 7);      // SkinJob jobs[j]: every pooled character of both culls
 GPU_CONST(uint, kCullBindingListInfo, 8);      // ListInfo lists[list]
 GPU_CONST(uint, kCullBindingDiscs, 9);         // DrawCommand, then uint characters[k]: the view's contact discs
+GPU_CONST(uint, kCullBindingClasses, 10);      // uint classes[c]: pass 1's class of each character
+GPU_CONST(uint, kCullBindingGroups, 11);       // uvec4 base, then uint counts[group * columns + column]
+
+// A character's class (pass 1): its list + 1 in the low bits (0: not in the frustum), and
+// kCullDiscBit when its contact disc is listed.
+GPU_CONST(uint, kCullListMask, 0xffffu);
+GPU_CONST(uint, kCullDiscBit, 0x80000000u);
+// The columns of a workgroup's counts: one per list (list = mesh * kLodLevels + lod), then these
+// kCullExtraColumns, at lists + kCullColumn*.
+GPU_CONST(uint, kCullColumnDiscs, 0);     // contact discs
+GPU_CONST(uint, kCullColumnListed, 1);    // characters in any list (the skin jobs' ranks)
+GPU_CONST(uint, kCullColumnVertices, 2);  // pool vertices asked for (0 with the pool off)
+GPU_CONST(uint, kCullExtraColumns, 3);
 
 // The compute skinning pass (shaders/anim_skin.comp): one workgroup per skin job.
 GPU_CONST(uint, kSkinWorkgroup, 64);

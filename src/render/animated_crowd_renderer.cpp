@@ -56,6 +56,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   if (meshes.empty()) throw std::invalid_argument("the animated crowd needs at least one mesh");
   if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
   const uint32_t lists = static_cast<uint32_t>(meshes.size()) * gpu::kLodLevels;
+  if (lists >= gpu::kCullListMask) throw std::invalid_argument("the animated crowd has too many mesh types");
 
   // All meshes' levels in one vertex and one index buffer; list m * kLodLevels + k draws level k
   // of mesh m from its offsets.
@@ -189,6 +190,11 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
                              vk::MemoryUse::DeviceLocal, "shadow indirect draws");
   shadow_visible_ = vk::Buffer(ctx, visible_.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal,
                                "shadow caster lists");
+  // The cull's scratch, shared by the view's and the sun's culls (one after the other).
+  classes_ = vk::Buffer(ctx, std::max<VkDeviceSize>(characters_, 1) * sizeof(uint32_t),
+                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "cull classes");
+  cull_groups_ = vk::Buffer(ctx, cull_group_bytes(characters_, static_cast<int>(meshes.size())),
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::DeviceLocal, "cull group counts");
   discs_ = vk::Buffer(ctx, sizeof(gpu::DrawCommand) + VkDeviceSize(characters_) * sizeof(uint32_t),
                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
                           VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -215,7 +221,9 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       {gpu::kCullBindingPooled, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
       {gpu::kCullBindingSkinJobs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
       {gpu::kCullBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
-      {gpu::kCullBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
+      {gpu::kCullBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
+      {gpu::kCullBindingClasses, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs},
+      {gpu::kCullBindingGroups, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}};
   cull_layout_ = vk::create_descriptor_set_layout(ctx, cull_bindings);
   cull_pool_ = vk::create_descriptor_pool(ctx, cull_bindings, 2 * desc.frames_in_flight);
   for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
@@ -233,12 +241,16 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
            {gpu::kCullBindingPooled, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (sun ? shadow_pooled_ : pooled_).get()},
            {gpu::kCullBindingSkinJobs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, skin_jobs_.get()},
            {gpu::kCullBindingListInfo, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, list_info_.get()},
-           {gpu::kCullBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, discs_.get()}});
+           {gpu::kCullBindingDiscs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, discs_.get()},
+           {gpu::kCullBindingClasses, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, classes_.get()},
+           {gpu::kCullBindingGroups, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cull_groups_.get()}});
       (sun ? shadow_cull_sets_ : cull_sets_).push_back(set);
     }
   }
   cull_pipeline_layout_ = vk::create_pipeline_layout(ctx, {cull_layout_.get()}, 0, 0);
   cull_pipeline_ = vk::create_compute_pipeline(ctx, "anim_cull.comp", cull_pipeline_layout_);
+  cull_scan_pipeline_ = vk::create_compute_pipeline(ctx, "anim_cull_scan.comp", cull_pipeline_layout_);
+  cull_scatter_pipeline_ = vk::create_compute_pipeline(ctx, "anim_cull_scatter.comp", cull_pipeline_layout_);
   if (pool_capacity_ > 0)
     select_pipeline_ = vk::create_compute_pipeline(ctx, "anim_skin_select.comp", cull_pipeline_layout_);
 
@@ -418,16 +430,24 @@ void AnimatedCrowdRenderer::record_cull(VkCommandBuffer cmd, uint32_t slot, vk::
   }
   vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_);
+  // The view's cull first, so that it gets the pool's room before the shadow's; the two share
+  // the pool's counters and the cull's scratch. Each is three passes (shaders/anim_cull.glsl),
+  // each reading what the one before wrote.
+  const uint32_t groups = (characters_ + gpu::kCullWorkgroup - 1) / gpu::kCullWorkgroup;
+  bool first = true;
   for (VkDescriptorSet set : {cull_sets_.at(slot), shadow_cull_sets_.at(slot)}) {
-    // The view's cull first, so that it gets the pool's room before the shadow's; the two share
-    // the pool's counters.
-    if (pooling && set != cull_sets_.at(slot))
-      vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                         VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT,
-                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_pipeline_layout_, 0, 1, &set, 0, nullptr);
-    vkCmdDispatch(cmd, (characters_ + gpu::kCullWorkgroup - 1) / gpu::kCullWorkgroup, 1, 1);
+    for (const auto& [pipeline, count] : {std::pair{cull_pipeline_.get(), groups}, std::pair{cull_scan_pipeline_.get(), 1u},
+                                          std::pair{cull_scatter_pipeline_.get(), groups}}) {
+      if (!first)
+        vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT,
+                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_READ_BIT | VK_ACCESS_2_SHADER_WRITE_BIT);
+      first = false;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+      vkCmdDispatch(cmd, count, 1, 1);
+    }
   }
   if (pooling) {
     // One kind of draw per frame, for the view's lists and the sun's.
@@ -605,10 +625,19 @@ AnimatedCrowdRenderer::PooledSnapshot AnimatedCrowdRenderer::pooled_snapshot() c
   return s;
 }
 
+VkDeviceSize AnimatedCrowdRenderer::cull_group_bytes(uint32_t characters, int meshes) {
+  const VkDeviceSize groups = (VkDeviceSize(characters) + gpu::kCullWorkgroup - 1) / gpu::kCullWorkgroup;
+  const VkDeviceSize columns = VkDeviceSize(meshes) * gpu::kLodLevels + gpu::kCullExtraColumns;
+  return sizeof(glm::uvec4) + std::max<VkDeviceSize>(groups, 1) * columns * sizeof(uint32_t);
+}
+
 size_t AnimatedCrowdRenderer::bytes_per_character(int meshes) {
   const size_t lists = size_t(meshes) * gpu::kLodLevels;
   return 2 * lists * (sizeof(uint32_t) + sizeof(gpu::PooledInstance)) + sizeof(gpu::InstanceData) +
-         sizeof(uint32_t);  // the contact disc list
+         sizeof(uint32_t) +  // the contact disc list
+         sizeof(uint32_t) +  // the cull's classes
+         ((lists + gpu::kCullExtraColumns) * sizeof(uint32_t) + gpu::kCullWorkgroup - 1) /
+             gpu::kCullWorkgroup;  // its group counts, rounded up
 }
 
 }  // namespace crowdsynth

@@ -1,16 +1,14 @@
 #pragma once
 // Draws a crowd animated on the GPU (GpuCrowdAnimation): per frame a culling pass sorts the
-// characters into per-LOD visible lists and writes the instance counts of the indirect draws
-// (shaders/anim_cull.comp, CPU twin classify_character). With compute skinning (an option, see
-// CrowdSkinning) a
-// visible character also gets room in a pool of skinned vertices, one compute dispatch skins
-// every such character's level once (shaders/anim_skin.comp) and the draws only fetch the
-// results. With vertex skinning, and in a frame whose characters do not all fit into the pool,
-// every character is skinned in the vertex shader of every draw (shaders/character_gpu.vert;
-// all or nothing, chosen on the GPU by anim_skin_select.comp, so that the path does not depend
-// on the order in which the culling threads found room: shaders/shared/cull_layout.h). Both
-// paths skin with the same function. The ground, frame
-// uniforms and light come from the CrowdRenderer it is given.
+// characters into per-LOD visible lists, each in ascending character order, and writes the
+// instance counts of the indirect draws (shaders/anim_cull*.comp, CPU twin classify_character).
+// With compute skinning (an option, see CrowdSkinning) a visible character also gets room in a
+// pool of skinned vertices, one compute dispatch skins every such character's level once
+// (shaders/anim_skin.comp) and the draws only fetch the results. With vertex skinning, and in a
+// frame whose characters do not all fit into the pool, every character is skinned in the vertex
+// shader of every draw (shaders/character_gpu.vert; all or nothing, chosen on the GPU by
+// anim_skin_select.comp: shaders/shared/cull_layout.h). Both paths skin with the same function.
+// The ground, frame uniforms and light come from the CrowdRenderer it is given.
 //
 // The sun's shadow pass culls the characters a second time against the shadow map's box (so
 // characters outside the view still cast into it; levels of detail by the camera distance as in
@@ -154,6 +152,8 @@ class AnimatedCrowdRenderer {
   vk::Buffer vertices_, indices_, tints_, draws_, visible_, pooled_draws_, pooled_;
   vk::Buffer shadow_draws_, shadow_visible_, shadow_pooled_draws_, shadow_pooled_;  // the sun's lists (second cull)
   vk::Buffer skin_counters_, skin_jobs_, list_info_, pool_;
+  vk::Buffer classes_, cull_groups_;  // the cull's scratch (shaders/anim_cull.glsl)
+  static VkDeviceSize cull_group_bytes(uint32_t characters, int meshes);
   vk::Buffer discs_;  // the view's contact discs: a DrawCommand, then the characters (the view's cull)
   vk::Handle<VkDescriptorSetLayout> skin_layout_;
   vk::Handle<VkDescriptorPool> skin_pool_;
@@ -165,7 +165,7 @@ class AnimatedCrowdRenderer {
   vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;
   std::vector<VkDescriptorSet> cull_sets_, draw_sets_, shadow_cull_sets_, shadow_draw_sets_;
   vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
-  vk::Handle<VkPipeline> cull_pipeline_, draw_pipeline_, textured_pipeline_, shadow_pipeline_, contact_pipeline_;
+  vk::Handle<VkPipeline> cull_pipeline_, cull_scan_pipeline_, cull_scatter_pipeline_, draw_pipeline_, textured_pipeline_, shadow_pipeline_, contact_pipeline_;
   vk::Handle<VkPipeline> ground_pipeline_;  // ground.vert/.frag times the contact discs' alpha
   vk::Handle<VkPipeline> vertex_lit_pipelines_[2][2];  // [textured][pooled]: the levels of vertex_lit_levels_
 };

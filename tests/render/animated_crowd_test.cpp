@@ -77,38 +77,54 @@ class AnimatedCrowdTest : public test::VkTest {
   SkinnedMesh mesh_;
 };
 
-TEST_F(AnimatedCrowdTest, CullingAndLodMatchTheCpuRule) {
-  // 1,000 characters scattered over 240 x 240 m around a camera in the middle: some behind it,
-  // some beside the frustum, near ones at level 0, far ones at 2.
-  CrowdInput c = grid_crowd(model_, 1000, 1.0f, 21);
+// `n` characters scattered over 240 x 240 m around the camera `cam`: some behind it, some beside
+// the frustum, the first 100 in a cluster 2-9 m in front of it (the near levels), far ones at 2.
+CrowdInput scattered_crowd(const SynergyModel& m, int n, const Camera& cam) {
+  CrowdInput c = grid_crowd(m, n, 1.0f, 21);
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  const Camera cam = orbit_camera({0.0f, 1.0f, 10.0f}, 12.0f, 20.0f, 10.0f);
   const glm::vec3 ahead = glm::normalize(cam.target - cam.position);
   const glm::vec2 forward = glm::normalize(glm::vec2(ahead.x, ahead.z)), side(-forward.y, forward.x);
   for (size_t i = 0; i < c.controls.size(); ++i) {
-    if (i < 100) {  // a cluster 2-9 m in front of the camera, for the near levels
+    if (i < 100) {
       c.controls[i].position = glm::vec2(cam.position.x, cam.position.z) + (2.0f + 7.0f * unit(rng)) * forward +
                                (unit(rng) - 0.5f) * 4.0f * side;
     } else {
       c.controls[i].position = {(unit(rng) - 0.5f) * 240.0f, (unit(rng) - 0.5f) * 240.0f};
     }
   }
-  auto p = pipeline(c, 640, 360);
-  one_frame(*p, cam);
-  // The CPU rule on the CPU twin's pelvis positions.
-  CpuCrowdAnimation cpu(model_, mesh_.inverse_bind, c.controls, c.blends, c.phase);
-  const VisibilityRule& rule = p->renderer().rule();
-  const int joints = model_.skeleton.joint_count();
-  std::vector<int> expect(c.controls.size());
-  std::vector<bool> clear(c.controls.size());
-  int counted[gpu::kLodLevels + 1] = {};
+  return c;
+}
+
+// The CPU rule (classify_character) on the CPU twin's pelvis positions: each character's level
+// (-1: culled), and whether it is clear of every threshold (the GPU's floats cannot tip it).
+struct CpuCull {
+  std::vector<int> lod;
+  std::vector<bool> clear;
+};
+
+CpuCull cpu_cull(const SynergyModel& m, const SkinnedMesh& mesh, const CrowdInput& c, const VisibilityRule& rule) {
+  CpuCrowdAnimation cpu(m, mesh.inverse_bind, c.controls, c.blends, c.phase);
+  const int joints = m.skeleton.joint_count();
+  CpuCull out;
   for (size_t i = 0; i < c.controls.size(); ++i) {
     const Visibility v = classify_character(rule, glm::vec3(cpu.world_joints()[i * joints][3]));
-    expect[i] = v.lod;
-    clear[i] = v.margin > 0.01f;
-    ++counted[v.lod + 1];
+    out.lod.push_back(v.lod);
+    out.clear.push_back(v.margin > 0.01f);
   }
+  return out;
+}
+
+TEST_F(AnimatedCrowdTest, CullingAndLodMatchTheCpuRule) {
+  const Camera cam = orbit_camera({0.0f, 1.0f, 10.0f}, 12.0f, 20.0f, 10.0f);
+  CrowdInput c = scattered_crowd(model_, 1000, cam);
+  auto p = pipeline(c, 640, 360);
+  one_frame(*p, cam);
+  const CpuCull cpu = cpu_cull(model_, mesh_, c, p->renderer().rule());
+  const std::vector<int>& expect = cpu.lod;
+  const std::vector<bool>& clear = cpu.clear;
+  int counted[gpu::kLodLevels + 1] = {};
+  for (int lod : expect) ++counted[lod + 1];
   EXPECT_GT(counted[0], 300) << "culled";
   for (int lod = 0; lod < int(gpu::kLodLevels); ++lod) EXPECT_GT(counted[lod + 1], 5) << "level " << lod;
   std::vector<int> got(c.controls.size(), -1);
@@ -146,6 +162,50 @@ TEST_F(AnimatedCrowdTest, CharactersOutsideTheFrustumAreNotDrawn) {
   EXPECT_NE(a, one_frame(*r, cam));
   const auto front = r->last_lod_counts();
   EXPECT_GT(front[0] + front[1] + front[2] + front[3], 100u);
+}
+
+// The cull writes every list in ascending character order, with vertex and with compute
+// skinning: each list is the CPU rule's characters of that level in character order (both
+// without the few on a threshold), and the pool's vertices are handed out in that order too
+// (the view's cull first: its first pooled character at vertex 0, each next one right after
+// the previous one's level). 5,000 characters make 79 workgroups, so the offsets between
+// workgroups are tested as well as the ranks within one.
+TEST_F(AnimatedCrowdTest, CullListsAreInCharacterOrder) {
+  const Camera cam = orbit_camera({0.0f, 1.0f, 10.0f}, 12.0f, 20.0f, 10.0f);
+  CrowdInput c = scattered_crowd(model_, 5000, cam);
+  for (const CrowdSkinning skinning : {CrowdSkinning::Vertex, CrowdSkinning::Compute}) {
+    SCOPED_TRACE(skinning == CrowdSkinning::Vertex ? "vertex skinning" : "compute skinning");
+    AnimatedCrowdOptions o;
+    o.skinning = skinning;
+    auto p = pipeline(c, 640, 360, 1, o);
+    one_frame(*p, cam);
+    const CpuCull cpu = cpu_cull(model_, mesh_, c, p->renderer().rule());
+    for (int lod = 0; lod < int(gpu::kLodLevels); ++lod) {
+      const std::vector<uint32_t> list = p->renderer().visible(lod);
+      EXPECT_GT(list.size(), 5u) << "level " << lod;
+      EXPECT_TRUE(std::is_sorted(list.begin(), list.end())) << "level " << lod << " is not in character order";
+      EXPECT_EQ(std::adjacent_find(list.begin(), list.end()), list.end()) << "level " << lod << " lists one twice";
+      std::vector<uint32_t> got, expect;
+      for (uint32_t ch : list)
+        if (ch < c.controls.size() && cpu.clear[ch]) got.push_back(ch);
+      for (uint32_t ch = 0; ch < c.controls.size(); ++ch)
+        if (cpu.clear[ch] && cpu.lod[ch] == lod) expect.push_back(ch);
+      EXPECT_EQ(got, expect) << "level " << lod;
+    }
+    if (skinning == CrowdSkinning::Vertex) continue;
+    const AnimatedCrowdRenderer::PooledSnapshot snap = p->renderer().pooled_snapshot();
+    ASSERT_GT(snap.instances.size(), 100u);
+    std::vector<size_t> order(snap.instances.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return snap.instances[a].character < snap.instances[b].character; });
+    uint32_t next_vertex = 0;
+    for (size_t i : order) {
+      EXPECT_EQ(snap.instances[i].first_vertex, next_vertex) << "character " << snap.instances[i].character;
+      next_vertex = snap.instances[i].first_vertex +
+                    static_cast<uint32_t>(p->lods().at(snap.lists[i] % gpu::kLodLevels).mesh.vertex_count());
+    }
+  }
 }
 
 // Every level of detail follows the same joint matrices: one character drawn at levels 0 to 3
@@ -330,10 +390,9 @@ TEST_F(AnimatedCrowdTest, ComputeSkinningMatchesTheCpuTwin) {
   EXPECT_LT(worst_normal, 1e-3);
 }
 
-// Compute skinning, vertex skinning, and a pool too small for the frame (some characters found
-// room, which ones depending on the atomics' order; the frame is then drawn vertex-skinned
-// throughout) draw the same image, byte for byte but for exact depth ties between figures (see
-// below): both paths skin with the same function (precise, so that the compute and the vertex
+// Compute skinning, vertex skinning, and a pool too small for the frame (the first characters
+// found room; the frame is then drawn vertex-skinned throughout) draw the same image, byte for
+// byte: both paths skin with the same function (precise, so that the compute and the vertex
 // stage round alike; on lavapipe they do).
 TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   const Camera cam = orbit_camera({0.0f, 1.0f, 0.0f}, 6.0f, 30.0f, 12.0f);
@@ -363,9 +422,9 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
   EXPECT_EQ(pooled_m, (std::array<uint32_t, gpu::kLodLevels>{})) << "an overflowed frame is drawn vertex-skinned";
   EXPECT_EQ(all_v, all);
   EXPECT_EQ(all_m, all);
-  // Pixels that differ. The order of the characters within a list follows the cull pass's
-  // atomics, so where two figures' fragments tie exactly in depth either may win: seen as one
-  // pixel (3 bytes) in 2 of about 25 runs of this test. More than that is a skinning difference.
+  // Pixels that differ: none. The cull writes every list in character order (even in the
+  // overflowed frame, whose pool holds the first characters), so where two figures' fragments
+  // tie exactly in depth the same one wins on every path.
   const size_t pixels = pooled_img.size() / 4;
   size_t differ_v = 0, differ_m = 0;
   for (size_t i = 0; i < pixels; ++i) {
@@ -375,8 +434,8 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
     differ_v += !std::equal(a, a + 4, b);
     differ_m += !std::equal(b, b + 4, m);
   }
-  EXPECT_LE(differ_v, 2u) << "pixels differ between compute and vertex skinning";
-  EXPECT_LE(differ_m, 2u) << "pixels differ between vertex skinning and an overflowed frame";
+  EXPECT_EQ(differ_v, 0u) << "pixels differ between compute and vertex skinning";
+  EXPECT_EQ(differ_m, 0u) << "pixels differ between vertex skinning and an overflowed frame";
 }
 
 // The small levels of detail lit per vertex (kVertexLitLevels) against the same frame lit per
