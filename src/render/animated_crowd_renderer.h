@@ -27,9 +27,11 @@
 
 #include "anim/crowd_visibility.h"
 #include "anim/mesh_lod.h"
-#include "anim/texture_image.h"
 #include "render/camera.h"
+#include "render/crowd_mesh_pack.h"
 #include "render/crowd_renderer.h"
+#include "render/cull_lists.h"
+#include "render/skin_pool.h"
 #include "shared/cull_layout.h"
 #include "vk/buffer.h"
 #include "vk/handle.h"
@@ -63,12 +65,6 @@ struct AnimatedCrowdOptions {
   // The levels lit per vertex, bit k for level k (gpu::kVertexLitLevels, README "Benchmark");
   // 0: every level per pixel.
   uint32_t vertex_lit_levels = gpu::kVertexLitLevels;
-};
-
-// One mesh type of the crowd: what the characters of one body type (CrowdBodies) look like.
-struct CrowdMesh {
-  std::vector<MeshLod> lods;             // kLodLevels levels bound to the canonical skeleton
-  const TextureImage* texture = nullptr; // base colour x texture->factor (needs lods' uvs); null or empty: vertex colours
 };
 
 class AnimatedCrowdRenderer {
@@ -118,8 +114,8 @@ class AnimatedCrowdRenderer {
   };
   PooledSnapshot pooled_snapshot() const;
 
-  CrowdSkinning skinning() const { return pool_capacity_ > 0 ? CrowdSkinning::Compute : CrowdSkinning::Vertex; }
-  uint32_t pool_capacity() const { return pool_capacity_; }
+  CrowdSkinning skinning() const { return skin_pool_.capacity() > 0 ? CrowdSkinning::Compute : CrowdSkinning::Vertex; }
+  uint32_t pool_capacity() const { return skin_pool_.capacity(); }
   // Device bytes per character of the renderer's own buffers (visible and pooled lists of the
   // view and the sun, tints), for `meshes` mesh types.
   static size_t bytes_per_character(int meshes);
@@ -131,6 +127,32 @@ class AnimatedCrowdRenderer {
   int mesh_count() const { return static_cast<int>(textured_.size()); }
 
  private:
+  // One cull's state in one frame slot: its parameters and the descriptor sets of the cull and
+  // of its draws.
+  struct CullSlot {
+    vk::Buffer params;  // CullParams
+    VkDescriptorSet cull_set = VK_NULL_HANDLE, draw_set = VK_NULL_HANDLE;
+  };
+  // Everything one frame in flight owns.
+  struct FrameSlot {
+    CullSlot view, sun;
+    vk::Buffer stats;  // the view's draws, then its pooled draws (record_stats)
+  };
+
+  void upload_meshes(const PackedCrowdMeshes& packed);
+  void create_textures(std::span<const CrowdMesh> meshes);
+  void create_cull_buffers(std::span<const gpu::InstanceData> tints, uint32_t frames_in_flight);
+  void create_cull_sets(const GpuCrowdAnimation& animation);
+  void create_draw_sets(const GpuCrowdAnimation& animation);
+  void write_cull_set(VkDescriptorSet set, const vk::Buffer& params, const CullLists& lists,
+                      const GpuCrowdAnimation& animation) const;
+  void create_view_pipelines(const CrowdRendererDesc& desc, uint32_t influences);
+  void create_shadow_and_ground_pipelines(const CrowdRendererDesc& desc, uint32_t influences);
+  void record_culls(VkCommandBuffer cmd, const FrameSlot& slot) const;
+  void record_draws(VkCommandBuffer cmd, bool shadow) const;
+  const CullLists& lists(bool sun) const { return sun ? sun_ : view_; }
+  static VkDeviceSize cull_group_bytes(uint32_t characters, int meshes);
+
   const vk::Context& ctx_;
   CrowdRenderer& base_;
   uint32_t characters_ = 0;
@@ -144,28 +166,20 @@ class AnimatedCrowdRenderer {
   vk::Handle<VkDescriptorSetLayout> texture_layout_;
   vk::Handle<VkDescriptorPool> texture_pool_;
   std::vector<VkDescriptorSet> texture_sets_;  // per mesh (VK_NULL_HANDLE when untextured)
-  void record_draws(VkCommandBuffer cmd, bool shadow) const;
-  void record_skinning(VkCommandBuffer cmd) const;
   std::vector<gpu::DrawIndexedCommand> draw_template_, pooled_template_;
-  uint32_t pool_capacity_ = 0;
   uint32_t vertex_lit_levels_ = gpu::kVertexLitLevels;
-  vk::Buffer vertices_, indices_, tints_, draws_, visible_, pooled_draws_, pooled_;
-  vk::Buffer shadow_draws_, shadow_visible_, shadow_pooled_draws_, shadow_pooled_;  // the sun's lists (second cull)
-  vk::Buffer skin_counters_, skin_jobs_, list_info_, pool_;
-  vk::Buffer classes_, cull_groups_;  // the cull's scratch (shaders/anim_cull.glsl)
-  static VkDeviceSize cull_group_bytes(uint32_t characters, int meshes);
+  vk::Buffer vertices_, indices_, list_info_, tints_;
+  SkinPool skin_pool_;
+  CullLists view_, sun_;  // the view's lists and the sun's (its shadow casters: a second cull)
+  vk::Buffer classes_, cull_groups_;  // the cull's scratch (shaders/anim_cull.glsl), shared by both culls
   vk::Buffer discs_;  // the view's contact discs: a DrawCommand, then the characters (the view's cull)
-  vk::Handle<VkDescriptorSetLayout> skin_layout_;
-  vk::Handle<VkDescriptorPool> skin_pool_;
-  VkDescriptorSet skin_set_ = VK_NULL_HANDLE;
-  vk::Handle<VkPipelineLayout> skin_pipeline_layout_;
-  vk::Handle<VkPipeline> skin_pipeline_, select_pipeline_, pooled_pipeline_, pooled_textured_pipeline_, pooled_shadow_pipeline_;
-  std::vector<vk::Buffer> cull_params_, shadow_cull_params_, stats_;
+  std::vector<FrameSlot> slots_;
   vk::Handle<VkDescriptorSetLayout> cull_layout_, draw_layout_;
   vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;
-  std::vector<VkDescriptorSet> cull_sets_, draw_sets_, shadow_cull_sets_, shadow_draw_sets_;
   vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
-  vk::Handle<VkPipeline> cull_pipeline_, cull_scan_pipeline_, cull_scatter_pipeline_, draw_pipeline_, textured_pipeline_, shadow_pipeline_, contact_pipeline_;
+  vk::Handle<VkPipeline> cull_pipeline_, cull_scan_pipeline_, cull_scatter_pipeline_, select_pipeline_;
+  vk::Handle<VkPipeline> draw_pipeline_, textured_pipeline_, pooled_pipeline_, pooled_textured_pipeline_;
+  vk::Handle<VkPipeline> shadow_pipeline_, pooled_shadow_pipeline_, contact_pipeline_;
   vk::Handle<VkPipeline> ground_pipeline_;  // ground.vert/.frag times the contact discs' alpha
   vk::Handle<VkPipeline> vertex_lit_pipelines_[2][2];  // [textured][pooled]: the levels of vertex_lit_levels_
 };
