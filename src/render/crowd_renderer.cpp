@@ -45,7 +45,12 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
     throw InputError(std::to_string(desc.max_instances) + " characters of " + std::to_string(joint_count) +
                      " joints exceed the device's storage-buffer range (at most " +
                      std::to_string(max_instances(ctx, joint_count)) + ")");
+  upload_mesh(ctx, mesh);
+  create_slots(ctx);
+  create_pipelines(ctx);
+}
 
+void CrowdRenderer::upload_mesh(const vk::Context& ctx, const SkinnedMesh& mesh) {
   std::vector<gpu::SkinVertex> verts(mesh.vertex_count());
   for (size_t i = 0; i < verts.size(); ++i) {
     verts[i].position = glm::vec4(mesh.positions[i], 1.0f);
@@ -61,17 +66,10 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
   indices_ = vk::Buffer(ctx, mesh.indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                         vk::MemoryUse::DeviceLocal, "character indices");
   indices_.upload(ctx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+}
 
-  const VkDeviceSize skin_bytes =
-      VkDeviceSize(desc.max_instances) * VkDeviceSize(joint_count) * sizeof(gpu::SkinMatrix);
-  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
-    skins_.emplace_back(ctx, skin_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload, "skin matrices");
-    instance_data_.emplace_back(ctx, desc.max_instances * sizeof(gpu::InstanceData),
-                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload, "instances");
-    uniforms_.emplace_back(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                           vk::MemoryUse::Upload, "frame uniforms");
-  }
-
+// Every frame slot's skin matrices, instances, uniforms and descriptor set.
+void CrowdRenderer::create_slots(const vk::Context& ctx) {
   const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   std::vector<vk::DescriptorBinding> bindings = {
       {gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf},
@@ -81,26 +79,38 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
       {gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
   };
   set_layout_ = vk::create_descriptor_set_layout(ctx, bindings);
-  pool_ = vk::create_descriptor_pool(ctx, bindings, desc.frames_in_flight);
-  for (uint32_t s = 0; s < desc.frames_in_flight; ++s) {
-    VkDescriptorSet set = vk::allocate_descriptor_set(ctx, pool_, set_layout_);
-    vk::write_descriptors(ctx, set,
-                          {{gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, uniforms_[s].get()},
-                           {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vertices_.get()},
-                           {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, skins_[s].get()},
-                           {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instance_data_[s].get()}});
-    vk::write_image_descriptor(ctx, set, gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                               shadow_map_.view(), shadow_map_.sampler(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    sets_.push_back(set);
+  pool_ = vk::create_descriptor_pool(ctx, bindings, desc_.frames_in_flight);
+  const VkDeviceSize skin_bytes =
+      VkDeviceSize(desc_.max_instances) * VkDeviceSize(joint_count_) * sizeof(gpu::SkinMatrix);
+  slots_.resize(desc_.frames_in_flight);
+  for (Slot& slot : slots_) {
+    slot.skins = vk::Buffer(ctx, skin_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload,
+                            "skin matrices");
+    slot.instances = vk::Buffer(ctx, desc_.max_instances * sizeof(gpu::InstanceData),
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUse::Upload, "instances");
+    slot.uniforms = vk::Buffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                               vk::MemoryUse::Upload, "frame uniforms");
   }
+  for (Slot& slot : slots_) {
+    slot.set = vk::allocate_descriptor_set(ctx, pool_, set_layout_);
+    vk::write_descriptors(ctx, slot.set,
+                          {{gpu::kBindingFrameUniforms, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, slot.uniforms.get()},
+                           {gpu::kBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, vertices_.get()},
+                           {gpu::kBindingSkinMatrices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, slot.skins.get()},
+                           {gpu::kBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, slot.instances.get()}});
+    vk::write_image_descriptor(ctx, slot.set, gpu::kBindingShadowMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                               shadow_map_.view(), shadow_map_.sampler(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  }
+}
+
+void CrowdRenderer::create_pipelines(const vk::Context& ctx) {
   layout_ = vk::create_pipeline_layout(ctx, {set_layout_.get()}, sizeof(gpu::CharacterPush),
                                        VK_SHADER_STAGE_VERTEX_BIT);
-
   vk::GraphicsPipelineDesc pd;
   pd.layout = layout_;
-  pd.color_format = desc.color_format;
-  pd.depth_format = desc.depth_format;
-  pd.samples = desc.samples;
+  pd.color_format = desc_.color_format;
+  pd.depth_format = desc_.depth_format;
+  pd.samples = desc_.samples;
   pd.vertex_shader = "character.vert";
   pd.fragment_shader = "character.frag";
   character_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
@@ -122,11 +132,11 @@ CrowdRenderer::CrowdRenderer(const vk::Context& ctx, const SkinnedMesh& mesh, in
 }
 
 std::span<gpu::SkinMatrix> CrowdRenderer::skin_matrices(uint32_t slot) {
-  return {skins_.at(slot).mapped_as<gpu::SkinMatrix>(), size_t(desc_.max_instances) * joint_count_};
+  return {slots_.at(slot).skins.mapped_as<gpu::SkinMatrix>(), size_t(desc_.max_instances) * joint_count_};
 }
 
 std::span<gpu::InstanceData> CrowdRenderer::instances(uint32_t slot) {
-  return {instance_data_.at(slot).mapped_as<gpu::InstanceData>(), desc_.max_instances};
+  return {slots_.at(slot).instances.mapped_as<gpu::InstanceData>(), desc_.max_instances};
 }
 
 SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look) {
@@ -144,13 +154,13 @@ SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float as
   u.light_view_proj = sun.view_proj;
   u.shadow_params = glm::vec4(sun.texel_metres, sun.max_distance, look.shadows ? look.shadow_strength : 0.0f,
                               look.shadows ? look.contact_shadow_strength : 0.0f);
-  *uniforms_.at(slot).mapped_as<gpu::FrameUniforms>() = u;
+  *slots_.at(slot).uniforms.mapped_as<gpu::FrameUniforms>() = u;
   return sun;
 }
 
 void CrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const {
   if (instance_count > desc_.max_instances) throw std::out_of_range("instance_count > max_instances");
-  VkDescriptorSet set = sets_.at(slot);
+  VkDescriptorSet set = slots_.at(slot).set;
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set, 0, nullptr);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ground_pipeline_);
   vkCmdDraw(cmd, 6, 1, 0, 0);
@@ -165,7 +175,7 @@ void CrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_c
 void CrowdRenderer::draw_shadow(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const {
   if (instance_count > desc_.max_instances) throw std::out_of_range("instance_count > max_instances");
   if (instance_count == 0) return;
-  VkDescriptorSet set = sets_.at(slot);
+  VkDescriptorSet set = slots_.at(slot).set;
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set, 0, nullptr);
   gpu::CharacterPush push{static_cast<uint32_t>(joint_count_), 0, 0, 0};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline_);

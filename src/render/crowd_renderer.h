@@ -90,7 +90,7 @@ class CrowdRenderer {
   SunShadow set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look);
 
   // The slot's frame uniforms (for other passes drawing into the same frame).
-  VkBuffer uniform_buffer(uint32_t slot) const { return uniforms_.at(slot).get(); }
+  VkBuffer uniform_buffer(uint32_t slot) const { return slots_.at(slot).uniforms.get(); }
   const CrowdRendererDesc& desc() const { return desc_; }
 
   // Records the ground and `instance_count` characters (<= max_instances).
@@ -102,17 +102,25 @@ class CrowdRenderer {
   const ShadowMap& shadow_map() const { return shadow_map_; }
 
  private:
+  // Everything one frame in flight owns.
+  struct Slot {
+    vk::Buffer skins;      // SkinMatrix[instance * joint_count + joint]
+    vk::Buffer instances;  // InstanceData[instance]
+    vk::Buffer uniforms;   // FrameUniforms
+    VkDescriptorSet set = VK_NULL_HANDLE;
+  };
+  void upload_mesh(const vk::Context& ctx, const SkinnedMesh& mesh);
+  void create_slots(const vk::Context& ctx);
+  void create_pipelines(const vk::Context& ctx);
+
   CrowdRendererDesc desc_;
   int joint_count_ = 0;
   uint32_t index_count_ = 0;
   vk::Buffer vertices_;
   vk::Buffer indices_;
-  std::vector<vk::Buffer> skins_;
-  std::vector<vk::Buffer> instance_data_;
-  std::vector<vk::Buffer> uniforms_;
+  std::vector<Slot> slots_;
   vk::Handle<VkDescriptorSetLayout> set_layout_;
   vk::Handle<VkDescriptorPool> pool_;
-  std::vector<VkDescriptorSet> sets_;
   vk::Handle<VkPipelineLayout> layout_;
   vk::Handle<VkPipeline> character_pipeline_;
   vk::Handle<VkPipeline> ground_pipeline_;
