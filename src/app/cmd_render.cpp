@@ -118,7 +118,9 @@ void parse_frames(RenderOptions& o) {
   if (o.frames > 10000000) throw InputError("--frames " + t + ": B is past 10000000");
 }
 
-int run_render(RenderOptions& o) {
+// The flags that need neither a file nor the device: --frames, and what --state and --video
+// cannot be combined with (--video also needs an even size and ffmpeg). Returns the output folder.
+std::filesystem::path check_render_flags(RenderOptions& o) {
   parse_frames(o);
   if (!o.state.empty()) {
     if (!o.scene.empty() || !o.bvh.empty() || !o.styles.empty())
@@ -140,6 +142,51 @@ int run_render(RenderOptions& o) {
       throw std::runtime_error("--video needs ffmpeg, which is not on PATH (install it, e.g. with tools/setup, or "
                                "render a PNG sequence without --video)");
   }
+  return out;
+}
+
+// The scene and the device it is drawn on: the context first, so that it is destroyed after the
+// scene's GPU objects (load_render fills it in).
+struct LoadedRender {
+  std::optional<vk::Context> context;
+  std::optional<RenderScene> built;
+  bool from_state = false;
+};
+
+// --state's recording (its fps and frames checked against the flags), or the GPU-animated scene:
+// both need the device first.
+void load_device_scene(RenderOptions& o, vk::Context& ctx, bool from_state, std::optional<RenderScene>& built) {
+  if (from_state) {
+    StateRender state = make_state_render(ctx, o.state, o.model);
+    if (o.fps_given && o.fps != state.fps)
+      throw InputError("--fps " + number_text(o.fps) + ": " + o.state + " was recorded at " + number_text(state.fps) +
+                       " fps (leave --fps out)");
+    o.fps = state.fps;
+    if (o.frames == 0) o.frames = int64_t(state.frames);
+    if (uint64_t(o.frames) > state.frames)
+      throw InputError("--frames " + o.frames_text + ": " + o.state + " has " + std::to_string(state.frames) +
+                       " frames (0 .. " + std::to_string(state.frames - 1) + ")");
+    state.check_frames(o.first, o.frames);  // every frame of the range is valid before anything is written
+    built = std::move(state.scene);
+  } else {
+    try {
+      built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
+    } catch (const InputError& e) {
+      // A rescaled scene's limits (buffer sizes, placement) are --count's doing: say so.
+      if (o.count_given && std::string_view(e.what()).rfind("--count", 0) != 0)
+        throw InputError("--count " + std::to_string(o.count) + ": " + e.what());
+      throw;
+    }
+  }
+}
+
+// Every input loaded (where the path allows, before any Vulkan work, so that a bad file is
+// reported first) and the device opened; then the output folder, so that bad input leaves
+// nothing behind.
+void load_render(RenderOptions& o, const std::filesystem::path& out, LoadedRender& loaded) {
+  const bool video = !o.video.empty();
+  std::optional<vk::Context>& context = loaded.context;
+  std::optional<RenderScene>& built = loaded.built;
   // --bvh: a clip on a grid; --scene (or no crowd flag at all: the embedded default scene): the
   // crowd simulation; --model/--styles alone: the model's walkers on a grid (as before scenes).
   if (!o.bvh.empty() && !o.scene.empty()) throw InputError("--bvh and --scene cannot be combined");
@@ -149,8 +196,6 @@ int run_render(RenderOptions& o) {
   const bool gpu_scene = from_state || (scene_run && o.animation == "gpu");
   // The GPU scene needs the device first (its animation lives there); the others are built first so
   // that a bad input file is reported before any Vulkan work.
-  std::optional<vk::Context> context;  // declared first: destroyed after the scene's GPU objects
-  std::optional<RenderScene> built;
   // The --bvh and --model/--styles grids: their file is read first (a bad one is reported before
   // any Vulkan work), the crowd is built only once the device has accepted its size (below).
   const bool cpu_grid = !gpu_scene && !scene_run;
@@ -196,29 +241,7 @@ int run_render(RenderOptions& o) {
                                ": " + std::to_string(scene_check.characters) + " characters");
     built = make_scene_render(o.scene, o.model, o.count_given ? o.count : 0);
   }
-
-  if (from_state) {
-    StateRender state = make_state_render(ctx, o.state, o.model);
-    if (o.fps_given && o.fps != state.fps)
-      throw InputError("--fps " + number_text(o.fps) + ": " + o.state + " was recorded at " + number_text(state.fps) +
-                       " fps (leave --fps out)");
-    o.fps = state.fps;
-    if (o.frames == 0) o.frames = int64_t(state.frames);
-    if (uint64_t(o.frames) > state.frames)
-      throw InputError("--frames " + o.frames_text + ": " + o.state + " has " + std::to_string(state.frames) +
-                       " frames (0 .. " + std::to_string(state.frames - 1) + ")");
-    state.check_frames(o.first, o.frames);  // every frame of the range is valid before anything is written
-    built = std::move(state.scene);
-  } else if (gpu_scene) {
-    try {
-      built = make_gpu_scene_render(ctx, o.scene, o.model, o.count_given ? o.count : 0);
-    } catch (const InputError& e) {
-      // A rescaled scene's limits (buffer sizes, placement) are --count's doing: say so.
-      if (o.count_given && std::string_view(e.what()).rfind("--count", 0) != 0)
-        throw InputError("--count " + std::to_string(o.count) + ": " + e.what());
-      throw;
-    }
-  }
+  if (from_state || gpu_scene) load_device_scene(o, ctx, from_state, built);
   // The output folder only once every input has loaded: bad input leaves nothing behind.
   {
     std::error_code ec;
@@ -226,8 +249,14 @@ int run_render(RenderOptions& o) {
     if (ec || (!out.empty() && !std::filesystem::is_directory(out)))
       throw std::runtime_error("cannot create output folder " + out.string() + (ec ? ": " + ec.message() : ""));
   }
+  loaded.from_state = from_state;
+}
 
-  // The PNG folder: a fresh run replaces an earlier sequence; --resume checks that the folder's
+// The PNG folder of a sequence (not a video); returns the first frame to render, or nothing when
+// --resume finds every frame of the run already written.
+std::optional<int64_t> prepare_png_folder(const RenderOptions& o, const std::filesystem::path& out,
+                                          const vk::Context& ctx) {
+  // A fresh run replaces an earlier sequence; --resume checks that the folder's
   // sequence was made with the same settings and continues at its first missing frame.
   // A range run shares the folder with the other ranges: it touches only its own frames and
   // keeps its settings in render_A_B.json.
@@ -252,42 +281,87 @@ int run_render(RenderOptions& o) {
     return n;
   };
   int64_t first = o.first;
-  if (!video) {
-    const RenderSettings settings = render_settings(o, ctx.info().name);
-    {
-      // A run killed while it wrote its manifest leaves <manifest>.tmp (write_file_atomic's
-      // temporary): a stale temporary of every kind goes, on --resume as on a fresh run.
-      std::error_code ec;
-      const std::filesystem::path stale = out / (manifest + ".tmp");
-      if (std::filesystem::is_regular_file(stale, ec) && std::filesystem::remove(stale, ec))
-        std::fprintf(stderr, "removed the stale %s\n", stale.c_str());
-    }
-    if (o.resume) {
-      check_render_manifest(out, settings, manifest);
-      if (o.range) {
-        remove_range(/*complete=*/false);
-      } else if (int n = remove_partial_frames(out)) {
-        std::fprintf(stderr, "removed %d partly written frames in %s\n", n, out.c_str());
-      }
-      first = first_missing();
-      if (first == o.frames) {
-        std::printf("nothing to resume: all %lld frames are in %s\n", static_cast<long long>(o.frames - o.first),
-                    std::filesystem::absolute(out).c_str());
-        return kExitOk;
-      }
-    } else {
-      if (int n = o.range ? remove_range(/*complete=*/true) : remove_frames(out))
-        std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
-      write_render_manifest(out, settings, manifest);
-    }
+  const RenderSettings settings = render_settings(o, ctx.info().name);
+  {
+    // A run killed while it wrote its manifest leaves <manifest>.tmp (write_file_atomic's
+    // temporary): a stale temporary of every kind goes, on --resume as on a fresh run.
+    std::error_code ec;
+    const std::filesystem::path stale = out / (manifest + ".tmp");
+    if (std::filesystem::is_regular_file(stale, ec) && std::filesystem::remove(stale, ec))
+      std::fprintf(stderr, "removed the stale %s\n", stale.c_str());
   }
+  if (o.resume) {
+    check_render_manifest(out, settings, manifest);
+    if (o.range) {
+      remove_range(/*complete=*/false);
+    } else if (int n = remove_partial_frames(out)) {
+      std::fprintf(stderr, "removed %d partly written frames in %s\n", n, out.c_str());
+    }
+    first = first_missing();
+    if (first == o.frames) {
+      std::printf("nothing to resume: all %lld frames are in %s\n", static_cast<long long>(o.frames - o.first),
+                  std::filesystem::absolute(out).c_str());
+      return std::nullopt;
+    }
+  } else {
+    if (int n = o.range ? remove_range(/*complete=*/true) : remove_frames(out))
+      std::fprintf(stderr, "removed %d frames of an earlier run in %s\n", n, out.c_str());
+    write_render_manifest(out, settings, manifest);
+  }
+  return first;
+}
 
-  RenderScene& scene = *built;
+// Resume: the simulation is deterministic, so stepping it through the frames before `first` (same
+// times, same order, nothing drawn) leaves it where the interrupted run was.
+void resimulate(const RenderOptions& o, RenderScene& scene, int64_t first) {
+  std::fprintf(stderr, "%s at frame %lld: re-simulating the frames before it\n", first > o.first ? "resuming" : "starting",
+               static_cast<long long>(first));
+  std::vector<gpu::SkinMatrix> scratch;
+  if (!scene.advance) scratch.resize(size_t(scene.count) * size_t(scene.joint_count));
+  for (int64_t f = 0; f < first && !interrupt_signal(); ++f) {
+    if (scene.advance)
+      scene.advance(f / o.fps);
+    else
+      scene.evaluate(f / o.fps, scratch);
+  }
+}
+
+// The message of a run that lost its device at frame `f`, having completed `done` frames.
+void report_device_lost(const RenderOptions& o, const std::filesystem::path& out, int64_t f, const char* what,
+                        int64_t first, int64_t done) {
+  if (!o.video.empty())
+    std::fprintf(stderr, "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); no video written\n",
+                 static_cast<long long>(f), what);
+  else if (done == 0)
+    std::fprintf(stderr, "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); no frame was completed\n",
+                 static_cast<long long>(f), what);
+  else
+    std::fprintf(stderr,
+                 "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); frames %lld-%lld are complete "
+                 "in %s (continue with the same command and --resume)\n",
+                 static_cast<long long>(f), what, static_cast<long long>(o.first),
+                 static_cast<long long>(first + done - 1), out.c_str());
+}
+
+// The message of a run interrupted by `sig` after `done` frames.
+void report_interrupted(const RenderOptions& o, const std::filesystem::path& out, int sig, int64_t first,
+                        int64_t done) {
+  if (!o.video.empty())
+    std::fprintf(stderr, "crowdsynth: interrupted by %s after %lld frames; no video written\n", signal_name(sig),
+                 static_cast<long long>(done));
+  else
+    std::fprintf(stderr,
+                 "crowdsynth: interrupted by %s; frames %lld-%lld are complete in %s (continue with the same "
+                 "command and --resume)\n",
+                 signal_name(sig), static_cast<long long>(o.first), static_cast<long long>(first + done - 1),
+                 out.c_str());
+}
+
+// Renders frames [first, o.frames) of `scene` into the writers; the exit code.
+int render_frames(const RenderOptions& o, const std::filesystem::path& out, vk::Context& ctx, RenderScene& scene,
+                  bool from_state, int64_t first) {
+  const bool video = !o.video.empty();
   const int count = scene.count;
-  std::fprintf(stderr, "device: %s; %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",
-               ctx.info().name.c_str(), scene.description.c_str(), count, scene.mesh.triangle_count(),
-               scene.joint_count, o.width, o.height, o.samples);
-
   OffscreenRendererDesc rdesc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples),
                               scene.submit ? 1u : uint32_t(count)};
   OffscreenRenderer renderer(ctx, scene.mesh, scene.joint_count, rdesc);
@@ -295,20 +369,7 @@ int run_render(RenderOptions& o) {
     for (uint32_t s = 0; s < OffscreenRenderer::kFramesInFlight; ++s) scene.write_instances(renderer.crowd().instances(s));
 
   InterruptScope interrupts;
-  // Resume: the simulation is deterministic, so stepping it through the frames already on disk
-  // (same times, same order, nothing drawn) leaves it where the interrupted run was.
-  if (first > 0 && !from_state) {
-    std::fprintf(stderr, "%s at frame %lld: re-simulating the frames before it\n", first > o.first ? "resuming" : "starting",
-                 static_cast<long long>(first));
-    std::vector<gpu::SkinMatrix> scratch;
-    if (!scene.advance) scratch.resize(size_t(count) * size_t(scene.joint_count));
-    for (int64_t f = 0; f < first && !interrupt_signal(); ++f) {
-      if (scene.advance)
-        scene.advance(f / o.fps);
-      else
-        scene.evaluate(f / o.fps, scratch);
-    }
-  }
+  if (first > 0 && !from_state) resimulate(o, scene, first);
 
   std::optional<PngSequenceWriter> pngs;
   std::optional<VideoWriter> movie;
@@ -352,18 +413,7 @@ int run_render(RenderOptions& o) {
     if (pngs) pngs->finish();
     if (movie) movie->abandon();
     progress.finish();
-    if (movie)
-      std::fprintf(stderr, "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); no video written\n",
-                   static_cast<long long>(f), e.what());
-    else if (done == 0)
-      std::fprintf(stderr, "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); no frame was completed\n",
-                   static_cast<long long>(f), e.what());
-    else
-      std::fprintf(stderr,
-                   "crowdsynth: error: the Vulkan device was lost at frame %lld (%s); frames %lld-%lld are complete "
-                   "in %s (continue with the same command and --resume)\n",
-                   static_cast<long long>(f), e.what(), static_cast<long long>(o.first),
-                   static_cast<long long>(first + done - 1), out.c_str());
+    report_device_lost(o, out, f, e.what(), first, done);
     return kExitFailure;
   }
   const int sig = interrupt_signal();
@@ -378,15 +428,7 @@ int run_render(RenderOptions& o) {
     return kExitFailure;
   }
   if (sig) {
-    if (movie)
-      std::fprintf(stderr, "crowdsynth: interrupted by %s after %lld frames; no video written\n", signal_name(sig),
-                   static_cast<long long>(done));
-    else
-      std::fprintf(stderr,
-                   "crowdsynth: interrupted by %s; frames %lld-%lld are complete in %s (continue with the same "
-                   "command and --resume)\n",
-                   signal_name(sig), static_cast<long long>(o.first), static_cast<long long>(first + done - 1),
-                   out.c_str());
+    report_interrupted(o, out, sig, first, done);
     return interrupted_exit_code(sig);
   }
   std::printf("wrote %lld frames to %s (%.1f ms per frame)\n", static_cast<long long>(done),
@@ -394,6 +436,24 @@ int run_render(RenderOptions& o) {
               done ? 1e3 * seconds / double(done) : 0.0);
   if (const std::string s = stats.summary(); !s.empty()) std::printf("%s\n", s.c_str());
   return kExitOk;
+}
+
+int run_render(RenderOptions& o) {
+  const std::filesystem::path out = check_render_flags(o);
+  LoadedRender loaded;  // (vk::Context is not movable)
+  load_render(o, out, loaded);
+  int64_t first = o.first;
+  if (o.video.empty()) {
+    const std::optional<int64_t> missing = prepare_png_folder(o, out, *loaded.context);
+    if (!missing) return kExitOk;
+    first = *missing;
+  }
+  const vk::Context& ctx = *loaded.context;
+  const RenderScene& scene = *loaded.built;
+  std::fprintf(stderr, "device: %s; %s; %d characters, %zu triangles each, %d joints; %dx%d, %dx MSAA\n",
+               ctx.info().name.c_str(), scene.description.c_str(), scene.count, scene.mesh.triangle_count(),
+               scene.joint_count, o.width, o.height, o.samples);
+  return render_frames(o, out, *loaded.context, *loaded.built, loaded.from_state, first);
 }
 
 }  // namespace
