@@ -129,7 +129,8 @@ void run_gpu_bench(const vk::Context& ctx, const GpuBenchOptions& o, const Devic
               double(o.camera_distance));
   std::printf("GPU state per character: %zu bytes of animation state (oscillators and RK4 stages, DOFs, skin\n"
               "matrices, feedback, bounds, per-slot controls/blends/readback) + %zu bytes of the renderer (visible and\n"
-              "pooled lists of the view and the sun, tints); shared: the model's maps and style data, the LOD meshes,\n"
+              "pooled lists of the view and the sun, tints, contact discs, the cull's scratch); shared: the model's\n"
+              "maps and style data, the LOD meshes,\n"
               "the skinned-vertex pool (compute skinning: room for every character's view and shadow levels, at most\n"
               "%u vertices of %zu bytes).\n\n",
               GpuCrowdAnimation::gpu_state_bytes_per_character(model, 2), AnimatedCrowdRenderer::bytes_per_character(1),

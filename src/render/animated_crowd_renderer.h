@@ -117,7 +117,8 @@ class AnimatedCrowdRenderer {
   CrowdSkinning skinning() const { return skin_pool_.capacity() > 0 ? CrowdSkinning::Compute : CrowdSkinning::Vertex; }
   uint32_t pool_capacity() const { return skin_pool_.capacity(); }
   // Device bytes per character of the renderer's own buffers (visible and pooled lists of the
-  // view and the sun, tints), for `meshes` mesh types.
+  // view and the sun, tints, contact discs, the cull's classes and group counts), for `meshes`
+  // mesh types.
   static size_t bytes_per_character(int meshes);
 
   // Triangles per level of mesh 0, and of mesh `mesh`.
