@@ -13,6 +13,11 @@
 // - contact_speed_mps = 0.7: stance ankle/toe speeds are < 0.45 m/s (central differences), swing
 //   speeds 1.5-5 m/s; at landing the ankle slows 1.56 -> 0.65 -> 0.43 m/s over two 30 fps frames,
 //   so 0.7 m/s (about half the walking speed) marks the first slow frame on the floor.
+// - stance_speed_factor = 2: the stance speeds (median speed below the contact height) of the
+//   default config's clips' foot points are 0.09-0.50 m/s (most 0.1-0.25), so 2 x that stays
+//   below 0.7 m/s except for the three fastest points (0.67-0.99 m/s, still below the 1.5 m/s of
+//   a swing); the default data's cycle counts are unchanged (205 accepted, 21 rejected). A stance
+//   foot that slides at 0.9 m/s gets a threshold of 1.8 m/s.
 // - min_run_s = 0.1: half the shortest real stance or swing phase seen in accepted cycles (~0.2 s,
 //   100STYLE rushed: 0.7 s cycles with 35-40 % swing); shorter runs are threshold flicker.
 // - duration ratio [0.7, 1.4]: accepted CMU-16 cycles are 0.8-1.33 s around clip medians of
@@ -87,6 +92,17 @@ std::vector<double> speeds(const std::vector<glm::dvec3>& p, double dt) {
   return v;
 }
 
+// Contact speed threshold of one foot point (GaitCycleOptions::stance_speed_factor): the larger of
+// the absolute threshold and the factor x the median speed over the frames where the point is
+// below the contact height (mostly stance; a swing foot passes that band only briefly).
+double speed_threshold(const std::vector<double>& height, const std::vector<double>& speed,
+                       const GaitCycleOptions& options) {
+  std::vector<double> low;
+  for (size_t f = 0; f < height.size(); ++f)
+    if (height[f] < options.contact_height_m) low.push_back(speed[f]);
+  return std::max(options.contact_speed_mps, options.stance_speed_factor * median(std::move(low)));
+}
+
 }  // namespace
 
 int ClipCycles::accepted() const {
@@ -123,14 +139,18 @@ FootContacts foot_contacts(const CanonicalMotion& motion, const GaitCycleOptions
     t.toe_speed = speeds(toe, motion.frame_time);
     t.ankle_height.resize(n);
     t.toe_height.resize(n);
-    std::vector<uint8_t> heel(n), any(n);
     for (int f = 0; f < n; ++f) {
       t.ankle_height[f] = ankle[f].y - fc.ankle_floor;
       t.toe_height[f] = toe[f].y - fc.toe_floor;
+    }
+    t.ankle_speed_threshold = speed_threshold(t.ankle_height, t.ankle_speed, options);
+    t.toe_speed_threshold = speed_threshold(t.toe_height, t.toe_speed, options);
+    std::vector<uint8_t> heel(n), any(n);
+    for (int f = 0; f < n; ++f) {
       const bool a = t.ankle_height[f] < options.contact_height_m &&
-                     t.ankle_speed[f] < options.contact_speed_mps;
+                     t.ankle_speed[f] < t.ankle_speed_threshold;
       const bool b =
-          t.toe_height[f] < options.contact_height_m && t.toe_speed[f] < options.contact_speed_mps;
+          t.toe_height[f] < options.contact_height_m && t.toe_speed[f] < t.toe_speed_threshold;
       heel[f] = a ? 1 : 0;
       any[f] = (a || b) ? 1 : 0;
     }
@@ -146,11 +166,11 @@ FootContacts foot_contacts(const CanonicalMotion& motion, const GaitCycleOptions
     }
     // Contact margin of frame f: < 0 in contact (either point below both thresholds).
     const auto margin = [&](int f) {
-      const auto point = [&](double h, double v) {
-        return std::max(h / options.contact_height_m, v / options.contact_speed_mps) - 1.0;
+      const auto point = [&](double h, double v, double threshold) {
+        return std::max(h / options.contact_height_m, v / threshold) - 1.0;
       };
-      return std::min(point(t.ankle_height[f], t.ankle_speed[f]),
-                      point(t.toe_height[f], t.toe_speed[f]));
+      return std::min(point(t.ankle_height[f], t.ankle_speed[f], t.ankle_speed_threshold),
+                      point(t.toe_height[f], t.toe_speed[f], t.toe_speed_threshold));
     };
     for (int g : t.strikes) {
       const double before = margin(g - 1), at = margin(g);
@@ -195,6 +215,7 @@ ClipCycles segment_gait_cycles(const CanonicalMotion& motion, const JointAngleTr
   if (options.samples < 4) throw std::invalid_argument("gait cycles: samples must be >= 4");
   if (!(options.min_duration_ratio < options.max_duration_ratio) ||
       !(options.rms_outlier_factor > 0) || !(options.rms_outlier_floor >= 0) ||
+      !(options.stance_speed_factor >= 0) || !std::isfinite(options.stance_speed_factor) ||
       std::isnan(options.min_speed_mps))
     throw std::invalid_argument("gait cycles: invalid outlier thresholds");
   ClipCycles out;

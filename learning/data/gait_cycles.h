@@ -15,10 +15,14 @@ namespace crowdsynth::learn {
 struct GaitCycleOptions {
   int samples = 64;  // T, samples per resampled cycle (>= 4)
   // A foot point (ankle or toe joint) is in contact when it is less than contact_height_m above
-  // that point's clip floor level (10th percentile of its height) and slower than
-  // contact_speed_mps.
+  // that point's clip floor level (10th percentile of its height) and slower than its clip's
+  // speed threshold: the larger of contact_speed_mps and stance_speed_factor x the point's
+  // stance speed (its median speed over the frames where it is below contact_height_m). So a
+  // stance foot that slides (a retargeted or synthesized walk whose planted foot moves at
+  // 0.9 m/s) still makes contacts, while clean data keeps the absolute threshold.
   double contact_height_m = 0.04;
   double contact_speed_mps = 0.7;
+  double stance_speed_factor = 2.0;
   // Contact runs shorter than this are noise; swing runs shorter than this are merged (s).
   double min_run_s = 0.1;
   // Cycles whose duration lies outside [min, max] x the clip's median are rejected.
@@ -45,10 +49,13 @@ struct FootContactTrack {
   std::vector<double> toe_height;    // metres above the clip's toe floor level
   std::vector<double> ankle_speed;   // m/s (3-D)
   std::vector<double> toe_speed;     // m/s (3-D)
+  // The clip's contact speed thresholds of the two points (m/s, GaitCycleOptions).
+  double ankle_speed_threshold = 0.0;
+  double toe_speed_threshold = 0.0;
   std::vector<uint8_t> contact;      // ankle or toe in contact (after run cleaning)
   std::vector<int> strikes;          // frames where a contact run starts (heel strikes)
   // The same strikes in fractional frames: where the contact test's margin (the larger of height
-  // / contact_height_m and speed / contact_speed_mps, minus 1, of the better foot point) crosses
+  // / contact_height_m and speed / the point's speed threshold, minus 1, of the better foot point) crosses
   // zero between the frame before the strike and the strike frame, linearly interpolated.
   std::vector<double> strike_times;
 };

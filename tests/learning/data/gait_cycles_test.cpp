@@ -115,6 +115,31 @@ TEST(GaitCycles, TwelveCyclesBetweenFramesGiveTwelveCycles) {
   for (const GaitCycle& c : p.cycles.cycles) EXPECT_NEAR(c.duration_s, w.period_s, 0.01);
 }
 
+// A walk whose stance foot slides forward at 0.9 m/s (the walk in place, gliding): above the
+// absolute 0.7 m/s contact speed, so with the threshold alone no foot ever makes contact and the
+// clip has no cycle. Relative to the clip's own stance speed the contacts, and all 5 cycles, are
+// found at the period.
+TEST(GaitCycles, SlidingStanceFootStillGivesItsCycles) {
+  testing::SyntheticWalk w;
+  w.fps = 30.0;
+  w.glide_speed_mps = 0.9;
+  const BvhClip clip =
+      parse_bvh(testing::synthetic_walk_bvh(w), "sliding.bvh", LengthUnit::Centimetres);
+  const Prepared p = prepare(clip, identity_joint_map());
+  EXPECT_GT(p.cycles.contacts.left.ankle_speed_threshold, 1.5);
+  ASSERT_EQ(p.cycles.cycles.size(), 5u);
+  EXPECT_EQ(p.cycles.accepted(), 5);
+  for (const GaitCycle& c : p.cycles.cycles) {
+    EXPECT_NEAR(c.duration_s, w.period_s, 0.01);
+    EXPECT_NEAR(c.speed_mps, 0.9, 0.02);
+  }
+  GaitCycleOptions fixed;
+  fixed.stance_speed_factor = 0.0;  // the absolute threshold only
+  EXPECT_EQ(prepare(clip, identity_joint_map(), fixed).cycles.cycles.size(), 0u);
+  fixed.stance_speed_factor = -1.0;
+  EXPECT_THROW(prepare(clip, identity_joint_map(), fixed), std::invalid_argument);
+}
+
 // With the default options the same cycles are found but every one is rejected: a walk in place
 // is not the forward walk the model learns.
 TEST(GaitCycles, WalkInPlaceIsRejectedForItsSpeed) {

@@ -36,6 +36,9 @@ struct SyntheticWalk {
   // Added to both ankles' flexion at every frame (radians about +X, > 0 toe down): a family whose
   // feet stand pitched as 100STYLE's do (26.9 deg ankle -> ball).
   double foot_pitch_rad = 0.0;
+  // The root glides forward (+Z) at this speed, carrying the walk in place with it: its stance
+  // foot then slides over the floor at this speed (0: the walk stays in place).
+  double glide_speed_mps = 0.0;
 };
 
 inline double swing_profile(double phase) {  // phase in [0, 1)
@@ -86,7 +89,7 @@ inline glm::dquat synthetic_local_rotation(const SyntheticWalk& w, int i, double
 }
 
 inline glm::dvec3 synthetic_root_position(const SyntheticWalk& w, double t) {
-  return {0.0, 0.83 + 0.01 * std::cos(4.0 * std::numbers::pi * t / w.period_s), 0.0};
+  return {0.0, 0.83 + 0.01 * std::cos(4.0 * std::numbers::pi * t / w.period_s), w.glide_speed_mps * t};
 }
 
 inline int synthetic_frame_count(const SyntheticWalk& w) {
