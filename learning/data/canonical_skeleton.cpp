@@ -127,6 +127,15 @@ JointMap parse_joint_map(std::string_view json_text, std::string_view source) {
       fail(source, "joints." + key + ": source joint '" + map.source_joint[j] +
                        "' is already used by another canonical joint");
   }
+  if (doc.contains("skipped")) {
+    const nlohmann::json& sk = doc["skipped"];
+    if (!sk.is_array()) fail(source, "field 'skipped' must be an array of source joint names");
+    for (size_t k = 0; k < sk.size(); ++k) {
+      if (!sk[k].is_string() || sk[k].get<std::string>().empty())
+        fail(source, "skipped[" + std::to_string(k) + "]: must be a non-empty string (a source joint name)");
+      map.skipped.push_back(sk[k].get<std::string>());
+    }
+  }
   return map;
 }
 

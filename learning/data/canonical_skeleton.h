@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "anim/skeleton.h"
 
@@ -60,6 +61,9 @@ struct JointMap {
   std::string name;    // e.g. "style100"
   std::string source;  // file the map was read from, or "<builtin identity>" (for messages)
   std::array<std::string, kCanonicalJointCount> source_joint;  // indexed by CanonicalJoint
+  // The family's other joints, which the map skips (the optional "skipped" list): they tell two
+  // families apart whose mapped joints are named alike (data/joint_map_detect.h).
+  std::vector<std::string> skipped;
 };
 
 // The identity map (canonical names onto themselves), for CMU-16 retargeted clips.
@@ -68,10 +72,12 @@ JointMap identity_joint_map();
 // Parses a joint map from JSON text:
 //   { "format": "crowdsynth-joint-map", "version": 1, "name": "...",
 //     "joints": { "<canonical joint>": "<source joint>", ... }, ... }
-// Other top-level fields ("skeleton", "skipped", "notes") are documentation and are ignored.
+// "skipped" (optional) is an array of the source joints the map leaves out (non-empty strings).
+// Other top-level fields ("skeleton", "notes") are documentation and are ignored.
 // Throws InputError naming `source` and the field for: invalid JSON, a wrong format or version,
 // a missing or non-string name, a canonical joint missing from "joints", an unknown canonical
-// name, an empty or non-string source joint, or one source joint used twice.
+// name, an empty or non-string source joint, one source joint used twice, or a "skipped" that is
+// not an array of non-empty strings.
 JointMap parse_joint_map(std::string_view json_text, std::string_view source);
 
 // Reads and parses a joint map file; InputError also when it cannot be read.

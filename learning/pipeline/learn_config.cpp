@@ -97,6 +97,9 @@ AnechoicSearch parse_search(const json& j, const std::filesystem::path& src) {
   return s;
 }
 
+
+}  // namespace
+
 bool valid_style_name(const std::string& name) {
   if (name.empty() || name.size() > kMaxStyleNameLength) return false;
   for (char ch : name) {
@@ -106,8 +109,6 @@ bool valid_style_name(const std::string& name) {
   }
   return true;
 }
-
-}  // namespace
 
 std::vector<MocapClipEntry> LearnConfig::entries(bool held_out) const {
   std::vector<MocapClipEntry> out;

@@ -80,6 +80,9 @@ LearnConfig load_learn_config(const std::filesystem::path& path,
 // InputError naming "sources".
 MocapDataset build_training_dataset(const LearnConfig& config, const MocapDatasetOptions& options);
 
+// Whether `name` is a valid style name: 1..64 characters of [A-Za-z0-9_.-].
+bool valid_style_name(const std::string& name);
+
 // The same from the config's text (what load_learn_config does after reading `path`): `path`
 // names the config in messages and locates its joint_maps/ folder. Throws InputError likewise.
 LearnConfig parse_learn_config(const std::string& text, const std::filesystem::path& path,

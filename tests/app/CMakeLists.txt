@@ -289,6 +289,13 @@ add_test(NAME cli/export_gltf_bad_left_nothing COMMAND sh -c
 set_tests_properties(cli/export_gltf_bad_left_nothing PROPERTIES DEPENDS
   "cli/export_gltf_unknown_character;cli/export_gltf_character_syntax;cli/export_gltf_character_negative;cli/export_gltf_character_twice;cli/export_gltf_scene_without_characters;cli/export_gltf_seconds_negative;cli/export_gltf_seconds_zero_walk;cli/export_gltf_fps_above_step_rate;cli/export_gltf_bad_extension;cli/export_gltf_bad_scene;cli/export_gltf_missing_scene;cli/export_gltf_style_with_scene;cli/export_gltf_unknown_style;cli/export_gltf_too_long;cli/export_gltf_refuses_character;cli/export_gltf_refuses_width")
 
+# learn --add-style: every bad input exits 2 and writes nothing; on the shared mocap (skipped when
+# absent) a CMU-16 walk is added to the default model and rendered.
+add_test(NAME cli/learn_add_style_bad COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learn_add_style.sh ${CLI}
+         ${PROJECT_SOURCE_DIR} ${SCRATCH}/add_style_bad)
+add_test(NAME cli/learn_add_style_mocap COMMAND env ${LVP} ${CMAKE_CURRENT_SOURCE_DIR}/learn_add_style.sh ${CLI}
+         ${PROJECT_SOURCE_DIR} ${SCRATCH}/add_style_mocap ${PROJECT_SOURCE_DIR}/../shared/mocap)
+set_tests_properties(cli/learn_add_style_mocap PROPERTIES SKIP_RETURN_CODE 77)
 # The learner end to end on a tiny synthetic clip, then export-bvh from the model it wrote.
 cli_test(learn_smoke 0 "wrote .*learn_smoke\\.csm \\([0-9]+ bytes, 1 styles, 2 sources, 7 learned DOFs\\)" -- ${CLI}
          learn --config ${DATA}/learn_smoke.json --mocap ${DATA} --out ${SCRATCH}/learn_smoke.csm)
