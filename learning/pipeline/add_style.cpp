@@ -19,7 +19,9 @@
 namespace crowdsynth::learn {
 namespace {
 
-std::string flag(const AddStyleRun& run) { return "--add-style " + run.name; }
+std::string flag(const AddStyleRun& run) {
+  return "--add-style " + run.name;
+}
 
 // Throws unless the model's DOFs are the learner's layout (canonical_dof_channels), so that the
 // clip's DOF vector lines up with the model's learned DOFs.
@@ -33,7 +35,8 @@ void check_layout(const SynergyModel& model, const std::string& model_name) {
            model.dofs[d].axis == want[d].axis;
   if (!same || model.skeleton.joint_count() != canonical_skeleton().joint_count())
     throw InputError(model_name + ": its DOF layout is not the learner's canonical one (" +
-                     std::to_string(model.dofs.size()) + " DOFs), so a style cannot be added to it");
+                     std::to_string(model.dofs.size()) +
+                     " DOFs), so a style cannot be added to it");
 }
 
 JointMap choose_map(const AddStyleRun& run, const BvhClip& clip, bool& detected) {
@@ -41,8 +44,8 @@ JointMap choose_map(const AddStyleRun& run, const BvhClip& clip, bool& detected)
   if (detected) return detect_joint_map(clip, run.joint_maps);
   const bool is_path = run.joint_map.find('/') != std::string::npos ||
                        std::filesystem::path(run.joint_map).extension() == ".json";
-  const std::filesystem::path file = is_path ? std::filesystem::path(run.joint_map)
-                                             : run.joint_maps / (run.joint_map + ".json");
+  const std::filesystem::path file =
+      is_path ? std::filesystem::path(run.joint_map) : run.joint_maps / (run.joint_map + ".json");
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
     throw InputError("--joint-map: joint map " + file.string() + " does not exist");
@@ -105,7 +108,8 @@ AddedStyle add_style(SynergyModel& model, const AddStyleRun& run) {
   full /= out.cycles;
   Eigen::MatrixXd cycle(static_cast<Eigen::Index>(model.learned_count()), T);
   for (size_t d = 0, r = 0; d < model.dofs.size(); ++d)
-    if (model.dofs[d].learned) cycle.row(static_cast<Eigen::Index>(r++)) = full.row(static_cast<Eigen::Index>(d));
+    if (model.dofs[d].learned)
+      cycle.row(static_cast<Eigen::Index>(r++)) = full.row(static_cast<Eigen::Index>(d));
   out.fit = fit_style_to_model(model, cycle);
 
   // As model_builder.cpp: the measured cadence, speed, curvature and contact phases (the same
@@ -121,7 +125,8 @@ AddedStyle add_style(SynergyModel& model, const AddStyleRun& run) {
   s.right_contact_end = model_phase(n_right_off ? right_off / n_right_off : 0.1, out.fit.shift, T);
   for (Eigen::Index i = 0; i < cycle.rows(); ++i) {
     s.means.push_back(static_cast<float>(out.fit.means[i]));
-    for (uint32_t j = 0; j < model.sources; ++j) s.weights.push_back(static_cast<float>(out.fit.weights(i, j)));
+    for (uint32_t j = 0; j < model.sources; ++j)
+      s.weights.push_back(static_cast<float>(out.fit.weights(i, j)));
   }
   // Levelled alone, so the model's own styles keep their values bit for bit.
   SynergyModel alone = model;
@@ -149,30 +154,32 @@ AddedStyle add_style(SynergyModel& model, const AddStyleRun& run) {
   return out;
 }
 
-void run_add_style(const SynergyModel& base, const AddStyleRun& run, const std::filesystem::path& out) {
+void run_add_style(const SynergyModel& base, const AddStyleRun& run,
+                   const std::filesystem::path& out) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   SynergyModel model = base;
-  std::fprintf(stderr, "learn: adding style '%s' from %s to %s\n", run.name.c_str(), run.bvh.c_str(),
-               run.model_name.c_str());
+  std::fprintf(stderr, "learn: adding style '%s' from %s to %s\n", run.name.c_str(),
+               run.bvh.c_str(), run.model_name.c_str());
   const AddedStyle a = add_style(model, run);
   const SynergyStyle& s = model.styles.back();
   std::fprintf(stderr,
                "learn: joint map %s (%s); %d cycles accepted, %d rejected, %.2f s/cycle, %.2f m/s, "
                "%+.1f deg/cycle\n",
-               a.map.c_str(), a.map_detected ? "detected from the joint names" : "--joint-map", a.cycles,
-               a.rejected, s.cycle_duration, s.speed, s.curvature);
-  std::fprintf(stderr,
-               "learn: weights fitted to the model's %u frozen sources: mean-cycle VAF %.6f, phase shift "
-               "%.2f of %u samples; stance floor %+.1f cm (%.1f s)\n",
-               model.sources, a.fit.vaf, a.fit.shift, model.samples, a.floor_shift_m * 100.0, elapsed());
+               a.map.c_str(), a.map_detected ? "detected from the joint names" : "--joint-map",
+               a.cycles, a.rejected, s.cycle_duration, s.speed, s.curvature);
+  std::fprintf(
+      stderr,
+      "learn: weights fitted to the model's %u frozen sources: mean-cycle VAF %.6f, phase shift "
+      "%.2f of %u samples; stance floor %+.1f cm (%.1f s)\n",
+      model.sources, a.fit.vaf, a.fit.shift, model.samples, a.floor_shift_m * 100.0, elapsed());
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   save_model(out, model);
-  std::printf("wrote %s (%ju bytes, %zu styles, added '%s': %d cycles, VAF %.4f) in %.1f s\n", out.c_str(),
-              static_cast<uintmax_t>(std::filesystem::file_size(out)), model.styles.size(), run.name.c_str(),
-              a.cycles, a.fit.vaf, elapsed());
+  std::printf("wrote %s (%ju bytes, %zu styles, added '%s': %d cycles, VAF %.4f) in %.1f s\n",
+              out.c_str(), static_cast<uintmax_t>(std::filesystem::file_size(out)),
+              model.styles.size(), run.name.c_str(), a.cycles, a.fit.vaf, elapsed());
 }
 
 }  // namespace crowdsynth::learn

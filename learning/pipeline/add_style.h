@@ -27,9 +27,9 @@ struct AddStyleRun {
 struct AddedStyle {
   std::string map;  // the joint map's name
   bool map_detected = false;
-  int cycles = 0;    // accepted gait cycles of the clip
-  int rejected = 0;  // cycles found but rejected
-  StyleFit fit;      // VAF over the mean cycle, phase shift
+  int cycles = 0;              // accepted gait cycles of the clip
+  int rejected = 0;            // cycles found but rejected
+  StyleFit fit;                // VAF over the mean cycle, phase shift
   double floor_shift_m = 0.0;  // the root height's stance-floor levelling
 };
 
@@ -42,6 +42,7 @@ AddedStyle add_style(SynergyModel& model, const AddStyleRun& run);
 // The CLI's run: add_style on a copy of `base`, then the model written to `out` (a temporary name,
 // then renamed: nothing is written when anything fails). Progress goes to stderr, the summary line
 // ("wrote ...") to stdout. Throws as add_style; std::runtime_error for I/O failures.
-void run_add_style(const SynergyModel& base, const AddStyleRun& run, const std::filesystem::path& out);
+void run_add_style(const SynergyModel& base, const AddStyleRun& run,
+                   const std::filesystem::path& out);
 
 }  // namespace crowdsynth::learn

@@ -42,7 +42,8 @@ Solved solve(const SynergyModel& model, const Eigen::MatrixXd& cycle, double shi
 
 }  // namespace
 
-StyleFit fit_style_to_model(const SynergyModel& model, const Eigen::MatrixXd& cycle, double shift_step) {
+StyleFit fit_style_to_model(const SynergyModel& model, const Eigen::MatrixXd& cycle,
+                            double shift_step) {
   const int T = static_cast<int>(model.samples), n = static_cast<int>(model.sources);
   if (cycle.rows() != static_cast<Eigen::Index>(model.learned_count()) || cycle.cols() != T)
     throw std::invalid_argument("style fit: the cycle is " + std::to_string(cycle.rows()) + " x " +

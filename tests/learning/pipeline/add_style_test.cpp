@@ -1,7 +1,7 @@
-// `crowdsynth learn --add-style` in-process: a style planted as a mixture of the shipped model's own
-// sources (written as BVH, retargeted, cut into cycles) is recovered by the fit against the frozen
-// sources, the model's own styles and maps stay as they were, and bad input is refused with the
-// model unchanged.
+// `crowdsynth learn --add-style` in-process: a style planted as a mixture of the shipped model's
+// own sources (written as BVH, retargeted, cut into cycles) is recovered by the fit against the
+// frozen sources, the model's own styles and maps stay as they were, and bad input is refused with
+// the model unchanged.
 #include "pipeline/add_style.h"
 
 #include <gtest/gtest.h>
@@ -19,7 +19,9 @@
 namespace crowdsynth::learn {
 namespace {
 
-SynergyModel shipped_model() { return load_model(test::source_dir() / "assets" / "default_model.csm"); }
+SynergyModel shipped_model() {
+  return load_model(test::source_dir() / "assets" / "default_model.csm");
+}
 
 AddStyleRun run_for(const std::string& name, const std::filesystem::path& bvh) {
   AddStyleRun run;
@@ -38,8 +40,10 @@ testing::PlantedStyleWalk planted_walk(const SynergyModel& m) {
   SeededRandom rng(7, 1);
   testing::PlantedStyleWalk w;
   for (size_t k = 0; k < a.weights.size(); ++k)
-    w.weights.push_back(float((0.7 * a.weights[k] + 0.3 * b.weights[k]) * (0.85 + 0.3 * rng.uniform())));
-  for (size_t k = 0; k < a.means.size(); ++k) w.means.push_back(0.7f * a.means[k] + 0.3f * b.means[k]);
+    w.weights.push_back(
+        float((0.7 * a.weights[k] + 0.3 * b.weights[k]) * (0.85 + 0.3 * rng.uniform())));
+  for (size_t k = 0; k < a.means.size(); ++k)
+    w.means.push_back(0.7f * a.means[k] + 0.3f * b.means[k]);
   return w;
 }
 

@@ -41,13 +41,15 @@ inline std::string planted_style_bvh(const SynergyModel& model, const PlantedSty
     }
     const std::string ind(2 * open.size(), ' ');
     const glm::dvec3 o = glm::dvec3(sk.offsets[i]) * 100.0;
-    out += sk.is_end_site[i] ? ind + "End Site\n" + ind + "{\n"
-                             : ind + (p < 0 ? "ROOT " : "JOINT ") + sk.names[i] + "\n" + ind + "{\n";
+    out += sk.is_end_site[i]
+               ? ind + "End Site\n" + ind + "{\n"
+               : ind + (p < 0 ? "ROOT " : "JOINT ") + sk.names[i] + "\n" + ind + "{\n";
     std::snprintf(buf, sizeof buf, "%s  OFFSET %.6f %.6f %.6f\n", ind.c_str(), o.x, o.y, o.z);
     out += buf;
     if (!sk.is_end_site[i])
-      out += ind + (p < 0 ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-                          : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
+      out += ind +
+             (p < 0 ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                    : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
     open.push_back(i);
   }
   while (!open.empty()) {
@@ -71,7 +73,8 @@ inline std::string planted_style_bvh(const SynergyModel& model, const PlantedSty
       if (sk.is_end_site[i]) continue;
       double a = 0, b = 0, c = 0;
       glm::extractEulerAngleZXY(glm::dmat4(glm::mat4_cast(rotations[size_t(i)])), a, b, c);
-      std::snprintf(buf, sizeof buf, " %.7f %.7f %.7f", glm::degrees(a), glm::degrees(b), glm::degrees(c));
+      std::snprintf(buf, sizeof buf, " %.7f %.7f %.7f", glm::degrees(a), glm::degrees(b),
+                    glm::degrees(c));
       out += buf;
     }
     out += "\n";
