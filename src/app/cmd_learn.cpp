@@ -62,6 +62,10 @@ int run_add_style(const LearnOptions& o) {
   run.bvh = o.add_style.substr(eq + 1);
   run.joint_map = o.joint_map;
   run.joint_maps = std::filesystem::path(o.config).parent_path() / "joint_maps";
+  std::error_code ec;
+  if (run.joint_map.empty() && !std::filesystem::is_directory(run.joint_maps, ec))
+    throw InputError("--add-style: the joint-map folder " + run.joint_maps.string() +
+                     " does not exist (it lies next to --config; or name the clip's map with --joint-map)");
   run.model_name = o.model.empty() ? std::string("the embedded default model") : o.model;
   const SynergyModel base =
       o.model.empty() ? decode_model(default_model_bytes(), run.model_name) : load_model(o.model);

@@ -37,6 +37,8 @@ if [ -z "$mocap" ]; then
   expect 2 "--add-style mine: no usable gait cycle in .*standing\.bvh" "${learn[@]}" --add-style "mine=$bad/standing.bvh" --out "$out"
   expect 2 "--add-style mine: no usable gait cycle in .*walk_in_place\.bvh.*mean forward speed" "${learn[@]}" --add-style "mine=$walk" --out "$out"
   expect 2 "--joint-map: joint map .*no_such_map\.json does not exist" "${learn[@]}" --add-style "mine=$walk" --joint-map no_such_map --out "$out"
+  expect 2 "--add-style: the joint-map folder .*tests/data/joint_maps does not exist" learn --config "$src/tests/data/learn_smoke.json" --add-style "mine=$walk" --out "$out"
+  expect 2 "joint_maps/missing_joint\.json: joints\.rhand: missing" learn --config "$bad/walk_in_place_clip.json" --add-style "mine=$walk" --out "$out"
   expect 2 "--model belongs to --add-style" "${learn[@]}" --model "$src/assets/default_model.csm" --out "$out"
   expect 2 "--report, --sources, --seed and --mocap belong to the full learning run" "${learn[@]}" --add-style "mine=$walk" --sources 2 --out "$out"
   if [ "$failed" -gt 0 ]; then echo "$failed bad inputs not refused as expected"; exit 1; fi
