@@ -10,7 +10,9 @@
 // The skin matrices stay on the GPU for the renderer (skin_buffer()); the feedback is copied to
 // a per-slot readback buffer and read when the slot comes round again.
 //
-// State per character (measured by gpu_state_bytes_per_character): oscillators and RK4 stages,
+// The data is built without Vulkan by build_gpu_animation_layout (anim/gpu_animation_layout.h);
+// this class uploads it and records the passes. State per character (measured by
+// gpu_state_bytes_per_character): oscillators and RK4 stages,
 // DOFs, skin matrices, feedback, bounds, and one control + blend row per frame slot. Nothing is
 // allocated per step; set_coupling reallocates the graph buffers when they grow (after waiting
 // for the device).
@@ -23,6 +25,7 @@
 #include <vulkan/vulkan.h>
 
 #include "anim/crowd_animation.h"
+#include "anim/gpu_animation_layout.h"
 #include "shared/anim_layout.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
@@ -42,11 +45,12 @@ struct GpuCrowdAnimationDesc {
 
 class GpuCrowdAnimation final : public CrowdAnimation {
  public:
-  // Throws std::invalid_argument as CpuCrowdAnimation does, and when the model exceeds the
-  // shader limits (kAnimMax* in shaders/shared/anim_layout.h) or joints are not stored parents
-  // first; InputError (before allocating anything) when the crowd's buffers exceed the device's
-  // storage-buffer range or memory, or its body types' joint tables the uniform buffer that
-  // holds them (kAnimMaxJointInfos and the device's range); VulkanError when an allocation fails.
+  // Throws what build_gpu_animation_layout throws, with the device's limits (std::invalid_argument
+  // as CpuCrowdAnimation does, and when the model exceeds the shader limits or joints are not
+  // stored parents first; InputError when the crowd's buffers exceed the device's storage-buffer
+  // range or memory, or its body types' joint tables the uniform buffer that holds them), and
+  // InputError when the device lacks a feature the passes need, all before allocating anything;
+  // VulkanError when an allocation fails.
   GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
                     std::span<const CharacterControl> controls, std::span<const float> blends,
                     std::span<const float> phase, const GpuCrowdAnimationDesc& desc = {});
@@ -112,20 +116,37 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   size_t shared_bytes() const { return shared_bytes_; }
 
  private:
+  // The buffers and descriptor set of one frame slot: written by the host while recording the
+  // slot (whose previous submission has completed), read by that slot's passes.
+  struct FrameSlotResources {
+    vk::Buffer controls, blends, gaits;  // this step's controls, style weights, stride amplitudes
+    vk::Buffer feedback_readback;        // the feedback copy of the slot's last step
+    bool has_feedback = false;           // feedback_readback holds a step not yet read
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    vk::FrameSlot own;                   // standalone stepping: command buffer and fence
+    bool own_in_flight = false;
+    vk::Buffer state_upload;             // replay_step: allocated on first use
+  };
+
+  void upload_layout(const GpuAnimationLayout& layout);
+  void create_state_buffers();
+  void create_pipelines(const GpuAnimationLayout& layout, size_t body_types);
   void write_params(bool coupled, bool weighted);
-  void read_feedback(uint32_t slot);
+  void write_descriptors(FrameSlotResources& slot) const;
+  void read_feedback(FrameSlotResources& slot);
   void barrier(VkCommandBuffer cmd) const;
+  void record_oscillators(VkCommandBuffer cmd, uint32_t groups, int substeps) const;
   void submit_own_step(uint32_t slot);
 
   const vk::Context& ctx_;
   const SynergyModel& model_;
   GpuCrowdAnimationDesc desc_;
   int characters_ = 0;
-  uint32_t sources_ = 0, learned_ = 0, groups_ = 0, dof_count_ = 0, joints_ = 0;
+  uint32_t sources_ = 0, groups_ = 0, dof_count_ = 0, joints_ = 0;
   ContactRule rule_;
   std::vector<CharacterControl> controls_;
   std::vector<float> blends_;
-  std::vector<uint32_t> gpu_slot_;  // DOF -> float index within a character's DOF groups
+  std::vector<uint32_t> dof_slot_;  // DOF -> float index within a character's DOF groups
   std::vector<CharacterFeedback> feedback_;
   double pending_s_ = 0.0;
   int64_t substeps_ = 0;
@@ -134,8 +155,6 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   bool coupled_ = false;
 
   vk::Buffer params_;
-  std::vector<vk::Buffer> control_slots_, blend_slots_, gait_slots_, feedback_readback_;
-  std::vector<bool> slot_has_feedback_;
   vk::Buffer state_, stage_a_, stage_b_, sums_, graph_, edge_weights_;
   vk::Buffer style_data_, dofs_, joint_info_, bodies_, skins_, feedback_gpu_, bounds_;
   vk::Image lut_image_;
@@ -143,15 +162,11 @@ class GpuCrowdAnimation final : public CrowdAnimation {
 
   vk::Handle<VkDescriptorSetLayout> set_layout_;
   vk::Handle<VkDescriptorPool> pool_;
-  std::vector<VkDescriptorSet> sets_;
   vk::Handle<VkPipelineLayout> layout_;
   vk::Handle<VkPipeline> oscillators_, mix_, fk_;
 
-  // Standalone stepping.
-  std::vector<vk::FrameSlot> own_slots_;
-  std::vector<bool> own_in_flight_;
-  uint32_t next_own_slot_ = 0;
-  std::vector<vk::Buffer> state_uploads_;  // replay_step: one per frame slot, on first use
+  std::vector<FrameSlotResources> slots_;  // one per frame in flight
+  uint32_t next_own_slot_ = 0;             // standalone stepping: the slot of the next step
 };
 
 }  // namespace crowdsynth
