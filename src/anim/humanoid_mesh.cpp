@@ -35,8 +35,8 @@ struct Builder {
   const HumanoidRig& rig;
   const HumanoidMeshParams& params;
   SkinnedMesh& mesh;
-  float S;      // stature
-  float girth;  // S * girth_scale: the unit of every radius
+  float stature;  // S, the estimated standing height (metres): the unit of every length
+  float girth;  // stature * girth_scale: the unit of every radius
   int r;        // ring segments
   const Skeleton& skeleton;
 
@@ -84,7 +84,7 @@ SweepRing ring(const Builder& b, glm::vec3 centre, glm::vec3 t, glm::vec3 refere
 
 // Half-width of the hips: the hip joints plus the upper thigh, within the adult range.
 float torso_hip_half_width(const Builder& b) {
-  return std::clamp(b.rig.hip_half_width + 0.033f * b.S, 0.085f * b.S, 0.105f * b.S) *
+  return std::clamp(b.rig.hip_half_width + 0.033f * b.stature, 0.085f * b.stature, 0.105f * b.stature) *
          b.params.girth_scale;
 }
 
@@ -96,11 +96,11 @@ struct ThighTop {
   float inset, radius, side;
 };
 ThighTop thigh_top(const Builder& b) {
-  const float S = b.S;
-  const float inset = std::clamp(b.rig.hip_half_width - 0.052f * S, 0.0f, 0.03f * S);
+  const float stature = b.stature;
+  const float inset = std::clamp(b.rig.hip_half_width - 0.052f * stature, 0.0f, 0.03f * stature);
   const float radius = std::clamp(torso_hip_half_width(b) / b.params.girth_scale -
-                                      b.rig.hip_half_width + inset + 0.02f * S,
-                                  0.047f * S, 0.056f * S) *
+                                      b.rig.hip_half_width + inset + 0.02f * stature,
+                                  0.047f * stature, 0.056f * stature) *
                        b.params.girth_scale;
   return {inset, radius, b.rig.hip_half_width - inset + radius};
 }
@@ -113,31 +113,31 @@ ThighTop thigh_top(const Builder& b) {
 // (as the thighs did, reaching out of the hips by millimetres) meet along a jagged edge.
 void add_torso(const Builder& b) {
   const HumanoidRig& rig = b.rig;
-  const float S = b.S, g = b.girth;
+  const float stature = b.stature, girth = b.girth;
   const float hip_w = torso_hip_half_width(b);
-  const float trochanter_w = std::max(hip_w, thigh_top(b).side + 0.002f * S * b.params.girth_scale);
+  const float trochanter_w = std::max(hip_w, thigh_top(b).side + 0.002f * stature * b.params.girth_scale);
   const float chest_w =
-      std::clamp(0.9f * rig.shoulder_half_width, 0.085f * S, 0.105f * S) * b.params.girth_scale;
+      std::clamp(0.9f * rig.shoulder_half_width, 0.085f * stature, 0.105f * stature) * b.params.girth_scale;
   const float waist_w = 0.84f * std::min(hip_w, chest_w);
   const float top_w =
-      std::clamp(0.88f * rig.shoulder_half_width, 0.075f * S, 0.10f * S) * b.params.girth_scale;
+      std::clamp(0.88f * rig.shoulder_half_width, 0.075f * stature, 0.10f * stature) * b.params.girth_scale;
   struct Key {
     float tau, w, d;
     bool shirt;
   };
   const Key keys[] = {
-      {-0.17f, 0.50f * hip_w, 0.55f * kHipDepth * g, false},  // crotch, between the thighs
-      {-0.10f, 0.92f * hip_w, 0.88f * kHipDepth * g, false},
-      {0.00f, trochanter_w, kHipDepth * g, false},           // hip joints
-      {0.16f, 0.95f * hip_w, 0.95f * kHipDepth * g, false},  // iliac crest
+      {-0.17f, 0.50f * hip_w, 0.55f * kHipDepth * girth, false},  // crotch, between the thighs
+      {-0.10f, 0.92f * hip_w, 0.88f * kHipDepth * girth, false},
+      {0.00f, trochanter_w, kHipDepth * girth, false},           // hip joints
+      {0.16f, 0.95f * hip_w, 0.95f * kHipDepth * girth, false},  // iliac crest
       {0.21f, 0.0f, 0.0f, false},                            // belt (interpolated)
       {0.23f, 0.0f, 0.0f, true},
-      {0.36f, waist_w, kWaistDepth * g, true},  // waist
-      {0.58f, 0.94f * chest_w, 0.97f * kChestDepth * g, true},
-      {0.78f, chest_w, kChestDepth * g, true},                  // chest
-      {0.93f, 0.99f * chest_w, 0.92f * kChestDepth * g, true},  // armpits
-      {1.02f, top_w, 0.80f * kChestDepth * g, true},            // shoulders
-      {1.09f, 0.70f * top_w, 0.62f * kChestDepth * g, true},    // shoulder tops
+      {0.36f, waist_w, kWaistDepth * girth, true},  // waist
+      {0.58f, 0.94f * chest_w, 0.97f * kChestDepth * girth, true},
+      {0.78f, chest_w, kChestDepth * girth, true},                  // chest
+      {0.93f, 0.99f * chest_w, 0.92f * kChestDepth * girth, true},  // armpits
+      {1.02f, top_w, 0.80f * kChestDepth * girth, true},            // shoulders
+      {1.09f, 0.70f * top_w, 0.62f * kChestDepth * girth, true},    // shoulder tops
   };
   std::vector<SweepRing> rings;
   for (size_t k = 0; k < std::size(keys); ++k) {
@@ -152,15 +152,15 @@ void add_torso(const Builder& b) {
     rings.push_back(ring(b, rig.spine_point(h), rig.up, rig.lateral, key.w, key.d,
                          rig.torso_weights.at(h), color));
   }
-  append_tube(b.mesh, rings, 2 * b.r, rings.front().centre - rig.up * (0.012f * S),
-              rings.back().centre + rig.up * (0.008f * S));
+  append_tube(b.mesh, rings, 2 * b.r, rings.front().centre - rig.up * (0.012f * stature),
+              rings.back().centre + rig.up * (0.008f * stature));
 }
 
 // Head ellipsoid from chin to crown (hair on the crown and the back) and the neck below it.
 void add_neck_and_head(const Builder& b) {
   const HumanoidRig& rig = b.rig;
-  const float S = b.S;
-  const glm::vec3 neck_base = rig.spine_point(rig.shoulder_height + 0.03f * S);
+  const float stature = b.stature;
+  const glm::vec3 neck_base = rig.spine_point(rig.shoulder_height + 0.03f * stature);
   glm::vec3 head_up = direction(neck_base, rig.crown, rig.up);
   if (glm::dot(head_up, rig.up) < 0.8f) head_up = rig.up;
   const float half_height = 0.5f * rig.head_height;
@@ -168,25 +168,25 @@ void add_neck_and_head(const Builder& b) {
   glm::vec3 axis[3];
   axis[1] = head_up;
   ring_frame(head_up, rig.forward, rig.lateral, axis[2], axis[0]);  // forward, lateral
-  const float k = std::clamp(rig.head_height / (0.13f * S), 0.85f, 1.05f);
+  const float k = std::clamp(rig.head_height / (0.13f * stature), 0.85f, 1.05f);
   const int segments = std::max(8, 2 * ((4 * b.r + 3) / 6));
   const int stacks = std::max(4, b.r - 2);
   const size_t first = append_ellipsoid(
       b.mesh, centre, axis,
-      glm::vec3(kHeadHalfBreadth * S * k, half_height, kHeadHalfLength * S * k), segments, stacks,
+      glm::vec3(kHeadHalfBreadth * stature * k, half_height, kHeadHalfLength * stature * k), segments, stacks,
       static_cast<uint16_t>(rig.head_joint), b.params.skin_color);
   for (size_t v = first; v < b.mesh.positions.size(); ++v) {
     const glm::vec3 d = b.mesh.positions[v] - centre;
     const float up = glm::dot(d, axis[1]) / half_height;
-    const float front = glm::dot(d, axis[2]) / (kHeadHalfLength * S * k);
+    const float front = glm::dot(d, axis[2]) / (kHeadHalfLength * stature * k);
     if (up > 0.45f || (front < -0.2f && up > -0.45f)) b.mesh.colors[v] = b.params.hair_color;
   }
 
   // Neck: from inside the torso to inside the head.
-  const float h0 = rig.shoulder_height - 0.03f * S;
+  const float h0 = rig.shoulder_height - 0.03f * stature;
   const glm::vec3 p0 = rig.spine_point(h0);
   glm::vec3 p3 = centre - head_up * (0.25f * rig.head_height);
-  if (b.height(p3) < h0 + 0.05f * S) p3 = p0 + rig.up * (0.05f * S);
+  if (b.height(p3) < h0 + 0.05f * stature) p3 = p0 + rig.up * (0.05f * stature);
   const glm::vec3 t = direction(p0, p3, rig.up);
   const float fractions[] = {0.0f, 0.35f, 0.7f, 1.0f};
   const float radii[] = {1.12f, 1.03f, 0.97f, 0.97f};
@@ -197,7 +197,7 @@ void add_neck_and_head(const Builder& b) {
     rings.push_back(ring(b, c, t, rig.forward, rad, rad, rig.neck_weights.at(b.height(c)),
                          b.params.skin_color));
   }
-  append_tube(b.mesh, rings, b.r, p0 - t * (0.01f * S), p3 + t * (0.01f * S));
+  append_tube(b.mesh, rings, b.r, p0 - t * (0.01f * stature), p3 + t * (0.01f * stature));
 }
 
 // Leg tube from just above the hip joint to the ankle (the shoe covers the ankle end). The part
@@ -205,7 +205,7 @@ void add_neck_and_head(const Builder& b) {
 // thigh the tube is flattened front to back (0.75, then 0.92, of its width), so that its front
 // and back stay inside the torso's hips too (see add_torso).
 void add_leg(const Builder& b, const HumanoidLimb& leg) {
-  const float S = b.S, g = b.girth;
+  const float stature = b.stature, girth = b.girth;
   const ThighTop thigh = thigh_top(b);
   const float inset = thigh.inset, top = thigh.radius;
   const glm::vec3 hip = leg.points[leg.upper], knee = leg.points[leg.middle],
@@ -223,15 +223,15 @@ void add_leg(const Builder& b, const HumanoidLimb& leg) {
     float depth = 1.0f;  // front-to-back half-axis / radius
   };
   const Key keys[] = {
-      {s_hip - 0.03f * S, 0.70f * top, 1.0f, t_thigh, 0.75f},
+      {s_hip - 0.03f * stature, 0.70f * top, 1.0f, t_thigh, 0.75f},
       {s_hip, top, 1.0f, t_thigh, 0.75f},
       {glm::mix(s_hip, s_knee, 0.3f), 0.94f * top, 0.7f, t_thigh, 0.92f},
       {glm::mix(s_hip, s_knee, 0.65f), 0.82f * top, 0.3f, t_thigh},
-      {s_knee, kKneeRadius * g, 0.0f, bisector(b, t_thigh, t_shin, leg.owners[size_t(leg.middle)], "leg")},
-      {glm::mix(s_knee, s_ankle, 0.22f), kCalfRadius * g, 0.0f, t_shin},
-      {glm::mix(s_knee, s_ankle, 0.5f), 0.031f * g, 0.0f, t_shin},
-      {glm::mix(s_knee, s_ankle, 0.8f), 0.024f * g, 0.0f, t_shin},
-      {s_ankle, kAnkleRadius * g, 0.0f, t_shin},
+      {s_knee, kKneeRadius * girth, 0.0f, bisector(b, t_thigh, t_shin, leg.owners[size_t(leg.middle)], "leg")},
+      {glm::mix(s_knee, s_ankle, 0.22f), kCalfRadius * girth, 0.0f, t_shin},
+      {glm::mix(s_knee, s_ankle, 0.5f), 0.031f * girth, 0.0f, t_shin},
+      {glm::mix(s_knee, s_ankle, 0.8f), 0.024f * girth, 0.0f, t_shin},
+      {s_ankle, kAnkleRadius * girth, 0.0f, t_shin},
   };
   std::vector<SweepRing> rings;
   for (const Key& key : keys) {
@@ -240,15 +240,15 @@ void add_leg(const Builder& b, const HumanoidLimb& leg) {
     rings.push_back(ring(b, c, key.t, b.rig.forward, key.depth * key.radius, key.radius,
                          leg.weights.at(key.s), b.params.trouser_color));
   }
-  append_tube(b.mesh, rings, b.r, rings.front().centre - t_thigh * (0.015f * S),
-              rings.back().centre + t_shin * (0.01f * S));
+  append_tube(b.mesh, rings, b.r, rings.front().centre - t_thigh * (0.015f * stature),
+              rings.back().centre + t_shin * (0.01f * stature));
 }
 
 // Shoe: a boxy tube from behind the ankle to the toe tip with a flat sole. Its axis is horizontal
 // (the sole flat in the rest pose) unless the rest foot points down steeply (> 50 degrees, as in
 // ASF-derived skeletons), where it follows the ankle -> toe line.
 void add_foot(const Builder& b, const HumanoidLimb& leg) {
-  const float S = b.S;
+  const float stature = b.stature;
   const glm::vec3 world_up(0, 1, 0);
   const glm::vec3 ankle = leg.points[leg.lower], tip = leg.points.back();
   const glm::vec3 d = tip - ankle;
@@ -258,12 +258,12 @@ void add_foot(const Builder& b, const HumanoidLimb& leg) {
                     : direction(ankle, tip, b.rig.forward);
   glm::vec3 vf = world_up - a * glm::dot(world_up, a);
   vf = glm::length(vf) > 1e-3f ? glm::normalize(vf) : b.rig.up;
-  const float x_tip = std::max(glm::dot(d, a), 0.09f * S);
-  float sole = std::min(-0.035f * S, glm::dot(d, vf) - 0.006f * S);
+  const float x_tip = std::max(glm::dot(d, a), 0.09f * stature);
+  float sole = std::min(-0.035f * stature, glm::dot(d, vf) - 0.006f * stature);
   float x_ball = 0.6f * x_tip;
   if (leg.toe >= 0) {
     const glm::vec3 db = leg.points[leg.toe] - ankle;
-    sole = std::min(sole, glm::dot(db, vf) - 0.012f * S);
+    sole = std::min(sole, glm::dot(db, vf) - 0.012f * stature);
     x_ball = std::clamp(glm::dot(db, a), 0.2f * x_tip, 0.9f * x_tip);
   }
   // Arc length on the leg chain for a distance x in front of the ankle (never behind the ankle's
@@ -280,16 +280,16 @@ void add_foot(const Builder& b, const HumanoidLimb& leg) {
   struct Key {
     float x, half_width, bottom, top;
   };
-  const float mid_top = glm::mix(0.016f * S, sole + 0.042f * S, 0.55f);
+  const float mid_top = glm::mix(0.016f * stature, sole + 0.042f * stature, 0.55f);
   const Key keys[] = {
-      {-0.044f * S, 0.016f, sole + 0.010f * S, 0.004f * S},
-      {-0.036f * S, 0.025f, sole, 0.012f * S},
-      {-0.015f * S, 0.029f, sole, 0.018f * S},
-      {0.015f * S, 0.031f, sole, 0.016f * S},
-      {0.38f * x_tip, 0.034f, sole, std::max(mid_top, sole + 0.04f * S)},
-      {0.66f * x_tip, 0.036f, sole, sole + 0.038f * S},
-      {0.87f * x_tip, 0.033f, sole + 0.002f * S, sole + 0.032f * S},
-      {0.97f * x_tip, 0.022f, sole + 0.006f * S, sole + 0.025f * S},
+      {-0.044f * stature, 0.016f, sole + 0.010f * stature, 0.004f * stature},
+      {-0.036f * stature, 0.025f, sole, 0.012f * stature},
+      {-0.015f * stature, 0.029f, sole, 0.018f * stature},
+      {0.015f * stature, 0.031f, sole, 0.016f * stature},
+      {0.38f * x_tip, 0.034f, sole, std::max(mid_top, sole + 0.04f * stature)},
+      {0.66f * x_tip, 0.036f, sole, sole + 0.038f * stature},
+      {0.87f * x_tip, 0.033f, sole + 0.002f * stature, sole + 0.032f * stature},
+      {0.97f * x_tip, 0.022f, sole + 0.006f * stature, sole + 0.025f * stature},
   };
   const glm::vec3 lateral = glm::cross(vf, a);
   std::vector<SweepRing> rings;
@@ -298,45 +298,45 @@ void add_foot(const Builder& b, const HumanoidLimb& leg) {
     ring.centre = ankle + a * key.x + vf * (0.5f * (key.bottom + key.top));
     ring.u = lateral;
     ring.v = vf;
-    ring.half_u = key.half_width * S * b.params.girth_scale;
+    ring.half_u = key.half_width * stature * b.params.girth_scale;
     ring.half_v = 0.5f * (key.top - key.bottom);
     ring.exponent = 3.0f;
     ring.weights = leg.weights.at(arc_at(key.x));
     ring.color = b.params.shoe_color;
     rings.push_back(ring);
   }
-  append_tube(b.mesh, rings, b.r, ankle + a * (-0.047f * S) + vf * (sole + 0.012f * S),
-              ankle + a * x_tip + vf * (sole + 0.014f * S));
+  append_tube(b.mesh, rings, b.r, ankle + a * (-0.047f * stature) + vf * (sole + 0.012f * stature),
+              ankle + a * x_tip + vf * (sole + 0.014f * stature));
 }
 
 // Arm: a rounded shoulder cap, upper arm, elbow, forearm, cuff, then a flattened hand whose width
 // lies along the facing direction (palms towards the body for hanging arms, down in a T-pose).
 void add_arm(const Builder& b, const HumanoidLimb& arm) {
-  const float g = b.girth;
+  const float girth = b.girth;
   const glm::vec3 sh = arm.points[arm.upper], el = arm.points[arm.middle],
                   wr = arm.points[arm.lower], tip = arm.points.back();
   const glm::vec3 t_up = direction(sh, el, -b.rig.up), t_fore = direction(el, wr, t_up),
                   t_hand = direction(wr, tip, t_fore);
   const float s_sh = arm.arc[arm.upper], s_el = arm.arc[arm.middle], s_wr = arm.arc[arm.lower],
               s_tip = arm.arc.back();
-  const float r_sh = kShoulderRadius * g;
+  const float r_sh = kShoulderRadius * girth;
   struct Key {
     float s, half_u, half_v;
     glm::vec3 t;
     bool skin;
   };
-  const float hw = kHandHalfWidth * g, ht = kHandHalfThickness * g;
+  const float hw = kHandHalfWidth * girth, ht = kHandHalfThickness * girth;
   const Key keys[] = {
       {s_sh - 0.62f * r_sh, 0.72f * r_sh, 0.72f * r_sh, t_up, false},
       {s_sh - 0.30f * r_sh, 0.95f * r_sh, 0.95f * r_sh, t_up, false},
       {s_sh, r_sh, r_sh, t_up, false},
-      {glm::mix(s_sh, s_el, 0.35f), 0.030f * g, 0.030f * g, t_up, false},
-      {glm::mix(s_sh, s_el, 0.7f), 0.027f * g, 0.027f * g, t_up, false},
-      {s_el, kElbowRadius * g, kElbowRadius * g, bisector(b, t_up, t_fore, arm.owners[size_t(arm.middle)], "arm"), false},
-      {glm::mix(s_el, s_wr, 0.3f), 0.0245f * g, 0.0245f * g, t_fore, false},
-      {glm::mix(s_el, s_wr, 0.7f), 0.020f * g, 0.020f * g, t_fore, false},
-      {glm::mix(s_el, s_wr, 0.96f), 0.0175f * g, 0.0175f * g, t_fore, false},  // cuff
-      {s_wr, 1.1f * kWristRadius * g, 0.8f * kWristRadius * g,
+      {glm::mix(s_sh, s_el, 0.35f), 0.030f * girth, 0.030f * girth, t_up, false},
+      {glm::mix(s_sh, s_el, 0.7f), 0.027f * girth, 0.027f * girth, t_up, false},
+      {s_el, kElbowRadius * girth, kElbowRadius * girth, bisector(b, t_up, t_fore, arm.owners[size_t(arm.middle)], "arm"), false},
+      {glm::mix(s_el, s_wr, 0.3f), 0.0245f * girth, 0.0245f * girth, t_fore, false},
+      {glm::mix(s_el, s_wr, 0.7f), 0.020f * girth, 0.020f * girth, t_fore, false},
+      {glm::mix(s_el, s_wr, 0.96f), 0.0175f * girth, 0.0175f * girth, t_fore, false},  // cuff
+      {s_wr, 1.1f * kWristRadius * girth, 0.8f * kWristRadius * girth,
        bisector(b, t_fore, t_hand, arm.owners[size_t(arm.lower)], "arm"), true},
       {glm::mix(s_wr, s_tip, 0.30f), 0.96f * hw, ht, t_hand, true},
       {glm::mix(s_wr, s_tip, 0.62f), hw, 0.92f * ht, t_hand, true},
