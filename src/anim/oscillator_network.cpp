@@ -22,18 +22,6 @@ void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("oscillator network: ") + what);
 }
 
-void validate_graph(const CouplingGraph& g) {
-  require(!g.offsets.empty() && g.offsets.front() == 0, "graph offsets must start at 0");
-  for (size_t i = 1; i < g.offsets.size(); ++i)
-    require(g.offsets[i] >= g.offsets[i - 1], "graph offsets must be non-decreasing");
-  require(static_cast<size_t>(g.offsets.back()) == g.neighbours.size(),
-          "graph offsets.back() must equal neighbours.size()");
-  for (int32_t n : g.neighbours)
-    require(n >= 0 && n < g.nodes(), "graph neighbour index out of range");
-  require(g.weights.empty() || g.weights.size() == g.neighbours.size(),
-          "graph weights must be empty or one per neighbour");
-}
-
 // dv = v' at (y, v) for every oscillator; reads only y, v (the previous stage), writes only dv.
 template <typename T>
 void velocity_slope(const OscillatorState<T>& s, const OscillatorParams& p,
@@ -184,6 +172,18 @@ OscillatorWorkspace<T>::OscillatorWorkspace(int characters_in, int sources_in)
   sum_v.assign(n, T(0));
 }
 
+void validate_coupling_graph(const CouplingGraph& graph) {
+  require(!graph.offsets.empty() && graph.offsets.front() == 0, "graph offsets must start at 0");
+  for (size_t i = 1; i < graph.offsets.size(); ++i)
+    require(graph.offsets[i] >= graph.offsets[i - 1], "graph offsets must be non-decreasing");
+  require(static_cast<size_t>(graph.offsets.back()) == graph.neighbours.size(),
+          "graph offsets.back() must equal neighbours.size()");
+  for (int32_t n : graph.neighbours)
+    require(n >= 0 && n < graph.nodes(), "graph neighbour index out of range");
+  require(graph.weights.empty() || graph.weights.size() == graph.neighbours.size(),
+          "graph weights must be empty or one per neighbour");
+}
+
 template <typename T>
 void validate_oscillator_network(const OscillatorState<T>& state, const OscillatorParams& p,
                                  const CouplingGraph* graph,
@@ -203,7 +203,7 @@ void validate_oscillator_network(const OscillatorState<T>& state, const Oscillat
   require(workspace.characters == state.characters && workspace.sources == state.sources,
           "workspace sizes differ from the state's");
   if (graph != nullptr) {
-    validate_graph(*graph);
+    validate_coupling_graph(*graph);
     require(graph->nodes() == state.characters, "graph nodes must equal characters");
   }
 }
@@ -303,7 +303,7 @@ double order_parameter(const OscillatorState<T>& s, int source) {
 }
 
 AlgebraicConnectivity algebraic_connectivity(const CouplingGraph& g, int max_iterations) {
-  validate_graph(g);
+  validate_coupling_graph(g);
   require(max_iterations >= 1, "algebraic_connectivity needs max_iterations >= 1");
   AlgebraicConnectivity out;
   const int n = g.nodes();

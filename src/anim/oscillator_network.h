@@ -108,6 +108,11 @@ struct OscillatorWorkspace {
   std::vector<T> sum_y, sum_v;      // k1 + 2 k2 + 2 k3 + k4
 };
 
+// Throws std::invalid_argument (naming the field) unless the offsets are non-decreasing from 0
+// to neighbours.size(), every neighbour is a node index and weights are empty or one per
+// neighbour. Allocates nothing unless it throws.
+void validate_coupling_graph(const CouplingGraph& graph);
+
 // Throws std::invalid_argument (naming the field) unless lambda >= 0, k > 0, alpha >= 0,
 // beta >= 0, dt > 0, every w0_c > 0, the arrays match the sizes, the workspace matches the state
 // and, when graph is given, graph->nodes() == characters, offsets are non-decreasing from 0,

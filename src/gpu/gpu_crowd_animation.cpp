@@ -169,13 +169,10 @@ void GpuCrowdAnimation::upload_layout(const GpuAnimationLayout& layout) {
   const VkDeviceSize body_bytes = layout.bodies.size() * sizeof(gpu::CharacterBodyGpu);
   bodies_ = device_buffer(layout.bodies.data(), body_bytes, "character bodies");
   shared_bytes_ -= body_bytes;  // per character, not shared
-  const int32_t empty_graph[2] = {0, 0};
-  graph_ = device_buffer(empty_graph, sizeof(empty_graph), "coupling graph");
-  edge_weights_ = device_buffer(nullptr, 16, "coupling edge weights");
-
-  params_ = vk::Buffer(ctx_, sizeof(gpu::AnimParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryUse::Upload,
-                       "animation parameters");
-  *params_.mapped_as<gpu::AnimParams>() = layout.params;
+  params_ = layout.params;
+  // No coupling yet: an empty graph (one row offset of 0 per end) the first step copies.
+  graph_words_ = {0, 0};
+  graph_version_ = 1;
 }
 
 // The per-character state and, per frame slot, the host-written and read-back buffers.
@@ -197,6 +194,14 @@ void GpuCrowdAnimation::create_state_buffers() {
     slot.gaits = vk::Buffer(ctx_, n * sz.gaits, kStorage, vk::MemoryUse::Upload, "stride amplitudes");
     slot.feedback_readback = vk::Buffer(ctx_, n * sz.feedback, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                         vk::MemoryUse::Readback, "feedback readback");
+    slot.params = vk::Buffer(ctx_, sizeof(gpu::AnimParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                             vk::MemoryUse::Upload, "animation parameters");
+    slot.graph_upload = vk::Buffer(ctx_, 16, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload,
+                                   "coupling graph upload");
+    slot.weights_upload = vk::Buffer(ctx_, 16, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload,
+                                     "coupling edge weights upload");
+    slot.graph = vk::Buffer(ctx_, 16, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling graph");
+    slot.edge_weights = vk::Buffer(ctx_, 16, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling edge weights");
   }
 }
 
@@ -213,8 +218,10 @@ void GpuCrowdAnimation::create_pipelines(const GpuAnimationLayout& layout, size_
   }
   set_layout_ = vk::create_descriptor_set_layout(ctx_, bindings);
   pool_ = vk::create_descriptor_pool(ctx_, bindings, desc_.frames_in_flight);
-  for (FrameSlotResources& slot : slots_) slot.set = vk::allocate_descriptor_set(ctx_, pool_, set_layout_);
-  write_params(false, false);
+  for (FrameSlotResources& slot : slots_) {
+    slot.set = vk::allocate_descriptor_set(ctx_, pool_, set_layout_);
+    write_descriptors(slot);
+  }
   layout_ = vk::create_pipeline_layout(ctx_, {set_layout_.get()}, sizeof(gpu::OscillatorPush), cs);
   oscillators_ = vk::create_compute_pipeline(ctx_, "anim_oscillators.comp", layout_, {{0, sources_}});
   mix_ = vk::create_compute_pipeline(ctx_, "anim_mix.comp", layout_, {{0, sources_}, {1, layout.styles}, {2, groups_}});
@@ -222,26 +229,18 @@ void GpuCrowdAnimation::create_pipelines(const GpuAnimationLayout& layout, size_
   for (FrameSlotResources& slot : slots_) slot.own = vk::FrameSlot(ctx_);
 }
 
-void GpuCrowdAnimation::write_params(bool coupled, bool weighted) {
-  gpu::AnimParams* params = params_.mapped_as<gpu::AnimParams>();
-  params->coupled = coupled ? 1u : 0u;
-  params->weighted = weighted ? 1u : 0u;
-  coupled_ = coupled;
-  for (FrameSlotResources& slot : slots_) write_descriptors(slot);
-}
-
 void GpuCrowdAnimation::write_descriptors(FrameSlotResources& slot) const {
   const VkDescriptorType sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   vk::write_descriptors(ctx_, slot.set,
-                        {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, params_.get()},
+                        {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, slot.params.get()},
                          {gpu::kAnimBindingControls, sb, slot.controls.get()},
                          {gpu::kAnimBindingBlends, sb, slot.blends.get()},
                          {gpu::kAnimBindingState, sb, state_.get()},
                          {gpu::kAnimBindingStageA, sb, stage_a_.get()},
                          {gpu::kAnimBindingStageB, sb, stage_b_.get()},
                          {gpu::kAnimBindingSums, sb, sums_.get()},
-                         {gpu::kAnimBindingGraph, sb, graph_.get()},
-                         {gpu::kAnimBindingEdgeWeights, sb, edge_weights_.get()},
+                         {gpu::kAnimBindingGraph, sb, slot.graph.get()},
+                         {gpu::kAnimBindingEdgeWeights, sb, slot.edge_weights.get()},
                          {gpu::kAnimBindingStyleData, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, style_data_.get()},
                          {gpu::kAnimBindingBodies, sb, bodies_.get()},
                          {gpu::kAnimBindingDofs, sb, dofs_.get()},
@@ -254,34 +253,71 @@ void GpuCrowdAnimation::write_descriptors(FrameSlotResources& slot) const {
                              lut_image_.view(), lut_sampler_.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
+namespace {
+
+// Copies `source` into `target`, growing its capacity by half again past the size it needs, so
+// that graphs of similar sizes (rebuilds as characters move) reuse it.
+template <typename T, typename Range>
+void assign_amortised(std::vector<T>& target, const Range& source) {
+  if (source.size() > target.capacity()) target.reserve(source.size() + source.size() / 2);
+  target.assign(source.begin(), source.end());
+}
+
+}  // namespace
+
 void GpuCrowdAnimation::set_coupling(const CouplingGraph* graph) {
   if (graph && graph->nodes() != characters_)
     throw std::invalid_argument("coupling graph has " + std::to_string(graph->nodes()) + " nodes for " +
                                 std::to_string(characters_) + " characters");
-  if (graph) {
-    // The CPU network's checks (offsets, neighbour range, weights size) on a throwaway state.
-    OscillatorState<float> probe(characters_, static_cast<int>(sources_), model_.oscillator.w0);
-    OscillatorWorkspace<float> ws(characters_, static_cast<int>(sources_));
-    validate_oscillator_network(probe, model_.oscillator, graph, ws);
-  }
-  drain();
-  VK_CHECK(vkDeviceWaitIdle(ctx_.device()));
+  if (graph) validate_coupling_graph(*graph);
   const bool coupled = graph != nullptr && model_.oscillator.beta != 0.0 && !graph->neighbours.empty();
   if (coupled) {
-    std::vector<int32_t> packed(graph->offsets.begin(), graph->offsets.end());
-    packed.insert(packed.end(), graph->neighbours.begin(), graph->neighbours.end());
-    const VkDeviceSize bytes = packed.size() * sizeof(int32_t);
-    if (bytes > graph_.size())
-      graph_ = vk::Buffer(ctx_, bytes, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling graph");
-    graph_.upload(ctx_, packed.data(), bytes);
-    if (!graph->weights.empty()) {
-      const VkDeviceSize wbytes = graph->weights.size() * sizeof(float);
-      if (wbytes > edge_weights_.size())
-        edge_weights_ = vk::Buffer(ctx_, wbytes, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling edge weights");
-      edge_weights_.upload(ctx_, graph->weights.data(), wbytes);
-    }
+    const size_t words = graph->offsets.size() + graph->neighbours.size();
+    if (words > graph_words_.capacity()) graph_words_.reserve(words + words / 2);
+    graph_words_.assign(graph->offsets.begin(), graph->offsets.end());
+    graph_words_.insert(graph_words_.end(), graph->neighbours.begin(), graph->neighbours.end());
+    assign_amortised(graph_weights_, graph->weights);
+    ++graph_version_;
   }
-  write_params(coupled, coupled && !graph->weights.empty());
+  params_.coupled = coupled ? 1u : 0u;
+  params_.weighted = coupled && !graph->weights.empty() ? 1u : 0u;
+  coupled_ = coupled;
+}
+
+// Brings the slot's device copies of the graph to graph_version_: the host copy through the
+// slot's staging buffers, both grown (and the slot's descriptors rewritten) when the graph
+// outgrows them. The slot's previous step has completed, so its buffers are free.
+void GpuCrowdAnimation::upload_graph(VkCommandBuffer cmd, FrameSlotResources& slot) {
+  const VkDeviceSize graph_bytes = graph_words_.size() * sizeof(int32_t);
+  const VkDeviceSize weight_bytes = graph_weights_.size() * sizeof(float);
+  bool grown = false;
+  if (graph_bytes > slot.graph.size()) {
+    const VkDeviceSize size = graph_bytes + graph_bytes / 2;
+    slot.graph_upload = vk::Buffer(ctx_, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload,
+                                   "coupling graph upload");
+    slot.graph = vk::Buffer(ctx_, size, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling graph");
+    grown = true;
+  }
+  if (weight_bytes > slot.edge_weights.size()) {
+    const VkDeviceSize size = weight_bytes + weight_bytes / 2;
+    slot.weights_upload = vk::Buffer(ctx_, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::MemoryUse::Upload,
+                                     "coupling edge weights upload");
+    slot.edge_weights = vk::Buffer(ctx_, size, kStorageCopy, vk::MemoryUse::DeviceLocal, "coupling edge weights");
+    grown = true;
+  }
+  if (grown) write_descriptors(slot);
+  // The slot's last step read the device copies; the copies below write them.
+  vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT,
+                     VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  std::memcpy(slot.graph_upload.mapped(), graph_words_.data(), graph_bytes);
+  const VkBufferCopy graph_copy{0, 0, graph_bytes};
+  vkCmdCopyBuffer(cmd, slot.graph_upload.get(), slot.graph.get(), 1, &graph_copy);
+  if (weight_bytes > 0) {
+    std::memcpy(slot.weights_upload.mapped(), graph_weights_.data(), weight_bytes);
+    const VkBufferCopy weight_copy{0, 0, weight_bytes};
+    vkCmdCopyBuffer(cmd, slot.weights_upload.get(), slot.edge_weights.get(), 1, &weight_copy);
+  }
+  slot.graph_version = graph_version_;
 }
 
 void GpuCrowdAnimation::set_coupling_strength(float strength) {
@@ -342,6 +378,8 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot_index, dou
     gaits[c] = control.gait;
   }
   std::memcpy(slot.blends.mapped(), blends_.data(), blends_.size() * sizeof(float));
+  *slot.params.mapped_as<gpu::AnimParams>() = params_;
+  if (slot.graph_version != graph_version_) upload_graph(cmd, slot);
 
   // Substeps: as oscillator_advance (the state depends on the number of substeps only).
   const int substeps = take_substeps(pending_s_, model_.oscillator.dt, dt);

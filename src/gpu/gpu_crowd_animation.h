@@ -14,8 +14,9 @@
 // this class uploads it and records the passes. State per character (measured by
 // gpu_state_bytes_per_character): oscillators and RK4 stages,
 // DOFs, skin matrices, feedback, bounds, and one control + blend row per frame slot. Nothing is
-// allocated per step; set_coupling reallocates the graph buffers when they grow (after waiting
-// for the device).
+// allocated per step and nothing waits for the device: set_coupling keeps the graph on the host,
+// and each frame slot copies it through its own staging buffer when it records its next step,
+// growing its buffers (by half again) only when the graph outgrows them.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -66,6 +67,8 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   int style_count() const override { return static_cast<int>(model_.styles.size()); }
   std::span<CharacterControl> controls() override { return controls_; }
   std::span<float> blends() override { return blends_; }
+  // Validates the graph (std::invalid_argument) and keeps a copy for the next recorded steps: no
+  // wait, and no allocation once the graph's size has been seen.
   void set_coupling(const CouplingGraph* graph) override;
   // Recorded as a push constant of the coupled oscillator passes: no upload, no wait.
   void set_coupling_strength(float strength) override;
@@ -126,12 +129,16 @@ class GpuCrowdAnimation final : public CrowdAnimation {
     vk::FrameSlot own;                   // standalone stepping: command buffer and fence
     bool own_in_flight = false;
     vk::Buffer state_upload;             // replay_step: allocated on first use
+    vk::Buffer params;                   // AnimParams of the slot's step (uniform, host-written)
+    vk::Buffer graph_upload, weights_upload;  // staging of the coupling graph and edge weights
+    vk::Buffer graph, edge_weights;      // their device copies, read by the oscillator pass
+    uint64_t graph_version = 0;          // the host graph version the device copies hold
   };
 
   void upload_layout(const GpuAnimationLayout& layout);
   void create_state_buffers();
   void create_pipelines(const GpuAnimationLayout& layout, size_t body_types);
-  void write_params(bool coupled, bool weighted);
+  void upload_graph(VkCommandBuffer cmd, FrameSlotResources& slot);
   void write_descriptors(FrameSlotResources& slot) const;
   void read_feedback(FrameSlotResources& slot);
   void barrier(VkCommandBuffer cmd) const;
@@ -153,9 +160,14 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   size_t shared_bytes_ = 0;
   float coupling_strength_ = 1.0f;
   bool coupled_ = false;
+  gpu::AnimParams params_{};  // copied to the slot's params buffer by each recorded step
+  // The coupling graph as the GPU reads it (offsets, then neighbours) and its edge weights;
+  // graph_version_ counts set_coupling calls that changed them.
+  std::vector<int32_t> graph_words_;
+  std::vector<float> graph_weights_;
+  uint64_t graph_version_ = 0;
 
-  vk::Buffer params_;
-  vk::Buffer state_, stage_a_, stage_b_, sums_, graph_, edge_weights_;
+  vk::Buffer state_, stage_a_, stage_b_, sums_;
   vk::Buffer style_data_, dofs_, joint_info_, bodies_, skins_, feedback_gpu_, bounds_;
   vk::Image lut_image_;
   vk::Handle<VkSampler> lut_sampler_;

@@ -1,7 +1,7 @@
 // The CPU animation's per-frame path allocates nothing: after warm-up, CpuCrowdAnimation::step
-// (uncoupled, coupled, and coupled at a fading strength) makes no call to operator new, while the
-// simulation writes new controls and blends every step. This binary replaces the global
-// operator new (every form) to count the calls.
+// (uncoupled, coupled, coupled at a fading strength, and with the coupling graph replaced every
+// few steps) makes no call to operator new, while the simulation writes new controls and blends
+// every step. This binary replaces the global operator new (every form) to count the calls.
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
@@ -158,6 +158,41 @@ TEST(PerFrameAllocation, FadingCouplingStrengthAllocatesNothingAfterWarmUp) {
     anim.step(1.0 / 30.0);
   }
   EXPECT_EQ(allocations() - before, 0);
+}
+
+// Neighbours `hops` places along a ring (each node linked to the next 1 .. hops), with distinct
+// weights: graphs of different sizes on the same nodes.
+CouplingGraph wide_ring_graph(int nodes, int hops) {
+  std::vector<std::pair<int, int>> edges;
+  std::vector<float> weights;
+  for (int c = 0; c < nodes; ++c)
+    for (int h = 1; h <= hops; ++h) {
+      edges.emplace_back(c, (c + h) % nodes);
+      weights.push_back(0.3f + 0.01f * float(c + h));
+    }
+  return coupling_graph_from_edges(nodes, edges, weights);
+}
+
+TEST(PerFrameAllocation, CouplingRebuildsEveryFiveStepsAllocateNothingAfterWarmUp) {
+  // The simulation's radius coupling: a new graph (of another size) every few steps, at full
+  // strength and during the start-up ramp (the scaled copy of the weights).
+  Crowd crowd(32);
+  const std::vector<CouplingGraph> graphs = {wide_ring_graph(32, 1), wide_ring_graph(32, 3), wide_ring_graph(32, 2)};
+  for (const float strength : {1.0f, 0.4f}) {
+    CpuCrowdAnimation anim(crowd.model, crowd.inverse_bind, crowd.controls, crowd.blends, crowd.phase);
+    anim.set_coupling_strength(strength);
+    auto run = [&](int first, int steps) {
+      for (int step = first; step < first + steps; ++step) {
+        if (step % 5 == 0) anim.set_coupling(&graphs[size_t(step / 5) % graphs.size()]);
+        write_inputs(anim, step);
+        anim.step(1.0 / 30.0);
+      }
+    };
+    run(0, 15);  // every graph once
+    const long before = allocations();
+    run(15, 60);
+    EXPECT_EQ(allocations() - before, 0) << "strength " << strength;
+  }
 }
 
 }  // namespace
