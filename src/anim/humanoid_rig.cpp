@@ -392,7 +392,6 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
   if (!(stature > 0.0f) || !std::isfinite(stature))
     throw InputError("humanoid mesh: cannot estimate the body height (legs of zero length?)");
   rig.stature = stature;
-  const float S = stature;
 
   // Feet and hands long enough to see; then the facing from the feet.
   glm::vec3 fwd_guess(0.0f);
@@ -404,15 +403,15 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
   lateral = safe_normalize(lateral - rig.up * glm::dot(lateral, rig.up), glm::vec3(1, 0, 0));
   glm::vec3 forward = glm::cross(lateral, rig.up);
   if (glm::dot(forward, fwd_guess) < 0.0f) forward = -forward;
-  for (auto& leg : rig.legs) extend_tip(leg, kMinFootFront * S, kFootFront * S, forward);
+  for (auto& leg : rig.legs) extend_tip(leg, kMinFootFront * stature, kFootFront * stature, forward);
   for (auto& arm : rig.arms) {
     glm::vec3 fore = safe_normalize(arm.points[arm.lower] - arm.points[arm.middle], -world_up);
-    extend_tip(arm, kMinHand * S, kHand * S, fore);
+    extend_tip(arm, kMinHand * stature, kHand * stature, fore);
   }
   rig.lateral = lateral;
   rig.forward = forward;
   rig.hip_half_width = 0.5f * std::abs(glm::dot(hip0 - hip1, lateral));
-  rig.shoulder_half_width = 0.1f * S;
+  rig.shoulder_half_width = 0.1f * stature;
   if (!rig.arms.empty()) {
     glm::vec3 d = rig.arms[0].points[rig.arms[0].upper] - rig.arms[1].points[rig.arms[1].upper];
     rig.shoulder_half_width = 0.5f * std::abs(glm::dot(d, lateral));
@@ -420,19 +419,19 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
 
   // Heights along the torso axis; the head and the crown.
   auto height = [&](glm::vec3 p) { return glm::dot(p - rig.hip_centre, rig.up); };
-  rig.shoulder_height = rig.arms.empty() ? 0.288f * S : height(shoulder_centre);
+  rig.shoulder_height = rig.arms.empty() ? 0.288f * stature : height(shoulder_centre);
   const float h_head = height(a.pos[head_joint]);
   const int leaf = spine.back();
   const float h_leaf = height(a.pos[leaf]);
-  const bool trusted = leaf != head_joint && h_leaf - h_head >= 0.05f * S &&
-                       h_leaf >= rig.shoulder_height + 0.1f * S;
+  const bool trusted = leaf != head_joint && h_leaf - h_head >= 0.05f * stature &&
+                       h_leaf >= rig.shoulder_height + 0.1f * stature;
   rig.crown = trusted ? a.pos[leaf]
                       : a.pos[head_joint] +
-                            rig.up * std::max(0.03f * S,
-                                              rig.shoulder_height + kShoulderToCrown * S - h_head);
+                            rig.up * std::max(0.03f * stature,
+                                              rig.shoulder_height + kShoulderToCrown * stature - h_head);
   const float h_crown = height(rig.crown);
   rig.head_height =
-      std::clamp(kHeadToShoulderCrown * (h_crown - rig.shoulder_height), 0.10f * S, 0.135f * S);
+      std::clamp(kHeadToShoulderCrown * (h_crown - rig.shoulder_height), 0.10f * stature, 0.135f * stature);
 
   // Spine centreline knots: hip centre, spine joints in increasing height, crown.
   auto offset_of = [&](glm::vec3 p) { return p - rig.hip_centre - rig.up * height(p); };
@@ -440,12 +439,12 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
   rig.spine_offset = {glm::vec3(0.0f)};
   for (int j : spine) {
     const float h = height(a.pos[j]);
-    if (h > rig.spine_height.back() + 0.02f * S && h < h_crown - 0.02f * S) {
+    if (h > rig.spine_height.back() + 0.02f * stature && h < h_crown - 0.02f * stature) {
       rig.spine_height.push_back(h);
       rig.spine_offset.push_back(offset_of(a.pos[j]));
     }
   }
-  rig.spine_height.push_back(std::max(h_crown, rig.spine_height.back() + 0.02f * S));
+  rig.spine_height.push_back(std::max(h_crown, rig.spine_height.back() + 0.02f * stature));
   rig.spine_offset.push_back(offset_of(rig.crown));
 
   // Height-based weight chains of the spine: the torso stops at the joint the arms hang from.
@@ -461,7 +460,7 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
     float last = -std::numeric_limits<float>::max();
     for (size_t k = 0; k < pj.points.size(); ++k) {
       const float h = height(pj.points[k]);
-      if (k > 0 && h <= last + 0.005f * S) continue;
+      if (k > 0 && h <= last + 0.005f * stature) continue;
       if (k > 0) owners.push_back(sk.parents[pj.first[k]]);
       coords.push_back(h);
       last = h;
@@ -469,14 +468,14 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
     // owners[i] is the bone arriving at coords[i+1]; re-index as "owns (coords[i], coords[i+1])".
     std::vector<int> between(owners.begin(), owners.end());
     return make_chain(coords, between, spine.front(), top_joint,
-                      std::vector<float>(coords.size(), kMaxBlend * S));
+                      std::vector<float>(coords.size(), kMaxBlend * stature));
   };
   rig.torso_weights = height_chain(arm_branch >= 0 ? arm_branch : head_joint);
   rig.neck_weights = height_chain(head_joint);
   auto limb_chain = [&](HumanoidLimb& limb) {
-    std::vector<float> max_blend(limb.arc.size(), kMaxBlend * S);
+    std::vector<float> max_blend(limb.arc.size(), kMaxBlend * stature);
     for (size_t k = static_cast<size_t>(limb.lower); k < max_blend.size(); ++k)
-      max_blend[k] = kMaxBlendDistal * S;
+      max_blend[k] = kMaxBlendDistal * stature;
     limb.weights =
         make_chain(limb.arc, limb.owners, limb.owners.front(), limb.owners.back(), max_blend);
   };
