@@ -1,5 +1,6 @@
 // Buffers, bindings and push constants of the GPU crowd animation passes (shaders/anim_*.comp),
-// shared with src/gpu/gpu_crowd_animation.cpp. Per-character state is structure-of-arrays, index
+// shared with src/anim/gpu_animation_layout.cpp (which builds the data) and
+// src/gpu/gpu_crowd_animation.cpp. Per-character state is structure-of-arrays, index
 // c * sources + j for oscillators, c * dof_count + d for DOFs, c * joint_count + k for joints.
 #ifndef CROWDSYNTH_ANIM_LAYOUT_H
 #define CROWDSYNTH_ANIM_LAYOUT_H
@@ -31,7 +32,7 @@ GPU_CONST(uint, kAnimBindingSums, 6);       // RK4 accumulators (y then v), coup
 GPU_CONST(uint, kAnimBindingGraph, 7);      // int offsets[characters + 1], then neighbours[]
 GPU_CONST(uint, kAnimBindingEdgeWeights, 8);  // float weights[] (one per neighbour entry)
 // DOF groups: one vec4 per joint with DOFs, xyz = its rotation vector, w of the root's group = the
-// root height (see GpuCrowdAnimation). Fixed DOFs are means with zero weights.
+// root height (see anim/gpu_animation_layout.h). Fixed DOFs are means with zero weights.
 GPU_CONST(uint, kAnimBindingStyleData, 9);  // UBO: vec4 weights[(s * groups + g) * S + j], then means[s * groups + g]
 GPU_CONST(uint, kAnimBindingLut, 10);       // sampler2DArray, RGBA32F, layer j * groups + g: the maps of group g
 GPU_CONST(uint, kAnimBindingBodies, 11);    // CharacterBodyGpu bodies[c] (anim/crowd_bodies.h)

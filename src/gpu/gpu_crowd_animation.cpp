@@ -112,7 +112,7 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
       characters_(static_cast<int>(controls.size())),
       controls_(controls.begin(), controls.end()),
       blends_(blends.begin(), blends.end()) {
-  // Every check before any allocation.
+  // Every check before any Vulkan object is created.
   const GpuAnimationLayout layout = build_gpu_animation_layout(model, bodies, controls, blends, phase,
                                                                desc.frames_in_flight, device_limits(ctx));
   check_device_features(ctx);
