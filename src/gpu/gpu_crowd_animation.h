@@ -10,10 +10,13 @@
 // The skin matrices stay on the GPU for the renderer (skin_buffer()); the feedback is copied to
 // a per-slot readback buffer and read when the slot comes round again.
 //
-// State per character (measured by gpu_state_bytes_per_character): oscillators and RK4 stages,
+// The data is built without Vulkan by build_gpu_animation_layout (anim/gpu_animation_layout.h);
+// this class uploads it and records the passes. State per character (measured by
+// gpu_state_bytes_per_character): oscillators and RK4 stages,
 // DOFs, skin matrices, feedback, bounds, and one control + blend row per frame slot. Nothing is
-// allocated per step; set_coupling reallocates the graph buffers when they grow (after waiting
-// for the device).
+// allocated per step and nothing waits for the device: set_coupling keeps the graph on the host,
+// and each frame slot copies it through its own staging buffer when it records its next step,
+// growing its buffers (by half again) only when the graph outgrows them.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -23,6 +26,7 @@
 #include <vulkan/vulkan.h>
 
 #include "anim/crowd_animation.h"
+#include "anim/gpu_animation_layout.h"
 #include "shared/anim_layout.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
@@ -42,11 +46,12 @@ struct GpuCrowdAnimationDesc {
 
 class GpuCrowdAnimation final : public CrowdAnimation {
  public:
-  // Throws std::invalid_argument as CpuCrowdAnimation does, and when the model exceeds the
-  // shader limits (kAnimMax* in shaders/shared/anim_layout.h) or joints are not stored parents
-  // first; InputError (before allocating anything) when the crowd's buffers exceed the device's
-  // storage-buffer range or memory, or its body types' joint tables the uniform buffer that
-  // holds them (kAnimMaxJointInfos and the device's range); VulkanError when an allocation fails.
+  // Throws what build_gpu_animation_layout throws, with the device's limits (std::invalid_argument
+  // as CpuCrowdAnimation does, and when the model exceeds the shader limits or joints are not
+  // stored parents first; InputError when the crowd's buffers exceed the device's storage-buffer
+  // range or memory, or its body types' joint tables the uniform buffer that holds them), and
+  // InputError when the device lacks a feature the passes need, all before allocating anything;
+  // VulkanError when an allocation fails.
   GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel& model, std::span<const glm::mat4> inverse_bind,
                     std::span<const CharacterControl> controls, std::span<const float> blends,
                     std::span<const float> phase, const GpuCrowdAnimationDesc& desc = {});
@@ -62,6 +67,8 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   int style_count() const override { return static_cast<int>(model_.styles.size()); }
   std::span<CharacterControl> controls() override { return controls_; }
   std::span<float> blends() override { return blends_; }
+  // Validates the graph (std::invalid_argument) and keeps a copy for the next recorded steps: no
+  // wait, and no allocation once the graph's size has been seen.
   void set_coupling(const CouplingGraph* graph) override;
   // Recorded as a push constant of the coupled oscillator passes: no upload, no wait.
   void set_coupling_strength(float strength) override;
@@ -112,46 +119,66 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   size_t shared_bytes() const { return shared_bytes_; }
 
  private:
-  void write_params(bool coupled, bool weighted);
-  void read_feedback(uint32_t slot);
+  // The buffers and descriptor set of one frame slot: written by the host while recording the
+  // slot (whose previous submission has completed), read by that slot's passes.
+  struct FrameSlotResources {
+    vk::Buffer controls, blends, gaits;  // this step's controls, style weights, stride amplitudes
+    vk::Buffer feedback_readback;        // the feedback copy of the slot's last step
+    bool has_feedback = false;           // feedback_readback holds a step not yet read
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    vk::FrameSlot own;                   // standalone stepping: command buffer and fence
+    bool own_in_flight = false;
+    vk::Buffer state_upload;             // replay_step: allocated on first use
+    vk::Buffer params;                   // AnimParams of the slot's step (uniform, host-written)
+    vk::Buffer graph_upload, weights_upload;  // staging of the coupling graph and edge weights
+    vk::Buffer graph, edge_weights;      // their device copies, read by the oscillator pass
+    uint64_t graph_version = 0;          // the host graph version the device copies hold
+  };
+
+  void upload_layout(const GpuAnimationLayout& layout);
+  void create_state_buffers();
+  void create_pipelines(const GpuAnimationLayout& layout, size_t body_types);
+  void upload_graph(VkCommandBuffer cmd, FrameSlotResources& slot);
+  void write_descriptors(FrameSlotResources& slot) const;
+  void read_feedback(FrameSlotResources& slot);
   void barrier(VkCommandBuffer cmd) const;
+  void record_oscillators(VkCommandBuffer cmd, uint32_t groups, int substeps) const;
   void submit_own_step(uint32_t slot);
 
   const vk::Context& ctx_;
   const SynergyModel& model_;
   GpuCrowdAnimationDesc desc_;
   int characters_ = 0;
-  uint32_t sources_ = 0, learned_ = 0, groups_ = 0, dof_count_ = 0, joints_ = 0;
+  uint32_t sources_ = 0, groups_ = 0, dof_count_ = 0, joints_ = 0;
   ContactRule rule_;
   std::vector<CharacterControl> controls_;
   std::vector<float> blends_;
-  std::vector<uint32_t> gpu_slot_;  // DOF -> float index within a character's DOF groups
+  std::vector<uint32_t> dof_slot_;  // DOF -> float index within a character's DOF groups
   std::vector<CharacterFeedback> feedback_;
   double pending_s_ = 0.0;
   int64_t substeps_ = 0;
   size_t shared_bytes_ = 0;
   float coupling_strength_ = 1.0f;
   bool coupled_ = false;
+  gpu::AnimParams params_{};  // copied to the slot's params buffer by each recorded step
+  // The coupling graph as the GPU reads it (offsets, then neighbours) and its edge weights;
+  // graph_version_ counts set_coupling calls that changed them.
+  std::vector<int32_t> graph_words_;
+  std::vector<float> graph_weights_;
+  uint64_t graph_version_ = 0;
 
-  vk::Buffer params_;
-  std::vector<vk::Buffer> control_slots_, blend_slots_, gait_slots_, feedback_readback_;
-  std::vector<bool> slot_has_feedback_;
-  vk::Buffer state_, stage_a_, stage_b_, sums_, graph_, edge_weights_;
+  vk::Buffer state_, stage_a_, stage_b_, sums_;
   vk::Buffer style_data_, dofs_, joint_info_, bodies_, skins_, feedback_gpu_, bounds_;
   vk::Image lut_image_;
   vk::Handle<VkSampler> lut_sampler_;
 
   vk::Handle<VkDescriptorSetLayout> set_layout_;
   vk::Handle<VkDescriptorPool> pool_;
-  std::vector<VkDescriptorSet> sets_;
   vk::Handle<VkPipelineLayout> layout_;
   vk::Handle<VkPipeline> oscillators_, mix_, fk_;
 
-  // Standalone stepping.
-  std::vector<vk::FrameSlot> own_slots_;
-  std::vector<bool> own_in_flight_;
-  uint32_t next_own_slot_ = 0;
-  std::vector<vk::Buffer> state_uploads_;  // replay_step: one per frame slot, on first use
+  std::vector<FrameSlotResources> slots_;  // one per frame in flight
+  uint32_t next_own_slot_ = 0;             // standalone stepping: the slot of the next step
 };
 
 }  // namespace crowdsynth
