@@ -34,44 +34,35 @@ struct GpuRow {
   double cpu_reference = 0;
 };
 
-GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const SkinnedMesh& mesh, const GpuBenchOptions& o,
-                 int count, const std::string& skinning) {
-  std::vector<int> styles;
-  for (size_t s = 0; s < model.styles.size(); ++s) styles.push_back(static_cast<int>(s));
-  const CrowdStart start = crowd_start(model, synergy_grid(model, count, styles, 7));
-  GpuCrowdPipelineDesc desc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), {}};
-  desc.crowd.skinning = skinning == "vertex" ? CrowdSkinning::Vertex : CrowdSkinning::Compute;
-  GpuCrowdPipeline p(ctx, model, mesh, start.controls, start.blends, start.phase, start.tints, desc);
-  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, o.camera_distance, 145.0f, 20.0f);
-  GpuRow row;
-  row.count = count;
-  row.skinning = skinning;
-
-  // Animation alone: each step submitted and waited for, so the passes' timestamps are not
-  // shared with the previous frame's rasterization (lavapipe rasterizes on its worker threads
-  // after the draw commands were consumed, overlapping the next frame's compute).
-  {
-    vk::TimestampPool ts(ctx, 4);
-    const int steps = o.frames;
-    int n = 0;
-    for (int i = 0; i < steps; ++i) {
-      vk::submit_one_shot(ctx, [&](VkCommandBuffer cmd) {
-        ts.reset(cmd);
-        ts.write(cmd, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
-        p.animation().record_step(cmd, 0, 1.0 / 60.0, &ts, 1);
-      });
-      const std::vector<double> ns = ts.read_ns(ctx, 4);
-      if (i < o.warmup) continue;
-      row.osc += (ns[1] - ns[0]) * 1e-6;
-      row.mix += (ns[2] - ns[1]) * 1e-6;
-      row.fk += (ns[3] - ns[2]) * 1e-6;
-      ++n;
-    }
-    row.osc /= n;
-    row.mix /= n;
-    row.fk /= n;
+// The animation's passes alone, averaged over o.frames - o.warmup steps into row.osc, .mix and
+// .fk: each step submitted and waited for, so the passes' timestamps are not shared with the
+// previous frame's rasterization (lavapipe rasterizes on its worker threads after the draw
+// commands were consumed, overlapping the next frame's compute).
+void bench_animation_passes(const vk::Context& ctx, GpuCrowdPipeline& p, const GpuBenchOptions& o, GpuRow& row) {
+  vk::TimestampPool ts(ctx, 4);
+  int n = 0;
+  for (int i = 0; i < o.frames; ++i) {
+    vk::submit_one_shot(ctx, [&](VkCommandBuffer cmd) {
+      ts.reset(cmd);
+      ts.write(cmd, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
+      p.animation().record_step(cmd, 0, 1.0 / 60.0, &ts, 1);
+    });
+    const std::vector<double> ns = ts.read_ns(ctx, 4);
+    if (i < o.warmup) continue;
+    row.osc += (ns[1] - ns[0]) * 1e-6;
+    row.mix += (ns[2] - ns[1]) * 1e-6;
+    row.fk += (ns[3] - ns[2]) * 1e-6;
+    ++n;
   }
+  row.osc /= n;
+  row.mix /= n;
+  row.fk /= n;
+}
 
+// Whole frames through the pipeline: the per-pass GPU times, the characters and triangles drawn
+// per LOD and the CPU's recording time, averaged over the frames after o.warmup.
+void bench_frames(const vk::Context& ctx, GpuCrowdPipeline& p, const GpuBenchOptions& o, const Camera& cam,
+                  GpuRow& row) {
   int measured = 0;
   auto consume = [&](const FinishedFrame& f) {
     if (f.index < o.warmup) return;
@@ -105,6 +96,22 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
     *v /= measured;
   for (double& v : row.visible) v /= measured;
   row.shadow_triangles = drawn_triangles(ctx, p, cam, SceneLook{}).shadow;
+}
+
+GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const SkinnedMesh& mesh, const GpuBenchOptions& o,
+                 int count, const std::string& skinning) {
+  std::vector<int> styles;
+  for (size_t s = 0; s < model.styles.size(); ++s) styles.push_back(static_cast<int>(s));
+  const CrowdStart start = crowd_start(model, synergy_grid(model, count, styles, 7));
+  GpuCrowdPipelineDesc desc{uint32_t(o.width), uint32_t(o.height), uint32_t(o.samples), {}};
+  desc.crowd.skinning = skinning == "vertex" ? CrowdSkinning::Vertex : CrowdSkinning::Compute;
+  GpuCrowdPipeline p(ctx, model, mesh, start.controls, start.blends, start.phase, start.tints, desc);
+  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, o.camera_distance, 145.0f, 20.0f);
+  GpuRow row;
+  row.count = count;
+  row.skinning = skinning;
+  bench_animation_passes(ctx, p, o, row);
+  bench_frames(ctx, p, o, cam, row);
   row.fk_bytes = double(count) * (double(model.skeleton.joint_count()) * sizeof(gpu::SkinMatrix) +
                                   sizeof(gpu::FeedbackGpu) + sizeof(glm::vec4));
 

@@ -42,6 +42,26 @@ void patch_mesh(std::vector<glm::vec4>& vertices, std::vector<uint32_t>& indices
     }
 }
 
+// The pipeline state of a kind's draw: its shaders and formats, and for the depth-only patches
+// the sun's depth pass's bias.
+vk::GraphicsPipelineDesc ceiling_pipeline_desc(CeilingDrawKind kind, VkSampleCountFlagBits samples,
+                                               VkPipelineLayout layout) {
+  vk::GraphicsPipelineDesc d;
+  d.vertex_shader = draws_patches(kind) ? "ceiling_patches.vert" : "ceiling_fullscreen.vert";
+  d.fragment_shader = has_color(kind) ? "ceiling_constant.frag" : "";
+  d.layout = layout;
+  d.color_format = has_color(kind) ? kColorFormat : VK_FORMAT_UNDEFINED;
+  d.depth_format = has_depth(kind) ? kDepthFormat : VK_FORMAT_UNDEFINED;
+  d.samples = samples;
+  d.cull_mode = VK_CULL_MODE_NONE;  // every patch triangle faces the viewer: none is culled
+  d.depth_test = d.depth_write = has_depth(kind);
+  if (kind == CeilingDrawKind::DepthOnlyPatches) {  // the sun's depth pass's state
+    d.depth_bias_constant = kShadowBiasConstant;
+    d.depth_bias_slope = kShadowBiasSlope;
+  }
+  return d;
+}
+
 }  // namespace
 
 uint32_t CeilingDraw::patch_triangles() {
@@ -95,20 +115,7 @@ CeilingDraw::CeilingDraw(const vk::Context& ctx, CeilingDrawKind kind, uint32_t 
   layout_ = vk::create_pipeline_layout(ctx, sets, sizeof(gpu::CeilingDrawPush),
                                        VK_SHADER_STAGE_VERTEX_BIT);
 
-  vk::GraphicsPipelineDesc d;
-  d.vertex_shader = draws_patches(kind) ? "ceiling_patches.vert" : "ceiling_fullscreen.vert";
-  d.fragment_shader = has_color(kind) ? "ceiling_constant.frag" : "";
-  d.layout = layout_;
-  d.color_format = has_color(kind) ? kColorFormat : VK_FORMAT_UNDEFINED;
-  d.depth_format = has_depth(kind) ? kDepthFormat : VK_FORMAT_UNDEFINED;
-  d.samples = samples;
-  d.cull_mode = VK_CULL_MODE_NONE;  // every patch triangle faces the viewer: none is culled
-  d.depth_test = d.depth_write = has_depth(kind);
-  if (kind == CeilingDrawKind::DepthOnlyPatches) {  // the sun's depth pass's state
-    d.depth_bias_constant = kShadowBiasConstant;
-    d.depth_bias_slope = kShadowBiasSlope;
-  }
-  pipeline_ = vk::create_graphics_pipeline(ctx, d);
+  pipeline_ = vk::create_graphics_pipeline(ctx, ceiling_pipeline_desc(kind, samples, layout_));
 }
 
 double CeilingDraw::work_per_repetition() const {

@@ -48,9 +48,9 @@ struct SimulateOptions {
   bool fps_given = false;
 };
 
-// --out: the scene on the GPU animation exactly as `render --scene` runs it (make_gpu_scene_run),
-// one state record per output frame f at t = f / fps, taken after the simulation reached t.
-int run_record(const SimulateOptions& o, bool animation_given) {
+// --out's flags against the others, the output path and the model and scene files, all before any
+// Vulkan work; InputError naming the flag or file.
+void check_record_inputs(const SimulateOptions& o, bool animation_given) {
   if (animation_given && o.animation != "gpu")
     throw InputError("--out records the GPU animation (what render draws); --animation " + o.animation +
                      " cannot be combined with it");
@@ -60,10 +60,57 @@ int run_record(const SimulateOptions& o, bool animation_given) {
   // A missing or unwritable folder (a read-only mount, /proc) is reported before any Vulkan work.
   check_output_file(o.out, "--out");
   // Bad model or scene files are reported before any Vulkan work.
-  {
-    const SynergyModel model = load_model_or_default(o.model);
-    (void)load_scene_or_default(o.scene, model, o.count);
+  const SynergyModel model = load_model_or_default(o.model);
+  (void)load_scene_or_default(o.scene, model, o.count);
+}
+
+// The recording's header: sizes from the run, `frames` frames at --fps, and the fingerprints
+// render --state checks its --model and --scene against.
+CrowdStateHeader record_header(const SimulateOptions& o, const GpuSceneRun& run, int64_t frames) {
+  CrowdStateHeader h;
+  h.characters = uint32_t(run.scene.count());
+  h.styles = uint32_t(run.model.styles.size());
+  h.sources = run.model.sources;
+  h.joints = uint32_t(run.model.skeleton.joint_count());
+  h.frames = uint64_t(frames);
+  h.fps = o.fps;
+  h.model_fingerprint = model_fingerprint(o.model);
+  h.scene_fingerprint = scene_fingerprint(o.scene, o.count);
+  return h;
+}
+
+// Each character's upper and lower tint, as the scene set them up.
+std::vector<CrowdStateTint> record_tints(const CrowdSetup& setup, int characters) {
+  std::vector<CrowdStateTint> tints(static_cast<size_t>(characters));
+  for (size_t c = 0; c < tints.size(); ++c) tints[c] = {setup.tint_upper[c], setup.tint_lower[c]};
+  return tints;
+}
+
+// Runs the scene to `t` and fills `frame` with its controls, blends, oscillator state and camera.
+void capture_record_frame(GpuSceneRun& run, double t, CrowdStateFrame& frame) {
+  run.run_until(t);
+  GpuCrowdAnimation& a = *run.animation;
+  a.drain();
+  GpuCrowdAnimation::Snapshot snap = a.snapshot();
+  std::span<CharacterControl> controls = a.controls();
+  frame.gait.resize(controls.size());
+  for (size_t c = 0; c < controls.size(); ++c) {
+    frame.controls[c] = glm::vec4(controls[c].position, controls[c].heading, controls[c].cadence_hz);
+    frame.gait[c] = controls[c].gait;
   }
+  frame.blends.assign(a.blends().begin(), a.blends().end());
+  frame.y = std::move(snap.y);
+  frame.ydot = std::move(snap.ydot);
+  const Camera camera = run.camera(t);
+  frame.camera_position = camera.position;
+  frame.camera_target = camera.target;
+  frame.camera_fov_degrees = camera.fov_y_degrees;
+}
+
+// --out: the scene on the GPU animation exactly as `render --scene` runs it (make_gpu_scene_run),
+// one state record per output frame f at t = f / fps, taken after the simulation reached t.
+int run_record(const SimulateOptions& o, bool animation_given) {
+  check_record_inputs(o, animation_given);
   vk::ContextOptions copts;
   copts.device_name = o.device;
   copts.validation = o.validation;
@@ -79,20 +126,9 @@ int run_record(const SimulateOptions& o, bool animation_given) {
   const double seconds = o.seconds > 0.0 ? o.seconds : run->scene.duration;
   const int64_t frames = o.frames > 0 ? o.frames : std::max<int64_t>(1, int64_t(std::floor(seconds * o.fps + 1e-6)));
   const int n = run->scene.count();
-  CrowdStateHeader h;
-  h.characters = uint32_t(n);
-  h.styles = uint32_t(run->model.styles.size());
-  h.sources = run->model.sources;
-  h.joints = uint32_t(run->model.skeleton.joint_count());
-  h.frames = uint64_t(frames);
-  h.fps = o.fps;
-  h.model_fingerprint = model_fingerprint(o.model);
-  h.scene_fingerprint = scene_fingerprint(o.scene, o.count);
-  const CrowdSetup& setup = run->runner->setup();
-  std::vector<CrowdStateTint> tints(static_cast<size_t>(n));
-  for (size_t c = 0; c < tints.size(); ++c) tints[c] = {setup.tint_upper[c], setup.tint_lower[c]};
   // Body types and sizes (version 2): render --state rebuilds the bodies from these.
-  CrowdStateWriter writer(o.out, h, tints, record_bodies(run->bodies));
+  CrowdStateWriter writer(o.out, record_header(o, *run, frames), record_tints(run->runner->setup(), n),
+                          record_bodies(run->bodies));
   CrowdStateFrame frame;
   frame.controls.resize(size_t(n));
   InterruptScope interrupts;
@@ -103,24 +139,7 @@ int run_record(const SimulateOptions& o, bool animation_given) {
       std::fprintf(stderr, "crowdsynth: interrupted by %s; no state file written\n", signal_name(interrupt_signal()));
       return interrupted_exit_code(interrupt_signal());
     }
-    const double t = double(f) / o.fps;  // as render's frame loop
-    run->run_until(t);
-    GpuCrowdAnimation& a = *run->animation;
-    a.drain();
-    GpuCrowdAnimation::Snapshot snap = a.snapshot();
-    std::span<CharacterControl> controls = a.controls();
-    frame.gait.resize(controls.size());
-    for (size_t c = 0; c < controls.size(); ++c) {
-      frame.controls[c] = glm::vec4(controls[c].position, controls[c].heading, controls[c].cadence_hz);
-      frame.gait[c] = controls[c].gait;
-    }
-    frame.blends.assign(a.blends().begin(), a.blends().end());
-    frame.y = std::move(snap.y);
-    frame.ydot = std::move(snap.ydot);
-    const Camera camera = run->camera(t);
-    frame.camera_position = camera.position;
-    frame.camera_target = camera.target;
-    frame.camera_fov_degrees = camera.fov_y_degrees;
+    capture_record_frame(*run, double(f) / o.fps, frame);  // t as render's frame loop
     writer.add(frame);
     progress.update(f + 1);
   }

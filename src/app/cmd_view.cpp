@@ -5,6 +5,7 @@
 // Keys: app/viewer/view_input.h. --frames, --script, --screenshot and --state-out make it scriptable
 // (tests run it under Xvfb).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -56,6 +57,124 @@ int dominant_style(std::span<const float> blend) {
   return best;
 }
 
+// One frame's input: the window's events and the script's events due at frame `presented`, handed
+// to the controls; the goal and style they ask for go to the selected group. `events` and
+// `onehot` are scratch kept by the caller, so the frame allocates nothing.
+void take_view_input(ViewWindow& window, std::span<const ScriptedEvent> script, size_t& next_scripted,
+                     int64_t presented, std::vector<ViewEvent>& events, std::vector<float>& onehot,
+                     ViewControls& controls, CrowdSimulation& sim) {
+  events.clear();
+  window.poll(events);
+  bool resized = false;
+  for (; next_scripted < script.size() && script[next_scripted].frame <= presented; ++next_scripted) {
+    const ViewEvent& e = script[next_scripted].event;
+    if (e.type == ViewEvent::Type::Resize) {
+      window.set_size(int(e.x), int(e.y));
+      resized = true;
+    }
+    events.push_back(e);
+  }
+  if (resized) window.poll(events);  // the window system's answer (its new framebuffer size)
+  const VkExtent2D size = window.framebuffer_size();
+  for (const ViewEvent& e : events) controls.handle(e, float(size.width), float(size.height));
+  if (std::optional<glm::vec2> goal = controls.take_goal()) sim.set_group_goal(controls.selected_group(), *goal);
+  if (std::optional<int> style = controls.take_style()) {
+    std::fill(onehot.begin(), onehot.end(), 0.0f);
+    onehot[size_t(*style)] = 1.0f;
+    sim.set_group_style(controls.selected_group(), onehot, kStyleChangeSeconds);
+  }
+}
+
+// The status lines' values for the frame: the selected group, its dominant style and the
+// smoothed frame time `frame_ms`.
+ViewStatus view_status(const ViewScene& view, const Scene& scene, std::span<const std::string> styles,
+                       const ViewControls& controls, double frame_ms) {
+  const CrowdSimulation& sim = view.simulation();
+  const int g = controls.selected_group();
+  ViewStatus now;
+  now.frame_ms = frame_ms;  // fps and ms are one measurement
+  now.characters = view.count();
+  now.time = sim.time();
+  now.time_scale = controls.time_scale();
+  now.paused = controls.paused();
+  now.group = g;
+  now.groups = int(scene.groups.size());
+  now.group_name = scene.groups[size_t(g)].name;
+  now.style = styles[size_t(dominant_style(sim.group_blend(g)))];
+  return now;
+}
+
+// The viewer's wall clock: frame times from one present to the next, their smoothed value for
+// the status lines and the window title, and the span the rate printed at exit covers.
+struct ViewClock {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last = Clock::now(), first_presented{}, end{}, last_title{};
+  double smoothed_ms = 0.0;
+  std::array<char, 160> title{};
+
+  // Called after frame number `presented` (1-based) is presented; returns its wall-clock
+  // duration in seconds, clamped to kMaxFrameSeconds.
+  double frame_presented(int64_t presented) {
+    const Clock::time_point done = Clock::now();
+    const double last_frame_ms = std::chrono::duration<double, std::milli>(done - last).count();
+    last = end = done;
+    // Smoothed over about 10 frames (the weight 0.1); the first frame (pipeline warm-up, often
+    // ten times a later one) is left out, as in the rate printed at exit.
+    if (presented > 1) smoothed_ms = smoothed_ms > 0.0 ? 0.9 * smoothed_ms + 0.1 * last_frame_ms : last_frame_ms;
+    if (presented == 1) first_presented = done;
+    return std::min(kMaxFrameSeconds, last_frame_ms * 1e-3);
+  }
+
+  // Puts the smoothed rate into the window title, at most twice a second.
+  void update_title(ViewWindow& window, int characters) {
+    if (smoothed_ms <= 0.0 || end - last_title <= std::chrono::milliseconds(500)) return;
+    std::snprintf(title.data(), title.size(), "crowdsynth view - %.1f fps - %d characters", 1e3 / smoothed_ms,
+                  characters);
+    window.set_title(title.data());
+    last_title = end;
+  }
+
+  // Seconds from the first presented frame to the last.
+  double seconds() const { return std::chrono::duration<double>(end - first_presented).count(); }
+};
+
+// The device options for a window's swapchain, from the flags and the environment.
+vk::ContextOptions view_context_options(const ViewOptions& o, const ViewWindow& window) {
+  vk::ContextOptions copts;
+  copts.device_name = o.device;
+  copts.validation = o.validation;
+  copts.instance_extensions = window.required_instance_extensions();
+  copts.swapchain = true;
+  return vk::options_from_environment(copts);
+}
+
+// Waits for the frame in swapchain slot `slot` and writes the screenshot the presenter copied.
+void write_screenshot(const std::string& path, vk::Swapchain& swapchain, uint32_t slot, ViewPresenter& presenter) {
+  swapchain.wait(slot);
+  uint32_t w = 0, h = 0;
+  const std::vector<uint8_t> rgba = presenter.read_screenshot(w, h);
+  write_png(path, rgba, int(w), int(h), 3);
+}
+
+// After the loop: the state file, the validation verdict and the summary line.
+int finish_view(const ViewOptions& o, const vk::Context& ctx, const ViewScene& view,
+                const std::vector<std::string>& styles, const ViewControls& controls, int64_t presented,
+                double seconds) {
+  if (!o.state_out.empty()) write_view_state(o.state_out, view.simulation(), styles, controls, presented);
+  if (ctx.validation_message_count() > 0) {
+    std::fprintf(stderr, "crowdsynth: error: %llu Vulkan validation messages\n",
+                 static_cast<unsigned long long>(ctx.validation_message_count()));
+    return kExitFailure;
+  }
+  // The first frame (pipeline warm-up) is not in the rate.
+  std::printf("viewed %lld frames: %.1f fps over the last %lld (%.1f ms a frame), %ux%u, %d characters\n",
+              static_cast<long long>(presented), presented > 1 ? double(presented - 1) / seconds : 0.0,
+              static_cast<long long>(presented - 1), presented > 1 ? 1e3 * seconds / double(presented - 1) : 0.0,
+              view.width(), view.height(), view.count());
+  if (!o.screenshot.empty()) std::printf("wrote %s\n", std::filesystem::absolute(o.screenshot).c_str());
+  return kExitOk;
+}
+
 int run_view(const ViewOptions& o) {
   // Inputs first: bad files and flags exit 2 before any window or Vulkan work.
   const std::vector<ScriptedEvent> script = o.script.empty() ? std::vector<ScriptedEvent>{} : load_view_script(o.script, o.frames);
@@ -66,12 +185,7 @@ int run_view(const ViewOptions& o) {
   const std::vector<std::string> styles = style_names(model);
 
   ViewWindow window(o.width, o.height, "crowdsynth view");
-  vk::ContextOptions copts;
-  copts.device_name = o.device;
-  copts.validation = o.validation;
-  copts.instance_extensions = window.required_instance_extensions();
-  copts.swapchain = true;
-  vk::Context ctx(vk::options_from_environment(copts));
+  vk::Context ctx(view_context_options(o, window));
   // The crowd against the device's limits before it is built (the GPU animation's buffers).
   check_gpu_crowd_fits(ctx, model, uint64_t(scene.count()),
                        o.count > 0 ? "--count " + std::to_string(o.count) : scene.source);
@@ -90,35 +204,15 @@ int run_view(const ViewOptions& o) {
   events.reserve(4096);
   std::vector<float> onehot(styles.size(), 0.0f);
   size_t next_scripted = 0;
-  double sim_t = 0.0, smoothed_ms = 0.0;
-  char title[160];
+  double sim_t = 0.0;
   TextBand metrics(1, ViewPresenter::kTextScale);  // glyph widths for fitting the status lines
   ViewStatusLines status;
   int64_t presented = 0;
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point last = Clock::now(), first_presented{}, end{}, last_title{};
+  ViewClock clock;
   for (;;) {
-    events.clear();
-    window.poll(events);
-    bool resized = false;
-    for (; next_scripted < script.size() && script[next_scripted].frame <= presented; ++next_scripted) {
-      const ViewEvent& e = script[next_scripted].event;
-      if (e.type == ViewEvent::Type::Resize) {
-        window.set_size(int(e.x), int(e.y));
-        resized = true;
-      }
-      events.push_back(e);
-    }
-    if (resized) window.poll(events);  // the window system's answer (its new framebuffer size)
-    size = window.framebuffer_size();
-    for (const ViewEvent& e : events) controls.handle(e, float(size.width), float(size.height));
     CrowdSimulation& sim = view.simulation();
-    if (std::optional<glm::vec2> goal = controls.take_goal()) sim.set_group_goal(controls.selected_group(), *goal);
-    if (std::optional<int> style = controls.take_style()) {
-      std::fill(onehot.begin(), onehot.end(), 0.0f);
-      onehot[size_t(*style)] = 1.0f;
-      sim.set_group_style(controls.selected_group(), onehot, kStyleChangeSeconds);
-    }
+    take_view_input(window, script, next_scripted, presented, events, onehot, controls, sim);
+    size = window.framebuffer_size();
     const bool last_frame = controls.quit_requested() || window.close_requested() ||
                             (o.frames > 0 && presented + 1 >= o.frames);
 
@@ -138,19 +232,8 @@ int run_view(const ViewOptions& o) {
     }
     view.resize(frame->extent.width, frame->extent.height);
     view.render(sim_t, controls.camera().camera());
-    const int g = controls.selected_group();
-    const std::span<const float> blend = sim.group_blend(g);
-    ViewStatus now;
-    now.frame_ms = smoothed_ms;  // fps and ms are one measurement
-    now.characters = view.count();
-    now.time = sim.time();
-    now.time_scale = controls.time_scale();
-    now.paused = controls.paused();
-    now.group = g;
-    now.groups = int(scene.groups.size());
-    now.group_name = scene.groups[size_t(g)].name;
-    now.style = styles[size_t(dominant_style(blend))];
-    format_view_status(now, metrics, frame->extent.width, status);
+    format_view_status(view_status(view, scene, styles, controls, clock.smoothed_ms), metrics, frame->extent.width,
+                       status);
     const bool shot = last_frame && !o.screenshot.empty();
     presenter.record(*frame, swapchain.bgra(), view.image(), view.width(), view.height(), status.first_view(),
                      status.second_view(), shot);
@@ -158,45 +241,16 @@ int run_view(const ViewOptions& o) {
     ++presented;
 
     // Frame time: from one present to the next (everything the loop does).
-    const Clock::time_point done = Clock::now();
-    const double last_frame_ms = std::chrono::duration<double, std::milli>(done - last).count();
-    const double wall_dt = std::min(kMaxFrameSeconds, last_frame_ms * 1e-3);
-    last = end = done;
+    const double wall_dt = clock.frame_presented(presented);
     if (!controls.paused()) sim_t += (o.frame_dt > 0.0 ? o.frame_dt : wall_dt) * controls.time_scale();
-    // Smoothed over about 10 frames (the weight 0.1); the first frame (pipeline warm-up, often
-    // ten times a later one) is left out, as in the rate printed at exit.
-    if (presented > 1) smoothed_ms = smoothed_ms > 0.0 ? 0.9 * smoothed_ms + 0.1 * last_frame_ms : last_frame_ms;
-    if (presented == 1) first_presented = done;
-    if (smoothed_ms > 0.0 && done - last_title > std::chrono::milliseconds(500)) {
-      std::snprintf(title, sizeof(title), "crowdsynth view - %.1f fps - %d characters", 1e3 / smoothed_ms, view.count());
-      window.set_title(title);
-      last_title = done;
-    }
+    clock.update_title(window, view.count());
     if (last_frame) {
-      if (shot) {
-        swapchain.wait(frame->slot);
-        uint32_t w = 0, h = 0;
-        const std::vector<uint8_t> rgba = presenter.read_screenshot(w, h);
-        write_png(o.screenshot, rgba, int(w), int(h), 3);
-      }
+      if (shot) write_screenshot(o.screenshot, swapchain, frame->slot, presenter);
       break;
     }
   }
   ctx.wait_idle();
-  const double seconds = std::chrono::duration<double>(end - first_presented).count();
-  if (!o.state_out.empty()) write_view_state(o.state_out, view.simulation(), styles, controls, presented);
-  if (ctx.validation_message_count() > 0) {
-    std::fprintf(stderr, "crowdsynth: error: %llu Vulkan validation messages\n",
-                 static_cast<unsigned long long>(ctx.validation_message_count()));
-    return kExitFailure;
-  }
-  // The first frame (pipeline warm-up) is not in the rate.
-  std::printf("viewed %lld frames: %.1f fps over the last %lld (%.1f ms a frame), %ux%u, %d characters\n",
-              static_cast<long long>(presented), presented > 1 ? double(presented - 1) / seconds : 0.0,
-              static_cast<long long>(presented - 1), presented > 1 ? 1e3 * seconds / double(presented - 1) : 0.0,
-              view.width(), view.height(), view.count());
-  if (!o.screenshot.empty()) std::printf("wrote %s\n", std::filesystem::absolute(o.screenshot).c_str());
-  return kExitOk;
+  return finish_view(o, ctx, view, styles, controls, presented, clock.seconds());
 }
 
 }  // namespace

@@ -243,6 +243,41 @@ RenderScene make_scene_render(const std::string& scene_path, const std::string& 
   return s;
 }
 
+namespace {
+
+// A recording's header against the model render --state draws it with: the model fingerprint,
+// the sizes and the baked source maps; InputError naming `state_path` or `model_name`.
+void check_state_model(const CrowdStateHeader& h, const SynergyModel& model, const std::string& model_path,
+                       const std::string& model_name, const std::string& state_path) {
+  if (h.model_fingerprint != model_fingerprint(model_path))
+    throw InputError(state_path + ": was recorded with another model than " + model_name +
+                     " (model fingerprints differ; pass the --model it was recorded with)");
+  if (h.styles != model.styles.size() || h.sources != model.sources ||
+      h.joints != uint32_t(model.skeleton.joint_count()))
+    throw InputError(state_path + ": sizes (" + std::to_string(h.styles) + " styles, " + std::to_string(h.sources) +
+                     " sources, " + std::to_string(h.joints) + " joints) do not match " + model_name);
+  if (model.lut.resolution == 0) throw InputError(model_name + ": the model has no baked source maps (LUT)");
+}
+
+// The recorded frame's controls written into `out` (one per character, out.size() of them).
+void recorded_controls(const CrowdStateFrame& frame, std::span<CharacterControl> out) {
+  for (size_t c = 0; c < out.size(); ++c) {
+    const glm::vec4 k = frame.controls[c];
+    out[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w, frame.gait[c]};
+  }
+}
+
+// The recorded frame's camera.
+Camera recorded_camera(const CrowdStateFrame& frame) {
+  Camera camera;
+  camera.position = frame.camera_position;
+  camera.target = frame.camera_target;
+  camera.fov_y_degrees = frame.camera_fov_degrees;
+  return camera;
+}
+
+}  // namespace
+
 StateRender make_state_render(const vk::Context& ctx, const std::string& state_path, const std::string& model_path) {
   struct Data {
     SynergyModel model;
@@ -263,14 +298,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
   const CrowdStateHeader& h = data->reader->header();
   const SynergyModel& model = data->model;
   const std::string model_name = model_path.empty() ? std::string("the embedded default model") : model_path;
-  if (h.model_fingerprint != model_fingerprint(model_path))
-    throw InputError(state_path + ": was recorded with another model than " + model_name +
-                     " (model fingerprints differ; pass the --model it was recorded with)");
-  if (h.styles != model.styles.size() || h.sources != model.sources ||
-      h.joints != uint32_t(model.skeleton.joint_count()))
-    throw InputError(state_path + ": sizes (" + std::to_string(h.styles) + " styles, " + std::to_string(h.sources) +
-                     " sources, " + std::to_string(h.joints) + " joints) do not match " + model_name);
-  if (model.lut.resolution == 0) throw InputError(model_name + ": the model has no baked source maps (LUT)");
+  check_state_model(h, model, model_path, model_name, state_path);
   data->fps = h.fps;
   for (const CrowdStateTint& t : data->reader->tints()) data->tints.push_back({t.upper, t.lower});
 
@@ -290,10 +318,7 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
   // The animation starts from frame 0's controls; every frame then overwrites its inputs.
   data->reader->read_frame(0, data->frame);
   std::vector<CharacterControl> controls(h.characters);
-  for (size_t c = 0; c < controls.size(); ++c) {
-    const glm::vec4 k = data->frame.controls[c];
-    controls[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w, data->frame.gait[c]};
-  }
+  recorded_controls(data->frame, controls);
   const std::vector<float> phase(h.characters, 0.0f);
   data->animation = std::make_unique<GpuCrowdAnimation>(ctx, data->model, data->bodies.bodies, controls,
                                                         data->frame.blends, phase);
@@ -303,21 +328,13 @@ StateRender make_state_render(const vk::Context& ctx, const std::string& state_p
     const auto f = uint64_t(std::llround(t * d->fps));
     d->reader->read_frame(f, d->frame);
     GpuCrowdAnimation& a = *d->animation;
-    std::span<CharacterControl> ctl = a.controls();
-    for (size_t c = 0; c < ctl.size(); ++c) {
-      const glm::vec4 k = d->frame.controls[c];
-      ctl[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w, d->frame.gait[c]};
-    }
+    recorded_controls(d->frame, a.controls());
     std::copy(d->frame.blends.begin(), d->frame.blends.end(), a.blends().begin());
     a.replay_step(d->frame.y, d->frame.ydot);  // mix + FK of the recorded state, as the recorded step posed it
     if (!d->renderer)
       d->renderer = std::make_unique<AnimatedCrowdRenderer>(ctx, r.crowd(), d->meshes, a, d->tints, r.crowd_desc());
-    Camera camera;
-    camera.position = d->frame.camera_position;
-    camera.target = d->frame.camera_target;
-    camera.fov_y_degrees = d->frame.camera_fov_degrees;
     const SceneLook look;
-    d->renderer->set_frame(r.slot(), camera, r.width(), r.height(), look);
+    d->renderer->set_frame(r.slot(), recorded_camera(d->frame), r.width(), r.height(), look);
     r.submit_frame(look, animated_crowd_passes(*d->renderer));
   };
   s.advance = [](double) {};  // nothing to re-simulate: every frame is recorded

@@ -151,7 +151,17 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
   for (size_t i = 0; i < n; ++i) path_ += double(glm::length(pos[i] - prev_pos_[i]));
   std::copy(pos.begin(), pos.end(), prev_pos_.begin());
 
-  // Feet: slip and penetration, in the world frame of the controls that posed them.
+  feet_sample(sim);
+  have_prev_ = true;
+  if (lanes) {
+    sample_order(sim, t);
+    next_order_ += order_every_;
+  }
+}
+
+// Feet: slip and penetration, in the world frame of the controls that posed them.
+void CrowdMetrics::feet_sample(const CrowdSimulation& sim) {
+  const size_t n = size_t(sim.count());
   const std::span<const CharacterFeedback> fb = sim.feedback();
   const std::span<const CharacterControl> posed = sim.posed();
   for (size_t c = 0; c < n; ++c) {
@@ -176,11 +186,6 @@ void CrowdMetrics::observe(const CrowdSimulation& sim) {
     }
     prev_contacts_[c] = fb[c].contacts;
     prev_stance_[c] = int8_t(stance);
-  }
-  have_prev_ = true;
-  if (lanes) {
-    sample_order(sim, t);
-    next_order_ += order_every_;
   }
 }
 
@@ -397,30 +402,11 @@ std::string metrics_json(const MetricsReport& r, bool with_series) {
   return j.dump(2) + "\n";
 }
 
-std::string metrics_summary(const MetricsReport& r) {
+namespace {
+
+// metrics_summary's lines per group: collision events between groups, lanes, order parameter.
+void append_group_lines(const MetricsReport& r, std::string& s) {
   char buf[4096];
-  std::snprintf(buf, sizeof(buf),
-                "scene %s: %d characters, %.1f s (%lld steps)\n"
-                "collisions: %lld events, %lld pair-steps; min separation %s%.3f m (gap %+.3f m); distinct pairs "
-                "closer than r_i + r_j %lld, than r_i + r_j - 1 cm %lld, than (r_i + r_j) / 2 %lld\n"
-                "goals: %d/%d arrived, mean %.1f s (ideal %.1f s), 95 %% by %s, max %.1f s; %d within 0.3 m at the end; "
-                "%lld waypoints reached by %d, %lld laps (%d looping)\n"
-                "order parameter: final %.3f, r >= 0.99 at %s\n"
-                "foot slip (anchored): max %.2f mm, mean %.3f mm, p99 %.2f mm per step; contact feet max %.2f mm\n"
-                "ground penetration %.1f mm; mean speed %.2f m/s; max joint jerk %s\n",
-                r.scene.c_str(), r.characters, r.seconds, (long long)r.steps, (long long)r.collision_events,
-                (long long)r.collision_pair_steps, r.min_separation_found ? "" : ">= ", r.min_separation, r.min_gap,
-                (long long)r.pairs_within_contact, (long long)r.pairs_within_target, (long long)r.pairs_within_radius,
-                r.arrivals, r.with_goal, r.mean_arrival, r.mean_ideal,
-                r.arrival_95 < 0 ? "never" : (std::to_string(int(std::lround(r.arrival_95))) + " s").c_str(), r.max_arrival,
-                r.near_goal, (long long)r.waypoints_reached, r.reached_any,
-                (long long)r.laps, r.looping, r.final_order,
-                r.time_to_order_099 < 0 ? "never" : (readable_number(r.time_to_order_099) + " s").c_str(),
-                r.anchored_slip.max * 1e3, r.anchored_slip.mean * 1e3, r.anchored_slip.p99 * 1e3, r.contact_slip.max * 1e3,
-                r.max_penetration * 1e3, r.mean_speed,
-                r.jerk_measured ? (readable_number(r.max_jerk) + " rad/s^3").c_str()
-                                : "not measured (needs the CPU animation's DOFs)");
-  std::string s = buf;
   const size_t groups = r.group_order.size();
   if (groups > 1 && r.collision_events > 0 && r.events_between.size() == groups * groups) {
     s += "collision events by groups:";
@@ -453,6 +439,11 @@ std::string metrics_summary(const MetricsReport& r) {
     }
     s += "\n";
   }
+}
+
+// metrics_summary's lines per style of the skinned feet.
+void append_ground_lines(const MetricsReport& r, std::string& s) {
+  char buf[4096];
   if (!r.ground.empty())
     s += "skinned feet per style (cm; slide per stance; ripple (max-min)/mean per 1 s; jerk rad/s^3):\n";
   for (const StyleGroundReport& g : r.ground) {
@@ -466,6 +457,11 @@ std::string metrics_summary(const MetricsReport& r) {
                   g.jerk_p99_turning, g.jerk_p99_straight);
     s += buf;
   }
+}
+
+// metrics_summary's coupling lines, when the scene couples its characters.
+void append_coupling_lines(const MetricsReport& r, std::string& s) {
+  char buf[4096];
   if (r.coupling_active) {
     std::snprintf(buf, sizeof(buf),
                   "coupling: %d edges, lambda2 %.4g (%s), contraction margin %.3g (start %.3g), weight scale %.3g\n",
@@ -482,6 +478,37 @@ std::string metrics_summary(const MetricsReport& r) {
       s += buf;
     }
   }
+}
+
+}  // namespace
+
+std::string metrics_summary(const MetricsReport& r) {
+  char buf[4096];
+  std::snprintf(buf, sizeof(buf),
+                "scene %s: %d characters, %.1f s (%lld steps)\n"
+                "collisions: %lld events, %lld pair-steps; min separation %s%.3f m (gap %+.3f m); distinct pairs "
+                "closer than r_i + r_j %lld, than r_i + r_j - 1 cm %lld, than (r_i + r_j) / 2 %lld\n"
+                "goals: %d/%d arrived, mean %.1f s (ideal %.1f s), 95 %% by %s, max %.1f s; %d within 0.3 m at the end; "
+                "%lld waypoints reached by %d, %lld laps (%d looping)\n"
+                "order parameter: final %.3f, r >= 0.99 at %s\n"
+                "foot slip (anchored): max %.2f mm, mean %.3f mm, p99 %.2f mm per step; contact feet max %.2f mm\n"
+                "ground penetration %.1f mm; mean speed %.2f m/s; max joint jerk %s\n",
+                r.scene.c_str(), r.characters, r.seconds, (long long)r.steps, (long long)r.collision_events,
+                (long long)r.collision_pair_steps, r.min_separation_found ? "" : ">= ", r.min_separation, r.min_gap,
+                (long long)r.pairs_within_contact, (long long)r.pairs_within_target, (long long)r.pairs_within_radius,
+                r.arrivals, r.with_goal, r.mean_arrival, r.mean_ideal,
+                r.arrival_95 < 0 ? "never" : (std::to_string(int(std::lround(r.arrival_95))) + " s").c_str(), r.max_arrival,
+                r.near_goal, (long long)r.waypoints_reached, r.reached_any,
+                (long long)r.laps, r.looping, r.final_order,
+                r.time_to_order_099 < 0 ? "never" : (readable_number(r.time_to_order_099) + " s").c_str(),
+                r.anchored_slip.max * 1e3, r.anchored_slip.mean * 1e3, r.anchored_slip.p99 * 1e3, r.contact_slip.max * 1e3,
+                r.max_penetration * 1e3, r.mean_speed,
+                r.jerk_measured ? (readable_number(r.max_jerk) + " rad/s^3").c_str()
+                                : "not measured (needs the CPU animation's DOFs)");
+  std::string s = buf;
+  append_group_lines(r, s);
+  append_ground_lines(r, s);
+  append_coupling_lines(r, s);
   return s;
 }
 

@@ -115,6 +115,8 @@ class CrowdMetrics {
 
   void sample_order(const CrowdSimulation& sim, double t);
   void lane_sample(const CrowdSimulation& sim);
+  // Slip and penetration of the feet this step; have_prev_ says whether last step's are kept.
+  void feet_sample(const CrowdSimulation& sim);
 
   double dt_, order_every_, next_order_ = 0.0;
   std::vector<double> group_sums_;  // per group: sum cos, sum sin (2 pi phase), members

@@ -129,13 +129,33 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
     for (int s = 0; s < styles_; ++s) speed += setup.blends[size_t(c) * size_t(styles_) + size_t(s)] * model.styles[size_t(s)].speed;
     velocity_[size_t(c)] = speed * setup.cadence_factor[size_t(c)] * forward(ctl.heading);
   }
-  // The ideal time of each walker's route (walkers with waypoints of their own, not looping).
+  schedule_routes();
+  size_streams();
+  posed_ = setup.controls;
+  last_written_ = setup.controls;
+  group_blend_.resize(scene.groups.size() * size_t(styles_));
+  for (size_t g = 0; g < scene.groups.size(); ++g)
+    emotion_blend(scene.groups[g], 0.0, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
+  goal_override_.resize(scene.groups.size());
+  style_change_.resize(scene.groups.size());
+  for (StyleChange& c : style_change_) {
+    c.from.resize(size_t(styles_));
+    c.to.resize(size_t(styles_));
+  }
+  if (options.feedback_lag == 0) locomotion_.observe(anim_.feedback(), posed_);
+  rebuild_coupling();
+}
+
+// The ideal time of each walker's route (walkers with waypoints of their own, not looping):
+// the route's length at the start speed; kNoGoal for the others.
+void CrowdSimulation::schedule_routes() {
+  const int n = count();
   schedule_.assign(size_t(n), kNoGoal);
   for (int c = 0; c < n; ++c) {
     const size_t i = size_t(c);
-    const SceneGroup& g = scene.groups[size_t(setup.group_of[i])];
+    const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];
     const float speed = glm::length(velocity_[i]);
-    if (g.goals.empty() || g.loop || setup.leader[i] >= 0 || g.behaviour == Behaviour::Circle || !(speed > 0.0f)) continue;
+    if (g.goals.empty() || g.loop || setup_.leader[i] >= 0 || g.behaviour == Behaviour::Circle || !(speed > 0.0f)) continue;
     glm::vec2 at = position_[i];
     float length = 0.0f;
     for (const glm::vec2& w : g.goals) {
@@ -145,7 +165,12 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
     }
     schedule_[i] = length / speed;
   }
-  goal_gain_.assign(size_t(n), scene.navigation.goal_gain);
+}
+
+// The per-character streams at their start values.
+void CrowdSimulation::size_streams() {
+  const int n = count();
+  goal_gain_.assign(size_t(n), scene_.navigation.goal_gain);
   urgency_.assign(size_t(n), 0.0f);
   rate_.assign(size_t(n), 0.0f);
   goal_heading_.assign(size_t(n), kNoGoal);
@@ -160,19 +185,6 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   reached_.assign(size_t(n), 0);
   laps_.assign(size_t(n), 0);
   arrival_.assign(size_t(n), std::numeric_limits<double>::quiet_NaN());
-  posed_ = setup.controls;
-  last_written_ = setup.controls;
-  group_blend_.resize(scene.groups.size() * size_t(styles_));
-  for (size_t g = 0; g < scene.groups.size(); ++g)
-    emotion_blend(scene.groups[g], 0.0, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
-  goal_override_.resize(scene.groups.size());
-  style_change_.resize(scene.groups.size());
-  for (StyleChange& c : style_change_) {
-    c.from.resize(size_t(styles_));
-    c.to.resize(size_t(styles_));
-  }
-  if (options.feedback_lag == 0) locomotion_.observe(anim_.feedback(), posed_);
-  rebuild_coupling();
 }
 
 void CrowdSimulation::rebuild_coupling() {
@@ -244,48 +256,100 @@ void CrowdSimulation::behaviour() {
       goal_heading_[i] = direction_angle(want);
       continue;
     }
-    const int w = waypoint_[i];
-    if (g.goals.empty() || w >= int(g.goals.size())) {
-      goal_heading_[i] = kNoGoal;
-      continue;
-    }
-    const glm::vec2 goal = g.goals_relative ? setup_.controls[i].position + g.goals[size_t(w)] : g.goals[size_t(w)];
-    const glm::vec2 d = goal - p;
-    const bool last = w + 1 == int(g.goals.size());
-    if (last && stops && !g.loop) {
-      // The last goal of a walker that stops there: slow down on the way in, stand on it, walk
-      // back when pushed well off it.
-      const float dist = std::sqrt(glm::dot(d, d));
-      uint8_t& st = standing_[i];  // 0 on the way, 1 standing, 2 walking back
-      if (st == 0 && dist < scene_.arrival_radius) {
-        st = 1;
-        ++reached_[i];
-        if (std::isnan(arrival_[i])) arrival_[i] = t;
-      } else if (st == 1 && dist > scene_.arrival_radius) {
-        st = 2;
-      } else if (st == 2 && dist < 0.5f * scene_.arrival_radius) {
-        st = 1;
-      }
-      if (st == 1) {
-        goal_heading_[i] = kNoGoal;
-        goal_pace_[i] = 0.0f;
-        continue;
-      }
-      goal_heading_[i] = direction_angle(d);
-      float pace = stop_pace(dist);
-      if (dist < kStopDistance) pace *= std::max(0.0f, std::cos(wrap_angle(goal_heading_[i] - heading_[i])));
-      goal_pace_[i] = pace;
-      continue;
-    }
-    if (glm::dot(d, d) < scene_.arrival_radius * scene_.arrival_radius) {
+    waypoint_goal(i, g, t);
+  }
+}
+
+// The goal heading and pace of character i of group g walking its waypoints: the next one, and
+// at a last goal where the group stops, slowing down, standing and walking back when pushed off.
+void CrowdSimulation::waypoint_goal(size_t i, const SceneGroup& g, double t) {
+  const glm::vec2 p = position_[i];
+  const bool stops = g.on_arrival == ArrivalMode::Stop;
+  const int w = waypoint_[i];
+  if (g.goals.empty() || w >= int(g.goals.size())) {
+    goal_heading_[i] = kNoGoal;
+    return;
+  }
+  const glm::vec2 goal = g.goals_relative ? setup_.controls[i].position + g.goals[size_t(w)] : g.goals[size_t(w)];
+  const glm::vec2 d = goal - p;
+  const bool last = w + 1 == int(g.goals.size());
+  if (last && stops && !g.loop) {
+    // The last goal of a walker that stops there: slow down on the way in, stand on it, walk
+    // back when pushed well off it.
+    const float dist = std::sqrt(glm::dot(d, d));
+    uint8_t& st = standing_[i];  // 0 on the way, 1 standing, 2 walking back
+    if (st == 0 && dist < scene_.arrival_radius) {
+      st = 1;
       ++reached_[i];
-      if (last && g.loop) ++laps_[i];
-      if (last && std::isnan(arrival_[i])) arrival_[i] = t;
-      waypoint_[i] = last ? (g.loop ? 0 : w + 1) : w + 1;
-      goal_heading_[i] = kNoGoal;  // the next goal steers from the next step on
-      continue;
+      if (std::isnan(arrival_[i])) arrival_[i] = t;
+    } else if (st == 1 && dist > scene_.arrival_radius) {
+      st = 2;
+    } else if (st == 2 && dist < 0.5f * scene_.arrival_radius) {
+      st = 1;
+    }
+    if (st == 1) {
+      goal_heading_[i] = kNoGoal;
+      goal_pace_[i] = 0.0f;
+      return;
     }
     goal_heading_[i] = direction_angle(d);
+    float pace = stop_pace(dist);
+    if (dist < kStopDistance) pace *= std::max(0.0f, std::cos(wrap_angle(goal_heading_[i] - heading_[i])));
+    goal_pace_[i] = pace;
+    return;
+  }
+  if (glm::dot(d, d) < scene_.arrival_radius * scene_.arrival_radius) {
+    ++reached_[i];
+    if (last && g.loop) ++laps_[i];
+    if (last && std::isnan(arrival_[i])) arrival_[i] = t;
+    waypoint_[i] = last ? (g.loop ? 0 : w + 1) : w + 1;
+    goal_heading_[i] = kNoGoal;  // the next goal steers from the next step on
+    return;
+  }
+  goal_heading_[i] = direction_angle(d);
+}
+
+// The heading rates and speed targets of this steering step, with late walkers' urgency.
+void CrowdSimulation::steer(double t) {
+  const int n = count();
+  // Late walkers' urgency (kLateAfter).
+  for (int c = 0; c < n; ++c) {
+    const size_t i = size_t(c);
+    const bool on_route = !std::isnan(schedule_[i]) && standing_[i] != 1 && !goal_override_[size_t(setup_.group_of[i])];
+    urgency_[i] = on_route ? std::clamp((float(t) - kLateAfter * schedule_[i]) / kUrgencyTime, 0.0f, 1.0f) : 0.0f;
+    goal_gain_[i] = scene_.navigation.goal_gain * (1.0f + (kUrgencyMax - 1.0f) * urgency_[i]);
+  }
+  NavigationInput in{position_, heading_, velocity_, goal_heading_, goal_gain_};
+  navigation_.heading_rates(in, rate_, options_.terms, speed_target_);
+  for (size_t i = 0; i < size_t(n); ++i)
+    if (urgency_[i] > 0.0f) speed_target_[i] = std::max(speed_target_[i], kLatePace * urgency_[i]);
+}
+
+// Character i's two turn styles (left, right) filtered through kTurnBlendStages low-pass stages
+// towards `target`; side_mu gets the last stages' values.
+void CrowdSimulation::turn_stages(size_t i, const float (&target)[2], float stage_alpha, float (&side_mu)[2]) {
+  for (int side = 0; side < 2; ++side) {
+    float* stage = turn_stage_.data() + (i * 2 + size_t(side)) * kTurnBlendStages;
+    float in = target[side];
+    for (int k = 0; k < kTurnBlendStages; ++k) {
+      stage[k] += (in - stage[k]) * stage_alpha;
+      in = stage[k];
+    }
+    side_mu[side] = in;
+  }
+}
+
+// Bodies apart: the separation's move of a root moves its anchor with it; the positions and
+// controls take the separated roots.
+void CrowdSimulation::separate_bodies(std::span<CharacterControl> controls) {
+  const int n = count();
+  if (options_.separate) separation_stats_ = separation_.separate(next_, radius_);
+  for (int c = 0; c < n; ++c) {
+    const size_t i = size_t(c);
+    const glm::vec2 moved = next_[i] - controls[i].position;
+    if (moved.x != 0.0f || moved.y != 0.0f) locomotion_.shift_anchor(c, moved);
+    position_[i] = next_[i];
+    controls[i].position = next_[i];
   }
 }
 
@@ -296,19 +360,7 @@ void CrowdSimulation::step() {
   behaviour();
   // Steering at its own rate (NavigationParams::steer_hz): the heading rates and paces of the last
   // evaluation are held in between.
-  if (steps_ % steer_every_ == 0) {
-    // Late walkers' urgency (kLateAfter).
-    for (int c = 0; c < n; ++c) {
-      const size_t i = size_t(c);
-      const bool on_route = !std::isnan(schedule_[i]) && standing_[i] != 1 && !goal_override_[size_t(setup_.group_of[i])];
-      urgency_[i] = on_route ? std::clamp((float(t) - kLateAfter * schedule_[i]) / kUrgencyTime, 0.0f, 1.0f) : 0.0f;
-      goal_gain_[i] = scene_.navigation.goal_gain * (1.0f + (kUrgencyMax - 1.0f) * urgency_[i]);
-    }
-    NavigationInput in{position_, heading_, velocity_, goal_heading_, goal_gain_};
-    navigation_.heading_rates(in, rate_, options_.terms, speed_target_);
-    for (size_t i = 0; i < size_t(n); ++i)
-      if (urgency_[i] > 0.0f) speed_target_[i] = std::max(speed_target_[i], kLatePace * urgency_[i]);
-  }
+  if (steps_ % steer_every_ == 0) steer(t);
 
   for (size_t g = 0; g < scene_.groups.size(); ++g)
     group_base_blend(g, t + scene_.dt, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
@@ -325,15 +377,7 @@ void CrowdSimulation::step() {
     if (rate > 0.0f && turn_rate_left_ > 0.0f) target[0] = std::min(1.0f, rate / turn_rate_left_);
     if (rate < 0.0f && turn_rate_right_ > 0.0f) target[1] = std::min(1.0f, -rate / turn_rate_right_);
     float side_mu[2];
-    for (int side = 0; side < 2; ++side) {
-      float* stage = turn_stage_.data() + (i * 2 + size_t(side)) * kTurnBlendStages;
-      float in = target[side];
-      for (int k = 0; k < kTurnBlendStages; ++k) {
-        stage[k] += (in - stage[k]) * stage_alpha;
-        in = stage[k];
-      }
-      side_mu[side] = in;
-    }
+    turn_stages(i, target, stage_alpha, side_mu);
     const float mu = std::min(1.0f, side_mu[0] + side_mu[1]);  // the stages are linear: <= 1
     std::span<float> row = blends.subspan(i * size_t(styles_), size_t(styles_));
     const float* base = group_blend_.data() + size_t(setup_.group_of[i]) * size_t(styles_);
@@ -369,15 +413,7 @@ void CrowdSimulation::step() {
     next_[i] = next;
     controls[i] = CharacterControl{next, heading_[i], cadence, gait};
   }
-  // Bodies apart: the separation's move of a root moves its anchor with it.
-  if (options_.separate) separation_stats_ = separation_.separate(next_, radius_);
-  for (int c = 0; c < n; ++c) {
-    const size_t i = size_t(c);
-    const glm::vec2 moved = next_[i] - controls[i].position;
-    if (moved.x != 0.0f || moved.y != 0.0f) locomotion_.shift_anchor(c, moved);
-    position_[i] = next_[i];
-    controls[i].position = next_[i];
-  }
+  separate_bodies(controls);
   ++steps_;
   if (coupling_.active()) rebuild_coupling();
   anim_.step(scene_.dt);

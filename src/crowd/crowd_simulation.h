@@ -114,6 +114,12 @@ class CrowdSimulation {
   void group_base_blend(size_t group, double t, std::span<float> out) const;
 
   void behaviour();
+  void waypoint_goal(size_t i, const SceneGroup& g, double t);
+  void steer(double t);
+  void turn_stages(size_t i, const float (&target)[2], float stage_alpha, float (&side_mu)[2]);
+  void separate_bodies(std::span<CharacterControl> controls);
+  void schedule_routes();
+  void size_streams();
   void rebuild_coupling();
 
   const Scene& scene_;

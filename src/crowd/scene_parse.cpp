@@ -209,6 +209,61 @@ ScenePlacement parse_placement(const Node& n, int count) {
   return p;
 }
 
+// A group's "follow" object into `follow`: distance, gain and the cadence factor's bounds.
+void parse_follow(const Node& f, FollowSpec& follow) {
+  f.require_object({"distance", "kappa", "min", "max"});
+  if (f.has("distance")) follow.distance = float(f["distance"].positive(100.0));
+  if (f.has("kappa")) follow.kappa = float(f["kappa"].number(0.0, 100.0));
+  if (f.has("min")) follow.min_factor = float(f["min"].positive(10.0));
+  if (f.has("max")) follow.max_factor = float(f["max"].positive(10.0));
+  if (follow.min_factor > 1.0f || follow.max_factor < 1.0f)
+    f.fail("needs min <= 1 <= max (the nominal cadence must be reachable)");
+}
+
+// A group's "circle" object into `circle`.
+void parse_circle(const Node& c, CircleSpec& circle) {
+  c.require_object({"center", "radius", "direction", "radial_gain"});
+  if (c.has("center")) circle.center = c["center"].point();
+  if (c.has("radius")) circle.radius = float(c["radius"].positive(kMaxCoordinate));
+  if (c.has("direction"))
+    circle.direction = c["direction"].choice<float>({{"increasing", 1.0f}, {"decreasing", -1.0f}});
+  if (c.has("radial_gain")) circle.radial_gain = float(c["radial_gain"].number(0.0, 100.0));
+}
+
+// A group's "emotions" array, appended to `emotions`: style changes in time order, none
+// starting before the previous one has ended.
+void parse_emotions(const Node& es, const std::vector<std::string>& styles, std::vector<EmotionKey>& emotions) {
+  const size_t k = es.array_size(1, 1000);
+  double last_end = -1.0;
+  for (size_t i = 0; i < k; ++i) {
+    const Node e = es.at(i);
+    e.require_object({"at", "over", "style"});
+    if (!e.has("at")) e.fail("missing field 'at'");
+    if (!e.has("style")) e.fail("missing field 'style'");
+    EmotionKey key;
+    key.at = e["at"].number(0.0, kMaxDuration);
+    if (e.has("over")) key.over = e["over"].positive(kMaxDuration);
+    key.blend = parse_blend(e["style"], styles);
+    if (key.at < last_end) e["at"].fail("starts before the previous change has ended (changes must not overlap)");
+    last_end = key.at + key.over;
+    emotions.push_back(std::move(key));
+  }
+}
+
+// A group's "coupling" object into `coupling`, for a group of `count` characters.
+void parse_group_coupling(const Node& c, int count, GroupCoupling& coupling) {
+  c.require_object({"topology", "degree", "gain"});
+  if (!c.has("topology")) c.fail("missing field 'topology'");
+  coupling.topology = c["topology"].choice<GroupTopology>({{"none", GroupTopology::None},
+                                                              {"complete", GroupTopology::Complete},
+                                                              {"ring", GroupTopology::Ring},
+                                                              {"random", GroupTopology::Random}});
+  if (c.has("degree")) coupling.degree = int(c["degree"].integer(1, 64));
+  if (c.has("gain")) coupling.gain = float(c["gain"].positive(1000.0));
+  if (coupling.topology == GroupTopology::Complete && count > 64)
+    c["topology"].fail("'complete' coupling is limited to groups of 64 (use 'random' for larger groups)");
+}
+
 SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   n.require_object({"name", "count", "placement", "heading", "style", "emotions", "behaviour", "goal", "goals",
                     "goals_relative", "loop", "on_arrival", "follow", "circle", "coupling", "cadence_jitter", "phase_spread",
@@ -247,63 +302,19 @@ SceneGroup parse_group(const Node& n, const std::vector<std::string>& styles) {
   if (n.has("on_arrival"))
     g.on_arrival = n["on_arrival"].choice<ArrivalMode>({{"stop", ArrivalMode::Stop}, {"continue", ArrivalMode::Continue}});
   if (g.heading_mode == HeadingMode::ToGoal && g.goals.empty()) n["heading"].fail("'goal' heading needs a goal");
-  if (n.has("follow")) {
-    const Node f = n["follow"];
-    f.require_object({"distance", "kappa", "min", "max"});
-    if (f.has("distance")) g.follow.distance = float(f["distance"].positive(100.0));
-    if (f.has("kappa")) g.follow.kappa = float(f["kappa"].number(0.0, 100.0));
-    if (f.has("min")) g.follow.min_factor = float(f["min"].positive(10.0));
-    if (f.has("max")) g.follow.max_factor = float(f["max"].positive(10.0));
-    if (g.follow.min_factor > 1.0f || g.follow.max_factor < 1.0f)
-      f.fail("needs min <= 1 <= max (the nominal cadence must be reachable)");
-  }
+  if (n.has("follow")) parse_follow(n["follow"], g.follow);
   const bool follows = g.behaviour == Behaviour::FollowChain || g.behaviour == Behaviour::FollowLeader;
   if (follows && g.count < 2) n["count"].fail("following needs at least two characters (a leader and a follower)");
   if (n.has("circle")) {
-    const Node c = n["circle"];
-    c.require_object({"center", "radius", "direction", "radial_gain"});
-    if (c.has("center")) g.circle.center = c["center"].point();
-    if (c.has("radius")) g.circle.radius = float(c["radius"].positive(kMaxCoordinate));
-    if (c.has("direction"))
-      g.circle.direction = c["direction"].choice<float>({{"increasing", 1.0f}, {"decreasing", -1.0f}});
-    if (c.has("radial_gain")) g.circle.radial_gain = float(c["radial_gain"].number(0.0, 100.0));
+    parse_circle(n["circle"], g.circle);
   } else if (g.behaviour == Behaviour::Circle) {
     n.fail("behaviour 'circle' needs a 'circle' object");
   }
   if (g.heading_mode == HeadingMode::Tangent && g.placement.pattern != PlacementPattern::Ring &&
       g.behaviour != Behaviour::Circle)
     n["heading"].fail("'tangent' heading needs a ring placement or the circle behaviour");
-  if (n.has("emotions")) {
-    const Node es = n["emotions"];
-    const size_t k = es.array_size(1, 1000);
-    double last_end = -1.0;
-    for (size_t i = 0; i < k; ++i) {
-      const Node e = es.at(i);
-      e.require_object({"at", "over", "style"});
-      if (!e.has("at")) e.fail("missing field 'at'");
-      if (!e.has("style")) e.fail("missing field 'style'");
-      EmotionKey key;
-      key.at = e["at"].number(0.0, kMaxDuration);
-      if (e.has("over")) key.over = e["over"].positive(kMaxDuration);
-      key.blend = parse_blend(e["style"], styles);
-      if (key.at < last_end) e["at"].fail("starts before the previous change has ended (changes must not overlap)");
-      last_end = key.at + key.over;
-      g.emotions.push_back(std::move(key));
-    }
-  }
-  if (n.has("coupling")) {
-    const Node c = n["coupling"];
-    c.require_object({"topology", "degree", "gain"});
-    if (!c.has("topology")) c.fail("missing field 'topology'");
-    g.coupling.topology = c["topology"].choice<GroupTopology>({{"none", GroupTopology::None},
-                                                                {"complete", GroupTopology::Complete},
-                                                                {"ring", GroupTopology::Ring},
-                                                                {"random", GroupTopology::Random}});
-    if (c.has("degree")) g.coupling.degree = int(c["degree"].integer(1, 64));
-    if (c.has("gain")) g.coupling.gain = float(c["gain"].positive(1000.0));
-    if (g.coupling.topology == GroupTopology::Complete && g.count > 64)
-      c["topology"].fail("'complete' coupling is limited to groups of 64 (use 'random' for larger groups)");
-  }
+  if (n.has("emotions")) parse_emotions(n["emotions"], styles, g.emotions);
+  if (n.has("coupling")) parse_group_coupling(n["coupling"], g.count, g.coupling);
   if (n.has("cadence_jitter")) g.cadence_jitter = float(n["cadence_jitter"].number(0.0, 0.5));
   if (n.has("phase_spread")) g.phase_spread = float(n["phase_spread"].number(0.0, 1.0));
   if (n.has("style_jitter")) g.style_jitter = float(n["style_jitter"].number(0.0, 0.5));
@@ -401,6 +412,56 @@ void parse_camera(const Node& c, int64_t characters, SceneCamera& out) {
 
 }  // namespace
 
+namespace {
+
+// The scene's "obstacles" array, appended to `circles` and `segments`.
+void parse_obstacles(const Node& obs, std::vector<CircleObstacle>& circles, std::vector<SegmentObstacle>& segments) {
+  const size_t k = obs.array_size(0, kMaxObstacles);
+  for (size_t i = 0; i < k; ++i) {
+    const Node o = obs.at(i);
+    o.require_object({"circle", "segment"});
+    if (o.has("circle") == o.has("segment")) o.fail("expected exactly one of 'circle' or 'segment'");
+    if (o.has("circle")) {
+      const Node c = o["circle"];
+      c.require_object({"center", "radius"});
+      if (!c.has("center") || !c.has("radius")) c.fail("a circle needs 'center' and 'radius'");
+      circles.push_back({c["center"].point(), float(c["radius"].positive(kMaxCoordinate))});
+    } else {
+      const Node g = o["segment"];
+      g.require_object({"from", "to"});
+      if (!g.has("from") || !g.has("to")) g.fail("a segment needs 'from' and 'to'");
+      segments.push_back({g["from"].point(), g["to"].point()});
+    }
+  }
+}
+
+// The scene's "coupling" object into `coupling`; its pairs name characters 0 .. total - 1.
+void parse_scene_coupling(const Node& c, int64_t total, SceneCoupling& coupling) {
+  c.require_object({"radius", "gain", "rebuild_every", "ramp", "pairs"});
+  if (c.has("radius")) coupling.radius = float(c["radius"].number(0.0, 100.0));
+  if (c.has("gain")) coupling.gain = float(c["gain"].positive(1000.0));
+  if (c.has("rebuild_every")) coupling.rebuild_every = c["rebuild_every"].positive(kMaxDuration);
+  if (c.has("ramp")) coupling.ramp = c["ramp"].number(0.0, kMaxDuration);
+  if (c.has("pairs")) {
+    const Node ps = c["pairs"];
+    const size_t k = ps.array_size(0, 1000000);
+    for (size_t i = 0; i < k; ++i) {
+      const Node p = ps.at(i);
+      if (!p.raw().is_array() || (p.raw().size() != 2 && p.raw().size() != 3))
+        p.fail("expected [a, b] or [a, b, gain]");
+      CouplingPair pair;
+      pair.a = int(p.at(0).integer(0, total - 1));
+      pair.b = int(p.at(1).integer(0, total - 1));
+      if (pair.a == pair.b) p.fail("couples character " + std::to_string(pair.a) + " with itself");
+      if (p.raw().size() == 3) pair.gain = float(p.at(2).positive(1000.0));
+      else pair.gain = coupling.gain;
+      coupling.pairs.push_back(pair);
+    }
+  }
+}
+
+}  // namespace
+
 Scene parse_scene(const std::string& text, const std::string& source, const std::vector<std::string>& styles) {
   const json doc = parse_json_input(text, source);
   const Node root(doc, "", source);
@@ -428,50 +489,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (total > kMaxSceneCharacters)
       groups.at(i)["count"].fail("the scene exceeds " + std::to_string(kMaxSceneCharacters) + " characters");
   }
-  if (root.has("obstacles")) {
-    const Node obs = root["obstacles"];
-    const size_t k = obs.array_size(0, kMaxObstacles);
-    for (size_t i = 0; i < k; ++i) {
-      const Node o = obs.at(i);
-      o.require_object({"circle", "segment"});
-      if (o.has("circle") == o.has("segment")) o.fail("expected exactly one of 'circle' or 'segment'");
-      if (o.has("circle")) {
-        const Node c = o["circle"];
-        c.require_object({"center", "radius"});
-        if (!c.has("center") || !c.has("radius")) c.fail("a circle needs 'center' and 'radius'");
-        s.circles.push_back({c["center"].point(), float(c["radius"].positive(kMaxCoordinate))});
-      } else {
-        const Node g = o["segment"];
-        g.require_object({"from", "to"});
-        if (!g.has("from") || !g.has("to")) g.fail("a segment needs 'from' and 'to'");
-        s.segments.push_back({g["from"].point(), g["to"].point()});
-      }
-    }
-  }
-  if (root.has("coupling")) {
-    const Node c = root["coupling"];
-    c.require_object({"radius", "gain", "rebuild_every", "ramp", "pairs"});
-    if (c.has("radius")) s.coupling.radius = float(c["radius"].number(0.0, 100.0));
-    if (c.has("gain")) s.coupling.gain = float(c["gain"].positive(1000.0));
-    if (c.has("rebuild_every")) s.coupling.rebuild_every = c["rebuild_every"].positive(kMaxDuration);
-    if (c.has("ramp")) s.coupling.ramp = c["ramp"].number(0.0, kMaxDuration);
-    if (c.has("pairs")) {
-      const Node ps = c["pairs"];
-      const size_t k = ps.array_size(0, 1000000);
-      for (size_t i = 0; i < k; ++i) {
-        const Node p = ps.at(i);
-        if (!p.raw().is_array() || (p.raw().size() != 2 && p.raw().size() != 3))
-          p.fail("expected [a, b] or [a, b, gain]");
-        CouplingPair pair;
-        pair.a = int(p.at(0).integer(0, total - 1));
-        pair.b = int(p.at(1).integer(0, total - 1));
-        if (pair.a == pair.b) p.fail("couples character " + std::to_string(pair.a) + " with itself");
-        if (p.raw().size() == 3) pair.gain = float(p.at(2).positive(1000.0));
-        else pair.gain = s.coupling.gain;
-        s.coupling.pairs.push_back(pair);
-      }
-    }
-  }
+  if (root.has("obstacles")) parse_obstacles(root["obstacles"], s.circles, s.segments);
+  if (root.has("coupling")) parse_scene_coupling(root["coupling"], total, s.coupling);
   if (root.has("turn_styles")) {
     const Node t = root["turn_styles"];
     t.require_object({"left", "right"});

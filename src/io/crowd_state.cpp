@@ -201,11 +201,12 @@ uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed) {
 
 // --- writer ----------------------------------------------------------------------------------
 
-CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateHeader& header,
-                                   std::span<const CrowdStateTint> tints,
-                                   const CrowdStateBodies& bodies_in)
-    : path_(std::move(path)), header_(header) {
-  const std::string source = path_.string();
+namespace {
+
+// The writer's inputs checked against the header (version, tints, bodies); returns the bodies
+// with the default one per character where none were given. InputError naming `source`.
+CrowdStateBodies checked_writer_bodies(const CrowdStateHeader& header, std::span<const CrowdStateTint> tints,
+                                       const CrowdStateBodies& bodies_in, const std::string& source) {
   check_header(header, source);
   if (header.version < 1 || header.version > kCrowdStateVersion)
     throw InputError(source + ": version " + std::to_string(header.version) +
@@ -229,11 +230,11 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
     if (!plain)
       throw InputError(source + ": version 1 carries no body types or sizes (write version 2)");
   }
-  check_replaceable_output(path_);
-  tmp_ = path_;
-  tmp_ += ".tmp";
-  out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot write " + tmp_.string() + ": " + std::strerror(errno));
+  return bodies;
+}
+
+// The file's header bytes, up to (not including) version 3's checksums.
+std::vector<uint8_t> encode_state_head(const CrowdStateHeader& header, const CrowdStateBodies& bodies) {
   std::vector<uint8_t> head(kMagic, kMagic + 8);
   put(head, header.version);
   put(head, header_bytes_of(header.version));
@@ -249,7 +250,14 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
     put(head, uint32_t(bodies.files.size() + 1));
     put(head, uint32_t(file_table_bytes(bodies)));
   }
-  std::vector<uint8_t> preamble;  // tints, character files, bodies
+  return head;
+}
+
+// The bytes between the header and the first frame: tints, then (version 2 on) character files
+// and bodies.
+std::vector<uint8_t> encode_state_preamble(const CrowdStateHeader& header, std::span<const CrowdStateTint> tints,
+                                           const CrowdStateBodies& bodies) {
+  std::vector<uint8_t> preamble;
   for (const CrowdStateTint& t : tints) {
     for (int k = 0; k < 4; ++k) put(preamble, t.upper[k]);
     for (int k = 0; k < 4; ++k) put(preamble, t.lower[k]);
@@ -266,6 +274,24 @@ CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateH
       put(preamble, b.width_scale);
     }
   }
+  return preamble;
+}
+
+}  // namespace
+
+CrowdStateWriter::CrowdStateWriter(std::filesystem::path path, const CrowdStateHeader& header,
+                                   std::span<const CrowdStateTint> tints,
+                                   const CrowdStateBodies& bodies_in)
+    : path_(std::move(path)), header_(header) {
+  const std::string source = path_.string();
+  const CrowdStateBodies bodies = checked_writer_bodies(header, tints, bodies_in, source);
+  check_replaceable_output(path_);
+  tmp_ = path_;
+  tmp_ += ".tmp";
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + tmp_.string() + ": " + std::strerror(errno));
+  std::vector<uint8_t> head = encode_state_head(header, bodies);
+  const std::vector<uint8_t> preamble = encode_state_preamble(header, tints, bodies);
   if (header.version >= 3) {
     put(head, crc32_of(preamble));
     put(head, crc32_of(head));

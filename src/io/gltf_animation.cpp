@@ -110,36 +110,134 @@ bool is_text_gltf(const std::filesystem::path& path) {
 
 }  // namespace
 
+namespace {
+
+// The accessors every character shares: geometry, inverse bind matrices, keyframe times.
+struct SharedAccessors {
+  int positions = -1, normals = -1, joint_ids = -1, weights = -1, indices = -1, inverse_bind = -1, input = -1;
+};
+
+SharedAccessors add_shared_accessors(tinygltf::Model& model, const SkinnedMesh& mesh, std::span<const float> times) {
+  SharedAccessors a;
+  const int array = TINYGLTF_TARGET_ARRAY_BUFFER;
+  a.positions = add_accessor(model, mesh.positions, kF32, TINYGLTF_TYPE_VEC3, array);
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  model.accessors[a.positions].minValues = {lo.x, lo.y, lo.z};  // required for POSITION
+  model.accessors[a.positions].maxValues = {hi.x, hi.y, hi.z};
+  a.normals = add_accessor(model, mesh.normals, kF32, TINYGLTF_TYPE_VEC3, array);
+  a.joint_ids = add_accessor(model, mesh.joints, kU16, TINYGLTF_TYPE_VEC4, array);
+  a.weights = add_accessor(model, mesh.weights, kF32, TINYGLTF_TYPE_VEC4, array);
+  a.indices = add_accessor(model, mesh.indices, kU32, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  a.inverse_bind = add_accessor(model, mesh.inverse_bind, kF32, TINYGLTF_TYPE_MAT4, 0);
+  a.input = add_accessor(model, std::vector<float>(times.begin(), times.end()), kF32, TINYGLTF_TYPE_SCALAR, 0);
+  model.accessors[a.input].minValues = {times.front()};  // required for animation inputs
+  model.accessors[a.input].maxValues = {times.back()};
+  return a;
+}
+
+// A character's nodes from `base` on: joint j is node base + j, the mesh node base + joints, and
+// the character's own node (track.name, identity) base + joints + 1, whose one child is the root
+// joint: so that every character is its own skeleton tree (Blender imports one armature, with its
+// own action, per such tree; with the root joints as scene roots it merged all of them into one).
+// The character node and the mesh node are the scene roots (a skinned mesh node's own transform
+// is ignored, so it has none and no parent: the validator's NODE_SKINNED_MESH_NON_ROOT).
+void add_character_nodes(tinygltf::Model& model, tinygltf::Scene& scene, const Skeleton& skeleton,
+                         const GltfCharacterTrack& track, int mesh_index) {
+  const int joints = skeleton.joint_count();
+  const int base = static_cast<int>(model.nodes.size());
+  scene.nodes.push_back(base + joints + 1);
+  scene.nodes.push_back(base + joints);
+  for (int j = 0; j < joints; ++j) {
+    tinygltf::Node node;
+    node.name = track.name + "_" + skeleton.names[j];
+    const glm::vec3 t = j == 0 ? track.root_translations[0] : skeleton.offsets[j];
+    node.translation = {t.x, t.y, t.z};
+    const glm::quat q = glm::normalize(track.local_rotations[size_t(j)]);
+    node.rotation = {q.x, q.y, q.z, q.w};
+    if (j == 0 && track.scale != 1.0f) node.scale = {track.scale, track.scale, track.scale};
+    if (skeleton.is_end_site[j]) {
+      tinygltf::Value::Object extras;
+      extras[kGltfEndSiteExtra] = tinygltf::Value(true);
+      node.extras = tinygltf::Value(extras);
+    }
+    model.nodes.push_back(node);
+    if (skeleton.parents[j] >= 0)
+      model.nodes[size_t(base + skeleton.parents[j])].children.push_back(base + j);
+  }
+  tinygltf::Node mesh_node;
+  mesh_node.name = track.name + "_mesh";
+  mesh_node.mesh = mesh_index;
+  mesh_node.skin = mesh_index;
+  model.nodes.push_back(mesh_node);
+  tinygltf::Node character_node;
+  character_node.name = track.name;
+  character_node.children = {base};
+  model.nodes.push_back(character_node);
+}
+
+// The character's skin over joints base .. base + joints - 1 and its mesh, the shared geometry
+// with its own tinted colours.
+void add_character_mesh(tinygltf::Model& model, const SkinnedMesh& mesh, const GltfCharacterTrack& track,
+                        const SharedAccessors& shared, int base, int joints) {
+  tinygltf::Skin skin;
+  skin.name = track.name;
+  for (int j = 0; j < joints; ++j) skin.joints.push_back(base + j);
+  skin.skeleton = base;
+  skin.inverseBindMatrices = shared.inverse_bind;
+  model.skins.push_back(skin);
+
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = shared.positions;
+  prim.attributes["NORMAL"] = shared.normals;
+  prim.attributes["JOINTS_0"] = shared.joint_ids;
+  prim.attributes["WEIGHTS_0"] = shared.weights;
+  prim.attributes["COLOR_0"] =
+      add_accessor(model, tinted_colors(mesh, track), kF32, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+  prim.indices = shared.indices;
+  prim.material = 0;
+  tinygltf::Mesh gmesh;
+  gmesh.name = track.name;
+  gmesh.primitives.push_back(prim);
+  model.meshes.push_back(gmesh);
+}
+
+// The character's channels: root translation, then one rotation per joint, on keyframe times
+// `input`.
+void add_character_channels(tinygltf::Model& model, tinygltf::Animation& animation, const GltfCharacterTrack& track,
+                            int input, int base, int joints, size_t frames) {
+  auto add_channel = [&](int node, const char* property, int output) {
+    tinygltf::AnimationSampler sampler;
+    sampler.input = input;
+    sampler.output = output;
+    sampler.interpolation = "LINEAR";
+    animation.samplers.push_back(sampler);
+    tinygltf::AnimationChannel channel;
+    channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+    channel.target_node = node;
+    channel.target_path = property;
+    animation.channels.push_back(channel);
+  };
+  add_channel(base, "translation", add_accessor(model, track.root_translations, kF32, TINYGLTF_TYPE_VEC3, 0));
+  for (int j = 0; j < joints; ++j)
+    add_channel(base + j, "rotation",
+                add_accessor(model, rotation_track(track, joints, j, frames), kF32, TINYGLTF_TYPE_VEC4, 0));
+}
+
+}  // namespace
+
 void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skeleton,
                          const SkinnedMesh& mesh, std::span<const float> times,
                          std::span<const GltfCharacterTrack> characters) {
   const bool text = is_text_gltf(path);
   check_inputs(skeleton, mesh, times, characters);
   const int joints = skeleton.joint_count();
-  const size_t frames = times.size();
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "crowdsynth";
   model.buffers.resize(1);
-
-  // Shared accessors: geometry, inverse bind matrices, keyframe times.
-  const int array = TINYGLTF_TARGET_ARRAY_BUFFER;
-  const int positions = add_accessor(model, mesh.positions, kF32, TINYGLTF_TYPE_VEC3, array);
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (const glm::vec3& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  model.accessors[positions].minValues = {lo.x, lo.y, lo.z};  // required for POSITION
-  model.accessors[positions].maxValues = {hi.x, hi.y, hi.z};
-  const int normals = add_accessor(model, mesh.normals, kF32, TINYGLTF_TYPE_VEC3, array);
-  const int joint_ids = add_accessor(model, mesh.joints, kU16, TINYGLTF_TYPE_VEC4, array);
-  const int weights = add_accessor(model, mesh.weights, kF32, TINYGLTF_TYPE_VEC4, array);
-  const int indices = add_accessor(model, mesh.indices, kU32, TINYGLTF_TYPE_SCALAR,
-                                   TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  const int inverse_bind = add_accessor(model, mesh.inverse_bind, kF32, TINYGLTF_TYPE_MAT4, 0);
-  const int input = add_accessor(model, std::vector<float>(times.begin(), times.end()), kF32,
-                                 TINYGLTF_TYPE_SCALAR, 0);
-  model.accessors[input].minValues = {times.front()};  // required for animation inputs
-  model.accessors[input].maxValues = {times.back()};
-
+  const SharedAccessors shared = add_shared_accessors(model, mesh, times);
   model.materials.push_back(gltf_write::vertex_color_material());
 
   tinygltf::Scene scene;
@@ -147,83 +245,10 @@ void save_gltf_animation(const std::filesystem::path& path, const Skeleton& skel
   animation.name = "crowd";
   for (size_t c = 0; c < characters.size(); ++c) {
     const GltfCharacterTrack& track = characters[c];
-    // Joint j is node base + j, the mesh node base + joints, and the character's own node
-    // (track.name, identity) base + joints + 1, whose one child is the root joint: so that every
-    // character is its own skeleton tree (Blender imports one armature, with its own action,
-    // per such tree; with the root joints as scene roots it merged all of them into one). The
-    // character node and the mesh node are the scene roots (a skinned mesh node's own transform
-    // is ignored, so it has none and no parent: the validator's NODE_SKINNED_MESH_NON_ROOT).
     const int base = static_cast<int>(model.nodes.size());
-    scene.nodes.push_back(base + joints + 1);
-    scene.nodes.push_back(base + joints);
-    for (int j = 0; j < joints; ++j) {
-      tinygltf::Node node;
-      node.name = track.name + "_" + skeleton.names[j];
-      const glm::vec3 t = j == 0 ? track.root_translations[0] : skeleton.offsets[j];
-      node.translation = {t.x, t.y, t.z};
-      const glm::quat q = glm::normalize(track.local_rotations[size_t(j)]);
-      node.rotation = {q.x, q.y, q.z, q.w};
-      if (j == 0 && track.scale != 1.0f) node.scale = {track.scale, track.scale, track.scale};
-      if (skeleton.is_end_site[j]) {
-        tinygltf::Value::Object extras;
-        extras[kGltfEndSiteExtra] = tinygltf::Value(true);
-        node.extras = tinygltf::Value(extras);
-      }
-      model.nodes.push_back(node);
-      if (skeleton.parents[j] >= 0)
-        model.nodes[size_t(base + skeleton.parents[j])].children.push_back(base + j);
-    }
-    tinygltf::Node mesh_node;
-    mesh_node.name = track.name + "_mesh";
-    mesh_node.mesh = static_cast<int>(c);
-    mesh_node.skin = static_cast<int>(c);
-    model.nodes.push_back(mesh_node);
-    tinygltf::Node character_node;
-    character_node.name = track.name;
-    character_node.children = {base};
-    model.nodes.push_back(character_node);
-
-    tinygltf::Skin skin;
-    skin.name = track.name;
-    for (int j = 0; j < joints; ++j) skin.joints.push_back(base + j);
-    skin.skeleton = base;
-    skin.inverseBindMatrices = inverse_bind;
-    model.skins.push_back(skin);
-
-    tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = positions;
-    prim.attributes["NORMAL"] = normals;
-    prim.attributes["JOINTS_0"] = joint_ids;
-    prim.attributes["WEIGHTS_0"] = weights;
-    prim.attributes["COLOR_0"] =
-        add_accessor(model, tinted_colors(mesh, track), kF32, TINYGLTF_TYPE_VEC4, array);
-    prim.indices = indices;
-    prim.material = 0;
-    tinygltf::Mesh gmesh;
-    gmesh.name = track.name;
-    gmesh.primitives.push_back(prim);
-    model.meshes.push_back(gmesh);
-
-    // Channels: root translation, then one rotation per joint.
-    auto add_channel = [&](int node, const char* property, int output) {
-      tinygltf::AnimationSampler sampler;
-      sampler.input = input;
-      sampler.output = output;
-      sampler.interpolation = "LINEAR";
-      animation.samplers.push_back(sampler);
-      tinygltf::AnimationChannel channel;
-      channel.sampler = static_cast<int>(animation.samplers.size() - 1);
-      channel.target_node = node;
-      channel.target_path = property;
-      animation.channels.push_back(channel);
-    };
-    add_channel(base, "translation",
-                add_accessor(model, track.root_translations, kF32, TINYGLTF_TYPE_VEC3, 0));
-    for (int j = 0; j < joints; ++j)
-      add_channel(base + j, "rotation",
-                  add_accessor(model, rotation_track(track, joints, j, frames), kF32,
-                               TINYGLTF_TYPE_VEC4, 0));
+    add_character_nodes(model, scene, skeleton, track, static_cast<int>(c));
+    add_character_mesh(model, mesh, track, shared, base, joints);
+    add_character_channels(model, animation, track, shared.input, base, joints, times.size());
   }
   model.animations.push_back(animation);
   model.scenes.push_back(scene);

@@ -22,17 +22,11 @@ using gltf_write::kF32;
 using gltf_write::kU16;
 using gltf_write::kU32;
 
-void save_gltf_character(const std::filesystem::path& path, const Skeleton& skeleton,
-                         const SkinnedMesh& mesh) {
-  skeleton.validate();
-  const int n = skeleton.joint_count();
-  mesh.validate(n);
-  tinygltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "crowdsynth";
-  model.buffers.resize(1);
-  // One node per joint (same index), translation = offset; End Sites flagged in extras.
-  for (int j = 0; j < n; ++j) {
+namespace {
+
+// One node per joint (same index), translation = offset; End Sites flagged in extras.
+void add_joint_nodes(tinygltf::Model& model, const Skeleton& skeleton) {
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
     tinygltf::Node node;
     node.name = skeleton.names[j];
     node.translation = {skeleton.offsets[j].x, skeleton.offsets[j].y, skeleton.offsets[j].z};
@@ -44,21 +38,11 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
     model.nodes.push_back(node);
     if (skeleton.parents[j] >= 0) model.nodes[skeleton.parents[j]].children.push_back(j);
   }
-  tinygltf::Node mesh_node;
-  mesh_node.name = "character";
-  mesh_node.mesh = 0;
-  mesh_node.skin = 0;
-  model.nodes.push_back(mesh_node);
-  tinygltf::Scene scene;
-  scene.nodes = {0, n};
-  model.scenes.push_back(scene);
-  model.defaultScene = 0;
-  tinygltf::Skin skin;
-  for (int j = 0; j < n; ++j) skin.joints.push_back(j);
-  skin.skeleton = 0;
-  skin.inverseBindMatrices = add_accessor(model, mesh.inverse_bind, kF32, TINYGLTF_TYPE_MAT4, 0);
-  model.skins.push_back(skin);
+}
 
+// The mesh's triangles with positions (and their bounds), normals, colours, joints and weights,
+// its vertex-colour material the model's material 0.
+tinygltf::Primitive add_character_primitive(tinygltf::Model& model, const SkinnedMesh& mesh) {
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   const int array = TINYGLTF_TARGET_ARRAY_BUFFER;
@@ -76,11 +60,12 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
                               TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
   model.materials.push_back(gltf_write::vertex_color_material());
   prim.material = 0;
-  tinygltf::Mesh gmesh;
-  gmesh.name = "character";
-  gmesh.primitives.push_back(prim);
-  model.meshes.push_back(gmesh);
+  return prim;
+}
 
+// `model` written to `path` (.gltf: JSON with embedded buffers, else binary .glb) through a
+// temporary file and a rename; std::runtime_error naming the file on failure.
+void write_gltf_file(const std::filesystem::path& path, const tinygltf::Model& model) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
@@ -106,6 +91,42 @@ void save_gltf_character(const std::filesystem::path& path, const Skeleton& skel
     std::filesystem::remove(tmp, ec);
     throw std::runtime_error(path.string() + ": cannot rename the temporary file: " + why);
   }
+}
+
+}  // namespace
+
+void save_gltf_character(const std::filesystem::path& path, const Skeleton& skeleton,
+                         const SkinnedMesh& mesh) {
+  skeleton.validate();
+  const int n = skeleton.joint_count();
+  mesh.validate(n);
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "crowdsynth";
+  model.buffers.resize(1);
+  add_joint_nodes(model, skeleton);
+  tinygltf::Node mesh_node;
+  mesh_node.name = "character";
+  mesh_node.mesh = 0;
+  mesh_node.skin = 0;
+  model.nodes.push_back(mesh_node);
+  tinygltf::Scene scene;
+  scene.nodes = {0, n};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  tinygltf::Skin skin;
+  for (int j = 0; j < n; ++j) skin.joints.push_back(j);
+  skin.skeleton = 0;
+  skin.inverseBindMatrices = add_accessor(model, mesh.inverse_bind, kF32, TINYGLTF_TYPE_MAT4, 0);
+  model.skins.push_back(skin);
+
+  const tinygltf::Primitive prim = add_character_primitive(model, mesh);
+  tinygltf::Mesh gmesh;
+  gmesh.name = "character";
+  gmesh.primitives.push_back(prim);
+  model.meshes.push_back(gmesh);
+
+  write_gltf_file(path, model);
 }
 
 }  // namespace crowdsynth

@@ -271,6 +271,134 @@ struct Material {
   glm::vec4 factor{1.0f};        // of the textured primitives
 };
 
+// The accessors of one primitive's vertex attributes (those absent have no data).
+struct PrimitiveViews {
+  const AccessorView &pos, &joints, &weights, &normals, &colors, &uvs;
+};
+
+// The primitive's material checked against the earlier primitives' (`material`): returns the
+// factor its vertex colours are multiplied with (baseColorFactor where untextured, else 1) and
+// sets prim_texture (-1: none).
+glm::vec4 primitive_material(const Reader& r, const tinygltf::Primitive& prim, const std::string& where,
+                             Material& material, int& prim_texture) {
+  glm::vec4 factor(1.0f);  // the material's base colour multiplies COLOR_0
+  if (prim.material >= 0) {
+    if (static_cast<size_t>(prim.material) >= r.model.materials.size())
+      r.fail(where, ": material ", prim.material, " is out of range (", r.model.materials.size(),
+             " materials)");
+    const tinygltf::PbrMetallicRoughness& pbr = r.model.materials[prim.material].pbrMetallicRoughness;
+    const std::vector<double>& f = pbr.baseColorFactor;
+    if (f.size() == 4) factor = glm::vec4(f[0], f[1], f[2], f[3]);
+    prim_texture = pbr.baseColorTexture.index;
+    if (prim_texture >= 0 && pbr.baseColorTexture.texCoord != 0)
+      r.fail(where, ": baseColorTexture uses TEXCOORD_", pbr.baseColorTexture.texCoord,
+             " (only TEXCOORD_0 is supported)");
+  }
+  if (material.texture != -2 && material.texture != prim_texture)
+    r.fail(where, ": uses base-colour texture ", prim_texture, " but an earlier primitive uses ", material.texture,
+           " (one texture per character)");
+  if (prim_texture >= 0) {
+    if (material.texture == prim_texture && material.factor != factor)
+      r.fail(where, ": baseColorFactor (", factor.r, ", ", factor.g, ", ", factor.b, ", ", factor.a,
+             ") differs from an earlier primitive's (", material.factor.r, ", ", material.factor.g, ", ",
+             material.factor.b, ", ", material.factor.a, "): one base colour per textured character");
+    if (!std::isfinite(factor.r + factor.g + factor.b + factor.a) || factor.r < 0.0f || factor.g < 0.0f ||
+        factor.b < 0.0f)
+      r.fail(where, ": baseColorFactor must be finite and non-negative");
+    material.factor = factor;
+    factor = glm::vec4(1.0f);  // applied to the texture when drawn, not to COLOR_0
+  }
+  material.texture = prim_texture;
+  return factor;
+}
+
+// The primitive's vertices appended to `out`: weights normalised, joints mapped to the skeleton,
+// bind pose baked into the rest pose (or the rigid attachment's transform applied), colours
+// times `factor`. Reader::fail names the vertex on a bad value.
+void append_vertices(const Reader& r, const std::string& where, const PrimitiveViews& views, const Bind& bind,
+                     const Rigid* rigid, glm::vec4 factor, SkinnedMesh& out) {
+  const size_t count = views.pos.count, skin_joints = bind.to_rest.size();
+  for (size_t v = 0; v < count; ++v) {
+    glm::u16vec4 jv(rigid ? rigid->skin_joint : 0, 0, 0, 0);
+    glm::vec4 wv(1.0f, 0.0f, 0.0f, 0.0f);
+    for (int c = 0; c < 4 && !rigid; ++c) {
+      wv[c] = views.weights.get(v, c);
+      if (!(wv[c] >= 0.0f) || !std::isfinite(wv[c]))
+        r.fail(where, " vertex ", v, ": weight ", wv[c], " is negative or not finite");
+      const uint32_t j = static_cast<uint32_t>(views.joints.get(v, c));
+      if (wv[c] > 0.0f && j >= skin_joints)
+        r.fail(where, " vertex ", v, " uses joint ", j, " but the skin has ", skin_joints);
+      jv[c] = wv[c] > 0.0f ? static_cast<uint16_t>(j) : 0;
+    }
+    const float sum = wv.x + wv.y + wv.z + wv.w;
+    if (!(sum > 0.0f)) r.fail(where, " vertex ", v, " has all weights zero");
+    if (std::abs(sum - 1.0f) > 1e-5f) wv /= sum;
+    glm::vec3 p(views.pos.get(v, 0), views.pos.get(v, 1), views.pos.get(v, 2)), n(0, 1, 0);
+    if (views.normals.data) n = glm::vec3(views.normals.get(v, 0), views.normals.get(v, 1), views.normals.get(v, 2));
+    if (!std::isfinite(p.x + p.y + p.z + n.x + n.y + n.z))
+      r.fail(where, " vertex ", v, " has a non-finite position or normal");
+    if (rigid) {  // the node's own rest transform
+      p = glm::vec3(rigid->transform * glm::vec4(p, 1.0f));
+      n = rigid->normal * n;
+    } else if (bind.baked) {  // linear-blend skin the bind pose into the rest pose
+      glm::vec4 q(0.0f);
+      glm::vec3 nn(0.0f);
+      for (int c = 0; c < 4; ++c) {
+        q += wv[c] * (bind.to_rest[jv[c]] * glm::vec4(p, 1.0f));
+        nn += wv[c] * (bind.normal[jv[c]] * n);
+      }
+      p = glm::vec3(q), n = nn;
+    }
+    const float len = glm::length(n);
+    if (!(len > 0.0f))
+      n = glm::vec3(0, 1, 0);
+    else if (std::abs(len - 1.0f) > 1e-5f)
+      n /= len;
+    glm::vec4 color(1.0f);
+    for (int c = 0; c < views.colors.components; ++c) color[c] = views.colors.get(v, c);
+    for (int c = 0; c < 4; ++c) jv[c] = static_cast<uint16_t>(bind.skeleton_index[jv[c]]);
+    out.positions.push_back(p);
+    out.normals.push_back(n);
+    out.joints.push_back(jv);
+    out.weights.push_back(wv);
+    out.colors.push_back(color * factor);
+    if (views.uvs.data) {
+      const glm::vec2 uv(views.uvs.get(v, 0), views.uvs.get(v, 1));
+      if (!std::isfinite(uv.x + uv.y)) r.fail(where, " vertex ", v, " has a non-finite TEXCOORD_0");
+      out.uvs.push_back(uv);
+    }
+  }
+}
+
+// The primitive's indices (or 0 .. count - 1) as a triangle list from `base` on, strips and fans
+// unrolled; Reader::fail on an index out of range or a list not of whole triangles.
+void append_triangles(const Reader& r, const tinygltf::Primitive& prim, const std::string& where, int mode,
+                      size_t count, uint32_t base, SkinnedMesh& out) {
+  std::vector<uint32_t> idx(count);
+  for (size_t i = 0; i < count; ++i) idx[i] = static_cast<uint32_t>(i);
+  if (prim.indices >= 0) {
+    const AccessorView iv = view_accessor(r, prim.indices, where + " indices",
+                                          {TINYGLTF_TYPE_SCALAR}, {kU8, kU16, kU32}, 0);
+    idx.resize(iv.count);
+    for (size_t i = 0; i < iv.count; ++i)
+      if ((idx[i] = iv.index(i)) >= count)
+        r.fail(where, " index ", i, " is ", idx[i], " but there are ", count, " vertices");
+  }
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    if (idx.size() % 3 != 0) r.fail(where, ": ", idx.size(), " indices is not a multiple of 3");
+    for (uint32_t i : idx) out.indices.push_back(base + i);
+  } else {
+    for (size_t i = 2; i < idx.size(); ++i) {
+      uint32_t a = idx[i - 2], b = idx[i - 1], c = idx[i];
+      if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
+        a = idx[0];
+      else if (i % 2 == 1)
+        std::swap(a, b);  // strips alternate their winding
+      out.indices.insert(out.indices.end(), {base + a, base + b, base + c});
+    }
+  }
+}
+
 // `rigid`: null for a skinned primitive; else the attachment (no JOINTS_0 / WEIGHTS_0 needed).
 // Untextured primitives bake baseColorFactor into the vertex colours; textured ones keep COLOR_0
 // as it is (it is not drawn) and their factor goes to `material`.
@@ -316,120 +444,49 @@ void append_primitive(const Reader& r, int mesh_index, size_t pi, const Bind& bi
     normals = view("NORMAL", {TINYGLTF_TYPE_VEC3}, {kF32, kI8, kI16}, 1);
   if (attribute("COLOR_0") != -2)
     colors = view("COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4}, {kF32, kU8, kU16}, 1);
-  glm::vec4 factor(1.0f);  // the material's base colour multiplies COLOR_0
   int prim_texture = -1;
-  if (prim.material >= 0) {
-    if (static_cast<size_t>(prim.material) >= r.model.materials.size())
-      r.fail(where, ": material ", prim.material, " is out of range (", r.model.materials.size(),
-             " materials)");
-    const tinygltf::PbrMetallicRoughness& pbr = r.model.materials[prim.material].pbrMetallicRoughness;
-    const std::vector<double>& f = pbr.baseColorFactor;
-    if (f.size() == 4) factor = glm::vec4(f[0], f[1], f[2], f[3]);
-    prim_texture = pbr.baseColorTexture.index;
-    if (prim_texture >= 0 && pbr.baseColorTexture.texCoord != 0)
-      r.fail(where, ": baseColorTexture uses TEXCOORD_", pbr.baseColorTexture.texCoord,
-             " (only TEXCOORD_0 is supported)");
-  }
-  if (material.texture != -2 && material.texture != prim_texture)
-    r.fail(where, ": uses base-colour texture ", prim_texture, " but an earlier primitive uses ", material.texture,
-           " (one texture per character)");
-  if (prim_texture >= 0) {
-    if (material.texture == prim_texture && material.factor != factor)
-      r.fail(where, ": baseColorFactor (", factor.r, ", ", factor.g, ", ", factor.b, ", ", factor.a,
-             ") differs from an earlier primitive's (", material.factor.r, ", ", material.factor.g, ", ",
-             material.factor.b, ", ", material.factor.a, "): one base colour per textured character");
-    if (!std::isfinite(factor.r + factor.g + factor.b + factor.a) || factor.r < 0.0f || factor.g < 0.0f ||
-        factor.b < 0.0f)
-      r.fail(where, ": baseColorFactor must be finite and non-negative");
-    material.factor = factor;
-    factor = glm::vec4(1.0f);  // applied to the texture when drawn, not to COLOR_0
-  }
-  material.texture = prim_texture;
+  const glm::vec4 factor = primitive_material(r, prim, where, material, prim_texture);
   AccessorView uvs;
   if (prim_texture >= 0) {
     if (attribute("TEXCOORD_0") == -2) r.fail(where, " is textured but has no TEXCOORD_0");
     uvs = view("TEXCOORD_0", {TINYGLTF_TYPE_VEC2}, {kF32, kU8, kU16}, 1);
   }
-  const size_t count = pos.count, skin_joints = bind.to_rest.size();
+  const size_t count = pos.count;
   if (out.positions.size() + count > std::numeric_limits<uint32_t>::max())
     r.fail("too many vertices");
   const uint32_t base = static_cast<uint32_t>(out.positions.size());
   const size_t first_index = out.indices.size();
-  for (size_t v = 0; v < count; ++v) {
-    glm::u16vec4 jv(rigid ? rigid->skin_joint : 0, 0, 0, 0);
-    glm::vec4 wv(1.0f, 0.0f, 0.0f, 0.0f);
-    for (int c = 0; c < 4 && !rigid; ++c) {
-      wv[c] = weights.get(v, c);
-      if (!(wv[c] >= 0.0f) || !std::isfinite(wv[c]))
-        r.fail(where, " vertex ", v, ": weight ", wv[c], " is negative or not finite");
-      const uint32_t j = static_cast<uint32_t>(joints.get(v, c));
-      if (wv[c] > 0.0f && j >= skin_joints)
-        r.fail(where, " vertex ", v, " uses joint ", j, " but the skin has ", skin_joints);
-      jv[c] = wv[c] > 0.0f ? static_cast<uint16_t>(j) : 0;
-    }
-    const float sum = wv.x + wv.y + wv.z + wv.w;
-    if (!(sum > 0.0f)) r.fail(where, " vertex ", v, " has all weights zero");
-    if (std::abs(sum - 1.0f) > 1e-5f) wv /= sum;
-    glm::vec3 p(pos.get(v, 0), pos.get(v, 1), pos.get(v, 2)), n(0, 1, 0);
-    if (normals.data) n = glm::vec3(normals.get(v, 0), normals.get(v, 1), normals.get(v, 2));
-    if (!std::isfinite(p.x + p.y + p.z + n.x + n.y + n.z))
-      r.fail(where, " vertex ", v, " has a non-finite position or normal");
-    if (rigid) {  // the node's own rest transform
-      p = glm::vec3(rigid->transform * glm::vec4(p, 1.0f));
-      n = rigid->normal * n;
-    } else if (bind.baked) {  // linear-blend skin the bind pose into the rest pose
-      glm::vec4 q(0.0f);
-      glm::vec3 nn(0.0f);
-      for (int c = 0; c < 4; ++c) {
-        q += wv[c] * (bind.to_rest[jv[c]] * glm::vec4(p, 1.0f));
-        nn += wv[c] * (bind.normal[jv[c]] * n);
-      }
-      p = glm::vec3(q), n = nn;
-    }
-    const float len = glm::length(n);
-    if (!(len > 0.0f))
-      n = glm::vec3(0, 1, 0);
-    else if (std::abs(len - 1.0f) > 1e-5f)
-      n /= len;
-    glm::vec4 color(1.0f);
-    for (int c = 0; c < colors.components; ++c) color[c] = colors.get(v, c);
-    for (int c = 0; c < 4; ++c) jv[c] = static_cast<uint16_t>(bind.skeleton_index[jv[c]]);
-    out.positions.push_back(p);
-    out.normals.push_back(n);
-    out.joints.push_back(jv);
-    out.weights.push_back(wv);
-    out.colors.push_back(color * factor);
-    if (uvs.data) {
-      const glm::vec2 uv(uvs.get(v, 0), uvs.get(v, 1));
-      if (!std::isfinite(uv.x + uv.y)) r.fail(where, " vertex ", v, " has a non-finite TEXCOORD_0");
-      out.uvs.push_back(uv);
-    }
-  }
-  // Indices (or 0..count-1) as a triangle list.
-  std::vector<uint32_t> idx(count);
-  for (size_t i = 0; i < count; ++i) idx[i] = static_cast<uint32_t>(i);
-  if (prim.indices >= 0) {
-    const AccessorView iv = view_accessor(r, prim.indices, where + " indices",
-                                          {TINYGLTF_TYPE_SCALAR}, {kU8, kU16, kU32}, 0);
-    idx.resize(iv.count);
-    for (size_t i = 0; i < iv.count; ++i)
-      if ((idx[i] = iv.index(i)) >= count)
-        r.fail(where, " index ", i, " is ", idx[i], " but there are ", count, " vertices");
-  }
-  if (mode == TINYGLTF_MODE_TRIANGLES) {
-    if (idx.size() % 3 != 0) r.fail(where, ": ", idx.size(), " indices is not a multiple of 3");
-    for (uint32_t i : idx) out.indices.push_back(base + i);
-  } else {
-    for (size_t i = 2; i < idx.size(); ++i) {
-      uint32_t a = idx[i - 2], b = idx[i - 1], c = idx[i];
-      if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
-        a = idx[0];
-      else if (i % 2 == 1)
-        std::swap(a, b);  // strips alternate their winding
-      out.indices.insert(out.indices.end(), {base + a, base + b, base + c});
-    }
-  }
+  const PrimitiveViews views{pos, joints, weights, normals, colors, uvs};
+  append_vertices(r, where, views, bind, rigid, factor, out);
+  append_triangles(r, prim, where, mode, count, base, out);
   if (!normals.data) normals_from_triangles(out, base, first_index);
+}
+
+// Bind pose -> rest pose: global rest transform * inverse bind matrix (identity when absent),
+// per joint of `skin` into bind.to_rest and its normal matrix; bind.baked where any is not the
+// identity. Reader::fail on too few or non-finite matrices.
+void bind_to_rest(const Reader& r, const NodeTree& tree, const tinygltf::Skin& skin, const std::string& skin_name,
+                  Bind& bind) {
+  const size_t joints = skin.joints.size();
+  bind.to_rest.resize(joints);
+  AccessorView ibm;
+  if (skin.inverseBindMatrices >= 0) {
+    ibm = view_accessor(r, skin.inverseBindMatrices, skin_name + " inverseBindMatrices",
+                        {TINYGLTF_TYPE_MAT4}, {kF32});
+    if (ibm.count < joints)
+      r.fail(skin_name, " inverseBindMatrices has ", ibm.count, " matrices for ", joints,
+             " joints");
+  }
+  for (size_t k = 0; k < joints; ++k) {
+    glm::mat4 m(1.0f);
+    for (int c = 0; c < 16 && ibm.data; ++c) m[c / 4][c % 4] = ibm.get(k, c);
+    if (!finite(m)) r.fail(skin_name, " inverse bind matrix ", k, " is not finite");
+    bind.to_rest[k] = tree.global[skin.joints[k]] * m;
+    bind.normal.push_back(glm::transpose(glm::inverse(glm::mat3(bind.to_rest[k]))));
+    for (int c = 0; c < 16; ++c)
+      bind.baked = bind.baked ||
+                   std::abs(bind.to_rest[k][c / 4][c % 4] - (c % 5 == 0 ? 1.0f : 0.0f)) > 1e-5f;
+  }
 }
 
 }  // namespace
@@ -467,27 +524,7 @@ GltfCharacter parse_gltf_character(const std::vector<unsigned char>& bytes, cons
   } catch (const std::invalid_argument& e) {
     r.fail(e.what());
   }
-  // Bind pose -> rest pose: global rest transform * inverse bind matrix (identity when absent).
-  const size_t joints = skin.joints.size();
-  bind.to_rest.resize(joints);
-  AccessorView ibm;
-  if (skin.inverseBindMatrices >= 0) {
-    ibm = view_accessor(r, skin.inverseBindMatrices, skin_name + " inverseBindMatrices",
-                        {TINYGLTF_TYPE_MAT4}, {kF32});
-    if (ibm.count < joints)
-      r.fail(skin_name, " inverseBindMatrices has ", ibm.count, " matrices for ", joints,
-             " joints");
-  }
-  for (size_t k = 0; k < joints; ++k) {
-    glm::mat4 m(1.0f);
-    for (int c = 0; c < 16 && ibm.data; ++c) m[c / 4][c % 4] = ibm.get(k, c);
-    if (!finite(m)) r.fail(skin_name, " inverse bind matrix ", k, " is not finite");
-    bind.to_rest[k] = tree.global[skin.joints[k]] * m;
-    bind.normal.push_back(glm::transpose(glm::inverse(glm::mat3(bind.to_rest[k]))));
-    for (int c = 0; c < 16; ++c)
-      bind.baked = bind.baked ||
-                   std::abs(bind.to_rest[k][c / 4][c % 4] - (c % 5 == 0 ? 1.0f : 0.0f)) > 1e-5f;
-  }
+  bind_to_rest(r, tree, skin, skin_name, bind);
   // Every primitive of every node skinned by this skin, merged.
   Material material;
   for (int ni = 0; ni < node_count; ++ni) {

@@ -118,8 +118,10 @@ uint32_t checked_count(Reader& r, uint32_t max, const char* what) {
 
 }  // namespace
 
-std::vector<uint8_t> encode_model(const SynergyModel& m) {
-  m.validate("model");
+namespace {
+
+// The model's sections in file order, each its tag and payload.
+std::vector<std::pair<uint32_t, std::vector<uint8_t>>> model_sections(const SynergyModel& m) {
   std::vector<std::pair<uint32_t, std::vector<uint8_t>>> sections;
   {
     Writer w;
@@ -186,12 +188,18 @@ std::vector<uint8_t> encode_model(const SynergyModel& m) {
     w.bytes.insert(w.bytes.end(), m.provenance_json.begin(), m.provenance_json.end());
     sections.push_back({tag("PROV"), std::move(w.bytes)});
   }
+  return sections;
+}
+
+// The file: magic, version, section count and header checksum, then each section with its tag,
+// checksum and size, padded to 4 bytes.
+std::vector<uint8_t> frame_sections(const std::vector<std::pair<uint32_t, std::vector<uint8_t>>>& sections) {
   Writer out;
   out.bytes.insert(out.bytes.end(), kMagic, kMagic + 8);
   out.put<uint32_t>(kModelFileVersion);
   out.put<uint32_t>(static_cast<uint32_t>(sections.size()));
   out.put<uint32_t>(crc32_of(out.bytes));
-  for (auto& [t, payload] : sections) {
+  for (const auto& [t, payload] : sections) {
     const size_t at = out.bytes.size();
     out.put<uint32_t>(t);
     out.put<uint32_t>(0);  // the checksum, filled in below
@@ -204,23 +212,69 @@ std::vector<uint8_t> encode_model(const SynergyModel& m) {
   return out.bytes;
 }
 
-SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& source) {
-  Reader header(bytes, source);
-  char magic[8];
-  for (char& c : magic) c = static_cast<char>(header.get<uint8_t>());
-  if (std::memcmp(magic, kMagic, 8) != 0) header.fail("not a crowdsynth model file (bad magic)");
-  const uint32_t version = header.get<uint32_t>();
-  if (version != 1 && version != kModelFileVersion)
-    header.fail("model file version " + std::to_string(version) + " is not supported (this build reads versions 1 and " +
-                std::to_string(kModelFileVersion) + ")");
-  const bool checked = version >= 2;
-  const uint32_t count = header.get<uint32_t>();
-  if (checked) {
-    const uint32_t stored = header.get<uint32_t>();
-    const uint32_t computed = crc32_of(bytes.first(16));
-    if (stored != computed) header.fail("header: " + mismatch(stored, computed));
+}  // namespace
+
+std::vector<uint8_t> encode_model(const SynergyModel& m) {
+  m.validate("model");
+  return frame_sections(model_sections(m));
+}
+
+namespace {
+
+// The SKEL section's joints, appended to `skeleton`; then checks the reader is at its end.
+void read_skeleton(Reader& r, Skeleton& skeleton) {
+  const uint32_t joints = checked_count(r, kMaxJoints, "joint count");
+  for (uint32_t j = 0; j < joints; ++j) {
+    skeleton.parents.push_back(r.get<int32_t>());
+    glm::vec3 o;
+    for (int c = 0; c < 3; ++c) o[c] = r.get<float>();
+    skeleton.offsets.push_back(o);
+    skeleton.is_end_site.push_back(r.get<uint8_t>());
+    skeleton.names.push_back(r.name("joint"));
   }
-  if (count > 64) header.fail("section count " + std::to_string(count) + " exceeds the limit 64");
+  r.done();
+}
+
+// The DOFS section's channels, appended to `dofs`.
+void read_dofs(Reader& r, std::vector<DofChannel>& dofs) {
+  const uint32_t n = checked_count(r, kMaxDofs, "DOF count");
+  for (uint32_t i = 0; i < n; ++i) {
+    DofChannel d;
+    uint8_t kind = r.get<uint8_t>();
+    if (kind > 2) r.fail("DOF " + std::to_string(i) + ": unknown kind " + std::to_string(kind));
+    d.kind = static_cast<DofKind>(kind);
+    d.joint = r.get<int32_t>();
+    d.axis = r.get<uint8_t>();
+    d.learned = r.get<uint8_t>() != 0;
+    d.fill = r.get<float>();
+    dofs.push_back(d);
+  }
+  r.done();
+}
+
+// The STYL section's styles, appended to `styles`: each with `learned` means and `learned` x
+// `sources` weights.
+void read_styles(Reader& r, size_t learned, uint32_t sources, std::vector<SynergyStyle>& styles) {
+  const uint32_t n = checked_count(r, kMaxStyles, "style count");
+  for (uint32_t s = 0; s < n; ++s) {
+    SynergyStyle st;
+    st.name = r.name("style");
+    for (float* v : {&st.cycle_duration, &st.speed, &st.curvature, &st.left_contact_begin,
+                     &st.left_contact_end, &st.right_contact_begin, &st.right_contact_end})
+      *v = r.get<float>();
+    st.means = r.floats(learned, "style means");
+    st.weights = r.floats(uint64_t(learned) * sources, "style weights");
+    styles.push_back(std::move(st));
+  }
+  r.done();
+}
+
+// The section table after the header (at byte 20, version 1: 16): each section's tag, checksum
+// (version 1: flags) and size, checked against the file's end; the payloads by tag. `header`
+// reports trailing bytes. InputError naming `source` and the section.
+std::map<uint32_t, std::span<const uint8_t>> read_section_table(std::span<const uint8_t> bytes,
+                                                                const std::string& source, bool checked,
+                                                                uint32_t count, Reader& header) {
   std::map<uint32_t, std::span<const uint8_t>> sections;
   size_t pos = checked ? 20 : 16;
   for (uint32_t s = 0; s < count; ++s) {
@@ -245,6 +299,30 @@ SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& sou
     pos = end;
   }
   if (pos < bytes.size()) header.fail(std::to_string(bytes.size() - pos) + " bytes after the last section");
+  return sections;
+}
+
+}  // namespace
+
+SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& source) {
+  Reader header(bytes, source);
+  char magic[8];
+  for (char& c : magic) c = static_cast<char>(header.get<uint8_t>());
+  if (std::memcmp(magic, kMagic, 8) != 0) header.fail("not a crowdsynth model file (bad magic)");
+  const uint32_t version = header.get<uint32_t>();
+  if (version != 1 && version != kModelFileVersion)
+    header.fail("model file version " + std::to_string(version) + " is not supported (this build reads versions 1 and " +
+                std::to_string(kModelFileVersion) + ")");
+  const bool checked = version >= 2;
+  const uint32_t count = header.get<uint32_t>();
+  if (checked) {
+    const uint32_t stored = header.get<uint32_t>();
+    const uint32_t computed = crc32_of(bytes.first(16));
+    if (stored != computed) header.fail("header: " + mismatch(stored, computed));
+  }
+  if (count > 64) header.fail("section count " + std::to_string(count) + " exceeds the limit 64");
+  const std::map<uint32_t, std::span<const uint8_t>> sections =
+      read_section_table(bytes, source, checked, count, header);
 
   auto section = [&](const char (&name)[5], bool required) -> std::optional<Reader> {
     auto it = sections.find(tag(name));
@@ -258,32 +336,11 @@ SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& sou
   SynergyModel m;
   {
     Reader r = *section("SKEL", true);
-    const uint32_t joints = checked_count(r, kMaxJoints, "joint count");
-    for (uint32_t j = 0; j < joints; ++j) {
-      m.skeleton.parents.push_back(r.get<int32_t>());
-      glm::vec3 o;
-      for (int c = 0; c < 3; ++c) o[c] = r.get<float>();
-      m.skeleton.offsets.push_back(o);
-      m.skeleton.is_end_site.push_back(r.get<uint8_t>());
-      m.skeleton.names.push_back(r.name("joint"));
-    }
-    r.done();
+    read_skeleton(r, m.skeleton);
   }
   {
     Reader r = *section("DOFS", true);
-    const uint32_t n = checked_count(r, kMaxDofs, "DOF count");
-    for (uint32_t i = 0; i < n; ++i) {
-      DofChannel d;
-      uint8_t kind = r.get<uint8_t>();
-      if (kind > 2) r.fail("DOF " + std::to_string(i) + ": unknown kind " + std::to_string(kind));
-      d.kind = static_cast<DofKind>(kind);
-      d.joint = r.get<int32_t>();
-      d.axis = r.get<uint8_t>();
-      d.learned = r.get<uint8_t>() != 0;
-      d.fill = r.get<float>();
-      m.dofs.push_back(d);
-    }
-    r.done();
+    read_dofs(r, m.dofs);
   }
   const size_t learned = m.learned_count();
   {
@@ -296,18 +353,7 @@ SynergyModel decode_model(std::span<const uint8_t> bytes, const std::string& sou
   }
   {
     Reader r = *section("STYL", true);
-    const uint32_t n = checked_count(r, kMaxStyles, "style count");
-    for (uint32_t s = 0; s < n; ++s) {
-      SynergyStyle st;
-      st.name = r.name("style");
-      for (float* v : {&st.cycle_duration, &st.speed, &st.curvature, &st.left_contact_begin,
-                       &st.left_contact_end, &st.right_contact_begin, &st.right_contact_end})
-        *v = r.get<float>();
-      st.means = r.floats(learned, "style means");
-      st.weights = r.floats(uint64_t(learned) * m.sources, "style weights");
-      m.styles.push_back(std::move(st));
-    }
-    r.done();
+    read_styles(r, learned, m.sources, m.styles);
   }
   {
     Reader r = *section("OSCI", true);

@@ -70,30 +70,12 @@ std::string video_container(const std::filesystem::path& path) {
                    path.extension().string() + "' (use .mp4, .mov, .mkv or .webm)");
 }
 
-VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int max_queued)
-    : path_(std::move(path)), max_queued_(size_t(std::max(1, max_queued))) {
-  if (s.width <= 0 || s.height <= 0 || s.width % 2 || s.height % 2)
-    throw InputError("video size must be even in both dimensions for H.264 yuv420p, not " +
-                     std::to_string(s.width) + "x" + std::to_string(s.height));
-  if (!(s.fps > 0.0)) throw InputError("video frame rate must be positive");
-  const std::string container = video_container(path_);
-  check_replaceable_output(path_);
-  const std::filesystem::path ffmpeg = find_program(s.ffmpeg);
-  if (ffmpeg.empty())
-    throw std::runtime_error(
-        "cannot write " + path_.string() + ": '" + s.ffmpeg +
-        "' not found on PATH (install ffmpeg, e.g. with tools/setup, or render a PNG sequence "
-        "without --video)");
-  frame_bytes_ = size_t(s.width) * size_t(s.height) * 4;
-  tmp_ = path_;
-  tmp_ += ".tmp";
-  {
-    // A run killed outright (SIGKILL) leaves its temporary: the next run removes it first (ffmpeg
-    // would overwrite it, but a run that fails before ffmpeg finishes would otherwise keep it).
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(tmp_, ec)) std::filesystem::remove(tmp_, ec);
-  }
+namespace {
 
+// ffmpeg's command line: raw RGBA frames of s's size and rate on stdin, encoded for `container`
+// (VP9 for webm, H.264 otherwise) into `tmp`.
+std::vector<std::string> ffmpeg_arguments(const std::filesystem::path& ffmpeg, const VideoSettings& s,
+                                          const std::string& container, const std::filesystem::path& tmp) {
   char size[32], rate[32], crf[16];
   std::snprintf(size, sizeof(size), "%dx%d", s.width, s.height);
   std::snprintf(rate, sizeof(rate), "%.9g", s.fps);
@@ -129,7 +111,15 @@ VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int
   args.insert(args.end(), {"-vf", "scale=out_color_matrix=bt709:out_range=tv", "-pix_fmt", "yuv420p", "-colorspace",
                            "bt709", "-color_primaries", "bt709", "-color_trc", "bt709", "-color_range", "tv"});
   if (container == "mp4" || container == "mov") args.insert(args.end(), {"-movflags", "+faststart"});
-  args.insert(args.end(), {"-f", container, tmp_.string()});
+  args.insert(args.end(), {"-f", container, tmp.string()});
+  return args;
+}
+
+// Starts args[0] with args in its own process group, stdin and stderr on new pipes (their write
+// and read ends returned in input_fd and stderr_fd), stdout on /dev/null; returns its pid.
+// std::runtime_error where a pipe or the process cannot be made (nothing is left open then).
+pid_t spawn_with_pipes(std::vector<std::string>& args, int& input_fd, int& stderr_fd) {
+  pid_t pid = -1;
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -162,7 +152,7 @@ VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int
   posix_spawnattr_setpgroup(&attr, 0);
   posix_spawnattr_setflags(&attr,
                            POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-  const int rc = ::posix_spawn(&pid_, argv[0], &actions, &attr, argv.data(), environ);
+  const int rc = ::posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   ::close(in[0]);
@@ -170,11 +160,41 @@ VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int
   if (rc != 0) {
     ::close(in[1]);
     ::close(err[0]);
-    pid_ = -1;
-    throw std::runtime_error("cannot start " + ffmpeg.string() + ": " + std::strerror(rc));
+    throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
   }
-  input_fd_ = in[1];
-  stderr_fd_ = err[0];
+  input_fd = in[1];
+  stderr_fd = err[0];
+  return pid;
+}
+
+}  // namespace
+
+VideoWriter::VideoWriter(std::filesystem::path path, const VideoSettings& s, int max_queued)
+    : path_(std::move(path)), max_queued_(size_t(std::max(1, max_queued))) {
+  if (s.width <= 0 || s.height <= 0 || s.width % 2 || s.height % 2)
+    throw InputError("video size must be even in both dimensions for H.264 yuv420p, not " +
+                     std::to_string(s.width) + "x" + std::to_string(s.height));
+  if (!(s.fps > 0.0)) throw InputError("video frame rate must be positive");
+  const std::string container = video_container(path_);
+  check_replaceable_output(path_);
+  const std::filesystem::path ffmpeg = find_program(s.ffmpeg);
+  if (ffmpeg.empty())
+    throw std::runtime_error(
+        "cannot write " + path_.string() + ": '" + s.ffmpeg +
+        "' not found on PATH (install ffmpeg, e.g. with tools/setup, or render a PNG sequence "
+        "without --video)");
+  frame_bytes_ = size_t(s.width) * size_t(s.height) * 4;
+  tmp_ = path_;
+  tmp_ += ".tmp";
+  {
+    // A run killed outright (SIGKILL) leaves its temporary: the next run removes it first (ffmpeg
+    // would overwrite it, but a run that fails before ffmpeg finishes would otherwise keep it).
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(tmp_, ec)) std::filesystem::remove(tmp_, ec);
+  }
+
+  std::vector<std::string> args = ffmpeg_arguments(ffmpeg, s, container, tmp_);
+  pid_ = spawn_with_pipes(args, input_fd_, stderr_fd_);
   writer_ = std::thread([this] { writer_loop(); });
   stderr_reader_ = std::thread([this] { stderr_loop(); });
 }

@@ -201,6 +201,87 @@ static void keep_vulkan_libraries_mapped() {
 }
 #endif
 
+// The device options.device_name picks (a substring of its name; empty: any), of the suitable
+// ones the highest ranked type (discrete, integrated, virtual, CPU); std::runtime_error listing
+// the devices seen where none is suitable.
+static VkPhysicalDevice pick_physical_device(VkInstance instance, const ContextOptions& options) {
+  std::vector<VkPhysicalDevice> devices = physical_devices(instance);
+  if (devices.empty())
+    throw std::runtime_error("no Vulkan device found: install mesa-vulkan-drivers (lavapipe) or a "
+                             "GPU driver, or check VK_DRIVER_FILES");
+  int best = -1, best_rank = -1;
+  std::string seen;
+  for (size_t i = 0; i < devices.size(); ++i) {
+    DeviceInfo d = describe(devices[i]);
+    if (d.suitable && options.swapchain && !device_extension_available(devices[i], VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
+      d.suitable = false;
+      d.unsuitable_reason = "cannot present: no VK_KHR_swapchain";
+    }
+    seen += (seen.empty() ? "" : ", ") + ("'" + d.name + "'") +
+            (d.suitable ? "" : " (" + d.unsuitable_reason + ")");
+    if (!d.suitable) continue;
+    if (!options.device_name.empty() && d.name.find(options.device_name) == std::string::npos)
+      continue;
+    VkPhysicalDeviceProperties p;
+    vkGetPhysicalDeviceProperties(devices[i], &p);
+    if (type_rank(p.deviceType) > best_rank) {
+      best = static_cast<int>(i);
+      best_rank = type_rank(p.deviceType);
+    }
+  }
+  if (best < 0) {
+    if (!options.device_name.empty())
+      throw std::runtime_error("no suitable Vulkan device matches '" + options.device_name +
+                               "'; devices: " + seen);
+    throw std::runtime_error("no suitable Vulkan device; devices: " + seen);
+  }
+  return devices[size_t(best)];
+}
+
+// The logical device with one queue of `queue_family`, the features the renderer uses that
+// `physical` offers, and (`swapchain`) VK_KHR_swapchain.
+static VkDevice create_device(VkPhysicalDevice physical, uint32_t queue_family, bool swapchain) {
+  // Features: what the device offers of what we use.
+  VkPhysicalDeviceVulkan13Features have13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &have13};
+  VkPhysicalDeviceVulkan11Features have11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES, &have12};
+  VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &have11};
+  vkGetPhysicalDeviceFeatures2(physical, &have);
+
+  VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  f13.dynamicRendering = VK_TRUE;
+  f13.synchronization2 = VK_TRUE;
+  f13.maintenance4 = have13.maintenance4;
+  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &f13};
+  f12.hostQueryReset = have12.hostQueryReset;
+  f12.scalarBlockLayout = have12.scalarBlockLayout;
+  f12.drawIndirectCount = have12.drawIndirectCount;
+  VkPhysicalDeviceVulkan11Features f11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES, &f12};
+  f11.shaderDrawParameters = have11.shaderDrawParameters;
+  VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f11};
+  f.features.multiDrawIndirect = have.features.multiDrawIndirect;
+  f.features.drawIndirectFirstInstance = have.features.drawIndirectFirstInstance;
+  f.features.fillModeNonSolid = have.features.fillModeNonSolid;
+  f.features.shaderInt64 = have.features.shaderInt64;
+
+  float priority = 1.0f;
+  VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  qci.queueFamilyIndex = queue_family;
+  qci.queueCount = 1;
+  qci.pQueuePriorities = &priority;
+  VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f};
+  dci.queueCreateInfoCount = 1;
+  dci.pQueueCreateInfos = &qci;
+  const char* swapchain_extension = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+  if (swapchain) {
+    dci.enabledExtensionCount = 1;
+    dci.ppEnabledExtensionNames = &swapchain_extension;
+  }
+  VkDevice device = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateDevice(physical, &dci, nullptr, &device));
+  return device;
+}
+
 Context::Context(const ContextOptions& options) : print_validation_(options.print_validation) {
 #ifdef CROWDSYNTH_ASAN
   keep_vulkan_libraries_mapped();
@@ -237,80 +318,13 @@ Context::Context(const ContextOptions& options) : print_validation_(options.prin
       }
     }
 
-    // Pick the device.
-    std::vector<VkPhysicalDevice> devices = physical_devices(instance_);
-    if (devices.empty())
-      throw std::runtime_error("no Vulkan device found: install mesa-vulkan-drivers (lavapipe) or a "
-                               "GPU driver, or check VK_DRIVER_FILES");
-    int best = -1, best_rank = -1;
-    std::string seen;
-    for (size_t i = 0; i < devices.size(); ++i) {
-      DeviceInfo d = describe(devices[i]);
-      if (d.suitable && options.swapchain && !device_extension_available(devices[i], VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
-        d.suitable = false;
-        d.unsuitable_reason = "cannot present: no VK_KHR_swapchain";
-      }
-      seen += (seen.empty() ? "" : ", ") + ("'" + d.name + "'") +
-              (d.suitable ? "" : " (" + d.unsuitable_reason + ")");
-      if (!d.suitable) continue;
-      if (!options.device_name.empty() && d.name.find(options.device_name) == std::string::npos)
-        continue;
-      VkPhysicalDeviceProperties p;
-      vkGetPhysicalDeviceProperties(devices[i], &p);
-      if (type_rank(p.deviceType) > best_rank) {
-        best = static_cast<int>(i);
-        best_rank = type_rank(p.deviceType);
-      }
-    }
-    if (best < 0) {
-      if (!options.device_name.empty())
-        throw std::runtime_error("no suitable Vulkan device matches '" + options.device_name +
-                                 "'; devices: " + seen);
-      throw std::runtime_error("no suitable Vulkan device; devices: " + seen);
-    }
-    physical_device_ = devices[best];
+    physical_device_ = pick_physical_device(instance_, options);
     info_ = describe(physical_device_);
     vkGetPhysicalDeviceProperties(physical_device_, &properties_);
     vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_properties_);
     queue_family_ = static_cast<uint32_t>(find_queue_family(physical_device_));
 
-    // Features: what the device offers of what we use.
-    VkPhysicalDeviceVulkan13Features have13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-    VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &have13};
-    VkPhysicalDeviceVulkan11Features have11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES, &have12};
-    VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &have11};
-    vkGetPhysicalDeviceFeatures2(physical_device_, &have);
-
-    VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-    f13.dynamicRendering = VK_TRUE;
-    f13.synchronization2 = VK_TRUE;
-    f13.maintenance4 = have13.maintenance4;
-    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &f13};
-    f12.hostQueryReset = have12.hostQueryReset;
-    f12.scalarBlockLayout = have12.scalarBlockLayout;
-    f12.drawIndirectCount = have12.drawIndirectCount;
-    VkPhysicalDeviceVulkan11Features f11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES, &f12};
-    f11.shaderDrawParameters = have11.shaderDrawParameters;
-    VkPhysicalDeviceFeatures2 f{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f11};
-    f.features.multiDrawIndirect = have.features.multiDrawIndirect;
-    f.features.drawIndirectFirstInstance = have.features.drawIndirectFirstInstance;
-    f.features.fillModeNonSolid = have.features.fillModeNonSolid;
-    f.features.shaderInt64 = have.features.shaderInt64;
-
-    float priority = 1.0f;
-    VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-    qci.queueFamilyIndex = queue_family_;
-    qci.queueCount = 1;
-    qci.pQueuePriorities = &priority;
-    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &f};
-    dci.queueCreateInfoCount = 1;
-    dci.pQueueCreateInfos = &qci;
-    const char* swapchain_extension = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
-    if (options.swapchain) {
-      dci.enabledExtensionCount = 1;
-      dci.ppEnabledExtensionNames = &swapchain_extension;
-    }
-    VK_CHECK(vkCreateDevice(physical_device_, &dci, nullptr, &device_));
+    device_ = create_device(physical_device_, queue_family_, options.swapchain);
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
 
     VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};

@@ -123,53 +123,18 @@ struct Specialization {
   std::vector<uint32_t> data;
   VkSpecializationInfo spec{};
 };
-}  // namespace
-
-Handle<VkPipeline> create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) {
-  Handle<VkShaderModule> vs = create_shader_module(ctx, desc.vertex_shader);
-  Handle<VkShaderModule> fs;
-  const Specialization vertex_spec(desc.vertex_specialization);
-  std::vector<VkPipelineShaderStageCreateInfo> stages;
-  stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-                    VK_SHADER_STAGE_VERTEX_BIT, vs.get(), "main", vertex_spec.info()});
-  if (!desc.fragment_shader.empty()) {
-    fs = create_shader_module(ctx, desc.fragment_shader);
-    stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-                      VK_SHADER_STAGE_FRAGMENT_BIT, fs.get(), "main", nullptr});
-  }
-
-  VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  assembly.topology = desc.topology;
-  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  viewport.viewportCount = 1;
-  viewport.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  raster.polygonMode = VK_POLYGON_MODE_FILL;
-  raster.cullMode = desc.cull_mode;
-  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  raster.lineWidth = 1.0f;
-  if (desc.depth_bias_slope != 0.0f || desc.depth_bias_constant != 0.0f) {
-    raster.depthBiasEnable = VK_TRUE;
-    raster.depthBiasSlopeFactor = desc.depth_bias_slope;
-    raster.depthBiasConstantFactor = desc.depth_bias_constant;
-  }
-  VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  multisample.rasterizationSamples = desc.samples;
-  VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-  depth.depthTestEnable = desc.depth_test;
-  depth.depthWriteEnable = desc.depth_write;
-  depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+// The colour attachment's write mask and blend factors of a blend mode.
+VkPipelineColorBlendAttachmentState blend_attachment_of(GraphicsPipelineDesc::Blend mode) {
+  using Blend = GraphicsPipelineDesc::Blend;
   VkPipelineColorBlendAttachmentState blend_attachment{};
   blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                     VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-  using Blend = GraphicsPipelineDesc::Blend;
-  if (desc.blend != Blend::Opaque) {
+  if (mode != Blend::Opaque) {
     blend_attachment.blendEnable = VK_TRUE;
     blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
     blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
   }
-  switch (desc.blend) {
+  switch (mode) {
     case Blend::Opaque:
       break;
     case Blend::Alpha:
@@ -191,6 +156,52 @@ Handle<VkPipeline> create_graphics_pipeline(const Context& ctx, const GraphicsPi
       blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
       break;
   }
+  return blend_attachment;
+}
+
+// Filled triangles, counter-clockwise in front, with the description's cull mode and depth bias.
+VkPipelineRasterizationStateCreateInfo rasterization_of(const GraphicsPipelineDesc& desc) {
+  VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.cullMode = desc.cull_mode;
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+  if (desc.depth_bias_slope != 0.0f || desc.depth_bias_constant != 0.0f) {
+    raster.depthBiasEnable = VK_TRUE;
+    raster.depthBiasSlopeFactor = desc.depth_bias_slope;
+    raster.depthBiasConstantFactor = desc.depth_bias_constant;
+  }
+  return raster;
+}
+}  // namespace
+
+Handle<VkPipeline> create_graphics_pipeline(const Context& ctx, const GraphicsPipelineDesc& desc) {
+  Handle<VkShaderModule> vs = create_shader_module(ctx, desc.vertex_shader);
+  Handle<VkShaderModule> fs;
+  const Specialization vertex_spec(desc.vertex_specialization);
+  std::vector<VkPipelineShaderStageCreateInfo> stages;
+  stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+                    VK_SHADER_STAGE_VERTEX_BIT, vs.get(), "main", vertex_spec.info()});
+  if (!desc.fragment_shader.empty()) {
+    fs = create_shader_module(ctx, desc.fragment_shader);
+    stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+                      VK_SHADER_STAGE_FRAGMENT_BIT, fs.get(), "main", nullptr});
+  }
+
+  VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  assembly.topology = desc.topology;
+  VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+  const VkPipelineRasterizationStateCreateInfo raster = rasterization_of(desc);
+  VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  multisample.rasterizationSamples = desc.samples;
+  VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  depth.depthTestEnable = desc.depth_test;
+  depth.depthWriteEnable = desc.depth_write;
+  depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+  const VkPipelineColorBlendAttachmentState blend_attachment = blend_attachment_of(desc.blend);
   const bool has_color = desc.color_format != VK_FORMAT_UNDEFINED;
   VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   blend.attachmentCount = has_color ? 1 : 0;
