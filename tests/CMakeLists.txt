@@ -104,6 +104,31 @@ function(crowdsynth_sanitizer_env)
   endif()
 endfunction()
 
+# tools/long_functions.py: no function in src/ over 80 lines and no constructor over 60 but those
+# of tools/long_functions_allowed.txt (each with its reason; a stale entry fails too). The fixture
+# tests prove the scan finds a function and a constructor one line over their limits, and
+# reports an allow-list entry that matches nothing.
+find_program(CROWDSYNTH_PYTHON3 python3)
+if(CROWDSYNTH_PYTHON3)
+  set(long_functions ${CROWDSYNTH_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/long_functions.py)
+  set(long_fixture tests/data/long_functions)
+  add_test(NAME style/long_functions
+    COMMAND ${long_functions} --function-limit 80 --constructor-limit 60
+            --allow tools/long_functions_allowed.txt src
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME style/long_functions_finds_one_line_over
+    COMMAND ${long_functions} ${long_fixture}/long_function.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(style/long_functions_finds_one_line_over PROPERTIES PASS_REGULAR_EXPRESSION
+    "81 +80 +function +[^\n]*long_function.cpp:10 +eighty_one_lines +OVER\n +61 +60 +constructor +[^\n]*long_function.cpp:95 +Widget::Widget +OVER\n2 over the limit")
+  add_test(NAME style/long_functions_refuses_a_stale_entry
+    COMMAND ${long_functions} --allow ${long_fixture}/stale_allowed.txt ${long_fixture}/long_function.cpp
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(style/long_functions_refuses_a_stale_entry PROPERTIES PASS_REGULAR_EXPRESSION
+    "eighty_one_lines +allowed\n[^\n]*Widget::Widget +OVER\nallow-list entry matches no function over its limit: [^\n]*long_function.cpp renamed_away\n")
+  set_tests_properties(style/long_functions style/long_functions_finds_one_line_over
+    style/long_functions_refuses_a_stale_entry PROPERTIES LABELS style)
+endif()
+
 add_subdirectory(app)
 add_subdirectory(layers)
 crowdsynth_sanitizer_env()
