@@ -227,40 +227,8 @@ glm::vec3 safe_normalize(glm::vec3 v, glm::vec3 fallback) {
   return l > 1e-8f ? v / l : fallback;
 }
 
-}  // namespace
-
-JointWeights WeightChain::at(float x) const {
-  JointWeights w;
-  size_t k = 0;
-  while (k < knots.size() && x > knots[k] + blend[k]) ++k;
-  if (k < knots.size() && x >= knots[k] - blend[k]) {
-    float u = std::clamp((x - (knots[k] - blend[k])) / (2.0f * blend[k]), 0.0f, 1.0f);
-    u = u * u * (3.0f - 2.0f * u);
-    w.joints = glm::u16vec4(owners[k], owners[k + 1], 0, 0);
-    w.weights = glm::vec4(1.0f - u, u, 0.0f, 0.0f);
-    if (u >= 1.0f) w.joints = glm::u16vec4(owners[k + 1], 0, 0, 0), w.weights = {1, 0, 0, 0};
-    if (u <= 0.0f) w.joints = glm::u16vec4(owners[k], 0, 0, 0), w.weights = {1, 0, 0, 0};
-    return w;
-  }
-  w.joints = glm::u16vec4(owners[k], 0, 0, 0);
-  w.weights = glm::vec4(1, 0, 0, 0);
-  return w;
-}
-
-glm::vec3 HumanoidRig::spine_point(float height) const {
-  glm::vec3 offset = spine_offset.front();
-  if (height >= spine_height.back()) {
-    offset = spine_offset.back();
-  } else if (height > spine_height.front()) {
-    size_t k = 1;
-    while (spine_height[k] < height) ++k;
-    float t = (height - spine_height[k - 1]) / (spine_height[k] - spine_height[k - 1]);
-    offset = glm::mix(spine_offset[k - 1], spine_offset[k], t);
-  }
-  return hip_centre + up * height + offset;
-}
-
-HumanoidRig analyse_humanoid(const Skeleton& sk) {
+// Joint positions, lower-case names and the active joints (those with body geometry).
+Analysis analyse_joints(const Skeleton& sk) {
   sk.validate();
   const int n = sk.joint_count();
   if (n > 65535)
@@ -278,7 +246,17 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
   if (!(extent > 0.0f) || !std::isfinite(extent))
     throw InputError("humanoid mesh: skeleton has no extent (all joints at one point)");
   a.eps = 1e-5f * extent;
+  return a;
+}
 
+struct LimbEnds {
+  std::vector<int> legs, arms, heads;  // two legs, zero or two arms, at least one head
+};
+
+// The leaves of the active tree that end the legs, the arms and the head.
+LimbEnds find_limb_ends(const Analysis& a) {
+  const Skeleton& sk = a.sk;
+  const int n = sk.joint_count();
   // Leaves of the active tree, classified by the names along their paths.
   std::vector<int> child_count(n, 0);
   for (int j = 1; j < n; ++j)
@@ -337,14 +315,21 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
   }
   if (arms.size() > 2) arms.resize(2);
   if (arms.size() == 1) arms.clear();
+  return {legs, arms, heads};
+}
 
-  const std::vector<int> spine = a.path_to(heads.front());
+// The rig's legs and arms from where they branch off the spine; returns the joint the arms hang
+// from (-1 without arms).
+int build_limbs(const Analysis& a, const std::vector<int>& spine, const LimbEnds& ends,
+                HumanoidRig& rig) {
+  const Skeleton& sk = a.sk;
+  const std::vector<int>& legs = ends.legs;
+  const std::vector<int>& arms = ends.arms;
   auto branch_index = [&](const std::vector<int>& path) {
     size_t b = 0;
     while (b + 1 < path.size() && b + 1 < spine.size() && path[b + 1] == spine[b + 1]) ++b;
     return b;
   };
-  HumanoidRig rig;
   for (int i = 0; i < 2; ++i) {
     const std::vector<int> path = a.path_to(legs[i]);
     const size_t b = branch_index(path);
@@ -361,7 +346,13 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
     rig.arms.push_back(make_limb(a, std::vector<int>(path.begin() + b, path.end()), false));
     if (b >= arm_branch_depth) arm_branch_depth = b, arm_branch = path[b];
   }
+  return arm_branch;
+}
 
+// The head joint, the axes, the stature, the widths and long enough feet and hands; returns the
+// shoulder centre.
+glm::vec3 fit_axes(const Analysis& a, const std::vector<int>& spine, HumanoidRig& rig) {
+  const Skeleton& sk = a.sk;
   // Axes and stature.
   const glm::vec3 world_up(0, 1, 0);
   glm::vec3 hip0 = rig.legs[0].points[rig.legs[0].upper],
@@ -416,7 +407,14 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
     glm::vec3 d = rig.arms[0].points[rig.arms[0].upper] - rig.arms[1].points[rig.arms[1].upper];
     rig.shoulder_half_width = 0.5f * std::abs(glm::dot(d, lateral));
   }
+  return shoulder_centre;
+}
 
+// The shoulder, head and crown heights and the spine centreline knots.
+void fit_head_and_spine(const Analysis& a, const std::vector<int>& spine, glm::vec3 shoulder_centre,
+                        HumanoidRig& rig) {
+  const float stature = rig.stature;
+  const int head_joint = rig.head_joint;
   // Heights along the torso axis; the head and the crown.
   auto height = [&](glm::vec3 p) { return glm::dot(p - rig.hip_centre, rig.up); };
   rig.shoulder_height = rig.arms.empty() ? 0.288f * stature : height(shoulder_centre);
@@ -446,7 +444,15 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
   }
   rig.spine_height.push_back(std::max(h_crown, rig.spine_height.back() + 0.02f * stature));
   rig.spine_offset.push_back(offset_of(rig.crown));
+}
 
+// The skinning weight chains of the torso, the neck and the limbs.
+void build_weight_chains(const Analysis& a, const std::vector<int>& spine, int arm_branch,
+                         HumanoidRig& rig) {
+  const Skeleton& sk = a.sk;
+  const float stature = rig.stature;
+  const int head_joint = rig.head_joint;
+  auto height = [&](glm::vec3 p) { return glm::dot(p - rig.hip_centre, rig.up); };
   // Height-based weight chains of the spine: the torso stops at the joint the arms hang from.
   auto height_chain = [&](int top_joint) {
     std::vector<int> joints;
@@ -481,6 +487,50 @@ HumanoidRig analyse_humanoid(const Skeleton& sk) {
   };
   for (auto& limb : rig.arms) limb_chain(limb);
   for (auto& limb : rig.legs) limb_chain(limb);
+}
+
+}  // namespace
+
+JointWeights WeightChain::at(float x) const {
+  JointWeights w;
+  size_t k = 0;
+  while (k < knots.size() && x > knots[k] + blend[k]) ++k;
+  if (k < knots.size() && x >= knots[k] - blend[k]) {
+    float u = std::clamp((x - (knots[k] - blend[k])) / (2.0f * blend[k]), 0.0f, 1.0f);
+    u = u * u * (3.0f - 2.0f * u);
+    w.joints = glm::u16vec4(owners[k], owners[k + 1], 0, 0);
+    w.weights = glm::vec4(1.0f - u, u, 0.0f, 0.0f);
+    if (u >= 1.0f) w.joints = glm::u16vec4(owners[k + 1], 0, 0, 0), w.weights = {1, 0, 0, 0};
+    if (u <= 0.0f) w.joints = glm::u16vec4(owners[k], 0, 0, 0), w.weights = {1, 0, 0, 0};
+    return w;
+  }
+  w.joints = glm::u16vec4(owners[k], 0, 0, 0);
+  w.weights = glm::vec4(1, 0, 0, 0);
+  return w;
+}
+
+glm::vec3 HumanoidRig::spine_point(float height) const {
+  glm::vec3 offset = spine_offset.front();
+  if (height >= spine_height.back()) {
+    offset = spine_offset.back();
+  } else if (height > spine_height.front()) {
+    size_t k = 1;
+    while (spine_height[k] < height) ++k;
+    float t = (height - spine_height[k - 1]) / (spine_height[k] - spine_height[k - 1]);
+    offset = glm::mix(spine_offset[k - 1], spine_offset[k], t);
+  }
+  return hip_centre + up * height + offset;
+}
+
+HumanoidRig analyse_humanoid(const Skeleton& sk) {
+  const Analysis a = analyse_joints(sk);
+  const LimbEnds ends = find_limb_ends(a);
+  const std::vector<int> spine = a.path_to(ends.heads.front());
+  HumanoidRig rig;
+  const int arm_branch = build_limbs(a, spine, ends, rig);
+  const glm::vec3 shoulder_centre = fit_axes(a, spine, rig);
+  fit_head_and_spine(a, spine, shoulder_centre, rig);
+  build_weight_chains(a, spine, arm_branch, rig);
   return rig;
 }
 

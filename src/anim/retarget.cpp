@@ -41,6 +41,68 @@ std::vector<glm::vec3> rest_positions(const Skeleton& s) {
   return out;
 }
 
+// Offsets: every path a..d rotated and scaled onto A(a) (r(d) - r(a)), out.alignment set.
+void fit_offsets(const Skeleton& canonical, const std::vector<glm::vec3>& rc,
+                 const std::vector<glm::vec3>& rk, const std::vector<int>& mapped_parent,
+                 const std::string& source, RetargetedBody& out) {
+  auto fail = [&](const std::string& what) -> void { throw InputError(source + ": " + what); };
+  const int n = canonical.joint_count();
+  const std::vector<int>& driven = out.driven;
+  out.skeleton = canonical;
+  std::vector<float> scale(n, -1.0f);
+  scale[0] = 1.0f;
+  for (int d = 1; d < n; ++d) {
+    if (driven[d] < 0) continue;
+    const int a = mapped_parent[d];
+    const glm::vec3 target = out.alignment[a] * (rk[driven[d]] - rk[driven[a]]);
+    const glm::vec3 path = rc[d] - rc[a];
+    if (glm::length(path) < 1e-6f)
+      fail("canonical joints '" + canonical.names[a] + "' and '" + canonical.names[d] +
+           "' coincide");
+    const glm::mat3 turn = rotation_between(path, target);
+    const float s = glm::length(target) / glm::length(path);
+    for (int u = d; u != a; u = canonical.parents[u]) {
+      if (scale[u] >= 0.0f)
+        fail("canonical joint '" + canonical.names[u] + "' is unmapped but lies between '" +
+             canonical.names[a] + "' and several mapped joints: map it");
+      scale[u] = s;
+      out.skeleton.offsets[u] = turn * canonical.offsets[u] * s;
+    }
+  }
+  for (int u = 1; u < n; ++u)
+    if (scale[u] < 0.0f) {
+      scale[u] = scale[canonical.parents[u]];
+      out.skeleton.offsets[u] = canonical.offsets[u] * scale[u];
+    }
+}
+
+// Skin: the character mesh with its weights on the canonical joints that drive its joints.
+void remap_skin(const Skeleton& character, const std::vector<int>& driver_of,
+                const SkinnedMesh& mesh, SkinnedMesh& out_mesh) {
+  std::vector<int> target(character.joint_count(), 0);
+  for (int k = 0; k < character.joint_count(); ++k) {
+    int j = k;
+    while (j >= 0 && driver_of[j] < 0) j = character.parents[j];
+    target[k] = j >= 0 ? driver_of[j] : 0;
+  }
+  out_mesh = mesh;
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    std::array<int, 4> joint{};
+    glm::vec4 weight(0.0f);
+    int used = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (mesh.weights[v][i] <= 0.0f) continue;
+      const int c = target[mesh.joints[v][i]];
+      int slot = 0;
+      while (slot < used && joint[slot] != c) ++slot;
+      if (slot == used) joint[used++] = c;
+      weight[slot] += mesh.weights[v][i];
+    }
+    out_mesh.joints[v] = glm::u16vec4(joint[0], joint[1], joint[2], joint[3]);
+    out_mesh.weights[v] = weight / (weight.x + weight.y + weight.z + weight.w);
+  }
+}
+
 }  // namespace
 
 RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ankle_height,
@@ -98,33 +160,7 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
       out.alignment[a] = out.alignment[mapped_parent[a]];
     }
   }
-  // Offsets: every path a..d rotated and scaled onto A(a) (r(d) - r(a)).
-  out.skeleton = canonical;
-  std::vector<float> scale(n, -1.0f);
-  scale[0] = 1.0f;
-  for (int d = 1; d < n; ++d) {
-    if (driven[d] < 0) continue;
-    const int a = mapped_parent[d];
-    const glm::vec3 target = out.alignment[a] * (rk[driven[d]] - rk[driven[a]]);
-    const glm::vec3 path = rc[d] - rc[a];
-    if (glm::length(path) < 1e-6f)
-      fail("canonical joints '" + canonical.names[a] + "' and '" + canonical.names[d] +
-           "' coincide");
-    const glm::mat3 turn = rotation_between(path, target);
-    const float s = glm::length(target) / glm::length(path);
-    for (int u = d; u != a; u = canonical.parents[u]) {
-      if (scale[u] >= 0.0f)
-        fail("canonical joint '" + canonical.names[u] + "' is unmapped but lies between '" +
-             canonical.names[a] + "' and several mapped joints: map it");
-      scale[u] = s;
-      out.skeleton.offsets[u] = turn * canonical.offsets[u] * s;
-    }
-  }
-  for (int u = 1; u < n; ++u)
-    if (scale[u] < 0.0f) {
-      scale[u] = scale[canonical.parents[u]];
-      out.skeleton.offsets[u] = canonical.offsets[u] * scale[u];
-    }
+  fit_offsets(canonical, rc, rk, mapped_parent, source, out);
 
   // Root height: drops from the root to the ankles in both rest poses.
   float ground = mesh.positions.empty() ? 0.0f : mesh.positions[0].y;
@@ -139,29 +175,7 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
   out.root_height_scale = drop_char / drop_canon;
   out.root_height_offset = ankle_char - canonical_ankle_height * out.root_height_scale;
 
-  // Skin: character joints -> canonical joints.
-  std::vector<int> target(character.joint_count(), 0);
-  for (int k = 0; k < character.joint_count(); ++k) {
-    int j = k;
-    while (j >= 0 && driver_of[j] < 0) j = character.parents[j];
-    target[k] = j >= 0 ? driver_of[j] : 0;
-  }
-  out.mesh = mesh;
-  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
-    std::array<int, 4> joint{};
-    glm::vec4 weight(0.0f);
-    int used = 0;
-    for (int i = 0; i < 4; ++i) {
-      if (mesh.weights[v][i] <= 0.0f) continue;
-      const int c = target[mesh.joints[v][i]];
-      int slot = 0;
-      while (slot < used && joint[slot] != c) ++slot;
-      if (slot == used) joint[used++] = c;
-      weight[slot] += mesh.weights[v][i];
-    }
-    out.mesh.joints[v] = glm::u16vec4(joint[0], joint[1], joint[2], joint[3]);
-    out.mesh.weights[v] = weight / (weight.x + weight.y + weight.z + weight.w);
-  }
+  remap_skin(character, driver_of, mesh, out.mesh);
   out.mesh.inverse_bind.assign(n, glm::mat4(1.0f));
   for (int c = 0; c < n; ++c) {
     const glm::vec3 r = driven[c] >= 0 ? rk[driven[c]] : adapted[c];

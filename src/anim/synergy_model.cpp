@@ -31,6 +31,75 @@ bool all_finite(const std::vector<float>& v) {
   return true;
 }
 
+// One style of the model: its name, sizes, values, cycle, speed, curvature and contact phases.
+void validate_style(const SynergyModel& m, size_t s, size_t learned, const std::string& source) {
+  const SynergyStyle& st = m.styles[s];
+  const size_t sources = m.sources;
+  const std::string at = "style " + std::to_string(s) + " '" + st.name + "': ";
+  require(!st.name.empty(), source, at + "empty name");
+  require(m.find_style(st.name) == static_cast<int>(s), source, at + "duplicate name");
+  require(st.means.size() == learned, source, at + "means: wrong size");
+  require(st.weights.size() == learned * sources, source, at + "weights: wrong size");
+  require(all_finite(st.means) && all_finite(st.weights), source,
+          at + "values are not finite or beyond +-1e6");
+  require(std::isfinite(st.cycle_duration) && st.cycle_duration > 0.2f && st.cycle_duration < 5.0f, source,
+          at + "cycle duration outside 0.2..5 s");
+  require(std::isfinite(st.speed) && st.speed >= 0.0f && st.speed < 10.0f, source, at + "speed outside 0..10 m/s");
+  require(std::isfinite(st.curvature) && std::abs(st.curvature) <= 360.0f, source,
+          at + "curvature outside -360..360 degrees per cycle");
+  for (float p : {st.left_contact_begin, st.left_contact_end, st.right_contact_begin, st.right_contact_end})
+    require(p >= 0.0f && p <= 1.0f, source, at + "contact phase outside 0..1");
+}
+
+// The oscillator parameters: finite, in range, and a substep below their RK4 stability bound.
+void validate_oscillator(const OscillatorParams& o, uint32_t sources, const std::string& source) {
+  for (double v : {o.lambda, o.k, o.w0, o.alpha, o.beta, o.dt})
+    require(std::isfinite(v), source, "oscillator parameters are not finite");
+  // The learner's are 1-6 (lambda, k, alpha, beta: 1/s or none; w0: rad/s); 1e4 leaves room for
+  // the strong couplings a dense crowd graph needs (a 100-character ring: beta > 507).
+  // lambda, k and w0 divide or set a rate, so they are at least 1e-6.
+  const struct {
+    const char* name;
+    double value, lo;
+  } params[] = {{"lambda", o.lambda, 1e-6},
+                {"k", o.k, 1e-6},
+                {"w0", o.w0, 1e-6},
+                {"alpha", o.alpha, 0.0},
+                {"beta", o.beta, 0.0}};
+  for (const auto& p : params)
+    require(p.value >= p.lo && p.value <= 1e4, source,
+            std::string("oscillator parameters out of range: ") + p.name + " " +
+                fmt_double(p.value) + " is outside [" + fmt_double(p.lo) + ", 10000]");
+  // dt: below 1e-4 s (10 kHz, 83x the default's 120 Hz) a frame costs hundreds of substeps per
+  // character for no visible gain (1e-9 made a 0.3 s export take 28 s); 0.1 s is ~RK4's accuracy
+  // limit at the default w0.
+  require(o.dt >= kMinOscillatorDt && o.dt < kMaxOscillatorDt, source,
+          "oscillator dt " + fmt_double(o.dt) + " s is outside [0.0001, 0.1)");
+  // One character's oscillators (no crowd graph) must be stable at the model's own substep.
+  const double stable = stable_substep_bound(o, int(sources), nullptr);
+  require(o.dt < stable, source,
+          "oscillator dt " + fmt_double(o.dt) + " s is not below the RK4 stability bound " +
+              fmt_double(stable) + " s of the model's oscillator parameters");
+}
+
+// The oscillator-state LUT: none (resolution 0, no data) or its resolution, scales and values.
+void validate_lut(const SynergyLut& lut, size_t learned, size_t sources, const std::string& source) {
+  if (lut.resolution > 0) {
+    require(lut.resolution >= 2 && lut.resolution <= 1024, source, "LUT resolution outside 2..1024");
+    // Extent and amplitude are oscillator-state scales (the learner's 1.5 and 2 for k = 1).
+    require(std::isfinite(lut.extent) && lut.extent >= 1e-3f && lut.extent <= 1e3f, source,
+            "LUT extent must be > 0 and in [0.001, 1000], got " + fmt_double(lut.extent));
+    require(std::isfinite(lut.amplitude) && lut.amplitude >= 1e-3f && lut.amplitude <= 1e3f, source,
+            "LUT amplitude must be > 0 and in [0.001, 1000], got " + fmt_double(lut.amplitude));
+    require(std::isfinite(lut.period_factor) && lut.period_factor > 0.5f && lut.period_factor < 2.0f, source,
+            "LUT period factor outside 0.5..2");
+    require(lut.data.size() == learned * sources * lut.resolution * lut.resolution, source, "LUT: wrong size");
+    require(all_finite(lut.data), source, "LUT values are not finite or beyond +-1e6");
+  } else {
+    require(lut.data.empty(), source, "LUT data without a resolution");
+  }
+}
+
 }  // namespace
 
 size_t SynergyModel::learned_count() const {
@@ -76,65 +145,9 @@ void SynergyModel::validate(const std::string& source) const {
   require(delays.size() == learned * sources, source, "delays: wrong size");
   require(all_finite(delays), source, "delays are not finite or beyond +-1e6");
   require(!styles.empty(), source, "no styles");
-  for (size_t s = 0; s < styles.size(); ++s) {
-    const SynergyStyle& st = styles[s];
-    const std::string at = "style " + std::to_string(s) + " '" + st.name + "': ";
-    require(!st.name.empty(), source, at + "empty name");
-    require(find_style(st.name) == static_cast<int>(s), source, at + "duplicate name");
-    require(st.means.size() == learned, source, at + "means: wrong size");
-    require(st.weights.size() == learned * sources, source, at + "weights: wrong size");
-    require(all_finite(st.means) && all_finite(st.weights), source,
-            at + "values are not finite or beyond +-1e6");
-    require(std::isfinite(st.cycle_duration) && st.cycle_duration > 0.2f && st.cycle_duration < 5.0f, source,
-            at + "cycle duration outside 0.2..5 s");
-    require(std::isfinite(st.speed) && st.speed >= 0.0f && st.speed < 10.0f, source, at + "speed outside 0..10 m/s");
-    require(std::isfinite(st.curvature) && std::abs(st.curvature) <= 360.0f, source,
-            at + "curvature outside -360..360 degrees per cycle");
-    for (float p : {st.left_contact_begin, st.left_contact_end, st.right_contact_begin, st.right_contact_end})
-      require(p >= 0.0f && p <= 1.0f, source, at + "contact phase outside 0..1");
-  }
-  const OscillatorParams& o = oscillator;
-  for (double v : {o.lambda, o.k, o.w0, o.alpha, o.beta, o.dt})
-    require(std::isfinite(v), source, "oscillator parameters are not finite");
-  // The learner's are 1-6 (lambda, k, alpha, beta: 1/s or none; w0: rad/s); 1e4 leaves room for
-  // the strong couplings a dense crowd graph needs (a 100-character ring: beta > 507).
-  // lambda, k and w0 divide or set a rate, so they are at least 1e-6.
-  const struct {
-    const char* name;
-    double value, lo;
-  } params[] = {{"lambda", o.lambda, 1e-6},
-                {"k", o.k, 1e-6},
-                {"w0", o.w0, 1e-6},
-                {"alpha", o.alpha, 0.0},
-                {"beta", o.beta, 0.0}};
-  for (const auto& p : params)
-    require(p.value >= p.lo && p.value <= 1e4, source,
-            std::string("oscillator parameters out of range: ") + p.name + " " +
-                fmt_double(p.value) + " is outside [" + fmt_double(p.lo) + ", 10000]");
-  // dt: below 1e-4 s (10 kHz, 83x the default's 120 Hz) a frame costs hundreds of substeps per
-  // character for no visible gain (1e-9 made a 0.3 s export take 28 s); 0.1 s is ~RK4's accuracy
-  // limit at the default w0.
-  require(o.dt >= kMinOscillatorDt && o.dt < kMaxOscillatorDt, source,
-          "oscillator dt " + fmt_double(o.dt) + " s is outside [0.0001, 0.1)");
-  // One character's oscillators (no crowd graph) must be stable at the model's own substep.
-  const double stable = stable_substep_bound(o, int(sources), nullptr);
-  require(o.dt < stable, source,
-          "oscillator dt " + fmt_double(o.dt) + " s is not below the RK4 stability bound " +
-              fmt_double(stable) + " s of the model's oscillator parameters");
-  if (lut.resolution > 0) {
-    require(lut.resolution >= 2 && lut.resolution <= 1024, source, "LUT resolution outside 2..1024");
-    // Extent and amplitude are oscillator-state scales (the learner's 1.5 and 2 for k = 1).
-    require(std::isfinite(lut.extent) && lut.extent >= 1e-3f && lut.extent <= 1e3f, source,
-            "LUT extent must be > 0 and in [0.001, 1000], got " + fmt_double(lut.extent));
-    require(std::isfinite(lut.amplitude) && lut.amplitude >= 1e-3f && lut.amplitude <= 1e3f, source,
-            "LUT amplitude must be > 0 and in [0.001, 1000], got " + fmt_double(lut.amplitude));
-    require(std::isfinite(lut.period_factor) && lut.period_factor > 0.5f && lut.period_factor < 2.0f, source,
-            "LUT period factor outside 0.5..2");
-    require(lut.data.size() == learned * sources * lut.resolution * lut.resolution, source, "LUT: wrong size");
-    require(all_finite(lut.data), source, "LUT values are not finite or beyond +-1e6");
-  } else {
-    require(lut.data.empty(), source, "LUT data without a resolution");
-  }
+  for (size_t s = 0; s < styles.size(); ++s) validate_style(*this, s, learned, source);
+  validate_oscillator(oscillator, sources, source);
+  validate_lut(lut, learned, sources, source);
 }
 
 }  // namespace crowdsynth

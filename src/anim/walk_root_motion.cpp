@@ -109,33 +109,38 @@ glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const
   return target;
 }
 
-}  // namespace
+// Poses the walk's frame f with its root at a given position (forward kinematics into world).
+struct WalkPoser {
+  const Skeleton& sk;
+  const SynthesizedWalk& walk;
+  std::vector<glm::vec3> translations;
+  std::vector<glm::mat4> world;
 
-void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
-  const Skeleton& sk = model.skeleton;
-  const int joints = sk.joint_count();
-  if (walk.local_rotations.size() != size_t(walk.frame_count) * size_t(joints) ||
-      walk.root_positions.size() != size_t(walk.frame_count))
-    throw std::invalid_argument("plant_walk_feet: the walk does not match the model's skeleton");
-  const LegJoints legs[2] = {find_leg(sk, 0), find_leg(sk, 1)};
-  const size_t frames = size_t(walk.frame_count);
-  std::vector<glm::vec3> translations = sk.offsets;
-  std::vector<glm::mat4> world(static_cast<size_t>(joints));
-  auto pose = [&](size_t f, glm::vec3 root) {
+  WalkPoser(const Skeleton& skeleton, const SynthesizedWalk& w)
+      : sk(skeleton), walk(w), translations(skeleton.offsets),
+        world(static_cast<size_t>(skeleton.joint_count())) {}
+
+  void pose(size_t f, glm::vec3 root) {
+    const size_t joints = size_t(sk.joint_count());
     translations[0] = root;
-    forward_kinematics(sk,
-                       std::span<const glm::quat>(walk.local_rotations.data() + f * size_t(joints),
-                                                  size_t(joints)),
+    forward_kinematics(sk, std::span<const glm::quat>(walk.local_rotations.data() + f * joints, joints),
                        translations, glm::mat4(1.0f), world);
-  };
-  // 1. The path that keeps the planted ankle still.
-  std::vector<glm::vec2> anchored(frames);
-  std::vector<int8_t> planted(frames);
+  }
+};
+
+// Step 1: the path (written into the walk's root x and z) that keeps the planted ankle still,
+// with the planted foot of every frame.
+void anchor_planted_path(const LegJoints (&legs)[2], SynthesizedWalk& walk, WalkPoser& poser,
+                         std::vector<glm::vec2>& anchored, std::vector<int8_t>& planted) {
+  const size_t frames = size_t(walk.frame_count);
+  const std::vector<glm::mat4>& world = poser.world;
+  anchored.assign(frames, glm::vec2(0.0f));
+  planted.assign(frames, 0);
   glm::vec2 prev_rel[2]{};
   int plant = -1;
   for (size_t f = 0; f < frames; ++f) {
     glm::vec3& root = walk.root_positions[f];
-    pose(f, glm::vec3(0.0f, root.y, 0.0f));
+    poser.pose(f, glm::vec3(0.0f, root.y, 0.0f));
     glm::vec2 rel[2];
     float height[2];
     for (int k = 0; k < 2; ++k) {
@@ -169,22 +174,28 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
     prev_rel[0] = rel[0];
     prev_rel[1] = rel[1];
   }
-  // 2. The root on that path's mean over one gait cycle (no speed ripple within the stride);
-  //    the legs take up the difference so the planted ankle stays where the first path put it.
-  const double cycle = cycle_frames(planted);
-  if (cycle < 2.0) return;
+}
+
+// Step 2: the root on the anchored path's mean over one gait cycle (no speed ripple within the
+// stride); the legs take up the difference so the planted ankle stays where step 1 put it.
+void smooth_root_turn_legs(const LegJoints (&legs)[2], SynthesizedWalk& walk, WalkPoser& poser,
+                           const std::vector<glm::vec2>& anchored,
+                           const std::vector<int8_t>& planted, double cycle) {
+  const Skeleton& sk = poser.sk;
+  const size_t joints = size_t(sk.joint_count());
+  const size_t frames = size_t(walk.frame_count);
+  const std::vector<glm::mat4>& world = poser.world;
   const std::vector<glm::vec2> smooth = cycle_mean(anchored, cycle);
   std::vector<glm::vec2> error(frames);
   for (size_t f = 0; f < frames; ++f) error[f] = anchored[f] - smooth[f];
   const std::vector<glm::vec2> correction[2] = {foot_correction(planted, 0, error),
                                                 foot_correction(planted, 1, error)};
   for (size_t f = 0; f < frames; ++f) {
-    const std::span<glm::quat> rotations(walk.local_rotations.data() + f * size_t(joints),
-                                         size_t(joints));
+    const std::span<glm::quat> rotations(walk.local_rotations.data() + f * joints, joints);
     glm::vec3& root = walk.root_positions[f];
     root.x = smooth[f].x;
     root.z = smooth[f].y;
-    pose(f, root);
+    poser.pose(f, root);
     glm::vec3 target[2];
     for (int k = 0; k < 2; ++k)
       target[k] = glm::vec3(world[size_t(legs[k].ankle)][3]) +
@@ -193,6 +204,24 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
     target[p] = within_reach(sk, legs[p], world, target[p]);
     for (int k = 0; k < 2; ++k) solve_leg_ik(sk, legs[k], world, target[k], rotations);
   }
+}
+
+}  // namespace
+
+void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
+  const Skeleton& sk = model.skeleton;
+  const int joints = sk.joint_count();
+  if (walk.local_rotations.size() != size_t(walk.frame_count) * size_t(joints) ||
+      walk.root_positions.size() != size_t(walk.frame_count))
+    throw std::invalid_argument("plant_walk_feet: the walk does not match the model's skeleton");
+  const LegJoints legs[2] = {find_leg(sk, 0), find_leg(sk, 1)};
+  WalkPoser poser(sk, walk);
+  std::vector<glm::vec2> anchored;
+  std::vector<int8_t> planted;
+  anchor_planted_path(legs, walk, poser, anchored, planted);
+  const double cycle = cycle_frames(planted);
+  if (cycle < 2.0) return;
+  smooth_root_turn_legs(legs, walk, poser, anchored, planted, cycle);
 }
 
 }  // namespace crowdsynth
