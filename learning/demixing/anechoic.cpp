@@ -57,6 +57,43 @@ void normalise(const SpectralProblem& p, SpectralState& x) {
   }
 }
 
+// Row-weighted energy of each harmonic of the data, sum_r rho_r |Y_r(k)|^2.
+std::vector<double> harmonic_energy(const SpectralProblem& p) {
+  std::vector<double> e(static_cast<std::size_t>(p.harmonics), 0.0);
+  for (int k = 0; k < p.harmonics; ++k)
+    for (int r = 0; r < p.rows(); ++r)
+      e[static_cast<std::size_t>(k)] += p.row_weight[r] * std::norm(p.y(r, k));
+  return e;
+}
+
+// Per-harmonic factors f_k = (E_1 / E_k)^(exponent / 2), E_k the row-weighted energy of
+// harmonic k in the data, capped at 1e3 (1 where E_k is zero or exponent is zero).
+std::vector<double> whitening(const SpectralProblem& p, double exponent) {
+  std::vector<double> f(static_cast<std::size_t>(p.harmonics), 1.0);
+  if (exponent <= 0.0) return f;
+  const std::vector<double> e = harmonic_energy(p);
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (e[k] > 0.0 && e[0] > 0.0) f[k] = std::min(1e3, std::pow(e[0] / e[k], 0.5 * exponent));
+  return f;
+}
+
+// The problem with harmonic k's spectra scaled by f_k: its SSE weights harmonic k's error by
+// f_k^2, and (S(k) f_k, W, tau) fits it as (S(k), W, tau) fits p. SST and constant are rescaled
+// so that VAFs and tolerances stay relative to the weighted energy.
+SpectralProblem whitened(const SpectralProblem& p, const std::vector<double>& f) {
+  SpectralProblem w = p;
+  const std::vector<double> e = harmonic_energy(p);
+  double before = 0.0;
+  double after = 0.0;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    w.y.col(static_cast<Eigen::Index>(k)) *= f[k];
+    before += e[k];
+    after += e[k] * f[k] * f[k];
+  }
+  w.sst = p.sst + 2.0 / p.samples * (after - before);
+  return w;
+}
+
 }  // namespace
 
 namespace {
@@ -229,9 +266,17 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   const int k0 = std::min(energy_band(data, o.energy_fraction), k);
   // The starts run on the coarse band 1..kc (the energy band, at least coarse_harmonics), where
   // an ALS iteration is several times cheaper; the winner is then refined on 1..k.
-  const int kc = std::min(k, std::max(k0, o.coarse_harmonics));
-  const SpectralProblem p = spectral_problem(data, kc);
+  // With whitening the band also reaches the last harmonic holding at least band_floor of
+  // harmonic 1's energy (at most max_coarse_harmonics): those the weighting lifts.
   const SpectralProblem full = spectral_problem(data, k);
+  int kw = 0;
+  if (o.whiten > 0.0) {
+    const std::vector<double> e = harmonic_energy(full);
+    for (int h = 0; h < k && h < o.max_coarse_harmonics; ++h)
+      if (e[static_cast<std::size_t>(h)] >= o.band_floor * e[0]) kw = h + 1;
+  }
+  const int kc = std::min(k, std::max({k0, o.coarse_harmonics, kw}));
+  const SpectralProblem p = spectral_problem(data, kc);
 
   AnechoicFit fit;
   fit.harmonics = k;
@@ -244,15 +289,24 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   als.reseat_every = o.reseat_every;
   als.threads = o.threads;
 
-  CoarseSearch coarse = search_coarse(trials, p, k0, o.sources, o, als);
+  // The starts run on the whitened coarse band (see AnechoicOptions::whiten); their best is
+  // mapped back (S(k) / f_k) and refined on the full, unweighted band below.
+  const std::vector<double> f = whitening(p, o.whiten);
+  CoarseSearch coarse = search_coarse(trials, whitened(p, f), k0, o.sources, o, als);
   fit.start_kind = std::move(coarse.start_kind);
   fit.start_vaf = std::move(coarse.start_vaf);
   fit.final_vaf = std::move(coarse.final_vaf);
   fit.marginal_round_vaf = std::move(coarse.marginal_round_vaf);
   fit.best_start = coarse.best_start;
-  fit.coarse_vaf = to_vaf(p, coarse.report.sse());
   SpectralState x = std::move(coarse.x);
+  for (int h = 0; h < kc; ++h) x.s.col(h) /= f[static_cast<std::size_t>(h)];
   AlsReport report = std::move(coarse.report);
+  if (o.whiten > 0.0) {
+    // The coarse search's SSE was the weighted one: refine on the unweighted coarse band.
+    report = AlsReport{};
+    refine(p, x, als, report);
+  }
+  fit.coarse_vaf = to_vaf(p, report.sse());
   // Full band: the sources' higher harmonics from least squares given the weights and delays,
   // then ALS on all harmonics (history restarts: a different SSE, the full band's).
   const auto lift = [&](const SpectralState& c) {

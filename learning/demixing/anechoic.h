@@ -5,13 +5,15 @@
 // group (trial_set.h), circular delays in samples (spectrum.h: tau > 0 delays the source),
 // sources band-limited to harmonics 1..K.
 // Pipeline (docs/learner.md, "Global search"): on a coarse band (the energy band, at least
-// coarse_harmonics), a grow start (the best fit with one source fewer plus one), screened random
-// starts, stagewise (anechoic_starts.h), Wigner-Ville marginal (anechoic_marginals.h, eq. 1-2) and
-// PCA starts, each refined by alternating least squares (anechoic_als.h), until the best is
-// confirmed by a second run or max_runs ran; the best is refined on the full band, with rounds of
-// per-DOF delay multistarts. The ALS has local minima: on planted walks of the real size with one
-// style the planted sources are not found (VAF 0.996-0.998), with four styles in half the seeds
-// (tests/learning/demixing/anechoic_planted_test.cpp).
+// coarse_harmonics, with whitening up to the last harmonic above band_floor) whose harmonics are
+// weighted alike (whiten), a grow start (the best fit with one source fewer plus one), screened
+// random starts, stagewise (anechoic_starts.h), Wigner-Ville marginal (anechoic_marginals.h,
+// eq. 1-2) and PCA starts, each refined by alternating least squares (anechoic_als.h), until the
+// best is confirmed by a second run or max_runs ran; the best is refined unweighted, then on the
+// full band, with rounds of per-DOF delay multistarts. The ALS has local minima: on planted walks
+// of the real size the planted sources are found in 9 of 10 seeds with one style and 3 sources,
+// 10 of 10 with four styles, none with 4 sources (VAF 0.9988-0.9995;
+// tests/learning/demixing/anechoic_planted_test.cpp).
 // The result is normalised: unit-RMS sources, delays with (weighted circular) mean zero per
 // source, wrapped into (-T/2, T/2], signs with a positive sum of cubed weights, sources ordered
 // by the variance they carry (mixture_model.h: canonicalize_sources).
@@ -61,6 +63,15 @@ struct AnechoicOptions {
   // Below 6 harmonics the coarse band's delays of walking-like sources fall into a wrong basin
   // (docs/learner.md, "Global search").
   int coarse_harmonics = 6;
+  // Whitening of the coarse search: harmonic k's error weighted by (E_1 / E_k)^whiten (E_k its
+  // energy in the data; 0: unweighted). Harmonics 1-3 of a walk fix a DOF's weights and delays
+  // almost alone, so unweighted starts fit them and settle for any sources that do; the weak
+  // harmonics tell the true ones apart (docs/learner.md, "Global search").
+  double whiten = 1.0;
+  // With whitening the coarse band reaches the last harmonic holding >= band_floor of harmonic
+  // 1's energy, at most max_coarse_harmonics (the weights are capped at 1e3).
+  double band_floor = 1e-4;
+  int max_coarse_harmonics = 16;
   int fine_iterations = 100;
   // Grow start: the best fit with sources - 1 (searched first, recursively) plus one source fitted
   // to its residual, run before the other starts.

@@ -63,6 +63,16 @@ int get_int(const json& j, const char* key, int fallback, int lo, int hi,
   return static_cast<int>(x);
 }
 
+double get_number(const json& j, const char* key, double fallback, double lo, double hi,
+                  const std::filesystem::path& src, const std::string& at) {
+  if (!j.contains(key)) return fallback;
+  const json& v = j.at(key);
+  const std::string range = "[" + json(lo).dump() + ", " + json(hi).dump() + "]";
+  if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi))
+    fail(src, at + key, "must be a number in " + range + ", got " + v.dump());
+  return v.get<double>();
+}
+
 // "search": the anechoic global search's settings (demixing/anechoic.h: AnechoicOptions), each
 // optional, defaulting to AnechoicOptions'. Ranges: wide enough for any study, narrow enough
 // that a typo (a delay multistart count of 16000) cannot make a run take hours.
@@ -71,7 +81,8 @@ AnechoicSearch parse_search(const json& j, const std::filesystem::path& src) {
   if (!j.is_object()) fail(src, "search", "must be an object");
   check_fields(j,
                {"comment", "coarse_harmonics", "grow", "restarts", "max_runs", "confirmations",
-                "delay_multistarts", "multistart_rounds", "seed"},
+                "delay_multistarts", "multistart_rounds", "seed", "whiten", "band_floor",
+                "max_coarse_harmonics"},
                src, at);
   AnechoicSearch s;
   AnechoicOptions& o = s.options;
@@ -81,6 +92,10 @@ AnechoicSearch parse_search(const json& j, const std::filesystem::path& src) {
   o.confirmations = get_int(j, "confirmations", o.confirmations, 1, 64, src, at);
   o.delay_multistarts = get_int(j, "delay_multistarts", o.delay_multistarts, 0, 256, src, at);
   o.multistart_rounds = get_int(j, "multistart_rounds", o.multistart_rounds, 0, 32, src, at);
+  o.whiten = get_number(j, "whiten", o.whiten, 0.0, 2.0, src, at);
+  o.band_floor = get_number(j, "band_floor", o.band_floor, 0.0, 1.0, src, at);
+  o.max_coarse_harmonics =
+      get_int(j, "max_coarse_harmonics", o.max_coarse_harmonics, 1, 64, src, at);
   if (j.contains("grow")) {
     if (!j["grow"].is_boolean()) fail(src, at + "grow", "must be true or false");
     o.grow_start = j["grow"].get<bool>();

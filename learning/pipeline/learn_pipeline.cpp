@@ -117,8 +117,16 @@ void run_learn_pipeline(const LearnRun& o) {
   AnechoicOptions aopt = config.search.options;
   aopt.sources = config.sources;
   AnechoicFit fit = fit_anechoic(data.trials, aopt);
-  std::fprintf(stderr, "learn: anechoic n=%d: training VAF %.4f after %d iterations (%.1f s)\n",
-               config.sources, fit.training_vaf, fit.iterations, elapsed());
+  // The training VAF is pooled over every cycle (each around its own DOF means), and the model
+  // gives each style one cycle: the cycle-to-cycle scatter within a style counts as error, so
+  // the style mean cycles themselves bound it (the "ceiling").
+  const GroupMeans means = group_means(data.trials);
+  const double ceiling = means.sst > 0.0 ? 1.0 - means.within_sse / means.sst : 1.0;
+  std::fprintf(stderr,
+               "learn: anechoic n=%d: training VAF %.4f pooled over %zu cycles (the style mean "
+               "cycles themselves: %.4f) after %d iterations (%.1f s)\n",
+               config.sources, fit.training_vaf, data.trials.size(), ceiling, fit.iterations,
+               elapsed());
   const double fit_seconds = elapsed() - data_seconds;
 
   nlohmann::json prov;

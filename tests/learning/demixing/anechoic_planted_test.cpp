@@ -1,9 +1,10 @@
 // The anechoic global search on planted mixtures of the real problem's size
 // (tests/learning/demixing/planted_walk.h: 58 DOFs, 32 moving, walking-like spectra, integer and
-// fractional delays). What the search reaches today (docs/learner.md, "Planted solutions"):
-// VAF >= 0.995 on every seed; with four styles sharing the sources the planted solution (VAF >=
-// 0.9995, every source correlating >= 0.99 with its true one up to order, sign, scale and shift)
-// in half the seeds; with one style in none (local minima of the sources).
+// fractional delays). The planted solution (VAF >= 0.9995, every source correlating >= 0.99 with
+// its true one up to order, sign, scale and shift) is found, with the whitened coarse search
+// (anechoic.h: AnechoicOptions::whiten), in 9 of seeds 1-10 with one style and 10 of 10 with
+// four styles sharing the sources; without whitening in 0 and 3 of 10 (docs/learner.md,
+// "Planted solutions").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -66,16 +67,20 @@ int planted_found(const PlantedCase& c, double min_vaf) {
   return found;
 }
 
-TEST(AnechoicPlanted, OneStyleFitsWell) {
-  // Measured 0.9955-0.9984 over 10 seeds.
-  planted_found({3, 1, 4}, min_vaf(0.995));
+TEST(AnechoicPlanted, OneStyleFindsThePlantedSolutionInNineOfTenSeeds) {
+  // Measured: seeds 1-8 and 10 planted (VAF 1.000000), seed 9 at 0.997154 (min correlation 0.92).
+  const int found = planted_found({3, 1, 10}, min_vaf(0.997));
+  if (seed_count(10) >= 10) {
+    EXPECT_GE(found, 9);
+  }
 }
 
-TEST(AnechoicPlanted, FourStylesSharingSourcesFindThePlantedSolutionInHalfTheSeeds) {
-  // Measured: seeds 2 and 3 of 1-4 planted (VAF 0.999998, 1.000000), 1 and 4 at 0.9954, 0.9960.
-  const int found = planted_found({3, 4, 4}, min_vaf(0.995));
-  if (seed_count(4) >= 4) {
-    EXPECT_GE(found, 2);
+TEST(AnechoicPlanted, FourStylesSharingSourcesFindThePlantedSolutionInEverySeed) {
+  // Measured: seeds 1-10 planted (VAF 1.000000); without whitening 3 of 10.
+  const int seeds = seed_count(6);
+  const int found = planted_found({3, 4, 6}, min_vaf(0.9995));
+  if (seeds >= 6) {
+    EXPECT_EQ(found, seeds);
   }
 }
 

@@ -88,7 +88,8 @@ TEST(LearnConfig, SearchSettingsDefaultToTheFittersAndAreRead) {
   EXPECT_FALSE(d.search.seed_given);
   const LearnConfig c = parse_learn_config(
       with_search(R"({"coarse_harmonics": 8, "grow": false, "restarts": 2, "max_runs": 6, "confirmations": 3,
-                      "delay_multistarts": 4, "multistart_rounds": 1, "seed": 18446744073709551615})"),
+                      "delay_multistarts": 4, "multistart_rounds": 1, "seed": 18446744073709551615,
+                      "whiten": 0.5, "band_floor": 0.001, "max_coarse_harmonics": 12})"),
       dir / "config.json", dir / "mocap");
   const AnechoicOptions& o = c.search.options;
   EXPECT_EQ(o.coarse_harmonics, 8);
@@ -99,6 +100,9 @@ TEST(LearnConfig, SearchSettingsDefaultToTheFittersAndAreRead) {
   EXPECT_EQ(o.delay_multistarts, 4);
   EXPECT_EQ(o.multistart_rounds, 1);
   EXPECT_EQ(o.seed, 18446744073709551615ull);
+  EXPECT_EQ(o.whiten, 0.5);
+  EXPECT_EQ(o.band_floor, 0.001);
+  EXPECT_EQ(o.max_coarse_harmonics, 12);
   EXPECT_TRUE(c.search.seed_given);
 }
 
@@ -114,6 +118,10 @@ TEST(LearnConfig, BadSearchSettingsNameTheirField) {
   expect(R"({"delay_multistarts": 16000})", "search.delay_multistarts: 16000 is outside 0..256");
   expect(R"({"max_runs": 18446744073709551615})", "search.max_runs: 18446744073709551615 is outside 1..64");
   expect(R"({"grow": 1})", "search.grow: must be true or false");
+  expect(R"({"whiten": 3})", "search.whiten: must be a number in [0.0, 2.0], got 3");
+  expect(R"({"whiten": "yes"})", "search.whiten: must be a number in [0.0, 2.0]");
+  expect(R"({"band_floor": -0.1})", "search.band_floor: must be a number in [0.0, 1.0], got -0.1");
+  expect(R"({"max_coarse_harmonics": 0})", "search.max_coarse_harmonics: 0 is outside 1..64");
   expect(R"({"seed": -1})", "search.seed: must be a non-negative integer");
   expect(R"({"seed": 1.5})", "search.seed: must be a non-negative integer");
 }
