@@ -146,11 +146,13 @@ SweepOptions default_sweep_options() {
   o.anechoic.max_runs = 2;
   o.anechoic.fine_iterations = 50;
   // Without the model fit's wider global search (grow and random starts, full-band delay
-  // multistarts, a 6-harmonic coarse band): 16 fits per case would take several times as long.
+  // multistarts, a 6-harmonic whitened coarse band): 16 fits per case would take several times
+  // as long.
   o.anechoic.grow_start = false;
   o.anechoic.random_starts = 0;
   o.anechoic.delay_multistarts = 0;
   o.anechoic.coarse_harmonics = 4;
+  o.anechoic.whiten = 0.0;
   o.anechoic.threads = 1;  // the cases run in parallel instead (SweepOptions::threads)
   o.refit.max_iterations = 30;
   return o;
