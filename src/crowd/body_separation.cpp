@@ -168,23 +168,34 @@ void BodySeparation::find_candidates(std::span<const glm::vec2> position, std::s
   }
 }
 
+BodySeparation::PairContact BodySeparation::pair_contact(std::span<const glm::vec2> position,
+                                                        std::span<const float> radius, size_t k) const {
+  PairContact pc;
+  pc.a = size_t(pair_a_[k]);
+  pc.b = size_t(pair_b_[k]);
+  if (!finite(position[pc.a]) || !finite(position[pc.b])) return pc;
+  const glm::vec2 d = position[pc.b] - position[pc.a];
+  const float want = radius[pc.a] + radius[pc.b] + params_.tolerance;
+  const float d2 = glm::dot(d, d);
+  if (d2 >= want * want) return pc;
+  const float dist = std::sqrt(d2);
+  pc.touching = true;
+  pc.overlap = want - dist;
+  pc.u = direction(position[pc.a], position[pc.b], dist);
+  return pc;
+}
+
 float BodySeparation::gather(std::span<const glm::vec2> position, std::span<const float> radius) {
   const float tol = params_.tolerance;
   float worst = 0.0f;
   for (size_t k = 0; k < pair_a_.size(); ++k) {
-    const size_t a = size_t(pair_a_[k]), b = size_t(pair_b_[k]);
-    if (!finite(position[a]) || !finite(position[b])) continue;
-    const glm::vec2 d = position[b] - position[a];
-    const float want = radius[a] + radius[b] + tol;
-    const float d2 = glm::dot(d, d);
-    if (d2 >= want * want) continue;
-    const float dist = std::sqrt(d2), overlap = want - dist;
-    worst = std::max(worst, overlap - tol);
-    const glm::vec2 u = direction(position[a], position[b], dist);
-    delta_[a] -= 0.5f * overlap * u;
-    delta_[b] += 0.5f * overlap * u;
-    ++contacts_[a];
-    ++contacts_[b];
+    const PairContact pc = pair_contact(position, radius, k);
+    if (!pc.touching) continue;
+    worst = std::max(worst, pc.overlap - tol);
+    delta_[pc.a] -= 0.5f * pc.overlap * pc.u;
+    delta_[pc.b] += 0.5f * pc.overlap * pc.u;
+    ++contacts_[pc.a];
+    ++contacts_[pc.b];
   }
   for (size_t k = 0; k < near_c_.size(); ++k) {
     const size_t c = size_t(near_c_[k]);
@@ -206,17 +217,11 @@ float BodySeparation::sweep(std::span<glm::vec2> position, std::span<const float
     moved_[c] += step;
   };
   for (size_t k = 0; k < pair_a_.size(); ++k) {
-    const size_t a = size_t(pair_a_[k]), b = size_t(pair_b_[k]);
-    if (!finite(position[a]) || !finite(position[b])) continue;
-    const glm::vec2 d = position[b] - position[a];
-    const float want = radius[a] + radius[b] + tol;
-    const float d2 = glm::dot(d, d);
-    if (d2 >= want * want) continue;
-    const float dist = std::sqrt(d2), overlap = want - dist;
-    worst = std::max(worst, overlap - tol);
-    const glm::vec2 u = direction(position[a], position[b], dist);
-    move(a, -0.5f * kSweepRelax * overlap * u);
-    move(b, 0.5f * kSweepRelax * overlap * u);
+    const PairContact pc = pair_contact(position, radius, k);
+    if (!pc.touching) continue;
+    worst = std::max(worst, pc.overlap - tol);
+    move(pc.a, -0.5f * kSweepRelax * pc.overlap * pc.u);
+    move(pc.b, 0.5f * kSweepRelax * pc.overlap * pc.u);
   }
   // Obstacles last and unrelaxed: a character ends the sweep out of every obstacle it touched.
   for (size_t k = 0; k < near_c_.size(); ++k) {

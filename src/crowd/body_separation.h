@@ -88,6 +88,14 @@ class BodySeparation {
   // largest overlap they met.
   float gather(std::span<const glm::vec2> position, std::span<const float> radius);
   float sweep(std::span<glm::vec2> position, std::span<const float> radius);
+  struct PairContact {
+    size_t a = 0, b = 0;    // the candidate pair's characters
+    bool touching = false;  // closer than r_a + r_b + tolerance (both finite)
+    float overlap = 0.0f;   // r_a + r_b + tolerance - distance
+    glm::vec2 u{0.0f};      // unit, from a to b
+  };
+  // Candidate pair k at `position`.
+  PairContact pair_contact(std::span<const glm::vec2> position, std::span<const float> radius, size_t k) const;
   struct ObstacleContact {
     float overlap = 0.0f;  // beyond the tolerance
     glm::vec2 push{0.0f};  // unit, out of the obstacle
