@@ -185,6 +185,24 @@ BodySeparation::PairContact BodySeparation::pair_contact(std::span<const glm::ve
   return pc;
 }
 
+// Every candidate (character, obstacle) contact at `position`, in candidate order: f(c, push),
+// push the move that takes c out of the obstacle; returns the largest overlap beyond the
+// tolerance. `position` is read afresh for each contact (the sweep moves it from f).
+template <typename F>
+float BodySeparation::for_each_obstacle_contact(std::span<const glm::vec2> position, std::span<const float> radius,
+                                                F&& f) const {
+  float worst = 0.0f;
+  for (size_t k = 0; k < near_c_.size(); ++k) {
+    const size_t c = size_t(near_c_[k]);
+    if (!finite(position[c])) continue;
+    const ObstacleContact oc = obstacle_contact(position[c], radius[c], size_t(near_o_[k]));
+    if (oc.overlap <= 0.0f) continue;
+    worst = std::max(worst, oc.overlap - params_.tolerance);
+    f(c, oc.overlap * oc.push);
+  }
+  return worst;
+}
+
 float BodySeparation::gather(std::span<const glm::vec2> position, std::span<const float> radius) {
   const float tol = params_.tolerance;
   float worst = 0.0f;
@@ -197,16 +215,10 @@ float BodySeparation::gather(std::span<const glm::vec2> position, std::span<cons
     ++contacts_[pc.a];
     ++contacts_[pc.b];
   }
-  for (size_t k = 0; k < near_c_.size(); ++k) {
-    const size_t c = size_t(near_c_[k]);
-    if (!finite(position[c])) continue;
-    const ObstacleContact oc = obstacle_contact(position[c], radius[c], size_t(near_o_[k]));
-    if (oc.overlap <= 0.0f) continue;
-    worst = std::max(worst, oc.overlap - tol);
-    delta_[c] += oc.overlap * oc.push;
-    ++contacts_[c];
-  }
-  return worst;
+  return std::max(worst, for_each_obstacle_contact(position, radius, [&](size_t c, glm::vec2 push) {
+                    delta_[c] += push;
+                    ++contacts_[c];
+                  }));
 }
 
 float BodySeparation::sweep(std::span<glm::vec2> position, std::span<const float> radius) {
@@ -224,15 +236,7 @@ float BodySeparation::sweep(std::span<glm::vec2> position, std::span<const float
     move(pc.b, 0.5f * kSweepRelax * pc.overlap * pc.u);
   }
   // Obstacles last and unrelaxed: a character ends the sweep out of every obstacle it touched.
-  for (size_t k = 0; k < near_c_.size(); ++k) {
-    const size_t c = size_t(near_c_[k]);
-    if (!finite(position[c])) continue;
-    const ObstacleContact oc = obstacle_contact(position[c], radius[c], size_t(near_o_[k]));
-    if (oc.overlap <= 0.0f) continue;
-    worst = std::max(worst, oc.overlap - tol);
-    move(c, oc.overlap * oc.push);
-  }
-  return worst;
+  return std::max(worst, for_each_obstacle_contact(position, radius, move));
 }
 
 BodySeparation::ObstacleContact BodySeparation::obstacle_contact(glm::vec2 p, float r, size_t o) const {

@@ -100,6 +100,8 @@ class BodySeparation {
     float overlap = 0.0f;  // beyond the tolerance
     glm::vec2 push{0.0f};  // unit, out of the obstacle
   };
+  template <typename F>
+  float for_each_obstacle_contact(std::span<const glm::vec2> position, std::span<const float> radius, F&& f) const;
   // Obstacle o (< circles: a circle, else a segment) against a body of radius r at p.
   ObstacleContact obstacle_contact(glm::vec2 p, float r, size_t o) const;
 
