@@ -4,7 +4,8 @@
 #extension GL_EXT_scalar_block_layout : require
 // Pass c (per character with its body type's joint table and size, anim/crowd_bodies.h): joint rotation vectors (one vec4 group per joint from the mix pass; the root's w is
 // the root height) -> local rotations (exp map; the root gets yaw(heading) * exp(root rotation
-// vector)) -> forward kinematics at the control's ground position -> skin matrices (world *
+// vector)) -> forward kinematics at the control's ground position -> the foot plants (the legs'
+// two-bone IK, CharacterControl::plant) -> skin matrices (world *
 // inverse bind), foot feedback in the heading frame and the character's bounding centre. CPU
 // twin: CpuCrowdAnimation::pose_character (pose_from_dofs, forward_kinematics, to_skin_matrix).
 // Joints are stored parents first.
@@ -63,6 +64,42 @@ void write_skin(uint index, vec4 q, vec3 p, JointInfo info, bool scaled, mat3 si
   skin_words[index].row2 = u64vec2(pack_pair(m2.x, m2.y), pack_pair(m2.z, m2.w));
 }
 
+// The shortest turn taking direction `from` to `to` (leg_ik.cpp: turn_between).
+vec4 turn_between(vec3 from, vec3 to) {
+  const float lf = length(from), lt = length(to);
+  if (!(lf > 1e-6) || !(lt > 1e-6)) return vec4(0.0, 0.0, 0.0, 1.0);
+  const vec3 a = from / lf, b = to / lt;
+  const float w = 1.0 + dot(a, b);
+  if (w < 1e-6) return vec4(0.0, 0.0, 0.0, 1.0);
+  return normalize(vec4(cross(a, b), w));
+}
+
+// A foot plant on one leg's world rotations and positions (the CPU twin: plant_foot in
+// anim/leg_ik.cpp): hip at h, knee at k, ankle at a; the ankle's ground point moves to
+// mix(a.xz, target, weight), its height kept. Updates the hip's and knee's world rotations and the
+// knee's position; returns the ankle's displacement (every joint below the ankle moves by it).
+vec3 plant_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, vec3 a, vec2 target, float weight) {
+  const vec3 goal = vec3(a.x + weight * (target.x - a.x), a.y, a.z + weight * (target.y - a.z));
+  const vec3 thigh = h - k, shin = a - k;
+  const float l1 = length(thigh), l2 = length(shin);
+  if (!(l1 > 1e-6) || !(l2 > 1e-6)) return vec3(0.0);
+  const float lo = abs(l1 - l2) + 1e-4, hi = (l1 + l2) * (1.0 - 1e-4);
+  const float d = clamp(length(goal - h), lo, hi);
+  vec3 axis = cross(shin, thigh);
+  if (length(axis) < 1e-8 * l1 * l2) axis = quat_rotate(hip_rot, vec3(1.0, 0.0, 0.0));
+  axis = normalize(axis);
+  const float now = acos(clamp(dot(thigh, shin) / (l1 * l2), -1.0, 1.0));
+  const float want = acos(clamp((l1 * l1 + l2 * l2 - d * d) / (2.0 * l1 * l2), -1.0, 1.0));
+  const float half_turn = 0.5 * (now - want);
+  const vec4 bend = vec4(sin(half_turn) * axis, cos(half_turn));
+  const vec3 ankle_bent = k + quat_rotate(bend, shin);
+  const vec4 swing = turn_between(ankle_bent - h, goal - h);
+  hip_rot = normalize(quat_mul(swing, hip_rot));
+  knee_rot = normalize(quat_mul(normalize(quat_mul(swing, bend)), knee_rot));
+  k = h + quat_rotate(swing, k - h);
+  return h + quat_rotate(swing, ankle_bent - h) - a;
+}
+
 // The skeleton is fixed per pipeline: joint count and parents are specialization constants, and
 // the joint loop is unrolled by the FK_JOINT macro below, so every rot[] / pos[] index is a
 // constant and the arrays live in registers (lavapipe keeps dynamically indexed arrays in
@@ -80,6 +117,13 @@ layout(constant_id = 35) const int kRootJoint = 0;   // its rotation is yaw(head
 layout(constant_id = 36) const int kLeftFoot = 0;
 layout(constant_id = 37) const int kRightFoot = 0;
 layout(constant_id = 38) const uint kRootHeightGroup = 0;  // group + 1 whose w is the root height, 0 = fixed
+// The legs of the foot plants (anim/leg_ik.h: leg_or_none; -1: no leg, no plant); the ankles are
+// kLeftFoot, kRightFoot.
+layout(constant_id = 39) const int kLeftHip = -1;
+layout(constant_id = 40) const int kLeftKnee = -1;
+layout(constant_id = 41) const int kRightHip = -1;
+layout(constant_id = 42) const int kRightKnee = -1;
+layout(std430, set = 0, binding = kAnimBindingPlants) readonly buffer Plants { vec4 plants[]; };
 #define GROUP(i) layout(constant_id = 64 + i) const int kGroup##i = 0;  // DOF group + 1, 0 = none
 GROUP(0) GROUP(1) GROUP(2) GROUP(3) GROUP(4) GROUP(5) GROUP(6) GROUP(7)
 GROUP(8) GROUP(9) GROUP(10) GROUP(11) GROUP(12) GROUP(13) GROUP(14) GROUP(15)
@@ -136,6 +180,9 @@ void main() {
 
   vec4 rot[kAnimMaxJoints];
   vec3 pos[kAnimMaxJoints];
+  // Per joint: below (or at) the left / right ankle. The leg joints' skins are written after the
+  // plants (SKIN_LEG), every other joint's as it is posed.
+  bool below_l[kAnimMaxJoints], below_r[kAnimMaxJoints];
   vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
 #define FK_JOINT(k)                                                                              \
   if (k < kJoints) {                                                                             \
@@ -155,8 +202,12 @@ void main() {
       rot[k] = quat_mul(rot[max(kParent##k, 0)], local);                                         \
       pos[k] = pos[max(kParent##k, 0)] + quat_rotate(rot[max(kParent##k, 0)], info.offset.xyz);  \
     }                                                                                            \
+    below_l[k] = k == kLeftFoot || (kParent##k >= 0 && below_l[max(kParent##k, 0)]);             \
+    below_r[k] = k == kRightFoot || (kParent##k >= 0 && below_r[max(kParent##k, 0)]);            \
     const vec3 placed = scaled ? ground + size * (pos[k] - ground) : pos[k];                     \
-    write_skin(c * J + uint(k), rot[k], placed, info, scaled, size);                             \
+    if (!(below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee || k == kRightHip ||       \
+          k == kRightKnee))                                                                      \
+      write_skin(c * J + uint(k), rot[k], placed, info, scaled, size);                           \
     if (k == kLeftFoot) lfoot = placed;                                                          \
     if (k == kRightFoot) rfoot = placed;                                                         \
     if (k == kRootJoint) centre = placed;                                                        \
@@ -165,6 +216,50 @@ void main() {
   FK_JOINT(8) FK_JOINT(9) FK_JOINT(10) FK_JOINT(11) FK_JOINT(12) FK_JOINT(13) FK_JOINT(14) FK_JOINT(15)
   FK_JOINT(16) FK_JOINT(17) FK_JOINT(18) FK_JOINT(19) FK_JOINT(20) FK_JOINT(21) FK_JOINT(22) FK_JOINT(23)
   FK_JOINT(24) FK_JOINT(25) FK_JOINT(26) FK_JOINT(27) FK_JOINT(28) FK_JOINT(29) FK_JOINT(30) FK_JOINT(31)
+
+  // The plants, in the unscaled pose: the size moves a world target to where it is drawn
+  // (body_unscaled_ground: M^-1 = (I + (1 / w - 1) l l^T) / h on x/z).
+  vec3 moved_l = vec3(0.0), moved_r = vec3(0.0);
+  const vec4 plant_l = plants[2 * c], plant_r = plants[2 * c + 1];
+  const vec2 lateral2 = vec2(lateral.x, lateral.z);
+  if (kLeftHip >= 0 && plant_l.z > 0.0) {
+    vec2 target = plant_l.xy;
+    if (scaled) {
+      const vec2 dl = target - control.xy;
+      target = control.xy + (dl + (1.0 / body.width_scale - 1.0) * dot(lateral2, dl) * lateral2) / h;
+    }
+    moved_l = plant_leg(rot[max(kLeftHip, 0)], rot[max(kLeftKnee, 0)], pos[max(kLeftHip, 0)], pos[max(kLeftKnee, 0)],
+                        pos[kLeftFoot], target, plant_l.z);
+  }
+  if (kRightHip >= 0 && plant_r.z > 0.0) {
+    vec2 target = plant_r.xy;
+    if (scaled) {
+      const vec2 dr = target - control.xy;
+      target = control.xy + (dr + (1.0 / body.width_scale - 1.0) * dot(lateral2, dr) * lateral2) / h;
+    }
+    moved_r = plant_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
+                        pos[max(kRightKnee, 0)], pos[kRightFoot], target, plant_r.z);
+  }
+  vec3 lfoot_drawn = lfoot, rfoot_drawn = rfoot;
+#define SKIN_LEG(k)                                                                              \
+  if (k < kJoints && (below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee ||            \
+                      k == kRightHip || k == kRightKnee)) {                                      \
+    JointInfo info;                                                                              \
+    if (kOneBodyType) {                                                                          \
+      TABLE_ENTRY(k, info)                                                                       \
+    } else {                                                                                     \
+      info = joints[body.joint_base + uint(k)];                                                  \
+    }                                                                                            \
+    const vec3 p = pos[k] + (below_l[k] ? moved_l : vec3(0.0)) + (below_r[k] ? moved_r : vec3(0.0)); \
+    const vec3 placed = scaled ? ground + size * (p - ground) : p;                               \
+    write_skin(c * J + uint(k), rot[k], placed, info, scaled, size);                             \
+    if (k == kLeftFoot) lfoot_drawn = placed;                                                    \
+    if (k == kRightFoot) rfoot_drawn = placed;                                                   \
+  }
+  SKIN_LEG(0) SKIN_LEG(1) SKIN_LEG(2) SKIN_LEG(3) SKIN_LEG(4) SKIN_LEG(5) SKIN_LEG(6) SKIN_LEG(7)
+  SKIN_LEG(8) SKIN_LEG(9) SKIN_LEG(10) SKIN_LEG(11) SKIN_LEG(12) SKIN_LEG(13) SKIN_LEG(14) SKIN_LEG(15)
+  SKIN_LEG(16) SKIN_LEG(17) SKIN_LEG(18) SKIN_LEG(19) SKIN_LEG(20) SKIN_LEG(21) SKIN_LEG(22) SKIN_LEG(23)
+  SKIN_LEG(24) SKIN_LEG(25) SKIN_LEG(26) SKIN_LEG(27) SKIN_LEG(28) SKIN_LEG(29) SKIN_LEG(30) SKIN_LEG(31)
 
   // Feedback in the heading frame (inverse of rotateY(heading) about the ground point).
   const float cs = cos(heading), sn = sin(heading);
@@ -179,5 +274,7 @@ void main() {
   const uint contacts = (lf.y < body.stance_height ? 1u : 0u) | (rf.y < body.stance_height ? 2u : 0u);
   feedback[c].left_foot = vec4(lf, phase);
   feedback[c].right_foot = vec4(rf, float(contacts));
+  const vec2 ld = lfoot_drawn.xz - control.xy, rd = rfoot_drawn.xz - control.xy;
+  feedback[c].drawn = vec4(cs * ld.x - sn * ld.y, sn * ld.x + cs * ld.y, cs * rd.x - sn * rd.y, sn * rd.x + cs * rd.y);
   bounds[c] = vec4(centre, float(body.type));
 }

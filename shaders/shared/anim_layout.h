@@ -42,6 +42,7 @@ GPU_CONST(uint, kAnimBindingSkins, 14);     // SkinMatrix skins[c * joint_count 
 GPU_CONST(uint, kAnimBindingFeedback, 15);  // FeedbackGpu feedback[c]
 GPU_CONST(uint, kAnimBindingBounds, 16);    // vec4 bounds[c] = (pelvis world xyz, body type as float)
 GPU_CONST(uint, kAnimBindingGaits, 17);     // float gaits[c]: stride amplitude in [0, 1] (CharacterControl::gait)
+GPU_CONST(uint, kAnimBindingPlants, 18);    // vec4 plants[2 c + foot] = (target x, target z, weight, 0) (CharacterControl::plant)
 
 struct AnimParams {
   uint characters;
@@ -91,8 +92,9 @@ struct CharacterBodyGpu {
 };
 
 struct FeedbackGpu {
-  vec4 left_foot;     // xyz heading frame, w = phase (cycles)
+  vec4 left_foot;     // xyz heading frame, w = phase (cycles): the ankle as the model poses it
   vec4 right_foot;    // xyz heading frame, w = contacts bits (as float)
+  vec4 drawn;         // the ankles' ground points as drawn (plants applied): left x, z, right x, z
 };
 
 struct OscillatorPush {

@@ -153,6 +153,10 @@ CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, const CrowdBodie
     throw std::invalid_argument("blends must hold one weight per character and style");
   left_foot_ = require_joint(model.skeleton, "lfoot");
   right_foot_ = require_joint(model.skeleton, "rfoot");
+  for (int f = 0; f < 2; ++f) {
+    legs_[f] = leg_or_none(model.skeleton, f);
+    if (legs_[f].ankle >= 0) below_[f] = joints_below(model.skeleton, legs_[f].ankle);
+  }
   const size_t n = controls_.size();
   feedback_.resize(n);
   skins_.resize(n * joints);
@@ -238,6 +242,13 @@ void CpuCrowdAnimation::pose_character(int c) {
   translations_[0] = glm::vec3(control.position.x, body_root_height(type, height), control.position.y);
   std::span<glm::mat4> world(world_.data() + size_t(c) * joints, joints);
   forward_kinematics(type.skeleton, rotations_, translations_, glm::mat4(1.0f), world);
+  // The ankles as the model poses them, then the plants (in the unscaled pose: the size below
+  // moves a target given in the world to where it is drawn).
+  const glm::vec3 model_feet[2] = {glm::vec3(world[left_foot_][3]), glm::vec3(world[right_foot_][3])};
+  for (int f = 0; f < 2; ++f)
+    if (control.plant[f].weight > 0.0f)
+      plant_foot(legs_[f], below_[f], body_unscaled_ground(control, body, control.plant[f].target),
+                 control.plant[f].weight, world);
   if (body.height_scale != 1.0f || body.width_scale != 1.0f) {
     const glm::mat4 size = body_scale_matrix(control, body);
     for (glm::mat4& m : world) m = size * m;
@@ -247,14 +258,19 @@ void CpuCrowdAnimation::pose_character(int c) {
 
   // Feet in the heading frame: undo the root's ground position and heading.
   const float cs = std::cos(control.heading), sn = std::sin(control.heading);
-  auto to_heading_frame = [&](const glm::mat4& m) {
-    const glm::vec3 p = glm::vec3(m[3]) - glm::vec3(control.position.x, 0.0f, control.position.y);
+  auto to_heading_frame = [&](glm::vec3 world_point) {
+    const glm::vec3 p = world_point - glm::vec3(control.position.x, 0.0f, control.position.y);
     // Inverse of rotateY(heading): x' = cos x - sin z, z' = sin x + cos z.
     return glm::vec3(cs * p.x - sn * p.z, p.y, sn * p.x + cs * p.z);
   };
   CharacterFeedback& fb = feedback_[c];
-  fb.left_foot = to_heading_frame(world[left_foot_]);
-  fb.right_foot = to_heading_frame(world[right_foot_]);
+  const glm::mat4 size = body_scale_matrix(control, body);
+  fb.left_foot = to_heading_frame(glm::vec3(size * glm::vec4(model_feet[0], 1.0f)));
+  fb.right_foot = to_heading_frame(glm::vec3(size * glm::vec4(model_feet[1], 1.0f)));
+  const glm::vec3 left_drawn = to_heading_frame(glm::vec3(world[left_foot_][3]));
+  const glm::vec3 right_drawn = to_heading_frame(glm::vec3(world[right_foot_][3]));
+  fb.left_drawn = glm::vec2(left_drawn.x, left_drawn.z);
+  fb.right_drawn = glm::vec2(right_drawn.x, right_drawn.z);
   fb.phase = static_cast<float>(drive_.phase(c));
   const float stance = body_stance_height(type, body, rule_.stance_height);
   fb.contacts = (fb.left_foot.y < stance ? kLeftStance : 0u) | (fb.right_foot.y < stance ? kRightStance : 0u);

@@ -14,6 +14,7 @@
 // Heading frame: origin on the ground under the root (the control's position), +Z = the
 // heading, +Y up, metres. A character's world transform is translate(position.x, 0, position.y)
 // * rotateY(heading) applied to the heading frame.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -22,12 +23,22 @@
 #include <glm/glm.hpp>
 
 #include "anim/crowd_bodies.h"
+#include "anim/leg_ik.h"
 #include "anim/oscillator_drive.h"
 #include "anim/synergy_crowd.h"
 #include "anim/synergy_model.h"
 #include "shared/render_layout.h"
 
 namespace crowdsynth {
+
+// A planted foot held in place (foot-contact locomotion, crowd/foot_locomotion.h): the leg's hip
+// and knee turn so that the ankle's ground point moves to lerp(posed ankle, target, weight), its
+// height and the foot's world orientation kept (anim/leg_ik.h: plant_foot). Weight 0: the pose as
+// the model makes it.
+struct FootPlant {
+  glm::vec2 target{0.0f};  // world (x, z), metres
+  float weight = 0.0f;     // in [0, 1]
+};
 
 struct CharacterControl {
   glm::vec2 position{0.0f};  // ground point (x, z) under the root, metres
@@ -36,13 +47,17 @@ struct CharacterControl {
   // Stride amplitude in [0, 1]: the sources' share of the joint angles, x = means + gait x
   // (sum w f); 1 = the style's walk, 0 = standing in the style's mean pose (a walker that stops).
   float gait = 1.0f;
+  FootPlant plant[2];  // left, right
 };
 
-// The contract of a control written into CrowdAnimation::controls(): cadence_hz > 0 and gait in
-// [0, 1]. Its writers keep it (the simulation computes valid values, a recording's reader refuses
+// The contract of a control written into CrowdAnimation::controls(): cadence_hz > 0, gait in
+// [0, 1], plant weights in [0, 1] and plant targets finite. Its writers keep it (the simulation computes valid values, a recording's reader refuses
 // others with an InputError naming the file), so the per-frame steps only assert it.
+inline bool valid_plant(const FootPlant& p) {
+  return p.weight >= 0.0f && p.weight <= 1.0f && std::isfinite(p.target.x) && std::isfinite(p.target.y);
+}
 inline bool valid_control(const CharacterControl& c) {
-  return c.cadence_hz > 0.0f && c.gait >= 0.0f && c.gait <= 1.0f;
+  return c.cadence_hz > 0.0f && c.gait >= 0.0f && c.gait <= 1.0f && valid_plant(c.plant[0]) && valid_plant(c.plant[1]);
 }
 
 enum : uint32_t {
@@ -51,8 +66,14 @@ enum : uint32_t {
 };
 
 struct CharacterFeedback {
+  // The ankles as the model poses them, before the foot plants (CharacterControl::plant): what
+  // the locomotion reads the gait from.
   glm::vec3 left_foot{0.0f};   // left ankle (canonical joint "lfoot") in the heading frame
   glm::vec3 right_foot{0.0f};  // right ankle ("rfoot")
+  // The ankles' ground points (x, z) as drawn (the plants applied), heading frame: what the slip
+  // metrics measure. A plant keeps the ankle's height.
+  glm::vec2 left_drawn{0.0f};
+  glm::vec2 right_drawn{0.0f};
   float phase = 0.0f;          // gait phase, cycles in [0, 1) (0 = left heel strike)
   uint32_t contacts = 0;       // kLeftStance | kRightStance
 };
@@ -170,6 +191,8 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   std::vector<float> standing_;  // standing_root_offsets, per style
   int root_height_dof_ = -1;     // index into the DOFs, -1: none
   int left_foot_ = -1, right_foot_ = -1;
+  LegJoints legs_[2];           // left, right: the plants' legs
+  std::vector<int> below_[2];   // joints_below each ankle
   std::vector<CharacterFeedback> feedback_;
   std::vector<gpu::SkinMatrix> skins_;
   std::vector<float> dofs_;

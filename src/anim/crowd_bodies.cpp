@@ -63,4 +63,13 @@ glm::mat4 body_scale_matrix(const CharacterControl& control, const CharacterBody
   return glm::translate(glm::mat4(1.0f), g) * m * glm::translate(glm::mat4(1.0f), -g);
 }
 
+glm::vec2 body_unscaled_ground(const CharacterControl& control, const CharacterBody& body, glm::vec2 world) {
+  if (body.height_scale == 1.0f && body.width_scale == 1.0f) return world;
+  // M = h (I + (w - 1) l l^T) on x/z (l the unit lateral axis): M^-1 = (I + (1 / w - 1) l l^T) / h.
+  const float h = body.height_scale, w = body.width_scale;
+  const glm::vec2 lateral(std::cos(control.heading), -std::sin(control.heading));
+  const glm::vec2 d = world - control.position;
+  return control.position + (d + (1.0f / w - 1.0f) * glm::dot(lateral, d) * lateral) / h;
+}
+
 }  // namespace crowdsynth

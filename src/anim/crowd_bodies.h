@@ -50,6 +50,9 @@ CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4>
 // The world-space size transform of a character standing at `control` (identity at scale 1):
 // translate(ground) * rotateY(heading) * diag(h w, h, h) * rotateY(-heading) * translate(-ground).
 glm::mat4 body_scale_matrix(const CharacterControl& control, const CharacterBody& body);
+// The inverse of body_scale_matrix on the ground: the point (x, z) of the unscaled pose that the
+// size moves to `world` (x, z). `world` itself for a body of scale 1.
+glm::vec2 body_unscaled_ground(const CharacterControl& control, const CharacterBody& body, glm::vec2 world);
 
 // A type's root height and stance threshold for the animated canonical root height `height`
 // and canonical stance height `stance`, for one character (scaled by its height_scale).

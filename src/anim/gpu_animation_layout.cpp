@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "anim/leg_ik.h"
 #include "anim/oscillator_drive.h"
 #include "base/input_error.h"
 
@@ -221,14 +222,15 @@ GpuAnimationSizes gpu_animation_sizes(const SynergyModel& model) {
           sizeof(gpu::FeedbackGpu),
           sizeof(glm::vec4),
           sizeof(gpu::CharacterBodyGpu),
-          sizeof(float)};
+          sizeof(float),
+          2 * sizeof(glm::vec4)};
 }
 
 uint64_t gpu_animation_bytes_per_character(const SynergyModel& model, uint32_t frames_in_flight) {
   const GpuAnimationSizes s = gpu_animation_sizes(model);
   // state + stage A + stage B + sums (same size each), per-slot controls/blends/readback.
   return 4 * s.state + s.dofs + s.skins + s.feedback + s.bounds + s.bodies +
-         frames_in_flight * (s.controls + s.blends + s.gaits + s.feedback);
+         frames_in_flight * (s.controls + s.blends + s.gaits + s.plants + s.feedback);
 }
 
 uint64_t gpu_animation_max_characters(const SynergyModel& model, uint32_t frames_in_flight,
@@ -266,6 +268,11 @@ GpuAnimationLayout build_gpu_animation_layout(const SynergyModel& model, const C
   pack_bodies(model, bodies, limits, out);
   out.left_foot = find_joint(model.skeleton, "lfoot");
   out.right_foot = find_joint(model.skeleton, "rfoot");
+  const LegJoints left = leg_or_none(model.skeleton, 0), right = leg_or_none(model.skeleton, 1);
+  out.left_hip = left.hip;
+  out.left_knee = left.knee;
+  out.right_hip = right.hip;
+  out.right_knee = right.knee;
   out.params = make_params(model, out);
 
   // y then y', on the limit cycle at the character's phase (the CPU drive's start; the GPU

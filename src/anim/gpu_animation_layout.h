@@ -29,12 +29,12 @@ struct GpuAnimationLimits {
 
 // Bytes per character of each per-character buffer.
 struct GpuAnimationSizes {
-  uint64_t controls, blends, state, dofs, skins, feedback, bounds, bodies, gaits;
+  uint64_t controls, blends, state, dofs, skins, feedback, bounds, bodies, gaits, plants;
 };
 GpuAnimationSizes gpu_animation_sizes(const SynergyModel& model);
 // Device bytes per character of all per-character buffers: oscillator state, RK4 stages and sums,
 // DOFs, skin matrices, feedback, bounds, bodies, and per frame slot the controls, blends,
-// stride amplitudes and feedback readback.
+// stride amplitudes, foot plants and feedback readback.
 uint64_t gpu_animation_bytes_per_character(const SynergyModel& model, uint32_t frames_in_flight);
 // The most characters whose largest buffer fits the storage-buffer range and whose total fits
 // 3/4 of the device-local heap (where known).
@@ -48,6 +48,8 @@ struct GpuAnimationLayout {
   uint32_t root_joint = 0;                 // the joint of the root rotation (and height) DOFs
   uint32_t root_height_dof = 0;            // DOF group + 1 whose w is the root height, 0 = none
   uint32_t left_foot = 0, right_foot = 0;  // joints "lfoot", "rfoot"
+  // The plants' legs (leg_or_none): "lfemur", "ltibia", "rfemur", "rtibia"; -1 without legs.
+  int32_t left_hip = -1, left_knee = -1, right_hip = -1, right_knee = -1;
   ContactRule rule;                        // contact_rule(model)
   std::vector<int> group_of_joint;         // joint -> DOF group, -1 where the joint has no DOFs
   std::vector<uint32_t> dof_slot;  // DOF d -> float index group * 4 + channel in a character's DOFs

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -45,6 +46,15 @@ LegJoints find_leg(const Skeleton& skeleton, int side) {
   return leg;
 }
 
+LegJoints leg_or_none(const Skeleton& skeleton, int side) {
+  const std::string p = side == 0 ? "l" : "r";
+  const LegJoints leg{skeleton.find(p + "femur"), skeleton.find(p + "tibia"), skeleton.find(p + "foot")};
+  if (leg.hip < 0 || leg.knee < 0 || leg.ankle < 0 || skeleton.parents[size_t(leg.knee)] != leg.hip ||
+      skeleton.parents[size_t(leg.ankle)] != leg.knee)
+    return LegJoints{};
+  return leg;
+}
+
 glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg,
                        std::span<const glm::mat4> world, glm::vec3 target,
                        std::span<glm::quat> local_rotations) {
@@ -81,6 +91,51 @@ glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg,
   local_rotations[size_t(leg.knee)] = glm::normalize(glm::inverse(hip_w) * knee_w);
   local_rotations[size_t(leg.ankle)] = glm::normalize(glm::inverse(knee_w) * ankle_w);
   return h + swing * from;
+}
+
+std::vector<int> joints_below(const Skeleton& skeleton, int joint) {
+  std::vector<int> out;
+  std::vector<uint8_t> in(size_t(skeleton.joint_count()), 0);
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    const int p = skeleton.parents[size_t(j)];
+    if (j == joint || (p >= 0 && in[size_t(p)])) {
+      in[size_t(j)] = 1;
+      out.push_back(j);
+    }
+  }
+  return out;
+}
+
+glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2 target, float weight,
+                     std::span<glm::mat4> world) {
+  if (leg.hip < 0) return glm::vec3(0.0f);
+  glm::mat4& hip = world[size_t(leg.hip)];
+  glm::mat4& knee = world[size_t(leg.knee)];
+  const glm::vec3 h(hip[3]), k(knee[3]), a(world[size_t(leg.ankle)][3]);
+  if (!(weight > 0.0f)) return a;
+  const glm::vec3 goal(a.x + weight * (target.x - a.x), a.y, a.z + weight * (target.y - a.z));
+  const glm::vec3 thigh = h - k, shin = a - k;
+  const float l1 = glm::length(thigh), l2 = glm::length(shin);
+  if (!(l1 > 1e-6f) || !(l2 > 1e-6f)) return a;
+  const float lo = std::abs(l1 - l2) + 1e-4f, hi = (l1 + l2) * (1.0f - 1e-4f);
+  const float d = std::clamp(glm::length(goal - h), lo, hi);
+  glm::vec3 axis = glm::cross(shin, thigh);
+  if (glm::length(axis) < 1e-8f * l1 * l2) axis = glm::vec3(hip[0]);  // straight leg: the femur's x axis
+  axis = glm::normalize(axis);
+  const float now = std::acos(std::clamp(glm::dot(thigh, shin) / (l1 * l2), -1.0f, 1.0f));
+  const float want = std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0f * l1 * l2), -1.0f, 1.0f));
+  const glm::quat bend = glm::angleAxis(now - want, axis);
+  const glm::vec3 ankle_bent = k + bend * shin;
+  const glm::quat swing = turn_between(ankle_bent - h, goal - h);
+  const glm::mat3 turn_hip = glm::mat3_cast(swing), turn_knee = glm::mat3_cast(glm::normalize(swing * bend));
+  const glm::vec3 ankle = h + swing * (ankle_bent - h);
+  const glm::mat3 hip_rot = turn_hip * glm::mat3(hip), knee_rot = turn_knee * glm::mat3(knee);
+  hip = glm::mat4(glm::vec4(hip_rot[0], 0.0f), glm::vec4(hip_rot[1], 0.0f), glm::vec4(hip_rot[2], 0.0f), hip[3]);
+  knee = glm::mat4(glm::vec4(knee_rot[0], 0.0f), glm::vec4(knee_rot[1], 0.0f), glm::vec4(knee_rot[2], 0.0f),
+                   glm::vec4(h + swing * (k - h), 1.0f));
+  const glm::vec3 moved = ankle - a;
+  for (int j : below) world[size_t(j)][3] += glm::vec4(moved, 0.0f);
+  return ankle;
 }
 
 }  // namespace crowdsynth

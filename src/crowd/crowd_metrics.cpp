@@ -165,11 +165,12 @@ void CrowdMetrics::feet_sample(const CrowdSimulation& sim) {
   const std::span<const CharacterFeedback> fb = sim.feedback();
   const std::span<const CharacterControl> posed = sim.posed();
   for (size_t c = 0; c < n; ++c) {
-    const glm::vec3 feet[2] = {fb[c].left_foot, fb[c].right_foot};
+    const glm::vec3 model[2] = {fb[c].left_foot, fb[c].right_foot};
+    const glm::vec2 drawn[2] = {fb[c].left_drawn, fb[c].right_drawn};  // the plants applied
     const int stance = sim.locomotion().stance(int(c));
     for (int f = 0; f < 2; ++f) {
-      r_.min_ankle_height = std::min(r_.min_ankle_height, double(feet[f].y));
-      const glm::vec2 w = world_of(posed[c], feet[f]);
+      r_.min_ankle_height = std::min(r_.min_ankle_height, double(model[f].y));
+      const glm::vec2 w = world_of(posed[c], glm::vec3(drawn[f].x, model[f].y, drawn[f].y));
       if (have_prev_) {
         const uint32_t bit = f == 0 ? kLeftStance : kRightStance;
         const double d = glm::length(w - prev_foot_[f][c]);

@@ -95,7 +95,7 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
       anim_(animation),
       options_(options),
       navigation_(scene.navigation, options.threads),
-      locomotion_(setup.count(), options.feedback_lag),
+      locomotion_(setup.count(), options.feedback_lag, float(scene.dt), options.smoothing),
       coupling_(scene, setup.group_of, model.oscillator, int(model.sources)),
       styles_(int(model.styles.size())),
       steer_every_(steer_interval(scene.navigation.steer_hz, scene.dt)) {
@@ -347,7 +347,10 @@ void CrowdSimulation::separate_bodies(std::span<CharacterControl> controls) {
   for (int c = 0; c < n; ++c) {
     const size_t i = size_t(c);
     const glm::vec2 moved = next_[i] - controls[i].position;
-    if (moved.x != 0.0f || moved.y != 0.0f) locomotion_.shift_anchor(c, moved);
+    if (moved.x != 0.0f || moved.y != 0.0f) {
+      locomotion_.shift_anchor(c, moved);
+      for (FootPlant& p : controls[i].plant) p.target += moved;
+    }
     position_[i] = next_[i];
     controls[i].position = next_[i];
   }
@@ -401,7 +404,8 @@ void CrowdSimulation::step() {
     // Cadence: the blend's, times the character's jitter and the following factor.
     const float cadence = blend_cadence(model_, row) * setup_.cadence_factor[i] * follow_[i] * cadence_pace;
     // Root from the planted foot.
-    const glm::vec2 next = locomotion_.next_position(c, heading_[i], position_[i]);
+    FootPlant plant[2];
+    const glm::vec2 next = locomotion_.place(c, heading_[i], position_[i], plant);
     // Velocity for the predictive term: the planned one, cadence x the blend's stride (style speed
     // x cycle duration) along the heading. The root's own velocity ripples with the gait (0.1 to
     // 1.6 m/s within a step for the straight style), and predicting from it throws co-walking
@@ -411,7 +415,7 @@ void CrowdSimulation::step() {
       stride += row[size_t(s)] * model_.styles[size_t(s)].speed * model_.styles[size_t(s)].cycle_duration;
     velocity_[i] = stride * cadence * gait * forward(heading_[i]);
     next_[i] = next;
-    controls[i] = CharacterControl{next, heading_[i], cadence, gait};
+    controls[i] = CharacterControl{next, heading_[i], cadence, gait, {plant[0], plant[1]}};
   }
   separate_bodies(controls);
   ++steps_;

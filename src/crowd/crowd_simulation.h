@@ -12,7 +12,8 @@
 //      (NavigationParams::slow_*) and on the way into a goal the walker stops at
 //      (SceneGroup::on_arrival); a walker late on its route steers harder for its goal and
 //      pushes on (urgency, crowd_simulation.cpp);
-//   4. locomotion: the root placed from the planted foot (FootLocomotion), then the bodies kept
+//   4. locomotion: the root placed from the planted foot on a smoothed path, the planted foot held
+//      by the stance leg's IK (FootLocomotion::place, CharacterControl::plant), then the bodies kept
 //      apart (BodySeparation: no two closer than the sum of their radii, none in an obstacle);
 //   5. the coupling graph rebuilt every scene.coupling.rebuild_every seconds;
 //   6. animation.step(dt), then its feedback taken in.
@@ -40,6 +41,7 @@ struct SimulationOptions {
   int threads = 1;       // navigation worker threads (results are identical for any count)
   NavigationTerms terms; // for tests: switch navigation terms off
   bool separate = true;  // for tests: false leaves the bodies' separation out (step 4)
+  RootSmoothing smoothing;  // the steady pelvis (foot_locomotion.h); tau 0: the root anchored to the planted foot
 };
 
 // The steps between two evaluations of the navigation dynamics at steer_hz (Hz) with steps of

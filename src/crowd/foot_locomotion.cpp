@@ -1,13 +1,28 @@
 #include "crowd/foot_locomotion.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace crowdsynth {
 
-FootLocomotion::FootLocomotion(int count, int feedback_lag) : lag_(feedback_lag) {
+FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmoothing smoothing)
+    : lag_(feedback_lag), dt_(dt), smoothing_(smoothing) {
   if (count < 0) throw std::invalid_argument("locomotion: negative character count");
   if (feedback_lag != 0 && feedback_lag != 1) throw std::invalid_argument("locomotion: feedback lag must be 0 or 1");
+  if (!(dt > 0.0f) || !std::isfinite(dt)) throw std::invalid_argument("locomotion: the step must be > 0 s");
+  if (!(smoothing.tau >= 0.0f) || !(smoothing.pull >= 0.0f) || !(smoothing.release > 0.0f) ||
+      !(smoothing.max_gap >= 0.0f) || !std::isfinite(smoothing.tau) || !std::isfinite(smoothing.pull) ||
+      !std::isfinite(smoothing.release) || !std::isfinite(smoothing.max_gap))
+    throw std::invalid_argument("locomotion: root smoothing needs tau >= 0, pull >= 0, release > 0 and max_gap >= 0");
   const size_t n = size_t(count);
+  stage1_.assign(n, glm::vec2(0.0f));
+  stage2_.assign(n, glm::vec2(0.0f));
+  offset_[0].assign(n, glm::vec2(0.0f));
+  offset_[1].assign(n, glm::vec2(0.0f));
+  placed_.assign(n, 0);
+  released_.assign(n, FootPlant{});
+  released_foot_.assign(n, -1);
   stance_.assign(n, -1);
   anchor_.assign(n, glm::vec2(0.0f));
   for (int f = 0; f < 2; ++f) {
@@ -48,25 +63,73 @@ void FootLocomotion::observe(std::span<const CharacterFeedback> feedback, std::s
       if (v_other < v_cur && (down[o] || feet[o].y <= feet[s].y)) next = o;
     }
     if (next != s) {
-      if (s >= 0) ++events_;
+      if (s >= 0) {
+        ++events_;
+        released_[c] = FootPlant{anchor_[c], 1.0f};
+        released_foot_[c] = int8_t(s);
+      }
       stance_[c] = int8_t(next);
-      anchor_[c] = world_of(posed[c], feet[next]);
+      // Where the foot is drawn (a foot let go a moment ago may still be held off its model place).
+      const glm::vec2 drawn = next == 0 ? fb.left_drawn : fb.right_drawn;
+      anchor_[c] = world_of(posed[c], glm::vec3(drawn.x, 0.0f, drawn.y));
     }
   }
+}
+
+glm::vec2 FootLocomotion::extrapolated(size_t i, int foot) const {
+  const float h = float(lag_ + 1);
+  const glm::vec2 f0 = last_[foot][i], f1 = prev_[foot][i], f2 = prev2_[foot][i];
+  if (samples_[i] >= 3)  // Newton form of the quadratic through the last three samples
+    return f0 + h * (f0 - f1) + 0.5f * h * (h + 1.0f) * (f0 - 2.0f * f1 + f2);
+  if (samples_[i] == 2) return f0 + h * (f0 - f1);
+  return f0;
 }
 
 glm::vec2 FootLocomotion::next_position(int c, float heading, glm::vec2 fallback) const {
   const size_t i = size_t(c);
   const int s = stance_[i];
   if (s < 0) return fallback;
-  const float h = float(lag_ + 1);
-  const glm::vec2 f0 = last_[s][i], f1 = prev_[s][i], f2 = prev2_[s][i];
-  glm::vec2 foot = f0;
-  if (samples_[i] >= 3)  // Newton form of the quadratic through the last three samples
-    foot = f0 + h * (f0 - f1) + 0.5f * h * (h + 1.0f) * (f0 - 2.0f * f1 + f2);
-  else if (samples_[i] == 2)
-    foot = f0 + h * (f0 - f1);
-  return anchor_[i] - heading_to_world(heading, foot);
+  return anchor_[i] - heading_to_world(heading, extrapolated(i, s));
+}
+
+glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, FootPlant (&plant)[2]) {
+  const size_t i = size_t(c);
+  plant[0] = plant[1] = FootPlant{};
+  const int s = stance_[i];
+  if (s < 0) return root;
+  if (smoothing_.tau <= 0.0f) return next_position(c, heading, root);
+  const glm::vec2 off[2] = {heading_to_world(heading, extrapolated(i, 0)),
+                            heading_to_world(heading, extrapolated(i, 1))};
+  const glm::vec2 anchored = anchor_[i] - off[s];
+  glm::vec2 next = anchored;
+  if (placed_[i] >= 1) {
+    // The anchored root's velocity with the anchor held: its offset from the foot changed.
+    const glm::vec2 v = (offset_[size_t(s)][i] - off[s]) / dt_;
+    if (placed_[i] == 1) {
+      stage1_[i] = stage2_[i] = v;
+      placed_[i] = 2;
+    }
+    const float a = 1.0f - std::exp(-dt_ / smoothing_.tau);
+    stage1_[i] += a * (v - stage1_[i]);
+    stage2_[i] += a * (stage1_[i] - stage2_[i]);
+    const glm::vec2 predicted = root + dt_ * stage2_[i];
+    next = predicted + (1.0f - std::exp(-dt_ * smoothing_.pull)) * (anchored - predicted);
+    // The gap the stance leg takes up stays within max_gap: beyond, the root follows the foot.
+    const glm::vec2 gap = anchored - next;
+    const float g = glm::length(gap);
+    if (g > smoothing_.max_gap) next = anchored - gap * (smoothing_.max_gap / g);
+  } else {
+    placed_[i] = 1;
+  }
+  offset_[0][i] = off[0];
+  offset_[1][i] = off[1];
+  plant[s] = FootPlant{anchor_[i], 1.0f};
+  const int r = released_foot_[i];
+  if (r >= 0 && r != s && released_[i].weight > 0.0f) {
+    released_[i].weight = std::max(0.0f, released_[i].weight - dt_ / smoothing_.release);
+    plant[r] = released_[i];
+  }
+  return next;
 }
 
 }  // namespace crowdsynth

@@ -44,11 +44,32 @@ inline glm::vec2 world_of(const CharacterControl& control, const glm::vec3& p) {
   return control.position + heading_to_world(control.heading, glm::vec2(p.x, p.z));
 }
 
+// A steady pelvis (place()): the root anchored to the planted foot copies the synthesized stance
+// ankle's uneven travel under the hip (1.5-1.7 m/s early and late in a stance, 0.25 m/s at mid
+// stance for the straight style: docs/feet.md), so the pelvis surged. place() moves the root at
+// the anchored root's velocity low-passed by two first-order stages of time constant `tau`,
+// plus `pull` (1/s) times the gap between the anchored root and that prediction, and the
+// stance leg's IK (CharacterControl::plant) holds the planted foot on its anchor meanwhile. The
+// gap starts at zero at every contact event (the new anchor is where the foot is drawn), so it
+// stays within what a leg takes up (measured: docs/feet.md), and never exceeds `max_gap`. The foot
+// that hands over is let go over `release` seconds; the next anchor is where that foot is drawn.
+// tau 0: the root is the anchored root and nothing is planted.
+struct RootSmoothing {
+  // Measured on the default scene (pelvis ripple straight / brisk / veer_right, max anchored slip):
+  // tau 0.2, pull 2: 0.43 / 0.38 / 0.43, 17 mm; 0.3, 1: 0.35 / 0.32 / 0.43, 28 mm; these: 0.30 /
+  // 0.23 / 0.36, 23 mm. max_gap 0.08 held the root to the foot too often (0.55 / 0.62 / 0.62).
+  float tau = 0.4f;       // seconds, >= 0
+  float pull = 1.0f;      // 1/s, >= 0
+  float release = 0.15f;  // seconds, > 0
+  float max_gap = 0.15f;  // metres, >= 0: the most the stance leg takes up (the root follows beyond)
+};
+
 class FootLocomotion {
  public:
-  // feedback_lag: 0 when feedback() after step k is of step k (CPU), 1 when it is of step k-1.
-  // Throws std::invalid_argument for count < 0 or a lag other than 0 or 1.
-  FootLocomotion(int count, int feedback_lag);
+  // feedback_lag: 0 when feedback() after step k is of step k (CPU), 1 when it is of step k-1;
+  // dt: the step (seconds, > 0). Throws std::invalid_argument for count < 0, a lag other than 0
+  // or 1, a dt <= 0 or smoothing values out of range.
+  FootLocomotion(int count, int feedback_lag, float dt = 1.0f / 60.0f, RootSmoothing smoothing = {});
 
   // Takes in the feedback now available and the controls that produced it (the controls of the
   // step the feedback is of). Updates stance feet and anchors. Allocates nothing.
@@ -58,9 +79,17 @@ class FootLocomotion {
   // character's stance foot is known (its second feedback sample).
   glm::vec2 next_position(int c, float heading, glm::vec2 fallback) const;
 
+  // Root position for the next step of character c at heading `heading`, its root being `root`
+  // now, with the steady-pelvis smoothing (RootSmoothing); writes the plants that hold its feet
+  // meanwhile into `plant` (left, right). Call once per character and step. Allocates nothing.
+  glm::vec2 place(int c, float heading, glm::vec2 root, FootPlant (&plant)[2]);
+
   // Moves character c's anchor by `d` (world metres): the body separation moved its root by d,
   // and the planted foot goes with it (a slip of |d|, counted by the metrics).
-  void shift_anchor(int c, glm::vec2 d) { anchor_[size_t(c)] += d; }
+  void shift_anchor(int c, glm::vec2 d) {
+    anchor_[size_t(c)] += d;
+    released_[size_t(c)].target += d;
+  }
 
   int feedback_lag() const { return lag_; }
   int stance(int c) const { return stance_[size_t(c)]; }          // 0 left, 1 right, -1 none yet
@@ -68,11 +97,24 @@ class FootLocomotion {
   int64_t contact_events() const { return events_; }              // stance changes so far
 
  private:
+  // Foot `foot` of character i in the heading frame, extrapolated over the feedback horizon.
+  glm::vec2 extrapolated(size_t i, int foot) const;
+
   int lag_;
   std::vector<int8_t> stance_;
   std::vector<glm::vec2> anchor_;
   std::vector<glm::vec2> last_[2], prev_[2], prev2_[2];  // per foot: last three heading-frame (x, z) samples
   std::vector<uint8_t> samples_;  // feedback samples seen (saturates at 3)
+  // place(): the low-passed anchored-root velocity (two stages), each foot's world offset from
+  // the root at the last place() (anchor - root if that foot were planted), and the foot let go
+  // at the last contact event (target: its anchor; weight falling to 0 over smoothing.release).
+  float dt_;
+  RootSmoothing smoothing_;
+  std::vector<glm::vec2> stage1_, stage2_;
+  std::vector<glm::vec2> offset_[2];
+  std::vector<uint8_t> placed_;  // 0: no place() with a known stance yet, 1: offsets known, 2: velocity known
+  std::vector<FootPlant> released_;
+  std::vector<int8_t> released_foot_;
   int64_t events_ = 0;
 };
 

@@ -22,7 +22,7 @@ namespace crowdsynth {
 
 static_assert(sizeof(gpu::AnimParams) == 24 * 4);
 static_assert(sizeof(gpu::JointInfo) == 80);
-static_assert(sizeof(gpu::FeedbackGpu) == 32);
+static_assert(sizeof(gpu::FeedbackGpu) == 48);
 static_assert(sizeof(gpu::CharacterBodyGpu) == 32);
 static_assert(offsetof(gpu::CharacterBodyGpu, stance_height) == 24);
 
@@ -63,6 +63,10 @@ std::vector<vk::SpecializationValue> fk_constants(const SynergyModel& model, con
   constants.push_back({36, layout.left_foot});
   constants.push_back({37, layout.right_foot});
   constants.push_back({38, layout.root_height_dof});
+  constants.push_back({39, static_cast<uint32_t>(layout.left_hip)});
+  constants.push_back({40, static_cast<uint32_t>(layout.left_knee)});
+  constants.push_back({41, static_cast<uint32_t>(layout.right_hip)});
+  constants.push_back({42, static_cast<uint32_t>(layout.right_knee)});
   for (uint32_t k = 0; k < joints; ++k)
     constants.push_back({64 + k, static_cast<uint32_t>(layout.group_of_joint[k] + 1)});
   if (body_types == 1) {  // the joint table as constants (anim_fk.comp)
@@ -192,6 +196,7 @@ void GpuCrowdAnimation::create_state_buffers() {
     slot.controls = vk::Buffer(ctx_, n * sz.controls, kStorage, vk::MemoryUse::Upload, "controls");
     slot.blends = vk::Buffer(ctx_, n * sz.blends, kStorage, vk::MemoryUse::Upload, "blends");
     slot.gaits = vk::Buffer(ctx_, n * sz.gaits, kStorage, vk::MemoryUse::Upload, "stride amplitudes");
+    slot.plants = vk::Buffer(ctx_, n * sz.plants, kStorage, vk::MemoryUse::Upload, "foot plants");
     slot.feedback_readback = vk::Buffer(ctx_, n * sz.feedback, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                         vk::MemoryUse::Readback, "feedback readback");
     slot.params = vk::Buffer(ctx_, sizeof(gpu::AnimParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
@@ -208,7 +213,7 @@ void GpuCrowdAnimation::create_state_buffers() {
 void GpuCrowdAnimation::create_pipelines(const GpuAnimationLayout& layout, size_t body_types) {
   const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
   std::vector<vk::DescriptorBinding> bindings = {{gpu::kAnimBindingParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, cs}};
-  for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingGaits; ++b) {
+  for (uint32_t b = gpu::kAnimBindingControls; b <= gpu::kAnimBindingPlants; ++b) {
     const bool uniform = b == gpu::kAnimBindingStyleData || b == gpu::kAnimBindingJoints;
     bindings.push_back({b,
                         b == gpu::kAnimBindingLut ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER
@@ -248,7 +253,8 @@ void GpuCrowdAnimation::write_descriptors(FrameSlotResources& slot) const {
                          {gpu::kAnimBindingSkins, sb, skins_.get()},
                          {gpu::kAnimBindingFeedback, sb, feedback_gpu_.get()},
                          {gpu::kAnimBindingBounds, sb, bounds_.get()},
-                         {gpu::kAnimBindingGaits, sb, slot.gaits.get()}});
+                         {gpu::kAnimBindingGaits, sb, slot.gaits.get()},
+                         {gpu::kAnimBindingPlants, sb, slot.plants.get()}});
   vk::write_image_descriptor(ctx_, slot.set, gpu::kAnimBindingLut, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                              lut_image_.view(), lut_sampler_.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
@@ -338,6 +344,8 @@ void GpuCrowdAnimation::read_feedback(FrameSlotResources& slot) {
     f.right_foot = glm::vec3(src[c].right_foot);
     f.phase = src[c].left_foot.w;
     f.contacts = static_cast<uint32_t>(src[c].right_foot.w);
+    f.left_drawn = glm::vec2(src[c].drawn.x, src[c].drawn.y);
+    f.right_drawn = glm::vec2(src[c].drawn.z, src[c].drawn.w);
   }
 }
 
@@ -371,11 +379,14 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot_index, dou
   // Controls and blends of this step.
   glm::vec4* controls = slot.controls.mapped_as<glm::vec4>();
   float* gaits = slot.gaits.mapped_as<float>();
+  glm::vec4* plants = slot.plants.mapped_as<glm::vec4>();
   for (int c = 0; c < characters_; ++c) {
     const CharacterControl& control = controls_[c];
     assert(valid_control(control));
     controls[c] = glm::vec4(control.position, control.heading, control.cadence_hz);
     gaits[c] = control.gait;
+    for (int f = 0; f < 2; ++f)
+      plants[2 * c + f] = glm::vec4(control.plant[f].target, control.plant[f].weight, 0.0f);
   }
   std::memcpy(slot.blends.mapped(), blends_.data(), blends_.size() * sizeof(float));
   *slot.params.mapped_as<gpu::AnimParams>() = params_;

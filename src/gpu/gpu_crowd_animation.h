@@ -122,7 +122,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   // The buffers and descriptor set of one frame slot: written by the host while recording the
   // slot (whose previous submission has completed), read by that slot's passes.
   struct FrameSlotResources {
-    vk::Buffer controls, blends, gaits;  // this step's controls, style weights, stride amplitudes
+    vk::Buffer controls, blends, gaits, plants;  // this step's controls, style weights, stride amplitudes, foot plants
     vk::Buffer feedback_readback;        // the feedback copy of the slot's last step
     bool has_feedback = false;           // feedback_readback holds a step not yet read
     VkDescriptorSet set = VK_NULL_HANDLE;

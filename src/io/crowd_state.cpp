@@ -148,13 +148,18 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
                            std::to_string(header_.frames));
   if (frame.controls.size() != n || frame.blends.size() != n * header_.styles ||
       frame.y.size() != n * header_.sources || frame.ydot.size() != n * header_.sources ||
-      (!frame.gait.empty() && frame.gait.size() != n))
+      (!frame.gait.empty() && frame.gait.size() != n) || (!frame.plants.empty() && frame.plants.size() != 6 * n))
     throw std::logic_error("state writer: frame sizes do not match the header");
   if (header_.version < 4)
     for (float g : frame.gait)
       if (g != 1.0f)
         throw std::logic_error("state writer: version " + std::to_string(header_.version) +
                                " cannot record a stride amplitude other than 1");
+  if (header_.version < 5)
+    for (size_t i = 2; i < frame.plants.size(); i += 3)
+      if (frame.plants[i] != 0.0f)
+        throw std::logic_error("state writer: version " + std::to_string(header_.version) +
+                               " cannot record a foot plant");
   float* r = scratch_.data();
   for (int k = 0; k < 3; ++k) r[k] = frame.camera_position[k];
   for (int k = 0; k < 3; ++k) r[3 + k] = frame.camera_target[k];
@@ -173,6 +178,13 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
       std::fill(r, r + n, 1.0f);
     else
       std::memcpy(r, frame.gait.data(), n * sizeof(float));
+    r += n;
+  }
+  if (header_.version >= 5) {
+    if (frame.plants.empty())
+      std::fill(r, r + 6 * n, 0.0f);
+    else
+      std::memcpy(r, frame.plants.data(), 6 * n * sizeof(float));
   }
   check_frame(header_, scratch_.data(), added_, path_.string());
   out_.write(reinterpret_cast<const char*>(scratch_.data()),

@@ -3,11 +3,11 @@
 // output frame, everything the GPU animation's mix + FK passes and the renderer need to draw that
 // frame without re-simulating it.
 //
-// File layout, version 4 (little-endian, no padding; every float is IEEE-754 binary32, the exact
+// File layout, version 5 (little-endian, no padding; every float is IEEE-754 binary32, the exact
 // value the GPU consumes, so nothing narrower would reproduce the frames bit for bit):
 //   offset  size  field
 //        0     8  magic "CSSTATE1" (the format family; the version field tells the layout)
-//        8     4  u32 version (4; versions 1 .. 3 are still read, see below)
+//        8     4  u32 version (5; versions 1 .. 4 are still read, see below)
 //       12     4  u32 header bytes (80)
 //       16     4  u32 characters        (1 .. 1,000,000)
 //       20     4  u32 styles            (1 .. 64, the model's styles)
@@ -34,10 +34,15 @@
 //                   characters x styles f32 blend weights (finite, >= 0)
 //                   characters x sources f32 oscillator y, then the same for y' (finite)
 //                   characters x f32 stride amplitude (CharacterControl::gait, in [0, 1])
+//                   characters x 6 f32 foot plants (CharacterControl::plant): left target x, z,
+//                                 weight, right target x, z, weight (targets finite, within
+//                                 +-1e6 m; weights in [0, 1])
 //                   u32 CRC-32 of the frame's floats
 // The file size must be exactly the sum of the parts. Frames have a fixed size, so a range render
 // seeks straight to its first frame; a damaged byte is refused naming the header, the preamble
-// (tints, character files, bodies) or the frame. Version 3 is the same without the stride
+// (tints, character files, bodies) or the frame. Version 4 is the same without the foot plants
+// (no foot is planted: the roots of a version-4 file were anchored to the feet). Version 3 is
+// version 4 without the stride
 // amplitudes (every character walks at amplitude 1). Version 2 is the same without the checksums
 // (header bytes 72, no CRC after a frame). Version 1 is version 2 without offsets 64 .. 71 (header
 // bytes 64), the character files and the bodies: every character wears the humanoid at scale 1.
@@ -53,7 +58,7 @@
 
 namespace crowdsynth {
 
-inline constexpr uint32_t kCrowdStateVersion = 4;
+inline constexpr uint32_t kCrowdStateVersion = 5;
 inline constexpr uint32_t kCrowdStateHeaderBytesV1 = 64;
 inline constexpr uint32_t kCrowdStateHeaderBytesV2 = 72;
 inline constexpr uint32_t kCrowdStateHeaderBytes = 80;
@@ -105,6 +110,10 @@ struct CrowdStateFrame {
   // characters: stride amplitudes (CharacterControl::gait); a writer takes empty as all 1, and a
   // version below 4 can only record 1; a reader of those versions gives all 1.
   std::vector<float> gait;
+  // characters x 6: left target x, z, weight, right target x, z, weight (CharacterControl::plant);
+  // a writer takes empty as no plants, and a version below 5 can only record weights 0; a reader
+  // of those versions gives all 0.
+  std::vector<float> plants;
 };
 
 // Bytes of one frame record (h.version's layout: version 3 adds the record's checksum).

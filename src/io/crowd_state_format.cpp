@@ -25,7 +25,8 @@ std::string hex32(uint32_t v) {
 
 uint64_t floats_per_frame(const CrowdStateHeader& h) {
   return 7 + uint64_t(h.characters) *
-                 (4 + uint64_t(h.styles) + 2 * uint64_t(h.sources) + (h.version >= 4 ? 1 : 0));
+                 (4 + uint64_t(h.styles) + 2 * uint64_t(h.sources) + (h.version >= 4 ? 1 : 0) +
+                  (h.version >= 5 ? 6 : 0));
 }
 
 void check_header(const CrowdStateHeader& h, const std::string& source) {
@@ -123,6 +124,20 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
       if (!(gait[c] >= 0.0f && gait[c] <= 1.0f))
         throw InputError(where + "character " + std::to_string(c) + ": stride amplitude " +
                          fmt(gait[c]) + " is not in [0, 1]");
+  }
+  if (h.version >= 5) {
+    const float* plants = osc + 2 * n * h.sources + n;
+    for (size_t c = 0; c < n; ++c)
+      for (int f = 0; f < 2; ++f) {
+        const float* p = plants + 6 * c + 3 * size_t(f);
+        const std::string who = where + "character " + std::to_string(c) + ": " + (f == 0 ? "left" : "right") +
+                                " foot plant ";
+        for (int k = 0; k < 2; ++k)
+          if (!std::isfinite(p[k]) || std::abs(p[k]) > kMaxStateCoordinate)
+            throw InputError(who + "target " + fmt(p[k]) + " is not finite or beyond +-1e6 m");
+        if (!(p[2] >= 0.0f && p[2] <= 1.0f))
+          throw InputError(who + "weight " + fmt(p[2]) + " is not in [0, 1]");
+      }
   }
 }
 

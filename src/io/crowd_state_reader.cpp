@@ -276,10 +276,16 @@ void CrowdStateReader::read_frame(uint64_t f, CrowdStateFrame& frame) {
   r += n * header_.sources;
   frame.ydot.assign(r, r + n * header_.sources);
   r += n * header_.sources;
-  if (header_.version >= 4)
+  if (header_.version >= 4) {
     frame.gait.assign(r, r + n);
-  else
+    r += n;
+  } else {
     frame.gait.assign(n, 1.0f);
+  }
+  if (header_.version >= 5)
+    frame.plants.assign(r, r + 6 * n);
+  else
+    frame.plants.assign(6 * n, 0.0f);
 }
 
 }  // namespace crowdsynth

@@ -100,7 +100,9 @@ TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
 // with the body separation and the avoidance gains it came with (avoid 2, predict 2.5) 33.1 mm
 // with the ramp and 58.2 mm switched. Steering at 10 Hz (NavigationParams::steer_hz; the rates
 // held between evaluations): 45.1 mm with the ramp (one step; mean 1.49 mm, p99 6.7 mm against
-// 1.58 and 8.3 mm at 60 Hz). Bound 50 mm with the ramp, and the switched term worse.
+// 1.58 and 8.3 mm at 60 Hz). With the smoothed root and foot plants (foot_locomotion.h:
+// RootSmoothing, the slip measured on the drawn ankle) 21.0 mm with the ramp, 21.8 mm switched.
+// Bound 50 mm with the ramp, and the switched term worse.
 TEST(FootLocomotion, NoChatterSlipsInTheEmotionsScene) {
   Scene s = test::shipped_scene("emotions");
   SceneRunner run(s, test::default_model());

@@ -161,7 +161,10 @@ TEST(Navigation, TwoWalkersHeadOnPassAndArrive) {
 // 132 collision events (pairs coming closer than 2 body radii), 159 of 200 arrived (124 and 156
 // with the gains before the separation, avoid 4 and predict 5), steering every step; steering at
 // the default 10 Hz (NavigationParams::steer_hz) 287 events, 171 arrived: held rates react later,
-// and the separation removes what they leave. Bounds 300 events, 165 arrivals.
+// and the separation removes what they leave. With the steady-pelvis root (foot_locomotion.h:
+// RootSmoothing, the root low-passed and the planted foot held by leg IK) 251 events and 142
+// arrived: the smoothed roots answer a steering change a few tenths of a second later. Bounds
+// 300 events, 135 arrivals.
 TEST(Navigation, CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound) {
   const Scene s = test::shipped_scene("crossing");
   SimulationOptions steering;
@@ -172,7 +175,7 @@ TEST(Navigation, CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound) {
   std::printf("steering alone: %lld collision events, %d of 200 arrived\n", (long long)r.collision_events, r.arrivals);
   EXPECT_EQ(r.characters, 200);
   EXPECT_LE(r.collision_events, 300);
-  EXPECT_GE(r.arrivals, 165);
+  EXPECT_GE(r.arrivals, 135);
   // Without the avoidance terms the same scene is far worse (the bound means something).
   SimulationOptions off = steering;
   off.terms.avoid = off.terms.predict = false;

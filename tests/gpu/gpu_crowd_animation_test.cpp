@@ -91,7 +91,9 @@ Errors compare(const CpuCrowdAnimation& cpu, const GpuCrowdAnimation::Snapshot& 
       }
   for (size_t c = 0; c < cpu_feedback.size(); ++c) {
     e.feet = std::max({e.feet, double(glm::distance(cpu_feedback[c].left_foot, gpu_feedback[c].left_foot)),
-                       double(glm::distance(cpu_feedback[c].right_foot, gpu_feedback[c].right_foot))});
+                       double(glm::distance(cpu_feedback[c].right_foot, gpu_feedback[c].right_foot)),
+                       double(glm::distance(cpu_feedback[c].left_drawn, gpu_feedback[c].left_drawn)),
+                       double(glm::distance(cpu_feedback[c].right_drawn, gpu_feedback[c].right_drawn))});
     double dp = std::abs(cpu_feedback[c].phase - gpu_feedback[c].phase);
     e.phase = std::max(e.phase, std::min(dp, 1.0 - dp));
     // A foot exactly at the stance height may round either way; count, do not fail on, those.
@@ -178,6 +180,76 @@ TEST_F(GpuCrowdAnimationTest, BodyTypesAndSizesMatchTheCpuTwin) {
                                                                           b.height_scale, b.height_scale);
     EXPECT_LT(glm::distance(gpu.feedback()[c].left_foot, expect), 1e-4f) << c;
   }
+}
+
+// Foot plants (CharacterControl::plant: the legs' two-bone IK) on characters of several sizes:
+// the GPU pose matches the CPU twin's, and a plant of weight 1 within reach puts the drawn ankle
+// on its target (the CPU's, which the GPU matches), keeping the model's ankle height.
+TEST_F(GpuCrowdAnimationTest, FootPlantsMatchTheCpuTwinAndHoldTheAnkle) {
+  Crowd crowd = random_crowd(model_, 600, 13);
+  CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (CharacterBody& b : bodies.characters)
+    if (unit(rng) < 0.5f) {
+      b.height_scale = 0.8f + 0.4f * unit(rng);
+      b.width_scale = 0.85f + 0.3f * unit(rng);
+    }
+  // Targets within 3 cm (each axis) of where the model puts each ankle (world x, z).
+  CpuCrowdAnimation probe(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  std::vector<glm::vec2> target[2];
+  for (size_t c = 0; c < crowd.controls.size(); ++c) {
+    CharacterControl& ctl = crowd.controls[c];
+    const glm::vec3 feet[2] = {probe.feedback()[c].left_foot, probe.feedback()[c].right_foot};
+    const float cs = std::cos(ctl.heading), sn = std::sin(ctl.heading);
+    for (int f = 0; f < 2; ++f) {
+      const glm::vec2 world = ctl.position + glm::vec2(cs * feet[f].x + sn * feet[f].z, -sn * feet[f].x + cs * feet[f].z);
+      const glm::vec2 t = world + 0.06f * glm::vec2(unit(rng) - 0.5f, unit(rng) - 0.5f);
+      target[f].push_back(t);
+      const float pick = unit(rng);
+      ctl.plant[f] = FootPlant{t, pick < 0.5f ? 1.0f : pick < 0.8f ? unit(rng) : 0.0f};
+    }
+  }
+  CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  // 3x the bounds: the IK's knee angle follows the hip-target distance with gain 1 / sin(knee
+  // angle), so on a nearly straight stance leg the twins' 8e-6 m FK difference (quaternions
+  // against matrices) becomes up to 1e-4 in the leg's skin matrices (measured 9.9e-5 rotation,
+  // 6.5e-5 m translation, 1.4e-5 m drawn ankles); less than a tenth of a millimetre on the mesh.
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
+  // Held: the drawn ankle of a weight-1 plant on its target, in the heading frame.
+  int held = 0, full = 0;
+  double worst_height = 0.0;
+  for (size_t c = 0; c < crowd.controls.size(); ++c) {
+    const CharacterControl& ctl = crowd.controls[c];
+    const float cs = std::cos(ctl.heading), sn = std::sin(ctl.heading);
+    const CharacterFeedback& fb = cpu.feedback()[c];
+    const CharacterFeedback& model_fb = probe.feedback()[c];
+    const glm::vec2 drawn[2] = {fb.left_drawn, fb.right_drawn};
+    const glm::vec2 model_xz[2] = {glm::vec2(model_fb.left_foot.x, model_fb.left_foot.z),
+                                   glm::vec2(model_fb.right_foot.x, model_fb.right_foot.z)};
+    for (int f = 0; f < 2; ++f) {
+      const glm::vec2 d = target[f][c] - ctl.position;
+      const glm::vec2 local(cs * d.x - sn * d.y, sn * d.x + cs * d.y);
+      if (ctl.plant[f].weight == 1.0f) {
+        ++full;
+        held += glm::distance(drawn[f], local) < 1e-4f;
+      } else if (ctl.plant[f].weight == 0.0f) {
+        EXPECT_LT(glm::distance(drawn[f], model_xz[f]), 1e-5f) << "no plant, the model's ankle (up to the size's rounding)";
+      }
+    }
+    // The model's ankles (the feedback the locomotion reads) are those without plants.
+    worst_height = std::max(worst_height, double(glm::distance(fb.left_foot, model_fb.left_foot)));
+  }
+  EXPECT_GT(full, 250);
+  EXPECT_GE(held, full * 95 / 100) << "weight-1 plants within 8 cm of the ankle are within the leg's reach";
+  EXPECT_LT(worst_height, 1e-6);
+  for (double dt : {1.0 / 60.0, 0.037}) {
+    cpu.step(dt);
+    gpu.step(dt);
+  }
+  gpu.drain();
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
 }
 
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <fstream>
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "base/input_error.h"
@@ -169,6 +171,14 @@ CrowdStateFrame test_frame(const CrowdStateHeader& h, uint64_t f) {
   for (size_t i = 0; i < n * h.sources; ++i) fr.ydot.push_back(v(300 + i));
   // Stride amplitudes in [0.5, 1) with full mantissas, and one standing character.
   for (size_t c = 0; c < n; ++c) fr.gait.push_back(c == 2 ? 0.0f : std::bit_cast<float>(0x3f000000u + 977u * uint32_t(c + f)));
+  // Foot plants from version 5 on: targets with full mantissas, weights in [0, 1) and one 1.
+  if (h.version >= 5)
+    for (size_t c = 0; c < n; ++c)
+      for (size_t k = 0; k < 2; ++k) {
+        fr.plants.push_back(v(500 + 6 * c + 3 * k) * 3.0f);
+        fr.plants.push_back(-v(501 + 6 * c + 3 * k));
+        fr.plants.push_back(c == 1 && k == 0 ? 1.0f : 0.5f * v(502 + 6 * c + 3 * k));
+      }
   return fr;
 }
 
@@ -203,10 +213,10 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
   const uint64_t table = (12u + 28u) + (12u + 22u);
   EXPECT_EQ(std::filesystem::file_size(path),
             80u + 5u * 32u + table + 5u * 12u + 4u * crowd_state_frame_bytes(h));
-  EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u + 1u)) + 4u);  // + the CRC
+  EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u + 1u + 6u)) + 4u);  // + the CRC
   CrowdStateReader r(path);
-  EXPECT_EQ(r.header().version, 4u);
-  EXPECT_EQ(kCrowdStateVersion, 4u);
+  EXPECT_EQ(r.header().version, 5u);
+  EXPECT_EQ(kCrowdStateVersion, 5u);
   EXPECT_EQ(r.header().joints, 19u);
   ASSERT_EQ(r.bodies().files.size(), 2u);
   for (size_t t = 0; t < 2; ++t) {
@@ -238,6 +248,8 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
     EXPECT_EQ(got.y, want.y);
     EXPECT_EQ(got.ydot, want.ydot);
     EXPECT_EQ(got.gait, want.gait);
+    ASSERT_EQ(want.plants.size(), 30u);
+    EXPECT_EQ(got.plants, want.plants);
   }
   // The same bytes in memory read the same.
   std::ifstream in(path, std::ios::binary);
@@ -271,6 +283,14 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
     EXPECT_THROW(w.add(bad), InputError);
     bad.gait.resize(1);  // one amplitude for two characters
     EXPECT_THROW(w.add(bad), std::logic_error);
+    bad = test_frame(h, 1);
+    bad.plants[5] = 1.5f;  // the right foot's plant weight outside [0, 1]
+    EXPECT_THROW(w.add(bad), InputError);
+    bad = test_frame(h, 1);
+    bad.plants[0] = std::numeric_limits<float>::infinity();  // a target not finite
+    EXPECT_THROW(w.add(bad), InputError);
+    bad.plants.resize(6);  // plants of one character for two
+    EXPECT_THROW(w.add(bad), std::logic_error);
     EXPECT_THROW(w.finish(), std::logic_error);  // one frame of three
   }
   EXPECT_FALSE(std::filesystem::exists(path));
@@ -292,12 +312,23 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
   sized.characters = {{0, 1.0f, 1.0f}, {0, 1.1f, 1.0f}};
   EXPECT_THROW(CrowdStateWriter(path, v1, tints, sized), InputError);
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
-  // A version-3 file cannot record a walker that slows or stands (stride amplitude below 1).
+  // A version-3 file cannot record a walker that slows or stands (stride amplitude below 1), a
+  // version-4 file no foot plant.
   CrowdStateHeader v3 = h;
   v3.version = 3;
   {
     CrowdStateWriter w(path, v3, tints);
     EXPECT_THROW(w.add(test_frame(h, 0)), std::logic_error);
+  }
+  CrowdStateHeader v4 = h;
+  v4.version = 4;
+  {
+    CrowdStateWriter w(path, v4, tints);
+    CrowdStateFrame planted = test_frame(v4, 0);
+    planted.plants.assign(12, 0.0f);
+    w.add(planted);  // weights 0: nothing planted, which version 4 can say
+    planted.plants[2] = 1.0f;
+    EXPECT_THROW(w.add(planted), std::logic_error);
   }
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
 }
