@@ -405,7 +405,7 @@ void CrowdSimulation::step() {
     const float cadence = blend_cadence(model_, row) * setup_.cadence_factor[i] * follow_[i] * cadence_pace;
     // Root from the planted foot.
     FootPlant plant[2];
-    const glm::vec2 next = locomotion_.place(c, heading_[i], position_[i], plant);
+    const glm::vec2 next = locomotion_.place(c, heading_[i], position_[i], gait, plant);
     // Velocity for the predictive term: the planned one, cadence x the blend's stride (style speed
     // x cycle duration) along the heading. The root's own velocity ripples with the gait (0.1 to
     // 1.6 m/s within a step for the straight style), and predicting from it throws co-walking

@@ -12,9 +12,11 @@ FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmooth
   if (feedback_lag != 0 && feedback_lag != 1) throw std::invalid_argument("locomotion: feedback lag must be 0 or 1");
   if (!(dt > 0.0f) || !std::isfinite(dt)) throw std::invalid_argument("locomotion: the step must be > 0 s");
   if (!(smoothing.tau >= 0.0f) || !(smoothing.pull >= 0.0f) || !(smoothing.release > 0.0f) ||
-      !(smoothing.max_gap >= 0.0f) || !std::isfinite(smoothing.tau) || !std::isfinite(smoothing.pull) ||
-      !std::isfinite(smoothing.release) || !std::isfinite(smoothing.max_gap))
-    throw std::invalid_argument("locomotion: root smoothing needs tau >= 0, pull >= 0, release > 0 and max_gap >= 0");
+      !(smoothing.max_gap >= 0.0f) || !(smoothing.stand_pull >= 0.0f) || !std::isfinite(smoothing.tau) ||
+      !std::isfinite(smoothing.pull) || !std::isfinite(smoothing.release) || !std::isfinite(smoothing.max_gap) ||
+      !std::isfinite(smoothing.stand_pull))
+    throw std::invalid_argument(
+        "locomotion: root smoothing needs tau >= 0, pull >= 0, release > 0, max_gap >= 0 and stand_pull >= 0");
   const size_t n = size_t(count);
   stage1_.assign(n, glm::vec2(0.0f));
   stage2_.assign(n, glm::vec2(0.0f));
@@ -92,7 +94,7 @@ glm::vec2 FootLocomotion::next_position(int c, float heading, glm::vec2 fallback
   return anchor_[i] - heading_to_world(heading, extrapolated(i, s));
 }
 
-glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, FootPlant (&plant)[2]) {
+glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait, FootPlant (&plant)[2]) {
   const size_t i = size_t(c);
   plant[0] = plant[1] = FootPlant{};
   const int s = stance_[i];
@@ -113,7 +115,8 @@ glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, FootPlant 
     stage1_[i] += a * (v - stage1_[i]);
     stage2_[i] += a * (stage1_[i] - stage2_[i]);
     const glm::vec2 predicted = root + dt_ * stage2_[i];
-    next = predicted + (1.0f - std::exp(-dt_ * smoothing_.pull)) * (anchored - predicted);
+    const float pull = smoothing_.pull + std::clamp(1.0f - gait, 0.0f, 1.0f) * smoothing_.stand_pull;
+    next = predicted + (1.0f - std::exp(-dt_ * pull)) * (anchored - predicted);
     // The gap the stance leg takes up stays within max_gap: beyond, the root follows the foot.
     const glm::vec2 gap = anchored - next;
     const float g = glm::length(gap);

@@ -62,6 +62,10 @@ struct RootSmoothing {
   float pull = 1.0f;      // 1/s, >= 0
   float release = 0.15f;  // seconds, > 0
   float max_gap = 0.15f;  // metres, >= 0: the most the stance leg takes up (the root follows beyond)
+  // 1/s, >= 0, added to `pull` times (1 - stride amplitude): a walker slowing to a stand has no
+  // gait ripple to smooth, and its root settles over the planted feet within a few tenths of a
+  // second instead of drifting on for seconds.
+  float stand_pull = 4.0f;
 };
 
 class FootLocomotion {
@@ -80,9 +84,10 @@ class FootLocomotion {
   glm::vec2 next_position(int c, float heading, glm::vec2 fallback) const;
 
   // Root position for the next step of character c at heading `heading`, its root being `root`
-  // now, with the steady-pelvis smoothing (RootSmoothing); writes the plants that hold its feet
+  // now and its stride amplitude `gait` (CharacterControl::gait), with the steady-pelvis
+  // smoothing (RootSmoothing); writes the plants that hold its feet
   // meanwhile into `plant` (left, right). Call once per character and step. Allocates nothing.
-  glm::vec2 place(int c, float heading, glm::vec2 root, FootPlant (&plant)[2]);
+  glm::vec2 place(int c, float heading, glm::vec2 root, float gait, FootPlant (&plant)[2]);
 
   // Moves character c's anchor by `d` (world metres): the body separation moved its root by d,
   // and the planted foot goes with it (a slip of |d|, counted by the metrics).

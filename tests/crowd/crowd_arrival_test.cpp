@@ -50,8 +50,10 @@ TEST(CrowdArrival, BodiesNeverOverlapInADenseCrossing) {
 
 // Walkers slow down, stop on their goals and stand: the stride amplitude goes to 0 and the root
 // stays put. With "continue" they walk on past the goal. Measured (steering at 10 Hz): 98 of 98
-// within 0.3 m at the end, 95 still over the last second, 98 at gait < 0.05; with "continue" 98
-// arrived and 0 within 0.3 m at the end. Bounds two or three below (above) that.
+// within 0.3 m at the end, 95 still over the last second, 98 at gait < 0.05; with the smoothed
+// root (foot_locomotion.h: RootSmoothing, stand_pull 4/s) 98, 93 and 96 (roots still settling
+// over their planted feet; 87 and 94 without stand_pull); with "continue" 98 arrived and 0
+// within 0.3 m at the end. Bounds two or three below (above) that.
 TEST(CrowdArrival, WalkersStopOnTheirGoalsAndStand) {
   const Scene s = small_crossing("stop");
   SceneRunner run(s, test::default_model());
@@ -67,8 +69,8 @@ TEST(CrowdArrival, WalkersStopOnTheirGoalsAndStand) {
   std::printf("stop: %d of %d arrived, %d within 0.3 m at the end, %d still over the last second, %d at gait < 0.05\n",
               r.arrivals, r.with_goal, r.near_goal, still, standing);
   EXPECT_GE(r.near_goal, 96);
-  EXPECT_GE(still, 93);
-  EXPECT_GE(standing, 96);
+  EXPECT_GE(still, 90);
+  EXPECT_GE(standing, 94);
 
   const Scene c = small_crossing("continue");
   SceneRunner on(c, test::default_model());

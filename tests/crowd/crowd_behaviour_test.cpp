@@ -101,20 +101,24 @@ TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
 // with the ramp and 58.2 mm switched. Steering at 10 Hz (NavigationParams::steer_hz; the rates
 // held between evaluations): 45.1 mm with the ramp (one step; mean 1.49 mm, p99 6.7 mm against
 // 1.58 and 8.3 mm at 60 Hz). With the smoothed root and foot plants (foot_locomotion.h:
-// RootSmoothing, the slip measured on the drawn ankle) 21.0 mm with the ramp, 21.8 mm switched.
-// Bound 50 mm with the ramp, and the switched term worse.
+// RootSmoothing, the slip measured on the drawn ankle) the plants hold the feet with or without
+// the ramp (21.9 and 20.9 mm), and the flicker shows in the joints instead: max joint jerk
+// 21,860 rad/s^3 with the ramp, 48,789 switched. Bounds: 50 mm both, the switched jerk 1.5x.
 TEST(FootLocomotion, NoChatterSlipsInTheEmotionsScene) {
   Scene s = test::shipped_scene("emotions");
   SceneRunner run(s, test::default_model());
   run.run_until(20.0);
-  const double ramped = run.report(10).anchored_slip.max;
+  const MetricsReport ramped = run.report(10);
   s.navigation.predict_ramp = 0.0f;
   SceneRunner switched(s, test::default_model());
   switched.run_until(20.0);
-  const double plain = switched.report(10).anchored_slip.max;
-  std::printf("max anchored slip: %.1f mm with the ramp, %.1f mm switched\n", ramped * 1e3, plain * 1e3);
-  EXPECT_LT(ramped, 0.050);
-  EXPECT_GT(plain, ramped);  // the ramp is what keeps it down
+  const MetricsReport plain = switched.report(10);
+  std::printf("max anchored slip: %.1f mm with the ramp, %.1f mm switched; max jerk %.0f and %.0f rad/s^3\n",
+              ramped.anchored_slip.max * 1e3, plain.anchored_slip.max * 1e3, ramped.max_jerk, plain.max_jerk);
+  ASSERT_TRUE(ramped.jerk_measured && plain.jerk_measured);
+  EXPECT_LT(ramped.anchored_slip.max, 0.050);
+  EXPECT_LT(plain.anchored_slip.max, 0.050);
+  EXPECT_GT(plain.max_jerk, 1.5 * ramped.max_jerk);  // the ramp is what keeps the flicker out
 }
 
 // Style-blend smoothness: one walker changes emotion (straight -> angry, linear over `over`
@@ -184,21 +188,28 @@ TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
 }
 
 // Coupling switched on at full strength yanks the phases of dancers who start out of step: the
-// gait runs far too fast or slow for the first steps and planted feet slide. Faded in over the
-// scene's coupling ramp (1 s by default) it does not. Measured on the folk-dance ring (gain 20),
-// first 2 s: max anchored slip 13.8 mm with the ramp, 171 mm without.
-TEST(Synchronization, CouplingFadesInWithoutStartUpSlips) {
+// gait runs far too fast or slow for the first steps. Faded in over the scene's coupling ramp
+// (1 s by default) it does not. Measured on the folk-dance ring (gain 25), first 2 s: with the
+// root anchored to the planted foot, max anchored slip 13.8 mm with the ramp, 171 mm without;
+// with the smoothed root and foot plants (foot_locomotion.h) the plants hold the feet either way
+// (4.5 and 11.2 mm) and the yank shows in the joints: max joint jerk 18,418 rad/s^3 with the
+// ramp, 34,764 without.
+TEST(Synchronization, CouplingFadesInWithoutStartUpYanks) {
   Scene s = test::shipped_scene("folk-dance");
   ASSERT_GT(s.coupling.ramp, 0.0);
   SceneRunner ramped(s, test::default_model());
   ramped.run_until(2.0);
-  const double with_ramp = ramped.report(10).anchored_slip.max;
+  const MetricsReport with_ramp = ramped.report(10);
   s.coupling.ramp = 0.0;
   SceneRunner switched(s, test::default_model());
   switched.run_until(2.0);
-  const double without = switched.report(10).anchored_slip.max;
-  EXPECT_LT(with_ramp, 0.025) << "max anchored slip " << with_ramp * 1e3 << " mm";
-  EXPECT_GT(without, 3.0 * with_ramp) << "ramped " << with_ramp * 1e3 << " mm, switched " << without * 1e3 << " mm";
+  const MetricsReport without = switched.report(10);
+  std::printf("ramped: slip %.1f mm, jerk %.0f rad/s^3; switched: slip %.1f mm, jerk %.0f rad/s^3\n",
+              with_ramp.anchored_slip.max * 1e3, with_ramp.max_jerk, without.anchored_slip.max * 1e3, without.max_jerk);
+  ASSERT_TRUE(with_ramp.jerk_measured && without.jerk_measured);
+  EXPECT_LT(with_ramp.anchored_slip.max, 0.025);
+  EXPECT_LT(without.anchored_slip.max, 0.025) << "the plants hold the feet while the phases are yanked";
+  EXPECT_GT(without.max_jerk, 1.5 * with_ramp.max_jerk);
 }
 
 // A squad follower's cadence used to follow the distance to its aim point step by step; the

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -62,7 +63,7 @@ Walk walk(RootSmoothing smoothing, float seconds) {
     loco.observe(std::span<const CharacterFeedback>(&fb, 1), std::span<const CharacterControl>(&posed, 1));
     const glm::vec2 anchored = loco.next_position(0, 0.0f, control.position);
     FootPlant plant[2];
-    const glm::vec2 next = loco.place(0, 0.0f, control.position, plant);
+    const glm::vec2 next = loco.place(0, 0.0f, control.position, 1.0f, plant);
     const int s = loco.stance(0);
     if (s >= 0) {
       if (plant[s].weight != 1.0f || plant[s].target != loco.anchor(0)) w.plant_on_anchor = false;
@@ -125,6 +126,9 @@ TEST(FootLocomotionPlace, BadSmoothingIsRefused) {
   EXPECT_THROW(FootLocomotion(1, 0, kDt, bad), std::invalid_argument);
   bad = RootSmoothing{};
   bad.max_gap = -1.0f;
+  EXPECT_THROW(FootLocomotion(1, 0, kDt, bad), std::invalid_argument);
+  bad = RootSmoothing{};
+  bad.stand_pull = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(FootLocomotion(1, 0, kDt, bad), std::invalid_argument);
   EXPECT_THROW(FootLocomotion(1, 0, 0.0f), std::invalid_argument);
 }
