@@ -12,8 +12,8 @@
 // best is confirmed by a second run or max_runs ran; the best is refined unweighted, then on the
 // full band, with rounds of per-DOF delay multistarts. The ALS has local minima: on planted walks
 // of the real size the planted sources are found in 9 of 10 seeds with one style and 3 sources,
-// 10 of 10 with four styles, none with 4 sources (VAF 0.9988-0.9995;
-// tests/learning/demixing/anechoic_planted_test.cpp).
+// 10 of 10 with four styles; with 4 sources in 0 of 10 (one style, VAF 0.9988-0.9995) and 1 of
+// 10 (four styles) (tests/learning/demixing/anechoic_planted_test.cpp, docs/learner.md).
 // The result is normalised: unit-RMS sources, delays with (weighted circular) mean zero per
 // source, wrapped into (-T/2, T/2], signs with a positive sum of cubed weights, sources ordered
 // by the variance they carry (mixture_model.h: canonicalize_sources).

@@ -3,8 +3,10 @@
 // fractional delays). The planted solution (VAF >= 0.9995, every source correlating >= 0.99 with
 // its true one up to order, sign, scale and shift) is found, with the whitened coarse search
 // (anechoic.h: AnechoicOptions::whiten), in 9 of seeds 1-10 with one style and 10 of 10 with
-// four styles sharing the sources; without whitening in 0 and 3 of 10 (docs/learner.md,
-// "Planted solutions").
+// four styles sharing the sources; without whitening in 0 and 3 of 10. With 4 sources the
+// search ends in local minima near the planted solution (VAF >= 0.9975, sources correlating
+// 0.73-0.96 with the true ones; 1 of 10 seeds planted with four styles): those tests hold the
+// floors the search reaches (docs/learner.md, "Planted solutions").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,8 +43,16 @@ double min_vaf(double release) {
   return release;
 }
 
-// Fits every seed; returns how many found the planted solution. Every fit must reach `min_vaf`.
-int planted_found(const PlantedCase& c, double min_vaf) {
+// The smallest source correlation every fit must reach: `release`, or none (0) where
+// CROWDSYNTH_PLANTED_MIN_VAF is set (the sanitizer build's other local minima, see min_vaf).
+double min_correlation(double release) {
+  if (const char* env = std::getenv("CROWDSYNTH_PLANTED_MIN_VAF"); env && *env) return 0.0;
+  return release;
+}
+
+// Fits every seed; returns how many found the planted solution. Every fit must reach `min_vaf`
+// and every source correlate at least `min_corr` with its true one.
+int planted_found(const PlantedCase& c, double min_vaf, double min_corr = 0.0) {
   const int seeds = seed_count(c.seeds);
   int found = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
@@ -63,7 +73,9 @@ int planted_found(const PlantedCase& c, double min_vaf) {
         c.sources, c.styles, seed, fit.training_vaf, fit.coarse_vaf, match.min_correlation,
         fit.start_kind[static_cast<std::size_t>(fit.best_start)].c_str(), ok ? ", planted" : "");
     EXPECT_GE(fit.training_vaf, min_vaf) << "seed " << seed;
+    EXPECT_GE(match.min_correlation, min_corr) << "seed " << seed;
   }
+  std::printf("  n=%d styles=%d: planted in %d of %d seeds\n", c.sources, c.styles, found, seeds);
   return found;
 }
 
@@ -82,6 +94,22 @@ TEST(AnechoicPlanted, FourStylesSharingSourcesFindThePlantedSolutionInEverySeed)
   if (seeds >= 6) {
     EXPECT_EQ(found, seeds);
   }
+}
+
+// 4 sources: the search ends in ALS local minima near the planted solution, whose sources
+// correlate 0.73-0.96 with the true ones (the truth's basin is narrow: true sources perturbed by
+// 10-20 % return to it, by 30-45 % rarely; docs/learner.md, "Planted solutions"). The tests hold
+// what the search reaches: the VAF floor, and with one style the correlation floor, which the
+// unwhitened search misses (measured: min correlation 0.20-0.91, median 0.43, on seeds 1-10).
+TEST(AnechoicPlanted, FourSourcesOneStyleReachTheMeasuredFloors) {
+  // Measured: VAF 0.998834-0.999540, min correlation 0.7276-0.9480 on seeds 1-10, none planted.
+  planted_found({4, 1, 10}, min_vaf(0.9985), min_correlation(0.7));
+}
+
+TEST(AnechoicPlanted, FourSourcesFourStylesReachTheMeasuredVafFloor) {
+  // Measured: VAF 0.997529-1.000000 on seeds 1-10 (seed 7 planted, min correlation 0.83-0.96
+  // on the others); 6 seeds as in the 3-source case above, to keep the suite's time.
+  planted_found({4, 4, 6}, min_vaf(0.997));
 }
 
 }  // namespace
