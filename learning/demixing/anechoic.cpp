@@ -5,6 +5,7 @@
 #include <complex>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "demixing/anechoic_als.h"
 #include "demixing/anechoic_marginals.h"
 #include "demixing/anechoic_starts.h"
+#include "demixing/anechoic_subspace.h"
 #include "demixing/pca.h"
 #include "demixing/seeded_random.h"
 #include "demixing/spectral_problem.h"
@@ -55,43 +57,6 @@ void normalise(const SpectralProblem& p, SpectralState& x) {
       x.s(j, k) *= std::polar(1.0, -2.0 * std::numbers::pi * (k + 1) * mean / p.samples);
     }
   }
-}
-
-// Row-weighted energy of each harmonic of the data, sum_r rho_r |Y_r(k)|^2.
-std::vector<double> harmonic_energy(const SpectralProblem& p) {
-  std::vector<double> e(static_cast<std::size_t>(p.harmonics), 0.0);
-  for (int k = 0; k < p.harmonics; ++k)
-    for (int r = 0; r < p.rows(); ++r)
-      e[static_cast<std::size_t>(k)] += p.row_weight[r] * std::norm(p.y(r, k));
-  return e;
-}
-
-// Per-harmonic factors f_k = (E_1 / E_k)^(exponent / 2), E_k the row-weighted energy of
-// harmonic k in the data, capped at 1e3 (1 where E_k is zero or exponent is zero).
-std::vector<double> whitening(const SpectralProblem& p, double exponent) {
-  std::vector<double> f(static_cast<std::size_t>(p.harmonics), 1.0);
-  if (exponent <= 0.0) return f;
-  const std::vector<double> e = harmonic_energy(p);
-  for (std::size_t k = 0; k < f.size(); ++k)
-    if (e[k] > 0.0 && e[0] > 0.0) f[k] = std::min(1e3, std::pow(e[0] / e[k], 0.5 * exponent));
-  return f;
-}
-
-// The problem with harmonic k's spectra scaled by f_k: its SSE weights harmonic k's error by
-// f_k^2, and (S(k) f_k, W, tau) fits it as (S(k), W, tau) fits p. SST and constant are rescaled
-// so that VAFs and tolerances stay relative to the weighted energy.
-SpectralProblem whitened(const SpectralProblem& p, const std::vector<double>& f) {
-  SpectralProblem w = p;
-  const std::vector<double> e = harmonic_energy(p);
-  double before = 0.0;
-  double after = 0.0;
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    w.y.col(static_cast<Eigen::Index>(k)) *= f[k];
-    before += e[k];
-    after += e[k] * f[k] * f[k];
-  }
-  w.sst = p.sst + 2.0 / p.samples * (after - before);
-  return w;
 }
 
 }  // namespace
@@ -162,10 +127,36 @@ std::vector<SpectralState> screened_random_starts(const SpectralProblem& p, int 
   return out;
 }
 
+constexpr int kSubspaceKind = -3;
+// The subspace start runs where its sources' mean score J (anechoic_subspace.h; 1: every DOF's
+// group spectra spanned exactly) is at least this. Measured: >= 0.9999 on the planted walks of
+// four styles; 0.83-0.87 on the default data (n = 3), whose start there fitted the whitened
+// coarse band better (0.6878 vs 0.6865) but the full band worse (training VAF 0.2977 vs 0.2991).
+constexpr double kSubspaceScore = 0.99;
 constexpr int kRandomKind = -2;
 constexpr int kGrowKind = -1;
 constexpr int kPcaKind = 0;
 constexpr int kStagewiseKind = 1;  // 2 + r: marginal start r
+
+// The subspace start (anechoic_subspace.h), run first: with at least as many groups as sources,
+// where its sources fit the groups' spans (see kSubspaceScore); else none.
+std::optional<SpectralState> fitting_subspace_start(const SpectralProblem& p, int sources,
+                                                    const AnechoicOptions& o) {
+  if (o.subspace_starts <= 0 || sources > p.groups) return std::nullopt;
+  SubspaceStart s = start_subspace(p, sources, o.subspace_starts, o.seed, kSubspaceScore);
+  const double mean = std::accumulate(s.score.begin(), s.score.end(), 0.0) / sources;
+  if (mean < kSubspaceScore) return std::nullopt;
+  return std::move(s.state);
+}
+
+const char* kind_name(int kind) {
+  return kind == kSubspaceKind    ? "subspace"
+         : kind == kRandomKind    ? "random"
+         : kind == kGrowKind      ? "grow"
+         : kind == kPcaKind       ? "pca"
+         : kind == kStagewiseKind ? "stagewise"
+                                  : "marginal";
+}
 
 // Starts for `sources` on the coarse problem p, each refined by ALS, until the best is confirmed
 // (o.confirmations runs within o.agreement of it) or o.max_runs ran. With grow starts the search
@@ -221,13 +212,10 @@ CoarseSearch search_coarse(const TrialSet& trials, const SpectralProblem& p, int
   };
   std::vector<double> finals;
   const double agree = o.agreement * p.sst;
-  for (std::size_t c = 0; c < kinds.size(); ++c) {
-    SpectralState start = make_start(kinds[c]);
-    out.start_kind.push_back(kinds[c] == kRandomKind      ? "random"
-                             : kinds[c] == kGrowKind      ? "grow"
-                             : kinds[c] == kPcaKind       ? "pca"
-                             : kinds[c] == kStagewiseKind ? "stagewise"
-                                                          : "marginal");
+  // Runs one start; returns true once the best is confirmed.
+  const auto run = [&](int kind, SpectralState start) {
+    const std::size_t c = finals.size();
+    out.start_kind.push_back(kind_name(kind));
     out.start_vaf.push_back(to_vaf(p, spectral_sse(p, start)));
     AlsReport r;
     refine(p, start, als, r);
@@ -241,7 +229,14 @@ CoarseSearch search_coarse(const TrialSet& trials, const SpectralProblem& p, int
     const double best = out.report.sse();
     const auto agreeing =
         std::count_if(finals.begin(), finals.end(), [&](double e) { return e <= best + agree; });
-    if (agreeing >= o.confirmations || static_cast<int>(finals.size()) >= o.max_runs) break;
+    return agreeing >= o.confirmations;
+  };
+  bool confirmed = false;
+  if (std::optional<SpectralState> s = fitting_subspace_start(p, sources, o))
+    confirmed = run(kSubspaceKind, std::move(*s));
+  for (std::size_t c = 0; c < kinds.size() && !confirmed; ++c) {
+    if (static_cast<int>(finals.size()) >= o.max_runs) break;
+    confirmed = run(kinds[c], make_start(kinds[c]));
   }
   return out;
 }

@@ -6,14 +6,16 @@
 // sources band-limited to harmonics 1..K.
 // Pipeline (docs/learner.md, "Global search"): on a coarse band (the energy band, at least
 // coarse_harmonics, with whitening up to the last harmonic above band_floor) whose harmonics are
-// weighted alike (whiten), a grow start (the best fit with one source fewer plus one), screened
+// weighted alike (whiten), a subspace start (anechoic_subspace.h; with at least as many groups as
+// sources, where it fits), a grow start (the best fit with one source fewer plus one), screened
 // random starts, stagewise (anechoic_starts.h), Wigner-Ville marginal (anechoic_marginals.h,
 // eq. 1-2) and PCA starts, each refined by alternating least squares (anechoic_als.h), until the
 // best is confirmed by a second run or max_runs ran; the best is refined unweighted, then on the
 // full band, with rounds of per-DOF delay multistarts. The ALS has local minima: on planted walks
 // of the real size the planted sources are found in 9 of 10 seeds with one style and 3 sources,
-// 10 of 10 with four styles; with 4 sources in 0 of 10 (one style, VAF 0.9988-0.9995) and 1 of
-// 10 (four styles) (tests/learning/demixing/anechoic_planted_test.cpp, docs/learner.md).
+// 10 of 10 with four styles (3 or 4 sources, the latter by the subspace start), none with one
+// style and 4 sources (VAF 0.9988-0.9995; tests/learning/demixing/anechoic_planted_test.cpp,
+// docs/learner.md).
 // The result is normalised: unit-RMS sources, delays with (weighted circular) mean zero per
 // source, wrapped into (-T/2, T/2], signs with a positive sum of cubed weights, sources ordered
 // by the variance they carry (mixture_model.h: canonicalize_sources).
@@ -73,6 +75,14 @@ struct AnechoicOptions {
   double band_floor = 1e-4;
   int max_coarse_harmonics = 16;
   int fine_iterations = 100;
+  // Subspace start (anechoic_subspace.h): where the data have at least as many groups as sources
+  // and the other runs ended without confirmation, one more run from it: each source alone as a
+  // maximum of its fit to every DOF's span of group spectra, from subspace_starts random starts
+  // (0: off), if its sources fit those spans (mean score >= 0.99; the default data score
+  // 0.83-0.87, so their model does not change). On the planted 4-source walks of four styles the
+  // ALS starts end in distinct local minima (1 of 10 planted) and this start finds every true
+  // source (10 of 10; docs/learner.md, "Planted solutions").
+  int subspace_starts = 64;
   // Grow start: the best fit with sources - 1 (searched first, recursively) plus one source fitted
   // to its residual, run before the other starts.
   bool grow_start = true;
@@ -101,8 +111,8 @@ struct AnechoicOptions {
 struct AnechoicFit {
   MixtureModel model;
   double training_vaf = 0.0;  // pooled VAF on the training trials (vaf.h)
-  // Per start run, in order: its kind ("pca", "stagewise", "marginal"), VAF before the ALS
-  // and after it.
+  // Per start run, in order: its kind ("subspace", "grow", "random", "stagewise", "marginal",
+  // "pca"), VAF before the ALS and after it.
   std::vector<std::string> start_kind;
   std::vector<double> start_vaf;
   std::vector<double> final_vaf;

@@ -1,5 +1,6 @@
 #include "demixing/spectral_problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -151,6 +152,37 @@ SpectralState spectral_sources(const SpectralProblem& p, const MixtureModel& mod
   x.s = row_spectra(model.sources).middleCols(1, p.harmonics);
   x.tau = model.delays;
   return x;
+}
+
+std::vector<double> harmonic_energy(const SpectralProblem& p) {
+  std::vector<double> e(static_cast<std::size_t>(p.harmonics), 0.0);
+  for (int k = 0; k < p.harmonics; ++k)
+    for (int r = 0; r < p.rows(); ++r)
+      e[static_cast<std::size_t>(k)] += p.row_weight[r] * std::norm(p.y(r, k));
+  return e;
+}
+
+std::vector<double> whitening(const SpectralProblem& p, double exponent) {
+  std::vector<double> f(static_cast<std::size_t>(p.harmonics), 1.0);
+  if (exponent <= 0.0) return f;
+  const std::vector<double> e = harmonic_energy(p);
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (e[k] > 0.0 && e[0] > 0.0) f[k] = std::min(1e3, std::pow(e[0] / e[k], 0.5 * exponent));
+  return f;
+}
+
+SpectralProblem whitened(const SpectralProblem& p, const std::vector<double>& f) {
+  SpectralProblem w = p;
+  const std::vector<double> e = harmonic_energy(p);
+  double before = 0.0;
+  double after = 0.0;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    w.y.col(static_cast<Eigen::Index>(k)) *= f[k];
+    before += e[k];
+    after += e[k] * f[k] * f[k];
+  }
+  w.sst = p.sst + 2.0 / p.samples * (after - before);
+  return w;
 }
 
 }  // namespace crowdsynth::learn

@@ -72,4 +72,17 @@ MixtureModel to_mixture_model(const SpectralProblem& p, const SpectralState& x);
 // count differs from the problem's.
 SpectralState spectral_sources(const SpectralProblem& p, const MixtureModel& model);
 
+// Row-weighted energy of each harmonic of the data, sum_r rho_r |Y_r(k)|^2 (element k-1:
+// harmonic k).
+std::vector<double> harmonic_energy(const SpectralProblem& p);
+
+// Whitening factors f_k = (E_1 / E_k)^(exponent / 2), E_k = harmonic_energy, capped at 1e3 (1
+// where E_k is zero or exponent <= 0). Exponent 1 makes every harmonic of the data count alike.
+std::vector<double> whitening(const SpectralProblem& p, double exponent);
+
+// The problem with harmonic k's spectra scaled by f_k: its SSE weights harmonic k's error by
+// f_k^2, and (S(k) f_k, W, tau) fits it as (S(k), W, tau) fits p. SST and constant are rescaled
+// so that VAFs and tolerances stay relative to the weighted energy.
+SpectralProblem whitened(const SpectralProblem& p, const std::vector<double>& f);
+
 }  // namespace crowdsynth::learn

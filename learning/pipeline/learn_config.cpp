@@ -82,7 +82,7 @@ AnechoicSearch parse_search(const json& j, const std::filesystem::path& src) {
   check_fields(j,
                {"comment", "coarse_harmonics", "grow", "restarts", "max_runs", "confirmations",
                 "delay_multistarts", "multistart_rounds", "seed", "whiten", "band_floor",
-                "max_coarse_harmonics"},
+                "max_coarse_harmonics", "subspace_starts"},
                src, at);
   AnechoicSearch s;
   AnechoicOptions& o = s.options;
@@ -96,6 +96,7 @@ AnechoicSearch parse_search(const json& j, const std::filesystem::path& src) {
   o.band_floor = get_number(j, "band_floor", o.band_floor, 0.0, 1.0, src, at);
   o.max_coarse_harmonics =
       get_int(j, "max_coarse_harmonics", o.max_coarse_harmonics, 1, 64, src, at);
+  o.subspace_starts = get_int(j, "subspace_starts", o.subspace_starts, 0, 256, src, at);
   if (j.contains("grow")) {
     if (!j["grow"].is_boolean()) fail(src, at + "grow", "must be true or false");
     o.grow_start = j["grow"].get<bool>();

@@ -4,9 +4,10 @@
 // its true one up to order, sign, scale and shift) is found, with the whitened coarse search
 // (anechoic.h: AnechoicOptions::whiten), in 9 of seeds 1-10 with one style and 10 of 10 with
 // four styles sharing the sources; without whitening in 0 and 3 of 10. With 4 sources the
-// search ends in local minima near the planted solution (VAF >= 0.9975, sources correlating
-// 0.73-0.96 with the true ones; 1 of 10 seeds planted with four styles): those tests hold the
-// floors the search reaches (docs/learner.md, "Planted solutions").
+// search with one style ends in local minima near the planted solution (VAF >= 0.9988, sources
+// correlating 0.73-0.95 with the true ones; that test holds the floors the search reaches);
+// with four styles the subspace start (anechoic_subspace.h) finds it in 10 of 10
+// (docs/learner.md, "Planted solutions").
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -96,20 +97,26 @@ TEST(AnechoicPlanted, FourStylesSharingSourcesFindThePlantedSolutionInEverySeed)
   }
 }
 
-// 4 sources: the search ends in ALS local minima near the planted solution, whose sources
-// correlate 0.73-0.96 with the true ones (the truth's basin is narrow: true sources perturbed by
-// 10-20 % return to it, by 30-45 % rarely; docs/learner.md, "Planted solutions"). The tests hold
-// what the search reaches: the VAF floor, and with one style the correlation floor, which the
+// 4 sources, one style: the search ends in ALS local minima near the planted solution, whose
+// sources correlate 0.73-0.95 with the true ones (the truth's basin is narrow: true sources
+// perturbed by 10-20 % return to it, by 30-45 % rarely; docs/learner.md, "Planted solutions").
+// The test holds what the search reaches: the VAF floor and the correlation floor, which the
 // unwhitened search misses (measured: min correlation 0.20-0.91, median 0.43, on seeds 1-10).
 TEST(AnechoicPlanted, FourSourcesOneStyleReachTheMeasuredFloors) {
   // Measured: VAF 0.998834-0.999540, min correlation 0.7276-0.9480 on seeds 1-10, none planted.
   planted_found({4, 1, 10}, min_vaf(0.9985), min_correlation(0.7));
 }
 
-TEST(AnechoicPlanted, FourSourcesFourStylesReachTheMeasuredVafFloor) {
-  // Measured: VAF 0.997529-1.000000 on seeds 1-10 (seed 7 planted, min correlation 0.83-0.96
-  // on the others); 6 seeds as in the 3-source case above, to keep the suite's time.
-  planted_found({4, 4, 6}, min_vaf(0.997));
+// 4 sources, four styles: the subspace start (anechoic_subspace.h) finds them; without it 1 of
+// 10 seeds (the ALS starts' local minima, VAF 0.9975-0.9990).
+TEST(AnechoicPlanted, FourSourcesFourStylesFindThePlantedSolutionInEverySeed) {
+  // Measured: seeds 1-10 planted (VAF 1.000000); 6 seeds as in the 3-source case above, to keep
+  // the suite's time.
+  const int seeds = seed_count(6);
+  const int found = planted_found({4, 4, 6}, min_vaf(0.9995));
+  if (seeds >= 6) {
+    EXPECT_EQ(found, seeds);
+  }
 }
 
 }  // namespace

@@ -85,11 +85,13 @@ TEST(LearnConfig, SearchSettingsDefaultToTheFittersAndAreRead) {
   const LearnConfig d = parse_learn_config(std::string("{") + kStyles + "}", dir / "config.json", dir / "mocap");
   EXPECT_EQ(d.search.options.coarse_harmonics, defaults.coarse_harmonics);
   EXPECT_EQ(d.search.options.delay_multistarts, defaults.delay_multistarts);
+  EXPECT_EQ(d.search.options.subspace_starts, defaults.subspace_starts);
   EXPECT_FALSE(d.search.seed_given);
   const LearnConfig c = parse_learn_config(
       with_search(R"({"coarse_harmonics": 8, "grow": false, "restarts": 2, "max_runs": 6, "confirmations": 3,
                       "delay_multistarts": 4, "multistart_rounds": 1, "seed": 18446744073709551615,
-                      "whiten": 0.5, "band_floor": 0.001, "max_coarse_harmonics": 12})"),
+                      "whiten": 0.5, "band_floor": 0.001, "max_coarse_harmonics": 12,
+                      "subspace_starts": 0})"),
       dir / "config.json", dir / "mocap");
   const AnechoicOptions& o = c.search.options;
   EXPECT_EQ(o.coarse_harmonics, 8);
@@ -103,6 +105,7 @@ TEST(LearnConfig, SearchSettingsDefaultToTheFittersAndAreRead) {
   EXPECT_EQ(o.whiten, 0.5);
   EXPECT_EQ(o.band_floor, 0.001);
   EXPECT_EQ(o.max_coarse_harmonics, 12);
+  EXPECT_EQ(o.subspace_starts, 0);
   EXPECT_TRUE(c.search.seed_given);
 }
 
@@ -122,6 +125,8 @@ TEST(LearnConfig, BadSearchSettingsNameTheirField) {
   expect(R"({"whiten": "yes"})", "search.whiten: must be a number in [0.0, 2.0]");
   expect(R"({"band_floor": -0.1})", "search.band_floor: must be a number in [0.0, 1.0], got -0.1");
   expect(R"({"max_coarse_harmonics": 0})", "search.max_coarse_harmonics: 0 is outside 1..64");
+  expect(R"({"subspace_starts": 257})", "search.subspace_starts: 257 is outside 0..256");
+  expect(R"({"subspace_starts": -1})", "search.subspace_starts: -1 is outside 0..256");
   expect(R"({"seed": -1})", "search.seed: must be a non-negative integer");
   expect(R"({"seed": 1.5})", "search.seed: must be a non-negative integer");
 }
