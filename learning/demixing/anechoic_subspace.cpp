@@ -29,9 +29,11 @@ constexpr double kSameSource = 0.99;
 // keeps a whitened source's correlation with itself above 0.998 (the delay grid's 16 per
 // harmonic, 0.98 at harmonic 8 of T = 64, let one planted source be taken twice).
 constexpr int kSimilarityGridPerHarmonic = 64;
-// Starts before start_subspace may give up (give_up_below): on the planted walks every start
-// ends at a true source or near one (score >= 0.998), so 8 starts without a score near 1 mean
-// that the spans do not hold the sources (the default data: 0.77-0.87).
+// Starts before start_subspace may give up (give_up_below): where the spans hold the sources
+// most starts end at one of them (16 starts found all 4 planted sources of four styles in 6 of
+// seeds 1-10, and with the give-up at 0.99 the start still runs on all ten), while on the default
+// data the best scores are 0.77-0.87 (n = 2, 3), so 8 starts without a score near 1 say that
+// the spans do not hold the sources.
 constexpr int kProbeStarts = 8;
 // DOFs holding less than this share of the largest DOF's energy are left out (still DOFs).
 constexpr double kStillDof = 1e-12;
