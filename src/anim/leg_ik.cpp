@@ -33,6 +33,39 @@ glm::quat turn_between(glm::vec3 from, glm::vec3 to) {
   return glm::normalize(glm::quat(w, c.x, c.y, c.z));
 }
 
+// The two turns of a two-bone solve: `bend` about the knee (at k) so that the hip-ankle distance
+// is the hip-goal one, then `swing` about the hip (at h) so that the ankle lies on the line to
+// the goal; a the ankle, femur_x the femur's x axis (the bend axis of a straight leg). ok false
+// for a degenerate leg (a bone shorter than 1e-6 m), which is then left alone.
+struct LegTurns {
+  bool ok = false;
+  glm::quat bend{1.0f, 0.0f, 0.0f, 0.0f}, swing{1.0f, 0.0f, 0.0f, 0.0f};
+  glm::vec3 from{0.0f};  // the bent ankle from the hip (swing * from + h: the ankle after both)
+};
+
+LegTurns leg_turns(glm::vec3 h, glm::vec3 k, glm::vec3 a, glm::vec3 goal, glm::vec3 femur_x) {
+  LegTurns t;
+  const glm::vec3 thigh = h - k, shin = a - k;
+  const float l1 = glm::length(thigh), l2 = glm::length(shin);
+  if (!(l1 > 1e-6f) || !(l2 > 1e-6f)) return t;
+  // Knee: open or close the interior angle so that the hip-ankle distance is the goal's.
+  // The reach is kept 1e-4 inside its ends so the bend plane stays defined.
+  const float lo = std::abs(l1 - l2) + 1e-4f, hi = (l1 + l2) * (1.0f - 1e-4f);
+  const float d = std::clamp(glm::length(goal - h), lo, hi);
+  glm::vec3 axis = glm::cross(shin, thigh);
+  if (glm::length(axis) < 1e-8f * l1 * l2) axis = femur_x;  // straight leg
+  axis = glm::normalize(axis);
+  const float now = std::acos(std::clamp(glm::dot(thigh, shin) / (l1 * l2), -1.0f, 1.0f));
+  const float want = std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0f * l1 * l2), -1.0f, 1.0f));
+  // Turning the shin about shin x thigh by a positive angle moves it towards the thigh.
+  t.bend = glm::angleAxis(now - want, axis);
+  // Hip: swing the whole leg so that the ankle lies on the line from the hip to the goal.
+  t.from = k + t.bend * shin - h;
+  t.swing = turn_between(t.from, goal - h);
+  t.ok = true;
+  return t;
+}
+
 }  // namespace
 
 LegJoints find_leg(const Skeleton& skeleton, int side) {
@@ -61,26 +94,10 @@ glm::vec3 solve_leg_ik(const Skeleton& skeleton, const LegJoints& leg,
   const glm::vec3 h = glm::vec3(world[size_t(leg.hip)][3]);
   const glm::vec3 k = glm::vec3(world[size_t(leg.knee)][3]);
   const glm::vec3 a = glm::vec3(world[size_t(leg.ankle)][3]);
-  const glm::vec3 thigh = h - k, shin = a - k;
-  const float l1 = glm::length(thigh), l2 = glm::length(shin);
-  if (!(l1 > 1e-6f) || !(l2 > 1e-6f)) return a;
-  // Knee: open or close the interior angle so that the hip-ankle distance is the target's.
-  // The reach is kept 1e-4 inside its ends so the bend plane stays defined.
-  const float lo = std::abs(l1 - l2) + 1e-4f, hi = (l1 + l2) * (1.0f - 1e-4f);
-  const float d = std::clamp(glm::length(target - h), lo, hi);
-  glm::vec3 axis = glm::cross(shin, thigh);
-  if (glm::length(axis) < 1e-8f * l1 * l2)  // straight leg: bend about the femur's own x axis
-    axis = glm::mat3(world[size_t(leg.hip)]) * glm::vec3(1.0f, 0.0f, 0.0f);
-  axis = glm::normalize(axis);
-  const float now = std::acos(std::clamp(glm::dot(thigh, shin) / (l1 * l2), -1.0f, 1.0f));
-  const float want =
-      std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0f * l1 * l2), -1.0f, 1.0f));
-  // Turning the shin about shin x thigh by a positive angle moves it towards the thigh.
-  const glm::quat bend = glm::angleAxis(now - want, axis);
-  const glm::vec3 ankle_bent = k + bend * shin;
-  // Hip: swing the whole leg so that the ankle lies on the line from the hip to the target.
-  const glm::vec3 from = ankle_bent - h, to = target - h;
-  const glm::quat swing = turn_between(from, to);
+  const LegTurns t = leg_turns(h, k, a, target, glm::mat3(world[size_t(leg.hip)]) * glm::vec3(1.0f, 0.0f, 0.0f));
+  if (!t.ok) return a;
+  const glm::quat bend = t.bend, swing = t.swing;
+  const glm::vec3 from = t.from;
   const int parent = skeleton.parents[size_t(leg.hip)];
   const glm::quat parent_w =
       parent >= 0 ? rotation_of(world[size_t(parent)]) : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
@@ -114,21 +131,11 @@ glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2
   const glm::vec3 h(hip[3]), k(knee[3]), a(world[size_t(leg.ankle)][3]);
   if (!(weight > 0.0f)) return a;
   const glm::vec3 goal(a.x + weight * (target.x - a.x), a.y, a.z + weight * (target.y - a.z));
-  const glm::vec3 thigh = h - k, shin = a - k;
-  const float l1 = glm::length(thigh), l2 = glm::length(shin);
-  if (!(l1 > 1e-6f) || !(l2 > 1e-6f)) return a;
-  const float lo = std::abs(l1 - l2) + 1e-4f, hi = (l1 + l2) * (1.0f - 1e-4f);
-  const float d = std::clamp(glm::length(goal - h), lo, hi);
-  glm::vec3 axis = glm::cross(shin, thigh);
-  if (glm::length(axis) < 1e-8f * l1 * l2) axis = glm::vec3(hip[0]);  // straight leg: the femur's x axis
-  axis = glm::normalize(axis);
-  const float now = std::acos(std::clamp(glm::dot(thigh, shin) / (l1 * l2), -1.0f, 1.0f));
-  const float want = std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0f * l1 * l2), -1.0f, 1.0f));
-  const glm::quat bend = glm::angleAxis(now - want, axis);
-  const glm::vec3 ankle_bent = k + bend * shin;
-  const glm::quat swing = turn_between(ankle_bent - h, goal - h);
+  const LegTurns t = leg_turns(h, k, a, goal, glm::vec3(hip[0]));
+  if (!t.ok) return a;
+  const glm::quat bend = t.bend, swing = t.swing;
   const glm::mat3 turn_hip = glm::mat3_cast(swing), turn_knee = glm::mat3_cast(glm::normalize(swing * bend));
-  const glm::vec3 ankle = h + swing * (ankle_bent - h);
+  const glm::vec3 ankle = h + swing * t.from;
   const glm::mat3 hip_rot = turn_hip * glm::mat3(hip), knee_rot = turn_knee * glm::mat3(knee);
   hip = glm::mat4(glm::vec4(hip_rot[0], 0.0f), glm::vec4(hip_rot[1], 0.0f), glm::vec4(hip_rot[2], 0.0f), hip[3]);
   knee = glm::mat4(glm::vec4(knee_rot[0], 0.0f), glm::vec4(knee_rot[1], 0.0f), glm::vec4(knee_rot[2], 0.0f),
