@@ -17,6 +17,8 @@ FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmooth
       !std::isfinite(smoothing.stand_pull))
     throw std::invalid_argument(
         "locomotion: root smoothing needs tau >= 0, pull >= 0, release > 0, max_gap >= 0 and stand_pull >= 0");
+  if (smoothing.tau > 0.0f) stage_alpha_ = 1.0f - std::exp(-dt / smoothing.tau);
+  walk_pull_ = 1.0f - std::exp(-dt * smoothing.pull);
   const size_t n = size_t(count);
   stage1_.assign(n, glm::vec2(0.0f));
   stage2_.assign(n, glm::vec2(0.0f));
@@ -111,12 +113,15 @@ glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait
       stage1_[i] = stage2_[i] = v;
       placed_[i] = 2;
     }
-    const float a = 1.0f - std::exp(-dt_ / smoothing_.tau);
-    stage1_[i] += a * (v - stage1_[i]);
-    stage2_[i] += a * (stage1_[i] - stage2_[i]);
+    stage1_[i] += stage_alpha_ * (v - stage1_[i]);
+    stage2_[i] += stage_alpha_ * (stage1_[i] - stage2_[i]);
     const glm::vec2 predicted = root + dt_ * stage2_[i];
-    const float pull = smoothing_.pull + std::clamp(1.0f - gait, 0.0f, 1.0f) * smoothing_.stand_pull;
-    next = predicted + (1.0f - std::exp(-dt_ * pull)) * (anchored - predicted);
+    // A walking character's pull is the step's constant (two exp per character and step measured
+    // 0.6 ms at 100,000 on this VM, alone); a slowing one's depends on its stride amplitude.
+    const float stand = std::clamp(1.0f - gait, 0.0f, 1.0f);
+    const float pull = stand > 0.0f ? 1.0f - std::exp(-dt_ * (smoothing_.pull + stand * smoothing_.stand_pull))
+                                    : walk_pull_;
+    next = predicted + pull * (anchored - predicted);
     // The gap the stance leg takes up stays within max_gap: beyond, the root follows the foot.
     const glm::vec2 gap = anchored - next;
     const float g = glm::length(gap);

@@ -115,6 +115,7 @@ class FootLocomotion {
   // at the last contact event (target: its anchor; weight falling to 0 over smoothing.release).
   float dt_;
   RootSmoothing smoothing_;
+  float stage_alpha_ = 0.0f, walk_pull_ = 0.0f;  // 1 - exp(-dt / tau), 1 - exp(-dt pull): per step, not per character
   std::vector<glm::vec2> stage1_, stage2_;
   std::vector<glm::vec2> offset_[2];
   std::vector<uint8_t> placed_;  // 0: no place() with a known stance yet, 1: offsets known, 2: velocity known
