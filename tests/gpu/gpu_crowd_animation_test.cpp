@@ -214,8 +214,9 @@ TEST_F(GpuCrowdAnimationTest, FootPlantsMatchTheCpuTwinAndHoldTheAnkle) {
   GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   // 3x the bounds: the IK's knee angle follows the hip-target distance with gain 1 / sin(knee
   // angle), so on a nearly straight stance leg the twins' 8e-6 m FK difference (quaternions
-  // against matrices) becomes up to 1e-4 in the leg's skin matrices (measured 9.9e-5 rotation,
-  // 6.5e-5 m translation, 1.4e-5 m drawn ankles); less than a tenth of a millimetre on the mesh.
+  // against matrices) becomes up to 1e-4 in the leg's skin matrices (measured at t = 0: 2.6e-5
+  // rotation, 1.7e-5 m translation, 5.8e-6 m feet; after two steps 6.9e-5, 4.6e-5 m, 1.1e-5 m;
+  // with targets within 8 cm, 9.9e-5, 6.5e-5 m, 1.4e-5 m); under a tenth of a millimetre.
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
   // Held: the drawn ankle of a weight-1 plant on its target, in the heading frame.
   int held = 0, full = 0;
