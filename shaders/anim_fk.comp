@@ -183,6 +183,8 @@ void main() {
   // Per joint: below (or at) the left / right ankle. The leg joints' skins are written after the
   // plants (SKIN_LEG), every other joint's as it is posed.
   bool below_l[kAnimMaxJoints], below_r[kAnimMaxJoints];
+#define LEG_JOINT(k) \
+  (below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee || k == kRightHip || k == kRightKnee)
   vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
 #define FK_JOINT(k)                                                                              \
   if (k < kJoints) {                                                                             \
@@ -205,8 +207,7 @@ void main() {
     below_l[k] = k == kLeftFoot || (kParent##k >= 0 && below_l[max(kParent##k, 0)]);             \
     below_r[k] = k == kRightFoot || (kParent##k >= 0 && below_r[max(kParent##k, 0)]);            \
     const vec3 placed = scaled ? ground + size * (pos[k] - ground) : pos[k];                     \
-    if (!(below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee || k == kRightHip ||       \
-          k == kRightKnee))                                                                      \
+    if (!LEG_JOINT(k))                                                                           \
       write_skin(c * J + uint(k), rot[k], placed, info, scaled, size);                           \
     if (k == kLeftFoot) lfoot = placed;                                                          \
     if (k == kRightFoot) rfoot = placed;                                                         \
@@ -222,28 +223,18 @@ void main() {
   vec3 moved_l = vec3(0.0), moved_r = vec3(0.0);
   const vec4 plant_l = plants[2 * c], plant_r = plants[2 * c + 1];
   const vec2 lateral2 = vec2(lateral.x, lateral.z);
-  if (kLeftHip >= 0 && plant_l.z > 0.0) {
-    vec2 target = plant_l.xy;
-    if (scaled) {
-      const vec2 dl = target - control.xy;
-      target = control.xy + (dl + (1.0 / body.width_scale - 1.0) * dot(lateral2, dl) * lateral2) / h;
-    }
+#define UNSCALED(t) (scaled ? control.xy + (((t) - control.xy) + (1.0 / body.width_scale - 1.0) * \
+                                            dot(lateral2, (t) - control.xy) * lateral2) / h      \
+                            : (t))
+  if (kLeftHip >= 0 && plant_l.z > 0.0)
     moved_l = plant_leg(rot[max(kLeftHip, 0)], rot[max(kLeftKnee, 0)], pos[max(kLeftHip, 0)], pos[max(kLeftKnee, 0)],
-                        pos[kLeftFoot], target, plant_l.z);
-  }
-  if (kRightHip >= 0 && plant_r.z > 0.0) {
-    vec2 target = plant_r.xy;
-    if (scaled) {
-      const vec2 dr = target - control.xy;
-      target = control.xy + (dr + (1.0 / body.width_scale - 1.0) * dot(lateral2, dr) * lateral2) / h;
-    }
+                        pos[kLeftFoot], UNSCALED(plant_l.xy), plant_l.z);
+  if (kRightHip >= 0 && plant_r.z > 0.0)
     moved_r = plant_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
-                        pos[max(kRightKnee, 0)], pos[kRightFoot], target, plant_r.z);
-  }
+                        pos[max(kRightKnee, 0)], pos[kRightFoot], UNSCALED(plant_r.xy), plant_r.z);
   vec3 lfoot_drawn = lfoot, rfoot_drawn = rfoot;
 #define SKIN_LEG(k)                                                                              \
-  if (k < kJoints && (below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee ||            \
-                      k == kRightHip || k == kRightKnee)) {                                      \
+  if (k < kJoints && LEG_JOINT(k)) {                                                             \
     JointInfo info;                                                                              \
     if (kOneBodyType) {                                                                          \
       TABLE_ENTRY(k, info)                                                                       \

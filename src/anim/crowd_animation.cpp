@@ -249,10 +249,9 @@ void CpuCrowdAnimation::pose_character(int c) {
     if (control.plant[f].weight > 0.0f)
       plant_foot(legs_[f], below_[f], body_unscaled_ground(control, body, control.plant[f].target),
                  control.plant[f].weight, world);
-  if (body.height_scale != 1.0f || body.width_scale != 1.0f) {
-    const glm::mat4 size = body_scale_matrix(control, body);
+  const glm::mat4 size = body_scale_matrix(control, body);  // identity at scale 1
+  if (body.height_scale != 1.0f || body.width_scale != 1.0f)
     for (glm::mat4& m : world) m = size * m;
-  }
   gpu::SkinMatrix* skin = skins_.data() + size_t(c) * joints;
   for (int j = 0; j < joints; ++j) skin[j] = to_skin_matrix(world[j] * type.inverse_bind[j]);
 
@@ -264,7 +263,6 @@ void CpuCrowdAnimation::pose_character(int c) {
     return glm::vec3(cs * p.x - sn * p.z, p.y, sn * p.x + cs * p.z);
   };
   CharacterFeedback& fb = feedback_[c];
-  const glm::mat4 size = body_scale_matrix(control, body);
   fb.left_foot = to_heading_frame(glm::vec3(size * glm::vec4(model_feet[0], 1.0f)));
   fb.right_foot = to_heading_frame(glm::vec3(size * glm::vec4(model_feet[1], 1.0f)));
   const glm::vec3 left_drawn = to_heading_frame(glm::vec3(world[left_foot_][3]));
