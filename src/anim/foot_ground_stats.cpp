@@ -27,6 +27,9 @@ constexpr double kSlideBin = 0.001;
 constexpr int kSlideBins = 2000;
 constexpr double kJerkLogLo = -2.0, kJerkLogBin = 0.01;
 constexpr int kJerkBins = 900;
+// Foot pitch -90..+90 degrees in 0.1 degree bins.
+constexpr double kPitchLo = -90.0, kPitchBin = 0.1;
+constexpr int kPitchBins = 1800;
 
 }  // namespace
 
@@ -63,6 +66,7 @@ FootGroundStats::FootGroundStats(std::vector<std::string> styles, size_t tracks,
     a.stance = a.swing_peak = make(kHeightLo, kHeightBin, kHeightBins);
     a.slide = make(0.0, kSlideBin, kSlideBins);
     a.jerk = a.jerk_straight = a.jerk_turning = make(kJerkLogLo, kJerkLogBin, kJerkBins);
+    a.flat_pitch = make(kPitchLo, kPitchBin, kPitchBins);
   }
 }
 
@@ -71,50 +75,70 @@ void FootGroundStats::observe(size_t track, int style, const SoleSample& s, uint
   StyleAcc& a = acc_[size_t(style)];
   Track& t = tracks_[track];
   ++a.observed;
-  for (int f = 0; f < 2; ++f) {
-    const bool stance = (contacts >> f) & 1u;
-    const float y = s.lowest[f];
-    a.lowest = std::min(a.lowest, double(y));
-    const glm::vec2 toe(s.toe[f].x, s.toe[f].z);
-    // Slide: the toe's horizontal path over the frames of this contact in which the sole
-    // touches the ground (a contact bit alone is set while the landing foot still swings in).
-    const bool touching = stance && y <= kSoleTouches;
-    if (touching && t.touching[f] && std::isfinite(t.touch[f].x)) t.slide[f] += glm::length(toe - t.prev_toe[f]);
-    t.touching[f] = touching;
-    t.prev_toe[f] = toe;
-    if (stance) {
-      a.stance.add(y);
-      a.stance_min = std::min(a.stance_min, double(y));
-      a.sole_sum[f] += y;
-      a.toe_sum[f] += s.toe[f].y;
-      ++a.foot_n[f];
-    } else if (t.swing_open[f]) {
-      t.peak[f] = std::max(t.peak[f], y);
-    }
-    if (t.seen && stance != t.stance[f]) {
-      if (stance) {  // touch-down: a swing ends, a stance starts
-        if (t.swing_open[f]) {
-          a.swing_peak.add(t.peak[f]);
-          a.swing_min = std::min(a.swing_min, double(t.peak[f]));
-          a.clearing += t.peak[f] >= kSwingClears;
-        }
-        a.strike_sum += s.pitch_deg[f];
-        ++a.strikes;
-        t.touch[f] = toe;
-        t.slide[f] = 0.0;
-        t.swing_open[f] = false;
-      } else {  // lift-off: a stance ends (counted when its touch-down was seen), a swing starts
-        if (std::isfinite(t.touch[f].x)) {
-          a.slide.add(t.slide[f]);
-          a.slide_sum += t.slide[f];
-        }
-        t.swing_open[f] = true;
-        t.peak[f] = y;
-      }
-    }
-    if (!t.seen) t.touch[f] = glm::vec2(INFINITY);  // the first stance's touch-down is unseen
-    t.stance[f] = stance;
+  for (int f = 0; f < 2; ++f) observe_foot(a, t, f, s, (contacts >> f) & 1u);
+  observe_pelvis(a, t, pelvis);
+  t.prev_pelvis = pelvis;
+  t.seen = true;
+}
+
+void FootGroundStats::observe_foot(StyleAcc& a, Track& t, int f, const SoleSample& s, bool stance) {
+  const float y = s.lowest[f];
+  a.lowest = std::min(a.lowest, double(y));
+  const glm::vec2 toe(s.toe[f].x, s.toe[f].z);
+  // Slide: the toe's horizontal path over the frames of this contact in which the sole
+  // touches the ground (a contact bit alone is set while the landing foot still swings in).
+  const bool touching = stance && y <= kSoleTouches;
+  if (touching && t.touching[f] && std::isfinite(t.touch[f].x)) t.slide[f] += glm::length(toe - t.prev_toe[f]);
+  t.touching[f] = touching;
+  t.prev_toe[f] = toe;
+  if (touching) a.flat_pitch.add(s.pitch_deg[f]);
+  if (stance) {
+    a.stance.add(y);
+    a.stance_min = std::min(a.stance_min, double(y));
+    a.sole_sum[f] += y;
+    a.toe_sum[f] += s.toe[f].y;
+    ++a.foot_n[f];
+  } else if (t.swing_open[f]) {
+    t.peak[f] = std::max(t.peak[f], y);
   }
+  if (t.seen && stance != t.stance[f]) {
+    if (stance) {  // touch-down: a swing ends, a stance starts
+      if (t.swing_open[f]) {
+        a.swing_peak.add(t.peak[f]);
+        a.swing_min = std::min(a.swing_min, double(t.peak[f]));
+        a.clearing += t.peak[f] >= kSwingClears;
+      }
+      t.touch[f] = toe;
+      t.slide[f] = 0.0;
+      t.swing_open[f] = false;
+      t.strike_pending[f] = true;
+      t.strike_max[f] = -INFINITY;
+    } else {  // lift-off: a stance ends (counted when its touch-down was seen), a swing starts
+      if (std::isfinite(t.touch[f].x)) {
+        a.slide.add(t.slide[f]);
+        a.slide_sum += t.slide[f];
+      }
+      t.swing_open[f] = true;
+      t.strike_pending[f] = false;
+      t.peak[f] = y;
+    }
+  }
+  // Heel strike: the foot's largest toe-up pitch from the contact bit's rise (a landing foot is
+  // still in the air then) to the frame its sole first touches the ground: the landing's pitch,
+  // whichever frame of a coarse frame rate the touch falls on.
+  if (t.strike_pending[f]) {
+    t.strike_max[f] = std::max(t.strike_max[f], s.pitch_deg[f]);
+    if (touching) {
+      a.strike_sum += t.strike_max[f];
+      ++a.strikes;
+      t.strike_pending[f] = false;
+    }
+  }
+  if (!t.seen) t.touch[f] = glm::vec2(INFINITY);  // the first stance's touch-down is unseen
+  t.stance[f] = stance;
+}
+
+void FootGroundStats::observe_pelvis(StyleAcc& a, Track& t, glm::vec2 pelvis) {
   if (t.seen) {
     const double v = double(glm::length(pelvis - t.prev_pelvis)) / dt_;
     if (t.window_n == 0) t.window_min = t.window_max = v;
@@ -131,8 +155,6 @@ void FootGroundStats::observe(size_t track, int style, const SoleSample& s, uint
       t.window_sum = 0.0;
     }
   }
-  t.prev_pelvis = pelvis;
-  t.seen = true;
 }
 
 void FootGroundStats::observe_jerk(int style, bool turning, double jerk) {
@@ -165,7 +187,8 @@ std::vector<StyleGroundReport> FootGroundStats::report() const {
     r.slide_mean = r.stances ? a.slide_sum / double(r.stances) : 0.0;
     r.slide_p95 = a.slide.quantile(0.95);
     r.pelvis_ripple = a.windows ? a.ripple_sum / double(a.windows) : 0.0;
-    r.heel_strike_deg = a.strikes ? a.strike_sum / double(a.strikes) : 0.0;
+    r.flat_pitch_deg = a.flat_pitch.quantile(0.5);
+    r.heel_strike_deg = a.strikes ? a.strike_sum / double(a.strikes) - r.flat_pitch_deg : 0.0;
     if (a.foot_n[0] && a.foot_n[1]) {
       r.sole_asymmetry = std::fabs(a.sole_sum[0] / double(a.foot_n[0]) - a.sole_sum[1] / double(a.foot_n[1]));
       r.toe_asymmetry = std::fabs(a.toe_sum[0] / double(a.foot_n[0]) - a.toe_sum[1] / double(a.foot_n[1]));

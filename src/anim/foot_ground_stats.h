@@ -14,7 +14,10 @@
 //     is set and the lowest sole vertex touches the ground (kSoleTouches);
 //   - pelvis ripple: (max - min) / mean of the pelvis's horizontal speed in 1 s windows (mean
 //     over windows in which the walker moved, mean speed >= kMovingSpeed);
-//   - heel strike: the foot pitch from its bind direction at touch-down (toe up > 0), mean;
+//   - heel strike: the foot's largest pitch (toe up > 0) from a contact's start to the first frame
+//     in which its sole touches the ground (kSoleTouches), mean, from the flat foot's pitch: the
+//     median pitch of the stance frames whose sole touches (a skeleton's bind direction need not
+//     lie flat: CMU's points 10-13 degrees down);
 //   - left-right asymmetry: |mean stance sole height left - right|, and the same of the toe point;
 //   - jerk: p95, p99 and max of the joint-angle DOFs' third differences (rad/s^3), and the p99 of
 //     the samples taken while turning and while not (the caller decides what turning is).
@@ -38,7 +41,8 @@ struct StyleGroundReport {
   double swings_clearing = 0.0;                          // share in [0, 1]
   double slide_mean = 0.0, slide_p95 = 0.0;              // metres per stance
   double pelvis_ripple = 0.0;                            // (max - min) / mean, mean over windows
-  double heel_strike_deg = 0.0;
+  double heel_strike_deg = 0.0;                          // from the flat foot
+  double flat_pitch_deg = 0.0;                           // from the bind direction
   double sole_asymmetry = 0.0, toe_asymmetry = 0.0;      // metres
   int64_t jerk_samples = 0, jerk_turning_samples = 0;
   double jerk_p95 = 0.0, jerk_p99 = 0.0, jerk_max = 0.0;  // rad/s^3
@@ -66,7 +70,7 @@ class FootGroundStats {
     double quantile(double q) const;
   };
   struct StyleAcc {
-    Histogram stance, swing_peak, slide, jerk, jerk_straight, jerk_turning;
+    Histogram stance, swing_peak, slide, jerk, jerk_straight, jerk_turning, flat_pitch;
     double stance_min = INFINITY, lowest = INFINITY, swing_min = INFINITY, jerk_max = 0.0;
     int64_t clearing = 0, strikes = 0, windows = 0, observed = 0;
     double slide_sum = 0.0, strike_sum = 0.0, ripple_sum = 0.0;
@@ -79,6 +83,8 @@ class FootGroundStats {
     glm::vec2 touch[2]{};     // toe at touch-down (not finite: the touch-down was not seen)
     glm::vec2 prev_toe[2]{};
     bool touching[2] = {false, false};
+    bool strike_pending[2] = {false, false};  // touched down, not yet on the ground
+    float strike_max[2] = {-INFINITY, -INFINITY};  // largest pitch since the touch-down
     double slide[2] = {0.0, 0.0};  // toe path of the open contact while the sole touches
     float peak[2] = {-INFINITY, -INFINITY};
     bool swing_open[2] = {false, false};
@@ -86,6 +92,9 @@ class FootGroundStats {
     int window_n = 0;
     double window_min = 0.0, window_max = 0.0, window_sum = 0.0;
   };
+
+  void observe_foot(StyleAcc& a, Track& t, int f, const SoleSample& s, bool stance);
+  void observe_pelvis(StyleAcc& a, Track& t, glm::vec2 pelvis);
 
   std::vector<std::string> styles_;
   std::vector<StyleAcc> acc_;

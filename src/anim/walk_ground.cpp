@@ -11,12 +11,15 @@ namespace crowdsynth {
 
 StyleGroundReport measure_walk_ground(const SynergyModel& model, const SkinnedMesh& mesh,
                                       const SynthesizedWalk& walk, const std::string& label) {
-  const Skeleton& skeleton = model.skeleton;
+  return measure_walk_ground(model.skeleton, contact_rule(model), mesh, walk, label);
+}
+
+StyleGroundReport measure_walk_ground(const Skeleton& skeleton, const ContactRule& rule, const SkinnedMesh& mesh,
+                                      const SynthesizedWalk& walk, const std::string& label) {
   const int joints = skeleton.joint_count();
   if (mesh.inverse_bind.size() != size_t(joints))
-    throw std::invalid_argument("walk ground metrics: the mesh is not bound to the model's skeleton");
+    throw std::invalid_argument("walk ground metrics: the mesh is not bound to the skeleton");
   const SolePoints soles = make_sole_points(mesh, skeleton);
-  const ContactRule rule = contact_rule(model);
   FootGroundStats stats({label}, 1, walk.frame_time);
   std::vector<glm::vec3> translations = skeleton.offsets;
   std::vector<glm::mat4> world(static_cast<size_t>(joints));

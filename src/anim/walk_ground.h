@@ -5,6 +5,7 @@
 // The jerk is left unmeasured here (a walk keeps rotations, not the DOFs the jerk is taken of).
 #include <string>
 
+#include "anim/crowd_animation.h"
 #include "anim/foot_ground_stats.h"
 #include "anim/skinned_mesh.h"
 #include "anim/synergy_model.h"
@@ -15,6 +16,10 @@ namespace crowdsynth {
 // `label`: the style (or blend) named in the report. Throws std::invalid_argument when the mesh
 // is not bound to the model's skeleton or has no soles.
 StyleGroundReport measure_walk_ground(const SynergyModel& model, const SkinnedMesh& mesh,
+                                      const SynthesizedWalk& walk, const std::string& label);
+// The same on any skeleton (a motion-capture clip's, tools/mocap_feet.cpp) with its own contact
+// rule (only rule.stance_height is used).
+StyleGroundReport measure_walk_ground(const Skeleton& skeleton, const ContactRule& rule, const SkinnedMesh& mesh,
                                       const SynthesizedWalk& walk, const std::string& label);
 
 // One line: "feet (skinned mesh): stance sole p5 ... cm, ...".

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "anim/forward_kinematics.h"
+#include "anim/humanoid_mesh.h"
 #include "anim/leg_ik.h"
+#include "anim/sole_points.h"
 
 namespace crowdsynth {
 namespace {
@@ -19,6 +21,25 @@ constexpr float kPlantSwitchMargin = 0.005f;
 // Share of the leg's length a planted leg may stretch to: 0.999 keeps the knee's bend plane
 // defined (solve_leg_ik stops 1e-4 short of the full length).
 constexpr float kReachShare = 0.999f;
+// Swing clearance (step 3): a foot that is not planted and moves faster than kFast[0] (fully from
+// kFast[1]; the horizontal speed of its sole's centroid in the pose of step 2, averaged over
+// kWeightWindow) is turned toe up about its ankle,
+// and where that is not enough lifted by its leg, so that the lowest sole vertex of the
+// procedural humanoid stays kClearance above the ground (a soft floor over kClearanceBlend); the
+// toe turns at most kMaxToeLift. The synthesized CMU styles bring the landing foot down toe first
+// while it still swings forwards at 4 m/s (straight: its toe passed 3 mm over the floor before the
+// heel came down), brisk's heel skims the floor at 5 m/s, and the 100STYLE styles drag the toe at
+// 2-3 m/s as they push off (docs/feet.md). A slow foot (a planted one, a toe pivoting on the
+// ground, a heel settling) keeps the model's pose.
+constexpr float kClearance = 0.015f;       // metres; real walkers' minimum toe clearance is 1-2 cm
+constexpr float kClearanceBlend = 0.01f;   // metres
+constexpr float kMaxToeLift = 0.44f;       // radians, 25 degrees
+constexpr float kFast[2] = {0.75f, 1.5f};  // m/s
+constexpr double kWeightWindow = 0.1;       // seconds
+// Step 2b: a planted foot keeps the heading it was planted with; the correction fades out over
+// this long once it is let go (the toe-off), so the foot turns back to the model's heading
+// smoothly.
+constexpr double kHeadingRelease = 0.2;    // seconds
 
 // Frames per gait cycle: twice the mean number of frames between the first and the last plant
 // switch per step (a fraction: the oscillators' cycle is not a whole number of frames); 0 when
@@ -107,6 +128,49 @@ glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const
   if (glm::length(d) <= reach || across >= reach) return target;
   target.y = std::max(target.y, hip.y - std::sqrt(reach * reach - across * across));
   return target;
+}
+
+float smoothstep(float a, float b, float x) {
+  const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+// The soft floor: h where it is kClearanceBlend above kClearance or more, kClearance where it is
+// as far below, a quadratic between (continuous in value and slope).
+float soft_floor(float h) {
+  const float d = h - kClearance;
+  if (d >= kClearanceBlend) return h;
+  if (d <= -kClearanceBlend) return kClearance;
+  return kClearance + (d + kClearanceBlend) * (d + kClearanceBlend) / (4.0f * kClearanceBlend);
+}
+
+// Lowest of `points` (world) turned by `angle` about `axis` through `pivot`.
+float lowest_turned(std::span<const glm::vec3> points, glm::vec3 pivot, glm::vec3 axis, float angle) {
+  const glm::quat r = glm::angleAxis(angle, axis);
+  float low = INFINITY;
+  for (const glm::vec3& p : points) low = std::min(low, pivot.y + (r * (p - pivot)).y);
+  return low;
+}
+
+// The smallest toe-up turn in [0, kMaxToeLift] that lifts the lowest point to `want` (the best
+// of a 1-degree scan where none does), refined by bisection.
+float toe_lift_angle(std::span<const glm::vec3> points, glm::vec3 pivot, glm::vec3 axis, float want) {
+  const float step = glm::radians(1.0f);
+  float best = 0.0f, best_low = lowest_turned(points, pivot, axis, 0.0f);
+  if (best_low >= want) return 0.0f;
+  for (float a = step; a <= kMaxToeLift + 1e-6f; a += step) {
+    const float low = lowest_turned(points, pivot, axis, a);
+    if (low >= want) {
+      float lo = a - step, hi = a;
+      for (int i = 0; i < 20; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        (lowest_turned(points, pivot, axis, mid) >= want ? hi : lo) = mid;
+      }
+      return hi;
+    }
+    if (low > best_low) best = a, best_low = low;
+  }
+  return best;
 }
 
 // Poses the walk's frame f with its root at a given position (forward kinematics into world).
@@ -206,6 +270,160 @@ void smooth_root_turn_legs(const LegJoints (&legs)[2], SynthesizedWalk& walk, Wa
   }
 }
 
+// The toe joint below a leg's ankle (its one child with rotation channels), or -1.
+int ball_joint(const Skeleton& sk, const LegJoints& leg) {
+  for (int j = 0; j < sk.joint_count(); ++j)
+    if (sk.parents[size_t(j)] == leg.ankle && !sk.is_end_site[size_t(j)]) return j;
+  return -1;
+}
+
+float wrap_angle(float a) {
+  constexpr float kTwoPi = 6.28318530718f;
+  return a - kTwoPi * std::floor((a + 0.5f * kTwoPi) / kTwoPi);
+}
+
+// Step 2b: each planted foot turned about the vertical through its ankle back to the heading
+// (yaw of ankle -> toe joint) it had in its first planted frame: a turning walk's pelvis turns the
+// planted foot with it, and the toe then slid 2-3 cm per stance around the held ankle. After the
+// foot is let go the last correction fades out over kHeadingRelease.
+void hold_planted_headings(const LegJoints (&legs)[2], SynthesizedWalk& walk, WalkPoser& poser,
+                           const std::vector<int8_t>& planted) {
+  const Skeleton& sk = poser.sk;
+  const size_t joints = size_t(sk.joint_count());
+  const std::vector<glm::mat4>& world = poser.world;
+  const int fade = std::max(1, int(std::lround(kHeadingRelease / walk.frame_time)));
+  int toe[2] = {ball_joint(sk, legs[0]), ball_joint(sk, legs[1])};
+  if (toe[0] < 0 || toe[1] < 0) return;
+  float held[2] = {0.0f, 0.0f}, last[2] = {0.0f, 0.0f};
+  int since[2] = {-1, -1};  // frames since the foot was let go; -1: nothing to fade
+  for (size_t f = 0; f < size_t(walk.frame_count); ++f) {
+    poser.pose(f, walk.root_positions[f]);
+    const std::span<glm::quat> rotations(walk.local_rotations.data() + f * joints, joints);
+    for (int k = 0; k < 2; ++k) {
+      const glm::vec3 d = glm::vec3(world[size_t(toe[k])][3] - world[size_t(legs[k].ankle)][3]);
+      if (glm::length(glm::vec2(d.x, d.z)) < 1e-4f) continue;
+      const float yaw = std::atan2(d.x, d.z);
+      float turn = 0.0f;
+      if (planted[f] == k) {
+        const bool starts = f == 0 || planted[f - 1] != k;
+        if (starts) {  // keep any correction still fading from the last stance: no jump
+          const float fading = since[k] >= 0 ? last[k] * (1.0f - smoothstep(0.0f, float(fade), float(since[k]))) : 0.0f;
+          held[k] = yaw + fading;
+        }
+        turn = wrap_angle(held[k] - yaw);
+        last[k] = turn;
+        since[k] = 0;
+      } else if (since[k] >= 0) {
+        turn = last[k] * (1.0f - smoothstep(0.0f, float(fade), float(++since[k])));
+        if (since[k] >= fade) since[k] = -1;
+      }
+      if (turn == 0.0f) continue;
+      const glm::quat parent = glm::quat_cast(glm::mat3(world[size_t(legs[k].knee)]));
+      glm::quat& local = rotations[size_t(legs[k].ankle)];
+      local = glm::normalize(glm::inverse(parent) * glm::angleAxis(turn, glm::vec3(0.0f, 1.0f, 0.0f)) * parent * local);
+    }
+  }
+}
+
+// The humanoid's sole points of foot k posed by `world` (skinned with mesh.inverse_bind).
+void posed_sole(const SkinnedMesh& mesh, const SolePoints& soles, int k, std::span<const glm::mat4> world,
+                std::vector<glm::vec3>& out) {
+  out.clear();
+  for (size_t i = 0; i < soles.position[k].size(); ++i) {
+    glm::vec3 p(0.0f);
+    for (int c = 0; c < 4; ++c) {
+      const size_t j = soles.joints[k][i][c];
+      p += soles.weights[k][i][c] * glm::vec3(world[j] * mesh.inverse_bind[j] * glm::vec4(soles.position[k][i], 1.0f));
+    }
+    out.push_back(p);
+  }
+}
+
+glm::vec2 ground_centroid(std::span<const glm::vec3> points) {
+  glm::vec2 c(0.0f);
+  for (const glm::vec3& p : points) c += glm::vec2(p.x, p.z);
+  return c / float(std::max<size_t>(1, points.size()));
+}
+
+// Per frame and foot, how much of the swing clearance applies: smoothstep(kFast) of the horizontal
+// speed of the sole's centroid (0 on the frames the foot is planted), then averaged over a centred
+// window of kWeightWindow seconds so that it rises and falls over several frames.
+std::vector<float> clearance_weights(const SkinnedMesh& mesh, const SolePoints& soles, int k,
+                                     const SynthesizedWalk& walk, WalkPoser& poser,
+                                     const std::vector<int8_t>& planted) {
+  const size_t n = size_t(walk.frame_count);
+  std::vector<float> raw(n, 0.0f), out(n, 0.0f);
+  std::vector<glm::vec3> points;
+  glm::vec2 prev(0.0f);
+  for (size_t f = 0; f < n; ++f) {
+    poser.pose(f, walk.root_positions[f]);
+    posed_sole(mesh, soles, k, poser.world, points);
+    const glm::vec2 c = ground_centroid(points);
+    const float speed = f > 0 ? glm::length(c - prev) / float(walk.frame_time) : 0.0f;
+    if (planted[f] != k) raw[f] = smoothstep(kFast[0], kFast[1], speed);
+    prev = c;
+  }
+  const int half = std::max(0, int(std::lround(0.5 * kWeightWindow / walk.frame_time)));
+  for (size_t f = 0; f < n; ++f) {
+    if (planted[f] == k) continue;
+    float sum = 0.0f;
+    int count = 0;
+    for (int d = -half; d <= half; ++d) {
+      const long g = long(f) + d;
+      if (g < 0 || g >= long(n)) continue;
+      sum += raw[size_t(g)];
+      ++count;
+    }
+    out[f] = sum / float(count);
+  }
+  return out;
+}
+
+// Step 3: each fast foot that is not planted turned toe up, and lifted by its leg where that
+// is not enough, so that the humanoid's sole stays above the soft floor (the ankle's position
+// and the other joints stay where the lift is not needed).
+void clear_swinging_feet(const LegJoints (&legs)[2], SynthesizedWalk& walk, WalkPoser& poser,
+                         const std::vector<int8_t>& planted) {
+  const Skeleton& sk = poser.sk;
+  const size_t joints = size_t(sk.joint_count());
+  const SkinnedMesh mesh = make_humanoid_mesh(sk);
+  const SolePoints soles = make_sole_points(mesh, sk);
+  const std::vector<glm::mat4>& world = poser.world;
+  const std::vector<float> weight[2] = {clearance_weights(mesh, soles, 0, walk, poser, planted),
+                                         clearance_weights(mesh, soles, 1, walk, poser, planted)};
+  std::vector<glm::vec3> points[2];
+  for (size_t f = 0; f < size_t(walk.frame_count); ++f) {
+    if (weight[0][f] <= 0.0f && weight[1][f] <= 0.0f) continue;
+    poser.pose(f, walk.root_positions[f]);
+    for (int k = 0; k < 2; ++k) posed_sole(mesh, soles, k, world, points[k]);
+    const std::span<glm::quat> rotations(walk.local_rotations.data() + f * joints, joints);
+    for (int k = 0; k < 2; ++k) {
+      if (weight[k][f] <= 0.0f) continue;
+      const size_t ankle = size_t(legs[k].ankle);
+      const glm::vec3 pivot(world[ankle][3]);
+      const glm::vec3 dir = glm::mat3(world[ankle] * mesh.inverse_bind[ankle]) * soles.bind_foot_direction[k];
+      const glm::vec3 fwd(dir.x, 0.0f, dir.z);
+      if (glm::length(fwd) < 1e-4f) continue;
+      const glm::vec3 axis = glm::normalize(glm::cross(glm::normalize(fwd), glm::vec3(0.0f, 1.0f, 0.0f)));
+      const float low = lowest_turned(points[k], pivot, axis, 0.0f);
+      const float want = low + weight[k][f] * (soft_floor(low) - low);
+      const float angle = toe_lift_angle(points[k], pivot, axis, want);
+      // What turning the toe up cannot lift (a heel or a whole foot swinging too low), the leg
+      // lifts: its ankle raised by the rest, the foot's orientation kept.
+      const float rest = want - lowest_turned(points[k], pivot, axis, angle);
+      if (rest > 0.0f) {
+        solve_leg_ik(sk, legs[k], world, pivot + glm::vec3(0.0f, rest, 0.0f), rotations);
+        poser.pose(f, walk.root_positions[f]);
+      }
+      if (angle <= 0.0f) continue;
+      const glm::quat parent = glm::quat_cast(glm::mat3(world[size_t(legs[k].knee)]));
+      glm::quat& local = rotations[ankle];
+      local = glm::normalize(glm::inverse(parent) * glm::angleAxis(angle, axis) * parent * local);
+      poser.pose(f, walk.root_positions[f]);
+    }
+  }
+}
+
 }  // namespace
 
 void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
@@ -222,6 +440,8 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
   const double cycle = cycle_frames(planted);
   if (cycle < 2.0) return;
   smooth_root_turn_legs(legs, walk, poser, anchored, planted, cycle);
+  hold_planted_headings(legs, walk, poser, planted);
+  clear_swinging_feet(legs, walk, poser, planted);
 }
 
 }  // namespace crowdsynth

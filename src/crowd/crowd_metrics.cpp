@@ -330,6 +330,7 @@ nlohmann::json ground_json(const StyleGroundReport& g) {
           {"pelvis_ripple", g.pelvis_ripple},
           {"pelvis_windows", g.windows},
           {"heel_strike_deg", g.heel_strike_deg},
+          {"flat_foot_pitch_deg", g.flat_pitch_deg},
           {"strikes", g.strikes},
           {"sole_asymmetry_m", g.sole_asymmetry},
           {"toe_asymmetry_m", g.toe_asymmetry},

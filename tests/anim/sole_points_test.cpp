@@ -97,7 +97,7 @@ TEST(FootGroundStats, KnownSeriesGiveKnownFigures) {
     s.lowest[1] = 0.01f;
     s.toe[0] = glm::vec3(left_stance ? 0.05f * k / 29.0f : 0.05f, 0.0f, 0.0f);
     s.toe[1] = glm::vec3(1.0f, 0.0f, 0.0f);
-    s.pitch_deg[0] = 12.0f;  // at every frame, so at every touch-down
+    s.pitch_deg[0] = left_stance ? (k == 0 ? 12.0f : 0.0f) : -30.0f;  // lands at +12, stands flat at 0
     pelvis.x += float((i % 2 ? 2.0 : 1.0) * dt);
     stats.observe(0, 1, s, (left_stance ? 1u : 0u) | 2u, pelvis);
     stats.observe_jerk(1, i % 10 == 0, i % 10 == 0 ? 1000.0 : 10.0);
@@ -112,11 +112,40 @@ TEST(FootGroundStats, KnownSeriesGiveKnownFigures) {
   EXPECT_DOUBLE_EQ(r[0].swings_clearing, 1.0);
   EXPECT_NEAR(r[0].slide_mean, 0.05, 0.002);
   EXPECT_NEAR(r[0].pelvis_ripple, (2.0 - 1.0) / 1.5, 0.02);
-  EXPECT_NEAR(r[0].heel_strike_deg, 12.0, 1e-6);
+  EXPECT_NEAR(r[0].heel_strike_deg, 12.0, 0.1);  // from the flat foot's median (0.1 degree bins)
+  EXPECT_NEAR(r[0].flat_pitch_deg, 0.0, 0.1);
   EXPECT_NEAR(r[0].sole_asymmetry, 0.03, 1e-5);
   EXPECT_NEAR(r[0].jerk_p99_turning, 1000.0, 30.0);
   EXPECT_NEAR(r[0].jerk_p99_straight, 10.0, 0.3);
   EXPECT_DOUBLE_EQ(r[0].jerk_max, 1000.0);
+}
+
+
+// The contact bit rises while the landing foot is still 3 cm up: toe down (-20 degrees), then toe
+// up (+18); the next frame the sole touches the ground heel first (+12 degrees): the heel strike
+// is the landing's largest toe-up pitch (+18, not the contact bit's -20), and the slide counts
+// only the frames on the ground.
+TEST(FootGroundStats, HeelStrikeIsThePitchWhereTheSoleFirstTouches) {
+  FootGroundStats stats({"a"}, 1, 1.0 / 30.0);
+  for (int i = 0; i < 300; ++i) {
+    const int k = i % 30;
+    const bool stance = k < 18;
+    SoleSample s;
+    const bool airborne = k < 2;  // contact bit set, sole above the ground
+    s.lowest[0] = stance ? (airborne ? 0.03f : 0.0f) : 0.05f;
+    s.lowest[1] = 0.0f;
+    s.pitch_deg[0] = stance ? (airborne ? (k == 0 ? -20.0f : 18.0f) : (k == 2 ? 12.0f : 0.0f)) : -40.0f;
+    // The toe moves 10 cm per frame in the air, 1 mm per frame on the ground.
+    const float x = float(i / 30) * 1.5f + (k < 2 ? 0.1f * float(k) : 0.1f + 0.001f * float(k - 2));
+    s.toe[0] = glm::vec3(x, 0.0f, 0.0f);
+    s.toe[1] = glm::vec3(0.0f);
+    stats.observe(0, 0, s, (stance ? 1u : 0u) | 2u, glm::vec2(0.0f));
+  }
+  const std::vector<StyleGroundReport> r = stats.report();
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].strikes, 9);  // the first contact's touch-down is not seen
+  EXPECT_NEAR(r[0].heel_strike_deg, 18.0, 0.1);
+  EXPECT_NEAR(r[0].slide_mean, 0.015, 1e-4);  // 15 frames of 1 mm after the first touch
 }
 
 }  // namespace
