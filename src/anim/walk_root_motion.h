@@ -27,6 +27,13 @@ namespace crowdsynth {
 //    ("l/rfemur", "l/rtibia") are turned so the planted ankle is at its anchored position (a
 //    stretched leg lifts the ankle a little instead), the foot keeping its world orientation.
 //    A walk with fewer than three plant switches keeps the anchored path and its pose.
+// 3. A planted foot keeps the heading (yaw of ankle -> toe joint) of its first planted frame: a
+//    turning pelvis no longer turns it about the held ankle; the correction fades out over 0.2 s
+//    after the foot is let go.
+// 4. A foot that is not planted and whose sole moves faster than 0.75 m/s (fully from 1.5 m/s)
+//    is turned toe up about its ankle, and lifted by its leg where that is not enough, so that
+//    the procedural humanoid's lowest sole vertex stays 1.5 cm above the ground (the model's CMU
+//    styles brought the landing foot down toe first while it still swung forwards).
 // Root heights are kept. Throws std::invalid_argument when the skeleton has no legs of those
 // names or the walk does not match it.
 void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk);
