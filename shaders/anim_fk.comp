@@ -100,6 +100,44 @@ vec3 plant_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, ve
   return h + quat_rotate(swing, ankle_bent - h) - a;
 }
 
+// Swing clearance (leg_ik.cpp: soft_clearance, toe_lift; the constants kSwingClearance,
+// kSwingClearanceBlend and kMaxToeLift).
+const float kClearance = 0.015, kClearanceBlend = 0.01, kMaxToeLift = 0.44;
+float soft_clearance(float h) {
+  const float d = h - kClearance;
+  if (d >= kClearanceBlend) return h;
+  if (d <= -kClearanceBlend) return kClearance;
+  return kClearance + (d + kClearanceBlend) * (d + kClearanceBlend) / (4.0 * kClearanceBlend);
+}
+float toe_lift(vec3 ankle, vec3 axis, vec3 point, float floor_y, float weight) {
+  const float h = point.y - floor_y;
+  const float want = h + weight * (soft_clearance(h) - h);
+  if (h >= want) return 0.0;
+  const vec3 d = point - ankle;
+  const vec3 off = d - dot(d, axis) * axis;
+  const float a = off.y, b = cross(axis, off).y;
+  const float r = sqrt(a * a + b * b);
+  if (!(r > 1e-6) || !(b > 0.0)) return 0.0;
+  const float top = atan(b, a);
+  const float goal = want + floor_y - ankle.y;
+  const float turn = goal >= r ? top : top - acos(max(-1.0, goal / r));
+  return clamp(turn, 0.0, kMaxToeLift);
+}
+// The turn (a quaternion about the lateral axis through the ankle `a`) that clears a foot whose
+// ball is at `ball` and toe tip at `tip` (the ball again where there is none), with their floors
+// (world y of each when the foot stands flat); identity when none is needed (leg_ik.cpp:
+// clear_foot).
+vec4 clear_turn(vec3 a, vec3 ball, vec3 tip, float ball_floor, float tip_floor, bool has_tip, float weight) {
+  const vec3 d = (has_tip ? tip : ball) - a;
+  const vec3 forward = vec3(d.x, 0.0, d.z);
+  if (length(forward) < 1e-4) return vec4(0.0, 0.0, 0.0, 1.0);
+  const vec3 axis = normalize(cross(normalize(forward), vec3(0.0, 1.0, 0.0)));
+  float turn = toe_lift(a, axis, ball, ball_floor, weight);
+  if (has_tip) turn = max(turn, toe_lift(a, axis, tip, tip_floor, weight));
+  if (turn <= 0.0) return vec4(0.0, 0.0, 0.0, 1.0);
+  return vec4(sin(0.5 * turn) * axis, cos(0.5 * turn));
+}
+
 // The skeleton is fixed per pipeline: joint count and parents are specialization constants, and
 // the joint loop is unrolled by the FK_JOINT macro below, so every rot[] / pos[] index is a
 // constant and the arrays live in registers (lavapipe keeps dynamically indexed arrays in
@@ -123,6 +161,11 @@ layout(constant_id = 39) const int kLeftHip = -1;
 layout(constant_id = 40) const int kLeftKnee = -1;
 layout(constant_id = 41) const int kRightHip = -1;
 layout(constant_id = 42) const int kRightKnee = -1;
+// The swing clearance's toe points (anim/leg_ik.h: toe_points; -1: none): balls and toe tips.
+layout(constant_id = 43) const int kLeftBall = -1;
+layout(constant_id = 44) const int kLeftTip = -1;
+layout(constant_id = 45) const int kRightBall = -1;
+layout(constant_id = 46) const int kRightTip = -1;
 layout(std430, set = 0, binding = kAnimBindingPlants) readonly buffer Plants { vec4 plants[]; };
 #define GROUP(i) layout(constant_id = 64 + i) const int kGroup##i = 0;  // DOF group + 1, 0 = none
 GROUP(0) GROUP(1) GROUP(2) GROUP(3) GROUP(4) GROUP(5) GROUP(6) GROUP(7)
@@ -186,6 +229,7 @@ void main() {
 #define LEG_JOINT(k) \
   (below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee || k == kRightHip || k == kRightKnee)
   vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
+  vec4 ball_rise = vec4(0.0);  // rest offsets (y) of the left ball, left tip, right ball, right tip
 #define FK_JOINT(k)                                                                              \
   if (k < kJoints) {                                                                             \
     JointInfo info;                                                                              \
@@ -212,6 +256,10 @@ void main() {
     if (k == kLeftFoot) lfoot = placed;                                                          \
     if (k == kRightFoot) rfoot = placed;                                                         \
     if (k == kRootJoint) centre = placed;                                                        \
+    if (k == kLeftBall) ball_rise.x = info.offset.y;                                             \
+    if (k == kLeftTip) ball_rise.y = info.offset.y;                                              \
+    if (k == kRightBall) ball_rise.z = info.offset.y;                                            \
+    if (k == kRightTip) ball_rise.w = info.offset.y;                                             \
   }
   FK_JOINT(0) FK_JOINT(1) FK_JOINT(2) FK_JOINT(3) FK_JOINT(4) FK_JOINT(5) FK_JOINT(6) FK_JOINT(7)
   FK_JOINT(8) FK_JOINT(9) FK_JOINT(10) FK_JOINT(11) FK_JOINT(12) FK_JOINT(13) FK_JOINT(14) FK_JOINT(15)
@@ -232,6 +280,37 @@ void main() {
   if (kRightHip >= 0 && plant_r.z > 0.0)
     moved_r = plant_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
                         pos[max(kRightKnee, 0)], pos[kRightFoot], UNSCALED(plant_r.xy), plant_r.z);
+  // The swing clearance of an unplanted foot (plants[].w; leg_ik.cpp: clear_foot): the ankle and
+  // the joints below it turn toe up about the ankle, in the unscaled pose, so that the ball and
+  // toe tip stay above their heights when the foot stands flat (the type's planted ankle height
+  // plus their rest offsets).
+  const float ankle_floor = body.root_scale * P.ankle_height + body.root_offset;
+  vec4 clear_l = vec4(0.0, 0.0, 0.0, 1.0), clear_r = vec4(0.0, 0.0, 0.0, 1.0);
+  if (kLeftBall >= 0 && plant_l.w > 0.0)
+    clear_l = clear_turn(pos[kLeftFoot], pos[max(kLeftBall, 0)], pos[max(max(kLeftTip, kLeftBall), 0)],
+                         ankle_floor + ball_rise.x, ankle_floor + ball_rise.x + ball_rise.y, kLeftTip >= 0, plant_l.w);
+  if (kRightBall >= 0 && plant_r.w > 0.0)
+    clear_r = clear_turn(pos[kRightFoot], pos[max(kRightBall, 0)], pos[max(max(kRightTip, kRightBall), 0)],
+                         ankle_floor + ball_rise.z, ankle_floor + ball_rise.z + ball_rise.w, kRightTip >= 0, plant_r.w);
+  const bool cleared_l = clear_l.w < 1.0, cleared_r = clear_r.w < 1.0;
+  const vec3 ankle_l = pos[kLeftFoot], ankle_r = pos[kRightFoot];
+#define CLEAR_JOINT(k)                                                                           \
+  if (k < kJoints) {                                                                             \
+    if (cleared_l && below_l[k]) {                                                               \
+      rot[k] = normalize(quat_mul(clear_l, rot[k]));                                             \
+      pos[k] = ankle_l + quat_rotate(clear_l, pos[k] - ankle_l);                                 \
+    }                                                                                            \
+    if (cleared_r && below_r[k]) {                                                               \
+      rot[k] = normalize(quat_mul(clear_r, rot[k]));                                             \
+      pos[k] = ankle_r + quat_rotate(clear_r, pos[k] - ankle_r);                                 \
+    }                                                                                            \
+  }
+  CLEAR_JOINT(0) CLEAR_JOINT(1) CLEAR_JOINT(2) CLEAR_JOINT(3) CLEAR_JOINT(4) CLEAR_JOINT(5) CLEAR_JOINT(6)
+  CLEAR_JOINT(7) CLEAR_JOINT(8) CLEAR_JOINT(9) CLEAR_JOINT(10) CLEAR_JOINT(11) CLEAR_JOINT(12)
+  CLEAR_JOINT(13) CLEAR_JOINT(14) CLEAR_JOINT(15) CLEAR_JOINT(16) CLEAR_JOINT(17) CLEAR_JOINT(18)
+  CLEAR_JOINT(19) CLEAR_JOINT(20) CLEAR_JOINT(21) CLEAR_JOINT(22) CLEAR_JOINT(23) CLEAR_JOINT(24)
+  CLEAR_JOINT(25) CLEAR_JOINT(26) CLEAR_JOINT(27) CLEAR_JOINT(28) CLEAR_JOINT(29) CLEAR_JOINT(30)
+  CLEAR_JOINT(31)
   vec3 lfoot_drawn = lfoot, rfoot_drawn = rfoot;
 #define SKIN_LEG(k)                                                                              \
   if (k < kJoints && LEG_JOINT(k)) {                                                             \

@@ -42,7 +42,7 @@ GPU_CONST(uint, kAnimBindingSkins, 14);     // SkinMatrix skins[c * joint_count 
 GPU_CONST(uint, kAnimBindingFeedback, 15);  // FeedbackGpu feedback[c]
 GPU_CONST(uint, kAnimBindingBounds, 16);    // vec4 bounds[c] = (pelvis world xyz, body type as float)
 GPU_CONST(uint, kAnimBindingGaits, 17);     // float gaits[c]: stride amplitude in [0, 1] (CharacterControl::gait)
-GPU_CONST(uint, kAnimBindingPlants, 18);    // vec4 plants[2 c + foot] = (target x, target z, weight, 0) (CharacterControl::plant)
+GPU_CONST(uint, kAnimBindingPlants, 18);    // vec4 plants[2 c + foot] = (target x, target z, weight, clear) (CharacterControl::plant)
 
 struct AnimParams {
   uint characters;
@@ -68,7 +68,7 @@ struct AnimParams {
   uint root_height_dof;  // group + 1 whose w is the root height, 0 = fixed at root_height_fill
   uint root_joint;       // joint whose rotation is yaw(heading) * exp(root rotation vector)
   float root_height_fill;
-  uint pad1;
+  float ankle_height;    // a planted ankle's height (ContactRule::ankle_height; the swing clearance's floor)
 };
 
 // Per joint: parent, local offset, and where its rotation vector is.

@@ -156,6 +156,7 @@ CpuCrowdAnimation::CpuCrowdAnimation(const SynergyModel& model, const CrowdBodie
   for (int f = 0; f < 2; ++f) {
     legs_[f] = leg_or_none(model.skeleton, f);
     if (legs_[f].ankle >= 0) below_[f] = joints_below(model.skeleton, legs_[f].ankle);
+    toes_[f] = toe_points(model.skeleton, legs_[f]);
   }
   const size_t n = controls_.size();
   feedback_.resize(n);
@@ -249,6 +250,16 @@ void CpuCrowdAnimation::pose_character(int c) {
     if (control.plant[f].weight > 0.0f)
       plant_foot(legs_[f], below_[f], body_unscaled_ground(control, body, control.plant[f].target),
                  control.plant[f].weight, world);
+  // The swing clearance of an unplanted foot, its floors the type's: a planted ankle's height plus
+  // the ball's and tip's rest offsets.
+  const float ankle_floor = type.root_height_scale * rule_.ankle_height + type.root_height_offset;
+  for (int f = 0; f < 2; ++f) {
+    if (!(control.plant[f].clear > 0.0f) || toes_[f].ball < 0) continue;
+    const float ball_floor = ankle_floor + type.skeleton.offsets[size_t(toes_[f].ball)].y;
+    const float floors[2] = {ball_floor, toes_[f].tip >= 0 ? ball_floor + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f};
+    const int points[2] = {toes_[f].ball, toes_[f].tip};
+    clear_foot(legs_[f].ankle, below_[f], points, floors, control.plant[f].clear, world);
+  }
   const glm::mat4 size = body_scale_matrix(control, body);  // identity at scale 1
   if (body.height_scale != 1.0f || body.width_scale != 1.0f)
     for (glm::mat4& m : world) m = size * m;

@@ -34,10 +34,14 @@ namespace crowdsynth {
 // A planted foot held in place (foot-contact locomotion, crowd/foot_locomotion.h): the leg's hip
 // and knee turn so that the ankle's ground point moves to lerp(posed ankle, target, weight), its
 // height and the foot's world orientation kept (anim/leg_ik.h: plant_foot). Weight 0: the pose as
-// the model makes it.
+// the model makes it. An unplanted foot may instead carry a swing clearance: with `clear` > 0 the
+// foot is turned toe up about its ankle so that its toe stays above the ground (anim/leg_ik.h:
+// clear_foot; the model's CMU styles bring a landing foot down toe first while it still swings
+// forwards). A foot is planted or cleared, never both.
 struct FootPlant {
   glm::vec2 target{0.0f};  // world (x, z), metres
   float weight = 0.0f;     // in [0, 1]
+  float clear = 0.0f;      // in [0, 1]; 0 while weight > 0
 };
 
 struct CharacterControl {
@@ -51,10 +55,11 @@ struct CharacterControl {
 };
 
 // The contract of a control written into CrowdAnimation::controls(): cadence_hz > 0, gait in
-// [0, 1], plant weights in [0, 1] and plant targets finite. Its writers keep it (the simulation computes valid values, a recording's reader refuses
+// [0, 1], plant weights and clearances in [0, 1] (not both above 0) and plant targets finite. Its writers keep it (the simulation computes valid values, a recording's reader refuses
 // others with an InputError naming the file), so the per-frame steps only assert it.
 inline bool valid_plant(const FootPlant& p) {
-  return p.weight >= 0.0f && p.weight <= 1.0f && std::isfinite(p.target.x) && std::isfinite(p.target.y);
+  return p.weight >= 0.0f && p.weight <= 1.0f && p.clear >= 0.0f && p.clear <= 1.0f &&
+         (p.weight == 0.0f || p.clear == 0.0f) && std::isfinite(p.target.x) && std::isfinite(p.target.y);
 }
 inline bool valid_control(const CharacterControl& c) {
   return c.cadence_hz > 0.0f && c.gait >= 0.0f && c.gait <= 1.0f && valid_plant(c.plant[0]) && valid_plant(c.plant[1]);
@@ -193,6 +198,7 @@ class CpuCrowdAnimation final : public CrowdAnimation {
   int left_foot_ = -1, right_foot_ = -1;
   LegJoints legs_[2];           // left, right: the plants' legs
   std::vector<int> below_[2];   // joints_below each ankle
+  ToePoints toes_[2];           // the swing clearance's ball and toe tip per foot
   std::vector<CharacterFeedback> feedback_;
   std::vector<gpu::SkinMatrix> skins_;
   std::vector<float> dofs_;

@@ -201,6 +201,7 @@ gpu::AnimParams make_params(const SynergyModel& model, const GpuAnimationLayout&
   p.beta = static_cast<float>(model.oscillator.beta);
   p.dt = static_cast<float>(model.oscillator.dt);
   p.stance_height = layout.rule.stance_height;
+  p.ankle_height = layout.rule.ankle_height;
   p.left_foot = layout.left_foot;
   p.right_foot = layout.right_foot;
   p.root_height_dof = layout.root_height_dof;
@@ -273,6 +274,11 @@ GpuAnimationLayout build_gpu_animation_layout(const SynergyModel& model, const C
   out.left_knee = left.knee;
   out.right_hip = right.hip;
   out.right_knee = right.knee;
+  const ToePoints left_toe = toe_points(model.skeleton, left), right_toe = toe_points(model.skeleton, right);
+  out.left_ball = left_toe.ball;
+  out.left_tip = left_toe.tip;
+  out.right_ball = right_toe.ball;
+  out.right_tip = right_toe.tip;
   out.params = make_params(model, out);
 
   // y then y', on the limit cycle at the character's phase (the CPU drive's start; the GPU

@@ -50,6 +50,8 @@ struct GpuAnimationLayout {
   uint32_t left_foot = 0, right_foot = 0;  // joints "lfoot", "rfoot"
   // The plants' legs (leg_or_none): "lfemur", "ltibia", "rfemur", "rtibia"; -1 without legs.
   int32_t left_hip = -1, left_knee = -1, right_hip = -1, right_knee = -1;
+  // The swing clearance's toe points (toe_points): balls and toe tips, -1 where missing.
+  int32_t left_ball = -1, left_tip = -1, right_ball = -1, right_tip = -1;
   ContactRule rule;                        // contact_rule(model)
   std::vector<int> group_of_joint;         // joint -> DOF group, -1 where the joint has no DOFs
   std::vector<uint32_t> dof_slot;  // DOF d -> float index group * 4 + channel in a character's DOFs

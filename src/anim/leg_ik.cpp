@@ -145,4 +145,63 @@ glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2
   return ankle;
 }
 
+ToePoints toe_points(const Skeleton& skeleton, const LegJoints& leg) {
+  ToePoints out;
+  if (leg.ankle < 0) return out;
+  for (int j = 0; j < skeleton.joint_count() && out.ball < 0; ++j)
+    if (skeleton.parents[size_t(j)] == leg.ankle && !skeleton.is_end_site[size_t(j)]) out.ball = j;
+  if (out.ball < 0) return out;
+  for (int j = 0; j < skeleton.joint_count() && out.tip < 0; ++j)
+    if (skeleton.parents[size_t(j)] == out.ball && skeleton.is_end_site[size_t(j)]) out.tip = j;
+  return out;
+}
+
+float soft_clearance(float h) {
+  const float d = h - kSwingClearance;
+  if (d >= kSwingClearanceBlend) return h;
+  if (d <= -kSwingClearanceBlend) return kSwingClearance;
+  return kSwingClearance + (d + kSwingClearanceBlend) * (d + kSwingClearanceBlend) / (4.0f * kSwingClearanceBlend);
+}
+
+float toe_lift(glm::vec3 ankle, glm::vec3 axis, glm::vec3 point, float floor, float weight) {
+  const float h = point.y - floor;
+  const float want = h + weight * (soft_clearance(h) - h);
+  if (h >= want) return 0.0f;
+  // The point's height above the ankle turned by a about `axis`: a cos(a) + b sin(a), with
+  // a = its height now (the part off the axis) and b = d/da at 0 = (axis x d).y.
+  const glm::vec3 d = point - ankle;
+  const glm::vec3 off = d - glm::dot(d, axis) * axis;
+  const float a = off.y, b = glm::cross(axis, off).y;
+  const float r = std::sqrt(a * a + b * b);
+  if (!(r > 1e-6f) || !(b > 0.0f)) return 0.0f;  // turning toe up does not raise it
+  const float top = std::atan2(b, a);            // the turn that puts it highest
+  const float goal = want + floor - ankle.y;     // its wanted height above the ankle
+  const float turn = goal >= r ? top : top - std::acos(std::max(-1.0f, goal / r));
+  return std::clamp(turn, 0.0f, kMaxToeLift);
+}
+
+float clear_foot(int ankle, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
+                 float weight, std::span<glm::mat4> world) {
+  if (ankle < 0 || !(weight > 0.0f)) return 0.0f;
+  const glm::vec3 a(world[size_t(ankle)][3]);
+  int front = points[1] >= 0 ? points[1] : points[0];
+  if (front < 0) return 0.0f;
+  const glm::vec3 d = glm::vec3(world[size_t(front)][3]) - a;
+  const glm::vec3 forward(d.x, 0.0f, d.z);
+  if (glm::length(forward) < 1e-4f) return 0.0f;
+  const glm::vec3 axis = glm::normalize(glm::cross(glm::normalize(forward), glm::vec3(0.0f, 1.0f, 0.0f)));
+  float turn = 0.0f;
+  for (int i = 0; i < 2; ++i)
+    if (points[i] >= 0) turn = std::max(turn, toe_lift(a, axis, glm::vec3(world[size_t(points[i])][3]), floors[i], weight));
+  if (turn <= 0.0f) return 0.0f;
+  const glm::mat3 r = glm::mat3_cast(glm::angleAxis(turn, axis));
+  for (int j : below) {
+    glm::mat4& m = world[size_t(j)];
+    const glm::mat3 rot = r * glm::mat3(m);
+    const glm::vec3 p = a + r * (glm::vec3(m[3]) - a);
+    m = glm::mat4(glm::vec4(rot[0], 0.0f), glm::vec4(rot[1], 0.0f), glm::vec4(rot[2], 0.0f), glm::vec4(p, 1.0f));
+  }
+  return turn;
+}
+
 }  // namespace crowdsynth

@@ -48,4 +48,37 @@ std::vector<int> joints_below(const Skeleton& skeleton, int joint);
 glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2 target, float weight,
                      std::span<glm::mat4> world);
 
+// Swing clearance (CharacterControl::plant's `clear`; the exports, walk_root_motion.h): a foot in
+// the air is kept kSwingClearance above the ground, softly: soft_clearance(h) is h where it is
+// kSwingClearanceBlend above kSwingClearance or more, kSwingClearance where it is as far below, a
+// quadratic between (continuous in value and slope). Real walkers' toes pass 1-2 cm over the floor.
+inline constexpr float kSwingClearance = 0.015f;       // metres
+inline constexpr float kSwingClearanceBlend = 0.01f;   // metres
+inline constexpr float kMaxToeLift = 0.44f;            // radians (25 degrees): the most a foot turns toe up
+float soft_clearance(float h);
+
+// The toe-up turn (radians, in [0, kMaxToeLift]) about `axis` through `ankle` that lifts `point`
+// from its height above `floor` to `weight` of the way to soft_clearance of it (the highest it
+// can get where that is out of reach); 0 where it is high enough. `axis`: the foot's lateral
+// axis, unit and horizontal, oriented so that a positive turn lifts the toe
+// (normalize(cross(forward, up))). Closed form; the GPU twin is toe_lift in shaders/anim_fk.comp.
+float toe_lift(glm::vec3 ankle, glm::vec3 axis, glm::vec3 point, float floor, float weight);
+
+// The points a swing clearance lifts: the ball (the ankle's child joint with rotation channels,
+// "ltoes"/"rtoes") and the toe tip (the ball's End Site child); -1 for what the skeleton lacks
+// (and both for a leg of -1s).
+struct ToePoints {
+  int ball = -1, tip = -1;
+};
+ToePoints toe_points(const Skeleton& skeleton, const LegJoints& leg);
+
+// Swing clearance of an unplanted foot on the world matrices of a rigid pose: the ankle and every
+// joint in `below` (joints_below(ankle)) turn about the foot's lateral axis through the ankle by
+// the largest toe_lift of the joints `points` (the ball and toe tip: up to two, -1 for none) over
+// their planted heights `floors` (world y of each when the foot stands flat). The ankle stays
+// where it is. Nothing changes for weight <= 0. Returns the turn (radians). The GPU twin is
+// shaders/anim_fk.comp (clear_leg). Allocates nothing.
+float clear_foot(int ankle, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
+                 float weight, std::span<glm::mat4> world);
+
 }  // namespace crowdsynth

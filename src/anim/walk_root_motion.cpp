@@ -25,15 +25,12 @@ constexpr float kReachShare = 0.999f;
 // kFast[1]; the horizontal speed of its sole's centroid in the pose of step 2, averaged over
 // kWeightWindow) is turned toe up about its ankle,
 // and where that is not enough lifted by its leg, so that the lowest sole vertex of the
-// procedural humanoid stays kClearance above the ground (a soft floor over kClearanceBlend); the
-// toe turns at most kMaxToeLift. The synthesized CMU styles bring the landing foot down toe first
+// procedural humanoid stays above the ground by leg_ik.h's soft_clearance (1.5 cm); the toe turns
+// at most kMaxToeLift. The synthesized CMU styles bring the landing foot down toe first
 // while it still swings forwards at 4 m/s (straight: its toe passed 3 mm over the floor before the
 // heel came down), brisk's heel skims the floor at 5 m/s, and the 100STYLE styles drag the toe at
 // 2-3 m/s as they push off (docs/feet.md). A slow foot (a planted one, a toe pivoting on the
 // ground, a heel settling) keeps the model's pose.
-constexpr float kClearance = 0.015f;       // metres; real walkers' minimum toe clearance is 1-2 cm
-constexpr float kClearanceBlend = 0.01f;   // metres
-constexpr float kMaxToeLift = 0.44f;       // radians, 25 degrees
 constexpr float kFast[2] = {0.75f, 1.5f};  // m/s
 constexpr double kWeightWindow = 0.1;       // seconds
 // Step 2b: a planted foot keeps the heading it was planted with; the correction fades out over
@@ -133,15 +130,6 @@ glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const
 float smoothstep(float a, float b, float x) {
   const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
-}
-
-// The soft floor: h where it is kClearanceBlend above kClearance or more, kClearance where it is
-// as far below, a quadratic between (continuous in value and slope).
-float soft_floor(float h) {
-  const float d = h - kClearance;
-  if (d >= kClearanceBlend) return h;
-  if (d <= -kClearanceBlend) return kClearance;
-  return kClearance + (d + kClearanceBlend) * (d + kClearanceBlend) / (4.0f * kClearanceBlend);
 }
 
 // Lowest of `points` (world) turned by `angle` about `axis` through `pivot`.
@@ -406,7 +394,7 @@ void clear_swinging_feet(const LegJoints (&legs)[2], SynthesizedWalk& walk, Walk
       if (glm::length(fwd) < 1e-4f) continue;
       const glm::vec3 axis = glm::normalize(glm::cross(glm::normalize(fwd), glm::vec3(0.0f, 1.0f, 0.0f)));
       const float low = lowest_turned(points[k], pivot, axis, 0.0f);
-      const float want = low + weight[k][f] * (soft_floor(low) - low);
+      const float want = low + weight[k][f] * (soft_clearance(low) - low);
       const float angle = toe_lift_angle(points[k], pivot, axis, want);
       // What turning the toe up cannot lift (a heel or a whole foot swinging too low), the leg
       // lifts: its ankle raised by the rest, the foot's orientation kept.

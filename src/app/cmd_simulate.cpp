@@ -102,7 +102,7 @@ void capture_record_frame(GpuSceneRun& run, double t, CrowdStateFrame& frame) {
       const FootPlant& p = controls[c].plant[f];
       frame.plants[6 * c + 3 * f] = p.target.x;
       frame.plants[6 * c + 3 * f + 1] = p.target.y;
-      frame.plants[6 * c + 3 * f + 2] = p.weight;
+      frame.plants[6 * c + 3 * f + 2] = p.weight > 0.0f ? p.weight : -p.clear;  // crowd_state.h
     }
   }
   frame.blends.assign(a.blends().begin(), a.blends().end());

@@ -5,6 +5,20 @@
 #include <stdexcept>
 
 namespace crowdsynth {
+namespace {
+
+// The swing clearance's weight: from kClearSpeed[0] to kClearSpeed[1] (m/s) of the drawn ankle's
+// speed, low-passed over kClearTau seconds (the exports' rule, anim/walk_root_motion.cpp, there on
+// the sole's centroid over a centred 0.1 s window).
+constexpr float kClearSpeed[2] = {0.75f, 1.5f};
+constexpr float kClearTau = 0.05f;
+
+float smoothstep(float a, float b, float x) {
+  const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+}  // namespace
 
 FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmoothing smoothing)
     : lag_(feedback_lag), dt_(dt), smoothing_(smoothing) {
@@ -35,6 +49,11 @@ FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmooth
     prev2_[f].assign(n, glm::vec2(0.0f));
   }
   samples_.assign(n, 0);
+  clear_alpha_ = 1.0f - std::exp(-dt / kClearTau);
+  for (int f = 0; f < 2; ++f) {
+    drawn_[f].assign(n, glm::vec2(0.0f));
+    clear_[f].assign(n, 0.0f);
+  }
 }
 
 void FootLocomotion::observe(std::span<const CharacterFeedback> feedback, std::span<const CharacterControl> posed) {
@@ -43,10 +62,17 @@ void FootLocomotion::observe(std::span<const CharacterFeedback> feedback, std::s
   for (size_t c = 0; c < n; ++c) {
     const CharacterFeedback& fb = feedback[c];
     const glm::vec3 feet[2] = {fb.left_foot, fb.right_foot};
+    const glm::vec2 drawn_now[2] = {fb.left_drawn, fb.right_drawn};
     for (int f = 0; f < 2; ++f) {
       prev2_[f][c] = prev_[f][c];
       prev_[f][c] = last_[f][c];
       last_[f][c] = glm::vec2(feet[f].x, feet[f].z);
+      const glm::vec2 w = world_of(posed[c], glm::vec3(drawn_now[f].x, 0.0f, drawn_now[f].y));
+      if (samples_[c] > 0) {
+        const float speed = glm::length(w - drawn_[f][c]) / dt_;
+        clear_[f][c] += clear_alpha_ * (smoothstep(kClearSpeed[0], kClearSpeed[1], speed) - clear_[f][c]);
+      }
+      drawn_[f][c] = w;
     }
     if (samples_[c] < 3) ++samples_[c];
     const bool down[2] = {(fb.contacts & kLeftStance) != 0, (fb.contacts & kRightStance) != 0};
@@ -137,6 +163,8 @@ glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait
     released_[i].weight = std::max(0.0f, released_[i].weight - dt_ / smoothing_.release);
     plant[r] = released_[i];
   }
+  for (int f = 0; f < 2; ++f)
+    if (plant[f].weight == 0.0f) plant[f].clear = clear_[size_t(f)][i];
   return next;
 }
 

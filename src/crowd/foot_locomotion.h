@@ -54,6 +54,12 @@ inline glm::vec2 world_of(const CharacterControl& control, const glm::vec3& p) {
 // stays within what a leg takes up (measured: docs/feet.md), and never exceeds `max_gap`. The foot
 // that hands over is let go over `release` seconds; the next anchor is where that foot is drawn.
 // tau 0: the root is the anchored root and nothing is planted.
+//
+// Swing clearance (CharacterControl::plant's `clear`): a foot that is not planted gets the weight
+// smoothstep(0.75, 1.5 m/s) of its drawn ankle's world speed over the last feedback step,
+// low-passed with a 0.05 s time constant: a fast foot is in the air, and the animation turns it toe
+// up where its toe would pass lower than the clearance (anim/leg_ik.h: clear_foot); a slow one (a
+// toe pushing off, a heel settling onto the ground) keeps the model's pose. Off with tau 0.
 struct RootSmoothing {
   // Measured on the default scene (pelvis ripple straight / brisk / veer_right, max anchored slip):
   // tau 0.2, pull 2: 0.43 / 0.38 / 0.43, 17 mm; 0.3, 1: 0.35 / 0.32 / 0.43, 28 mm; these: 0.30 /
@@ -121,6 +127,11 @@ class FootLocomotion {
   std::vector<uint8_t> placed_;  // 0: no place() with a known stance yet, 1: offsets known, 2: velocity known
   std::vector<FootPlant> released_;
   std::vector<int8_t> released_foot_;
+  // The swing clearance: each foot's drawn ankle (world x, z) at the last observe() and its
+  // low-passed weight.
+  float clear_alpha_ = 0.0f;  // 1 - exp(-dt / 0.05 s)
+  std::vector<glm::vec2> drawn_[2];
+  std::vector<float> clear_[2];
   int64_t events_ = 0;
 };
 

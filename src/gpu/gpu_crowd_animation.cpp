@@ -67,6 +67,10 @@ std::vector<vk::SpecializationValue> fk_constants(const SynergyModel& model, con
   constants.push_back({40, static_cast<uint32_t>(layout.left_knee)});
   constants.push_back({41, static_cast<uint32_t>(layout.right_hip)});
   constants.push_back({42, static_cast<uint32_t>(layout.right_knee)});
+  constants.push_back({43, static_cast<uint32_t>(layout.left_ball)});
+  constants.push_back({44, static_cast<uint32_t>(layout.left_tip)});
+  constants.push_back({45, static_cast<uint32_t>(layout.right_ball)});
+  constants.push_back({46, static_cast<uint32_t>(layout.right_tip)});
   for (uint32_t k = 0; k < joints; ++k)
     constants.push_back({64 + k, static_cast<uint32_t>(layout.group_of_joint[k] + 1)});
   if (body_types == 1) {  // the joint table as constants (anim_fk.comp)
@@ -386,7 +390,7 @@ int GpuCrowdAnimation::record_step(VkCommandBuffer cmd, uint32_t slot_index, dou
     controls[c] = glm::vec4(control.position, control.heading, control.cadence_hz);
     gaits[c] = control.gait;
     for (int f = 0; f < 2; ++f)
-      plants[2 * c + f] = glm::vec4(control.plant[f].target, control.plant[f].weight, 0.0f);
+      plants[2 * c + f] = glm::vec4(control.plant[f].target, control.plant[f].weight, control.plant[f].clear);
   }
   std::memcpy(slot.blends.mapped(), blends_.data(), blends_.size() * sizeof(float));
   *slot.params.mapped_as<gpu::AnimParams>() = params_;

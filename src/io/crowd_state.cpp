@@ -160,6 +160,11 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
       if (frame.plants[i] != 0.0f)
         throw std::logic_error("state writer: version " + std::to_string(header_.version) +
                                " cannot record a foot plant");
+  if (header_.version < 6)
+    for (size_t i = 2; i < frame.plants.size(); i += 3)
+      if (frame.plants[i] < 0.0f)
+        throw std::logic_error("state writer: version " + std::to_string(header_.version) +
+                               " cannot record a swing clearance");
   float* r = scratch_.data();
   for (int k = 0; k < 3; ++k) r[k] = frame.camera_position[k];
   for (int k = 0; k < 3; ++k) r[3 + k] = frame.camera_target[k];

@@ -135,8 +135,9 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
         for (int k = 0; k < 2; ++k)
           if (!std::isfinite(p[k]) || std::abs(p[k]) > kMaxStateCoordinate)
             throw InputError(who + "target " + fmt(p[k]) + " is not finite or beyond +-1e6 m");
-        if (!(p[2] >= 0.0f && p[2] <= 1.0f))
-          throw InputError(who + "weight " + fmt(p[2]) + " is not in [0, 1]");
+        const float low = h.version >= 6 ? -1.0f : 0.0f;
+        if (!(p[2] >= low && p[2] <= 1.0f))
+          throw InputError(who + "weight " + fmt(p[2]) + (h.version >= 6 ? " is not in [-1, 1]" : " is not in [0, 1]"));
       }
   }
 }

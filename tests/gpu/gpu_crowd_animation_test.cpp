@@ -253,6 +253,70 @@ TEST_F(GpuCrowdAnimationTest, FootPlantsMatchTheCpuTwinAndHoldTheAnkle) {
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
 }
 
+// The swing clearance (CharacterControl::plant's `clear`) on the GPU and its CPU twin
+// (anim/leg_ik.h: clear_foot): 600 characters, half resized, every foot unplanted with clearance 0,
+// a part or 1; the passes agree, a foot with clearance 0 is the model's, and a fully cleared foot
+// whose toe tip the model put below the clearance is lifted to it (or turned by the most it may).
+TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
+  Crowd crowd = random_crowd(model_, 600, 17);
+  CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (size_t c = 0; c < bodies.characters.size(); c += 2) {
+    bodies.characters[c].height_scale = 0.8f + 0.4f * unit(rng);
+    bodies.characters[c].width_scale = 0.85f + 0.3f * unit(rng);
+  }
+  CpuCrowdAnimation probe(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  for (CharacterControl& ctl : crowd.controls)
+    for (FootPlant& p : ctl.plant) {
+      const float pick = unit(rng);
+      p = FootPlant{glm::vec2(0.0f), 0.0f, pick < 0.5f ? 1.0f : pick < 0.8f ? unit(rng) : 0.0f};
+    }
+  CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  // 8x the bounds: near the highest point a toe can be turned to, the turn's gain on the wanted
+  // height is 1 / (r sin(top - turn)), so the twins' 1e-5 m FK difference becomes up to 3e-4 in
+  // the feet's skin matrices (measured at t = 0: 3.0e-4 rotation, 2.4e-4 m translation; after two
+  // steps 3.4e-4, 2.4e-4 m); a quarter of a millimetre.
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 8.0, 600);
+  // The toe tips (world) from the skin matrices of the unscaled characters: skin * bind position.
+  const ContactRule rule = contact_rule(model_);
+  const size_t joints = size_t(model_.skeleton.joint_count());
+  int low = 0, lifted = 0, untouched = 0, zero = 0;
+  for (size_t c = 1; c < crowd.controls.size(); c += 2) {
+    for (int f = 0; f < 2; ++f) {
+      const ToePoints toe = toe_points(model_.skeleton, leg_or_none(model_.skeleton, f));
+      ASSERT_GE(toe.tip, 0);
+      const glm::vec4 bind(glm::vec3(glm::inverse(inverse_bind_[size_t(toe.tip)])[3]), 1.0f);
+      auto tip_y = [&](const CpuCrowdAnimation& a) {
+        const gpu::SkinMatrix& m = a.skin_matrices()[c * joints + size_t(toe.tip)];
+        return glm::dot(m.rows[1], bind);
+      };
+      const float floor = rule.ankle_height + model_.skeleton.offsets[size_t(toe.ball)].y +
+                          model_.skeleton.offsets[size_t(toe.tip)].y;
+      const float before = tip_y(probe), after = tip_y(cpu);
+      const float clear = crowd.controls[c].plant[f].clear;
+      if (clear == 0.0f) {
+        ++zero;
+        untouched += std::fabs(after - before) < 1e-6f;
+      } else if (clear == 1.0f && before < floor + kSwingClearance - 0.005f) {
+        ++low;
+        lifted += after >= floor + kSwingClearance - 1e-3f || after > before + 0.02f;
+      }
+      EXPECT_GE(after, before - 1e-5f) << "character " << c << " foot " << f;
+    }
+  }
+  EXPECT_EQ(untouched, zero);
+  EXPECT_GT(low, 20);
+  EXPECT_GE(lifted, low * 95 / 100);
+  for (double dt : {1.0 / 60.0, 0.037}) {
+    cpu.step(dt);
+    gpu.step(dt);
+  }
+  gpu.drain();
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 8.0, 600);
+}
+
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
   const int n = 1000;
   const Crowd crowd = random_crowd(model_, n, 12);

@@ -171,13 +171,15 @@ CrowdStateFrame test_frame(const CrowdStateHeader& h, uint64_t f) {
   for (size_t i = 0; i < n * h.sources; ++i) fr.ydot.push_back(v(300 + i));
   // Stride amplitudes in [0.5, 1) with full mantissas, and one standing character.
   for (size_t c = 0; c < n; ++c) fr.gait.push_back(c == 2 ? 0.0f : std::bit_cast<float>(0x3f000000u + 977u * uint32_t(c + f)));
-  // Foot plants from version 5 on: targets with full mantissas, weights in [0, 1) and one 1.
+  // Foot plants from version 5 on: targets with full mantissas, weights in [0, 1) and one 1;
+  // from version 6 on, swing clearances (negative weights) on the right feet of characters 3, 4.
   if (h.version >= 5)
     for (size_t c = 0; c < n; ++c)
       for (size_t k = 0; k < 2; ++k) {
         fr.plants.push_back(v(500 + 6 * c + 3 * k) * 3.0f);
         fr.plants.push_back(-v(501 + 6 * c + 3 * k));
-        fr.plants.push_back(c == 1 && k == 0 ? 1.0f : 0.5f * v(502 + 6 * c + 3 * k));
+        const float w = c == 1 && k == 0 ? 1.0f : 0.5f * v(502 + 6 * c + 3 * k);
+        fr.plants.push_back(h.version >= 6 && c >= 3 && k == 1 ? -w : w);
       }
   return fr;
 }
@@ -215,8 +217,8 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
             80u + 5u * 32u + table + 5u * 12u + 4u * crowd_state_frame_bytes(h));
   EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u + 1u + 6u)) + 4u);  // + the CRC
   CrowdStateReader r(path);
-  EXPECT_EQ(r.header().version, 5u);
-  EXPECT_EQ(kCrowdStateVersion, 5u);
+  EXPECT_EQ(r.header().version, 6u);
+  EXPECT_EQ(kCrowdStateVersion, 6u);
   EXPECT_EQ(r.header().joints, 19u);
   ASSERT_EQ(r.bodies().files.size(), 2u);
   for (size_t t = 0; t < 2; ++t) {
@@ -284,7 +286,9 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
     bad.gait.resize(1);  // one amplitude for two characters
     EXPECT_THROW(w.add(bad), std::logic_error);
     bad = test_frame(h, 1);
-    bad.plants[5] = 1.5f;  // the right foot's plant weight outside [0, 1]
+    bad.plants[5] = 1.5f;  // the right foot's plant weight outside [-1, 1]
+    EXPECT_THROW(w.add(bad), InputError);
+    bad.plants[5] = -1.5f;  // a swing clearance above 1
     EXPECT_THROW(w.add(bad), InputError);
     bad = test_frame(h, 1);
     bad.plants[0] = std::numeric_limits<float>::infinity();  // a target not finite
@@ -328,6 +332,16 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
     planted.plants.assign(12, 0.0f);
     w.add(planted);  // weights 0: nothing planted, which version 4 can say
     planted.plants[2] = 1.0f;
+    EXPECT_THROW(w.add(planted), std::logic_error);
+  }
+  // A version-5 file records plants but no swing clearance (a negative weight).
+  CrowdStateHeader v5 = h;
+  v5.version = 5;
+  {
+    CrowdStateWriter w(path, v5, tints);
+    CrowdStateFrame planted = test_frame(v5, 0);
+    w.add(planted);
+    planted.plants[5] = -0.5f;
     EXPECT_THROW(w.add(planted), std::logic_error);
   }
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
