@@ -6,10 +6,12 @@
 // --types 2 gives every other character a second body type (its own joint table); --plants 1 or 2
 // plants one or both feet of every character (CharacterControl::plant, the legs' IK in the FK
 // pass) 3 cm ahead of where the model puts the ankle at the start, as a walking scene plants its
-// stance foot.
+// stance foot; --clear 1 gives every unplanted foot the full swing clearance
+// (CharacterControl::plant's `clear`, the toe-up turn in the FK pass), as a walking scene gives a
+// swinging foot.
 // Usage: anim_pass_bench [--characters N] [--steps N] [--warmup N] [--styles 1|2] [--types 1|2]
-//   [--plants 0|1|2] [--device NAME]; defaults: 100000 characters, 30 steps after 3 warm-up
-//   steps, 1 style, 1 type, no plants.
+//   [--plants 0|1|2] [--clear 0|1] [--device NAME]; defaults: 100000 characters, 30 steps after 3
+//   warm-up steps, 1 style, 1 type, no plants, no clearance.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -48,21 +50,22 @@ int run(int argc, char** argv) {
   check_args(
       argc, argv, "anim_pass_bench",
       "anim_pass_bench [--characters N] [--steps N] [--warmup N] [--styles 1|2] [--types 1|2] "
-      "[--plants 0|1|2] [--device NAME]:\n"
+      "[--plants 0|1|2] [--clear 0|1] [--device NAME]:\n"
       "per-pass GPU times of the crowd animation (oscillators, mix, FK), medians over the steps",
-      {"--characters", "--steps", "--warmup", "--styles", "--types", "--plants", "--device"},
-      {"--characters", "--steps", "--warmup", "--styles", "--types", "--plants"});
+      {"--characters", "--steps", "--warmup", "--styles", "--types", "--plants", "--clear", "--device"},
+      {"--characters", "--steps", "--warmup", "--styles", "--types", "--plants", "--clear"});
   const int characters = static_cast<int>(arg(argc, argv, "--characters", 100000));
   const int steps = static_cast<int>(arg(argc, argv, "--steps", 30));
   const int warmup = static_cast<int>(arg(argc, argv, "--warmup", 3));
   const long blend_styles = arg(argc, argv, "--styles", 1);
   const long types = arg(argc, argv, "--types", 1);
   const long plants = arg(argc, argv, "--plants", 0);
+  const long clear = arg(argc, argv, "--clear", 0);
   if (characters < 1 || steps < 1 || (blend_styles != 1 && blend_styles != 2) ||
-      (types != 1 && types != 2) || plants < 0 || plants > 2) {
+      (types != 1 && types != 2) || plants < 0 || plants > 2 || (clear != 0 && clear != 1)) {
     std::fprintf(stderr,
                  "anim_pass_bench: --characters and --steps must be >= 1, --styles and --types 1 or 2, "
-                 "--plants 0, 1 or 2\n");
+                 "--plants 0, 1 or 2, --clear 0 or 1\n");
     return 2;
   }
   const SynergyModel model = load_model_or_default("");
@@ -88,6 +91,8 @@ int run(int argc, char** argv) {
     for (size_t c = 1; c < bodies.characters.size(); c += 2) bodies.characters[c].type = 1;
   }
   GpuCrowdAnimation anim(ctx, model, bodies, start.controls, start.blends, start.phase);
+  for (int c = 0; c < characters && clear > 0; ++c)
+    for (FootPlant& p : anim.controls()[size_t(c)].plant) p.clear = 1.0f;
   for (int c = 0; c < characters && plants > 0; ++c) {
     CharacterControl& ctl = anim.controls()[size_t(c)];
     const CharacterFeedback& fb = anim.feedback()[size_t(c)];
@@ -95,7 +100,7 @@ int run(int argc, char** argv) {
     const float cs = std::cos(ctl.heading), sn = std::sin(ctl.heading);
     for (int f = 0; f < plants; ++f) {
       const glm::vec3 a = feet[f] + glm::vec3(0.0f, 0.0f, 0.03f);
-      ctl.plant[f] = FootPlant{ctl.position + glm::vec2(cs * a.x + sn * a.z, -sn * a.x + cs * a.z), 1.0f};
+      ctl.plant[f] = FootPlant{ctl.position + glm::vec2(cs * a.x + sn * a.z, -sn * a.x + cs * a.z), 1.0f, 0.0f};
     }
   }
 
@@ -117,8 +122,8 @@ int run(int argc, char** argv) {
   }
   std::printf(
       "anim_pass_bench: %d characters, %ld style(s) per character, %ld body type(s), %ld planted "
-      "foot/feet, %d steps of 1/60 s on %s\n",
-      characters, blend_styles, types, plants, steps, ctx.info().name.c_str());
+      "foot/feet, swing clearance %s, %d steps of 1/60 s on %s\n",
+      characters, blend_styles, types, plants, clear ? "on" : "off", steps, ctx.info().name.c_str());
   std::printf("| pass | median ms | min ms | max ms |\n|---|---:|---:|---:|\n");
   const char* names[3] = {"oscillators", "mix", "FK"};
   double total = 0.0;
