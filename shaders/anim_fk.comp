@@ -78,8 +78,8 @@ vec4 turn_between(vec3 from, vec3 to) {
 // anim/leg_ik.cpp): hip at h, knee at k, ankle at a; the ankle's ground point moves to
 // mix(a.xz, target, weight), its height kept. Updates the hip's and knee's world rotations and the
 // knee's position; returns the ankle's displacement (every joint below the ankle moves by it).
-vec3 plant_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, vec3 a, vec2 target, float weight) {
-  const vec3 goal = vec3(a.x + weight * (target.x - a.x), a.y, a.z + weight * (target.y - a.z));
+// reach_leg: the same towards any goal (leg_ik.cpp: reach_foot).
+vec3 reach_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, vec3 a, vec3 goal) {
   const vec3 thigh = h - k, shin = a - k;
   const float l1 = length(thigh), l2 = length(shin);
   if (!(l1 > 1e-6) || !(l2 > 1e-6)) return vec3(0.0);
@@ -98,6 +98,9 @@ vec3 plant_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, ve
   knee_rot = normalize(quat_mul(normalize(quat_mul(swing, bend)), knee_rot));
   k = h + quat_rotate(swing, k - h);
   return h + quat_rotate(swing, ankle_bent - h) - a;
+}
+vec3 plant_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, vec3 a, vec2 target, float weight) {
+  return reach_leg(hip_rot, knee_rot, h, k, a, vec3(a.x + weight * (target.x - a.x), a.y, a.z + weight * (target.y - a.z)));
 }
 
 // Swing clearance (leg_ik.cpp: soft_clearance, toe_lift; the constants kSwingClearance,
@@ -285,13 +288,29 @@ void main() {
   // toe tip stay above their heights when the foot stands flat (the type's planted ankle height
   // plus their rest offsets).
   const float ankle_floor = body.root_scale * P.ankle_height + body.root_offset;
+  // First the leg lifts an ankle lower than the clearance above its planted height (moved_*: no
+  // plant on a cleared foot; reach_leg), then the toe turns up about the lifted ankle.
+  if (kLeftHip >= 0 && plant_l.w > 0.0) {
+    const float ah = pos[kLeftFoot].y - ankle_floor, lift = plant_l.w * (soft_clearance(ah) - ah);
+    if (lift > 0.0)
+      moved_l = reach_leg(rot[max(kLeftHip, 0)], rot[max(kLeftKnee, 0)], pos[max(kLeftHip, 0)], pos[max(kLeftKnee, 0)],
+                          pos[kLeftFoot], pos[kLeftFoot] + vec3(0.0, lift, 0.0));
+  }
+  if (kRightHip >= 0 && plant_r.w > 0.0) {
+    const float ah = pos[kRightFoot].y - ankle_floor, lift = plant_r.w * (soft_clearance(ah) - ah);
+    if (lift > 0.0)
+      moved_r = reach_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
+                          pos[max(kRightKnee, 0)], pos[kRightFoot], pos[kRightFoot] + vec3(0.0, lift, 0.0));
+  }
   vec4 clear_l = vec4(0.0, 0.0, 0.0, 1.0), clear_r = vec4(0.0, 0.0, 0.0, 1.0);
   if (kLeftBall >= 0 && plant_l.w > 0.0)
-    clear_l = clear_turn(pos[kLeftFoot], pos[max(kLeftBall, 0)], pos[max(max(kLeftTip, kLeftBall), 0)],
-                         ankle_floor + ball_rise.x, ankle_floor + ball_rise.x + ball_rise.y, kLeftTip >= 0, plant_l.w);
+    clear_l = clear_turn(pos[kLeftFoot] + moved_l, pos[max(kLeftBall, 0)] + moved_l,
+                         pos[max(max(kLeftTip, kLeftBall), 0)] + moved_l, ankle_floor + ball_rise.x,
+                         ankle_floor + ball_rise.x + ball_rise.y, kLeftTip >= 0, plant_l.w);
   if (kRightBall >= 0 && plant_r.w > 0.0)
-    clear_r = clear_turn(pos[kRightFoot], pos[max(kRightBall, 0)], pos[max(max(kRightTip, kRightBall), 0)],
-                         ankle_floor + ball_rise.z, ankle_floor + ball_rise.z + ball_rise.w, kRightTip >= 0, plant_r.w);
+    clear_r = clear_turn(pos[kRightFoot] + moved_r, pos[max(kRightBall, 0)] + moved_r,
+                         pos[max(max(kRightTip, kRightBall), 0)] + moved_r, ankle_floor + ball_rise.z,
+                         ankle_floor + ball_rise.z + ball_rise.w, kRightTip >= 0, plant_r.w);
   const bool cleared_l = clear_l.w < 1.0, cleared_r = clear_r.w < 1.0;
   const vec3 ankle_l = pos[kLeftFoot], ankle_r = pos[kRightFoot];
 #define CLEAR_JOINT(k)                                                                           \

@@ -258,7 +258,7 @@ void CpuCrowdAnimation::pose_character(int c) {
     const float ball_floor = ankle_floor + type.skeleton.offsets[size_t(toes_[f].ball)].y;
     const float floors[2] = {ball_floor, toes_[f].tip >= 0 ? ball_floor + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f};
     const int points[2] = {toes_[f].ball, toes_[f].tip};
-    clear_foot(legs_[f].ankle, below_[f], points, floors, control.plant[f].clear, world);
+    clear_foot(legs_[f], below_[f], points, floors, ankle_floor, control.plant[f].clear, world);
   }
   const glm::mat4 size = body_scale_matrix(control, body);  // identity at scale 1
   if (body.height_scale != 1.0f || body.width_scale != 1.0f)

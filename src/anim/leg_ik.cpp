@@ -123,14 +123,13 @@ std::vector<int> joints_below(const Skeleton& skeleton, int joint) {
   return out;
 }
 
-glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2 target, float weight,
-                     std::span<glm::mat4> world) {
-  if (leg.hip < 0) return glm::vec3(0.0f);
+// The hip and knee of a posed leg turned so that its ankle reaches `goal` (as far as the leg
+// goes), the joints in `below` moved with the ankle, keeping their orientation. Returns the
+// ankle's new position.
+glm::vec3 reach_foot(const LegJoints& leg, std::span<const int> below, glm::vec3 goal, std::span<glm::mat4> world) {
   glm::mat4& hip = world[size_t(leg.hip)];
   glm::mat4& knee = world[size_t(leg.knee)];
   const glm::vec3 h(hip[3]), k(knee[3]), a(world[size_t(leg.ankle)][3]);
-  if (!(weight > 0.0f)) return a;
-  const glm::vec3 goal(a.x + weight * (target.x - a.x), a.y, a.z + weight * (target.y - a.z));
   const LegTurns t = leg_turns(h, k, a, goal, glm::vec3(hip[0]));
   if (!t.ok) return a;
   const glm::quat bend = t.bend, swing = t.swing;
@@ -143,6 +142,14 @@ glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2
   const glm::vec3 moved = ankle - a;
   for (int j : below) world[size_t(j)][3] += glm::vec4(moved, 0.0f);
   return ankle;
+}
+
+glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2 target, float weight,
+                     std::span<glm::mat4> world) {
+  if (leg.hip < 0) return glm::vec3(0.0f);
+  const glm::vec3 a(world[size_t(leg.ankle)][3]);
+  if (!(weight > 0.0f)) return a;
+  return reach_foot(leg, below, glm::vec3(a.x + weight * (target.x - a.x), a.y, a.z + weight * (target.y - a.z)), world);
 }
 
 ToePoints toe_points(const Skeleton& skeleton, const LegJoints& leg) {
@@ -180,10 +187,15 @@ float toe_lift(glm::vec3 ankle, glm::vec3 axis, glm::vec3 point, float floor, fl
   return std::clamp(turn, 0.0f, kMaxToeLift);
 }
 
-float clear_foot(int ankle, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
-                 float weight, std::span<glm::mat4> world) {
-  if (ankle < 0 || !(weight > 0.0f)) return 0.0f;
-  const glm::vec3 a(world[size_t(ankle)][3]);
+float clear_foot(const LegJoints& leg, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
+                 float ankle_floor, float weight, std::span<glm::mat4> world) {
+  if (leg.hip < 0 || !(weight > 0.0f)) return 0.0f;
+  // First the leg lifts an ankle that swings lower than the clearance above its planted height
+  // (a heel skimming the floor), then the toe turns up about it.
+  const float ankle_h = world[size_t(leg.ankle)][3][1] - ankle_floor;
+  const float lift = weight * (soft_clearance(ankle_h) - ankle_h);
+  if (lift > 0.0f) reach_foot(leg, below, glm::vec3(world[size_t(leg.ankle)][3]) + glm::vec3(0.0f, lift, 0.0f), world);
+  const glm::vec3 a(world[size_t(leg.ankle)][3]);
   int front = points[1] >= 0 ? points[1] : points[0];
   if (front < 0) return 0.0f;
   const glm::vec3 d = glm::vec3(world[size_t(front)][3]) - a;

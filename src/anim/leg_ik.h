@@ -72,13 +72,15 @@ struct ToePoints {
 };
 ToePoints toe_points(const Skeleton& skeleton, const LegJoints& leg);
 
-// Swing clearance of an unplanted foot on the world matrices of a rigid pose: the ankle and every
-// joint in `below` (joints_below(ankle)) turn about the foot's lateral axis through the ankle by
-// the largest toe_lift of the joints `points` (the ball and toe tip: up to two, -1 for none) over
-// their planted heights `floors` (world y of each when the foot stands flat). The ankle stays
-// where it is. Nothing changes for weight <= 0. Returns the turn (radians). The GPU twin is
-// shaders/anim_fk.comp (clear_leg). Allocates nothing.
-float clear_foot(int ankle, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
-                 float weight, std::span<glm::mat4> world);
+// Swing clearance of an unplanted foot on the world matrices of a rigid pose. First the leg
+// lifts the ankle (two-bone IK as plant_foot, the joints in `below` = joints_below(ankle) moving
+// with it) by `weight` of the way from its height above `ankle_floor` (a planted ankle's world y)
+// to soft_clearance of it: a heel skimming the floor. Then the ankle and the joints below it turn
+// about the foot's lateral axis through the ankle by the largest toe_lift of the joints `points`
+// (the ball and toe tip: up to two, -1 for none) over their planted heights `floors` (world y of
+// each when the foot stands flat). Nothing changes for weight <= 0 or a leg of -1s. Returns the
+// turn (radians). The GPU twin is shaders/anim_fk.comp (clear_turn and reach_leg). Allocates nothing.
+float clear_foot(const LegJoints& leg, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
+                 float ankle_floor, float weight, std::span<glm::mat4> world);
 
 }  // namespace crowdsynth

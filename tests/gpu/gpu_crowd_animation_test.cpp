@@ -255,8 +255,9 @@ TEST_F(GpuCrowdAnimationTest, FootPlantsMatchTheCpuTwinAndHoldTheAnkle) {
 
 // The swing clearance (CharacterControl::plant's `clear`) on the GPU and its CPU twin
 // (anim/leg_ik.h: clear_foot): 600 characters, half resized, every foot unplanted with clearance 0,
-// a part or 1; the passes agree, a foot with clearance 0 is the model's, and a fully cleared foot
-// whose toe tip the model put below the clearance is lifted to it (or turned by the most it may).
+// a part or 1; the passes agree, a foot with clearance 0 is the model's, a fully cleared foot
+// whose toe tip the model put below the clearance is lifted to it (or turned by the most it may),
+// and a fully cleared ankle ends at least the clearance above its planted height.
 TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
   Crowd crowd = random_crowd(model_, 600, 17);
   CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
@@ -274,15 +275,16 @@ TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
     }
   CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
-  // 8x the bounds: near the highest point a toe can be turned to, the turn's gain on the wanted
-  // height is 1 / (r sin(top - turn)), so the twins' 1e-5 m FK difference becomes up to 3e-4 in
-  // the feet's skin matrices (measured at t = 0: 3.0e-4 rotation, 2.4e-4 m translation; after two
-  // steps 3.4e-4, 2.4e-4 m); a quarter of a millimetre.
-  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 8.0, 600);
+  // 12x the bounds: near the highest point a toe can be turned to, the turn's gain on the wanted
+  // height is 1 / (r sin(top - turn)), and the leg's lift has the IK's 1 / sin(knee angle) gain,
+  // so the twins' 1e-5 m FK difference becomes up to 4.4e-4 in the feet's skin matrices (measured
+  // at t = 0: 4.4e-4 rotation, 3.1e-4 m translation; after two steps 3.0e-4, 2.0e-4 m; the toe turn
+  // alone 3.4e-4, 2.4e-4 m); a third of a millimetre.
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 12.0, 600);
   // The toe tips (world) from the skin matrices of the unscaled characters: skin * bind position.
   const ContactRule rule = contact_rule(model_);
   const size_t joints = size_t(model_.skeleton.joint_count());
-  int low = 0, lifted = 0, untouched = 0, zero = 0;
+  int low = 0, lifted = 0, untouched = 0, zero = 0, ankles = 0;
   for (size_t c = 1; c < crowd.controls.size(); c += 2) {
     for (int f = 0; f < 2; ++f) {
       const ToePoints toe = toe_points(model_.skeleton, leg_or_none(model_.skeleton, f));
@@ -304,9 +306,17 @@ TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
         lifted += after >= floor + kSwingClearance - 1e-3f || after > before + 0.02f;
       }
       EXPECT_GE(after, before - 1e-5f) << "character " << c << " foot " << f;
+      if (clear == 1.0f) {  // the ankle: at least the clearance above a planted ankle's height
+        const int ankle = leg_or_none(model_.skeleton, f).ankle;
+        const glm::vec4 ankle_bind(glm::vec3(glm::inverse(inverse_bind_[size_t(ankle)])[3]), 1.0f);
+        const float y = glm::dot(cpu.skin_matrices()[c * joints + size_t(ankle)].rows[1], ankle_bind);
+        EXPECT_GE(y, rule.ankle_height + kSwingClearance - 1e-4f) << "character " << c << " foot " << f;
+        ++ankles;
+      }
     }
   }
   EXPECT_EQ(untouched, zero);
+  EXPECT_GT(ankles, 100);
   EXPECT_GT(low, 20);
   EXPECT_GE(lifted, low * 95 / 100);
   for (double dt : {1.0 / 60.0, 0.037}) {
@@ -314,7 +324,7 @@ TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
     gpu.step(dt);
   }
   gpu.drain();
-  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 8.0, 600);
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 12.0, 600);
 }
 
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
