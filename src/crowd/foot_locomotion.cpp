@@ -52,6 +52,7 @@ FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmooth
   clear_alpha_ = 1.0f - std::exp(-dt / kClearTau);
   for (int f = 0; f < 2; ++f) {
     drawn_[f].assign(n, glm::vec2(0.0f));
+    fast_[f].assign(n, 0.0f);
     clear_[f].assign(n, 0.0f);
   }
 }
@@ -68,10 +69,7 @@ void FootLocomotion::observe(std::span<const CharacterFeedback> feedback, std::s
       prev_[f][c] = last_[f][c];
       last_[f][c] = glm::vec2(feet[f].x, feet[f].z);
       const glm::vec2 w = world_of(posed[c], glm::vec3(drawn_now[f].x, 0.0f, drawn_now[f].y));
-      if (samples_[c] > 0) {
-        const float speed = glm::length(w - drawn_[f][c]) / dt_;
-        clear_[f][c] += clear_alpha_ * (smoothstep(kClearSpeed[0], kClearSpeed[1], speed) - clear_[f][c]);
-      }
+      if (samples_[c] > 0) fast_[f][c] = smoothstep(kClearSpeed[0], kClearSpeed[1], glm::length(w - drawn_[f][c]) / dt_);
       drawn_[f][c] = w;
     }
     if (samples_[c] < 3) ++samples_[c];
@@ -163,8 +161,13 @@ glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait
     released_[i].weight = std::max(0.0f, released_[i].weight - dt_ / smoothing_.release);
     plant[r] = released_[i];
   }
-  for (int f = 0; f < 2; ++f)
-    if (plant[f].weight == 0.0f) plant[f].clear = clear_[size_t(f)][i];
+  // The clearance follows the fast-foot weight where the foot is not planted and falls to 0 where
+  // it is, low-passed either way: a foot let go comes into it over a few steps, not in one.
+  for (int f = 0; f < 2; ++f) {
+    float& w = clear_[size_t(f)][i];
+    w += clear_alpha_ * ((plant[f].weight == 0.0f ? fast_[size_t(f)][i] : 0.0f) - w);
+    if (plant[f].weight == 0.0f) plant[f].clear = w;
+  }
   return next;
 }
 

@@ -56,8 +56,8 @@ inline glm::vec2 world_of(const CharacterControl& control, const glm::vec3& p) {
 // tau 0: the root is the anchored root and nothing is planted.
 //
 // Swing clearance (CharacterControl::plant's `clear`): a foot that is not planted gets the weight
-// smoothstep(0.75, 1.5 m/s) of its drawn ankle's world speed over the last feedback step,
-// low-passed with a 0.05 s time constant: a fast foot is in the air, and the animation turns it toe
+// smoothstep(0.75, 1.5 m/s) of its drawn ankle's world speed over the last feedback step (0 while
+// planted), low-passed with a 0.05 s time constant (so a foot let go comes into it over a few steps): a fast foot is in the air, and the animation turns it toe
 // up where its toe would pass lower than the clearance (anim/leg_ik.h: clear_foot); a slow one (a
 // toe pushing off, a heel settling onto the ground) keeps the model's pose. Off with tau 0.
 struct RootSmoothing {
@@ -127,11 +127,11 @@ class FootLocomotion {
   std::vector<uint8_t> placed_;  // 0: no place() with a known stance yet, 1: offsets known, 2: velocity known
   std::vector<FootPlant> released_;
   std::vector<int8_t> released_foot_;
-  // The swing clearance: each foot's drawn ankle (world x, z) at the last observe() and its
-  // low-passed weight.
+  // The swing clearance: each foot's drawn ankle (world x, z) at the last observe(), its speed's
+  // weight then, and the clearance, low-passed in place().
   float clear_alpha_ = 0.0f;  // 1 - exp(-dt / 0.05 s)
   std::vector<glm::vec2> drawn_[2];
-  std::vector<float> clear_[2];
+  std::vector<float> fast_[2], clear_[2];
   int64_t events_ = 0;
 };
 
