@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/constants.hpp>
+
 #include "anim/forward_kinematics.h"
 #include "anim/humanoid_mesh.h"
 #include "anim/leg_ik.h"
@@ -125,11 +127,6 @@ glm::vec3 within_reach(const Skeleton& sk, const LegJoints& leg, std::span<const
   if (glm::length(d) <= reach || across >= reach) return target;
   target.y = std::max(target.y, hip.y - std::sqrt(reach * reach - across * across));
   return target;
-}
-
-float smoothstep(float a, float b, float x) {
-  const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
 }
 
 // Lowest of `points` (world) turned by `angle` about `axis` through `pivot`.
@@ -258,16 +255,11 @@ void smooth_root_turn_legs(const LegJoints (&legs)[2], SynthesizedWalk& walk, Wa
   }
 }
 
-// The toe joint below a leg's ankle (its one child with rotation channels), or -1.
-int ball_joint(const Skeleton& sk, const LegJoints& leg) {
-  for (int j = 0; j < sk.joint_count(); ++j)
-    if (sk.parents[size_t(j)] == leg.ankle && !sk.is_end_site[size_t(j)]) return j;
-  return -1;
-}
-
-float wrap_angle(float a) {
-  constexpr float kTwoPi = 6.28318530718f;
-  return a - kTwoPi * std::floor((a + 0.5f * kTwoPi) / kTwoPi);
+// Turns joint `j` of a pose by the world rotation `turn` about its own origin: its local rotation
+// becomes parent^-1 * turn * parent * local, `parent` being its parent's world rotation.
+void turn_in_world(std::span<glm::quat> rotations, int j, glm::quat parent, glm::quat turn) {
+  glm::quat& local = rotations[size_t(j)];
+  local = glm::normalize(glm::inverse(parent) * turn * parent * local);
 }
 
 // Step 2b: each planted foot turned about the vertical through its ankle back to the heading
@@ -280,7 +272,7 @@ void hold_planted_headings(const LegJoints (&legs)[2], SynthesizedWalk& walk, Wa
   const size_t joints = size_t(sk.joint_count());
   const std::vector<glm::mat4>& world = poser.world;
   const int fade = std::max(1, int(std::lround(kHeadingRelease / walk.frame_time)));
-  int toe[2] = {ball_joint(sk, legs[0]), ball_joint(sk, legs[1])};
+  const int toe[2] = {toe_points(sk, legs[0]).ball, toe_points(sk, legs[1]).ball};
   if (toe[0] < 0 || toe[1] < 0) return;
   float held[2] = {0.0f, 0.0f}, last[2] = {0.0f, 0.0f};
   int since[2] = {-1, -1};  // frames since the foot was let go; -1: nothing to fade
@@ -295,20 +287,19 @@ void hold_planted_headings(const LegJoints (&legs)[2], SynthesizedWalk& walk, Wa
       if (planted[f] == k) {
         const bool starts = f == 0 || planted[f - 1] != k;
         if (starts) {  // keep any correction still fading from the last stance: no jump
-          const float fading = since[k] >= 0 ? last[k] * (1.0f - smoothstep(0.0f, float(fade), float(since[k]))) : 0.0f;
+          const float fading = since[k] >= 0 ? last[k] * (1.0f - glm::smoothstep(0.0f, float(fade), float(since[k]))) : 0.0f;
           held[k] = yaw + fading;
         }
-        turn = wrap_angle(held[k] - yaw);
+        turn = std::remainder(held[k] - yaw, 2.0f * glm::pi<float>());
         last[k] = turn;
         since[k] = 0;
       } else if (since[k] >= 0) {
-        turn = last[k] * (1.0f - smoothstep(0.0f, float(fade), float(++since[k])));
+        turn = last[k] * (1.0f - glm::smoothstep(0.0f, float(fade), float(++since[k])));
         if (since[k] >= fade) since[k] = -1;
       }
       if (turn == 0.0f) continue;
-      const glm::quat parent = glm::quat_cast(glm::mat3(world[size_t(legs[k].knee)]));
-      glm::quat& local = rotations[size_t(legs[k].ankle)];
-      local = glm::normalize(glm::inverse(parent) * glm::angleAxis(turn, glm::vec3(0.0f, 1.0f, 0.0f)) * parent * local);
+      turn_in_world(rotations, legs[k].ankle, glm::quat_cast(glm::mat3(world[size_t(legs[k].knee)])),
+                    glm::angleAxis(turn, glm::vec3(0.0f, 1.0f, 0.0f)));
     }
   }
 }
@@ -333,38 +324,42 @@ glm::vec2 ground_centroid(std::span<const glm::vec3> points) {
   return c / float(std::max<size_t>(1, points.size()));
 }
 
-// Per frame and foot, how much of the swing clearance applies: smoothstep(kFast) of the horizontal
+// Per foot and frame, how much of the swing clearance applies: smoothstep(kFast) of the horizontal
 // speed of the sole's centroid (0 on the frames the foot is planted), then averaged over a centred
-// window of kWeightWindow seconds so that it rises and falls over several frames.
-std::vector<float> clearance_weights(const SkinnedMesh& mesh, const SolePoints& soles, int k,
-                                     const SynthesizedWalk& walk, WalkPoser& poser,
-                                     const std::vector<int8_t>& planted) {
+// window of kWeightWindow seconds so that it rises and falls over several frames. One pose per
+// frame for both feet.
+void clearance_weights(const SkinnedMesh& mesh, const SolePoints& soles, const SynthesizedWalk& walk,
+                       WalkPoser& poser, const std::vector<int8_t>& planted, std::vector<float> (&out)[2]) {
   const size_t n = size_t(walk.frame_count);
-  std::vector<float> raw(n, 0.0f), out(n, 0.0f);
+  std::vector<float> raw[2] = {std::vector<float>(n, 0.0f), std::vector<float>(n, 0.0f)};
   std::vector<glm::vec3> points;
-  glm::vec2 prev(0.0f);
+  glm::vec2 prev[2]{};
   for (size_t f = 0; f < n; ++f) {
     poser.pose(f, walk.root_positions[f]);
-    posed_sole(mesh, soles, k, poser.world, points);
-    const glm::vec2 c = ground_centroid(points);
-    const float speed = f > 0 ? glm::length(c - prev) / float(walk.frame_time) : 0.0f;
-    if (planted[f] != k) raw[f] = smoothstep(kFast[0], kFast[1], speed);
-    prev = c;
+    for (int k = 0; k < 2; ++k) {
+      posed_sole(mesh, soles, k, poser.world, points);
+      const glm::vec2 c = ground_centroid(points);
+      const float speed = f > 0 ? glm::length(c - prev[k]) / float(walk.frame_time) : 0.0f;
+      if (planted[f] != k) raw[k][f] = glm::smoothstep(kFast[0], kFast[1], speed);
+      prev[k] = c;
+    }
   }
   const int half = std::max(0, int(std::lround(0.5 * kWeightWindow / walk.frame_time)));
-  for (size_t f = 0; f < n; ++f) {
-    if (planted[f] == k) continue;
-    float sum = 0.0f;
-    int count = 0;
-    for (int d = -half; d <= half; ++d) {
-      const long g = long(f) + d;
-      if (g < 0 || g >= long(n)) continue;
-      sum += raw[size_t(g)];
-      ++count;
+  for (int k = 0; k < 2; ++k) {
+    out[k].assign(n, 0.0f);
+    for (size_t f = 0; f < n; ++f) {
+      if (planted[f] == k) continue;
+      float sum = 0.0f;
+      int count = 0;
+      for (int d = -half; d <= half; ++d) {
+        const long g = long(f) + d;
+        if (g < 0 || g >= long(n)) continue;
+        sum += raw[k][size_t(g)];
+        ++count;
+      }
+      out[k][f] = sum / float(count);
     }
-    out[f] = sum / float(count);
   }
-  return out;
 }
 
 // Step 3: each fast foot that is not planted turned toe up, and lifted by its leg where that
@@ -377,8 +372,8 @@ void clear_swinging_feet(const LegJoints (&legs)[2], SynthesizedWalk& walk, Walk
   const SkinnedMesh mesh = make_humanoid_mesh(sk);
   const SolePoints soles = make_sole_points(mesh, sk);
   const std::vector<glm::mat4>& world = poser.world;
-  const std::vector<float> weight[2] = {clearance_weights(mesh, soles, 0, walk, poser, planted),
-                                         clearance_weights(mesh, soles, 1, walk, poser, planted)};
+  std::vector<float> weight[2];
+  clearance_weights(mesh, soles, walk, poser, planted, weight);
   std::vector<glm::vec3> points[2];
   for (size_t f = 0; f < size_t(walk.frame_count); ++f) {
     if (weight[0][f] <= 0.0f && weight[1][f] <= 0.0f) continue;
@@ -404,9 +399,8 @@ void clear_swinging_feet(const LegJoints (&legs)[2], SynthesizedWalk& walk, Walk
         poser.pose(f, walk.root_positions[f]);
       }
       if (angle <= 0.0f) continue;
-      const glm::quat parent = glm::quat_cast(glm::mat3(world[size_t(legs[k].knee)]));
-      glm::quat& local = rotations[ankle];
-      local = glm::normalize(glm::inverse(parent) * glm::angleAxis(angle, axis) * parent * local);
+      turn_in_world(rotations, legs[k].ankle, glm::quat_cast(glm::mat3(world[size_t(legs[k].knee)])),
+                    glm::angleAxis(angle, axis));
       poser.pose(f, walk.root_positions[f]);
     }
   }

@@ -13,11 +13,6 @@ namespace {
 constexpr float kClearSpeed[2] = {0.75f, 1.5f};
 constexpr float kClearTau = 0.05f;
 
-float smoothstep(float a, float b, float x) {
-  const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
-
 }  // namespace
 
 FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmoothing smoothing)
@@ -69,7 +64,7 @@ void FootLocomotion::observe(std::span<const CharacterFeedback> feedback, std::s
       prev_[f][c] = last_[f][c];
       last_[f][c] = glm::vec2(feet[f].x, feet[f].z);
       const glm::vec2 w = world_of(posed[c], glm::vec3(drawn_now[f].x, 0.0f, drawn_now[f].y));
-      if (samples_[c] > 0) fast_[f][c] = smoothstep(kClearSpeed[0], kClearSpeed[1], glm::length(w - drawn_[f][c]) / dt_);
+      if (samples_[c] > 0) fast_[f][c] = glm::smoothstep(kClearSpeed[0], kClearSpeed[1], glm::length(w - drawn_[f][c]) / dt_);
       drawn_[f][c] = w;
     }
     if (samples_[c] < 3) ++samples_[c];
