@@ -104,8 +104,8 @@ vec3 plant_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, ve
 }
 
 // Swing clearance (leg_ik.cpp: soft_clearance, toe_lift; the constants kSwingClearance,
-// kSwingClearanceBlend and kMaxToeLift).
-const float kClearance = 0.015, kClearanceBlend = 0.01, kMaxToeLift = 0.44;
+// kSwingClearanceBlend, kMaxToeLift and kSolePointHeight).
+const float kClearance = 0.015, kClearanceBlend = 0.01, kMaxToeLift = 0.44, kSolePointHeight = 0.01;
 float soft_clearance(float h) {
   const float d = h - kClearance;
   if (d >= kClearanceBlend) return h;
@@ -283,34 +283,47 @@ void main() {
   if (kRightHip >= 0 && plant_r.z > 0.0)
     moved_r = plant_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
                         pos[max(kRightKnee, 0)], pos[kRightFoot], UNSCALED(plant_r.xy), plant_r.z);
-  // The swing clearance of an unplanted foot (plants[].w; leg_ik.cpp: clear_foot): the ankle and
-  // the joints below it turn toe up about the ankle, in the unscaled pose, so that the ball and
-  // toe tip stay above their heights when the foot stands flat (the type's planted ankle height
-  // plus their rest offsets).
+  // Every foot's ground contact and an unplanted foot's swing clearance (plants[].w; leg_ik.cpp:
+  // clear_foot), in the unscaled pose, against the floors of the type: a planted ankle's height
+  // plus the ball's and tip's rest offsets (their heights when the foot stands flat). First the
+  // leg lifts the foot (reach_leg, after any plant: moved_* holds the ankle's displacement) so that
+  // no toe point on the sole (floor <= kSolePointHeight) is below its floor, and by the clearance
+  // weight an ankle lower than the clearance above its planted height; then the toe turns up
+  // about the lifted ankle.
   const float ankle_floor = body.root_scale * P.ankle_height + body.root_offset;
-  // First the leg lifts an ankle lower than the clearance above its planted height (moved_*: no
-  // plant on a cleared foot; reach_leg), then the toe turns up about the lifted ankle.
-  if (kLeftHip >= 0 && plant_l.w > 0.0) {
-    const float ah = pos[kLeftFoot].y - ankle_floor, lift = plant_l.w * (soft_clearance(ah) - ah);
+  const vec4 floors = vec4(ankle_floor + ball_rise.x, ankle_floor + ball_rise.x + ball_rise.y,
+                           ankle_floor + ball_rise.z, ankle_floor + ball_rise.z + ball_rise.w);
+  if (kLeftHip >= 0) {
+    float lift = 0.0;
+    if (kLeftBall >= 0 && floors.x <= kSolePointHeight) lift = max(lift, floors.x - pos[max(kLeftBall, 0)].y - moved_l.y);
+    if (kLeftTip >= 0 && floors.y <= kSolePointHeight) lift = max(lift, floors.y - pos[max(kLeftTip, 0)].y - moved_l.y);
+    if (plant_l.w > 0.0) {
+      const float ah = pos[kLeftFoot].y + moved_l.y - ankle_floor;
+      lift = max(lift, plant_l.w * (soft_clearance(ah) - ah));
+    }
     if (lift > 0.0)
-      moved_l = reach_leg(rot[max(kLeftHip, 0)], rot[max(kLeftKnee, 0)], pos[max(kLeftHip, 0)], pos[max(kLeftKnee, 0)],
-                          pos[kLeftFoot], pos[kLeftFoot] + vec3(0.0, lift, 0.0));
+      moved_l += reach_leg(rot[max(kLeftHip, 0)], rot[max(kLeftKnee, 0)], pos[max(kLeftHip, 0)], pos[max(kLeftKnee, 0)],
+                           pos[kLeftFoot] + moved_l, pos[kLeftFoot] + moved_l + vec3(0.0, lift, 0.0));
   }
-  if (kRightHip >= 0 && plant_r.w > 0.0) {
-    const float ah = pos[kRightFoot].y - ankle_floor, lift = plant_r.w * (soft_clearance(ah) - ah);
+  if (kRightHip >= 0) {
+    float lift = 0.0;
+    if (kRightBall >= 0 && floors.z <= kSolePointHeight) lift = max(lift, floors.z - pos[max(kRightBall, 0)].y - moved_r.y);
+    if (kRightTip >= 0 && floors.w <= kSolePointHeight) lift = max(lift, floors.w - pos[max(kRightTip, 0)].y - moved_r.y);
+    if (plant_r.w > 0.0) {
+      const float ah = pos[kRightFoot].y + moved_r.y - ankle_floor;
+      lift = max(lift, plant_r.w * (soft_clearance(ah) - ah));
+    }
     if (lift > 0.0)
-      moved_r = reach_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
-                          pos[max(kRightKnee, 0)], pos[kRightFoot], pos[kRightFoot] + vec3(0.0, lift, 0.0));
+      moved_r += reach_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
+                           pos[max(kRightKnee, 0)], pos[kRightFoot] + moved_r, pos[kRightFoot] + moved_r + vec3(0.0, lift, 0.0));
   }
   vec4 clear_l = vec4(0.0, 0.0, 0.0, 1.0), clear_r = vec4(0.0, 0.0, 0.0, 1.0);
   if (kLeftBall >= 0 && plant_l.w > 0.0)
     clear_l = clear_turn(pos[kLeftFoot] + moved_l, pos[max(kLeftBall, 0)] + moved_l,
-                         pos[max(max(kLeftTip, kLeftBall), 0)] + moved_l, ankle_floor + ball_rise.x,
-                         ankle_floor + ball_rise.x + ball_rise.y, kLeftTip >= 0, plant_l.w);
+                         pos[max(max(kLeftTip, kLeftBall), 0)] + moved_l, floors.x, floors.y, kLeftTip >= 0, plant_l.w);
   if (kRightBall >= 0 && plant_r.w > 0.0)
     clear_r = clear_turn(pos[kRightFoot] + moved_r, pos[max(kRightBall, 0)] + moved_r,
-                         pos[max(max(kRightTip, kRightBall), 0)] + moved_r, ankle_floor + ball_rise.z,
-                         ankle_floor + ball_rise.z + ball_rise.w, kRightTip >= 0, plant_r.w);
+                         pos[max(max(kRightTip, kRightBall), 0)] + moved_r, floors.z, floors.w, kRightTip >= 0, plant_r.w);
   const bool cleared_l = clear_l.w < 1.0, cleared_r = clear_r.w < 1.0;
   const vec3 ankle_l = pos[kLeftFoot], ankle_r = pos[kRightFoot];
 #define CLEAR_JOINT(k)                                                                           \

@@ -250,11 +250,12 @@ void CpuCrowdAnimation::pose_character(int c) {
     if (control.plant[f].weight > 0.0f)
       plant_foot(legs_[f], below_[f], body_unscaled_ground(control, body, control.plant[f].target),
                  control.plant[f].weight, world);
-  // The swing clearance of an unplanted foot, its floors the type's: a planted ankle's height plus
-  // the ball's and tip's rest offsets.
+  // Every foot's ground contact (toe points on the sole kept out of the floor) and an unplanted
+  // foot's swing clearance, their floors the type's: a planted ankle's height plus the ball's and
+  // tip's rest offsets.
   const float ankle_floor = type.root_height_scale * rule_.ankle_height + type.root_height_offset;
   for (int f = 0; f < 2; ++f) {
-    if (!(control.plant[f].clear > 0.0f) || toes_[f].ball < 0) continue;
+    if (toes_[f].ball < 0) continue;
     const float ball_floor = ankle_floor + type.skeleton.offsets[size_t(toes_[f].ball)].y;
     const float floors[2] = {ball_floor, toes_[f].tip >= 0 ? ball_floor + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f};
     const int points[2] = {toes_[f].ball, toes_[f].tip};

@@ -55,6 +55,7 @@ glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2
 inline constexpr float kSwingClearance = 0.015f;       // metres
 inline constexpr float kSwingClearanceBlend = 0.01f;   // metres
 inline constexpr float kMaxToeLift = 0.44f;            // radians (25 degrees): the most a foot turns toe up
+inline constexpr float kSolePointHeight = 0.01f;       // metres: a toe point this low when flat is on the sole
 float soft_clearance(float h);
 
 // The toe-up turn (radians, in [0, kMaxToeLift]) about `axis` through `ankle` that lifts `point`
@@ -72,14 +73,19 @@ struct ToePoints {
 };
 ToePoints toe_points(const Skeleton& skeleton, const LegJoints& leg);
 
-// Swing clearance of an unplanted foot on the world matrices of a rigid pose. First the leg
-// lifts the ankle (two-bone IK as plant_foot, the joints in `below` = joints_below(ankle) moving
-// with it) by `weight` of the way from its height above `ankle_floor` (a planted ankle's world y)
-// to soft_clearance of it: a heel skimming the floor. Then the ankle and the joints below it turn
-// about the foot's lateral axis through the ankle by the largest toe_lift of the joints `points`
-// (the ball and toe tip: up to two, -1 for none) over their planted heights `floors` (world y of
-// each when the foot stands flat). Nothing changes for weight <= 0 or a leg of -1s. Returns the
-// turn (radians). The GPU twin is shaders/anim_fk.comp (clear_turn and reach_leg). Allocates nothing.
+// Ground contact and swing clearance of a foot on the world matrices of a rigid pose. First the
+// leg lifts the ankle (two-bone IK as plant_foot, the joints in `below` = joints_below(ankle)
+// moving with it) by the larger of: the most that one of the joints `points` (the ball and toe
+// tip: up to two, -1 for none) that lies on the sole (its planted height in `floors`, world y
+// when the foot stands flat, at most kSolePointHeight: a glTF character's fitted toe tip,
+// anim/retarget.h; the humanoid's lie inside its shoe) is below that height (a toe pushing off
+// down into the floor, as a character whose foot is long for its legs does: the Knight's boot,
+// 21 cm on legs 0.4x the humanoid's, went 6.5 cm into it, planted or not), and `weight` of the way from the ankle's height above
+// `ankle_floor` (a planted ankle's world y) to soft_clearance of it (a heel skimming the floor).
+// Then, for weight > 0, the ankle and the joints below it turn about the foot's lateral axis
+// through the ankle by the largest toe_lift of `points` over `floors`. Nothing changes for a leg
+// of -1s. Returns the turn (radians). The GPU twin is shaders/anim_fk.comp (clear_turn and
+// reach_leg). Allocates nothing.
 float clear_foot(const LegJoints& leg, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
                  float ankle_floor, float weight, std::span<glm::mat4> world);
 

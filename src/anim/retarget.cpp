@@ -27,6 +27,20 @@ glm::mat3 rotation_between(const glm::vec3& from, const glm::vec3& to) {
   return glm::mat3_cast(glm::rotation(a, b));
 }
 
+// The turn about the vertical taking the horizontal part of `from` onto that of `to`: the
+// alignment of a foot, whose sole stands flat on the ground in both rest poses (a glTF character's
+// rest pose stands on its soles; the canonical one has the humanoid's shoe flat), so it may only
+// turn the foot about the vertical. Aligning the bone itself instead tilted the sole by the
+// angle between the two ankle-to-ball bones (46 degrees toe up for the Knight, whose bone points
+// down-forward to its ball while the canonical one is horizontal). Identity where either has no
+// horizontal part.
+glm::mat3 yaw_between(glm::vec3 from, glm::vec3 to) {
+  from.y = 0.0f;
+  to.y = 0.0f;
+  if (glm::dot(from, from) < 1e-12f || glm::dot(to, to) < 1e-12f) return glm::mat3(1.0f);
+  return rotation_between(from, to);
+}
+
 bool is_ancestor(const Skeleton& s, int above, int joint) {
   for (int j = s.parents[joint]; j >= 0; j = s.parents[j])
     if (j == above) return true;
@@ -39,6 +53,31 @@ std::vector<glm::vec3> rest_positions(const Skeleton& s) {
   std::vector<glm::vec3> out;
   for (const glm::mat4& m : world) out.emplace_back(m[3]);
   return out;
+}
+
+// A(c) per canonical joint, parents first: single-child chains align their bone (a foot only
+// turns about the vertical), leaves inherit.
+std::vector<glm::mat3> align_bones(const Skeleton& canonical, const std::vector<glm::vec3>& rc,
+                                   const std::vector<glm::vec3>& rk, const std::vector<int>& mapped_parent,
+                                   const std::vector<int>& mapped_children, const std::vector<int>& driven) {
+  const int n = canonical.joint_count();
+  std::vector<glm::mat3> alignment(n, glm::mat3(1.0f));
+  for (int a = 0; a < n; ++a) {
+    if (driven[a] < 0) continue;
+    const bool foot = canonical.names[a] == "lfoot" || canonical.names[a] == "rfoot";
+    if (mapped_children[a] == 1) {
+      for (int d = a + 1; d < n; ++d) {
+        if (mapped_parent[d] != a) continue;
+        const glm::vec3 from = rk[driven[d]] - rk[driven[a]], to = rc[d] - rc[a];
+        alignment[a] = foot ? yaw_between(from, to) : rotation_between(from, to);
+      }
+    } else if (foot) {
+      alignment[a] = glm::mat3(1.0f);  // no ball mapped: the foot keeps the character's rest
+    } else if (mapped_children[a] == 0 && mapped_parent[a] >= 0) {
+      alignment[a] = alignment[mapped_parent[a]];
+    }
+  }
+  return alignment;
 }
 
 // Offsets: every path a..d rotated and scaled onto A(a) (r(d) - r(a)), out.alignment set.
@@ -103,6 +142,43 @@ void remap_skin(const Skeleton& character, const std::vector<int>& driver_of,
   }
 }
 
+// The End Site below each mapped ball ("ltoes"/"rtoes") moves to the front of the character's
+// sole: of the vertices skinned mostly to that foot and ball, the one furthest forward within
+// kSoleBand of the mesh's ground. The swing clearance lifts the ball and this tip
+// (anim/leg_ik.h: toe_points, clear_foot), so it must be where the shoe ends: the canonical 5 cm
+// tip lay 10 cm inside the Knight's boot, whose toe then scraped the floor in every swing.
+void fit_toe_tips(const Skeleton& canonical, const std::vector<glm::vec3>& rk, float ground,
+                  RetargetedBody& out) {
+  constexpr float kSoleBand = 0.01f;  // metres above the ground
+  const SkinnedMesh& mesh = out.mesh;
+  for (const char* side : {"l", "r"}) {
+    const int foot = canonical.find(std::string(side) + "foot");
+    const int ball = canonical.find(std::string(side) + "toes");
+    if (ball < 0 || out.driven[ball] < 0 || canonical.parents[ball] != foot) continue;
+    int tip = -1;
+    for (int j = 0; j < canonical.joint_count(); ++j)
+      if (canonical.parents[j] == ball && canonical.is_end_site[j] && out.driven[j] < 0) tip = j;
+    if (tip < 0) continue;
+    // Forward: the canonical ankle-to-ball direction, level, in the character's frame.
+    glm::vec3 forward = canonical.offsets[ball] * glm::vec3(1, 0, 1);
+    if (glm::dot(forward, forward) < 1e-12f) continue;
+    forward = glm::normalize(glm::transpose(out.alignment[foot]) * forward);
+    const glm::vec3 ankle = rk[out.driven[foot]];
+    float best = -1e9f;
+    glm::vec3 front(0.0f);
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+      float share = 0.0f;
+      for (int i = 0; i < 4; ++i)
+        if (mesh.joints[v][i] == foot || mesh.joints[v][i] == ball) share += mesh.weights[v][i];
+      const glm::vec3 p = mesh.positions[v];
+      if (share < 0.5f || p.y > ground + kSoleBand || glm::dot(p - ankle, forward) <= best) continue;
+      best = glm::dot(p - ankle, forward);
+      front = p;
+    }
+    if (best > -1e9f) out.skeleton.offsets[tip] = out.alignment[ball] * (front - rk[out.driven[ball]]);
+  }
+}
+
 }  // namespace
 
 RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ankle_height,
@@ -148,23 +224,14 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
 
   RetargetedBody out;
   out.driven = driven;
-  out.alignment.assign(n, glm::mat3(1.0f));
-  // Alignment, parents first: single-child chains align their bone, leaves inherit.
-  for (int a = 0; a < n; ++a) {
-    if (driven[a] < 0) continue;
-    if (mapped_children[a] == 1) {
-      for (int d = a + 1; d < n; ++d)
-        if (mapped_parent[d] == a)
-          out.alignment[a] = rotation_between(rk[driven[d]] - rk[driven[a]], rc[d] - rc[a]);
-    } else if (mapped_children[a] == 0 && mapped_parent[a] >= 0) {
-      out.alignment[a] = out.alignment[mapped_parent[a]];
-    }
-  }
+  out.alignment = align_bones(canonical, rc, rk, mapped_parent, mapped_children, driven);
   fit_offsets(canonical, rc, rk, mapped_parent, source, out);
-
-  // Root height: drops from the root to the ankles in both rest poses.
   float ground = mesh.positions.empty() ? 0.0f : mesh.positions[0].y;
   for (const glm::vec3& p : mesh.positions) ground = std::min(ground, p.y);
+  remap_skin(character, driver_of, mesh, out.mesh);
+  fit_toe_tips(canonical, rk, ground, out);
+
+  // Root height: drops from the root to the ankles in both rest poses.
   const int feet[2] = {canonical.find("lfoot"), canonical.find("rfoot")};
   const float drop_canon = rc[0].y - 0.5f * (rc[feet[0]].y + rc[feet[1]].y);
   const std::vector<glm::vec3> adapted = rest_positions(out.skeleton);
@@ -175,7 +242,6 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
   out.root_height_scale = drop_char / drop_canon;
   out.root_height_offset = ankle_char - canonical_ankle_height * out.root_height_scale;
 
-  remap_skin(character, driver_of, mesh, out.mesh);
   out.mesh.inverse_bind.assign(n, glm::mat4(1.0f));
   for (int c = 0; c < n; ++c) {
     const glm::vec3 r = driven[c] >= 0 ? rk[driven[c]] : adapted[c];

@@ -14,7 +14,11 @@
 //  - Rest alignment A(c): the rotation taking the character's bone from c to its one mapped child
 //    d onto the canonical bone direction (so a T-posed character follows a motion authored on an
 //    arms-down rest pose); identity for joints with several mapped children (pelvis, chest);
-//    a leaf (hand, toe, head) takes its mapped parent's alignment.
+//    a leaf (hand, toe, head) takes its mapped parent's alignment. The ankles ("lfoot",
+//    "rfoot") only turn about the vertical (the horizontal part of the bone onto the canonical
+//    one's; identity without a mapped ball): both rest poses stand with their soles flat, so a
+//    foot bone pointing down to the ball (the Knight's, 46 degrees) keeps its sole flat instead
+//    of being tilted toe up by that angle.
 //  - Bone lengths: for each mapped joint d below its nearest mapped canonical ancestor a, the
 //    canonical offsets on the path a..d are rotated and scaled so they add up to
 //    A(a) (r(d) - r(a)): the posed character's joints land exactly where its own rest bones put

@@ -7,10 +7,12 @@
 namespace crowdsynth {
 namespace {
 
-// The swing clearance's weight: from kClearSpeed[0] to kClearSpeed[1] (m/s) of the drawn ankle's
-// speed, low-passed over kClearTau seconds (the exports' rule, anim/walk_root_motion.cpp, there on
-// the sole's centroid over a centred 0.1 s window).
-constexpr float kClearSpeed[2] = {0.75f, 1.5f};
+// The swing clearance's weight: from kClearSpeed[0] to kClearSpeed[1] times the root's speed
+// (at least kClearMinRootSpeed) of the drawn ankle's speed, low-passed over kClearTau seconds (the
+// exports' rule at 1.25 m/s, anim/walk_root_motion.cpp, there in m/s on the sole's centroid over
+// a centred 0.1 s window).
+constexpr float kClearSpeed[2] = {0.6f, 1.2f};
+constexpr float kClearMinRootSpeed = 0.25f;  // m/s: a standing walker's foot that steps is lifted
 constexpr float kClearTau = 0.05f;
 
 }  // namespace
@@ -44,6 +46,7 @@ FootLocomotion::FootLocomotion(int count, int feedback_lag, float dt, RootSmooth
     prev2_[f].assign(n, glm::vec2(0.0f));
   }
   samples_.assign(n, 0);
+  root_.assign(n, glm::vec2(0.0f));
   clear_alpha_ = 1.0f - std::exp(-dt / kClearTau);
   for (int f = 0; f < 2; ++f) {
     drawn_[f].assign(n, glm::vec2(0.0f));
@@ -59,12 +62,14 @@ void FootLocomotion::observe(std::span<const CharacterFeedback> feedback, std::s
     const CharacterFeedback& fb = feedback[c];
     const glm::vec3 feet[2] = {fb.left_foot, fb.right_foot};
     const glm::vec2 drawn_now[2] = {fb.left_drawn, fb.right_drawn};
+    const float body_speed = std::max(kClearMinRootSpeed, glm::length(posed[c].position - root_[c]) / dt_);
+    root_[c] = posed[c].position;
     for (int f = 0; f < 2; ++f) {
       prev2_[f][c] = prev_[f][c];
       prev_[f][c] = last_[f][c];
       last_[f][c] = glm::vec2(feet[f].x, feet[f].z);
       const glm::vec2 w = world_of(posed[c], glm::vec3(drawn_now[f].x, 0.0f, drawn_now[f].y));
-      if (samples_[c] > 0) fast_[f][c] = glm::smoothstep(kClearSpeed[0], kClearSpeed[1], glm::length(w - drawn_[f][c]) / dt_);
+      if (samples_[c] > 0) fast_[f][c] = glm::smoothstep(kClearSpeed[0], kClearSpeed[1], glm::length(w - drawn_[f][c]) / (dt_ * body_speed));
       drawn_[f][c] = w;
     }
     if (samples_[c] < 3) ++samples_[c];

@@ -56,10 +56,14 @@ inline glm::vec2 world_of(const CharacterControl& control, const glm::vec3& p) {
 // tau 0: the root is the anchored root and nothing is planted.
 //
 // Swing clearance (CharacterControl::plant's `clear`): a foot that is not planted gets the weight
-// smoothstep(0.75, 1.5 m/s) of its drawn ankle's world speed over the last feedback step (0 while
-// planted), low-passed with a 0.05 s time constant (so a foot let go comes into it over a few steps): a fast foot is in the air, and the animation turns it toe
-// up where its toe would pass lower than the clearance (anim/leg_ik.h: clear_foot); a slow one (a
-// toe pushing off, a heel settling onto the ground) keeps the model's pose. Off with tau 0.
+// smoothstep(0.6, 1.2) of its drawn ankle's world speed over the last feedback step divided by
+// the root's over the same step (at least 0.25 m/s; 0 while planted), low-passed with a 0.05 s
+// time constant (so a foot let go comes into it over a few steps): a foot moving faster than its
+// body is in the air, and the animation turns it toe up where its toe would pass lower than the
+// clearance (anim/leg_ik.h: clear_foot); a slow one (a toe pushing off, a heel settling onto the
+// ground) keeps the model's pose. Relative to the body's speed, so that it holds for any leg
+// length: a walker at 1.25 m/s gets the exports' 0.75-1.5 m/s, the Knight (legs 0.4x the
+// humanoid's, a third of its speed) a third of that. Off with tau 0.
 struct RootSmoothing {
   // Measured on the default scene (pelvis ripple straight / brisk / veer_right, max anchored slip):
   // tau 0.2, pull 2: 0.43 / 0.38 / 0.43, 17 mm; 0.3, 1: 0.35 / 0.32 / 0.43, 28 mm; these: 0.30 /
@@ -131,6 +135,7 @@ class FootLocomotion {
   // weight then, and the clearance, low-passed in place().
   float clear_alpha_ = 0.0f;  // 1 - exp(-dt / 0.05 s)
   std::vector<glm::vec2> drawn_[2];
+  std::vector<glm::vec2> root_;  // the posed root (x, z) at the last observe()
   std::vector<float> fast_[2], clear_[2];
   int64_t events_ = 0;
 };

@@ -201,6 +201,44 @@ TEST(Retarget, RestPoseFollowsTheCanonicalDirectionsAndStandsOnTheGround) {
   EXPECT_LT(b.root_height_scale, 0.6f);
 }
 
+// A character whose foot bone points down-forward to its ball (as the Knight's, 46 degrees) stands
+// in the canonical rest pose on a flat sole: its heel and toe sole vertices both on the ground
+// (aligning the bone onto the canonical, horizontal one tilted the sole by the bone's angle), and
+// the toe tip End Site sits on the front of its sole (anim/retarget.h).
+TEST(Retarget, DownPointingFootStandsFlatWithItsTipAtTheFrontOfTheSole) {
+  Skeleton can = canonical();
+  for (const std::string p : {"l", "r"}) {  // the canonical toe tips (learning's canonical skeleton has them)
+    can.names.push_back(p + "toes_end");
+    can.parents.push_back(can.find(p + "toes"));
+    can.offsets.push_back({0, 0, 0.05f});
+    can.is_end_site.push_back(1);
+  }
+  can.validate();
+  Skeleton chr = character();
+  for (const char* t : {"toeL", "toeR"}) chr.offsets[chr.find(t)] = {0, -0.03f, 0.10f};  // 17 degrees down
+  SkinnedMesh mesh = joint_mesh(chr);  // ends with a sole vertex 4 cm under each ankle (the heel)
+  std::vector<glm::mat4> rest(chr.joint_count());
+  rest_pose(chr, rest);
+  const size_t heel = mesh.vertex_count() - 2;
+  for (const char* t : {"toeL", "toeR"}) {  // the sole's front: as low as the heel, 8 cm ahead of the ball
+    mesh.positions.push_back(glm::vec3(rest[chr.find(t)][3]) + glm::vec3(0, -0.01f, 0.08f));
+    mesh.normals.push_back({0, 1, 0});
+    mesh.joints.push_back(glm::u16vec4(chr.find(t), 0, 0, 0));
+    mesh.weights.push_back({1, 0, 0, 0});
+    mesh.colors.push_back(glm::vec4(1.0f));
+  }
+  const RetargetedBody b = retarget_character(can, kAnkleHeight, chr, mesh, character_map(), "test map");
+  std::mt19937 rng(1);
+  const std::vector<glm::mat4> world = pose(b, rng, 0.4203f + 0.3993f + kAnkleHeight, true);
+  for (int f = 0; f < 2; ++f) {
+    EXPECT_NEAR(skin_point(b, world, heel + size_t(f)).y, 0.0f, 1e-4f) << "heel, foot " << f;
+    const glm::vec3 front = skin_point(b, world, heel + 2 + size_t(f));
+    EXPECT_NEAR(front.y, 0.0f, 1e-4f) << "front of the sole, foot " << f;
+    const int tip = can.find(f == 0 ? "ltoes_end" : "rtoes_end");
+    EXPECT_LT(glm::distance(glm::vec3(world[size_t(tip)][3]), front), 1e-4f) << "tip, foot " << f;
+  }
+}
+
 TEST(Retarget, SelfRetargetIsTheIdentity) {
   const Skeleton can = canonical();
   const SkinnedMesh mesh = make_humanoid_mesh(can);
@@ -280,9 +318,10 @@ TEST(Retarget, KnightStandsOnTheGroundWithArmsDown) {
     lo = glm::min(lo, glm::vec3(p));
     hi = glm::max(hi, glm::vec3(p));
   }
-  // Soles on the ground, within the tilt the canonical rest pose gives the foot (its ankle-to-toe
-  // bone is horizontal there; the Knight's points down-forward).
-  EXPECT_NEAR(lo.y, 0.0f, 0.04f);
+  // Soles flat on the ground: the foot's alignment only turns it about the vertical (its
+  // ankle-to-toe bone points 46 degrees down-forward, the canonical one is horizontal; aligned
+  // bone to bone, the boot stood on its heel, toe up; measured -1.9 mm now).
+  EXPECT_NEAR(lo.y, 0.0f, 3e-3f);
   // knight.json scales the file by 0.7 and attaches the helmet: the Knight (2.47 units with its
   // helmet's crest, a large head) is 1.73 m tall.
   EXPECT_NEAR(hi.y, 1.73f, 0.02f);

@@ -30,12 +30,15 @@ float stance_z(float t) {
 
 struct Walk {
   std::vector<float> root_speed, anchored_speed, gap;
+  std::vector<float> swing_clear;  // the swinging foot's clearance weight from 60 % of its step on
+  float stance_clear = 0.0f;       // the largest on the stance foot
   int handovers = 0;
   bool plant_on_anchor = true;
 };
 
 // A walker heading +z along a straight line for `seconds`; the feet alternate every kStep.
-Walk walk(RootSmoothing smoothing, float seconds) {
+// `size` scales every length (and so every speed): 0.35 is about the Knight's legs.
+Walk walk(RootSmoothing smoothing, float seconds, float size = 1.0f) {
   FootLocomotion loco(1, 0, kDt, smoothing);
   CharacterControl control;
   Walk w;
@@ -47,8 +50,8 @@ Walk walk(RootSmoothing smoothing, float seconds) {
     const float into = std::fmod(t, kStep);
     CharacterFeedback fb;
     glm::vec3 feet[2];
-    feet[planted] = glm::vec3(planted == 0 ? 0.1f : -0.1f, 0.08f, stance_z(into));
-    feet[1 - planted] = glm::vec3(planted == 0 ? -0.1f : 0.1f, 0.15f, stance_z(kStep) + 1.2f * into);
+    feet[planted] = size * glm::vec3(planted == 0 ? 0.1f : -0.1f, 0.08f, stance_z(into));
+    feet[1 - planted] = size * glm::vec3(planted == 0 ? -0.1f : 0.1f, 0.15f, stance_z(kStep) + 1.2f * into);
     fb.left_foot = feet[0];
     fb.right_foot = feet[1];
     // Drawn where the plants put them (heading frame of this control).
@@ -69,6 +72,8 @@ Walk walk(RootSmoothing smoothing, float seconds) {
       if (plant[s].weight != 1.0f || plant[s].target != loco.anchor(0)) w.plant_on_anchor = false;
       w.gap.push_back(glm::length(anchored - next));
     }
+    if (t > 1.0f && into > 0.6f * kStep) w.swing_clear.push_back(plant[1 - planted].clear);
+    if (loco.stance(0) >= 0) w.stance_clear = std::max(w.stance_clear, plant[loco.stance(0)].clear);
     if (k > 0 && t > 1.0f) {
       w.root_speed.push_back(glm::length(next - prev_root) / kDt);
       w.anchored_speed.push_back(glm::length(anchored - prev_anchored) / kDt);
@@ -109,6 +114,22 @@ TEST(FootLocomotionPlace, SmoothedRootDoesNotCopyTheStanceFootsUnevenTravel) {
   double mean = 0.0;
   for (float v : w.root_speed) mean += v;
   EXPECT_NEAR(mean / double(w.root_speed.size()), 1.2, 0.12);
+}
+
+// The swing clearance's weight (FootLocomotion: the drawn ankle's speed over the root's): full on
+// the swinging foot once it is let go (0.15 s) and the weight's low-pass has followed (0.05 s time
+// constant), for a walker of the humanoid's size and for one with the Knight's short legs, whose
+// feet move a third as fast (a weight on absolute speeds, 0.75-1.5 m/s, gave it 0.06 there); never
+// on the stance foot.
+TEST(FootLocomotionPlace, SwingClearanceWeightsTheSwingingFootAtAnySize) {
+  for (float size : {1.0f, 0.35f}) {
+    const Walk w = walk(RootSmoothing{}, 6.0f, size);
+    ASSERT_FALSE(w.swing_clear.empty());
+    const float lowest = *std::min_element(w.swing_clear.begin(), w.swing_clear.end());
+    std::printf("size %.2f: swinging foot's clearance weight from 60 %% of its step on >= %.3f\n", size, lowest);
+    EXPECT_GT(lowest, 0.95f) << "size " << size;
+    EXPECT_EQ(w.stance_clear, 0.0f) << "size " << size;
+  }
 }
 
 TEST(FootLocomotionPlace, TauZeroIsTheAnchoredRootWithNothingPlanted) {

@@ -327,6 +327,81 @@ TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 12.0, 600);
 }
 
+// Ground contact (anim/leg_ik.h: clear_foot) on a body type whose toe tip lies on its sole (as
+// anim/retarget.h fits a glTF character's: its height when the foot stands flat at most
+// kSolePointHeight): on the GPU and its CPU twin, every foot of that type, planted, being let go
+// or free, has its tip lifted out of the floor wherever the model put it lower; the humanoid's
+// tips (inside its shoe, 8 cm up) are left as the model poses them.
+TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
+  Crowd crowd = random_crowd(model_, 600, 19);
+  CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
+  const ContactRule rule = contact_rule(model_);
+  const ToePoints toes[2] = {toe_points(model_.skeleton, leg_or_none(model_.skeleton, 0)),
+                             toe_points(model_.skeleton, leg_or_none(model_.skeleton, 1))};
+  ASSERT_GE(toes[0].tip, 0);
+  BodyType sole_tip = bodies.types[0];
+  for (const ToePoints& t : toes) {  // the tip down on the sole, 3 mm up, and 12 cm further out
+    glm::vec3& tip = sole_tip.skeleton.offsets[size_t(t.tip)];
+    tip.y = 0.003f - rule.ankle_height - sole_tip.skeleton.offsets[size_t(t.ball)].y;
+    tip.z += 0.12f;
+  }
+  // The model's pose: every character a humanoid, no plants (the ground contact leaves it alone).
+  CpuCrowdAnimation probe(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  bodies.types.push_back(sole_tip);
+  for (size_t c = 1; c < bodies.characters.size(); c += 2) bodies.characters[c].type = 1;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (size_t c = 0; c < crowd.controls.size(); ++c) {
+    CharacterControl& ctl = crowd.controls[c];
+    const glm::vec3 feet[2] = {probe.feedback()[c].left_foot, probe.feedback()[c].right_foot};
+    const float cs = std::cos(ctl.heading), sn = std::sin(ctl.heading);
+    for (int f = 0; f < 2; ++f) {  // planted where the model puts the ankle, being let go, or free
+      const glm::vec2 at = ctl.position + glm::vec2(cs * feet[f].x + sn * feet[f].z, -sn * feet[f].x + cs * feet[f].z);
+      const float pick = unit(rng);
+      ctl.plant[f] = pick < 0.6f ? FootPlant{at, pick < 0.3f ? 1.0f : unit(rng)} : FootPlant{};
+    }
+  }
+  CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
+  const size_t joints = size_t(model_.skeleton.joint_count());
+  int low = 0, humanoid_low = 0, humanoid_kept = 0;
+  for (size_t c = 0; c < crowd.controls.size(); ++c)
+    for (int f = 0; f < 2; ++f) {
+      // The tip's world height: its joint's skin matrix applied to its bind position; before, in
+      // the model's pose, the type's tip offset in the ball's frame (its skin matrix times its bind
+      // matrix).
+      const glm::vec4 bind(glm::vec3(glm::inverse(inverse_bind_[size_t(toes[f].tip)])[3]), 1.0f);
+      const float after = glm::dot(cpu.skin_matrices()[c * joints + size_t(toes[f].tip)].rows[1], bind);
+      const BodyType& type = bodies.types[bodies.characters[c].type];
+      const glm::vec4 tip_in_ball = glm::inverse(inverse_bind_[size_t(toes[f].ball)]) *
+                                    glm::vec4(type.skeleton.offsets[size_t(toes[f].tip)], 1.0f);
+      const float before = glm::dot(probe.skin_matrices()[c * joints + size_t(toes[f].ball)].rows[1], tip_in_ball);
+      if (bodies.characters[c].type == 1) {
+        low += before < -0.01f;
+        EXPECT_GE(after, 0.003f - 1e-4f) << "character " << c << " foot " << f;
+      } else if (crowd.controls[c].plant[f].weight == 0.0f &&
+                 before < rule.ankle_height + type.skeleton.offsets[size_t(toes[f].ball)].y +
+                              type.skeleton.offsets[size_t(toes[f].tip)].y) {
+        // A free humanoid foot whose tip is below its height when the foot stands flat: no sole
+        // point, so the model's pose.
+        ++humanoid_low;
+        humanoid_kept += std::fabs(after - before) < 1e-5f;
+      }
+    }
+  std::printf("sole tips below the floor before: %d; free humanoid tips below their flat height %d, kept %d\n",
+              low, humanoid_low, humanoid_kept);
+  EXPECT_GT(low, 20);
+  EXPECT_GT(humanoid_low, 20);
+  EXPECT_EQ(humanoid_kept, humanoid_low);
+  for (double dt : {1.0 / 60.0, 0.037}) {
+    cpu.step(dt);
+    gpu.step(dt);
+  }
+  gpu.drain();
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
+}
+
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
   const int n = 1000;
   const Crowd crowd = random_crowd(model_, n, 12);
