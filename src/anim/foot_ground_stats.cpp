@@ -51,9 +51,12 @@ double FootGroundStats::Histogram::quantile(double q) const {
   return lo + double(count.size()) * bin;
 }
 
-FootGroundStats::FootGroundStats(std::vector<std::string> styles, size_t tracks, double dt)
-    : styles_(std::move(styles)), acc_(styles_.size()), tracks_(tracks), dt_(dt) {
+FootGroundStats::FootGroundStats(std::vector<std::string> styles, size_t tracks, double dt,
+                                 std::vector<std::string> bodies)
+    : styles_(std::move(styles)), bodies_(std::move(bodies)), acc_(styles_.size()), tracks_(tracks), dt_(dt) {
   if (!(dt > 0.0)) throw std::invalid_argument("foot ground stats: dt must be > 0");
+  if (!bodies_.empty() && bodies_.size() != styles_.size())
+    throw std::invalid_argument("foot ground stats: one body name per style group, or none");
   window_steps_ = std::max(1, int(std::lround(1.0 / dt)));
   auto make = [](double lo, double bin, int bins) {
     Histogram h;
@@ -173,6 +176,7 @@ std::vector<StyleGroundReport> FootGroundStats::report() const {
     if (a.observed == 0 && a.jerk.total == 0) continue;
     StyleGroundReport r;
     r.style = styles_[s];
+    if (!bodies_.empty()) r.body = bodies_[s];
     r.stance_samples = a.stance.total;
     r.swings = a.swing_peak.total;
     r.stances = a.slide.total;

@@ -34,6 +34,7 @@ namespace crowdsynth {
 
 struct StyleGroundReport {
   std::string style;
+  std::string body;  // the body type's name where a scene has several (crowd_ground_metrics.h), else empty
   int64_t stance_samples = 0, swings = 0, stances = 0, strikes = 0, windows = 0;
   double stance_sole_p5 = 0.0, stance_sole_min = 0.0;    // metres above the ground
   double lowest_sole = 0.0;                              // any foot, any frame
@@ -51,8 +52,10 @@ struct StyleGroundReport {
 
 class FootGroundStats {
  public:
-  // `styles`: names in model order; `tracks`: walkers; dt: seconds between observations (> 0).
-  FootGroundStats(std::vector<std::string> styles, size_t tracks, double dt);
+  // `styles`: the groups' style names (model order; repeated per body type where a scene has
+  // several, with `bodies` naming each group's type: StyleGroundReport::body); `tracks`: walkers;
+  // dt: seconds between observations (> 0).
+  FootGroundStats(std::vector<std::string> styles, size_t tracks, double dt, std::vector<std::string> bodies = {});
   // One step of walker `track` in style `style` (an index into the names). contacts: bit 0 left,
   // bit 1 right (kLeftStance | kRightStance). pelvis: horizontal world position, metres.
   void observe(size_t track, int style, const SoleSample& s, uint32_t contacts, glm::vec2 pelvis);
@@ -96,7 +99,7 @@ class FootGroundStats {
   void observe_foot(StyleAcc& a, Track& t, int f, const SoleSample& s, bool stance);
   void observe_pelvis(StyleAcc& a, Track& t, glm::vec2 pelvis);
 
-  std::vector<std::string> styles_;
+  std::vector<std::string> styles_, bodies_;
   std::vector<StyleAcc> acc_;
   std::vector<Track> tracks_;
   double dt_;

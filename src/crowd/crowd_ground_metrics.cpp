@@ -13,21 +13,33 @@ namespace {
 // straight walkers' heading noise stays below 0.05 rad/s.
 constexpr double kTurningRate = 0.15;
 
-std::vector<std::string> names_of(const SynergyModel& model) {
+// The style names once per body type (FootGroundStats' index: type x styles + style).
+std::vector<std::string> names_of(const SynergyModel& model, size_t types) {
   std::vector<std::string> names;
-  for (const SynergyStyle& s : model.styles) names.push_back(s.name);
+  for (size_t t = 0; t < types; ++t)
+    for (const SynergyStyle& s : model.styles) names.push_back(s.name);
+  return names;
+}
+
+// With several body types, each group's type name; with one, none.
+std::vector<std::string> bodies_of(const SynergyModel& model, const std::vector<std::string>& types) {
+  std::vector<std::string> names;
+  if (types.size() > 1)
+    for (const std::string& t : types) names.insert(names.end(), model.styles.size(), t);
   return names;
 }
 
 }  // namespace
 
 CrowdGroundMetrics::CrowdGroundMetrics(const CpuCrowdAnimation& anim, const std::vector<SkinnedMesh>& meshes,
-                                       double dt)
-    : stats_(names_of(anim.model()), size_t(anim.count()), dt), dt_(dt) {
+                                       const std::vector<std::string>& names, double dt)
+    : stats_(names_of(anim.model(), names.size()), size_t(anim.count()), dt, bodies_of(anim.model(), names)),
+      dt_(dt) {
   const CrowdBodies& bodies = anim.bodies();
-  if (meshes.size() != bodies.types.size())
-    throw std::invalid_argument("ground metrics: " + std::to_string(meshes.size()) + " meshes for " +
-                                std::to_string(bodies.types.size()) + " body types");
+  if (meshes.size() != bodies.types.size() || names.size() != bodies.types.size())
+    throw std::invalid_argument("ground metrics: " + std::to_string(meshes.size()) + " meshes and " +
+                                std::to_string(names.size()) + " names for " + std::to_string(bodies.types.size()) +
+                                " body types");
   for (const SkinnedMesh& m : meshes) soles_.push_back(make_sole_points(m, anim.model().skeleton));
   for (const DofChannel& d : anim.model().dofs)
     angle_.push_back(d.learned && (d.kind == DofKind::JointRotation || d.kind == DofKind::RootRotation));
@@ -53,6 +65,7 @@ void CrowdGroundMetrics::observe(const CpuCrowdAnimation& anim) {
     for (size_t k = 1; k < styles; ++k)
       if (blends[size_t(c) * styles + k] > blends[size_t(c) * styles + size_t(style)]) style = int(k);
     const uint32_t type = anim.bodies().characters[size_t(c)].type;
+    style += int(type * styles);
     skin_sole_points(soles_[type], skins.subspan(size_t(c) * size_t(joints), size_t(joints)), s);
     const glm::vec3 pelvis(world[size_t(c) * size_t(joints)][3]);
     stats_.observe(size_t(c), style, s, fb[size_t(c)].contacts, glm::vec2(pelvis.x, pelvis.z));

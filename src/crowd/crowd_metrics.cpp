@@ -315,7 +315,7 @@ nlohmann::json coupling_json(const CouplingReport& c) {
   return j;
 }
 nlohmann::json ground_json(const StyleGroundReport& g) {
-  return {{"style", g.style},
+  nlohmann::json j = {{"style", g.style},
           {"stance_sole_p5_m", g.stance_sole_p5},
           {"stance_sole_min_m", g.stance_sole_min},
           {"lowest_sole_m", g.lowest_sole},
@@ -337,6 +337,8 @@ nlohmann::json ground_json(const StyleGroundReport& g) {
           {"jerk", {{"samples", g.jerk_samples}, {"p95", g.jerk_p95}, {"p99", g.jerk_p99}, {"max", g.jerk_max},
                     {"p99_straight", g.jerk_p99_straight}, {"p99_turning", g.jerk_p99_turning},
                     {"turning_samples", g.jerk_turning_samples}}}};
+  if (!g.body.empty()) j["body"] = g.body;
+  return j;
 }
 nlohmann::json slip_json(const SlipStats& s) {
   return {{"max_m", s.max}, {"mean_m", s.mean}, {"p99_m", s.p99}, {"samples", s.samples}};
@@ -453,7 +455,7 @@ void append_ground_lines(const MetricsReport& r, std::string& s) {
                   "  %s: stance sole p5 %.1f min %.1f; swing clearance p50 %.1f min %.1f (%.0f%% clear); "
                   "L-R sole %.2f toe %.2f; toe slide %.1f; pelvis ripple %.2f; heel strike %+.1f deg; "
                   "jerk p95 %.0f p99 %.0f max %.0f, p99 turning/straight %.0f/%.0f\n",
-                  g.style.c_str(), g.stance_sole_p5 * 100, g.stance_sole_min * 100, g.swing_clearance_p50 * 100,
+                  (g.body.empty() ? g.style : g.style + " (" + g.body + ")").c_str(), g.stance_sole_p5 * 100, g.stance_sole_min * 100, g.swing_clearance_p50 * 100,
                   g.swing_clearance_min * 100, g.swings_clearing * 100, g.sole_asymmetry * 100, g.toe_asymmetry * 100,
                   g.slide_mean * 100, g.pelvis_ripple, g.heel_strike_deg, g.jerk_p95, g.jerk_p99, g.jerk_max,
                   g.jerk_p99_turning, g.jerk_p99_straight);

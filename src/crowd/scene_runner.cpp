@@ -27,7 +27,7 @@ SceneRunner::SceneRunner(const Scene& scene, const SynergyModel& model, bool mea
     auto cpu = std::make_unique<CpuCrowdAnimation>(model, bodies.bodies, setup_.controls, setup_.blends, setup_.phase);
     cpu_ = cpu.get();
     anim_ = std::move(cpu);
-    if (measure) ground_ = std::make_unique<CrowdGroundMetrics>(*cpu_, bodies.meshes, scene.dt);
+    if (measure) ground_ = std::make_unique<CrowdGroundMetrics>(*cpu_, bodies.meshes, bodies.names, scene.dt);
   }
   sim_ = std::make_unique<CrowdSimulation>(scene, model, setup_, *anim_, options);
   if (measure) {
