@@ -233,6 +233,9 @@ void main() {
   (below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee || k == kRightHip || k == kRightKnee)
   vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
   vec4 ball_rise = vec4(0.0);  // rest offsets (y) of the left ball, left tip, right ball, right tip
+  // The heels (BodyType::heel: (y, z) in the ankle's rest frame, y = 0: none; JointInfo of the
+  // ankles, which the one-type constants leave out: that path serves only types without heels).
+  vec2 heel_l = vec2(0.0), heel_r = vec2(0.0);
 #define FK_JOINT(k)                                                                              \
   if (k < kJoints) {                                                                             \
     JointInfo info;                                                                              \
@@ -259,6 +262,8 @@ void main() {
     if (k == kLeftFoot) lfoot = placed;                                                          \
     if (k == kRightFoot) rfoot = placed;                                                         \
     if (k == kRootJoint) centre = placed;                                                        \
+    if (k == kLeftFoot) heel_l = vec2(info.offset.w, intBitsToFloat(info.rotation.y));            \
+    if (k == kRightFoot) heel_r = vec2(info.offset.w, intBitsToFloat(info.rotation.y));           \
     if (k == kLeftBall) ball_rise.x = info.offset.y;                                             \
     if (k == kLeftTip) ball_rise.y = info.offset.y;                                              \
     if (k == kRightBall) ball_rise.z = info.offset.y;                                            \
@@ -287,7 +292,8 @@ void main() {
   // clear_foot), in the unscaled pose, against the floors of the type: a planted ankle's height
   // plus the ball's and tip's rest offsets (their heights when the foot stands flat). First the
   // leg lifts the foot (reach_leg, after any plant: moved_* holds the ankle's displacement) so that
-  // no toe point on the sole (floor <= kSolePointHeight) is below its floor, and by the clearance
+  // no point on the sole (a toe point whose floor is <= kSolePointHeight, the heel) is below its
+  // floor, and by the clearance
   // weight an ankle lower than the clearance above its planted height; then the toe turns up
   // about the lifted ankle.
   const float ankle_floor = body.root_scale * P.ankle_height + body.root_offset;
@@ -297,6 +303,8 @@ void main() {
     float lift = 0.0;
     if (kLeftBall >= 0 && floors.x <= kSolePointHeight) lift = max(lift, floors.x - pos[max(kLeftBall, 0)].y - moved_l.y);
     if (kLeftTip >= 0 && floors.y <= kSolePointHeight) lift = max(lift, floors.y - pos[max(kLeftTip, 0)].y - moved_l.y);
+    if (heel_l.x < 0.0)
+      lift = max(lift, ankle_floor + heel_l.x - (pos[kLeftFoot].y + moved_l.y + quat_rotate(rot[kLeftFoot], vec3(0.0, heel_l)).y));
     if (plant_l.w > 0.0) {
       const float ah = pos[kLeftFoot].y + moved_l.y - ankle_floor;
       lift = max(lift, plant_l.w * (soft_clearance(ah) - ah));
@@ -309,6 +317,8 @@ void main() {
     float lift = 0.0;
     if (kRightBall >= 0 && floors.z <= kSolePointHeight) lift = max(lift, floors.z - pos[max(kRightBall, 0)].y - moved_r.y);
     if (kRightTip >= 0 && floors.w <= kSolePointHeight) lift = max(lift, floors.w - pos[max(kRightTip, 0)].y - moved_r.y);
+    if (heel_r.x < 0.0)
+      lift = max(lift, ankle_floor + heel_r.x - (pos[kRightFoot].y + moved_r.y + quat_rotate(rot[kRightFoot], vec3(0.0, heel_r)).y));
     if (plant_r.w > 0.0) {
       const float ah = pos[kRightFoot].y + moved_r.y - ankle_floor;
       lift = max(lift, plant_r.w * (soft_clearance(ah) - ah));

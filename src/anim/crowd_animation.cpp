@@ -256,10 +256,15 @@ void CpuCrowdAnimation::pose_character(int c) {
   const float ankle_floor = type.root_height_scale * rule_.ankle_height + type.root_height_offset;
   for (int f = 0; f < 2; ++f) {
     if (toes_[f].ball < 0) continue;
+    FootGround g;
     const float ball_floor = ankle_floor + type.skeleton.offsets[size_t(toes_[f].ball)].y;
-    const float floors[2] = {ball_floor, toes_[f].tip >= 0 ? ball_floor + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f};
-    const int points[2] = {toes_[f].ball, toes_[f].tip};
-    clear_foot(legs_[f], below_[f], points, floors, ankle_floor, control.plant[f].clear, world);
+    g.points[0] = toes_[f].ball;
+    g.points[1] = toes_[f].tip;
+    g.floors[0] = ball_floor;
+    g.floors[1] = toes_[f].tip >= 0 ? ball_floor + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f;
+    g.heel = type.heel[size_t(f)];
+    g.ankle_floor = ankle_floor;
+    clear_foot(legs_[f], below_[f], g, control.plant[f].clear, world);
   }
   const glm::mat4 size = body_scale_matrix(control, body);  // identity at scale 1
   if (body.height_scale != 1.0f || body.width_scale != 1.0f)

@@ -26,6 +26,10 @@ void CrowdBodies::validate(const Skeleton& canonical, size_t count) const {
         !(b.root_height_scale > 0.0f))
       throw std::invalid_argument("crowd bodies: type " + std::to_string(t) +
                                   " has a bad root height map");
+    for (const glm::vec2& h : b.heel)
+      if (!std::isfinite(h.x) || !std::isfinite(h.y) || h.x > 0.0f)
+        throw std::invalid_argument("crowd bodies: type " + std::to_string(t) +
+                                    " has a heel that is not finite or above its ankle");
   }
   if (characters.size() != count)
     throw std::invalid_argument("crowd bodies: " + std::to_string(characters.size()) +

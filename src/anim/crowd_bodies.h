@@ -8,6 +8,7 @@
 // in its heading frame by diag(h w, h, h) (lateral, up, forward) after FK. Its feet therefore stay
 // on the ground, its stride (and the foot feedback the simulation walks it with) grows with h, and
 // its stance threshold is scaled by h too, so contacts match its scaled ankles.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -25,6 +26,10 @@ struct BodyType {
   std::vector<glm::mat4> inverse_bind;  // one per canonical joint (the type's mesh binding)
   float root_height_scale = 1.0f;       // animated root height h -> scale h + offset
   float root_height_offset = 0.0f;      // metres
+  // Per foot (left, right): the back of the sole's heel in the ankle's rest frame, (y, z) on the
+  // foot's midline (x = y < 0: below the ankle; z < 0: behind it), metres, which the ground
+  // contact keeps out of the floor (anim/leg_ik.h: clear_foot); x = 0: none (the humanoid's).
+  std::array<glm::vec2, 2> heel{};
 };
 
 struct CharacterBody {
@@ -38,7 +43,8 @@ struct CrowdBodies {
   std::vector<CharacterBody> characters;  // one per character
 
   // Throws std::invalid_argument when there are no types, a type's skeleton differs from
-  // `canonical` in joint count or parents, inverse_bind has the wrong size, a character's type is
+  // `canonical` in joint count or parents, inverse_bind has the wrong size, a heel is not finite
+  // or above its ankle, a character's type is
   // out of range, its scales are not positive and finite, or characters.size() != count.
   void validate(const Skeleton& canonical, size_t count) const;
 };

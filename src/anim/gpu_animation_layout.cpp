@@ -1,6 +1,7 @@
 #include "anim/gpu_animation_layout.h"
 
 #include <algorithm>
+#include <bit>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -162,6 +163,11 @@ void pack_bodies(const SynergyModel& model, const CrowdBodies& bodies,
       gpu::JointInfo& info = out.joint_info[t * joints + k];
       info.offset = glm::vec4(type.skeleton.offsets[k], 0.0f);
       info.rotation = glm::ivec4(out.group_of_joint[k] + 1, 0, 0, model.skeleton.parents[k]);
+      for (int f = 0; f < 2; ++f)
+        if (k == uint32_t(f == 0 ? out.left_foot : out.right_foot)) {  // the heel (anim_layout.h: JointInfo)
+          info.offset.w = type.heel[size_t(f)].x;
+          info.rotation.y = std::bit_cast<int32_t>(type.heel[size_t(f)].y);
+        }
       const glm::mat4& ib = type.inverse_bind[k];
       for (int r = 0; r < 3; ++r)
         info.inverse_bind[r] = glm::vec4(ib[0][r], ib[1][r], ib[2][r], ib[3][r]);
@@ -266,9 +272,9 @@ GpuAnimationLayout build_gpu_animation_layout(const SynergyModel& model, const C
   check_capacity(model, out.characters, frames_in_flight, limits);
   assign_dof_groups(model, out);
   pack_style_data_and_lut(model, limits, out);
-  pack_bodies(model, bodies, limits, out);
   out.left_foot = find_joint(model.skeleton, "lfoot");
   out.right_foot = find_joint(model.skeleton, "rfoot");
+  pack_bodies(model, bodies, limits, out);  // after the feet: their joints carry the heels
   const LegJoints left = leg_or_none(model.skeleton, 0), right = leg_or_none(model.skeleton, 1);
   out.left_hip = left.hip;
   out.left_knee = left.knee;

@@ -187,22 +187,27 @@ float toe_lift(glm::vec3 ankle, glm::vec3 axis, glm::vec3 point, float floor, fl
   return std::clamp(turn, 0.0f, kMaxToeLift);
 }
 
-float clear_foot(const LegJoints& leg, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
-                 float ankle_floor, float weight, std::span<glm::mat4> world) {
+float clear_foot(const LegJoints& leg, std::span<const int> below, const FootGround& g, float weight,
+                 std::span<glm::mat4> world) {
   if (leg.hip < 0) return 0.0f;
-  // First the leg lifts the foot: so that no toe point on the sole is below its height when the
-  // foot stands flat (a toe pushing off down into the floor), and by `weight` an ankle that swings
-  // lower than the clearance above its planted height (a heel skimming the floor). Then the toe
-  // turns up about the ankle.
+  // First the leg lifts the foot: so that no point on the sole is below its height when the foot
+  // stands flat, and by `weight` an ankle that swings lower than the clearance above its planted
+  // height. Then the toe turns up about the ankle.
+  const int(&points)[2] = g.points;
+  const float(&floors)[2] = g.floors;
   float lift = 0.0f;
   for (int i = 0; i < 2; ++i)
     if (points[i] >= 0 && floors[i] <= kSolePointHeight)
       lift = std::max(lift, floors[i] - world[size_t(points[i])][3][1]);
+  const glm::mat4& ankle = world[size_t(leg.ankle)];
+  const float heel_y = g.heel.x, heel_z = g.heel.y;  // in the ankle's frame
+  if (heel_y < 0.0f)
+    lift = std::max(lift, g.ankle_floor + heel_y - (ankle[3][1] + heel_y * ankle[1][1] + heel_z * ankle[2][1]));
   if (weight > 0.0f) {
-    const float ankle_h = world[size_t(leg.ankle)][3][1] - ankle_floor;
+    const float ankle_h = ankle[3][1] - g.ankle_floor;
     lift = std::max(lift, weight * (soft_clearance(ankle_h) - ankle_h));
   }
-  if (lift > 0.0f) reach_foot(leg, below, glm::vec3(world[size_t(leg.ankle)][3]) + glm::vec3(0.0f, lift, 0.0f), world);
+  if (lift > 0.0f) reach_foot(leg, below, glm::vec3(ankle[3]) + glm::vec3(0.0f, lift, 0.0f), world);
   if (!(weight > 0.0f)) return 0.0f;
   const glm::vec3 a(world[size_t(leg.ankle)][3]);
   int front = points[1] >= 0 ? points[1] : points[0];

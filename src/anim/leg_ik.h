@@ -73,20 +73,28 @@ struct ToePoints {
 };
 ToePoints toe_points(const Skeleton& skeleton, const LegJoints& leg);
 
+// What a foot's ground contact and swing clearance hold, for one body type (anim/crowd_bodies.h).
+struct FootGround {
+  int points[2] = {-1, -1};    // the ball and toe tip joints (toe_points), -1 for none
+  float floors[2] = {0, 0};    // their world y when the foot stands flat
+  glm::vec2 heel{0.0f};        // BodyType::heel: (y, z) in the ankle's rest frame; y = 0: none
+  float ankle_floor = 0.0f;    // a planted ankle's world y
+};
+
 // Ground contact and swing clearance of a foot on the world matrices of a rigid pose. First the
 // leg lifts the ankle (two-bone IK as plant_foot, the joints in `below` = joints_below(ankle)
-// moving with it) by the larger of: the most that one of the joints `points` (the ball and toe
-// tip: up to two, -1 for none) that lies on the sole (its planted height in `floors`, world y
-// when the foot stands flat, at most kSolePointHeight: a glTF character's fitted toe tip,
-// anim/retarget.h; the humanoid's lie inside its shoe) is below that height (a toe pushing off
-// down into the floor, as a character whose foot is long for its legs does: the Knight's boot,
-// 21 cm on legs 0.4x the humanoid's, went 6.5 cm into it, planted or not), and `weight` of the way from the ankle's height above
-// `ankle_floor` (a planted ankle's world y) to soft_clearance of it (a heel skimming the floor).
-// Then, for weight > 0, the ankle and the joints below it turn about the foot's lateral axis
-// through the ankle by the largest toe_lift of `points` over `floors`. Nothing changes for a leg
-// of -1s. Returns the turn (radians). The GPU twin is shaders/anim_fk.comp (clear_turn and
-// reach_leg). Allocates nothing.
-float clear_foot(const LegJoints& leg, std::span<const int> below, const int (&points)[2], const float (&floors)[2],
-                 float ankle_floor, float weight, std::span<glm::mat4> world);
+// moving with it) by the larger of: the most that a point on the sole is below its height when
+// the foot stands flat (a toe pushing off down into the floor or a heel landing into it, as a
+// character whose foot is long for its legs does: the Knight's boot, 21 cm on legs 0.4x the
+// humanoid's, went 6.5 cm into it, planted or not), and `weight` of the way from the ankle's
+// height above g.ankle_floor to soft_clearance of it (a heel skimming the floor). The points on
+// the sole: of g.points those whose floor is at most kSolePointHeight (a glTF character's fitted
+// toe tip, anim/retarget.h; the humanoid's lie inside its shoe), and the heel (floor: ankle_floor
+// + heel.y). Then, for weight > 0, the ankle and the joints below it turn about the foot's
+// lateral axis through the ankle by the largest toe_lift of g.points over g.floors. Nothing
+// changes for a leg of -1s. Returns the turn (radians). The GPU twin is shaders/anim_fk.comp
+// (clear_turn and reach_leg). Allocates nothing.
+float clear_foot(const LegJoints& leg, std::span<const int> below, const FootGround& g, float weight,
+                 std::span<glm::mat4> world);
 
 }  // namespace crowdsynth

@@ -142,40 +142,43 @@ void remap_skin(const Skeleton& character, const std::vector<int>& driver_of,
   }
 }
 
-// The End Site below each mapped ball ("ltoes"/"rtoes") moves to the front of the character's
-// sole: of the vertices skinned mostly to that foot and ball, the one furthest forward within
-// kSoleBand of the mesh's ground. The swing clearance lifts the ball and this tip
-// (anim/leg_ik.h: toe_points, clear_foot), so it must be where the shoe ends: the canonical 5 cm
-// tip lay 10 cm inside the Knight's boot, whose toe then scraped the floor in every swing.
-void fit_toe_tips(const Skeleton& canonical, const std::vector<glm::vec3>& rk, float ground,
-                  RetargetedBody& out) {
+// The soles' ends, from the vertices skinned mostly to a foot and its ball that lie within
+// kSoleBand of the mesh's ground: the End Site below each mapped ball ("ltoes"/"rtoes") moves to
+// the one furthest forward, and the one furthest back is the heel (RetargetedBody::heel). The
+// swing clearance and the ground contact hold these (anim/leg_ik.h: toe_points, clear_foot), so
+// they must be where the shoe ends: the canonical 5 cm tip lay 10 cm inside the Knight's boot,
+// whose toe then scraped the floor in every swing, and its heel reaches 7 cm behind the ankle.
+void fit_sole_points(const Skeleton& canonical, const std::vector<glm::vec3>& rk, float ground,
+                     RetargetedBody& out) {
   constexpr float kSoleBand = 0.01f;  // metres above the ground
   const SkinnedMesh& mesh = out.mesh;
-  for (const char* side : {"l", "r"}) {
-    const int foot = canonical.find(std::string(side) + "foot");
-    const int ball = canonical.find(std::string(side) + "toes");
+  for (int f = 0; f < 2; ++f) {
+    const std::string side = f == 0 ? "l" : "r";
+    const int foot = canonical.find(side + "foot"), ball = canonical.find(side + "toes");
     if (ball < 0 || out.driven[ball] < 0 || canonical.parents[ball] != foot) continue;
-    int tip = -1;
-    for (int j = 0; j < canonical.joint_count(); ++j)
-      if (canonical.parents[j] == ball && canonical.is_end_site[j] && out.driven[j] < 0) tip = j;
-    if (tip < 0) continue;
-    // Forward: the canonical ankle-to-ball direction, level, in the character's frame.
+    // Forward: the canonical ankle-to-ball direction, level (in the character's frame: `ahead`).
     glm::vec3 forward = canonical.offsets[ball] * glm::vec3(1, 0, 1);
     if (glm::dot(forward, forward) < 1e-12f) continue;
-    forward = glm::normalize(glm::transpose(out.alignment[foot]) * forward);
-    const glm::vec3 ankle = rk[out.driven[foot]];
-    float best = -1e9f;
-    glm::vec3 front(0.0f);
+    forward = glm::normalize(forward);
+    const glm::vec3 ahead = glm::transpose(out.alignment[foot]) * forward, ankle = rk[out.driven[foot]];
+    float front = -1e9f, back = 1e9f;
+    glm::vec3 tip_at(0.0f), heel_at(0.0f);
     for (size_t v = 0; v < mesh.vertex_count(); ++v) {
       float share = 0.0f;
       for (int i = 0; i < 4; ++i)
         if (mesh.joints[v][i] == foot || mesh.joints[v][i] == ball) share += mesh.weights[v][i];
       const glm::vec3 p = mesh.positions[v];
-      if (share < 0.5f || p.y > ground + kSoleBand || glm::dot(p - ankle, forward) <= best) continue;
-      best = glm::dot(p - ankle, forward);
-      front = p;
+      if (share < 0.5f || p.y > ground + kSoleBand) continue;
+      const float along = glm::dot(p - ankle, ahead);
+      if (along > front) front = along, tip_at = p;
+      if (along < back) back = along, heel_at = p;
     }
-    if (best > -1e9f) out.skeleton.offsets[tip] = out.alignment[ball] * (front - rk[out.driven[ball]]);
+    if (front < -1e8f) continue;
+    for (int j = 0; j < canonical.joint_count(); ++j)
+      if (canonical.parents[j] == ball && canonical.is_end_site[j] && out.driven[j] < 0)
+        out.skeleton.offsets[j] = out.alignment[ball] * (tip_at - rk[out.driven[ball]]);
+    const glm::vec3 heel = out.alignment[foot] * (heel_at - ankle);
+    if (heel.y < 0.0f) out.heel[size_t(f)] = glm::vec2(heel.y, glm::dot(heel, forward));
   }
 }
 
@@ -229,7 +232,7 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
   float ground = mesh.positions.empty() ? 0.0f : mesh.positions[0].y;
   for (const glm::vec3& p : mesh.positions) ground = std::min(ground, p.y);
   remap_skin(character, driver_of, mesh, out.mesh);
-  fit_toe_tips(canonical, rk, ground, out);
+  fit_sole_points(canonical, rk, ground, out);
 
   // Root height: drops from the root to the ankles in both rest poses.
   const int feet[2] = {canonical.find("lfoot"), canonical.find("rfoot")};

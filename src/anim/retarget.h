@@ -31,6 +31,7 @@
 //    drop) / (canonical drop) and o = a_char - s a_canon, where a_* are the ankle heights above
 //    the ground of a planted foot: a standing canonical pose puts the character's ankles at its
 //    own rest ankle height, so its feet stay on the ground.
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +56,7 @@ struct RetargetedBody {
   float root_height_offset = 0.0f;   // o, metres
   std::vector<glm::mat3> alignment;  // A(c) per canonical joint
   std::vector<int> driven;           // per canonical joint: the character joint it drives, or -1
+  std::array<glm::vec2, 2> heel{};   // BodyType::heel: the back of each sole
 };
 
 // Retargets `character` (skeleton + mesh in its rest pose, e.g. from load_gltf_character) onto

@@ -16,7 +16,7 @@ void add_character_type(SceneBodies& out, const std::filesystem::path& file,
   LoadedCharacter loaded =
       load_character_body(file, model.skeleton, contact_rule(model).ankle_height);
   out.bodies.types.push_back({loaded.body.skeleton, loaded.body.mesh.inverse_bind,
-                              loaded.body.root_height_scale, loaded.body.root_height_offset});
+                              loaded.body.root_height_scale, loaded.body.root_height_offset, loaded.body.heel});
   out.names.push_back(loaded.name);
   out.meshes.push_back(std::move(loaded.body.mesh));
   out.textures.push_back(std::move(loaded.texture));

@@ -73,7 +73,10 @@ std::vector<vk::SpecializationValue> fk_constants(const SynergyModel& model, con
   constants.push_back({46, static_cast<uint32_t>(layout.right_tip)});
   for (uint32_t k = 0; k < joints; ++k)
     constants.push_back({64 + k, static_cast<uint32_t>(layout.group_of_joint[k] + 1)});
-  if (body_types == 1) {  // the joint table as constants (anim_fk.comp)
+  // One type without heels: the joint table as constants (anim_fk.comp; they leave the heels out).
+  const bool heels = layout.joint_info[size_t(layout.left_foot)].offset.w != 0.0f ||
+                     layout.joint_info[size_t(layout.right_foot)].offset.w != 0.0f;
+  if (body_types == 1 && !heels) {
     constants.push_back({96, VK_TRUE});
     for (uint32_t k = 0; k < joints; ++k) {
       const gpu::JointInfo& info = layout.joint_info[k];

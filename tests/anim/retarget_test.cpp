@@ -204,7 +204,7 @@ TEST(Retarget, RestPoseFollowsTheCanonicalDirectionsAndStandsOnTheGround) {
 // A character whose foot bone points down-forward to its ball (as the Knight's, 46 degrees) stands
 // in the canonical rest pose on a flat sole: its heel and toe sole vertices both on the ground
 // (aligning the bone onto the canonical, horizontal one tilted the sole by the bone's angle), and
-// the toe tip End Site sits on the front of its sole (anim/retarget.h).
+// the toe tip End Site sits on the front of its sole, its heel point at the back (anim/retarget.h).
 TEST(Retarget, DownPointingFootStandsFlatWithItsTipAtTheFrontOfTheSole) {
   Skeleton can = canonical();
   for (const std::string p : {"l", "r"}) {  // the canonical toe tips (learning's canonical skeleton has them)
@@ -236,6 +236,9 @@ TEST(Retarget, DownPointingFootStandsFlatWithItsTipAtTheFrontOfTheSole) {
     EXPECT_NEAR(front.y, 0.0f, 1e-4f) << "front of the sole, foot " << f;
     const int tip = can.find(f == 0 ? "ltoes_end" : "rtoes_end");
     EXPECT_LT(glm::distance(glm::vec3(world[size_t(tip)][3]), front), 1e-4f) << "tip, foot " << f;
+    // The heel: the back of the sole (the vertex 4 cm under the ankle), in the ankle's frame.
+    EXPECT_NEAR(b.heel[size_t(f)].x, -0.04f, 1e-5f) << "foot " << f;
+    EXPECT_NEAR(b.heel[size_t(f)].y, 0.0f, 1e-5f) << "foot " << f;
   }
 }
 

@@ -48,9 +48,10 @@ TEST(SkinnedFeet, TurningWalkersDoNotPop) {
 
 // The knights scene measures its Knights apart from its humanoids (a StyleGroundReport per style
 // and body type), and the Knights' boots stand and land on the ground: measured straight p5
-// -1.2 cm, every swing clearing 1.4 cm, heel strike +2.4 deg, against -1.7 cm, 58 % and -15.5 deg
-// before the feet were aligned about the vertical only (anim/retarget.h) and their sole toe tips
-// held out of the floor (anim/leg_ik.h: clear_foot); the humanoids +17.0 deg.
+// -0.2 cm, every swing clearing 1.4 cm, heel strike +2.4 deg, against -1.7 cm and -15.5 deg
+// before the feet were aligned about the vertical only (anim/retarget.h) and their soles' toe
+// tips and heels held out of the floor (anim/leg_ik.h: clear_foot; -1.2 cm without the heel);
+// the humanoids +17.0 deg.
 TEST(SkinnedFeet, KnightsAreMeasuredApartAndStandOnTheGround) {
   CROWDSYNTH_REQUIRE_MOCAP(mocap);
   const Scene s = test::shipped_scene("knights");
@@ -64,7 +65,7 @@ TEST(SkinnedFeet, KnightsAreMeasuredApartAndStandOnTheGround) {
   ASSERT_NE(humanoid, nullptr);
   EXPECT_EQ(humanoid->body, "humanoid");
   ASSERT_GT(knight->stance_samples, 1000);
-  EXPECT_GE(knight->stance_sole_p5, -0.014);
+  EXPECT_GE(knight->stance_sole_p5, -0.010);
   EXPECT_GE(knight->swings_clearing, 0.95);
   EXPECT_GT(knight->heel_strike_deg, 0.0);
   EXPECT_GT(humanoid->heel_strike_deg, 10.0);

@@ -327,11 +327,11 @@ TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 12.0, 600);
 }
 
-// Ground contact (anim/leg_ik.h: clear_foot) on a body type whose toe tip lies on its sole (as
-// anim/retarget.h fits a glTF character's: its height when the foot stands flat at most
-// kSolePointHeight): on the GPU and its CPU twin, every foot of that type, planted, being let go
-// or free, has its tip lifted out of the floor wherever the model put it lower; the humanoid's
-// tips (inside its shoe, 8 cm up) are left as the model poses them.
+// Ground contact (anim/leg_ik.h: clear_foot) on a body type whose toe tip lies on its sole and
+// which has a heel (as anim/retarget.h fits a glTF character's: the tip's height when the foot
+// stands flat at most kSolePointHeight): on the GPU and its CPU twin, every foot of that type,
+// planted, being let go or free, has its tip and heel lifted out of the floor wherever the model
+// put them lower; the humanoid's tips (inside its shoe, 8 cm up) are left as the model poses them.
 TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
   Crowd crowd = random_crowd(model_, 600, 19);
   CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
@@ -345,6 +345,7 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
     tip.y = 0.003f - rule.ankle_height - sole_tip.skeleton.offsets[size_t(t.ball)].y;
     tip.z += 0.12f;
   }
+  for (glm::vec2& heel : sole_tip.heel) heel = glm::vec2(0.003f - rule.ankle_height, -0.09f);  // 3 mm up, 9 cm back
   // The model's pose: every character a humanoid, no plants (the ground contact leaves it alone).
   CpuCrowdAnimation probe(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   bodies.types.push_back(sole_tip);
@@ -365,7 +366,7 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
   GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
   const size_t joints = size_t(model_.skeleton.joint_count());
-  int low = 0, humanoid_low = 0, humanoid_kept = 0;
+  int low = 0, heels_low = 0, humanoid_low = 0, humanoid_kept = 0;
   for (size_t c = 0; c < crowd.controls.size(); ++c)
     for (int f = 0; f < 2; ++f) {
       // The tip's world height: its joint's skin matrix applied to its bind position; before, in
@@ -380,6 +381,14 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
       if (bodies.characters[c].type == 1) {
         low += before < -0.01f;
         EXPECT_GE(after, 0.003f - 1e-4f) << "character " << c << " foot " << f;
+        // The heel: the ankle's world matrix (skin times bind) applied to its offset.
+        const int ankle = leg_or_none(model_.skeleton, f).ankle;
+        const glm::vec2 h = sole_tip.heel[size_t(f)];
+        const glm::vec4 heel_in_ankle = glm::inverse(inverse_bind_[size_t(ankle)]) * glm::vec4(0.0f, h.x, h.y, 1.0f);
+        const float heel_before = glm::dot(probe.skin_matrices()[c * joints + size_t(ankle)].rows[1], heel_in_ankle);
+        const float heel_after = glm::dot(cpu.skin_matrices()[c * joints + size_t(ankle)].rows[1], heel_in_ankle);
+        heels_low += heel_before < -0.01f;
+        EXPECT_GE(heel_after, 0.003f - 1e-4f) << "heel, character " << c << " foot " << f;
       } else if (crowd.controls[c].plant[f].weight == 0.0f &&
                  before < rule.ankle_height + type.skeleton.offsets[size_t(toes[f].ball)].y +
                               type.skeleton.offsets[size_t(toes[f].tip)].y) {
@@ -389,9 +398,11 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
         humanoid_kept += std::fabs(after - before) < 1e-5f;
       }
     }
-  std::printf("sole tips below the floor before: %d; free humanoid tips below their flat height %d, kept %d\n",
-              low, humanoid_low, humanoid_kept);
+  std::printf("sole tips below the floor before: %d, heels %d; free humanoid tips below their flat height %d, "
+              "kept %d\n",
+              low, heels_low, humanoid_low, humanoid_kept);
   EXPECT_GT(low, 20);
+  EXPECT_GT(heels_low, 20);
   EXPECT_GT(humanoid_low, 20);
   EXPECT_EQ(humanoid_kept, humanoid_low);
   for (double dt : {1.0 / 60.0, 0.037}) {
@@ -400,6 +411,18 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
   }
   gpu.drain();
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
+}
+
+// One body type with heels: the FK pass takes its joint table from the buffer (the one-type
+// constants leave the heels out), so GPU and CPU still agree and the heels stay out of the floor.
+TEST_F(GpuCrowdAnimationTest, OneBodyTypeWithHeelsMatchesTheCpuTwin) {
+  const Crowd crowd = random_crowd(model_, 300, 23);
+  CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
+  const float ankle = contact_rule(model_).ankle_height;
+  for (glm::vec2& heel : bodies.types[0].heel) heel = glm::vec2(0.003f - ankle, -0.09f);
+  CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 300);
 }
 
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
