@@ -77,7 +77,7 @@ ToePoints toe_points(const Skeleton& skeleton, const LegJoints& leg);
 struct FootGround {
   int points[2] = {-1, -1};    // the ball and toe tip joints (toe_points), -1 for none
   float floors[2] = {0, 0};    // their world y when the foot stands flat
-  glm::vec2 heel{0.0f};        // BodyType::heel: (y, z) in the ankle's rest frame; y = 0: none
+  glm::vec2 heel{0.0f};        // BodyType::heel: (y, z) in the ankle's rest frame; its y 0: none
   float ankle_floor = 0.0f;    // a planted ankle's world y
 };
 

@@ -57,9 +57,10 @@ TEST(SkinnedFeet, KnightsAreMeasuredApartAndStandOnTheGround) {
   const Scene s = test::shipped_scene("knights");
   SceneRunner run(s, test::default_model());
   run.run_until(s.duration);
+  const MetricsReport r = run.report(10);
   const StyleGroundReport* knight = nullptr;
   const StyleGroundReport* humanoid = nullptr;
-  for (const StyleGroundReport& g : run.report(10).ground)
+  for (const StyleGroundReport& g : r.ground)
     if (g.style == "straight") (g.body == "knight" ? knight : humanoid) = &g;
   ASSERT_NE(knight, nullptr);
   ASSERT_NE(humanoid, nullptr);
