@@ -293,9 +293,8 @@ void main() {
   // plus the ball's and tip's rest offsets (their heights when the foot stands flat). First the
   // leg lifts the foot (reach_leg, after any plant: moved_* holds the ankle's displacement) so that
   // no point on the sole (a toe point whose floor is <= kSolePointHeight, the heel) is below its
-  // floor, and by the clearance
-  // weight an ankle lower than the clearance above its planted height; then the toe turns up
-  // about the lifted ankle.
+  // floor, and by the clearance weight an ankle lower than the clearance above its planted
+  // height; then the toe turns up about the lifted ankle.
   const float ankle_floor = body.root_scale * P.ankle_height + body.root_offset;
   const vec4 floors = vec4(ankle_floor + ball_rise.x, ankle_floor + ball_rise.x + ball_rise.y,
                            ankle_floor + ball_rise.z, ankle_floor + ball_rise.z + ball_rise.w);

@@ -255,13 +255,13 @@ void CpuCrowdAnimation::pose_character(int c) {
   // plus the ball's, tip's and heel's rest offsets.
   const float ankle_floor = type.root_height_scale * rule_.ankle_height + type.root_height_offset;
   for (int f = 0; f < 2; ++f) {
-    if (toes_[f].ball < 0) continue;
-    FootGround g;
-    const float ball_floor = ankle_floor + type.skeleton.offsets[size_t(toes_[f].ball)].y;
+    FootGround g;  // a skeleton without a ball still has its heel held (as anim_fk.comp does)
     g.points[0] = toes_[f].ball;
     g.points[1] = toes_[f].tip;
-    g.floors[0] = ball_floor;
-    g.floors[1] = toes_[f].tip >= 0 ? ball_floor + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f;
+    if (toes_[f].ball >= 0) {
+      g.floors[0] = ankle_floor + type.skeleton.offsets[size_t(toes_[f].ball)].y;
+      g.floors[1] = toes_[f].tip >= 0 ? g.floors[0] + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f;
+    }
     g.heel = type.heel[size_t(f)];
     g.ankle_floor = ankle_floor;
     clear_foot(legs_[f], below_[f], g, control.plant[f].clear, world);
