@@ -85,7 +85,7 @@ struct FootGround {
 // leg lifts the ankle (two-bone IK as plant_foot, the joints in `below` = joints_below(ankle)
 // moving with it) by the larger of: the most that a point on the sole is below its height when
 // the foot stands flat (a toe pushing off down into the floor or a heel landing into it, as a
-// character whose foot is long for its legs does: the Knight's boot, 21 cm on legs 0.4x the
+// character whose foot is long for its legs does: the Knight's boot, 21 cm ankle to toe on legs 0.32x the
 // humanoid's, went 6.5 cm into it, planted or not), and `weight` of the way from the ankle's
 // height above g.ankle_floor to soft_clearance of it (a heel skimming the floor). The points on
 // the sole: of g.points those whose floor is at most kSolePointHeight (a glTF character's fitted

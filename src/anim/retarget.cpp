@@ -9,6 +9,7 @@
 #include <glm/gtx/quaternion.hpp>
 
 #include "anim/forward_kinematics.h"
+#include "anim/leg_ik.h"
 #include "base/input_error.h"
 
 namespace crowdsynth {
@@ -71,9 +72,7 @@ std::vector<glm::mat3> align_bones(const Skeleton& canonical, const std::vector<
         const glm::vec3 from = rk[driven[d]] - rk[driven[a]], to = rc[d] - rc[a];
         alignment[a] = foot ? yaw_between(from, to) : rotation_between(from, to);
       }
-    } else if (foot) {
-      alignment[a] = glm::mat3(1.0f);  // no ball mapped: the foot keeps the character's rest
-    } else if (mapped_children[a] == 0 && mapped_parent[a] >= 0) {
+    } else if (mapped_children[a] == 0 && mapped_parent[a] >= 0 && !foot) {  // a foot without a ball keeps its rest
       alignment[a] = alignment[mapped_parent[a]];
     }
   }
@@ -153,9 +152,10 @@ void fit_sole_points(const Skeleton& canonical, const std::vector<glm::vec3>& rk
   constexpr float kSoleBand = 0.01f;  // metres above the ground
   const SkinnedMesh& mesh = out.mesh;
   for (int f = 0; f < 2; ++f) {
-    const std::string side = f == 0 ? "l" : "r";
-    const int foot = canonical.find(side + "foot"), ball = canonical.find(side + "toes");
-    if (ball < 0 || out.driven[ball] < 0 || canonical.parents[ball] != foot) continue;
+    const LegJoints leg = leg_or_none(canonical, f);
+    const ToePoints toes = toe_points(canonical, leg);
+    const int foot = leg.ankle, ball = toes.ball;
+    if (ball < 0 || out.driven[ball] < 0) continue;
     // Forward: the canonical ankle-to-ball direction, level (in the character's frame: `ahead`).
     glm::vec3 forward = canonical.offsets[ball] * glm::vec3(1, 0, 1);
     if (glm::dot(forward, forward) < 1e-12f) continue;
@@ -174,9 +174,7 @@ void fit_sole_points(const Skeleton& canonical, const std::vector<glm::vec3>& rk
       if (along < back) back = along, heel_at = p;
     }
     if (front < -1e8f) continue;
-    for (int j = 0; j < canonical.joint_count(); ++j)
-      if (canonical.parents[j] == ball && canonical.is_end_site[j] && out.driven[j] < 0)
-        out.skeleton.offsets[j] = out.alignment[ball] * (tip_at - rk[out.driven[ball]]);
+    if (toes.tip >= 0) out.skeleton.offsets[size_t(toes.tip)] = out.alignment[ball] * (tip_at - rk[out.driven[ball]]);
     const glm::vec3 heel = out.alignment[foot] * (heel_at - ankle);
     if (heel.y < 0.0f) out.heel[size_t(f)] = glm::vec2(heel.y, glm::dot(heel, forward));
   }

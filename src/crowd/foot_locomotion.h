@@ -62,7 +62,7 @@ inline glm::vec2 world_of(const CharacterControl& control, const glm::vec3& p) {
 // body is in the air, and the animation turns it toe up where its toe would pass lower than the
 // clearance (anim/leg_ik.h: clear_foot); a slow one (a toe pushing off, a heel settling onto the
 // ground) keeps the model's pose. Relative to the body's speed, so that it holds for any leg
-// length: a walker at 1.25 m/s gets the exports' 0.75-1.5 m/s, the Knight (legs 0.4x the
+// length: a walker at 1.25 m/s gets the exports' 0.75-1.5 m/s, the Knight (legs 0.32x the
 // humanoid's, a third of its speed) a third of that. Off with tau 0.
 struct RootSmoothing {
   // Measured on the default scene (pelvis ripple straight / brisk / veer_right, max anchored slip):
