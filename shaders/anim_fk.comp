@@ -104,8 +104,8 @@ vec3 plant_leg(inout vec4 hip_rot, inout vec4 knee_rot, vec3 h, inout vec3 k, ve
 }
 
 // Swing clearance (leg_ik.cpp: soft_clearance, toe_lift; the constants kSwingClearance,
-// kSwingClearanceBlend, kMaxToeLift and kSolePointHeight).
-const float kClearance = 0.015, kClearanceBlend = 0.01, kMaxToeLift = 0.44, kSolePointHeight = 0.01;
+// kSwingClearanceBlend and kMaxToeLift).
+const float kClearance = 0.015, kClearanceBlend = 0.01, kMaxToeLift = 0.44;
 float soft_clearance(float h) {
   const float d = h - kClearance;
   if (d >= kClearanceBlend) return h;
@@ -169,6 +169,17 @@ layout(constant_id = 43) const int kLeftBall = -1;
 layout(constant_id = 44) const int kLeftTip = -1;
 layout(constant_id = 45) const int kRightBall = -1;
 layout(constant_id = 46) const int kRightTip = -1;
+// One body type's heels and toes (BodyType::heel and toe, y then z in the ankle's and the ball's
+// rest frame; y = 0: none), which the joint table's constants below leave out (JointInfo of the
+// ankles and balls: offset.w, rotation.y).
+layout(constant_id = 47) const float kLeftHeelY = 0.0;
+layout(constant_id = 48) const float kLeftHeelZ = 0.0;
+layout(constant_id = 49) const float kRightHeelY = 0.0;
+layout(constant_id = 50) const float kRightHeelZ = 0.0;
+layout(constant_id = 51) const float kLeftToeY = 0.0;
+layout(constant_id = 52) const float kLeftToeZ = 0.0;
+layout(constant_id = 53) const float kRightToeY = 0.0;
+layout(constant_id = 54) const float kRightToeZ = 0.0;
 layout(std430, set = 0, binding = kAnimBindingPlants) readonly buffer Plants { vec4 plants[]; };
 #define GROUP(i) layout(constant_id = 64 + i) const int kGroup##i = 0;  // DOF group + 1, 0 = none
 GROUP(0) GROUP(1) GROUP(2) GROUP(3) GROUP(4) GROUP(5) GROUP(6) GROUP(7)
@@ -233,9 +244,10 @@ void main() {
   (below_l[k] || below_r[k] || k == kLeftHip || k == kLeftKnee || k == kRightHip || k == kRightKnee)
   vec3 lfoot = vec3(0.0), rfoot = vec3(0.0), centre = vec3(0.0);
   vec4 ball_rise = vec4(0.0);  // rest offsets (y) of the left ball, left tip, right ball, right tip
-  // The heels (BodyType::heel: (y, z) in the ankle's rest frame, y = 0: none; JointInfo of the
-  // ankles, which the one-type constants leave out: that path serves only types without heels).
-  vec2 heel_l = vec2(0.0), heel_r = vec2(0.0);
+  // The soles' ends (BodyType::heel and toe: (y, z) in the ankle's and the ball's rest frame,
+  // y = 0: none; JointInfo of the ankles and balls, or the one type's constants).
+  vec2 heel_l = vec2(kLeftHeelY, kLeftHeelZ), heel_r = vec2(kRightHeelY, kRightHeelZ);
+  vec2 toe_l = vec2(kLeftToeY, kLeftToeZ), toe_r = vec2(kRightToeY, kRightToeZ);
 #define FK_JOINT(k)                                                                              \
   if (k < kJoints) {                                                                             \
     JointInfo info;                                                                              \
@@ -262,8 +274,10 @@ void main() {
     if (k == kLeftFoot) lfoot = placed;                                                          \
     if (k == kRightFoot) rfoot = placed;                                                         \
     if (k == kRootJoint) centre = placed;                                                        \
-    if (k == kLeftFoot) heel_l = vec2(info.offset.w, intBitsToFloat(info.rotation.y));            \
-    if (k == kRightFoot) heel_r = vec2(info.offset.w, intBitsToFloat(info.rotation.y));           \
+    if (!kOneBodyType && k == kLeftFoot) heel_l = vec2(info.offset.w, intBitsToFloat(info.rotation.y)); \
+    if (!kOneBodyType && k == kRightFoot) heel_r = vec2(info.offset.w, intBitsToFloat(info.rotation.y)); \
+    if (!kOneBodyType && k == kLeftBall) toe_l = vec2(info.offset.w, intBitsToFloat(info.rotation.y));  \
+    if (!kOneBodyType && k == kRightBall) toe_r = vec2(info.offset.w, intBitsToFloat(info.rotation.y)); \
     if (k == kLeftBall) ball_rise.x = info.offset.y;                                             \
     if (k == kLeftTip) ball_rise.y = info.offset.y;                                              \
     if (k == kRightBall) ball_rise.z = info.offset.y;                                            \
@@ -289,21 +303,21 @@ void main() {
     moved_r = plant_leg(rot[max(kRightHip, 0)], rot[max(kRightKnee, 0)], pos[max(kRightHip, 0)],
                         pos[max(kRightKnee, 0)], pos[kRightFoot], UNSCALED(plant_r.xy), plant_r.z);
   // Every foot's ground contact and an unplanted foot's swing clearance (plants[].w; leg_ik.cpp:
-  // clear_foot), in the unscaled pose, against the floors of the type: a planted ankle's height
-  // plus the ball's and tip's rest offsets (their heights when the foot stands flat). First the
-  // leg lifts the foot (reach_leg, after any plant: moved_* holds the ankle's displacement) so that
-  // no point on the sole (a toe point whose floor is <= kSolePointHeight, the heel) is below its
-  // floor, and by the clearance weight an ankle lower than the clearance above its planted
-  // height; then the toe turns up about the lifted ankle.
+  // clear_foot), in the unscaled pose. First the leg lifts the foot (reach_leg, after any plant:
+  // moved_* holds the ankle's displacement) so that neither end of the sole (the type's heel and
+  // toe) is below the ground, and by the clearance weight an ankle lower than the clearance above
+  // its planted height; then the toe turns up about the lifted ankle so that the ball and tip
+  // stay above their floors: a planted ankle's height plus their rest offsets (their heights when
+  // the foot stands flat).
   const float ankle_floor = body.root_scale * P.ankle_height + body.root_offset;
   const vec4 floors = vec4(ankle_floor + ball_rise.x, ankle_floor + ball_rise.x + ball_rise.y,
                            ankle_floor + ball_rise.z, ankle_floor + ball_rise.z + ball_rise.w);
   if (kLeftHip >= 0) {
     float lift = 0.0;
-    if (kLeftBall >= 0 && floors.x <= kSolePointHeight) lift = max(lift, floors.x - pos[max(kLeftBall, 0)].y - moved_l.y);
-    if (kLeftTip >= 0 && floors.y <= kSolePointHeight) lift = max(lift, floors.y - pos[max(kLeftTip, 0)].y - moved_l.y);
     if (heel_l.x < 0.0)
-      lift = max(lift, ankle_floor + heel_l.x - (pos[kLeftFoot].y + moved_l.y + quat_rotate(rot[kLeftFoot], vec3(0.0, heel_l)).y));
+      lift = max(lift, -(pos[kLeftFoot].y + moved_l.y + quat_rotate(rot[kLeftFoot], vec3(0.0, heel_l)).y));
+    if (kLeftBall >= 0 && toe_l.x < 0.0)
+      lift = max(lift, -(pos[max(kLeftBall, 0)].y + moved_l.y + quat_rotate(rot[max(kLeftBall, 0)], vec3(0.0, toe_l)).y));
     if (plant_l.w > 0.0) {
       const float ah = pos[kLeftFoot].y + moved_l.y - ankle_floor;
       lift = max(lift, plant_l.w * (soft_clearance(ah) - ah));
@@ -314,10 +328,10 @@ void main() {
   }
   if (kRightHip >= 0) {
     float lift = 0.0;
-    if (kRightBall >= 0 && floors.z <= kSolePointHeight) lift = max(lift, floors.z - pos[max(kRightBall, 0)].y - moved_r.y);
-    if (kRightTip >= 0 && floors.w <= kSolePointHeight) lift = max(lift, floors.w - pos[max(kRightTip, 0)].y - moved_r.y);
     if (heel_r.x < 0.0)
-      lift = max(lift, ankle_floor + heel_r.x - (pos[kRightFoot].y + moved_r.y + quat_rotate(rot[kRightFoot], vec3(0.0, heel_r)).y));
+      lift = max(lift, -(pos[kRightFoot].y + moved_r.y + quat_rotate(rot[kRightFoot], vec3(0.0, heel_r)).y));
+    if (kRightBall >= 0 && toe_r.x < 0.0)
+      lift = max(lift, -(pos[max(kRightBall, 0)].y + moved_r.y + quat_rotate(rot[max(kRightBall, 0)], vec3(0.0, toe_r)).y));
     if (plant_r.w > 0.0) {
       const float ah = pos[kRightFoot].y + moved_r.y - ankle_floor;
       lift = max(lift, plant_r.w * (soft_clearance(ah) - ah));

@@ -83,7 +83,7 @@ int run(int argc, char** argv) {
     }
   const CrowdStart start = crowd_start(model, walkers);
   const SkinnedMesh mesh = make_humanoid_mesh(model.skeleton);
-  CrowdBodies bodies = uniform_bodies(model.skeleton, mesh.inverse_bind, start.controls.size());
+  CrowdBodies bodies = uniform_bodies(mesh_body_type(model.skeleton, mesh), start.controls.size());  // as scenes wear it
   if (types == 2) {
     BodyType other = bodies.types[0];
     for (glm::vec3& o : other.skeleton.offsets) o *= 0.9f;

@@ -74,10 +74,10 @@ struct AnimParams {
 // Per joint: parent, local offset, and where its rotation vector is.
 struct JointInfo {
   // xyz metres (rest translation relative to the parent); w: on an ankle, its body type's heel y
-  // (BodyType::heel, 0: none), else 0
+  // (BodyType::heel, 0: none), on a ball its toe y (BodyType::toe, 0: none), else 0
   vec4 offset;
   // x: DOF group + 1 of the joint's rotation vector (0 = none, identity); y: on an ankle, the
-  // heel's z (float bits), else 0; z unused; w = parent (-1 root)
+  // heel's z, on a ball the toe's z (float bits), else 0; z unused; w = parent (-1 root)
   ivec4 rotation;
   vec4 inverse_bind[3];  // affine rows of the joint's inverse bind matrix
 };

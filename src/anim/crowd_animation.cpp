@@ -250,7 +250,7 @@ void CpuCrowdAnimation::pose_character(int c) {
     if (control.plant[f].weight > 0.0f)
       plant_foot(legs_[f], below_[f], body_unscaled_ground(control, body, control.plant[f].target),
                  control.plant[f].weight, world);
-  // Every foot's ground contact (the toe points on the sole and the heel kept out of the floor)
+  // Every foot's ground contact (the sole's heel and toe kept out of the floor)
   // and an unplanted foot's swing clearance, their floors the type's: a planted ankle's height
   // plus the ball's, tip's and heel's rest offsets.
   const float ankle_floor = type.root_height_scale * rule_.ankle_height + type.root_height_offset;
@@ -263,6 +263,7 @@ void CpuCrowdAnimation::pose_character(int c) {
       g.floors[1] = toes_[f].tip >= 0 ? g.floors[0] + type.skeleton.offsets[size_t(toes_[f].tip)].y : 0.0f;
     }
     g.heel = type.heel[size_t(f)];
+    g.toe = type.toe[size_t(f)];
     g.ankle_floor = ankle_floor;
     clear_foot(legs_[f], below_[f], g, control.plant[f].clear, world);
   }

@@ -1,5 +1,6 @@
 #include "anim/crowd_bodies.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,6 +8,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/crowd_animation.h"
+#include "anim/forward_kinematics.h"
+#include "anim/retarget.h"
 
 namespace crowdsynth {
 
@@ -30,6 +33,10 @@ void CrowdBodies::validate(const Skeleton& canonical, size_t count) const {
       if (!std::isfinite(h.x) || !std::isfinite(h.y) || h.x > 0.0f)
         throw std::invalid_argument("crowd bodies: type " + std::to_string(t) +
                                     " has a heel that is not finite or above its ankle");
+    for (const glm::vec2& p : b.toe)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || p.x > 0.0f)
+        throw std::invalid_argument("crowd bodies: type " + std::to_string(t) +
+                                    " has a toe that is not finite or above its ball");
   }
   if (characters.size() != count)
     throw std::invalid_argument("crowd bodies: " + std::to_string(characters.size()) +
@@ -48,6 +55,26 @@ CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4>
   CrowdBodies out;
   out.types.push_back(
       {canonical, std::vector<glm::mat4>(inverse_bind.begin(), inverse_bind.end()), 1.0f, 0.0f});
+  out.characters.assign(count, CharacterBody{});
+  return out;
+}
+
+BodyType mesh_body_type(const Skeleton& canonical, const SkinnedMesh& mesh) {
+  BodyType t{canonical, mesh.inverse_bind, 1.0f, 0.0f};
+  std::vector<glm::mat4> world(size_t(canonical.joint_count()));
+  rest_pose(canonical, world);
+  std::vector<glm::vec3> rest;
+  for (const glm::mat4& m : world) rest.emplace_back(m[3]);
+  const std::vector<glm::mat3> identity(world.size(), glm::mat3(1.0f));
+  const SoleEnds soles = fit_sole_points(canonical, rest, identity, mesh);
+  t.heel = soles.heel;
+  t.toe = soles.toe;
+  return t;
+}
+
+CrowdBodies uniform_bodies(BodyType type, size_t count) {
+  CrowdBodies out;
+  out.types.push_back(std::move(type));
   out.characters.assign(count, CharacterBody{});
   return out;
 }

@@ -16,6 +16,7 @@
 #include <glm/glm.hpp>
 
 #include "anim/skeleton.h"
+#include "anim/skinned_mesh.h"
 
 namespace crowdsynth {
 
@@ -28,8 +29,10 @@ struct BodyType {
   float root_height_offset = 0.0f;      // metres
   // Per foot (left, right): the back of the sole's heel in the ankle's rest frame, (y, z) on the
   // foot's midline (x = y < 0: below the ankle; z < 0: behind it), metres, which the ground
-  // contact keeps out of the floor (anim/leg_ik.h: clear_foot); x = 0: none (the humanoid's).
+  // contact keeps out of the floor (anim/leg_ik.h: clear_foot); x = 0: none. And the front of the
+  // sole, the same way in the ball's rest frame (x < 0: below the ball).
   std::array<glm::vec2, 2> heel{};
+  std::array<glm::vec2, 2> toe{};
 };
 
 struct CharacterBody {
@@ -43,15 +46,23 @@ struct CrowdBodies {
   std::vector<CharacterBody> characters;  // one per character
 
   // Throws std::invalid_argument when there are no types, a type's skeleton differs from
-  // `canonical` in joint count or parents, inverse_bind has the wrong size, a heel is not finite
-  // or above its ankle, a character's type is
-  // out of range, its scales are not positive and finite, or characters.size() != count.
+  // `canonical` in joint count or parents, inverse_bind has the wrong size, a heel or toe is not
+  // finite or above its joint, a character's type is out of range, its scales are not positive
+  // and finite, or characters.size() != count.
   void validate(const Skeleton& canonical, size_t count) const;
 };
 
-// One type (the canonical skeleton with `inverse_bind`) worn by `count` characters at scale 1.
+// One type (the canonical skeleton with `inverse_bind`, no heels or toes) worn by `count` characters at
+// scale 1.
 CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4> inverse_bind,
                            size_t count);
+// A mesh bound to `canonical` in its rest pose (the procedural humanoid, anim/humanoid_mesh.h) as
+// a body type: its heels and toes fitted to the mesh's soles (anim/retarget.h: fit_sole_points),
+// which the ground contact keeps out of the floor. The skeleton stays `canonical` (the model's,
+// as the exports write it).
+BodyType mesh_body_type(const Skeleton& canonical, const SkinnedMesh& mesh);
+// `type` worn by `count` characters at scale 1.
+CrowdBodies uniform_bodies(BodyType type, size_t count);
 
 // The world-space size transform of a character standing at `control` (identity at scale 1):
 // translate(ground) * rotateY(heading) * diag(h w, h, h) * rotateY(-heading) * translate(-ground).

@@ -163,11 +163,16 @@ void pack_bodies(const SynergyModel& model, const CrowdBodies& bodies,
       gpu::JointInfo& info = out.joint_info[t * joints + k];
       info.offset = glm::vec4(type.skeleton.offsets[k], 0.0f);
       info.rotation = glm::ivec4(out.group_of_joint[k] + 1, 0, 0, model.skeleton.parents[k]);
-      for (int f = 0; f < 2; ++f)
-        if (k == uint32_t(f == 0 ? out.left_foot : out.right_foot)) {  // the heel (anim_layout.h: JointInfo)
+      for (int f = 0; f < 2; ++f) {  // the heel and toe (anim_layout.h: JointInfo)
+        if (k == uint32_t(f == 0 ? out.left_foot : out.right_foot)) {
           info.offset.w = type.heel[size_t(f)].x;
           info.rotation.y = std::bit_cast<int32_t>(type.heel[size_t(f)].y);
         }
+        if (int(k) == (f == 0 ? out.left_ball : out.right_ball)) {
+          info.offset.w = type.toe[size_t(f)].x;
+          info.rotation.y = std::bit_cast<int32_t>(type.toe[size_t(f)].y);
+        }
+      }
       const glm::mat4& ib = type.inverse_bind[k];
       for (int r = 0; r < 3; ++r)
         info.inverse_bind[r] = glm::vec4(ib[0][r], ib[1][r], ib[2][r], ib[3][r]);
@@ -274,7 +279,6 @@ GpuAnimationLayout build_gpu_animation_layout(const SynergyModel& model, const C
   pack_style_data_and_lut(model, limits, out);
   out.left_foot = find_joint(model.skeleton, "lfoot");
   out.right_foot = find_joint(model.skeleton, "rfoot");
-  pack_bodies(model, bodies, limits, out);  // after the feet: their joints carry the heels
   const LegJoints left = leg_or_none(model.skeleton, 0), right = leg_or_none(model.skeleton, 1);
   out.left_hip = left.hip;
   out.left_knee = left.knee;
@@ -285,6 +289,7 @@ GpuAnimationLayout build_gpu_animation_layout(const SynergyModel& model, const C
   out.left_tip = left_toe.tip;
   out.right_ball = right_toe.ball;
   out.right_tip = right_toe.tip;
+  pack_bodies(model, bodies, limits, out);  // after the feet and balls: their joints carry the heels and toes
   out.params = make_params(model, out);
 
   // y then y', on the limit cycle at the character's phase (the CPU drive's start; the GPU

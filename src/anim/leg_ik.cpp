@@ -190,19 +190,17 @@ float toe_lift(glm::vec3 ankle, glm::vec3 axis, glm::vec3 point, float floor, fl
 float clear_foot(const LegJoints& leg, std::span<const int> below, const FootGround& g, float weight,
                  std::span<glm::mat4> world) {
   if (leg.hip < 0) return 0.0f;
-  // First the leg lifts the foot: so that no point on the sole is below its height when the foot
-  // stands flat, and by `weight` an ankle that swings lower than the clearance above its planted
-  // height. Then the toe turns up about the ankle.
+  // First the leg lifts the foot: so that neither end of the sole is below the ground, and by
+  // `weight` an ankle that swings lower than the clearance above its planted height. Then the toe
+  // turns up about the ankle.
   const int(&points)[2] = g.points;
   const float(&floors)[2] = g.floors;
   float lift = 0.0f;
-  for (int i = 0; i < 2; ++i)
-    if (points[i] >= 0 && floors[i] <= kSolePointHeight)
-      lift = std::max(lift, floors[i] - world[size_t(points[i])][3][1]);
   const glm::mat4& ankle = world[size_t(leg.ankle)];
-  const float heel_y = g.heel.x, heel_z = g.heel.y;  // in the ankle's frame
-  if (heel_y < 0.0f)
-    lift = std::max(lift, g.ankle_floor + heel_y - (ankle[3][1] + heel_y * ankle[1][1] + heel_z * ankle[2][1]));
+  // A point (y, z) in a joint's frame: its world y (the ground is y = 0).
+  auto height = [](const glm::mat4& m, glm::vec2 p) { return m[3][1] + p.x * m[1][1] + p.y * m[2][1]; };
+  if (g.heel.x < 0.0f) lift = std::max(lift, -height(ankle, g.heel));
+  if (g.toe.x < 0.0f && points[0] >= 0) lift = std::max(lift, -height(world[size_t(points[0])], g.toe));
   if (weight > 0.0f) {
     const float ankle_h = ankle[3][1] - g.ankle_floor;
     lift = std::max(lift, weight * (soft_clearance(ankle_h) - ankle_h));

@@ -55,7 +55,6 @@ glm::vec3 plant_foot(const LegJoints& leg, std::span<const int> below, glm::vec2
 inline constexpr float kSwingClearance = 0.015f;       // metres
 inline constexpr float kSwingClearanceBlend = 0.01f;   // metres
 inline constexpr float kMaxToeLift = 0.44f;            // radians (25 degrees): the most a foot turns toe up
-inline constexpr float kSolePointHeight = 0.01f;       // metres: a toe point this low when flat is on the sole
 float soft_clearance(float h);
 
 // The toe-up turn (radians, in [0, kMaxToeLift]) about `axis` through `ankle` that lifts `point`
@@ -78,22 +77,21 @@ struct FootGround {
   int points[2] = {-1, -1};    // the ball and toe tip joints (toe_points), -1 for none
   float floors[2] = {0, 0};    // their world y when the foot stands flat
   glm::vec2 heel{0.0f};        // BodyType::heel: (y, z) in the ankle's rest frame; its y 0: none
+  glm::vec2 toe{0.0f};         // BodyType::toe: (y, z) in the ball's (points[0]) rest frame; y 0: none
   float ankle_floor = 0.0f;    // a planted ankle's world y
 };
 
 // Ground contact and swing clearance of a foot on the world matrices of a rigid pose. First the
 // leg lifts the ankle (two-bone IK as plant_foot, the joints in `below` = joints_below(ankle)
-// moving with it) by the larger of: the most that a point on the sole is below its height when
-// the foot stands flat (a toe pushing off down into the floor or a heel landing into it, as a
-// character whose foot is long for its legs does: the Knight's boot, 21 cm ankle to toe on legs 0.32x the
-// humanoid's, went 6.5 cm into it, planted or not), and `weight` of the way from the ankle's
-// height above g.ankle_floor to soft_clearance of it (a heel skimming the floor). The points on
-// the sole: of g.points those whose floor is at most kSolePointHeight (a glTF character's fitted
-// toe tip, anim/retarget.h; the humanoid's lie inside its shoe), and the heel (floor: ankle_floor
-// + heel.y). Then, for weight > 0, the ankle and the joints below it turn about the foot's
-// lateral axis through the ankle by the largest toe_lift of g.points over g.floors. Nothing
-// changes for a leg of -1s. Returns the turn (radians). The GPU twin is shaders/anim_fk.comp
-// (clear_turn and reach_leg). Allocates nothing.
+// moving with it) by the larger of: the most that the sole's heel or toe (g.heel, g.toe: the
+// ends of the mesh's sole, anim/retarget.h: fit_sole_points) is below the ground, y = 0 (a toe
+// pushing off down into the floor or a heel landing into it: the humanoid's shoe front went 2 cm
+// into it, the Knight's boot, 21 cm ankle to toe on legs 0.32x the humanoid's, 6.5 cm, planted or
+// not), and `weight` of the way from the ankle's height above g.ankle_floor to soft_clearance of
+// it (a heel skimming the floor). Then, for weight > 0, the ankle and the joints below it turn
+// about the foot's lateral axis through the ankle by the largest toe_lift of g.points over
+// g.floors. Nothing changes for a leg of -1s. Returns the turn (radians). The GPU twin is
+// shaders/anim_fk.comp (clear_turn and reach_leg). Allocates nothing.
 float clear_foot(const LegJoints& leg, std::span<const int> below, const FootGround& g, float weight,
                  std::span<glm::mat4> world);
 

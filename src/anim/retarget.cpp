@@ -141,46 +141,40 @@ void remap_skin(const Skeleton& character, const std::vector<int>& driver_of,
   }
 }
 
-// The soles' ends, from the vertices skinned mostly to a foot and its ball that lie within
-// kSoleBand of the mesh's ground: the End Site below each mapped ball ("ltoes"/"rtoes") moves to
-// the one furthest forward, and the one furthest back is the heel (RetargetedBody::heel). The
-// swing clearance and the ground contact hold these (anim/leg_ik.h: toe_points, clear_foot), so
-// they must be where the shoe ends: the canonical 5 cm tip lay 10 cm inside the Knight's boot,
-// whose toe then scraped the floor in every swing, and its heel reaches 7 cm behind the ankle.
-void fit_sole_points(const Skeleton& canonical, const std::vector<glm::vec3>& rk, float ground,
-                     RetargetedBody& out) {
-  constexpr float kSoleBand = 0.01f;  // metres above the ground
-  const SkinnedMesh& mesh = out.mesh;
+}  // namespace
+
+SoleEnds fit_sole_points(const Skeleton& canonical, std::span<const glm::vec3> rest,
+                         std::span<const glm::mat3> alignment, const SkinnedMesh& mesh) {
+  const float c = std::cos(kSoleFitPitch), s = std::sin(kSoleFitPitch);
+  SoleEnds out;
   for (int f = 0; f < 2; ++f) {
     const LegJoints leg = leg_or_none(canonical, f);
-    const ToePoints toes = toe_points(canonical, leg);
-    const int foot = leg.ankle, ball = toes.ball;
-    if (ball < 0 || out.driven[ball] < 0) continue;
-    // Forward: the canonical ankle-to-ball direction, level (in the character's frame: `ahead`).
-    glm::vec3 forward = canonical.offsets[ball] * glm::vec3(1, 0, 1);
-    if (glm::dot(forward, forward) < 1e-12f) continue;
-    forward = glm::normalize(forward);
-    const glm::vec3 ahead = glm::transpose(out.alignment[foot]) * forward, ankle = rk[out.driven[foot]];
-    float front = -1e9f, back = 1e9f;
-    glm::vec3 tip_at(0.0f), heel_at(0.0f);
+    const int foot = leg.ankle, ball = toe_points(canonical, leg).ball;
+    if (ball < 0 || !std::isfinite(rest[size_t(ball)].x) || !std::isfinite(rest[size_t(foot)].x)) continue;
+    const glm::vec3 forward(0.0f, 0.0f, 1.0f);  // the canonical feet point along +z (canonical_skeleton.cpp)
+    const glm::mat3& a = alignment[size_t(foot)];
+    // (height, along) of a vertex from the ankle, in the canonical frame: the toe is the lowest
+    // when the foot pitches toe down, the heel the lowest when it pitches toe up.
+    glm::vec2 heel(0.0f);
+    glm::vec3 toe_at(0.0f);
+    float low_front = INFINITY, low_back = INFINITY;
     for (size_t v = 0; v < mesh.vertex_count(); ++v) {
       float share = 0.0f;
       for (int i = 0; i < 4; ++i)
         if (mesh.joints[v][i] == foot || mesh.joints[v][i] == ball) share += mesh.weights[v][i];
-      const glm::vec3 p = mesh.positions[v];
-      if (share < 0.5f || p.y > ground + kSoleBand) continue;
-      const float along = glm::dot(p - ankle, ahead);
-      if (along > front) front = along, tip_at = p;
-      if (along < back) back = along, heel_at = p;
+      const glm::vec3 d = a * (mesh.positions[v] - rest[size_t(foot)]);
+      if (share < 0.5f || d.y >= 0.0f) continue;
+      const glm::vec2 p(d.y, glm::dot(d, forward));
+      if (p.x * c - p.y * s < low_front) low_front = p.x * c - p.y * s, toe_at = mesh.positions[v];
+      if (p.x * c + p.y * s < low_back) low_back = p.x * c + p.y * s, heel = p;
     }
-    if (front < -1e8f) continue;
-    if (toes.tip >= 0) out.skeleton.offsets[size_t(toes.tip)] = out.alignment[ball] * (tip_at - rk[out.driven[ball]]);
-    const glm::vec3 heel = out.alignment[foot] * (heel_at - ankle);
-    if (heel.y < 0.0f) out.heel[size_t(f)] = glm::vec2(heel.y, glm::dot(heel, forward));
+    if (!std::isfinite(low_front)) continue;
+    const glm::vec3 toe = alignment[size_t(ball)] * (toe_at - rest[size_t(ball)]);  // in the ball's frame
+    if (toe.y < 0.0f) out.toe[size_t(f)] = glm::vec2(toe.y, glm::dot(toe, forward));
+    out.heel[size_t(f)] = heel;
   }
+  return out;
 }
-
-}  // namespace
 
 RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ankle_height,
                                   const Skeleton& character, const SkinnedMesh& mesh,
@@ -230,7 +224,17 @@ RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ank
   float ground = mesh.positions.empty() ? 0.0f : mesh.positions[0].y;
   for (const glm::vec3& p : mesh.positions) ground = std::min(ground, p.y);
   remap_skin(character, driver_of, mesh, out.mesh);
-  fit_sole_points(canonical, rk, ground, out);
+  std::vector<glm::vec3> rest(size_t(n), glm::vec3(NAN));  // the mesh's rest, per canonical joint
+  for (int c = 0; c < n; ++c)
+    if (driven[c] >= 0) rest[size_t(c)] = rk[size_t(driven[c])];
+  const SoleEnds soles = fit_sole_points(canonical, rest, out.alignment, out.mesh);
+  out.heel = soles.heel;
+  out.toe = soles.toe;
+  for (int f = 0; f < 2; ++f) {  // the swing clearance's toe tip (leg_ik.h: toe_points) on the sole's front
+    const ToePoints toes = toe_points(canonical, leg_or_none(canonical, f));
+    if (toes.tip >= 0 && soles.toe[size_t(f)].x < 0.0f)
+      out.skeleton.offsets[size_t(toes.tip)] = glm::vec3(0.0f, soles.toe[size_t(f)]);
+  }
 
   // Root height: drops from the root to the ankles in both rest poses.
   const int feet[2] = {canonical.find("lfoot"), canonical.find("rfoot")};

@@ -32,6 +32,7 @@
 //    the ground of a planted foot: a standing canonical pose puts the character's ankles at its
 //    own rest ankle height, so its feet stay on the ground.
 #include <array>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,6 +58,7 @@ struct RetargetedBody {
   std::vector<glm::mat3> alignment;  // A(c) per canonical joint
   std::vector<int> driven;           // per canonical joint: the character joint it drives, or -1
   std::array<glm::vec2, 2> heel{};   // BodyType::heel: the back of each sole
+  std::array<glm::vec2, 2> toe{};    // BodyType::toe: its front (the toe tip End Site moved there)
 };
 
 // Retargets `character` (skeleton + mesh in its rest pose, e.g. from load_gltf_character) onto
@@ -67,6 +69,27 @@ struct RetargetedBody {
 // canonical root and "lfoot"/"rfoot" are mapped, mapped joints keep their ancestry (if canonical
 // a is above canonical d, the character joint of a is above that of d), an unmapped canonical
 // joint lies on at most one path between mapped joints, and mapped bones have non-zero length.
+// The ends of a mesh's soles (per foot, left and right; (height, along) on the foot's midline,
+// the canonical foot pointing along +z; zero where a foot has none): the heel in the ankle's rest
+// frame (BodyType::heel), the toe in the ball's (BodyType::toe).
+struct SoleEnds {
+  std::array<glm::vec2, 2> heel{}, toe{};
+};
+
+// The soles' ends of a mesh bound to the canonical joints, from its vertices below the ankle
+// skinned mostly to a foot and its ball ("ltoes"/"rtoes"): the toe is the one lowest when the
+// foot pitches kSoleFitPitch toe down (the front corner of the sole's profile, what a foot
+// pushing off puts into the floor), the heel the one lowest when it pitches as far toe up (the
+// back corner, what a landing heel puts into it). The ground contact keeps both out of the floor
+// (anim/leg_ik.h: clear_foot): the humanoid's shoe front pushed off 2 cm into it, and the
+// Knight's boot, 21 cm ankle to toe, 6.5 cm. `rest`: per canonical joint its rest position in the
+// mesh's frame (not finite: not bound, its foot skipped); `alignment`: per canonical joint the
+// turn from the mesh's rest frame to the canonical one (RetargetedBody::alignment; the identity
+// for a mesh built on the canonical skeleton).
+inline constexpr float kSoleFitPitch = 0.44f;  // radians (25 degrees)
+SoleEnds fit_sole_points(const Skeleton& canonical, std::span<const glm::vec3> rest,
+                         std::span<const glm::mat3> alignment, const SkinnedMesh& mesh);
+
 RetargetedBody retarget_character(const Skeleton& canonical, float canonical_ankle_height,
                                   const Skeleton& character, const SkinnedMesh& mesh,
                                   const JointMap& map, const std::string& source);

@@ -116,7 +116,8 @@ GpuRow bench_one(const vk::Context& ctx, const SynergyModel& model, const Skinne
                                   sizeof(gpu::FeedbackGpu) + sizeof(glm::vec4));
 
   // The CPU reference on the same crowd and step.
-  CpuCrowdAnimation cpu(model, mesh.inverse_bind, start.controls, start.blends, start.phase);
+  CpuCrowdAnimation cpu(model, uniform_bodies(mesh_body_type(model.skeleton, mesh), count), start.controls, start.blends,
+                        start.phase);
   const int steps = count >= 100000 ? std::min(o.cpu_steps, 2) : o.cpu_steps;
   cpu.step(1.0 / 60.0);
   const auto t0 = Clock::now();

@@ -16,7 +16,8 @@ void add_character_type(SceneBodies& out, const std::filesystem::path& file,
   LoadedCharacter loaded =
       load_character_body(file, model.skeleton, contact_rule(model).ankle_height);
   out.bodies.types.push_back({loaded.body.skeleton, loaded.body.mesh.inverse_bind,
-                              loaded.body.root_height_scale, loaded.body.root_height_offset, loaded.body.heel});
+                              loaded.body.root_height_scale, loaded.body.root_height_offset, loaded.body.heel,
+                              loaded.body.toe});
   out.names.push_back(loaded.name);
   out.meshes.push_back(std::move(loaded.body.mesh));
   out.textures.push_back(std::move(loaded.texture));
@@ -25,7 +26,7 @@ void add_character_type(SceneBodies& out, const std::filesystem::path& file,
 
 SceneBodies humanoid_only(const SynergyModel& model, const SkinnedMesh& humanoid) {
   SceneBodies out;
-  out.bodies.types.push_back({model.skeleton, humanoid.inverse_bind, 1.0f, 0.0f});
+  out.bodies.types.push_back(mesh_body_type(model.skeleton, humanoid));
   out.names.push_back("humanoid");
   out.meshes.push_back(humanoid);
   out.textures.emplace_back();

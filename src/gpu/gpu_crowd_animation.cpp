@@ -73,11 +73,19 @@ std::vector<vk::SpecializationValue> fk_constants(const SynergyModel& model, con
   constants.push_back({46, static_cast<uint32_t>(layout.right_tip)});
   for (uint32_t k = 0; k < joints; ++k)
     constants.push_back({64 + k, static_cast<uint32_t>(layout.group_of_joint[k] + 1)});
-  // One type without heels: the joint table as constants (anim_fk.comp; they leave the heels out).
-  const bool heels = layout.joint_info[size_t(layout.left_foot)].offset.w != 0.0f ||
-                     layout.joint_info[size_t(layout.right_foot)].offset.w != 0.0f;
-  if (body_types == 1 && !heels) {
+  // One type: the joint table, heels and toes (JointInfo of the ankles and balls) as constants
+  // (anim_fk.comp).
+  if (body_types == 1) {
     constants.push_back({96, VK_TRUE});
+    for (uint32_t f = 0; f < 2; ++f) {
+      const gpu::JointInfo& ankle = layout.joint_info[size_t(f == 0 ? layout.left_foot : layout.right_foot)];
+      constants.push_back({47 + 2 * f, std::bit_cast<uint32_t>(ankle.offset.w)});
+      constants.push_back({48 + 2 * f, static_cast<uint32_t>(ankle.rotation.y)});
+      const int ball = f == 0 ? layout.left_ball : layout.right_ball;
+      if (ball < 0) continue;
+      constants.push_back({51 + 2 * f, std::bit_cast<uint32_t>(layout.joint_info[size_t(ball)].offset.w)});
+      constants.push_back({52 + 2 * f, static_cast<uint32_t>(layout.joint_info[size_t(ball)].rotation.y)});
+    }
     for (uint32_t k = 0; k < joints; ++k) {
       const gpu::JointInfo& info = layout.joint_info[k];
       const float table[15] = {info.offset.x,           info.offset.y,           info.offset.z,

@@ -8,7 +8,7 @@ GpuCrowdPipeline::GpuCrowdPipeline(const vk::Context& ctx, const SynergyModel& m
                                    std::span<const CharacterControl> controls, std::span<const float> blends,
                                    std::span<const float> phase, std::span<const gpu::InstanceData> tints,
                                    const GpuCrowdPipelineDesc& desc)
-    : GpuCrowdPipeline(ctx, model, uniform_bodies(model.skeleton, mesh.inverse_bind, controls.size()),
+    : GpuCrowdPipeline(ctx, model, uniform_bodies(mesh_body_type(model.skeleton, mesh), controls.size()),
                        std::span<const SkinnedMesh>(&mesh, 1), std::vector<TextureImage>(1), controls, blends, phase,
                        tints, desc) {}
 

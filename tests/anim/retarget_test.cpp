@@ -6,6 +6,7 @@
 // (standing in the rest pose; bone lengths and attachment in random poses).
 #include "anim/retarget.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -15,11 +16,14 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "anim/crowd_bodies.h"
 #include "anim/forward_kinematics.h"
+#include "anim/leg_ik.h"
 #include "anim/humanoid_mesh.h"
 #include "base/input_error.h"
 #include "io/character_file.h"
 #include "io/gltf_character.h"
+#include "io/model_file.h"
 #include "support/test_data.h"
 
 namespace crowdsynth {
@@ -236,7 +240,9 @@ TEST(Retarget, DownPointingFootStandsFlatWithItsTipAtTheFrontOfTheSole) {
     EXPECT_NEAR(front.y, 0.0f, 1e-4f) << "front of the sole, foot " << f;
     const int tip = can.find(f == 0 ? "ltoes_end" : "rtoes_end");
     EXPECT_LT(glm::distance(glm::vec3(world[size_t(tip)][3]), front), 1e-4f) << "tip, foot " << f;
-    // The heel: the back of the sole (the vertex 4 cm under the ankle), in the ankle's frame.
+    // The toe (BodyType::toe) is the tip, in the ball's frame; the heel the back of the sole (the
+    // vertex 4 cm under the ankle), in the ankle's frame.
+    EXPECT_EQ(glm::vec3(0.0f, b.toe[size_t(f)]), b.skeleton.offsets[size_t(tip)]) << "foot " << f;
     EXPECT_NEAR(b.heel[size_t(f)].x, -0.04f, 1e-5f) << "foot " << f;
     EXPECT_NEAR(b.heel[size_t(f)].y, 0.0f, 1e-5f) << "foot " << f;
   }
@@ -374,6 +380,63 @@ TEST(Retarget, KnightKeepsItsBoneLengthsInRandomPoses) {
               glm::distance(knight_joint(can.find("lfoot")), knight_joint(can.find("ltibia"))),
               glm::length(can.offsets[can.find("lfoot")]));
   EXPECT_GE(bones, 12);  // legs (2 x 4), thorax, head, forearms and hands (2 x 2) at least
+}
+
+// The procedural humanoid as scenes wear it (crowd_bodies.h: mesh_body_type): its heel and toe
+// are the ends of its shoe's sole, so that holding them out of the floor holds the whole shoe
+// (anim/leg_ik.h: clear_foot). Turned rigidly about the ankle toe down (toe up), no sole vertex
+// goes lower than the toe (heel) point by more than a few millimetres from 10 to 40 degrees, and
+// none at the fit's own 25 degrees. The canonical toe tip End Site, 6 cm above the sole, is 2.4
+// cm above the lowest vertex at 25 degrees toe down.
+TEST(Retarget, HumanoidSoleEndsBoundItsShoeAtAnyPitch) {
+  const Skeleton can = load_model(test::source_dir() / "assets" / "default_model.csm").skeleton;
+  const SkinnedMesh mesh = make_humanoid_mesh(can);
+  const BodyType t = mesh_body_type(can, mesh);
+  EXPECT_EQ(t.skeleton.offsets, can.offsets);  // the model's skeleton, as the exports write it
+  std::vector<glm::mat4> rest(size_t(can.joint_count()));
+  rest_pose(can, rest);
+  for (int f = 0; f < 2; ++f) {
+    const LegJoints leg = leg_or_none(can, f);
+    const ToePoints toes = toe_points(can, leg);
+    ASSERT_GE(toes.ball, 0);
+    ASSERT_LT(t.heel[size_t(f)].x, 0.0f);
+    ASSERT_LT(t.toe[size_t(f)].x, 0.0f);
+    const glm::vec3 ankle(rest[size_t(leg.ankle)][3]), ball(rest[size_t(toes.ball)][3]);
+    const glm::vec3 heel = ankle + glm::vec3(0.0f, t.heel[size_t(f)]), toe = ball + glm::vec3(0.0f, t.toe[size_t(f)]);
+    const glm::vec3 tip = ball + can.offsets[size_t(toes.tip)];
+    std::vector<glm::vec3> sole;
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+      float share = 0.0f;
+      for (int i = 0; i < 4; ++i)
+        if (mesh.joints[v][i] == leg.ankle || mesh.joints[v][i] == toes.ball) share += mesh.weights[v][i];
+      if (share >= 0.5f && mesh.positions[v].y < ankle.y) sole.push_back(mesh.positions[v]);
+    }
+    ASSERT_GT(sole.size(), 20u);
+    // Height of p after turning the foot by a (toe up > 0) about its lateral axis at the ankle.
+    auto turned = [&](glm::vec3 p, float a) {
+      const glm::vec3 d = p - ankle;
+      return ankle.y + d.y * std::cos(a) + d.z * std::sin(a);
+    };
+    float worst_toe = 0.0f, worst_heel = 0.0f;
+    for (int deg = 10; deg <= 40; deg += 5) {
+      const float a = glm::radians(float(deg));
+      float low_down = INFINITY, low_up = INFINITY;
+      for (const glm::vec3& p : sole) low_down = std::min(low_down, turned(p, -a)), low_up = std::min(low_up, turned(p, a));
+      worst_toe = std::max(worst_toe, turned(toe, -a) - low_down);
+      worst_heel = std::max(worst_heel, turned(heel, a) - low_up);
+      if (deg == 25) {
+        EXPECT_NEAR(turned(toe, -a), low_down, 1e-5f) << "foot " << f;
+        EXPECT_NEAR(turned(heel, a), low_up, 1e-5f) << "foot " << f;
+        EXPECT_GT(turned(tip, -a) - low_down, 0.02f) << "foot " << f;
+      }
+    }
+    std::printf("foot %d: toe (%.3f, %.3f) m from the ball, heel (%.3f, %.3f) from the ankle; at 10-40 deg "
+                "the lowest vertex at most %.1f / %.1f mm below them\n",
+                f, t.toe[size_t(f)].x, t.toe[size_t(f)].y, t.heel[size_t(f)].x, t.heel[size_t(f)].y,
+                worst_toe * 1000.0, worst_heel * 1000.0);
+    EXPECT_LT(worst_toe, 0.006f) << "foot " << f;
+    EXPECT_LT(worst_heel, 0.006f) << "foot " << f;
+  }
 }
 
 }  // namespace

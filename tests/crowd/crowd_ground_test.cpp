@@ -1,9 +1,11 @@
 // The skinned feet of shipped scenes on the CPU animation (issue 16 targets): per style the stance
-// sole's 5th percentile stays within 1 cm of the ground, the swing foot clears it, and left and
-// right soles stand within 6 mm of each other. Measured (learner 0.3 model): emotions p5 -0.4 ..
-// 0.0 cm, every swing clears, asymmetry <= 4 mm; default p5 -0.4 .. +0.2 cm, >= 99 % of swings,
-// <= 4.3 mm. (Before the retargeting flattened stance feet: p5 -7.5 cm for angry, 7 % of its
-// swings clearing.)
+// sole's 5th percentile and its lowest sample stay within 1 cm of the ground, the swing foot
+// clears it, and left and right soles stand within 6 mm of each other. Measured (learner 0.3
+// model): emotions p5 -0.0 .. 0.0 cm, lowest -0.4 cm, every swing clears, asymmetry <= 4 mm;
+// default p5 -0.2 .. +0.1 cm, lowest -0.8 cm, >= 99 % of swings, <= 4.3 mm. (Before the
+// retargeting flattened stance feet: p5 -7.5 cm for angry, 7 % of its swings clearing; before the
+// humanoid's heel and toe were held out of the floor, anim/leg_ik.h: clear_foot: lowest -2.7 and
+// -2.4 cm.)
 #include <gtest/gtest.h>
 
 #include "crowd_test_util.h"
@@ -20,6 +22,7 @@ void expect_feet_on_the_ground(const char* name, double seconds) {
   for (const StyleGroundReport& g : r.ground) {
     if (g.stance_samples < 1000) continue;  // a style only passed through in a morph
     EXPECT_GE(g.stance_sole_p5, -0.010) << name << " " << g.style;
+    EXPECT_GE(g.stance_sole_min, -0.010) << name << " " << g.style;
     EXPECT_GE(g.swings_clearing, 0.95) << name << " " << g.style;
     EXPECT_GT(g.swing_clearance_p50, 0.01) << name << " " << g.style;
     EXPECT_LE(g.sole_asymmetry, 0.006) << name << " " << g.style;

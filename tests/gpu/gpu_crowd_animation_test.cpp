@@ -327,11 +327,11 @@ TEST_F(GpuCrowdAnimationTest, SwingClearanceMatchesTheCpuTwinAndLiftsTheToe) {
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 12.0, 600);
 }
 
-// Ground contact (anim/leg_ik.h: clear_foot) on a body type whose toe tip lies on its sole and
-// which has a heel (as anim/retarget.h fits a glTF character's: the tip's height when the foot
-// stands flat at most kSolePointHeight): on the GPU and its CPU twin, every foot of that type,
-// planted, being let go or free, has its tip and heel lifted out of the floor wherever the model
-// put them lower; the humanoid's tips (inside its shoe, 8 cm up) are left as the model poses them.
+// Ground contact (anim/leg_ik.h: clear_foot) on a body type with a heel and a toe at its sole's
+// ends (as anim/retarget.h fits a mesh's): on the GPU and its CPU twin, every foot of that type,
+// planted, being let go or free, has its toe and heel lifted out of the floor (y = 0) wherever
+// the model put them lower; a type without them (the bare canonical one) is left as the model
+// poses it.
 TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
   Crowd crowd = random_crowd(model_, 600, 19);
   CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
@@ -340,11 +340,9 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
                              toe_points(model_.skeleton, leg_or_none(model_.skeleton, 1))};
   ASSERT_GE(toes[0].tip, 0);
   BodyType sole_tip = bodies.types[0];
-  for (const ToePoints& t : toes) {  // the tip down on the sole, 3 mm up, and 12 cm further out
-    glm::vec3& tip = sole_tip.skeleton.offsets[size_t(t.tip)];
-    tip.y = 0.003f - rule.ankle_height - sole_tip.skeleton.offsets[size_t(t.ball)].y;
-    tip.z += 0.12f;
-  }
+  for (int f = 0; f < 2; ++f)  // the toe on the sole, 3 mm up when the foot stands flat, 17 cm ahead of the ball
+    sole_tip.toe[size_t(f)] =
+        glm::vec2(0.003f - rule.ankle_height - sole_tip.skeleton.offsets[size_t(toes[f].ball)].y, 0.17f);
   for (glm::vec2& heel : sole_tip.heel) heel = glm::vec2(0.003f - rule.ankle_height, -0.09f);  // 3 mm up, 9 cm back
   // The model's pose: every character a humanoid, no plants (the ground contact leaves it alone).
   CpuCrowdAnimation probe(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
@@ -369,18 +367,18 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
   int low = 0, heels_low = 0, humanoid_low = 0, humanoid_kept = 0;
   for (size_t c = 0; c < crowd.controls.size(); ++c)
     for (int f = 0; f < 2; ++f) {
-      // The tip's world height: its joint's skin matrix applied to its bind position; before, in
-      // the model's pose, the type's tip offset in the ball's frame (its skin matrix times its bind
-      // matrix).
-      const glm::vec4 bind(glm::vec3(glm::inverse(inverse_bind_[size_t(toes[f].tip)])[3]), 1.0f);
-      const float after = glm::dot(cpu.skin_matrices()[c * joints + size_t(toes[f].tip)].rows[1], bind);
+      // A point in a joint's rest frame: its world height is the joint's skin matrix (world times
+      // inverse bind) applied to its bind position; before is the model's pose (probe).
+      auto height = [&](const CpuCrowdAnimation& a, int joint, glm::vec3 offset) {
+        const glm::vec4 p = glm::inverse(inverse_bind_[size_t(joint)]) * glm::vec4(offset, 1.0f);
+        return glm::dot(a.skin_matrices()[c * joints + size_t(joint)].rows[1], p);
+      };
       const BodyType& type = bodies.types[bodies.characters[c].type];
-      const glm::vec4 tip_in_ball = glm::inverse(inverse_bind_[size_t(toes[f].ball)]) *
-                                    glm::vec4(type.skeleton.offsets[size_t(toes[f].tip)], 1.0f);
-      const float before = glm::dot(probe.skin_matrices()[c * joints + size_t(toes[f].ball)].rows[1], tip_in_ball);
       if (bodies.characters[c].type == 1) {
+        const glm::vec3 toe(0.0f, sole_tip.toe[size_t(f)]);
+        const float before = height(probe, toes[f].ball, toe), after = height(cpu, toes[f].ball, toe);
         low += before < -0.01f;
-        EXPECT_GE(after, 0.003f - 1e-4f) << "character " << c << " foot " << f;
+        EXPECT_GE(after, -1e-4f) << "character " << c << " foot " << f;
         // The heel: the ankle's world matrix (skin times bind) applied to its offset.
         const int ankle = leg_or_none(model_.skeleton, f).ankle;
         const glm::vec2 h = sole_tip.heel[size_t(f)];
@@ -388,17 +386,20 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
         const float heel_before = glm::dot(probe.skin_matrices()[c * joints + size_t(ankle)].rows[1], heel_in_ankle);
         const float heel_after = glm::dot(cpu.skin_matrices()[c * joints + size_t(ankle)].rows[1], heel_in_ankle);
         heels_low += heel_before < -0.01f;
-        EXPECT_GE(heel_after, 0.003f - 1e-4f) << "heel, character " << c << " foot " << f;
-      } else if (crowd.controls[c].plant[f].weight == 0.0f &&
-                 before < rule.ankle_height + type.skeleton.offsets[size_t(toes[f].ball)].y +
-                              type.skeleton.offsets[size_t(toes[f].tip)].y) {
-        // A free humanoid foot whose tip is below its height when the foot stands flat: no sole
-        // point, so the model's pose.
-        ++humanoid_low;
-        humanoid_kept += std::fabs(after - before) < 1e-5f;
+        EXPECT_GE(heel_after, -1e-4f) << "heel, character " << c << " foot " << f;
+      } else {
+        const glm::vec3 tip = type.skeleton.offsets[size_t(toes[f].tip)];
+        const float before = height(probe, toes[f].ball, tip), after = height(cpu, toes[f].ball, tip);
+        if (crowd.controls[c].plant[f].weight == 0.0f &&
+            before < rule.ankle_height + type.skeleton.offsets[size_t(toes[f].ball)].y + tip.y) {
+          // A free foot of the bare type whose tip is below its height when the foot stands flat:
+          // no sole ends, so the model's pose.
+          ++humanoid_low;
+          humanoid_kept += std::fabs(after - before) < 1e-5f;
+        }
       }
     }
-  std::printf("sole tips below the floor before: %d, heels %d; free humanoid tips below their flat height %d, "
+  std::printf("sole toes below the floor before: %d, heels %d; free bare-type tips below their flat height %d, "
               "kept %d\n",
               low, heels_low, humanoid_low, humanoid_kept);
   EXPECT_GT(low, 20);
@@ -413,16 +414,31 @@ TEST_F(GpuCrowdAnimationTest, GroundContactKeepsSoleToePointsOutOfTheFloor) {
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
 }
 
-// One body type with heels: the FK pass takes its joint table from the buffer (the one-type
-// constants leave the heels out), so GPU and CPU still agree and the heels stay out of the floor.
+// One body type with heels, the humanoid as scenes and the renderer wear it (crowd_bodies.h:
+// mesh_body_type, its toe tips and heels fitted to its shoes): the FK pass takes its joint table
+// and heels as constants, so GPU and CPU agree, and every tip and heel is out of the floor.
 TEST_F(GpuCrowdAnimationTest, OneBodyTypeWithHeelsMatchesTheCpuTwin) {
   const Crowd crowd = random_crowd(model_, 300, 23);
-  CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
-  const float ankle = contact_rule(model_).ankle_height;
-  for (glm::vec2& heel : bodies.types[0].heel) heel = glm::vec2(0.003f - ankle, -0.09f);
+  const CrowdBodies bodies = uniform_bodies(mesh_body_type(model_.skeleton, make_humanoid_mesh(model_.skeleton)),
+                                            crowd.controls.size());
+  for (const glm::vec2& heel : bodies.types[0].heel) EXPECT_LT(heel.x, -0.05f);  // on the shoe's sole
   CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 300);
+  const size_t joints = size_t(model_.skeleton.joint_count());
+  for (int f = 0; f < 2; ++f) {
+    const LegJoints leg = leg_or_none(model_.skeleton, f);
+    const ToePoints toe = toe_points(model_.skeleton, leg);
+    const glm::vec2 h = bodies.types[0].heel[size_t(f)];
+    // World points: the joint's world matrix (skin times bind) applied to the point's offset.
+    const glm::vec4 tip = glm::inverse(inverse_bind_[size_t(toe.ball)]) *
+                          glm::vec4(bodies.types[0].skeleton.offsets[size_t(toe.tip)], 1.0f);
+    const glm::vec4 heel = glm::inverse(inverse_bind_[size_t(leg.ankle)]) * glm::vec4(0.0f, h.x, h.y, 1.0f);
+    for (size_t c = 0; c < crowd.controls.size(); ++c) {
+      EXPECT_GE(glm::dot(cpu.skin_matrices()[c * joints + size_t(toe.ball)].rows[1], tip), -1e-4f) << c;
+      EXPECT_GE(glm::dot(cpu.skin_matrices()[c * joints + size_t(leg.ankle)].rows[1], heel), -1e-4f) << c;
+    }
+  }
 }
 
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
