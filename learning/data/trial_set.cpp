@@ -1,6 +1,7 @@
 #include "data/trial_set.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -45,12 +46,24 @@ int group_count(const TrialSet& trials) {
   return max_group + 1;
 }
 
-GroupMeans group_means(const TrialSet& trials) {
+GroupMeans group_means(const TrialSet& trials, const std::vector<double>& group_weight) {
   validate_trials(trials);
   GroupMeans out;
   out.dofs = static_cast<int>(trials[0].x.rows());
   out.samples = static_cast<int>(trials[0].x.cols());
   out.groups = group_count(trials);
+  if (!group_weight.empty()) {
+    if (group_weight.size() != static_cast<std::size_t>(out.groups))
+      throw std::invalid_argument("group_means: " + std::to_string(group_weight.size()) +
+                                  " group weights for " + std::to_string(out.groups) + " groups");
+    for (std::size_t g = 0; g < group_weight.size(); ++g)
+      if (!(std::isfinite(group_weight[g]) && group_weight[g] > 0.0))
+        throw std::invalid_argument("group_means: group " + std::to_string(g) + " has weight " +
+                                    std::to_string(group_weight[g]) + " (must be finite and > 0)");
+  }
+  const auto weight = [&](int g) {
+    return group_weight.empty() ? 1.0 : group_weight[static_cast<std::size_t>(g)];
+  };
   const int d = out.dofs;
   out.cycles = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(out.groups) * d, out.samples);
   out.trial_count = Eigen::VectorXd::Zero(out.groups);
@@ -62,10 +75,12 @@ GroupMeans group_means(const TrialSet& trials) {
     out.cycles.middleRows(static_cast<Eigen::Index>(g) * d, d) /= out.trial_count[g];
   }
   for (const Trial& t : trials) {
+    const double w = weight(t.group);
     out.within_sse +=
-        (t.x - out.cycles.middleRows(static_cast<Eigen::Index>(t.group) * d, d)).squaredNorm();
-    out.sst += (t.x.colwise() - t.x.rowwise().mean()).squaredNorm();
+        w * (t.x - out.cycles.middleRows(static_cast<Eigen::Index>(t.group) * d, d)).squaredNorm();
+    out.sst += w * (t.x.colwise() - t.x.rowwise().mean()).squaredNorm();
   }
+  for (int g = 0; g < out.groups; ++g) out.trial_count[g] *= weight(g);
   return out;
 }
 

@@ -31,9 +31,11 @@ struct GroupMeans {
   int samples = 0;
   // (groups * dofs) x samples; row g * dofs + i is DOF i of group g ("stacked rows").
   Eigen::MatrixXd cycles;
-  // groups: number of trials per group (the least-squares weight of the group's rows).
+  // groups: number of trials per group (the least-squares weight of the group's rows), times
+  // the group's weight where group_means was given one.
   Eigen::VectorXd trial_count;
-  // Sum over trials of |x - group mean|^2: the part of the error no model can remove.
+  // Sum over trials of |x - group mean|^2: the part of the error no model can remove (each
+  // trial times its group's weight, as is sst).
   double within_sse = 0.0;
   // Sum over trials and rows of |x_i(t) - mean_t x_i|^2 (each trial's row about its own mean):
   // the SST of the pooled VAF (see vaf.h).
@@ -41,7 +43,11 @@ struct GroupMeans {
 };
 
 // Group means of a valid trial set (validated here; throws as validate_trials).
-GroupMeans group_means(const TrialSet& trials);
+// group_weight: empty (every trial counts once), or one finite factor > 0 per group by which each
+// of the group's trials counts, as if repeated that many times: trial_count, within_sse and sst
+// become sums of weighted trials, the group mean cycles stay the plain means of the group's own
+// trials. Throws std::invalid_argument for a wrong size or a factor that is not finite and > 0.
+GroupMeans group_means(const TrialSet& trials, const std::vector<double>& group_weight = {});
 
 // Number of groups (max group + 1) of a valid trial set.
 int group_count(const TrialSet& trials);

@@ -161,7 +161,7 @@ const char* kind_name(int kind) {
 // Starts for `sources` on the coarse problem p, each refined by ALS, until the best is confirmed
 // (o.confirmations runs within o.agreement of it) or o.max_runs ran. With grow starts the search
 // for sources - 1 runs first (recursively) and its best, plus one source, is the first start.
-CoarseSearch search_coarse(const TrialSet& trials, const SpectralProblem& p, int k0, int sources,
+CoarseSearch search_coarse(const GroupMeans& data, const SpectralProblem& p, int k0, int sources,
                            const AnechoicOptions& o, const AlsSettings& als) {
   CoarseSearch out;
   const int rows = p.rows();
@@ -169,7 +169,7 @@ CoarseSearch search_coarse(const TrialSet& trials, const SpectralProblem& p, int
   std::vector<int> kinds;
   SpectralState fewer;
   if (o.grow_start && sources > 1) {
-    fewer = search_coarse(trials, p, k0, sources - 1, o, als).x;
+    fewer = search_coarse(data, p, k0, sources - 1, o, als).x;
     kinds.push_back(kGrowKind);
   }
   std::vector<SpectralState> randoms;
@@ -193,7 +193,7 @@ CoarseSearch search_coarse(const TrialSet& trials, const SpectralProblem& p, int
       joint.max_iterations = o.stagewise_iterations;
       return start_grow(p, fewer, joint);
     }
-    if (kind == kPcaKind) return start_from_model(p, pca_model(stacked_svd(trials), sources));
+    if (kind == kPcaKind) return start_from_model(p, pca_model(stacked_svd(data), sources));
     if (kind == kStagewiseKind) {
       AlsSettings joint = als;
       joint.max_iterations = o.stagewise_iterations;
@@ -244,7 +244,7 @@ CoarseSearch search_coarse(const TrialSet& trials, const SpectralProblem& p, int
 }  // namespace
 
 AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
-  const GroupMeans data = group_means(trials);
+  const GroupMeans data = group_means(trials, o.group_weight);
   const int rows = data.groups * data.dofs;
   if (o.sources < 1 || o.sources > rows) {
     throw std::invalid_argument("anechoic: sources must be in 1..DOF x groups");
@@ -287,7 +287,7 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   // The starts run on the whitened coarse band (see AnechoicOptions::whiten); their best is
   // mapped back (S(k) / f_k) and refined on the full, unweighted band below.
   const std::vector<double> f = whitening(p, o.whiten);
-  CoarseSearch coarse = search_coarse(trials, whitened(p, f), k0, o.sources, o, als);
+  CoarseSearch coarse = search_coarse(data, whitened(p, f), k0, o.sources, o, als);
   fit.start_kind = std::move(coarse.start_kind);
   fit.start_vaf = std::move(coarse.start_vaf);
   fit.final_vaf = std::move(coarse.final_vaf);
@@ -330,9 +330,10 @@ AnechoicFit fit_anechoic(const TrialSet& trials, const AnechoicOptions& o) {
   // refined on the full band is tried and taken if better.
   const bool use_pca = o.pca_start && o.sources <= std::min(rows, data.samples - 1);
   if (use_pca) {
-    const double pca_vaf = pca_training_vaf(trials, o.sources).back();
+    const StackedSvd svd = stacked_svd(data);
+    const double pca_vaf = pca_training_vaf(svd, o.sources).back();
     if (to_vaf(full, report.sse()) < pca_vaf) {
-      SpectralState y = start_from_model(full, pca_model(stacked_svd(trials), o.sources));
+      SpectralState y = start_from_model(full, pca_model(svd, o.sources));
       AlsReport r;
       refine(full, y, fine, r);
       if (r.sse() < report.sse()) {

@@ -105,12 +105,19 @@ struct AnechoicOptions {
   int reseat_every = 5;
   // Threads for the per-DOF delay searches (0: all cores); results do not depend on it.
   int threads = 0;
+  // Per-group weights of the least-squares fit (data/trial_set.h: group_means): empty, every
+  // trial counts once; else one finite factor > 0 per group by which each of its trials counts,
+  // as if repeated that many times (pipeline/learn_config.h: "style_balance"). The groups' means
+  // and their weights' least-squares fits given the sources and delays are unchanged by it; the
+  // shared sources and delays fit the groups in proportion to count x factor. training_vaf is
+  // then the weighted pooled VAF.
+  std::vector<double> group_weight;
   NmfOptions nmf;
 };
 
 struct AnechoicFit {
   MixtureModel model;
-  double training_vaf = 0.0;  // pooled VAF on the training trials (vaf.h)
+  double training_vaf = 0.0;  // pooled VAF on the training trials (vaf.h), group_weight'ed
   // Per start run, in order: its kind ("subspace", "grow", "random", "stagewise", "marginal",
   // "pca"), VAF before the ALS and after it.
   std::vector<std::string> start_kind;
@@ -132,7 +139,8 @@ struct AnechoicFit {
   int harmonics = 0;           // K, the band of the sources
 };
 
-// Fits the model. Throws std::invalid_argument for an invalid trial set (trial_set.h), or
+// Fits the model. Throws std::invalid_argument for an invalid trial set (trial_set.h) or
+// group_weight (trial_set.h: group_means), or
 // unless 1 <= sources <= DOF x groups, restarts >= 0 with at least one start,
 // 0 < energy_fraction <= 1, 0 <= max_harmonic (values above floor((T-1)/2) are clamped).
 // Deterministic: the same data, options and seed give a bitwise identical result, whatever the

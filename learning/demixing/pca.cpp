@@ -8,8 +8,12 @@
 namespace crowdsynth::learn {
 
 StackedSvd stacked_svd(const TrialSet& trials) {
+  return stacked_svd(group_means(trials));
+}
+
+StackedSvd stacked_svd(const GroupMeans& data) {
   StackedSvd out;
-  out.data = group_means(trials);
+  out.data = data;
   const GroupMeans& gm = out.data;
   const int d = gm.dofs;
   out.means.resize(d, gm.groups);
@@ -61,7 +65,10 @@ MixtureModel fit_pca(const TrialSet& trials, int n) {
 }
 
 std::vector<double> pca_training_vaf(const TrialSet& trials, int n_max) {
-  const StackedSvd svd = stacked_svd(trials);
+  return pca_training_vaf(stacked_svd(trials), n_max);
+}
+
+std::vector<double> pca_training_vaf(const StackedSvd& svd, int n_max) {
   pca_model(svd, n_max);  // validates n_max (cheap: n_max <= T)
   std::vector<double> out;
   const Eigen::Index r = svd.sigma.size();

@@ -26,6 +26,10 @@ struct StackedSvd {
 // Throws as group_means (trial_set.h).
 StackedSvd stacked_svd(const TrialSet& trials);
 
+// The same of group means already formed (e.g. with group weights: trial_set.h); n_g is then
+// the weighted count.
+StackedSvd stacked_svd(const GroupMeans& data);
+
 // Model from the first n singular triplets: sources sqrt(T) v_j (zero-mean, unit RMS, orthogonal),
 // weights u_j sigma_j / sqrt(T n_g), zero delays, signs and order by canonicalize_sources.
 // Throws std::invalid_argument unless 1 <= n <= min(rows, T - 1) (the centred data's largest
@@ -38,5 +42,8 @@ MixtureModel fit_pca(const TrialSet& trials, int n);
 // Training VAF (pooled, vaf.h) for n = 1 .. n_max from one SVD: element n-1 is the VAF of
 // fit_pca(trials, n). Non-decreasing in n. Throws as pca_model for n_max.
 std::vector<double> pca_training_vaf(const TrialSet& trials, int n_max);
+
+// The same from one SVD (the VAF of its group means, weighted where they are).
+std::vector<double> pca_training_vaf(const StackedSvd& svd, int n_max);
 
 }  // namespace crowdsynth::learn

@@ -1,8 +1,11 @@
 #include "pipeline/learn_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -116,6 +119,20 @@ AnechoicSearch parse_search(const json& j, const std::filesystem::path& src) {
 
 }  // namespace
 
+std::vector<double> style_balance_weights(const std::vector<int>& cycles, double balance) {
+  if (!(balance >= 0.0 && balance <= 1.0))
+    throw std::invalid_argument("style_balance_weights: balance must be in [0, 1]");
+  int most = 0;
+  for (int c : cycles) {
+    if (c <= 0) throw std::invalid_argument("style_balance_weights: a style without cycles");
+    most = std::max(most, c);
+  }
+  if (balance == 0.0) return {};
+  std::vector<double> out;
+  for (int c : cycles) out.push_back(std::pow(static_cast<double>(most) / c, balance));
+  return out;
+}
+
 bool valid_style_name(const std::string& name) {
   if (name.empty() || name.size() > kMaxStyleNameLength) return false;
   for (char ch : name) {
@@ -144,12 +161,14 @@ LearnConfig parse_learn_config(const std::string& text, const std::filesystem::p
                                const std::filesystem::path& mocap_dir) {
   const json j = parse_json_input(text, path.string());
   if (!j.is_object()) fail(path, "(top level)", "must be an object");
-  check_fields(j, {"samples_per_cycle", "sources", "styles", "search", "comment"}, path, "");
+  check_fields(j, {"samples_per_cycle", "sources", "style_balance", "styles", "search", "comment"},
+               path, "");
 
   LearnConfig c;
   c.source = path;
   c.samples_per_cycle = get_int(j, "samples_per_cycle", 64, 16, 1024, path);
   c.sources = get_int(j, "sources", 3, 1, 16, path);
+  c.style_balance = get_number(j, "style_balance", 0.0, 0.0, 1.0, path, "");
   if (j.contains("search")) c.search = parse_search(j["search"], path);
   const json& styles = member(j, "styles", path, "");
   if (!styles.is_array() || styles.empty()) fail(path, "styles", "must be a non-empty array");

@@ -4,6 +4,7 @@
 //     "comment": "...",                 // optional, ignored
 //     "samples_per_cycle": 64,          // T, integer 16..1024 (default 64)
 //     "sources": 3,                     // n of the model file, integer 1..16 (default 3)
+//     "style_balance": 0,               // b, number in [0, 1] (default 0), see below
 //     "styles": [                       // non-empty
 //       { "name": "straight",           // [A-Za-z0-9_.-], 1..64 characters, unique
 //         "comment": "...",             // optional
@@ -16,6 +17,10 @@
 // "search" sets the demixing's global search (demixing/anechoic.h: AnechoicOptions, and
 // docs/learner.md); its defaults are the measured good ones. `crowdsynth learn --seed` overrides
 // "seed".
+// "style_balance" weights the styles in the anechoic fit: each training cycle of a style with c
+// cycles counts (most / c)^b times, most the largest style's count (b = 0: every cycle once, so
+// the styles weigh as their cycle counts; b = 1: every style weighs the same). The style mean
+// cycles and each style's weights stay the style's own (demixing/anechoic.h: group_weight).
 // "file" is relative to the mocap folder (--mocap, $CROWDSYNTH_MOCAP_DIR or ../shared/mocap) and
 // names an existing file; no file may be listed twice. "map" is either a name, meaning
 // <config folder>/joint_maps/<map>.json, or a path to a map file (it contains a '/' or ends in
@@ -58,6 +63,7 @@ struct LearnConfig {
   std::filesystem::path source;  // the config file
   int samples_per_cycle = 64;
   int sources = 3;
+  double style_balance = 0.0;  // b of "style_balance", in [0, 1]
   std::vector<LearnStyle> styles;
   AnechoicSearch search;
 
@@ -79,6 +85,12 @@ LearnConfig load_learn_config(const std::filesystem::path& path,
 // and more sources than the fit can have (config.sources > learned DOFs x styles) is an
 // InputError naming "sources".
 MocapDataset build_training_dataset(const LearnConfig& config, const MocapDatasetOptions& options);
+
+// The anechoic fit's group weights for "style_balance" b (AnechoicOptions::group_weight):
+// element g is (most / cycles[g])^b, most the largest count; empty when b == 0 (every cycle
+// counts once, bitwise the unweighted fit). Throws std::invalid_argument unless every count is
+// > 0 and 0 <= b <= 1.
+std::vector<double> style_balance_weights(const std::vector<int>& cycles, double balance);
 
 // Whether `name` is a valid style name: 1..64 characters of [A-Za-z0-9_.-].
 bool valid_style_name(const std::string& name);

@@ -10,6 +10,7 @@
 #include "anim/synergy_model.h"
 #include "data/canonical_skeleton.h"
 #include "demixing/anechoic.h"
+#include "demixing/mixture_model.h"
 #include "io/model_file.h"
 #include "pipeline/learn_config.h"
 #include "primitives/lut_bake.h"
@@ -116,7 +117,21 @@ void run_learn_pipeline(const LearnRun& o) {
 
   AnechoicOptions aopt = config.search.options;
   aopt.sources = config.sources;
+  std::vector<int> cycles;
+  for (const StyleReport& s : data.report.styles) cycles.push_back(s.cycles);
+  aopt.group_weight = style_balance_weights(cycles, config.style_balance);
+  if (!aopt.group_weight.empty()) {
+    std::fprintf(stderr, "learn: style_balance %g: each cycle counts", config.style_balance);
+    for (size_t s = 0; s < cycles.size(); ++s)
+      std::fprintf(stderr, "%s %s %.2fx", s ? "," : "", data.report.styles[s].name.c_str(),
+                   aopt.group_weight[s]);
+    std::fprintf(stderr, "\n");
+  }
   AnechoicFit fit = fit_anechoic(data.trials, aopt);
+  // A style-balanced fit's own VAF is the weighted one; the model's is every cycle once, as
+  // without balance (so runs compare), and that is the one the report and provenance keep.
+  const double weighted_vaf = fit.training_vaf;
+  if (!aopt.group_weight.empty()) fit.training_vaf = model_vaf(fit.model, data.trials);
   // The training VAF is pooled over every cycle (each around its own DOF means), and the model
   // gives each style one cycle: the cycle-to-cycle scatter within a style counts as error, so
   // the style mean cycles themselves bound it (the "ceiling").
@@ -127,6 +142,9 @@ void run_learn_pipeline(const LearnRun& o) {
                "cycles themselves: %.4f) after %d iterations (%.1f s)\n",
                config.sources, fit.training_vaf, data.trials.size(), ceiling, fit.iterations,
                elapsed());
+  if (!aopt.group_weight.empty())
+    std::fprintf(stderr, "learn: the style-balanced training VAF (weighted cycles): %.4f\n",
+                 weighted_vaf);
   const double fit_seconds = elapsed() - data_seconds;
 
   nlohmann::json prov;
@@ -134,6 +152,7 @@ void run_learn_pipeline(const LearnRun& o) {
   prov["sources"] = config.sources;
   prov["samples_per_cycle"] = config.samples_per_cycle;
   prov["training_vaf"] = fit.training_vaf;
+  prov["style_balance"] = config.style_balance;
   for (const StyleReport& s : data.report.styles) {
     nlohmann::json js;
     js["name"] = s.name;

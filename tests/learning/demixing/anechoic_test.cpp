@@ -337,5 +337,39 @@ TEST(Anechoic, BadOptionsThrow) {
   EXPECT_THROW(fit_anechoic({}, AnechoicOptions{}), std::invalid_argument);
 }
 
+// Group weights: an integer weight fits as the repeated trials do, and a larger weight makes the
+// shared sources fit that group better. Two sources for three planted ones, so the fit must
+// trade the groups off.
+TEST(Anechoic, GroupWeightActsAsRepeatedTrials) {
+  test::SyntheticSpec spec = base_spec();
+  spec.noise = 0.05;
+  const test::Synthetic s = test::make_synthetic(spec);
+  AnechoicOptions o;
+  o.sources = 2;
+  const AnechoicFit plain = fit_anechoic(s.trials, o);
+  TrialSet repeated = s.trials;
+  for (const Trial& t : s.trials)
+    if (t.group == 0)
+      for (int r = 0; r < 7; ++r) repeated.push_back(t);
+  const AnechoicFit copies = fit_anechoic(repeated, o);
+  o.group_weight = {8.0, 1.0, 1.0};
+  const AnechoicFit weighted = fit_anechoic(s.trials, o);
+  EXPECT_NEAR(weighted.training_vaf, copies.training_vaf, 1e-6);
+  EXPECT_NEAR(model_vaf(weighted.model, repeated), copies.training_vaf, 1e-6);
+  TrialSet group0;
+  for (const Trial& t : s.trials)
+    if (t.group == 0) group0.push_back(t);
+  const auto group0_vaf = [&](const AnechoicFit& f) {
+    std::vector<Eigen::MatrixXd> x;
+    for (std::size_t r = 0; r < group0.size(); ++r) x.push_back(reconstruct(f.model, 0));
+    return vaf(group0, x);
+  };
+  EXPECT_GT(group0_vaf(weighted), group0_vaf(plain) + 1e-3);
+  // The unweighted pooled VAF is what the weighting gives up.
+  EXPECT_LT(model_vaf(weighted.model, s.trials), plain.training_vaf);
+  o.group_weight = {1.0, 1.0};
+  EXPECT_THROW(fit_anechoic(s.trials, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace crowdsynth::learn

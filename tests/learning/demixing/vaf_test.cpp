@@ -98,5 +98,25 @@ TEST(TrialSet, GroupMeansAndScatter) {
   EXPECT_NEAR(gm.within_sse, (a - m0).squaredNorm() + (c - m0).squaredNorm(), 1e-12);
 }
 
+// A group weight counts each of the group's trials as if repeated: the means stay the group's
+// own, counts and sums of squares scale.
+TEST(TrialSet, GroupWeightsCountTrialsAsRepeated) {
+  const Eigen::MatrixXd a = ramp(2, 8, 1.0), b = ramp(2, 8, 3.0), c = ramp(2, 8, -1.0);
+  const GroupMeans w = group_means({Trial{a, 0}, Trial{b, 1}, Trial{c, 0}}, {1.0, 3.0});
+  const GroupMeans r =
+      group_means({Trial{a, 0}, Trial{b, 1}, Trial{c, 0}, Trial{b, 1}, Trial{b, 1}});
+  EXPECT_DOUBLE_EQ(w.trial_count[0], 2.0);
+  EXPECT_DOUBLE_EQ(w.trial_count[1], 3.0);
+  EXPECT_LT((w.cycles - r.cycles).norm(), 1e-14);
+  EXPECT_NEAR(w.within_sse, r.within_sse, 1e-12);
+  EXPECT_NEAR(w.sst, r.sst, 1e-12);
+  const GroupMeans half = group_means({Trial{a, 0}, Trial{b, 1}, Trial{c, 0}}, {0.5, 1.0});
+  EXPECT_DOUBLE_EQ(half.trial_count[0], 1.0);
+  EXPECT_LT((half.cycles.topRows(2) - 0.5 * (a + c)).norm(), 1e-14);
+  EXPECT_THROW(group_means({Trial{a, 0}, Trial{b, 1}}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(group_means({Trial{a, 0}, Trial{b, 1}}, {1.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(group_means({Trial{a, 0}, Trial{b, 1}}, {1.0, std::nan("")}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace crowdsynth::learn

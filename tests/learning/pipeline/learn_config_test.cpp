@@ -1,8 +1,11 @@
 // The learner configuration reader: a valid config resolves its clips and maps; bad configs are
 // one InputError naming the config file and the field (found by tests/fuzz/fuzz_learn_config).
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -129,6 +132,42 @@ TEST(LearnConfig, BadSearchSettingsNameTheirField) {
   expect(R"({"subspace_starts": -1})", "search.subspace_starts: -1 is outside 0..256");
   expect(R"({"seed": -1})", "search.seed: must be a non-negative integer");
   expect(R"({"seed": 1.5})", "search.seed: must be a non-negative integer");
+}
+
+TEST(LearnConfig, StyleBalanceIsReadAndRangeChecked) {
+  const std::filesystem::path dir = config_folder();
+  const auto balance = [&](const std::string& field) {
+    return parse_learn_config(std::string("{") + field + kStyles + "}", dir / "config.json",
+                              dir / "mocap")
+        .style_balance;
+  };
+  EXPECT_EQ(balance(""), 0.0);
+  EXPECT_EQ(balance(R"("style_balance": 0.5, )"), 0.5);
+  EXPECT_EQ(balance(R"("style_balance": 1, )"), 1.0);
+  const auto expect = [](const std::string& value, const std::string& what) {
+    const std::string e =
+        error_of(std::string(R"({"style_balance": )") + value + ", " + kStyles + "}");
+    EXPECT_NE(e.find("config.json: style_balance: " + what), std::string::npos)
+        << value << " -> " << e;
+  };
+  expect("1.5", "must be a number in [0.0, 1.0], got 1.5");
+  expect("-0.25", "must be a number in [0.0, 1.0], got -0.25");
+  expect("true", "must be a number in [0.0, 1.0], got true");
+  expect(R"("half")", "must be a number in [0.0, 1.0]");
+}
+
+TEST(LearnConfig, StyleBalanceWeightsEachCycleByTheLargestStylesCount) {
+  EXPECT_TRUE(style_balance_weights({67, 6, 2}, 0.0).empty());
+  const std::vector<double> one = style_balance_weights({67, 6, 2}, 1.0);
+  ASSERT_EQ(one.size(), 3u);
+  EXPECT_DOUBLE_EQ(one[0], 1.0);
+  EXPECT_DOUBLE_EQ(one[1] * 6, 67.0);  // every style weighs 67 cycles
+  EXPECT_DOUBLE_EQ(one[2] * 2, 67.0);
+  const std::vector<double> half = style_balance_weights({67, 6, 2}, 0.5);
+  EXPECT_DOUBLE_EQ(half[0], 1.0);
+  EXPECT_NEAR(half[2], std::sqrt(33.5), 1e-12);
+  EXPECT_THROW(style_balance_weights({67, 0}, 0.5), std::invalid_argument);
+  EXPECT_THROW(style_balance_weights({67, 6}, 1.5), std::invalid_argument);
 }
 
 }  // namespace
