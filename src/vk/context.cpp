@@ -178,7 +178,14 @@ ContextOptions options_from_environment(ContextOptions base) {
   return base;
 }
 
+#ifdef CROWDSYNTH_ASAN
+static void keep_vulkan_libraries_mapped();
+#endif
+
 std::vector<DeviceInfo> list_devices() {
+#ifdef CROWDSYNTH_ASAN
+  keep_vulkan_libraries_mapped();  // `info` too: a layer the environment enables is unloaded with the instance
+#endif
   VkInstance instance = create_instance(false, false, false);
   std::vector<DeviceInfo> out;
   for (VkPhysicalDevice pd : physical_devices(instance)) out.push_back(describe(pd));
