@@ -250,9 +250,9 @@ void CpuCrowdAnimation::pose_character(int c) {
     if (control.plant[f].weight > 0.0f)
       plant_foot(legs_[f], below_[f], body_unscaled_ground(control, body, control.plant[f].target),
                  control.plant[f].weight, world);
-  // Every foot's ground contact (the sole's heel and toe kept out of the floor)
-  // and an unplanted foot's swing clearance, their floors the type's: a planted ankle's height
-  // plus the ball's, tip's and heel's rest offsets.
+  // Every foot's ground contact (the sole's heel and toe kept out of the floor) and an unplanted
+  // foot's swing clearance, whose floors are the type's: a planted ankle's height plus the ball's
+  // and tip's rest offsets.
   const float ankle_floor = type.root_height_scale * rule_.ankle_height + type.root_height_offset;
   for (int f = 0; f < 2; ++f) {
     FootGround g;  // a skeleton without a ball still has its heel held (as anim_fk.comp does)

@@ -1,6 +1,5 @@
 #include "anim/crowd_bodies.h"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -61,12 +60,8 @@ CrowdBodies uniform_bodies(const Skeleton& canonical, std::span<const glm::mat4>
 
 BodyType mesh_body_type(const Skeleton& canonical, const SkinnedMesh& mesh) {
   BodyType t{canonical, mesh.inverse_bind, 1.0f, 0.0f};
-  std::vector<glm::mat4> world(size_t(canonical.joint_count()));
-  rest_pose(canonical, world);
-  std::vector<glm::vec3> rest;
-  for (const glm::mat4& m : world) rest.emplace_back(m[3]);
-  const std::vector<glm::mat3> identity(world.size(), glm::mat3(1.0f));
-  const SoleEnds soles = fit_sole_points(canonical, rest, identity, mesh);
+  const std::vector<glm::mat3> identity(size_t(canonical.joint_count()), glm::mat3(1.0f));
+  const SoleEnds soles = fit_sole_points(canonical, rest_positions(canonical), identity, mesh);
   t.heel = soles.heel;
   t.toe = soles.toe;
   return t;

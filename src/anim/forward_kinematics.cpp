@@ -48,4 +48,12 @@ void rest_pose(const Skeleton& skeleton, std::span<glm::mat4> world) {
   }
 }
 
+std::vector<glm::vec3> rest_positions(const Skeleton& skeleton) {
+  std::vector<glm::mat4> world(skeleton.parents.size());
+  rest_pose(skeleton, world);
+  std::vector<glm::vec3> out;
+  for (const glm::mat4& m : world) out.emplace_back(m[3]);
+  return out;
+}
+
 }  // namespace crowdsynth

@@ -2,6 +2,7 @@
 // Forward kinematics on the CPU: local joint transforms -> world joint matrices. This is the
 // reference the GPU FK pass is tested against.
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -20,5 +21,7 @@ void forward_kinematics(const Skeleton& skeleton, std::span<const glm::quat> loc
 
 // Rest pose world matrices (all rotations identity, translations = offsets).
 void rest_pose(const Skeleton& skeleton, std::span<glm::mat4> world);
+// The joints' rest positions (the translations of rest_pose).
+std::vector<glm::vec3> rest_positions(const Skeleton& skeleton);
 
 }  // namespace crowdsynth

@@ -85,8 +85,8 @@ struct FootGround {
 // leg lifts the ankle (two-bone IK as plant_foot, the joints in `below` = joints_below(ankle)
 // moving with it) by the larger of: the most that the sole's heel or toe (g.heel, g.toe: the
 // ends of the mesh's sole, anim/retarget.h: fit_sole_points) is below the ground, y = 0 (a toe
-// pushing off down into the floor or a heel landing into it: the humanoid's shoe front went 2 cm
-// into it, the Knight's boot, 21 cm ankle to toe on legs 0.32x the humanoid's, 6.5 cm, planted or
+// pushing off down into the floor or a heel landing into it: the humanoid's shoe front went up to
+// 4 cm into it, the Knight's boot, 21 cm ankle to toe on legs 0.32x the humanoid's, 6.5 cm, planted or
 // not), and `weight` of the way from the ankle's height above g.ankle_floor to soft_clearance of
 // it (a heel skimming the floor). Then, for weight > 0, the ankle and the joints below it turn
 // about the foot's lateral axis through the ankle by the largest toe_lift of g.points over

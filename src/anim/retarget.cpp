@@ -48,14 +48,6 @@ bool is_ancestor(const Skeleton& s, int above, int joint) {
   return false;
 }
 
-std::vector<glm::vec3> rest_positions(const Skeleton& s) {
-  std::vector<glm::mat4> world(s.joint_count());
-  rest_pose(s, world);
-  std::vector<glm::vec3> out;
-  for (const glm::mat4& m : world) out.emplace_back(m[3]);
-  return out;
-}
-
 // A(c) per canonical joint, parents first: single-child chains align their bone (a foot only
 // turns about the vertical), leaves inherit.
 std::vector<glm::mat3> align_bones(const Skeleton& canonical, const std::vector<glm::vec3>& rc,

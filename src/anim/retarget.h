@@ -81,7 +81,7 @@ struct SoleEnds {
 // foot pitches kSoleFitPitch toe down (the front corner of the sole's profile, what a foot
 // pushing off puts into the floor), the heel the one lowest when it pitches as far toe up (the
 // back corner, what a landing heel puts into it). The ground contact keeps both out of the floor
-// (anim/leg_ik.h: clear_foot): the humanoid's shoe front pushed off 2 cm into it, and the
+// (anim/leg_ik.h: clear_foot): the humanoid's shoe front pushed off up to 4 cm into it, and the
 // Knight's boot, 21 cm ankle to toe, 6.5 cm. `rest`: per canonical joint its rest position in the
 // mesh's frame (not finite: not bound, its foot skipped); `alignment`: per canonical joint the
 // turn from the mesh's rest frame to the canonical one (RetargetedBody::alignment; the identity

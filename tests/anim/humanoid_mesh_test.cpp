@@ -241,13 +241,6 @@ const Family kFamilies[] = {
     {"daz", daz_skeleton, false, "lShin", "lForeArm"},
 };
 
-std::vector<glm::vec3> rest_positions(const Skeleton& s) {
-  std::vector<glm::vec3> p(s.joint_count());
-  for (int j = 0; j < s.joint_count(); ++j)
-    p[j] = (s.parents[j] >= 0 ? p[s.parents[j]] : glm::vec3(0.0f)) + s.offsets[j];
-  return p;
-}
-
 bool finger_or_eye(const std::string& name) {
   std::string n;
   for (char c : name) n += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

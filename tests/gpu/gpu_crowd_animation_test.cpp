@@ -425,20 +425,28 @@ TEST_F(GpuCrowdAnimationTest, OneBodyTypeWithHeelsMatchesTheCpuTwin) {
   CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 300);
+  // The model's pose (the bare type, no sole ends) puts some of them into the floor.
+  const CpuCrowdAnimation probe(model_, inverse_bind_, crowd.controls, crowd.blends, crowd.phase);
   const size_t joints = size_t(model_.skeleton.joint_count());
+  int low = 0;
   for (int f = 0; f < 2; ++f) {
     const LegJoints leg = leg_or_none(model_.skeleton, f);
     const ToePoints toe = toe_points(model_.skeleton, leg);
-    const glm::vec2 h = bodies.types[0].heel[size_t(f)];
+    const glm::vec2 h = bodies.types[0].heel[size_t(f)], t = bodies.types[0].toe[size_t(f)];
     // World points: the joint's world matrix (skin times bind) applied to the point's offset.
-    const glm::vec4 tip = glm::inverse(inverse_bind_[size_t(toe.ball)]) *
-                          glm::vec4(bodies.types[0].skeleton.offsets[size_t(toe.tip)], 1.0f);
+    const glm::vec4 toe_at = glm::inverse(inverse_bind_[size_t(toe.ball)]) * glm::vec4(0.0f, t.x, t.y, 1.0f);
     const glm::vec4 heel = glm::inverse(inverse_bind_[size_t(leg.ankle)]) * glm::vec4(0.0f, h.x, h.y, 1.0f);
     for (size_t c = 0; c < crowd.controls.size(); ++c) {
-      EXPECT_GE(glm::dot(cpu.skin_matrices()[c * joints + size_t(toe.ball)].rows[1], tip), -1e-4f) << c;
-      EXPECT_GE(glm::dot(cpu.skin_matrices()[c * joints + size_t(leg.ankle)].rows[1], heel), -1e-4f) << c;
+      const glm::vec4& ball_row = cpu.skin_matrices()[c * joints + size_t(toe.ball)].rows[1];
+      const glm::vec4& ankle_row = cpu.skin_matrices()[c * joints + size_t(leg.ankle)].rows[1];
+      EXPECT_GE(glm::dot(ball_row, toe_at), -1e-4f) << c;
+      EXPECT_GE(glm::dot(ankle_row, heel), -1e-4f) << c;
+      low += glm::dot(probe.skin_matrices()[c * joints + size_t(toe.ball)].rows[1], toe_at) < -0.01f;
+      low += glm::dot(probe.skin_matrices()[c * joints + size_t(leg.ankle)].rows[1], heel) < -0.01f;
     }
   }
+  std::printf("toes and heels more than 1 cm into the floor in the model's pose: %d\n", low);
+  EXPECT_GT(low, 10);
 }
 
 TEST_F(GpuCrowdAnimationTest, CoupledOscillatorsMatchTheCpuTwin) {
