@@ -243,10 +243,10 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   EXPECT_EQ(c1[1], 1u);
   EXPECT_EQ(c2[2], 1u);
   EXPECT_EQ(c3[3], 1u);
-  // The reference for "a different pose": level 0 a quarter cycle later.
-  const double quarter = 0.3 + 0.25 * model_.styles[0].cycle_duration;
-  const auto [later, cl] = render_at(0.0f, 0.0f, 0.0f, quarter);
-  const auto [later3, cl3] = render_at(1e9f, 1e9f, 1e9f, quarter);
+  // The reference for "a different pose": level 0 half a cycle later (the other leg forward).
+  const double half = 0.3 + 0.5 * model_.styles[0].cycle_duration;
+  const auto [later, cl] = render_at(0.0f, 0.0f, 0.0f, half);
+  const auto [later3, cl3] = render_at(1e9f, 1e9f, 1e9f, half);
   const std::vector<bool> m0 = mask(lod0), m1 = mask(lod1), m2 = mask(lod2), m3 = mask(lod3), ml = mask(later),
                           ml3 = mask(later3);
   auto iou = [](const std::vector<bool>& a, const std::vector<bool>& b) {
@@ -278,7 +278,7 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   const int box1 = box_difference(m0, m1), box2 = box_difference(m0, m2), box3 = box_difference(m0, m3),
             box_later = box_difference(m0, ml);
   std::printf("vs level 0: level 1 IoU %.3f box %d px, level 2 IoU %.3f box %d px, level 3 IoU %.3f box %d px; "
-              "level 0 a quarter cycle later IoU %.3f box %d px, level 3 then IoU %.3f (%zu px)\n",
+              "level 0 half a cycle later IoU %.3f box %d px, level 3 then IoU %.3f (%zu px)\n",
               iou1, box1, iou2, box2, iou3, box3, iou_later, box_later, iou3_later, area);
   // Level 2 (84 triangles, meant for figures under 60 px) is coarse seen this close, but in the
   // same pose.
@@ -286,14 +286,15 @@ TEST_F(AnimatedCrowdTest, LevelsOfDetailShareThePose) {
   EXPECT_GT(iou2, 0.65);
   EXPECT_LE(box1, 3);
   EXPECT_LE(box2, 3);
-  // Measured with the learner 0.3 model (flat stance feet): box 6 px a quarter cycle later, 2 px
-  // at level 2 (IoU 0.710).
+  // Measured: half a cycle later box 14 px (IoU 0.492), level 2 in the same pose 3 px (IoU
+  // 0.706), with the learner 0.5 model; learner 0.3's 10 and 2 px. (A quarter cycle later gave
+  // only 5 px with learner 0.5: its arms and legs pass the same places.)
   EXPECT_GE(box_later, 2 * box2) << "the reference pose is not different enough to tell";
   EXPECT_LT(iou_later, iou1 - 0.1) << "the reference pose is not different enough to tell";
   // Level 3 (36 triangles, for figures under 24 px) keeps head, feet and the torso (one arm
-  // thins out): measured IoU 0.636 and a 10 px box here (the thinned arm swings forward in this
-  // pose of the learner 0.3 model), closer to level 0 in its own pose than level 3 a quarter
-  // cycle later is (IoU 0.590). Levels 2 and 3 change with any edit of the humanoid's shape
+  // thins out): measured IoU 0.637 and a 7 px box here (learner 0.3: 0.636 and 10 px, the
+  // thinned arm swinging forward in this pose), closer to level 0 in its own pose than level 3
+  // half a cycle later is (IoU 0.430). Levels 2 and 3 change with any edit of the humanoid's shape
   // (docs/characters.md, "The procedural humanoid's hips").
   EXPECT_GT(iou3, 0.5);
   EXPECT_LE(box3, 12);
