@@ -39,6 +39,9 @@ constexpr double kWeightWindow = 0.1;       // seconds
 // this long once it is let go (the toe-off), so the foot turns back to the model's heading
 // smoothly.
 constexpr double kHeadingRelease = 0.2;    // seconds
+// Step 3a: a sole lower than this is lifted towards the ground on a quadratic (below -kFloorBlend
+// fully onto it; at 0, 1.25 mm up), so the lift's slope has no kink.
+constexpr float kFloorBlend = 0.005f;  // metres
 
 // Frames per gait cycle: twice the mean number of frames between the first and the last plant
 // switch per step (a fraction: the oscillators' cycle is not a whole number of frames); 0 when
@@ -362,11 +365,40 @@ void clearance_weights(const SkinnedMesh& mesh, const SolePoints& soles, const S
   }
 }
 
-// Step 3: each fast foot that is not planted turned toe up, and lifted by its leg where that
-// is not enough, so that the humanoid's sole stays above the soft floor (the ankle's position
-// and the other joints stay where the lift is not needed).
-void clear_swinging_feet(const LegJoints (&legs)[2], SynthesizedWalk& walk, WalkPoser& poser,
-                         const std::vector<int8_t>& planted) {
+// Step 3a: every foot whose sole is below the ground, y = 0, lifted by its leg until its lowest
+// sole vertex is on it (the foot's orientation kept): a planted foot pushing off toe down into
+// the floor, or a flat one the model puts a few millimetres low. The scenes' ground contact does
+// the same with the sole's fitted heel and toe (leg_ik.h: clear_foot). Returns whether any foot
+// moved.
+bool lift_feet_to_the_ground(const LegJoints (&legs)[2], const SkinnedMesh& mesh, const SolePoints& soles,
+                             size_t f, SynthesizedWalk& walk, WalkPoser& poser, std::vector<glm::vec3> (&points)[2]) {
+  const size_t joints = size_t(poser.sk.joint_count());
+  const std::span<glm::quat> rotations(walk.local_rotations.data() + f * joints, joints);
+  bool moved = false;
+  for (int k = 0; k < 2; ++k) {
+    posed_sole(mesh, soles, k, poser.world, points[k]);
+    float low = INFINITY;
+    for (const glm::vec3& p : points[k]) low = std::min(low, p.y);
+    // A soft floor, as max(low, 0) but with a continuous slope (a kink would jerk the knee).
+    const float b = kFloorBlend;
+    if (!(low < b)) continue;
+    const float lift = (low > -b ? (low + b) * (low + b) / (4.0f * b) : 0.0f) - low;
+    const glm::vec3 ankle(poser.world[size_t(legs[k].ankle)][3]);
+    solve_leg_ik(poser.sk, legs[k], poser.world, ankle + glm::vec3(0.0f, lift, 0.0f), rotations);
+    poser.pose(f, walk.root_positions[f]);
+    moved = true;
+  }
+  if (moved)
+    for (int k = 0; k < 2; ++k) posed_sole(mesh, soles, k, poser.world, points[k]);
+  return moved;
+}
+
+// Step 3: every foot kept out of the ground (3a); then each fast foot that is not planted
+// turned toe up, and lifted by its leg where that is not enough, so that the humanoid's sole
+// stays above the soft floor (the ankle's position and the other joints stay where the lift is
+// not needed).
+void clear_feet(const LegJoints (&legs)[2], SynthesizedWalk& walk, WalkPoser& poser,
+                const std::vector<int8_t>& planted) {
   const Skeleton& sk = poser.sk;
   const size_t joints = size_t(sk.joint_count());
   const SkinnedMesh mesh = make_humanoid_mesh(sk);
@@ -376,9 +408,9 @@ void clear_swinging_feet(const LegJoints (&legs)[2], SynthesizedWalk& walk, Walk
   clearance_weights(mesh, soles, walk, poser, planted, weight);
   std::vector<glm::vec3> points[2];
   for (size_t f = 0; f < size_t(walk.frame_count); ++f) {
-    if (weight[0][f] <= 0.0f && weight[1][f] <= 0.0f) continue;
     poser.pose(f, walk.root_positions[f]);
-    for (int k = 0; k < 2; ++k) posed_sole(mesh, soles, k, world, points[k]);
+    lift_feet_to_the_ground(legs, mesh, soles, f, walk, poser, points);
+    if (weight[0][f] <= 0.0f && weight[1][f] <= 0.0f) continue;
     const std::span<glm::quat> rotations(walk.local_rotations.data() + f * joints, joints);
     for (int k = 0; k < 2; ++k) {
       if (weight[k][f] <= 0.0f) continue;
@@ -423,7 +455,7 @@ void plant_walk_feet(const SynergyModel& model, SynthesizedWalk& walk) {
   if (cycle < 2.0) return;
   smooth_root_turn_legs(legs, walk, poser, anchored, planted, cycle);
   hold_planted_headings(legs, walk, poser, planted);
-  clear_swinging_feet(legs, walk, poser, planted);
+  clear_feet(legs, walk, poser, planted);
 }
 
 }  // namespace crowdsynth

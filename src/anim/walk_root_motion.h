@@ -30,7 +30,10 @@ namespace crowdsynth {
 // 3. A planted foot keeps the heading (yaw of ankle -> toe joint) of its first planted frame: a
 //    turning pelvis no longer turns it about the held ankle; the correction fades out over 0.2 s
 //    after the foot is let go.
-// 4. A foot that is not planted and whose sole moves faster than 0.75 m/s (fully from 1.5 m/s)
+// 4. Every foot, planted or not, whose lowest sole vertex is below the ground is lifted by its
+//    leg onto it (a soft floor 5 mm wide, so the lift has no kink), the foot's orientation kept:
+//    a planted foot pushing off toe down went 1.5 cm into the floor. Then a foot that is not
+//    planted and whose sole moves faster than 0.75 m/s (fully from 1.5 m/s)
 //    is turned toe up about its ankle, and lifted by its leg where that is not enough, so that
 //    the procedural humanoid's lowest sole vertex stays 1.5 cm above the ground (the model's CMU
 //    styles brought the landing foot down toe first while it still swung forwards).

@@ -107,32 +107,41 @@ TEST(WalkRootMotion, PlantedAnkleStaysAndTheWalkCoversItsDistance) {
   }
 }
 
-// A swinging foot clears the ground: in every style, wherever the toe point moves faster than
-// 2.5 m/s (a foot in full swing), the humanoid's lowest sole vertex is at least 1 cm up. The model's
-// CMU styles bring the landing foot down toe first (straight: 3 mm over the floor at 4 m/s) and
-// brisk's heel skims the floor before it lands; the exports lift them (walk_root_motion.h, step 3).
-TEST(WalkRootMotion, SwingingFeetClearTheGround) {
-  const SynergyModel& m = model();
+// Calls fn(frame, soles) for every frame of `walk`, its humanoid's sole points skinned.
+template <class Fn>
+void for_each_sole_sample(const SynergyModel& m, const SynthesizedWalk& walk, Fn&& fn) {
   const Skeleton& sk = m.skeleton;
   const SkinnedMesh mesh = make_humanoid_mesh(sk);
   const SolePoints soles = make_sole_points(mesh, sk);
-  const double dt = 1.0 / 30.0;
   const size_t joints = size_t(sk.joint_count());
+  std::vector<glm::vec3> translations = sk.offsets;
+  std::vector<glm::mat4> world(joints);
+  std::vector<gpu::SkinMatrix> skin(joints);
+  SoleSample s;
+  for (int f = 0; f < walk.frame_count; ++f) {
+    translations[0] = walk.root_positions[size_t(f)];
+    forward_kinematics(sk, std::span<const glm::quat>(walk.local_rotations).subspan(size_t(f) * joints, joints),
+                       translations, glm::mat4(1.0f), world);
+    for (size_t j = 0; j < joints; ++j) skin[j] = to_skin_matrix(world[j] * mesh.inverse_bind[j]);
+    skin_sole_points(soles, skin, s);
+    fn(f, s);
+  }
+}
+
+// A swinging foot clears the ground: in every style, wherever the toe point moves faster than
+// 2.5 m/s (a foot in full swing), the humanoid's lowest sole vertex is at least 1 cm up. The model's
+// CMU styles bring the landing foot down toe first (straight: 3 mm over the floor at 4 m/s) and
+// brisk's heel skims the floor before it lands; the exports lift them (walk_root_motion.h, step 4).
+TEST(WalkRootMotion, SwingingFeetClearTheGround) {
+  const SynergyModel& m = model();
+  const double dt = 1.0 / 30.0;
   for (const SynergyStyle& st : m.styles) {
     SynthesizedWalk walk = synthesize_walk(m, one_hot(st.name.c_str()), 600, dt, SynergyCrowd::Drive::Oscillators);
     plant_walk_feet(m, walk);
-    std::vector<glm::vec3> translations = sk.offsets;
-    std::vector<glm::mat4> world(joints);
-    std::vector<gpu::SkinMatrix> skin(joints);
-    SoleSample prev, s;
+    SoleSample prev;
     float lowest_fast = INFINITY;
     int fast = 0;
-    for (int f = 0; f < walk.frame_count; ++f) {
-      translations[0] = walk.root_positions[size_t(f)];
-      forward_kinematics(sk, std::span<const glm::quat>(walk.local_rotations).subspan(size_t(f) * joints, joints),
-                         translations, glm::mat4(1.0f), world);
-      for (size_t j = 0; j < joints; ++j) skin[j] = to_skin_matrix(world[j] * mesh.inverse_bind[j]);
-      skin_sole_points(soles, skin, s);
+    for_each_sole_sample(m, walk, [&](int f, const SoleSample& s) {
       for (int k = 0; f > 0 && k < 2; ++k) {
         const float speed = glm::length(glm::vec2(s.toe[k].x - prev.toe[k].x, s.toe[k].z - prev.toe[k].z)) / float(dt);
         if (speed <= 2.5f) continue;
@@ -140,9 +149,24 @@ TEST(WalkRootMotion, SwingingFeetClearTheGround) {
         lowest_fast = std::min(lowest_fast, s.lowest[k]);
       }
       prev = s;
-    }
+    });
     EXPECT_GT(fast, 100) << st.name;
     EXPECT_GE(lowest_fast, 0.01f) << st.name;
+  }
+}
+
+// No foot goes into the ground, planted or not: the humanoid's lowest sole vertex stays above
+// -1 mm on every frame of every style (walk_root_motion.h, step 4). Measured without that step
+// (learner 0.5 model): 6 of 7 styles fail, down to -0.5..-2.3 cm (veer_right's stance sole -1.5 cm:
+// a planted foot pushing off toe down into the floor); with it -0.0 cm.
+TEST(WalkRootMotion, NoFootGoesIntoTheGround) {
+  const SynergyModel& m = model();
+  for (const SynergyStyle& st : m.styles) {
+    SynthesizedWalk walk = synthesize_walk(m, one_hot(st.name.c_str()), 600, 1.0 / 30.0, SynergyCrowd::Drive::Oscillators);
+    plant_walk_feet(m, walk);
+    float lowest = INFINITY;
+    for_each_sole_sample(m, walk, [&](int, const SoleSample& s) { lowest = std::min({lowest, s.lowest[0], s.lowest[1]}); });
+    EXPECT_GE(lowest, -0.001f) << st.name;
   }
 }
 
