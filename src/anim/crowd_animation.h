@@ -41,7 +41,7 @@ namespace crowdsynth {
 struct FootPlant {
   glm::vec2 target{0.0f};  // world (x, z), metres
   float weight = 0.0f;     // in [0, 1]
-  float clear = 0.0f;      // in [0, 1]; 0 while weight > 0
+  float clear = 0.0f;      // in [0, 1]; 0 while weight is 1 (above 0 while a plant is let go)
 };
 
 struct CharacterControl {

@@ -94,15 +94,16 @@ void capture_record_frame(GpuSceneRun& run, double t, CrowdStateFrame& frame) {
   GpuCrowdAnimation::Snapshot snap = a.snapshot();
   std::span<CharacterControl> controls = a.controls();
   frame.gait.resize(controls.size());
-  frame.plants.resize(6 * controls.size());
+  frame.plants.resize(8 * controls.size());
   for (size_t c = 0; c < controls.size(); ++c) {
     frame.controls[c] = glm::vec4(controls[c].position, controls[c].heading, controls[c].cadence_hz);
     frame.gait[c] = controls[c].gait;
     for (size_t f = 0; f < 2; ++f) {
       const FootPlant& p = controls[c].plant[f];
-      frame.plants[6 * c + 3 * f] = p.target.x;
-      frame.plants[6 * c + 3 * f + 1] = p.target.y;
-      frame.plants[6 * c + 3 * f + 2] = p.weight > 0.0f ? p.weight : -p.clear;  // crowd_state.h
+      frame.plants[8 * c + 4 * f] = p.target.x;
+      frame.plants[8 * c + 4 * f + 1] = p.target.y;
+      frame.plants[8 * c + 4 * f + 2] = p.weight;
+      frame.plants[8 * c + 4 * f + 3] = p.clear;
     }
   }
   frame.blends.assign(a.blends().begin(), a.blends().end());

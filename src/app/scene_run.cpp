@@ -265,8 +265,8 @@ void recorded_controls(const CrowdStateFrame& frame, std::span<CharacterControl>
     const glm::vec4 k = frame.controls[c];
     out[c] = CharacterControl{glm::vec2(k.x, k.y), k.z, k.w, frame.gait[c]};
     for (size_t f = 0; f < 2; ++f) {
-      const float* p = frame.plants.data() + 6 * c + 3 * f;
-      out[c].plant[f] = FootPlant{glm::vec2(p[0], p[1]), std::max(p[2], 0.0f), std::max(-p[2], 0.0f)};
+      const float* p = frame.plants.data() + 8 * c + 4 * f;
+      out[c].plant[f] = FootPlant{glm::vec2(p[0], p[1]), p[2], p[3]};
     }
   }
 }

@@ -148,23 +148,25 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
                            std::to_string(header_.frames));
   if (frame.controls.size() != n || frame.blends.size() != n * header_.styles ||
       frame.y.size() != n * header_.sources || frame.ydot.size() != n * header_.sources ||
-      (!frame.gait.empty() && frame.gait.size() != n) || (!frame.plants.empty() && frame.plants.size() != 6 * n))
+      (!frame.gait.empty() && frame.gait.size() != n) || (!frame.plants.empty() && frame.plants.size() != 8 * n))
     throw std::logic_error("state writer: frame sizes do not match the header");
   if (header_.version < 4)
     for (float g : frame.gait)
       if (g != 1.0f)
         throw std::logic_error("state writer: version " + std::to_string(header_.version) +
                                " cannot record a stride amplitude other than 1");
-  if (header_.version < 5)
-    for (size_t i = 2; i < frame.plants.size(); i += 3)
-      if (frame.plants[i] != 0.0f)
-        throw std::logic_error("state writer: version " + std::to_string(header_.version) +
-                               " cannot record a foot plant");
-  if (header_.version < 6)
-    for (size_t i = 2; i < frame.plants.size(); i += 3)
-      if (frame.plants[i] < 0.0f)
-        throw std::logic_error("state writer: version " + std::to_string(header_.version) +
-                               " cannot record a swing clearance");
+  for (size_t i = 0; i < frame.plants.size(); i += 4) {
+    const float weight = frame.plants[i + 2], clear = frame.plants[i + 3];
+    if (header_.version < 5 && weight != 0.0f)
+      throw std::logic_error("state writer: version " + std::to_string(header_.version) +
+                             " cannot record a foot plant");
+    if (header_.version < 6 && clear != 0.0f)
+      throw std::logic_error("state writer: version " + std::to_string(header_.version) +
+                             " cannot record a swing clearance");
+    if (header_.version < 7 && weight > 0.0f && clear > 0.0f)
+      throw std::logic_error("state writer: version " + std::to_string(header_.version) +
+                             " cannot record a swing clearance on a planted foot");
+  }
   float* r = scratch_.data();
   for (int k = 0; k < 3; ++k) r[k] = frame.camera_position[k];
   for (int k = 0; k < 3; ++k) r[3 + k] = frame.camera_target[k];
@@ -185,11 +187,17 @@ void CrowdStateWriter::add(const CrowdStateFrame& frame) {
       std::memcpy(r, frame.gait.data(), n * sizeof(float));
     r += n;
   }
-  if (header_.version >= 5) {
+  if (header_.version >= 7) {
     if (frame.plants.empty())
-      std::fill(r, r + 6 * n, 0.0f);
+      std::fill(r, r + 8 * n, 0.0f);
     else
-      std::memcpy(r, frame.plants.data(), 6 * n * sizeof(float));
+      std::memcpy(r, frame.plants.data(), 8 * n * sizeof(float));
+  } else if (header_.version >= 5) {  // 3 floats a foot, a negative weight the clearance
+    std::fill(r, r + 6 * n, 0.0f);
+    for (size_t i = 0; i < 2 * n && !frame.plants.empty(); ++i) {
+      const float* q = frame.plants.data() + 4 * i;
+      r[3 * i] = q[0], r[3 * i + 1] = q[1], r[3 * i + 2] = q[2] > 0.0f ? q[2] : -q[3];
+    }
   }
   check_frame(header_, scratch_.data(), added_, path_.string());
   out_.write(reinterpret_cast<const char*>(scratch_.data()),

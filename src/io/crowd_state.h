@@ -3,11 +3,11 @@
 // output frame, everything the GPU animation's mix + FK passes and the renderer need to draw that
 // frame without re-simulating it.
 //
-// File layout, version 6 (little-endian, no padding; every float is IEEE-754 binary32, the exact
+// File layout, version 7 (little-endian, no padding; every float is IEEE-754 binary32, the exact
 // value the GPU consumes, so nothing narrower would reproduce the frames bit for bit):
 //   offset  size  field
 //        0     8  magic "CSSTATE1" (the format family; the version field tells the layout)
-//        8     4  u32 version (6; versions 1 .. 5 are still read, see below)
+//        8     4  u32 version (7; versions 1 .. 6 are still read, see below)
 //       12     4  u32 header bytes (80)
 //       16     4  u32 characters        (1 .. 1,000,000)
 //       20     4  u32 styles            (1 .. 64, the model's styles)
@@ -34,16 +34,18 @@
 //                   characters x styles f32 blend weights (finite, >= 0)
 //                   characters x sources f32 oscillator y, then the same for y' (finite)
 //                   characters x f32 stride amplitude (CharacterControl::gait, in [0, 1])
-//                   characters x 6 f32 foot plants (CharacterControl::plant): left target x, z,
-//                                 weight, right target x, z, weight (targets finite, within
-//                                 +-1e6 m; weights in [-1, 1]: a weight w > 0 is the plant's
-//                                 FootPlant::weight, w < 0 the unplanted foot's swing clearance
-//                                 FootPlant::clear = -w, the two never both above 0)
+//                   characters x 8 f32 foot plants (CharacterControl::plant): left target x, z,
+//                                 weight, clearance, right target x, z, weight, clearance
+//                                 (targets finite, within +-1e6 m; FootPlant::weight and
+//                                 FootPlant::clear, each in [0, 1], both above 0 for a foot
+//                                 being let go)
 //                   u32 CRC-32 of the frame's floats
 // The file size must be exactly the sum of the parts. Frames have a fixed size, so a range render
 // seeks straight to its first frame; a damaged byte is refused naming the header, the preamble
-// (tints, character files, bodies) or the frame. Version 5 is the same with plant weights in
-// [0, 1] only (no swing clearance). Version 4 is the same without the foot plants
+// (tints, character files, bodies) or the frame. Version 6 is the same with 6 f32 foot plants
+// per character: left target x, z, weight, right target x, z, weight, weights in [-1, 1] (a
+// weight w > 0 the plant's, w < 0 the unplanted foot's clearance -w: never both above 0).
+// Version 5 is version 6 with plant weights in [0, 1] only (no swing clearance). Version 4 is the same without the foot plants
 // (no foot is planted: the roots of a version-4 file were anchored to the feet). Version 3 is
 // version 4 without the stride
 // amplitudes (every character walks at amplitude 1). Version 2 is the same without the checksums
@@ -61,7 +63,7 @@
 
 namespace crowdsynth {
 
-inline constexpr uint32_t kCrowdStateVersion = 6;
+inline constexpr uint32_t kCrowdStateVersion = 7;
 inline constexpr uint32_t kCrowdStateHeaderBytesV1 = 64;
 inline constexpr uint32_t kCrowdStateHeaderBytesV2 = 72;
 inline constexpr uint32_t kCrowdStateHeaderBytes = 80;
@@ -113,10 +115,10 @@ struct CrowdStateFrame {
   // characters: stride amplitudes (CharacterControl::gait); a writer takes empty as all 1, and a
   // version below 4 can only record 1; a reader of those versions gives all 1.
   std::vector<float> gait;
-  // characters x 6: left target x, z, weight, right target x, z, weight (CharacterControl::plant;
-  // a negative weight is -FootPlant::clear, see the layout); a writer takes empty as no plants, a
-  // version below 5 can only record weights 0 and version 5 none below 0; a reader of versions
-  // below 5 gives all 0.
+  // characters x 8: left target x, z, weight, clearance, right target x, z, weight, clearance
+  // (CharacterControl::plant); a writer takes empty as no plants, a version below 5 can only
+  // record weights and clearances 0, version 5 no clearance and version 6 no foot with both; a
+  // reader of versions below 5 gives all 0.
   std::vector<float> plants;
 };
 

@@ -26,7 +26,7 @@ std::string hex32(uint32_t v) {
 uint64_t floats_per_frame(const CrowdStateHeader& h) {
   return 7 + uint64_t(h.characters) *
                  (4 + uint64_t(h.styles) + 2 * uint64_t(h.sources) + (h.version >= 4 ? 1 : 0) +
-                  (h.version >= 5 ? 6 : 0));
+                  (h.version >= 7 ? 8 : h.version >= 5 ? 6 : 0));
 }
 
 void check_header(const CrowdStateHeader& h, const std::string& source) {
@@ -127,17 +127,20 @@ void check_frame(const CrowdStateHeader& h, const float* r, uint64_t f, const st
   }
   if (h.version >= 5) {
     const float* plants = osc + 2 * n * h.sources + n;
+    const size_t per_foot = h.version >= 7 ? 4 : 3;
     for (size_t c = 0; c < n; ++c)
       for (int f = 0; f < 2; ++f) {
-        const float* p = plants + 6 * c + 3 * size_t(f);
+        const float* p = plants + (2 * c + size_t(f)) * per_foot;
         const std::string who = where + "character " + std::to_string(c) + ": " + (f == 0 ? "left" : "right") +
                                 " foot plant ";
         for (int k = 0; k < 2; ++k)
           if (!std::isfinite(p[k]) || std::abs(p[k]) > kMaxStateCoordinate)
             throw InputError(who + "target " + fmt(p[k]) + " is not finite or beyond +-1e6 m");
-        const float low = h.version >= 6 ? -1.0f : 0.0f;
+        const float low = h.version == 6 ? -1.0f : 0.0f;
         if (!(p[2] >= low && p[2] <= 1.0f))
-          throw InputError(who + "weight " + fmt(p[2]) + (h.version >= 6 ? " is not in [-1, 1]" : " is not in [0, 1]"));
+          throw InputError(who + "weight " + fmt(p[2]) + (h.version == 6 ? " is not in [-1, 1]" : " is not in [0, 1]"));
+        if (h.version >= 7 && !(p[3] >= 0.0f && p[3] <= 1.0f))
+          throw InputError(who + "clearance " + fmt(p[3]) + " is not in [0, 1]");
       }
   }
 }

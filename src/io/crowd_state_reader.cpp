@@ -1,5 +1,6 @@
 #include "io/crowd_state.h"
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 
@@ -282,10 +283,17 @@ void CrowdStateReader::read_frame(uint64_t f, CrowdStateFrame& frame) {
   } else {
     frame.gait.assign(n, 1.0f);
   }
-  if (header_.version >= 5)
-    frame.plants.assign(r, r + 6 * n);
-  else
-    frame.plants.assign(6 * n, 0.0f);
+  if (header_.version >= 7) {
+    frame.plants.assign(r, r + 8 * n);
+  } else {
+    frame.plants.assign(8 * n, 0.0f);
+    if (header_.version >= 5)  // 3 floats a foot, a negative weight the clearance
+      for (size_t i = 0; i < 2 * n; ++i) {
+        const float* p = r + 3 * i;
+        float* q = frame.plants.data() + 4 * i;
+        q[0] = p[0], q[1] = p[1], q[2] = std::max(p[2], 0.0f), q[3] = std::max(-p[2], 0.0f);
+      }
+  }
 }
 
 }  // namespace crowdsynth

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Recorded bodies on the farm path: a scene whose groups wear glTF characters and/or sizes
-# (height_scale, height_jitter, width_jitter) is recorded (simulate --out, state format version 6),
+# (height_scale, height_jitter, width_jitter) is recorded (simulate --out, state format version 7),
 # rendered in one run from the recording, as 4 ranges in parallel (tools/farm/render-share) and
 # with a plain `render --scene`; every frame must be byte-identical across the three.
 # Usage: farm_bodies.sh CROWDSYNTH SCENE SCRATCH FRAMES [NEEDED_FILE]
@@ -13,9 +13,9 @@ command -v parallel >/dev/null || { echo "GNU parallel is not installed (tools/s
 rm -rf "$d"; mkdir -p "$d"
 size=(--width 160 --height 96 --samples 4)
 "$cli" simulate --scene "$scene" --out "$d/state.bin" --frames "$frames" --fps 30
-# Version 6 (u32 at offset 8): the file carries the bodies, checksums, stride amplitudes, foot plants
-# and swing clearances.
-test "$(od -An -tu4 -j8 -N4 "$d/state.bin" | tr -d ' ')" = 6
+# Version 7 (u32 at offset 8): the file carries the bodies, checksums, stride amplitudes, foot plants
+# and swing clearances (both on a foot being let go).
+test "$(od -An -tu4 -j8 -N4 "$d/state.bin" | tr -d ' ')" = 7
 "$cli" render --state "$d/state.bin" "${size[@]}" --out "$d/one"
 "$cli" render --scene "$scene" --frames "$frames" "${size[@]}" --out "$d/plain"
 export CROWDSYNTH=$cli

@@ -172,14 +172,17 @@ CrowdStateFrame test_frame(const CrowdStateHeader& h, uint64_t f) {
   // Stride amplitudes in [0.5, 1) with full mantissas, and one standing character.
   for (size_t c = 0; c < n; ++c) fr.gait.push_back(c == 2 ? 0.0f : std::bit_cast<float>(0x3f000000u + 977u * uint32_t(c + f)));
   // Foot plants from version 5 on: targets with full mantissas, weights in [0, 1) and one 1;
-  // from version 6 on, swing clearances (negative weights) on the right feet of characters 3, 4.
+  // from version 6 on, swing clearances on the right feet of characters 3, 4 (unplanted: weight
+  // 0); from version 7 on, character 4's right foot both planted and cleared (being let go).
   if (h.version >= 5)
     for (size_t c = 0; c < n; ++c)
       for (size_t k = 0; k < 2; ++k) {
         fr.plants.push_back(v(500 + 6 * c + 3 * k) * 3.0f);
         fr.plants.push_back(-v(501 + 6 * c + 3 * k));
         const float w = c == 1 && k == 0 ? 1.0f : 0.5f * v(502 + 6 * c + 3 * k);
-        fr.plants.push_back(h.version >= 6 && c >= 3 && k == 1 ? -w : w);
+        const bool cleared = h.version >= 6 && c >= 3 && k == 1, both = h.version >= 7 && c == 4 && k == 1;
+        fr.plants.push_back(cleared && !both ? 0.0f : w);
+        fr.plants.push_back(cleared ? 0.5f * v(503 + 6 * c + 3 * k) : 0.0f);
       }
   return fr;
 }
@@ -215,10 +218,10 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
   const uint64_t table = (12u + 28u) + (12u + 22u);
   EXPECT_EQ(std::filesystem::file_size(path),
             80u + 5u * 32u + table + 5u * 12u + 4u * crowd_state_frame_bytes(h));
-  EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u + 1u + 6u)) + 4u);  // + the CRC
+  EXPECT_EQ(crowd_state_frame_bytes(h), 4u * (7u + 5u * (4u + 7u + 6u + 1u + 8u)) + 4u);  // + the CRC
   CrowdStateReader r(path);
-  EXPECT_EQ(r.header().version, 6u);
-  EXPECT_EQ(kCrowdStateVersion, 6u);
+  EXPECT_EQ(r.header().version, 7u);
+  EXPECT_EQ(kCrowdStateVersion, 7u);
   EXPECT_EQ(r.header().joints, 19u);
   ASSERT_EQ(r.bodies().files.size(), 2u);
   for (size_t t = 0; t < 2; ++t) {
@@ -250,7 +253,26 @@ TEST(CrowdState, WriterAndReaderRoundTripEveryBit) {
     EXPECT_EQ(got.y, want.y);
     EXPECT_EQ(got.ydot, want.ydot);
     EXPECT_EQ(got.gait, want.gait);
-    ASSERT_EQ(want.plants.size(), 30u);
+    ASSERT_EQ(want.plants.size(), 40u);
+    EXPECT_EQ(got.plants, want.plants);
+  }
+  // Version 6 (3 floats a foot, a negative weight the clearance) reads back to the same plants.
+  CrowdStateHeader h6 = h;
+  h6.version = 6;
+  const std::filesystem::path path6 = dir / "s6.bin";
+  {
+    CrowdStateWriter w(path6, h6, tints, bodies);
+    for (uint64_t f = 0; f < h6.frames; ++f) w.add(test_frame(h6, f));
+    w.finish();
+  }
+  CrowdStateReader r6(path6);
+  EXPECT_EQ(r6.header().version, 6u);
+  EXPECT_EQ(crowd_state_frame_bytes(h6), 4u * (7u + 5u * (4u + 7u + 6u + 1u + 6u)) + 4u);
+  for (uint64_t f = 0; f < h6.frames; ++f) {
+    CrowdStateFrame got;
+    r6.read_frame(f, got);
+    const CrowdStateFrame want = test_frame(h6, f);
+    EXPECT_GT(want.plants[4 * 7 + 3], 0.0f) << "character 3's right foot is cleared";
     EXPECT_EQ(got.plants, want.plants);
   }
   // The same bytes in memory read the same.
@@ -286,14 +308,17 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
     bad.gait.resize(1);  // one amplitude for two characters
     EXPECT_THROW(w.add(bad), std::logic_error);
     bad = test_frame(h, 1);
-    bad.plants[5] = 1.5f;  // the right foot's plant weight outside [-1, 1]
+    bad.plants[6] = 1.5f;  // the right foot's plant weight outside [0, 1]
     EXPECT_THROW(w.add(bad), InputError);
-    bad.plants[5] = -1.5f;  // a swing clearance above 1
+    bad.plants[6] = -0.5f;
+    EXPECT_THROW(w.add(bad), InputError);
+    bad = test_frame(h, 1);
+    bad.plants[7] = 1.5f;  // a swing clearance above 1
     EXPECT_THROW(w.add(bad), InputError);
     bad = test_frame(h, 1);
     bad.plants[0] = std::numeric_limits<float>::infinity();  // a target not finite
     EXPECT_THROW(w.add(bad), InputError);
-    bad.plants.resize(6);  // plants of one character for two
+    bad.plants.resize(8);  // plants of one character for two
     EXPECT_THROW(w.add(bad), std::logic_error);
     EXPECT_THROW(w.finish(), std::logic_error);  // one frame of three
   }
@@ -329,19 +354,32 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
   {
     CrowdStateWriter w(path, v4, tints);
     CrowdStateFrame planted = test_frame(v4, 0);
-    planted.plants.assign(12, 0.0f);
+    planted.plants.assign(16, 0.0f);
     w.add(planted);  // weights 0: nothing planted, which version 4 can say
     planted.plants[2] = 1.0f;
     EXPECT_THROW(w.add(planted), std::logic_error);
   }
-  // A version-5 file records plants but no swing clearance (a negative weight).
+  // A version-5 file records plants but no swing clearance, a version-6 file no foot both
+  // planted and cleared (a plant being let go).
   CrowdStateHeader v5 = h;
   v5.version = 5;
   {
     CrowdStateWriter w(path, v5, tints);
     CrowdStateFrame planted = test_frame(v5, 0);
     w.add(planted);
-    planted.plants[5] = -0.5f;
+    planted.plants[6] = 0.0f;
+    planted.plants[7] = 0.5f;
+    EXPECT_THROW(w.add(planted), std::logic_error);
+  }
+  CrowdStateHeader v6 = h;
+  v6.version = 6;
+  {
+    CrowdStateWriter w(path, v6, tints);
+    CrowdStateFrame planted = test_frame(v6, 0);
+    planted.plants[6] = 0.0f;
+    planted.plants[7] = 0.5f;
+    w.add(planted);
+    planted.plants[6] = 0.25f;
     EXPECT_THROW(w.add(planted), std::logic_error);
   }
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));

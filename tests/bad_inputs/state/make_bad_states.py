@@ -139,7 +139,7 @@ cases = [
     ("model_file.csst", b"CSYNMODL" + g[8:], "bad magic", "a model file's kind of magic"),
     ("text_file.csst", b"this is not a state file at all, it is text\n" * 3, "bad magic", "text"),
     ("version_0.csst", header(version=0) + g[HEADER:], "version 0 is not supported", "version 0"),
-    ("version_7.csst", header(version=7) + g[HEADER:], "version 7 is not supported", "a future version"),
+    ("version_8.csst", header(version=8) + g[HEADER:], "version 8 is not supported", "a future version"),
     ("version_huge.csst", header(version=0xFFFFFFFF) + g[HEADER:], "is not supported", "version 2^32-1"),
     ("header_bytes_wrong.csst", header(header_bytes=72) + g[HEADER:], "header bytes 72", "header size field"),
     ("characters_zero.csst", header(characters=0) + g[HEADER:], "characters 0 is out of range", "no characters"),
