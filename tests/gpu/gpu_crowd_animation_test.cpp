@@ -182,6 +182,27 @@ TEST_F(GpuCrowdAnimationTest, BodyTypesAndSizesMatchTheCpuTwin) {
   }
 }
 
+// Plants every foot of `crowd` on a target within 3 cm (each axis) of where `probe`'s model puts
+// its ankle (world x, z), with the (weight, clearance) that `pick()` gives; the targets go to
+// `target` (per foot, per character).
+template <class Pick>
+void plant_near_the_ankles(const CpuCrowdAnimation& probe, Crowd& crowd, std::mt19937_64& rng,
+                           std::vector<glm::vec2> (&target)[2], Pick&& pick) {
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (size_t c = 0; c < crowd.controls.size(); ++c) {
+    CharacterControl& ctl = crowd.controls[c];
+    const glm::vec3 feet[2] = {probe.feedback()[c].left_foot, probe.feedback()[c].right_foot};
+    const float cs = std::cos(ctl.heading), sn = std::sin(ctl.heading);
+    for (int f = 0; f < 2; ++f) {
+      const glm::vec2 world = ctl.position + glm::vec2(cs * feet[f].x + sn * feet[f].z, -sn * feet[f].x + cs * feet[f].z);
+      const glm::vec2 t = world + 0.06f * glm::vec2(unit(rng) - 0.5f, unit(rng) - 0.5f);
+      target[f].push_back(t);
+      const auto [weight, clear] = pick();
+      ctl.plant[f] = FootPlant{t, weight, clear};
+    }
+  }
+}
+
 // Foot plants (CharacterControl::plant: the legs' two-bone IK) on characters of several sizes:
 // the GPU pose matches the CPU twin's, and a plant of weight 1 within reach puts the drawn ankle
 // on its target (the CPU's, which the GPU matches), keeping the model's ankle height.
@@ -198,18 +219,10 @@ TEST_F(GpuCrowdAnimationTest, FootPlantsMatchTheCpuTwinAndHoldTheAnkle) {
   // Targets within 3 cm (each axis) of where the model puts each ankle (world x, z).
   CpuCrowdAnimation probe(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   std::vector<glm::vec2> target[2];
-  for (size_t c = 0; c < crowd.controls.size(); ++c) {
-    CharacterControl& ctl = crowd.controls[c];
-    const glm::vec3 feet[2] = {probe.feedback()[c].left_foot, probe.feedback()[c].right_foot};
-    const float cs = std::cos(ctl.heading), sn = std::sin(ctl.heading);
-    for (int f = 0; f < 2; ++f) {
-      const glm::vec2 world = ctl.position + glm::vec2(cs * feet[f].x + sn * feet[f].z, -sn * feet[f].x + cs * feet[f].z);
-      const glm::vec2 t = world + 0.06f * glm::vec2(unit(rng) - 0.5f, unit(rng) - 0.5f);
-      target[f].push_back(t);
-      const float pick = unit(rng);
-      ctl.plant[f] = FootPlant{t, pick < 0.5f ? 1.0f : pick < 0.8f ? unit(rng) : 0.0f};
-    }
-  }
+  plant_near_the_ankles(probe, crowd, rng, target, [&] {
+    const float pick = unit(rng);
+    return std::make_pair(pick < 0.5f ? 1.0f : pick < 0.8f ? unit(rng) : 0.0f, 0.0f);
+  });
   CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
   // 3x the bounds: the IK's knee angle follows the hip-target distance with gain 1 / sin(knee
@@ -251,6 +264,45 @@ TEST_F(GpuCrowdAnimationTest, FootPlantsMatchTheCpuTwinAndHoldTheAnkle) {
   }
   gpu.drain();
   expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 3.0, 600);
+}
+
+// A foot being let go (crowd/foot_locomotion.cpp): its plant fading (weight in (0, 1)) while its
+// swing clearance comes in (clear in (0, 1]), both at once. The GPU pose matches the CPU twin's
+// (the swing clearance's bounds, below), and no foot ends lower than with the same plant alone.
+TEST_F(GpuCrowdAnimationTest, PlantsBeingLetGoAndClearedMatchTheCpuTwin) {
+  Crowd crowd = random_crowd(model_, 600, 29);
+  const CrowdBodies bodies = uniform_bodies(model_.skeleton, inverse_bind_, crowd.controls.size());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  CpuCrowdAnimation probe(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  std::vector<glm::vec2> target[2];
+  plant_near_the_ankles(probe, crowd, rng, target,
+                        [&] { return std::make_pair(0.05f + 0.9f * unit(rng), 0.1f + 0.9f * unit(rng)); });
+  Crowd held = crowd;
+  for (CharacterControl& ctl : held.controls)
+    for (FootPlant& p : ctl.plant) p.clear = 0.0f;
+  CpuCrowdAnimation cpu(model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  CpuCrowdAnimation plant_only(model_, bodies, held.controls, held.blends, held.phase);
+  GpuCrowdAnimation gpu(ctx(), model_, bodies, crowd.controls, crowd.blends, crowd.phase);
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 12.0, 600);
+  const size_t joints = size_t(model_.skeleton.joint_count());
+  int raised = 0;
+  for (size_t c = 0; c < crowd.controls.size(); ++c)
+    for (int f = 0; f < 2; ++f) {
+      const int ankle = leg_or_none(model_.skeleton, f).ankle;
+      const glm::vec4 bind(glm::vec3(glm::inverse(inverse_bind_[size_t(ankle)])[3]), 1.0f);
+      const float y = glm::dot(cpu.skin_matrices()[c * joints + size_t(ankle)].rows[1], bind);
+      const float y0 = glm::dot(plant_only.skin_matrices()[c * joints + size_t(ankle)].rows[1], bind);
+      EXPECT_GE(y, y0 - 1e-5f) << "character " << c << " foot " << f;
+      raised += y > y0 + 1e-3f;
+    }
+  EXPECT_GT(raised, 100) << "the clearance lifts feet whose plant is fading";
+  for (double dt : {1.0 / 60.0, 0.037}) {
+    cpu.step(dt);
+    gpu.step(dt);
+  }
+  gpu.drain();
+  expect_within(compare(cpu, gpu.snapshot(), gpu.feedback(), cpu.feedback()), 12.0, 600);
 }
 
 // The swing clearance (CharacterControl::plant's `clear`) on the GPU and its CPU twin
