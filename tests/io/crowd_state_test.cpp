@@ -361,25 +361,20 @@ TEST(CrowdState, UnfinishedWriterLeavesNoFileAndBadFramesAreRefused) {
   }
   // A version-5 file records plants but no swing clearance, a version-6 file no foot both
   // planted and cleared (a plant being let go).
-  CrowdStateHeader v5 = h;
-  v5.version = 5;
-  {
-    CrowdStateWriter w(path, v5, tints);
-    CrowdStateFrame planted = test_frame(v5, 0);
+  for (uint32_t version : {5u, 6u}) {
+    CrowdStateHeader old = h;
+    old.version = version;
+    CrowdStateWriter w(path, old, tints);
+    CrowdStateFrame planted = test_frame(old, 0);
     w.add(planted);
-    planted.plants[6] = 0.0f;
+    planted.plants[6] = 0.0f;  // character 0's right foot: cleared, not planted
     planted.plants[7] = 0.5f;
-    EXPECT_THROW(w.add(planted), std::logic_error);
-  }
-  CrowdStateHeader v6 = h;
-  v6.version = 6;
-  {
-    CrowdStateWriter w(path, v6, tints);
-    CrowdStateFrame planted = test_frame(v6, 0);
-    planted.plants[6] = 0.0f;
-    planted.plants[7] = 0.5f;
+    if (version == 5) {
+      EXPECT_THROW(w.add(planted), std::logic_error);
+      continue;
+    }
     w.add(planted);
-    planted.plants[6] = 0.25f;
+    planted.plants[6] = 0.25f;  // and planted
     EXPECT_THROW(w.add(planted), std::logic_error);
   }
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
