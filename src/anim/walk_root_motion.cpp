@@ -368,9 +368,9 @@ void clearance_weights(const SkinnedMesh& mesh, const SolePoints& soles, const S
 // Step 3a: every foot whose sole is below the ground, y = 0, lifted by its leg until its lowest
 // sole vertex is on it (the foot's orientation kept): a planted foot pushing off toe down into
 // the floor, or a flat one the model puts a few millimetres low. The scenes' ground contact does
-// the same with the sole's fitted heel and toe (leg_ik.h: clear_foot). Returns whether any foot
-// moved.
-bool lift_feet_to_the_ground(const LegJoints (&legs)[2], const SkinnedMesh& mesh, const SolePoints& soles,
+// the same with the sole's fitted heel and toe (leg_ik.h: clear_foot). `points` gets both feet's
+// sole points in the final pose.
+void lift_feet_to_the_ground(const LegJoints (&legs)[2], const SkinnedMesh& mesh, const SolePoints& soles,
                              size_t f, SynthesizedWalk& walk, WalkPoser& poser, std::vector<glm::vec3> (&points)[2]) {
   const size_t joints = size_t(poser.sk.joint_count());
   const std::span<glm::quat> rotations(walk.local_rotations.data() + f * joints, joints);
@@ -390,7 +390,6 @@ bool lift_feet_to_the_ground(const LegJoints (&legs)[2], const SkinnedMesh& mesh
   }
   if (moved)
     for (int k = 0; k < 2; ++k) posed_sole(mesh, soles, k, poser.world, points[k]);
-  return moved;
 }
 
 // Step 3: every foot kept out of the ground (3a); then each fast foot that is not planted

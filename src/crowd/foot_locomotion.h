@@ -57,8 +57,9 @@ inline glm::vec2 world_of(const CharacterControl& control, const glm::vec3& p) {
 //
 // Swing clearance (CharacterControl::plant's `clear`): a foot that is not planted gets the weight
 // smoothstep(0.6, 1.2) of its drawn ankle's world speed over the last feedback step divided by
-// the root's over the same step (at least 0.25 m/s; 0 while planted), low-passed with a 0.05 s
-// time constant (so a foot let go comes into it over a few steps): a foot moving faster than its
+// the root's over the same step (at least 0.25 m/s; 0 while planted, and times 1 - the plant's
+// weight while a released plant fades), low-passed with a 0.05 s time constant (so a foot let go
+// comes into it over a few steps): a foot moving faster than its
 // body is in the air, and the animation turns it toe up where its toe would pass lower than the
 // clearance (anim/leg_ik.h: clear_foot); a slow one (a toe pushing off, a heel settling onto the
 // ground) keeps the model's pose. Relative to the body's speed, so that it holds for any leg
