@@ -46,11 +46,12 @@ std::string walk_ground_summary(const StyleGroundReport& g) {
   std::snprintf(buf, sizeof buf,
                 "feet (skinned mesh, cm): stance sole p5 %.1f min %.1f; swing clearance p50 %.1f min %.1f (%lld "
                 "of %lld swings clear); L-R sole %.2f toe %.2f; toe slide per stance %.1f (p95 %.1f); pelvis "
-                "ripple %.2f; heel strike %+.1f deg\n",
+                "ripple %.2f (over %lld s); heel strike %+.1f deg\n",
                 g.stance_sole_p5 * 100, g.stance_sole_min * 100, g.swing_clearance_p50 * 100,
                 g.swing_clearance_min * 100, (long long)std::llround(g.swings_clearing * double(g.swings)),
                 (long long)g.swings, g.sole_asymmetry * 100,
-                g.toe_asymmetry * 100, g.slide_mean * 100, g.slide_p95 * 100, g.pelvis_ripple, g.heel_strike_deg);
+                g.toe_asymmetry * 100, g.slide_mean * 100, g.slide_p95 * 100, g.pelvis_ripple, (long long)g.windows,
+                g.heel_strike_deg);
   return buf;
 }
 
