@@ -164,7 +164,7 @@ glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait
   // The clearance follows the fast-foot weight where the foot is not planted and falls to 0 where
   // it is, low-passed either way: a foot let go comes into it over a few steps, not in one. A
   // foot being let go (its released plant fading) comes into it as the plant fades: held at 0
-  // until the plant was gone, a foot whose phase the coupling yanked was dragged 0.2-0.4 m along
+  // until the plant was gone, a foot whose phase the coupling yanked was dragged 0.16-0.36 m along
   // the floor in 2-7 frames (default scene, its first 1.5 s).
   for (int f = 0; f < 2; ++f) {
     float& w = clear_[size_t(f)][i];

@@ -104,7 +104,8 @@ TEST(FootLocomotion, OneStepLateFeedbackStillWalksWithoutSkating) {
 // RootSmoothing, the slip measured on the drawn ankle) the plants hold the feet with or without
 // the ramp (21.9 and 20.9 mm), and the flicker showed in the joints instead (learner 0.3 model):
 // max joint jerk 21,860 rad/s^3 with the ramp, 48,789 switched, where one walker alone in the
-// same styles peaks at 19,732 (ratios 1.11 and 2.47). The style-balanced model (learner 0.5)
+// same styles (straight, angry, elated, as below) peaks at 14,033 (ratios 1.56 and 3.48). The
+// style-balanced model (learner 0.5)
 // jerks less at the flicker: 25,427 with the ramp, 18,595 switched, one walker alone 14,940
 // (1.70 and 1.24; a maximum over 24 walkers and 20 s against one walker's over 12 s). Bounds:
 // 50 mm both; the crowd with the ramp within 2x of the largest steady walker's jerk.
