@@ -176,12 +176,13 @@ TEST(Following, FollowerDistanceConvergesToTheDesiredValue) {
   EXPECT_NEAR(sum / n, 1.5, 0.2);
 }
 
-// Measured: the 1,000-character march (random group graph, degree 6, gain 2 per edge; contraction
-// margin +7.3; coupling faded in over the default 1 s) reaches r >= 0.99 at 2.5 s from uniformly
-// random phases (3.0 s switched on at full strength). Bound 6 s. Uncoupled, r stays near
-// 1/sqrt(1000).
+// Measured: the 1,000-character march's block (random group graph, degree 6, gain 1 per edge;
+// contraction margin +2.7; coupling faded in over the scene's 2 s) reaches r >= 0.99 at 2.5 s
+// from uniformly random phases (the shipped scene starts them within 0.7 of a cycle: 2.0 s).
+// Bound 6 s. Uncoupled, r stays near 1/sqrt(1000).
 TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
   Scene s = test::shipped_scene("march");
+  s.groups[0].phase_spread = 1.0f;
   SceneRunner run(s, test::default_model());
   EXPECT_LT(gait_order_parameter(run.simulation().feedback()), 0.2);
   run.run_until(8.0);
@@ -195,6 +196,39 @@ TEST(Synchronization, ThousandCoupledCharactersFallIntoStep) {
   SceneRunner free(s, test::default_model());
   free.run_until(8.0);
   EXPECT_LT(free.report(10).final_order, 0.3);
+}
+
+// Falling into step must not stall the crowd. Velocity coupling between oscillators far out of
+// phase damps their amplitude, and the maps turn a damped oscillator into a short step: the march
+// as shipped before (phases over the whole cycle, gain 2 per edge, 1 s ramp) walked its first
+// seconds at 0.82 / 0.36 / 0.45 / 0.86 m/s against 1.19 m/s in step (a second's mean root speed
+// over the block; its strides 0.15-0.24 m a second against 0.7 m, pelvis ripple 1.5-1.6). As
+// shipped now (phases within 0.7 of a cycle, gain 1, 2 s ramp): 1.15 / 1.10 / 1.20 / 1.21 m/s,
+// in step (r >= 0.99) at 2.0 s.
+TEST(Synchronization, TheMarchKeepsItsPaceWhileFallingIntoStep) {
+  const Scene s = test::shipped_scene("march");
+  SceneRunner run(s, test::default_model());
+  const int n = run.simulation().count();
+  std::vector<glm::vec2> last(run.simulation().positions().begin(), run.simulation().positions().end());
+  std::vector<double> second_speed;
+  double path = 0.0;
+  int steps = 0;
+  while (run.simulation().time() < 6.0 - 1e-9) {
+    run.step();
+    const auto p = run.simulation().positions();
+    for (int c = 0; c < n; ++c) path += glm::length(p[size_t(c)] - last[size_t(c)]);
+    last.assign(p.begin(), p.end());
+    if (++steps % 60 == 0) {
+      second_speed.push_back(path / n);  // metres in one second
+      path = 0.0;
+    }
+  }
+  ASSERT_EQ(second_speed.size(), 6u);
+  const double in_step = second_speed.back();
+  EXPECT_GT(in_step, 1.0);
+  for (size_t k = 0; k < second_speed.size(); ++k)
+    EXPECT_GT(second_speed[k], 0.85 * in_step) << "second " << k << ": " << second_speed[k] << " m/s";
+  EXPECT_GE(run.report(60).final_order, 0.99);
 }
 
 // Coupling switched on at full strength yanks the phases of dancers who start out of step: the
