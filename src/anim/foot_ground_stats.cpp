@@ -18,6 +18,9 @@ constexpr double kSoleTouches = 0.01;
 // Pelvis ripple windows count when the walker's mean speed is at least this (m/s): standing and
 // starting walkers have no gait speed to ripple about (slow walks in the data are >= 0.5 m/s).
 constexpr double kMovingSpeed = 0.2;
+// A ripple window is steady when the commanded pace's (max - min) within it is at most this share
+// of its mean (a walker keeping its pace: navigation changes it in steps of a few percent).
+constexpr double kSteadyPace = 0.1;
 // Histogram ranges: heights -0.5..+0.5 m in 0.5 mm bins; slides 0..2 m in 1 mm bins; jerk as
 // log10 in 0.01 decades (2.3 %) from 1e-2 to 1e7 rad/s^3. Values outside are clamped into the
 // end bins (the minimum and maximum are kept exactly beside them).
@@ -73,13 +76,14 @@ FootGroundStats::FootGroundStats(std::vector<std::string> styles, size_t tracks,
   }
 }
 
-void FootGroundStats::observe(size_t track, int style, const SoleSample& s, uint32_t contacts, glm::vec2 pelvis) {
+void FootGroundStats::observe(size_t track, int style, const SoleSample& s, uint32_t contacts, glm::vec2 pelvis,
+                              float pace) {
   if (track >= tracks_.size() || style < 0 || size_t(style) >= acc_.size()) return;
   StyleAcc& a = acc_[size_t(style)];
   Track& t = tracks_[track];
   ++a.observed;
   for (int f = 0; f < 2; ++f) observe_foot(a, t, f, s, (contacts >> f) & 1u);
-  observe_pelvis(a, t, pelvis);
+  observe_pelvis(a, t, pelvis, pace);
   t.prev_pelvis = pelvis;
   t.seen = true;
 }
@@ -141,21 +145,35 @@ void FootGroundStats::observe_foot(StyleAcc& a, Track& t, int f, const SoleSampl
   t.stance[f] = stance;
 }
 
-void FootGroundStats::observe_pelvis(StyleAcc& a, Track& t, glm::vec2 pelvis) {
+void FootGroundStats::observe_pelvis(StyleAcc& a, Track& t, glm::vec2 pelvis, float pace) {
   if (t.seen) {
     const double v = double(glm::length(pelvis - t.prev_pelvis)) / dt_;
-    if (t.window_n == 0) t.window_min = t.window_max = v;
+    const double p = std::max(0.0, double(pace));
+    if (t.window_n == 0) {
+      t.window_min = t.window_max = v;
+      t.pace_min = t.pace_max = p;
+    }
     t.window_min = std::min(t.window_min, v);
     t.window_max = std::max(t.window_max, v);
     t.window_sum += v;
+    t.pace_min = std::min(t.pace_min, p);
+    t.pace_max = std::max(t.pace_max, p);
+    t.pace_sum += p;
     if (++t.window_n == window_steps_) {
       const double mean = t.window_sum / t.window_n;
       if (mean >= kMovingSpeed) {
-        a.ripple_sum += (t.window_max - t.window_min) / mean;
-        ++a.windows;
+        const double ripple = (t.window_max - t.window_min) / mean;
+        a.ripple_sum_all += ripple;
+        ++a.windows_all;
+        const double pace_mean = t.pace_sum / t.window_n;
+        if (pace < 0.0f || t.pace_max - t.pace_min <= kSteadyPace * pace_mean) {
+          a.ripple_sum += ripple;
+          ++a.windows;
+        }
       }
       t.window_n = 0;
       t.window_sum = 0.0;
+      t.pace_sum = 0.0;
     }
   }
 }
@@ -182,6 +200,7 @@ std::vector<StyleGroundReport> FootGroundStats::report() const {
     r.stances = a.slide.total;
     r.strikes = a.strikes;
     r.windows = a.windows;
+    r.windows_all = a.windows_all;
     r.stance_sole_p5 = a.stance.quantile(0.05);
     r.stance_sole_min = std::isfinite(a.stance_min) ? a.stance_min : 0.0;
     r.lowest_sole = std::isfinite(a.lowest) ? a.lowest : 0.0;
@@ -191,6 +210,7 @@ std::vector<StyleGroundReport> FootGroundStats::report() const {
     r.slide_mean = r.stances ? a.slide_sum / double(r.stances) : 0.0;
     r.slide_p95 = a.slide.quantile(0.95);
     r.pelvis_ripple = a.windows ? a.ripple_sum / double(a.windows) : 0.0;
+    r.pelvis_ripple_all = a.windows_all ? a.ripple_sum_all / double(a.windows_all) : 0.0;
     r.flat_pitch_deg = a.flat_pitch.quantile(0.5);
     r.heel_strike_deg = a.strikes ? a.strike_sum / double(a.strikes) - r.flat_pitch_deg : 0.0;
     if (a.foot_n[0] && a.foot_n[1]) {

@@ -1,5 +1,6 @@
 #include "crowd/crowd_ground_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -60,15 +61,26 @@ void CrowdGroundMetrics::observe(const CpuCrowdAnimation& anim) {
   const bool jerk = dof_frames_ >= 3 && per > 0;
   const double inv = 1.0 / (dt_ * dt_ * dt_);
   SoleSample s;
+  const SynergyModel& model = anim.model();
   for (int c = 0; c < n; ++c) {
     int style = 0;
-    for (size_t k = 1; k < styles; ++k)
-      if (blends[size_t(c) * styles + k] > blends[size_t(c) * styles + size_t(style)]) style = int(k);
+    // The commanded ground speed (crowd_simulation.cpp's velocity for the predictive term: the
+    // blend's stride times the cadence and the stride amplitude; the body's size left out, a
+    // constant factor): the ripple's steady windows are those in which it holds.
+    float stride = 0.0f, total = 0.0f;
+    for (size_t k = 0; k < styles; ++k) {
+      const float b = std::max(0.0f, blends[size_t(c) * styles + k]);
+      stride += b * model.styles[k].speed * model.styles[k].cycle_duration;
+      total += b;
+      if (k > 0 && blends[size_t(c) * styles + k] > blends[size_t(c) * styles + size_t(style)]) style = int(k);
+    }
+    const CharacterControl& ctl = controls[size_t(c)];
+    const float pace = total > 0.0f ? stride / total * ctl.cadence_hz * ctl.gait : 0.0f;
     const uint32_t type = anim.bodies().characters[size_t(c)].type;
     style += int(type * styles);
     skin_sole_points(soles_[type], skins.subspan(size_t(c) * size_t(joints), size_t(joints)), s);
     const glm::vec3 pelvis(world[size_t(c) * size_t(joints)][3]);
-    stats_.observe(size_t(c), style, s, fb[size_t(c)].contacts, glm::vec2(pelvis.x, pelvis.z));
+    stats_.observe(size_t(c), style, s, fb[size_t(c)].contacts, glm::vec2(pelvis.x, pelvis.z), pace);
     double turn = 0.0;
     if (have_heading_) {
       turn = std::remainder(double(controls[size_t(c)].heading) - prev_heading_[size_t(c)], 2.0 * std::numbers::pi);

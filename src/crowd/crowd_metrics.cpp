@@ -329,6 +329,8 @@ nlohmann::json ground_json(const StyleGroundReport& g) {
           {"stances", g.stances},
           {"pelvis_ripple", g.pelvis_ripple},
           {"pelvis_windows", g.windows},
+          {"pelvis_ripple_all", g.pelvis_ripple_all},
+          {"pelvis_windows_all", g.windows_all},
           {"heel_strike_deg", g.heel_strike_deg},
           {"flat_foot_pitch_deg", g.flat_pitch_deg},
           {"strikes", g.strikes},
@@ -453,12 +455,14 @@ void append_ground_lines(const MetricsReport& r, std::string& s) {
   for (const StyleGroundReport& g : r.ground) {
     std::snprintf(buf, sizeof(buf),
                   "  %s: stance sole p5 %.1f min %.1f; swing clearance p50 %.1f min %.1f (%lld of %lld clear); "
-                  "L-R sole %.2f toe %.2f; toe slide %.1f; pelvis ripple %.2f (over %lld s); heel strike %+.1f deg; "
+                  "L-R sole %.2f toe %.2f; toe slide %.1f; pelvis ripple %.2f (over %lld s steady; %.2f over all %lld s); "
+                  "heel strike %+.1f deg; "
                   "jerk p95 %.0f p99 %.0f max %.0f, p99 turning/straight %.0f/%.0f\n",
                   (g.body.empty() ? g.style : g.style + " (" + g.body + ")").c_str(), g.stance_sole_p5 * 100, g.stance_sole_min * 100, g.swing_clearance_p50 * 100,
                   g.swing_clearance_min * 100, (long long)std::llround(g.swings_clearing * double(g.swings)),
                   (long long)g.swings, g.sole_asymmetry * 100, g.toe_asymmetry * 100,
-                  g.slide_mean * 100, g.pelvis_ripple, (long long)g.windows, g.heel_strike_deg, g.jerk_p95, g.jerk_p99, g.jerk_max,
+                  g.slide_mean * 100, g.pelvis_ripple, (long long)g.windows, g.pelvis_ripple_all,
+                  (long long)g.windows_all, g.heel_strike_deg, g.jerk_p95, g.jerk_p99, g.jerk_max,
                   g.jerk_p99_turning, g.jerk_p99_straight);
     s += buf;
   }

@@ -112,6 +112,9 @@ TEST(FootGroundStats, KnownSeriesGiveKnownFigures) {
   EXPECT_DOUBLE_EQ(r[0].swings_clearing, 1.0);
   EXPECT_NEAR(r[0].slide_mean, 0.05, 0.002);
   EXPECT_NEAR(r[0].pelvis_ripple, (2.0 - 1.0) / 1.5, 0.02);
+  EXPECT_EQ(r[0].windows, 9);  // no pace given: every window is steady
+  EXPECT_EQ(r[0].windows_all, 9);
+  EXPECT_DOUBLE_EQ(r[0].pelvis_ripple_all, r[0].pelvis_ripple);
   EXPECT_NEAR(r[0].heel_strike_deg, 12.0, 0.1);  // from the flat foot's median (0.1 degree bins)
   EXPECT_NEAR(r[0].flat_pitch_deg, 0.0, 0.1);
   EXPECT_NEAR(r[0].sole_asymmetry, 0.03, 1e-5);
@@ -146,6 +149,29 @@ TEST(FootGroundStats, HeelStrikeIsThePitchWhereTheSoleFirstTouches) {
   EXPECT_EQ(r[0].strikes, 9);  // the first contact's touch-down is not seen
   EXPECT_NEAR(r[0].heel_strike_deg, 18.0, 0.1);
   EXPECT_NEAR(r[0].slide_mean, 0.015, 1e-4);  // 15 frames of 1 mm after the first touch
+}
+
+// The ripple's steady windows: those in which the commanded pace holds within 10 %. A walker
+// slowing from 1.5 to 0.5 m/s over its third second ripples by the change (2 / 1 = 2.0 there);
+// its steady seconds ripple by the gait alone.
+TEST(FootGroundStats, RippleOfChangingPaceIsCountedApart) {
+  const double dt = 1.0 / 60.0;
+  FootGroundStats stats({"a"}, 1, dt);
+  glm::vec2 pelvis(0.0f);
+  SoleSample s;
+  for (int i = 0; i < 300; ++i) {
+    const double t = i * dt;
+    // Gait ripple of +-10 % about a pace of 1.5 m/s, then 1.5 -> 0.5 over the third second.
+    const double pace = t < 2.0 ? 1.5 : (t < 3.0 ? 1.5 - (t - 2.0) : 0.5);
+    pelvis.x += float(pace * (i % 2 ? 1.1 : 0.9) * dt);
+    stats.observe(0, 0, s, 3u, pelvis, float(pace));
+  }
+  const std::vector<StyleGroundReport> r = stats.report();
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].windows_all, 4);  // the first step has no speed yet: 4 whole windows
+  EXPECT_EQ(r[0].windows, 3);
+  EXPECT_NEAR(r[0].pelvis_ripple, 0.2, 0.01);
+  EXPECT_GT(r[0].pelvis_ripple_all, 0.4);
 }
 
 }  // namespace
