@@ -1,7 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Ground with an anti-aliased metre grid (line width from screen-space derivatives), lit like
-// the characters and fogged with distance.
+// the characters and fogged with distance. kShadowed 0: the cells beyond the shadow distance
+// (ground.vert), where the sun's visibility is 1 without looking the map up.
 #include "shared/render_layout.h"
 
 layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUniforms frame; };
@@ -10,6 +11,7 @@ layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUnifo
 
 layout(location = 0) in vec3 in_world_pos;
 layout(location = 0) out vec4 out_color;
+layout(constant_id = 0) const int kShadowed = 1;
 
 float grid_line(vec2 p, float spacing, float width) {
   vec2 q = p / spacing;
@@ -28,6 +30,7 @@ void main() {
   vec3 albedo = frame.ground_color.rgb;
   albedo = mix(albedo, albedo * 0.62, minor * 0.6);
   albedo = mix(albedo, albedo * 0.45, major * 0.8);
-  vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), in_world_pos, sun_visibility(in_world_pos, vec3(0.0, 1.0, 0.0)));
+  const float sun = kShadowed != 0 ? sun_visibility(in_world_pos, vec3(0.0, 1.0, 0.0)) : 1.0;
+  vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), in_world_pos, sun);
   out_color = vec4(tonemap(apply_fog(c, in_world_pos)), 1.0);
 }

@@ -145,8 +145,7 @@ void AnimatedCrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot) const {
   // times that alpha, then the characters.
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, contact_pipeline_);
   vkCmdDrawIndirect(cmd, discs_.get(), 0, 1, sizeof(gpu::DrawCommand));
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ground_pipeline_);
-  vkCmdDraw(cmd, 6, 1, 0, 0);
+  draw_ground(cmd, ground_pipeline_, ground_far_pipeline_);
   record_draws(cmd, false);
 }
 

@@ -296,6 +296,8 @@ void AnimatedCrowdRenderer::create_shadow_and_ground_pipelines(const CrowdRender
   gd.depth_write = true;
   gd.blend = vk::GraphicsPipelineDesc::Blend::TimesDestAlpha;
   ground_pipeline_ = vk::create_graphics_pipeline(ctx_, gd);
+  gd.fragment_specialization = {{0, 0}};
+  ground_far_pipeline_ = vk::create_graphics_pipeline(ctx_, gd);
 }
 
 VkDeviceSize AnimatedCrowdRenderer::cull_group_bytes(uint32_t characters, int meshes) {

@@ -182,6 +182,7 @@ class AnimatedCrowdRenderer {
   vk::Handle<VkPipeline> draw_pipeline_, textured_pipeline_, pooled_pipeline_, pooled_textured_pipeline_;
   vk::Handle<VkPipeline> shadow_pipeline_, pooled_shadow_pipeline_, contact_pipeline_;
   vk::Handle<VkPipeline> ground_pipeline_;  // ground.vert/.frag times the contact discs' alpha
+  vk::Handle<VkPipeline> ground_far_pipeline_;  // the same beyond the shadow distance (no lookups)
   vk::Handle<VkPipeline> vertex_lit_pipelines_[2][2];  // [textured][pooled]: the levels of vertex_lit_levels_
 };
 

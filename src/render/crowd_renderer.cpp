@@ -118,6 +118,9 @@ void CrowdRenderer::create_pipelines(const vk::Context& ctx) {
   pd.fragment_shader = "ground.frag";
   pd.cull_mode = VK_CULL_MODE_NONE;
   ground_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+  pd.fragment_specialization = {{0, 0}};
+  ground_far_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
+  pd.fragment_specialization = {};
 
   vk::GraphicsPipelineDesc sd;  // depth only, both faces (the humanoid's parts are not all closed)
   sd.layout = layout_;
@@ -158,12 +161,18 @@ SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float as
   return sun;
 }
 
+void draw_ground(VkCommandBuffer cmd, VkPipeline shadowed, VkPipeline far) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadowed);
+  vkCmdDraw(cmd, 6, 1, 0, 0);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, far);
+  vkCmdDraw(cmd, 48, 1, 6, 0);
+}
+
 void CrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot, uint32_t instance_count) const {
   if (instance_count > desc_.max_instances) throw std::out_of_range("instance_count > max_instances");
   VkDescriptorSet set = slots_.at(slot).set;
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set, 0, nullptr);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ground_pipeline_);
-  vkCmdDraw(cmd, 6, 1, 0, 0);
+  draw_ground(cmd, ground_pipeline_, ground_far_pipeline_);
   if (instance_count == 0) return;
   gpu::CharacterPush push{static_cast<uint32_t>(joint_count_), 0, 0, 0};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, character_pipeline_);

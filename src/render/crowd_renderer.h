@@ -58,6 +58,11 @@ glm::vec3 tonemap(glm::vec3 c);
 inline constexpr float kShadowBiasConstant = 1.0f;
 inline constexpr float kShadowBiasSlope = 1.5f;
 
+// Records the ground (ground.vert): its cell within the shadow distance with `shadowed`, the eight
+// around it with `far` (the same shaders without the shadow lookups), frame uniforms and pipeline
+// layout already bound.
+void draw_ground(VkCommandBuffer cmd, VkPipeline shadowed, VkPipeline far);
+
 struct CrowdRendererDesc {
   uint32_t max_instances = 1;
   uint32_t frames_in_flight = 2;
@@ -123,7 +128,7 @@ class CrowdRenderer {
   vk::Handle<VkDescriptorPool> pool_;
   vk::Handle<VkPipelineLayout> layout_;
   vk::Handle<VkPipeline> character_pipeline_;
-  vk::Handle<VkPipeline> ground_pipeline_;
+  vk::Handle<VkPipeline> ground_pipeline_, ground_far_pipeline_;  // within / beyond the shadow distance
   vk::Handle<VkPipeline> shadow_pipeline_;
   ShadowMap shadow_map_;
 };

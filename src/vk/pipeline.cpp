@@ -179,13 +179,14 @@ Handle<VkPipeline> create_graphics_pipeline(const Context& ctx, const GraphicsPi
   Handle<VkShaderModule> vs = create_shader_module(ctx, desc.vertex_shader);
   Handle<VkShaderModule> fs;
   const Specialization vertex_spec(desc.vertex_specialization);
+  const Specialization fragment_spec(desc.fragment_specialization);
   std::vector<VkPipelineShaderStageCreateInfo> stages;
   stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
                     VK_SHADER_STAGE_VERTEX_BIT, vs.get(), "main", vertex_spec.info()});
   if (!desc.fragment_shader.empty()) {
     fs = create_shader_module(ctx, desc.fragment_shader);
     stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-                      VK_SHADER_STAGE_FRAGMENT_BIT, fs.get(), "main", nullptr});
+                      VK_SHADER_STAGE_FRAGMENT_BIT, fs.get(), "main", fragment_spec.info()});
   }
 
   VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};

@@ -74,7 +74,8 @@ struct GraphicsPipelineDesc {
   float depth_bias_slope = 0.0f;     // non-zero enables depth bias (shadow maps)
   float depth_bias_constant = 0.0f;
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  std::vector<SpecializationValue> vertex_specialization;  // constants of the vertex shader
+  std::vector<SpecializationValue> vertex_specialization;    // constants of the vertex shader
+  std::vector<SpecializationValue> fragment_specialization;  // and of the fragment shader
 };
 
 // Vertex input is empty: every pipeline pulls its vertices from storage buffers.
