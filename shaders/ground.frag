@@ -1,8 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Ground with an anti-aliased metre grid (line width from screen-space derivatives), lit like
-// the characters and fogged with distance. kShadowed 0: the cells beyond the shadow distance
-// (ground.vert), where the sun's visibility is 1 without looking the map up.
+// the characters and fogged with distance. kShadowed 0 (lighting.glsl): the cells beyond the
+// shadow distance (ground.vert), where the sun's visibility is 1 without looking the map up.
 #include "shared/render_layout.h"
 
 layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUniforms frame; };
@@ -11,7 +11,6 @@ layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUnifo
 
 layout(location = 0) in vec3 in_world_pos;
 layout(location = 0) out vec4 out_color;
-layout(constant_id = 0) const int kShadowed = 1;
 
 float grid_line(vec2 p, float spacing, float width) {
   vec2 q = p / spacing;

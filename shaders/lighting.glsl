@@ -4,6 +4,11 @@ layout(set = 0, binding = kBindingShadowMap) uniform sampler2DShadow sun_shadow_
 
 #include "tonemap.glsl"
 
+// 0: nothing the pipeline draws is within the shadow distance of the camera (the sun's
+// visibility is exactly 1 there), so the shadow map is not looked up. A constant, not a branch:
+// lavapipe runs both sides of a branch. Constant id 8 in whichever stage includes this file.
+layout(constant_id = 8) const int kShadowed = 1;
+
 // How much sun reaches world_pos (0..1): the shadow map looked up with a normal offset (about
 // one texel, up to three at grazing angles, against acne on curved characters), filtered over
 // 3x3 texels with bilinear weights at the edges (the 16 nearest texels' comparisons, fetched as
@@ -49,7 +54,8 @@ vec3 shade(vec3 albedo, vec3 n, vec3 world_pos, float sun_visibility) {
   float ndl = max(dot(n, l), 0.0);
   float hemi = 0.5 + 0.5 * n.y;
   vec3 ambient = mix(frame.ground_bounce.rgb, frame.sky_color.rgb, hemi);
-  return albedo * (ambient + frame.sun_color.rgb * ndl * sun_visibility);
+  precise vec3 lit = albedo * (ambient + frame.sun_color.rgb * ndl * sun_visibility);  // as character_light
+  return lit;
 }
 
 // How much of a surface's colour is left at world_pos through the fog (1 at the camera).
@@ -74,6 +80,10 @@ void character_light(vec3 n, vec3 world_pos, out vec3 light, out vec3 add) {
   const vec3 v = normalize(frame.camera_position.xyz - world_pos);
   const vec3 rim = 0.08 * pow(1.0 - max(dot(n, v), 0.0), 3.0) * frame.sky_color.rgb;
   const float f = fog_factor(world_pos);
-  light = f * (ambient + frame.sun_color.rgb * ndl * sun_visibility(world_pos, n));
+  // precise: the same bits whether the visibility is a constant 1 (kShadowed 0) or the lookups'
+  // 1 beyond the shadow distance (no multiply-add contracted differently in the two).
+  const float sun = kShadowed != 0 ? sun_visibility(world_pos, n) : 1.0;
+  precise vec3 lit = f * (ambient + frame.sun_color.rgb * ndl * sun);
+  light = lit;
   add = f * rim + (1.0 - f) * frame.fog_color.rgb;
 }

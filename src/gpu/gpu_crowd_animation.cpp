@@ -141,6 +141,8 @@ GpuCrowdAnimation::GpuCrowdAnimation(const vk::Context& ctx, const SynergyModel&
   joints_ = layout.joints;
   rule_ = layout.rule;
   dof_slot_ = layout.dof_slot;
+  for (const CharacterBody& b : bodies.characters)
+    largest_scale_ = std::max(largest_scale_, b.height_scale * std::max(1.0f, b.width_scale));
 
   upload_layout(layout);
   create_state_buffers();

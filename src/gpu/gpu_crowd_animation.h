@@ -64,6 +64,9 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   ~GpuCrowdAnimation() override;
 
   int count() const override { return characters_; }
+  // The largest size factor of any character's body (CharacterBody: height_scale, times
+  // width_scale where it is above 1); 1 without sizes.
+  float largest_body_scale() const { return largest_scale_; }
   int style_count() const override { return static_cast<int>(model_.styles.size()); }
   std::span<CharacterControl> controls() override { return controls_; }
   std::span<float> blends() override { return blends_; }
@@ -149,6 +152,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   const SynergyModel& model_;
   GpuCrowdAnimationDesc desc_;
   int characters_ = 0;
+  float largest_scale_ = 1.0f;  // the largest body size factor (height x width where wider)
   uint32_t sources_ = 0, groups_ = 0, dof_count_ = 0, joints_ = 0;
   ContactRule rule_;
   std::vector<CharacterControl> controls_;

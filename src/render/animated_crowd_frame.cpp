@@ -15,6 +15,12 @@ namespace crowdsynth {
 void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
                                       const SceneLook& look) {
   const float aspect = float(width) / float(height);
+  // Nothing within the shadow distance (AnimatedCrowdOptions::skip_unreached_shadows): every
+  // point drawn is farther from the camera than its height above the highest of them.
+  const bool in_reach = !skip_unreached_shadows_ || !look.shadows ||
+                        !(camera.position.y - reach_ > sun_shadow_distance(camera, look.shadow_distance));
+  if (!in_reach && !unshadowed_.plain) unshadowed_ = create_view_pipelines(false);
+  slots_.at(slot).shadows_in_reach = in_reach;
   const SunShadow sun = base_.set_frame(slot, camera, aspect, look);
   const glm::mat4 proj = camera.projection(aspect);
   const VisibilityRule fresh = visibility_rule(proj * camera.view(), camera.position, proj, float(height));
@@ -37,7 +43,7 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
   for (int i = 0; i < 6; ++i) p.planes[i] = casters.planes[i];
   p.lod = glm::vec4(casters.lod0_px, casters.lod1_px, casters.character_height, casters.radius);
   p.lod2_px = casters.lod2_px;
-  p.characters = look.shadows ? characters_ : 0;
+  p.characters = look.shadows && in_reach ? characters_ : 0;
   *slots_.at(slot).sun.params.mapped_as<gpu::CullParams>() = p;
 }
 
@@ -101,7 +107,8 @@ void AnimatedCrowdRenderer::record_culls(VkCommandBuffer cmd, const FrameSlot& s
   }
 }
 
-void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, bool shadow) const {
+void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, bool shadow, bool shadowed) const {
+  const ViewPipelines& view = shadowed ? shadowed_ : unshadowed_;
   vkCmdBindIndexBuffer(cmd, indices_.get(), 0, VK_INDEX_TYPE_UINT32);
   const vk::Buffer& draws = lists(shadow).draws;
   const vk::Buffer& pooled = lists(shadow).pooled_draws;
@@ -114,9 +121,9 @@ void AnimatedCrowdRenderer::record_draws(VkCommandBuffer cmd, bool shadow) const
       if (shadow) {
         per_pixel = per_vertex = from_pool ? pooled_shadow_pipeline_ : shadow_pipeline_;
       } else {
-        per_pixel = textured_[m] ? (from_pool ? pooled_textured_pipeline_ : textured_pipeline_)
-                                 : (from_pool ? pooled_pipeline_ : draw_pipeline_);
-        per_vertex = vertex_lit_pipelines_[textured_[m]][from_pool ? 1 : 0];
+        per_pixel = textured_[m] ? (from_pool ? view.pooled_textured : view.textured)
+                                 : (from_pool ? view.pooled : view.plain);
+        per_vertex = view.vertex_lit[textured_[m]][from_pool ? 1 : 0];
       }
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, per_pixel);
       if (!shadow && textured_[m] && !from_pool)
@@ -145,8 +152,11 @@ void AnimatedCrowdRenderer::draw(VkCommandBuffer cmd, uint32_t slot) const {
   // times that alpha, then the characters.
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, contact_pipeline_);
   vkCmdDrawIndirect(cmd, discs_.get(), 0, 1, sizeof(gpu::DrawCommand));
-  draw_ground(cmd, ground_pipeline_, ground_far_pipeline_);
-  record_draws(cmd, false);
+  // Out of the shadows' reach the ground's near cell too is drawn without the lookups (its cells
+  // stay where they are, so that every pixel is the same).
+  const bool in_reach = slots_.at(slot).shadows_in_reach;
+  draw_ground(cmd, in_reach ? ground_pipeline_ : ground_far_pipeline_, ground_far_pipeline_);
+  record_draws(cmd, false, in_reach);
 }
 
 void AnimatedCrowdRenderer::draw_shadow(VkCommandBuffer cmd, uint32_t slot) const {

@@ -1,6 +1,7 @@
 #include "render/animated_crowd_renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <stdexcept>
@@ -44,7 +45,9 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
       base_(base),
       characters_(static_cast<uint32_t>(animation.count())),
       joint_count_(base.joint_count()),
-      vertex_lit_levels_(options.vertex_lit_levels) {
+      vertex_lit_levels_(options.vertex_lit_levels),
+      desc_(desc),
+      skip_unreached_shadows_(options.skip_unreached_shadows) {
   if (tints.size() != characters_) throw std::invalid_argument("one tint per character is needed");
   const PackedCrowdMeshes packed = pack_crowd_meshes(meshes);
   upload_meshes(packed);
@@ -62,8 +65,23 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
   create_cull_buffers(tints, desc.frames_in_flight);
   create_cull_sets(animation);
   create_draw_sets(animation);
-  create_view_pipelines(desc, packed.influences);
+  influences_ = packed.influences;
+  shadowed_ = create_view_pipelines(true);
   create_shadow_and_ground_pipelines(desc, packed.influences);
+  // The highest point a character reaches (AnimatedCrowdOptions::skip_unreached_shadows): its
+  // feet are on the ground and its poses stay within its bind pose's height (sole to head) but
+  // for the root's rise of a few centimetres; 1.5 x leaves room for any pose the model makes.
+  float tallest = 0.0f;
+  for (const CrowdMesh& m : meshes)
+    for (const MeshLod& lod : m.lods) {
+      float lo = INFINITY, hi = -INFINITY;
+      for (const glm::vec3& p : lod.mesh.positions) {
+        lo = std::min(lo, p.y);
+        hi = std::max(hi, p.y);
+      }
+      if (hi > lo) tallest = std::max(tallest, hi - lo);
+    }
+  reach_ = 1.5f * tallest * animation.largest_body_scale();
 }
 
 // All meshes' levels in one vertex and one index buffer; list m * kLodLevels + k draws level k
@@ -228,42 +246,49 @@ void AnimatedCrowdRenderer::create_draw_sets(const GpuCrowdAnimation& animation)
 }
 
 // The view's character pipelines: per pixel (plain and textured, vertex-skinned and pooled) and
-// the vertex-lit levels of detail (kVertexLitLevels): [textured][pooled].
-void AnimatedCrowdRenderer::create_view_pipelines(const CrowdRendererDesc& desc, uint32_t influences) {
+// the vertex-lit levels of detail (kVertexLitLevels): [textured][pooled]; `shadowed` false: the
+// same without the shadow map's lookups (kShadowed = 0 in the stage that lights).
+AnimatedCrowdRenderer::ViewPipelines AnimatedCrowdRenderer::create_view_pipelines(bool shadowed) const {
   const bool pooling = skin_pool_.capacity() > 0;
+  const std::vector<vk::SpecializationValue> lookups =
+      shadowed ? std::vector<vk::SpecializationValue>{} : std::vector<vk::SpecializationValue>{{8, 0}};
+  ViewPipelines v;
   vk::GraphicsPipelineDesc pd;
   pd.layout = draw_pipeline_layout_;
-  pd.color_format = desc.color_format;
-  pd.depth_format = desc.depth_format;
-  pd.samples = desc.samples;
+  pd.color_format = desc_.color_format;
+  pd.depth_format = desc_.depth_format;
+  pd.samples = desc_.samples;
   pd.vertex_shader = "character_gpu.vert";
-  pd.vertex_specialization = {{0, influences}};
+  pd.vertex_specialization = {{0, influences_}};
   pd.fragment_shader = "character.frag";
-  draw_pipeline_ = vk::create_graphics_pipeline(ctx_, pd);
+  pd.fragment_specialization = lookups;
+  v.plain = vk::create_graphics_pipeline(ctx_, pd);
   if (pooling) {
-    pd.vertex_specialization = {{0, influences}, {3, 1}};
-    pooled_pipeline_ = vk::create_graphics_pipeline(ctx_, pd);
+    pd.vertex_specialization = {{0, influences_}, {3, 1}};
+    v.pooled = vk::create_graphics_pipeline(ctx_, pd);
   }
   if (texture_pool_) {
     pd.fragment_shader = "character_textured.frag";
-    pd.vertex_specialization = {{0, influences}, {2, 1}};
-    textured_pipeline_ = vk::create_graphics_pipeline(ctx_, pd);
+    pd.vertex_specialization = {{0, influences_}, {2, 1}};
+    v.textured = vk::create_graphics_pipeline(ctx_, pd);
     if (pooling) {
-      pd.vertex_specialization = {{0, influences}, {2, 1}, {3, 1}};
-      pooled_textured_pipeline_ = vk::create_graphics_pipeline(ctx_, pd);
+      pd.vertex_specialization = {{0, influences_}, {2, 1}, {3, 1}};
+      v.pooled_textured = vk::create_graphics_pipeline(ctx_, pd);
     }
   }
+  pd.fragment_specialization = {};  // the vertex-lit levels light in the vertex stage
   for (uint32_t textured = 0; textured < (texture_pool_ ? 2u : 1u); ++textured) {
     for (uint32_t pooled = 0; pooled < (pooling ? 2u : 1u); ++pooled) {
       pd.fragment_shader = textured ? "character_textured_vertex_lit.frag" : "character_vertex_lit.frag";
       pd.vertex_shader = "character_gpu_lit.vert";
-      pd.vertex_specialization = {{0, influences}, {2, textured}, {3, pooled}};
-      vertex_lit_pipelines_[textured][pooled] = vk::create_graphics_pipeline(ctx_, pd);
+      pd.vertex_specialization = {{0, influences_}, {2, textured}, {3, pooled}};
+      pd.vertex_specialization.insert(pd.vertex_specialization.end(), lookups.begin(), lookups.end());
+      v.vertex_lit[textured][pooled] = vk::create_graphics_pipeline(ctx_, pd);
     }
   }
+  return v;
 }
 
-// The sun's depth pass (as CrowdRenderer's), the contact discs and the ground times their alpha.
 void AnimatedCrowdRenderer::create_shadow_and_ground_pipelines(const CrowdRendererDesc& desc, uint32_t influences) {
   vk::GraphicsPipelineDesc sd;
   sd.layout = draw_pipeline_layout_;
@@ -296,7 +321,7 @@ void AnimatedCrowdRenderer::create_shadow_and_ground_pipelines(const CrowdRender
   gd.depth_write = true;
   gd.blend = vk::GraphicsPipelineDesc::Blend::TimesDestAlpha;
   ground_pipeline_ = vk::create_graphics_pipeline(ctx_, gd);
-  gd.fragment_specialization = {{0, 0}};
+  gd.fragment_specialization = {{8, 0}};
   ground_far_pipeline_ = vk::create_graphics_pipeline(ctx_, gd);
 }
 

@@ -65,6 +65,12 @@ struct AnimatedCrowdOptions {
   // The levels lit per vertex, bit k for level k (gpu::kVertexLitLevels, README "Benchmark");
   // 0: every level per pixel.
   uint32_t vertex_lit_levels = gpu::kVertexLitLevels;
+  // A frame whose camera is higher above the ground than the shadow distance plus the highest
+  // point a character can reach (the tallest mesh's bind-pose top x the largest body size x 1.5)
+  // has nothing within the shadow distance: its characters and ground are drawn by pipelines that
+  // do not look the sun's map up (kShadowed 0, shaders/lighting.glsl) and the sun's cull lists no
+  // casters. The image is the same (tests/render/animated_crowd_test.cpp); false: always look up.
+  bool skip_unreached_shadows = true;
 };
 
 class AnimatedCrowdRenderer {
@@ -86,6 +92,9 @@ class AnimatedCrowdRenderer {
   // overrides the LOD thresholds, radius and character height (its planes/camera are replaced).
   void set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height, const SceneLook& look);
   VisibilityRule& rule() { return rule_; }
+  // Whether the slot's frame (set_frame) may have something within the shadow distance; false:
+  // drawn without the shadow lookups (AnimatedCrowdOptions::skip_unreached_shadows).
+  bool shadows_in_reach(uint32_t slot) const { return slots_.at(slot).shadows_in_reach; }
   const VisibilityRule& rule() const { return rule_; }
 
   // Culls (and, with the pool, skins the pooled characters). With `timestamps`, writes stamp
@@ -138,6 +147,12 @@ class AnimatedCrowdRenderer {
   struct FrameSlot {
     CullSlot view, sun;
     vk::Buffer stats;  // the view's draws, then its pooled draws (record_stats)
+    bool shadows_in_reach = true;  // set_frame: something drawn may be within the shadow distance
+  };
+  // The view's character pipelines of one kind (with the shadow lookups or without: kShadowed).
+  struct ViewPipelines {
+    vk::Handle<VkPipeline> plain, textured, pooled, pooled_textured;  // per pixel
+    vk::Handle<VkPipeline> vertex_lit[2][2];  // [textured][pooled]: the levels of vertex_lit_levels_
   };
 
   void upload_meshes(const PackedCrowdMeshes& packed);
@@ -147,10 +162,11 @@ class AnimatedCrowdRenderer {
   void create_draw_sets(const GpuCrowdAnimation& animation);
   void write_cull_set(VkDescriptorSet set, const vk::Buffer& params, const CullLists& lists,
                       const GpuCrowdAnimation& animation) const;
-  void create_view_pipelines(const CrowdRendererDesc& desc, uint32_t influences);
+  ViewPipelines create_view_pipelines(bool shadowed) const;
   void create_shadow_and_ground_pipelines(const CrowdRendererDesc& desc, uint32_t influences);
   void record_culls(VkCommandBuffer cmd, const FrameSlot& slot) const;
-  void record_draws(VkCommandBuffer cmd, bool shadow) const;
+  // shadow: the sun's pass; else the view's, `shadowed` choosing the pipelines with the lookups.
+  void record_draws(VkCommandBuffer cmd, bool shadow, bool shadowed = true) const;
   const CullLists& lists(bool sun) const { return sun ? sun_ : view_; }
   static VkDeviceSize cull_group_bytes(uint32_t characters, int meshes);
 
@@ -169,6 +185,10 @@ class AnimatedCrowdRenderer {
   std::vector<VkDescriptorSet> texture_sets_;  // per mesh (VK_NULL_HANDLE when untextured)
   std::vector<gpu::DrawIndexedCommand> draw_template_, pooled_template_;
   uint32_t vertex_lit_levels_ = gpu::kVertexLitLevels;
+  CrowdRendererDesc desc_;
+  uint32_t influences_ = 0;
+  bool skip_unreached_shadows_ = true;
+  float reach_ = 0.0f;  // metres: no point of a character is higher (AnimatedCrowdOptions)
   vk::Buffer vertices_, indices_, list_info_, tints_;
   SkinPool skin_pool_;
   CullLists view_, sun_;  // the view's lists and the sun's (its shadow casters: a second cull)
@@ -179,11 +199,10 @@ class AnimatedCrowdRenderer {
   vk::Handle<VkDescriptorPool> cull_pool_, draw_pool_;
   vk::Handle<VkPipelineLayout> cull_pipeline_layout_, draw_pipeline_layout_;
   vk::Handle<VkPipeline> cull_pipeline_, cull_scan_pipeline_, cull_scatter_pipeline_, select_pipeline_;
-  vk::Handle<VkPipeline> draw_pipeline_, textured_pipeline_, pooled_pipeline_, pooled_textured_pipeline_;
+  ViewPipelines shadowed_, unshadowed_;  // unshadowed_: created at the first frame that needs it
   vk::Handle<VkPipeline> shadow_pipeline_, pooled_shadow_pipeline_, contact_pipeline_;
   vk::Handle<VkPipeline> ground_pipeline_;  // ground.vert/.frag times the contact discs' alpha
   vk::Handle<VkPipeline> ground_far_pipeline_;  // the same beyond the shadow distance (no lookups)
-  vk::Handle<VkPipeline> vertex_lit_pipelines_[2][2];  // [textured][pooled]: the levels of vertex_lit_levels_
 };
 
 }  // namespace crowdsynth

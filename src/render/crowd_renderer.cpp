@@ -118,7 +118,7 @@ void CrowdRenderer::create_pipelines(const vk::Context& ctx) {
   pd.fragment_shader = "ground.frag";
   pd.cull_mode = VK_CULL_MODE_NONE;
   ground_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
-  pd.fragment_specialization = {{0, 0}};
+  pd.fragment_specialization = {{8, 0}};
   ground_far_pipeline_ = vk::create_graphics_pipeline(ctx, pd);
   pd.fragment_specialization = {};
 

@@ -37,7 +37,7 @@ SunShadow fit_sun_shadow(const Camera& camera, float aspect, glm::vec3 sun_direc
   if (!(sun.y > 0.05f))
     throw std::invalid_argument("the sun must be above the horizon for its shadow map");
   // The camera frustum cut at max_distance: 8 corners, 12 edges.
-  const float far = std::min(camera.far_plane, max_distance);
+  const float far = sun_shadow_distance(camera, max_distance);
   const glm::mat4 inv = glm::inverse(
       glm::perspective(glm::radians(camera.fov_y_degrees), aspect, camera.near_plane, far) *
       camera.view());

@@ -481,6 +481,46 @@ TEST_F(AnimatedCrowdTest, VertexLitLevelsLookLikePerPixelLighting) {
   EXPECT_LT(double(off), 0.015 * double(pixels));  // measured 0.5 %
 }
 
+// A camera higher above the ground than the shadow distance (60 m) plus the figures' reach sees
+// nothing the sun's map can darken: the frame is drawn without the shadow lookups (and without
+// casters in the shadow map) and is the same, pixel for pixel, as the frame drawn with them.
+// The narrow view puts the figures at levels 1 and 2 (per-pixel and vertex-lit shading), all
+// on the ground. Lower, within the distance, the lookups stay.
+TEST_F(AnimatedCrowdTest, FramesOutOfTheShadowsReachAreTheSameWithoutTheLookups) {
+  CrowdInput c = grid_crowd(model_, 100, 3.0f, 31);
+  const Camera high = orbit_camera({0.0f, 0.9f, 0.0f}, 90.0f, 30.0f, 50.0f, 7.0f);  // 69.8 m up
+  ASSERT_GT(high.position.y, 65.0f);
+  auto render = [&](bool skip, const Camera& cam, bool& in_reach, std::array<uint32_t, gpu::kLodLevels>& counts) {
+    AnimatedCrowdOptions o;
+    o.skip_unreached_shadows = skip;
+    auto p = pipeline(c, 640, 360, 4, o);
+    for (int i = 0; i < 10; ++i) p->animation().step(1.0 / 60.0);
+    p->animation().drain();
+    std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
+    in_reach = p->renderer().shadows_in_reach(0);
+    counts = p->last_lod_counts();
+    return img;
+  };
+  bool reach_skip = true, reach_always = false;
+  std::array<uint32_t, gpu::kLodLevels> counts{}, counts_always{};
+  const std::vector<uint8_t> skipped = render(true, high, reach_skip, counts);
+  const std::vector<uint8_t> looked_up = render(false, high, reach_always, counts_always);
+  EXPECT_FALSE(reach_skip);
+  EXPECT_TRUE(reach_always);
+  EXPECT_EQ(counts, counts_always);
+  std::printf("levels %u/%u/%u/%u\n", counts[0], counts[1], counts[2], counts[3]);
+  EXPECT_GT(counts[1], 4u) << "no per-pixel figures";
+  EXPECT_GT(counts[2], 10u) << "no vertex-lit figures";
+  size_t differ = 0;
+  for (size_t i = 0; i < skipped.size(); ++i) differ += skipped[i] != looked_up[i];
+  EXPECT_EQ(differ, 0u);
+
+  const Camera low = orbit_camera({0.0f, 0.9f, 0.0f}, 70.0f, 30.0f, 40.0f, 8.0f);  // 45 m up
+  bool reach_low = false;
+  render(true, low, reach_low, counts);
+  EXPECT_TRUE(reach_low);
+}
+
 // Shadows only take light away: the same frame with and without them differs by darker pixels
 // (the sun's shadows of nine characters on the ground and on each other, their contact discs),
 // never by brighter ones; the characters cast enough to see.
