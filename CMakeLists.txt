@@ -61,9 +61,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
-find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)  # crc32_z: the model and state files' section checksums
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # PNG output's deflate and CRC-32
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
 find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
 find_path(LIBSVM_INCLUDE_DIR NAMES svm.h PATH_SUFFIXES libsvm REQUIRED)
@@ -132,7 +132,7 @@ add_library(crowdsynth_io STATIC ${CROWDSYNTH_IO_SOURCES})
 crowdsynth_layer_root(crowdsynth_io io)
 target_include_directories(crowdsynth_io PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(crowdsynth_io PUBLIC crowdsynth_anim Threads::Threads nlohmann_json::nlohmann_json
-  TinyGLTF::TinyGLTF ${STB_LIBRARY} PNG::PNG ZLIB::ZLIB PRIVATE crowdsynth_warnings)
+  TinyGLTF::TinyGLTF ${STB_LIBRARY} PkgConfig::LIBDEFLATE ZLIB::ZLIB PRIVATE crowdsynth_warnings)
 
 file(GLOB CROWDSYNTH_CROWD_SOURCES CONFIGURE_DEPENDS src/crowd/*.cpp)
 add_library(crowdsynth_crowd STATIC ${CROWDSYNTH_CROWD_SOURCES})

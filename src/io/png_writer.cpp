@@ -1,7 +1,7 @@
 #include "io/png_writer.h"
 
 #include <cerrno>
-#include <csetjmp>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -9,56 +9,92 @@
 #include <string>
 #include <stdexcept>
 
-#include <png.h>
+#include <libdeflate.h>
 #include <stb_image.h>
 
 namespace crowdsynth {
 namespace {
 
-void append_bytes(png_structp png, png_bytep data, png_size_t size) {
-  auto* out = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
-  out->insert(out->end(), data, data + size);
+void put_u32(std::vector<uint8_t>& out, uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(uint8_t(v >> shift));
 }
 
-void flush_nothing(png_structp) {}
+// One PNG chunk: length, type, data, CRC-32 of type and data.
+void put_chunk(std::vector<uint8_t>& out, const char (&type)[5], std::span<const uint8_t> data) {
+  put_u32(out, static_cast<uint32_t>(data.size()));
+  const size_t at = out.size();
+  out.resize(at + 4 + data.size());
+  std::memcpy(out.data() + at, type, 4);
+  if (!data.empty()) std::memcpy(out.data() + at + 4, data.data(), data.size());
+  put_u32(out, libdeflate_crc32(0, out.data() + at, 4 + data.size()));
+}
 
-void png_warn(png_structp, png_const_charp) {}
+uint8_t paeth(int a, int b, int c) {
+  const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  return uint8_t(pa <= pb && pa <= pc ? a : (pb <= pc ? b : c));
+}
+
+// Row y filtered with PNG filter type `f` (0 none, 1 sub, 2 up, 3 average, 4 Paeth; 4 bytes per
+// pixel) into out[0..stride), out[0] = f.
+void filter_row(const uint8_t* row, const uint8_t* above, size_t stride, int f, uint8_t* out) {
+  out[0] = uint8_t(f);
+  for (size_t x = 0; x + 1 < stride; ++x) {
+    const int a = x >= 4 ? row[x - 4] : 0, b = above ? above[x] : 0, c = above && x >= 4 ? above[x - 4] : 0;
+    const int predictor = f == 0 ? 0 : f == 1 ? a : f == 2 ? b : f == 3 ? (a + b) / 2 : paeth(a, b, c);
+    out[x + 1] = uint8_t(row[x] - predictor);
+  }
+}
 
 }  // namespace
 
-// libpng with the SUB filter and zlib's default strategy: at level 1-3 this is ~5x faster than
-// stb_image_write's encoder on 1280x720 frames (measured with crowdsynth bench) for files ~10 %
-// larger; PNG decoding (tests) still uses stb_image.
+// The scanlines filtered (level <= 3: every row with SUB, the fast choice for rendered frames;
+// above: per row the filter with the smallest sum of absolute residuals, libpng's heuristic) and
+// deflated by libdeflate at `level` into one IDAT chunk. libdeflate at level 3 takes 24 ms for a
+// 1280x720 stadium frame against zlib's (libpng's) 42 ms, and its output is 3 % smaller
+// (docs/benchmarks.md); PNG decoding (tests) uses stb_image.
 std::vector<uint8_t> encode_png(std::span<const uint8_t> rgba, int width, int height, int level) {
   if (width <= 0 || height <= 0 || rgba.size() < size_t(width) * size_t(height) * 4)
     throw std::runtime_error("encode_png: image size does not match the pixel data");
+  const size_t row_bytes = size_t(width) * 4, stride = row_bytes + 1;
+  std::vector<uint8_t> filtered(stride * size_t(height)), trial(stride);
+  for (size_t y = 0; y < size_t(height); ++y) {
+    const uint8_t* row = rgba.data() + y * row_bytes;
+    const uint8_t* above = y > 0 ? row - row_bytes : nullptr;
+    uint8_t* out = filtered.data() + y * stride;
+    if (level <= 3) {
+      filter_row(row, above, stride, 1, out);
+      continue;
+    }
+    uint64_t best = UINT64_MAX;
+    for (int f = 0; f < 5; ++f) {
+      filter_row(row, above, stride, f, trial.data());
+      uint64_t cost = 0;
+      for (size_t x = 1; x < stride; ++x) cost += uint64_t(std::abs(int(int8_t(trial[x]))));
+      if (cost < best) {
+        best = cost;
+        std::copy(trial.begin(), trial.end(), out);
+      }
+    }
+  }
+  libdeflate_compressor* compressor = libdeflate_alloc_compressor(std::clamp(level, 0, 9));
+  if (!compressor) throw std::runtime_error("PNG encoding failed: out of memory");
+  std::vector<uint8_t> idat(libdeflate_zlib_compress_bound(compressor, filtered.size()));
+  const size_t packed =
+      libdeflate_zlib_compress(compressor, filtered.data(), filtered.size(), idat.data(), idat.size());
+  libdeflate_free_compressor(compressor);
+  if (packed == 0) throw std::runtime_error("PNG encoding failed");
+  idat.resize(packed);
+
   std::vector<uint8_t> out;
-  out.reserve(size_t(width) * height);
-  // libpng reports errors by longjmp to the setjmp below (no C++ exception crosses its C code;
-  // only trivially destructible locals are created after the setjmp).
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, &png_warn);
-  if (!png) throw std::runtime_error("PNG encoding failed: out of memory");
-  png_infop info = png_create_info_struct(png);
-  if (!info) {
-    png_destroy_write_struct(&png, nullptr);
-    throw std::runtime_error("PNG encoding failed: out of memory");
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw std::runtime_error("PNG encoding failed");
-  }
-  {
-    png_set_write_fn(png, &out, &append_bytes, &flush_nothing);
-    png_set_compression_level(png, std::clamp(level, 0, 9));
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, level <= 3 ? PNG_FILTER_SUB : PNG_ALL_FILTERS);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
-                 PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-    png_write_info(png, info);
-    for (int y = 0; y < height; ++y)
-      png_write_row(png, const_cast<png_bytep>(rgba.data() + size_t(y) * width * 4));
-    png_write_end(png, nullptr);
-  }
-  png_destroy_write_struct(&png, &info);
+  out.reserve(packed + 64);
+  for (int b : {0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a}) out.push_back(uint8_t(b));  // \x89 P N G \r \n ^Z \n
+  std::vector<uint8_t> header;
+  put_u32(header, uint32_t(width));
+  put_u32(header, uint32_t(height));
+  for (int b : {8, 6, 0, 0, 0}) header.push_back(uint8_t(b));  // 8 bits, RGBA, deflate, adaptive filtering, no interlace
+  put_chunk(out, "IHDR", header);
+  put_chunk(out, "IDAT", idat);
+  put_chunk(out, "IEND", {});
   return out;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// PNG output through libpng: single images written atomically (temporary name, then
-// rename), and a frame-sequence writer that encodes on worker threads so encoding overlaps
+// PNG output (scanline filters here, deflate by libdeflate): single images written atomically
+// (temporary name, then rename), and a frame-sequence writer that encodes on worker threads so encoding overlaps
 // rendering.
 #include <condition_variable>
 #include <cstdint>
@@ -17,8 +17,9 @@
 
 namespace crowdsynth {
 
-// Encodes tightly packed RGBA8 rows as PNG at zlib level `level` (0..9; 1-3 are fast, 6-9
-// smaller) and returns the bytes. Throws std::runtime_error on failure.
+// Encodes tightly packed RGBA8 rows as PNG at deflate level `level` (0..9, as zlib's: 0 stored,
+// 1-3 fast with the SUB filter, 4-9 smaller with a filter chosen per row) and returns the bytes.
+// Throws std::runtime_error on failure.
 std::vector<uint8_t> encode_png(std::span<const uint8_t> rgba, int width, int height, int level);
 
 
