@@ -73,6 +73,12 @@ class AnimatedCrowdTest : public test::VkTest {
     EXPECT_EQ(f.size(), 1u);
     return std::move(f.at(0).rgba);
   }
+  // The frame after 10 animation steps of 1/60 s (the crowd posed away from its start).
+  static std::vector<uint8_t> settled_frame(GpuCrowdPipeline& p, const Camera& cam) {
+    for (int i = 0; i < 10; ++i) p.animation().step(1.0 / 60.0);
+    p.animation().drain();
+    return one_frame(p, cam, 1.0 / 60.0);
+  }
   SynergyModel model_;
   SkinnedMesh mesh_;
 };
@@ -403,9 +409,7 @@ TEST_F(AnimatedCrowdTest, ComputeAndVertexSkinningDrawTheSameImage) {
     o.skinning = skinning;
     o.pool_vertices = pool_vertices;
     auto p = pipeline(c, 480, 270, 4, o);
-    for (int i = 0; i < 10; ++i) p->animation().step(1.0 / 60.0);
-    p->animation().drain();
-    std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
+    std::vector<uint8_t> img = settled_frame(*p, cam);
     return std::make_tuple(img, p->last_lod_counts(), p->renderer().pooled_counts(0), p->renderer().pool_capacity());
   };
   const auto [pooled_img, all, pooled, capacity] = render(CrowdSkinning::Compute, 0);
@@ -451,9 +455,7 @@ TEST_F(AnimatedCrowdTest, VertexLitLevelsLookLikePerPixelLighting) {
     AnimatedCrowdOptions o;
     o.vertex_lit_levels = vertex_lit_levels;
     auto p = pipeline(c, 480, 270, 4, o);
-    for (int i = 0; i < 10; ++i) p->animation().step(1.0 / 60.0);
-    p->animation().drain();
-    std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
+    std::vector<uint8_t> img = settled_frame(*p, cam);
     return std::make_pair(img, p->last_lod_counts());
   };
   const auto [per_vertex, counts] = render(gpu::kVertexLitLevels);
@@ -494,9 +496,7 @@ TEST_F(AnimatedCrowdTest, FramesOutOfTheShadowsReachAreTheSameWithoutTheLookups)
     AnimatedCrowdOptions o;
     o.skip_unreached_shadows = skip;
     auto p = pipeline(c, 640, 360, 4, o);
-    for (int i = 0; i < 10; ++i) p->animation().step(1.0 / 60.0);
-    p->animation().drain();
-    std::vector<uint8_t> img = one_frame(*p, cam, 1.0 / 60.0);
+    std::vector<uint8_t> img = settled_frame(*p, cam);
     in_reach = p->renderer().shadows_in_reach(0);
     counts = p->last_lod_counts();
     return img;
