@@ -9,7 +9,6 @@ layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUnifo
 
 #include "lighting.glsl"
 
-layout(location = 0) in vec3 in_world_pos;
 layout(location = 0) out vec4 out_color;
 
 float grid_line(vec2 p, float spacing, float width) {
@@ -22,14 +21,25 @@ float grid_line(vec2 p, float spacing, float width) {
   return max(line.x * fade.x, line.y * fade.y);
 }
 
+// The ground's point under this pixel: its view ray (from the pixel's centre, gl_FragCoord)
+// through y = 0. Not the interpolated position: that depends on the triangles the ground is cut
+// into (ground.vert's cells move with the camera and the crowd), this only on the pixel.
+vec3 pixel_ground_point() {
+  const vec2 ndc = 2.0 * gl_FragCoord.xy / frame.viewport.xy - 1.0;
+  const vec4 far = frame.inverse_view_proj * vec4(ndc, 1.0, 1.0);
+  const vec3 o = frame.camera_position.xyz, dir = far.xyz / far.w - o;
+  return o + dir * (-o.y / dir.y);
+}
+
 void main() {
-  vec2 p = in_world_pos.xz;
+  const vec3 world = pixel_ground_point();
+  vec2 p = world.xz;
   float minor = grid_line(p, frame.ground_params.x, frame.ground_params.y);
   float major = grid_line(p, frame.ground_params.x * 10.0, frame.ground_params.y * 2.0);
   vec3 albedo = frame.ground_color.rgb;
   albedo = mix(albedo, albedo * 0.62, minor * 0.6);
   albedo = mix(albedo, albedo * 0.45, major * 0.8);
-  const float sun = kShadowed != 0 ? sun_visibility(in_world_pos, vec3(0.0, 1.0, 0.0)) : 1.0;
-  vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), in_world_pos, sun);
-  out_color = vec4(tonemap(apply_fog(c, in_world_pos)), 1.0);
+  const float sun = kShadowed != 0 ? sun_visibility(world, vec3(0.0, 1.0, 0.0)) : 1.0;
+  vec3 c = shade(albedo, vec3(0.0, 1.0, 0.0), world, sun);
+  out_color = vec4(tonemap(apply_fog(c, world)), 1.0);
 }

@@ -12,14 +12,14 @@
 #include "shared/render_layout.h"
 
 layout(set = 0, binding = kBindingFrameUniforms) uniform FrameBlock { FrameUniforms frame; };
-layout(location = 0) out vec3 out_world_pos;
 
 void main() {
   const float e = frame.ground_params.z;
   const float d = frame.shadow_params.z > 0.0 ? frame.shadow_params.y : 0.0;
   const vec2 cam = frame.camera_position.xz;
   // Cell edges per axis: -e, the near square's two sides (clamped to the quad), e.
-  const vec2 lo = clamp(cam - d, vec2(-e), vec2(e)), hi = clamp(cam + d, vec2(-e), vec2(e));
+  const vec2 lo = clamp(max(cam - d, frame.shadow_receivers.xy), vec2(-e), vec2(e));
+  const vec2 hi = max(clamp(min(cam + d, frame.shadow_receivers.zw), vec2(-e), vec2(e)), lo);
   const float xs[4] = float[](-e, lo.x, hi.x, e);
   const float zs[4] = float[](-e, lo.y, hi.y, e);
   // Cells in draw order: the centre (1, 1) first, then the ring.
@@ -28,6 +28,5 @@ void main() {
   const ivec2 corners[6] = ivec2[](ivec2(0, 0), ivec2(0, 1), ivec2(1, 1), ivec2(0, 0), ivec2(1, 1), ivec2(1, 0));
   const ivec2 k = cells[gl_VertexIndex / 6] + corners[gl_VertexIndex % 6];
   const vec3 world = vec3(xs[k.x], 0.0, zs[k.y]);
-  out_world_pos = world;
   gl_Position = frame.view_proj * vec4(world, 1.0);
 }

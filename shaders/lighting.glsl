@@ -39,14 +39,17 @@ float sun_visibility(vec3 world_pos, vec3 n) {
   const vec4 g01 = textureGather(sun_shadow_map, (base + vec2(0.0, 2.0)) / size, z);
   const vec4 g11 = textureGather(sun_shadow_map, (base + vec2(2.0, 2.0)) / size, z);
   const float wx0 = 1.0 - f.x, wx3 = f.x, wy0 = 1.0 - f.y, wy3 = f.y;
+  // The shadowed texels' weights (1 - comparison): exactly 0 where every texel is lit, so that the
+  // visibility there is exactly 1, as where the map is not looked up (ground.vert's cells).
   // Rows j = 0 (weight wy0), 1 and 2 (weight 1), 3 (wy3); columns likewise.
-  const float row0 = wx0 * g00.w + g00.z + g10.w + wx3 * g10.z;
-  const float row1 = wx0 * g00.x + g00.y + g10.x + wx3 * g10.y;
-  const float row2 = wx0 * g01.w + g01.z + g11.w + wx3 * g11.z;
-  const float row3 = wx0 * g01.x + g01.y + g11.x + wx3 * g11.y;
-  const float lit = (wy0 * row0 + row1 + row2 + wy3 * row3) / 9.0;
+  const vec4 s00 = 1.0 - g00, s10 = 1.0 - g10, s01 = 1.0 - g01, s11 = 1.0 - g11;
+  const float row0 = wx0 * s00.w + s00.z + s10.w + wx3 * s10.z;
+  const float row1 = wx0 * s00.x + s00.y + s10.x + wx3 * s10.y;
+  const float row2 = wx0 * s01.w + s01.z + s11.w + wx3 * s11.z;
+  const float row3 = wx0 * s01.x + s01.y + s11.x + wx3 * s11.y;
+  const float shadowed = (wy0 * row0 + row1 + row2 + wy3 * row3) / 9.0;
   const float fade = smoothstep(0.8 * frame.shadow_params.y, frame.shadow_params.y, d);
-  return mix(1.0 - frame.shadow_params.z * (1.0 - lit), 1.0, fade);
+  return 1.0 - (1.0 - fade) * frame.shadow_params.z * shadowed;
 }
 
 vec3 shade(vec3 albedo, vec3 n, vec3 world_pos, float sun_visibility) {

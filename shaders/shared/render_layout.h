@@ -29,6 +29,10 @@ struct FrameUniforms {
   mat4 light_view_proj;   // world -> sun shadow map clip space (SunShadow::view_proj)
   vec4 shadow_params;     // x = shadow texel (m), y = shadow fade distance (m), z = sun shadow
                           // strength (0: off), w = contact shadow strength
+  vec4 shadow_receivers;  // the ground (x, z) the casters' shadows can reach: min x, min z, max x,
+                          // max z (ground.vert looks the map up only there)
+  mat4 inverse_view_proj; // clip space -> world (ground.frag: each pixel's point of the ground)
+  vec4 viewport;          // x = width, y = height (pixels), zw unused
 };
 
 // One vertex of the bind-pose character mesh (vertex pulling, 80 bytes).

@@ -69,6 +69,7 @@ class GpuCrowdAnimation final : public CrowdAnimation {
   float largest_body_scale() const { return largest_scale_; }
   int style_count() const override { return static_cast<int>(model_.styles.size()); }
   std::span<CharacterControl> controls() override { return controls_; }
+  std::span<const CharacterControl> controls() const { return controls_; }
   std::span<float> blends() override { return blends_; }
   // Validates the graph (std::invalid_argument) and keeps a copy for the next recorded steps: no
   // wait, and no allocation once the graph's size has been seen.

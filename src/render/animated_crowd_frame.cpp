@@ -1,16 +1,40 @@
 // AnimatedCrowdRenderer's per-frame work: the cull's parameters, the culls and the skinning, the
 // draws, and the readbacks of the counts and lists (construction: animated_crowd_renderer.cpp).
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <utility>
 
 #include "render/animated_crowd_renderer.h"
+#include "anim/crowd_animation.h"
+#include "gpu/gpu_crowd_animation.h"
 #include "vk/check.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/timestamps.h"
 
 namespace crowdsynth {
+
+// The ground the characters' shadows can reach: the box of their ground points (the controls as
+// the animation last took them), widened by half their reach (limbs, a step ahead of the root,
+// the root's own motion within the frame) and by the shadow map's filter (4 x 4 texels and the
+// normal offset: 0.5 m covers texels up to 6 cm), and stretched away from the sun by the shadow
+// of their highest point (reach_). Anywhere when the sun is at the horizon.
+glm::vec4 AnimatedCrowdRenderer::shadow_receivers(glm::vec3 sun_direction) const {
+  const glm::vec3 l = glm::normalize(sun_direction);
+  if (!(l.y > 1e-3f)) return glm::vec4(-1e30f, -1e30f, 1e30f, 1e30f);
+  glm::vec2 lo(INFINITY), hi(-INFINITY);
+  for (const CharacterControl& c : animation_.controls()) {
+    lo = glm::min(lo, c.position);
+    hi = glm::max(hi, c.position);
+  }
+  if (!(lo.x <= hi.x)) return glm::vec4(1.0f, 1.0f, -1.0f, -1.0f);  // no characters: nowhere
+  const float margin = 0.5f * reach_ + 0.5f;
+  lo -= margin;
+  hi += margin;
+  const glm::vec2 offset = -glm::vec2(l.x, l.z) / l.y * reach_;
+  return glm::vec4(glm::min(lo, lo + offset), glm::max(hi, hi + offset));
+}
 
 void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
                                       const SceneLook& look) {
@@ -21,7 +45,8 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
                         !(camera.position.y - reach_ > sun_shadow_distance(camera, look.shadow_distance));
   if (!in_reach && !unshadowed_.plain) unshadowed_ = create_view_pipelines(false);
   slots_.at(slot).shadows_in_reach = in_reach;
-  const SunShadow sun = base_.set_frame(slot, camera, aspect, look);
+  const SunShadow sun = base_.set_frame(slot, camera, width, height, look);
+  if (skip_unreached_shadows_ && look.shadows) base_.set_shadow_receivers(slot, shadow_receivers(look.sun_direction));
   const glm::mat4 proj = camera.projection(aspect);
   const VisibilityRule fresh = visibility_rule(proj * camera.view(), camera.position, proj, float(height));
   rule_.planes = fresh.planes;

@@ -43,6 +43,7 @@ AnimatedCrowdRenderer::AnimatedCrowdRenderer(const vk::Context& ctx, CrowdRender
                                              const AnimatedCrowdOptions& options)
     : ctx_(ctx),
       base_(base),
+      animation_(animation),
       characters_(static_cast<uint32_t>(animation.count())),
       joint_count_(base.joint_count()),
       vertex_lit_levels_(options.vertex_lit_levels),

@@ -163,6 +163,7 @@ class AnimatedCrowdRenderer {
   void write_cull_set(VkDescriptorSet set, const vk::Buffer& params, const CullLists& lists,
                       const GpuCrowdAnimation& animation) const;
   ViewPipelines create_view_pipelines(bool shadowed) const;
+  glm::vec4 shadow_receivers(glm::vec3 sun_direction) const;
   void create_shadow_and_ground_pipelines(const CrowdRendererDesc& desc, uint32_t influences);
   void record_culls(VkCommandBuffer cmd, const FrameSlot& slot) const;
   // shadow: the sun's pass; else the view's, `shadowed` choosing the pipelines with the lookups.
@@ -172,6 +173,7 @@ class AnimatedCrowdRenderer {
 
   const vk::Context& ctx_;
   CrowdRenderer& base_;
+  const GpuCrowdAnimation& animation_;  // its controls: where the characters stand (set_frame)
   uint32_t characters_ = 0;
   int joint_count_ = 0;
   VisibilityRule rule_;

@@ -11,7 +11,7 @@
 
 namespace crowdsynth {
 
-static_assert(sizeof(gpu::FrameUniforms) == 64 + 8 * 16 + 64 + 16);
+static_assert(sizeof(gpu::FrameUniforms) == 64 + 8 * 16 + 64 + 2 * 16 + 64 + 16);
 static_assert(offsetof(gpu::FrameUniforms, light_view_proj) == 64 + 8 * 16);
 static_assert(sizeof(gpu::SkinVertex) == 80);
 static_assert(offsetof(gpu::SkinVertex, joints) == 48);
@@ -142,10 +142,14 @@ std::span<gpu::InstanceData> CrowdRenderer::instances(uint32_t slot) {
   return {slots_.at(slot).instances.mapped_as<gpu::InstanceData>(), desc_.max_instances};
 }
 
-SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look) {
+SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
+                                   const SceneLook& look) {
+  const float aspect = float(width) / float(height);
   const SunShadow sun = fit_sun_shadow(camera, aspect, look.sun_direction, look.shadow_distance, shadow_map_.size());
   gpu::FrameUniforms u{};
   u.view_proj = camera.view_projection(aspect);
+  u.inverse_view_proj = glm::inverse(u.view_proj);
+  u.viewport = glm::vec4(float(width), float(height), 0.0f, 0.0f);
   u.camera_position = glm::vec4(camera.position, 1.0f);
   u.sun_direction = glm::vec4(glm::normalize(look.sun_direction), 0.0f);
   u.sun_color = glm::vec4(look.sun_color, 0.0f);
@@ -155,10 +159,15 @@ SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, float as
   u.ground_params = glm::vec4(look.grid_spacing, look.grid_line_width, look.ground_half_extent, 0.0f);
   u.ground_color = glm::vec4(look.ground_color, 1.0f);
   u.light_view_proj = sun.view_proj;
+  u.shadow_receivers = glm::vec4(-1e30f, -1e30f, 1e30f, 1e30f);  // anywhere (set_shadow_receivers)
   u.shadow_params = glm::vec4(sun.texel_metres, sun.max_distance, look.shadows ? look.shadow_strength : 0.0f,
                               look.shadows ? look.contact_shadow_strength : 0.0f);
   *slots_.at(slot).uniforms.mapped_as<gpu::FrameUniforms>() = u;
   return sun;
+}
+
+void CrowdRenderer::set_shadow_receivers(uint32_t slot, glm::vec4 box) {
+  slots_.at(slot).uniforms.mapped_as<gpu::FrameUniforms>()->shadow_receivers = box;
 }
 
 void draw_ground(VkCommandBuffer cmd, VkPipeline shadowed, VkPipeline far) {

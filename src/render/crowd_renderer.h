@@ -92,7 +92,10 @@ class CrowdRenderer {
   std::span<gpu::InstanceData> instances(uint32_t slot);
   // Writes camera, lighting and the sun's shadow projection (fitted to the camera) for `slot`;
   // returns that projection (its planes cull the shadow casters).
-  SunShadow set_frame(uint32_t slot, const Camera& camera, float aspect, const SceneLook& look);
+  SunShadow set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height, const SceneLook& look);
+  // After set_frame: the ground (x, z) box outside which no caster's shadow falls this frame
+  // (min x, min z, max x, max z); the ground is looked up in the sun's map only inside it.
+  void set_shadow_receivers(uint32_t slot, glm::vec4 box);
 
   // The slot's frame uniforms (for other passes drawing into the same frame).
   VkBuffer uniform_buffer(uint32_t slot) const { return slots_.at(slot).uniforms.get(); }

@@ -67,7 +67,7 @@ std::optional<FinishedFrame> OffscreenRenderer::begin_frame(int64_t index) {
 }
 
 void OffscreenRenderer::submit_frame(const Camera& camera, const SceneLook& look, uint32_t instance_count) {
-  crowd_.set_frame(current_slot_, camera, float(desc_.width) / float(desc_.height), look);
+  crowd_.set_frame(current_slot_, camera, desc_.width, desc_.height, look);
   FramePasses passes;
   passes.shadow = [&](VkCommandBuffer cmd, uint32_t slot) { crowd_.draw_shadow(cmd, slot, instance_count); };
   passes.draw = [&](VkCommandBuffer cmd, uint32_t slot) { crowd_.draw(cmd, slot, instance_count); };

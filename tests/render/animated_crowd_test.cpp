@@ -74,10 +74,10 @@ class AnimatedCrowdTest : public test::VkTest {
     return std::move(f.at(0).rgba);
   }
   // The frame after 10 animation steps of 1/60 s (the crowd posed away from its start).
-  static std::vector<uint8_t> settled_frame(GpuCrowdPipeline& p, const Camera& cam) {
+  static std::vector<uint8_t> settled_frame(GpuCrowdPipeline& p, const Camera& cam, const SceneLook& look = {}) {
     for (int i = 0; i < 10; ++i) p.animation().step(1.0 / 60.0);
     p.animation().drain();
-    return one_frame(p, cam, 1.0 / 60.0);
+    return one_frame(p, cam, 1.0 / 60.0, look);
   }
   SynergyModel model_;
   SkinnedMesh mesh_;
@@ -519,6 +519,33 @@ TEST_F(AnimatedCrowdTest, FramesOutOfTheShadowsReachAreTheSameWithoutTheLookups)
   bool reach_low = false;
   render(true, low, reach_low, counts);
   EXPECT_TRUE(reach_low);
+}
+
+// Within the shadows' reach the ground is looked up in the sun's map only where the characters'
+// shadows can fall (their ground box, widened by their reach and stretched away from the sun;
+// AnimatedCrowdRenderer::shadow_receivers): the rest of it, most of this wide view, is drawn
+// without the lookups, and the frame is the same pixel for pixel as the one that looks up all of
+// the ground within the shadow distance. A box that left out a shadow would lose it here.
+TEST_F(AnimatedCrowdTest, GroundOutsideTheShadowsIsTheSameWithoutTheLookups) {
+  CrowdInput c = grid_crowd(model_, 36, 1.8f, 32);
+  const Camera cam = orbit_camera({0.0f, 0.9f, 0.0f}, 16.0f, 200.0f, 22.0f, 60.0f);
+  SceneLook low_sun;  // 20 degrees up: shadows 5 m long, beyond the box's margin
+  low_sun.sun_direction = glm::normalize(glm::vec3(-0.75f, 0.342f, -0.55f));
+  auto render = [&](bool skip, bool shadows) {
+    AnimatedCrowdOptions o;
+    o.skip_unreached_shadows = skip;
+    auto p = pipeline(c, 480, 270, 4, o);
+    SceneLook look = low_sun;
+    look.shadows = shadows;
+    std::vector<uint8_t> img = settled_frame(*p, cam, look);
+    EXPECT_TRUE(p->renderer().shadows_in_reach(0) || !shadows);
+    return img;
+  };
+  const std::vector<uint8_t> restricted = render(true, true), everywhere = render(false, true);
+  size_t differ = 0;
+  for (size_t i = 0; i < restricted.size(); ++i) differ += restricted[i] != everywhere[i];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_NE(render(true, false), restricted) << "no shadows to lose";
 }
 
 // Shadows only take light away: the same frame with and without them differs by darker pixels
