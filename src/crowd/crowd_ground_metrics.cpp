@@ -1,10 +1,11 @@
 #include "crowd/crowd_ground_metrics.h"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "crowd/crowd_setup.h"
 
 namespace crowdsynth {
 namespace {
@@ -64,18 +65,14 @@ void CrowdGroundMetrics::observe(const CpuCrowdAnimation& anim) {
   const SynergyModel& model = anim.model();
   for (int c = 0; c < n; ++c) {
     int style = 0;
-    // The commanded ground speed (crowd_simulation.cpp's velocity for the predictive term: the
-    // blend's stride times the cadence and the stride amplitude; the body's size left out, a
-    // constant factor): the ripple's steady windows are those in which it holds.
-    float stride = 0.0f, total = 0.0f;
-    for (size_t k = 0; k < styles; ++k) {
-      const float b = std::max(0.0f, blends[size_t(c) * styles + k]);
-      stride += b * model.styles[k].speed * model.styles[k].cycle_duration;
-      total += b;
-      if (k > 0 && blends[size_t(c) * styles + k] > blends[size_t(c) * styles + size_t(style)]) style = int(k);
-    }
+    const std::span<const float> row = blends.subspan(size_t(c) * styles, styles);
+    for (size_t k = 1; k < styles; ++k)
+      if (row[k] > row[size_t(style)]) style = int(k);
+    // The commanded ground speed (the simulation's planned velocity: the blend's stride times the
+    // cadence and the stride amplitude; the body's size left out, a constant factor): the
+    // ripple's steady windows are those in which it holds.
     const CharacterControl& ctl = controls[size_t(c)];
-    const float pace = total > 0.0f ? stride / total * ctl.cadence_hz * ctl.gait : 0.0f;
+    const float pace = blend_stride(model, row) * ctl.cadence_hz * ctl.gait;
     const uint32_t type = anim.bodies().characters[size_t(c)].type;
     style += int(type * styles);
     skin_sole_points(soles_[type], skins.subspan(size_t(c) * size_t(joints), size_t(joints)), s);

@@ -23,6 +23,12 @@ float blend_cadence(const SynergyModel& model, std::span<const float> blend) {
   return float(total / duration);
 }
 
+float blend_stride(const SynergyModel& model, std::span<const float> blend) {
+  float stride = 0.0f;
+  for (size_t s = 0; s < model.styles.size(); ++s) stride += blend[s] * model.styles[s].speed * model.styles[s].cycle_duration;
+  return stride;
+}
+
 void emotion_blend(const SceneGroup& group, double t, std::span<float> out) {
   std::copy(group.blend.begin(), group.blend.end(), out.begin());
   for (const EmotionKey& key : group.emotions) {

@@ -40,6 +40,9 @@ float formation_extent(const CrowdSetup& setup);
 
 // Cadence (Hz) of a style blend: 1 / the blend-weighted cycle duration.
 float blend_cadence(const SynergyModel& model, std::span<const float> blend);
+// Metres per gait cycle of a style blend (weights as given): sum of weight x style speed x cycle
+// duration; times the cadence and the stride amplitude, a walker's planned speed.
+float blend_stride(const SynergyModel& model, std::span<const float> blend);
 
 // The group's base style blend at time t: its `blend`, changed by its emotion keys (linear over
 // each key's `over` seconds). out has one entry per style.

@@ -410,10 +410,7 @@ void CrowdSimulation::step() {
     // x cycle duration) along the heading. The root's own velocity ripples with the gait (0.1 to
     // 1.6 m/s within a step for the straight style), and predicting from it throws co-walking
     // neighbours at each other.
-    float stride = 0.0f;
-    for (int s = 0; s < styles_; ++s)
-      stride += row[size_t(s)] * model_.styles[size_t(s)].speed * model_.styles[size_t(s)].cycle_duration;
-    velocity_[i] = stride * cadence * gait * forward(heading_[i]);
+    velocity_[i] = blend_stride(model_, row) * cadence * gait * forward(heading_[i]);
     next_[i] = next;
     controls[i] = CharacterControl{next, heading_[i], cadence, gait, {plant[0], plant[1]}};
   }

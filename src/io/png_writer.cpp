@@ -56,7 +56,7 @@ std::vector<uint8_t> encode_png(std::span<const uint8_t> rgba, int width, int he
   if (width <= 0 || height <= 0 || rgba.size() < size_t(width) * size_t(height) * 4)
     throw std::runtime_error("encode_png: image size does not match the pixel data");
   const size_t row_bytes = size_t(width) * 4, stride = row_bytes + 1;
-  std::vector<uint8_t> filtered(stride * size_t(height)), trial(stride);
+  std::vector<uint8_t> filtered(stride * size_t(height)), trial(level > 3 ? stride : 0);  // trial: the adaptive choice
   for (size_t y = 0; y < size_t(height); ++y) {
     const uint8_t* row = rgba.data() + y * row_bytes;
     const uint8_t* above = y > 0 ? row - row_bytes : nullptr;

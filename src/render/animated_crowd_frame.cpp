@@ -22,7 +22,7 @@ namespace crowdsynth {
 // of their highest point (reach_). Anywhere when the sun is at the horizon.
 glm::vec4 AnimatedCrowdRenderer::shadow_receivers(glm::vec3 sun_direction) const {
   const glm::vec3 l = glm::normalize(sun_direction);
-  if (!(l.y > 1e-3f)) return glm::vec4(-1e30f, -1e30f, 1e30f, 1e30f);
+  if (!(l.y > 1e-3f)) return CrowdRenderer::kAnywhere;
   glm::vec2 lo(INFINITY), hi(-INFINITY);
   for (const CharacterControl& c : animation_.controls()) {
     lo = glm::min(lo, c.position);
@@ -39,14 +39,17 @@ glm::vec4 AnimatedCrowdRenderer::shadow_receivers(glm::vec3 sun_direction) const
 void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
                                       const SceneLook& look) {
   const float aspect = float(width) / float(height);
-  // Nothing within the shadow distance (AnimatedCrowdOptions::skip_unreached_shadows): every
-  // point drawn is farther from the camera than its height above the highest of them.
-  const bool in_reach = !skip_unreached_shadows_ || !look.shadows ||
-                        !(camera.position.y - reach_ > sun_shadow_distance(camera, look.shadow_distance));
+  // Shadows off, or nothing within the shadow distance (AnimatedCrowdOptions::
+  // skip_unreached_shadows: every point drawn is farther from the camera than its height above
+  // the highest of them): the sun's visibility is 1 everywhere, and the map is not looked up.
+  const bool out_of_reach =
+      skip_unreached_shadows_ && camera.position.y - reach_ > sun_shadow_distance(camera, look.shadow_distance);
+  const bool in_reach = look.shadows && !out_of_reach;
   if (!in_reach && !unshadowed_.plain) unshadowed_ = create_view_pipelines(false);
   slots_.at(slot).shadows_in_reach = in_reach;
-  const SunShadow sun = base_.set_frame(slot, camera, width, height, look);
-  if (skip_unreached_shadows_ && look.shadows) base_.set_shadow_receivers(slot, shadow_receivers(look.sun_direction));
+  const SunShadow sun = base_.set_frame(slot, camera, width, height, look,
+                                        skip_unreached_shadows_ ? shadow_receivers(look.sun_direction)
+                                                                : CrowdRenderer::kAnywhere);
   const glm::mat4 proj = camera.projection(aspect);
   const VisibilityRule fresh = visibility_rule(proj * camera.view(), camera.position, proj, float(height));
   rule_.planes = fresh.planes;
@@ -68,7 +71,7 @@ void AnimatedCrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint3
   for (int i = 0; i < 6; ++i) p.planes[i] = casters.planes[i];
   p.lod = glm::vec4(casters.lod0_px, casters.lod1_px, casters.character_height, casters.radius);
   p.lod2_px = casters.lod2_px;
-  p.characters = look.shadows && in_reach ? characters_ : 0;
+  p.characters = in_reach ? characters_ : 0;
   *slots_.at(slot).sun.params.mapped_as<gpu::CullParams>() = p;
 }
 

@@ -92,10 +92,10 @@ class AnimatedCrowdRenderer {
   // overrides the LOD thresholds, radius and character height (its planes/camera are replaced).
   void set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height, const SceneLook& look);
   VisibilityRule& rule() { return rule_; }
-  // Whether the slot's frame (set_frame) may have something within the shadow distance; false:
-  // drawn without the shadow lookups (AnimatedCrowdOptions::skip_unreached_shadows).
-  bool shadows_in_reach(uint32_t slot) const { return slots_.at(slot).shadows_in_reach; }
   const VisibilityRule& rule() const { return rule_; }
+  // Whether the slot's frame (set_frame) has shadows on and may have something within the shadow
+  // distance; false: drawn without the shadow lookups (AnimatedCrowdOptions::skip_unreached_shadows).
+  bool shadows_in_reach(uint32_t slot) const { return slots_.at(slot).shadows_in_reach; }
 
   // Culls (and, with the pool, skins the pooled characters). With `timestamps`, writes stamp
   // `culled_stamp` between the cull and the skinning.
@@ -147,7 +147,7 @@ class AnimatedCrowdRenderer {
   struct FrameSlot {
     CullSlot view, sun;
     vk::Buffer stats;  // the view's draws, then its pooled draws (record_stats)
-    bool shadows_in_reach = true;  // set_frame: something drawn may be within the shadow distance
+    bool shadows_in_reach = true;  // set_frame: shadows on, something drawn may be within their distance
   };
   // The view's character pipelines of one kind (with the shadow lookups or without: kShadowed).
   struct ViewPipelines {

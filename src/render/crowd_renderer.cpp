@@ -143,7 +143,7 @@ std::span<gpu::InstanceData> CrowdRenderer::instances(uint32_t slot) {
 }
 
 SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height,
-                                   const SceneLook& look) {
+                                   const SceneLook& look, glm::vec4 receivers) {
   const float aspect = float(width) / float(height);
   const SunShadow sun = fit_sun_shadow(camera, aspect, look.sun_direction, look.shadow_distance, shadow_map_.size());
   gpu::FrameUniforms u{};
@@ -159,15 +159,11 @@ SunShadow CrowdRenderer::set_frame(uint32_t slot, const Camera& camera, uint32_t
   u.ground_params = glm::vec4(look.grid_spacing, look.grid_line_width, look.ground_half_extent, 0.0f);
   u.ground_color = glm::vec4(look.ground_color, 1.0f);
   u.light_view_proj = sun.view_proj;
-  u.shadow_receivers = glm::vec4(-1e30f, -1e30f, 1e30f, 1e30f);  // anywhere (set_shadow_receivers)
+  u.shadow_receivers = receivers;
   u.shadow_params = glm::vec4(sun.texel_metres, sun.max_distance, look.shadows ? look.shadow_strength : 0.0f,
                               look.shadows ? look.contact_shadow_strength : 0.0f);
   *slots_.at(slot).uniforms.mapped_as<gpu::FrameUniforms>() = u;
   return sun;
-}
-
-void CrowdRenderer::set_shadow_receivers(uint32_t slot, glm::vec4 box) {
-  slots_.at(slot).uniforms.mapped_as<gpu::FrameUniforms>()->shadow_receivers = box;
 }
 
 void draw_ground(VkCommandBuffer cmd, VkPipeline shadowed, VkPipeline far) {

@@ -58,9 +58,9 @@ glm::vec3 tonemap(glm::vec3 c);
 inline constexpr float kShadowBiasConstant = 1.0f;
 inline constexpr float kShadowBiasSlope = 1.5f;
 
-// Records the ground (ground.vert): its cell within the shadow distance with `shadowed`, the eight
-// around it with `far` (the same shaders without the shadow lookups), frame uniforms and pipeline
-// layout already bound.
+// Records the ground (ground.vert): its cell within the shadow distance and the casters' reach
+// (FrameUniforms::shadow_receivers) with `shadowed`, the eight around it with `far` (the same
+// shaders without the shadow lookups), frame uniforms and pipeline layout already bound.
 void draw_ground(VkCommandBuffer cmd, VkPipeline shadowed, VkPipeline far);
 
 struct CrowdRendererDesc {
@@ -92,10 +92,12 @@ class CrowdRenderer {
   std::span<gpu::InstanceData> instances(uint32_t slot);
   // Writes camera, lighting and the sun's shadow projection (fitted to the camera) for `slot`;
   // returns that projection (its planes cull the shadow casters).
-  SunShadow set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height, const SceneLook& look);
-  // After set_frame: the ground (x, z) box outside which no caster's shadow falls this frame
-  // (min x, min z, max x, max z); the ground is looked up in the sun's map only inside it.
-  void set_shadow_receivers(uint32_t slot, glm::vec4 box);
+  // `receivers`: the ground (x, z) box outside which no caster's shadow falls this frame (min x,
+  // min z, max x, max z): the ground is looked up in the sun's map only inside it; anywhere by
+  // default.
+  SunShadow set_frame(uint32_t slot, const Camera& camera, uint32_t width, uint32_t height, const SceneLook& look,
+                      glm::vec4 receivers = kAnywhere);
+  static constexpr glm::vec4 kAnywhere{-1e30f, -1e30f, 1e30f, 1e30f};
 
   // The slot's frame uniforms (for other passes drawing into the same frame).
   VkBuffer uniform_buffer(uint32_t slot) const { return slots_.at(slot).uniforms.get(); }

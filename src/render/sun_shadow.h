@@ -22,13 +22,13 @@ struct SunShadow {
   float max_distance = 0.0f;          // shadows fade out towards this camera distance
 };
 
-// `sun_direction` points towards the sun (normalized here; it must be above the horizon,
-// y > 0.05, else std::invalid_argument). `map_size`: texels along each side.
 // The distance the sun's map covers from the camera: `max_distance`, or the far plane if nearer.
 inline float sun_shadow_distance(const Camera& camera, float max_distance) {
   return camera.far_plane < max_distance ? camera.far_plane : max_distance;
 }
 
+// `sun_direction` points towards the sun (normalized here; it must be above the horizon,
+// y > 0.05, else std::invalid_argument). `map_size`: texels along each side.
 SunShadow fit_sun_shadow(const Camera& camera, float aspect, glm::vec3 sun_direction,
                          float max_distance, uint32_t map_size);
 
