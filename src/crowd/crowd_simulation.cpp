@@ -24,6 +24,22 @@ constexpr double kTurnBlendTau = 0.3;
 // little, but a 100STYLE walker blended with veer_left/right reached a p99 jerk 2.4-3.4x its
 // straight-line walk (emotions scene). Three stages keep the weight's third derivative finite.
 constexpr int kTurnBlendStages = 3;
+// The pace (the slow-down rule's times the goal's) passes kPaceStages first-order stages of
+// kTurnBlendTau / stages each. With one, a step of the pace target (the slow-down rule takes it at
+// the steering rate) made the stride amplitude's slope jump: the knights' humanoid that slows to a
+// stand as it veers right reached a p99 joint jerk 1.95x its straight walk (1,928 / 989 rad/s^3),
+// 1.0x with two stages (1,059 / 1,059). Three stages were as smooth but stopped walkers later at
+// their goals (crowd_arrival_test: 93 of 98 within 0.3 m at the end, two stages 98).
+constexpr int kPaceStages = 2;
+// `in` through `stages` first-order stages of factor `alpha` (stage: their values, updated);
+// returns the last stage's.
+float pass_stages(float* stage, int stages, float in, float alpha) {
+  for (int k = 0; k < stages; ++k) {
+    stage[k] += (in - stage[k]) * alpha;
+    in = stage[k];
+  }
+  return in;
+}
 // Stopping at a goal (SceneGroup::on_arrival "stop"): the pace falls as (d - kStopAim) /
 // kStopDistance within kStopDistance of the goal, so the walker's speed (pace x the style's)
 // decays over about one stride (1 m, the default styles' stride is 1.1-1.4 m) and it comes to rest
@@ -178,6 +194,7 @@ void CrowdSimulation::size_streams() {
   follow_.assign(size_t(n), 1.0f);
   follow_target_.assign(size_t(n), 1.0f);
   speed_.assign(size_t(n), 1.0f);
+  speed_stage_.assign(size_t(n) * kPaceStages, 1.0f);
   speed_target_.assign(size_t(n), 1.0f);
   goal_pace_.assign(size_t(n), 1.0f);
   standing_.assign(size_t(n), 0);
@@ -329,13 +346,8 @@ void CrowdSimulation::steer(double t) {
 // towards `target`; side_mu gets the last stages' values.
 void CrowdSimulation::turn_stages(size_t i, const float (&target)[2], float stage_alpha, float (&side_mu)[2]) {
   for (int side = 0; side < 2; ++side) {
-    float* stage = turn_stage_.data() + (i * 2 + size_t(side)) * kTurnBlendStages;
-    float in = target[side];
-    for (int k = 0; k < kTurnBlendStages; ++k) {
-      stage[k] += (in - stage[k]) * stage_alpha;
-      in = stage[k];
-    }
-    side_mu[side] = in;
+    side_mu[side] = pass_stages(turn_stage_.data() + (i * 2 + size_t(side)) * kTurnBlendStages,
+                                kTurnBlendStages, target[side], stage_alpha);
   }
 }
 
@@ -369,6 +381,7 @@ void CrowdSimulation::step() {
     group_base_blend(g, t + scene_.dt, std::span<float>(group_blend_.data() + g * size_t(styles_), size_t(styles_)));
   const float turn_alpha = float(1.0 - std::exp(-scene_.dt / kTurnBlendTau));
   const float stage_alpha = float(1.0 - std::exp(-scene_.dt * kTurnBlendStages / kTurnBlendTau));
+  const float pace_alpha = float(1.0 - std::exp(-scene_.dt * kPaceStages / kTurnBlendTau));
   std::span<CharacterControl> controls = anim_.controls();
   std::span<float> blends = anim_.blends();
   for (int c = 0; c < n; ++c) {
@@ -390,10 +403,11 @@ void CrowdSimulation::step() {
     if (setup_.jitter_style[i] >= 0) row[size_t(setup_.jitter_style[i])] += (1.0f - mu) * setup_.jitter_amount[i];
     if (scene_.turn_left >= 0) row[size_t(scene_.turn_left)] += side_mu[0];
     if (scene_.turn_right >= 0) row[size_t(scene_.turn_right)] += side_mu[1];
-    // Pace: the slow-down rule's and the goal's, low-passed as the turn blend; the cadence falls
+    // Pace: the slow-down rule's and the goal's, low-passed (kPaceStages); the cadence falls
     // to slow_min of the style's, then the stride shortens (gait), so the speed is pace x the
     // style's and a pace of 0 stands (NavigationParams::slow_*).
-    speed_[i] += (speed_target_[i] * goal_pace_[i] - speed_[i]) * turn_alpha;
+    speed_[i] = pass_stages(speed_stage_.data() + i * kPaceStages, kPaceStages,
+                            speed_target_[i] * goal_pace_[i], pace_alpha);
     const float cadence_pace = std::max(speed_[i], scene_.navigation.slow_min);
     const float gait = std::clamp(speed_[i] / cadence_pace, 0.0f, 1.0f);
     // The follow factor too: unfiltered, a squad follower's cadence followed the distance to its

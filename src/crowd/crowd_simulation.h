@@ -145,6 +145,7 @@ class CrowdSimulation {
   std::vector<float> radius_;
   // Turn-blend filter stages: per character, left then right, kTurnBlendStages each.
   std::vector<float> turn_stage_;
+  std::vector<float> speed_stage_;  // the pace's filter stages: kPaceStages per character
   std::vector<float> heading_, rate_, goal_heading_, follow_, follow_target_, speed_, speed_target_;
   std::vector<float> schedule_;    // per character: the ideal time of its route, s (NaN: none)
   std::vector<float> goal_gain_;   // per character: the goal gain of the last steering, 1/s

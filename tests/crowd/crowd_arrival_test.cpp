@@ -52,7 +52,8 @@ TEST(CrowdArrival, BodiesNeverOverlapInADenseCrossing) {
 // stays put. With "continue" they walk on past the goal. Measured (steering at 10 Hz): 98 of 98
 // within 0.3 m at the end, 95 still over the last second, 98 at gait < 0.05; with the smoothed
 // root (foot_locomotion.h: RootSmoothing, stand_pull 4/s) 98, 93 and 96 (roots still settling
-// over their planted feet; 87 and 94 without stand_pull); with "continue" 98 arrived and 0
+// over their planted feet; 87 and 94 without stand_pull); with the pace low-passed in two stages
+// (crowd_simulation.cpp: kPaceStages) 98, 94 and 98; with "continue" 98 arrived and 0
 // within 0.3 m at the end. Bounds two or three below (above) that.
 TEST(CrowdArrival, WalkersStopOnTheirGoalsAndStand) {
   const Scene s = small_crossing("stop");

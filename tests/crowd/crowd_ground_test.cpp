@@ -75,6 +75,25 @@ TEST(SkinnedFeet, KnightsAreMeasuredApartAndStandOnTheGround) {
   EXPECT_GT(humanoid->heel_strike_deg, 10.0);
 }
 
+// No pop as a walker slows to a stand while it veers: in the knights scene one humanoid walks into
+// the Knights ahead and slows to a stand as it veers right. Its p99 joint jerk while turning stays
+// within 1.5x of the humanoids' while not turning. Measured: 1,059 / 1,059 rad/s^3 with the pace
+// low-passed in two stages (crowd_simulation.cpp: kPaceStages), 1,928 / 989 with one (the stride
+// amplitude's slope jumped at each step of the slow-down rule's pace).
+TEST(SkinnedFeet, AWalkerSlowingToAStandWhileTurningDoesNotPop) {
+  CROWDSYNTH_REQUIRE_MOCAP(mocap);
+  const Scene s = test::shipped_scene("knights");
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  const MetricsReport r = run.report(10);
+  const StyleGroundReport* veer = nullptr;
+  for (const StyleGroundReport& g : r.ground)
+    if (g.style == "veer_right" && g.body == "humanoid") veer = &g;
+  ASSERT_NE(veer, nullptr);
+  ASSERT_GT(veer->jerk_turning_samples, 1000);
+  EXPECT_LE(veer->jerk_p99_turning, 1.5 * veer->jerk_p99_straight);
+}
+
 // Deterministic: the same scene twice gives the same figures.
 TEST(SkinnedFeet, MetricsAreDeterministic) {
   const Scene s = test::shipped_scene("emotions");
