@@ -82,13 +82,14 @@ void FootGroundStats::observe(size_t track, int style, const SoleSample& s, uint
   StyleAcc& a = acc_[size_t(style)];
   Track& t = tracks_[track];
   ++a.observed;
-  for (int f = 0; f < 2; ++f) observe_foot(a, t, f, s, (contacts >> f) & 1u);
+  const bool moving = t.seen && double(glm::length(pelvis - t.prev_pelvis)) >= kMovingSpeed * dt_;
+  for (int f = 0; f < 2; ++f) observe_foot(a, t, f, s, (contacts >> f) & 1u, moving);
   observe_pelvis(a, t, pelvis, pace);
   t.prev_pelvis = pelvis;
   t.seen = true;
 }
 
-void FootGroundStats::observe_foot(StyleAcc& a, Track& t, int f, const SoleSample& s, bool stance) {
+void FootGroundStats::observe_foot(StyleAcc& a, Track& t, int f, const SoleSample& s, bool stance, bool moving) {
   const float y = s.lowest[f];
   a.lowest = std::min(a.lowest, double(y));
   const glm::vec2 toe(s.toe[f].x, s.toe[f].z);
@@ -98,7 +99,9 @@ void FootGroundStats::observe_foot(StyleAcc& a, Track& t, int f, const SoleSampl
   if (touching && t.touching[f] && std::isfinite(t.touch[f].x)) t.slide[f] += glm::length(toe - t.prev_toe[f]);
   t.touching[f] = touching;
   t.prev_toe[f] = toe;
-  if (touching) a.flat_pitch.add(s.pitch_deg[f]);
+  // The flat foot of walking: a standing walker's feet (a stopped crowd stands for most of its
+  // frames) need not lie as a walking one's do, and heel strikes are walking's.
+  if (touching && moving) a.flat_pitch.add(s.pitch_deg[f]);
   if (stance) {
     a.stance.add(y);
     a.stance_min = std::min(a.stance_min, double(y));

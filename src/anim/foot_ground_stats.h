@@ -19,7 +19,8 @@
 //     slowing to a stop or starting from one ripples by its change of pace too);
 //   - heel strike: the foot's largest pitch (toe up > 0) from a contact's start to the first frame
 //     in which its sole touches the ground (kSoleTouches), mean, from the flat foot's pitch: the
-//     median pitch of the stance frames whose sole touches (a skeleton's bind direction need not
+//     median pitch of the stance frames whose sole touches while the walker moves (its pelvis at
+//     kMovingSpeed or faster: not a standing walker's feet) (a skeleton's bind direction need not
 //     lie flat: CMU's points 10-13 degrees down);
 //   - left-right asymmetry: |mean stance sole height left - right|, and the same of the toe point;
 //   - jerk: p95, p99 and max of the joint-angle DOFs' third differences (rad/s^3), and the p99 of
@@ -105,7 +106,7 @@ class FootGroundStats {
     double pace_min = 0.0, pace_max = 0.0, pace_sum = 0.0;  // the window's commanded pace
   };
 
-  void observe_foot(StyleAcc& a, Track& t, int f, const SoleSample& s, bool stance);
+  void observe_foot(StyleAcc& a, Track& t, int f, const SoleSample& s, bool stance, bool moving);
   void observe_pelvis(StyleAcc& a, Track& t, glm::vec2 pelvis, float pace);
 
   std::vector<std::string> styles_, bodies_;

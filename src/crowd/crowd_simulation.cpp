@@ -343,9 +343,19 @@ void CrowdSimulation::steer(double t) {
 }
 
 // Character i's two turn styles (left, right) filtered through kTurnBlendStages low-pass stages
-// towards `target`; side_mu gets the last stages' values.
-void CrowdSimulation::turn_stages(size_t i, const float (&target)[2], float stage_alpha, float (&side_mu)[2]) {
+// towards their weights at heading rate `rate`; side_mu gets the last stages' values.
+void CrowdSimulation::turn_stages(size_t i, float rate, float stage_alpha, float (&side_mu)[2]) {
+  float target[2] = {0.0f, 0.0f};
+  if (rate > 0.0f && turn_rate_left_ > 0.0f) target[0] = std::min(1.0f, rate / turn_rate_left_);
+  if (rate < 0.0f && turn_rate_right_ > 0.0f) target[1] = std::min(1.0f, -rate / turn_rate_right_);
+  // The turn styles are walking turns: below the pace at which the stride shortens (slow_min)
+  // their weight falls with the stride amplitude, so a walker slowing to a stand, or turning on
+  // the spot, stands and turns in its own style (the veer styles' mean poses stand on unequal
+  // legs: the left and right soles of the crossing's veer_right walkers were 0.75 cm apart, now
+  // 0.42).
+  const float striding = std::clamp(speed_[i] / std::max(speed_[i], scene_.navigation.slow_min), 0.0f, 1.0f);
   for (int side = 0; side < 2; ++side) {
+    target[side] *= striding;
     side_mu[side] = pass_stages(turn_stage_.data() + (i * 2 + size_t(side)) * kTurnBlendStages,
                                 kTurnBlendStages, target[side], stage_alpha);
   }
@@ -389,11 +399,8 @@ void CrowdSimulation::step() {
     const float rate = rate_[i];
     heading_[i] = wrap_angle(heading_[i] + dt * rate);
     // Style: the group's emotion blend with the turn style mixed in.
-    float target[2] = {0.0f, 0.0f};  // left, right
-    if (rate > 0.0f && turn_rate_left_ > 0.0f) target[0] = std::min(1.0f, rate / turn_rate_left_);
-    if (rate < 0.0f && turn_rate_right_ > 0.0f) target[1] = std::min(1.0f, -rate / turn_rate_right_);
-    float side_mu[2];
-    turn_stages(i, target, stage_alpha, side_mu);
+    float side_mu[2];  // left, right
+    turn_stages(i, rate, stage_alpha, side_mu);
     const float mu = std::min(1.0f, side_mu[0] + side_mu[1]);  // the stages are linear: <= 1
     std::span<float> row = blends.subspan(i * size_t(styles_), size_t(styles_));
     const float* base = group_blend_.data() + size_t(setup_.group_of[i]) * size_t(styles_);

@@ -118,7 +118,7 @@ class CrowdSimulation {
   void behaviour();
   void waypoint_goal(size_t i, const SceneGroup& g, double t);
   void steer(double t);
-  void turn_stages(size_t i, const float (&target)[2], float stage_alpha, float (&side_mu)[2]);
+  void turn_stages(size_t i, float rate, float stage_alpha, float (&side_mu)[2]);
   void separate_bodies(std::span<CharacterControl> controls);
   void schedule_routes();
   void size_streams();

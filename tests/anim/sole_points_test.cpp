@@ -142,13 +142,40 @@ TEST(FootGroundStats, HeelStrikeIsThePitchWhereTheSoleFirstTouches) {
     const float x = float(i / 30) * 1.5f + (k < 2 ? 0.1f * float(k) : 0.1f + 0.001f * float(k - 2));
     s.toe[0] = glm::vec3(x, 0.0f, 0.0f);
     s.toe[1] = glm::vec3(0.0f);
-    stats.observe(0, 0, s, (stance ? 1u : 0u) | 2u, glm::vec2(0.0f));
+    stats.observe(0, 0, s, (stance ? 1u : 0u) | 2u, glm::vec2(0.04f * float(i), 0.0f));  // walking 1.2 m/s
   }
   const std::vector<StyleGroundReport> r = stats.report();
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].strikes, 9);  // the first contact's touch-down is not seen
   EXPECT_NEAR(r[0].heel_strike_deg, 18.0, 0.1);
   EXPECT_NEAR(r[0].slide_mean, 0.015, 1e-4);  // 15 frames of 1 mm after the first touch
+}
+
+// The flat foot is a walking one's: a walker that lands at +18 degrees and walks on a flat foot (0)
+// for 10 s, then lands once more and stands for 20 s on feet pitched -6 degrees, strikes at +18
+// from the flat foot (a
+// median over every touching frame, the standing ones included, would give -6 and +24).
+TEST(FootGroundStats, TheFlatFootIsAWalkingOnes) {
+  const double dt = 1.0 / 30.0;
+  FootGroundStats stats({"a"}, 1, dt);
+  glm::vec2 pelvis(0.0f);
+  for (int i = 0; i < 900; ++i) {
+    const bool walking = i < 300;
+    const int k = i % 30;
+    const bool stance = !walking || k < 18;
+    SoleSample s;
+    s.lowest[0] = stance ? 0.0f : 0.05f;
+    s.lowest[1] = 0.0f;
+    s.pitch_deg[0] = walking || i == 300 ? (stance ? (k == 0 ? 18.0f : 0.0f) : -40.0f) : -6.0f;
+    s.pitch_deg[1] = walking ? 0.0f : -6.0f;
+    if (walking) pelvis.x += float(1.2 * dt);
+    stats.observe(0, 0, s, (stance ? 1u : 0u) | 2u, pelvis);
+  }
+  const std::vector<StyleGroundReport> r = stats.report();
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].strikes, 10);  // the last lands into the stand
+  EXPECT_NEAR(r[0].flat_pitch_deg, 0.0, 0.1);
+  EXPECT_NEAR(r[0].heel_strike_deg, 18.0, 0.1);
 }
 
 // The ripple's steady windows: those in which the commanded pace holds within 10 %. A walker

@@ -31,6 +31,10 @@ void expect_feet_on_the_ground(const char* name, double seconds) {
 
 TEST(SkinnedFeet, EmotionsSceneStandsOnTheGround) { expect_feet_on_the_ground("emotions", 30.0); }
 TEST(SkinnedFeet, DefaultSceneStandsOnTheGround) { expect_feet_on_the_ground("default", 20.0); }
+// The crossing's walkers slow down, stand and turn in the crowd: measured left and right soles
+// 0.01-0.42 cm apart per style with the turn styles faded out below striding pace
+// (crowd_simulation.cpp: turn_stages), 0.75 cm for veer_right without.
+TEST(SkinnedFeet, CrossingStandsOnTheGround) { expect_feet_on_the_ground("crossing", 45.0); }
 
 // No pops in turns: in the emotions scene the 100STYLE walkers' p99 joint jerk while turning stays
 // within 1.5x of theirs while not turning. Measured: angry 1,567 / 1,799, elated 1,303 / 1,429
