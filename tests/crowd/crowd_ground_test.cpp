@@ -8,6 +8,8 @@
 // -2.4 cm.)
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "crowd_test_util.h"
 
 namespace crowdsynth {
@@ -27,6 +29,22 @@ void expect_feet_on_the_ground(const char* name, double seconds) {
     EXPECT_GT(g.swing_clearance_p50, 0.01) << name << " " << g.style;
     EXPECT_LE(g.sole_asymmetry, 0.006) << name << " " << g.style;
   }
+}
+
+// The knights scene (5 Knights, 12 humanoids) walked to its end on the CPU animation: its report
+// per style and body type.
+MetricsReport knights_report() {
+  const Scene s = test::shipped_scene("knights");
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  return run.report(10);
+}
+
+// The row of `style` on body type `body` in r (a pointer into r.ground), or nullptr.
+const StyleGroundReport* ground_row(const MetricsReport& r, const std::string& style, const std::string& body) {
+  for (const StyleGroundReport& g : r.ground)
+    if (g.style == style && g.body == body) return &g;
+  return nullptr;
 }
 
 TEST(SkinnedFeet, EmotionsSceneStandsOnTheGround) { expect_feet_on_the_ground("emotions", 30.0); }
@@ -61,17 +79,11 @@ TEST(SkinnedFeet, TurningWalkersDoNotPop) {
 // the humanoids +17.0 deg.
 TEST(SkinnedFeet, KnightsAreMeasuredApartAndStandOnTheGround) {
   CROWDSYNTH_REQUIRE_MOCAP(mocap);
-  const Scene s = test::shipped_scene("knights");
-  SceneRunner run(s, test::default_model());
-  run.run_until(s.duration);
-  const MetricsReport r = run.report(10);
-  const StyleGroundReport* knight = nullptr;
-  const StyleGroundReport* humanoid = nullptr;
-  for (const StyleGroundReport& g : r.ground)
-    if (g.style == "straight") (g.body == "knight" ? knight : humanoid) = &g;
+  const MetricsReport r = knights_report();
+  const StyleGroundReport* knight = ground_row(r, "straight", "knight");
+  const StyleGroundReport* humanoid = ground_row(r, "straight", "humanoid");
   ASSERT_NE(knight, nullptr);
   ASSERT_NE(humanoid, nullptr);
-  EXPECT_EQ(humanoid->body, "humanoid");
   ASSERT_GT(knight->stance_samples, 1000);
   EXPECT_GE(knight->stance_sole_p5, -0.010);
   EXPECT_GE(knight->swings_clearing, 0.95);
@@ -86,13 +98,8 @@ TEST(SkinnedFeet, KnightsAreMeasuredApartAndStandOnTheGround) {
 // amplitude's slope jumped at each step of the slow-down rule's pace).
 TEST(SkinnedFeet, AWalkerSlowingToAStandWhileTurningDoesNotPop) {
   CROWDSYNTH_REQUIRE_MOCAP(mocap);
-  const Scene s = test::shipped_scene("knights");
-  SceneRunner run(s, test::default_model());
-  run.run_until(s.duration);
-  const MetricsReport r = run.report(10);
-  const StyleGroundReport* veer = nullptr;
-  for (const StyleGroundReport& g : r.ground)
-    if (g.style == "veer_right" && g.body == "humanoid") veer = &g;
+  const MetricsReport r = knights_report();
+  const StyleGroundReport* veer = ground_row(r, "veer_right", "humanoid");
   ASSERT_NE(veer, nullptr);
   ASSERT_GT(veer->jerk_turning_samples, 1000);
   EXPECT_LE(veer->jerk_p99_turning, 1.5 * veer->jerk_p99_straight);
