@@ -424,14 +424,14 @@ void CrowdSimulation::step() {
     follow_[i] += (follow_target_[i] - follow_[i]) * turn_alpha;
     // Cadence: the blend's, times the character's jitter and the following factor.
     const float cadence = blend_cadence(model_, row) * setup_.cadence_factor[i] * follow_[i] * cadence_pace;
-    // Root from the planted foot.
-    FootPlant plant[2];
-    const glm::vec2 next = locomotion_.place(c, heading_[i], position_[i], gait, plant);
     // Velocity for the predictive term: the planned one, cadence x the blend's stride (style speed
     // x cycle duration) along the heading. The root's own velocity ripples with the gait (0.1 to
     // 1.6 m/s within a step for the straight style), and predicting from it throws co-walking
     // neighbours at each other.
     velocity_[i] = blend_stride(model_, row) * cadence * gait * forward(heading_[i]);
+    // Root from the planted foot (its smoothing starts at the planned velocity).
+    FootPlant plant[2];
+    const glm::vec2 next = locomotion_.place(c, heading_[i], position_[i], gait, plant, velocity_[i]);
     next_[i] = next;
     controls[i] = CharacterControl{next, heading_[i], cadence, gait, {plant[0], plant[1]}};
   }

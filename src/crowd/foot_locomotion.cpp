@@ -120,7 +120,8 @@ glm::vec2 FootLocomotion::next_position(int c, float heading, glm::vec2 fallback
   return anchor_[i] - heading_to_world(heading, extrapolated(i, s));
 }
 
-glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait, FootPlant (&plant)[2]) {
+glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait, FootPlant (&plant)[2],
+                                 glm::vec2 planned) {
   const size_t i = size_t(c);
   plant[0] = plant[1] = FootPlant{};
   const int s = stance_[i];
@@ -134,7 +135,12 @@ glm::vec2 FootLocomotion::place(int c, float heading, glm::vec2 root, float gait
     // The anchored root's velocity with the anchor held: its offset from the foot changed.
     const glm::vec2 v = (offset_[size_t(s)][i] - off[s]) / dt_;
     if (placed_[i] == 1) {
-      stage1_[i] = stage2_[i] = v;
+      // The first placed step: the filter starts at the walker's planned velocity where the
+      // caller gives it (a scene's walkers start mid-stride, at their pace), else at the anchored
+      // root's. From the anchored root's (0.75 m/s for a knights humanoid whose pace is 1.2 m/s)
+      // the feet ran ahead until the first change of stance foot, where the root surged to 2.0
+      // m/s within 0.1 s.
+      stage1_[i] = stage2_[i] = std::isfinite(planned.x) ? planned : v;
       placed_[i] = 2;
     }
     stage1_[i] += stage_alpha_ * (v - stage1_[i]);

@@ -25,6 +25,7 @@
 // (horizon dt)^2, measured in tests/crowd/foot_locomotion_test.cpp.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -96,9 +97,11 @@ class FootLocomotion {
 
   // Root position for the next step of character c at heading `heading`, its root being `root`
   // now and its stride amplitude `gait` (CharacterControl::gait), with the steady-pelvis
-  // smoothing (RootSmoothing); writes the plants that hold its feet
+  // smoothing (RootSmoothing), which starts at `planned` (the walker's planned ground velocity,
+  // m/s; NaN: the anchored root's first velocity); writes the plants that hold its feet
   // meanwhile into `plant` (left, right). Call once per character and step. Allocates nothing.
-  glm::vec2 place(int c, float heading, glm::vec2 root, float gait, FootPlant (&plant)[2]);
+  glm::vec2 place(int c, float heading, glm::vec2 root, float gait, FootPlant (&plant)[2],
+                  glm::vec2 planned = glm::vec2(std::numeric_limits<float>::quiet_NaN()));
 
   // Moves character c's anchor by `d` (world metres): the body separation moved its root by d,
   // and the planted foot goes with it (a slip of |d|, counted by the metrics).

@@ -8,8 +8,14 @@
 // -2.4 cm.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <span>
 #include <string>
+#include <vector>
 
+#include "crowd/crowd_setup.h"
 #include "crowd_test_util.h"
 
 namespace crowdsynth {
@@ -103,6 +109,39 @@ TEST(SkinnedFeet, AWalkerSlowingToAStandWhileTurningDoesNotPop) {
   ASSERT_NE(veer, nullptr);
   ASSERT_GT(veer->jerk_turning_samples, 1000);
   EXPECT_LE(veer->jerk_p99_turning, 1.5 * veer->jerk_p99_straight);
+}
+
+// A scene's walkers start mid-stride at their pace, and their pelvis starts there too: in the
+// default scene's first 1.5 s no walker's pelvis moves faster in any step than 1.4x the fastest
+// it was planned to walk so far. Measured: at most 1.12x with the root's smoothing started at the
+// planned velocity (foot_locomotion.h: place), 1.84x without (the feet ran ahead of a root started
+// at the anchored root's first velocity, and it caught up at the first change of stance foot).
+TEST(SkinnedFeet, WalkersStartingMidStrideDoNotSurge) {
+  const Scene s = test::shipped_scene("default");
+  SceneRunner run(s, test::default_model());
+  const CpuCrowdAnimation* anim = run.cpu_animation();
+  ASSERT_NE(anim, nullptr);
+  const size_t joints = size_t(anim->model().skeleton.joint_count());
+  const size_t n = size_t(anim->count()), styles = size_t(anim->style_count());
+  std::vector<glm::vec2> before(n);
+  std::vector<double> fastest(n, 0.0);  // the fastest planned speed so far, m/s
+  double worst = 0.0;
+  const int steps = int(std::lround(1.5 / s.dt));
+  for (int k = 1; k <= steps; ++k) {
+    run.run_until(k * s.dt);
+    for (size_t c = 0; c < n; ++c) {
+      const glm::vec3 p3(anim->world_joints()[c * joints][3]);
+      const glm::vec2 p(p3.x, p3.z);
+      const CharacterControl& ctl = run.animation().controls()[c];
+      const std::span<const float> blend = run.animation().blends().subspan(c * styles, styles);
+      fastest[c] = std::max(fastest[c], double(blend_stride(anim->model(), blend) * ctl.cadence_hz * ctl.gait));
+      // From the third step on: the first places the root on its planted foot (a one-step move).
+      if (k > 2 && fastest[c] > 0.5) worst = std::max(worst, double(glm::distance(p, before[c])) / s.dt / fastest[c]);
+      before[c] = p;
+    }
+  }
+  std::printf("default scene, first 1.5 s: pelvis speed at most %.2fx the fastest planned\n", worst);
+  EXPECT_LE(worst, 1.4);
 }
 
 // Deterministic: the same scene twice gives the same figures.
