@@ -40,6 +40,9 @@ float pass_stages(float* stage, int stages, float in, float alpha) {
   }
   return in;
 }
+// The stride amplitude (CharacterControl::gait) at pace `pace`: 1 down to `slow_min`, where the
+// cadence stops falling, then the stride shortens (pace / slow_min).
+float stride_amplitude(float pace, float slow_min) { return std::clamp(pace / std::max(pace, slow_min), 0.0f, 1.0f); }
 // Stopping at a goal (SceneGroup::on_arrival "stop"): the pace falls as (d - kStopAim) /
 // kStopDistance within kStopDistance of the goal, so the walker's speed (pace x the style's)
 // decays over about one stride (1 m, the default styles' stride is 1.1-1.4 m) and it comes to rest
@@ -353,7 +356,7 @@ void CrowdSimulation::turn_stages(size_t i, float rate, float stage_alpha, float
   // the spot, stands and turns in its own style (the veer styles' mean poses stand on unequal
   // legs: the left and right soles of the crossing's veer_right walkers were 0.75 cm apart, now
   // 0.42).
-  const float striding = std::clamp(speed_[i] / std::max(speed_[i], scene_.navigation.slow_min), 0.0f, 1.0f);
+  const float striding = stride_amplitude(speed_[i], scene_.navigation.slow_min);  // the last step's
   for (int side = 0; side < 2; ++side) {
     target[side] *= striding;
     side_mu[side] = pass_stages(turn_stage_.data() + (i * 2 + size_t(side)) * kTurnBlendStages,
@@ -416,7 +419,7 @@ void CrowdSimulation::step() {
     speed_[i] = pass_stages(speed_stage_.data() + i * kPaceStages, kPaceStages,
                             speed_target_[i] * goal_pace_[i], pace_alpha);
     const float cadence_pace = std::max(speed_[i], scene_.navigation.slow_min);
-    const float gait = std::clamp(speed_[i] / cadence_pace, 0.0f, 1.0f);
+    const float gait = stride_amplitude(speed_[i], scene_.navigation.slow_min);
     // The follow factor too: unfiltered, a squad follower's cadence followed the distance to its
     // aim point step by step, the planted-foot extrapolation (locomotion) amplifies a
     // step-to-step alternation of the feet 7x into the root, and the loop through the distance

@@ -153,8 +153,8 @@ TEST(FootGroundStats, HeelStrikeIsThePitchWhereTheSoleFirstTouches) {
 
 // The flat foot is a walking one's: a walker that lands at +18 degrees and walks on a flat foot (0)
 // for 10 s, then lands once more and stands for 20 s on feet pitched -6 degrees, strikes at +18
-// from the flat foot (a
-// median over every touching frame, the standing ones included, would give -6 and +24).
+// from the flat foot (a median over every touching frame, the standing ones included, would give
+// -6 and +24).
 TEST(FootGroundStats, TheFlatFootIsAWalkingOnes) {
   const double dt = 1.0 / 30.0;
   FootGroundStats stats({"a"}, 1, dt);

@@ -56,13 +56,14 @@ const StyleGroundReport* ground_row(const MetricsReport& r, const std::string& s
 TEST(SkinnedFeet, EmotionsSceneStandsOnTheGround) { expect_feet_on_the_ground("emotions", 30.0); }
 TEST(SkinnedFeet, DefaultSceneStandsOnTheGround) { expect_feet_on_the_ground("default", 20.0); }
 // The crossing's walkers slow down, stand and turn in the crowd: measured left and right soles
-// 0.01-0.42 cm apart per style with the turn styles faded out below striding pace
+// 0.08-0.44 cm apart per style with the turn styles faded out below striding pace
 // (crowd_simulation.cpp: turn_stages), 0.75 cm for veer_right without.
 TEST(SkinnedFeet, CrossingStandsOnTheGround) { expect_feet_on_the_ground("crossing", 45.0); }
 
 // No pops in turns: in the emotions scene the 100STYLE walkers' p99 joint jerk while turning stays
-// within 1.5x of theirs while not turning. Measured: angry 1,567 / 1,799, elated 1,303 / 1,429
-// rad/s^3 with the three-stage turn blend; 6,531 / 2,786 and 6,839 / 2,018 with one stage.
+// within 1.5x of theirs while not turning. Measured: angry 1,531 / 1,758, elated 1,135 / 1,303
+// rad/s^3 with the three-stage turn blend (this release; 1,567 / 1,799 and 1,303 / 1,429 when it
+// came); 6,531 / 2,786 and 6,839 / 2,018 with one stage.
 TEST(SkinnedFeet, TurningWalkersDoNotPop) {
   const Scene s = test::shipped_scene("emotions");
   SceneRunner run(s, test::default_model());
@@ -99,9 +100,10 @@ TEST(SkinnedFeet, KnightsAreMeasuredApartAndStandOnTheGround) {
 
 // No pop as a walker slows to a stand while it veers: in the knights scene one humanoid walks into
 // the Knights ahead and slows to a stand as it veers right. Its p99 joint jerk while turning stays
-// within 1.5x of the humanoids' while not turning. Measured: 1,059 / 1,059 rad/s^3 with the pace
-// low-passed in two stages (crowd_simulation.cpp: kPaceStages), 1,928 / 989 with one (the stride
-// amplitude's slope jumped at each step of the slow-down rule's pace).
+// within 1.5x of the humanoids' while not turning. Measured: 944 / 989 rad/s^3 (1,059 / 1,059
+// before the walkers started at their pace, foot_locomotion.h: place) with the pace low-passed in
+// two stages (crowd_simulation.cpp: kPaceStages), 1,928 / 989 with one (the stride amplitude's
+// slope jumped at each step of the slow-down rule's pace).
 TEST(SkinnedFeet, AWalkerSlowingToAStandWhileTurningDoesNotPop) {
   CROWDSYNTH_REQUIRE_MOCAP(mocap);
   const MetricsReport r = knights_report();
