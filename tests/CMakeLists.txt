@@ -67,19 +67,30 @@ foreach(src ${TEST_SOURCES})
     SKIP_RETURN_CODE 77 TIMEOUT 900)
 endforeach()
 
-# The two longest scene-scale behaviour tests (the 200-character crossing, 45 s simulated twice,
-# and 1,000 characters falling into step, 8 s simulated twice) run in the Release pass only: under
-# ASan + UBSan they take 80-90 s each (4 s in Release) and run the same code as the shorter scene
-# tests, which stay in the sanitizer pass. This keeps CI under 30 minutes on 2 cores.
+# The longest scene-scale behaviour and learner statistics run in the Release pass only: under
+# ASan + UBSan each takes 35-115 s (10x its Release time) and runs the same code as the shorter
+# tests that stay in the sanitizer pass. This keeps CI near 30 minutes on 2 cores (stop 33's CI,
+# before this list grew, took 41 minutes). Release-only:
+# - the 200-character crossing (45 s simulated, in navigation_test, crowd_arrival_test and
+#   crowd_ground_test) and the 1,000-character march and lattice falling into step (8 s);
+#   the default, emotions and knights scenes and the smaller crowds stay;
+# - the anechoic fitter's statistics over many seeds and reorderings (SuccessRateOverSeeds,
+#   NeverWorseThanTheInstantaneousModel, DofOrderDoesNotMatter); its single fits stay.
 if(CROWDSYNTH_SANITIZE)
   set_property(TEST crowd/navigation_test APPEND PROPERTY ENVIRONMENT
     "GTEST_FILTER=-Navigation.CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound")
   set_property(TEST crowd/crowd_behaviour_test APPEND PROPERTY ENVIRONMENT
-    "GTEST_FILTER=-Synchronization.ThousandCoupledCharactersFallIntoStep")
-  # The planted-mixture searches: 2 seeds a case instead of 4 (each fit ~10x slower there), and
+    "GTEST_FILTER=-Synchronization.ThousandCoupledCharactersFallIntoStep:Synchronization.TheMarchKeepsItsPaceWhileFallingIntoStep")
+  set_property(TEST crowd/crowd_arrival_test APPEND PROPERTY ENVIRONMENT
+    "GTEST_FILTER=-CrowdArrival.BodiesNeverOverlapInADenseCrossing")
+  set_property(TEST crowd/crowd_ground_test APPEND PROPERTY ENVIRONMENT
+    "GTEST_FILTER=-SkinnedFeet.CrossingStandsOnTheGround")
+  set_property(TEST learning/anechoic_test APPEND PROPERTY ENVIRONMENT
+    "GTEST_FILTER=-Anechoic.SuccessRateOverSeeds:Anechoic.NeverWorseThanTheInstantaneousModel:Anechoic.DofOrderDoesNotMatter")
+  # The planted-mixture searches: 1 seed a case instead of 4 (each fit ~10x slower there), and
   # a VAF floor of 0.99 (clang's rounding lands in other local minima; see the test).
   set_property(TEST learning/anechoic_planted_test APPEND PROPERTY ENVIRONMENT
-    "CROWDSYNTH_PLANTED_SEEDS=2" "CROWDSYNTH_PLANTED_MIN_VAF=0.99")
+    "CROWDSYNTH_PLANTED_SEEDS=1" "CROWDSYNTH_PLANTED_MIN_VAF=0.99")
   # The stadium (480 steps of 10,000 characters) and march (600 steps of 1,000) goldens likewise;
   # the five smaller shipped scenes keep the sanitizer pass's render path covered.
   set_property(TEST app/shipped_scenes_golden_test APPEND PROPERTY ENVIRONMENT
