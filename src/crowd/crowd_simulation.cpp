@@ -31,6 +31,19 @@ constexpr int kTurnBlendStages = 3;
 // 1.0x with two stages (1,059 / 1,059). Three stages were as smooth but stopped walkers later at
 // their goals (crowd_arrival_test: 93 of 98 within 0.3 m at the end, two stages 98).
 constexpr int kPaceStages = 2;
+// How far ahead of its nearest point on the chain head's trail a follow_chain member heads
+// (follow_trail.h): 2.5 m. Following scene (at kFollowGoalGain): 1.5 m let the members weave
+// (the head's second walked 37 m and turned 239 deg where the head turned 188), 3.5 m cut the
+// corners (p99 joint jerk turning / straight 1.18x, 2.5 m 1.12x).
+constexpr float kTrailLookahead = 2.5f;
+// A follower's goal gain is kFollowGoalGain times the scene's: the path it follows was turned by
+// a walker at the scene's gain (the tightest turn of that path has the radius that gain gives),
+// and at the same gain a follower rounds it wider, falls behind and runs to catch up. Following
+// scene, 40 s: at 1x the chain's members walked 37-40 m where their head walked 36, up to 1.5x
+// their cadence, the squad's 42-57 m (its leader 45) up to 1.65x; at 2x the chain's 36 m at
+// 0.96-1.12x (each at most 0.3 m past its head's widest point), the squad's p99 joint jerk
+// turning / straight 2,113 / 1,567 (2,723 / 1,799 at 1x); 3x changed the chain by little more.
+constexpr float kFollowGoalGain = 2.0f;
 // `in` through `stages` first-order stages of factor `alpha` (stage: their values, updated);
 // returns the last stage's.
 float pass_stages(float* stage, int stages, float in, float alpha) {
@@ -150,6 +163,7 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   }
   schedule_routes();
   size_streams();
+  set_up_trails();
   posed_ = setup.controls;
   last_written_ = setup.controls;
   group_blend_.resize(scene.groups.size() * size_t(styles_));
@@ -163,6 +177,27 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
   }
   if (options.feedback_lag == 0) locomotion_.observe(anim_.feedback(), posed_);
   rebuild_coupling();
+}
+
+// The following groups' trails: each member walks its group head's (follow_trail.h).
+void CrowdSimulation::set_up_trails() {
+  const int n = count();
+  trails_head_.assign(size_t(n), -1);
+  std::vector<float> follow_distance(static_cast<size_t>(n), 1.0f), lateral(static_cast<size_t>(n), 0.0f);
+  std::vector<glm::vec2> dirs(static_cast<size_t>(n));
+  for (size_t i = 0; i < size_t(n); ++i) {
+    dirs[i] = forward(heading_[i]);
+    const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];
+    follow_distance[i] = g.follow.distance;
+    const int leader = setup_.leader[i];
+    if (leader < 0) continue;
+    // A chain's first member, a squad's leader: the head (leaders come first in their group).
+    if (trails_head_[size_t(leader)] < 0) trails_head_[size_t(leader)] = leader;
+    trails_head_[i] = g.behaviour == Behaviour::FollowChain ? trails_head_[size_t(leader)] : leader;
+    if (g.behaviour == Behaviour::FollowLeader) lateral[i] = setup_.formation[i].x;
+  }
+  trails_.reset(trails_head_, follow_distance, lateral, position_, dirs);
+  heading_dir_ = std::move(dirs);
 }
 
 // The ideal time of each walker's route (walkers with waypoints of their own, not looping):
@@ -234,6 +269,8 @@ void CrowdSimulation::rebuild_coupling() {
 void CrowdSimulation::behaviour() {
   const double t = time();
   const int n = count();
+  for (size_t i = 0; i < size_t(n); ++i) heading_dir_[i] = forward(heading_[i]);
+  trails_.update(position_, heading_dir_);
   for (int c = 0; c < n; ++c) {
     const size_t i = size_t(c);
     const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];
@@ -243,15 +280,17 @@ void CrowdSimulation::behaviour() {
     const bool stops = g.on_arrival == ArrivalMode::Stop;
     const int leader = setup_.leader[i];
     if (leader >= 0) {
-      const size_t l = size_t(leader);
-      glm::vec2 aim = position_[l];
+      // On the group head's trail (follow_trail.h): a chain member at its distance to its
+      // predecessor along it, a squad member at its formation slot (beside and behind the
+      // leader on the trail), the follow distance's law on the gap along the trail.
+      const glm::vec2 aim = trails_.aim(c, kTrailLookahead);
+      float dist = trails_.distance(c, leader);
       if (g.behaviour == Behaviour::FollowLeader)
-        aim += heading_to_world(heading_[l], setup_.formation[i]) + g.follow.distance * forward(heading_[l]);
+        dist = std::max(0.0f, g.follow.distance + float(trails_.along(leader) + double(setup_.formation[i].y) - trails_.along(c)));
       const glm::vec2 d = aim - p;
-      const float dist = std::sqrt(glm::dot(d, d));
       const FollowSpec& f = g.follow;
       follow_target_[i] = std::clamp(1.0f + f.kappa * (dist - f.distance) / f.distance, f.min_factor, f.max_factor);
-      goal_heading_[i] = dist > 1e-6f ? direction_angle(d) : kNoGoal;
+      goal_heading_[i] = glm::dot(d, d) > 1e-12f ? direction_angle(d) : kNoGoal;
       continue;
     }
     if (const std::optional<glm::vec2>& sent = goal_override_[size_t(setup_.group_of[i])]) {
@@ -338,6 +377,7 @@ void CrowdSimulation::steer(double t) {
     const bool on_route = !std::isnan(schedule_[i]) && standing_[i] != 1 && !goal_override_[size_t(setup_.group_of[i])];
     urgency_[i] = on_route ? std::clamp((float(t) - kLateAfter * schedule_[i]) / kUrgencyTime, 0.0f, 1.0f) : 0.0f;
     goal_gain_[i] = scene_.navigation.goal_gain * (1.0f + (kUrgencyMax - 1.0f) * urgency_[i]);
+    if (setup_.leader[i] >= 0) goal_gain_[i] *= kFollowGoalGain;
   }
   NavigationInput in{position_, heading_, velocity_, goal_heading_, goal_gain_};
   navigation_.heading_rates(in, rate_, options_.terms, speed_target_);

@@ -30,6 +30,7 @@
 #include "crowd/body_separation.h"
 #include "crowd/crowd_coupling.h"
 #include "crowd/crowd_setup.h"
+#include "crowd/follow_trail.h"
 #include "crowd/foot_locomotion.h"
 #include "crowd/navigation.h"
 #include "crowd/scene.h"
@@ -119,6 +120,7 @@ class CrowdSimulation {
   void waypoint_goal(size_t i, const SceneGroup& g, double t);
   void steer(double t);
   void turn_stages(size_t i, float rate, float stage_alpha, float (&side_mu)[2]);
+  void set_up_trails();
   void separate_bodies(std::span<CharacterControl> controls);
   void schedule_routes();
   void size_streams();
@@ -146,6 +148,9 @@ class CrowdSimulation {
   // Turn-blend filter stages: per character, left then right, kTurnBlendStages each.
   std::vector<float> turn_stage_;
   std::vector<float> speed_stage_;  // the pace's filter stages: kPaceStages per character
+  FollowTrails trails_;             // the paths of the follow_chain groups' heads
+  std::vector<int> trails_head_;    // per character: its following group's head, -1 none
+  std::vector<glm::vec2> heading_dir_;  // per character: the unit heading (for the trails)
   std::vector<float> heading_, rate_, goal_heading_, follow_, follow_target_, speed_, speed_target_;
   std::vector<float> schedule_;    // per character: the ideal time of its route, s (NaN: none)
   std::vector<float> goal_gain_;   // per character: the goal gain of the last steering, 1/s

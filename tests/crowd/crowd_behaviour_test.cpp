@@ -1,7 +1,9 @@
 // Locomotion from foot contacts (slip, speed from cadence, one-step-late feedback), following,
 // synchronization of coupled crowds and determinism of scene runs.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -174,6 +176,49 @@ TEST(Following, FollowerDistanceConvergesToTheDesiredValue) {
     ++n;
   }
   EXPECT_NEAR(sum / n, 1.5, 0.2);
+}
+
+// The following scene's chain of 8 walks its head's path round the route's corners
+// (crowd/follow_trail.h): no member strays far from the path its head walked, and none walks
+// much farther than its head. Measured over 40 s: at most 0.46 m from the head's path, paths up
+// to 1.010 of the head's from 5 s on; heading at the predecessor (pursuit), each member overshot
+// the corner about a metre more than the one before: 8.74 m and 1.289. Bounds 1 m and 1.05.
+TEST(Following, AChainWalksItsHeadsPath) {
+  const Scene s = test::shipped_scene("following");
+  ASSERT_EQ(s.groups[0].count, 8);
+  SceneRunner run(s, test::default_model());
+  std::vector<std::vector<glm::vec2>> path(8);
+  while (run.simulation().time() < s.duration) {
+    run.step();
+    const auto p = run.simulation().positions();
+    for (size_t i = 0; i < 8; ++i) path[i].push_back(p[i]);
+  }
+  // The members start on the line behind the head: the path begins 30 m back along it.
+  path[0].insert(path[0].begin(), path[0][0] - 30.0f * glm::normalize(path[0][60] - path[0][0]));
+  auto distance_to_head = [&](glm::vec2 q, size_t upto) {
+    double best = 1e30;
+    for (size_t k = 1; k <= upto + 1; ++k) {
+      const glm::vec2 a = path[0][k - 1], ab = path[0][k] - a;
+      const float len2 = glm::dot(ab, ab);
+      const float u = len2 > 0.0f ? std::clamp(glm::dot(q - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
+      best = std::min(best, double(glm::length(q - (a + u * ab))));
+    }
+    return best;
+  };
+  auto length_from = [&](size_t i, size_t from) {
+    double l = 0.0;
+    for (size_t k = from + 1; k < path[i].size(); ++k) l += glm::length(path[i][k] - path[i][k - 1]);
+    return l;
+  };
+  const size_t start = size_t(5.0 / s.dt);
+  const double head = length_from(0, start + 1);
+  double worst = 0.0, longest = 0.0;
+  for (size_t i = 1; i < 8; ++i) {
+    for (size_t k = start; k < path[i].size(); k += 6) worst = std::max(worst, distance_to_head(path[i][k], k));
+    longest = std::max(longest, length_from(i, start) / head);
+  }
+  EXPECT_LT(worst, 1.0) << "a member strayed from its head's path";
+  EXPECT_LT(longest, 1.05) << "a member walked farther than its head";
 }
 
 // Measured: the 1,000-character march's block (random group graph, degree 6, gain 1 per edge;

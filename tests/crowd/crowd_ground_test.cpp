@@ -37,6 +37,22 @@ void expect_feet_on_the_ground(const char* name, double seconds) {
   }
 }
 
+// Scene `name` walked to its end: styles a and b each turn for over 10,000 jerk samples, their
+// p99 joint jerk while turning within 1.5x of theirs while not turning.
+void expect_smooth_turns(const char* name, const std::string& a, const std::string& b) {
+  const Scene s = test::shipped_scene(name);
+  SceneRunner run(s, test::default_model());
+  run.run_until(s.duration);
+  int checked = 0;
+  for (const StyleGroundReport& g : run.report(10).ground) {
+    if (g.style != a && g.style != b) continue;
+    ASSERT_GT(g.jerk_turning_samples, 10000) << name << " " << g.style;
+    EXPECT_LE(g.jerk_p99_turning, 1.5 * g.jerk_p99_straight) << name << " " << g.style;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2) << name;
+}
+
 // The knights scene (5 Knights, 12 humanoids) walked to its end on the CPU animation: its report
 // per style and body type.
 MetricsReport knights_report() {
@@ -64,19 +80,15 @@ TEST(SkinnedFeet, CrossingStandsOnTheGround) { expect_feet_on_the_ground("crossi
 // within 1.5x of theirs while not turning. Measured: angry 1,531 / 1,758, elated 1,135 / 1,303
 // rad/s^3 with the three-stage turn blend (this release; 1,567 / 1,799 and 1,303 / 1,429 when it
 // came); 6,531 / 2,786 and 6,839 / 2,018 with one stage.
-TEST(SkinnedFeet, TurningWalkersDoNotPop) {
-  const Scene s = test::shipped_scene("emotions");
-  SceneRunner run(s, test::default_model());
-  run.run_until(s.duration);
-  int checked = 0;
-  for (const StyleGroundReport& g : run.report(10).ground) {
-    if (g.style != "angry" && g.style != "elated") continue;
-    ASSERT_GT(g.jerk_turning_samples, 10000) << g.style;
-    EXPECT_LE(g.jerk_p99_turning, 1.5 * g.jerk_p99_straight) << g.style;
-    ++checked;
-  }
-  EXPECT_EQ(checked, 2);
-}
+TEST(SkinnedFeet, TurningWalkersDoNotPop) { expect_smooth_turns("emotions", "angry", "elated"); }
+
+// No pops in following turns: in the following scene the chain (straight) and the squad (brisk)
+// turn round their route's corners, their p99 joint jerk while turning within 1.5x of theirs
+// while not turning. Measured: straight 1,035 / 923, brisk 1,679 / 1,462 rad/s^3 with the members
+// on their head's path (crowd/follow_trail.h) at twice the goal gain; heading at their
+// predecessor or formation slot, they overshot the corners and ran to catch up, jerking as
+// walkers do at 1.5x their cadence: 1,884 / 1,035 and 2,723 / 1,799.
+TEST(SkinnedFeet, FollowersTurningDoNotPop) { expect_smooth_turns("following", "straight", "brisk"); }
 
 // The knights scene measures its Knights apart from its humanoids (a StyleGroundReport per style
 // and body type), and the Knights' boots stand and land on the ground: measured straight p5

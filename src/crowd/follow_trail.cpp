@@ -1,0 +1,142 @@
+#include "crowd/follow_trail.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+namespace crowdsynth {
+namespace {
+
+// A member farther than this from its place beside the nearest point in the search window
+// (pushed off the trail), or whose nearest point is at the window's edge, or on its first step,
+// searches the whole trail.
+constexpr float kLostOffset = 2.0f;
+// The line on beyond the head, metres: formation slots ahead of the leader lie on it.
+constexpr float kAheadLength = 50.0f;
+
+// The heading frame's x axis (crowd/foot_locomotion.h: heading_to_world) for the unit direction u.
+glm::vec2 x_axis(glm::vec2 u) { return glm::vec2(u.y, -u.x); }
+
+}  // namespace
+
+void FollowTrails::reset(std::span<const int> head, std::span<const float> distance, std::span<const float> lateral,
+                         std::span<const glm::vec2> position, std::span<const glm::vec2> heading_dir) {
+  const size_t n = head.size();
+  head_.assign(head.begin(), head.end());
+  lateral_.assign(lateral.begin(), lateral.end());
+  trail_.assign(n, -1);
+  near_.assign(n, std::numeric_limits<int64_t>::min());
+  along_.assign(n, 0.0);
+  side_.assign(n, 0.0f);
+  trails_.clear();
+  head_position_.clear();
+  head_dir_.clear();
+  std::vector<int> members(n, 0);
+  for (size_t c = 0; c < n; ++c)
+    if (head[c] >= 0) ++members[size_t(head[c])];
+  for (size_t c = 0; c < n; ++c) {
+    if (head[c] != int(c)) continue;
+    trail_[c] = int(trails_.size());
+    const float length = std::max(kMinTrailLength, 2.0f * float(members[c]) * distance[c]);
+    const size_t points = size_t(std::ceil(length / kTrailSpacing)) + 1;
+    Trail& t = trails_.emplace_back();
+    t.point.resize(points);
+    t.arc.resize(points);
+    // Sequence numbers 0..points-1, the newest kTrailSpacing behind the start.
+    for (size_t k = 0; k < points; ++k) {
+      t.point[k] = position[c] - heading_dir[c] * (kTrailSpacing * float(points - k));
+      t.arc[k] = double(kTrailSpacing) * double(k);
+    }
+    t.newest = int64_t(points) - 1;
+    head_position_.push_back(position[c]);
+    head_dir_.push_back(heading_dir[c]);
+  }
+  for (size_t c = 0; c < n; ++c)
+    if (head[c] >= 0) trail_[c] = trail_[size_t(head[c])];
+}
+
+void FollowTrails::project(size_t c, glm::vec2 p, int64_t from, int64_t to) {
+  const size_t k = size_t(trail_[c]);
+  const Trail& t = trails_[k];
+  const glm::vec2 head = head_position_[k];
+  const double at_head = along_[size_t(head_[c])];
+  float best = std::numeric_limits<float>::infinity();
+  for (int64_t s = to; s >= from; --s) {  // newest first: ties go to the newer part
+    const glm::vec2 a = s > t.newest ? head : t.at(s);
+    const glm::vec2 b = s > t.newest ? head + head_dir_[k] * kAheadLength : s == t.newest ? head : t.at(s + 1);
+    const glm::vec2 ab = b - a;
+    const float len2 = glm::dot(ab, ab);
+    const float u = len2 > 1e-12f ? std::clamp(glm::dot(p - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
+    const glm::vec2 off = p - (a + u * ab);
+    const float d2 = glm::dot(off, off);
+    if (d2 >= best) continue;
+    best = d2;
+    near_[c] = s;
+    const float len = std::sqrt(len2);
+    along_[c] = (s > t.newest ? at_head : t.arc_at(s)) + double(u * len);
+    const glm::vec2 dir = len > 1e-6f ? ab / len : head_dir_[k];
+    side_[c] = glm::dot(off, x_axis(dir)) < 0.0f ? -std::sqrt(d2) : std::sqrt(d2);
+  }
+}
+
+void FollowTrails::update(std::span<const glm::vec2> position, std::span<const glm::vec2> heading_dir) {
+  for (size_t c = 0; c < head_.size(); ++c) {
+    if (head_[c] != int(c)) continue;
+    const size_t k = size_t(trail_[c]);
+    Trail& t = trails_[k];
+    head_position_[k] = position[c];
+    head_dir_[k] = heading_dir[c];
+    const glm::vec2 last = t.at(t.newest);
+    const float moved = glm::length(position[c] - last);
+    if (moved >= kTrailSpacing) {
+      const double arc = t.arc_at(t.newest) + double(moved);
+      ++t.newest;
+      t.point[size_t(t.newest % int64_t(t.point.size()))] = position[c];
+      t.arc[size_t(t.newest % int64_t(t.arc.size()))] = arc;
+    }
+    along_[c] = t.arc_at(t.newest) + double(glm::length(position[c] - t.at(t.newest)));
+    side_[c] = 0.0f;
+    near_[c] = t.newest;
+  }
+  for (size_t c = 0; c < head_.size(); ++c) {
+    if (head_[c] < 0 || head_[c] == int(c)) continue;
+    const Trail& t = trails_[size_t(trail_[c])];
+    const int64_t last = t.newest + 1;  // the line beyond the head
+    bool lost = near_[c] < t.oldest() || near_[c] > last;
+    if (!lost) {
+      const int64_t from = std::max(t.oldest(), near_[c] - kSearchWindow), to = std::min(last, near_[c] + kSearchWindow);
+      project(c, position[c], from, to);
+      // Nearest at the window's edge (not the trail's): the member may be nearer farther on.
+      lost = std::fabs(side_[c] - lateral_[c]) > kLostOffset || (near_[c] == from && from > t.oldest()) ||
+             (near_[c] == to && to < last);
+    }
+    if (lost) project(c, position[c], t.oldest(), last);
+  }
+}
+
+float FollowTrails::distance(int from, int to) const {
+  const double ahead = std::max(0.0, along_[size_t(to)] - along_[size_t(from)]);
+  return std::hypot(float(ahead), side_[size_t(to)] - side_[size_t(from)]);
+}
+
+glm::vec2 FollowTrails::aim(int c, float lookahead) const {
+  const size_t i = size_t(c);
+  const size_t k = size_t(trail_[i]);
+  const Trail& t = trails_[k];
+  const glm::vec2 head = head_position_[k];
+  const double target = along_[i] + double(lookahead);
+  const double at_head = along_[size_t(head_[i])];
+  if (target >= at_head) return head + head_dir_[k] * float(target - at_head) + x_axis(head_dir_[k]) * lateral_[i];
+  for (int64_t s = std::clamp(near_[i], t.oldest(), t.newest); s <= t.newest; ++s) {
+    const double a = t.arc_at(s), b = s == t.newest ? at_head : t.arc_at(s + 1);
+    if (b < target || b <= a) continue;
+    const glm::vec2 pa = t.at(s), pb = s == t.newest ? head : t.at(s + 1);
+    const glm::vec2 dir = glm::normalize(pb - pa);
+    return pa + (pb - pa) * float((target - a) / (b - a)) + x_axis(dir) * lateral_[i];
+  }
+  return head + x_axis(head_dir_[k]) * lateral_[i];
+}
+
+}  // namespace crowdsynth
