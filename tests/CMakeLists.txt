@@ -74,8 +74,8 @@ endforeach()
 # - the 200-character crossing (45 s simulated, in navigation_test, crowd_arrival_test and
 #   crowd_ground_test) and the 1,000-character march and lattice falling into step (8 s);
 #   the default, emotions and knights scenes and the smaller crowds stay;
-# - the anechoic fitter's statistics over many seeds and reorderings (SuccessRateOverSeeds,
-#   NeverWorseThanTheInstantaneousModel, DofOrderDoesNotMatter); its single fits stay.
+# - the anechoic fitter's statistics over many seeds and reorderings, its determinism across
+#   threads and its noisy, short and weighted variants; its clean single fits stay.
 if(CROWDSYNTH_SANITIZE)
   set_property(TEST crowd/navigation_test APPEND PROPERTY ENVIRONMENT
     "GTEST_FILTER=-Navigation.CrowdOf200CrossingStaysUnderTheMeasuredCollisionBound")
@@ -86,11 +86,13 @@ if(CROWDSYNTH_SANITIZE)
   set_property(TEST crowd/crowd_ground_test APPEND PROPERTY ENVIRONMENT
     "GTEST_FILTER=-SkinnedFeet.CrossingStandsOnTheGround")
   set_property(TEST learning/anechoic_test APPEND PROPERTY ENVIRONMENT
-    "GTEST_FILTER=-Anechoic.SuccessRateOverSeeds:Anechoic.NeverWorseThanTheInstantaneousModel:Anechoic.DofOrderDoesNotMatter")
-  # The planted-mixture searches: 1 seed a case instead of 4 (each fit ~10x slower there), and
-  # a VAF floor of 0.99 (clang's rounding lands in other local minima; see the test).
+    "GTEST_FILTER=-Anechoic.SuccessRateOverSeeds:Anechoic.NeverWorseThanTheInstantaneousModel:Anechoic.DofOrderDoesNotMatter:Anechoic.SameSeedIsBitwiseIdenticalAndThreadCountDoesNotMatter:Anechoic.GroupWeightActsAsRepeatedTrials:Anechoic.RecoversWithNoise:Anechoic.RecoversWithFewSamples")
+  # The planted-mixture searches: the 3-source cases, 1 seed each instead of 10 and 6 (each fit
+  # ~10x slower there), and a VAF floor of 0.99 (clang's rounding lands in other local minima;
+  # see the test); the 4-source searches run the same code.
   set_property(TEST learning/anechoic_planted_test APPEND PROPERTY ENVIRONMENT
-    "CROWDSYNTH_PLANTED_SEEDS=1" "CROWDSYNTH_PLANTED_MIN_VAF=0.99")
+    "CROWDSYNTH_PLANTED_SEEDS=1" "CROWDSYNTH_PLANTED_MIN_VAF=0.99"
+    "GTEST_FILTER=-AnechoicPlanted.FourSources*")
   # The stadium (480 steps of 10,000 characters) and march (600 steps of 1,000) goldens likewise;
   # the five smaller shipped scenes keep the sanitizer pass's render path covered.
   set_property(TEST app/shipped_scenes_golden_test APPEND PROPERTY ENVIRONMENT
