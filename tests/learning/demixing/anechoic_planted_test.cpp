@@ -27,8 +27,8 @@ struct PlantedCase {
   int seeds;
 };
 
-// The sanitizer build runs 1 seed of each 3-source case (tests/CMakeLists.txt sets CROWDSYNTH_PLANTED_SEEDS:
-// a fit takes ~10x longer there).
+// The sanitizer build runs 1 seed of each 3-source case (tests/CMakeLists.txt sets
+// CROWDSYNTH_PLANTED_SEEDS: a fit takes ~10x longer there).
 int seed_count(int release_seeds) {
   if (const char* env = std::getenv("CROWDSYNTH_PLANTED_SEEDS"); env && *env)
     return std::min(release_seeds, std::atoi(env));
