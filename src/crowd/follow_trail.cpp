@@ -10,9 +10,12 @@ namespace crowdsynth {
 namespace {
 
 // A member farther than this from its place beside the nearest point in the search window
-// (pushed off the trail), or whose nearest point is at the window's edge, or on its first step,
-// searches the whole trail.
+// (pushed off the trail), or whose nearest point is at the window's edge, searches
+// kLostWindow points either side (so that a group of N members costs O(N) per step, not
+// O(N x its trail's length): a scene's chain rescaled to 10,000 members has a trail of
+// 120,000 points).
 constexpr float kLostOffset = 2.0f;
+constexpr int64_t kLostWindow = 512;
 // The line on beyond the head, metres: formation slots ahead of the leader lie on it.
 constexpr float kAheadLength = 50.0f;
 
@@ -53,8 +56,17 @@ void FollowTrails::reset(std::span<const int> head, std::span<const float> dista
     head_position_.push_back(position[c]);
     head_dir_.push_back(heading_dir[c]);
   }
-  for (size_t c = 0; c < n; ++c)
-    if (head[c] >= 0) trail_[c] = trail_[size_t(head[c])];
+  // Each member's nearest point on its start line (the trail as reset): the point at or just
+  // behind its distance back along the head's heading.
+  for (size_t c = 0; c < n; ++c) {
+    if (head[c] < 0) continue;
+    trail_[c] = trail_[size_t(head[c])];
+    if (head[c] == int(c)) continue;
+    const Trail& t = trails_[size_t(trail_[c])];
+    const float back = glm::dot(position[size_t(head[c])] - position[c], heading_dir[size_t(head[c])]);
+    const int64_t k = int64_t(std::floor(back / kTrailSpacing));
+    near_[c] = std::clamp(t.newest - k, t.oldest(), t.newest + 1);
+  }
 }
 
 void FollowTrails::project(size_t c, glm::vec2 p, int64_t from, int64_t to) {
@@ -104,15 +116,14 @@ void FollowTrails::update(std::span<const glm::vec2> position, std::span<const g
     if (head_[c] < 0 || head_[c] == int(c)) continue;
     const Trail& t = trails_[size_t(trail_[c])];
     const int64_t last = t.newest + 1;  // the line beyond the head
-    bool lost = near_[c] < t.oldest() || near_[c] > last;
-    if (!lost) {
-      const int64_t from = std::max(t.oldest(), near_[c] - kSearchWindow), to = std::min(last, near_[c] + kSearchWindow);
-      project(c, position[c], from, to);
-      // Nearest at the window's edge (not the trail's): the member may be nearer farther on.
-      lost = std::fabs(side_[c] - lateral_[c]) > kLostOffset || (near_[c] == from && from > t.oldest()) ||
-             (near_[c] == to && to < last);
-    }
-    if (lost) project(c, position[c], t.oldest(), last);
+    // (A member left behind by the trail's ring is at its oldest point.)
+    const int64_t at = std::clamp(near_[c], t.oldest(), last);
+    const int64_t from = std::max(t.oldest(), at - kSearchWindow), to = std::min(last, at + kSearchWindow);
+    project(c, position[c], from, to);
+    // Nearest at the window's edge (not the trail's): the member may be nearer farther on.
+    const bool lost = std::fabs(side_[c] - lateral_[c]) > kLostOffset || (near_[c] == from && from > t.oldest()) ||
+                      (near_[c] == to && to < last);
+    if (lost) project(c, position[c], std::max(t.oldest(), at - kLostWindow), std::min(last, at + kLostWindow));
   }
 }
 

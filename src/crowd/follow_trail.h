@@ -12,7 +12,8 @@
 // Points every kTrailSpacing metres in a ring per group (its capacity: twice the group's length
 // at its follow distance, at least kMinTrailLength), and beyond the head a straight line along
 // its heading; each member remembers its nearest point and searches kSearchWindow points around
-// it. Allocated once (reset); update and aim allocate nothing.
+// it (more where it has lost the trail: follow_trail.cpp), so a step costs O(members).
+// Allocated once (reset); update and aim allocate nothing.
 #include <cstdint>
 #include <span>
 #include <vector>

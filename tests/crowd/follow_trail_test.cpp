@@ -94,6 +94,17 @@ TEST(FollowTrails, AFormationPlaceLiesBesideThePath) {
   EXPECT_NEAR(turned.y, -1.0f, 1e-6f);
 }
 
+// A long chain standing on its start line: each member's first nearest point is found on the line
+// at once (a member searches only near its last one), so distances hold from the first step.
+TEST(FollowTrails, ALongChainFindsItsPlacesOnTheStartLine) {
+  Group g(300);
+  g.update();
+  EXPECT_NEAR(g.trails.distance(300, 0), 450.0f, 1e-2f);
+  for (int k = 1; k <= 300; k += 37) EXPECT_NEAR(g.trails.distance(k, k - 1), 1.5f, 1e-3f) << k;
+  const glm::vec2 aim = g.trails.aim(200, 1.0f);
+  EXPECT_NEAR(aim.y, -299.0f, 1e-2f);
+}
+
 // A head that walks ten times the trail's length: each member's search window follows it through
 // the ring's wrap, and the distances stay the gaps.
 TEST(FollowTrails, ALongWalkWrapsTheRing) {
