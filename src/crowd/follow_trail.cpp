@@ -18,6 +18,14 @@ constexpr float kLostOffset = 2.0f;
 constexpr int64_t kLostWindow = 512;
 // The line on beyond the head, metres: formation slots ahead of the leader lie on it.
 constexpr float kAheadLength = 50.0f;
+// A place beside the path turns with the path's direction over a chord of this many times its
+// offset (FollowTrails::aim). The offset curve of a corner turned on a radius r folds back for
+// places farther inside than r (the following scene's squad member 3 m inside its leader's
+// corners, turned on about 1.5 m, looped at each: 463 deg of heading in 40 s where its leader
+// turned 185); over a chord of 2 offsets a place inside a right-angle corner moves on at a fifth
+// of the path's pace, and folds only where the path turns more than 115 deg within the chord
+// (207 deg; 1 offset: 279, 3 and 4: 205-206 with the brisk walkers' jerk 1.07x and 1.15x).
+constexpr float kPlaceSpan = 2.0f;
 
 // The heading frame's x axis (crowd/foot_locomotion.h: heading_to_world) for the unit direction u.
 glm::vec2 x_axis(glm::vec2 u) { return glm::vec2(u.y, -u.x); }
@@ -132,22 +140,37 @@ float FollowTrails::distance(int from, int to) const {
   return std::hypot(float(ahead), side_[size_t(to)] - side_[size_t(from)]);
 }
 
+glm::vec2 FollowTrails::point_at(size_t trail, int64_t from, double arc) const {
+  const Trail& t = trails_[trail];
+  const glm::vec2 head = head_position_[trail];
+  const double at_head = t.arc_at(t.newest) + double(glm::length(head - t.at(t.newest)));
+  if (arc >= at_head) return head + head_dir_[trail] * float(arc - at_head);
+  if (arc <= t.arc_at(t.oldest())) return t.at(t.oldest());
+  int64_t s = std::clamp(from, t.oldest(), t.newest);
+  while (s > t.oldest() && t.arc_at(s) > arc) --s;
+  for (; s <= t.newest; ++s) {
+    const double a = t.arc_at(s), b = s == t.newest ? at_head : t.arc_at(s + 1);
+    if (b < arc || b <= a) continue;
+    const glm::vec2 pa = t.at(s), pb = s == t.newest ? head : t.at(s + 1);
+    return pa + (pb - pa) * float((arc - a) / (b - a));
+  }
+  return head;
+}
+
 glm::vec2 FollowTrails::aim(int c, float lookahead) const {
   const size_t i = size_t(c);
   const size_t k = size_t(trail_[i]);
-  const Trail& t = trails_[k];
-  const glm::vec2 head = head_position_[k];
   const double target = along_[i] + double(lookahead);
-  const double at_head = along_[size_t(head_[i])];
-  if (target >= at_head) return head + head_dir_[k] * float(target - at_head) + x_axis(head_dir_[k]) * lateral_[i];
-  for (int64_t s = std::clamp(near_[i], t.oldest(), t.newest); s <= t.newest; ++s) {
-    const double a = t.arc_at(s), b = s == t.newest ? at_head : t.arc_at(s + 1);
-    if (b < target || b <= a) continue;
-    const glm::vec2 pa = t.at(s), pb = s == t.newest ? head : t.at(s + 1);
-    const glm::vec2 dir = glm::normalize(pb - pa);
-    return pa + (pb - pa) * float((target - a) / (b - a)) + x_axis(dir) * lateral_[i];
-  }
-  return head + x_axis(head_dir_[k]) * lateral_[i];
+  const glm::vec2 on = point_at(k, near_[i], target);
+  const float lateral = lateral_[i];
+  if (lateral == 0.0f) return on;
+  // Beside the path: along the path's direction over kPlaceSpan times the offset (a chord), so
+  // that a place inside a tight corner turns it on a wider arc instead of folding back.
+  const double half = 0.5 * double(kPlaceSpan * std::fabs(lateral));
+  const glm::vec2 chord = point_at(k, near_[i], target + half) - point_at(k, near_[i], target - half);
+  const float len = glm::length(chord);
+  const glm::vec2 dir = len > 1e-4f ? chord / len : head_dir_[k];
+  return on + x_axis(dir) * lateral;
 }
 
 }  // namespace crowdsynth

@@ -63,6 +63,9 @@ class FollowTrails {
     double arc_at(int64_t s) const { return arc[size_t(s % int64_t(arc.size()))]; }
   };
   void project(size_t c, glm::vec2 p, int64_t from, int64_t to);
+  // The point `arc` metres along trail `trail` (searched from sequence number `from`): beyond its
+  // head along the head's heading, at its oldest point before it.
+  glm::vec2 point_at(size_t trail, int64_t from, double arc) const;
 
   std::vector<int> head_, trail_;   // per character: its chain's head and trail, -1 none
   std::vector<glm::vec2> head_position_, head_dir_;  // per trail: its head now, and its unit heading

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -219,6 +220,31 @@ TEST(Following, AChainWalksItsHeadsPath) {
   }
   EXPECT_LT(worst, 1.0) << "a member strayed from its head's path";
   EXPECT_LT(longest, 1.05) << "a member walked farther than its head";
+}
+
+// The following scene's squad of 7 wheels round its leader's corners as a column does: no member
+// turns much more than its leader. Measured over 40 s (total heading change): at most 1.18x the
+// leader's, the member 3 m inside the corners 1.11x; with the places fixed in the leader's frame
+// (before) it looped round the leader at each corner, 3.5x; on the path with the path's own
+// direction at its place (crowd/follow_trail.cpp: kPlaceSpan), 2.5x. Bound 1.3x.
+TEST(Following, ASquadWheelsRoundCorners) {
+  const Scene s = test::shipped_scene("following");
+  ASSERT_EQ(s.groups[1].count, 7);
+  const size_t first = size_t(s.groups[0].count);
+  SceneRunner run(s, test::default_model());
+  std::vector<double> turned(7, 0.0);
+  std::vector<float> last(run.simulation().headings().begin() + long(first),
+                          run.simulation().headings().begin() + long(first + 7));
+  while (run.simulation().time() < s.duration) {
+    run.step();
+    for (size_t k = 0; k < 7; ++k) {
+      const float h = run.simulation().headings()[first + k];
+      turned[k] += std::fabs(std::remainder(double(h - last[k]), 2.0 * std::numbers::pi));
+      last[k] = h;
+    }
+  }
+  ASSERT_GT(turned[0], 2.5) << "the leader turns its route's corners";
+  for (size_t k = 1; k < 7; ++k) EXPECT_LT(turned[k], 1.3 * turned[0]) << "member " << k;
 }
 
 // Measured: the 1,000-character march's block (random group graph, degree 6, gain 1 per edge;

@@ -84,7 +84,7 @@ TEST(SkinnedFeet, TurningWalkersDoNotPop) { expect_smooth_turns("emotions", "ang
 
 // No pops in following turns: in the following scene the chain (straight) and the squad (brisk)
 // turn round their route's corners, their p99 joint jerk while turning within 1.5x of theirs
-// while not turning. Measured: straight 1,035 / 923, brisk 1,679 / 1,462 rad/s^3 with the members
+// while not turning. Measured: straight 1,035 / 923, brisk 1,567 / 1,429 rad/s^3 with the members
 // on their head's path (crowd/follow_trail.h) at twice the goal gain; heading at their
 // predecessor or formation slot, they overshot the corners and ran to catch up, jerking as
 // walkers do at 1.5x their cadence: 1,884 / 1,035 and 2,723 / 1,799.
