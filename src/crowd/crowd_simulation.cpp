@@ -234,6 +234,7 @@ void CrowdSimulation::size_streams() {
   speed_.assign(size_t(n), 1.0f);
   speed_stage_.assign(size_t(n) * kPaceStages, 1.0f);
   speed_target_.assign(size_t(n), 1.0f);
+  pace_in_.assign(size_t(n), 1.0f);
   goal_pace_.assign(size_t(n), 1.0f);
   standing_.assign(size_t(n), 0);
   waypoint_.assign(size_t(n), 0);
@@ -290,6 +291,11 @@ void CrowdSimulation::behaviour() {
       const glm::vec2 d = aim - p;
       const FollowSpec& f = g.follow;
       follow_target_[i] = std::clamp(1.0f + f.kappa * (dist - f.distance) / f.distance, f.min_factor, f.max_factor);
+      // A follower walks at most at its leader's pace (the last step's, before its low-pass, so
+      // that both pass it together) plus what its distance beyond its place allows (stop_pace):
+      // behind a leader that slows to a stand it slows with it and stands at its follow
+      // distance, instead of walking on past it at its slowest following cadence.
+      goal_pace_[i] = std::min(1.0f, pace_in_[size_t(leader)] + stop_pace(std::max(0.0f, dist - f.distance)));
       goal_heading_[i] = glm::dot(d, d) > 1e-12f ? direction_angle(d) : kNoGoal;
       continue;
     }
@@ -456,8 +462,8 @@ void CrowdSimulation::step() {
     // Pace: the slow-down rule's and the goal's, low-passed (kPaceStages); the cadence falls
     // to slow_min of the style's, then the stride shortens (gait), so the speed is pace x the
     // style's and a pace of 0 stands (NavigationParams::slow_*).
-    speed_[i] = pass_stages(speed_stage_.data() + i * kPaceStages, kPaceStages,
-                            speed_target_[i] * goal_pace_[i], pace_alpha);
+    pace_in_[i] = speed_target_[i] * goal_pace_[i];
+    speed_[i] = pass_stages(speed_stage_.data() + i * kPaceStages, kPaceStages, pace_in_[i], pace_alpha);
     const float cadence_pace = std::max(speed_[i], scene_.navigation.slow_min);
     const float gait = stride_amplitude(speed_[i], scene_.navigation.slow_min);
     // The follow factor too: unfiltered, a squad follower's cadence followed the distance to its

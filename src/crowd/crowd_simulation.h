@@ -156,6 +156,7 @@ class CrowdSimulation {
   std::vector<float> goal_gain_;   // per character: the goal gain of the last steering, 1/s
   std::vector<float> urgency_;     // per character: how late it is, [0, 1] (kLateAfter)
   std::vector<float> goal_pace_;   // per character: the pace its goal allows (stopping), [0, 1]
+  std::vector<float> pace_in_;     // per character: the pace into its low-pass, the last step's
   std::vector<uint8_t> standing_;  // per character: 0 on the way to its last goal, 1 standing on it, 2 walking back
   std::vector<int> waypoint_, reached_, laps_;
   std::vector<double> arrival_;

@@ -247,6 +247,40 @@ TEST(Following, ASquadWheelsRoundCorners) {
   for (size_t k = 1; k < 7; ++k) EXPECT_LT(turned[k], 1.3 * turned[0]) << "member " << k;
 }
 
+// Followers stand behind a head that has stopped at its goal: a chain of 5 single file at its
+// follow distance, a squad of 4 at its formation places. Measured after 30 s (their heads
+// arrived at 8-9 s): 1.35-1.51 m between chain neighbours, squad members at most 0.27 m from
+// their places, none moving (0.000 m in the last second); without the follower's pace held to
+// its leader's (crowd_simulation.cpp: behaviour) they walked on past their heads at their
+// slowest following cadence and milled round them: 0.99-2.69 m, 3.50 m, 1.68 m.
+TEST(Following, FollowersStandBehindAStandingHead) {
+  const Scene s = test::scene_from(R"({"duration": 30, "seed": 3, "groups": [
+    {"count": 5, "style": "straight", "behaviour": "follow_chain", "heading": 0,
+     "placement": {"pattern": "line", "from": [0, 0], "to": [0, -6]}, "goals": [[0, 12]]},
+    {"count": 4, "style": "brisk", "behaviour": "follow_leader", "heading": 0,
+     "placement": {"pattern": "points", "points": [[10, 0], [9, -1.5], [11, -1.5], [10, -3]]},
+     "goals": [[10, 12]]}]})");
+  SceneRunner run(s, test::default_model());
+  run.run_until(29.0);
+  const std::vector<glm::vec2> before(run.simulation().positions().begin(), run.simulation().positions().end());
+  run.run_until(30.0);
+  const auto p = run.simulation().positions();
+  double fastest = 0.0, gap_lo = 1e9, gap_hi = 0.0, off = 0.0;
+  for (size_t i = 0; i < 9; ++i) fastest = std::max(fastest, double(glm::length(p[i] - before[i])));
+  for (size_t i = 1; i < 5; ++i) {
+    const double gap = glm::length(p[i] - p[i - 1]);
+    gap_lo = std::min(gap_lo, gap);
+    gap_hi = std::max(gap_hi, gap);
+    EXPECT_LT(p[i].y, p[0].y - 1.0f) << "chain member " << i << " is not behind its head";
+  }
+  const glm::vec2 place[3] = {{-1.0f, -1.5f}, {1.0f, -1.5f}, {0.0f, -3.0f}};
+  for (size_t k = 0; k < 3; ++k) off = std::max(off, double(glm::length(p[6 + k] - (p[5] + place[k]))));
+  EXPECT_GT(gap_lo, 1.2);
+  EXPECT_LT(gap_hi, 2.0);
+  EXPECT_LT(off, 0.7);
+  EXPECT_LT(fastest, 0.05);
+}
+
 // Measured: the 1,000-character march's block (random group graph, degree 6, gain 1 per edge;
 // contraction margin +2.7; coupling faded in over the scene's 2 s) reaches r >= 0.99 at 2.5 s
 // from uniformly random phases (the shipped scene starts them within 0.7 of a cycle: 2.0 s).
