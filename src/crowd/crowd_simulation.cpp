@@ -31,18 +31,12 @@ constexpr int kTurnBlendStages = 3;
 // 1.0x with two stages (1,059 / 1,059). Three stages were as smooth but stopped walkers later at
 // their goals (crowd_arrival_test: 93 of 98 within 0.3 m at the end, two stages 98).
 constexpr int kPaceStages = 2;
-// How far ahead of its nearest point on the chain head's trail a follow_chain member heads
-// (follow_trail.h): 2.5 m. Following scene (at kFollowGoalGain): 1.5 m let the members weave
-// (the head's second walked 37 m and turned 239 deg where the head turned 188), 3.5 m cut the
-// corners (p99 joint jerk turning / straight 1.18x, 2.5 m 1.12x).
+// How far on along its group head's path a following member heads (follow_trail.h): shorter
+// let the members weave about the path, longer cut its corners (docs/tuning.md).
 constexpr float kTrailLookahead = 2.5f;
 // A follower's goal gain is kFollowGoalGain times the scene's: the path it follows was turned by
-// a walker at the scene's gain (the tightest turn of that path has the radius that gain gives),
-// and at the same gain a follower rounds it wider, falls behind and runs to catch up. Following
-// scene, 40 s: at 1x the chain's members walked 37-40 m where their head walked 36, up to 1.5x
-// their cadence, the squad's 42-57 m (its leader 45) up to 1.65x; at 2x the chain's 36 m at
-// 0.96-1.12x (each at most 0.3 m past its head's widest point), the squad's p99 joint jerk
-// turning / straight 2,113 / 1,567 (2,723 / 1,799 at 1x); 3x changed the chain by little more.
+// a walker at the scene's gain (its tightest turn has the radius that gain gives), and at the
+// same gain a follower rounds it wider, falls behind and runs to catch up (docs/tuning.md).
 constexpr float kFollowGoalGain = 2.0f;
 // `in` through `stages` first-order stages of factor `alpha` (stage: their values, updated);
 // returns the last stage's.

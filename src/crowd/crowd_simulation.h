@@ -1,8 +1,9 @@
 #pragma once
 // A scene run: steering (src/crowd) driving walking (a CrowdAnimation, CPU or GPU) in fixed
 // steps of scene.dt. One step:
-//   1. behaviour: goal direction (waypoints, leader, circle) and the following cadence factor
-//      w0 = w_nom clamp(1 + kappa (d - d*) / d*, g_min, g_max) (docs/algorithms.md section 4);
+//   1. behaviour: goal direction (waypoints, circle; a follower along its group head's path,
+//      follow_trail.h) and the following cadence factor w0 = w_nom clamp(1 + kappa (d - d*) /
+//      d*, g_min, g_max), d along that path (docs/algorithms.md section 4);
 //   2. navigation dynamics: d phi / dt from the goal, avoidance and predictive terms
 //      (NavigationSystem), evaluated every steer_interval() steps and held in between (with the
 //      slow-down rule's pace), the heading integrated every step by one explicit Euler step;
@@ -148,7 +149,7 @@ class CrowdSimulation {
   // Turn-blend filter stages: per character, left then right, kTurnBlendStages each.
   std::vector<float> turn_stage_;
   std::vector<float> speed_stage_;  // the pace's filter stages: kPaceStages per character
-  FollowTrails trails_;             // the paths of the follow_chain groups' heads
+  FollowTrails trails_;             // the paths of the following groups' heads
   std::vector<int> trails_head_;    // per character: its following group's head, -1 none
   std::vector<glm::vec2> heading_dir_;  // per character: the unit heading (for the trails)
   std::vector<float> heading_, rate_, goal_heading_, follow_, follow_target_, speed_, speed_target_;
