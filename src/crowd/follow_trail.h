@@ -2,13 +2,11 @@
 // The path a following group's head leaves behind (a follow_chain's first member, a
 // follow_leader's leader): every member walks it, a chain's members keeping their distance to
 // their predecessor along it, a squad's its formation slot beside and behind the leader on it.
-// Heading at the predecessor instead (pursuit) made each chain member overshoot its predecessor's
-// corner by about a metre more (the heading dynamics' gain of 1/s turns a walker at 1.2 m/s
-// through a right angle over about a metre): the following scene's chain of 8 reached 1.4 to 8.7
-// m past its head's corner, one member further than the last, at up to 1.6x its cadence to catch
-// up. A slot fixed in the leader's frame swung a squad member at the back round the leader at
-// each corner (a loop of 3 m, up to 1.65x its cadence); on the path the squad wheels round a
-// corner as a column does.
+// One path for all keeps errors from adding up: heading at its predecessor (pursuit), each chain
+// member overshot its predecessor's corner about a metre more than that one had (the heading
+// dynamics turn a walker through a right angle over about a metre), and a squad place fixed in
+// the leader's frame swung round the leader at each corner; on the path a chain walks single
+// file and a squad wheels round a corner as a column does (docs/feet.md has the measurements).
 // Points every kTrailSpacing metres in a ring per group (its capacity: twice the group's length
 // at its follow distance, at least kMinTrailLength), and beyond the head a straight line along
 // its heading; each member remembers its nearest point and searches kSearchWindow points around
