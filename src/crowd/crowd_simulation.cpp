@@ -191,7 +191,6 @@ void CrowdSimulation::set_up_trails() {
     if (g.behaviour == Behaviour::FollowLeader) lateral[i] = setup_.formation[i].x;
   }
   trails_.reset(trails_head_, follow_distance, lateral, position_, dirs);
-  heading_dir_ = std::move(dirs);
 }
 
 // The ideal time of each walker's route (walkers with waypoints of their own, not looping):
@@ -264,8 +263,7 @@ void CrowdSimulation::rebuild_coupling() {
 void CrowdSimulation::behaviour() {
   const double t = time();
   const int n = count();
-  for (size_t i = 0; i < size_t(n); ++i) heading_dir_[i] = forward(heading_[i]);
-  trails_.update(position_, heading_dir_);
+  trails_.update(position_, heading_);
   for (int c = 0; c < n; ++c) {
     const size_t i = size_t(c);
     const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];

@@ -101,13 +101,14 @@ void FollowTrails::project(size_t c, glm::vec2 p, int64_t from, int64_t to) {
   }
 }
 
-void FollowTrails::update(std::span<const glm::vec2> position, std::span<const glm::vec2> heading_dir) {
+void FollowTrails::update(std::span<const glm::vec2> position, std::span<const float> heading) {
+  if (trails_.empty()) return;
   for (size_t c = 0; c < head_.size(); ++c) {
     if (head_[c] != int(c)) continue;
     const size_t k = size_t(trail_[c]);
     Trail& t = trails_[k];
     head_position_[k] = position[c];
-    head_dir_[k] = heading_dir[c];
+    head_dir_[k] = glm::vec2(std::sin(heading[c]), std::cos(heading[c]));
     const glm::vec2 last = t.at(t.newest);
     const float moved = glm::length(position[c] - last);
     if (moved >= kTrailSpacing) {

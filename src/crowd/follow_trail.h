@@ -37,10 +37,11 @@ class FollowTrails {
   // (position, back along the unit heading_dir), the way it would have come.
   void reset(std::span<const int> head, std::span<const float> distance, std::span<const float> lateral,
              std::span<const glm::vec2> position, std::span<const glm::vec2> heading_dir);
-  // Every step, with the walkers' positions and unit headings: each head's trail takes a point
-  // once the head is kTrailSpacing from its newest one, and every member finds its nearest point
-  // on the trail (or on its line on beyond the head).
-  void update(std::span<const glm::vec2> position, std::span<const glm::vec2> heading_dir);
+  // Every step, with the walkers' positions and headings (radians, 0 = +z, as
+  // CharacterControl::heading): each head's trail takes a point once the head is kTrailSpacing
+  // from its newest one, and every member finds its nearest point on the trail (or on its line on
+  // beyond the head). Nothing to do in a scene without following groups.
+  void update(std::span<const glm::vec2> position, std::span<const float> heading);
 
   // Metres along the trail from its first point to member (or head) c's nearest point.
   double along(int c) const { return along_[size_t(c)]; }

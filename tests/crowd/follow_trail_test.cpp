@@ -29,7 +29,11 @@ struct Group {
     for (size_t i = 1; i < n; ++i) position[i] = glm::vec2(lateral[i], -1.5f * float(i));
     trails.reset(head, distance, lateral, position, dir);
   }
-  void update() { trails.update(position, dir); }
+  void update() {
+    std::vector<float> heading(dir.size());
+    for (size_t i = 0; i < dir.size(); ++i) heading[i] = std::atan2(dir[i].x, dir[i].y);  // 0 = +z
+    trails.update(position, heading);
+  }
 };
 
 TEST(FollowTrails, OnAStraightLineTheDistanceIsTheGapAndTheAimLiesAhead) {
