@@ -20,11 +20,9 @@ constexpr int64_t kLostWindow = 512;
 constexpr float kAheadLength = 50.0f;
 // A place beside the path turns with the path's direction over a chord of this many times its
 // offset (FollowTrails::aim). The offset curve of a corner turned on a radius r folds back for
-// places farther inside than r (the following scene's squad member 3 m inside its leader's
-// corners, turned on about 1.5 m, looped at each: 463 deg of heading in 40 s where its leader
-// turned 185); over a chord of 2 offsets a place inside a right-angle corner moves on at a fifth
-// of the path's pace, and folds only where the path turns more than 115 deg within the chord
-// (207 deg; 1 offset: 279, 3 and 4: 205-206 with the brisk walkers' jerk 1.07x and 1.15x).
+// places farther inside than r, and a member there loops; over a chord of 2 offsets a place inside
+// a right-angle corner moves on at a fifth of the path's pace, and folds only where the path
+// turns more than 115 deg within the chord (docs/tuning.md).
 constexpr float kPlaceSpan = 2.0f;
 
 // The heading frame's x axis (crowd/foot_locomotion.h: heading_to_world) for the unit direction u.
