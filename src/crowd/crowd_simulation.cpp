@@ -176,7 +176,7 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
 // The following groups' trails: each member walks its group head's (follow_trail.h).
 void CrowdSimulation::set_up_trails() {
   const int n = count();
-  trails_head_.assign(size_t(n), -1);
+  std::vector<int> head(static_cast<size_t>(n), -1);
   std::vector<float> follow_distance(static_cast<size_t>(n), 1.0f), lateral(static_cast<size_t>(n), 0.0f);
   std::vector<glm::vec2> dirs(static_cast<size_t>(n));
   for (size_t i = 0; i < size_t(n); ++i) {
@@ -186,11 +186,11 @@ void CrowdSimulation::set_up_trails() {
     const int leader = setup_.leader[i];
     if (leader < 0) continue;
     // A chain's first member, a squad's leader: the head (leaders come first in their group).
-    if (trails_head_[size_t(leader)] < 0) trails_head_[size_t(leader)] = leader;
-    trails_head_[i] = g.behaviour == Behaviour::FollowChain ? trails_head_[size_t(leader)] : leader;
+    if (head[size_t(leader)] < 0) head[size_t(leader)] = leader;
+    head[i] = g.behaviour == Behaviour::FollowChain ? head[size_t(leader)] : leader;
     if (g.behaviour == Behaviour::FollowLeader) lateral[i] = setup_.formation[i].x;
   }
-  trails_.reset(trails_head_, follow_distance, lateral, position_, dirs);
+  trails_.reset(head, follow_distance, lateral, position_, dirs);
 }
 
 // The ideal time of each walker's route (walkers with waypoints of their own, not looping):
@@ -277,9 +277,10 @@ void CrowdSimulation::behaviour() {
       // predecessor along it, a squad member at its formation slot (beside and behind the
       // leader on the trail), the follow distance's law on the gap along the trail.
       const glm::vec2 aim = trails_.aim(c, kTrailLookahead);
-      float dist = trails_.distance(c, leader);
-      if (g.behaviour == Behaviour::FollowLeader)
-        dist = std::max(0.0f, g.follow.distance + float(trails_.along(leader) + double(setup_.formation[i].y) - trails_.along(c)));
+      const float dist = g.behaviour == Behaviour::FollowLeader
+                             ? std::max(0.0f, g.follow.distance + float(trails_.along(leader) +
+                                                                        double(setup_.formation[i].y) - trails_.along(c)))
+                             : trails_.distance(c, leader);
       const glm::vec2 d = aim - p;
       const FollowSpec& f = g.follow;
       follow_target_[i] = std::clamp(1.0f + f.kappa * (dist - f.distance) / f.distance, f.min_factor, f.max_factor);

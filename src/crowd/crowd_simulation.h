@@ -150,7 +150,6 @@ class CrowdSimulation {
   std::vector<float> turn_stage_;
   std::vector<float> speed_stage_;  // the pace's filter stages: kPaceStages per character
   FollowTrails trails_;             // the paths of the following groups' heads
-  std::vector<int> trails_head_;    // per character: its following group's head, -1 none
   std::vector<float> heading_, rate_, goal_heading_, follow_, follow_target_, speed_, speed_target_;
   std::vector<float> schedule_;    // per character: the ideal time of its route, s (NaN: none)
   std::vector<float> goal_gain_;   // per character: the goal gain of the last steering, 1/s

@@ -223,10 +223,11 @@ TEST(Following, AChainWalksItsHeadsPath) {
 }
 
 // The following scene's squad of 7 wheels round its leader's corners as a column does: no member
-// turns much more than its leader. Measured over 40 s (total heading change): at most 1.18x the
-// leader's, the member 3 m inside the corners 1.11x; with the places fixed in the leader's frame
-// (before) it looped round the leader at each corner, 3.5x; on the path with the path's own
-// direction at its place (crowd/follow_trail.cpp: kPlaceSpan), 2.5x. Bound 1.3x.
+// turns much more than its leader. Measured over 40 s (total heading change): at most 1.22x the
+// leader's, the member 3 m inside the corners 1.13x; with the places fixed in the leader's frame
+// (the previous release) up to 2.98x, the member 3 m inside looping round the leader at each
+// corner; on the path with the path's own direction at its place (crowd/follow_trail.cpp:
+// kPlaceSpan), that member 2.53x. Bound 1.3x.
 TEST(Following, ASquadWheelsRoundCorners) {
   const Scene s = test::shipped_scene("following");
   ASSERT_EQ(s.groups[1].count, 7);

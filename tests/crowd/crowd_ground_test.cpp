@@ -87,7 +87,7 @@ TEST(SkinnedFeet, TurningWalkersDoNotPop) { expect_smooth_turns("emotions", "ang
 // while not turning. Measured: straight 1,035 / 923, brisk 1,567 / 1,429 rad/s^3 with the members
 // on their head's path (crowd/follow_trail.h) at twice the goal gain; heading at their
 // predecessor or formation slot, they overshot the corners and ran to catch up, jerking as
-// walkers do at 1.5x their cadence: 1,884 / 1,035 and 2,723 / 1,799.
+// walkers do at their follow factor's cap of 1.6: 1,884 / 1,035 and 2,723 / 1,799.
 TEST(SkinnedFeet, FollowersTurningDoNotPop) { expect_smooth_turns("following", "straight", "brisk"); }
 
 // The knights scene measures its Knights apart from its humanoids (a StyleGroundReport per style

@@ -92,10 +92,28 @@ TEST(FollowTrails, AFormationPlaceLiesBesideThePath) {
   EXPECT_NEAR(aim2.y, -2.0f, 1e-5f);
   // Beside the path, the distance ahead still runs along it.
   EXPECT_NEAR(g.trails.along(0) - g.trails.along(1), 1.5, 1e-5);
-  // A turned heading turns the place with it: heading 90 deg (east), x points south.
-  const glm::vec2 turned = heading_to_world(0.5f * std::numbers::pi_v<float>, glm::vec2(1.0f, 0.0f));
-  EXPECT_NEAR(turned.x, 0.0f, 1e-6f);
-  EXPECT_NEAR(turned.y, -1.0f, 1e-6f);
+}
+
+// A place beside a path that turns turns with it: the group walks 10 m north, then its leader
+// turns east and walks on; the member 1 m to the side (the heading frame's x, heading_to_world:
+// east at the start) then aims south of the eastern leg (the frame's x heading east).
+TEST(FollowTrails, APlaceBesideThePathTurnsWithIt) {
+  Group g(1, {1.0f});
+  for (float z = 0.0f; z <= 10.0f; z += 0.01f) {
+    g.position[0] = glm::vec2(0.0f, z);
+    g.update();
+  }
+  g.dir[0] = glm::vec2(1.0f, 0.0f);
+  for (float x = 0.0f; x <= 10.0f; x += 0.01f) {
+    g.position[0] = glm::vec2(x, 10.0f);
+    g.update();
+  }
+  g.position[1] = glm::vec2(5.0f, 9.0f);  // at its place beside the eastern leg, 5 m behind
+  g.update();
+  const glm::vec2 aim = g.trails.aim(1, 1.0f);
+  EXPECT_NEAR(aim.x, 6.0f, 1e-3f);
+  EXPECT_NEAR(aim.y, 9.0f, 1e-3f);
+  EXPECT_NEAR(g.trails.along(0) - g.trails.along(1), 5.0, 0.02);
 }
 
 // A long chain standing on its start line: each member's first nearest point is found on the line
