@@ -152,7 +152,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& styles);
 
 // Scales every group's count by total / scene.count() (at least 1 per group; `points`
-// placements keep their count) and drops explicit pairs that fall out of range.
+// placements keep their count) and drops explicit pairs that fall out of range. A group that
+// grows keeps its placement's spacing (a line longer beyond `to`, a ring and the circle its
+// walkers walk wider, a random rectangle larger; a grid adds rows), so it is not squeezed.
 void scale_scene(Scene& scene, int total);
 
 // Limits (the parser rejects larger values): 1,000,000 characters, 1 h, 10,000 obstacles.

@@ -520,14 +520,45 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
   return scene;
 }
 
+namespace {
+// A group grown from `before` to `after` characters keeps its placement's spacing: a line goes on
+// beyond `to` at its spacing, a ring (and the circle its walkers walk, where they share the
+// centre) widens to keep its arc spacing, a random rectangle grows to keep its density. A grid
+// keeps its spacing by itself (more rows). Nothing changes for a group that shrinks.
+void keep_spacing(SceneGroup& g, int before, int after) {
+  if (after <= before) return;
+  ScenePlacement& p = g.placement;
+  switch (p.pattern) {
+    case PlacementPattern::Line:
+      if (before > 1) p.to = p.from + (p.to - p.from) * (float(after - 1) / float(before - 1));
+      break;
+    case PlacementPattern::Ring: {
+      const float grow = float(after) / float(before);
+      if (g.behaviour == Behaviour::Circle && g.circle.center == p.center && g.circle.radius == p.radius)
+        g.circle.radius *= grow;
+      p.radius *= grow;
+      break;
+    }
+    case PlacementPattern::Random:
+      p.size *= std::sqrt(float(after) / float(before));
+      break;
+    case PlacementPattern::Grid:
+    case PlacementPattern::Points:
+      break;
+  }
+}
+}  // namespace
+
 void scale_scene(Scene& scene, int total) {
   const int before = scene.count();
   if (total <= 0 || before == total) return;
   for (SceneGroup& g : scene.groups) {
     if (g.placement.pattern == PlacementPattern::Points) continue;
     const int min_count = (g.behaviour == Behaviour::FollowChain || g.behaviour == Behaviour::FollowLeader) ? 2 : 1;
+    const int old_count = g.count;
     g.count = std::max(min_count, int(std::lround(double(g.count) * total / before)));
     if (g.coupling.topology == GroupTopology::Complete) g.count = std::min(g.count, 64);
+    keep_spacing(g, old_count, g.count);
   }
   const int after = scene.count();
   std::erase_if(scene.coupling.pairs, [&](const CouplingPair& p) { return p.a >= after || p.b >= after; });

@@ -42,7 +42,7 @@ cli_test(render_styles_count_over_limit 2 "--count 116509: at most 116508 charac
          --styles angry --count 116509 --frames 1 --out ${SCRATCH}/count_over_limit)
 cli_test(render_bvh_count_over_limit 2 "--count 200000: at most [0-9]+ characters fit" -- ${CLI} render
          --bvh ${DATA}/synthetic_walk.bvh --count 200000 --frames 1 --out ${SCRATCH}/count_over_limit)
-cli_test(render_scene_count_names_the_flag 2 "--count 200000: embedded default scene: " -- ${CLI} render
+cli_test(render_scene_count_names_the_flag 2 "--count 200000: [0-9]+ characters need a [0-9]+ MiB buffer" -- ${CLI} render
          --count 200000 --frames 1 --out ${SCRATCH}/count_over_limit)
 # Inputs that are not regular files are refused before any read, one line each (a FIFO blocked
 # forever, /dev/zero was read until memory ran out).
@@ -424,8 +424,10 @@ cli_test(simulate_out_count_too_many 2 "--count 200000: 200000 characters, at mo
          simulate --scene ${STADIUM} --count 200000 --out ${SCRATCH}/too_many.bin --seconds 0.1)
 cli_test(simulate_gpu_count_too_many 2 "--count 200000: 200000 characters, at most [0-9]+ fit this device" -- ${CLI}
          simulate --scene ${STADIUM} --count 200000 --animation gpu --seconds 0.1)
-cli_test(simulate_count_placement 2 "--count 200000: embedded default scene: groups\\[5\\]\\.placement\\.size" -- ${CLI}
-         simulate --count 200000 --seconds 0.1)
+# A grown scene keeps its placements' spacing: the following scene's chain of 8 on a 10.5 m line,
+# grown to about 1,000, used to start on top of itself (8,254 collision events in 20 s).
+cli_test(simulate_count_keeps_spacing 0 "collisions: 0 events" -- ${CLI}
+         simulate --scene ${PROJECT_SOURCE_DIR}/assets/scenes/following.json --count 2000 --seconds 2)
 add_test(NAME cli/view_count_too_many COMMAND sh -c "command -v xvfb-run >/dev/null || exit 77; xvfb-run -a ${EXPECT} 2 '--count 200000: 200000 characters, at most [0-9]+ fit this device' -- ${CLI} view --scene ${STADIUM} --count 200000 --frames 1")
 set_tests_properties(cli/view_count_too_many PROPERTIES ENVIRONMENT "${LVP}" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
 # The README's exit codes (0 success, 1 runtime failure: no Vulkan device, an unwritable or full

@@ -150,6 +150,52 @@ TEST(SceneParse, TruncationsNeverCrash) {
   EXPECT_EQ(rejected, int((text.size() + 6) / 7));  // a prefix is never a whole scene
 }
 
+// The nearest start-position distance within each group of a set-up scene.
+std::vector<float> nearest_in_groups(const Scene& scene) {
+  const CrowdSetup setup = make_crowd_setup(scene, test::default_model());
+  std::vector<float> nearest(scene.groups.size(), 1e9f);
+  for (size_t a = 0; a < setup.controls.size(); ++a)
+    for (size_t b = a + 1; b < setup.controls.size(); ++b)
+      if (setup.group_of[a] == setup.group_of[b])
+        nearest[size_t(setup.group_of[a])] =
+            std::min(nearest[size_t(setup.group_of[a])],
+                     glm::length(setup.controls[a].position - setup.controls[b].position));
+  return nearest;
+}
+
+TEST(SceneParse, AGrownSceneKeepsEveryPlacementsSpacing) {
+  // A line, a ring of walkers on its circle, a random rectangle, a grid and fixed points, grown
+  // about 5x: each group's nearest neighbours stay as far apart (the line and ring used to keep
+  // their length, squeezing 5x as many walkers onto them; the rectangle refused them).
+  const Scene s = test::scene_from(R"({"duration": 10, "seed": 3, "groups": [
+    {"count": 8, "style": "straight", "behaviour": "follow_chain", "heading": 90,
+     "placement": {"pattern": "line", "from": [0, 0], "to": [-10.5, 0]}, "goals": [[20, 0]]},
+    {"count": 12, "style": "elated", "behaviour": "circle", "heading": "tangent",
+     "placement": {"pattern": "ring", "center": [30, 30], "radius": 3.5},
+     "circle": {"center": [30, 30], "radius": 3.5}},
+    {"count": 20, "style": "straight", "placement": {"pattern": "random", "center": [-40, 0], "size": [12, 5]}},
+    {"count": 16, "style": "straight", "placement": {"pattern": "grid", "center": [0, -40], "spacing": 1.5}},
+    {"count": 2, "style": "straight", "placement": {"pattern": "points", "points": [[60, 0], [62, 0]]}}]})");
+  Scene grown = s;
+  scale_scene(grown, 5 * s.count());
+  EXPECT_EQ(grown.groups[0].count, 40);
+  EXPECT_EQ(grown.groups[4].count, 2);
+  const std::vector<float> before = nearest_in_groups(s), after = nearest_in_groups(grown);
+  for (size_t g = 0; g < before.size(); ++g) {
+    SCOPED_TRACE(g);
+    // The random rectangle's rejection sampling keeps 2.2 body radii at its density either way.
+    EXPECT_GE(after[g], (g == 2 ? 0.8f : 0.999f) * std::min(before[g], 2.2f * s.body_radius));
+  }
+  // The ring's walkers keep walking on the ring they start on.
+  EXPECT_FLOAT_EQ(grown.groups[1].circle.radius, grown.groups[1].placement.radius);
+  EXPECT_NEAR(grown.groups[1].placement.radius, 3.5f * 60.0f / 12.0f, 1e-4f);
+  // A shrunk scene leaves every placement as it was.
+  Scene shrunk = s;
+  scale_scene(shrunk, s.count() / 2);
+  EXPECT_EQ(shrunk.groups[0].placement.to, s.groups[0].placement.to);
+  EXPECT_EQ(shrunk.groups[1].placement.radius, s.groups[1].placement.radius);
+}
+
 TEST(SceneParse, MissingFileNamesThePath) {
   try {
     (void)load_scene("/nonexistent/scene.json", {"straight"});
