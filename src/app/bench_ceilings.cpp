@@ -125,6 +125,7 @@ DeviceCeilings measure_ceilings(const vk::Context& ctx, const CeilingOptions& o)
   c.fill = measure_draw(ctx, o, CeilingDrawKind::FullScreen, o.width, o.height, samples);
   c.depth_clear = measure_draw(ctx, o, CeilingDrawKind::DepthClear, c.depth_size, c.depth_size,
                                VK_SAMPLE_COUNT_1_BIT);
+  c.frame_target = measure_draw(ctx, o, CeilingDrawKind::FrameTarget, o.width, o.height, samples);
   {
     const StoreCeiling store(ctx, kComputeCharacters, o.joints);
     c.store = measure(ctx, o, store.bytes_per_dispatch(),

@@ -2,7 +2,8 @@
 // `crowdsynth bench --ceilings`: the device's own limits for the work of the crowd passes,
 // measured with GPU timestamps on the device it runs on (src/app/ceiling_draws.h,
 // src/app/ceiling_compute.h): triangles per second of a depth-only and of an empty-fragment draw,
-// the fill rate and a D32 clear, the store-only compute rate and the RK4 + LUT rate per character.
+// the fill rate, a D32 clear and a frame's target (clear and MSAA resolve), the store-only compute
+// rate and the RK4 + LUT rate per character.
 // The GPU bench (src/app/bench_gpu.h) prints each pass as a multiple of these.
 #include <cstdint>
 

@@ -21,7 +21,11 @@ constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_SRGB;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 bool has_color(CeilingDrawKind k) {
-  return k == CeilingDrawKind::ConstantPatches || k == CeilingDrawKind::FullScreen;
+  return k == CeilingDrawKind::ConstantPatches || k == CeilingDrawKind::FullScreen ||
+         k == CeilingDrawKind::FrameTarget;
+}
+bool draws_nothing(CeilingDrawKind k) {
+  return k == CeilingDrawKind::DepthClear || k == CeilingDrawKind::FrameTarget;
 }
 bool has_depth(CeilingDrawKind k) {
   return k != CeilingDrawKind::FullScreen;
@@ -84,7 +88,11 @@ CeilingDraw::CeilingDraw(const vk::Context& ctx, CeilingDrawKind kind, uint32_t 
     depth_ =
         vk::Image(ctx, {width, height, 1, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                         samples, VK_IMAGE_ASPECT_DEPTH_BIT, "ceiling depth"});
-  if (kind == CeilingDrawKind::DepthClear) return;
+  // The frame's resolve target, as OffscreenTarget's (src/vk/offscreen_target.cpp).
+  if (kind == CeilingDrawKind::FrameTarget && samples != VK_SAMPLE_COUNT_1_BIT)
+    resolve_ = vk::Image(ctx, {width, height, 1, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+                               VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, "ceiling resolve"});
+  if (draws_nothing(kind)) return;
 
   std::vector<vk::DescriptorBinding> bindings;
   if (draws_patches(kind)) {
@@ -126,6 +134,7 @@ double CeilingDraw::work_per_repetition() const {
     case CeilingDrawKind::FullScreen:
       return double(width_) * height_;
     case CeilingDrawKind::DepthClear:
+    case CeilingDrawKind::FrameTarget:
       break;
   }
   return 1.0;
@@ -147,7 +156,18 @@ void CeilingDraw::begin(VkCommandBuffer cmd) const {
     color.imageView = color_.view();
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    // A multisampled frame keeps only its resolve (OffscreenTarget).
+    color.storeOp = resolve_.get() ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    if (resolve_.get()) {  // as the offscreen target resolves every frame (no draw: the clear colour)
+      vk::image_barrier(
+          cmd, resolve_.get(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+          VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT);
+      color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+      color.resolveImageView = resolve_.view();
+      color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
     ri.colorAttachmentCount = 1;
     ri.pColorAttachments = &color;
   }
@@ -173,7 +193,7 @@ void CeilingDraw::begin(VkCommandBuffer cmd) const {
 }
 
 void CeilingDraw::record(VkCommandBuffer cmd, uint32_t repetitions) const {
-  if (kind_ == CeilingDrawKind::DepthClear) {
+  if (draws_nothing(kind_)) {
     for (uint32_t r = 0; r < repetitions; ++r) {
       begin(cmd);
       vkCmdEndRendering(cmd);

@@ -53,7 +53,8 @@ PassCeilings pass_ceilings(const DeviceCeilings& c, const PassWork& w) {
   p.osc_mix_ms = ceiling_ms(w.characters, c.rk4_lut);
   p.fk_ms = ceiling_ms(w.fk_bytes, c.store);
   p.shadow_ms = ceiling_ms(1.0, c.depth_clear) + ceiling_ms(w.shadow_triangles, c.depth_only);
-  p.draw_ms = ceiling_ms(w.view_triangles, c.empty_fragment) + ceiling_ms(w.pixels, c.fill);
+  p.draw_ms = ceiling_ms(1.0, c.frame_target) + ceiling_ms(w.view_triangles, c.empty_fragment) +
+              ceiling_ms(w.pixels, c.fill);
   return p;
 }
 
@@ -79,6 +80,11 @@ std::string format_ceiling_table(const DeviceCeilings& c) {
   out += ceiling_row(
       "depth clear", printf_string("D32 %ux%u (the sun's shadow map)", c.depth_size, c.depth_size),
       c.depth_clear, si(c.depth_clear.rate() * double(c.depth_size) * c.depth_size, "pixels/s"));
+  out += ceiling_row("frame target",
+                     "RGBA8 + D32 " + view + " cleared" +
+                         (c.samples > 1 ? ", resolved to 1x" : std::string()) + " (each frame's)",
+                     c.frame_target,
+                     si(c.frame_target.rate() * double(c.width) * c.height, "pixels/s"));
   out +=
       ceiling_row("store-only compute",
                   printf_string("%u characters x %u skin matrices of 48 B", c.characters, c.joints),
@@ -106,8 +112,8 @@ std::string format_pass_ceiling_table(const DeviceCeilings& c, std::span<const P
   std::string out =
       "| characters | skinning | oscillators + mix | RK4 + LUT ceiling | ratio | FK | store-only "
       "ceiling | ratio | "
-      "sun shadow map | clear + depth-only ceiling | ratio | draw | empty-fragment + fill ceiling "
-      "| ratio |\n"
+      "sun shadow map | clear + depth-only ceiling | ratio | draw | target + empty-fragment + fill "
+      "ceiling | ratio |\n"
       "|---:|:--|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const PassWork& w : rows) {
     const PassCeilings p = pass_ceilings(c, w);
@@ -121,9 +127,9 @@ std::string format_pass_ceiling_table(const DeviceCeilings& c, std::span<const P
       "the pass's own). FK: its output (skin matrices, foot feedback, bounds) at the store-only\n"
       "rate. Sun shadow map: the clear plus the casters' triangles at the depth-only rate; the\n"
       "casters are counted by the CPU twin of the sun's cull (classify_character) on the last\n"
-      "frame's bounds. Draw: the view's triangles at the empty-fragment rate plus one\n"
-      "full-screen layer at the fill rate (the ground); skinning, shading, fog, contact shadows\n"
-      "and the MSAA resolve are the pass's own. Below 1.0x the ceiling does not bound the pass\n"
+      "frame's bounds. Draw: the frame target's clear (and MSAA resolve), the view's triangles\n"
+      "at the empty-fragment rate and one full-screen layer at the fill rate (the ground);\n"
+      "skinning, shading, fog and contact shadows are the pass's own. Below 1.0x the ceiling does not bound the pass\n"
       "as timed: its work is cheaper than the ceiling's, its timestamps miss part of it, or the\n"
       "machine was busier while the ceilings ran (they are measured once, before the sizes).\n";
   return out;

@@ -34,6 +34,9 @@ struct DeviceCeilings {
   CeilingMeasurement empty_fragment;                                       // work: triangles
   CeilingMeasurement fill;         // work: pixels (width x height per full-screen triangle)
   CeilingMeasurement depth_clear;  // work: 1 (one clear of the depth_size^2 D32 target)
+  // work: 1 (one frame's colour + depth target at width x height x samples, cleared and, when
+  // multisampled, resolved)
+  CeilingMeasurement frame_target;
   CeilingMeasurement store;        // work: bytes
   CeilingMeasurement rk4_lut;      // work: characters
 };
@@ -51,8 +54,9 @@ struct PassWork {
 
 // The time (ms) each pass would take at its ceiling: oscillators + mix at the RK4 + LUT rate, FK
 // at the store-only rate of its output bytes, the shadow map as its clear plus its triangles at
-// the depth-only rate, the draw as its triangles at the empty-fragment rate plus its pixels at the
-// fill rate. A ceiling that was not measured (rate 0) contributes 0.
+// the depth-only rate, the draw as its frame target (clear and resolve) plus its triangles at the
+// empty-fragment rate plus its pixels at the fill rate. A ceiling that was not measured (rate 0)
+// contributes 0.
 struct PassCeilings {
   double osc_mix_ms = 0.0, fk_ms = 0.0, shadow_ms = 0.0, draw_ms = 0.0;
 };

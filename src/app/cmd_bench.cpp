@@ -244,7 +244,8 @@ Command add_bench_command(CLI::App& parent) {
   CLI::Option* ceilings = sub->add_flag(
       "--ceilings", o->ceilings_only,
       "Measure only the device's ceilings (GPU timestamps, a few seconds): triangles/s of a depth-only and of an "
-      "empty-fragment draw, fill rate, a D32 2048x2048 clear, store-only compute bytes/s, RK4 + LUT characters/s. "
+      "empty-fragment draw, fill rate, a D32 2048x2048 clear, the frame target's clear and MSAA resolve, store-only "
+      "compute bytes/s, RK4 + LUT characters/s. "
       "Without it the GPU bench measures them first and ends with a pass / ceiling table");
   CLI::Option* no_ceilings = sub->add_flag("--no-ceilings", o->no_ceilings,
                                            "GPU pipeline: skip the ceilings and the pass / ceiling table");

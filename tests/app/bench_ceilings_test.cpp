@@ -21,7 +21,7 @@ namespace crowdsynth {
 namespace {
 
 // Ceilings with round rates: 1e6 characters/s, 1e9 B/s, a 0.5 ms clear, 1e7 depth-only and 2e7
-// empty-fragment triangles/s, 1e9 pixels/s.
+// empty-fragment triangles/s, 1e9 pixels/s, a 2 ms frame target.
 DeviceCeilings known_ceilings() {
   DeviceCeilings c;
   c.device = "test device";
@@ -34,6 +34,7 @@ DeviceCeilings known_ceilings() {
   c.depth_only = {1e5, 4, 5, 10.0, 0.0};
   c.empty_fragment = {1e5, 4, 5, 5.0, 0.0};
   c.fill = {1e6, 4, 5, 1.0, 0.0};
+  c.frame_target = {1.0, 4, 5, 2.0, 0.0};
   return c;
 }
 
@@ -59,7 +60,7 @@ TEST(CeilingTable, PassCeilingsAreTheWorkAtTheRates) {
   EXPECT_NEAR(p.osc_mix_ms, 1.0, 1e-12);
   EXPECT_NEAR(p.fk_ms, 0.5, 1e-12);
   EXPECT_NEAR(p.shadow_ms, 0.5 + 20.0, 1e-12);
-  EXPECT_NEAR(p.draw_ms, 5.0 + 1.0, 1e-12);
+  EXPECT_NEAR(p.draw_ms, 2.0 + 5.0 + 1.0, 1e-12);
 }
 
 TEST(CeilingTable, PassTableRowHasTimesAndRatios) {
@@ -69,8 +70,8 @@ TEST(CeilingTable, PassTableRowHasTimesAndRatios) {
             std::string::npos)
       << t;
   EXPECT_NE(t.find("| 1000 | vertex | 2.00 | 1.00 | 2.0x | 1.50 | 0.50 | 3.0x | 41.00 | 20.50 | "
-                   "2.0x | 30.00 | 6.00 | "
-                   "5.0x |"),
+                   "2.0x | 30.00 | 8.00 | "
+                   "3.8x |"),
             std::string::npos)
       << t;
   EXPECT_NE(t.find("CPU twin of the sun's cull"), std::string::npos);
@@ -95,6 +96,11 @@ TEST(CeilingTable, CeilingTableNamesEachRateWithItsUnit) {
   EXPECT_NE(t.find("| 4 x 5 | 1.000 | 10 % | 1 M characters/s |"), std::string::npos) << t;
   // The clear: 2 clears/ms of 2048^2 pixels.
   EXPECT_NE(t.find("| 8.39 G pixels/s |"), std::string::npos) << t;
+  // The frame target: 0.5 frames/ms of 1000^2 pixels.
+  EXPECT_NE(t.find("| frame target | RGBA8 + D32 1000x1000 1x cleared (each frame's) | 4 x 5 | 2.000 | 0 % | "
+                   "500 M pixels/s |"),
+            std::string::npos)
+      << t;
 }
 
 class CeilingKernels : public test::VkTest {};
@@ -164,11 +170,21 @@ TEST_F(CeilingKernels, Rk4MatchesTheCpuTwinAndTheSumsMatchSampleLut) {
 TEST_F(CeilingKernels, EveryDrawRecordsCleanly) {
   const uint32_t instances = 4;
   for (CeilingDrawKind kind : {CeilingDrawKind::DepthOnlyPatches, CeilingDrawKind::ConstantPatches,
-                               CeilingDrawKind::FullScreen, CeilingDrawKind::DepthClear}) {
-    const CeilingDraw draw(ctx(), kind, 64, 48, VK_SAMPLE_COUNT_1_BIT, instances);
-    vk::submit_one_shot(ctx(), [&](VkCommandBuffer cmd) { draw.record(cmd, 3); });
-    vk::submit_one_shot(ctx(), [&](VkCommandBuffer cmd) { draw.record(cmd, 2); });
-  }
+                               CeilingDrawKind::FullScreen, CeilingDrawKind::DepthClear,
+                               CeilingDrawKind::FrameTarget})
+    for (VkSampleCountFlagBits samples : {VK_SAMPLE_COUNT_1_BIT, VK_SAMPLE_COUNT_4_BIT}) {
+      // The depth-only kinds are the sun's map: single-sample only.
+      if (samples != VK_SAMPLE_COUNT_1_BIT &&
+          (kind == CeilingDrawKind::DepthOnlyPatches || kind == CeilingDrawKind::DepthClear))
+        continue;
+      const CeilingDraw draw(ctx(), kind, 64, 48, samples, instances);
+      vk::submit_one_shot(ctx(), [&](VkCommandBuffer cmd) { draw.record(cmd, 3); });
+      vk::submit_one_shot(ctx(), [&](VkCommandBuffer cmd) { draw.record(cmd, 2); });
+    }
+  EXPECT_DOUBLE_EQ(
+      CeilingDraw(ctx(), CeilingDrawKind::FrameTarget, 64, 48, VK_SAMPLE_COUNT_4_BIT, instances)
+          .work_per_repetition(),
+      1.0);
   EXPECT_DOUBLE_EQ(CeilingDraw(ctx(), CeilingDrawKind::DepthOnlyPatches, 64, 48,
                                VK_SAMPLE_COUNT_1_BIT, instances)
                        .work_per_repetition(),
@@ -193,7 +209,8 @@ TEST_F(CeilingKernels, MeasureCeilingsFillsEveryRate) {
   // (then the measurement is 0 ms and prints as unmeasured): only the work and the counts are
   // asserted, never a time.
   for (const CeilingMeasurement* m :
-       {&c.depth_only, &c.empty_fragment, &c.fill, &c.depth_clear, &c.store, &c.rk4_lut}) {
+       {&c.depth_only, &c.empty_fragment, &c.fill, &c.depth_clear, &c.frame_target, &c.store,
+        &c.rk4_lut}) {
     EXPECT_GT(m->work, 0.0);
     EXPECT_GE(m->unit_ms, 0.0);
     EXPECT_TRUE(std::isfinite(m->rate()));
