@@ -129,9 +129,10 @@ std::string format_pass_ceiling_table(const DeviceCeilings& c, std::span<const P
       "casters are counted by the CPU twin of the sun's cull (classify_character) on the last\n"
       "frame's bounds. Draw: the frame target's clear (and MSAA resolve), the view's triangles\n"
       "at the empty-fragment rate and one full-screen layer at the fill rate (the ground);\n"
-      "skinning, shading, fog and contact shadows are the pass's own. Below 1.0x the ceiling does not bound the pass\n"
-      "as timed: its work is cheaper than the ceiling's, its timestamps miss part of it, or the\n"
-      "machine was busier while the ceilings ran (they are measured once, before the sizes).\n";
+      "skinning, shading, fog and contact shadows are the pass's own. Below 1.0x the ceiling\n"
+      "does not bound the pass as timed: its work is cheaper than the ceiling's, its timestamps\n"
+      "miss part of it, or the machine was busier while the ceilings ran (they are measured\n"
+      "once, before the sizes).\n";
   return out;
 }
 
