@@ -166,7 +166,8 @@ std::vector<float> nearest_in_groups(const Scene& scene) {
 TEST(SceneParse, AGrownSceneKeepsEveryPlacementsSpacing) {
   // A line, a ring of walkers on its circle, a random rectangle, a grid and fixed points, grown
   // about 5x: each group's nearest neighbours stay as far apart (the line and ring used to keep
-  // their length, squeezing 5x as many walkers onto them; the rectangle refused them).
+  // their length, squeezing 5x as many walkers onto them; a random rectangle packed them 5x as
+  // densely, or refused them where they did not fit: the default scene at --count 1500).
   const Scene s = test::scene_from(R"({"duration": 10, "seed": 3, "groups": [
     {"count": 8, "style": "straight", "behaviour": "follow_chain", "heading": 90,
      "placement": {"pattern": "line", "from": [0, 0], "to": [-10.5, 0]}, "goals": [[20, 0]]},
