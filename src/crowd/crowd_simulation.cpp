@@ -80,7 +80,6 @@ constexpr float kUrgencyMax = 3.0f;
 constexpr float kLatePace = 0.5f;
 
 float direction_angle(glm::vec2 v) { return std::atan2(v.x, v.y); }
-glm::vec2 forward(float heading) { return glm::vec2(std::sin(heading), std::cos(heading)); }
 
 }  // namespace
 
@@ -153,7 +152,7 @@ CrowdSimulation::CrowdSimulation(const Scene& scene, const SynergyModel& model, 
     // Until measured: the style's speed scaled by the cadence jitter.
     float speed = 0.0f;
     for (int s = 0; s < styles_; ++s) speed += setup.blends[size_t(c) * size_t(styles_) + size_t(s)] * model.styles[size_t(s)].speed;
-    velocity_[size_t(c)] = speed * setup.cadence_factor[size_t(c)] * forward(ctl.heading);
+    velocity_[size_t(c)] = speed * setup.cadence_factor[size_t(c)] * heading_forward(ctl.heading);
   }
   schedule_routes();
   size_streams();
@@ -180,7 +179,7 @@ void CrowdSimulation::set_up_trails() {
   std::vector<float> follow_distance(static_cast<size_t>(n), 1.0f), lateral(static_cast<size_t>(n), 0.0f);
   std::vector<glm::vec2> dirs(static_cast<size_t>(n));
   for (size_t i = 0; i < size_t(n); ++i) {
-    dirs[i] = forward(heading_[i]);
+    dirs[i] = heading_forward(heading_[i]);
     const SceneGroup& g = scene_.groups[size_t(setup_.group_of[i])];
     follow_distance[i] = g.follow.distance;
     const int leader = setup_.leader[i];
@@ -470,7 +469,7 @@ void CrowdSimulation::step() {
     // x cycle duration) along the heading. The root's own velocity ripples with the gait (0.1 to
     // 1.6 m/s within a step for the straight style), and predicting from it throws co-walking
     // neighbours at each other.
-    velocity_[i] = blend_stride(model_, row) * cadence * gait * forward(heading_[i]);
+    velocity_[i] = blend_stride(model_, row) * cadence * gait * heading_forward(heading_[i]);
     // Root from the planted foot (its smoothing starts at the planned velocity).
     FootPlant plant[2];
     const glm::vec2 next = locomotion_.place(c, heading_[i], position_[i], gait, plant, velocity_[i]);

@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "crowd/foot_locomotion.h"
+
 namespace crowdsynth {
 namespace {
 
@@ -106,7 +108,7 @@ void FollowTrails::update(std::span<const glm::vec2> position, std::span<const f
     const size_t k = size_t(trail_[c]);
     Trail& t = trails_[k];
     head_position_[k] = position[c];
-    head_dir_[k] = glm::vec2(std::sin(heading[c]), std::cos(heading[c]));
+    head_dir_[k] = heading_forward(heading[c]);
     const glm::vec2 last = t.at(t.newest);
     const float moved = glm::length(position[c] - last);
     if (moved >= kTrailSpacing) {

@@ -35,6 +35,8 @@
 
 namespace crowdsynth {
 
+// The unit direction (x, z) of `heading` (radians, 0 = +z): heading_to_world of the frame's +z.
+inline glm::vec2 heading_forward(float heading) { return glm::vec2(std::sin(heading), std::cos(heading)); }
 // R(heading) applied to a heading-frame vector (x, z): the world (x, z) offset.
 inline glm::vec2 heading_to_world(float heading, glm::vec2 v) {
   const float c = std::cos(heading), s = std::sin(heading);
